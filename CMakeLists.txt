@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(mmrl VERSION 0.1.0 LANGUAGES CXX)
+
+option(MMRL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MMRL_BUILD_BENCH "Build the Google Benchmark suites in bench/micro" ON)
+option(MMRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(MMRL_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# Options shared by every target, linked PRIVATE. -ffp-contract=off keeps multiply-adds unfused
+# so trajectories (and golden hashes) do not depend on the instruction set the compiler picks.
+add_library(mmrl_options INTERFACE)
+target_compile_options(mmrl_options INTERFACE -ffp-contract=off)
+if(MMRL_SANITIZE)
+  target_compile_options(mmrl_options INTERFACE -fsanitize=${MMRL_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(mmrl_options INTERFACE -fsanitize=${MMRL_SANITIZE})
+endif()
+add_library(mmrl_warnings INTERFACE)
+target_compile_options(mmrl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${MMRL_WARNINGS_AS_ERRORS}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(SuiteSparse REQUIRED)
+find_package(box2d REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Arrows point one way: solver <- core <- sim <- bench <- reports; the mmrl tool links them all.
+add_subdirectory(solver)
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(bench)
+add_subdirectory(reports)
+add_subdirectory(bench/cli)
+
+if(MMRL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MMRL_BUILD_BENCH)
+  add_subdirectory(bench/micro)
+endif()

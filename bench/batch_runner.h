@@ -1,0 +1,43 @@
+// Runs many independent trials concurrently with TBB: one Box2D world and one agent instance
+// per trial, results stored in slots by trial index, so any thread count gives the same bytes.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/agent.h"
+#include "sim/trial.h"
+
+namespace mmrl::bench {
+
+/// Where a batch's seeds come from: TrialSeed(base_seed, point, learn_seed, index).
+struct SeedPlan {
+  std::uint64_t base_seed = 1;
+  std::uint64_t point = 0;       ///< sweep point
+  std::uint64_t learn_seed = 0;  ///< which learned system (0: none)
+  /// Seed of trial `index`.
+  std::uint64_t Seed(std::uint64_t index) const;
+};
+
+/// How to run a batch.
+struct BatchOptions {
+  int threads = 0;             ///< worker threads; 0 = all cores
+  bool progress = false;       ///< progress line on stderr
+  std::string label = "trials";
+  std::vector<int> traced;     ///< trial indices whose per-step trace is recorded
+};
+
+/// Runs `count` trials of fresh copies of `prototype` (indices 0..count-1).
+std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
+                                       int count, const BatchOptions& options);
+
+/// Runs `fn(i)` for i in [0, n) on `threads` workers (0 = all cores); fn must be thread-safe.
+void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
+
+/// FNV-1a hash over every per-trial result in index order (outcome, steps, collision, distances).
+std::uint64_t HashResults(std::span<const sim::TrialResult> results);
+
+}  // namespace mmrl::bench

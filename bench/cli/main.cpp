@@ -1,0 +1,105 @@
+// mmrl: the command-line tool. Subcommands:
+//   mmrl check CONFIG [key=value ...]             validate a config, print every setting's source
+//   mmrl trials CONFIG --policy chaser --trials N  a batch of baseline trials and its summary
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "bench/batch_runner.h"
+#include "bench/config_error.h"
+#include "bench/config_loader.h"
+#include "bench/progress.h"
+#include "bench/baseline_policy.h"
+
+namespace {
+
+using namespace mmrl;
+
+int RunTrials(const std::string& path, const std::vector<std::string>& overrides, const std::string& policy,
+              int trials, int threads, bool json) {
+  bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  auto agent = bench::MakeBaselineAgent(policy, config.spec);
+  const int n = trials > 0 ? trials : config.eval.trials;
+  bench::BatchOptions options;
+  options.threads = threads;
+  options.progress = bench::StderrIsTerminal();
+  options.label = "trials " + policy;
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = bench::RunBatch(config.spec, *agent, {config.seed, 0, 0}, n, options);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  long counts[4] = {0, 0, 0, 0};
+  long steps = 0;
+  for (const auto& r : results) {
+    ++counts[static_cast<int>(r.outcome)];
+    steps += r.steps;
+  }
+  const double rate = static_cast<double>(counts[0]) / n;
+  const std::uint64_t hash = bench::HashResults(results);
+  if (json) {
+    fmt::print(
+        "{{\"config\": \"{}\", \"policy\": \"{}\", \"seed\": {}, \"trials\": {}, \"successes\": {}, \"rate\": {:.6f}, "
+        "\"outcomes\": {{\"caught\": {}, \"collided\": {}, \"timeout\": {}, \"invalid\": {}}}, \"mean_steps\": {:.3f}, "
+        "\"threads\": {}, \"seconds\": {:.3f}, \"hash\": \"{:016x}\"}}\n",
+        path, policy, config.seed, n, counts[0], rate, counts[0], counts[1], counts[2], counts[3],
+        static_cast<double>(steps) / n, threads, secs, hash);
+  } else {
+    fmt::print("{} trials of '{}' on {} (seed {}): {} caught ({:.1f}%), {} collided, {} timed out, {} invalid\n", n,
+               policy, path, config.seed, counts[0], 100.0 * rate, counts[1], counts[2], counts[3]);
+    fmt::print("mean steps {:.1f}, {:.2f} s ({:.0f} trials/s), result hash {:016x}\n", static_cast<double>(steps) / n,
+               secs, n / secs, hash);
+  }
+  return 0;
+}
+
+int Check(const std::string& path, const std::vector<std::string>& overrides) {
+  bench::ExperimentConfig config;
+  config = bench::LoadExperimentConfig(path, overrides);
+  bench::ConfigSchema schema = bench::MakeSchema(config);
+  fmt::print("{}: OK ({} settings known)\n", path, schema.Keys().size());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mmrl: multi-module model-based RL (Takahashi, Edazawa & Asada) on a Box2D soccer field,\n"
+               "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value."};
+  app.require_subcommand(1);
+
+  std::string config_path;
+  std::vector<std::string> overrides;
+  auto* check = app.add_subcommand("check", "Validate a config (and key=value overrides) without running anything");
+  check->add_option("config", config_path, "YAML config file")->required();
+  check->add_option("overrides", overrides, "dotted key=value overrides, e.g. opponent.speed=0.5");
+
+  std::string policy = "chaser";
+  int trials = 0, threads = 0;
+  bool json = false;
+  auto* run_trials = app.add_subcommand("trials", "Run a batch of baseline-policy trials and print its summary");
+  run_trials->add_option("config", config_path, "YAML config file")->required();
+  run_trials->add_option("overrides", overrides, "dotted key=value overrides, e.g. eval.trials=500");
+  run_trials->add_option("--policy", policy, "baseline policy: random or chaser")->capture_default_str();
+  run_trials->add_option("--trials,-n", trials, "number of trials (default: eval.trials from the config)")
+      ->check(CLI::PositiveNumber);
+  run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  run_trials->add_flag("--json", json, "print a machine-readable summary on stdout");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*check) return Check(config_path, overrides);
+    if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
+  } catch (const bench::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,164 @@
+#include "bench/config_schema.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bench/config_error.h"
+
+namespace mmrl::bench {
+namespace {
+
+std::string Scalar(const YAML::Node& n) {
+  if (!n.IsScalar()) throw std::invalid_argument("not a single value");
+  return n.Scalar();
+}
+
+double ParseDouble(const std::string& s) {
+  double v = 0.0;
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) throw std::invalid_argument("'" + s + "'");
+  return v;
+}
+
+long long ParseInt(const std::string& s) {
+  long long v = 0;
+  const char* begin = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || ptr != end) throw std::invalid_argument("'" + s + "'");
+  return v;
+}
+
+Location LocationOf(const YAML::Node& n, const std::string& file) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+}  // namespace
+
+std::string Location::Prefix() const {
+  if (line <= 0) return file.empty() ? std::string() : file + ": ";
+  return fmt::format("{}:{}:{}: ", file, line, column);
+}
+
+void ConfigSchema::AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set) {
+  entries_[key] = Entry{std::move(expected), std::move(set)};
+}
+
+void ConfigSchema::Add(const std::string& key, double* t) {
+  AddEntry(key, "a number", [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); });
+}
+void ConfigSchema::Add(const std::string& key, int* t) {
+  AddEntry(key, "an integer", [t](const YAML::Node& n) {
+    const long long v = ParseInt(Scalar(n));
+    if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument("'" + n.Scalar() + "' (out of range)");
+    *t = static_cast<int>(v);
+  });
+}
+void ConfigSchema::Add(const std::string& key, std::uint64_t* t) {
+  AddEntry(key, "an integer >= 0", [t](const YAML::Node& n) {
+    const std::string s = Scalar(n);
+    std::uint64_t v = 0;
+    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || ptr != s.data() + s.size()) throw std::invalid_argument("'" + s + "'");
+    *t = v;
+  });
+}
+void ConfigSchema::Add(const std::string& key, bool* t) {
+  AddEntry(key, "true or false", [t](const YAML::Node& n) {
+    const std::string s = Scalar(n);
+    if (s == "true") *t = true;
+    else if (s == "false") *t = false;
+    else throw std::invalid_argument("'" + s + "'");
+  });
+}
+void ConfigSchema::Add(const std::string& key, std::string* t) {
+  AddEntry(key, "a name", [t](const YAML::Node& n) { *t = Scalar(n); });
+}
+void ConfigSchema::Add(const std::string& key, std::vector<double>* t) {
+  AddEntry(key, "a list of numbers", [t](const YAML::Node& n) {
+    if (!n.IsSequence()) throw std::invalid_argument("not a list");
+    std::vector<double> out;
+    for (const auto& item : n) out.push_back(ParseDouble(Scalar(item)));
+    *t = std::move(out);
+  });
+}
+void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t) {
+  AddEntry(key, "a list of names", [t](const YAML::Node& n) {
+    if (!n.IsSequence()) throw std::invalid_argument("not a list");
+    std::vector<std::string> out;
+    for (const auto& item : n) out.push_back(Scalar(item));
+    *t = std::move(out);
+  });
+}
+
+void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const Location& where) {
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) {
+    throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones)", where.Prefix(), key));
+  }
+  try {
+    it->second.set(value);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(fmt::format("{}{}: expected {}, got {}", where.Prefix(), key, it->second.expected, e.what()));
+  }
+  where_[key] = where;
+}
+
+void ConfigSchema::Walk(const YAML::Node& node, const std::string& prefix, const std::string& file) {
+  for (const auto& kv : node) {
+    const std::string name = kv.first.Scalar();
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const YAML::Node& value = kv.second;
+    const bool is_section = value.IsMap() && entries_.find(key) == entries_.end();
+    if (is_section) {
+      Walk(value, key, file);
+    } else {
+      SetOne(key, value, LocationOf(kv.first, file));
+    }
+  }
+}
+
+void ConfigSchema::Apply(const YAML::Node& root, const std::string& file) {
+  if (root.IsNull()) return;
+  if (!root.IsMap()) {
+    throw ConfigError(fmt::format("{}expected a map of settings at the top level", LocationOf(root, file).Prefix()));
+  }
+  Walk(root, "", file);
+}
+
+void ConfigSchema::ApplyOverride(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const Location where{"command line", 0, 0};
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError(fmt::format("command line: override '{}': expected key=value", assignment));
+  }
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("command line: {}: cannot read the value: {}", key, e.msg));
+  }
+  SetOne(key, value, where);
+}
+
+Location ConfigSchema::Where(const std::string& key) const {
+  const auto it = where_.find(key);
+  return it == where_.end() ? Location{} : it->second;
+}
+
+std::vector<std::string> ConfigSchema::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : entries_) keys.push_back(k);
+  return keys;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,61 @@
+// Binds dotted keys ("opponent.speed") to fields of plain config structs and fills them from a
+// YAML document, strictly: unknown keys, wrong types and malformed scalars are ConfigErrors
+// naming file, line (1-based), column and key. Scalars are parsed by us, not by yaml-cpp, so
+// "010" is not octal, "yes" is not a bool and "3.5" is not an int.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
+
+namespace mmrl::bench {
+
+/// Where a key was written: file, 1-based line and column (line 0 = not in the file).
+struct Location {
+  std::string file;
+  int line = 0;
+  int column = 0;
+  /// "file:line:col: " or "file: " when unknown.
+  std::string Prefix() const;
+};
+
+/// A table of settable keys.
+class ConfigSchema {
+ public:
+  void Add(const std::string& key, double* target);
+  void Add(const std::string& key, int* target);
+  void Add(const std::string& key, std::uint64_t* target);
+  void Add(const std::string& key, bool* target);
+  void Add(const std::string& key, std::string* target);
+  void Add(const std::string& key, std::vector<double>* target);
+  void Add(const std::string& key, std::vector<std::string>* target);
+
+  /// Applies every key of `root` (a map of maps); `file` names the source in errors.
+  void Apply(const YAML::Node& root, const std::string& file);
+  /// Applies one "dotted.key=value" override (value in YAML syntax, e.g. "[1, 2]").
+  void ApplyOverride(const std::string& assignment);
+  /// Where `key` was last set (empty file when never set).
+  Location Where(const std::string& key) const;
+  /// Every known key, sorted.
+  std::vector<std::string> Keys() const;
+
+ private:
+  struct Entry {
+    std::string expected;                       // "a number", "a list of names", ...
+    std::function<void(const YAML::Node&)> set;  // throws std::invalid_argument on bad scalars
+  };
+  void AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set);
+  void Walk(const YAML::Node& node, const std::string& prefix, const std::string& file);
+  void SetOne(const std::string& key, const YAML::Node& value, const Location& where);
+
+  std::map<std::string, Entry> entries_;
+  std::map<std::string, Location> where_;
+};
+
+}  // namespace mmrl::bench

@@ -1,0 +1,62 @@
+# The paper's experiment (Takahashi, Edazawa & Asada): a robot with an omni-directional camera
+# catches a ball while avoiding an opponent that switches between "stop", "left" and "right"
+# after a fixed period. Every key is optional (defaults shown); unknown keys are errors.
+# Override any of them from the command line as dotted key=value, e.g. opponent.speed=0.5.
+name: paper
+seed: 1                    # base seed: trial seeds = mix(seed, sweep point, learning seed, trial)
+
+field:                     # top-down, walled, zero gravity; x across, y from the robot's end
+  width: 3.0               # m
+  length: 4.0              # m
+  wall_thickness: 0.1      # m
+
+robot:                     # power-wheeled steering (two wheels on the lateral axis)
+  half_length: 0.1         # m (a 0.2 m x 0.2 m body)
+  half_width: 0.1          # m
+  density: 25.0            # kg/m^2 -> 1 kg
+  wheel_base: 0.2          # m between the wheels
+  max_wheel_force: 1.0     # N per wheel at command 1: top speed ~1 m/s with the damping below
+  linear_damping: 2.0      # 1/s, floor rolling resistance (plus no sideways skid at the wheels)
+  angular_damping: 4.0     # 1/s
+  catch_depth: 0.04        # m: the ball counts as caught when its centre is within
+  catch_half_width: 0.07   #   [front, front + ball radius + depth] x [-half width, +half width]
+  wheel_levels: [-1, 0, 1] # per-wheel command levels: 3 x 3 = 9 actions
+
+ball:
+  radius: 0.05             # m
+  density: 10.0            # kg/m^2 (~0.08 kg: robot and opponent push it)
+  linear_damping: 1.0      # 1/s
+  restitution: 0.3
+
+opponent:                  # a heavy box that drives laterally; it stands between robot and ball
+  half_size: 0.15          # m (0.3 m square)
+  density: 200.0           # kg/m^2 (18 kg: the robot cannot shove it aside)
+  speed: 0.4               # m/s for "left" (-x) and "right" (+x); 40% of the robot's top speed
+  switch_period: 2.0       # s (60 control steps): a new behaviour is drawn uniformly, maybe the same
+  behaviours: [stop, left, right]   # also known: block (follows the ball's x)
+
+camera:                    # omni-directional mirror: image radius r = d / (d + mirror_scale)
+  sectors: 8               # 45-degree bearing sectors, sector 0 centred straight ahead
+  mirror_scale: 0.5        # m
+  ring_edges: [0.4, 0.6, 0.75, 0.9]  # r edges = 0.33, 0.75, 1.5 and 4.5 m; beyond: "not seen"
+                           # -> 8 x 4 = 32 cells + not seen + terminal = 34 cells per object
+
+episode:
+  control_period: 0.033    # s per action, as the paper's 33 ms image processing
+  substeps: 2              # physics steps per action
+  max_steps: 300           # ~10 s, then a timeout (a failure)
+  velocity_iterations: 8
+  position_iterations: 3
+
+spawn:                     # start positions, drawn from the trial's seed, never overlapping
+  robot_y_min: 0.3         # m: the robot starts near its end wall, facing +y
+  robot_y_max: 0.8
+  opponent_y_min: 1.6      # m: the opponent's lane lies across the robot's way to the ball
+  opponent_y_max: 2.2
+  ball_y_min: 2.8          # m: the ball lies beyond the opponent
+  ball_y_max: 3.6
+  heading_spread: 0.5      # rad around +y
+  min_gap: 0.1             # m of free space between bodies at the start
+
+eval:
+  trials: 2000             # trials per agent

@@ -1,0 +1,25 @@
+#include "core/baseline_agents.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mmrl::core {
+
+RandomAgent::RandomAgent(int num_actions) : num_actions_(num_actions) {
+  if (num_actions < 1) throw std::invalid_argument("RandomAgent: num_actions must be >= 1");
+}
+
+int RandomAgent::Act(const Observation&, Rng& rng) { return rng.Index(num_actions_); }
+
+ChaserAgent::ChaserAgent(const ActionSet& actions, double aim_rad)
+    : aim_(aim_rad),
+      forward_(actions.Nearest(1.0, 1.0)),
+      left_(actions.Nearest(-1.0, 1.0)),
+      right_(actions.Nearest(1.0, -1.0)) {}
+
+int ChaserAgent::Act(const Observation& obs, Rng&) {
+  if (std::abs(obs.ball_bearing) <= aim_) return forward_;
+  return obs.ball_bearing > 0.0 ? left_ : right_;  // bearing counter-clockwise positive
+}
+
+}  // namespace mmrl::core

@@ -1,0 +1,35 @@
+// Sanity baselines that need no learning: uniform random actions, and a scripted chaser.
+#pragma once
+
+#include "core/action_set.h"
+#include "core/agent.h"
+
+namespace mmrl::core {
+
+/// Uniformly random action each step (the lower bound; also the exploration policy).
+class RandomAgent final : public Agent {
+ public:
+  explicit RandomAgent(int num_actions);
+  void Reset(const Observation&) override {}
+  int Act(const Observation& obs, Rng& rng) override;
+  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomAgent>(*this); }
+
+ private:
+  int num_actions_;
+};
+
+/// Drives at the ball: turns on the spot towards the ball's true bearing (the camera centroid
+/// before discretisation), goes straight when it is within `aim_rad` ahead; ignores the opponent.
+class ChaserAgent final : public Agent {
+ public:
+  ChaserAgent(const ActionSet& actions, double aim_rad = 0.3);
+  void Reset(const Observation&) override {}
+  int Act(const Observation& obs, Rng& rng) override;
+  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<ChaserAgent>(*this); }
+
+ private:
+  double aim_;
+  int forward_, left_, right_;
+};
+
+}  // namespace mmrl::core

@@ -1,0 +1,41 @@
+// The discrete state space of section 3.1: each object (ball, opponent) is one cell of the
+// omni-directional image, sectors x rings, plus "not seen" and one absorbing terminal cell
+// (ball: caught; opponent: collided). A state is the pair (ball cell, opponent cell).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace mmrl::core {
+
+/// Layout of one object's cells: seen cells first, then "not seen", then the terminal cell.
+struct CellLayout {
+  int sectors = 8;  ///< bearing sectors around the robot, >= 1
+  int rings = 3;    ///< image-radius rings, >= 1
+
+  /// Number of cells where the object is seen.
+  int Seen() const { return sectors * rings; }
+  /// Index of "not seen" (beyond the mirror's visible radius).
+  int NotSeen() const { return Seen(); }
+  /// Index of the absorbing terminal cell (ball caught / opponent collided).
+  int Terminal() const { return Seen() + 1; }
+  /// Total number of cells.
+  int Count() const { return Seen() + 2; }
+  /// Cell of sector `sector` (0 = straight ahead, counter-clockwise) and ring `ring` (0 = nearest).
+  int Cell(int sector, int ring) const { return ring * sectors + sector; }
+
+  /// Throws std::invalid_argument unless sectors and rings are >= 1.
+  void Validate() const {
+    if (sectors < 1 || rings < 1) {
+      throw std::invalid_argument("CellLayout: sectors and rings must be >= 1, got " +
+                                  std::to_string(sectors) + " x " + std::to_string(rings));
+    }
+  }
+};
+
+/// Joint state index s = b * opponent_cells + o (row-major, as tools/gen_mdp.py).
+inline int JointState(int ball_cell, int opp_cell, int opponent_cells) {
+  return ball_cell * opponent_cells + opp_cell;
+}
+
+}  // namespace mmrl::core

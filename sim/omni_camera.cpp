@@ -1,0 +1,43 @@
+#include "sim/omni_camera.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace mmrl::sim {
+
+OmniCamera::OmniCamera(const CameraConfig& config) : config_(config), layout_(config.Layout()) {
+  layout_.Validate();
+}
+
+ImagePoint OmniCamera::See(double rx, double ry, double theta, double x, double y) const {
+  const double dx = x - rx;
+  const double dy = y - ry;
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double local_x = c * dx + s * dy;
+  const double local_y = -s * dx + c * dy;
+  ImagePoint p;
+  p.bearing = std::atan2(local_y, local_x);
+  const double d = std::hypot(dx, dy);
+  p.image_radius = d / (d + config_.mirror_scale);
+
+  int ring = -1;
+  for (int i = 0; i < static_cast<int>(config_.ring_edges.size()); ++i) {
+    if (p.image_radius < config_.ring_edges[i]) {
+      ring = i;
+      break;
+    }
+  }
+  if (ring < 0) {
+    p.cell = layout_.NotSeen();
+    return p;
+  }
+  const double width = 2.0 * std::numbers::pi / layout_.sectors;
+  double a = p.bearing + 0.5 * width;  // sector 0 is centred on the heading
+  if (a < 0.0) a += 2.0 * std::numbers::pi;
+  int sector = static_cast<int>(a / width);
+  if (sector >= layout_.sectors) sector = 0;
+  p.cell = layout_.Cell(sector, ring);
+  return p;
+}
+
+}  // namespace mmrl::sim

@@ -1,0 +1,62 @@
+#include "sim/opponent.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mmrl::sim {
+namespace {
+
+struct BehaviourRow {
+  const char* name;
+  Vec2 (*velocity)(const OpponentView&, double speed);
+};
+
+constexpr BehaviourRow kBehaviours[] = {
+    {"stop", [](const OpponentView&, double) { return Vec2{0.0, 0.0}; }},
+    {"left", [](const OpponentView&, double v) { return Vec2{-v, 0.0}; }},
+    {"right", [](const OpponentView&, double v) { return Vec2{v, 0.0}; }},
+    // Goes for the ball along x only, keeping its lane: a harder, ball-dependent opponent.
+    {"block", [](const OpponentView& o, double v) {
+       const double dx = o.ball.x - o.self.x;
+       return Vec2{std::abs(dx) < 0.02 ? 0.0 : std::copysign(v, dx), 0.0};
+     }},
+};
+
+const BehaviourRow* Find(const std::string& name) {
+  for (const auto& row : kBehaviours) {
+    if (name == row.name) return &row;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool IsKnownBehaviour(const std::string& name) { return Find(name) != nullptr; }
+
+std::string KnownBehaviourNames() {
+  std::string out;
+  for (const auto& row : kBehaviours) {
+    if (!out.empty()) out += ", ";
+    out += row.name;
+  }
+  return out;
+}
+
+Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed) {
+  const BehaviourRow* row = Find(name);
+  if (row == nullptr) throw std::invalid_argument("unknown opponent behaviour '" + name + "'");
+  return row->velocity(view, speed);
+}
+
+BehaviourSchedule::BehaviourSchedule(int num_behaviours, int switch_steps)
+    : num_behaviours_(num_behaviours), switch_steps_(switch_steps) {
+  if (num_behaviours < 1) throw std::invalid_argument("BehaviourSchedule: num_behaviours must be >= 1");
+  if (switch_steps < 1) throw std::invalid_argument("BehaviourSchedule: switch_steps must be >= 1");
+}
+
+int BehaviourSchedule::At(int step, core::Rng& rng) {
+  if (current_ < 0 || step % switch_steps_ == 0) current_ = rng.Index(num_behaviours_);
+  return current_;
+}
+
+}  // namespace mmrl::sim

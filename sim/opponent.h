@@ -1,0 +1,48 @@
+// Opponent behaviours: each maps what the opponent knows to the velocity it drives at. The
+// paper's three are "stop", "left" (-x) and "right" (+x); add one by adding a row to the table
+// in opponent.cpp.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "sim/sim_config.h"
+
+namespace mmrl::sim {
+
+/// A 2-D vector in field coordinates (m or m/s).
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// What a behaviour may look at when choosing its velocity.
+struct OpponentView {
+  Vec2 self;   ///< opponent centre, m
+  Vec2 robot;  ///< robot centre, m
+  Vec2 ball;   ///< ball centre, m
+};
+
+/// True when `name` is a registered behaviour.
+bool IsKnownBehaviour(const std::string& name);
+/// Comma-separated registered names, for error messages.
+std::string KnownBehaviourNames();
+/// Velocity (m/s) of behaviour `name` at `speed`; std::invalid_argument for unknown names.
+Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed);
+
+/// The behaviour schedule of one trial: drawn uniformly at step 0 and again every
+/// `switch_steps` control steps (the paper's fixed period; the new draw may repeat the old one).
+class BehaviourSchedule {
+ public:
+  BehaviourSchedule(int num_behaviours, int switch_steps);
+  /// Behaviour index in force during control step `step` (call with step = 0, 1, 2, ...).
+  int At(int step, core::Rng& rng);
+
+ private:
+  int num_behaviours_;
+  int switch_steps_;
+  int current_ = -1;
+};
+
+}  // namespace mmrl::sim

@@ -1,0 +1,158 @@
+#include "sim/soccer_world.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace mmrl::sim {
+namespace {
+
+enum Tag : std::uintptr_t { kWall = 1, kRobot = 2, kBall = 3, kOpponent = 4 };
+
+b2Vec2 V(Vec2 v) { return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y)); }
+float F(double v) { return static_cast<float>(v); }
+
+b2Body* MakeBody(b2World& world, b2BodyType type, b2Vec2 at, float angle) {
+  b2BodyDef def;
+  def.type = type;
+  def.position = at;
+  def.angle = angle;
+  return world.CreateBody(&def);
+}
+
+void AddFixture(b2Body* body, const b2Shape& shape, double density, double restitution, Tag tag) {
+  b2FixtureDef def;
+  def.shape = &shape;
+  def.density = F(density);
+  def.friction = 0.3f;
+  def.restitution = F(restitution);
+  def.userData.pointer = tag;
+  body->CreateFixture(&def);
+}
+
+double Distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+struct SoccerWorld::Contacts : public b2ContactListener {
+  bool robot_opponent = false;
+  void BeginContact(b2Contact* contact) override {
+    const auto a = contact->GetFixtureA()->GetUserData().pointer;
+    const auto b = contact->GetFixtureB()->GetUserData().pointer;
+    if ((a == kRobot && b == kOpponent) || (a == kOpponent && b == kRobot)) robot_opponent = true;
+  }
+};
+
+Spawn SampleSpawn(const TrialSpec& spec, core::Rng& rng) {
+  const auto& s = spec.spawn;
+  const double robot_r = std::hypot(spec.robot.half_length, spec.robot.half_width);
+  const double opp_r = spec.opponent.half_size * std::numbers::sqrt2;
+  const double ball_r = spec.ball.radius;
+  auto x_in = [&](double r) { return rng.Uniform(r + s.min_gap, spec.field.width - r - s.min_gap); };
+  auto y_in = [&](double lo, double hi, double r) {
+    return rng.Uniform(std::max(lo, r + s.min_gap), std::min(hi, spec.field.length - r - s.min_gap));
+  };
+  // Rejection sampling; the bands are validated to leave room, so this ends quickly.
+  for (;;) {
+    Spawn out;
+    out.robot = {x_in(robot_r), y_in(s.robot_y_min, s.robot_y_max, robot_r),
+                 0.5 * std::numbers::pi + rng.Uniform(-s.heading_spread, s.heading_spread)};
+    out.opponent = {x_in(opp_r), y_in(s.opponent_y_min, s.opponent_y_max, opp_r)};
+    out.ball = {x_in(ball_r), y_in(s.ball_y_min, s.ball_y_max, ball_r)};
+    const Vec2 robot{out.robot.x, out.robot.y};
+    if (Distance(robot, out.opponent) < robot_r + opp_r + s.min_gap) continue;
+    if (Distance(robot, out.ball) < robot_r + ball_r + s.min_gap) continue;
+    if (Distance(out.ball, out.opponent) < opp_r + ball_r + s.min_gap) continue;
+    return out;
+  }
+}
+
+SoccerWorld::SoccerWorld(const TrialSpec& spec, const Spawn& spawn)
+    : spec_(spec), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))), contacts_(std::make_unique<Contacts>()) {
+  world_->SetContactListener(contacts_.get());
+  const float w = F(spec.field.width), l = F(spec.field.length), t = F(spec.field.wall_thickness);
+  b2Body* walls = MakeBody(*world_, b2_staticBody, b2Vec2(0.0f, 0.0f), 0.0f);
+  b2PolygonShape wall;
+  wall.SetAsBox(0.5f * w + t, 0.5f * t, b2Vec2(0.5f * w, -0.5f * t), 0.0f);
+  AddFixture(walls, wall, 0.0, 0.2, kWall);
+  wall.SetAsBox(0.5f * w + t, 0.5f * t, b2Vec2(0.5f * w, l + 0.5f * t), 0.0f);
+  AddFixture(walls, wall, 0.0, 0.2, kWall);
+  wall.SetAsBox(0.5f * t, 0.5f * l, b2Vec2(-0.5f * t, 0.5f * l), 0.0f);
+  AddFixture(walls, wall, 0.0, 0.2, kWall);
+  wall.SetAsBox(0.5f * t, 0.5f * l, b2Vec2(w + 0.5f * t, 0.5f * l), 0.0f);
+  AddFixture(walls, wall, 0.0, 0.2, kWall);
+
+  robot_ = MakeBody(*world_, b2_dynamicBody, b2Vec2(F(spawn.robot.x), F(spawn.robot.y)), F(spawn.robot.theta));
+  robot_->SetLinearDamping(F(spec.robot.linear_damping));
+  robot_->SetAngularDamping(F(spec.robot.angular_damping));
+  b2PolygonShape robot_box;
+  robot_box.SetAsBox(F(spec.robot.half_length), F(spec.robot.half_width));
+  AddFixture(robot_, robot_box, spec.robot.density, 0.1, kRobot);
+  robot_->SetBullet(true);
+
+  ball_ = MakeBody(*world_, b2_dynamicBody, V(spawn.ball), 0.0f);
+  ball_->SetLinearDamping(F(spec.ball.linear_damping));
+  ball_->SetAngularDamping(1.0f);
+  b2CircleShape ball_shape;
+  ball_shape.m_radius = F(spec.ball.radius);
+  AddFixture(ball_, ball_shape, spec.ball.density, spec.ball.restitution, kBall);
+  ball_->SetBullet(true);
+
+  opponent_ = MakeBody(*world_, b2_dynamicBody, V(spawn.opponent), 0.0f);
+  opponent_->SetFixedRotation(true);
+  b2PolygonShape opp_box;
+  opp_box.SetAsBox(F(spec.opponent.half_size), F(spec.opponent.half_size));
+  AddFixture(opponent_, opp_box, spec.opponent.density, 0.1, kOpponent);
+}
+
+SoccerWorld::~SoccerWorld() = default;
+
+void SoccerWorld::Step(const core::WheelCommand& command, Vec2 opp_velocity, double dt) {
+  const float half_mass = 0.5f * robot_->GetMass();
+  const float half_base = F(0.5 * spec_.robot.wheel_base);
+  const b2Vec2 forward = robot_->GetWorldVector(b2Vec2(1.0f, 0.0f));
+  const b2Vec2 lateral = robot_->GetWorldVector(b2Vec2(0.0f, 1.0f));
+  const double commands[2] = {command.left, command.right};
+  const float sides[2] = {half_base, -half_base};  // left wheel at +y (local), right at -y
+  for (int i = 0; i < 2; ++i) {
+    const b2Vec2 wheel = robot_->GetWorldPoint(b2Vec2(0.0f, sides[i]));
+    const float slip = b2Dot(robot_->GetLinearVelocityFromWorldPoint(wheel), lateral);
+    robot_->ApplyLinearImpulse(-half_mass * slip * lateral, wheel, true);
+    robot_->ApplyForce(F(commands[i] * spec_.robot.max_wheel_force) * forward, wheel, true);
+  }
+  opponent_->SetLinearVelocity(V(opp_velocity));
+  world_->Step(F(dt), spec_.episode.velocity_iterations, spec_.episode.position_iterations);
+}
+
+Pose SoccerWorld::Robot() const {
+  const b2Vec2 p = robot_->GetPosition();
+  return {p.x, p.y, robot_->GetAngle()};
+}
+Vec2 SoccerWorld::Ball() const { return {ball_->GetPosition().x, ball_->GetPosition().y}; }
+Vec2 SoccerWorld::Opponent() const { return {opponent_->GetPosition().x, opponent_->GetPosition().y}; }
+double SoccerWorld::ForwardSpeed() const {
+  return b2Dot(robot_->GetLinearVelocity(), robot_->GetWorldVector(b2Vec2(1.0f, 0.0f)));
+}
+double SoccerWorld::YawRate() const { return robot_->GetAngularVelocity(); }
+bool SoccerWorld::Collided() const { return contacts_->robot_opponent; }
+
+bool SoccerWorld::BallInCatchZone() const {
+  const b2Vec2 local = robot_->GetLocalPoint(ball_->GetPosition());
+  const double front = spec_.robot.half_length;
+  return local.x >= front && local.x <= front + spec_.ball.radius + spec_.robot.catch_depth &&
+         std::abs(local.y) <= spec_.robot.catch_half_width;
+}
+
+void WarmUpBox2D() {
+  TrialSpec spec;
+  Spawn spawn;
+  spawn.robot = {1.0, 1.0, 0.0};
+  spawn.ball = {1.0 + spec.robot.half_length + spec.ball.radius * 0.5, 1.0};  // overlapping: contact at once
+  spawn.opponent = {2.0, 2.0};
+  SoccerWorld world(spec, spawn);
+  world.Step({}, {}, 0.01);
+}
+
+}  // namespace mmrl::sim

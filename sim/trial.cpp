@@ -1,0 +1,99 @@
+#include "sim/trial.h"
+
+#include <cmath>
+
+#include "sim/omni_camera.h"
+#include "sim/opponent.h"
+#include "sim/soccer_world.h"
+
+namespace mmrl::sim {
+namespace {
+
+core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, int behaviour) {
+  const Pose r = world.Robot();
+  const Vec2 b = world.Ball();
+  const Vec2 o = world.Opponent();
+  const ImagePoint ball = camera.See(r.x, r.y, r.theta, b.x, b.y);
+  const ImagePoint opp = camera.See(r.x, r.y, r.theta, o.x, o.y);
+  return {ball.cell, opp.cell, behaviour, ball.bearing};
+}
+
+bool Finite(const SoccerWorld& world) {
+  const Pose r = world.Robot();
+  const Vec2 b = world.Ball(), o = world.Opponent();
+  return std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.theta) && std::isfinite(b.x) &&
+         std::isfinite(b.y) && std::isfinite(o.x) && std::isfinite(o.y);
+}
+
+}  // namespace
+
+const char* OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::kCaught: return "caught";
+    case Outcome::kCollided: return "collided";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kInvalid: return "invalid";
+  }
+  return "unknown";
+}
+
+TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
+  core::Rng rng(seed);
+  const Spawn spawn = SampleSpawn(spec, rng);
+  SoccerWorld world(spec, spawn);
+  const OmniCamera camera(spec.camera);
+  const core::CellLayout& cells = camera.Layout();
+  const core::ActionSet actions = spec.Actions();
+  BehaviourSchedule schedule(static_cast<int>(spec.opponent.behaviours.size()), spec.SwitchSteps());
+  const double dt = spec.episode.control_period / spec.episode.substeps;
+
+  TrialResult result;
+  core::Observation obs = Observe(world, camera, schedule.At(0, rng));
+  agent.Reset(obs);
+  for (int step = 0; step < spec.episode.max_steps; ++step) {
+    obs.true_behaviour = schedule.At(step, rng);
+    const int action = agent.Act(obs, rng);
+    const std::string& behaviour = spec.opponent.behaviours[obs.true_behaviour];
+    bool caught = false;
+    for (int k = 0; k < spec.episode.substeps && !world.Collided() && !caught; ++k) {
+      const Pose r = world.Robot();
+      const OpponentView view{world.Opponent(), {r.x, r.y}, world.Ball()};
+      world.Step(actions.Command(action), BehaviourVelocity(behaviour, view, spec.opponent.speed), dt);
+      caught = world.BallInCatchZone();
+    }
+    result.steps = step + 1;
+    core::Observation next = Observe(world, camera, obs.true_behaviour);
+    if (world.Collided()) next.opp_cell = cells.Terminal();
+    else if (caught) next.ball_cell = cells.Terminal();
+
+    if (options.on_transition) options.on_transition(obs, action, next);
+    if (options.record_trace) {
+      const Pose r = world.Robot();
+      const Vec2 b = world.Ball(), o = world.Opponent();
+      const auto gates = agent.Gates();
+      result.trace.push_back({step, r.x, r.y, r.theta, b.x, b.y, o.x, o.y, obs.true_behaviour, obs.ball_cell,
+                              obs.opp_cell, action, agent.ActiveModule(), {gates.begin(), gates.end()}});
+    }
+    if (!Finite(world)) {
+      result.outcome = Outcome::kInvalid;
+      break;
+    }
+    if (world.Collided()) {
+      result.outcome = Outcome::kCollided;
+      break;
+    }
+    if (caught) {
+      result.outcome = Outcome::kCaught;
+      break;
+    }
+    obs = next;
+  }
+  result.collided = world.Collided();
+  const Pose r = world.Robot();
+  const Vec2 b = world.Ball(), o = world.Opponent();
+  result.final_ball_distance = std::hypot(b.x - r.x, b.y - r.y);
+  result.final_opponent_distance = std::hypot(o.x - r.x, o.y - r.y);
+  return result;
+}
+
+}  // namespace mmrl::sim

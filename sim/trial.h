@@ -1,0 +1,66 @@
+// One trial: a pure, single-threaded function (spec, agent, seed) -> TrialResult. Everything
+// random in it (start positions, opponent behaviour draws, the agent's own draws) comes from
+// one generator seeded with `seed`, so the same seed replays the same trial bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/agent.h"
+#include "sim/sim_config.h"
+
+namespace mmrl::sim {
+
+/// How an episode ended.
+enum class Outcome : std::uint8_t {
+  kCaught = 0,    ///< success: ball in the catch zone, opponent never touched
+  kCollided = 1,  ///< failure: the robot touched the opponent
+  kTimeout = 2,   ///< failure: max_steps reached
+  kInvalid = 3,   ///< failure: the physics produced a non-finite state
+};
+
+/// Name of an outcome ("caught", "collided", "timeout", "invalid").
+const char* OutcomeName(Outcome o);
+
+/// One control step of a recorded trial (positions after the step's action).
+struct TraceStep {
+  int step = 0;
+  double robot_x = 0, robot_y = 0, robot_theta = 0;  ///< m, m, rad
+  double ball_x = 0, ball_y = 0;                     ///< m
+  double opp_x = 0, opp_y = 0;                       ///< m
+  int behaviour = 0;  ///< opponent behaviour during the step
+  int ball_cell = 0;  ///< observed cells before the step
+  int opp_cell = 0;
+  int action = 0;     ///< action taken
+  int module = -1;    ///< agent's active module (-1: none)
+  std::vector<double> gates;  ///< agent's gating signals (empty: none)
+};
+
+/// What a trial returns.
+struct TrialResult {
+  Outcome outcome = Outcome::kTimeout;
+  int steps = 0;                 ///< control steps taken
+  bool collided = false;         ///< the robot touched the opponent
+  double final_ball_distance = 0.0;      ///< m, robot centre to ball centre at the end
+  double final_opponent_distance = 0.0;  ///< m, robot centre to opponent centre at the end
+  std::vector<TraceStep> trace;  ///< per-step record, when asked for
+
+  bool Success() const { return outcome == Outcome::kCaught; }
+};
+
+/// Called once per control step with (observation, action, next observation); the next
+/// observation's cells are the terminal cells when the step caught the ball or collided.
+/// `from.true_behaviour` is the behaviour that acted during the step.
+using TransitionSink = std::function<void(const core::Observation& from, int action, const core::Observation& to)>;
+
+/// Options that do not change the result, only what is recorded.
+struct TrialOptions {
+  bool record_trace = false;
+  TransitionSink on_transition;
+};
+
+/// Runs one episode of `agent` (reset at the start) in a fresh world.
+TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options = {});
+
+}  // namespace mmrl::sim

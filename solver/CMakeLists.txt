@@ -1,0 +1,5 @@
+add_library(mmrl_solver STATIC)
+add_library(mmrl::solver ALIAS mmrl_solver)
+target_sources(mmrl_solver PRIVATE placeholder.cpp)
+target_include_directories(mmrl_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mmrl_solver PUBLIC SuiteSparse::CHOLMOD Eigen3::Eigen PRIVATE mmrl_options mmrl_warnings)

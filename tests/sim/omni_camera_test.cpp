@@ -1,0 +1,66 @@
+#include "sim/omni_camera.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace mmrl::sim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Default camera: 8 sectors of 45 degrees, r = d / (d + 0.5), ring edges 0.4, 0.6, 0.75, 0.9,
+// i.e. distance edges 0.333, 0.75, 1.5 and 4.5 m.
+TEST(OmniCamera, KnownPositionsMapToSectorAndRing) {
+  const OmniCamera cam(CameraConfig{});
+  const auto& L = cam.Layout();
+  EXPECT_EQ(cam.See(0, 0, 0, 0.2, 0.0).cell, L.Cell(0, 0));        // ahead, 0.2 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.0, 0.5).cell, L.Cell(2, 1));        // left (90 deg), 0.5 m
+  EXPECT_EQ(cam.See(0, 0, 0, -1.0, 0.0).cell, L.Cell(4, 2));       // behind, 1 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.0, -2.0).cell, L.Cell(6, 3));       // right (-90 deg), 2 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.7, 0.7).cell, L.Cell(1, 2));        // 45 deg, 0.99 m
+  EXPECT_EQ(cam.See(0, 0, 0, 5.0, 0.0).cell, L.NotSeen());         // beyond 4.5 m
+}
+
+TEST(OmniCamera, BearingIsEgocentric) {
+  const OmniCamera cam(CameraConfig{});
+  // Robot at (1, 1) facing +y: a point further along +y is straight ahead.
+  const ImagePoint p = cam.See(1.0, 1.0, 0.5 * kPi, 1.0, 2.0);
+  EXPECT_NEAR(p.bearing, 0.0, 1e-12);
+  EXPECT_EQ(p.cell, cam.Layout().Cell(0, 2));
+  // A point at +x is then to the right (negative bearing, sector 6).
+  const ImagePoint q = cam.See(1.0, 1.0, 0.5 * kPi, 2.0, 1.0);
+  EXPECT_NEAR(q.bearing, -0.5 * kPi, 1e-12);
+  EXPECT_EQ(q.cell, cam.Layout().Cell(6, 2));
+}
+
+TEST(OmniCamera, SectorBoundariesAreCentredOnTheHeading) {
+  const OmniCamera cam(CameraConfig{});
+  const double edge = kPi / 8;  // half a sector
+  EXPECT_EQ(cam.See(0, 0, 0, std::cos(edge - 1e-6), std::sin(edge - 1e-6)).cell, cam.Layout().Cell(0, 2));
+  EXPECT_EQ(cam.See(0, 0, 0, std::cos(edge + 1e-6), std::sin(edge + 1e-6)).cell, cam.Layout().Cell(1, 2));
+  EXPECT_EQ(cam.See(0, 0, 0, std::cos(-edge - 1e-6), std::sin(-edge - 1e-6)).cell, cam.Layout().Cell(7, 2));
+}
+
+TEST(OmniCamera, MirrorCompressesDistance) {
+  const OmniCamera cam(CameraConfig{});
+  const double r1 = cam.See(0, 0, 0, 1.0, 0.0).image_radius;
+  const double r2 = cam.See(0, 0, 0, 2.0, 0.0).image_radius;
+  const double r3 = cam.See(0, 0, 0, 3.0, 0.0).image_radius;
+  EXPECT_NEAR(r1, 1.0 / 1.5, 1e-12);
+  EXPECT_GT(r2 - r1, r3 - r2);  // equal steps in distance shrink in the image
+}
+
+TEST(CellLayout, IndexesSeenThenNotSeenThenTerminal) {
+  const core::CellLayout L{8, 4};
+  EXPECT_EQ(L.Seen(), 32);
+  EXPECT_EQ(L.NotSeen(), 32);
+  EXPECT_EQ(L.Terminal(), 33);
+  EXPECT_EQ(L.Count(), 34);
+  EXPECT_EQ(L.Cell(7, 3), 31);
+  EXPECT_THROW((core::CellLayout{0, 3}.Validate()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::sim
