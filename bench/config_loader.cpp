@@ -54,7 +54,21 @@ ConfigSchema MakeSchema(ExperimentConfig& c) {
   s.Add("spawn.ball_y_max", &t.spawn.ball_y_max);
   s.Add("spawn.heading_spread", &t.spawn.heading_spread);
   s.Add("spawn.min_gap", &t.spawn.min_gap);
+  s.Add("explore.episodes", &c.explore.episodes);
+  s.Add("explore.max_steps", &c.explore.max_steps);
+  s.Add("explore.hold_steps", &c.explore.hold_steps);
+  s.Add("explore.spawn_anywhere", &c.explore.spawn_anywhere);
+  s.Add("model.prior", &c.model.prior);
+  s.Add("model.reward_catch", &c.model.reward_catch);
+  s.Add("model.reward_collision", &c.model.reward_collision);
+  s.Add("model.reward_step", &c.model.reward_step);
+  s.Add("planner.discount", &c.planner.discount);
+  s.Add("planner.tolerance", &c.planner.tolerance);
+  s.Add("planner.max_iterations", &c.planner.max_iterations);
+  s.Add("gate.lambda", &c.gate.lambda);
+  s.Add("gate.window", &c.gate.window);
   s.Add("eval.trials", &c.eval.trials);
+  s.Add("eval.agents", &c.eval.agents);
   return s;
 }
 

@@ -48,19 +48,37 @@ std::string Location::Prefix() const {
   return fmt::format("{}:{}:{}: ", file, line, column);
 }
 
-void ConfigSchema::AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set) {
-  entries_[key] = Entry{std::move(expected), std::move(set)};
+void ConfigSchema::AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set,
+                            std::function<std::string()> show) {
+  entries_[key] = Entry{std::move(expected), std::move(set), std::move(show)};
+}
+
+namespace {
+std::string Show(double v) { return fmt::format("{}", v); }
+std::string Show(const std::string& v) { return v; }
+template <typename T>
+std::string ShowList(const std::vector<T>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Show(v[i]);
+  return out + "]";
+}
+}  // namespace
+
+std::string ConfigSchema::Dump() const {
+  std::string out;
+  for (const auto& [key, entry] : entries_) out += key + ": " + entry.show() + "\n";
+  return out;
 }
 
 void ConfigSchema::Add(const std::string& key, double* t) {
-  AddEntry(key, "a number", [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); });
+  AddEntry(key, "a number", [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); }, [t] { return Show(*t); });
 }
 void ConfigSchema::Add(const std::string& key, int* t) {
   AddEntry(key, "an integer", [t](const YAML::Node& n) {
     const long long v = ParseInt(Scalar(n));
     if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument("'" + n.Scalar() + "' (out of range)");
     *t = static_cast<int>(v);
-  });
+  }, [t] { return std::to_string(*t); });
 }
 void ConfigSchema::Add(const std::string& key, std::uint64_t* t) {
   AddEntry(key, "an integer >= 0", [t](const YAML::Node& n) {
@@ -69,7 +87,7 @@ void ConfigSchema::Add(const std::string& key, std::uint64_t* t) {
     auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || ptr != s.data() + s.size()) throw std::invalid_argument("'" + s + "'");
     *t = v;
-  });
+  }, [t] { return std::to_string(*t); });
 }
 void ConfigSchema::Add(const std::string& key, bool* t) {
   AddEntry(key, "true or false", [t](const YAML::Node& n) {
@@ -77,10 +95,10 @@ void ConfigSchema::Add(const std::string& key, bool* t) {
     if (s == "true") *t = true;
     else if (s == "false") *t = false;
     else throw std::invalid_argument("'" + s + "'");
-  });
+  }, [t] { return std::string(*t ? "true" : "false"); });
 }
 void ConfigSchema::Add(const std::string& key, std::string* t) {
-  AddEntry(key, "a name", [t](const YAML::Node& n) { *t = Scalar(n); });
+  AddEntry(key, "a name", [t](const YAML::Node& n) { *t = Scalar(n); }, [t] { return *t; });
 }
 void ConfigSchema::Add(const std::string& key, std::vector<double>* t) {
   AddEntry(key, "a list of numbers", [t](const YAML::Node& n) {
@@ -88,7 +106,7 @@ void ConfigSchema::Add(const std::string& key, std::vector<double>* t) {
     std::vector<double> out;
     for (const auto& item : n) out.push_back(ParseDouble(Scalar(item)));
     *t = std::move(out);
-  });
+  }, [t] { return ShowList(*t); });
 }
 void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t) {
   AddEntry(key, "a list of names", [t](const YAML::Node& n) {
@@ -96,7 +114,7 @@ void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t) {
     std::vector<std::string> out;
     for (const auto& item : n) out.push_back(Scalar(item));
     *t = std::move(out);
-  });
+  }, [t] { return ShowList(*t); });
 }
 
 void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const Location& where) {

@@ -42,6 +42,8 @@ class ConfigSchema {
   void ApplyOverride(const std::string& assignment);
   /// Where `key` was last set (empty file when never set).
   Location Where(const std::string& key) const;
+  /// Every setting as "key: value" lines, sorted by key (the canonical form the config hash covers).
+  std::string Dump() const;
   /// Every known key, sorted.
   std::vector<std::string> Keys() const;
 
@@ -49,8 +51,10 @@ class ConfigSchema {
   struct Entry {
     std::string expected;                       // "a number", "a list of names", ...
     std::function<void(const YAML::Node&)> set;  // throws std::invalid_argument on bad scalars
+    std::function<std::string()> show;           // the current value, canonical text
   };
-  void AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set);
+  void AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set,
+                std::function<std::string()> show);
   void Walk(const YAML::Node& node, const std::string& prefix, const std::string& file);
   void SetOne(const std::string& key, const YAML::Node& value, const Location& where);
 

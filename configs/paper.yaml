@@ -19,7 +19,7 @@ robot:                     # power-wheeled steering (two wheels on the lateral a
   linear_damping: 2.0      # 1/s, floor rolling resistance (plus no sideways skid at the wheels)
   angular_damping: 4.0     # 1/s
   catch_depth: 0.04        # m: the ball counts as caught when its centre is within
-  catch_half_width: 0.07   #   [front, front + ball radius + depth] x [-half width, +half width]
+  catch_half_width: 0.1    #   [front, front + ball radius + depth] x [-half width, +half width] (the whole front face)
   wheel_levels: [-1, 0, 1] # per-wheel command levels: 3 x 3 = 9 actions
 
 ball:
@@ -58,5 +58,27 @@ spawn:                     # start positions, drawn from the trial's seed, never
   heading_spread: 0.5      # rad around +y
   min_gap: 0.1             # m of free space between bodies at the start
 
+explore:                   # the learning phase: random actions, opponent switching as usual
+  episodes: 6000           # episodes, run in parallel (~2.2 M transitions)
+  max_steps: 300           # steps per exploration episode at most
+  hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
+  spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited
+
+model:                     # experience counts -> forward models (eq. 1) and the reward model
+  prior: 0.5               # Dirichlet pseudo-count per (cell, action) row, spread over all next cells
+  reward_catch: 1.0
+  reward_collision: -1.0
+  reward_step: 0.0
+
+planner:                   # value iteration on each module's joint model (eq. 2)
+  discount: 0.99           # horizon ~100 steps = 3.3 s, the time to cross the field
+  tolerance: 1.0e-6        # stop when max |V_k+1 - V_k| < tolerance
+  max_iterations: 5000
+
+gate:                      # eq. 3: g_i = prod over the last T steps of softmax_i(lambda * p^t)
+  lambda: 20.0
+  window: 30               # T, control steps (1 s)
+
 eval:
-  trials: 2000             # trials per agent
+  trials: 2000             # trials per agent, the same seeds for every agent (paired design)
+  agents: [multi-module, one-module, oracle, random]

@@ -5,11 +5,16 @@
 
 namespace mmrl::core {
 
-RandomAgent::RandomAgent(int num_actions) : num_actions_(num_actions) {
+RandomAgent::RandomAgent(int num_actions, int hold) : num_actions_(num_actions), hold_(hold) {
   if (num_actions < 1) throw std::invalid_argument("RandomAgent: num_actions must be >= 1");
+  if (hold < 1) throw std::invalid_argument("RandomAgent: hold must be >= 1");
 }
 
-int RandomAgent::Act(const Observation&, Rng& rng) { return rng.Index(num_actions_); }
+int RandomAgent::Act(const Observation&, Rng& rng) {
+  if (held_ == 0) action_ = rng.Index(num_actions_);
+  held_ = (held_ + 1) % hold_;
+  return action_;
+}
 
 ChaserAgent::ChaserAgent(const ActionSet& actions, double aim_rad)
     : aim_(aim_rad),

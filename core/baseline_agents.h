@@ -6,16 +6,18 @@
 
 namespace mmrl::core {
 
-/// Uniformly random action each step (the lower bound; also the exploration policy).
+/// A uniformly random action, held for `hold` control steps (the lower bound with hold = 1;
+/// the exploration policy with a longer hold, so random motion covers more of the field).
 class RandomAgent final : public Agent {
  public:
-  explicit RandomAgent(int num_actions);
-  void Reset(const Observation&) override {}
+  explicit RandomAgent(int num_actions, int hold = 1);
+  void Reset(const Observation&) override { held_ = 0; }
   int Act(const Observation& obs, Rng& rng) override;
-  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomAgent>(*this); }
+  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomAgent>(num_actions_, hold_); }
 
  private:
-  int num_actions_;
+  int num_actions_, hold_;
+  int held_ = 0, action_ = 0;
 };
 
 /// Drives at the ball: turns on the spot towards the ball's true bearing (the camera centroid

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The README's main command: set-up, build, then the main job on configs/paper.yaml.
+# The README's main command: set-up, build, then the paper's experiment and its report.
+#   ./scripts/run.sh [CONFIG] [key=value ...] [--out DIR] [--threads K]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
 config=${1:-configs/paper.yaml}
 shift || true
-./build/release/mmrl trials "$config" --policy chaser "$@"
-./build/release/mmrl trials "$config" --policy random "$@"
+exec ./build/release/mmrl run "$config" "$@"

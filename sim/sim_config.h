@@ -27,7 +27,7 @@ struct RobotConfig {
   double linear_damping = 2.0;    ///< 1/s, floor rolling resistance, >= 0
   double angular_damping = 4.0;   ///< 1/s, >= 0
   double catch_depth = 0.04;      ///< m in front of the front face where the ball counts as caught, > 0
-  double catch_half_width = 0.07; ///< m, half width of the catch zone, > 0
+  double catch_half_width = 0.1;  ///< m, half width of the catch zone (0.1: the whole front face), > 0
   std::vector<double> wheel_levels = {-1.0, 0.0, 1.0};  ///< command levels per wheel, in [-1, 1]
 };
 

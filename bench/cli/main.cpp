@@ -1,6 +1,7 @@
 // mmrl: the command-line tool. Subcommands:
 //   mmrl check CONFIG [key=value ...]             validate a config, print every setting's source
 //   mmrl trials CONFIG --policy chaser --trials N  a batch of baseline trials and its summary
+//   mmrl run CONFIG [--out DIR]                    the paper's experiment and its report
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -14,7 +15,10 @@
 #include "bench/config_error.h"
 #include "bench/config_loader.h"
 #include "bench/progress.h"
+#include "reports/report_writer.h"
+#include "reports/summary.h"
 #include "bench/baseline_policy.h"
+#include "bench/experiment.h"
 
 namespace {
 
@@ -57,6 +61,28 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
   return 0;
 }
 
+int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir) {
+  if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  if (out_dir.empty()) out_dir = "out/" + config.name;
+  const auto result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
+  const reports::Summary summary = reports::Summarise(result);
+  const reports::ReportFiles files = reports::WriteReport(result, summary, out_dir);
+  for (const auto& a : summary.agents) {
+    fmt::print("{:<13} {:5}/{:<5} {:5.1f}%  95% [{:4.1f}%, {:4.1f}%]  collided {:4}  timeout {:4}\n", a.name, a.successes,
+               a.trials, 100 * a.rate, 100 * a.wilson.lo, 100 * a.wilson.hi, a.collided, a.timeouts);
+  }
+  for (const auto& c : summary.comparisons) {
+    fmt::print("{} - {}: {:+.1f} points, 95% [{:+.1f}, {:+.1f}], McNemar p = {:.3g}, Fisher p = {:.3g}\n", c.a, c.b,
+               100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi, c.mcnemar_p, c.fisher_p);
+  }
+  fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s\n", result.explore_seconds,
+             result.plan_seconds, result.eval_seconds, result.total_seconds);
+  if (!files.figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
+  fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
+  return 0;
+}
+
 int Check(const std::string& path, const std::vector<std::string>& overrides) {
   bench::ExperimentConfig config;
   config = bench::LoadExperimentConfig(path, overrides);
@@ -90,8 +116,19 @@ int main(int argc, char** argv) {
   run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   run_trials->add_flag("--json", json, "print a machine-readable summary on stdout");
 
+  std::string out_dir;
+  auto* run = app.add_subcommand(
+      "run", "The paper's experiment: explore randomly, fit the forward models, plan every module, evaluate the\n"
+             "multi-module, one-module, oracle and random agents on the same trial seeds, write the report");
+  run->add_option("config", config_path, "YAML config file")->required();
+  run->add_option("overrides", overrides, "dotted key=value overrides, e.g. gate.lambda=30");
+  run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
+  run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(CLI::PositiveNumber);
+  run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir);
     if (*check) return Check(config_path, overrides);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
   } catch (const bench::ConfigError& e) {

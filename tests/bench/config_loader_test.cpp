@@ -113,3 +113,32 @@ TEST(BaselinePolicy, UnknownPolicyIsRefused) {
 
 }  // namespace
 }  // namespace mmrl::bench
+
+namespace mmrl::bench {
+namespace {
+
+TEST(ConfigLoader, LearningSettingsAreCheckedToo) {
+  EXPECT_NE(ErrorOf("gate:\n  lambda: -2\n").find("x.yaml:2:3: gate.lambda: expected a number > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf("gate:\n  window: 0\n").find("gate.window: expected an integer >= 1"), std::string::npos);
+  EXPECT_NE(ErrorOf("planner:\n  discount: 1.0\n").find("x.yaml:2:3: planner.discount: expected a number in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("model:\n  prior: 0\n").find("model.prior"), std::string::npos);
+  EXPECT_NE(ErrorOf("eval:\n  agents: [multi-module, greedy]\n").find("eval.agents: unknown agent 'greedy'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("explore:\n  spawn_anywhere: yes\n").find("explore.spawn_anywhere: expected true or false"),
+            std::string::npos);
+}
+
+TEST(ConfigSchema, DumpCoversEverySettingCanonically) {
+  ExperimentConfig a = ParseExperimentConfig("gate:\n  lambda: 20\n", "x.yaml");
+  ExperimentConfig b = ParseExperimentConfig("gate:\n  lambda: 20.0\n", "x.yaml");
+  ExperimentConfig c = ParseExperimentConfig("gate:\n  lambda: 21\n", "x.yaml");
+  const std::string da = MakeSchema(a).Dump();
+  EXPECT_EQ(da, MakeSchema(b).Dump());
+  EXPECT_NE(da, MakeSchema(c).Dump());
+  EXPECT_NE(da.find("gate.lambda: 20\n"), std::string::npos);
+  EXPECT_NE(da.find("opponent.behaviours: [stop, left, right]\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmrl::bench

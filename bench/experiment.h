@@ -1,0 +1,65 @@
+// The paper's experiment end to end: explore, fit, plan, then evaluate every agent on the same N
+// trial seeds (a paired design) in parallel. Returns everything the report needs; writes nothing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bench/experiment_config.h"
+#include "bench/learning.h"
+#include "sim/trial.h"
+
+namespace mmrl::bench {
+
+/// One agent's evaluation: per-trial results by trial index.
+struct AgentRun {
+  std::string name;
+  std::vector<sim::TrialResult> trials;
+  double seconds = 0.0;
+  long Successes() const;
+};
+
+/// How to run it (nothing here changes the results).
+struct RunOptions {
+  int threads = 0;        ///< 0 = all cores
+  bool progress = false;  ///< progress lines on stderr
+};
+
+/// Everything a run produced, with what is needed to reproduce it.
+struct ExperimentResult {
+  ExperimentConfig config;
+  std::string config_path;
+  std::string config_dump;      ///< every setting, "key: value" lines (what the hash covers)
+  std::uint64_t config_hash = 0;
+  std::string revision;         ///< source revision (git describe) or "unknown"
+  int threads = 0;
+
+  std::uint64_t transitions = 0;             ///< explored transitions
+  std::vector<std::uint64_t> module_transitions;  ///< per module (behaviour)
+  std::vector<PlanStats> plans;              ///< per module, then the one-module system
+  std::vector<AgentRun> agents;              ///< in eval.agents order
+
+  int figure_trial = -1;         ///< trial index of the traced multi-module run (-1: none)
+  sim::TrialResult figure;       ///< its trace (Fig. 5 and Fig. 6)
+  std::vector<std::string> behaviours;
+
+  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;
+
+  /// The run of agent `name`, or nullptr.
+  const AgentRun* Agent(const std::string& name) const;
+};
+
+/// The evaluation seed plan (identical for every agent).
+SeedPlan EvaluationSeeds(const ExperimentConfig& config);
+
+/// Runs the experiment on a validated config.
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);
+
+/// FNV-1a of a text (the config hash).
+std::uint64_t HashText(const std::string& text);
+
+/// `git describe --always --dirty` of the source tree, or "unknown".
+std::string SourceRevision();
+
+}  // namespace mmrl::bench

@@ -1,0 +1,88 @@
+#include "bench/learning.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "bench/batch_runner.h"
+#include "bench/progress.h"
+#include "core/baseline_agents.h"
+#include "core/forward_model.h"
+#include "sim/soccer_world.h"
+#include "sim/trial.h"
+#include "solver/value_iteration.h"
+
+namespace mmrl::bench {
+
+SeedPlan ExplorationSeeds(const ExperimentConfig& config) {
+  return {core::SplitMix64(config.seed ^ 0x6578706C6F7265ULL), 0, 0};  // "explore"
+}
+
+core::Experience Explore(const ExperimentConfig& config, int threads, bool progress) {
+  const sim::TrialSpec spec = config.ExplorationSpec();
+  const core::CellLayout cells = spec.camera.Layout();
+  const int actions = spec.Actions().Size();
+  const int modules = static_cast<int>(spec.opponent.behaviours.size());
+  const int episodes = config.explore.episodes;
+  // A fixed partition into blocks (not threads): each block's counts are merged in block order.
+  const int blocks = std::min(episodes, 64);
+  std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules, config.model));
+  const SeedPlan seeds = ExplorationSeeds(config);
+  sim::WarmUpBox2D();
+  Progress bar("explore", episodes, progress);
+  ParallelFor(blocks, threads, [&](int b) {
+    core::Experience& mine = partial[b];
+    core::RandomAgent agent(actions, config.explore.hold_steps);
+    sim::TrialOptions options;
+    options.on_transition = [&mine](const core::Observation& from, int a, const core::Observation& to) {
+      mine.Add(from, a, to);
+    };
+    const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
+    const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
+    for (int e = first; e < last; ++e) {
+      sim::RunTrial(spec, agent, seeds.Seed(e), options);
+      bar.Add();
+    }
+  });
+  core::Experience all = std::move(partial[0]);
+  for (int b = 1; b < blocks; ++b) all.Merge(partial[b]);
+  return all;
+}
+
+std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
+                                                int threads, std::vector<PlanStats>* stats) {
+  const core::CellLayout& cells = experience.Cells();
+  auto system = std::make_shared<core::LearnedSystem>();
+  system->cells = cells;
+  system->gate = config.gate;
+  const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
+  const core::RewardModel reward(experience);
+
+  const int M = experience.Modules();
+  system->modules.resize(static_cast<std::size_t>(M));
+  for (int m = 0; m < M; ++m) {
+    system->modules[m].name = config.spec.opponent.behaviours[m];
+    system->modules[m].opponent =
+        std::make_shared<const core::CategoricalModel>(experience.Opponent(m), cells, config.model.prior);
+  }
+  system->pooled.name = "pooled";
+  system->pooled.opponent =
+      std::make_shared<const core::CategoricalModel>(experience.PooledOpponent(), cells, config.model.prior);
+
+  std::vector<PlanStats> local(static_cast<std::size_t>(M) + 1);
+  // Modules are planned in parallel; each builds its joint matrices, solves, and drops them.
+  ParallelFor(M + 1, threads, [&](int i) {
+    core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
+    const auto start = std::chrono::steady_clock::now();
+    const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells);
+    solver::ValueIterationResult vi = solver::ValueIteration(mdp, config.planner);
+    module.Q = std::move(vi.Q);
+    module.iterations = vi.iterations;
+    module.converged = vi.converged;
+    local[i] = {module.name, vi.iterations, vi.converged, vi.residual, mdp.NonZeros(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+  });
+  if (stats) *stats = std::move(local);
+  return system;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,36 @@
+// The learning stages of the experiment, run in parallel: random exploration in the simulator
+// (episodes in parallel, counts merged in a fixed block order) and planning every module by value
+// iteration (modules in parallel).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bench/experiment_config.h"
+#include "core/experience.h"
+#include "bench/batch_runner.h"
+#include "core/learned_agents.h"
+
+namespace mmrl::bench {
+
+/// Planning figures of one module.
+struct PlanStats {
+  std::string name;
+  int iterations = 0;
+  bool converged = false;
+  double residual = 0.0;
+  long nonzeros = 0;      ///< entries of the joint matrices over all actions
+  double seconds = 0.0;   ///< build + solve
+};
+
+/// Runs `config.explore.episodes` random episodes on `threads` workers (0 = all cores).
+core::Experience Explore(const ExperimentConfig& config, int threads, bool progress);
+
+/// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2).
+std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
+                                                int threads, std::vector<PlanStats>* stats = nullptr);
+
+/// The seed stream of exploration episodes (distinct from evaluation trials).
+SeedPlan ExplorationSeeds(const ExperimentConfig& config);
+
+}  // namespace mmrl::bench

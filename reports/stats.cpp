@@ -1,0 +1,77 @@
+#include "reports/stats.h"
+
+#include <boost/math/distributions/binomial.hpp>
+#include <boost/math/distributions/hypergeometric.hpp>
+#include <boost/math/distributions/normal.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mmrl::reports {
+namespace {
+
+double Z(double confidence) {
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence must be in (0, 1)");
+  return boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * confidence);
+}
+
+}  // namespace
+
+Interval Wilson(long k, long n, double confidence) {
+  if (n < 1 || k < 0 || k > n) throw std::invalid_argument("Wilson: need 0 <= k <= n and n >= 1");
+  const double z = Z(confidence);
+  const double p = static_cast<double>(k) / n;
+  const double z2n = z * z / n;
+  const double centre = (p + z2n / 2) / (1 + z2n);
+  const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / n + z2n / (4.0 * n));
+  // At k = 0 (k = n) the bound is exactly 0 (1); the formula only reaches it up to rounding.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+double FisherExactTwoSided(long k1, long n1, long k2, long n2) {
+  if (n1 < 1 || n2 < 1 || k1 < 0 || k2 < 0 || k1 > n1 || k2 > n2) {
+    throw std::invalid_argument("FisherExactTwoSided: need 0 <= k <= n, n >= 1");
+  }
+  // Margins fixed: r = total successes, n = n1 (the first row), N = n1 + n2; X = successes in row 1.
+  const unsigned r = static_cast<unsigned>(k1 + k2), N = static_cast<unsigned>(n1 + n2);
+  const boost::math::hypergeometric_distribution<double> h(r, static_cast<unsigned>(n1), N);
+  const unsigned lo = static_cast<unsigned>(std::max(0L, k1 + k2 - n2));
+  const unsigned hi = static_cast<unsigned>(std::min(static_cast<long>(r), n1));
+  const double observed = boost::math::pdf(h, static_cast<unsigned>(k1));
+  double p = 0.0;
+  for (unsigned x = lo; x <= hi; ++x) {
+    const double px = boost::math::pdf(h, x);
+    if (px <= observed * (1 + 1e-7)) p += px;  // relative tolerance as R's fisher.test
+  }
+  return std::min(1.0, p);
+}
+
+double McNemarExact(const PairedCounts& c) {
+  const long d = c.a_only + c.b_only;
+  if (d == 0) return 1.0;
+  const boost::math::binomial_distribution<double> b(static_cast<double>(d), 0.5);
+  const double tail = boost::math::cdf(b, static_cast<double>(std::min(c.a_only, c.b_only)));
+  return std::min(1.0, 2.0 * tail);
+}
+
+Interval NewcombePairedDifference(const PairedCounts& c, double confidence) {
+  const long N = c.N();
+  if (N < 1) throw std::invalid_argument("NewcombePairedDifference: no pairs");
+  const long ka = c.both + c.a_only, kb = c.both + c.b_only;
+  const double pa = static_cast<double>(ka) / N, pb = static_cast<double>(kb) / N;
+  const Interval wa = Wilson(ka, N, confidence), wb = Wilson(kb, N, confidence);
+  // phi: the correlation of the paired outcomes (0 when a margin is empty).
+  const double a = static_cast<double>(c.both), b = static_cast<double>(c.a_only), cc = static_cast<double>(c.b_only),
+               d = static_cast<double>(c.neither);
+  const double denom = std::sqrt((a + b) * (cc + d) * (a + cc) * (b + d));
+  const double phi = denom > 0 ? (a * d - b * cc) / denom : 0.0;
+  const double dl = std::sqrt(std::max(0.0, (pa - wa.lo) * (pa - wa.lo) - 2 * phi * (pa - wa.lo) * (wb.hi - pb) +
+                                                (wb.hi - pb) * (wb.hi - pb)));
+  const double du = std::sqrt(std::max(0.0, (wa.hi - pa) * (wa.hi - pa) - 2 * phi * (wa.hi - pa) * (pb - wb.lo) +
+                                                (pb - wb.lo) * (pb - wb.lo)));
+  const double diff = pa - pb;
+  return {std::max(-1.0, diff - dl), std::min(1.0, diff + du)};
+}
+
+}  // namespace mmrl::reports

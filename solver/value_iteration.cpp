@@ -1,0 +1,75 @@
+#include "solver/value_iteration.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mmrl::solver {
+namespace {
+
+// y = P x on compressed rows; kept out of line so the compiler does not assume aliasing between
+// the row walk and the caller's matrices (an inlined version measured 40% slower, NOTES.md).
+__attribute__((noinline)) void RowTimes(const SparseRows& p, const double* x, double* y) {
+  const int* rp = p.RowPtr();
+  const int* col = p.Col();
+  const double* val = p.Val();
+  const int n = p.Size();
+  for (int s = 0; s < n; ++s) {
+    double acc = 0.0;
+    for (int k = rp[s]; k < rp[s + 1]; ++k) acc += val[k] * x[col[k]];
+    y[s] = acc;
+  }
+}
+
+}  // namespace
+
+void ValueIterationConfig::Validate() const {
+  if (!(discount >= 0.0 && discount < 1.0)) {
+    throw std::invalid_argument("planner.discount: expected a number in [0, 1), got " + std::to_string(discount));
+  }
+  if (!(tolerance > 0.0)) throw std::invalid_argument("planner.tolerance: expected a number > 0, got " + std::to_string(tolerance));
+  if (max_iterations < 1) {
+    throw std::invalid_argument("planner.max_iterations: expected an integer >= 1, got " + std::to_string(max_iterations));
+  }
+}
+
+void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
+  const int S = mdp.States();
+  Eigen::VectorXd pv(S);
+  for (int a = 0; a < mdp.Actions(); ++a) {
+    RowTimes(mdp.P[a], V.data(), pv.data());
+    for (int s = 0; s < S; ++s) Q(s, a) = mdp.terminal[s] ? 0.0 : mdp.R(s, a) + discount * pv[s];
+  }
+}
+
+ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationConfig& config) {
+  config.Validate();
+  mdp.Validate();
+  const int S = mdp.States();
+  ValueIterationResult out;
+  out.Q = Eigen::MatrixXd::Zero(S, mdp.Actions());
+  out.V = Eigen::VectorXd::Zero(S);
+  Eigen::VectorXd next(S);
+  for (out.iterations = 1; out.iterations <= config.max_iterations; ++out.iterations) {
+    Backup(mdp, config.discount, out.V, out.Q);
+    next = out.Q.rowwise().maxCoeff();
+    out.residual = (next - out.V).cwiseAbs().maxCoeff();
+    out.V.swap(next);
+    if (out.residual < config.tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  if (!out.converged) out.iterations = config.max_iterations;
+  return out;
+}
+
+int GreedyAction(const Eigen::MatrixXd& Q, int s) {
+  int best = 0;
+  for (int a = 1; a < Q.cols(); ++a) {
+    if (Q(s, a) > Q(s, best)) best = a;
+  }
+  return best;
+}
+
+}  // namespace mmrl::solver

@@ -1,0 +1,41 @@
+// Value iteration (eq. 2 of the paper) on a SparseMdp:
+//   Q(s, a) = R(s, a) + gamma * sum_s' P_a(s, s') V(s'),   V(s) = max_a Q(s, a),
+// with V = 0 and Q = 0 at terminal states. Synchronous (Jacobi) sweeps, so the result does not
+// depend on the order rows are visited in (and a row-parallel sweep can give the same bytes).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "solver/sparse_mdp.h"
+
+namespace mmrl::solver {
+
+/// Settings of value iteration.
+struct ValueIterationConfig {
+  double discount = 0.99;     ///< gamma in [0, 1)
+  double tolerance = 1e-6;    ///< stop when max_s |V_k+1 - V_k| < tolerance, > 0
+  int max_iterations = 5000;  ///< sweep cap, >= 1
+
+  /// Throws std::invalid_argument naming the field ("planner.discount: ...").
+  void Validate() const;
+};
+
+/// What value iteration returns.
+struct ValueIterationResult {
+  Eigen::MatrixXd Q;  ///< S x A action values
+  Eigen::VectorXd V;  ///< S state values
+  int iterations = 0;
+  double residual = 0.0;  ///< last max |V_k+1 - V_k|
+  bool converged = false;
+};
+
+/// Solves `mdp` from V = 0.
+ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationConfig& config);
+
+/// One synchronous backup: Q = R + gamma * P V (terminal rows 0). Exposed for benchmarks.
+void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
+
+/// Greedy action of row s of Q (ties -> the lowest action index).
+int GreedyAction(const Eigen::MatrixXd& Q, int s);
+
+}  // namespace mmrl::solver
