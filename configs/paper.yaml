@@ -59,7 +59,7 @@ spawn:                     # start positions, drawn from the trial's seed, never
   min_gap: 0.1             # m of free space between bodies at the start
 
 explore:                   # the learning phase: random actions, opponent switching as usual
-  episodes: 6000           # episodes, run in parallel (~2.2 M transitions)
+  episodes: 6000           # episodes, run in parallel (~1.7 M transitions)
   max_steps: 300           # steps per exploration episode at most
   hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
   spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited

@@ -32,7 +32,10 @@ std::string JsonString(const std::string& s) {
 
 std::string Pct(double v) { return fmt::format("{:.1f}%", 100.0 * v); }
 std::string Range(const Interval& i) { return fmt::format("[{:.1f}%, {:.1f}%]", 100.0 * i.lo, 100.0 * i.hi); }
-std::string PValue(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); }
+std::string PValue(double p) {
+  if (p <= 0.0) return "< 1e-300";  // below double precision
+  return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
+}
 
 std::string TrialsCsv(const bench::ExperimentResult& r) {
   const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config);
