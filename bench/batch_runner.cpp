@@ -43,23 +43,17 @@ std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::A
 }
 
 std::uint64_t HashResults(std::span<const sim::TrialResult> results) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  auto mix = [&h](std::uint64_t v) {
-    for (int k = 0; k < 8; ++k) {
-      h ^= (v >> (8 * k)) & 0xFF;
-      h *= 0x100000001b3ULL;
-    }
-  };
+  Fnv1a h;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
-    mix(i);
-    mix(static_cast<std::uint64_t>(r.outcome));
-    mix(static_cast<std::uint64_t>(r.steps));
-    mix(r.collided ? 1 : 0);
-    mix(std::bit_cast<std::uint64_t>(r.final_ball_distance));
-    mix(std::bit_cast<std::uint64_t>(r.final_opponent_distance));
+    h.U64(i);
+    h.U64(static_cast<std::uint64_t>(r.outcome));
+    h.U64(static_cast<std::uint64_t>(r.steps));
+    h.U64(r.collided ? 1 : 0);
+    h.U64(std::bit_cast<std::uint64_t>(r.final_ball_distance));
+    h.U64(std::bit_cast<std::uint64_t>(r.final_opponent_distance));
   }
-  return h;
+  return h.Value();
 }
 
 }  // namespace mmrl::bench

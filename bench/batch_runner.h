@@ -37,6 +37,20 @@ std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::A
 /// Runs `fn(i)` for i in [0, n) on `threads` workers (0 = all cores); fn must be thread-safe.
 void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 
+/// 64-bit FNV-1a, fed byte by byte (result and config hashes).
+class Fnv1a {
+ public:
+  void Bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 0x100000001b3ULL;
+  }
+  void U64(std::uint64_t v) { Bytes(&v, sizeof v); }  // little-endian on our targets
+  std::uint64_t Value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
 /// FNV-1a hash over every per-trial result in index order (outcome, steps, collision, distances).
 std::uint64_t HashResults(std::span<const sim::TrialResult> results);
 

@@ -65,12 +65,9 @@ const AgentRun* ExperimentResult::Agent(const std::string& name) const {
 SeedPlan EvaluationSeeds(const ExperimentConfig& config) { return {config.seed, 0, 0}; }
 
 std::uint64_t HashText(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  Fnv1a h;
+  h.Bytes(text.data(), text.size());
+  return h.Value();
 }
 
 std::string SourceRevision() {
