@@ -73,8 +73,9 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
                a.trials, 100 * a.rate, 100 * a.wilson.lo, 100 * a.wilson.hi, a.collided, a.timeouts);
   }
   for (const auto& c : summary.comparisons) {
-    fmt::print("{} - {}: {:+.1f} points, 95% [{:+.1f}, {:+.1f}], McNemar p = {:.3g}, Fisher p = {:.3g}\n", c.a, c.b,
-               100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi, c.mcnemar_p, c.fisher_p);
+    auto p = [](double v) { return v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
+    fmt::print("{} - {}: {:+.1f} points, 95% [{:+.1f}, {:+.1f}], McNemar p = {}, Fisher p = {}\n", c.a, c.b,
+               100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi, p(c.mcnemar_p), p(c.fisher_p));
   }
   fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s\n", result.explore_seconds,
              result.plan_seconds, result.eval_seconds, result.total_seconds);
