@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -29,22 +31,32 @@ std::unique_ptr<core::Agent> MakeAgent(const std::string& name, const std::share
   return std::make_unique<core::RandomAgent>(actions);
 }
 
-// The first successful multi-module trial in which the gate changed module (the most telling
-// one for Fig. 6), else the first successful one, else trial 0.
-int PickFigureTrial(const AgentRun& multi, const sim::TrialSpec& spec, const core::Agent& agent, const SeedPlan& seeds) {
-  int first_success = -1;
+// The first successful multi-module trial (within the first 400) in which the gate changed module
+// (the most telling one for Fig. 6), else the first successful one, else trial 0; traced.
+std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const sim::TrialSpec& spec,
+                                                  const core::Agent& agent, const SeedPlan& seeds) {
   sim::TrialOptions traced;
   traced.record_trace = true;
+  auto run = [&](int i) {
+    auto fresh = agent.Fresh();
+    return sim::RunTrial(spec, *fresh, seeds.Seed(i), traced);
+  };
+  int first_success = -1;
+  sim::TrialResult first_trace;
   for (int i = 0; i < static_cast<int>(multi.trials.size()) && i < 400; ++i) {
     if (!multi.trials[i].Success()) continue;
-    if (first_success < 0) first_success = i;
-    auto fresh = agent.Fresh();
-    const sim::TrialResult r = sim::RunTrial(spec, *fresh, seeds.Seed(i), traced);
-    for (std::size_t k = 1; k < r.trace.size(); ++k) {
-      if (r.trace[k].module != r.trace[k - 1].module && r.trace.size() > 40) return i;
+    sim::TrialResult r = run(i);
+    const bool long_enough = r.trace.size() > 40;
+    for (std::size_t k = 1; long_enough && k < r.trace.size(); ++k) {
+      if (r.trace[k].module != r.trace[k - 1].module) return {i, std::move(r)};
+    }
+    if (first_success < 0) {
+      first_success = i;
+      first_trace = std::move(r);
     }
   }
-  return first_success >= 0 ? first_success : 0;
+  if (first_success >= 0) return {first_success, std::move(first_trace)};
+  return {0, run(0)};
 }
 
 }  // namespace
@@ -117,11 +129,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
     out.agents.push_back({name, RunBatch(config.spec, *agent, seeds, config.eval.trials, batch), 0.0});
     out.agents.back().seconds = Since(t_agent);
     if (name == "multi-module") {
-      out.figure_trial = PickFigureTrial(out.agents.back(), config.spec, *agent, seeds);
-      sim::TrialOptions traced;
-      traced.record_trace = true;
-      auto fresh = agent->Fresh();
-      out.figure = sim::RunTrial(config.spec, *fresh, seeds.Seed(out.figure_trial), traced);
+      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(out.agents.back(), config.spec, *agent, seeds);
     }
   }
   out.eval_seconds = Since(t);

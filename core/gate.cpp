@@ -39,12 +39,17 @@ void Gate::Observe(std::span<const double> p) {
 }
 
 std::vector<double> Gate::Normalised() const {
+  std::vector<double> g;
+  NormalisedInto(g);
+  return g;
+}
+
+void Gate::NormalisedInto(std::vector<double>& g) const {
   const double top = *std::max_element(log_g_.begin(), log_g_.end());
-  std::vector<double> g(log_g_.size());
+  g.resize(log_g_.size());
   double sum = 0.0;
   for (std::size_t i = 0; i < g.size(); ++i) sum += g[i] = std::exp(log_g_[i] - top);
   for (double& v : g) v /= sum;
-  return g;
 }
 
 int Gate::Selected() const {

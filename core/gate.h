@@ -24,6 +24,8 @@ class Gate {
   std::span<const double> LogSignals() const { return log_g_; }
   /// g_i normalised to sum 1 (for display: the ranking is that of LogSignals).
   std::vector<double> Normalised() const;
+  /// The same into `out` (resized), without allocating once `out` has the size.
+  void NormalisedInto(std::vector<double>& out) const;
   /// Index of the largest g_i (lowest index on ties).
   int Selected() const;
   int Modules() const { return static_cast<int>(log_g_.size()); }

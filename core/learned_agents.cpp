@@ -39,7 +39,7 @@ int ModuleAgent::Act(const Observation& obs, Rng&) {
         gate_.Observe(p_);
       }
       active_ = gate_.Selected();
-      gates_ = gate_.Normalised();
+      gate_.NormalisedInto(gates_);  // per step: reuse the buffer
       Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
       break;
   }
