@@ -1,7 +1,29 @@
-add_library(mmrl_bench STATIC)
-add_library(mmrl::bench ALIAS mmrl_bench)
-target_sources(mmrl_bench PRIVATE config_schema.cpp config_loader.cpp experiment_config.cpp progress.cpp
-  batch_runner.cpp baseline_policy.cpp learning.cpp experiment.cpp)
-target_include_directories(mmrl_bench PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mmrl_bench PUBLIC mmrl::sim TBB::tbb PRIVATE yaml-cpp fmt::fmt mmrl_options mmrl_warnings)
-target_compile_definitions(mmrl_bench PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The evaluation bench, one library per job:
+#   config/      YAML into settings structs (the only user of yaml-cpp)
+#   runner/      parallel batches over an index range, seeds, progress, hashes (the only user of TBB)
+#   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance
+#   micro/       Google Benchmark suites
+add_library(mmrl_bench_config STATIC)
+add_library(mmrl::bench_config ALIAS mmrl_bench_config)
+target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp)
+target_include_directories(mmrl_bench_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt::fmt mmrl_options mmrl_warnings)
+
+add_library(mmrl_bench_runner STATIC)
+add_library(mmrl::bench_runner ALIAS mmrl_bench_runner)
+target_sources(mmrl_bench_runner PRIVATE runner/progress.cpp runner/batch_runner.cpp)
+target_include_directories(mmrl_bench_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mmrl_bench_runner PUBLIC mmrl::sim PRIVATE TBB::tbb fmt::fmt mmrl_options mmrl_warnings)
+
+add_library(mmrl_bench_experiment STATIC)
+add_library(mmrl::bench_experiment ALIAS mmrl_bench_experiment)
+target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/baseline_policy.cpp
+  experiment/learning.cpp experiment/experiment.cpp)
+target_include_directories(mmrl_bench_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::bench_runner
+  PRIVATE fmt::fmt mmrl_options mmrl_warnings)
+target_compile_definitions(mmrl_bench_experiment PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(MMRL_BUILD_BENCH)
+  add_subdirectory(micro)
+endif()

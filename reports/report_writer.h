@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "bench/experiment.h"
+#include "bench/experiment/experiment.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {

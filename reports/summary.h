@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiment.h"
+#include "bench/experiment/experiment.h"
 #include "reports/stats.h"
 
 namespace mmrl::reports {

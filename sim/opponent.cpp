@@ -8,7 +8,7 @@ namespace {
 
 struct BehaviourRow {
   const char* name;
-  Vec2 (*velocity)(const OpponentView&, double speed);
+  BehaviourFn velocity;
 };
 
 constexpr BehaviourRow kBehaviours[] = {
@@ -42,10 +42,14 @@ std::string KnownBehaviourNames() {
   return out;
 }
 
-Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed) {
+BehaviourFn FindBehaviour(const std::string& name) {
   const BehaviourRow* row = Find(name);
   if (row == nullptr) throw std::invalid_argument("unknown opponent behaviour '" + name + "'");
-  return row->velocity(view, speed);
+  return row->velocity;
+}
+
+Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed) {
+  return FindBehaviour(name)(view, speed);
 }
 
 BehaviourSchedule::BehaviourSchedule(int num_behaviours, int switch_steps)
@@ -55,7 +59,9 @@ BehaviourSchedule::BehaviourSchedule(int num_behaviours, int switch_steps)
 }
 
 int BehaviourSchedule::At(int step, core::Rng& rng) {
+  if (step == last_step_) return current_;
   if (current_ < 0 || step % switch_steps_ == 0) current_ = rng.Index(num_behaviours_);
+  last_step_ = step;
   return current_;
 }
 

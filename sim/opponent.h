@@ -24,15 +24,16 @@ struct OpponentView {
   Vec2 ball;   ///< ball centre, m
 };
 
-/// True when `name` is a registered behaviour.
-bool IsKnownBehaviour(const std::string& name);
-/// Comma-separated registered names, for error messages.
-std::string KnownBehaviourNames();
+/// A behaviour: the velocity (m/s) it drives at, given what it sees and its speed.
+using BehaviourFn = Vec2 (*)(const OpponentView& view, double speed);
+/// The behaviour registered as `name`; std::invalid_argument for unknown names.
+BehaviourFn FindBehaviour(const std::string& name);
 /// Velocity (m/s) of behaviour `name` at `speed`; std::invalid_argument for unknown names.
 Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed);
 
 /// The behaviour schedule of one trial: drawn uniformly at step 0 and again every
 /// `switch_steps` control steps (the paper's fixed period; the new draw may repeat the old one).
+/// Asking for the same step again returns the same behaviour without drawing.
 class BehaviourSchedule {
  public:
   BehaviourSchedule(int num_behaviours, int switch_steps);
@@ -43,6 +44,7 @@ class BehaviourSchedule {
   int num_behaviours_;
   int switch_steps_;
   int current_ = -1;
+  int last_step_ = -1;
 };
 
 }  // namespace mmrl::sim

@@ -5,16 +5,29 @@
 #include <string>
 #include <vector>
 
+#include "common/params.h"
 #include "core/action_set.h"
 #include "core/cells.h"
 
 namespace mmrl::sim {
+
+/// True when `name` is a registered opponent behaviour (the table in opponent.cpp).
+bool IsKnownBehaviour(const std::string& name);
+/// Comma-separated registered behaviour names, for messages and docs.
+std::string KnownBehaviourNames();
 
 /// The walled field, seen from above; the robot starts near y = 0 and the ball lies near y = length.
 struct FieldConfig {
   double width = 3.0;            ///< m, along x, > 0
   double length = 4.0;           ///< m, along y, > 0
   double wall_thickness = 0.1;   ///< m, > 0
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("width", s.width, Spec("m", "field size across (x)").Above(0));
+    v("length", s.length, Spec("m", "field size from the robot's end wall to the far end (y)").Above(0));
+    v("wall_thickness", s.wall_thickness, Spec("m", "thickness of the walls").Above(0));
+  }
 };
 
 /// The learning robot: a power-wheeled-steering box with two wheels on its lateral axis.
@@ -29,6 +42,21 @@ struct RobotConfig {
   double catch_depth = 0.04;      ///< m in front of the front face where the ball counts as caught, > 0
   double catch_half_width = 0.1;  ///< m, half width of the catch zone (0.1: the whole front face), > 0
   std::vector<double> wheel_levels = {-1.0, 0.0, 1.0};  ///< command levels per wheel, in [-1, 1]
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("half_length", s.half_length, Spec("m", "half the body length along the heading").Above(0));
+    v("half_width", s.half_width, Spec("m", "half the body width").Above(0));
+    v("density", s.density, Spec("kg/m^2", "mass per area (mass = 4 half_length half_width density)").Above(0));
+    v("wheel_base", s.wheel_base, Spec("m", "distance between the two wheels").Above(0));
+    v("max_wheel_force", s.max_wheel_force, Spec("N", "force per wheel at command 1").Above(0));
+    v("linear_damping", s.linear_damping, Spec("1/s", "floor rolling resistance").AtLeast(0));
+    v("angular_damping", s.angular_damping, Spec("1/s", "resistance to turning").AtLeast(0));
+    v("catch_depth", s.catch_depth, Spec("m", "depth of the catch zone beyond the ball radius").Above(0));
+    v("catch_half_width", s.catch_half_width, Spec("m", "half width of the catch zone").Above(0));
+    v("wheel_levels", s.wheel_levels,
+      Spec("", "command levels per wheel; actions = every (left, right) pair").AtLeast(-1).AtMost(1).NonEmpty().Unique());
+  }
 };
 
 /// The ball: a light disc pushed by robot and opponent.
@@ -37,6 +65,14 @@ struct BallConfig {
   double density = 10.0;         ///< kg/m^2, > 0
   double linear_damping = 1.0;   ///< 1/s, rolling friction, >= 0
   double restitution = 0.3;      ///< [0, 1]
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("radius", s.radius, Spec("m", "ball radius").Above(0));
+    v("density", s.density, Spec("kg/m^2", "mass per area").Above(0));
+    v("linear_damping", s.linear_damping, Spec("1/s", "rolling friction").AtLeast(0));
+    v("restitution", s.restitution, Spec("", "bounciness").AtLeast(0).AtMost(1));
+  }
 };
 
 /// The opponent: a heavy box that follows one behaviour, switching after a fixed period.
@@ -46,6 +82,17 @@ struct OpponentConfig {
   double speed = 0.4;             ///< m/s for the moving behaviours, > 0
   double switch_period = 2.0;     ///< s between behaviour draws, > 0
   std::vector<std::string> behaviours = {"stop", "left", "right"};  ///< names, see opponent.h
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("half_size", s.half_size, Spec("m", "half the side of the square body").Above(0));
+    v("density", s.density, Spec("kg/m^2", "mass per area (heavy: the robot cannot shove it)").Above(0));
+    v("speed", s.speed, Spec("m/s", "speed of the moving behaviours").Above(0));
+    v("switch_period", s.switch_period, Spec("s", "time between behaviour draws").Above(0));
+    v("behaviours", s.behaviours,
+      Spec("", "behaviours drawn uniformly every switch_period").NonEmpty().Unique().OneOf(IsKnownBehaviour,
+                                                                                          KnownBehaviourNames));
+  }
 };
 
 /// The omni-directional camera: bearing sectors x image-radius rings (see omni_camera.h).
@@ -56,6 +103,14 @@ struct CameraConfig {
 
   /// The cell layout this camera produces.
   core::CellLayout Layout() const { return {sectors, static_cast<int>(ring_edges.size())}; }
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("sectors", s.sectors, Spec("", "bearing sectors around the robot, sector 0 centred ahead").AtLeast(1).AtMost(360));
+    v("mirror_scale", s.mirror_scale, Spec("m", "mirror mapping r = d / (d + mirror_scale)").Above(0));
+    v("ring_edges", s.ring_edges,
+      Spec("", "image-radius ring edges; beyond the last: not seen").Above(0).Below(1).NonEmpty().Increasing());
+  }
 };
 
 /// Time stepping and episode length.
@@ -65,6 +120,15 @@ struct EpisodeConfig {
   int max_steps = 300;            ///< control steps before a timeout, >= 1
   int velocity_iterations = 8;    ///< Box2D solver iterations, >= 1
   int position_iterations = 3;    ///< Box2D solver iterations, >= 1
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("control_period", s.control_period, Spec("s", "time per action (the paper's 33 ms image rate)").Above(0));
+    v("substeps", s.substeps, Spec("", "physics steps per control period").AtLeast(1).AtMost(1000));
+    v("max_steps", s.max_steps, Spec("", "control steps before a timeout").AtLeast(1));
+    v("velocity_iterations", s.velocity_iterations, Spec("", "Box2D velocity solver iterations").AtLeast(1));
+    v("position_iterations", s.position_iterations, Spec("", "Box2D position solver iterations").AtLeast(1));
+  }
 };
 
 /// Where things start: y bands (m from the robot's end wall) and the robot's heading spread.
@@ -74,6 +138,18 @@ struct SpawnConfig {
   double ball_y_min = 2.8, ball_y_max = 3.6;          ///< m
   double heading_spread = 0.5;   ///< rad; heading drawn in +y +- spread, >= 0
   double min_gap = 0.1;          ///< m of free space between any two bodies at the start, >= 0
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("robot_y_min", s.robot_y_min, Spec("m", "robot start band, from the robot's end wall").AtLeast(0));
+    v("robot_y_max", s.robot_y_max, Spec("m", "").AtLeast(0));
+    v("opponent_y_min", s.opponent_y_min, Spec("m", "opponent start band").AtLeast(0));
+    v("opponent_y_max", s.opponent_y_max, Spec("m", "").AtLeast(0));
+    v("ball_y_min", s.ball_y_min, Spec("m", "ball start band").AtLeast(0));
+    v("ball_y_max", s.ball_y_max, Spec("m", "").AtLeast(0));
+    v("heading_spread", s.heading_spread, Spec("rad", "robot heading drawn in +y +- spread").AtLeast(0));
+    v("min_gap", s.min_gap, Spec("m", "free space between any two bodies at the start").AtLeast(0));
+  }
 };
 
 /// Everything a trial needs to know about the world.
@@ -90,8 +166,20 @@ struct TrialSpec {
   core::ActionSet Actions() const { return core::ActionSet(robot.wheel_levels); }
   /// Control steps between opponent behaviour switches (rounded, >= 1).
   int SwitchSteps() const;
-  /// Throws std::invalid_argument naming the first out-of-range field ("opponent.speed: ...").
+  /// Throws ParameterError naming the first out-of-range field ("opponent.speed"), including
+  /// start bands that cannot hold the bodies (checked before any trial could hang on them).
   void Validate() const;
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v.Section("field", s.field);
+    v.Section("robot", s.robot);
+    v.Section("ball", s.ball);
+    v.Section("opponent", s.opponent);
+    v.Section("camera", s.camera);
+    v.Section("episode", s.episode);
+    v.Section("spawn", s.spawn);
+  }
 };
 
 }  // namespace mmrl::sim

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <mutex>
 
 namespace mmrl::sim {
 namespace {
@@ -32,7 +32,26 @@ void AddFixture(b2Body* body, const b2Shape& shape, double density, double resti
   body->CreateFixture(&def);
 }
 
-double Distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+// The first contact of the process, made once before any world is built (see the header).
+void WarmUpContactTables() {
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  b2Body* a = world.CreateBody(&def);
+  def.position.Set(0.05f, 0.0f);
+  b2Body* b = world.CreateBody(&def);
+  b2CircleShape circle;
+  circle.m_radius = 0.1f;
+  a->CreateFixture(&circle, 1.0f);
+  b->CreateFixture(&circle, 1.0f);
+  b2PolygonShape box;
+  box.SetAsBox(0.1f, 0.1f);
+  a->CreateFixture(&box, 1.0f);
+  b->CreateFixture(&box, 1.0f);
+  world.Step(0.01f, 1, 1);
+}
+
+std::once_flag warm_up_once;
 
 }  // namespace
 
@@ -45,32 +64,10 @@ struct SoccerWorld::Contacts : public b2ContactListener {
   }
 };
 
-Spawn SampleSpawn(const TrialSpec& spec, core::Rng& rng) {
-  const auto& s = spec.spawn;
-  const double robot_r = std::hypot(spec.robot.half_length, spec.robot.half_width);
-  const double opp_r = spec.opponent.half_size * std::numbers::sqrt2;
-  const double ball_r = spec.ball.radius;
-  auto x_in = [&](double r) { return rng.Uniform(r + s.min_gap, spec.field.width - r - s.min_gap); };
-  auto y_in = [&](double lo, double hi, double r) {
-    return rng.Uniform(std::max(lo, r + s.min_gap), std::min(hi, spec.field.length - r - s.min_gap));
-  };
-  // Rejection sampling; the bands are validated to leave room, so this ends quickly.
-  for (;;) {
-    Spawn out;
-    out.robot = {x_in(robot_r), y_in(s.robot_y_min, s.robot_y_max, robot_r),
-                 0.5 * std::numbers::pi + rng.Uniform(-s.heading_spread, s.heading_spread)};
-    out.opponent = {x_in(opp_r), y_in(s.opponent_y_min, s.opponent_y_max, opp_r)};
-    out.ball = {x_in(ball_r), y_in(s.ball_y_min, s.ball_y_max, ball_r)};
-    const Vec2 robot{out.robot.x, out.robot.y};
-    if (Distance(robot, out.opponent) < robot_r + opp_r + s.min_gap) continue;
-    if (Distance(robot, out.ball) < robot_r + ball_r + s.min_gap) continue;
-    if (Distance(out.ball, out.opponent) < opp_r + ball_r + s.min_gap) continue;
-    return out;
-  }
-}
-
 SoccerWorld::SoccerWorld(const TrialSpec& spec, const Spawn& spawn)
-    : spec_(spec), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))), contacts_(std::make_unique<Contacts>()) {
+    : spec_(spec), contacts_(std::make_unique<Contacts>()) {
+  std::call_once(warm_up_once, WarmUpContactTables);
+  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   world_->SetContactListener(contacts_.get());
   const float w = F(spec.field.width), l = F(spec.field.length), t = F(spec.field.wall_thickness);
   b2Body* walls = MakeBody(*world_, b2_staticBody, b2Vec2(0.0f, 0.0f), 0.0f);
@@ -143,16 +140,6 @@ bool SoccerWorld::BallInCatchZone() const {
   const double front = spec_.robot.half_length;
   return local.x >= front && local.x <= front + spec_.ball.radius + spec_.robot.catch_depth &&
          std::abs(local.y) <= spec_.robot.catch_half_width;
-}
-
-void WarmUpBox2D() {
-  TrialSpec spec;
-  Spawn spawn;
-  spawn.robot = {1.0, 1.0, 0.0};
-  spawn.ball = {1.0 + spec.robot.half_length + spec.ball.radius * 0.5, 1.0};  // overlapping: contact at once
-  spawn.opponent = {2.0, 2.0};
-  SoccerWorld world(spec, spawn);
-  world.Step({}, {}, 0.01);
 }
 
 }  // namespace mmrl::sim

@@ -1,7 +1,9 @@
 // The Box2D 2.4 world of one trial: a walled top-down field (zero gravity) with the robot, the
 // ball and the opponent. Floor friction is modelled by linear/angular damping plus cancelling
 // each wheel's sideways velocity with an impulse every physics step (wheels do not skid).
-// Single-threaded; one world per trial.
+// Single-threaded; one world per trial. Box2D 2.4 sets up its contact tables lazily and without
+// synchronisation on the first contact of the process; the first SoccerWorld constructed makes
+// one contact under std::call_once, so worlds on many threads are safe without any caller's help.
 #pragma once
 
 #include <memory>
@@ -9,27 +11,12 @@
 #include "core/action_set.h"
 #include "sim/opponent.h"
 #include "sim/sim_config.h"
+#include "sim/spawn.h"
 
 class b2World;
 class b2Body;
 
 namespace mmrl::sim {
-
-/// A pose on the field.
-struct Pose {
-  double x = 0.0, y = 0.0;  ///< m
-  double theta = 0.0;       ///< rad, heading (0 = +x)
-};
-
-/// Start positions of one trial.
-struct Spawn {
-  Pose robot;
-  Vec2 ball;
-  Vec2 opponent;
-};
-
-/// Draws feasible start positions (no overlaps, min_gap apart, inside the walls) from `rng`.
-Spawn SampleSpawn(const TrialSpec& spec, core::Rng& rng);
 
 /// The physics of one trial.
 class SoccerWorld {
@@ -62,9 +49,5 @@ class SoccerWorld {
   b2Body* ball_ = nullptr;
   b2Body* opponent_ = nullptr;
 };
-
-/// Makes the first Box2D contact of the process on the calling thread, so Box2D's lazily
-/// initialised contact tables are set up before trials run in parallel.
-void WarmUpBox2D();
 
 }  // namespace mmrl::sim

@@ -1,6 +1,8 @@
 #include "sim/trial.h"
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "sim/omni_camera.h"
 #include "sim/opponent.h"
@@ -37,31 +39,57 @@ const char* OutcomeName(Outcome o) {
   return "unknown";
 }
 
+long& OutcomeCounts::Of(Outcome o) {
+  switch (o) {
+    case Outcome::kCaught: return caught;
+    case Outcome::kCollided: return collided;
+    case Outcome::kTimeout: return timeout;
+    case Outcome::kInvalid: return invalid;
+  }
+  return invalid;
+}
+
+OutcomeCounts CountOutcomes(std::span<const TrialResult> results) {
+  OutcomeCounts c;
+  for (const auto& r : results) ++c.Of(r.outcome);
+  return c;
+}
+
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
   core::Rng rng(seed);
-  const Spawn spawn = SampleSpawn(spec, rng);
-  SoccerWorld world(spec, spawn);
+  TrialResult result;
+  const std::optional<Spawn> spawn = TrySampleSpawn(spec, rng);
+  if (!spawn) {  // only settings on the edge of feasibility get here (Validate() probes them)
+    result.outcome = Outcome::kInvalid;
+    return result;
+  }
+  SoccerWorld world(spec, *spawn);
   const OmniCamera camera(spec.camera);
   const core::CellLayout& cells = camera.Layout();
   const core::ActionSet actions = spec.Actions();
   BehaviourSchedule schedule(static_cast<int>(spec.opponent.behaviours.size()), spec.SwitchSteps());
+  std::vector<BehaviourFn> behaviours;
+  for (const auto& name : spec.opponent.behaviours) behaviours.push_back(FindBehaviour(name));
   const double dt = spec.episode.control_period / spec.episode.substeps;
 
-  TrialResult result;
   core::Observation obs = Observe(world, camera, schedule.At(0, rng));
   agent.Reset(obs);
   for (int step = 0; step < spec.episode.max_steps; ++step) {
-    obs.true_behaviour = schedule.At(step, rng);
+    obs.true_behaviour = schedule.At(step, rng);  // drawn once per switch (At(0) above already drew step 0)
     const int action = agent.Act(obs, rng);
-    const std::string& behaviour = spec.opponent.behaviours[obs.true_behaviour];
+    const BehaviourFn behaviour = behaviours[static_cast<std::size_t>(obs.true_behaviour)];
     bool caught = false;
     for (int k = 0; k < spec.episode.substeps && !world.Collided() && !caught; ++k) {
       const Pose r = world.Robot();
       const OpponentView view{world.Opponent(), {r.x, r.y}, world.Ball()};
-      world.Step(actions.Command(action), BehaviourVelocity(behaviour, view, spec.opponent.speed), dt);
+      world.Step(actions.Command(action), behaviour(view, spec.opponent.speed), dt);
       caught = world.BallInCatchZone();
     }
     result.steps = step + 1;
+    if (!Finite(world)) {  // a non-finite step never reaches the models or the trace
+      result.outcome = Outcome::kInvalid;
+      break;
+    }
     core::Observation next = Observe(world, camera, obs.true_behaviour);
     if (world.Collided()) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
@@ -73,10 +101,6 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       const auto gates = agent.Gates();
       result.trace.push_back({step, r.x, r.y, r.theta, b.x, b.y, o.x, o.y, obs.true_behaviour, obs.ball_cell,
                               obs.opp_cell, action, agent.ActiveModule(), {gates.begin(), gates.end()}});
-    }
-    if (!Finite(world)) {
-      result.outcome = Outcome::kInvalid;
-      break;
     }
     if (world.Collided()) {
       result.outcome = Outcome::kCollided;

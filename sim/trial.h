@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "core/agent.h"
@@ -17,8 +18,11 @@ enum class Outcome : std::uint8_t {
   kCaught = 0,    ///< success: ball in the catch zone, opponent never touched
   kCollided = 1,  ///< failure: the robot touched the opponent
   kTimeout = 2,   ///< failure: max_steps reached
-  kInvalid = 3,   ///< failure: the physics produced a non-finite state
+  kInvalid = 3,   ///< failure: the physics produced a non-finite state, or no start could be drawn
 };
+
+/// Every outcome, in enum order.
+inline constexpr Outcome kOutcomes[] = {Outcome::kCaught, Outcome::kCollided, Outcome::kTimeout, Outcome::kInvalid};
 
 /// Name of an outcome ("caught", "collided", "timeout", "invalid").
 const char* OutcomeName(Outcome o);
@@ -48,6 +52,18 @@ struct TrialResult {
 
   bool Success() const { return outcome == Outcome::kCaught; }
 };
+
+/// Trials per outcome: the one place outcomes are counted.
+struct OutcomeCounts {
+  long caught = 0, collided = 0, timeout = 0, invalid = 0;
+  /// The count of outcome `o`.
+  long& Of(Outcome o);
+  long Of(Outcome o) const { return const_cast<OutcomeCounts*>(this)->Of(o); }
+  long Total() const { return caught + collided + timeout + invalid; }
+};
+
+/// Counts the outcomes of `results`.
+OutcomeCounts CountOutcomes(std::span<const TrialResult> results);
 
 /// Called once per control step with (observation, action, next observation); the next
 /// observation's cells are the terminal cells when the step caught the ball or collided.

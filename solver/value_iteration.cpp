@@ -23,16 +23,6 @@ __attribute__((noinline)) void RowTimes(const SparseRows& p, const double* x, do
 
 }  // namespace
 
-void ValueIterationConfig::Validate() const {
-  if (!(discount >= 0.0 && discount < 1.0)) {
-    throw std::invalid_argument("planner.discount: expected a number in [0, 1), got " + std::to_string(discount));
-  }
-  if (!(tolerance > 0.0)) throw std::invalid_argument("planner.tolerance: expected a number > 0, got " + std::to_string(tolerance));
-  if (max_iterations < 1) {
-    throw std::invalid_argument("planner.max_iterations: expected an integer >= 1, got " + std::to_string(max_iterations));
-  }
-}
-
 void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
   const int S = mdp.States();
   Eigen::VectorXd pv(S);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "common/params.h"
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::solver {
@@ -16,8 +17,15 @@ struct ValueIterationConfig {
   double tolerance = 1e-6;    ///< stop when max_s |V_k+1 - V_k| < tolerance, > 0
   int max_iterations = 5000;  ///< sweep cap, >= 1
 
-  /// Throws std::invalid_argument naming the field ("planner.discount: ...").
-  void Validate() const;
+  /// Throws ParameterError naming the field ("discount").
+  void Validate() const { CheckFields(*this); }
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("discount", s.discount, Spec("", "gamma of eq. 2").AtLeast(0).Below(1));
+    v("tolerance", s.tolerance, Spec("", "stop when max |V_k+1 - V_k| < tolerance").Above(0));
+    v("max_iterations", s.max_iterations, Spec("", "sweep cap").AtLeast(1));
+  }
 };
 
 /// What value iteration returns.

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "bench/batch_runner.h"
+#include "bench/runner/batch_runner.h"
 #include "bench/micro/ratio_main.h"
 #include "core/baseline_agents.h"
 #include "core/rng.h"

@@ -10,8 +10,8 @@
 
 #include <fmt/format.h>
 
-#include "bench/config_loader.h"
-#include "bench/experiment.h"
+#include "bench/config/config_loader.h"
+#include "bench/experiment/experiment.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
 

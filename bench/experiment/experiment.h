@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiment_config.h"
-#include "bench/learning.h"
+#include "bench/experiment/experiment_config.h"
+#include "bench/experiment/learning.h"
 #include "sim/trial.h"
 
 namespace mmrl::bench {

@@ -1,4 +1,4 @@
-#include "bench/batch_runner.h"
+#include "bench/runner/batch_runner.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include "bench/baseline_policy.h"
+#include "bench/experiment/baseline_policy.h"
 
 #include <fmt/format.h>
 
-#include "bench/config_error.h"
+#include "bench/config/config_error.h"
 #include "core/baseline_agents.h"
 
 namespace mmrl::bench {

@@ -1,10 +1,10 @@
-#include "bench/learning.h"
+#include "bench/experiment/learning.h"
 
 #include <algorithm>
 #include <chrono>
 
-#include "bench/batch_runner.h"
-#include "bench/progress.h"
+#include "bench/runner/batch_runner.h"
+#include "bench/runner/progress.h"
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
 #include "sim/soccer_world.h"

@@ -1,4 +1,4 @@
-#include "bench/experiment_config.h"
+#include "bench/experiment/experiment_config.h"
 
 #include <algorithm>
 #include <numbers>

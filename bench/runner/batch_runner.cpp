@@ -1,4 +1,4 @@
-#include "bench/batch_runner.h"
+#include "bench/runner/batch_runner.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -8,7 +8,7 @@
 #include <bit>
 #include <cstring>
 
-#include "bench/progress.h"
+#include "bench/runner/progress.h"
 #include "core/rng.h"
 #include "sim/soccer_world.h"
 

@@ -6,9 +6,9 @@
 #include <memory>
 #include <vector>
 
-#include "bench/experiment_config.h"
+#include "bench/experiment/experiment_config.h"
 #include "core/experience.h"
-#include "bench/batch_runner.h"
+#include "bench/runner/batch_runner.h"
 #include "core/learned_agents.h"
 
 namespace mmrl::bench {

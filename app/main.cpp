@@ -11,14 +11,14 @@
 
 #include <fmt/format.h>
 
-#include "bench/batch_runner.h"
-#include "bench/config_error.h"
-#include "bench/config_loader.h"
-#include "bench/progress.h"
+#include "bench/runner/batch_runner.h"
+#include "bench/config/config_error.h"
+#include "bench/config/config_loader.h"
+#include "bench/runner/progress.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
-#include "bench/baseline_policy.h"
-#include "bench/experiment.h"
+#include "bench/experiment/baseline_policy.h"
+#include "bench/experiment/experiment.h"
 
 namespace {
 

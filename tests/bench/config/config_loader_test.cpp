@@ -1,9 +1,9 @@
-#include "bench/config_loader.h"
+#include "bench/config/config_loader.h"
 
 #include <gtest/gtest.h>
 
-#include "bench/baseline_policy.h"
-#include "bench/config_error.h"
+#include "bench/experiment/baseline_policy.h"
+#include "bench/config/config_error.h"
 
 namespace mmrl::bench {
 namespace {

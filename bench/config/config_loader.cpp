@@ -1,4 +1,4 @@
-#include "bench/config_loader.h"
+#include "bench/config/config_loader.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "bench/config_error.h"
+#include "bench/config/config_error.h"
 
 namespace mmrl::bench {
 

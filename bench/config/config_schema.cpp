@@ -1,4 +1,4 @@
-#include "bench/config_schema.h"
+#include "bench/config/config_schema.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "bench/config_error.h"
+#include "bench/config/config_error.h"
 
 namespace mmrl::bench {
 namespace {

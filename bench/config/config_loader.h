@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/config_schema.h"
-#include "bench/experiment_config.h"
+#include "bench/config/config_schema.h"
+#include "bench/experiment/experiment_config.h"
 
 namespace mmrl::bench {
 

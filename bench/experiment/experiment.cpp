@@ -1,4 +1,4 @@
-#include "bench/experiment.h"
+#include "bench/experiment/experiment.h"
 
 #include <chrono>
 #include <cstdio>
@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "bench/batch_runner.h"
-#include "bench/config_loader.h"
+#include "bench/runner/batch_runner.h"
+#include "bench/config/config_loader.h"
 #include "core/baseline_agents.h"
 #include "core/learned_agents.h"
 
