@@ -1,6 +1,8 @@
 // Stored experience (section 3.1): transition counts of the ball (shared by all modules), of the
-// opponent per module, and the rewards seen on entering each joint state (shared). Counts are
-// integers, so merging in any order gives the same model; the one-module system pools every
+// opponent per module (the module of the behaviour in force, from the ModuleMap), and how often
+// each joint state was entered (shared). Only counts are stored: reward values are applied when
+// the models are fitted (forward_model.h), so changing a reward needs no new exploration. Counts
+// are integers, so merging in any order gives the same model; the one-module system pools every
 // module's opponent counts into one.
 #pragma once
 
@@ -9,7 +11,7 @@
 
 #include "core/agent.h"
 #include "core/cells.h"
-#include "core/learning_config.h"
+#include "core/module_map.h"
 
 namespace mmrl::core {
 
@@ -35,10 +37,10 @@ class TransitionCounts {
 /// Everything explored, ready to be turned into models.
 class Experience {
  public:
-  /// `modules` opponent models (one per behaviour under the paper's fixed assignment).
-  Experience(const CellLayout& cells, int actions, int modules, const ModelConfig& model);
+  /// One opponent model per module of `modules`.
+  Experience(const CellLayout& cells, int actions, const ModuleMap& modules);
 
-  /// Records one transition; it goes to module `from.true_behaviour`.
+  /// Records one transition; the opponent part goes to the module of `from.true_behaviour`.
   void Add(const Observation& from, int action, const Observation& to);
   /// Adds another Experience's counts (same shape).
   void Merge(const Experience& other);
@@ -48,21 +50,18 @@ class Experience {
   /// All modules' opponent counts pooled (the one-module system's experience).
   TransitionCounts PooledOpponent() const;
   int Modules() const { return static_cast<int>(opponent_.size()); }
+  const ModuleMap& Map() const { return map_; }
   const CellLayout& Cells() const { return cells_; }
-  /// Sum and number of rewards seen on entering joint state s' (b' * K + o').
-  double RewardSum(int s1) const { return reward_sum_[s1]; }
-  std::uint64_t RewardCount(int s1) const { return reward_count_[s1]; }
+  /// How often joint state s' (b' * K + o') was entered.
+  std::uint64_t Entered(int s1) const { return entered_[static_cast<std::size_t>(s1)]; }
   std::uint64_t Transitions() const { return ball_.Total(); }
-  /// The reward of a transition into `to` (catch, collision or an ordinary step).
-  double RewardOf(const Observation& to) const;
 
  private:
   CellLayout cells_;
-  ModelConfig model_;
+  ModuleMap map_;
   TransitionCounts ball_;
   std::vector<TransitionCounts> opponent_;
-  std::vector<double> reward_sum_;
-  std::vector<std::uint64_t> reward_count_;
+  std::vector<std::uint64_t> entered_;
 };
 
 }  // namespace mmrl::core

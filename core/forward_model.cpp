@@ -22,24 +22,21 @@ CategoricalModel::CategoricalModel(const TransitionCounts& counts, const CellLay
   }
 }
 
-RewardModel::RewardModel(const Experience& e) {
+RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
+  model.Validate();
   const CellLayout& cells = e.Cells();
   const int K = cells.Count();
   auto event_class = [&](int s1) {
     const int b = s1 / K, o = s1 % K;
-    return o == cells.Terminal() ? 2 : (b == cells.Terminal() ? 1 : 0);
+    return o == cells.Terminal() ? 2 : (b == cells.Terminal() ? 1 : 0);  // collision wins, as in a trial
   };
-  double class_sum[3] = {0, 0, 0};
-  double class_n[3] = {0, 0, 0};
-  for (int s1 = 0; s1 < K * K; ++s1) {
-    class_sum[event_class(s1)] += e.RewardSum(s1);
-    class_n[event_class(s1)] += static_cast<double>(e.RewardCount(s1));
-  }
-  r_.resize(static_cast<std::size_t>(K) * K);
+  const double reward[3] = {model.reward_step, model.reward_catch, model.reward_collision};
+  bool seen[3] = {false, false, false};
+  for (int s1 = 0; s1 < K * K; ++s1) seen[event_class(s1)] = seen[event_class(s1)] || e.Entered(s1) > 0;
+  r_.resize(static_cast<std::size_t>(K) * static_cast<std::size_t>(K));
   for (int s1 = 0; s1 < K * K; ++s1) {
     const int c = event_class(s1);
-    if (e.RewardCount(s1) > 0) r_[s1] = e.RewardSum(s1) / static_cast<double>(e.RewardCount(s1));
-    else r_[s1] = class_n[c] > 0 ? class_sum[c] / class_n[c] : 0.0;
+    r_[static_cast<std::size_t>(s1)] = seen[c] ? reward[c] : 0.0;
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/cells.h"
 #include "core/experience.h"
+#include "core/learning_config.h"
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::core {
@@ -29,12 +30,14 @@ class CategoricalModel {
   std::vector<double> p_;
 };
 
-/// Expected reward of entering joint state s' (in this task the reward depends only on the state
-/// entered: catching, colliding, or neither). A joint state never entered during exploration
-/// backs off to the mean reward of its event class (caught / collided / ordinary), then to 0.
+/// Expected reward of entering joint state s'. In this task the reward depends only on the event
+/// of the state entered (ball caught, opponent touched, or neither), so the model applies the
+/// configured reward of that event to every state of its class, at fitting time. A class never
+/// entered during exploration has no evidence for its reward and gets 0 (the planner then has
+/// nothing to aim at or avoid there, as the paper's learner would not).
 class RewardModel {
  public:
-  explicit RewardModel(const Experience& experience);
+  RewardModel(const Experience& experience, const ModelConfig& model);
   double Of(int s1) const { return r_[s1]; }
   int States() const { return static_cast<int>(r_.size()); }
 

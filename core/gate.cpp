@@ -3,22 +3,37 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace mmrl::core {
 
-Gate::Gate(int modules, const GateConfig& config)
-    : config_(config), history_(static_cast<std::size_t>(config.window) * modules, 0.0), log_g_(modules, 0.0) {
+namespace {
+
+// Validates before anything is sized, so bad values give their message, not a length_error.
+const GateConfig& Checked(int modules, const GateConfig& config) {
   config.Validate();
-  if (modules < 1) throw std::invalid_argument("Gate: modules must be >= 1");
+  if (modules < 1) throw std::invalid_argument("SoftmaxProductGate: modules must be >= 1, got " + std::to_string(modules));
+  return config;
 }
 
-void Gate::Reset() {
+}  // namespace
+
+SoftmaxProductGate::SoftmaxProductGate(int modules, const GateConfig& config) : config_(Checked(modules, config)) {
+  history_.assign(static_cast<std::size_t>(config_.window) * static_cast<std::size_t>(modules), 0.0);
+  log_g_.assign(static_cast<std::size_t>(modules), 0.0);
+}
+
+std::unique_ptr<Gate> SoftmaxProductGate::Fresh() const {
+  return std::make_unique<SoftmaxProductGate>(Modules(), config_);
+}
+
+void SoftmaxProductGate::Reset() {
   std::fill(history_.begin(), history_.end(), 0.0);
   std::fill(log_g_.begin(), log_g_.end(), 0.0);
   filled_ = head_ = 0;
 }
 
-void Gate::Observe(std::span<const double> p) {
+void SoftmaxProductGate::Observe(std::span<const double> p) {
   const int M = Modules();
   if (static_cast<int>(p.size()) != M) throw std::invalid_argument("Gate::Observe: one probability per module");
   double top = -INFINITY;
@@ -38,13 +53,7 @@ void Gate::Observe(std::span<const double> p) {
   }
 }
 
-std::vector<double> Gate::Normalised() const {
-  std::vector<double> g;
-  NormalisedInto(g);
-  return g;
-}
-
-void Gate::NormalisedInto(std::vector<double>& g) const {
+void SoftmaxProductGate::NormalisedInto(std::vector<double>& g) const {
   const double top = *std::max_element(log_g_.begin(), log_g_.end());
   g.resize(log_g_.size());
   double sum = 0.0;
@@ -52,7 +61,7 @@ void Gate::NormalisedInto(std::vector<double>& g) const {
   for (double& v : g) v /= sum;
 }
 
-int Gate::Selected() const {
+int SoftmaxProductGate::Selected() const {
   int best = 0;
   for (int i = 1; i < Modules(); ++i) {
     if (log_g_[i] > log_g_[best]) best = i;

@@ -1,9 +1,10 @@
 // The agents of the experiment, built on planned modules (Q tables from value iteration):
-//   multi-module: the gate of eq. 3 picks the module whose opponent model best predicted the
-//                 last T opponent transitions; that module's greedy action is taken;
+//   multi-module: a gate (eq. 3 by default) picks the module whose opponent model best predicted
+//                 the last T opponent transitions; that module's greedy action is taken;
 //   one-module:   one model of the pooled experience, one policy;
-//   oracle:       always the module of the opponent's true current behaviour (upper bound).
-// The random agent (lower bound) is in baseline_agents.h.
+//   oracle:       always the module of the opponent's true current behaviour (via the ModuleMap);
+//   fixed:        one module for the whole trial, no gate (a control).
+// The random and chaser baselines are in baseline_agents.h.
 #pragma once
 
 #include <memory>
@@ -16,33 +17,37 @@
 #include "core/cells.h"
 #include "core/forward_model.h"
 #include "core/gate.h"
+#include "core/module_map.h"
 
 namespace mmrl::core {
 
 /// A planned learning module: its opponent model (for the gate) and its action values.
 struct PlannedModule {
-  std::string name;                    ///< the behaviour it was assigned ("stop", ...) or "pooled"
+  std::string name;                    ///< the module's name ("stop", ...) or "pooled"
   std::shared_ptr<const CategoricalModel> opponent;
   Eigen::MatrixXd Q;                   ///< S x A
   int iterations = 0;                  ///< value-iteration sweeps
   bool converged = false;
 };
 
-/// Everything learned: the modules (one per behaviour) and the one-module system.
+/// Everything learned: the modules, which behaviour each stands for, and the one-module system.
 struct LearnedSystem {
   CellLayout cells;
-  std::vector<PlannedModule> modules;  ///< index = behaviour index
+  ModuleMap map = ModuleMap::OnePerBehaviour({"default"});
+  std::vector<PlannedModule> modules;  ///< index = module index of `map`
   PlannedModule pooled;                ///< the one-module system
   GateConfig gate;
 };
 
 /// Which agent to build.
-enum class AgentKind { kMultiModule, kOneModule, kOracle };
+enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
 
 /// An agent acting greedily on planned modules.
 class ModuleAgent final : public Agent {
  public:
-  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind);
+  /// `fixed_module` is the module a kFixed agent uses (ignored otherwise). Checks the system
+  /// (modules present and matching the map) before building anything: std::invalid_argument.
+  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module = 0);
   void Reset(const Observation& first) override;
   int Act(const Observation& obs, Rng& rng) override;
   int ActiveModule() const override { return active_; }
@@ -52,7 +57,8 @@ class ModuleAgent final : public Agent {
  private:
   std::shared_ptr<const LearnedSystem> system_;
   AgentKind kind_;
-  Gate gate_;
+  int fixed_module_;
+  std::unique_ptr<Gate> gate_;  // multi-module only
   Observation previous_;
   int previous_action_ = -1;
   int active_ = 0;

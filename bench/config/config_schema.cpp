@@ -48,9 +48,11 @@ std::string Location::Prefix() const {
   return fmt::format("{}:{}:{}: ", file, line, column);
 }
 
-void ConfigSchema::AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set,
-                            std::function<std::string()> show) {
-  entries_[key] = Entry{std::move(expected), std::move(set), std::move(show)};
+void ConfigSchema::AddEntry(const std::string& key, std::string type, const Spec& spec,
+                            std::function<void(const YAML::Node&)> set, std::function<std::string()> show) {
+  if (entries_.count(key)) throw std::logic_error("ConfigSchema: key '" + key + "' declared twice");
+  std::string initial = show();
+  entries_[key] = Entry{std::move(type), spec, std::move(set), std::move(show), std::move(initial)};
 }
 
 namespace {
@@ -70,18 +72,18 @@ std::string ConfigSchema::Dump() const {
   return out;
 }
 
-void ConfigSchema::Add(const std::string& key, double* t) {
-  AddEntry(key, "a number", [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); }, [t] { return Show(*t); });
+void ConfigSchema::Add(const std::string& key, double* t, const Spec& spec) {
+  AddEntry(key, "a number", spec, [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); }, [t] { return Show(*t); });
 }
-void ConfigSchema::Add(const std::string& key, int* t) {
-  AddEntry(key, "an integer", [t](const YAML::Node& n) {
+void ConfigSchema::Add(const std::string& key, int* t, const Spec& spec) {
+  AddEntry(key, "an integer", spec, [t](const YAML::Node& n) {
     const long long v = ParseInt(Scalar(n));
     if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument("'" + n.Scalar() + "' (out of range)");
     *t = static_cast<int>(v);
   }, [t] { return std::to_string(*t); });
 }
-void ConfigSchema::Add(const std::string& key, std::uint64_t* t) {
-  AddEntry(key, "an integer >= 0", [t](const YAML::Node& n) {
+void ConfigSchema::Add(const std::string& key, std::uint64_t* t, const Spec& spec) {
+  AddEntry(key, "an integer >= 0", spec, [t](const YAML::Node& n) {
     const std::string s = Scalar(n);
     std::uint64_t v = 0;
     auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -89,27 +91,27 @@ void ConfigSchema::Add(const std::string& key, std::uint64_t* t) {
     *t = v;
   }, [t] { return std::to_string(*t); });
 }
-void ConfigSchema::Add(const std::string& key, bool* t) {
-  AddEntry(key, "true or false", [t](const YAML::Node& n) {
+void ConfigSchema::Add(const std::string& key, bool* t, const Spec& spec) {
+  AddEntry(key, "true or false", spec, [t](const YAML::Node& n) {
     const std::string s = Scalar(n);
     if (s == "true") *t = true;
     else if (s == "false") *t = false;
     else throw std::invalid_argument("'" + s + "'");
   }, [t] { return std::string(*t ? "true" : "false"); });
 }
-void ConfigSchema::Add(const std::string& key, std::string* t) {
-  AddEntry(key, "a name", [t](const YAML::Node& n) { *t = Scalar(n); }, [t] { return *t; });
+void ConfigSchema::Add(const std::string& key, std::string* t, const Spec& spec) {
+  AddEntry(key, "a name", spec, [t](const YAML::Node& n) { *t = Scalar(n); }, [t] { return *t; });
 }
-void ConfigSchema::Add(const std::string& key, std::vector<double>* t) {
-  AddEntry(key, "a list of numbers", [t](const YAML::Node& n) {
+void ConfigSchema::Add(const std::string& key, std::vector<double>* t, const Spec& spec) {
+  AddEntry(key, "a list of numbers", spec, [t](const YAML::Node& n) {
     if (!n.IsSequence()) throw std::invalid_argument("not a list");
     std::vector<double> out;
     for (const auto& item : n) out.push_back(ParseDouble(Scalar(item)));
     *t = std::move(out);
   }, [t] { return ShowList(*t); });
 }
-void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t) {
-  AddEntry(key, "a list of names", [t](const YAML::Node& n) {
+void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t, const Spec& spec) {
+  AddEntry(key, "a list of names", spec, [t](const YAML::Node& n) {
     if (!n.IsSequence()) throw std::invalid_argument("not a list");
     std::vector<std::string> out;
     for (const auto& item : n) out.push_back(Scalar(item));
@@ -125,7 +127,7 @@ void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const
   try {
     it->second.set(value);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(fmt::format("{}{}: expected {}, got {}", where.Prefix(), key, it->second.expected, e.what()));
+    throw ConfigError(fmt::format("{}{}: expected {}, got {}", where.Prefix(), key, it->second.type, e.what()));
   }
   where_[key] = where;
 }
@@ -171,6 +173,28 @@ void ConfigSchema::ApplyOverride(const std::string& assignment) {
 Location ConfigSchema::Where(const std::string& key) const {
   const auto it = where_.find(key);
   return it == where_.end() ? Location{} : it->second;
+}
+
+std::string ConfigSchema::Source(const std::string& key) const {
+  const auto it = where_.find(key);
+  if (it == where_.end()) return "default";
+  const Location& w = it->second;
+  return w.line > 0 ? fmt::format("{}:{}:{}", w.file, w.line, w.column) : w.file;
+}
+
+std::vector<KeyDoc> ConfigSchema::Docs() const {
+  std::vector<KeyDoc> out;
+  for (const auto& [key, e] : entries_) {
+    const bool integer = e.type.find("integer") != std::string::npos;
+    std::string range = e.spec.Range(integer);
+    if (e.spec.allowed_names) range = "one of " + e.spec.allowed_names();
+    if (e.spec.min_size > 0) range += (range.empty() ? "" : ", ") + fmt::format("at least {}", e.spec.min_size);
+    if (e.spec.unique) range += (range.empty() ? "" : ", ") + std::string("distinct");
+    if (e.spec.increasing) range += (range.empty() ? "" : ", ") + std::string("increasing");
+    if (e.spec.file_name) range += (range.empty() ? "" : ", ") + std::string("letters, digits, . _ -");
+    out.push_back({key, e.type, e.spec.unit, range, e.spec.doc, e.default_value});
+  }
+  return out;
 }
 
 std::vector<std::string> ConfigSchema::Keys() const {

@@ -1,7 +1,8 @@
 // Binds dotted keys ("opponent.speed") to fields of plain config structs and fills them from a
 // YAML document, strictly: unknown keys, wrong types and malformed scalars are ConfigErrors
 // naming file, line (1-based), column and key. Scalars are parsed by us, not by yaml-cpp, so
-// "010" is not octal, "yes" is not a bool and "3.5" is not an int.
+// "010" is not octal, "yes" is not a bool and "3.5" is not an int. The keys come from the
+// settings structs' own field lists (common/params.h), through BuildSchema().
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include "common/params.h"
 
 namespace YAML {
 class Node;
@@ -25,16 +28,21 @@ struct Location {
   std::string Prefix() const;
 };
 
+/// One documented key: what `mmrl keys` prints.
+struct KeyDoc {
+  std::string key, type, unit, range, doc, default_value;
+};
+
 /// A table of settable keys.
 class ConfigSchema {
  public:
-  void Add(const std::string& key, double* target);
-  void Add(const std::string& key, int* target);
-  void Add(const std::string& key, std::uint64_t* target);
-  void Add(const std::string& key, bool* target);
-  void Add(const std::string& key, std::string* target);
-  void Add(const std::string& key, std::vector<double>* target);
-  void Add(const std::string& key, std::vector<std::string>* target);
+  void Add(const std::string& key, double* target, const Spec& spec);
+  void Add(const std::string& key, int* target, const Spec& spec);
+  void Add(const std::string& key, std::uint64_t* target, const Spec& spec);
+  void Add(const std::string& key, bool* target, const Spec& spec);
+  void Add(const std::string& key, std::string* target, const Spec& spec);
+  void Add(const std::string& key, std::vector<double>* target, const Spec& spec);
+  void Add(const std::string& key, std::vector<std::string>* target, const Spec& spec);
 
   /// Applies every key of `root` (a map of maps); `file` names the source in errors.
   void Apply(const YAML::Node& root, const std::string& file);
@@ -42,6 +50,10 @@ class ConfigSchema {
   void ApplyOverride(const std::string& assignment);
   /// Where `key` was last set (empty file when never set).
   Location Where(const std::string& key) const;
+  /// Where `key` got its value, for people: "configs/x.yaml:12:5", "command line" or "default".
+  std::string Source(const std::string& key) const;
+  /// Every key with its type, unit, range, meaning and default (the value when the schema was built).
+  std::vector<KeyDoc> Docs() const;
   /// Every setting as "key: value" lines, sorted by key (the canonical form the config hash covers).
   std::string Dump() const;
   /// Every known key, sorted.
@@ -49,11 +61,13 @@ class ConfigSchema {
 
  private:
   struct Entry {
-    std::string expected;                       // "a number", "a list of names", ...
+    std::string type;                            // "a number", "a list of names", ...
+    Spec spec;
     std::function<void(const YAML::Node&)> set;  // throws std::invalid_argument on bad scalars
     std::function<std::string()> show;           // the current value, canonical text
+    std::string default_value;                   // show() when the entry was added
   };
-  void AddEntry(const std::string& key, std::string expected, std::function<void(const YAML::Node&)> set,
+  void AddEntry(const std::string& key, std::string type, const Spec& spec, std::function<void(const YAML::Node&)> set,
                 std::function<std::string()> show);
   void Walk(const YAML::Node& node, const std::string& prefix, const std::string& file);
   void SetOne(const std::string& key, const YAML::Node& value, const Location& where);
@@ -61,5 +75,21 @@ class ConfigSchema {
   std::map<std::string, Entry> entries_;
   std::map<std::string, Location> where_;
 };
+
+/// The schema of a settings struct with a static Fields() list, bound to `config`'s members.
+template <class C>
+ConfigSchema BuildSchema(C& config) {
+  struct Builder : FieldVisitor<Builder> {
+    ConfigSchema* schema;
+    template <class T>
+    void operator()(const std::string& name, T& member, const Spec& spec) {
+      schema->Add(this->Key(name), &member, spec);
+    }
+  } builder;
+  ConfigSchema schema;
+  builder.schema = &schema;
+  C::Fields(config, builder);
+  return schema;
+}
 
 }  // namespace mmrl::bench

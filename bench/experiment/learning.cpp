@@ -27,7 +27,6 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
   const int blocks = std::min(episodes, 64);
   std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules, config.model));
   const SeedPlan seeds = ExplorationSeeds(config);
-  sim::WarmUpBox2D();
   Progress bar("explore", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
     core::Experience& mine = partial[b];

@@ -29,7 +29,6 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
 
 std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
                                        int count, const BatchOptions& options) {
-  sim::WarmUpBox2D();
   std::vector<sim::TrialResult> results(static_cast<std::size_t>(std::max(count, 0)));
   Progress progress(options.label, count, options.progress);
   ParallelFor(count, options.threads, [&](int i) {

@@ -1,0 +1,44 @@
+// The registered gates: adding a gating rule is one row here plus its class.
+#include <fmt/format.h>
+
+#include "core/gate.h"
+
+namespace mmrl::core {
+namespace {
+
+struct GateRow {
+  const char* name;
+  std::unique_ptr<Gate> (*make)(int modules, const GateConfig& config);
+};
+
+constexpr GateRow kGates[] = {
+    {"softmax-product",
+     [](int modules, const GateConfig& c) -> std::unique_ptr<Gate> { return std::make_unique<SoftmaxProductGate>(modules, c); }},
+};
+
+const GateRow* Find(const std::string& name) {
+  for (const auto& row : kGates) {
+    if (name == row.name) return &row;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool IsKnownGate(const std::string& name) { return Find(name) != nullptr; }
+
+std::string KnownGateNames() {
+  std::string out;
+  for (const auto& row : kGates) out += (out.empty() ? "" : ", ") + std::string(row.name);
+  return out;
+}
+
+std::unique_ptr<Gate> MakeGate(int modules, const GateConfig& config) {
+  const GateRow* row = Find(config.kind);
+  if (row == nullptr) {
+    throw ParameterError("kind", fmt::format("unknown gate '{}', expected one of {}", config.kind, KnownGateNames()));
+  }
+  return row->make(modules, config);
+}
+
+}  // namespace mmrl::core
