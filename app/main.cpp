@@ -1,24 +1,25 @@
 // mmrl: the command-line tool. Subcommands:
-//   mmrl check CONFIG [key=value ...]             validate a config, print every setting's source
-//   mmrl trials CONFIG --policy chaser --trials N  a batch of baseline trials and its summary
+//   mmrl check CONFIG [key=value ...]             validate a config, print every setting and its source
+//   mmrl keys                                     every config key with unit, range, default and meaning
+//   mmrl trials CONFIG --policy chaser -n N        a batch of trials of an agent that needs no learning
 //   mmrl run CONFIG [--out DIR]                    the paper's experiment and its report
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
-#include <iostream>
-#include <memory>
 
 #include <fmt/format.h>
 
-#include "bench/runner/batch_runner.h"
+#include "app/run_record.h"
 #include "bench/config/config_error.h"
-#include "bench/config/config_loader.h"
+#include "bench/config/config_schema.h"
+#include "bench/experiment/agent_registry.h"
+#include "bench/experiment/experiment.h"
+#include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/threads.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
-#include "bench/experiment/baseline_policy.h"
-#include "bench/experiment/experiment.h"
 
 namespace {
 
@@ -26,37 +27,45 @@ using namespace mmrl;
 
 int RunTrials(const std::string& path, const std::vector<std::string>& overrides, const std::string& policy,
               int trials, int threads, bool json) {
-  bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
-  auto agent = bench::MakeBaselineAgent(policy, config.spec);
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  const bench::AgentEntry* entry = bench::FindAgent(policy);
+  if (entry == nullptr || entry->needs_learning) {
+    std::string usable;
+    for (const auto& e : bench::Agents()) {
+      if (!e.needs_learning) usable += (usable.empty() ? "" : ", ") + e.name;
+    }
+    throw bench::ConfigError(fmt::format("--policy: {} '{}', expected one of {} (learned agents run with `mmrl run`)",
+                                         entry ? "needs learning:" : "unknown policy", policy, usable));
+  }
+  const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr});
   const int n = trials > 0 ? trials : config.eval.trials;
   bench::BatchOptions options;
   options.threads = threads;
   options.progress = bench::StderrIsTerminal();
   options.label = "trials " + policy;
   const auto start = std::chrono::steady_clock::now();
-  const auto results = bench::RunBatch(config.spec, *agent, {config.seed, 0, 0}, n, options);
+  const auto results = bench::RunBatch(config.spec, *agent, bench::EvaluationSeeds(config), n, options);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  long counts[4] = {0, 0, 0, 0};
+  const sim::OutcomeCounts counts = sim::CountOutcomes(results);
   long steps = 0;
-  for (const auto& r : results) {
-    ++counts[static_cast<int>(r.outcome)];
-    steps += r.steps;
-  }
-  const double rate = static_cast<double>(counts[0]) / n;
+  for (const auto& r : results) steps += r.steps;
+  const double rate = static_cast<double>(counts.caught) / n;
   const std::uint64_t hash = bench::HashResults(results);
+  const int used = bench::EffectiveThreads(threads);
   if (json) {
-    fmt::print(
-        "{{\"config\": \"{}\", \"policy\": \"{}\", \"seed\": {}, \"trials\": {}, \"successes\": {}, \"rate\": {:.6f}, "
-        "\"outcomes\": {{\"caught\": {}, \"collided\": {}, \"timeout\": {}, \"invalid\": {}}}, \"mean_steps\": {:.3f}, "
-        "\"threads\": {}, \"seconds\": {:.3f}, \"hash\": \"{:016x}\"}}\n",
-        path, policy, config.seed, n, counts[0], rate, counts[0], counts[1], counts[2], counts[3],
-        static_cast<double>(steps) / n, threads, secs, hash);
+    std::string outcomes;
+    for (const sim::Outcome o : sim::kOutcomes) {
+      outcomes += fmt::format("{}\"{}\": {}", outcomes.empty() ? "" : ", ", sim::OutcomeName(o), counts.Of(o));
+    }
+    fmt::print("{{\"config\": \"{}\", \"policy\": \"{}\", \"seed\": {}, \"trials\": {}, \"successes\": {}, \"rate\": {:.6f}, "
+               "\"outcomes\": {{{}}}, \"mean_steps\": {:.3f}, \"threads\": {}, \"seconds\": {:.3f}, \"hash\": \"{:016x}\"}}\n",
+               path, policy, config.seed, n, counts.caught, rate, outcomes, static_cast<double>(steps) / n, used, secs, hash);
   } else {
     fmt::print("{} trials of '{}' on {} (seed {}): {} caught ({:.1f}%), {} collided, {} timed out, {} invalid\n", n,
-               policy, path, config.seed, counts[0], 100.0 * rate, counts[1], counts[2], counts[3]);
-    fmt::print("mean steps {:.1f}, {:.2f} s ({:.0f} trials/s), result hash {:016x}\n", static_cast<double>(steps) / n,
-               secs, n / secs, hash);
+               policy, path, config.seed, counts.caught, 100.0 * rate, counts.collided, counts.timeout, counts.invalid);
+    fmt::print("mean steps {:.1f}, {:.2f} s ({:.0f} trials/s on {} threads), result hash {:016x}\n",
+               static_cast<double>(steps) / n, secs, n / secs, used, hash);
   }
   return 0;
 }
@@ -64,31 +73,52 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
 int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir) {
   if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
-  if (out_dir.empty()) out_dir = "out/" + config.name;
+  if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
   const auto result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
-  const reports::Summary summary = reports::Summarise(result);
-  const reports::ReportFiles files = reports::WriteReport(result, summary, out_dir);
+  const reports::RunRecord record = app::ToRecord(result);
+  const reports::Summary summary = reports::Summarise(record);
+  const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
   for (const auto& a : summary.agents) {
     fmt::print("{:<13} {:5}/{:<5} {:5.1f}%  95% [{:4.1f}%, {:4.1f}%]  collided {:4}  timeout {:4}\n", a.name, a.successes,
-               a.trials, 100 * a.rate, 100 * a.wilson.lo, 100 * a.wilson.hi, a.collided, a.timeouts);
+               a.trials, 100 * a.rate, 100 * a.wilson.lo, 100 * a.wilson.hi, a.Outcome("collided"), a.Outcome("timeout"));
   }
   for (const auto& c : summary.comparisons) {
     auto p = [](double v) { return v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
     fmt::print("{} - {}: {:+.1f} points, 95% [{:+.1f}, {:+.1f}], McNemar p = {}, Fisher p = {}\n", c.a, c.b,
                100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi, p(c.mcnemar_p), p(c.fisher_p));
   }
-  fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s\n", result.explore_seconds,
-             result.plan_seconds, result.eval_seconds, result.total_seconds);
+  fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n", result.explore_seconds,
+             result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
   if (!files.figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
   fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
   return 0;
 }
 
 int Check(const std::string& path, const std::vector<std::string>& overrides) {
-  bench::ExperimentConfig config;
-  config = bench::LoadExperimentConfig(path, overrides);
-  bench::ConfigSchema schema = bench::MakeSchema(config);
-  fmt::print("{}: OK ({} settings known)\n", path, schema.Keys().size());
+  bench::LoadExperimentConfig(path, overrides);  // everything validated, as `run` would
+  const auto settings = bench::SettingSources(path, overrides);
+  std::size_t width = 0;
+  for (const auto& s : settings) width = std::max(width, s.key.size() + s.value.size() + 3);
+  for (const auto& s : settings) {
+    const std::string kv = s.key + " = " + s.value;
+    fmt::print("{:<{}}  # {}\n", kv, width, s.source);
+  }
+  fmt::print("{}: OK ({} settings)\n", path, settings.size());
+  return 0;
+}
+
+int Keys(bool markdown) {
+  bench::ExperimentConfig defaults;
+  const auto docs = bench::BuildSchema(defaults).Docs();
+  if (markdown) fmt::print("| key | default | unit | allowed | meaning |\n|---|---|---|---|---|\n");
+  for (const auto& d : docs) {
+    if (markdown) {
+      fmt::print("| `{}` | `{}` | {} | {} | {} |\n", d.key, d.default_value, d.unit, d.range, d.doc);
+    } else {
+      fmt::print("{} = {}{}{}\n    {}\n", d.key, d.default_value, d.unit.empty() ? "" : " " + d.unit,
+                 d.range.empty() ? "" : "   (" + d.range + ")", d.doc);
+    }
+  }
   return 0;
 }
 
@@ -96,22 +126,29 @@ int Check(const std::string& path, const std::vector<std::string>& overrides) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mmrl: multi-module model-based RL (Takahashi, Edazawa & Asada) on a Box2D soccer field,\n"
-               "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value."};
+               "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value\n"
+               "(see `mmrl keys`). Same config and seed give the same results at any thread count."};
   app.require_subcommand(1);
 
   std::string config_path;
   std::vector<std::string> overrides;
-  auto* check = app.add_subcommand("check", "Validate a config (and key=value overrides) without running anything");
+  auto* check = app.add_subcommand("check", "Validate a config (and key=value overrides) without running anything;\n"
+                                            "print every setting with where its value came from");
   check->add_option("config", config_path, "YAML config file")->required();
   check->add_option("overrides", overrides, "dotted key=value overrides, e.g. opponent.speed=0.5");
+
+  bool markdown = false;
+  auto* keys = app.add_subcommand("keys", "List every config key with its default, unit, allowed range and meaning");
+  keys->add_flag("--markdown", markdown, "print a Markdown table");
 
   std::string policy = "chaser";
   int trials = 0, threads = 0;
   bool json = false;
-  auto* run_trials = app.add_subcommand("trials", "Run a batch of baseline-policy trials and print its summary");
+  auto* run_trials = app.add_subcommand("trials", "Run a batch of trials of an agent that needs no learning\n"
+                                                  "(random, chaser) and print its outcomes and result hash");
   run_trials->add_option("config", config_path, "YAML config file")->required();
   run_trials->add_option("overrides", overrides, "dotted key=value overrides, e.g. eval.trials=500");
-  run_trials->add_option("--policy", policy, "baseline policy: random or chaser")->capture_default_str();
+  run_trials->add_option("--policy", policy, "agent: random or chaser")->capture_default_str();
   run_trials->add_option("--trials,-n", trials, "number of trials (default: eval.trials from the config)")
       ->check(CLI::PositiveNumber);
   run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
@@ -119,8 +156,8 @@ int main(int argc, char** argv) {
 
   std::string out_dir;
   auto* run = app.add_subcommand(
-      "run", "The paper's experiment: explore randomly, fit the forward models, plan every module, evaluate the\n"
-             "multi-module, one-module, oracle and random agents on the same trial seeds, write the report");
+      "run", "The paper's experiment: explore randomly, fit the forward models, plan every module, evaluate\n"
+             "every agent of eval.agents on the same trial seeds, write the report");
   run->add_option("config", config_path, "YAML config file")->required();
   run->add_option("overrides", overrides, "dotted key=value overrides, e.g. gate.lambda=30");
   run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
@@ -131,6 +168,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir);
     if (*check) return Check(config_path, overrides);
+    if (*keys) return Keys(markdown);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
   } catch (const bench::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

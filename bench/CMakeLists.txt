@@ -11,18 +11,26 @@ target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt
 
 add_library(mmrl_bench_runner STATIC)
 add_library(mmrl::bench_runner ALIAS mmrl_bench_runner)
-target_sources(mmrl_bench_runner PRIVATE runner/progress.cpp runner/batch_runner.cpp)
+target_sources(mmrl_bench_runner PRIVATE runner/progress.cpp runner/batch_runner.cpp runner/threads.cpp)
 target_include_directories(mmrl_bench_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_runner PUBLIC mmrl::sim PRIVATE TBB::tbb fmt::fmt mmrl_options mmrl_warnings)
 
 add_library(mmrl_bench_experiment STATIC)
 add_library(mmrl::bench_experiment ALIAS mmrl_bench_experiment)
-target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/baseline_policy.cpp
-  experiment/learning.cpp experiment/experiment.cpp)
-target_include_directories(mmrl_bench_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/agent_registry.cpp
+  experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/experiment.cpp)
+target_include_directories(mmrl_bench_experiment PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::bench_runner
   PRIVATE fmt::fmt mmrl_options mmrl_warnings)
-target_compile_definitions(mmrl_bench_experiment PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The revision the binary is built from, regenerated at every build (cmake/revision.cmake).
+add_custom_target(mmrl_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/mmrl_revision.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/mmrl_revision.h
+  COMMENT "Recording the source revision")
+add_dependencies(mmrl_bench_experiment mmrl_revision)
 
 if(MMRL_BUILD_BENCH)
   add_subdirectory(micro)

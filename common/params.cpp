@@ -62,7 +62,7 @@ std::string Spec::Range(bool integer) const {
 std::string Spec::Expected(const char* noun) const {
   const std::string n = noun;
   const bool integer = n.find("integer") != std::string::npos;
-  const bool list = n.rfind("list", 0) == 0;
+  const bool list = n.find("list") != std::string::npos;
   std::string out = n;
   if (list && min_size > 0) out = fmt::format("{} (at least {})", out, min_size);
   if (list && unique) out += ", each once";
@@ -91,7 +91,7 @@ void CheckValue(const std::string&, bool, const Spec&) {}
 void CheckValue(const std::string& key, const std::string& v, const Spec& spec) {
   if (spec.file_name && !SafeFileName(v)) Fail(key, spec, "a name", fmt::format("'{}'", v));
   if (spec.allowed && !spec.allowed(v)) {
-    throw ParameterError(key, fmt::format("unknown name '{}', expected one of {}", v, spec.allowed_names()));
+    throw ParameterError(key, fmt::format("unknown {} '{}', expected one of {}", spec.noun, v, spec.allowed_names()));
   }
 }
 
@@ -112,7 +112,7 @@ void CheckValue(const std::string& key, const std::vector<std::string>& v, const
   if (v.size() < spec.min_size) Fail(key, spec, "a list of names", fmt::format("{} of them", v.size()));
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (spec.allowed && !spec.allowed(v[i])) {
-      throw ParameterError(key, fmt::format("unknown name '{}', expected one of {}", v[i], spec.allowed_names()));
+      throw ParameterError(key, fmt::format("unknown {} '{}', expected one of {}", spec.noun, v[i], spec.allowed_names()));
     }
     if (spec.file_name && !SafeFileName(v[i])) Fail(key, spec, "a list of names", fmt::format("'{}'", v[i]));
     if (spec.unique && std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v[i]) != v.begin() + static_cast<std::ptrdiff_t>(i)) {

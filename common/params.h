@@ -67,6 +67,7 @@ struct Spec {
   bool file_name = false;    ///< names: letters, digits, '.', '_', '-' only, not starting with '.'
   bool (*allowed)(const std::string&) = nullptr;  ///< names: the registry that knows them
   std::string (*allowed_names)() = nullptr;       ///< "a, b, c" for messages and docs
+  const char* noun = "name";                      ///< what the names are ("behaviour", "agent")
 
   Spec() = default;
   Spec(const char* unit_, const char* doc_) : unit(unit_), doc(doc_) {}
@@ -78,10 +79,11 @@ struct Spec {
   Spec Increasing() const { Spec s = *this; s.increasing = true; return s; }
   Spec Unique() const { Spec s = *this; s.unique = true; return s; }
   Spec FileName() const { Spec s = *this; s.file_name = true; return s; }
-  Spec OneOf(bool (*known)(const std::string&), std::string (*names)()) const {
+  Spec OneOf(bool (*known)(const std::string&), std::string (*names)(), const char* what = "name") const {
     Spec s = *this;
     s.allowed = known;
     s.allowed_names = names;
+    s.noun = what;
     return s;
   }
 
@@ -119,15 +121,19 @@ class FieldVisitor {
   std::string prefix_;
 };
 
+/// The visitor of CheckFields.
+class FieldChecker : public FieldVisitor<FieldChecker> {
+ public:
+  template <class T>
+  void operator()(const std::string& name, const T& value, const Spec& spec) {
+    CheckValue(Key(name), value, spec);
+  }
+};
+
 /// Checks every field of `config` against its Spec (cross-field rules stay in each Validate()).
 template <class C>
 void CheckFields(const C& config) {
-  struct Checker : FieldVisitor<Checker> {
-    template <class T>
-    void operator()(const std::string& name, const T& value, const Spec& spec) {
-      CheckValue(this->Key(name), value, spec);
-    }
-  } checker;
+  FieldChecker checker;
   C::Fields(config, checker);
 }
 

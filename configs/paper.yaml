@@ -76,9 +76,10 @@ planner:                   # value iteration on each module's joint model (eq. 2
   max_iterations: 5000
 
 gate:                      # eq. 3: g_i = prod over the last T steps of softmax_i(lambda * p^t)
+  kind: softmax-product    # the gating rule (see `mmrl keys`); softmax-product is eq. 3
   lambda: 20.0
   window: 30               # T, control steps (1 s)
 
 eval:
   trials: 2000             # trials per agent, the same seeds for every agent (paired design)
-  agents: [multi-module, one-module, oracle, random]
+  agents: [multi-module, one-module, oracle, random]   # also known: chaser (see `mmrl keys`)

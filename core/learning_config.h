@@ -45,7 +45,7 @@ struct GateConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("kind", s.kind, Spec("", "gating rule (softmax-product: eq. 3)").OneOf(IsKnownGate, KnownGateNames));
+    v("kind", s.kind, Spec("", "gating rule (softmax-product: eq. 3)").OneOf(IsKnownGate, KnownGateNames, "gate"));
     v("lambda", s.lambda, Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities").Above(0));
     v("window", s.window, Spec("control steps", "T of eq. 3: the product runs over the last T steps").AtLeast(1).AtMost(100000));
   }

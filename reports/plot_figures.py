@@ -35,13 +35,13 @@ def success_rates(summary, out):
     hi = [100 * (a["wilson95"][1] - a["rate"]) for a in agents]
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.bar(names, rates, yerr=[lo, hi], capsize=6, color=COLOURS[: len(names)])
-    paper = {"multi-module": 61, "one-module": 50}
-    for i, n in enumerate(names):
-        if n in paper:
-            ax.plot([i - 0.4, i + 0.4], [paper[n]] * 2, "k--", lw=1)
+    for i, a in enumerate(agents):
+        if a.get("paper"):
+            rate = 100 * a["paper"]["successes"] / a["paper"]["trials"]
+            ax.plot([i - 0.4, i + 0.4], [rate] * 2, "k--", lw=1)
     ax.set_ylabel("success rate (%)")
     ax.set_ylim(0, 100)
-    ax.set_title(f"{summary['trials_per_agent']} trials per agent (dashed: the paper, n = 100)")
+    ax.set_title(f"{summary['trials_per_agent']} trials per agent (dashed: the paper)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "success_rates.png"), dpi=120)
     plt.close(fig)
@@ -67,26 +67,27 @@ def paths(summary, rows, out):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_title("one successful multi-module trial (o start, s end)", fontsize=9)
+    ax.set_title(f"one successful {summary['figure_agent']} trial (o start, s end)", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig5_paths.png"), dpi=120)
     plt.close(fig)
 
 
 def gates(summary, rows, out):
-    behaviours = summary["behaviours"]
+    modules = summary["modules"]
+    module_of = summary["module_of_behaviour"]
     t = [int(r["step"]) * summary["control_period"] for r in rows]
     fig, (ax, strip) = plt.subplots(2, 1, figsize=(7, 4), sharex=True, gridspec_kw={"height_ratios": [4, 1]})
-    for m, name in enumerate(behaviours):
+    for m, name in enumerate(modules):
         ax.plot(t, [float(r[f"gate_{name}"]) for r in rows], color=COLOURS[m % len(COLOURS)], label=f"module '{name}'")
     ax.set_ylabel("gating signal g (normalised)")
     ax.set_ylim(-0.05, 1.05)
     ax.legend(fontsize=8, loc="upper right")
-    true_b = [int(r["behaviour"]) for r in rows]
+    true_b = [module_of[int(r["behaviour"])] for r in rows]  # the module of the true behaviour
     used = [int(r["module"]) for r in rows]
     strip.scatter(t, [1] * len(t), c=[COLOURS[b % len(COLOURS)] for b in true_b], marker="|", s=200)
     strip.scatter(t, [0] * len(t), c=[COLOURS[b % len(COLOURS)] for b in used], marker="|", s=200)
-    strip.set_yticks([0, 1], ["module used", "true behaviour"])
+    strip.set_yticks([0, 1], ["module used", "true behaviour's module"])
     strip.set_ylim(-0.6, 1.6)
     strip.set_xlabel("time (s)")
     fig.tight_layout()

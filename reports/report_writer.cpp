@@ -1,7 +1,8 @@
 #include "reports/report_writer.h"
 
-#include <cstdio>
-#include <cstdlib>
+#include "reports/atomic_file.h"
+#include "reports/subprocess.h"
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -37,25 +38,49 @@ std::string PValue(double p) {
   return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
 }
 
-std::string TrialsCsv(const bench::ExperimentResult& r) {
-  const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config);
+long TrialsPerAgent(const RunRecord& r) { return r.agents.empty() ? 0 : static_cast<long>(r.agents.front().trials.size()); }
+
+std::string PaperCell(const AgentSummary& a) {
+  if (!a.paper) return "-";
+  return fmt::format("{:.0f}% (n = {})", 100.0 * static_cast<double>(a.paper->successes) / static_cast<double>(a.paper->trials),
+                     a.paper->trials);
+}
+
+// The paper's own contrasts, tested on its own counts (they are typed once, in the agent registry).
+std::string PaperNote(const Summary& s) {
+  std::string out;
+  for (const auto& c : s.comparisons) {
+    if (!c.paper_fisher_p) continue;
+    const AgentSummary *a = nullptr, *b = nullptr;
+    for (const auto& x : s.agents) {
+      if (x.name == c.a) a = &x;
+      if (x.name == c.b) b = &x;
+    }
+    out += fmt::format("The paper's {} vs {} ({}/{} vs {}/{}) is {} on its own (Fisher's exact p = {:.3f}).\n", c.a, c.b,
+                       a->paper->successes, a->paper->trials, b->paper->successes, b->paper->trials,
+                       *c.paper_fisher_p < 0.05 ? "significant" : "not significant", *c.paper_fisher_p);
+  }
+  return out;
+}
+
+std::string TrialsCsv(const RunRecord& r) {
   std::string out = "agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
   for (const auto& a : r.agents) {
     for (std::size_t i = 0; i < a.trials.size(); ++i) {
       const auto& t = a.trials[i];
-      out += fmt::format("{},{},{},{},{},{},{:.17g},{:.17g}\n", a.name, i, seeds.Seed(i), sim::OutcomeName(t.outcome),
+      out += fmt::format("{},{},{},{},{},{},{:.17g},{:.17g}\n", a.name, i, t.seed, t.outcome,
                          t.steps, t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
     }
   }
   return out;
 }
 
-std::string TraceCsv(const bench::ExperimentResult& r) {
-  const std::size_t M = r.behaviours.size();
+std::string TraceCsv(const RunRecord& r) {
+  const std::size_t M = r.modules.size();
   std::string out = "step,robot_x,robot_y,robot_theta,ball_x,ball_y,opp_x,opp_y,behaviour,module";
-  for (std::size_t m = 0; m < M; ++m) out += fmt::format(",gate_{}", r.behaviours[m]);
+  for (std::size_t m = 0; m < M; ++m) out += fmt::format(",gate_{}", r.modules[m]);
   out += "\n";
-  for (const auto& s : r.figure.trace) {
+  for (const auto& s : r.figure) {
     out += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}", s.step, s.robot_x, s.robot_y,
                        s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour, s.module);
     for (std::size_t m = 0; m < M; ++m) out += fmt::format(",{:.6g}", m < s.gates.size() ? s.gates[m] : 0.0);
@@ -64,17 +89,21 @@ std::string TraceCsv(const bench::ExperimentResult& r) {
   return out;
 }
 
-std::string SummaryJson(const bench::ExperimentResult& r, const Summary& s) {
+std::string SummaryJson(const RunRecord& r, const Summary& s) {
   std::string out = "{\n";
   out += fmt::format("  \"name\": {},\n  \"config\": {},\n  \"config_hash\": \"{:016x}\",\n  \"seed\": {},\n",
-                     JsonString(r.config.name), JsonString(r.config_path), r.config_hash, r.config.seed);
+                     JsonString(r.name), JsonString(r.config_path), r.config_hash, r.seed);
   out += fmt::format("  \"revision\": {},\n  \"threads\": {},\n  \"trials_per_agent\": {},\n", JsonString(r.revision),
-                     r.threads, r.config.eval.trials);
-  out += fmt::format("  \"explored_transitions\": {},\n", r.transitions);
-  out += fmt::format("  \"field\": {{\"width\": {}, \"length\": {}}},\n  \"control_period\": {},\n", r.config.spec.field.width,
-                     r.config.spec.field.length, r.config.spec.episode.control_period);
+                     r.threads, TrialsPerAgent(r));
+  out += fmt::format("  \"explored_transitions\": {},\n", r.explored_transitions);
+  out += fmt::format("  \"field\": {{\"width\": {}, \"length\": {}}},\n  \"control_period\": {},\n", r.field_width,
+                     r.field_length, r.control_period);
   out += "  \"behaviours\": [";
   for (std::size_t i = 0; i < r.behaviours.size(); ++i) out += (i ? ", " : "") + JsonString(r.behaviours[i]);
+  out += "],\n  \"modules\": [";
+  for (std::size_t i = 0; i < r.modules.size(); ++i) out += (i ? ", " : "") + JsonString(r.modules[i]);
+  out += "],\n  \"module_of_behaviour\": [";
+  for (std::size_t i = 0; i < r.module_of_behaviour.size(); ++i) out += fmt::format("{}{}", i ? ", " : "", r.module_of_behaviour[i]);
   out += "],\n";
   out += fmt::format("  \"timings_seconds\": {{\"explore\": {:.3f}, \"plan\": {:.3f}, \"evaluate\": {:.3f}, \"total\": {:.3f}}},\n",
                      r.explore_seconds, r.plan_seconds, r.eval_seconds, r.total_seconds);
@@ -89,9 +118,11 @@ std::string SummaryJson(const bench::ExperimentResult& r, const Summary& s) {
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const auto& a = s.agents[i];
     out += fmt::format("{}\n    {{\"agent\": {}, \"successes\": {}, \"trials\": {}, \"rate\": {:.6f}, \"wilson95\": [{:.6f}, {:.6f}], "
-                       "\"collided\": {}, \"timeouts\": {}, \"invalid\": {}, \"mean_steps_success\": {:.2f}}}",
+                       "\"collided\": {}, \"timeouts\": {}, \"invalid\": {}, \"mean_steps_success\": {:.2f}, \"paper\": {}}}",
                        i ? "," : "", JsonString(a.name), a.successes, a.trials, a.rate, a.wilson.lo, a.wilson.hi,
-                       a.collided, a.timeouts, a.invalid, a.mean_steps_success);
+                       a.Outcome("collided"), a.Outcome("timeout"), a.Outcome("invalid"), a.mean_steps_success,
+                       a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
+                               : std::string("null"));
   }
   out += "\n  ],\n  \"comparisons\": [";
   for (std::size_t i = 0; i < s.comparisons.size(); ++i) {
@@ -101,7 +132,7 @@ std::string SummaryJson(const bench::ExperimentResult& r, const Summary& s) {
                        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi,
                        c.fisher_p, c.mcnemar_p, c.pairs.both, c.pairs.a_only, c.pairs.b_only, c.pairs.neither);
   }
-  out += fmt::format("\n  ],\n  \"figure_trial\": {}\n}}\n", r.figure_trial);
+  out += fmt::format("\n  ],\n  \"figure_agent\": {},\n  \"figure_trial\": {}\n}}\n", JsonString(r.figure_agent), r.figure_trial);
   return out;
 }
 
@@ -118,26 +149,25 @@ std::string Verdict(const Comparison& c) {
       c.pairs.N(), c.pairs.a_only, c.a, c.pairs.b_only, c.b, PValue(c.mcnemar_p), PValue(c.fisher_p));
 }
 
-std::string ReportMarkdown(const bench::ExperimentResult& r, const Summary& s, bool figures) {
-  std::string md = fmt::format("# {}: multi-module vs one-module learning\n\n", r.config.name);
+std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
+  std::string md = fmt::format("# {}: multi-module vs one-module learning\n\n", r.name);
   md += fmt::format("Run of `{}` (config hash `{:016x}`, base seed {}, revision `{}`), {} trials per agent on the "
                     "same seeds, {} explored transitions. Every number below is computed from `trials.csv` in this "
                     "folder.\n\n",
-                    r.config_path, r.config_hash, r.config.seed, r.revision, r.config.eval.trials, r.transitions);
-  md += "## Table 1, the paper's and ours\n\n| system | paper (n = 100) | ours | 95% Wilson interval | n | collided | timeout |\n|---|---|---|---|---|---|---|\n";
+                    r.config_path, r.config_hash, r.seed, r.revision, TrialsPerAgent(r), r.explored_transitions);
+  md += "## Table 1, the paper's and ours\n\n| system | paper | ours | 95% Wilson interval | n | collided | timeout |\n|---|---|---|---|---|---|---|\n";
   for (const auto& a : s.agents) {
-    const std::string paper = a.name == "multi-module" ? "61%" : a.name == "one-module" ? "50%" : "-";
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", a.name, paper, Pct(a.rate), Range(a.wilson), a.trials,
-                      a.collided, a.timeouts);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", a.name, PaperCell(a), Pct(a.rate), Range(a.wilson), a.trials,
+                      a.Outcome("collided"), a.Outcome("timeout"));
   }
-  md += "\nThe paper's 61% vs 50% over 100 trials each is not significant on its own (Fisher's exact p = 0.155).\n\n";
+  md += "\n" + PaperNote(s) + "\n";
   md += "## Tests\n\n";
   for (const auto& c : s.comparisons) md += "- " + Verdict(c) + "\n";
   if (figures) {
     md += "\n## Figures\n\n![Success rates](success_rates.png)\n\n";
-    md += fmt::format("Fig. 5 (ours): trial {} of the multi-module agent, paths of robot, ball and opponent.\n\n"
+    md += fmt::format("Fig. 5 (ours): trial {} of the {} agent, paths of robot, ball and opponent.\n\n"
                       "![Fig. 5](fig5_paths.png)\n\n",
-                      r.figure_trial);
+                      r.figure_trial, r.figure_agent);
     md += "Fig. 6 (ours): the gating signals of every module in that trial, with the opponent's true behaviour "
           "beneath.\n\n![Fig. 6](fig6_gates.png)\n";
   }
@@ -163,23 +193,23 @@ std::string Escape(const std::string& s) {
   return out;
 }
 
-std::string ReportHtml(const bench::ExperimentResult& r, const Summary& s, bool figures) {
-  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>" + Escape(r.config.name) +
+std::string ReportHtml(const RunRecord& r, const Summary& s, bool figures) {
+  std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>" + Escape(r.name) +
                   " report</title><style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
                   "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.3em .6em;text-align:right}"
                   "th{background:#eee}img{max-width:100%}code,pre{background:#f6f6f6}</style></head><body>\n";
   h += fmt::format("<h1>{}: multi-module vs one-module learning</h1>\n<p>Run of <code>{}</code>, config hash <code>{:016x}</code>, "
                    "base seed {}, revision <code>{}</code>; {} trials per agent on the same seeds; computed from "
                    "<a href=\"trials.csv\">trials.csv</a>.</p>\n",
-                   Escape(r.config.name), Escape(r.config_path), r.config_hash, r.config.seed, Escape(r.revision),
-                   r.config.eval.trials);
-  h += "<h2>Table 1, the paper's and ours</h2>\n<table><tr><th>system</th><th>paper (n = 100)</th><th>ours</th><th>95% Wilson interval</th><th>n</th><th>collided</th><th>timeout</th></tr>\n";
+                   Escape(r.name), Escape(r.config_path), r.config_hash, r.seed, Escape(r.revision),
+                   TrialsPerAgent(r));
+  h += "<h2>Table 1, the paper's and ours</h2>\n<table><tr><th>system</th><th>paper</th><th>ours</th><th>95% Wilson interval</th><th>n</th><th>collided</th><th>timeout</th></tr>\n";
   for (const auto& a : s.agents) {
-    const std::string paper = a.name == "multi-module" ? "61%" : a.name == "one-module" ? "50%" : "-";
+    const std::string paper = PaperCell(a);
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", a.name,
-                     paper, Pct(a.rate), Range(a.wilson), a.trials, a.collided, a.timeouts);
+                     paper, Pct(a.rate), Range(a.wilson), a.trials, a.Outcome("collided"), a.Outcome("timeout"));
   }
-  h += "</table>\n<h2>Tests</h2>\n<ul>\n";
+  h += "</table>\n<p>" + Escape(PaperNote(s)) + "</p>\n<h2>Tests</h2>\n<ul>\n";
   for (const auto& c : s.comparisons) {
     std::string v = Verdict(c);
     for (std::size_t p; (p = v.find("**")) != std::string::npos;) v.replace(p, 2, "");
@@ -188,7 +218,7 @@ std::string ReportHtml(const bench::ExperimentResult& r, const Summary& s, bool 
   h += "</ul>\n";
   if (figures) {
     h += "<h2>Figures</h2>\n<img src=\"success_rates.png\" alt=\"success rates\">\n";
-    h += fmt::format("<p>Fig. 5 (ours): trial {} of the multi-module agent.</p><img src=\"fig5_paths.png\" alt=\"Fig. 5\">\n", r.figure_trial);
+    h += fmt::format("<p>Fig. 5 (ours): trial {} of the {} agent.</p><img src=\"fig5_paths.png\" alt=\"Fig. 5\">\n", r.figure_trial, Escape(r.figure_agent));
     h += "<p>Fig. 6 (ours): gating signals, true behaviour beneath.</p><img src=\"fig6_gates.png\" alt=\"Fig. 6\">\n";
   }
   h += fmt::format("<h2>Where the time went</h2><p>explore {:.2f} s, plan {:.2f} s, evaluate {:.2f} s, total {:.2f} s.</p>\n",
@@ -199,20 +229,7 @@ std::string ReportHtml(const bench::ExperimentResult& r, const Summary& s, bool 
 
 }  // namespace
 
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
-
-ReportFiles WriteReport(const bench::ExperimentResult& r, const Summary& s, const std::string& dir,
-                        const std::string& python) {
+ReportFiles WriteReport(const RunRecord& r, const Summary& s, const std::string& dir, const std::string& python) {
   fs::create_directories(dir);
   ReportFiles files;
   files.dir = dir;
@@ -221,17 +238,9 @@ ReportFiles WriteReport(const bench::ExperimentResult& r, const Summary& s, cons
   WriteFileAtomically((d / "figure_trace.csv").string(), TraceCsv(r));
   WriteFileAtomically((d / "summary.json").string(), SummaryJson(r, s));
   if (!python.empty()) {
-    const std::string script = std::string(MMRL_SOURCE_DIR) + "/reports/plot_figures.py";
-    const std::string cmd = fmt::format("'{}' '{}' '{}' 2>&1", python, script, dir);
-    std::string output;
-    int status = -1;
-    if (FILE* p = popen(cmd.c_str(), "r")) {
-      char buf[256];
-      while (fgets(buf, sizeof buf, p)) output += buf;
-      status = pclose(p);
-    }
-    files.figures = status == 0;
-    if (!files.figures) files.figure_message = output.empty() ? "could not run " + python : output;
+    const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/plot_figures.py", dir});
+    files.figures = plot.exit_code == 0;
+    if (!files.figures) files.figure_message = plot.output.empty() ? "could not run " + python : plot.output;
   }
   WriteFileAtomically((d / "report.md").string(), ReportMarkdown(r, s, files.figures));
   WriteFileAtomically((d / "report.html").string(), ReportHtml(r, s, files.figures));

@@ -1,12 +1,13 @@
 // Writes a run's output folder: trials.csv (every per-trial result, the source of every number),
 // figure_trace.csv, summary.json, report.md, report.html and PNG figures drawn by
-// reports/plot_figures.py with matplotlib. Each file is written to a temporary name and renamed,
-// so a crash never leaves a half-written file in place of a good one.
+// reports/plot_figures.py with matplotlib (started from an argument vector, never a shell). Each
+// file is written atomically (atomic_file.h), so a crash never leaves a half-written file in place
+// of a good one.
 #pragma once
 
 #include <string>
 
-#include "bench/experiment/experiment.h"
+#include "reports/records.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {
@@ -20,10 +21,7 @@ struct ReportFiles {
 
 /// Writes everything into `dir` (created if missing). `python` runs the plot script
 /// (empty: no figures).
-ReportFiles WriteReport(const bench::ExperimentResult& result, const Summary& summary, const std::string& dir,
+ReportFiles WriteReport(const RunRecord& result, const Summary& summary, const std::string& dir,
                         const std::string& python = "/usr/bin/python3");
-
-/// Writes `text` to `path` atomically (temporary file + rename); throws std::runtime_error.
-void WriteFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace mmrl::reports

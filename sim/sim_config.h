@@ -90,8 +90,8 @@ struct OpponentConfig {
     v("speed", s.speed, Spec("m/s", "speed of the moving behaviours").Above(0));
     v("switch_period", s.switch_period, Spec("s", "time between behaviour draws").Above(0));
     v("behaviours", s.behaviours,
-      Spec("", "behaviours drawn uniformly every switch_period").NonEmpty().Unique().OneOf(IsKnownBehaviour,
-                                                                                          KnownBehaviourNames));
+      Spec("", "behaviours drawn uniformly every switch_period").NonEmpty().Unique().OneOf(IsKnownBehaviour, KnownBehaviourNames,
+                                                                                          "behaviour"));
   }
 };
 

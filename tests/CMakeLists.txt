@@ -3,9 +3,11 @@ include(GoogleTest)
 
 add_library(mmrl_test_support STATIC support/scenarios.cpp)
 target_include_directories(mmrl_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mmrl_test_support PUBLIC mmrl::bench GTest::gtest PRIVATE mmrl_options)
+target_link_libraries(mmrl_test_support PUBLIC mmrl::sim GTest::gtest PRIVATE mmrl_options)
 
 add_executable(mmrl_tests
+  layering_test.cpp
+  common/params_test.cpp
   core/forward_model_test.cpp
   core/gate_test.cpp
   solver/value_iteration_test.cpp
@@ -14,10 +16,15 @@ add_executable(mmrl_tests
   sim/omni_camera_test.cpp
   sim/soccer_world_test.cpp
   sim/trial_test.cpp
-  bench/batch_runner_test.cpp
-  bench/config_loader_test.cpp
+  sim/golden_test.cpp
+  reports/atomic_file_test.cpp
+  reports/subprocess_test.cpp
+  bench/runner/batch_runner_test.cpp
+  bench/config/config_loader_test.cpp
+  ../app/run_record.cpp
 )
-target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench mmrl::reports yaml-cpp fmt::fmt GTest::gtest_main mmrl_options)
+target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::reports yaml-cpp fmt::fmt
+  GTest::gtest_main mmrl_options)
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)

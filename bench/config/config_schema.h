@@ -56,6 +56,8 @@ class ConfigSchema {
   std::vector<KeyDoc> Docs() const;
   /// Every setting as "key: value" lines, sorted by key (the canonical form the config hash covers).
   std::string Dump() const;
+  /// The current value of `key` in canonical text (std::out_of_range for unknown keys).
+  std::string Value(const std::string& key) const { return entries_.at(key).show(); }
   /// Every known key, sorted.
   std::vector<std::string> Keys() const;
 
@@ -76,18 +78,24 @@ class ConfigSchema {
   std::map<std::string, Location> where_;
 };
 
+/// The visitor of BuildSchema: one schema entry per field.
+class SchemaBuilder : public FieldVisitor<SchemaBuilder> {
+ public:
+  explicit SchemaBuilder(ConfigSchema& schema) : schema_(schema) {}
+  template <class T>
+  void operator()(const std::string& name, T& member, const Spec& spec) {
+    schema_.Add(Key(name), &member, spec);
+  }
+
+ private:
+  ConfigSchema& schema_;
+};
+
 /// The schema of a settings struct with a static Fields() list, bound to `config`'s members.
 template <class C>
 ConfigSchema BuildSchema(C& config) {
-  struct Builder : FieldVisitor<Builder> {
-    ConfigSchema* schema;
-    template <class T>
-    void operator()(const std::string& name, T& member, const Spec& spec) {
-      schema->Add(this->Key(name), &member, spec);
-    }
-  } builder;
   ConfigSchema schema;
-  builder.schema = &schema;
+  SchemaBuilder builder(schema);
   C::Fields(config, builder);
   return schema;
 }

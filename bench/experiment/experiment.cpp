@@ -1,21 +1,17 @@
 #include "bench/experiment/experiment.h"
 
 #include <chrono>
-#include <cstdio>
 #include <memory>
 #include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "bench/experiment/agent_registry.h"
+#include "bench/experiment/provenance.h"
+#include "bench/experiment/resources.h"
 #include "bench/runner/batch_runner.h"
-#include "bench/config/config_loader.h"
-#include "core/baseline_agents.h"
-#include "core/learned_agents.h"
-
-#ifndef MMRL_SOURCE_DIR
-#define MMRL_SOURCE_DIR "."
-#endif
+#include "bench/runner/threads.h"
 
 namespace mmrl::bench {
 namespace {
@@ -23,16 +19,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::unique_ptr<core::Agent> MakeAgent(const std::string& name, const std::shared_ptr<const core::LearnedSystem>& system,
-                                       int actions) {
-  if (name == "multi-module") return std::make_unique<core::ModuleAgent>(system, core::AgentKind::kMultiModule);
-  if (name == "one-module") return std::make_unique<core::ModuleAgent>(system, core::AgentKind::kOneModule);
-  if (name == "oracle") return std::make_unique<core::ModuleAgent>(system, core::AgentKind::kOracle);
-  return std::make_unique<core::RandomAgent>(actions);
-}
-
-// The first successful multi-module trial (within the first 400) in which the gate changed module
-// (the most telling one for Fig. 6), else the first successful one, else trial 0; traced.
+// The first successful trial of a gated agent (within the first 400) in which the gate changed
+// module (the most telling one for Fig. 6), else the first successful one, else trial 0; traced.
 std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const sim::TrialSpec& spec,
                                                   const core::Agent& agent, const SeedPlan& seeds) {
   sim::TrialOptions traced;
@@ -61,56 +49,26 @@ std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const s
 
 }  // namespace
 
-long AgentRun::Successes() const {
-  long n = 0;
-  for (const auto& t : trials) n += t.Success();
-  return n;
-}
-
-const AgentRun* ExperimentResult::Agent(const std::string& name) const {
-  for (const auto& a : agents) {
-    if (a.name == name) return &a;
-  }
-  return nullptr;
-}
-
 SeedPlan EvaluationSeeds(const ExperimentConfig& config) { return {config.seed, 0, 0}; }
-
-std::uint64_t HashText(const std::string& text) {
-  Fnv1a h;
-  h.Bytes(text.data(), text.size());
-  return h.Value();
-}
-
-std::string SourceRevision() {
-  const std::string cmd = fmt::format("git -C '{}' describe --always --dirty --abbrev=12 2>/dev/null", MMRL_SOURCE_DIR);
-  std::string out;
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[128];
-    while (fgets(buf, sizeof buf, p)) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out.empty() ? "unknown" : out;
-}
 
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options) {
   const auto start = Clock::now();
   ExperimentResult out;
   out.config = config;
   out.config_path = config_path;
-  ExperimentConfig copy = config;
-  out.config_dump = MakeSchema(copy).Dump();
+  out.config_dump = CanonicalDump(config);
   out.config_hash = HashText(out.config_dump);
-  out.revision = SourceRevision();
-  out.threads = options.threads;
-  out.behaviours = config.spec.opponent.behaviours;
+  out.revision = BuildRevision();
+  out.threads = EffectiveThreads(options.threads);
+  CheckResources(config, MachineResources());
 
   auto t = Clock::now();
   const core::Experience experience = Explore(config, options.threads, options.progress);
   out.explore_seconds = Since(t);
   out.transitions = experience.Transitions();
   for (int m = 0; m < experience.Modules(); ++m) out.module_transitions.push_back(experience.Opponent(m).Total());
+  out.modules = experience.Map().Names();
+  out.module_of_behaviour = experience.Map().OfBehaviour();
 
   t = Clock::now();
   const auto system = Plan(experience, config, options.threads, &out.plans);
@@ -118,9 +76,9 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
 
   t = Clock::now();
   const SeedPlan seeds = EvaluationSeeds(config);
-  const int actions = config.spec.Actions().Size();
+  const AgentContext context{&config.spec, system};
   for (const auto& name : config.eval.agents) {
-    const auto agent = MakeAgent(name, system, actions);
+    const auto agent = MakeAgent(name, context);
     BatchOptions batch;
     batch.threads = options.threads;
     batch.progress = options.progress;
@@ -128,7 +86,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
     const auto t_agent = Clock::now();
     out.agents.push_back({name, RunBatch(config.spec, *agent, seeds, config.eval.trials, batch), 0.0});
     out.agents.back().seconds = Since(t_agent);
-    if (name == "multi-module") {
+    if (out.figure_agent.empty() && FindAgent(name)->reads_gate) {
+      out.figure_agent = name;
       std::tie(out.figure_trial, out.figure) = TraceFigureTrial(out.agents.back(), config.spec, *agent, seeds);
     }
   }

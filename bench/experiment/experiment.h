@@ -1,5 +1,6 @@
-// The paper's experiment end to end: explore, fit, plan, then evaluate every agent on the same N
-// trial seeds (a paired design) in parallel. Returns everything the report needs; writes nothing.
+// The paper's experiment end to end: explore, fit, plan, then evaluate every agent of eval.agents
+// on the same N trial seeds (a paired design) in parallel. Returns everything the report needs;
+// writes nothing.
 #pragma once
 
 #include <cstdint>
@@ -17,7 +18,6 @@ struct AgentRun {
   std::string name;
   std::vector<sim::TrialResult> trials;
   double seconds = 0.0;
-  long Successes() const;
 };
 
 /// How to run it (nothing here changes the results).
@@ -32,34 +32,27 @@ struct ExperimentResult {
   std::string config_path;
   std::string config_dump;      ///< every setting, "key: value" lines (what the hash covers)
   std::uint64_t config_hash = 0;
-  std::string revision;         ///< source revision (git describe) or "unknown"
-  int threads = 0;
+  std::string revision;         ///< the revision the binary was built from
+  int threads = 0;              ///< worker threads actually used
 
   std::uint64_t transitions = 0;             ///< explored transitions
-  std::vector<std::uint64_t> module_transitions;  ///< per module (behaviour)
+  std::vector<std::uint64_t> module_transitions;  ///< per module
+  std::vector<std::string> modules;          ///< module names, by module index
+  std::vector<int> module_of_behaviour;      ///< the module assignment, by behaviour index
   std::vector<PlanStats> plans;              ///< per module, then the one-module system
   std::vector<AgentRun> agents;              ///< in eval.agents order
 
-  int figure_trial = -1;         ///< trial index of the traced multi-module run (-1: none)
+  std::string figure_agent;      ///< the gated agent whose trial is traced ("" when none ran)
+  int figure_trial = -1;         ///< its traced trial index (-1: none)
   sim::TrialResult figure;       ///< its trace (Fig. 5 and Fig. 6)
-  std::vector<std::string> behaviours;
 
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;
-
-  /// The run of agent `name`, or nullptr.
-  const AgentRun* Agent(const std::string& name) const;
 };
 
 /// The evaluation seed plan (identical for every agent).
 SeedPlan EvaluationSeeds(const ExperimentConfig& config);
 
-/// Runs the experiment on a validated config.
+/// Runs the experiment on a validated config (ParameterError if it would not fit in memory).
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);
-
-/// FNV-1a of a text (the config hash).
-std::uint64_t HashText(const std::string& text);
-
-/// `git describe --always --dirty` of the source tree, or "unknown".
-std::string SourceRevision();
 
 }  // namespace mmrl::bench

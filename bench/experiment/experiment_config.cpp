@@ -1,17 +1,11 @@
 #include "bench/experiment/experiment_config.h"
 
-#include <algorithm>
 #include <numbers>
-#include <stdexcept>
 
-#include <fmt/format.h>
+#include "bench/config/config_loader.h"
+#include "bench/experiment/resources.h"
 
 namespace mmrl::bench {
-
-const std::vector<std::string>& KnownAgents() {
-  static const std::vector<std::string> names = {"multi-module", "one-module", "oracle", "random"};
-  return names;
-}
 
 sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
   sim::TrialSpec s = spec;
@@ -26,27 +20,50 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
 }
 
 void ExperimentConfig::Validate() const {
+  CheckFields(*this);
   spec.Validate();
-  auto at_least = [](const char* key, int v, int lo) {
-    if (v < lo) throw std::invalid_argument(fmt::format("{}: expected an integer >= {}, got {}", key, lo, v));
-  };
-  at_least("explore.episodes", explore.episodes, 1);
-  at_least("explore.max_steps", explore.max_steps, 1);
-  at_least("explore.hold_steps", explore.hold_steps, 1);
-  model.Validate();
-  planner.Validate();
-  gate.Validate();
-  at_least("eval.trials", eval.trials, 1);
-  if (eval.agents.empty()) throw std::invalid_argument("eval.agents: expected at least one agent");
-  for (const auto& a : eval.agents) {
-    if (std::find(KnownAgents().begin(), KnownAgents().end(), a) == KnownAgents().end()) {
-      throw std::invalid_argument(
-          fmt::format("eval.agents: unknown agent '{}', expected multi-module, one-module, oracle or random", a));
-    }
+  ValidateWithin("planner", [&] { planner.Validate(); });
+}
+
+namespace {
+
+// Parsing with the schema kept, so resource errors can be placed at their keys too.
+ExperimentConfig ParseChecked(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  ExperimentConfig config;
+  ConfigSchema schema = BuildSchema(config);
+  ApplyConfigText(schema, text, file, overrides);
+  try {
+    config.Validate();
+    CheckResources(config, MachineResources());
+  } catch (const ParameterError& e) {
+    throw ErrorAtKey(schema, e, file);
   }
-  if (std::count(eval.agents.begin(), eval.agents.end(), eval.agents.front()) > 1) {
-    throw std::invalid_argument(fmt::format("eval.agents: '{}' is listed twice", eval.agents.front()));
-  }
+  return config;
+}
+
+}  // namespace
+
+ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::string& file,
+                                       const std::vector<std::string>& overrides) {
+  return ParseChecked(yaml_text, file, overrides);
+}
+
+ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  return ParseChecked(ReadConfigFile(path), path, overrides);
+}
+
+std::string CanonicalDump(const ExperimentConfig& config) {
+  ExperimentConfig copy = config;
+  return BuildSchema(copy).Dump();
+}
+
+std::vector<SettingSource> SettingSources(const std::string& path, const std::vector<std::string>& overrides) {
+  ExperimentConfig config;
+  ConfigSchema schema = BuildSchema(config);
+  ApplyConfigText(schema, ReadConfigFile(path), path, overrides);
+  std::vector<SettingSource> out;
+  for (const auto& key : schema.Keys()) out.push_back({key, schema.Value(key), schema.Source(key)});
+  return out;
 }
 
 }  // namespace mmrl::bench

@@ -1,16 +1,22 @@
-// The whole configuration of a run, as plain data with defaults. Only bench/ reads YAML into it
-// (config_loader.h); tests and benchmarks build it in code.
+// The whole configuration of a run, as plain data with defaults and one field list per struct
+// (common/params.h). Only bench/config reads YAML into it; tests and benchmarks build it in code.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/params.h"
 #include "core/learning_config.h"
 #include "sim/sim_config.h"
 #include "solver/value_iteration.h"
 
 namespace mmrl::bench {
+
+/// True when `name` is a registered agent (agent_registry.cpp).
+bool IsKnownAgent(const std::string& name);
+/// Comma-separated registered agent names.
+std::string KnownAgentNames();
 
 /// The random exploration that gathers experience (section 4.1: "the learning agent behaves
 /// randomly while it gathers the data ... and builds up models").
@@ -19,17 +25,32 @@ struct ExploreConfig {
   int max_steps = 300;     ///< control steps per episode at most, >= 1
   int hold_steps = 8;      ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
   bool spawn_anywhere = true;  ///< robot, ball and opponent start anywhere on the field (all cells get visited)
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("episodes", s.episodes, Spec("", "random exploration episodes, run in parallel").AtLeast(1));
+    v("max_steps", s.max_steps, Spec("control steps", "length of an exploration episode at most").AtLeast(1));
+    v("hold_steps", s.hold_steps, Spec("control steps", "a random action is held this long").AtLeast(1));
+    v("spawn_anywhere", s.spawn_anywhere, Spec("", "bodies start anywhere on the field, so every cell gets visited"));
+  }
 };
 
 /// Evaluation trials.
 struct EvalConfig {
   int trials = 2000;  ///< trials per agent, >= 1 (the same seeds for every agent: paired design)
   std::vector<std::string> agents = {"multi-module", "one-module", "oracle", "random"};  ///< agents to evaluate
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("trials", s.trials, Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1));
+    v("agents", s.agents,
+      Spec("", "agents to evaluate, in report order").NonEmpty().Unique().OneOf(IsKnownAgent, KnownAgentNames, "agent"));
+  }
 };
 
 /// Everything one run needs.
 struct ExperimentConfig {
-  std::string name = "experiment";  ///< shown in reports
+  std::string name = "experiment";  ///< names the run and its default output folder; a safe file name
   std::uint64_t seed = 1;           ///< base seed of every trial seed
   sim::TrialSpec spec;
   ExploreConfig explore;
@@ -40,11 +61,38 @@ struct ExperimentConfig {
 
   /// The spec exploration episodes run in (spawn anywhere, exploration episode length).
   sim::TrialSpec ExplorationSpec() const;
-  /// Throws std::invalid_argument whose message starts with the offending dotted key.
+  /// Throws ParameterError naming the offending dotted key(s).
   void Validate() const;
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("name", s.name, Spec("", "name of the run and of its default output folder out/<name>").FileName());
+    v("seed", s.seed, Spec("", "base seed: trial seeds = mix(seed, sweep point, learning seed, trial)"));
+    sim::TrialSpec::Fields(s.spec, v);  // the simulator's sections sit at the top level
+    v.Section("explore", s.explore);
+    v.Section("model", s.model);
+    v.Section("planner", s.planner);
+    v.Section("gate", s.gate);
+    v.Section("eval", s.eval);
+  }
 };
 
-/// The agents `eval.agents` may name.
-const std::vector<std::string>& KnownAgents();
+/// Parses YAML text (`file` names it in errors), applies overrides, validates, and checks that
+/// the run fits in this machine's memory (ConfigError naming file, line, column and key).
+ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::string& file,
+                                       const std::vector<std::string>& overrides = {});
+
+/// Loads and validates the config file at `path` as ParseExperimentConfig does.
+ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Every setting as canonical "key: value" lines, sorted by key (what the config hash covers).
+std::string CanonicalDump(const ExperimentConfig& config);
+
+/// For each key, where it got its value ("file:line:col", "command line" or "default"), in key
+/// order, with the canonical value: what `mmrl check` prints.
+struct SettingSource {
+  std::string key, value, source;
+};
+std::vector<SettingSource> SettingSources(const std::string& path, const std::vector<std::string>& overrides);
 
 }  // namespace mmrl::bench

@@ -7,11 +7,14 @@
 #include "bench/runner/progress.h"
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
-#include "sim/soccer_world.h"
 #include "sim/trial.h"
 #include "solver/value_iteration.h"
 
 namespace mmrl::bench {
+
+core::ModuleMap ModuleAssignment(const ExperimentConfig& config) {
+  return core::ModuleMap::OnePerBehaviour(config.spec.opponent.behaviours);
+}
 
 SeedPlan ExplorationSeeds(const ExperimentConfig& config) {
   return {core::SplitMix64(config.seed ^ 0x6578706C6F7265ULL), 0, 0};  // "explore"
@@ -21,11 +24,11 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
   const sim::TrialSpec spec = config.ExplorationSpec();
   const core::CellLayout cells = spec.camera.Layout();
   const int actions = spec.Actions().Size();
-  const int modules = static_cast<int>(spec.opponent.behaviours.size());
+  const core::ModuleMap modules = ModuleAssignment(config);
   const int episodes = config.explore.episodes;
   // A fixed partition into blocks (not threads): each block's counts are merged in block order.
   const int blocks = std::min(episodes, 64);
-  std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules, config.model));
+  std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules));
   const SeedPlan seeds = ExplorationSeeds(config);
   Progress bar("explore", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
@@ -53,13 +56,14 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   auto system = std::make_shared<core::LearnedSystem>();
   system->cells = cells;
   system->gate = config.gate;
+  system->map = experience.Map();
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
-  const core::RewardModel reward(experience);
+  const core::RewardModel reward(experience, config.model);
 
   const int M = experience.Modules();
   system->modules.resize(static_cast<std::size_t>(M));
   for (int m = 0; m < M; ++m) {
-    system->modules[m].name = config.spec.opponent.behaviours[m];
+    system->modules[m].name = system->map.Name(m);
     system->modules[m].opponent =
         std::make_shared<const core::CategoricalModel>(experience.Opponent(m), cells, config.model.prior);
   }

@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "bench/experiment/experiment_config.h"
-#include "core/experience.h"
 #include "bench/runner/batch_runner.h"
+#include "core/experience.h"
 #include "core/learned_agents.h"
+#include "core/module_map.h"
 
 namespace mmrl::bench {
 
@@ -29,6 +30,9 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
 /// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2).
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
                                                 int threads, std::vector<PlanStats>* stats = nullptr);
+
+/// The module of each opponent behaviour: the paper's fixed assignment, one module per behaviour.
+core::ModuleMap ModuleAssignment(const ExperimentConfig& config);
 
 /// The seed stream of exploration episodes (distinct from evaluation trials).
 SeedPlan ExplorationSeeds(const ExperimentConfig& config);

@@ -18,31 +18,30 @@ using namespace mmrl;
 
 constexpr int kTrials = 64;
 
-// What each chaser trial did (per control step: wheel command and opponent velocity), so the bare
-// run steps the same worlds through the same motions, without camera, policy or bookkeeping.
+// What each chaser trial did (per control step: wheel command and opponent behaviour), so the
+// bare run steps the same worlds through the same motions, without camera, policy or bookkeeping.
+// The opponent's velocity is recomputed from the bare world's own state at every sub-step, as the
+// trial does, so ball-dependent behaviours ("block") replay faithfully too.
 struct Replay {
   std::vector<core::WheelCommand> commands;
-  std::vector<sim::Vec2> opp_velocities;
+  std::vector<sim::BehaviourFn> behaviours;
 };
 
-const std::vector<Replay>& ChaserReplays(const sim::TrialSpec& spec) {
-  static const std::vector<Replay> replays = [&] {
-    std::vector<Replay> out;
-    const core::ActionSet actions = spec.Actions();
-    core::ChaserAgent chaser(actions);
-    sim::TrialOptions options;
-    options.record_trace = true;
-    for (int i = 0; i < kTrials; ++i) {
-      Replay r;
-      for (const auto& step : sim::RunTrial(spec, chaser, i, options).trace) {
-        r.commands.push_back(actions.Command(step.action));
-        r.opp_velocities.push_back(sim::BehaviourVelocity(spec.opponent.behaviours[step.behaviour], {}, spec.opponent.speed));
-      }
-      out.push_back(std::move(r));
+std::vector<Replay> ChaserReplays(const sim::TrialSpec& spec) {
+  std::vector<Replay> out;
+  const core::ActionSet actions = spec.Actions();
+  core::ChaserAgent chaser(actions);
+  sim::TrialOptions options;
+  options.record_trace = true;
+  for (int i = 0; i < kTrials; ++i) {
+    Replay r;
+    for (const auto& step : sim::RunTrial(spec, chaser, i, options).trace) {
+      r.commands.push_back(actions.Command(step.action));
+      r.behaviours.push_back(sim::FindBehaviour(spec.opponent.behaviours[static_cast<std::size_t>(step.behaviour)]));
     }
-    return out;
-  }();
-  return replays;
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 long ChaserLoop(const sim::TrialSpec& spec) {
@@ -56,16 +55,19 @@ long ChaserLoop(const sim::TrialSpec& spec) {
   return steps;  // control steps
 }
 
-long BarePhysics(const sim::TrialSpec& spec) {
-  const auto& replays = ChaserReplays(spec);
+long BarePhysics(const sim::TrialSpec& spec, const std::vector<Replay>& replays) {
   const double dt = spec.episode.control_period / spec.episode.substeps;
   long steps = 0;
   for (int i = 0; i < kTrials; ++i) {
     core::Rng rng(i);
-    sim::SoccerWorld world(spec, sim::SampleSpawn(spec, rng));
-    const Replay& r = replays[i];
+    sim::SoccerWorld world(spec, *sim::TrySampleSpawn(spec, rng));
+    const Replay& r = replays[static_cast<std::size_t>(i)];
     for (std::size_t t = 0; t < r.commands.size(); ++t) {
-      for (int k = 0; k < spec.episode.substeps; ++k) world.Step(r.commands[t], r.opp_velocities[t], dt);
+      for (int k = 0; k < spec.episode.substeps; ++k) {
+        const sim::Pose p = world.Robot();
+        const sim::OpponentView view{world.Opponent(), {p.x, p.y}, world.Ball()};
+        world.Step(r.commands[t], r.behaviours[t](view, spec.opponent.speed), dt);
+      }
     }
     steps += static_cast<long>(r.commands.size());
     benchmark::DoNotOptimize(world.Robot().x);
@@ -83,9 +85,9 @@ BENCHMARK(BM_Trial_ChaserLoop)->Unit(benchmark::kMillisecond);
 
 void BM_Trial_BarePhysics(benchmark::State& state) {
   const sim::TrialSpec spec;
-  ChaserReplays(spec);
+  const auto replays = ChaserReplays(spec);
   long steps = 0;
-  for (auto _ : state) steps += BarePhysics(spec);
+  for (auto _ : state) steps += BarePhysics(spec, replays);
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_Trial_BarePhysics)->Unit(benchmark::kMillisecond);
@@ -93,8 +95,8 @@ BENCHMARK(BM_Trial_BarePhysics)->Unit(benchmark::kMillisecond);
 // Our trial loop (candidate) against bare stepping of the same worlds (baseline).
 void BM_Ratio_TrialLoopVsBarePhysics(benchmark::State& state) {
   const sim::TrialSpec spec;
-  ChaserReplays(spec);
-  micro::PairedRatio(state, [&] { return ChaserLoop(spec); }, [&] { return BarePhysics(spec); });
+  const auto replays = ChaserReplays(spec);
+  micro::PairedRatio(state, [&] { return ChaserLoop(spec); }, [&] { return BarePhysics(spec, replays); });
 }
 BENCHMARK(BM_Ratio_TrialLoopVsBarePhysics)->Unit(benchmark::kMillisecond);
 

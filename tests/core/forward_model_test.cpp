@@ -45,7 +45,7 @@ TEST(CategoricalModel, RowsSumToOne) {
 }
 
 TEST(Experience, AssignsTransitionsToTheModuleOfTheBehaviour) {
-  Experience e(kCells, 2, 3, ModelConfig{});
+  Experience e(kCells, 2, ModuleMap::OnePerBehaviour({"a", "b", "c"}));
   Observation from{0, 1, 2, 0.0}, to{1, 0, 2, 0.0};
   e.Add(from, 1, to);
   from.true_behaviour = 0;
@@ -59,12 +59,12 @@ TEST(Experience, AssignsTransitionsToTheModuleOfTheBehaviour) {
 
 TEST(RewardModel, AveragesRewardsOnEnteringAStateAndBacksOffByEvent) {
   ModelConfig model;
-  Experience e(kCells, 1, 1, model);
+  Experience e(kCells, 1, ModuleMap::OnePerBehaviour({"only"}));
   const int T = kCells.Terminal(), K = kCells.Count();
   e.Add({0, 0, 0, 0}, 0, {T, 1, 0, 0});  // caught
   e.Add({0, 0, 0, 0}, 0, {1, T, 0, 0});  // collided
   e.Add({0, 0, 0, 0}, 0, {1, 1, 0, 0});  // ordinary
-  const RewardModel r(e);
+  const RewardModel r(e, model);
   EXPECT_DOUBLE_EQ(r.Of(T * K + 1), model.reward_catch);
   EXPECT_DOUBLE_EQ(r.Of(1 * K + T), model.reward_collision);
   EXPECT_DOUBLE_EQ(r.Of(T * K + 0), model.reward_catch);     // unseen: the caught class
@@ -83,7 +83,7 @@ TEST(JointModel, FactorisationMatchesAJointEstimateOnIndependentData) {
     const double u = rng.Uniform();
     return u < p[0] ? 0 : (u < p[0] + p[1] ? 1 : 2);
   };
-  Experience e(cells, A, 1, ModelConfig{});
+  Experience e(cells, A, ModuleMap::OnePerBehaviour({"only"}));
   std::vector<double> joint(static_cast<std::size_t>(A) * K * K, 0.0);
   Rng rng(2024);
   const int n = 200000;
@@ -94,7 +94,7 @@ TEST(JointModel, FactorisationMatchesAJointEstimateOnIndependentData) {
     joint[(static_cast<std::size_t>(a) * K + b1) * K + o1] += 1;
   }
   const CategoricalModel ball(e.Ball(), cells, 1e-6), opp(e.Opponent(0), cells, 1e-6);
-  const solver::SparseMdp mdp = BuildJointMdp(ball, opp, RewardModel(e), cells);
+  const solver::SparseMdp mdp = BuildJointMdp(ball, opp, RewardModel(e, ModelConfig{}), cells);
   for (int a = 0; a < A; ++a) {
     double row_total = 0;
     for (int s1 = 0; s1 < K * K; ++s1) row_total += joint[(static_cast<std::size_t>(a) * K) * K + s1];
@@ -112,6 +112,50 @@ TEST(JointModel, FactorisationMatchesAJointEstimateOnIndependentData) {
   const int terminal_state = cells.Terminal() * K;
   EXPECT_TRUE(mdp.terminal[terminal_state]);
   EXPECT_EQ(mdp.P[0].RowPtr()[terminal_state + 1] - mdp.P[0].RowPtr()[terminal_state], 1);
+}
+
+}  // namespace
+}  // namespace mmrl::core
+
+namespace mmrl::core {
+namespace {
+
+// Defect 15: rewards are applied when fitting, so new reward values need no new exploration.
+TEST(RewardModel, RewardValuesApplyAtFittingTime) {
+  Experience e(kCells, 1, ModuleMap::OnePerBehaviour({"only"}));
+  const int T = kCells.Terminal(), K = kCells.Count();
+  e.Add({0, 0, 0, 0}, 0, {T, 1, 0, 0});  // caught
+  e.Add({0, 0, 0, 0}, 0, {1, 1, 0, 0});  // ordinary; no collision ever seen
+  ModelConfig a, b;
+  b.reward_catch = 5.0;
+  b.reward_step = -0.01;
+  const RewardModel ra(e, a), rb(e, b);
+  EXPECT_DOUBLE_EQ(ra.Of(T * K + 1), 1.0);
+  EXPECT_DOUBLE_EQ(rb.Of(T * K + 1), 5.0);
+  EXPECT_DOUBLE_EQ(rb.Of(T * K + 0), 5.0);     // not entered itself: its class's reward
+  EXPECT_DOUBLE_EQ(rb.Of(0), -0.01);
+  EXPECT_DOUBLE_EQ(rb.Of(1 * K + T), 0.0);     // no collision was ever experienced: no evidence
+  EXPECT_EQ(e.Entered(T * K + 1), 1u);
+}
+
+TEST(ModuleMap, MapsBehavioursToModulesAndRefusesBadMaps) {
+  const ModuleMap paper = ModuleMap::OnePerBehaviour({"stop", "left", "right"});
+  EXPECT_EQ(paper.Modules(), 3);
+  EXPECT_EQ(paper.ModuleOf(2), 2);
+  const ModuleMap merged({"still", "moving"}, {0, 1, 1});
+  EXPECT_EQ(merged.ModuleOf(1), 1);
+  EXPECT_EQ(merged.ModuleOf(2), 1);
+  EXPECT_THROW(ModuleMap({"a"}, {0, 1}), std::invalid_argument);       // module index out of range
+  EXPECT_THROW(ModuleMap({"a", "b"}, {0, 0}), std::invalid_argument);  // module b learns nothing
+  EXPECT_THROW(ModuleMap({}, {}), std::invalid_argument);
+}
+
+TEST(Experience, StoresOpponentCountsUnderTheMappedModule) {
+  Experience e(kCells, 2, ModuleMap({"still", "moving"}, {0, 1, 1}));
+  e.Add({0, 1, 2, 0.0}, 1, {1, 0, 2, 0.0});  // behaviour 2 -> module 1
+  e.Add({0, 1, 1, 0.0}, 1, {1, 0, 1, 0.0});  // behaviour 1 -> module 1
+  EXPECT_EQ(e.Opponent(1).At(1, 1, 0), 2u);
+  EXPECT_EQ(e.Opponent(0).Total(), 0u);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace {
 double Sm(double x, double y) { return std::exp(x) / (std::exp(x) + std::exp(y)); }
 
 TEST(Gate, MatchesAHandComputedCase) {
-  Gate gate(2, GateConfig{2.0, 3});
+  SoftmaxProductGate gate(2, GateConfig{.lambda = 2.0, .window = 3});
   const double steps[4][2] = {{0.9, 0.1}, {0.2, 0.8}, {0.5, 0.5}, {0.1, 0.9}};
   gate.Observe(steps[0]);
   gate.Observe(steps[1]);
@@ -36,7 +36,7 @@ TEST(Gate, MatchesAHandComputedCase) {
 }
 
 TEST(Gate, TiesGoToTheLowestModuleAndResetForgets) {
-  Gate gate(3, GateConfig{5.0, 4});
+  SoftmaxProductGate gate(3, GateConfig{.lambda = 5.0, .window = 4});
   EXPECT_EQ(gate.Selected(), 0);  // no evidence yet
   const double equal[3] = {0.3, 0.3, 0.3};
   gate.Observe(equal);
@@ -49,7 +49,7 @@ TEST(Gate, TiesGoToTheLowestModuleAndResetForgets) {
 }
 
 TEST(Gate, LongWindowsDoNotUnderflow) {
-  Gate gate(2, GateConfig{50.0, 2000});
+  SoftmaxProductGate gate(2, GateConfig{.lambda = 50.0, .window = 2000});
   const double p[2] = {0.0, 1.0};
   for (int i = 0; i < 3000; ++i) gate.Observe(p);
   EXPECT_TRUE(std::isfinite(gate.LogSignals()[0]));
@@ -58,8 +58,78 @@ TEST(Gate, LongWindowsDoNotUnderflow) {
 }
 
 TEST(GateConfig, RefusesBadValues) {
-  EXPECT_THROW(Gate(2, GateConfig{0.0, 3}), std::invalid_argument);
-  EXPECT_THROW(Gate(2, GateConfig{1.0, 0}), std::invalid_argument);
+  EXPECT_THROW(SoftmaxProductGate(2, GateConfig{.lambda = 0.0, .window = 3}), std::invalid_argument);
+  EXPECT_THROW(SoftmaxProductGate(2, GateConfig{.lambda = 1.0, .window = 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::core
+
+#include "core/learned_agents.h"
+
+namespace mmrl::core {
+namespace {
+
+// Defect 8: settings are checked before anything is sized, so the message names the setting.
+TEST(GateConfig, BadWindowIsNamedNotALengthError) {
+  try {
+    SoftmaxProductGate gate(3, GateConfig{.lambda = 1.0, .window = -5});
+    FAIL() << "accepted window -5";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.Parameters().front(), "window");
+    EXPECT_NE(std::string(e.what()).find("expected an integer in [1, 100000]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SoftmaxProductGate(0, GateConfig{}), std::invalid_argument);
+}
+
+TEST(GateRegistry, BuildsRegisteredGatesAndRefusesOthers) {
+  GateConfig c;
+  EXPECT_TRUE(IsKnownGate("softmax-product"));
+  EXPECT_EQ(MakeGate(4, c)->Modules(), 4);
+  c.kind = "majority-vote";
+  EXPECT_THROW(MakeGate(4, c), ParameterError);
+}
+
+TEST(ModuleAgent, NoModulesIsReportedAsSuch) {
+  auto empty = std::make_shared<LearnedSystem>();
+  empty->modules.clear();
+  try {
+    ModuleAgent agent(empty, AgentKind::kMultiModule);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the system has no modules"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mmrl::core
+
+namespace mmrl::core {
+namespace {
+
+TEST(ModuleAgent, OracleActsWithTheModuleOfTheTrueBehaviour) {
+  auto sys = std::make_shared<LearnedSystem>();
+  sys->cells = CellLayout{1, 1};  // 3 cells per object, 9 joint states
+  sys->map = ModuleMap({"still", "moving"}, {0, 1, 1});
+  for (int m = 0; m < 2; ++m) {
+    PlannedModule p;
+    p.name = sys->map.Name(m);
+    p.Q = Eigen::MatrixXd::Zero(9, 3);
+    p.Q.col(m).setOnes();  // module m's greedy action is m
+    sys->modules.push_back(p);
+  }
+  sys->pooled = sys->modules[0];
+  ModuleAgent oracle(sys, AgentKind::kOracle);
+  Observation obs{0, 0, 2, 0.0};
+  Rng rng(1);
+  oracle.Reset(obs);
+  EXPECT_EQ(oracle.Act(obs, rng), 1);  // behaviour 2 belongs to module 1
+  EXPECT_EQ(oracle.ActiveModule(), 1);
+  obs.true_behaviour = 0;
+  EXPECT_EQ(oracle.Act(obs, rng), 0);
+  ModuleAgent fixed(sys, AgentKind::kFixed, 1);
+  fixed.Reset(obs);
+  EXPECT_EQ(fixed.Act(obs, rng), 1);
 }
 
 }  // namespace

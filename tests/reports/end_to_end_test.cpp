@@ -10,9 +10,11 @@
 
 #include <fmt/format.h>
 
-#include "bench/config/config_loader.h"
+#include "app/run_record.h"
 #include "bench/experiment/experiment.h"
+#include "bench/runner/batch_runner.h"
 #include "reports/report_writer.h"
+#include "reports/subprocess.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {
@@ -46,13 +48,18 @@ Stored ReadTrialsCsv(const fs::path& path) {
 }
 
 TEST(EndToEnd, ReportNumbersFollowFromTheStoredTrials) {
+  // The figures need Debian's matplotlib (scripts/setup.sh installs it): say so plainly if absent.
+  const ProgramResult probe = RunProgram({"/usr/bin/python3", "-c", "import matplotlib"});
+  ASSERT_EQ(probe.exit_code, 0) << "/usr/bin/python3 cannot import matplotlib, so no figures can be drawn: run "
+                                   "./scripts/setup.sh (it installs python3-matplotlib). Output: " << probe.output;
   const std::string config_path = std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml";
   const bench::ExperimentConfig config =
       bench::LoadExperimentConfig(config_path, {"explore.episodes=300", "eval.trials=120"});
   const bench::ExperimentResult result = bench::RunExperiment(config, config_path, {2, false});
   const fs::path dir = fs::path(MMRL_BINARY_DIR) / "tests_out" / "end_to_end";
   fs::remove_all(dir);
-  const ReportFiles files = WriteReport(result, Summarise(result), dir.string());
+  const RunRecord record = app::ToRecord(result);
+  const ReportFiles files = WriteReport(record, Summarise(record), dir.string());
   EXPECT_TRUE(files.figures) << files.figure_message;
   for (const char* f : {"report.md", "report.html", "summary.json", "trials.csv", "fig5_paths.png", "fig6_gates.png",
                         "success_rates.png"}) {
@@ -95,6 +102,8 @@ TEST(EndToEnd, ReportNumbersFollowFromTheStoredTrials) {
   std::ifstream md(dir / "report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(result.revision), std::string::npos);
+  EXPECT_NE(text.find("Fisher's exact p = 0.155"), std::string::npos) << "the paper's own test, computed";
+  EXPECT_EQ(summary["threads"].as<int>(), 2);
   EXPECT_NE(text.find(fmt::format("{:016x}", result.config_hash)), std::string::npos);
 
   // Same config and seed at one thread: the same trials, bit for bit.

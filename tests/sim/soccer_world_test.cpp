@@ -124,7 +124,7 @@ TEST(SpawnSampling, PositionsAreFeasible) {
   const TrialSpec spec = test::DefaultSpec();
   core::Rng rng(11);
   for (int i = 0; i < 2000; ++i) {
-    const Spawn s = SampleSpawn(spec, rng);
+    const Spawn s = *TrySampleSpawn(spec, rng);
     ASSERT_GE(s.robot.y, spec.spawn.robot_y_min);
     ASSERT_LE(s.robot.y, spec.spawn.robot_y_max);
     ASSERT_GT(s.opponent.x, spec.opponent.half_size);

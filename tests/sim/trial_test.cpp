@@ -2,20 +2,29 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <bit>
+#include <cmath>
+#include <thread>
 
 #include "core/baseline_agents.h"
+#include "sim/opponent.h"
 #include "tests/support/scenarios.h"
 
 namespace mmrl::sim {
 namespace {
 
+bool Same(double x, double y) { return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y); }
+
+// Field by field, bit for bit (not memcmp over the struct's layout).
 bool SameTrace(const TrialResult& a, const TrialResult& b) {
   if (a.trace.size() != b.trace.size()) return false;
   for (std::size_t i = 0; i < a.trace.size(); ++i) {
     const TraceStep &x = a.trace[i], &y = b.trace[i];
-    if (std::memcmp(&x.robot_x, &y.robot_x, 7 * sizeof(double)) != 0 || x.action != y.action ||
-        x.behaviour != y.behaviour || x.ball_cell != y.ball_cell || x.opp_cell != y.opp_cell) {
+    const bool positions = Same(x.robot_x, y.robot_x) && Same(x.robot_y, y.robot_y) &&
+                           Same(x.robot_theta, y.robot_theta) && Same(x.ball_x, y.ball_x) && Same(x.ball_y, y.ball_y) &&
+                           Same(x.opp_x, y.opp_x) && Same(x.opp_y, y.opp_y);
+    if (!positions || x.action != y.action || x.behaviour != y.behaviour || x.ball_cell != y.ball_cell ||
+        x.opp_cell != y.opp_cell || x.module != y.module || x.gates != y.gates) {
       return false;
     }
   }
@@ -89,6 +98,56 @@ TEST(Trial, BehaviourSwitchesFollowTheConfiguredPeriod) {
     }
   }
   EXPECT_GT(switches, 20);
+}
+
+// Defect 10: asking for the same step again does not draw again (step 0 was drawn twice).
+TEST(BehaviourSchedule, EachStepIsDrawnOnce) {
+  BehaviourSchedule schedule(3, 10);
+  core::Rng rng(7), reference(7);
+  const int first = schedule.At(0, rng);
+  EXPECT_EQ(schedule.At(0, rng), first);
+  reference.Index(3);
+  EXPECT_EQ(rng.Next(), reference.Next()) << "At(0) twice consumed more than one draw";
+}
+
+// Defect 10: a non-finite step ends the trial as invalid and never reaches the models.
+TEST(Trial, NonFiniteStepsNeverReachTheSink) {
+  TrialSpec spec = test::DefaultSpec();
+  spec.robot.max_wheel_force = 1e300;  // a finite setting, but infinite as Box2D's float
+  core::RandomAgent agent(spec.Actions().Size());
+  int invalid = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    int sunk = 0;
+    bool finite = true;
+    TrialOptions options;
+    options.on_transition = [&](const core::Observation&, int, const core::Observation&) { ++sunk; };
+    options.record_trace = true;
+    const TrialResult r = RunTrial(spec, agent, seed, options);
+    for (const auto& s : r.trace) finite = finite && std::isfinite(s.robot_x) && std::isfinite(s.ball_x);
+    EXPECT_TRUE(finite) << "seed " << seed;
+    if (r.outcome == Outcome::kInvalid) {
+      ++invalid;
+      EXPECT_EQ(sunk, r.steps - 1) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(invalid, 0) << "the overflow no longer produces a non-finite state: pick another force";
+}
+
+// Defect 14: worlds can be built on many threads at once with no warm-up call by anyone
+// (ThreadSanitizer, in CI, checks Box2D's lazily built contact tables here).
+TEST(SoccerWorld, BuildsOnManyThreadsWithoutAWarmUpCall) {
+  const TrialSpec spec = test::DefaultSpec();
+  core::ChaserAgent chaser(spec.Actions());
+  std::vector<TrialResult> out(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      core::ChaserAgent mine(spec.Actions());
+      out[t] = RunTrial(spec, mine, 100 + t);
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(out[t].steps, RunTrial(spec, chaser, 100 + t).steps);
 }
 
 }  // namespace

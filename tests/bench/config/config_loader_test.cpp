@@ -1,8 +1,8 @@
 #include "bench/config/config_loader.h"
+#include "bench/experiment/experiment_config.h"
 
 #include <gtest/gtest.h>
 
-#include "bench/experiment/baseline_policy.h"
 #include "bench/config/config_error.h"
 
 namespace mmrl::bench {
@@ -100,17 +100,6 @@ TEST(ConfigLoader, MissingFileIsAClearError) {
   }
 }
 
-TEST(BaselinePolicy, UnknownPolicyIsRefused) {
-  const sim::TrialSpec spec;
-  EXPECT_NE(MakeBaselineAgent("chaser", spec), nullptr);
-  try {
-    MakeBaselineAgent("greedy", spec);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("--policy: unknown policy 'greedy'"), std::string::npos);
-  }
-}
-
 }  // namespace
 }  // namespace mmrl::bench
 
@@ -119,7 +108,7 @@ namespace {
 
 TEST(ConfigLoader, LearningSettingsAreCheckedToo) {
   EXPECT_NE(ErrorOf("gate:\n  lambda: -2\n").find("x.yaml:2:3: gate.lambda: expected a number > 0"), std::string::npos);
-  EXPECT_NE(ErrorOf("gate:\n  window: 0\n").find("gate.window: expected an integer >= 1"), std::string::npos);
+  EXPECT_NE(ErrorOf("gate:\n  window: 0\n").find("gate.window: expected an integer in [1, 100000]"), std::string::npos);
   EXPECT_NE(ErrorOf("planner:\n  discount: 1.0\n").find("x.yaml:2:3: planner.discount: expected a number in [0, 1)"),
             std::string::npos);
   EXPECT_NE(ErrorOf("model:\n  prior: 0\n").find("model.prior"), std::string::npos);
@@ -133,11 +122,117 @@ TEST(ConfigSchema, DumpCoversEverySettingCanonically) {
   ExperimentConfig a = ParseExperimentConfig("gate:\n  lambda: 20\n", "x.yaml");
   ExperimentConfig b = ParseExperimentConfig("gate:\n  lambda: 20.0\n", "x.yaml");
   ExperimentConfig c = ParseExperimentConfig("gate:\n  lambda: 21\n", "x.yaml");
-  const std::string da = MakeSchema(a).Dump();
-  EXPECT_EQ(da, MakeSchema(b).Dump());
-  EXPECT_NE(da, MakeSchema(c).Dump());
+  const std::string da = CanonicalDump(a);
+  EXPECT_EQ(da, CanonicalDump(b));
+  EXPECT_NE(da, CanonicalDump(c));
   EXPECT_NE(da.find("gate.lambda: 20\n"), std::string::npos);
   EXPECT_NE(da.find("opponent.behaviours: [stop, left, right]\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmrl::bench
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "bench/experiment/resources.h"
+
+namespace mmrl::bench {
+namespace {
+
+// Defect 1: the name becomes a folder name; quotes, ';' and '/' are refused before anything runs.
+TEST(ConfigLoader, RunNameIsASafeFileName) {
+  const std::string e = ErrorOf("name: \"x'; touch /tmp/pwned; '\"\n");
+  EXPECT_NE(e.find("x.yaml:1:1: name: expected a name of letters, digits"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("name: ../up\n").find("name: expected a name"), std::string::npos);
+  EXPECT_NE(ErrorOf("name: .hidden\n").find("name: expected a name"), std::string::npos);
+  EXPECT_EQ(ErrorOf("name: paper-v2_run.3\n"), "");
+}
+
+// Defect 2: every entry is checked for duplicates, not only the first.
+TEST(ConfigLoader, DuplicateAgentsAnywhereAreRefused) {
+  const std::string e = ErrorOf("eval:\n  agents: [oracle, random, random]\n");
+  EXPECT_NE(e.find("x.yaml:2:3: eval.agents: 'random' is listed twice"), std::string::npos) << e;
+}
+
+// Defect 3: a behaviour listed twice would give two identical modules.
+TEST(ConfigLoader, DuplicateBehavioursAreRefused) {
+  const std::string e = ErrorOf("opponent:\n  behaviours: [stop, left, stop]\n");
+  EXPECT_NE(e.find("x.yaml:2:3: opponent.behaviours: 'stop' is listed twice"), std::string::npos) << e;
+}
+
+// Defect 4: start bands that cannot hold the bodies are refused up front (they used to hang).
+TEST(ConfigLoader, InfeasibleSpawnIsRefusedQuickly) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string e = ErrorOf(R"(field:
+  width: 0.75
+spawn:
+  robot_y_min: 0.3
+  robot_y_max: 0.3
+  opponent_y_min: 0.32
+  opponent_y_max: 0.32
+)");
+  EXPECT_NE(e.find("x.yaml:4:3: spawn.robot_y_min"), std::string::npos) << e;
+  EXPECT_NE(e.find("can never start"), std::string::npos) << e;
+  const std::string tight = ErrorOf("field:\n  width: 0.75\nspawn:\n  opponent_y_min: 0.2\n  opponent_y_max: 0.3\n");
+  EXPECT_NE(tight.find("x.yaml:4:3: spawn.opponent_y_min"), std::string::npos) << tight;
+  EXPECT_NE(tight.find("leaves no room"), std::string::npos) << tight;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+}
+
+// Defect 5: a model that cannot fit in memory is refused with the figure and the setting.
+TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
+  const std::string e = ErrorOf("", {"camera.sectors=40"});
+  EXPECT_NE(e.find("command line: camera.sectors"), std::string::npos) << e;
+  EXPECT_NE(e.find("GB"), std::string::npos) << e;
+  ExperimentConfig paper;
+  EXPECT_NO_THROW(CheckResources(paper, Machine{64'000'000'000ULL, 2}));
+  EXPECT_THROW(CheckResources(paper, Machine{200'000'000ULL, 2}), ParameterError);
+  const StageMemory m = EstimateMemory(paper, Machine{64'000'000'000ULL, 2});
+  EXPECT_EQ(m.nonzeros_per_action, 34ULL * 34 * 34 * 34);  // dense joint rows: K^2 entries per row
+}
+
+// Defect 6: a directory is not a config file.
+TEST(ConfigLoader, DirectoryIsNotAConfig) {
+  try {
+    LoadExperimentConfig(MMRL_SOURCE_DIR "/configs");
+    FAIL() << "a directory was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigCheck, EverySettingSaysWhereItCameFrom) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "mmrl_sources_test.yaml";
+  std::ofstream(file) << "seed: 4\ngate:\n  lambda: 7\n";
+  const auto sources = SettingSources(file.string(), {"gate.window=9"});
+  std::map<std::string, SettingSource> by_key;
+  for (const auto& s : sources) by_key[s.key] = s;
+  EXPECT_EQ(by_key.at("gate.lambda").source, file.string() + ":3:3");
+  EXPECT_EQ(by_key.at("gate.lambda").value, "7");
+  EXPECT_EQ(by_key.at("gate.window").source, "command line");
+  EXPECT_EQ(by_key.at("opponent.speed").source, "default");
+  std::filesystem::remove(file);
+}
+
+// configs/paper.yaml is the documented reference: it sets every key there is.
+TEST(ConfigCheck, PaperConfigDocumentsEveryKey) {
+  for (const auto& s : SettingSources(MMRL_SOURCE_DIR "/configs/paper.yaml", {})) {
+    EXPECT_NE(s.source, "default") << s.key << " is missing from configs/paper.yaml";
+  }
+  ExperimentConfig defaults;
+  for (const auto& d : BuildSchema(defaults).Docs()) {
+    EXPECT_FALSE(d.type.empty()) << d.key;
+    if (d.key.find("_y_max") == std::string::npos) EXPECT_FALSE(d.doc.empty()) << d.key << " has no description";
+  }
+}
+
+TEST(ConfigLoader, ErrorsFromLowerLayersAreMappedToTheirKeys) {
+  // The planner validates its own "discount"; the config layer places it at planner.discount.
+  EXPECT_NE(ErrorOf("planner:\n  discount: 1.5\n").find("x.yaml:2:3: planner.discount: expected a number in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("gate:\n  kind: vote\n").find("gate.kind: unknown gate 'vote'"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,59 @@
+#include "app/run_record.h"
+
+#include "bench/experiment/agent_registry.h"
+
+namespace mmrl::app {
+namespace {
+
+reports::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
+  return {seed, sim::OutcomeName(t.outcome), t.Success(), t.steps, t.collided, t.final_ball_distance,
+          t.final_opponent_distance};
+}
+
+}  // namespace
+
+reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
+  reports::RunRecord out;
+  out.name = r.config.name;
+  out.config_path = r.config_path;
+  out.config_dump = r.config_dump;
+  out.revision = r.revision;
+  out.config_hash = r.config_hash;
+  out.seed = r.config.seed;
+  out.threads = r.threads;
+  out.field_width = r.config.spec.field.width;
+  out.field_length = r.config.spec.field.length;
+  out.control_period = r.config.spec.episode.control_period;
+  out.behaviours = r.config.spec.opponent.behaviours;
+  out.modules = r.modules;
+  out.module_of_behaviour = r.module_of_behaviour;
+  out.explored_transitions = r.transitions;
+  const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config);
+  for (const auto& run : r.agents) {
+    const bench::AgentEntry* entry = bench::FindAgent(run.name);
+    reports::AgentRecord a;
+    a.name = run.name;
+    a.seconds = run.seconds;
+    if (entry) {
+      a.description = entry->description;
+      if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
+      for (const auto& other : entry->compared_with) out.contrasts.push_back({run.name, other});
+    }
+    for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
+    out.agents.push_back(std::move(a));
+  }
+  for (const auto& p : r.plans) out.plans.push_back({p.name, p.iterations, p.converged, p.residual, p.nonzeros, p.seconds});
+  out.figure_agent = r.figure_agent;
+  out.figure_trial = r.figure_trial;
+  for (const auto& s : r.figure.trace) {
+    out.figure.push_back({s.step, s.robot_x, s.robot_y, s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour,
+                          s.module, s.gates});
+  }
+  out.explore_seconds = r.explore_seconds;
+  out.plan_seconds = r.plan_seconds;
+  out.eval_seconds = r.eval_seconds;
+  out.total_seconds = r.total_seconds;
+  return out;
+}
+
+}  // namespace mmrl::app

@@ -1,0 +1,69 @@
+#include "bench/experiment/agent_registry.h"
+
+#include <stdexcept>
+
+#include "bench/experiment/experiment_config.h"
+#include "core/baseline_agents.h"
+
+namespace mmrl::bench {
+namespace {
+
+std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Modules(core::AgentKind kind) {
+  return [kind](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+    return std::make_unique<core::ModuleAgent>(c.system, kind);
+  };
+}
+
+std::vector<AgentEntry> MakeTable() {
+  std::vector<AgentEntry> t;
+  t.push_back({"multi-module", "the paper's system: the gate of eq. 3 picks the module that acts", true, false, true,
+               PaperResult{61, 100}, {"one-module", "random"}, Modules(core::AgentKind::kMultiModule)});
+  t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
+               PaperResult{50, 100}, {}, Modules(core::AgentKind::kOneModule)});
+  t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
+               std::nullopt, {"multi-module"}, Modules(core::AgentKind::kOracle)});
+  t.push_back({"random", "a uniformly random action every step (the floor)", false, false, false, std::nullopt, {},
+               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 return std::make_unique<core::RandomAgent>(c.spec->Actions().Size());
+               }});
+  t.push_back({"chaser", "scripted: turns to the ball's true bearing and drives at it, ignoring the opponent", false,
+               true, false, std::nullopt, {},
+               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 return std::make_unique<core::ChaserAgent>(c.spec->Actions());
+               }});
+  return t;
+}
+
+}  // namespace
+
+const std::vector<AgentEntry>& Agents() {
+  static const std::vector<AgentEntry> table = MakeTable();
+  return table;
+}
+
+const AgentEntry* FindAgent(const std::string& name) {
+  for (const auto& e : Agents()) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+bool IsKnownAgent(const std::string& name) { return FindAgent(name) != nullptr; }
+
+std::string KnownAgentNames() {
+  std::string out;
+  for (const auto& e : Agents()) out += (out.empty() ? "" : ", ") + e.name;
+  return out;
+}
+
+std::unique_ptr<core::Agent> MakeAgent(const std::string& name, const AgentContext& context) {
+  const AgentEntry* e = FindAgent(name);
+  if (e == nullptr) throw std::invalid_argument("unknown agent '" + name + "', expected one of " + KnownAgentNames());
+  if (context.spec == nullptr) throw std::invalid_argument("MakeAgent: no trial spec");
+  if (e->needs_learning && !context.system) {
+    throw std::invalid_argument("agent '" + name + "' needs a learned system (run it with `mmrl run`)");
+  }
+  return e->make(context);
+}
+
+}  // namespace mmrl::bench

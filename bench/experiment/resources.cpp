@@ -1,0 +1,68 @@
+#include "bench/experiment/resources.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <limits>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace mmrl::bench {
+namespace {
+
+constexpr double kGB = 1e9;
+constexpr int kExploreBlocks = 64;  // as Explore() partitions episodes
+
+}  // namespace
+
+Machine MachineResources() {
+  Machine m;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  m.memory_bytes = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+  m.cores = std::max(1u, std::thread::hardware_concurrency());
+  return m;
+}
+
+StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine) {
+  const std::uint64_t K = static_cast<std::uint64_t>(config.spec.camera.Layout().Count());
+  const std::uint64_t A = static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
+  const std::uint64_t M = config.spec.opponent.behaviours.size();
+  const std::uint64_t S = K * K;
+  StageMemory m;
+  // Ball and per-module opponent counts (uint32) plus entered-state counts (uint64), per block.
+  const std::uint64_t experience = (M + 1) * K * A * K * 4 + S * 8;
+  m.explore = experience * static_cast<std::uint64_t>(std::min(config.explore.episodes, kExploreBlocks));
+  // Per action: S rows of K^2 entries (column int32 + value double), row pointers, R and Q.
+  m.nonzeros_per_action = S * K * K;
+  m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + 2 * S * A * 8;
+  const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(machine.cores));
+  m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + (M + 2) * K * A * K * 8;
+  return m;
+}
+
+void CheckResources(const ExperimentConfig& config, const Machine& machine) {
+  const StageMemory m = EstimateMemory(config, machine);
+  const std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
+  const int K = config.spec.camera.Layout().Count();
+  if (m.nonzeros_per_action > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+    throw ParameterError(keys, fmt::format("{} cells per object make a joint matrix of {:.3g} entries per action, more "
+                                           "than 32-bit indices address; use fewer camera sectors or rings",
+                                           K, static_cast<double>(m.nonzeros_per_action)));
+  }
+  if (machine.memory_bytes == 0) return;  // unknown machine: nothing to compare with
+  const double budget = 0.8 * static_cast<double>(machine.memory_bytes);
+  const std::pair<const char*, std::uint64_t> stages[] = {{"exploration", m.explore}, {"planning", m.plan}};
+  for (const auto& [stage, bytes] : stages) {
+    if (static_cast<double>(bytes) > budget) {
+      throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object: {:.1f} GB per module's "
+                                             "joint matrices), more than 80% of this machine's {:.1f} GB; use fewer "
+                                             "camera sectors or rings",
+                                             stage, static_cast<double>(bytes) / kGB, K,
+                                             static_cast<double>(m.per_module) / kGB,
+                                             static_cast<double>(machine.memory_bytes) / kGB));
+    }
+  }
+}
+
+}  // namespace mmrl::bench
