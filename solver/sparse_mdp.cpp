@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace mmrl::solver {
 
@@ -12,23 +13,6 @@ SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col,
       row_ptr_.back() != static_cast<int>(col_.size())) {
     throw std::invalid_argument("SparseRows: row_ptr must have size+1 entries ending at nnz = col.size() = val.size()");
   }
-  BindView();
-}
-
-void SparseRows::BindView() {
-  view_ = cholmod_sparse{};
-  view_.nrow = static_cast<size_t>(size_);
-  view_.ncol = static_cast<size_t>(size_);
-  view_.nzmax = col_.size();
-  view_.p = row_ptr_.data();
-  view_.i = col_.data();
-  view_.x = val_.data();
-  view_.stype = 0;
-  view_.itype = CHOLMOD_INT;
-  view_.xtype = CHOLMOD_REAL;
-  view_.dtype = CHOLMOD_DOUBLE;
-  view_.sorted = 1;
-  view_.packed = 1;
 }
 
 long SparseMdp::NonZeros() const {

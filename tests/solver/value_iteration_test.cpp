@@ -100,14 +100,5 @@ TEST(ValueIteration, RefusesBadSettingsAndShapes) {
   EXPECT_THROW(ValueIteration(mdp, {0.9, 1e-6, 10}), std::invalid_argument);
 }
 
-TEST(SparseRows, HandsCholmodTheTransposeWithoutCopying) {
-  const SparseRows p = Rows(2, {{{0, 0.25}, {1, 0.75}}, {{1, 1.0}}});
-  const cholmod_sparse* c = p.Cholmod();
-  EXPECT_EQ(c->nrow, 2u);
-  EXPECT_EQ(static_cast<const int*>(c->p), p.RowPtr());
-  EXPECT_EQ(static_cast<const double*>(c->x), p.Val());
-  EXPECT_EQ(p.NonZeros(), 3);
-}
-
 }  // namespace
 }  // namespace mmrl::solver
