@@ -27,7 +27,7 @@ inline cholmod_sparse CholmodView(const SparseRows& p) {
   v.itype = CHOLMOD_INT;
   v.xtype = CHOLMOD_REAL;
   v.dtype = CHOLMOD_DOUBLE;
-  v.sorted = 1;  // columns increase within each row (SparseRows' precondition, not yet checked)
+  v.sorted = 1;  // true: SparseRows refuses columns that do not increase strictly in a row
   v.packed = 1;
   return v;
 }

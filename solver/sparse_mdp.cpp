@@ -7,11 +7,52 @@
 
 namespace mmrl::solver {
 
+namespace {
+
+[[noreturn]] void Refuse(const std::string& what) { throw std::invalid_argument("SparseRows: " + what); }
+
+std::string Entry(const char* name, std::size_t k, long value) {
+  return std::string(name) + "[" + std::to_string(k) + "] = " + std::to_string(value);
+}
+
+}  // namespace
+
 SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col, std::vector<double> val)
     : size_(size), row_ptr_(std::move(row_ptr)), col_(std::move(col)), val_(std::move(val)) {
-  if (size < 0 || static_cast<int>(row_ptr_.size()) != size + 1 || col_.size() != val_.size() ||
-      row_ptr_.back() != static_cast<int>(col_.size())) {
-    throw std::invalid_argument("SparseRows: row_ptr must have size+1 entries ending at nnz = col.size() = val.size()");
+  if (size < 0) Refuse("size must be >= 0, got " + std::to_string(size));
+  if (row_ptr_.size() != static_cast<std::size_t>(size) + 1) {
+    Refuse("row_ptr must have size + 1 = " + std::to_string(size + 1L) + " entries, got " +
+           std::to_string(row_ptr_.size()));
+  }
+  if (val_.size() != col_.size()) {
+    Refuse("val must have one entry per col entry: " + std::to_string(val_.size()) + " vs " +
+           std::to_string(col_.size()));
+  }
+  if (row_ptr_[0] != 0) Refuse(Entry("row_ptr", 0, row_ptr_[0]) + ": row_ptr must start at 0");
+  for (std::size_t s = 0; s < static_cast<std::size_t>(size); ++s) {
+    if (row_ptr_[s + 1] < row_ptr_[s]) {
+      Refuse(Entry("row_ptr", s + 1, row_ptr_[s + 1]) + " < " + Entry("row_ptr", s, row_ptr_[s]) +
+             ": row_ptr must be non-decreasing (row " + std::to_string(s) + ")");
+    }
+  }
+  if (static_cast<std::size_t>(row_ptr_.back()) != col_.size()) {
+    Refuse(Entry("row_ptr", row_ptr_.size() - 1, row_ptr_.back()) + ": must equal nnz = col.size() = " +
+           std::to_string(col_.size()));
+  }
+  for (std::size_t s = 0; s < static_cast<std::size_t>(size); ++s) CheckRow(static_cast<int>(s));
+}
+
+void SparseRows::CheckRow(int s) const {
+  const std::string row = " (row " + std::to_string(s) + ")";
+  for (int k = row_ptr_[s]; k < row_ptr_[s + 1]; ++k) {
+    const std::size_t e = static_cast<std::size_t>(k);
+    if (col_[e] < 0 || col_[e] >= size_) {
+      Refuse(Entry("col", e, col_[e]) + row + " is outside [0, " + std::to_string(size_) + ")");
+    }
+    if (k > row_ptr_[s] && col_[e] <= col_[e - 1]) {
+      Refuse(Entry("col", e, col_[e]) + " after " + Entry("col", e - 1, col_[e - 1]) + row +
+             ": columns must be strictly increasing within a row");
+    }
   }
 }
 

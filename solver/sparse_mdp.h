@@ -13,7 +13,9 @@ namespace mmrl::solver {
 /// One row-stochastic S x S matrix in compressed rows.
 class SparseRows {
  public:
-  /// Builds from compressed rows: row_ptr (S+1), col (nnz), val (nnz); columns sorted per row.
+  /// Builds from compressed rows: row_ptr (S+1, from 0, non-decreasing, ending at nnz), col
+  /// (nnz, in [0, S), strictly increasing within each row), val (nnz). Throws
+  /// std::invalid_argument naming the parameter and the offending row or entry.
   SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col, std::vector<double> val);
   /// Move-only: a matrix can be large, and a copy is never needed.
   SparseRows(SparseRows&&) noexcept = default;
@@ -32,6 +34,7 @@ class SparseRows {
   const double* Val() const { return val_.data(); }
 
  private:
+  void CheckRow(int s) const;
   int size_;
   std::vector<int> row_ptr_, col_;
   std::vector<double> val_;
@@ -53,7 +56,7 @@ struct SparseMdp {
   void Validate() const;
 };
 
-/// Builder for compressed rows, one row at a time in increasing order.
+/// Builder for compressed rows, one row at a time, columns strictly increasing within a row.
 class RowBuilder {
  public:
   /// Starts an S x S matrix; `reserve` is the expected number of entries.

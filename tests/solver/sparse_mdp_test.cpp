@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include "solver/dense_reference.h"
 #include "solver/value_iteration.h"
 
@@ -14,6 +18,26 @@
 namespace mmrl::solver {
 namespace {
 
+// The message of the std::invalid_argument SparseRows throws, or "no error".
+std::string ErrorOf(int size, std::vector<int> row_ptr, std::vector<int> col, std::vector<double> val) {
+  try {
+    SparseRows p(size, std::move(row_ptr), std::move(col), std::move(val));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// True if `text` contains every one of `parts`; failures print the whole message.
+::testing::AssertionResult Mentions(const std::string& text, std::initializer_list<const char*> parts) {
+  for (const char* part : parts) {
+    if (text.find(part) == std::string::npos) {
+      return ::testing::AssertionFailure() << "'" << text << "' does not mention '" << part << "'";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(SparseRows, KeepsPlainCompressedRows) {
   const SparseRows p(2, {0, 2, 3}, {0, 1, 1}, {0.25, 0.75, 1.0});
   EXPECT_EQ(p.Size(), 2);
@@ -21,6 +45,50 @@ TEST(SparseRows, KeepsPlainCompressedRows) {
   EXPECT_EQ(p.RowPtr()[1], 2);
   EXPECT_EQ(p.Col()[1], 1);
   EXPECT_EQ(p.Val()[0], 0.25);
+}
+
+TEST(SparseRows, AcceptsEmptyRows) {
+  const SparseRows p(3, {0, 1, 1, 2}, {2, 0}, {1.0, 1.0});
+  EXPECT_EQ(p.NonZeros(), 2);
+}
+
+TEST(SparseRows, RefusesInconsistentLengths) {
+  EXPECT_TRUE(Mentions(ErrorOf(2, {0, 1}, {0}, {1.0}), {"row_ptr", "size + 1"}));
+  EXPECT_TRUE(Mentions(ErrorOf(1, {0, 1}, {0}, {1.0, 0.5}), {"val", "col"}));
+  EXPECT_TRUE(Mentions(ErrorOf(1, {0, 2}, {0}, {1.0}), {"row_ptr[1]", "nnz"}));
+  EXPECT_TRUE(Mentions(ErrorOf(-1, {}, {}, {}), {"size"}));
+}
+
+TEST(SparseRows, RefusesARowPtrNotStartingAtZero) {
+  EXPECT_TRUE(Mentions(ErrorOf(2, {1, 1, 2}, {0, 1}, {1.0, 1.0}), {"row_ptr[0]", "0", "1"}));
+}
+
+TEST(SparseRows, RefusesADecreasingRowPtr) {
+  // Row 1 would be entries [2, 1).
+  EXPECT_TRUE(Mentions(ErrorOf(3, {0, 2, 1, 3}, {0, 1, 2}, {0.5, 0.5, 1.0}), {"row_ptr", "non-decreasing", "row 1"}));
+}
+
+TEST(SparseRows, RefusesColumnsOutsideTheMatrix) {
+  EXPECT_TRUE(Mentions(ErrorOf(2, {0, 1, 2}, {0, 2}, {1.0, 1.0}), {"col[1] = 2", "row 1", "[0, 2)"}));
+  EXPECT_TRUE(Mentions(ErrorOf(2, {0, 1, 2}, {-1, 1}, {1.0, 1.0}), {"col[0] = -1", "row 0", "[0, 2)"}));
+}
+
+// The CHOLMOD view says its columns are sorted, so that has to be true: SparseRows refuses a row
+// whose columns do not increase strictly (a repeat is refused too: CHOLMOD forbids duplicates).
+TEST(SparseRows, RefusesColumnsNotIncreasingWithinARow) {
+  EXPECT_TRUE(Mentions(ErrorOf(3, {0, 1, 3, 4}, {0, 2, 1, 2}, {1.0, 0.5, 0.5, 1.0}),
+                       {"col", "strictly increasing", "row 1", "col[2] = 1"}));
+  EXPECT_TRUE(Mentions(ErrorOf(2, {0, 2, 3}, {1, 1, 1}, {0.5, 0.5, 1.0}), {"strictly increasing", "row 0", "col[1] = 1"}));
+}
+
+TEST(RowBuilder, RefusesUnsortedRowsOnFinish) {
+  RowBuilder b(2);
+  b.Add(1, 0.5);
+  b.Add(0, 0.5);
+  b.NextRow();
+  b.Add(1, 1.0);
+  b.NextRow();
+  EXPECT_THROW(b.Finish(), std::invalid_argument);
 }
 
 }  // namespace

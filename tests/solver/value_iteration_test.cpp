@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 #include "core/rng.h"
 #include "solver/dense_reference.h"
 
@@ -61,7 +65,12 @@ SparseMdp RandomMdp(int S, int A, int per_row, std::uint64_t seed) {
       std::vector<double> w(per_row);
       double total = 0;
       for (double& v : w) total += v = 0.1 + rng.Uniform();
-      for (int k = 0; k < per_row; ++k) b.Add((s + k * 3 + a) % S, w[k] / total);  // distinct, increasing cols
+      // Columns (s + 3k + a) mod S are distinct while 3 (per_row - 1) < S, but wrap around near the
+      // end of the matrix, so sort them: RowBuilder wants strictly increasing columns in a row.
+      std::vector<std::pair<int, double>> row;
+      for (int k = 0; k < per_row; ++k) row.emplace_back((s + k * 3 + a) % S, w[k] / total);
+      std::sort(row.begin(), row.end());
+      for (auto [c, v] : row) b.Add(c, v);
       b.NextRow();
       mdp.R(s, a) = mdp.terminal[s] ? 0.0 : rng.Uniform(-1.0, 1.0);
     }
@@ -80,7 +89,9 @@ TEST(ValueIteration, AgreesWithTheDenseReference) {
     EXPECT_EQ(sparse.iterations, dense.iterations) << "seed " << seed;
     EXPECT_LT((sparse.Q - dense.Q).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
     for (int s = 0; s < mdp.States(); ++s) {
-      if (mdp.terminal[s]) EXPECT_EQ(sparse.V[s], 0.0);
+      if (mdp.terminal[s]) {
+        EXPECT_EQ(sparse.V[s], 0.0);
+      }
     }
   }
 }
