@@ -1,9 +1,12 @@
 #include "solver/sparse_mdp.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "common/check.h"
 
 namespace mmrl::solver {
 
@@ -13,6 +16,19 @@ namespace {
 
 std::string Entry(const char* name, std::size_t k, long value) {
   return std::string(name) + "[" + std::to_string(k) + "] = " + std::to_string(value);
+}
+
+// True if every non-terminal row of p sums to 1 within 1e-9; else prints the first bad row.
+[[maybe_unused]] bool RowsSumToOne(const SparseRows& p, const std::vector<unsigned char>& terminal, std::size_t a) {
+  for (int s = 0; s < p.Size(); ++s) {
+    double sum = 0.0;
+    for (int k = p.RowPtr()[s]; k < p.RowPtr()[s + 1]; ++k) sum += p.Val()[k];
+    if (!terminal[static_cast<std::size_t>(s)] && std::abs(sum - 1.0) > 1e-9) {
+      std::fprintf(stderr, "SparseMdp: P[%zu] row %d sums to %.17g\n", a, s, sum);
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -71,17 +87,8 @@ void SparseMdp::Validate() const {
   for (const auto& p : P) {
     if (p.Size() != S) throw std::invalid_argument("SparseMdp: every P[a] must be S x S");
   }
-#ifndef NDEBUG
-  for (const auto& p : P) {
-    for (int s = 0; s < S; ++s) {
-      double sum = 0;
-      for (int k = p.RowPtr()[s]; k < p.RowPtr()[s + 1]; ++k) sum += p.Val()[k];
-      if (!terminal[s] && std::abs(sum - 1.0) > 1e-9) {
-        throw std::invalid_argument("SparseMdp: row " + std::to_string(s) + " sums to " + std::to_string(sum));
-      }
-    }
-  }
-#endif
+  // Costly, so only in builds with the validator (CMake option MMRL_VALIDATE=ON).
+  for (std::size_t a = 0; a < P.size(); ++a) MMRL_VALIDATE(RowsSumToOne(P[a], terminal, a));
 }
 
 RowBuilder::RowBuilder(int size, long reserve) : size_(size) {

@@ -52,7 +52,8 @@ struct SparseMdp {
   int Actions() const { return static_cast<int>(P.size()); }
   /// Stored entries over all actions.
   long NonZeros() const;
-  /// Throws std::invalid_argument on inconsistent sizes; in debug builds also checks rows sum to 1.
+  /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
+  /// non-terminal rows sum to 1 within 1e-9 (MMRL_VALIDATE: aborts with the row).
   void Validate() const;
 };
 

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/check.h"
+
 namespace mmrl::solver {
 namespace {
 
@@ -51,6 +53,7 @@ ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationCo
     }
   }
   if (!out.converged) out.iterations = config.max_iterations;
+  MMRL_VALIDATE(out.V.allFinite() && out.Q.allFinite());
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/check.h"
 #include "solver/dense_reference.h"
 #include "solver/value_iteration.h"
 
@@ -89,6 +90,41 @@ TEST(RowBuilder, RefusesUnsortedRowsOnFinish) {
   b.Add(1, 1.0);
   b.NextRow();
   EXPECT_THROW(b.Finish(), std::invalid_argument);
+}
+
+// A two-state MDP whose state-0 row sums to `row0_sum`; state 1 is terminal.
+SparseMdp TwoStates(double row0_sum) {
+  SparseMdp mdp;
+  mdp.P.emplace_back(2, std::vector<int>{0, 2, 3}, std::vector<int>{0, 1, 1}, std::vector<double>{0.5, row0_sum - 0.5, 1.0});
+  mdp.R = Eigen::MatrixXd::Zero(2, 1);
+  mdp.terminal = {0, 1};
+  return mdp;
+}
+
+TEST(SparseMdp, RefusesInconsistentSizesInEveryBuild) {
+  SparseMdp mdp = TwoStates(1.0);
+  EXPECT_NO_THROW(mdp.Validate());
+  mdp.R.resize(2, 2);
+  EXPECT_THROW(mdp.Validate(), std::invalid_argument);
+  mdp = TwoStates(1.0);
+  mdp.terminal = {0, 0, 1};
+  EXPECT_THROW(mdp.Validate(), std::invalid_argument);
+}
+
+// Rows summing to 1 is a costly invariant: checked by MMRL_VALIDATE (builds with MMRL_VALIDATE=ON).
+TEST(SparseMdpDeathTest, ValidatorCatchesARowNotSummingToOne) {
+  if (!kMmrlValidation) GTEST_SKIP() << "built without MMRL_VALIDATION";
+  TwoStates(1.0 + 1e-12).Validate();  // within 1e-9 of 1: accepted
+  EXPECT_DEATH(TwoStates(1.5).Validate(), "P\\[0\\] row 0 sums to 1.5\n.*invariant violated");
+  EXPECT_DEATH(TwoStates(1.0 + 1e-6).Validate(), "row 0 sums to 1.0000009");
+}
+
+// A terminal row is never backed up, so it may sum to anything.
+TEST(SparseMdp, IgnoresTerminalRowSums) {
+  SparseMdp mdp = TwoStates(1.0);
+  mdp.terminal = {1, 1};
+  mdp.P[0] = SparseRows(2, {0, 1, 2}, {0, 1}, {0.3, 1.0});
+  EXPECT_NO_THROW(mdp.Validate());
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 #include <vector>
 
+#include "common/check.h"
 #include "core/rng.h"
 #include "solver/dense_reference.h"
 
@@ -109,6 +111,16 @@ TEST(ValueIteration, RefusesBadSettingsAndShapes) {
   EXPECT_THROW(ValueIteration(mdp, {0.9, 0.0, 10}), std::invalid_argument);
   mdp.R.resize(10, 3);
   EXPECT_THROW(ValueIteration(mdp, {0.9, 1e-6, 10}), std::invalid_argument);
+}
+
+// V and Q finite after value iteration is checked by MMRL_VALIDATE (builds with MMRL_VALIDATE=ON):
+// an infinite reward turns V into inf and then NaN (inf - inf in the residual).
+TEST(ValueIterationDeathTest, ValidatorCatchesNonFiniteValues) {
+  if (!kMmrlValidation) GTEST_SKIP() << "built without MMRL_VALIDATION";
+  SparseMdp mdp = RandomMdp(10, 2, 2, 5);
+  EXPECT_TRUE(ValueIteration(mdp, {0.9, 1e-6, 50}).V.allFinite());
+  mdp.R(1, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_DEATH(ValueIteration(mdp, {0.9, 1e-6, 50}), "invariant violated: .*Finite");
 }
 
 }  // namespace
