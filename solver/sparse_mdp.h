@@ -2,7 +2,8 @@
 // Row-stochastic P_a (S x S) is stored by rows, so a backup walks contiguous memory; the same
 // arrays are the compressed-column matrix of P_a^T, which solver/cholmod_view.h (internal to
 // solver/) hands to CHOLMOD without a copy. Rewards are expected rewards R(s, a) (dense, S x A).
-// Terminal states are absorbing with value 0 and are never updated (as tools/gen_mdp.py).
+// Terminal states are absorbing with value 0 and are never updated (as in the benchmark MDP
+// format, gen_mdp.py).
 #pragma once
 
 #include <Eigen/Core>

@@ -10,7 +10,7 @@ namespace mmrl::solver {
 namespace {
 
 // y = P x on compressed rows; kept out of line so the compiler does not assume aliasing between
-// the row walk and the caller's matrices (an inlined version measured 40% slower, NOTES.md).
+// the row walk and the caller's matrices (an inlined loop over small rows measured 40% slower).
 __attribute__((noinline)) void RowTimes(const SparseRows& p, const double* x, double* y) {
   const int* rp = p.RowPtr();
   const int* col = p.Col();
