@@ -9,6 +9,8 @@
 
 #include <cholmod.h>
 
+#include <cstddef>
+
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::solver {

@@ -12,8 +12,10 @@ namespace mmrl::solver {
 
 namespace {
 
+// Throws the constructor's std::invalid_argument.
 [[noreturn]] void Refuse(const std::string& what) { throw std::invalid_argument("SparseRows: " + what); }
 
+// "name[k] = value", to name an offending entry.
 std::string Entry(const char* name, std::size_t k, long value) {
   return std::string(name) + "[" + std::to_string(k) + "] = " + std::to_string(value);
 }
@@ -59,14 +61,14 @@ SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col,
 }
 
 void SparseRows::CheckRow(int s) const {
-  const std::string row = " (row " + std::to_string(s) + ")";
+  const auto row = [s] { return " (row " + std::to_string(s) + ")"; };  // built only on failure
   for (int k = row_ptr_[s]; k < row_ptr_[s + 1]; ++k) {
     const std::size_t e = static_cast<std::size_t>(k);
     if (col_[e] < 0 || col_[e] >= size_) {
-      Refuse(Entry("col", e, col_[e]) + row + " is outside [0, " + std::to_string(size_) + ")");
+      Refuse(Entry("col", e, col_[e]) + row() + " is outside [0, " + std::to_string(size_) + ")");
     }
     if (k > row_ptr_[s] && col_[e] <= col_[e - 1]) {
-      Refuse(Entry("col", e, col_[e]) + " after " + Entry("col", e - 1, col_[e - 1]) + row +
+      Refuse(Entry("col", e, col_[e]) + " after " + Entry("col", e - 1, col_[e - 1]) + row() +
              ": columns must be strictly increasing within a row");
     }
   }
