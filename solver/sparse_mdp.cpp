@@ -1,34 +1,77 @@
 #include "solver/sparse_mdp.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "common/check.h"
 
 namespace mmrl::solver {
 
-SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col, std::vector<double> val)
-    : size_(size), row_ptr_(std::move(row_ptr)), col_(std::move(col)), val_(std::move(val)) {
-  if (size < 0 || static_cast<int>(row_ptr_.size()) != size + 1 || col_.size() != val_.size() ||
-      row_ptr_.back() != static_cast<int>(col_.size())) {
-    throw std::invalid_argument("SparseRows: row_ptr must have size+1 entries ending at nnz = col.size() = val.size()");
-  }
-  BindView();
+namespace {
+
+// Throws the constructor's std::invalid_argument.
+[[noreturn]] void Refuse(const std::string& what) { throw std::invalid_argument("SparseRows: " + what); }
+
+// "name[k] = value", to name an offending entry.
+std::string Entry(const char* name, std::size_t k, long value) {
+  return std::string(name) + "[" + std::to_string(k) + "] = " + std::to_string(value);
 }
 
-void SparseRows::BindView() {
-  view_ = cholmod_sparse{};
-  view_.nrow = static_cast<size_t>(size_);
-  view_.ncol = static_cast<size_t>(size_);
-  view_.nzmax = col_.size();
-  view_.p = row_ptr_.data();
-  view_.i = col_.data();
-  view_.x = val_.data();
-  view_.stype = 0;
-  view_.itype = CHOLMOD_INT;
-  view_.xtype = CHOLMOD_REAL;
-  view_.dtype = CHOLMOD_DOUBLE;
-  view_.sorted = 1;
-  view_.packed = 1;
+// True if every non-terminal row of p sums to 1 within 1e-9; else prints the first bad row.
+[[maybe_unused]] bool RowsSumToOne(const SparseRows& p, const std::vector<unsigned char>& terminal, std::size_t a) {
+  for (int s = 0; s < p.Size(); ++s) {
+    double sum = 0.0;
+    for (int k = p.RowPtr()[s]; k < p.RowPtr()[s + 1]; ++k) sum += p.Val()[k];
+    if (!terminal[static_cast<std::size_t>(s)] && std::abs(sum - 1.0) > 1e-9) {
+      std::fprintf(stderr, "SparseMdp: P[%zu] row %d sums to %.17g\n", a, s, sum);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col, std::vector<double> val)
+    : size_(size), row_ptr_(std::move(row_ptr)), col_(std::move(col)), val_(std::move(val)) {
+  if (size < 0) Refuse("size must be >= 0, got " + std::to_string(size));
+  if (row_ptr_.size() != static_cast<std::size_t>(size) + 1) {
+    Refuse("row_ptr must have size + 1 = " + std::to_string(size + 1L) + " entries, got " +
+           std::to_string(row_ptr_.size()));
+  }
+  if (val_.size() != col_.size()) {
+    Refuse("val must have one entry per col entry: " + std::to_string(val_.size()) + " vs " +
+           std::to_string(col_.size()));
+  }
+  if (row_ptr_[0] != 0) Refuse(Entry("row_ptr", 0, row_ptr_[0]) + ": row_ptr must start at 0");
+  for (std::size_t s = 0; s < static_cast<std::size_t>(size); ++s) {
+    if (row_ptr_[s + 1] < row_ptr_[s]) {
+      Refuse(Entry("row_ptr", s + 1, row_ptr_[s + 1]) + " < " + Entry("row_ptr", s, row_ptr_[s]) +
+             ": row_ptr must be non-decreasing (row " + std::to_string(s) + ")");
+    }
+  }
+  if (static_cast<std::size_t>(row_ptr_.back()) != col_.size()) {
+    Refuse(Entry("row_ptr", row_ptr_.size() - 1, row_ptr_.back()) + ": must equal nnz = col.size() = " +
+           std::to_string(col_.size()));
+  }
+  for (std::size_t s = 0; s < static_cast<std::size_t>(size); ++s) CheckRow(static_cast<int>(s));
+}
+
+void SparseRows::CheckRow(int s) const {
+  const auto row = [s] { return " (row " + std::to_string(s) + ")"; };  // built only on failure
+  for (int k = row_ptr_[s]; k < row_ptr_[s + 1]; ++k) {
+    const std::size_t e = static_cast<std::size_t>(k);
+    if (col_[e] < 0 || col_[e] >= size_) {
+      Refuse(Entry("col", e, col_[e]) + row() + " is outside [0, " + std::to_string(size_) + ")");
+    }
+    if (k > row_ptr_[s] && col_[e] <= col_[e - 1]) {
+      Refuse(Entry("col", e, col_[e]) + " after " + Entry("col", e - 1, col_[e - 1]) + row() +
+             ": columns must be strictly increasing within a row");
+    }
+  }
 }
 
 long SparseMdp::NonZeros() const {
@@ -46,17 +89,8 @@ void SparseMdp::Validate() const {
   for (const auto& p : P) {
     if (p.Size() != S) throw std::invalid_argument("SparseMdp: every P[a] must be S x S");
   }
-#ifndef NDEBUG
-  for (const auto& p : P) {
-    for (int s = 0; s < S; ++s) {
-      double sum = 0;
-      for (int k = p.RowPtr()[s]; k < p.RowPtr()[s + 1]; ++k) sum += p.Val()[k];
-      if (!terminal[s] && std::abs(sum - 1.0) > 1e-9) {
-        throw std::invalid_argument("SparseMdp: row " + std::to_string(s) + " sums to " + std::to_string(sum));
-      }
-    }
-  }
-#endif
+  // Costly, so only in builds with the validator (CMake option MMRL_VALIDATE=ON).
+  for (std::size_t a = 0; a < P.size(); ++a) MMRL_VALIDATE(RowsSumToOne(P[a], terminal, a));
 }
 
 RowBuilder::RowBuilder(int size, long reserve) : size_(size) {

@@ -4,11 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/check.h"
+
 namespace mmrl::solver {
 namespace {
 
 // y = P x on compressed rows; kept out of line so the compiler does not assume aliasing between
-// the row walk and the caller's matrices (an inlined version measured 40% slower, NOTES.md).
+// the row walk and the caller's matrices (an inlined loop over small rows measured 40% slower).
 __attribute__((noinline)) void RowTimes(const SparseRows& p, const double* x, double* y) {
   const int* rp = p.RowPtr();
   const int* col = p.Col();
@@ -51,6 +53,7 @@ ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationCo
     }
   }
   if (!out.converged) out.iterations = config.max_iterations;
+  MMRL_VALIDATE(out.V.allFinite() && out.Q.allFinite());
   return out;
 }
 

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "common/check.h"
 #include "core/rng.h"
 #include "solver/dense_reference.h"
 
@@ -61,7 +67,12 @@ SparseMdp RandomMdp(int S, int A, int per_row, std::uint64_t seed) {
       std::vector<double> w(per_row);
       double total = 0;
       for (double& v : w) total += v = 0.1 + rng.Uniform();
-      for (int k = 0; k < per_row; ++k) b.Add((s + k * 3 + a) % S, w[k] / total);  // distinct, increasing cols
+      // Columns (s + 3k + a) mod S are distinct while 3 (per_row - 1) < S, but wrap around near the
+      // end of the matrix, so sort them: RowBuilder wants strictly increasing columns in a row.
+      std::vector<std::pair<int, double>> row;
+      for (int k = 0; k < per_row; ++k) row.emplace_back((s + k * 3 + a) % S, w[k] / total);
+      std::sort(row.begin(), row.end());
+      for (auto [c, v] : row) b.Add(c, v);
       b.NextRow();
       mdp.R(s, a) = mdp.terminal[s] ? 0.0 : rng.Uniform(-1.0, 1.0);
     }
@@ -80,7 +91,9 @@ TEST(ValueIteration, AgreesWithTheDenseReference) {
     EXPECT_EQ(sparse.iterations, dense.iterations) << "seed " << seed;
     EXPECT_LT((sparse.Q - dense.Q).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
     for (int s = 0; s < mdp.States(); ++s) {
-      if (mdp.terminal[s]) EXPECT_EQ(sparse.V[s], 0.0);
+      if (mdp.terminal[s]) {
+        EXPECT_EQ(sparse.V[s], 0.0);
+      }
     }
   }
 }
@@ -100,13 +113,14 @@ TEST(ValueIteration, RefusesBadSettingsAndShapes) {
   EXPECT_THROW(ValueIteration(mdp, {0.9, 1e-6, 10}), std::invalid_argument);
 }
 
-TEST(SparseRows, HandsCholmodTheTransposeWithoutCopying) {
-  const SparseRows p = Rows(2, {{{0, 0.25}, {1, 0.75}}, {{1, 1.0}}});
-  const cholmod_sparse* c = p.Cholmod();
-  EXPECT_EQ(c->nrow, 2u);
-  EXPECT_EQ(static_cast<const int*>(c->p), p.RowPtr());
-  EXPECT_EQ(static_cast<const double*>(c->x), p.Val());
-  EXPECT_EQ(p.NonZeros(), 3);
+// V and Q finite after value iteration is checked by MMRL_VALIDATE (builds with MMRL_VALIDATE=ON):
+// an infinite reward turns V into inf and then NaN (inf - inf in the residual).
+TEST(ValueIterationDeathTest, ValidatorCatchesNonFiniteValues) {
+  if (!kMmrlValidation) GTEST_SKIP() << "built without MMRL_VALIDATION";
+  SparseMdp mdp = RandomMdp(10, 2, 2, 5);
+  EXPECT_TRUE(ValueIteration(mdp, {0.9, 1e-6, 50}).V.allFinite());
+  mdp.R(1, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_DEATH(ValueIteration(mdp, {0.9, 1e-6, 50}), "invariant violated: .*Finite");
 }
 
 }  // namespace
