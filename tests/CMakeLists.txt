@@ -11,6 +11,8 @@ add_executable(mmrl_tests
   core/forward_model_test.cpp
   core/gate_test.cpp
   solver/value_iteration_test.cpp
+  solver/sparse_mdp_test.cpp
+  solver/cholmod_view_test.cpp
   reports/stats_test.cpp
   reports/end_to_end_test.cpp
   sim/omni_camera_test.cpp
