@@ -15,6 +15,7 @@
 #include "bench/config/config_schema.h"
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/experiment.h"
+#include "bench/experiment/resources.h"
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/threads.h"
@@ -74,7 +75,12 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
   if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
   if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
-  const auto result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
+  bench::ExperimentResult result;
+  try {
+    result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
+  } catch (const ParameterError& e) {  // the resource check, before any work
+    throw bench::LocateError(path, overrides, e);
+  }
   const reports::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
@@ -95,7 +101,12 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
 }
 
 int Check(const std::string& path, const std::vector<std::string>& overrides) {
-  bench::LoadExperimentConfig(path, overrides);  // everything validated, as `run` would
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);  // as `run` would
+  try {
+    bench::CheckResources(config, bench::MachineResources(), bench::EffectiveThreads(0));
+  } catch (const ParameterError& e) {
+    throw bench::LocateError(path, overrides, e);
+  }
   const auto settings = bench::SettingSources(path, overrides);
   std::size_t width = 0;
   for (const auto& s : settings) width = std::max(width, s.key.size() + s.value.size() + 3);

@@ -23,10 +23,6 @@ SoftmaxProductGate::SoftmaxProductGate(int modules, const GateConfig& config) : 
   log_g_.assign(static_cast<std::size_t>(modules), 0.0);
 }
 
-std::unique_ptr<Gate> SoftmaxProductGate::Fresh() const {
-  return std::make_unique<SoftmaxProductGate>(Modules(), config_);
-}
-
 void SoftmaxProductGate::Reset() {
   std::fill(history_.begin(), history_.end(), 0.0);
   std::fill(log_g_.begin(), log_g_.end(), 0.0);

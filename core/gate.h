@@ -25,8 +25,6 @@ class Gate {
   virtual void NormalisedInto(std::vector<double>& out) const = 0;
   /// Number of modules.
   virtual int Modules() const = 0;
-  /// A fresh gate with the same settings and no history.
-  virtual std::unique_ptr<Gate> Fresh() const = 0;
 
   /// NormalisedInto, returned.
   std::vector<double> Normalised() const {
@@ -50,7 +48,6 @@ class SoftmaxProductGate final : public Gate {
   int Selected() const override;
   void NormalisedInto(std::vector<double>& out) const override;
   int Modules() const override { return static_cast<int>(log_g_.size()); }
-  std::unique_ptr<Gate> Fresh() const override;
   /// log g_i over the current window.
   std::span<const double> LogSignals() const { return log_g_; }
 

@@ -48,10 +48,6 @@ BehaviourFn FindBehaviour(const std::string& name) {
   return row->velocity;
 }
 
-Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed) {
-  return FindBehaviour(name)(view, speed);
-}
-
 BehaviourSchedule::BehaviourSchedule(int num_behaviours, int switch_steps)
     : num_behaviours_(num_behaviours), switch_steps_(switch_steps) {
   if (num_behaviours < 1) throw std::invalid_argument("BehaviourSchedule: num_behaviours must be >= 1");

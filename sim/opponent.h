@@ -28,8 +28,6 @@ struct OpponentView {
 using BehaviourFn = Vec2 (*)(const OpponentView& view, double speed);
 /// The behaviour registered as `name`; std::invalid_argument for unknown names.
 BehaviourFn FindBehaviour(const std::string& name);
-/// Velocity (m/s) of behaviour `name` at `speed`; std::invalid_argument for unknown names.
-Vec2 BehaviourVelocity(const std::string& name, const OpponentView& view, double speed);
 
 /// The behaviour schedule of one trial: drawn uniformly at step 0 and again every
 /// `switch_steps` control steps (the paper's fixed period; the new draw may repeat the old one).

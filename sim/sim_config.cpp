@@ -38,7 +38,9 @@ void TrialSpec::Validate() const {
   RequireBand("spawn.ball_y_min", "spawn.ball_y_max", spawn.ball_y_min, spawn.ball_y_max, field.length);
   const double widest = 2.0 * std::max({robot.half_length, robot.half_width, opponent.half_size, ball.radius});
   if (widest + 2.0 * spawn.min_gap >= field.width) {
-    throw ParameterError("field.width", fmt::format("{} m leaves no room for bodies {} m wide", field.width, widest));
+    throw ParameterError(std::vector<std::string>{"field.width", "spawn.min_gap"},
+                         fmt::format("{} m leaves no room for bodies {} m wide with spawn.min_gap = {} m on each side",
+                                     field.width, widest, spawn.min_gap));
   }
   const SpawnRegions regions = SpawnRegionsOf(*this);
   const std::pair<const SpawnRegions::Box*, const char*> boxes[] = {
@@ -56,7 +58,8 @@ void TrialSpec::Validate() const {
       const auto& b = *boxes[j].first;
       const double need = a.radius + b.radius + spawn.min_gap;
       if (MaxDistance(a, b) < need) {
-        throw ParameterError({fmt::format("spawn.{}_y_min", boxes[i].second), fmt::format("spawn.{}_y_min", boxes[j].second),
+        throw ParameterError({fmt::format("spawn.{}_y_min", boxes[i].second), fmt::format("spawn.{}_y_max", boxes[i].second),
+                              fmt::format("spawn.{}_y_min", boxes[j].second), fmt::format("spawn.{}_y_max", boxes[j].second),
                               "spawn.min_gap", "field.width"},
                              fmt::format("{} and {} can never start {:.3f} m apart (centre to centre) in these bands",
                                          boxes[i].second, boxes[j].second, need));

@@ -142,11 +142,11 @@ struct SpawnConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("robot_y_min", s.robot_y_min, Spec("m", "robot start band, from the robot's end wall").AtLeast(0));
-    v("robot_y_max", s.robot_y_max, Spec("m", "").AtLeast(0));
+    v("robot_y_max", s.robot_y_max, Spec("m", "end of the robot start band (>= robot_y_min, <= field.length)").AtLeast(0));
     v("opponent_y_min", s.opponent_y_min, Spec("m", "opponent start band").AtLeast(0));
-    v("opponent_y_max", s.opponent_y_max, Spec("m", "").AtLeast(0));
+    v("opponent_y_max", s.opponent_y_max, Spec("m", "end of the opponent start band").AtLeast(0));
     v("ball_y_min", s.ball_y_min, Spec("m", "ball start band").AtLeast(0));
-    v("ball_y_max", s.ball_y_max, Spec("m", "").AtLeast(0));
+    v("ball_y_max", s.ball_y_max, Spec("m", "end of the ball start band").AtLeast(0));
     v("heading_spread", s.heading_spread, Spec("rad", "robot heading drawn in +y +- spread").AtLeast(0));
     v("min_gap", s.min_gap, Spec("m", "free space between any two bodies at the start").AtLeast(0));
   }

@@ -60,7 +60,7 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
   out.config_hash = HashText(out.config_dump);
   out.revision = BuildRevision();
   out.threads = EffectiveThreads(options.threads);
-  CheckResources(config, MachineResources());
+  CheckResources(config, MachineResources(), out.threads);
 
   auto t = Clock::now();
   const core::Experience experience = Explore(config, options.threads, options.progress);

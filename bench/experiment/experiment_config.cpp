@@ -3,7 +3,6 @@
 #include <numbers>
 
 #include "bench/config/config_loader.h"
-#include "bench/experiment/resources.h"
 
 namespace mmrl::bench {
 
@@ -27,14 +26,12 @@ void ExperimentConfig::Validate() const {
 
 namespace {
 
-// Parsing with the schema kept, so resource errors can be placed at their keys too.
 ExperimentConfig ParseChecked(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   ExperimentConfig config;
   ConfigSchema schema = BuildSchema(config);
   ApplyConfigText(schema, text, file, overrides);
   try {
     config.Validate();
-    CheckResources(config, MachineResources());
   } catch (const ParameterError& e) {
     throw ErrorAtKey(schema, e, file);
   }
@@ -55,6 +52,13 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector
 std::string CanonicalDump(const ExperimentConfig& config) {
   ExperimentConfig copy = config;
   return BuildSchema(copy).Dump();
+}
+
+ConfigError LocateError(const std::string& path, const std::vector<std::string>& overrides, const ParameterError& e) {
+  ExperimentConfig config;
+  ConfigSchema schema = BuildSchema(config);
+  ApplyConfigText(schema, ReadConfigFile(path), path, overrides);
+  return ErrorAtKey(schema, e, path);
 }
 
 std::vector<SettingSource> SettingSources(const std::string& path, const std::vector<std::string>& overrides) {

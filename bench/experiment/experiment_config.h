@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/config/config_error.h"
 #include "common/params.h"
 #include "core/learning_config.h"
 #include "sim/sim_config.h"
@@ -77,13 +78,17 @@ struct ExperimentConfig {
   }
 };
 
-/// Parses YAML text (`file` names it in errors), applies overrides, validates, and checks that
-/// the run fits in this machine's memory (ConfigError naming file, line, column and key).
+/// Parses YAML text (`file` names it in errors), applies overrides, validates (ConfigError naming
+/// file, line, column and key).
 ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::string& file,
                                        const std::vector<std::string>& overrides = {});
 
 /// Loads and validates the config file at `path` as ParseExperimentConfig does.
 ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The ConfigError for a ParameterError raised after loading (e.g. by a resource check), placed
+/// at the key in the config file at `path` or on the command line.
+ConfigError LocateError(const std::string& path, const std::vector<std::string>& overrides, const ParameterError& error);
 
 /// Every setting as canonical "key: value" lines, sorted by key (what the config hash covers).
 std::string CanonicalDump(const ExperimentConfig& config);

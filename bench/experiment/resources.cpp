@@ -24,7 +24,7 @@ Machine MachineResources() {
   return m;
 }
 
-StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine) {
+StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine, int threads) {
   const std::uint64_t K = static_cast<std::uint64_t>(config.spec.camera.Layout().Count());
   const std::uint64_t A = static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
   const std::uint64_t M = config.spec.opponent.behaviours.size();
@@ -36,13 +36,14 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   // Per action: S rows of K^2 entries (column int32 + value double), row pointers, R and Q.
   m.nonzeros_per_action = S * K * K;
   m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + 2 * S * A * 8;
-  const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(machine.cores));
+  const int workers = threads > 0 ? threads : machine.cores;
+  const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
   m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + (M + 2) * K * A * K * 8;
   return m;
 }
 
-void CheckResources(const ExperimentConfig& config, const Machine& machine) {
-  const StageMemory m = EstimateMemory(config, machine);
+void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads) {
+  const StageMemory m = EstimateMemory(config, machine, threads);
   const std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
   const int K = config.spec.camera.Layout().Count();
   if (m.nonzeros_per_action > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
@@ -53,14 +54,16 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine) {
   if (machine.memory_bytes == 0) return;  // unknown machine: nothing to compare with
   const double budget = 0.8 * static_cast<double>(machine.memory_bytes);
   const std::pair<const char*, std::uint64_t> stages[] = {{"exploration", m.explore}, {"planning", m.plan}};
+  const bool fits_alone = threads != 1 && static_cast<double>(EstimateMemory(config, machine, 1).plan) <= budget;
   for (const auto& [stage, bytes] : stages) {
     if (static_cast<double>(bytes) > budget) {
       throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object: {:.1f} GB per module's "
                                              "joint matrices), more than 80% of this machine's {:.1f} GB; use fewer "
-                                             "camera sectors or rings",
+                                             "camera sectors or rings{}",
                                              stage, static_cast<double>(bytes) / kGB, K,
                                              static_cast<double>(m.per_module) / kGB,
-                                             static_cast<double>(machine.memory_bytes) / kGB));
+                                             static_cast<double>(machine.memory_bytes) / kGB,
+                                             fits_alone ? ", or plan one module at a time (--threads 1)" : ""));
     }
   }
 }

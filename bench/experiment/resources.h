@@ -27,12 +27,12 @@ struct StageMemory {
   std::uint64_t nonzeros_per_action = 0;  ///< entries of one joint matrix
 };
 
-/// The estimate for `config` on `machine`.
-StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine);
+/// The estimate for `config` on `machine` with `threads` workers (modules planned at once).
+StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine, int threads);
 
 /// Throws ParameterError naming camera.sectors and camera.ring_edges (the settings that size the
 /// model) when a stage needs more than 80% of the machine's memory or a joint matrix has more
 /// entries than 32-bit indices address.
-void CheckResources(const ExperimentConfig& config, const Machine& machine);
+void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads);
 
 }  // namespace mmrl::bench

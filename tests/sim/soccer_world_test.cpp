@@ -58,7 +58,7 @@ TEST(SoccerWorld, OpponentBehavioursMoveAsSpecified) {
     s.opponent = {1.5, 2.0};
     SoccerWorld world(spec, s);
     const OpponentView view{world.Opponent(), {0.5, 0.5}, world.Ball()};
-    test::Drive(world, spec, {}, 1.0, BehaviourVelocity(name, view, v));
+    test::Drive(world, spec, {}, 1.0, FindBehaviour(name)(view, v));
     const Vec2 o = world.Opponent();
     const double expected_dx = std::string(name) == "stop" ? 0.0 : (std::string(name) == "left" ? -v : v);
     EXPECT_NEAR(o.x - 1.5, expected_dx, 0.02) << name;

@@ -147,7 +147,13 @@ TEST(SoccerWorld, BuildsOnManyThreadsWithoutAWarmUpCall) {
     });
   }
   for (auto& th : threads) th.join();
-  for (int t = 0; t < 4; ++t) EXPECT_EQ(out[t].steps, RunTrial(spec, chaser, 100 + t).steps);
+  for (int t = 0; t < 4; ++t) {
+    const TrialResult alone = RunTrial(spec, chaser, 100 + t);
+    EXPECT_EQ(out[t].outcome, alone.outcome);
+    EXPECT_EQ(out[t].steps, alone.steps);
+    EXPECT_TRUE(Same(out[t].final_ball_distance, alone.final_ball_distance));
+    EXPECT_TRUE(Same(out[t].final_opponent_distance, alone.final_opponent_distance));
+  }
 }
 
 }  // namespace

@@ -183,13 +183,22 @@ spawn:
 
 // Defect 5: a model that cannot fit in memory is refused with the figure and the setting.
 TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
-  const std::string e = ErrorOf("", {"camera.sectors=40"});
-  EXPECT_NE(e.find("command line: camera.sectors"), std::string::npos) << e;
-  EXPECT_NE(e.find("GB"), std::string::npos) << e;
+  const ExperimentConfig big = ParseExperimentConfig("", "x.yaml", {"camera.sectors=40"});
+  try {
+    CheckResources(big, Machine{64'000'000'000ULL, 2}, 2);
+    FAIL() << "a 74 GB-per-module model fitted in 64 GB";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.Parameters().front(), "camera.sectors");
+    EXPECT_NE(std::string(e.what()).find("GB per module"), std::string::npos) << e.what();
+  }
   ExperimentConfig paper;
-  EXPECT_NO_THROW(CheckResources(paper, Machine{64'000'000'000ULL, 2}));
-  EXPECT_THROW(CheckResources(paper, Machine{200'000'000ULL, 2}), ParameterError);
-  const StageMemory m = EstimateMemory(paper, Machine{64'000'000'000ULL, 2});
+  EXPECT_NO_THROW(CheckResources(paper, Machine{64'000'000'000ULL, 2}, 2));
+  EXPECT_THROW(CheckResources(paper, Machine{200'000'000ULL, 2}, 2), ParameterError);
+  // Modules planned at once follow the thread count: one thread needs about half of two.
+  const StageMemory one = EstimateMemory(paper, Machine{64'000'000'000ULL, 2}, 1);
+  const StageMemory two = EstimateMemory(paper, Machine{64'000'000'000ULL, 2}, 2);
+  EXPECT_GT(two.plan, one.plan + one.per_module / 2);
+  const StageMemory m = EstimateMemory(paper, Machine{64'000'000'000ULL, 2}, 2);
   EXPECT_EQ(m.nonzeros_per_action, 34ULL * 34 * 34 * 34);  // dense joint rows: K^2 entries per row
 }
 
