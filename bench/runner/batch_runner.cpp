@@ -1,12 +1,10 @@
 #include "bench/runner/batch_runner.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "bench/runner/progress.h"
 #include "core/rng.h"
@@ -18,26 +16,22 @@ std::uint64_t SeedPlan::Seed(std::uint64_t index) const {
   return core::TrialSeed(base_seed, point, learn_seed, index);
 }
 
-void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int i = r.begin(); i != r.end(); ++i) fn(i);
-    });
-  });
-}
-
 std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
                                        int count, const BatchOptions& options) {
-  std::vector<sim::TrialResult> results(static_cast<std::size_t>(std::max(count, 0)));
+  if (count < 0) throw std::invalid_argument("RunBatch: count must be >= 0, got " + std::to_string(count));
+  std::vector<sim::TrialResult> results(static_cast<std::size_t>(count));
   Progress progress(options.label, count, options.progress);
-  ParallelFor(count, options.threads, [&](int i) {
+  const auto run_trial = [&](int i) {
     auto agent = prototype.Fresh();
     sim::TrialOptions trial_options;
     trial_options.record_trace = std::find(options.traced.begin(), options.traced.end(), i) != options.traced.end();
     results[i] = sim::RunTrial(spec, *agent, seeds.Seed(i), trial_options);
     progress.Add();
-  });
+  };
+  const auto describe = [&](int i) {
+    return "trial " + std::to_string(i) + " (seed " + std::to_string(seeds.Seed(static_cast<std::uint64_t>(i))) + ")";
+  };
+  ParallelFor(count, options.threads, run_trial, describe);
   return results;
 }
 

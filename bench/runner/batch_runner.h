@@ -3,11 +3,11 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "bench/runner/parallel_for.h"
 #include "core/agent.h"
 #include "sim/trial.h"
 
@@ -30,12 +30,10 @@ struct BatchOptions {
   std::vector<int> traced;     ///< trial indices whose per-step trace is recorded
 };
 
-/// Runs `count` trials of fresh copies of `prototype` (indices 0..count-1).
+/// Runs `count` trials of fresh copies of `prototype` (indices 0..count-1). Every trial runs even
+/// if some throw; then one std::runtime_error "trial <i> (seed <s>) failed: ..." names the lowest.
 std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
                                        int count, const BatchOptions& options);
-
-/// Runs `fn(i)` for i in [0, n) on `threads` workers (0 = all cores); fn must be thread-safe.
-void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 
 /// 64-bit FNV-1a, fed byte by byte (result and config hashes).
 class Fnv1a {
