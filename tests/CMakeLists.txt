@@ -22,6 +22,8 @@ add_executable(mmrl_tests
   reports/atomic_file_test.cpp
   reports/subprocess_test.cpp
   bench/runner/batch_runner_test.cpp
+  bench/runner/parallel_for_test.cpp
+  bench/runner/progress_test.cpp
   bench/config/config_loader_test.cpp
   ../app/run_record.cpp
 )
