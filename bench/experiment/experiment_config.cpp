@@ -24,29 +24,13 @@ void ExperimentConfig::Validate() const {
   ValidateWithin("planner", [&] { planner.Validate(); });
 }
 
-namespace {
-
-ExperimentConfig ParseChecked(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
-  ExperimentConfig config;
-  ConfigSchema schema = BuildSchema(config);
-  ApplyConfigText(schema, text, file, overrides);
-  try {
-    config.Validate();
-  } catch (const ParameterError& e) {
-    throw ErrorAtKey(schema, e, file);
-  }
-  return config;
-}
-
-}  // namespace
-
 ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::string& file,
                                        const std::vector<std::string>& overrides) {
-  return ParseChecked(yaml_text, file, overrides);
+  return ParseConfig<ExperimentConfig>(yaml_text, file, overrides);
 }
 
 ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  return ParseChecked(ReadConfigFile(path), path, overrides);
+  return LoadConfig<ExperimentConfig>(path, overrides);
 }
 
 std::string CanonicalDump(const ExperimentConfig& config) {
