@@ -70,7 +70,8 @@ model:                     # experience counts -> forward models (eq. 1) and the
   reward_collision: -1.0
   reward_step: 0.0
 
-planner:                   # value iteration on each module's joint model (eq. 2)
+planner:                   # value iteration on each module's model (eq. 2)
+  form: factored           # factored: Q_a = Pb_a (R + gamma V) Po_a^T, never the joint matrix; explicit: joint matrices
   discount: 0.99           # horizon ~100 steps = 3.3 s, the time to cross the field
   tolerance: 1.0e-6        # stop when max |V_k+1 - V_k| < tolerance
   max_iterations: 5000

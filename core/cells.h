@@ -33,7 +33,7 @@ struct CellLayout {
   }
 };
 
-/// Joint state index s = b * opponent_cells + o (row-major, as tools/gen_mdp.py).
+/// Joint state index s = b * opponent_cells + o (row-major, as the benchmark MDP format of gen_mdp.py).
 inline int JointState(int ball_cell, int opp_cell, int opponent_cells) {
   return ball_cell * opponent_cells + opp_cell;
 }

@@ -40,6 +40,50 @@ RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
   }
 }
 
+namespace {
+
+solver::Factor FactorOf(const CategoricalModel& m, int a) {
+  const int K = m.Cells();
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(K) * static_cast<std::size_t>(K));
+  for (int x = 0; x < K; ++x) {
+    const double* row = m.Row(x, a);
+    for (int x1 = 0; x1 < K; ++x1) {
+      if (row[x1] != 0.0) entries.emplace_back(x, x1, row[x1]);
+    }
+  }
+  solver::Factor f(K, K);
+  f.setFromTriplets(entries.begin(), entries.end());
+  return f;
+}
+
+}  // namespace
+
+solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                     const RewardModel& reward, const CellLayout& cells) {
+  const int K = cells.Count();
+  const int S = K * K;
+  const int A = ball.Actions();
+  if (opponent.Actions() != A || ball.Cells() != K || opponent.Cells() != K || reward.States() != S) {
+    throw std::invalid_argument("BuildFactoredMdp: models do not share one cell layout and action set");
+  }
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o')
+  for (int s1 = 0; s1 < S; ++s1) r(s1 / K, s1 % K) = reward.Of(s1);
+  solver::FactoredMdp mdp;
+  mdp.nb = mdp.no = K;
+  mdp.R = Eigen::MatrixXd::Zero(S, A);
+  mdp.terminal.assign(static_cast<std::size_t>(S), 0);
+  for (int s = 0; s < S; ++s) mdp.terminal[s] = (s / K == cells.Terminal() || s % K == cells.Terminal()) ? 1 : 0;
+  for (int a = 0; a < A; ++a) {
+    mdp.Pb.push_back(FactorOf(ball, a));
+    mdp.Po.push_back(FactorOf(opponent, a));
+    const RowMatrix expected = (mdp.Pb[a] * r) * RowMatrix(mdp.Po[a]).transpose();  // sum p(s'|s,a) r(s')
+    for (int s = 0; s < S; ++s) mdp.R(s, a) = mdp.terminal[s] ? 0.0 : expected(s / K, s % K);
+  }
+  return mdp;
+}
+
 solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
                                 const CellLayout& cells) {
   const int K = cells.Count();

@@ -9,6 +9,7 @@
 #include "core/cells.h"
 #include "core/experience.h"
 #include "core/learning_config.h"
+#include "solver/factored_mdp.h"
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::core {
@@ -45,8 +46,16 @@ class RewardModel {
   std::vector<double> r_;
 };
 
-/// The joint MDP of one module (eq. 1 for P, the shared reward model for R). States (b, o) with
-/// b caught or o collided are terminal.
+/// The MDP of one module in factored form: eq. 1 is exactly a Kronecker product of the ball and
+/// opponent models, and a reward on the state entered factors the same way,
+/// R_a = Pb_a r Po_a^T. States (b, o) with b caught or o collided are terminal. The default model
+/// form of the learned modules: O(A K^2) memory, O(A K^3) work per sweep.
+solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                     const RewardModel& reward, const CellLayout& cells);
+
+/// The joint MDP of one module (eq. 1 for P, the shared reward model for R), every joint matrix
+/// held explicitly (O(A K^4)): the reference form, and the one for models that do not factor.
+/// States (b, o) with b caught or o collided are terminal.
 solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
                                 const CellLayout& cells);
 

@@ -34,29 +34,6 @@ void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eig
   }
 }
 
-ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationConfig& config) {
-  config.Validate();
-  mdp.Validate();
-  const int S = mdp.States();
-  ValueIterationResult out;
-  out.Q = Eigen::MatrixXd::Zero(S, mdp.Actions());
-  out.V = Eigen::VectorXd::Zero(S);
-  Eigen::VectorXd next(S);
-  for (out.iterations = 1; out.iterations <= config.max_iterations; ++out.iterations) {
-    Backup(mdp, config.discount, out.V, out.Q);
-    next = out.Q.rowwise().maxCoeff();
-    out.residual = (next - out.V).cwiseAbs().maxCoeff();
-    out.V.swap(next);
-    if (out.residual < config.tolerance) {
-      out.converged = true;
-      break;
-    }
-  }
-  if (!out.converged) out.iterations = config.max_iterations;
-  MMRL_VALIDATE(out.V.allFinite() && out.Q.allFinite());
-  return out;
-}
-
 int GreedyAction(const Eigen::MatrixXd& Q, int s) {
   int best = 0;
   for (int a = 1; a < Q.cols(); ++a) {

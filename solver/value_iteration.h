@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "common/check.h"
 #include "common/params.h"
 #include "solver/sparse_mdp.h"
 
@@ -37,11 +38,36 @@ struct ValueIterationResult {
   bool converged = false;
 };
 
-/// Solves `mdp` from V = 0.
-ValueIterationResult ValueIteration(const SparseMdp& mdp, const ValueIterationConfig& config);
-
 /// One synchronous backup: Q = R + gamma * P V (terminal rows 0). Exposed for benchmarks.
 void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
+
+/// Value iteration from V = 0 on any model form (AI-Toolbox style: one loop over a model
+/// concept). A model provides Validate(), States(), Actions() and a free function
+/// Backup(model, gamma, V, Q) computing Q = R + gamma P V with terminal rows 0: SparseMdp
+/// (explicit joint matrices) and FactoredMdp (Kronecker factors, factored_mdp.h) do.
+template <class Model>
+ValueIterationResult ValueIteration(const Model& mdp, const ValueIterationConfig& config) {
+  config.Validate();
+  mdp.Validate();
+  const int S = mdp.States();
+  ValueIterationResult out;
+  out.Q = Eigen::MatrixXd::Zero(S, mdp.Actions());
+  out.V = Eigen::VectorXd::Zero(S);
+  Eigen::VectorXd next(S);
+  for (out.iterations = 1; out.iterations <= config.max_iterations; ++out.iterations) {
+    Backup(mdp, config.discount, out.V, out.Q);
+    next = out.Q.rowwise().maxCoeff();
+    out.residual = (next - out.V).cwiseAbs().maxCoeff();
+    out.V.swap(next);
+    if (out.residual < config.tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  if (!out.converged) out.iterations = config.max_iterations;
+  MMRL_VALIDATE(out.V.allFinite() && out.Q.allFinite());
+  return out;
+}
 
 /// Greedy action of row s of Q (ties -> the lowest action index).
 int GreedyAction(const Eigen::MatrixXd& Q, int s);

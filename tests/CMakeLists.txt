@@ -13,6 +13,7 @@ add_executable(mmrl_tests
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
+  solver/factored_mdp_test.cpp
   reports/stats_test.cpp
   reports/end_to_end_test.cpp
   sim/omni_camera_test.cpp

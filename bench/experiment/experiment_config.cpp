@@ -6,6 +6,10 @@
 
 namespace mmrl::bench {
 
+bool IsKnownModelForm(const std::string& name) { return name == "factored" || name == "explicit"; }
+
+std::string KnownModelForms() { return "factored, explicit"; }
+
 sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
   sim::TrialSpec s = spec;
   s.episode.max_steps = explore.max_steps;
@@ -21,7 +25,7 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
 void ExperimentConfig::Validate() const {
   CheckFields(*this);
   spec.Validate();
-  ValidateWithin("planner", [&] { planner.Validate(); });
+  ValidateWithin("planner", [&] { planner.vi.Validate(); });
 }
 
 ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::string& file,

@@ -49,6 +49,27 @@ struct EvalConfig {
   }
 };
 
+/// True for the model forms the learned modules can be planned in ("factored", "explicit").
+bool IsKnownModelForm(const std::string& name);
+/// "factored, explicit".
+std::string KnownModelForms();
+
+/// How the learned modules are planned (eq. 2).
+struct PlannerConfig {
+  /// factored: Kronecker factors (eq. 1), never the joint matrix; explicit: every joint matrix
+  /// held in compressed rows (the reference form; memory grows as K^4).
+  std::string form = "factored";
+  solver::ValueIterationConfig vi;
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("form", s.form,
+      Spec("", "model form the modules are planned in (factored: never the joint matrix)")
+          .OneOf(IsKnownModelForm, KnownModelForms, "model form"));
+    solver::ValueIterationConfig::Fields(s.vi, v);
+  }
+};
+
 /// Everything one run needs.
 struct ExperimentConfig {
   std::string name = "experiment";  ///< names the run and its default output folder; a safe file name
@@ -56,7 +77,7 @@ struct ExperimentConfig {
   sim::TrialSpec spec;
   ExploreConfig explore;
   core::ModelConfig model;
-  solver::ValueIterationConfig planner;
+  PlannerConfig planner;
   core::GateConfig gate;
   EvalConfig eval;
 

@@ -76,12 +76,21 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   ParallelFor(M + 1, threads, [&](int i) {
     core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
     const auto start = std::chrono::steady_clock::now();
-    const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells);
-    solver::ValueIterationResult vi = solver::ValueIteration(mdp, config.planner);
+    long nonzeros = 0;
+    solver::ValueIterationResult vi;
+    if (config.planner.form == "explicit") {
+      const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells);
+      nonzeros = mdp.NonZeros();
+      vi = solver::ValueIteration(mdp, config.planner.vi);
+    } else {
+      const solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells);
+      nonzeros = mdp.NonZeros();
+      vi = solver::ValueIteration(mdp, config.planner.vi);
+    }
     module.Q = std::move(vi.Q);
     module.iterations = vi.iterations;
     module.converged = vi.converged;
-    local[i] = {module.name, vi.iterations, vi.converged, vi.residual, mdp.NonZeros(),
+    local[i] = {module.name, config.planner.form, vi.iterations, vi.converged, vi.residual, nonzeros,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   });
   if (stats) *stats = std::move(local);

@@ -17,10 +17,11 @@ namespace mmrl::bench {
 /// Planning figures of one module.
 struct PlanStats {
   std::string name;
+  std::string form;       ///< model form planned in ("factored", "explicit")
   int iterations = 0;
   bool converged = false;
   double residual = 0.0;
-  long nonzeros = 0;      ///< entries of the joint matrices over all actions
+  long nonzeros = 0;      ///< stored transition entries over all actions (factors, or joint matrices)
   double seconds = 0.0;   ///< build + solve
 };
 

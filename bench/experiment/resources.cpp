@@ -33,8 +33,10 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   // Ball and per-module opponent counts (uint32) plus entered-state counts (uint64), per block.
   const std::uint64_t experience = (M + 1) * K * A * K * 4 + S * 8;
   m.explore = experience * static_cast<std::uint64_t>(std::min(config.explore.episodes, kExploreBlocks));
-  // Per action: S rows of K^2 entries (column int32 + value double), row pointers, R and Q.
-  m.nonzeros_per_action = S * K * K;
+  // Explicit, per action: S rows of K^2 entries (column int32 + value double) and row pointers;
+  // factored: two K x K factors (Eigen sparse: index + value, plus outer offsets). Both: R and Q.
+  const bool explicit_form = config.planner.form == "explicit";
+  m.nonzeros_per_action = explicit_form ? S * K * K : 2 * K * K;
   m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + 2 * S * A * 8;
   const int workers = threads > 0 ? threads : machine.cores;
   const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
@@ -44,12 +46,16 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
 
 void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads) {
   const StageMemory m = EstimateMemory(config, machine, threads);
-  const std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
+  const bool explicit_form = config.planner.form == "explicit";
+  std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
+  if (explicit_form) keys.push_back("planner.form");
+  const char* advice = explicit_form ? "use planner.form=factored, or fewer camera sectors or rings"
+                                     : "use fewer camera sectors or rings";
   const int K = config.spec.camera.Layout().Count();
   if (m.nonzeros_per_action > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
     throw ParameterError(keys, fmt::format("{} cells per object make a joint matrix of {:.3g} entries per action, more "
-                                           "than 32-bit indices address; use fewer camera sectors or rings",
-                                           K, static_cast<double>(m.nonzeros_per_action)));
+                                           "than 32-bit indices address; {}",
+                                           K, static_cast<double>(m.nonzeros_per_action), advice));
   }
   if (machine.memory_bytes == 0) return;  // unknown machine: nothing to compare with
   const double budget = 0.8 * static_cast<double>(machine.memory_bytes);
@@ -58,11 +64,10 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   for (const auto& [stage, bytes] : stages) {
     if (static_cast<double>(bytes) > budget) {
       throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object: {:.1f} GB per module's "
-                                             "joint matrices), more than 80% of this machine's {:.1f} GB; use fewer "
-                                             "camera sectors or rings{}",
+                                             "model), more than 80% of this machine's {:.1f} GB; {}{}",
                                              stage, static_cast<double>(bytes) / kGB, K,
                                              static_cast<double>(m.per_module) / kGB,
-                                             static_cast<double>(machine.memory_bytes) / kGB,
+                                             static_cast<double>(machine.memory_bytes) / kGB, advice,
                                              fits_alone ? ", or plan one module at a time (--threads 1)" : ""));
     }
   }

@@ -1,7 +1,8 @@
 // What a run will need before it starts: memory of each stage, estimated from the settings, and
-// refused with the figure and the setting to change when it cannot fit. Today's planner holds each
-// module's joint matrices explicitly: the Dirichlet prior makes every joint row dense, so a module
-// holds actions x K^4 entries for K cells per object (camera sectors x rings + 2).
+// refused with the figure and the setting to change when it cannot fit. The explicit planner form
+// holds each module's joint matrices: the Dirichlet prior makes every joint row dense, so a module
+// holds actions x K^4 entries for K cells per object (camera sectors x rings + 2). The factored
+// form (the default) holds actions x 2 K^2.
 #pragma once
 
 #include <cstdint>

@@ -160,3 +160,37 @@ TEST(Experience, StoresOpponentCountsUnderTheMappedModule) {
 
 }  // namespace
 }  // namespace mmrl::core
+
+#include "solver/value_iteration.h"
+
+namespace mmrl::core {
+namespace {
+
+// The factored form of a learned module plans exactly what the explicit joint form plans.
+TEST(JointModel, FactoredAndExplicitFormsPlanTheSame) {
+  const CellLayout cells{3, 2};  // 8 cells, 64 joint states
+  const int A = 4;
+  Experience e(cells, A, ModuleMap::OnePerBehaviour({"only"}));
+  Rng rng(77);
+  const int K = cells.Count();
+  for (int i = 0; i < 3000; ++i) {
+    const int b = rng.Index(K - 1), o = rng.Index(K - 1), a = rng.Index(A);
+    const int b1 = rng.Uniform() < 0.05 ? cells.Terminal() : rng.Index(K - 1);
+    const int o1 = rng.Uniform() < 0.05 ? cells.Terminal() : rng.Index(K - 1);
+    e.Add({b, o, 0, 0}, a, {b1, o1, 0, 0});
+  }
+  const ModelConfig model;
+  const CategoricalModel ball(e.Ball(), cells, model.prior), opp(e.Opponent(0), cells, model.prior);
+  const RewardModel reward(e, model);
+  const auto factored = BuildFactoredMdp(ball, opp, reward, cells);
+  const auto joint = BuildJointMdp(ball, opp, reward, cells);
+  EXPECT_LT((factored.R - joint.R).cwiseAbs().maxCoeff(), 1e-14);
+  const solver::ValueIterationConfig config{0.95, 1e-12, 5000};
+  const auto rf = solver::ValueIteration(factored, config);
+  const auto rj = solver::ValueIteration(joint, config);
+  EXPECT_LT((rf.Q - rj.Q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(rf.iterations, rj.iterations);
+}
+
+}  // namespace
+}  // namespace mmrl::core

@@ -183,7 +183,7 @@ spawn:
 
 // Defect 5: a model that cannot fit in memory is refused with the figure and the setting.
 TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
-  const ExperimentConfig big = ParseExperimentConfig("", "x.yaml", {"camera.sectors=40"});
+  const ExperimentConfig big = ParseExperimentConfig("", "x.yaml", {"camera.sectors=40", "planner.form=explicit"});
   try {
     CheckResources(big, Machine{64'000'000'000ULL, 2}, 2);
     FAIL() << "a 74 GB-per-module model fitted in 64 GB";
@@ -191,7 +191,11 @@ TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
     EXPECT_EQ(e.Parameters().front(), "camera.sectors");
     EXPECT_NE(std::string(e.what()).find("GB per module"), std::string::npos) << e.what();
   }
+  ExperimentConfig factored_big = big;
+  factored_big.planner.form = "factored";
+  EXPECT_NO_THROW(CheckResources(factored_big, Machine{64'000'000'000ULL, 2}, 2)) << "the factored form fits";
   ExperimentConfig paper;
+  paper.planner.form = "explicit";
   EXPECT_NO_THROW(CheckResources(paper, Machine{64'000'000'000ULL, 2}, 2));
   EXPECT_THROW(CheckResources(paper, Machine{200'000'000ULL, 2}, 2), ParameterError);
   // Modules planned at once follow the thread count: one thread needs about half of two.
@@ -242,6 +246,25 @@ TEST(ConfigLoader, ErrorsFromLowerLayersAreMappedToTheirKeys) {
   EXPECT_NE(ErrorOf("planner:\n  discount: 1.5\n").find("x.yaml:2:3: planner.discount: expected a number in [0, 1)"),
             std::string::npos);
   EXPECT_NE(ErrorOf("gate:\n  kind: vote\n").find("gate.kind: unknown gate 'vote'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmrl::bench
+
+#include "bench/experiment/provenance.h"
+
+namespace mmrl::bench {
+namespace {
+
+// Defect 12: the revision is the one the binary was built from, compiled in, never read from
+// the source folder at run time.
+TEST(Provenance, RevisionIsCompiledIntoTheBinary) {
+  const std::string rev = BuildRevision();
+  ASSERT_FALSE(rev.empty());
+  if (std::filesystem::exists(MMRL_SOURCE_DIR "/.git")) {
+    EXPECT_NE(rev, "unknown") << "built from a git checkout, the revision must be known";
+  }
+  EXPECT_EQ(rev.find('\n'), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,39 @@
+// An MDP whose transitions factor as a Kronecker product (eq. 1 of the paper): the state is a
+// pair s = (b, o), flattened s = b * no + o, and for every action
+//   P_a((b, o), (b', o')) = Pb_a(b, b') * Po_a(o, o').
+// The backup never forms the joint matrix: with V held as an nb x no matrix,
+//   Q_a = R_a + gamma * Pb_a V Po_a^T,
+// which costs A (nnz(Pb) no + nnz(Po) nb) multiply-adds per sweep instead of A nnz(P) and holds
+// O(A K^2) numbers instead of O(A K^4). Terminal states have V = 0 and Q = 0 (never updated), as
+// in the explicit form; the factors themselves need not know about terminals.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace mmrl::solver {
+
+/// Row-major sparse factor (rows sum to 1).
+using Factor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+/// A factored MDP: Pb[a] (nb x nb), Po[a] (no x no), expected rewards, terminal mask.
+struct FactoredMdp {
+  int nb = 0, no = 0;                   ///< cells of the two factors
+  std::vector<Factor> Pb, Po;           ///< per action, row-stochastic
+  Eigen::MatrixXd R;                    ///< S x A expected reward of taking a in s
+  std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
+
+  int States() const { return nb * no; }
+  int Actions() const { return static_cast<int>(Pb.size()); }
+  /// Entries of the factors over all actions.
+  long NonZeros() const;
+  /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
+  /// every factor row sums to 1.
+  void Validate() const;
+};
+
+/// One synchronous backup Q = R + gamma P V (terminal rows 0), by the Kronecker form.
+void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
+
+}  // namespace mmrl::solver

@@ -1,0 +1,125 @@
+#include "solver/factored_mdp.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "solver/dense_reference.h"
+#include "solver/value_iteration.h"
+
+namespace mmrl::solver {
+namespace {
+
+// A random row-stochastic n x n factor with `k` entries per row (seeded; printed on failure).
+Factor RandomFactor(int n, int k, std::mt19937_64& rng) {
+  std::vector<Eigen::Triplet<double>> t;
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  for (int r = 0; r < n; ++r) {
+    double sum = 0;
+    std::vector<double> w(static_cast<std::size_t>(k));
+    for (auto& x : w) sum += x = u(rng);
+    for (int j = 0; j < k; ++j) t.emplace_back(r, (r + 2 * j) % n, w[static_cast<std::size_t>(j)] / sum);
+  }
+  Factor f(n, n);
+  f.setFromTriplets(t.begin(), t.end());
+  return f;
+}
+
+FactoredMdp RandomFactored(int nb, int no, int A, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FactoredMdp m;
+  m.nb = nb;
+  m.no = no;
+  for (int a = 0; a < A; ++a) {
+    m.Pb.push_back(RandomFactor(nb, 3, rng));
+    m.Po.push_back(RandomFactor(no, 2, rng));
+  }
+  m.R.resize(nb * no, A);
+  for (int s = 0; s < nb * no; ++s) {
+    for (int a = 0; a < A; ++a) m.R(s, a) = u(rng);
+  }
+  m.terminal.assign(static_cast<std::size_t>(nb * no), 0);
+  for (int s = 0; s < nb * no; s += 7) m.terminal[static_cast<std::size_t>(s)] = 1;
+  return m;
+}
+
+// The same model with every joint matrix kron(Pb_a, Po_a) written out.
+SparseMdp Explicit(const FactoredMdp& f) {
+  SparseMdp m;
+  const Eigen::MatrixXd R = f.R;
+  for (int a = 0; a < f.Actions(); ++a) {
+    const Eigen::MatrixXd pb(f.Pb[a]), po(f.Po[a]);
+    RowBuilder rows(f.States());
+    for (int b = 0; b < f.nb; ++b) {
+      for (int o = 0; o < f.no; ++o) {
+        for (int b1 = 0; b1 < f.nb; ++b1) {
+          for (int o1 = 0; o1 < f.no; ++o1) {
+            if (pb(b, b1) * po(o, o1) != 0.0) rows.Add(b1 * f.no + o1, pb(b, b1) * po(o, o1));
+          }
+        }
+        rows.NextRow();
+      }
+    }
+    m.P.push_back(rows.Finish());
+  }
+  m.R = R;
+  m.terminal = f.terminal;
+  return m;
+}
+
+TEST(FactoredMdp, EqualsTheExplicitAndDenseFormsOnRandomModels) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const FactoredMdp f = RandomFactored(6, 5, 4, seed);
+    const SparseMdp e = Explicit(f);
+    const ValueIterationConfig config{0.9, 1e-13, 10000};
+    const auto rf = ValueIteration(f, config);
+    const auto re = ValueIteration(e, config);
+    const auto rd = DenseValueIteration(ToDense(e), config);
+    ASSERT_TRUE(rf.converged) << "seed " << seed;
+    EXPECT_LT((rf.V - re.V).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
+    EXPECT_LT((rf.Q - re.Q).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
+    EXPECT_LT((rf.V - rd.V).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
+    EXPECT_EQ(rf.iterations, re.iterations) << "seed " << seed;
+    for (int s = 0; s < f.States(); ++s) {
+      if (f.terminal[static_cast<std::size_t>(s)]) EXPECT_EQ(rf.V[s], 0.0);
+    }
+  }
+}
+
+TEST(FactoredMdp, OneBackupByHand) {
+  // nb = 2, no = 1: the ball factor alone moves; Pb = [[0.5, 0.5], [0, 1]], gamma = 1, R = 0.
+  FactoredMdp f;
+  f.nb = 2;
+  f.no = 1;
+  Factor pb(2, 2), po(1, 1);
+  pb.insert(0, 0) = 0.5;
+  pb.insert(0, 1) = 0.5;
+  pb.insert(1, 1) = 1.0;
+  po.insert(0, 0) = 1.0;
+  f.Pb.push_back(pb);
+  f.Po.push_back(po);
+  f.R = Eigen::MatrixXd::Zero(2, 1);
+  f.terminal = {0, 0};
+  Eigen::VectorXd V(2);
+  V << 2.0, 4.0;
+  Eigen::MatrixXd Q(2, 1);
+  Backup(f, 1.0, V, Q);
+  EXPECT_DOUBLE_EQ(Q(0, 0), 3.0);
+  EXPECT_DOUBLE_EQ(Q(1, 0), 4.0);
+}
+
+TEST(FactoredMdp, RefusesInconsistentSizes) {
+  FactoredMdp f = RandomFactored(3, 2, 2, 9);
+  f.R.resize(5, 2);
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+  f = RandomFactored(3, 2, 2, 9);
+  f.Po.pop_back();
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+  f = RandomFactored(3, 2, 2, 9);
+  f.Pb[1] = Factor(2, 2);
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::solver
