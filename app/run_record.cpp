@@ -42,7 +42,10 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
     for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
     out.agents.push_back(std::move(a));
   }
-  for (const auto& p : r.plans) out.plans.push_back({p.name, p.iterations, p.converged, p.residual, p.nonzeros, p.seconds});
+  for (const auto& p : r.plans) {
+    out.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                         p.nonzeros, p.seconds});
+  }
   out.figure_agent = r.figure_agent;
   out.figure_trial = r.figure_trial;
   for (const auto& s : r.figure.trace) {

@@ -43,10 +43,12 @@ struct Contrast {
 
 /// How one module was planned.
 struct PlanRecord {
-  std::string name;
+  std::string name, form, method;
   int iterations = 0;
+  int sweeps = 0;
   bool converged = false;
   double residual = 0.0;
+  double error_bound = 0.0;  ///< guaranteed max |V - V*| from the residual
   long nonzeros = 0;
   double seconds = 0.0;
 };

@@ -110,9 +110,10 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   out += "  \"planning\": [";
   for (std::size_t i = 0; i < r.plans.size(); ++i) {
     const auto& p = r.plans[i];
-    out += fmt::format("{}\n    {{\"module\": {}, \"iterations\": {}, \"converged\": {}, \"residual\": {:.3g}, \"nonzeros\": {}, \"seconds\": {:.3f}}}",
-                       i ? "," : "", JsonString(p.name), p.iterations, p.converged ? "true" : "false", p.residual,
-                       p.nonzeros, p.seconds);
+    out += fmt::format("{}\n    {{\"module\": {}, \"form\": {}, \"method\": {}, \"iterations\": {}, \"sweeps\": {}, "
+                       "\"converged\": {}, \"residual\": {:.3g}, \"error_bound\": {:.3g}, \"nonzeros\": {}, \"seconds\": {:.4f}}}",
+                       i ? "," : "", JsonString(p.name), JsonString(p.form), JsonString(p.method), p.iterations, p.sweeps,
+                       p.converged ? "true" : "false", p.residual, p.error_bound, p.nonzeros, p.seconds);
   }
   out += "\n  ],\n  \"agents\": [";
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
@@ -174,9 +175,11 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
   md += "\n## Where the time went\n\n| stage | seconds |\n|---|---|\n";
   md += fmt::format("| explore | {:.2f} |\n| plan | {:.2f} |\n| evaluate | {:.2f} |\n| total | {:.2f} |\n\n",
                     r.explore_seconds, r.plan_seconds, r.eval_seconds, r.total_seconds);
-  md += "| module | value-iteration sweeps | converged | joint nonzeros | seconds |\n|---|---|---|---|---|\n";
+  md += "| module | form | method | iterations | sweeps | converged | bound on max abs(V - V*) | stored entries | seconds |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.plans) {
-    md += fmt::format("| {} | {} | {} | {} | {:.2f} |\n", p.name, p.iterations, p.converged ? "yes" : "no", p.nonzeros, p.seconds);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {:.2g} | {} | {:.3f} |\n", p.name, p.form, p.method, p.iterations,
+                      p.sweeps, p.converged ? "yes" : "no", p.error_bound, p.nonzeros, p.seconds);
   }
   md += "\n## Settings\n\n```\n" + r.config_dump + "```\n";
   return md;

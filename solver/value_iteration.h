@@ -33,10 +33,16 @@ struct ValueIterationConfig {
 struct ValueIterationResult {
   Eigen::MatrixXd Q;  ///< S x A action values
   Eigen::VectorXd V;  ///< S state values
-  int iterations = 0;
-  double residual = 0.0;  ///< last max |V_k+1 - V_k|
+  int iterations = 0;     ///< sweeps (value iteration) or policy improvements (policy iteration)
+  int sweeps = 0;         ///< Bellman backups over all states and actions
+  double residual = 0.0;  ///< the Bellman residual max |T V - V| of the V before the last backup
+  double error_bound = 0.0;  ///< guaranteed max |V - V*| (ErrorBound of the residual)
   bool converged = false;
 };
+
+/// What a Bellman residual guarantees: if max |T V - V| = r, then max |T V - V*| <= gamma r / (1 - gamma).
+/// Value iteration returns T V, so this bounds its error.
+inline double ErrorBound(double discount, double residual) { return discount * residual / (1.0 - discount); }
 
 /// One synchronous backup: Q = R + gamma * P V (terminal rows 0). Exposed for benchmarks.
 void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
@@ -65,6 +71,8 @@ ValueIterationResult ValueIteration(const Model& mdp, const ValueIterationConfig
     }
   }
   if (!out.converged) out.iterations = config.max_iterations;
+  out.sweeps = out.iterations;
+  out.error_bound = ErrorBound(config.discount, out.residual);
   MMRL_VALIDATE(out.V.allFinite() && out.Q.allFinite());
   return out;
 }

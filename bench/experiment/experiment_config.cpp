@@ -10,6 +10,10 @@ bool IsKnownModelForm(const std::string& name) { return name == "factored" || na
 
 std::string KnownModelForms() { return "factored, explicit"; }
 
+bool IsKnownPlanMethod(const std::string& name) { return name == "value-iteration" || name == "policy-iteration"; }
+
+std::string KnownPlanMethods() { return "value-iteration, policy-iteration"; }
+
 sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
   sim::TrialSpec s = spec;
   s.episode.max_steps = explore.max_steps;

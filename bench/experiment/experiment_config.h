@@ -54,8 +54,16 @@ bool IsKnownModelForm(const std::string& name);
 /// "factored, explicit".
 std::string KnownModelForms();
 
+/// True for the planning methods ("value-iteration", "policy-iteration").
+bool IsKnownPlanMethod(const std::string& name);
+/// "value-iteration, policy-iteration".
+std::string KnownPlanMethods();
+
 /// How the learned modules are planned (eq. 2).
 struct PlannerConfig {
+  /// value-iteration: Jacobi sweeps until the Bellman residual < tolerance; policy-iteration:
+  /// exact evaluation by a sparse LU (UMFPACK) until the policy is stable.
+  std::string method = "value-iteration";
   /// factored: Kronecker factors (eq. 1), never the joint matrix; explicit: every joint matrix
   /// held in compressed rows (the reference form; memory grows as K^4).
   std::string form = "factored";
@@ -63,6 +71,9 @@ struct PlannerConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
+    v("method", s.method,
+      Spec("", "planning method (both report the bound gamma/(1-gamma) x residual on |V - V*|)")
+          .OneOf(IsKnownPlanMethod, KnownPlanMethods, "method"));
     v("form", s.form,
       Spec("", "model form the modules are planned in (factored: never the joint matrix)")
           .OneOf(IsKnownModelForm, KnownModelForms, "model form"));

@@ -8,9 +8,20 @@
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
 #include "sim/trial.h"
+#include "solver/policy_iteration.h"
 #include "solver/value_iteration.h"
 
 namespace mmrl::bench {
+
+namespace {
+
+template <class Model>
+solver::ValueIterationResult Solve(const Model& mdp, const PlannerConfig& planner) {
+  if (planner.method == "policy-iteration") return solver::PolicyIteration(mdp, planner.vi);
+  return solver::ValueIteration(mdp, planner.vi);
+}
+
+}  // namespace
 
 core::ModuleMap ModuleAssignment(const ExperimentConfig& config) {
   return core::ModuleMap::OnePerBehaviour(config.spec.opponent.behaviours);
@@ -81,16 +92,17 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     if (config.planner.form == "explicit") {
       const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells);
       nonzeros = mdp.NonZeros();
-      vi = solver::ValueIteration(mdp, config.planner.vi);
+      vi = Solve(mdp, config.planner);
     } else {
       const solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells);
       nonzeros = mdp.NonZeros();
-      vi = solver::ValueIteration(mdp, config.planner.vi);
+      vi = Solve(mdp, config.planner);
     }
     module.Q = std::move(vi.Q);
     module.iterations = vi.iterations;
     module.converged = vi.converged;
-    local[i] = {module.name, config.planner.form, vi.iterations, vi.converged, vi.residual, nonzeros,
+    local[i] = {module.name, config.planner.form, config.planner.method, vi.iterations, vi.sweeps, vi.converged,
+                vi.residual, vi.error_bound, nonzeros,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   });
   if (stats) *stats = std::move(local);

@@ -18,9 +18,12 @@ namespace mmrl::bench {
 struct PlanStats {
   std::string name;
   std::string form;       ///< model form planned in ("factored", "explicit")
-  int iterations = 0;
+  std::string method;     ///< "value-iteration" or "policy-iteration"
+  int iterations = 0;     ///< sweeps or policy improvements
+  int sweeps = 0;         ///< Bellman backups
   bool converged = false;
-  double residual = 0.0;
+  double residual = 0.0;  ///< Bellman residual of the final V
+  double error_bound = 0.0;  ///< guaranteed max |V - V*|
   long nonzeros = 0;      ///< stored transition entries over all actions (factors, or joint matrices)
   double seconds = 0.0;   ///< build + solve
 };

@@ -123,3 +123,38 @@ TEST(FactoredMdp, RefusesInconsistentSizes) {
 
 }  // namespace
 }  // namespace mmrl::solver
+
+#include "solver/policy_iteration.h"
+
+namespace mmrl::solver {
+namespace {
+
+TEST(PolicyIteration, AgreesWithValueIterationOnBothForms) {
+  for (std::uint64_t seed : {4u, 5u}) {
+    const FactoredMdp f = RandomFactored(7, 6, 3, seed);
+    const SparseMdp e = Explicit(f);
+    const ValueIterationConfig config{0.95, 1e-12, 10000};
+    const auto vi = ValueIteration(f, config);
+    const auto pf = PolicyIteration(f, config);
+    const auto pe = PolicyIteration(e, config);
+    ASSERT_TRUE(pf.converged && pe.converged) << "seed " << seed;
+    EXPECT_LT((pf.V - vi.V).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
+    EXPECT_LT((pe.V - pf.V).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
+    EXPECT_LT(pf.iterations, 20) << "policy iteration should need few improvements";
+    EXPECT_LT(pf.sweeps, vi.sweeps / 5);
+    EXPECT_LE(pf.residual, 1e-10);
+  }
+}
+
+TEST(ValueIteration, ReportsTheBoundItsResidualImplies) {
+  const FactoredMdp f = RandomFactored(5, 4, 2, 8);
+  const ValueIterationConfig config{0.9, 1e-6, 10000};
+  const auto vi = ValueIteration(f, config);
+  const auto exact = PolicyIteration(f, {0.9, 1e-12, 100});
+  EXPECT_DOUBLE_EQ(vi.error_bound, 0.9 * vi.residual / 0.1);
+  EXPECT_LE((vi.V - exact.V).cwiseAbs().maxCoeff(), vi.error_bound + 1e-12) << "the bound must hold";
+  EXPECT_LT(vi.residual, 1e-6);
+}
+
+}  // namespace
+}  // namespace mmrl::solver
