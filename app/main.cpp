@@ -3,6 +3,8 @@
 //   mmrl keys                                     every config key with unit, range, default and meaning
 //   mmrl trials CONFIG --policy chaser -n N        a batch of trials of an agent that needs no learning
 //   mmrl run CONFIG [--out DIR]                    the paper's experiment and its report
+//   mmrl plan --mdp DIR [--method M] [--form F]   solve a benchmark MDP folder, timed
+//   mmrl export-mdp CONFIG --module NAME --out DIR a learned module in that format
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -10,12 +12,14 @@
 
 #include <fmt/format.h>
 
+#include "app/plan_command.h"
 #include "app/run_record.h"
 #include "bench/config/config_error.h"
 #include "bench/config/config_schema.h"
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/experiment.h"
 #include "bench/experiment/resources.h"
+#include "bench/planner/mdp_files.h"
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/threads.h"
@@ -175,12 +179,44 @@ int main(int argc, char** argv) {
   run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(CLI::PositiveNumber);
   run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 
+  app::PlanRequest plan_request;
+  auto* plan = app.add_subcommand("plan", "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
+                                          "print sweeps, time per sweep, time to converge, the error bound and peak memory");
+  plan->add_option("--mdp", plan_request.mdp_dir, "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
+      ->required();
+  plan->add_option("--method", plan_request.method, "value-iteration or policy-iteration")->capture_default_str();
+  plan->add_option("--form", plan_request.form, "factored (Kronecker factors) or explicit (joint matrices)")
+      ->capture_default_str();
+  plan->add_option("--gamma", plan_request.discount, "discount")->capture_default_str();
+  plan->add_option("--tolerance", plan_request.tolerance, "stop when the Bellman residual is below this")
+      ->capture_default_str();
+  plan->add_option("--max-iterations", plan_request.max_iterations, "sweep (or improvement) cap")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  plan->add_flag("--json", plan_request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");
+  plan->add_option("--save-v", plan_request.save_v, "write V as raw float64 in state order s = b * no + o");
+
+  std::string module = "stop", export_out;
+  bool with_joint = false;
+  auto* export_mdp = app.add_subcommand("export-mdp", "Explore and fit a config, then write one module's model in the\n"
+                                                      "benchmark MDP format (so other solvers can run on it)");
+  export_mdp->add_option("config", config_path, "YAML config file")->required();
+  export_mdp->add_option("overrides", overrides, "dotted key=value overrides");
+  export_mdp->add_option("--module", module, "module name (a behaviour, e.g. stop) or pooled")->capture_default_str();
+  export_mdp->add_option("--out,-o", export_out, "output folder")->required();
+  export_mdp->add_flag("--joint", with_joint, "also write the explicit joint matrices P_<a>.mtx (K^4 entries each)");
+  export_mdp->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir);
     if (*check) return Check(config_path, overrides);
     if (*keys) return Keys(markdown);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
+    if (*plan) return app::Plan(plan_request);
+    if (*export_mdp) return app::ExportMdp(config_path, overrides, module, export_out, with_joint, threads);
+  } catch (const bench::MdpFileError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const bench::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -32,6 +32,13 @@ add_custom_target(mmrl_revision
   COMMENT "Recording the source revision")
 add_dependencies(mmrl_bench_experiment mmrl_revision)
 
+# The benchmark MDP interchange format (read by `mmrl plan`, written by `mmrl export-mdp`).
+add_library(mmrl_bench_planner STATIC)
+add_library(mmrl::bench_planner ALIAS mmrl_bench_planner)
+target_sources(mmrl_bench_planner PRIVATE planner/mdp_files.cpp)
+target_include_directories(mmrl_bench_planner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mmrl_bench_planner PUBLIC mmrl::solver PRIVATE fmt::fmt mmrl_options mmrl_warnings)
+
 if(MMRL_BUILD_BENCH)
   add_subdirectory(micro)
 endif()

@@ -26,9 +26,10 @@ add_executable(mmrl_tests
   bench/runner/parallel_for_test.cpp
   bench/runner/progress_test.cpp
   bench/config/config_loader_test.cpp
+  bench/planner/mdp_files_test.cpp
   ../app/run_record.cpp
 )
-target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::reports yaml-cpp fmt::fmt
+target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::reports yaml-cpp fmt::fmt
   GTest::gtest_main mmrl_options)
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -23,9 +23,11 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"bench/config", {"common"}},
     {"bench/runner", {"common", "solver", "core", "sim"}},
     {"bench/experiment", {"common", "solver", "core", "sim", "bench/config", "bench/runner"}},
-    {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/micro"}},
+    {"bench/planner", {"common", "solver"}},
+    {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
     {"reports", {"common"}},
-    {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "reports"}},
+    {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
+             "reports"}},
 };
 
 // Third-party headers and the only folders that may include them.

@@ -61,6 +61,26 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
   return all;
 }
 
+solver::FactoredMdp ModuleModel(const core::Experience& experience, const ExperimentConfig& config,
+                                const std::string& module) {
+  const core::CellLayout& cells = experience.Cells();
+  const core::CategoricalModel ball(experience.Ball(), cells, config.model.prior);
+  const core::RewardModel reward(experience, config.model);
+  if (module == "pooled") {
+    return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.PooledOpponent(), cells, config.model.prior),
+                                  reward, cells);
+  }
+  for (int m = 0; m < experience.Modules(); ++m) {
+    if (experience.Map().Name(m) == module) {
+      return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.Opponent(m), cells, config.model.prior),
+                                    reward, cells);
+    }
+  }
+  std::string names = "pooled";
+  for (const auto& n : experience.Map().Names()) names += ", " + n;
+  throw std::invalid_argument("unknown module '" + module + "', expected one of " + names);
+}
+
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
                                                 int threads, std::vector<PlanStats>* stats) {
   const core::CellLayout& cells = experience.Cells();

@@ -11,6 +11,7 @@
 #include "core/experience.h"
 #include "core/learned_agents.h"
 #include "core/module_map.h"
+#include "solver/factored_mdp.h"
 
 namespace mmrl::bench {
 
@@ -34,6 +35,11 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
 /// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2).
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
                                                 int threads, std::vector<PlanStats>* stats = nullptr);
+
+/// The fitted model of one module ("pooled": the one-module system) in factored form, as planned.
+/// std::invalid_argument naming the known modules for any other name.
+solver::FactoredMdp ModuleModel(const core::Experience& experience, const ExperimentConfig& config,
+                                const std::string& module);
 
 /// The module of each opponent behaviour: the paper's fixed assignment, one module per behaviour.
 core::ModuleMap ModuleAssignment(const ExperimentConfig& config);

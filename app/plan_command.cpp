@@ -1,0 +1,114 @@
+#include "app/plan_command.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "bench/config/config_error.h"
+#include "bench/experiment/experiment_config.h"
+#include "bench/experiment/learning.h"
+#include "bench/planner/mdp_files.h"
+#include "bench/runner/progress.h"
+#include "solver/policy_iteration.h"
+#include "solver/value_iteration.h"
+
+namespace mmrl::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+double PeakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+template <class Model>
+solver::ValueIterationResult Solve(const Model& m, const PlanRequest& r) {
+  const solver::ValueIterationConfig config{r.discount, r.tolerance, r.max_iterations};
+  return r.method == "policy-iteration" ? solver::PolicyIteration(m, config) : solver::ValueIteration(m, config);
+}
+
+struct Solved {
+  solver::ValueIterationResult result;
+  int states = 0, actions = 0;
+  long nonzeros = 0;
+  double load_ms = 0, solve_ms = 0, model_mib = 0;
+};
+
+template <class Model>
+Solved Run(const Model& model, const PlanRequest& r, double load_ms, double model_bytes) {
+  Solved s;
+  s.load_ms = load_ms;
+  s.states = model.States();
+  s.actions = model.Actions();
+  s.nonzeros = model.NonZeros();
+  s.model_mib = model_bytes / (1024.0 * 1024.0);
+  const auto t = Clock::now();
+  s.result = Solve(model, r);
+  s.solve_ms = MsSince(t);
+  return s;
+}
+
+}  // namespace
+
+int Plan(const PlanRequest& r) {
+  if (r.method != "value-iteration" && r.method != "policy-iteration") {
+    throw bench::ConfigError("--method: expected value-iteration or policy-iteration, got '" + r.method + "'");
+  }
+  if (r.form != "factored" && r.form != "explicit") {
+    throw bench::ConfigError("--form: expected factored or explicit, got '" + r.form + "'");
+  }
+  if (!(r.discount >= 0 && r.discount < 1)) throw bench::ConfigError(fmt::format("--gamma: expected a number in [0, 1), got {}", r.discount));
+  if (!(r.tolerance > 0)) throw bench::ConfigError(fmt::format("--tolerance: expected a number > 0, got {}", r.tolerance));
+  const auto t = Clock::now();
+  Solved s;
+  if (r.form == "explicit") {
+    const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
+    s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
+  } else {
+    const solver::FactoredMdp m = bench::ReadFactoredMdp(r.mdp_dir);
+    s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
+  }
+  const auto& v = s.result;
+  const double per_sweep = v.sweeps > 0 ? s.solve_ms / v.sweeps : 0.0;
+  if (!r.save_v.empty()) {
+    std::ofstream out(r.save_v, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.V.data()), static_cast<std::streamsize>(v.V.size() * sizeof(double)));
+    if (!out) throw std::runtime_error(r.save_v + ": cannot write V");
+  }
+  if (r.json) {
+    fmt::print("{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": 1, "
+               "\"gamma\": {}, \"tolerance\": {}, \"nonzeros\": {}, \"iterations\": {}, \"sweeps\": {}, \"converged\": {}, "
+               "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
+               "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}}}\n",
+               r.mdp_dir, s.states, s.actions, r.form, r.method, r.discount, r.tolerance, s.nonzeros, v.iterations,
+               v.sweeps, v.converged ? "true" : "false", per_sweep, s.solve_ms, s.load_ms, v.residual, v.error_bound,
+               s.model_mib, PeakRssMiB());
+  } else {
+    fmt::print("{}: {} states, {} actions, {} stored entries ({} form, {:.1f} MiB), loaded in {:.0f} ms\n", r.mdp_dir,
+               s.states, s.actions, s.nonzeros, r.form, s.model_mib, s.load_ms);
+    fmt::print("{}: {} iterations, {} sweeps, {:.3f} ms per sweep, {:.1f} ms in all; {}; residual {:.3g}, so "
+               "max |V - V*| <= {:.3g}; peak RSS {:.0f} MiB\n",
+               r.method, v.iterations, v.sweeps, per_sweep, s.solve_ms, v.converged ? "converged" : "NOT converged",
+               v.residual, v.error_bound, PeakRssMiB());
+  }
+  return v.converged ? 0 : 3;
+}
+
+int ExportMdp(const std::string& path, const std::vector<std::string>& overrides, const std::string& module,
+              const std::string& out, bool with_joint, int threads) {
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
+  const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
+  bench::WriteMdp(mdp, out, with_joint);
+  fmt::print("{}: module '{}' of {} ({} states, {} actions) written; solve it with mmrl plan --mdp {} --gamma {}\n", out,
+             module, path, mdp.States(), mdp.Actions(), out, config.planner.vi.discount);
+  return 0;
+}
+
+}  // namespace mmrl::app
