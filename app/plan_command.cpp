@@ -1,9 +1,8 @@
 #include "app/plan_command.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <fstream>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -21,10 +20,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
+// Peak resident memory of this process (VmHWM). Not getrusage's ru_maxrss: Linux carries that
+// over from the parent's image across fork + exec, so a benchmark driver's size would leak in.
 double PeakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  }
+  return 0.0;
 }
 
 template <class Model>

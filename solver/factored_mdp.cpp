@@ -43,15 +43,52 @@ void FactoredMdp::Validate() const {
   }
 }
 
+namespace {
+
+// T = Pb W: each row of T is a weighted sum of whole rows of W (contiguous, vectorisable).
+// Then U(b, o) = sum_j Po(o, j) T(b, j): a short gather along row b of T. Out of line so the
+// compiler sees no aliasing between the factor walk and the dense buffers.
+__attribute__((noinline)) void KroneckerTimes(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
+                                              int nb, int no) {
+  const int* pb_ptr = pb.outerIndexPtr();
+  const int* pb_col = pb.innerIndexPtr();
+  const double* pb_val = pb.valuePtr();
+  for (int b = 0; b < nb; ++b) {
+    double* tb = t + static_cast<std::ptrdiff_t>(b) * no;
+    for (int o = 0; o < no; ++o) tb[o] = 0.0;
+    for (int k = pb_ptr[b]; k < pb_ptr[b + 1]; ++k) {
+      const double p = pb_val[k];
+      const double* wk = w + static_cast<std::ptrdiff_t>(pb_col[k]) * no;
+      for (int o = 0; o < no; ++o) tb[o] += p * wk[o];
+    }
+  }
+  const int* po_ptr = po.outerIndexPtr();
+  const int* po_col = po.innerIndexPtr();
+  const double* po_val = po.valuePtr();
+  for (int b = 0; b < nb; ++b) {
+    const double* tb = t + static_cast<std::ptrdiff_t>(b) * no;
+    double* ub = u + static_cast<std::ptrdiff_t>(b) * no;
+    for (int o = 0; o < no; ++o) {
+      double acc = 0.0;
+      for (int k = po_ptr[o]; k < po_ptr[o + 1]; ++k) acc += po_val[k] * tb[po_col[k]];
+      ub[o] = acc;
+    }
+  }
+}
+
+}  // namespace
+
 void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
-  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const Eigen::Map<const RowMatrix> W(V.data(), mdp.nb, mdp.no);  // W(b, o) = V(b * no + o)
-  RowMatrix T(mdp.nb, mdp.no), U(mdp.nb, mdp.no);
+  // V(b * no + o) is W(b, o) in row-major order; T and U are nb x no row-major scratch.
+  thread_local std::vector<double> t, u;
+  t.resize(static_cast<std::size_t>(mdp.States()));
+  u.resize(static_cast<std::size_t>(mdp.States()));
   for (int a = 0; a < mdp.Actions(); ++a) {
-    T.noalias() = mdp.Pb[a] * W;                          // sum_b' Pb(b, b') V(b', o')
-    U.noalias() = (mdp.Po[a] * T.transpose()).transpose();  // sum_o' Po(o, o') T(b, o')
-    const double* u = U.data();
-    for (int s = 0; s < mdp.States(); ++s) Q(s, a) = mdp.terminal[s] ? 0.0 : mdp.R(s, a) + discount * u[s];
+    if (!mdp.Pb[a].isCompressed() || !mdp.Po[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
+    KroneckerTimes(mdp.Pb[a], mdp.Po[a], V.data(), t.data(), u.data(), mdp.nb, mdp.no);
+    double* q = Q.col(a).data();
+    const double* r = mdp.R.col(a).data();
+    for (int s = 0; s < mdp.States(); ++s) q[s] = mdp.terminal[s] ? 0.0 : r[s] + discount * u[s];
   }
 }
 

@@ -1,0 +1,62 @@
+// The machine's limits, measured in the same run as the planner benchmark so the planner's speed
+// can be given as a ratio of them: a STREAM-style read of a large array (the bound of an explicit
+// sweep, which streams its matrices) and the multiply-add rate of independent chains on data in
+// cache (the bound of a factored sweep). Compiled with our flags (-O2-level, -ffp-contract=off,
+// no -march=native), as the solver is, so the peak is the peak our code can reach. Prints JSON.
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// GB/s of summing `n` doubles, best of `reps`.
+double ReadBandwidth(std::size_t n, int reps) {
+  std::vector<double> a(n, 1.0);
+  double best = 1e300, sink = 0;
+  for (int r = 0; r < reps; ++r) {
+    const auto t = Clock::now();
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (std::size_t i = 0; i + 4 <= n; i += 4) {
+      s0 += a[i];
+      s1 += a[i + 1];
+      s2 += a[i + 2];
+      s3 += a[i + 3];
+    }
+    const double secs = std::chrono::duration<double>(Clock::now() - t).count();
+    sink += s0 + s1 + s2 + s3;
+    if (secs < best) best = secs;
+  }
+  if (sink == 42) std::puts("");
+  return static_cast<double>(n * sizeof(double)) / best / 1e9;
+}
+
+// GFLOP/s of y[i] += p * x[i] over arrays in cache (2 flops per element), best of `reps`: the
+// inner loop of the factored sweep.
+double MultiplyAddRate(std::size_t n, int passes, int reps) {
+  std::vector<double> x(n, 1.0000001), y(n, 0.0);
+  double best = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    const auto t = Clock::now();
+    for (int p = 0; p < passes; ++p) {
+      const double c = 1e-9 * (p + 1);
+      double* __restrict yy = y.data();
+      const double* __restrict xx = x.data();
+      for (std::size_t i = 0; i < n; ++i) yy[i] += c * xx[i];
+    }
+    const double secs = std::chrono::duration<double>(Clock::now() - t).count();
+    if (secs < best) best = secs;
+  }
+  if (y[n / 2] == 42) std::puts("");
+  return 2.0 * static_cast<double>(n) * passes / best / 1e9;
+}
+
+}  // namespace
+
+int main() {
+  const double bandwidth = ReadBandwidth(std::size_t{1} << 26, 5);  // 512 MiB, far beyond the caches
+  const double flops = MultiplyAddRate(4096, 20000, 5);             // 64 KiB of data: in L1/L2
+  std::printf("{\"read_gb_per_s\": %.3f, \"multiply_add_gflop_per_s\": %.3f, \"threads\": 1}\n", bandwidth, flops);
+  return 0;
+}

@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""The planner benchmark: every method x form x size, timed side by side in one run.
+
+Generates the benchmark MDPs once (bench/planner/gen_mdp.py; sizes small nb = no = 41, k = 5;
+medium 121, k = 7; large 241, k = 9; 9 actions), measures the machine's limits in the same run
+(mmrl_machine_limits: a STREAM-style read, the multiply-add rate), solves each MDP with
+`mmrl plan --json` (gamma 0.95, tolerance 1e-6) and times scipy's factored sweep
+(Pb_a @ W @ Po_a.T) on the same files as an outside reference. Writes planner.json (every
+measurement), planner.md, planner.html and time_to_bound.png into OUT.
+
+Usage: planner_report.py --mmrl BIN --limits BIN --mdp-root DIR --out OUT [--sizes small,medium,large]
+Every program is started from an argument list (no shell).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import scipy.io  # noqa: E402
+
+SIZES = {"small": (41, 5), "medium": (121, 7), "large": (241, 9)}
+GAMMA, TOL = 0.95, 1e-6
+# Policy iteration factorises I - gamma P_pi by sparse LU at every improvement; on the large
+# model one LU alone runs for many minutes (fill-in), so it is measured on small and medium only.
+PI_SIZES = {"small", "medium"}
+
+
+def run_json(argv):
+    out = subprocess.run(argv, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def generate(root, name, here):
+    nb, k = SIZES[name]
+    folder = os.path.join(root, name)
+    if not os.path.exists(os.path.join(folder, "meta.json")):
+        gen = os.path.join(here, "..", "bench", "planner", "gen_mdp.py")
+        subprocess.run([sys.executable, gen, "--nb", str(nb), "--no", str(nb), "--kb", str(k), "--ko", str(k),
+                        "--out", folder], check=True, capture_output=True)
+    return folder
+
+
+def scipy_factored_ms_per_sweep(folder, sweeps=20):
+    meta = json.load(open(os.path.join(folder, "meta.json")))
+    A, nb, no = meta["A"], meta["nb"], meta["no"]
+    Pb = [scipy.io.mmread(os.path.join(folder, f"Pb_{a}.mtx")).tocsr() for a in range(A)]
+    Po = [scipy.io.mmread(os.path.join(folder, f"Po_{a}.mtx")).tocsr() for a in range(A)]
+    PoT = [p.T.tocsr() for p in Po]
+    R = np.load(os.path.join(folder, "R.npy"))
+    term = np.load(os.path.join(folder, "terminal.npy"))
+    V = np.zeros(nb * no)
+    t = time.perf_counter()
+    for _ in range(sweeps):
+        W = V.reshape(nb, no)
+        Q = np.empty((nb * no, A))
+        for a in range(A):
+            Q[:, a] = R[:, a] + GAMMA * (Pb[a] @ (PoT[a].T @ W.T).T).ravel()  # Pb W Po^T
+        Q[term] = 0.0
+        V = Q.max(axis=1)
+    return 1e3 * (time.perf_counter() - t) / sweeps
+
+
+def bytes_per_explicit_sweep(r):
+    S, A = r["states"], r["actions"]
+    return r["nonzeros"] * 12 + (S + 1) * 4 * A + 2 * S * A * 8  # values + columns, row pointers, R and Q
+
+
+def flops_per_factored_sweep(meta):
+    A, nb, no = meta["A"], meta["nb"], meta["no"]
+    nnz_b, nnz_o = meta["nnz_factor_b_per_action"], meta["nnz_factor_o_per_action"]
+    return 2 * A * (nnz_b * no + nnz_o * nb) + 2 * A * nb * no
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mmrl", required=True)
+    ap.add_argument("--limits", required=True)
+    ap.add_argument("--mdp-root", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--sizes", default="small,medium,large")
+    ap.add_argument("--revision", default="unknown")
+    args = ap.parse_args()
+    here = os.path.dirname(os.path.abspath(__file__))
+    os.makedirs(args.out, exist_ok=True)
+    limits = run_json([args.limits])
+    rows = []
+    for name in args.sizes.split(","):
+        folder = generate(args.mdp_root, name, here)
+        meta = json.load(open(os.path.join(folder, "meta.json")))
+        scipy_ms = scipy_factored_ms_per_sweep(folder)
+        for method in ("value-iteration", "policy-iteration"):
+            if method == "policy-iteration" and name not in PI_SIZES:
+                continue
+            for form in ("factored", "explicit"):
+                print(f"planner bench: {name} {method} {form}", file=sys.stderr, flush=True)
+                r = run_json([args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
+                              "--gamma", str(GAMMA), "--tolerance", str(TOL), "--json"])
+                r.update(size=name, scipy_factored_ms_per_sweep=scipy_ms)
+                if form == "explicit":
+                    r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
+                    r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"]
+                else:
+                    r["gflop_per_s"] = flops_per_factored_sweep(meta) / (r["ms_per_sweep"] * 1e6)
+                    r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"]
+                    r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
+                rows.append(r)
+    result = {"revision": args.revision, "gamma": GAMMA, "tolerance": TOL, "limits": limits, "runs": rows}
+    json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
+    write_tables(result, args.out)
+    plot(rows, args.out)
+
+
+def write_tables(result, out):
+    lim = result["limits"]
+    head = ("| size | states | method | form | threads | sweeps | ms per sweep | ms to bound | bound on max abs(V - V*) "
+            "| model MiB | peak RSS MiB | vs the machine | scipy factored ms/sweep |\n" + "|---" * 13 + "|\n")
+    lines = []
+    for r in result["runs"]:
+        if r["method"] != "value-iteration":
+            machine = "- (LU-bound, not a sweep)"
+        elif r["form"] == "explicit":
+            machine = f"{r['gb_per_s']:.1f} GB/s = {100 * r['share_of_read_bandwidth']:.0f}% of read bandwidth"
+        else:
+            machine = (f"{r['gflop_per_s']:.2f} GFLOP/s = {100 * r['share_of_multiply_add_rate']:.0f}% of multiply-add "
+                       f"rate; {r['speedup_vs_scipy_per_sweep']:.1f}x scipy")
+        lines.append(f"| {r['size']} | {r['states']} | {r['method']} | {r['form']} | {r['threads']} | {r['sweeps']} | "
+                     f"{r['ms_per_sweep']:.3f} | {r['solve_ms']:.1f} | {r['error_bound']:.2g} | {r['model_mib']:.1f} | "
+                     f"{r['peak_rss_mib']:.0f} | {machine} | {r['scipy_factored_ms_per_sweep']:.3f} |")
+    md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']}, tolerance {result['tolerance']} "
+          f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits measured in the same run, "
+          f"1 thread: read {lim['read_gb_per_s']:.1f} GB/s, multiply-add {lim['multiply_add_gflop_per_s']:.1f} GFLOP/s.\n\n"
+          + head + "\n".join(lines) + "\n\n![time to bound](time_to_bound.png)\n\n"
+          "Policy iteration (exact evaluation by UMFPACK's sparse LU at every improvement) is not run on the large "
+          "model: one LU of its 58,081-state system runs for many minutes because of fill-in.\n")
+    open(os.path.join(out, "planner.md"), "w").write(md)
+    html = ["<!doctype html><html><head><meta charset='utf-8'><title>Planner benchmark</title><style>"
+            "body{font-family:sans-serif;max-width:75em;margin:2em auto}table{border-collapse:collapse}"
+            "td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}</style></head><body>",
+            f"<h1>Planner benchmark</h1><p>Revision <code>{result['revision']}</code>; read {lim['read_gb_per_s']:.1f} GB/s, "
+            f"multiply-add {lim['multiply_add_gflop_per_s']:.1f} GFLOP/s (1 thread, same run).</p><table>"]
+    cells = [c.strip() for c in head.splitlines()[0].strip("|").split("|")]
+    html.append("<tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
+    for line in lines:
+        html.append("<tr>" + "".join(f"<td>{c.strip()}</td>" for c in line.strip("|").split("|")) + "</tr>")
+    html.append("</table><img src='time_to_bound.png' alt='time to bound'></body></html>")
+    open(os.path.join(out, "planner.html"), "w").write("\n".join(html))
+
+
+def plot(rows, out):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for method in ("value-iteration", "policy-iteration"):
+        for form, style in (("factored", "-o"), ("explicit", "--s")):
+            pts = [(r["states"], r["solve_ms"]) for r in rows if r["method"] == method and r["form"] == form]
+            if pts:
+                ax.plot(*zip(*pts), style, label=f"{method}, {form}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("states")
+    ax.set_ylabel("ms to the error bound (tolerance 1e-6)")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "time_to_bound.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()
