@@ -192,6 +192,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--max-iterations", plan_request.max_iterations, "sweep (or improvement) cap")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  plan->add_option("--threads,-j", plan_request.threads, "workers for a sweep's blocks (0 = all cores)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   plan->add_flag("--json", plan_request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");
   plan->add_option("--save-v", plan_request.save_v, "write V as raw float64 in state order s = b * no + o");
 

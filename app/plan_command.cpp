@@ -11,6 +11,8 @@
 #include "bench/experiment/learning.h"
 #include "bench/planner/mdp_files.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/tbb_executor.h"
+#include "bench/runner/threads.h"
 #include "solver/policy_iteration.h"
 #include "solver/value_iteration.h"
 
@@ -34,7 +36,10 @@ double PeakRssMiB() {
 template <class Model>
 solver::ValueIterationResult Solve(const Model& m, const PlanRequest& r) {
   const solver::ValueIterationConfig config{r.discount, r.tolerance, r.max_iterations};
-  return r.method == "policy-iteration" ? solver::PolicyIteration(m, config) : solver::ValueIteration(m, config);
+  if (r.method == "policy-iteration") return solver::PolicyIteration(m, config);
+  solver::ValueIterationResult out;
+  bench::WithThreads(r.threads, [&] { out = solver::ValueIteration(m, config, bench::TbbExecutor()); });
+  return out;
 }
 
 struct Solved {
@@ -86,11 +91,12 @@ int Plan(const PlanRequest& r) {
     if (!out) throw std::runtime_error(r.save_v + ": cannot write V");
   }
   if (r.json) {
-    fmt::print("{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": 1, "
+    fmt::print("{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": {}, "
                "\"gamma\": {}, \"tolerance\": {}, \"nonzeros\": {}, \"iterations\": {}, \"sweeps\": {}, \"converged\": {}, "
                "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
                "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}}}\n",
-               r.mdp_dir, s.states, s.actions, r.form, r.method, r.discount, r.tolerance, s.nonzeros, v.iterations,
+               r.mdp_dir, s.states, s.actions, r.form, r.method,
+               r.method == "policy-iteration" ? 1 : bench::EffectiveThreads(r.threads), r.discount, r.tolerance, s.nonzeros, v.iterations,
                v.sweeps, v.converged ? "true" : "false", per_sweep, s.solve_ms, s.load_ms, v.residual, v.error_bound,
                s.model_mib, PeakRssMiB());
   } else {

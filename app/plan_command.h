@@ -15,6 +15,7 @@ struct PlanRequest {
   double discount = 0.95;
   double tolerance = 1e-6;
   int max_iterations = 100000;
+  int threads = 1;  ///< workers for the sweep's blocks (0 = all cores); policy iteration runs on one
   bool json = false;
   std::string save_v;  ///< raw float64 V in state order, when set
 };

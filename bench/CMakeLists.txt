@@ -11,7 +11,8 @@ target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt
 
 add_library(mmrl_bench_runner STATIC)
 add_library(mmrl::bench_runner ALIAS mmrl_bench_runner)
-target_sources(mmrl_bench_runner PRIVATE runner/progress.cpp runner/parallel_for.cpp runner/batch_runner.cpp runner/threads.cpp)
+target_sources(mmrl_bench_runner PRIVATE runner/progress.cpp runner/parallel_for.cpp runner/batch_runner.cpp runner/threads.cpp
+  runner/tbb_executor.cpp)
 target_include_directories(mmrl_bench_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_runner PUBLIC mmrl::sim PRIVATE TBB::tbb fmt::fmt mmrl_options mmrl_warnings)
 

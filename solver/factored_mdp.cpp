@@ -1,5 +1,6 @@
 #include "solver/factored_mdp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,21 +41,24 @@ void FactoredMdp::Validate() const {
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
     CheckFactor(Po[a], no, "Po", a);
+    if (!Pb[a].isCompressed() || !Po[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
   }
 }
 
 namespace {
 
-// T = Pb W: each row of T is a weighted sum of whole rows of W (contiguous, vectorisable).
-// Then U(b, o) = sum_j Po(o, j) T(b, j): a short gather along row b of T. Out of line so the
-// compiler sees no aliasing between the factor walk and the dense buffers.
-__attribute__((noinline)) void KroneckerTimes(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
-                                              int nb, int no) {
+constexpr int kStatesPerBlock = 1024;
+
+// For ball rows [b0, b1): T = Pb W (each row of T a weighted sum of whole rows of W: contiguous,
+// vectorisable), then U(b, o) = sum_j Po(o, j) T(b, j), a short gather along row b of T. Out of
+// line so the compiler sees no aliasing between the factor walk and the dense buffers.
+__attribute__((noinline)) void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
+                                             int b0, int b1, int no) {
   const int* pb_ptr = pb.outerIndexPtr();
   const int* pb_col = pb.innerIndexPtr();
   const double* pb_val = pb.valuePtr();
-  for (int b = 0; b < nb; ++b) {
-    double* tb = t + static_cast<std::ptrdiff_t>(b) * no;
+  for (int b = b0; b < b1; ++b) {
+    double* tb = t + static_cast<std::ptrdiff_t>(b - b0) * no;
     for (int o = 0; o < no; ++o) tb[o] = 0.0;
     for (int k = pb_ptr[b]; k < pb_ptr[b + 1]; ++k) {
       const double p = pb_val[k];
@@ -65,9 +69,9 @@ __attribute__((noinline)) void KroneckerTimes(const Factor& pb, const Factor& po
   const int* po_ptr = po.outerIndexPtr();
   const int* po_col = po.innerIndexPtr();
   const double* po_val = po.valuePtr();
-  for (int b = 0; b < nb; ++b) {
-    const double* tb = t + static_cast<std::ptrdiff_t>(b) * no;
-    double* ub = u + static_cast<std::ptrdiff_t>(b) * no;
+  for (int b = b0; b < b1; ++b) {
+    const double* tb = t + static_cast<std::ptrdiff_t>(b - b0) * no;
+    double* ub = u + static_cast<std::ptrdiff_t>(b - b0) * no;
     for (int o = 0; o < no; ++o) {
       double acc = 0.0;
       for (int k = po_ptr[o]; k < po_ptr[o + 1]; ++k) acc += po_val[k] * tb[po_col[k]];
@@ -76,20 +80,42 @@ __attribute__((noinline)) void KroneckerTimes(const Factor& pb, const Factor& po
   }
 }
 
+int RowsPerBlock(int no) { return std::max(1, kStatesPerBlock / std::max(1, no)); }
+
 }  // namespace
 
-void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
-  // V(b * no + o) is W(b, o) in row-major order; T and U are nb x no row-major scratch.
-  thread_local std::vector<double> t, u;
-  t.resize(static_cast<std::size_t>(mdp.States()));
-  u.resize(static_cast<std::size_t>(mdp.States()));
-  for (int a = 0; a < mdp.Actions(); ++a) {
-    if (!mdp.Pb[a].isCompressed() || !mdp.Po[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
-    KroneckerTimes(mdp.Pb[a], mdp.Po[a], V.data(), t.data(), u.data(), mdp.nb, mdp.no);
-    double* q = Q.col(a).data();
-    const double* r = mdp.R.col(a).data();
-    for (int s = 0; s < mdp.States(); ++s) q[s] = mdp.terminal[s] ? 0.0 : r[s] + discount * u[s];
+int FactoredMdp::SweepBlocks() const {
+  const int rows = RowsPerBlock(no);
+  return (nb + rows - 1) / rows;
+}
+
+double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
+                               Eigen::VectorXd& next) const {
+  const int rows = RowsPerBlock(no);
+  const int b0 = block * rows, b1 = std::min(nb, b0 + rows);
+  const int s0 = b0 * no, s1 = b1 * no;
+  thread_local std::vector<double> t, u;  // scratch of this task's thread
+  t.resize(static_cast<std::size_t>(s1 - s0));
+  u.resize(static_cast<std::size_t>(s1 - s0));
+  for (int a = 0; a < Actions(); ++a) {
+    KroneckerRows(Pb[a], Po[a], V.data(), t.data(), u.data(), b0, b1, no);
+    for (int s = s0; s < s1; ++s) {
+      Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
+    }
   }
+  double residual = 0.0;
+  for (int s = s0; s < s1; ++s) {
+    double best = Q(s, 0);
+    for (int a = 1; a < Actions(); ++a) best = std::max(best, Q(s, a));
+    next[s] = best;
+    residual = std::max(residual, std::abs(best - V[s]));
+  }
+  return residual;
+}
+
+void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
+  Eigen::VectorXd next(mdp.States());
+  for (int k = 0; k < mdp.SweepBlocks(); ++k) mdp.SweepBlock(k, discount, V, Q, next);
 }
 
 }  // namespace mmrl::solver

@@ -31,6 +31,11 @@ struct FactoredMdp {
   /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
   /// every factor row sums to 1.
   void Validate() const;
+  /// Blocks of ball cells (all their states) a sweep is split into.
+  int SweepBlocks() const;
+  /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
+  /// (0 at terminal states) and next(s) = max_a Q(s, a); returns max |next(s) - V(s)| over the block.
+  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
 };
 
 /// One synchronous backup Q = R + gamma P V (terminal rows 0), by the Kronecker form.

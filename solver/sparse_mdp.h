@@ -56,6 +56,11 @@ struct SparseMdp {
   /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
   /// non-terminal rows sum to 1 within 1e-9 (MMRL_VALIDATE: aborts with the row).
   void Validate() const;
+  /// Blocks of states a sweep is split into (each written by one task).
+  int SweepBlocks() const;
+  /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
+  /// (0 at terminal states) and next(s) = max_a Q(s, a); returns max |next(s) - V(s)| over the block.
+  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
 };
 
 /// Builder for compressed rows, one row at a time, columns strictly increasing within a row.

@@ -7,31 +7,9 @@
 #include "common/check.h"
 
 namespace mmrl::solver {
-namespace {
-
-// y = P x on compressed rows; kept out of line so the compiler does not assume aliasing between
-// the row walk and the caller's matrices (an inlined loop over small rows measured 40% slower).
-__attribute__((noinline)) void RowTimes(const SparseRows& p, const double* x, double* y) {
-  const int* rp = p.RowPtr();
-  const int* col = p.Col();
-  const double* val = p.Val();
-  const int n = p.Size();
-  for (int s = 0; s < n; ++s) {
-    double acc = 0.0;
-    for (int k = rp[s]; k < rp[s + 1]; ++k) acc += val[k] * x[col[k]];
-    y[s] = acc;
-  }
-}
-
-}  // namespace
-
 void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
-  const int S = mdp.States();
-  Eigen::VectorXd pv(S);
-  for (int a = 0; a < mdp.Actions(); ++a) {
-    RowTimes(mdp.P[a], V.data(), pv.data());
-    for (int s = 0; s < S; ++s) Q(s, a) = mdp.terminal[s] ? 0.0 : mdp.R(s, a) + discount * pv[s];
-  }
+  Eigen::VectorXd next(mdp.States());
+  for (int k = 0; k < mdp.SweepBlocks(); ++k) mdp.SweepBlock(k, discount, V, Q, next);
 }
 
 int GreedyAction(const Eigen::MatrixXd& Q, int s) {

@@ -5,9 +5,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <vector>
 
 #include "common/check.h"
 #include "common/params.h"
+#include "solver/executor.h"
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::solver {
@@ -47,23 +50,30 @@ inline double ErrorBound(double discount, double residual) { return discount * r
 /// One synchronous backup: Q = R + gamma * P V (terminal rows 0). Exposed for benchmarks.
 void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
 
-/// Value iteration from V = 0 on any model form (AI-Toolbox style: one loop over a model
-/// concept). A model provides Validate(), States(), Actions() and a free function
-/// Backup(model, gamma, V, Q) computing Q = R + gamma P V with terminal rows 0: SparseMdp
-/// (explicit joint matrices) and FactoredMdp (Kronecker factors, factored_mdp.h) do.
+/// Value iteration from V = V0 (zero when empty) on any model form (AI-Toolbox style: one loop
+/// over a model concept). A model provides Validate(), States(), Actions(), SweepBlocks() and
+/// SweepBlock() (one block of a synchronous sweep with the max over actions fused in):
+/// SparseMdp (explicit joint matrices) and FactoredMdp (Kronecker factors, factored_mdp.h) do.
+/// Blocks run on `executor` and write disjoint states; the residual is a max over blocks (exact,
+/// order-free), so the result is the same bits at any thread count.
 template <class Model>
-ValueIterationResult ValueIteration(const Model& mdp, const ValueIterationConfig& config) {
+ValueIterationResult ValueIteration(const Model& mdp, const ValueIterationConfig& config,
+                                    const Executor& executor = Serial(), const Eigen::VectorXd& V0 = {}) {
   config.Validate();
   mdp.Validate();
   const int S = mdp.States();
   ValueIterationResult out;
   out.Q = Eigen::MatrixXd::Zero(S, mdp.Actions());
   out.V = Eigen::VectorXd::Zero(S);
+  if (V0.size() == S) out.V = V0;  // warm start (a nearby model's values)
   Eigen::VectorXd next(S);
+  std::vector<double> block_residual(static_cast<std::size_t>(mdp.SweepBlocks()), 0.0);
   for (out.iterations = 1; out.iterations <= config.max_iterations; ++out.iterations) {
-    Backup(mdp, config.discount, out.V, out.Q);
-    next = out.Q.rowwise().maxCoeff();
-    out.residual = (next - out.V).cwiseAbs().maxCoeff();
+    executor.For(mdp.SweepBlocks(), [&](int k) {
+      block_residual[static_cast<std::size_t>(k)] = mdp.SweepBlock(k, config.discount, out.V, out.Q, next);
+    });
+    out.residual = 0.0;
+    for (double r : block_residual) out.residual = std::max(out.residual, r);
     out.V.swap(next);
     if (out.residual < config.tolerance) {
       out.converged = true;

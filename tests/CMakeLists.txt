@@ -25,6 +25,7 @@ add_executable(mmrl_tests
   bench/runner/batch_runner_test.cpp
   bench/runner/parallel_for_test.cpp
   bench/runner/progress_test.cpp
+  bench/runner/tbb_executor_test.cpp
   bench/config/config_loader_test.cpp
   bench/planner/mdp_files_test.cpp
   ../app/run_record.cpp

@@ -5,6 +5,7 @@
 
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/tbb_executor.h"
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
 #include "sim/trial.h"
@@ -18,7 +19,7 @@ namespace {
 template <class Model>
 solver::ValueIterationResult Solve(const Model& mdp, const PlannerConfig& planner) {
   if (planner.method == "policy-iteration") return solver::PolicyIteration(mdp, planner.vi);
-  return solver::ValueIteration(mdp, planner.vi);
+  return solver::ValueIteration(mdp, planner.vi, TbbExecutor());  // blocks share the modules' workers
 }
 
 }  // namespace
