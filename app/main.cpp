@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
   plan->add_option("--mdp", plan_request.mdp_dir, "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
       ->required();
   plan->add_option("--method", plan_request.method, "value-iteration or policy-iteration")->capture_default_str();
-  plan->add_option("--form", plan_request.form, "factored (Kronecker factors) or explicit (joint matrices)")
+  plan->add_option("--form", plan_request.form, "factored (Kronecker factors), explicit (joint matrices,\n"
+                                              "our CSR sweep) or explicit-cholmod (joint matrices, cholmod_sdmult)")
       ->capture_default_str();
   plan->add_option("--gamma", plan_request.discount, "discount")->capture_default_str();
   plan->add_option("--tolerance", plan_request.tolerance, "stop when the Bellman residual is below this")

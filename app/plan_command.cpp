@@ -3,6 +3,7 @@
 #include <chrono>
 #include <fstream>
 #include <string>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -13,6 +14,7 @@
 #include "bench/runner/progress.h"
 #include "bench/runner/tbb_executor.h"
 #include "bench/runner/threads.h"
+#include "solver/cholmod_mdp.h"
 #include "solver/policy_iteration.h"
 #include "solver/value_iteration.h"
 
@@ -36,7 +38,9 @@ double PeakRssMiB() {
 template <class Model>
 solver::ValueIterationResult Solve(const Model& m, const PlanRequest& r) {
   const solver::ValueIterationConfig config{r.discount, r.tolerance, r.max_iterations};
-  if (r.method == "policy-iteration") return solver::PolicyIteration(m, config);
+  if constexpr (!std::is_same_v<Model, solver::CholmodMdp>) {
+    if (r.method == "policy-iteration") return solver::PolicyIteration(m, config);
+  }
   solver::ValueIterationResult out;
   bench::WithThreads(r.threads, [&] { out = solver::ValueIteration(m, config, bench::TbbExecutor()); });
   return out;
@@ -69,14 +73,21 @@ int Plan(const PlanRequest& r) {
   if (r.method != "value-iteration" && r.method != "policy-iteration") {
     throw bench::ConfigError("--method: expected value-iteration or policy-iteration, got '" + r.method + "'");
   }
-  if (r.form != "factored" && r.form != "explicit") {
-    throw bench::ConfigError("--form: expected factored or explicit, got '" + r.form + "'");
+  if (r.form != "factored" && r.form != "explicit" && r.form != "explicit-cholmod") {
+    throw bench::ConfigError("--form: expected factored, explicit or explicit-cholmod, got '" + r.form + "'");
+  }
+  if (r.form == "explicit-cholmod" && r.method != "value-iteration") {
+    throw bench::ConfigError("--form explicit-cholmod: only with --method value-iteration (it is a sweep kernel)");
   }
   if (!(r.discount >= 0 && r.discount < 1)) throw bench::ConfigError(fmt::format("--gamma: expected a number in [0, 1), got {}", r.discount));
   if (!(r.tolerance > 0)) throw bench::ConfigError(fmt::format("--tolerance: expected a number > 0, got {}", r.tolerance));
   const auto t = Clock::now();
   Solved s;
-  if (r.form == "explicit") {
+  if (r.form == "explicit-cholmod") {
+    const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
+    const solver::CholmodMdp c(m);
+    s = Run(c, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
+  } else if (r.form == "explicit") {
     const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
     s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
   } else {

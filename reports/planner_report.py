@@ -98,19 +98,22 @@ def main():
         for method in ("value-iteration", "policy-iteration"):
             if method == "policy-iteration" and name not in PI_SIZES:
                 continue
-            for form in ("factored", "explicit"):
-                print(f"planner bench: {name} {method} {form}", file=sys.stderr, flush=True)
-                r = run_json([args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
-                              "--gamma", str(GAMMA), "--tolerance", str(TOL), "--json"])
-                r.update(size=name, scipy_factored_ms_per_sweep=scipy_ms)
-                if form == "explicit":
-                    r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
-                    r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"]
-                else:
-                    r["gflop_per_s"] = flops_per_factored_sweep(meta) / (r["ms_per_sweep"] * 1e6)
-                    r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"]
-                    r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
-                rows.append(r)
+            forms = ("factored", "explicit", "explicit-cholmod") if method == "value-iteration" else ("factored", "explicit")
+            for form in forms:
+                for threads in (1, 2) if method == "value-iteration" and form != "explicit-cholmod" else (1,):
+                    print(f"planner bench: {name} {method} {form} {threads} thread(s)", file=sys.stderr, flush=True)
+                    r = run_json([args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
+                                  "--gamma", str(GAMMA), "--tolerance", str(TOL), "--threads", str(threads), "--json"])
+                    r.update(size=name, scipy_factored_ms_per_sweep=scipy_ms)
+                    t = str(r["threads"])
+                    if form.startswith("explicit"):
+                        r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
+                        r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"][t]
+                    else:
+                        r["gflop_per_s"] = flops_per_factored_sweep(meta) / (r["ms_per_sweep"] * 1e6)
+                        r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"][t]
+                        r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
+                    rows.append(r)
     result = {"revision": args.revision, "gamma": GAMMA, "tolerance": TOL, "limits": limits, "runs": rows}
     json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
     write_tables(result, args.out)
@@ -125,7 +128,7 @@ def write_tables(result, out):
     for r in result["runs"]:
         if r["method"] != "value-iteration":
             machine = "- (LU-bound, not a sweep)"
-        elif r["form"] == "explicit":
+        elif r["form"].startswith("explicit"):
             machine = f"{r['gb_per_s']:.1f} GB/s = {100 * r['share_of_read_bandwidth']:.0f}% of read bandwidth"
         else:
             machine = (f"{r['gflop_per_s']:.2f} GFLOP/s = {100 * r['share_of_multiply_add_rate']:.0f}% of multiply-add "
@@ -134,8 +137,10 @@ def write_tables(result, out):
                      f"{r['ms_per_sweep']:.3f} | {r['solve_ms']:.1f} | {r['error_bound']:.2g} | {r['model_mib']:.1f} | "
                      f"{r['peak_rss_mib']:.0f} | {machine} | {r['scipy_factored_ms_per_sweep']:.3f} |")
     md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']}, tolerance {result['tolerance']} "
-          f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits measured in the same run, "
-          f"1 thread: read {lim['read_gb_per_s']:.1f} GB/s, multiply-add {lim['multiply_add_gflop_per_s']:.1f} GFLOP/s.\n\n"
+          f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits measured in the same run: "
+          f"read {lim['read_gb_per_s']['1']:.1f} GB/s on 1 thread, {lim['read_gb_per_s']['2']:.1f} on 2; multiply-add "
+          f"{lim['multiply_add_gflop_per_s']['1']:.1f} GFLOP/s per thread. scipy's factored sweep (Pb_a @ W @ Po_a.T, "
+          f"one thread) is timed on the same files.\n\n"
           + head + "\n".join(lines) + "\n\n![time to bound](time_to_bound.png)\n\n"
           "Policy iteration (exact evaluation by UMFPACK's sparse LU at every improvement) is not run on the large "
           "model: one LU of its 58,081-state system runs for many minutes because of fill-in.\n")
@@ -143,8 +148,9 @@ def write_tables(result, out):
     html = ["<!doctype html><html><head><meta charset='utf-8'><title>Planner benchmark</title><style>"
             "body{font-family:sans-serif;max-width:75em;margin:2em auto}table{border-collapse:collapse}"
             "td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}</style></head><body>",
-            f"<h1>Planner benchmark</h1><p>Revision <code>{result['revision']}</code>; read {lim['read_gb_per_s']:.1f} GB/s, "
-            f"multiply-add {lim['multiply_add_gflop_per_s']:.1f} GFLOP/s (1 thread, same run).</p><table>"]
+            f"<h1>Planner benchmark</h1><p>Revision <code>{result['revision']}</code>; read {lim['read_gb_per_s']['1']:.1f} / "
+            f"{lim['read_gb_per_s']['2']:.1f} GB/s on 1 / 2 threads, multiply-add {lim['multiply_add_gflop_per_s']['1']:.1f} "
+            f"GFLOP/s per thread (same run).</p><table>"]
     cells = [c.strip() for c in head.splitlines()[0].strip("|").split("|")]
     html.append("<tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
     for line in lines:
@@ -156,10 +162,12 @@ def write_tables(result, out):
 def plot(rows, out):
     fig, ax = plt.subplots(figsize=(6, 4))
     for method in ("value-iteration", "policy-iteration"):
-        for form, style in (("factored", "-o"), ("explicit", "--s")):
-            pts = [(r["states"], r["solve_ms"]) for r in rows if r["method"] == method and r["form"] == form]
-            if pts:
-                ax.plot(*zip(*pts), style, label=f"{method}, {form}")
+        for form, style in (("factored", "-o"), ("explicit", "--s"), ("explicit-cholmod", ":^")):
+            for threads in (1, 2):
+                pts = [(r["states"], r["solve_ms"]) for r in rows
+                       if r["method"] == method and r["form"] == form and r["threads"] == threads]
+                if pts:
+                    ax.plot(*zip(*pts), style, label=f"{method}, {form}, {threads} thread(s)", alpha=1.0 if threads == 2 else 0.5)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("states")

@@ -5,30 +5,41 @@
 // no -march=native), as the solver is, so the peak is the peak our code can reach. Prints JSON.
 #include <chrono>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// GB/s of summing `n` doubles, best of `reps`.
-double ReadBandwidth(std::size_t n, int reps) {
+double Sum(const double* a, std::size_t n) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (std::size_t i = 0; i + 4 <= n; i += 4) {
+    s0 += a[i];
+    s1 += a[i + 1];
+    s2 += a[i + 2];
+    s3 += a[i + 3];
+  }
+  return s0 + s1 + s2 + s3;
+}
+
+// GB/s of summing `n` doubles split over `threads` threads, best of `reps`.
+double ReadBandwidth(std::size_t n, int threads, int reps) {
   std::vector<double> a(n, 1.0);
-  double best = 1e300, sink = 0;
+  double best = 1e300;
+  std::vector<double> sums(static_cast<std::size_t>(threads));
   for (int r = 0; r < reps; ++r) {
     const auto t = Clock::now();
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    for (std::size_t i = 0; i + 4 <= n; i += 4) {
-      s0 += a[i];
-      s1 += a[i + 1];
-      s2 += a[i + 2];
-      s3 += a[i + 3];
+    std::vector<std::thread> pool;
+    const std::size_t part = n / static_cast<std::size_t>(threads);
+    for (int k = 0; k < threads; ++k) {
+      pool.emplace_back([&, k] { sums[static_cast<std::size_t>(k)] = Sum(a.data() + part * static_cast<std::size_t>(k), part); });
     }
+    for (auto& th : pool) th.join();
     const double secs = std::chrono::duration<double>(Clock::now() - t).count();
-    sink += s0 + s1 + s2 + s3;
     if (secs < best) best = secs;
   }
-  if (sink == 42) std::puts("");
+  if (sums[0] == 42) std::puts("");
   return static_cast<double>(n * sizeof(double)) / best / 1e9;
 }
 
@@ -55,8 +66,10 @@ double MultiplyAddRate(std::size_t n, int passes, int reps) {
 }  // namespace
 
 int main() {
-  const double bandwidth = ReadBandwidth(std::size_t{1} << 26, 5);  // 512 MiB, far beyond the caches
-  const double flops = MultiplyAddRate(4096, 20000, 5);             // 64 KiB of data: in L1/L2
-  std::printf("{\"read_gb_per_s\": %.3f, \"multiply_add_gflop_per_s\": %.3f, \"threads\": 1}\n", bandwidth, flops);
+  const std::size_t n = std::size_t{1} << 26;  // 512 MiB, far beyond the caches
+  const double bw1 = ReadBandwidth(n, 1, 5), bw2 = ReadBandwidth(n, 2, 5);
+  const double flops = MultiplyAddRate(4096, 20000, 5);  // 64 KiB of data: in L1/L2; per thread
+  std::printf("{\"read_gb_per_s\": {\"1\": %.3f, \"2\": %.3f}, \"multiply_add_gflop_per_s\": {\"1\": %.3f, \"2\": %.3f}}\n",
+              bw1, bw2, flops, 2 * flops);
   return 0;
 }

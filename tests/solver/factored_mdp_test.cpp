@@ -158,3 +158,22 @@ TEST(ValueIteration, ReportsTheBoundItsResidualImplies) {
 
 }  // namespace
 }  // namespace mmrl::solver
+
+#include "solver/cholmod_mdp.h"
+
+namespace mmrl::solver {
+namespace {
+
+// SuiteSparse's own product sweeps the explicit form to the same values as our CSR loop.
+TEST(CholmodMdp, SweepsAsTheCsrLoopDoes) {
+  const FactoredMdp f = RandomFactored(9, 8, 3, 21);
+  const SparseMdp e = Explicit(f);
+  const CholmodMdp c(e);
+  const ValueIterationConfig config{0.95, 1e-12, 10000};
+  const auto rc = ValueIteration(c, config), re = ValueIteration(e, config);
+  EXPECT_EQ(rc.iterations, re.iterations);
+  EXPECT_LT((rc.V - re.V).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+}  // namespace
+}  // namespace mmrl::solver
