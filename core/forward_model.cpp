@@ -81,6 +81,7 @@ solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const Categor
     const RowMatrix expected = (mdp.Pb[a] * r) * RowMatrix(mdp.Po[a]).transpose();  // sum p(s'|s,a) r(s')
     for (int s = 0; s < S; ++s) mdp.R(s, a) = mdp.terminal[s] ? 0.0 : expected(s / K, s % K);
   }
+  mdp.Densify();  // the prior fills every factor entry
   return mdp;
 }
 

@@ -22,6 +22,17 @@ void CheckFactor(const Factor& f, int n, const char* name, int a) {
 
 }  // namespace
 
+void FactoredMdp::Densify(double min_density) {
+  Pb_dense.clear();
+  Po_dense.clear();
+  const double full = static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(no) * no);
+  if (Actions() == 0 || static_cast<double>(NonZeros()) < min_density * full) return;
+  for (int a = 0; a < Actions(); ++a) {
+    Pb_dense.emplace_back(Pb[a]);
+    Po_dense.emplace_back(Po[a]);
+  }
+}
+
 long FactoredMdp::NonZeros() const {
   long n = 0;
   for (std::size_t a = 0; a < Pb.size(); ++a) n += Pb[a].nonZeros() + Po[a].nonZeros();
@@ -97,8 +108,16 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
   thread_local std::vector<double> t, u;  // scratch of this task's thread
   t.resize(static_cast<std::size_t>(s1 - s0));
   u.resize(static_cast<std::size_t>(s1 - s0));
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const RowMatrix> W(V.data(), nb, no);
   for (int a = 0; a < Actions(); ++a) {
-    KroneckerRows(Pb[a], Po[a], V.data(), t.data(), u.data(), b0, b1, no);
+    if (!Pb_dense.empty()) {  // blocked dense products: U = Pb[b0:b1, :] W Po^T
+      Eigen::Map<RowMatrix> T(t.data(), b1 - b0, no), U(u.data(), b1 - b0, no);
+      T.noalias() = Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, b1 - b0) * W;
+      U.noalias() = T * Po_dense[static_cast<std::size_t>(a)].transpose();
+    } else {
+      KroneckerRows(Pb[a], Po[a], V.data(), t.data(), u.data(), b0, b1, no);
+    }
     for (int s = s0; s < s1; ++s) {
       Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
     }

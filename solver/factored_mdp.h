@@ -23,6 +23,13 @@ struct FactoredMdp {
   std::vector<Factor> Pb, Po;           ///< per action, row-stochastic
   Eigen::MatrixXd R;                    ///< S x A expected reward of taking a in s
   std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
+  /// Dense copies of the factors (row-major), filled by Densify(): when the factors are mostly
+  /// full (a Dirichlet prior makes the learned ones full), blocked dense products beat the
+  /// sparse walk's gathers. Empty: the sparse kernel runs.
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, Po_dense;
+
+  /// Fills the dense copies when at least `min_density` of the factors' entries are stored.
+  void Densify(double min_density = 0.5);
 
   int States() const { return nb * no; }
   int Actions() const { return static_cast<int>(Pb.size()); }

@@ -177,3 +177,23 @@ TEST(CholmodMdp, SweepsAsTheCsrLoopDoes) {
 
 }  // namespace
 }  // namespace mmrl::solver
+
+namespace mmrl::solver {
+namespace {
+
+// Dense copies of the factors take the blocked dense product path: the same values.
+TEST(FactoredMdp, DenseAndSparseKernelsAgree) {
+  FactoredMdp sparse = RandomFactored(40, 37, 3, 31);  // several blocks of ball rows
+  FactoredMdp dense = sparse;
+  dense.Densify(0.0);
+  ASSERT_FALSE(dense.Pb_dense.empty());
+  sparse.Densify(0.99);  // far too sparse: stays on the sparse kernel
+  ASSERT_TRUE(sparse.Pb_dense.empty());
+  const ValueIterationConfig config{0.95, 1e-12, 10000};
+  const auto rd = ValueIteration(dense, config), rs = ValueIteration(sparse, config);
+  EXPECT_LT((rd.V - rs.V).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(rd.iterations, rs.iterations);
+}
+
+}  // namespace
+}  // namespace mmrl::solver
