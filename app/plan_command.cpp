@@ -1,5 +1,6 @@
 #include "app/plan_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <string>
@@ -124,6 +125,12 @@ int Plan(const PlanRequest& r) {
 int ExportMdp(const std::string& path, const std::vector<std::string>& overrides, const std::string& module,
               const std::string& out, bool with_joint, int threads) {
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  const auto names = bench::ModuleAssignment(config).Names();
+  if (module != "pooled" && std::find(names.begin(), names.end(), module) == names.end()) {
+    std::string known = "pooled";
+    for (const auto& n : names) known += ", " + n;
+    throw bench::ConfigError(fmt::format("--module: unknown module '{}', expected one of {}", module, known));
+  }
   const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
   const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
   bench::WriteMdp(mdp, out, with_joint);
