@@ -1,11 +1,13 @@
 #include "solver/factored_mdp.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "common/check.h"
+#include "solver/simd.h"
 
 namespace mmrl::solver {
 namespace {
@@ -63,8 +65,8 @@ constexpr int kStatesPerBlock = 1024;
 // For ball rows [b0, b1): T = Pb W (each row of T a weighted sum of whole rows of W: contiguous,
 // vectorisable), then U(b, o) = sum_j Po(o, j) T(b, j), a short gather along row b of T. Out of
 // line so the compiler sees no aliasing between the factor walk and the dense buffers.
-__attribute__((noinline)) void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
-                                             int b0, int b1, int no) {
+inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
+                                                 int b0, int b1, int no) {
   const int* pb_ptr = pb.outerIndexPtr();
   const int* pb_col = pb.innerIndexPtr();
   const double* pb_val = pb.valuePtr();
@@ -91,9 +93,35 @@ __attribute__((noinline)) void KroneckerRows(const Factor& pb, const Factor& po,
   }
 }
 
+// The same loops compiled for AVX2 (4 doubles per instruction, still no fused multiply-add, so
+// every sum rounds as in the baseline build: the bits do not depend on which version runs).
+__attribute__((target("avx2"), noinline)) void KroneckerRowsAvx2(const Factor& pb, const Factor& po, const double* w,
+                                                                 double* t, double* u, int b0, int b1, int no) {
+  KroneckerRowsImpl(pb, po, w, t, u, b0, b1, no);
+}
+
+__attribute__((noinline)) void KroneckerRowsBase(const Factor& pb, const Factor& po, const double* w, double* t,
+                                                 double* u, int b0, int b1, int no) {
+  KroneckerRowsImpl(pb, po, w, t, u, b0, b1, no);
+}
+
+std::atomic<bool> allow_avx2{true};
+
+void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* u, int b0, int b1, int no) {
+  if (UsingAvx2()) KroneckerRowsAvx2(pb, po, w, t, u, b0, b1, no);
+  else KroneckerRowsBase(pb, po, w, t, u, b0, b1, no);
+}
+
 int RowsPerBlock(int no) { return std::max(1, kStatesPerBlock / std::max(1, no)); }
 
 }  // namespace
+
+void AllowAvx2(bool allow) { allow_avx2.store(allow); }
+
+bool UsingAvx2() {
+  static const bool supported = __builtin_cpu_supports("avx2");
+  return supported && allow_avx2.load(std::memory_order_relaxed);
+}
 
 int FactoredMdp::SweepBlocks() const {
   const int rows = RowsPerBlock(no);

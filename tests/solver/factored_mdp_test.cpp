@@ -197,3 +197,28 @@ TEST(FactoredMdp, DenseAndSparseKernelsAgree) {
 
 }  // namespace
 }  // namespace mmrl::solver
+
+#include <bit>
+
+#include "solver/simd.h"
+
+namespace mmrl::solver {
+namespace {
+
+// The AVX2 and baseline kernels round alike (no fused multiply-add): the same bits.
+TEST(FactoredMdp, Avx2AndBaselineKernelsGiveTheSameBits) {
+  const FactoredMdp f = RandomFactored(61, 53, 3, 41);
+  const ValueIterationConfig config{0.95, 1e-10, 10000};
+  AllowAvx2(false);
+  const auto base = ValueIteration(f, config);
+  AllowAvx2(true);
+  const auto fast = ValueIteration(f, config);
+  ASSERT_EQ(base.iterations, fast.iterations);
+  for (int s = 0; s < f.States(); ++s) {
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(base.V[s]), std::bit_cast<std::uint64_t>(fast.V[s])) << "state " << s;
+  }
+  if (!UsingAvx2()) GTEST_SKIP() << "this CPU has no AVX2: only the baseline kernel ran";
+}
+
+}  // namespace
+}  // namespace mmrl::solver
