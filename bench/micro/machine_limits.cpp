@@ -3,6 +3,7 @@
 // sweep, which streams its matrices) and the multiply-add rate of independent chains on data in
 // cache (the bound of a factored sweep). Compiled with our flags (-O2-level, -ffp-contract=off,
 // no -march=native), as the solver is, so the peak is the peak our code can reach. Prints JSON.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -44,8 +45,9 @@ double ReadBandwidth(std::size_t n, int threads, int reps) {
 }
 
 // GFLOP/s of y[i] += p * x[i] over arrays in cache (2 flops per element), best of `reps`: the
-// inner loop of the factored sweep.
-double MultiplyAddRate(std::size_t n, int passes, int reps) {
+// inner loop of the factored sweep. Compiled for the baseline and, as the solver's kernel is, for
+// AVX2 (without fused multiply-add).
+inline __attribute__((always_inline)) double MultiplyAddRateImpl(std::size_t n, int passes, int reps) {
   std::vector<double> x(n, 1.0000001), y(n, 0.0);
   double best = 1e300;
   for (int r = 0; r < reps; ++r) {
@@ -63,12 +65,21 @@ double MultiplyAddRate(std::size_t n, int passes, int reps) {
   return 2.0 * static_cast<double>(n) * passes / best / 1e9;
 }
 
+__attribute__((noinline)) double MultiplyAddRate(std::size_t n, int passes, int reps) {
+  return MultiplyAddRateImpl(n, passes, reps);
+}
+
+__attribute__((target("avx2"), noinline)) double MultiplyAddRateAvx2(std::size_t n, int passes, int reps) {
+  return MultiplyAddRateImpl(n, passes, reps);
+}
+
 }  // namespace
 
 int main() {
   const std::size_t n = std::size_t{1} << 26;  // 512 MiB, far beyond the caches
   const double bw1 = ReadBandwidth(n, 1, 5), bw2 = ReadBandwidth(n, 2, 5);
-  const double flops = MultiplyAddRate(4096, 20000, 5);  // 64 KiB of data: in L1/L2; per thread
+  const double base = MultiplyAddRate(4096, 20000, 5);  // 64 KiB of data: in L1/L2; per thread
+  const double flops = __builtin_cpu_supports("avx2") ? std::max(base, MultiplyAddRateAvx2(4096, 20000, 5)) : base;
   std::printf("{\"read_gb_per_s\": {\"1\": %.3f, \"2\": %.3f}, \"multiply_add_gflop_per_s\": {\"1\": %.3f, \"2\": %.3f}}\n",
               bw1, bw2, flops, 2 * flops);
   return 0;
