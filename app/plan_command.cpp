@@ -108,7 +108,8 @@ int Plan(const PlanRequest& r) {
                "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
                "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}}}\n",
                r.mdp_dir, s.states, s.actions, r.form, r.method,
-               r.method == "policy-iteration" ? 1 : bench::EffectiveThreads(r.threads), r.discount, r.tolerance, s.nonzeros, v.iterations,
+               r.method == "policy-iteration" || r.form == "explicit-cholmod" ? 1 : bench::EffectiveThreads(r.threads),
+               r.discount, r.tolerance, s.nonzeros, v.iterations,
                v.sweeps, v.converged ? "true" : "false", per_sweep, s.solve_ms, s.load_ms, v.residual, v.error_bound,
                s.model_mib, PeakRssMiB());
   } else {

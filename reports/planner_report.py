@@ -139,7 +139,7 @@ def write_tables(result, out):
     md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']}, tolerance {result['tolerance']} "
           f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits measured in the same run: "
           f"read {lim['read_gb_per_s']['1']:.1f} GB/s on 1 thread, {lim['read_gb_per_s']['2']:.1f} on 2; multiply-add "
-          f"{lim['multiply_add_gflop_per_s']['1']:.1f} GFLOP/s per thread. scipy's factored sweep (Pb_a @ W @ Po_a.T, "
+          f"{lim['multiply_add_gflop_per_s']['1']:.1f} GFLOP/s on 1 thread, {lim['multiply_add_gflop_per_s']['2']:.1f} on 2. scipy's factored sweep (Pb_a @ W @ Po_a.T, "
           f"one thread) is timed on the same files.\n\n"
           + head + "\n".join(lines) + "\n\n![time to bound](time_to_bound.png)\n\n"
           "Policy iteration (exact evaluation by UMFPACK's sparse LU at every improvement) is not run on the large "

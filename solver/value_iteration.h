@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "common/check.h"
@@ -65,7 +66,10 @@ ValueIterationResult ValueIteration(const Model& mdp, const ValueIterationConfig
   ValueIterationResult out;
   out.Q = Eigen::MatrixXd::Zero(S, mdp.Actions());
   out.V = Eigen::VectorXd::Zero(S);
-  if (V0.size() == S) out.V = V0;  // warm start (a nearby model's values)
+  if (V0.size() != 0) {  // warm start (a nearby model's values)
+    if (V0.size() != S) throw std::invalid_argument("ValueIteration: V0 must have one value per state or be empty");
+    out.V = V0;
+  }
   Eigen::VectorXd next(S);
   std::vector<double> block_residual(static_cast<std::size_t>(mdp.SweepBlocks()), 0.0);
   for (out.iterations = 1; out.iterations <= config.max_iterations; ++out.iterations) {

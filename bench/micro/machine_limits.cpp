@@ -1,8 +1,9 @@
 // The machine's limits, measured in the same run as the planner benchmark so the planner's speed
 // can be given as a ratio of them: a STREAM-style read of a large array (the bound of an explicit
-// sweep, which streams its matrices) and the multiply-add rate of independent chains on data in
-// cache (the bound of a factored sweep). Compiled with our flags (-O2-level, -ffp-contract=off,
-// no -march=native), as the solver is, so the peak is the peak our code can reach. Prints JSON.
+// sweep, which streams its matrices) and the rate of y += p x on data in cache (the inner loop and
+// bound of a factored sweep; the faster of the baseline and AVX2 builds, as the solver picks).
+// Both on one thread and on two at once. Compiled with our flags (-ffp-contract=off, no
+// -march=native), as the solver is, so the peak is the peak our code can reach. Prints JSON.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -78,9 +79,19 @@ __attribute__((target("avx2"), noinline)) double MultiplyAddRateAvx2(std::size_t
 int main() {
   const std::size_t n = std::size_t{1} << 26;  // 512 MiB, far beyond the caches
   const double bw1 = ReadBandwidth(n, 1, 5), bw2 = ReadBandwidth(n, 2, 5);
-  const double base = MultiplyAddRate(4096, 20000, 5);  // 64 KiB of data: in L1/L2; per thread
-  const double flops = __builtin_cpu_supports("avx2") ? std::max(base, MultiplyAddRateAvx2(4096, 20000, 5)) : base;
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  auto rate = [&] {  // 64 KiB of data per thread: in L1/L2
+    const double base = MultiplyAddRate(4096, 20000, 5);
+    return avx2 ? std::max(base, MultiplyAddRateAvx2(4096, 20000, 5)) : base;
+  };
+  const double flops = rate();
+  double pair[2] = {0, 0};  // both cores at once, each its own arrays
+  {
+    std::thread other([&] { pair[1] = rate(); });
+    pair[0] = rate();
+    other.join();
+  }
   std::printf("{\"read_gb_per_s\": {\"1\": %.3f, \"2\": %.3f}, \"multiply_add_gflop_per_s\": {\"1\": %.3f, \"2\": %.3f}}\n",
-              bw1, bw2, flops, 2 * flops);
+              bw1, bw2, flops, pair[0] + pair[1]);
   return 0;
 }

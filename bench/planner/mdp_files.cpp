@@ -197,6 +197,7 @@ void WriteCoordinate(const fs::path& path, const solver::Factor& f, const std::s
   for (int r = 0; r < f.outerSize(); ++r) {
     for (solver::Factor::InnerIterator it(f, r); it; ++it) out << fmt::format("{} {} {:.17g}\n", r + 1, it.col() + 1, it.value());
   }
+  out.flush();
   if (!out) throw MdpFileError(path.string() + ": write failed");
 }
 
@@ -287,6 +288,8 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
           }
         }
       }
+      out.flush();
+      if (!out) throw MdpFileError((dir / fmt::format("P_{}.mtx", a)).string() + ": write failed");
     }
   }
   std::ofstream r(dir / "R.mtx");
@@ -302,6 +305,9 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
                       " \"state_index\": \"s = b*no + o (0-based); .mtx files are 1-based\",\n"
                       " \"terminal_semantics\": \"V(s)=0 for terminal s; equivalently absorbing self-loop with reward 0\"\n}}\n",
                       m.nb, m.no, m.States(), m.Actions());
+  r.flush();
+  t.flush();
+  meta.flush();
   if (!r || !t || !meta) throw MdpFileError(folder + ": write failed");
 }
 

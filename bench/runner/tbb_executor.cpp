@@ -12,7 +12,7 @@ namespace mmrl::bench {
 
 void TbbExecutor::For(int n, const std::function<void(int)>& fn) const {
 #ifdef MMRL_PARALLEL_FOR_STD_THREADS
-  for (int i = 0; i < n; ++i) fn(i);
+  detail::RunOnStdThreads(n, 2, fn);  // real concurrency for ThreadSanitizer to check
 #else
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
     for (int i = r.begin(); i != r.end(); ++i) fn(i);

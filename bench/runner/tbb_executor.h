@@ -1,7 +1,8 @@
 // The solver's Executor (solver/executor.h) on TBB: sweep blocks run as tbb::parallel_for tasks in
 // the arena the caller is already in, so planning several modules at once (ParallelFor over
 // modules) and the blocks within each share one pool of `threads` workers, never more. Under
-// ThreadSanitizer it runs serially (Debian's TBB is not built for TSan; see parallel_for.h).
+// ThreadSanitizer it runs on two plain std::threads instead (Debian's TBB is not built for TSan;
+// see parallel_for.h), so TSan still sees the blocks run concurrently.
 #pragma once
 
 #include <functional>

@@ -60,3 +60,24 @@ TEST(TbbExecutor, ValueIterationGivesTheSameBitsAtAnyThreadCount) {
 
 }  // namespace
 }  // namespace mmrl::bench
+
+namespace mmrl::bench {
+namespace {
+
+// The dense-factor path (the learned modules' one) too gives the same bits at any thread count.
+TEST(TbbExecutor, DenseKernelGivesTheSameBitsAtAnyThreadCount) {
+  solver::FactoredMdp m = RandomModel(70, 5);
+  m.Densify(0.0);
+  ASSERT_FALSE(m.Pb_dense.empty());
+  const solver::ValueIterationConfig config{0.95, 1e-9, 10000};
+  const auto serial = solver::ValueIteration(m, config);
+  solver::ValueIterationResult two;
+  WithThreads(2, [&] { two = solver::ValueIteration(m, config, TbbExecutor()); });
+  ASSERT_EQ(two.iterations, serial.iterations);
+  for (int s = 0; s < m.States(); ++s) {
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(two.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << "state " << s;
+  }
+}
+
+}  // namespace
+}  // namespace mmrl::bench
