@@ -67,6 +67,11 @@ def scipy_factored_ms_per_sweep(folder, sweeps=20):
     return 1e3 * (time.perf_counter() - t) / sweeps
 
 
+def best_of(readings):
+    return {key: {t: max(r[key][t] for r in readings) for t in ("1", "2")}
+            for key in ("read_gb_per_s", "multiply_add_gflop_per_s")}
+
+
 def bytes_per_explicit_sweep(r):
     S, A = r["states"], r["actions"]
     return r["nonzeros"] * 12 + (S + 1) * 4 * A + 2 * S * A * 8  # values + columns, row pointers, R and Q
@@ -89,12 +94,16 @@ def main():
     args = ap.parse_args()
     here = os.path.dirname(os.path.abspath(__file__))
     os.makedirs(args.out, exist_ok=True)
-    limits = run_json([args.limits])
+    # The machine swings about 2x between moments: measure its limits before every size and take
+    # the best of all (its capability), keeping every reading in planner.json.
+    readings = [run_json([args.limits])]
     rows = []
     for name in args.sizes.split(","):
         folder = generate(args.mdp_root, name, here)
+        readings.append(run_json([args.limits]))
         meta = json.load(open(os.path.join(folder, "meta.json")))
         scipy_ms = scipy_factored_ms_per_sweep(folder)
+        limits = best_of(readings)
         for method in ("value-iteration", "policy-iteration"):
             if method == "policy-iteration" and name not in PI_SIZES:
                 continue
@@ -114,7 +123,16 @@ def main():
                         r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"][t]
                         r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
                     rows.append(r)
-    result = {"revision": args.revision, "gamma": GAMMA, "tolerance": TOL, "limits": limits, "runs": rows}
+    readings.append(run_json([args.limits]))
+    limits = best_of(readings)
+    for r in rows:  # ratios against the best limits of the whole run
+        t = str(r["threads"])
+        if "gb_per_s" in r:
+            r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"][t]
+        if "gflop_per_s" in r:
+            r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"][t]
+    result = {"revision": args.revision, "gamma": GAMMA, "tolerance": TOL, "limits": limits,
+              "limit_readings": readings, "runs": rows}
     json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
     write_tables(result, args.out)
     plot(rows, args.out)
@@ -137,7 +155,7 @@ def write_tables(result, out):
                      f"{r['ms_per_sweep']:.3f} | {r['solve_ms']:.1f} | {r['error_bound']:.2g} | {r['model_mib']:.1f} | "
                      f"{r['peak_rss_mib']:.0f} | {machine} | {r['scipy_factored_ms_per_sweep']:.3f} |")
     md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']}, tolerance {result['tolerance']} "
-          f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits measured in the same run: "
+          f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits: the best of {len(result['limit_readings'])} readings taken during the run: "
           f"read {lim['read_gb_per_s']['1']:.1f} GB/s on 1 thread, {lim['read_gb_per_s']['2']:.1f} on 2; multiply-add "
           f"{lim['multiply_add_gflop_per_s']['1']:.1f} GFLOP/s on 1 thread, {lim['multiply_add_gflop_per_s']['2']:.1f} on 2. scipy's factored sweep (Pb_a @ W @ Po_a.T, "
           f"one thread) is timed on the same files.\n\n"
