@@ -84,4 +84,6 @@ gate:                      # eq. 3: g_i = prod over the last T steps of softmax_
 
 eval:
   trials: 2000             # trials per agent, the same seeds for every agent (paired design)
-  agents: [multi-module, one-module, oracle, random]   # also known: chaser (see `mmrl keys`)
+  # the paper's two systems, the oracle and random floor, and one fixed module per behaviour (controls:
+  # one module for the whole trial, no gate); also known: chaser, fixed-block (see `mmrl keys`)
+  agents: [multi-module, one-module, oracle, random, fixed-stop, fixed-left, fixed-right]

@@ -33,6 +33,12 @@ const BehaviourRow* Find(const std::string& name) {
 
 bool IsKnownBehaviour(const std::string& name) { return Find(name) != nullptr; }
 
+std::vector<std::string> BehaviourNames() {
+  std::vector<std::string> out;
+  for (const auto& row : kBehaviours) out.emplace_back(row.name);
+  return out;
+}
+
 std::string KnownBehaviourNames() {
   std::string out;
   for (const auto& row : kBehaviours) {

@@ -15,6 +15,8 @@ namespace mmrl::sim {
 bool IsKnownBehaviour(const std::string& name);
 /// Comma-separated registered behaviour names, for messages and docs.
 std::string KnownBehaviourNames();
+/// The registered behaviour names, in table order.
+std::vector<std::string> BehaviourNames();
 
 /// The walled field, seen from above; the robot starts near y = 0 and the ball lies near y = length.
 struct FieldConfig {

@@ -1,5 +1,6 @@
 #include "bench/experiment/agent_registry.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "bench/experiment/experiment_config.h"
@@ -31,6 +32,22 @@ std::vector<AgentEntry> MakeTable() {
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::ChaserAgent>(c.spec->Actions());
                }});
+  // Controls: one module for the whole trial, no gate, for every behaviour's module. They show
+  // what identification can add over simply picking a module (the gate study's baseline).
+  for (const auto& behaviour : sim::BehaviourNames()) {
+    t.push_back({"fixed-" + behaviour,
+                 "control: the '" + behaviour + "' module for the whole trial, no gate", true, false, false,
+                 std::nullopt, {}, [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                   const auto& names = c.system->map.Names();
+                   const auto it = std::find(names.begin(), names.end(), behaviour);
+                   if (it == names.end()) {
+                     throw std::invalid_argument("agent 'fixed-" + behaviour + "': this run has no module '" + behaviour +
+                                                 "' (see opponent.behaviours)");
+                   }
+                   return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed,
+                                                              static_cast<int>(it - names.begin()));
+                 }});
+  }
   return t;
 }
 

@@ -1,5 +1,6 @@
 #include "bench/experiment/experiment_config.h"
 
+#include <algorithm>
 #include <numbers>
 
 #include "bench/config/config_loader.h"
@@ -29,6 +30,15 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
 void ExperimentConfig::Validate() const {
   CheckFields(*this);
   spec.Validate();
+  const auto& behaviours = spec.opponent.behaviours;
+  for (const auto& agent : eval.agents) {  // a fixed-module control needs its module in this run
+    if (agent.rfind("fixed-", 0) == 0 &&
+        std::find(behaviours.begin(), behaviours.end(), agent.substr(6)) == behaviours.end()) {
+      throw ParameterError(std::vector<std::string>{"eval.agents", "opponent.behaviours"},
+                           "agent '" + agent + "' needs a module '" + agent.substr(6) +
+                               "', but opponent.behaviours does not list it");
+    }
+  }
   ValidateWithin("planner", [&] { planner.vi.Validate(); });
 }
 

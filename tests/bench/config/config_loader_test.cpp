@@ -269,3 +269,23 @@ TEST(Provenance, RevisionIsCompiledIntoTheBinary) {
 
 }  // namespace
 }  // namespace mmrl::bench
+
+#include "bench/experiment/agent_registry.h"
+
+namespace mmrl::bench {
+namespace {
+
+// A control is one registry entry per behaviour: the config check knows it, and refuses a module
+// the run will not have.
+TEST(AgentRegistry, FixedModuleControlsAreKnownAndChecked) {
+  EXPECT_TRUE(IsKnownAgent("fixed-stop"));
+  EXPECT_TRUE(IsKnownAgent("fixed-block"));
+  EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module, fixed-left]\n"), "");
+  const std::string e = ErrorOf("eval:\n  agents: [multi-module, fixed-block]\n");
+  EXPECT_NE(e.find("x.yaml:2:3: eval.agents, opponent.behaviours: agent 'fixed-block' needs a module 'block'"),
+            std::string::npos) << e;
+  EXPECT_THROW(MakeAgent("fixed-stop", AgentContext{nullptr, nullptr}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::bench
