@@ -33,8 +33,9 @@ def success_rates(summary, out):
     rates = [100 * a["rate"] for a in agents]
     lo = [100 * (a["rate"] - a["wilson95"][0]) for a in agents]
     hi = [100 * (a["wilson95"][1] - a["rate"]) for a in agents]
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.bar(names, rates, yerr=[lo, hi], capsize=6, color=COLOURS[: len(names)])
+    fig, ax = plt.subplots(figsize=(max(6, 1.0 * len(names)), 3.8))
+    ax.bar(names, rates, yerr=[lo, hi], capsize=6, color=[COLOURS[i % len(COLOURS)] for i in range(len(names))])
+    ax.tick_params(axis="x", labelrotation=25)
     for i, a in enumerate(agents):
         if a.get("paper"):
             rate = 100 * a["paper"]["successes"] / a["paper"]["trials"]
