@@ -103,7 +103,6 @@ def main():
         readings.append(run_json([args.limits]))
         meta = json.load(open(os.path.join(folder, "meta.json")))
         scipy_ms = scipy_factored_ms_per_sweep(folder)
-        limits = best_of(readings)
         for method in ("value-iteration", "policy-iteration"):
             if method == "policy-iteration" and name not in PI_SIZES:
                 continue
@@ -114,13 +113,10 @@ def main():
                     r = run_json([args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
                                   "--gamma", str(GAMMA), "--tolerance", str(TOL), "--threads", str(threads), "--json"])
                     r.update(size=name, scipy_factored_ms_per_sweep=scipy_ms)
-                    t = str(r["threads"])
                     if form.startswith("explicit"):
                         r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
-                        r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"][t]
                     else:
                         r["gflop_per_s"] = flops_per_factored_sweep(meta) / (r["ms_per_sweep"] * 1e6)
-                        r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"][t]
                         r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
                     rows.append(r)
     readings.append(run_json([args.limits]))

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/cholmod_view.h"
+#include "solver/sweep_max.h"
 
 namespace mmrl::solver {
 
@@ -42,14 +43,7 @@ double CholmodMdp::SweepBlock(int, double discount, const Eigen::VectorXd& V, Ei
     }
     for (int s = 0; s < S; ++s) Q(s, a) = mdp_.terminal[static_cast<std::size_t>(s)] ? 0.0 : mdp_.R(s, a) + discount * pv[s];
   }
-  double residual = 0.0;
-  for (int s = 0; s < S; ++s) {
-    double best = Q(s, 0);
-    for (int a = 1; a < Actions(); ++a) best = std::max(best, Q(s, a));
-    next[s] = best;
-    residual = std::max(residual, std::abs(best - V[s]));
-  }
-  return residual;
+  return MaxOverActions(Q, V, next, 0, S);
 }
 
 }  // namespace mmrl::solver

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/check.h"
+#include "solver/sweep_max.h"
 #include "solver/simd.h"
 
 namespace mmrl::solver {
@@ -150,19 +151,35 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
       Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
     }
   }
-  double residual = 0.0;
-  for (int s = s0; s < s1; ++s) {
-    double best = Q(s, 0);
-    for (int a = 1; a < Actions(); ++a) best = std::max(best, Q(s, a));
-    next[s] = best;
-    residual = std::max(residual, std::abs(best - V[s]));
-  }
-  return residual;
+  return MaxOverActions(Q, V, next, s0, s1);
 }
 
-void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
-  Eigen::VectorXd next(mdp.States());
-  for (int k = 0; k < mdp.SweepBlocks(); ++k) mdp.SweepBlock(k, discount, V, Q, next);
+void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row) {
+  const int b = s / mdp.no, o = s % mdp.no;
+  const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &po = mdp.Po[static_cast<std::size_t>(a)];
+  for (Factor::InnerIterator ib(pb, b); ib; ++ib) {
+    for (Factor::InnerIterator io(po, o); io; ++io) {
+      row.emplace_back(static_cast<int>(ib.col()) * mdp.no + static_cast<int>(io.col()), ib.value() * io.value());
+    }
+  }
+}
+
+SparseMdp ToExplicit(const FactoredMdp& mdp) {
+  SparseMdp out;
+  std::vector<std::pair<int, double>> row;
+  for (int a = 0; a < mdp.Actions(); ++a) {
+    RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * mdp.Po[a].nonZeros());
+    for (int s = 0; s < mdp.States(); ++s) {
+      row.clear();
+      KroneckerRow(mdp, a, s, row);
+      for (const auto& [c, p] : row) rows.Add(c, p);
+      rows.NextRow();
+    }
+    out.P.push_back(rows.Finish());
+  }
+  out.R = mdp.R;
+  out.terminal = mdp.terminal;
+  return out;
 }
 
 }  // namespace mmrl::solver

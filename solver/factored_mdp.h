@@ -10,7 +10,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <utility>
 #include <vector>
+
+#include "solver/sparse_mdp.h"
 
 namespace mmrl::solver {
 
@@ -45,7 +48,10 @@ struct FactoredMdp {
   double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
 };
 
-/// One synchronous backup Q = R + gamma P V (terminal rows 0), by the Kronecker form.
-void Backup(const FactoredMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
+/// Appends the entries (s', p) of joint row s of action a, kron(Pb_a, Po_a), columns increasing.
+void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row);
+
+/// The same model with every joint matrix written out (explicit form).
+SparseMdp ToExplicit(const FactoredMdp& mdp);
 
 }  // namespace mmrl::solver

@@ -112,15 +112,7 @@ ValueIterationResult PolicyIteration(const SparseMdp& mdp, const ValueIterationC
 }
 
 ValueIterationResult PolicyIteration(const FactoredMdp& mdp, const ValueIterationConfig& config) {
-  return Run(mdp, config, [&](int s, int a, std::vector<std::pair<int, double>>& row) {
-    const int b = s / mdp.no, o = s % mdp.no;
-    const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &po = mdp.Po[static_cast<std::size_t>(a)];
-    for (Factor::InnerIterator ib(pb, b); ib; ++ib) {
-      for (Factor::InnerIterator io(po, o); io; ++io) {
-        row.emplace_back(static_cast<int>(ib.col()) * mdp.no + static_cast<int>(io.col()), ib.value() * io.value());
-      }
-    }
-  });
+  return Run(mdp, config, [&](int s, int a, std::vector<std::pair<int, double>>& row) { KroneckerRow(mdp, a, s, row); });
 }
 
 }  // namespace mmrl::solver

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/check.h"
+#include "solver/sweep_max.h"
 
 namespace mmrl::solver {
 
@@ -120,14 +121,7 @@ double SparseMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& 
                                                       : R(s, a) + discount * RowDot(p.RowPtr(), p.Col(), p.Val(), s, V.data());
     }
   }
-  double residual = 0.0;
-  for (int s = begin; s < end; ++s) {
-    double best = Q(s, 0);
-    for (int a = 1; a < Actions(); ++a) best = std::max(best, Q(s, a));
-    next[s] = best;
-    residual = std::max(residual, std::abs(best - V[s]));
-  }
-  return residual;
+  return MaxOverActions(Q, V, next, begin, end);
 }
 
 RowBuilder::RowBuilder(int size, long reserve) : size_(size) {

@@ -7,11 +7,6 @@
 #include "common/check.h"
 
 namespace mmrl::solver {
-void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
-  Eigen::VectorXd next(mdp.States());
-  for (int k = 0; k < mdp.SweepBlocks(); ++k) mdp.SweepBlock(k, discount, V, Q, next);
-}
-
 int GreedyAction(const Eigen::MatrixXd& Q, int s) {
   int best = 0;
   for (int a = 1; a < Q.cols(); ++a) {

@@ -48,8 +48,12 @@ struct ValueIterationResult {
 /// Value iteration returns T V, so this bounds its error.
 inline double ErrorBound(double discount, double residual) { return discount * residual / (1.0 - discount); }
 
-/// One synchronous backup: Q = R + gamma * P V (terminal rows 0). Exposed for benchmarks.
-void Backup(const SparseMdp& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q);
+/// One synchronous backup of any model form: Q = R + gamma * P V (terminal rows 0).
+template <class Model>
+void Backup(const Model& mdp, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q) {
+  Eigen::VectorXd next(mdp.States());
+  for (int k = 0; k < mdp.SweepBlocks(); ++k) mdp.SweepBlock(k, discount, V, Q, next);
+}
 
 /// Value iteration from V = V0 (zero when empty) on any model form (AI-Toolbox style: one loop
 /// over a model concept). A model provides Validate(), States(), Actions(), SweepBlocks() and

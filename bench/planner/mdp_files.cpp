@@ -106,7 +106,7 @@ Coordinate ReadCoordinate(const fs::path& path) {
   c.entries.reserve(static_cast<std::size_t>(size[2]));
   for (long k = 0; k < size[2]; ++k) {
     if (!lines.Next(line)) lines.Fail(fmt::format("expected {} entries, found {}", size[2], k));
-    int rc[2];
+    int rc[2] = {0, 0};
     double v = 0;
     if (!ParseEntry(line, rc[0], rc[1], v)) lines.Fail("expected 'row col value'");
     if (rc[0] < 1 || rc[0] > c.rows || rc[1] < 1 || rc[1] > c.cols) {
@@ -240,23 +240,7 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
     m.terminal = ReadTerminal(dir / "terminal.txt", m.P[0].Size());
     m.R = ReadRewards(dir / "R.mtx", m.P[0].Size(), A);
   } else {  // written with --no-joint: the joint matrices are the Kronecker products of the factors
-    const solver::FactoredMdp f = ReadFactoredMdp(folder);
-    for (int a = 0; a < A; ++a) {
-      solver::RowBuilder rows(f.States(), static_cast<long>(f.Pb[a].nonZeros()) * f.Po[a].nonZeros());
-      for (int b = 0; b < f.nb; ++b) {
-        for (int o = 0; o < f.no; ++o) {
-          for (solver::Factor::InnerIterator ib(f.Pb[a], b); ib; ++ib) {
-            for (solver::Factor::InnerIterator io(f.Po[a], o); io; ++io) {
-              rows.Add(static_cast<int>(ib.col()) * f.no + static_cast<int>(io.col()), ib.value() * io.value());
-            }
-          }
-          rows.NextRow();
-        }
-      }
-      m.P.push_back(rows.Finish());
-    }
-    m.R = f.R;
-    m.terminal = f.terminal;
+    m = solver::ToExplicit(ReadFactoredMdp(folder));
   }
   try {
     m.Validate();
@@ -279,14 +263,11 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
       std::ofstream out(dir / fmt::format("P_{}.mtx", a));
       out << "%%MatrixMarket matrix coordinate real general\n% P action " << a << " = kron(Pb, Po), written by mmrl\n"
           << m.States() << " " << m.States() << " " << m.Pb[a].nonZeros() * m.Po[a].nonZeros() << "\n";
-      for (int b = 0; b < m.nb; ++b) {
-        for (int o = 0; o < m.no; ++o) {
-          for (solver::Factor::InnerIterator ib(m.Pb[a], b); ib; ++ib) {
-            for (solver::Factor::InnerIterator io(m.Po[a], o); io; ++io) {
-              out << fmt::format("{} {} {:.17g}\n", b * m.no + o + 1, ib.col() * m.no + io.col() + 1, ib.value() * io.value());
-            }
-          }
-        }
+      std::vector<std::pair<int, double>> row;
+      for (int s = 0; s < m.States(); ++s) {
+        row.clear();
+        solver::KroneckerRow(m, a, s, row);
+        for (const auto& [c, p] : row) out << fmt::format("{} {} {:.17g}\n", s + 1, c + 1, p);
       }
       out.flush();
       if (!out) throw MdpFileError((dir / fmt::format("P_{}.mtx", a)).string() + ": write failed");

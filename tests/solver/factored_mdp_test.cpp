@@ -72,9 +72,11 @@ TEST(FactoredMdp, EqualsTheExplicitAndDenseFormsOnRandomModels) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const FactoredMdp f = RandomFactored(6, 5, 4, seed);
     const SparseMdp e = Explicit(f);
+    EXPECT_EQ(ToExplicit(f).NonZeros(), e.NonZeros()) << "seed " << seed;
     const ValueIterationConfig config{0.9, 1e-13, 10000};
     const auto rf = ValueIteration(f, config);
     const auto re = ValueIteration(e, config);
+    EXPECT_LT((ValueIteration(ToExplicit(f), config).V - re.V).cwiseAbs().maxCoeff(), 1e-14) << "seed " << seed;
     const auto rd = DenseValueIteration(ToDense(e), config);
     ASSERT_TRUE(rf.converged) << "seed " << seed;
     EXPECT_LT((rf.V - re.V).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
@@ -218,6 +220,25 @@ TEST(FactoredMdp, Avx2AndBaselineKernelsGiveTheSameBits) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(base.V[s]), std::bit_cast<std::uint64_t>(fast.V[s])) << "state " << s;
   }
   if (!UsingAvx2()) GTEST_SKIP() << "this CPU has no AVX2: only the baseline kernel ran";
+}
+
+}  // namespace
+}  // namespace mmrl::solver
+
+namespace mmrl::solver {
+namespace {
+
+// A warm start from a solved nearby model needs far fewer sweeps to the same bound.
+TEST(ValueIteration, WarmStartFromANearbySolutionConvergesFaster) {
+  FactoredMdp f = RandomFactored(12, 10, 3, 51);
+  const ValueIterationConfig config{0.95, 1e-9, 10000};
+  const auto cold = ValueIteration(f, config);
+  f.R *= 1.01;  // the model moves a little
+  const auto again = ValueIteration(f, config);
+  const auto warm = ValueIteration(f, config, Serial(), cold.V);
+  EXPECT_LT(warm.sweeps, again.sweeps);
+  EXPECT_LT((warm.V - again.V).cwiseAbs().maxCoeff(), 2 * warm.error_bound + 2 * again.error_bound);
+  EXPECT_THROW(ValueIteration(f, config, Serial(), Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
 
 }  // namespace
