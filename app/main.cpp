@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -88,14 +89,20 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
   const reports::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
+  fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
+             summary.learn_seeds, summary.trials_per_seed);
   for (const auto& a : summary.agents) {
-    fmt::print("{:<13} {:5}/{:<5} {:5.1f}%  95% [{:4.1f}%, {:4.1f}%]  collided {:4}  timeout {:4}\n", a.name, a.successes,
-               a.trials, 100 * a.rate, 100 * a.wilson.lo, 100 * a.wilson.hi, a.Outcome("collided"), a.Outcome("timeout"));
+    const std::string ci = a.mean.HasInterval() ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
+                                                : std::string("(one seed: no interval)");
+    fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min, 100 * a.max);
   }
-  for (const auto& c : summary.comparisons) {
-    auto p = [](double v) { return v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
-    fmt::print("{} - {}: {:+.1f} points, 95% [{:+.1f}, {:+.1f}], McNemar p = {}, Fisher p = {}\n", c.a, c.b,
-               100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi, p(c.mcnemar_p), p(c.fisher_p));
+  for (const auto& c : summary.contrasts) {
+    auto p = [](double v) { return std::isnan(v) ? std::string("-") : v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
+    const std::string ci = c.mean.HasInterval()
+                               ? fmt::format("95% [{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
+                               : std::string("(one seed)");
+    fmt::print("{} - {}: {:+.1f} points {}, {} of {} seeds positive, Holm p = {}\n", c.a, c.b, 100 * c.mean.mean, ci,
+               c.seeds_a_better, c.differences.size(), p(c.holm_p));
   }
   fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n", result.explore_seconds,
              result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);

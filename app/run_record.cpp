@@ -10,6 +10,19 @@ reports::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
           t.final_opponent_distance};
 }
 
+reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d) {
+  reports::DiagnosticsRecord r;
+  r.steps = d.steps;
+  r.correct = d.correct;
+  r.confusion = d.confusion;
+  for (const auto& l : d.latencies) r.latencies.push_back({l.steps, l.censored});
+  r.entropy_sum = d.entropy_sum;
+  r.entropy_steps = d.entropy_steps;
+  r.disagree = d.disagree;
+  r.costly = d.costly;
+  return r;
+}
+
 }  // namespace
 
 reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
@@ -27,24 +40,36 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   out.behaviours = r.config.spec.opponent.behaviours;
   out.modules = r.modules;
   out.module_of_behaviour = r.module_of_behaviour;
-  out.explored_transitions = r.transitions;
-  const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config);
-  for (const auto& run : r.agents) {
-    const bench::AgentEntry* entry = bench::FindAgent(run.name);
-    reports::AgentRecord a;
-    a.name = run.name;
-    a.seconds = run.seconds;
-    if (entry) {
-      a.description = entry->description;
-      if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
-      for (const auto& other : entry->compared_with) out.contrasts.push_back({run.name, other});
+  for (const auto& c : bench::DeclaredContrasts()) out.contrasts.push_back({c.a, c.b, c.question});
+  for (const auto& seed : r.seeds) {
+    reports::LearnSeedRecord rec;
+    rec.index = seed.index;
+    rec.explored_transitions = seed.transitions;
+    rec.heldout_transitions = seed.heldout_transitions;
+    rec.cross_logloss = seed.cross_logloss;
+    rec.explore_seconds = seed.explore_seconds;
+    rec.plan_seconds = seed.plan_seconds;
+    rec.eval_seconds = seed.eval_seconds;
+    const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config, seed.index);
+    for (const auto& run : seed.agents) {
+      const bench::AgentEntry* entry = bench::FindAgent(run.name);
+      reports::AgentRecord a;
+      a.name = run.name;
+      a.seconds = run.seconds;
+      if (entry) {
+        a.description = entry->description;
+        a.group = entry->group;
+        if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
+      }
+      for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
+      if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
+      rec.agents.push_back(std::move(a));
     }
-    for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
-    out.agents.push_back(std::move(a));
-  }
-  for (const auto& p : r.plans) {
-    out.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                         p.nonzeros, p.seconds});
+    for (const auto& p : seed.plans) {
+      rec.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                           p.nonzeros, p.seconds});
+    }
+    out.learn_seeds.push_back(std::move(rec));
   }
   out.figure_agent = r.figure_agent;
   out.figure_trial = r.figure_trial;

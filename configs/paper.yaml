@@ -63,6 +63,10 @@ explore:                   # the learning phase: random actions, opponent switch
   max_steps: 300           # steps per exploration episode at most
   hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
   spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited
+  heldout_episodes: 500    # further episodes never fitted: each opponent model's log-loss on each behaviour's data
+
+learn:                     # learning seeds, the unit of inference: each explores, fits and plans anew, and
+  seeds: 10                # every agent is evaluated on that seed's trial seeds; intervals and tests run across them
 
 model:                     # experience counts -> forward models (eq. 1) and the reward model
   prior: 0.5               # Dirichlet pseudo-count per (cell, action) row, spread over all next cells
@@ -84,6 +88,7 @@ gate:                      # eq. 3: g_i = prod over the last T steps of softmax_
 
 eval:
   trials: 2000             # trials per agent, the same seeds for every agent (paired design)
-  # the paper's two systems, the oracle and random floor, and one fixed module per behaviour (controls:
-  # one module for the whole trial, no gate); also known: chaser, fixed-block (see `mmrl keys`)
-  agents: [multi-module, one-module, oracle, random, fixed-stop, fixed-left, fixed-right]
+  # the paper's two systems, the oracle and random floor, and the controls: one fixed module per behaviour
+  # (the whole trial, no gate) and the shuffled gate (the gate's own module runs, replayed blind to the
+  # observations); also known: chaser, fixed-block (see `mmrl keys`)
+  agents: [multi-module, one-module, oracle, random, fixed-stop, fixed-left, fixed-right, shuffled-gate]

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Draws a run's figures from the files mmrl wrote into its output folder.
 
-  success_rates.png  success rate per agent with 95% Wilson intervals (from summary.json)
+  success_rates.png  success rate per agent: mean over learning seeds, t interval, each seed a dot
+  contrasts.png      per-seed differences of every declared contrast, with the t interval
+  latency_survival.png  share of switches not yet identified, by steps since the switch (survival.csv)
   fig5_paths.png     paths of robot, ball and opponent in the traced trial (the paper's Fig. 5)
   fig6_gates.png     gating signal of every module over time, true behaviour beneath (Fig. 6)
 
@@ -18,7 +20,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
+COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:gray",
+           "tab:olive", "tab:cyan"]
 
 
 def read_trace(path):
@@ -31,20 +34,70 @@ def success_rates(summary, out):
     agents = summary["agents"]
     names = [a["agent"] for a in agents]
     rates = [100 * a["rate"] for a in agents]
-    lo = [100 * (a["rate"] - a["wilson95"][0]) for a in agents]
-    hi = [100 * (a["wilson95"][1] - a["rate"]) for a in agents]
-    fig, ax = plt.subplots(figsize=(max(6, 1.0 * len(names)), 3.8))
-    ax.bar(names, rates, yerr=[lo, hi], capsize=6, color=[COLOURS[i % len(COLOURS)] for i in range(len(names))])
-    ax.tick_params(axis="x", labelrotation=25)
+    fig, ax = plt.subplots(figsize=(max(6, 0.95 * len(names)), 3.8))
+    ax.bar(names, rates, color=[COLOURS[i % len(COLOURS)] for i in range(len(names))], alpha=0.55)
     for i, a in enumerate(agents):
+        if a.get("seed_ci95"):
+            lo, hi = (100 * v for v in a["seed_ci95"])
+            ax.errorbar([i], [100 * a["rate"]], yerr=[[100 * a["rate"] - lo], [hi - 100 * a["rate"]]], color="k", capsize=6)
+        seeds = a.get("seed_rates", [])
+        ax.plot([i + 0.18 * ((k % 5) - 2) / 2 for k in range(len(seeds))], [100 * v for v in seeds], "k.", ms=4)
         if a.get("paper"):
             rate = 100 * a["paper"]["successes"] / a["paper"]["trials"]
             ax.plot([i - 0.4, i + 0.4], [rate] * 2, "k--", lw=1)
+    ax.tick_params(axis="x", labelrotation=25)
     ax.set_ylabel("success rate (%)")
     ax.set_ylim(0, 100)
-    ax.set_title(f"{summary['trials_per_agent']} trials per agent (dashed: the paper)")
+    ax.set_title(f"{summary['learn_seeds']} learning seed(s) x {summary['trials_per_agent']} trials "
+                 "(dots: seeds; bars: t interval; dashed: the paper)", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "success_rates.png"), dpi=120)
+    plt.close(fig)
+
+
+def contrasts(summary, out):
+    cs = summary.get("contrasts", [])
+    if not cs:
+        return
+    fig, ax = plt.subplots(figsize=(7, 0.55 * len(cs) + 1.2))
+    for i, c in enumerate(cs):
+        y = len(cs) - 1 - i
+        d = [100 * v for v in c["differences"]]
+        ax.plot(d, [y] * len(d), "o", color="tab:gray", ms=4)
+        if c.get("ci95"):
+            lo, hi = (100 * v for v in c["ci95"])
+            ax.plot([lo, hi], [y, y], "-", color="k", lw=2)
+        ax.plot([100 * c["mean_difference"]], [y], "D", color="k", ms=6)
+    ax.axvline(0, color="tab:red", lw=1)
+    ax.set_yticks(range(len(cs)), [f"{c['a']} - {c['b']}" for c in reversed(cs)], fontsize=8)
+    ax.set_xlabel("difference in success rate (points); dots: learning seeds")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "contrasts.png"), dpi=120)
+    plt.close(fig)
+
+
+def latency(out):
+    path = os.path.join(out, "survival.csv")
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return
+    curves = {}
+    for r in rows:
+        curves.setdefault(r["agent"], []).append((int(r["steps"]), float(r["survival"])))
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    for i, (name, pts) in enumerate(curves.items()):
+        xs, ys = zip(*pts)
+        ax.step(xs, ys, where="post", label=name, color=COLOURS[i % len(COLOURS)])
+    ax.set_xlabel("control steps since the true behaviour switched")
+    ax.set_ylabel("share not yet identified")
+    ax.set_xlim(0, 90)
+    ax.set_ylim(0, 1.02)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "latency_survival.png"), dpi=120)
     plt.close(fig)
 
 
@@ -103,6 +156,8 @@ def main():
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     success_rates(summary, out)
+    contrasts(summary, out)
+    latency(out)
     rows = read_trace(os.path.join(out, "figure_trace.csv"))
     if rows:
         paths(summary, rows, out)

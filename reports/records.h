@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "reports/stats.h"
+
 namespace mmrl::reports {
 
 /// One trial of one agent, at its index in the agent's trial list.
@@ -27,18 +29,33 @@ struct PublishedRate {
   long trials = 0;
 };
 
-/// One agent's trials with what the registry says about it.
+/// What an agent with modules identified on one learned system (bench/experiment/diagnostics.h).
+struct DiagnosticsRecord {
+  long steps = 0, correct = 0;               ///< steps with a module in control; of them, the true behaviour's module
+  std::vector<std::vector<long>> confusion;  ///< [true behaviour][module in control] steps
+  std::vector<TimeToEvent> latencies;        ///< steps from a switch to the first right module (censored or not)
+  double entropy_sum = 0.0;                  ///< gate entropy summed over the steps that had gates (nats)
+  long entropy_steps = 0;
+  long disagree = 0;  ///< steps whose state the modules' greedy actions disagree on
+  long costly = 0;    ///< steps where the module in control acts unlike the true behaviour's module
+};
+
+/// One agent's trials on one learned system, with what the registry says about it.
 struct AgentRecord {
   std::string name;
   std::string description;
+  std::string group;                   ///< "fixed", "gate" or "" (contrasts may name "best:<group>")
   std::optional<PublishedRate> paper;  ///< the paper's Table 1 value, if any
   std::vector<TrialRecord> trials;
   double seconds = 0.0;
+  std::optional<DiagnosticsRecord> diagnostics;  ///< agents with modules only
 };
 
-/// A contrast declared before the run: rate(a) - rate(b) on the same trial seeds.
+/// A contrast declared before the run: rate(a) - rate(b) on the same trial seeds; "best:<group>"
+/// is the group's best member, chosen on the other learning seeds.
 struct Contrast {
   std::string a, b;
+  std::string question;
 };
 
 /// How one module was planned.
@@ -62,6 +79,24 @@ struct TraceRow {
   std::vector<double> gates;  ///< gating signals by module
 };
 
+/// One learning seed: what it explored, how it planned, how every agent did.
+struct LearnSeedRecord {
+  int index = 0;
+  std::uint64_t explored_transitions = 0, heldout_transitions = 0;
+  std::vector<PlanRecord> plans;
+  std::vector<AgentRecord> agents;
+  std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step; empty: none
+  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
+
+  /// The agent named `name`, or nullptr.
+  const AgentRecord* Agent(const std::string& agent_name) const {
+    for (const auto& a : agents) {
+      if (a.name == agent_name) return &a;
+    }
+    return nullptr;
+  }
+};
+
 /// A whole run.
 struct RunRecord {
   // provenance
@@ -73,21 +108,20 @@ struct RunRecord {
   std::vector<std::string> behaviours, modules;
   std::vector<int> module_of_behaviour;
   // results
-  std::uint64_t explored_transitions = 0;
-  std::vector<AgentRecord> agents;
+  std::vector<LearnSeedRecord> learn_seeds;
   std::vector<Contrast> contrasts;
-  std::vector<PlanRecord> plans;
   std::string figure_agent;
   int figure_trial = -1;
   std::vector<TraceRow> figure;
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;
 
-  /// The agent named `name`, or nullptr.
-  const AgentRecord* Agent(const std::string& agent_name) const {
-    for (const auto& a : agents) {
-      if (a.name == agent_name) return &a;
+  /// Agent names in report order (those of learning seed 0).
+  std::vector<std::string> AgentNames() const {
+    std::vector<std::string> names;
+    if (!learn_seeds.empty()) {
+      for (const auto& a : learn_seeds.front().agents) names.push_back(a.name);
     }
-    return nullptr;
+    return names;
   }
 };
 

@@ -3,9 +3,12 @@
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace mmrl::reports {
@@ -72,6 +75,85 @@ Interval NewcombePairedDifference(const PairedCounts& c, double confidence) {
                                                 (pb - wb.lo) * (pb - wb.lo)));
   const double diff = pa - pb;
   return {std::max(-1.0, diff - dl), std::min(1.0, diff + du)};
+}
+
+MeanInterval StudentT(std::span<const double> x, double confidence) {
+  if (x.empty()) throw std::invalid_argument("StudentT: no values");
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence must be in (0, 1)");
+  MeanInterval m;
+  m.n = static_cast<long>(x.size());
+  m.mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(m.n);
+  m.ci = {m.mean, m.mean};
+  if (m.n < 2) {
+    m.p = std::numeric_limits<double>::quiet_NaN();
+    return m;
+  }
+  double ss = 0.0;
+  for (double v : x) ss += (v - m.mean) * (v - m.mean);
+  m.sd = std::sqrt(ss / static_cast<double>(m.n - 1));
+  const double se = m.sd / std::sqrt(static_cast<double>(m.n));
+  if (se == 0.0) {
+    m.p = m.mean == 0.0 ? 1.0 : 0.0;
+    return m;
+  }
+  const boost::math::students_t_distribution<double> t(static_cast<double>(m.n - 1));
+  const double q = boost::math::quantile(t, 0.5 + 0.5 * confidence);
+  m.ci = {m.mean - q * se, m.mean + q * se};
+  m.p = std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(t, std::fabs(m.mean / se))));
+  return m;
+}
+
+std::vector<double> Holm(std::span<const double> p) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!std::isnan(p[i])) idx.push_back(i);
+  }
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(p.begin(), p.end());
+  const double m = static_cast<double>(idx.size());
+  double running = 0.0;
+  for (std::size_t r = 0; r < idx.size(); ++r) {
+    running = std::max(running, std::min(1.0, (m - static_cast<double>(r)) * p[idx[r]]));
+    out[idx[r]] = running;
+  }
+  return out;
+}
+
+std::vector<SurvivalPoint> KaplanMeier(std::span<const TimeToEvent> times) {
+  std::vector<TimeToEvent> sorted(times.begin(), times.end());
+  std::sort(sorted.begin(), sorted.end(), [](const TimeToEvent& a, const TimeToEvent& b) {
+    return a.time != b.time ? a.time < b.time : (!a.censored && b.censored);
+  });
+  std::vector<SurvivalPoint> curve;
+  long at_risk = static_cast<long>(sorted.size());
+  double s = 1.0;
+  for (std::size_t i = 0; i < sorted.size();) {
+    const int t = sorted[i].time;
+    long events = 0, leaving = 0;
+    for (; i < sorted.size() && sorted[i].time == t; ++i, ++leaving) events += !sorted[i].censored;
+    if (events > 0) {
+      s *= 1.0 - static_cast<double>(events) / static_cast<double>(at_risk);
+      curve.push_back({t, s, at_risk});
+    }
+    at_risk -= leaving;
+  }
+  return curve;
+}
+
+int SurvivalQuantile(const std::vector<SurvivalPoint>& curve, double q) {
+  for (const auto& p : curve) {
+    if (p.survival <= 1.0 - q + 1e-12) return p.time;
+  }
+  return -1;
+}
+
+double SurvivalAt(const std::vector<SurvivalPoint>& curve, int t) {
+  double s = 1.0;
+  for (const auto& p : curve) {
+    if (p.time > t) break;
+    s = p.survival;
+  }
+  return s;
 }
 
 }  // namespace mmrl::reports

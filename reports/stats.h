@@ -2,8 +2,14 @@
 //   Wilson score interval for one proportion;
 //   Fisher's exact test (two-sided, as R's fisher.test: tables no more likely than the observed);
 //   McNemar's exact test on paired outcomes (binomial on the discordant pairs);
-//   Newcombe's hybrid score interval (method 10, 1998) for a difference of paired proportions.
+//   Newcombe's hybrid score interval (method 10, 1998) for a difference of paired proportions;
+//   Student's t interval and test of a mean (the spread across learning seeds);
+//   Holm's step-down adjustment of many p-values;
+//   the Kaplan-Meier estimate of a survival curve with right-censored times.
 #pragma once
+
+#include <span>
+#include <vector>
 
 namespace mmrl::reports {
 
@@ -33,5 +39,45 @@ double McNemarExact(const PairedCounts& c);
 
 /// Newcombe's interval for p_A - p_B with paired data. N >= 1.
 Interval NewcombePairedDifference(const PairedCounts& c, double confidence = 0.95);
+
+/// Mean of n values with Student's t interval and the two-sided p of the t test of mean = 0.
+struct MeanInterval {
+  long n = 0;
+  double mean = 0.0;
+  double sd = 0.0;  ///< sample standard deviation (n - 1); 0 for n < 2
+  Interval ci;      ///< [mean, mean] for n < 2 (no spread to go on)
+  double p = 1.0;   ///< NaN for n < 2; 0 or 1 when sd is 0 (mean != 0 or = 0)
+  bool HasInterval() const { return n >= 2; }
+};
+
+/// Student's t over `x` (n >= 1; std::invalid_argument for an empty span).
+MeanInterval StudentT(std::span<const double> x, double confidence = 0.95);
+
+/// Holm's step-down adjusted p-values, in the order given; NaN entries are left out of the
+/// family and stay NaN.
+std::vector<double> Holm(std::span<const double> p);
+
+/// A time to an event, or to censoring (the event was not seen by then).
+struct TimeToEvent {
+  int time = 0;
+  bool censored = false;
+};
+
+/// One step of a Kaplan-Meier curve: S(t) just after time t, and how many were at risk at t.
+struct SurvivalPoint {
+  int time = 0;
+  double survival = 1.0;
+  long at_risk = 0;
+};
+
+/// The Kaplan-Meier estimate: one point per distinct event time, ascending (censored times only
+/// shrink the risk set; at ties, events count before censorings).
+std::vector<SurvivalPoint> KaplanMeier(std::span<const TimeToEvent> times);
+
+/// The smallest time with S(t) <= 1 - q (q = 0.5: the median), or -1 if the curve never gets there.
+int SurvivalQuantile(const std::vector<SurvivalPoint>& curve, double q = 0.5);
+
+/// S(t) at time t (1 before the first event).
+double SurvivalAt(const std::vector<SurvivalPoint>& curve, int t);
 
 }  // namespace mmrl::reports

@@ -1,6 +1,8 @@
 #include "reports/summary.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace mmrl::reports {
 
@@ -55,12 +57,168 @@ Comparison Compare(const AgentRecord& a, const AgentRecord& b) {
   return c;
 }
 
+namespace {
+
+double Rate(const AgentRecord& a) {
+  long k = 0;
+  for (const auto& t : a.trials) k += t.success;
+  return a.trials.empty() ? 0.0 : static_cast<double>(k) / static_cast<double>(a.trials.size());
+}
+
+constexpr const char* kBest = "best:";
+
+// The concrete agent `name` stands for on learning seed k: itself, or for "best:<group>" the
+// group's member with the highest mean rate over the other seeds (all seeds when there is only
+// one; ties go to the first in report order). "" when nothing of that name or group ran.
+std::string Resolve(const RunRecord& run, const std::string& name, std::size_t k) {
+  if (name.rfind(kBest, 0) != 0) return run.learn_seeds[k].Agent(name) ? name : "";
+  const std::string group = name.substr(std::char_traits<char>::length(kBest));
+  std::string best;
+  double best_rate = -1.0;
+  for (const auto& member : run.learn_seeds[k].agents) {
+    if (member.group != group) continue;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t j = 0; j < run.learn_seeds.size(); ++j) {
+      if (j == k && run.learn_seeds.size() > 1) continue;
+      sum += Rate(*run.learn_seeds[j].Agent(member.name));
+      ++n;
+    }
+    if (sum / n > best_rate) {
+      best_rate = sum / n;
+      best = member.name;
+    }
+  }
+  return best;
+}
+
+DiagnosticsSummary Diagnostics(const RunRecord& run, const std::string& name) {
+  DiagnosticsSummary d;
+  d.name = name;
+  std::vector<TimeToEvent> latencies;
+  double entropy = 0.0, steps = 0.0, disagree = 0.0, costly = 0.0;
+  long entropy_steps = 0;
+  for (const auto& seed : run.learn_seeds) {
+    const DiagnosticsRecord& r = *seed.Agent(name)->diagnostics;
+    d.accuracy.push_back(r.steps > 0 ? static_cast<double>(r.correct) / static_cast<double>(r.steps) : 0.0);
+    if (d.confusion.empty()) d.confusion = r.confusion;
+    else {
+      for (std::size_t i = 0; i < r.confusion.size(); ++i) {
+        for (std::size_t j = 0; j < r.confusion[i].size(); ++j) d.confusion[i][j] += r.confusion[i][j];
+      }
+    }
+    latencies.insert(latencies.end(), r.latencies.begin(), r.latencies.end());
+    entropy += r.entropy_sum;
+    entropy_steps += r.entropy_steps;
+    steps += static_cast<double>(r.steps);
+    disagree += static_cast<double>(r.disagree);
+    costly += static_cast<double>(r.costly);
+  }
+  d.mean_accuracy = StudentT(d.accuracy);
+  d.latency = KaplanMeier(latencies);
+  d.switches = static_cast<long>(latencies.size());
+  for (const auto& l : latencies) d.censored += l.censored;
+  d.median_latency = SurvivalQuantile(d.latency, 0.5);
+  d.identified_within_30 = 1.0 - SurvivalAt(d.latency, 29);
+  d.mean_entropy = entropy_steps > 0 ? entropy / static_cast<double>(entropy_steps) : -1.0;
+  d.disagreement = steps > 0 ? disagree / steps : 0.0;
+  d.costly = steps > 0 ? costly / steps : 0.0;
+  return d;
+}
+
+}  // namespace
+
 Summary Summarise(const RunRecord& run) {
   Summary s;
-  for (const auto& a : run.agents) s.agents.push_back(SummariseAgent(a));
+  s.learn_seeds = static_cast<int>(run.learn_seeds.size());
+  const std::vector<std::string> names = run.AgentNames();
+  for (const auto& seed : run.learn_seeds) {
+    if (seed.agents.size() != names.size()) throw std::invalid_argument("Summarise: learning seeds ran different agents");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (seed.agents[i].name != names[i]) throw std::invalid_argument("Summarise: learning seeds ran different agents");
+    }
+  }
+  if (!run.learn_seeds.empty() && !run.learn_seeds[0].agents.empty()) {
+    s.trials_per_seed = static_cast<long>(run.learn_seeds[0].agents[0].trials.size());
+  }
+
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    AgentAcross a;
+    a.name = names[i];
+    a.description = run.learn_seeds[0].agents[i].description;
+    a.paper = run.learn_seeds[0].agents[i].paper;
+    for (const auto& seed : run.learn_seeds) {
+      const AgentSummary one = SummariseAgent(seed.agents[i]);
+      a.rates.push_back(one.rate);
+      a.successes += one.successes;
+      a.trials += one.trials;
+      for (const auto& [outcome, n] : one.outcomes) a.outcomes[outcome] += n;
+    }
+    a.mean = StudentT(a.rates);
+    a.min = *std::min_element(a.rates.begin(), a.rates.end());
+    a.max = *std::max_element(a.rates.begin(), a.rates.end());
+    s.agents.push_back(std::move(a));
+  }
+
+  for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
+    SeedSummary seed;
+    seed.index = run.learn_seeds[k].index;
+    for (const auto& a : run.learn_seeds[k].agents) seed.agents.push_back(SummariseAgent(a));
+    s.seeds.push_back(std::move(seed));
+  }
+
   for (const auto& contrast : run.contrasts) {
-    const AgentRecord *a = run.Agent(contrast.a), *b = run.Agent(contrast.b);
-    if (a && b) s.comparisons.push_back(Compare(*a, *b));
+    ContrastSummary c;
+    c.a = contrast.a;
+    c.b = contrast.b;
+    c.question = contrast.question;
+    c.leave_one_out = run.learn_seeds.size() > 1;
+    bool complete = !run.learn_seeds.empty();
+    for (std::size_t k = 0; k < run.learn_seeds.size() && complete; ++k) {
+      const std::string a = Resolve(run, contrast.a, k), b = Resolve(run, contrast.b, k);
+      if (a.empty() || b.empty() || a == b) {
+        complete = false;
+        break;
+      }
+      const AgentRecord &ra = *run.learn_seeds[k].Agent(a), &rb = *run.learn_seeds[k].Agent(b);
+      const Comparison cmp = Compare(ra, rb);
+      c.a_used.push_back(a);
+      c.b_used.push_back(b);
+      c.differences.push_back(cmp.difference);
+      c.seeds_a_better += cmp.difference > 0;
+      s.seeds[k].comparisons.push_back(cmp);
+    }
+    if (!complete) {  // an agent of it did not run: leave the contrast out (and its trial-level tests)
+      for (std::size_t k = 0; k < c.differences.size(); ++k) s.seeds[k].comparisons.pop_back();
+      continue;
+    }
+    c.mean = StudentT(c.differences);
+    s.contrasts.push_back(std::move(c));
+  }
+  std::vector<double> p;
+  for (const auto& c : s.contrasts) p.push_back(c.mean.p);
+  const std::vector<double> adjusted = Holm(p);
+  for (std::size_t i = 0; i < s.contrasts.size(); ++i) s.contrasts[i].holm_p = adjusted[i];
+
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    bool all = true;
+    for (const auto& seed : run.learn_seeds) all = all && seed.agents[i].diagnostics.has_value();
+    if (all && !run.learn_seeds.empty()) s.diagnostics.push_back(Diagnostics(run, names[i]));
+  }
+
+  int with_loss = 0;
+  for (const auto& seed : run.learn_seeds) {
+    if (seed.cross_logloss.empty()) continue;
+    if (s.cross_logloss.empty()) {
+      s.cross_logloss.assign(seed.cross_logloss.size(), std::vector<double>(seed.cross_logloss.size(), 0.0));
+    }
+    for (std::size_t i = 0; i < seed.cross_logloss.size(); ++i) {
+      for (std::size_t j = 0; j < seed.cross_logloss[i].size(); ++j) s.cross_logloss[i][j] += seed.cross_logloss[i][j];
+    }
+    ++with_loss;
+  }
+  for (auto& row : s.cross_logloss) {
+    for (double& v : row) v /= with_loss;
   }
   return s;
 }

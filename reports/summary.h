@@ -1,6 +1,11 @@
-// The numbers a report shows, computed from stored per-trial records only: per agent successes,
-// outcomes, rate and Wilson interval; for each declared contrast the paired difference with
-// Newcombe's interval, McNemar's exact p (paired) and Fisher's exact p (unpaired view).
+// The numbers a report shows, computed from stored per-trial records only.
+//   Per learning seed: per agent successes, outcomes, rate and Wilson interval; for each declared
+//   contrast the trial-level paired difference (Newcombe), McNemar's exact p (paired) and Fisher's
+//   exact p (unpaired view). These are conditional on that one learned system.
+//   Across learning seeds (the unit of inference): per agent the mean rate with a t interval; per
+//   declared contrast the per-seed paired differences, their t interval and p, Holm-adjusted over
+//   the contrasts; "best:<group>" picked for each seed on the other seeds (leave one seed out).
+//   Identification diagnostics per agent with modules, pooled and across seeds.
 #pragma once
 
 #include <map>
@@ -13,7 +18,7 @@
 
 namespace mmrl::reports {
 
-/// One agent's line of the table.
+/// One agent's line of the table on one learned system.
 struct AgentSummary {
   std::string name;
   long successes = 0, trials = 0;
@@ -30,7 +35,7 @@ struct AgentSummary {
   }
 };
 
-/// Agent A against agent B on the same trial seeds.
+/// Agent A against agent B on the same trial seeds of one learned system.
 struct Comparison {
   std::string a, b;
   PairedCounts pairs;
@@ -41,17 +46,66 @@ struct Comparison {
   std::optional<double> paper_fisher_p;  ///< Fisher's p of the paper's own counts, when it reports both
 };
 
+/// One learning seed's table and trial-level tests.
+struct SeedSummary {
+  int index = 0;
+  std::vector<AgentSummary> agents;
+  std::vector<Comparison> comparisons;  ///< declared contrasts, "best:" resolved for this seed
+};
+
+/// One agent over the learning seeds.
+struct AgentAcross {
+  std::string name, description;
+  std::optional<PublishedRate> paper;
+  std::vector<double> rates;  ///< by learning seed
+  MeanInterval mean;          ///< t over the seeds' rates
+  double min = 0.0, max = 0.0;
+  long successes = 0, trials = 0;  ///< pooled (for reference only: trials are not independent across one system)
+  std::map<std::string, long> outcomes;  ///< pooled
+};
+
+/// A declared contrast over the learning seeds.
+struct ContrastSummary {
+  std::string a, b, question;
+  std::vector<std::string> a_used, b_used;  ///< the concrete agent on each seed (differs from a/b for "best:")
+  std::vector<double> differences;          ///< per learning seed, rate A - rate B on the seed's paired trials
+  MeanInterval mean;                        ///< t over the seeds
+  double holm_p = 1.0;                      ///< NaN with one seed
+  int seeds_a_better = 0;                   ///< seeds with difference > 0
+  bool leave_one_out = true;                ///< "best:" chosen on other seeds (false with one seed: in-sample)
+};
+
+/// The identification record of one agent over the learning seeds.
+struct DiagnosticsSummary {
+  std::string name;
+  std::vector<double> accuracy;  ///< per learning seed: steps in the true behaviour's module / steps
+  MeanInterval mean_accuracy;
+  std::vector<std::vector<long>> confusion;  ///< pooled [true behaviour][module]
+  std::vector<SurvivalPoint> latency;        ///< Kaplan-Meier of switch-to-right-module latency, pooled
+  long switches = 0, censored = 0;
+  int median_latency = -1;                   ///< steps; -1: the curve never reaches 0.5
+  double identified_within_30 = 0.0;         ///< 1 - S(29): identified within 30 steps (1 s) of a switch
+  double mean_entropy = -1.0;                ///< nats per step; -1 without gates
+  double disagreement = 0.0;                 ///< share of its steps whose state the modules act differently in
+  double costly = 0.0;                       ///< share of its steps acted unlike the true module would
+};
+
 /// Summary of a whole run.
 struct Summary {
-  std::vector<AgentSummary> agents;
-  std::vector<Comparison> comparisons;  ///< the run's declared contrasts, in order
+  std::vector<SeedSummary> seeds;
+  std::vector<AgentAcross> agents;            ///< in report order
+  std::vector<ContrastSummary> contrasts;     ///< declared, in order, those whose agents ran
+  std::vector<DiagnosticsSummary> diagnostics;  ///< agents with modules, in report order
+  std::vector<std::vector<double>> cross_logloss;  ///< mean over seeds, [model][behaviour's module]
+  int learn_seeds = 0;
+  long trials_per_seed = 0;
 };
 
 /// Summarises one agent's trials.
 AgentSummary SummariseAgent(const AgentRecord& agent);
 /// Compares A and B trial by trial; std::invalid_argument unless they ran the same seeds.
 Comparison Compare(const AgentRecord& a, const AgentRecord& b);
-/// Everything above for a run (contrasts whose agents did not both run are left out).
+/// Everything above for a run (std::invalid_argument if its seeds ran different agents).
 Summary Summarise(const RunRecord& run);
 
 }  // namespace mmrl::reports

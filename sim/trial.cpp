@@ -95,6 +95,17 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
     else if (caught) next.ball_cell = cells.Terminal();
 
     if (options.on_transition) options.on_transition(obs, action, next);
+    if (options.record_brief) {
+      double entropy = -1.0;
+      const auto gates = agent.Gates();
+      if (!gates.empty()) {
+        entropy = 0.0;
+        for (double g : gates) entropy -= g > 0.0 ? g * std::log(g) : 0.0;
+      }
+      result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
+                              static_cast<std::int8_t>(obs.true_behaviour), static_cast<std::int8_t>(agent.ActiveModule()),
+                              static_cast<float>(entropy)});
+    }
     if (options.record_trace) {
       const Pose r = world.Robot();
       const Vec2 b = world.Ball(), o = world.Opponent();

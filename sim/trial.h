@@ -41,6 +41,16 @@ struct TraceStep {
   std::vector<double> gates;  ///< agent's gating signals (empty: none)
 };
 
+/// One control step in brief: what the gate diagnostics need, 12 bytes a step (recorded for every
+/// evaluation trial, unlike the full trace).
+struct StepBrief {
+  std::int16_t ball_cell = 0;  ///< observed cells at the step (before its action)
+  std::int16_t opp_cell = 0;
+  std::int8_t behaviour = 0;   ///< opponent behaviour in force during the step
+  std::int8_t module = -1;     ///< agent's active module after choosing (-1: none)
+  float gate_entropy = -1.0f;  ///< entropy (nats) of the agent's normalised gates (-1: no gates)
+};
+
 /// What a trial returns.
 struct TrialResult {
   Outcome outcome = Outcome::kTimeout;
@@ -49,6 +59,7 @@ struct TrialResult {
   double final_ball_distance = 0.0;      ///< m, robot centre to ball centre at the end
   double final_opponent_distance = 0.0;  ///< m, robot centre to opponent centre at the end
   std::vector<TraceStep> trace;  ///< per-step record, when asked for
+  std::vector<StepBrief> brief;  ///< per-step brief, when asked for
 
   bool Success() const { return outcome == Outcome::kCaught; }
 };
@@ -73,6 +84,7 @@ using TransitionSink = std::function<void(const core::Observation& from, int act
 /// Options that do not change the result, only what is recorded.
 struct TrialOptions {
   bool record_trace = false;
+  bool record_brief = false;
   TransitionSink on_transition;
 };
 

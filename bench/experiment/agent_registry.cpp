@@ -5,6 +5,7 @@
 
 #include "bench/experiment/experiment_config.h"
 #include "core/baseline_agents.h"
+#include "core/shuffled_agent.h"
 
 namespace mmrl::bench {
 namespace {
@@ -17,18 +18,26 @@ std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Modules(core::A
 
 std::vector<AgentEntry> MakeTable() {
   std::vector<AgentEntry> t;
-  t.push_back({"multi-module", "the paper's system: the gate of eq. 3 picks the module that acts", true, false, true,
-               PaperResult{61, 100}, {"one-module", "random"}, Modules(core::AgentKind::kMultiModule)});
+  t.push_back({"multi-module", "the paper's system: the gate of eq. 3 (gate.*) picks the module that acts", true, false,
+               true, PaperResult{61, 100}, Modules(core::AgentKind::kMultiModule)});
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
-               PaperResult{50, 100}, {}, Modules(core::AgentKind::kOneModule)});
+               PaperResult{50, 100}, Modules(core::AgentKind::kOneModule)});
   t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
-               std::nullopt, {"multi-module"}, Modules(core::AgentKind::kOracle)});
-  t.push_back({"random", "a uniformly random action every step (the floor)", false, false, false, std::nullopt, {},
+               std::nullopt, Modules(core::AgentKind::kOracle)});
+  t.push_back({"shuffled-gate",
+               "control: modules replayed in runs drawn from multi-module's own, blind to the observations", true, false,
+               false, std::nullopt,
+               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 if (!c.gate_runs) throw std::invalid_argument("agent 'shuffled-gate' needs multi-module's module runs");
+                 return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
+               },
+               "", true});
+  t.push_back({"random", "a uniformly random action every step (the floor)", false, false, false, std::nullopt,
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::RandomAgent>(c.spec->Actions().Size());
                }});
   t.push_back({"chaser", "scripted: turns to the ball's true bearing and drives at it, ignoring the opponent", false,
-               true, false, std::nullopt, {},
+               true, false, std::nullopt,
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::ChaserAgent>(c.spec->Actions());
                }});
@@ -37,7 +46,7 @@ std::vector<AgentEntry> MakeTable() {
   for (const auto& behaviour : sim::BehaviourNames()) {
     t.push_back({"fixed-" + behaviour,
                  "control: the '" + behaviour + "' module for the whole trial, no gate", true, false, false,
-                 std::nullopt, {}, [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 std::nullopt, [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                    const auto& names = c.system->map.Names();
                    const auto it = std::find(names.begin(), names.end(), behaviour);
                    if (it == names.end()) {
@@ -46,12 +55,25 @@ std::vector<AgentEntry> MakeTable() {
                    }
                    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed,
                                                               static_cast<int>(it - names.begin()));
-                 }});
+                 },
+                 "fixed"});
   }
   return t;
 }
 
 }  // namespace
+
+const std::vector<DeclaredContrast>& DeclaredContrasts() {
+  static const std::vector<DeclaredContrast> table = {
+      {"multi-module", "one-module", "the paper's claim: do modules and the gate beat one pooled model?"},
+      {"multi-module", "best:fixed", "does gating beat simply using the best single module for the whole trial?"},
+      {"oracle", "best:fixed", "are the modules competent: does knowing the true behaviour beat the best single module?"},
+      {"oracle", "multi-module", "what could perfect identification still add over the gate?"},
+      {"multi-module", "shuffled-gate", "do the gate's choices carry information, beyond its module frequencies and dwell times?"},
+      {"best:gate", "multi-module", "does a better gate than eq. 3 help?"},
+  };
+  return table;
+}
 
 const std::vector<AgentEntry>& Agents() {
   static const std::vector<AgentEntry> table = MakeTable();

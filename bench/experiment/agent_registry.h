@@ -1,7 +1,8 @@
 // The agents a run can evaluate, one registry entry each: name, what it is, what it needs, the
-// paper's Table 1 value where the paper reports one, and the contrasts declared for it before
-// anything runs. Adding an agent (a gate variant, a control) is one entry in agent_registry.cpp;
-// the config check, the experiment, the report and the figures all read this table.
+// paper's Table 1 value where the paper reports one, and the group it competes in. The contrasts
+// of a run are declared here too, before anything runs. Adding an agent (a gate variant, a
+// control) is one entry in agent_registry.cpp; the config check, the experiment, the report and
+// the figures all read these tables.
 #pragma once
 
 #include <functional>
@@ -12,6 +13,7 @@
 
 #include "core/agent.h"
 #include "core/learned_agents.h"
+#include "core/shuffled_agent.h"
 #include "sim/sim_config.h"
 
 namespace mmrl::bench {
@@ -20,6 +22,8 @@ namespace mmrl::bench {
 struct AgentContext {
   const sim::TrialSpec* spec = nullptr;                ///< the evaluation spec
   std::shared_ptr<const core::LearnedSystem> system;  ///< the learned modules; null before learning
+  /// The gated agent's module runs on this learned system (for the shuffled-gate control).
+  std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
 };
 
 /// A success count the paper reports (Table 1).
@@ -35,10 +39,24 @@ struct AgentEntry {
   bool needs_learning = false;  ///< built on the learned system (explore, fit, plan first)
   bool reads_truth = false;     ///< sees the opponent's true behaviour (a ceiling, not a method)
   bool reads_gate = false;      ///< its behaviour depends on gate.* settings
-  std::optional<PaperResult> paper;        ///< the paper's Table 1 value, if it reports one
-  std::vector<std::string> compared_with;  ///< contrasts "this - other", declared before running
+  std::optional<PaperResult> paper;  ///< the paper's Table 1 value, if it reports one
   std::function<std::unique_ptr<core::Agent>(const AgentContext&)> make;
+  /// A group whose best member a contrast may name as "best:<group>" ("fixed": one module for
+  /// the whole trial; "gate": the gates other than eq. 3). "" for none.
+  std::string group;
+  bool needs_gate_runs = false;  ///< replays the module runs of multi-module (evaluated after it)
 };
+
+/// A contrast declared before running: rate(a) - rate(b) on the same trial seeds. "best:<group>"
+/// stands for the group's best member, chosen on the other learning seeds than the one scored.
+struct DeclaredContrast {
+  std::string a, b;
+  std::string question;  ///< what it asks, in words
+};
+
+/// The contrasts every report tests (those whose agents all ran), in order; their p-values are
+/// adjusted together (Holm).
+const std::vector<DeclaredContrast>& DeclaredContrasts();
 
 /// Every registered agent, in a fixed order.
 const std::vector<AgentEntry>& Agents();

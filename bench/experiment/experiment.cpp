@@ -49,7 +49,68 @@ std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const s
 
 }  // namespace
 
-SeedPlan EvaluationSeeds(const ExperimentConfig& config) { return {config.seed, 0, 0}; }
+SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed) {
+  return {config.seed, 0, static_cast<std::uint64_t>(learn_seed)};
+}
+
+namespace {
+
+// One learning seed, start to end.
+LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOptions& options, ExperimentResult& out) {
+  LearnSeedResult seed;
+  seed.index = k;
+  auto t = Clock::now();
+  const core::Experience experience = Explore(config, EpisodeRange::Fitted(config, k), options.threads, options.progress);
+  const core::Experience heldout = Explore(config, EpisodeRange::HeldOut(config, k), options.threads, options.progress);
+  seed.explore_seconds = Since(t);
+  seed.transitions = experience.Transitions();
+  seed.heldout_transitions = heldout.Transitions();
+  for (int m = 0; m < experience.Modules(); ++m) seed.module_transitions.push_back(experience.Opponent(m).Total());
+
+  t = Clock::now();
+  const auto system = Plan(experience, config, options.threads, &seed.plans);
+  seed.plan_seconds = Since(t);
+  if (heldout.Transitions() > 0) seed.cross_logloss = CrossLogLoss(heldout, *system);
+
+  t = Clock::now();
+  const SeedPlan seeds = EvaluationSeeds(config, k);
+  AgentContext context{&config.spec, system, nullptr};
+  const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
+  // Agents that replay the gate's runs go after the gate; results stay in eval.agents order.
+  std::vector<std::size_t> order;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < config.eval.agents.size(); ++i) {
+      if (FindAgent(config.eval.agents[i])->needs_gate_runs == (pass == 1)) order.push_back(i);
+    }
+  }
+  seed.agents.resize(config.eval.agents.size());
+  for (const std::size_t i : order) {
+    const std::string& name = config.eval.agents[i];
+    const auto agent = MakeAgent(name, context);
+    BatchOptions batch;
+    batch.threads = options.threads;
+    batch.progress = options.progress;
+    batch.brief = true;
+    batch.label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
+    const auto t_agent = Clock::now();
+    AgentRun run{name, RunBatch(config.spec, *agent, seeds, config.eval.trials, batch), 0.0, std::nullopt};
+    run.seconds = Since(t_agent);
+    if (name == "multi-module") {
+      context.gate_runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
+    }
+    if (!ModuleRuns(run.trials).empty()) run.diagnostics = Diagnose(run.trials, *system, behaviours);
+    if (k == 0 && out.figure_agent.empty() && FindAgent(name)->reads_gate) {
+      out.figure_agent = name;
+      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config.spec, *agent, seeds);
+    }
+    for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop
+    seed.agents[i] = std::move(run);
+  }
+  seed.eval_seconds = Since(t);
+  return seed;
+}
+
+}  // namespace
 
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options) {
   const auto start = Clock::now();
@@ -61,37 +122,17 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
   out.revision = BuildRevision();
   out.threads = EffectiveThreads(options.threads);
   CheckResources(config, MachineResources(), out.threads);
+  const core::ModuleMap map = ModuleAssignment(config);
+  out.modules = map.Names();
+  out.module_of_behaviour = map.OfBehaviour();
 
-  auto t = Clock::now();
-  const core::Experience experience = Explore(config, options.threads, options.progress);
-  out.explore_seconds = Since(t);
-  out.transitions = experience.Transitions();
-  for (int m = 0; m < experience.Modules(); ++m) out.module_transitions.push_back(experience.Opponent(m).Total());
-  out.modules = experience.Map().Names();
-  out.module_of_behaviour = experience.Map().OfBehaviour();
-
-  t = Clock::now();
-  const auto system = Plan(experience, config, options.threads, &out.plans);
-  out.plan_seconds = Since(t);
-
-  t = Clock::now();
-  const SeedPlan seeds = EvaluationSeeds(config);
-  const AgentContext context{&config.spec, system};
-  for (const auto& name : config.eval.agents) {
-    const auto agent = MakeAgent(name, context);
-    BatchOptions batch;
-    batch.threads = options.threads;
-    batch.progress = options.progress;
-    batch.label = "evaluate " + name;
-    const auto t_agent = Clock::now();
-    out.agents.push_back({name, RunBatch(config.spec, *agent, seeds, config.eval.trials, batch), 0.0});
-    out.agents.back().seconds = Since(t_agent);
-    if (out.figure_agent.empty() && FindAgent(name)->reads_gate) {
-      out.figure_agent = name;
-      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(out.agents.back(), config.spec, *agent, seeds);
-    }
+  for (int k = 0; k < config.learn.seeds; ++k) {
+    if (options.progress && config.learn.seeds > 1) fmt::print(stderr, "learning seed {} of {}\n", k + 1, config.learn.seeds);
+    out.seeds.push_back(RunLearnSeed(config, k, options, out));
+    out.explore_seconds += out.seeds.back().explore_seconds;
+    out.plan_seconds += out.seeds.back().plan_seconds;
+    out.eval_seconds += out.seeds.back().eval_seconds;
   }
-  out.eval_seconds = Since(t);
   out.total_seconds = Since(start);
   return out;
 }

@@ -1,29 +1,45 @@
-// The paper's experiment end to end: explore, fit, plan, then evaluate every agent of eval.agents
-// on the same N trial seeds (a paired design) in parallel. Returns everything the report needs;
+// The paper's experiment end to end, once per learning seed: explore, fit, plan, then evaluate
+// every agent of eval.agents on the seed's N trial seeds (a paired design) in parallel, and
+// diagnose what every agent with modules identified. Returns everything the report needs;
 // writes nothing.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bench/experiment/experiment_config.h"
+#include "bench/experiment/diagnostics.h"
 #include "bench/experiment/learning.h"
 #include "sim/trial.h"
 
 namespace mmrl::bench {
 
-/// One agent's evaluation: per-trial results by trial index.
+/// One agent's evaluation on one learned system: per-trial results by trial index.
 struct AgentRun {
   std::string name;
-  std::vector<sim::TrialResult> trials;
+  std::vector<sim::TrialResult> trials;  ///< without their per-step briefs (dropped once diagnosed)
   double seconds = 0.0;
+  std::optional<GateDiagnostics> diagnostics;  ///< for agents with modules
 };
 
 /// How to run it (nothing here changes the results).
 struct RunOptions {
   int threads = 0;        ///< 0 = all cores
   bool progress = false;  ///< progress lines on stderr
+};
+
+/// One learning seed: explore, fit and plan anew, then every agent on the seed's trial seeds.
+struct LearnSeedResult {
+  int index = 0;                                  ///< learning seed
+  std::uint64_t transitions = 0;                  ///< explored (fitted) transitions
+  std::uint64_t heldout_transitions = 0;          ///< held-out transitions (never fitted)
+  std::vector<std::uint64_t> module_transitions;  ///< fitted, per module
+  std::vector<PlanStats> plans;                   ///< per module, then the one-module system
+  std::vector<AgentRun> agents;                   ///< in eval.agents order
+  std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step (empty: none)
+  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
 };
 
 /// Everything a run produced, with what is needed to reproduce it.
@@ -35,22 +51,19 @@ struct ExperimentResult {
   std::string revision;         ///< the revision the binary was built from
   int threads = 0;              ///< worker threads actually used
 
-  std::uint64_t transitions = 0;             ///< explored transitions
-  std::vector<std::uint64_t> module_transitions;  ///< per module
   std::vector<std::string> modules;          ///< module names, by module index
   std::vector<int> module_of_behaviour;      ///< the module assignment, by behaviour index
-  std::vector<PlanStats> plans;              ///< per module, then the one-module system
-  std::vector<AgentRun> agents;              ///< in eval.agents order
+  std::vector<LearnSeedResult> seeds;        ///< by learning seed
 
   std::string figure_agent;      ///< the gated agent whose trial is traced ("" when none ran)
-  int figure_trial = -1;         ///< its traced trial index (-1: none)
+  int figure_trial = -1;         ///< its traced trial index on learning seed 0 (-1: none)
   sim::TrialResult figure;       ///< its trace (Fig. 5 and Fig. 6)
 
-  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;
+  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;  ///< over all seeds
 };
 
-/// The evaluation seed plan (identical for every agent).
-SeedPlan EvaluationSeeds(const ExperimentConfig& config);
+/// The evaluation seed plan of learning seed `learn_seed` (identical for every agent).
+SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed = 0);
 
 /// Runs the experiment on a validated config (ParameterError if it would not fit in memory).
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);

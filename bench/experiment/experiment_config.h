@@ -26,6 +26,7 @@ struct ExploreConfig {
   int max_steps = 300;     ///< control steps per episode at most, >= 1
   int hold_steps = 8;      ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
   bool spawn_anywhere = true;  ///< robot, ball and opponent start anywhere on the field (all cells get visited)
+  int heldout_episodes = 500;  ///< further episodes of the same stream, never fitted: the models' held-out log-loss
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -33,6 +34,22 @@ struct ExploreConfig {
     v("max_steps", s.max_steps, Spec("control steps", "length of an exploration episode at most").AtLeast(1));
     v("hold_steps", s.hold_steps, Spec("control steps", "a random action is held this long").AtLeast(1));
     v("spawn_anywhere", s.spawn_anywhere, Spec("", "bodies start anywhere on the field, so every cell gets visited"));
+    v("heldout_episodes", s.heldout_episodes,
+      Spec("", "further exploration episodes kept out of fitting, to score every opponent model on every "
+               "behaviour's data (held-out cross log-loss); 0: none").AtLeast(0));
+  }
+};
+
+/// Learning seeds: the unit of inference. Learning seed k explores (its own episode seeds), fits
+/// and plans anew, and every agent is evaluated on seed k's trial seeds (paired within the seed).
+/// Learning seed 0 is the single learned system of a one-seed run.
+struct LearnConfig {
+  int seeds = 1;  ///< learned systems, >= 1
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("seeds", s.seeds,
+      Spec("", "learning seeds: each explores, fits and plans anew; intervals and tests across them").AtLeast(1).AtMost(100000));
   }
 };
 
@@ -87,6 +104,7 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;           ///< base seed of every trial seed
   sim::TrialSpec spec;
   ExploreConfig explore;
+  LearnConfig learn;
   core::ModelConfig model;
   PlannerConfig planner;
   core::GateConfig gate;
@@ -103,6 +121,7 @@ struct ExperimentConfig {
     v("seed", s.seed, Spec("", "base seed: trial seeds = mix(seed, sweep point, learning seed, trial)"));
     sim::TrialSpec::Fields(s.spec, v);  // the simulator's sections sit at the top level
     v.Section("explore", s.explore);
+    v.Section("learn", s.learn);
     v.Section("model", s.model);
     v.Section("planner", s.planner);
     v.Section("gate", s.gate);

@@ -28,21 +28,22 @@ core::ModuleMap ModuleAssignment(const ExperimentConfig& config) {
   return core::ModuleMap::OnePerBehaviour(config.spec.opponent.behaviours);
 }
 
-SeedPlan ExplorationSeeds(const ExperimentConfig& config) {
-  return {core::SplitMix64(config.seed ^ 0x6578706C6F7265ULL), 0, 0};  // "explore"
+SeedPlan ExplorationSeeds(const ExperimentConfig& config, int learn_seed) {
+  return {core::SplitMix64(config.seed ^ 0x6578706C6F7265ULL), 0, static_cast<std::uint64_t>(learn_seed)};  // "explore"
 }
 
-core::Experience Explore(const ExperimentConfig& config, int threads, bool progress) {
+core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress) {
   const sim::TrialSpec spec = config.ExplorationSpec();
   const core::CellLayout cells = spec.camera.Layout();
   const int actions = spec.Actions().Size();
   const core::ModuleMap modules = ModuleAssignment(config);
-  const int episodes = config.explore.episodes;
+  const int episodes = range.count;
+  if (episodes <= 0) return core::Experience(cells, actions, modules);
   // A fixed partition into blocks (not threads): each block's counts are merged in block order.
   const int blocks = std::min(episodes, 64);
   std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules));
-  const SeedPlan seeds = ExplorationSeeds(config);
-  Progress bar("explore", episodes, progress);
+  const SeedPlan seeds = ExplorationSeeds(config, range.learn_seed);
+  Progress bar(range.first == 0 ? "explore" : "explore held-out", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
     core::Experience& mine = partial[b];
     core::RandomAgent agent(actions, config.explore.hold_steps);
@@ -53,7 +54,7 @@ core::Experience Explore(const ExperimentConfig& config, int threads, bool progr
     const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
     const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
     for (int e = first; e < last; ++e) {
-      sim::RunTrial(spec, agent, seeds.Seed(e), options);
+      sim::RunTrial(spec, agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
       bar.Add();
     }
   });

@@ -29,8 +29,28 @@ struct PlanStats {
   double seconds = 0.0;   ///< build + solve
 };
 
-/// Runs `config.explore.episodes` random episodes on `threads` workers (0 = all cores).
-core::Experience Explore(const ExperimentConfig& config, int threads, bool progress);
+/// Which exploration episodes to run: indices [first, first + count) of learning seed
+/// `learn_seed`'s episode stream.
+struct EpisodeRange {
+  int learn_seed = 0;
+  int first = 0;
+  int count = 0;
+  /// The fitted episodes of `learn_seed`: [0, explore.episodes).
+  static EpisodeRange Fitted(const ExperimentConfig& config, int learn_seed) {
+    return {learn_seed, 0, config.explore.episodes};
+  }
+  /// Its held-out episodes: [explore.episodes, + explore.heldout_episodes), never fitted.
+  static EpisodeRange HeldOut(const ExperimentConfig& config, int learn_seed) {
+    return {learn_seed, config.explore.episodes, config.explore.heldout_episodes};
+  }
+};
+
+/// Runs the random exploration episodes of `range` on `threads` workers (0 = all cores).
+core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress);
+/// The fitted episodes of learning seed 0.
+inline core::Experience Explore(const ExperimentConfig& config, int threads, bool progress) {
+  return Explore(config, EpisodeRange::Fitted(config, 0), threads, progress);
+}
 
 /// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2).
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
@@ -44,7 +64,8 @@ solver::FactoredMdp ModuleModel(const core::Experience& experience, const Experi
 /// The module of each opponent behaviour: the paper's fixed assignment, one module per behaviour.
 core::ModuleMap ModuleAssignment(const ExperimentConfig& config);
 
-/// The seed stream of exploration episodes (distinct from evaluation trials).
-SeedPlan ExplorationSeeds(const ExperimentConfig& config);
+/// The seed stream of learning seed `learn_seed`'s exploration episodes (distinct from
+/// evaluation trials and from every other learning seed's).
+SeedPlan ExplorationSeeds(const ExperimentConfig& config, int learn_seed = 0);
 
 }  // namespace mmrl::bench

@@ -25,6 +25,7 @@ std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::A
     auto agent = prototype.Fresh();
     sim::TrialOptions trial_options;
     trial_options.record_trace = std::find(options.traced.begin(), options.traced.end(), i) != options.traced.end();
+    trial_options.record_brief = options.brief;
     results[i] = sim::RunTrial(spec, *agent, seeds.Seed(i), trial_options);
     progress.Add();
   };

@@ -28,6 +28,7 @@ struct BatchOptions {
   bool progress = false;       ///< progress line on stderr
   std::string label = "trials";
   std::vector<int> traced;     ///< trial indices whose per-step trace is recorded
+  bool brief = false;          ///< record every trial's per-step brief (sim::StepBrief)
 };
 
 /// Runs `count` trials of fresh copies of `prototype` (indices 0..count-1). Every trial runs even

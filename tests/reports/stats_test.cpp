@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace mmrl::reports {
 namespace {
@@ -50,6 +51,64 @@ TEST(Newcombe, CoversTheEstimateAndNarrowsWithMorePairs) {
   const Interval uncorrelated = NewcombePairedDifference({25, 25, 15, 35});
   const Interval correlated = NewcombePairedDifference({45, 5, 0, 50});
   EXPECT_LT(correlated.hi - correlated.lo, uncorrelated.hi - uncorrelated.lo);
+}
+
+TEST(StudentT, MatchesR) {
+  // R: t.test(1:5) -> t = 4.2426, df = 4, p-value = 0.01324, 95% CI 1.036757 4.963243.
+  const std::vector<double> x = {1, 2, 3, 4, 5};
+  const MeanInterval m = StudentT(x);
+  EXPECT_EQ(m.n, 5);
+  EXPECT_DOUBLE_EQ(m.mean, 3.0);
+  EXPECT_NEAR(m.sd, 1.5811388, 1e-6);
+  EXPECT_NEAR(m.ci.lo, 1.036757, 1e-6);
+  EXPECT_NEAR(m.ci.hi, 4.963243, 1e-6);
+  EXPECT_NEAR(m.p, 0.01324, 1e-5);
+  EXPECT_TRUE(m.HasInterval());
+}
+
+TEST(StudentT, OneValueHasNoIntervalAndNoTest) {
+  const std::vector<double> x = {0.4};
+  const MeanInterval m = StudentT(x);
+  EXPECT_FALSE(m.HasInterval());
+  EXPECT_TRUE(std::isnan(m.p));
+  EXPECT_EQ(m.ci.lo, 0.4);
+  EXPECT_THROW(StudentT(std::vector<double>{}), std::invalid_argument);
+}
+
+TEST(Holm, StepsDownAndKeepsOrder) {
+  // sorted 0.01, 0.03, 0.04 -> 3 x 0.01, max(0.03, 2 x 0.03), max(0.06, 1 x 0.04)
+  const std::vector<double> p = {0.01, 0.04, 0.03};
+  const std::vector<double> h = Holm(p);
+  EXPECT_NEAR(h[0], 0.03, 1e-12);
+  EXPECT_NEAR(h[1], 0.06, 1e-12);
+  EXPECT_NEAR(h[2], 0.06, 1e-12);
+  const std::vector<double> with_nan = {0.2, std::nan(""), 0.6};  // NaN is out of the family of 2
+  const std::vector<double> g = Holm(with_nan);
+  EXPECT_NEAR(g[0], 0.4, 1e-12);
+  EXPECT_TRUE(std::isnan(g[1]));
+  EXPECT_NEAR(g[2], 0.6, 1e-12);
+  EXPECT_EQ(Holm(std::vector<double>{0.9, 0.8})[0], 1.0) << "capped at 1";
+}
+
+TEST(KaplanMeier, HandComputedCurveWithCensoring) {
+  // events at 1 and 3 (twice), censored at 2 and 5: S(1) = 4/5, then 3 at risk at t = 3: S = 0.8 x 1/3.
+  const std::vector<TimeToEvent> t = {{3, false}, {1, false}, {2, true}, {5, true}, {3, false}};
+  const std::vector<SurvivalPoint> s = KaplanMeier(t);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].time, 1);
+  EXPECT_NEAR(s[0].survival, 0.8, 1e-12);
+  EXPECT_EQ(s[0].at_risk, 5);
+  EXPECT_EQ(s[1].time, 3);
+  EXPECT_EQ(s[1].at_risk, 3);
+  EXPECT_NEAR(s[1].survival, 0.8 / 3, 1e-12);
+  EXPECT_EQ(SurvivalQuantile(s, 0.5), 3);
+  EXPECT_EQ(SurvivalQuantile(s, 0.9), -1) << "never reaches 0.1";
+  EXPECT_NEAR(SurvivalAt(s, 0), 1.0, 1e-12);
+  EXPECT_NEAR(SurvivalAt(s, 2), 0.8, 1e-12);
+  // An event and a censoring at the same time: the event is counted with the censored one still at risk.
+  const std::vector<SurvivalPoint> tie = KaplanMeier(std::vector<TimeToEvent>{{2, true}, {2, false}});
+  ASSERT_EQ(tie.size(), 1u);
+  EXPECT_NEAR(tie[0].survival, 0.5, 1e-12);
 }
 
 }  // namespace

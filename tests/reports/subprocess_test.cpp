@@ -44,7 +44,8 @@ TEST(WriteReport, OutputFolderWithShellCharactersIsJustAFolder) {
   AgentRecord a;
   a.name = "random";
   for (int i = 0; i < 5; ++i) a.trials.push_back({static_cast<std::uint64_t>(i), "timeout", false, 300, false, 1.0, 1.0});
-  r.agents.push_back(a);
+  r.learn_seeds.push_back({});
+  r.learn_seeds[0].agents.push_back(a);
   const ReportFiles files = WriteReport(r, Summarise(r), dir.string());
   EXPECT_TRUE(files.figures) << files.figure_message;
   EXPECT_TRUE(fs::exists(dir / "success_rates.png"));

@@ -287,5 +287,17 @@ TEST(AgentRegistry, FixedModuleControlsAreKnownAndChecked) {
   EXPECT_THROW(MakeAgent("fixed-stop", AgentContext{nullptr, nullptr}), std::invalid_argument);
 }
 
+// The shuffled gate replays multi-module's own runs, so it cannot run without it; learning seeds
+// are counted from 1.
+TEST(AgentRegistry, ShuffledGateNeedsTheGatedAgentAndSeedsArePositive) {
+  EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module, shuffled-gate]\n"), "");
+  const std::string e = ErrorOf("eval:\n  agents: [oracle, shuffled-gate]\n");
+  EXPECT_NE(e.find("x.yaml:2:3: eval.agents: agent 'shuffled-gate' replays the module runs of 'multi-module'"),
+            std::string::npos) << e;
+  const std::string s = ErrorOf("learn:\n  seeds: 0\n");
+  EXPECT_NE(s.find("x.yaml:2:3: learn.seeds"), std::string::npos) << s;
+  EXPECT_NE(ErrorOf("explore:\n  heldout_episodes: -1\n").find("explore.heldout_episodes"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mmrl::bench

@@ -1,0 +1,51 @@
+#include "core/shuffled_agent.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "common/check.h"
+#include "solver/value_iteration.h"
+
+namespace mmrl::core {
+namespace {
+
+const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_ptr<const LearnedSystem>& system,
+                                                             const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
+  if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
+  if (!runs || runs->empty()) throw std::invalid_argument("ShuffledModuleAgent: no gate runs to replay");
+  for (const ModuleRun& r : *runs) {
+    if (r.module < 0 || r.module >= static_cast<int>(system->modules.size()) || r.length < 1) {
+      throw std::invalid_argument("ShuffledModuleAgent: bad run (module " + std::to_string(r.module) + ", length " +
+                                  std::to_string(r.length) + ")");
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
+                                         std::shared_ptr<const std::vector<ModuleRun>> runs)
+    : system_(std::move(system)), runs_(Checked(system_, runs)) {}
+
+void ShuffledModuleAgent::Reset(const Observation&) {
+  active_ = 0;
+  remaining_ = 0;
+}
+
+int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
+  if (remaining_ == 0) {
+    const ModuleRun& run = (*runs_)[static_cast<std::size_t>(rng.Index(static_cast<int>(runs_->size())))];
+    active_ = run.module;
+    remaining_ = run.length;
+  }
+  --remaining_;
+  const Eigen::MatrixXd& Q = system_->modules[static_cast<std::size_t>(active_)].Q;
+  const int s = JointState(obs.ball_cell, obs.opp_cell, system_->cells.Count());
+  MMRL_VALIDATE(s >= 0 && s < Q.rows());
+  return solver::GreedyAction(Q, s);
+}
+
+std::unique_ptr<Agent> ShuffledModuleAgent::Fresh() const { return std::make_unique<ShuffledModuleAgent>(system_, runs_); }
+
+}  // namespace mmrl::core

@@ -1,0 +1,41 @@
+// The shuffled-gate control: modules chosen independently of the observations, with the gate's
+// own module frequencies and dwell times. It replays runs (module, length) drawn uniformly from
+// the runs the gated agent produced, one after another, so in the long run each module holds
+// control for the same share of steps as under the gate, for stretches of the same lengths, but
+// never because of what the opponent did. If it scores as well as the gate, the gate's choices
+// carry no information the policy can use.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/agent.h"
+#include "core/learned_agents.h"
+
+namespace mmrl::core {
+
+/// A stretch of consecutive control steps under one module.
+struct ModuleRun {
+  int module = 0;
+  int length = 1;  ///< control steps, >= 1
+};
+
+/// Acts greedily on the module of the current replayed run.
+class ShuffledModuleAgent final : public Agent {
+ public:
+  /// `runs` non-empty, every module index valid for `system`, every length >= 1 (std::invalid_argument).
+  ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs);
+  void Reset(const Observation& first) override;
+  /// Draws a new run from `rng` whenever the current one is used up (the trial's own stream).
+  int Act(const Observation& obs, Rng& rng) override;
+  int ActiveModule() const override { return active_; }
+  std::unique_ptr<Agent> Fresh() const override;
+
+ private:
+  std::shared_ptr<const LearnedSystem> system_;
+  std::shared_ptr<const std::vector<ModuleRun>> runs_;
+  int active_ = 0;
+  int remaining_ = 0;
+};
+
+}  // namespace mmrl::core

@@ -1,0 +1,28 @@
+// The pieces of a report folder, each a pure function of the records and their summary
+// (internal to reports/; WriteReport in report_writer.h puts them on disk).
+#pragma once
+
+#include <string>
+
+#include "reports/records.h"
+#include "reports/summary.h"
+
+namespace mmrl::reports {
+
+/// trials.csv: one row per (learning seed, agent, trial), the source of every number.
+std::string TrialsCsv(const RunRecord& r);
+/// figure_trace.csv: the traced trial, one row per control step.
+std::string TraceCsv(const RunRecord& r);
+/// survival.csv: the Kaplan-Meier latency curve of every agent with modules.
+std::string SurvivalCsv(const Summary& s);
+/// summary.json: every number of the report, machine-readable.
+std::string SummaryJson(const RunRecord& r, const Summary& s);
+/// report.md; `figures` says whether the PNGs exist.
+std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures);
+/// A self-contained HTML page from the Markdown subset ReportMarkdown writes (headings,
+/// paragraphs, lists, pipe tables, images, fenced code, **bold**, `code`).
+std::string MarkdownToHtml(const std::string& markdown, const std::string& title);
+/// A JSON string literal.
+std::string JsonString(const std::string& s);
+
+}  // namespace mmrl::reports
