@@ -1,6 +1,8 @@
 // Gating signals (section 3.3): a gate watches each module's probability of every observed
-// opponent transition and says which module should act. Gate is the interface; eq. 3 is
-// SoftmaxProductGate; other rules register in core/gate_registry.cpp under their own name.
+// transition (gate.signal: the opponent's, or the joint state's) and says which module should
+// act. Gate is the interface; eq. 3 is SoftmaxProductGate (the paper's, and the default); the
+// likelihood and filter gates (likelihood_gate.h, filter_gate.h) are alternatives; every rule
+// registers in core/gate_registry.cpp under its own name.
 #pragma once
 
 #include <memory>
@@ -8,8 +10,21 @@
 #include <vector>
 
 #include "core/learning_config.h"
+#include "core/log_window.h"
+#include "core/module_map.h"
 
 namespace mmrl::core {
+
+/// What a gate may know of the task beyond its settings: when the opponent's behaviour is redrawn
+/// and how likely a fresh draw is to land on each module. Only the filter gate reads it.
+struct GateContext {
+  int switch_steps = 0;       ///< S: the behaviour is redrawn before every step t with t % S == 0; 0 = never
+  std::vector<double> prior;  ///< per module, the chance a fresh draw lands on it; empty = uniform
+
+  /// The context of a task that draws one of `map.Behaviours()` behaviours uniformly every
+  /// `switch_steps` control steps: module m's prior is the share of behaviours mapped to it.
+  static GateContext UniformDraws(const ModuleMap& map, int switch_steps);
+};
 
 /// A gate over a fixed number of modules. One instance serves one trial at a time.
 class Gate {
@@ -37,7 +52,7 @@ class Gate {
 /// Eq. 3: g_i = prod_{t=-T+1..0} exp(lambda p_i^t) / sum_j exp(lambda p_j^t), where p_i^t is
 /// module i's probability of the transition observed at step t. The product of T softmax terms
 /// underflows for long windows, so the gate keeps log g_i = sum of (lambda p_i^t - logsumexp_j
-/// lambda p_j^t) over a ring buffer of the last T steps. The module with the largest g acts;
+/// lambda p_j^t) over a window of the last T steps (LogWindow). The module with the largest g acts;
 /// ties go to the lowest module index. Before any transition, all g are equal.
 class SoftmaxProductGate final : public Gate {
  public:
@@ -47,18 +62,17 @@ class SoftmaxProductGate final : public Gate {
   void Observe(std::span<const double> p) override;
   int Selected() const override;
   void NormalisedInto(std::vector<double>& out) const override;
-  int Modules() const override { return static_cast<int>(log_g_.size()); }
+  int Modules() const override { return window_.Modules(); }
   /// log g_i over the current window.
-  std::span<const double> LogSignals() const { return log_g_; }
+  std::span<const double> LogSignals() const { return window_.Sums(); }
 
  private:
   GateConfig config_;
-  std::vector<double> history_;  // window x modules, ring buffer of per-step log-softmax terms
-  std::vector<double> log_g_;
-  int filled_ = 0, head_ = 0;
+  LogWindow window_;  // per-step log-softmax terms
 };
 
-/// The gate registered as `config.kind` over `modules` modules; ParameterError("kind") if unknown.
-std::unique_ptr<Gate> MakeGate(int modules, const GateConfig& config);
+/// The gate registered as `config.kind` over `modules` modules; ParameterError("kind") if unknown,
+/// std::invalid_argument if `context` does not fit the modules.
+std::unique_ptr<Gate> MakeGate(int modules, const GateConfig& config, const GateContext& context = {});
 
 }  // namespace mmrl::core

@@ -10,6 +10,8 @@ add_executable(mmrl_tests
   common/params_test.cpp
   core/forward_model_test.cpp
   core/gate_test.cpp
+  core/likelihood_gate_test.cpp
+  core/filter_gate_test.cpp
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp

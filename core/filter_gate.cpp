@@ -1,0 +1,58 @@
+#include "core/filter_gate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace mmrl::core {
+namespace {
+
+// Checks everything before anything is sized; returns log of the normalised prior.
+std::vector<double> LogPrior(int modules, const GateConfig& config, const GateContext& context) {
+  config.Validate();
+  if (modules < 1) throw std::invalid_argument("FilterGate: modules must be >= 1, got " + std::to_string(modules));
+  if (context.switch_steps < 0) {
+    throw std::invalid_argument("FilterGate: switch_steps must be >= 0, got " + std::to_string(context.switch_steps));
+  }
+  std::vector<double> prior = context.prior;
+  if (prior.empty()) prior.assign(static_cast<std::size_t>(modules), 1.0);
+  if (static_cast<int>(prior.size()) != modules) {
+    throw std::invalid_argument("FilterGate: prior has " + std::to_string(prior.size()) + " weights for " +
+                                std::to_string(modules) + " modules");
+  }
+  const bool valid = std::all_of(prior.begin(), prior.end(), [](double w) { return std::isfinite(w) && w >= 0.0; });
+  const double total = std::accumulate(prior.begin(), prior.end(), 0.0);
+  if (!valid || !(total > 0.0)) throw std::invalid_argument("FilterGate: prior weights must be >= 0 with a positive sum");
+  for (double& w : prior) w = std::log(w / total);
+  return prior;
+}
+
+}  // namespace
+
+FilterGate::FilterGate(int modules, const GateConfig& config, const GateContext& context)
+    : switch_steps_(context.switch_steps), log_prior_(LogPrior(modules, config, context)), log_b_(log_prior_),
+      scratch_(log_prior_.size()) {}
+
+void FilterGate::Reset() {
+  log_b_ = log_prior_;
+  observed_ = 0;
+}
+
+void FilterGate::Observe(std::span<const double> p) {
+  if (p.size() != log_b_.size()) throw std::invalid_argument("Gate::Observe: one probability per module");
+  for (std::size_t i = 0; i < p.size(); ++i) scratch_[i] = log_b_[i] + std::log(p[i]);
+  const double top = *std::max_element(scratch_.begin(), scratch_.end());
+  if (top > -INFINITY) {
+    double sum = 0.0;
+    for (double v : scratch_) sum += std::exp(v - top);
+    const double log_norm = top + std::log(sum);
+    for (std::size_t i = 0; i < p.size(); ++i) log_b_[i] = scratch_[i] - log_norm;
+  }
+  ++observed_;
+  // The coming step opens a new block: a fresh, independent draw (see the header).
+  if (switch_steps_ > 0 && observed_ % switch_steps_ == 0) log_b_ = log_prior_;
+}
+
+}  // namespace mmrl::core
