@@ -78,9 +78,15 @@ planner:                   # value iteration on each module's model (eq. 2)
   max_iterations: 5000
 
 gate:                      # eq. 3: g_i = prod over the last T steps of softmax_i(lambda * p^t)
-  kind: softmax-product    # the gating rule (see `mmrl keys`); softmax-product is eq. 3
+  kind: softmax-product    # the gating rule (see `mmrl keys`); softmax-product is eq. 3, the paper's. Also:
+                           # likelihood (sum of log p over the last T steps, no lambda) and filter (exact
+                           # Bayesian posterior over modules, reset at each behaviour redraw; no window)
   lambda: 20.0
   window: 30               # T, control steps (1 s)
+  act: select              # select: greedy on the selected module's Q (the paper's); qmdp: argmax_a sum_i g_i Q_i(s,a)
+  signal: opponent         # p_i = P_opp,i(o'|o,a), the opponent transition; joint: P_ball(b'|b,a) P_opp,i(o'|o,a),
+                           # the paper's wording ("the observed state transition"); the ball factor is common to all
+                           # modules, so it changes only softmax-product (lambda * p is not scale-free)
 
 eval:
   trials: 2000             # trials per agent, the same seeds for every agent (paired design)

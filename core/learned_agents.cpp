@@ -1,5 +1,6 @@
 #include "core/learned_agents.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "common/check.h"
@@ -23,10 +24,28 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
 
 }  // namespace
 
-ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module)
-    : system_(Checked(system, kind, fixed_module)), kind_(kind), fixed_module_(fixed_module) {
-  if (kind_ == AgentKind::kMultiModule) gate_ = MakeGate(system_->map.Modules(), system_->gate);
+ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module,
+                         std::optional<GateConfig> gate)
+    : system_(Checked(system, kind, fixed_module)),
+      kind_(kind),
+      fixed_module_(fixed_module),
+      gate_config_(gate ? std::move(*gate) : system_->gate) {
+  if (kind_ == AgentKind::kMultiModule) {
+    gate_config_.Validate();
+    joint_signal_ = gate_config_.signal == "joint";
+    qmdp_ = gate_config_.act == "qmdp";
+    if (joint_signal_ && !system_->ball) {
+      throw std::invalid_argument("ModuleAgent: gate.signal 'joint' needs the system's ball model");
+    }
+    for (const auto& m : system_->modules) {
+      if (qmdp_ && (m.Q.rows() != system_->modules[0].Q.rows() || m.Q.cols() != system_->modules[0].Q.cols())) {
+        throw std::invalid_argument("ModuleAgent: gate.act 'qmdp' needs every module's Q of one shape");
+      }
+    }
+    gate_ = MakeGate(system_->map.Modules(), gate_config_, system_->gate_context);
+  }
   p_.assign(system_->modules.size(), 0.0);
+  q_.assign(static_cast<std::size_t>(system_->modules[0].Q.cols()), 0.0);
 }
 
 void ModuleAgent::Reset(const Observation& first) {
@@ -39,39 +58,65 @@ void ModuleAgent::Reset(const Observation& first) {
 
 int ModuleAgent::Act(const Observation& obs, Rng&) {
   const LearnedSystem& sys = *system_;
-  const Eigen::MatrixXd* Q = &sys.pooled.Q;
-  switch (kind_) {
-    case AgentKind::kOneModule:
-      active_ = -1;
-      break;
-    case AgentKind::kOracle:
-      active_ = sys.map.ModuleOf(obs.true_behaviour);
-      Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
-      break;
-    case AgentKind::kFixed:
-      active_ = fixed_module_;
-      Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
-      break;
-    case AgentKind::kMultiModule:
-      if (previous_action_ >= 0) {
-        for (std::size_t i = 0; i < sys.modules.size(); ++i) {
-          p_[i] = sys.modules[i].opponent->Prob(previous_.opp_cell, previous_action_, obs.opp_cell);
-        }
-        gate_->Observe(p_);
-      }
-      active_ = gate_->Selected();
-      gate_->NormalisedInto(gates_);  // per step: reuse the buffer
-      Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
-      break;
-  }
   const int s = JointState(obs.ball_cell, obs.opp_cell, sys.cells.Count());
-  MMRL_VALIDATE(s >= 0 && s < Q->rows());
-  const int action = solver::GreedyAction(*Q, s);
+  int action = 0;
+  if (kind_ == AgentKind::kMultiModule) {
+    action = ActGated(obs, s);
+  } else {
+    const Eigen::MatrixXd* Q = &sys.pooled.Q;
+    switch (kind_) {
+      case AgentKind::kOneModule:
+        active_ = -1;
+        break;
+      case AgentKind::kOracle:
+        active_ = sys.map.ModuleOf(obs.true_behaviour);
+        Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
+        break;
+      case AgentKind::kFixed:
+        active_ = fixed_module_;
+        Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
+        break;
+      case AgentKind::kMultiModule:
+        break;
+    }
+    MMRL_VALIDATE(s >= 0 && s < Q->rows());
+    action = solver::GreedyAction(*Q, s);
+  }
   previous_ = obs;
   previous_action_ = action;
   return action;
 }
 
-std::unique_ptr<Agent> ModuleAgent::Fresh() const { return std::make_unique<ModuleAgent>(system_, kind_, fixed_module_); }
+int ModuleAgent::ActGated(const Observation& obs, int s) {
+  const LearnedSystem& sys = *system_;
+  if (previous_action_ >= 0) {
+    // The ball factor is the same for every module; with signal "opponent" it is exactly 1.
+    const double ball = joint_signal_ ? sys.ball->Prob(previous_.ball_cell, previous_action_, obs.ball_cell) : 1.0;
+    for (std::size_t i = 0; i < sys.modules.size(); ++i) {
+      p_[i] = ball * sys.modules[i].opponent->Prob(previous_.opp_cell, previous_action_, obs.opp_cell);
+    }
+    gate_->Observe(p_);
+  }
+  active_ = gate_->Selected();
+  gate_->NormalisedInto(gates_);  // per step: reuse the buffer
+  if (!qmdp_) {
+    const Eigen::MatrixXd& Q = sys.modules[static_cast<std::size_t>(active_)].Q;
+    MMRL_VALIDATE(s >= 0 && s < Q.rows());
+    return solver::GreedyAction(Q, s);
+  }
+  // QMDP: the action best on average over the belief, as if the module became known after this
+  // step. Ties go to the lowest action, as in GreedyAction.
+  std::fill(q_.begin(), q_.end(), 0.0);
+  for (std::size_t i = 0; i < sys.modules.size(); ++i) {
+    const Eigen::MatrixXd& Q = sys.modules[i].Q;
+    MMRL_VALIDATE(s >= 0 && s < Q.rows());
+    for (std::size_t a = 0; a < q_.size(); ++a) q_[a] += gates_[i] * Q(s, static_cast<Eigen::Index>(a));
+  }
+  return ArgMaxFirst(q_);
+}
+
+std::unique_ptr<Agent> ModuleAgent::Fresh() const {
+  return std::make_unique<ModuleAgent>(system_, kind_, fixed_module_, gate_config_);
+}
 
 }  // namespace mmrl::core

@@ -1,6 +1,7 @@
 // The agents of the experiment, built on planned modules (Q tables from value iteration):
 //   multi-module: a gate (eq. 3 by default) picks the module whose opponent model best predicted
-//                 the last T opponent transitions; that module's greedy action is taken;
+//                 the last T opponent transitions; that module's greedy action is taken
+//                 (gate.act: qmdp instead weighs every module's Q by the normalised gates);
 //   one-module:   one model of the pooled experience, one policy;
 //   oracle:       always the module of the opponent's true current behaviour (via the ModuleMap);
 //   fixed:        one module for the whole trial, no gate (a control).
@@ -8,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +38,9 @@ struct LearnedSystem {
   ModuleMap map = ModuleMap::OnePerBehaviour({"default"});
   std::vector<PlannedModule> modules;  ///< index = module index of `map`
   PlannedModule pooled;                ///< the one-module system
+  std::shared_ptr<const CategoricalModel> ball;  ///< the shared ball model (gate.signal: joint)
   GateConfig gate;
+  GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
 };
 
 /// Which agent to build.
@@ -45,24 +49,34 @@ enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
 /// An agent acting greedily on planned modules.
 class ModuleAgent final : public Agent {
  public:
-  /// `fixed_module` is the module a kFixed agent uses (ignored otherwise). Checks the system
-  /// (modules present and matching the map) before building anything: std::invalid_argument.
-  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module = 0);
+  /// `fixed_module` is the module a kFixed agent uses (ignored otherwise). A kMultiModule agent's
+  /// gate settings are `gate` when given, else the system's. Checks the system (modules present
+  /// and matching the map, a ball model for gate.signal: joint) before building anything:
+  /// std::invalid_argument (ParameterError for bad gate settings).
+  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module = 0,
+              std::optional<GateConfig> gate = std::nullopt);
   void Reset(const Observation& first) override;
   int Act(const Observation& obs, Rng& rng) override;
   int ActiveModule() const override { return active_; }
   std::span<const double> Gates() const override { return gates_; }
   std::unique_ptr<Agent> Fresh() const override;
+  /// The gate settings in force (kMultiModule; the system's for the other kinds).
+  const GateConfig& GateSettings() const { return gate_config_; }
 
  private:
+  /// Feeds the gate the transition previous_ -> obs, picks the module; returns the action.
+  int ActGated(const Observation& obs, int s);
+
   std::shared_ptr<const LearnedSystem> system_;
   AgentKind kind_;
   int fixed_module_;
+  GateConfig gate_config_;
+  bool joint_signal_ = false, qmdp_ = false;
   std::unique_ptr<Gate> gate_;  // multi-module only
   Observation previous_;
   int previous_action_ = -1;
   int active_ = 0;
-  std::vector<double> p_, gates_;
+  std::vector<double> p_, gates_, q_;
 };
 
 }  // namespace mmrl::core

@@ -1,4 +1,4 @@
-// Settings of the learning system: model estimation (prior, rewards) and the gate (eq. 3).
+// Settings of the learning system: model estimation (prior, rewards) and the gate (eq. 3 and others).
 #pragma once
 
 #include <string>
@@ -34,20 +34,51 @@ bool IsKnownGate(const std::string& name);
 /// Comma-separated registered gate names.
 std::string KnownGateNames();
 
-/// The gating signal: which rule (eq. 3 by default) and its parameters.
+/// True for the acting rules of gated agents: "select", "qmdp".
+inline bool IsGateAct(const std::string& name) { return name == "select" || name == "qmdp"; }
+/// The acting rules, comma-separated.
+inline std::string GateActNames() { return "select, qmdp"; }
+/// True for the gate signals: "opponent", "joint".
+inline bool IsGateSignal(const std::string& name) { return name == "opponent" || name == "joint"; }
+/// The gate signals, comma-separated.
+inline std::string GateSignalNames() { return "opponent, joint"; }
+
+/// The gating signal: which rule (eq. 3 by default), its parameters, what it is fed and how the
+/// agent acts on it. The defaults are the paper's system.
 struct GateConfig {
   std::string kind = "softmax-product";  ///< registered gate; "softmax-product" is eq. 3
-  double lambda = 20.0;  ///< scaling factor, > 0
-  int window = 30;       ///< T, control steps, >= 1
+  double lambda = 20.0;  ///< scaling factor, > 0 (softmax-product only)
+  int window = 30;       ///< T, control steps, >= 1 (softmax-product, likelihood)
+  /// "select": the greedy action of the selected module; "qmdp": argmax_a sum_i g_i Q_i(s, a).
+  std::string act = "select";
+  /// p_i fed to the gate: "opponent": P_opp,i(o'|o,a); "joint": P_ball(b'|b,a) P_opp,i(o'|o,a).
+  std::string signal = "opponent";
 
   /// Throws ParameterError naming the field ("lambda").
   void Validate() const { CheckFields(*this); }
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("kind", s.kind, Spec("", "gating rule (softmax-product: eq. 3)").OneOf(IsKnownGate, KnownGateNames, "gate"));
-    v("lambda", s.lambda, Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities").Above(0));
-    v("window", s.window, Spec("control steps", "T of eq. 3: the product runs over the last T steps").AtLeast(1).AtMost(100000));
+    v("kind", s.kind,
+      Spec("", "gating rule. softmax-product: eq. 3, the paper's; likelihood: log g_i = sum of log p_i over the last "
+               "T steps (MOSAIC-style, no lambda); filter: exact Bayesian posterior over modules, reset to the prior "
+               "at each behaviour redraw (knows the switch period; no window, no lambda)")
+          .OneOf(IsKnownGate, KnownGateNames, "gate"));
+    v("lambda", s.lambda,
+      Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities (softmax-product only)").Above(0));
+    v("window", s.window,
+      Spec("control steps", "T of eq. 3: the product runs over the last T steps (softmax-product, likelihood)")
+          .AtLeast(1)
+          .AtMost(100000));
+    v("act", s.act,
+      Spec("", "how a gated agent acts. select: greedy on the selected module's Q; qmdp: argmax_a sum_i g_i Q_i(s,a) "
+               "with the normalised gates as belief (with the filter gate this is QMDP)")
+          .OneOf(IsGateAct, GateActNames, "acting rule"));
+    v("signal", s.signal,
+      Spec("", "p_i fed to the gate each step. opponent: P_opp,i(o'|o,a) of the observed opponent transition; joint: "
+               "P_ball(b'|b,a) P_opp,i(o'|o,a), the paper's wording (the observed state transition). The ball factor "
+               "is shared by all modules, so it changes only softmax-product")
+          .OneOf(IsGateSignal, GateSignalNames, "gate signal"));
   }
 };
 

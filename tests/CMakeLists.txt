@@ -12,6 +12,7 @@ add_executable(mmrl_tests
   core/gate_test.cpp
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
+  core/learned_agents_test.cpp
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp

@@ -89,7 +89,10 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->cells = cells;
   system->gate = config.gate;
   system->map = experience.Map();
+  // The evaluation trials' switching structure: what the filter gate conditions on.
+  system->gate_context = core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
+  system->ball = ball;
   const core::RewardModel reward(experience, config.model);
 
   const int M = experience.Modules();

@@ -248,6 +248,25 @@ TEST(ConfigLoader, ErrorsFromLowerLayersAreMappedToTheirKeys) {
   EXPECT_NE(ErrorOf("gate:\n  kind: vote\n").find("gate.kind: unknown gate 'vote'"), std::string::npos);
 }
 
+TEST(ConfigLoader, GateKindActAndSignalAreCheckedByName) {
+  EXPECT_NE(ErrorOf("gate:\n  lambda: 3\n  kind: filtre\n")
+                .find("x.yaml:3:3: gate.kind: unknown gate 'filtre', expected one of softmax-product, likelihood, filter"),
+            std::string::npos)
+      << ErrorOf("gate:\n  lambda: 3\n  kind: filtre\n");
+  EXPECT_NE(ErrorOf("gate:\n  act: greedy\n").find("x.yaml:2:3: gate.act: unknown acting rule 'greedy', expected one of select, qmdp"),
+            std::string::npos)
+      << ErrorOf("gate:\n  act: greedy\n");
+  EXPECT_NE(ErrorOf("gate:\n  signal: ball\n").find("x.yaml:2:3: gate.signal: unknown gate signal 'ball', expected one of opponent, joint"),
+            std::string::npos)
+      << ErrorOf("gate:\n  signal: ball\n");
+  const ExperimentConfig c = ParseExperimentConfig("gate:\n  kind: filter\n  act: qmdp\n  signal: joint\n", "x.yaml");
+  EXPECT_EQ(c.gate.kind, "filter");
+  EXPECT_EQ(c.gate.act, "qmdp");
+  EXPECT_EQ(c.gate.signal, "joint");
+  EXPECT_EQ(ExperimentConfig().gate.act, "select");
+  EXPECT_EQ(ExperimentConfig().gate.signal, "opponent");
+}
+
 }  // namespace
 }  // namespace mmrl::bench
 
