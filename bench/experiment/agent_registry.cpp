@@ -15,10 +15,30 @@ std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Modules(core::A
   };
 }
 
+// A multi-module agent whose gate kind and acting rule are the entry's; every other gate.*
+// setting (window, lambda, signal) is the run's.
+std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Gated(std::string kind, std::string act) {
+  return [kind, act](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+    core::GateConfig gate = c.system->gate;
+    gate.kind = kind;
+    gate.act = act;
+    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kMultiModule, 0, gate);
+  };
+}
+
 std::vector<AgentEntry> MakeTable() {
   std::vector<AgentEntry> t;
   t.push_back({"multi-module", "the paper's system: the gate of eq. 3 picks the module that acts", true, false, true,
                PaperResult{61, 100}, {"one-module", "random"}, Modules(core::AgentKind::kMultiModule)});
+  // Gate variants (gate.kind / gate.act fixed here, the other gate.* settings read from the run).
+  t.push_back({"likelihood-gate",
+               "multi-module with the likelihood gate: sum of log p over the last T steps (MOSAIC-style, no lambda)",
+               true, false, true, std::nullopt, {"multi-module"}, Gated("likelihood", "select")});
+  t.push_back({"filter-gate",
+               "multi-module with the exact Bayesian filter over modules, reset at the behaviour redraws (knows S)",
+               true, false, true, std::nullopt, {"multi-module"}, Gated("filter", "select")});
+  t.push_back({"filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", true, false, true,
+               std::nullopt, {"filter-gate"}, Gated("filter", "qmdp")});
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
                PaperResult{50, 100}, {}, Modules(core::AgentKind::kOneModule)});
   t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
