@@ -10,6 +10,9 @@ add_executable(mmrl_tests
   common/params_test.cpp
   core/forward_model_test.cpp
   core/gate_test.cpp
+  core/likelihood_gate_test.cpp
+  core/filter_gate_test.cpp
+  core/learned_agents_test.cpp
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
@@ -27,6 +30,7 @@ add_executable(mmrl_tests
   bench/runner/progress_test.cpp
   bench/runner/tbb_executor_test.cpp
   bench/config/config_loader_test.cpp
+  bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp
   ../app/run_record.cpp
