@@ -13,6 +13,10 @@ ActionSet::ActionSet(std::vector<double> levels) {
   for (double left : levels) {
     for (double right : levels) commands_.push_back({left, right});
   }
+  const int n = static_cast<int>(levels.size());  // action li * n + ri is (levels[li], levels[ri])
+  for (int li = 0; li < n; ++li) {
+    for (int ri = 0; ri < n; ++ri) mirror_.push_back(ri * n + li);
+  }
 }
 
 int ActionSet::Nearest(double left, double right) const {

@@ -24,9 +24,13 @@ class ActionSet {
   const WheelCommand& Command(int a) const { return commands_[a]; }
   /// The action whose command is nearest to (left, right).
   int Nearest(double left, double right) const;
+  /// The mirror image of action a (wheels swapped: (left, right) -> (right, left)); the grid
+  /// always holds it. Mirror(Mirror(a)) == a.
+  int Mirror(int a) const { return mirror_[a]; }
 
  private:
   std::vector<WheelCommand> commands_;
+  std::vector<int> mirror_;
 };
 
 }  // namespace mmrl::core

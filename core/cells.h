@@ -24,6 +24,17 @@ struct CellLayout {
   /// Cell of sector `sector` (0 = straight ahead, counter-clockwise) and ring `ring` (0 = nearest).
   int Cell(int sector, int ring) const { return ring * sectors + sector; }
 
+  /// Sector of the mirror image (the reflection across the heading, bearing b -> -b): sector 0
+  /// is centred ahead, so k -> (sectors - k) mod sectors, for odd and even counts alike. Exact
+  /// except on a sector edge, where the half-open intervals [edge, next edge) point one way.
+  int MirrorSector(int sector) const { return (sectors - sector) % sectors; }
+  /// Cell of the mirror image: seen cells keep their ring and mirror their sector; "not seen"
+  /// and the terminal cell map to themselves.
+  int MirrorCell(int cell) const {
+    if (cell >= Seen()) return cell;
+    return Cell(MirrorSector(cell % sectors), cell / sectors);
+  }
+
   /// Throws std::invalid_argument unless sectors and rings are >= 1.
   void Validate() const {
     if (sectors < 1 || rings < 1) {
@@ -36,6 +47,12 @@ struct CellLayout {
 /// Joint state index s = b * opponent_cells + o (row-major, as the benchmark MDP format of gen_mdp.py).
 inline int JointState(int ball_cell, int opp_cell, int opponent_cells) {
   return ball_cell * opponent_cells + opp_cell;
+}
+
+/// Joint state of the mirror image: both objects' cells mirrored (see CellLayout::MirrorCell).
+inline int MirrorJointState(const CellLayout& cells, int s) {
+  const int n = cells.Count();
+  return JointState(cells.MirrorCell(s / n), cells.MirrorCell(s % n), n);
 }
 
 }  // namespace mmrl::core

@@ -20,6 +20,7 @@ add_executable(mmrl_tests
   sim/soccer_world_test.cpp
   sim/trial_test.cpp
   sim/golden_test.cpp
+  sim/mirror_test.cpp
   reports/atomic_file_test.cpp
   reports/subprocess_test.cpp
   bench/runner/batch_runner_test.cpp
