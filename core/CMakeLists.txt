@@ -1,7 +1,7 @@
 add_library(mmrl_core STATIC)
 add_library(mmrl::core ALIAS mmrl_core)
 target_sources(mmrl_core PRIVATE action_set.cpp baseline_agents.cpp experience.cpp forward_model.cpp gate.cpp
-  learned_agents.cpp
+  learned_agents.cpp mirror_greedy.cpp
   gate_registry.cpp module_map.cpp)
 target_include_directories(mmrl_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_core PUBLIC mmrl::solver mmrl::common Eigen3::Eigen PRIVATE fmt::fmt mmrl_options mmrl_warnings)

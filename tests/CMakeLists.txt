@@ -10,6 +10,7 @@ add_executable(mmrl_tests
   common/params_test.cpp
   core/forward_model_test.cpp
   core/gate_test.cpp
+  core/mirror_greedy_test.cpp
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
