@@ -241,6 +241,19 @@ TEST(ConfigCheck, PaperConfigDocumentsEveryKey) {
   }
 }
 
+// configs/persistent.yaml is the paper config with one behaviour per trial (and per exploration
+// episode): only the name and the switch period differ.
+TEST(ConfigCheck, PersistentConfigIsThePaperConfigWithoutSwitches) {
+  const ExperimentConfig persistent = LoadExperimentConfig(MMRL_SOURCE_DIR "/configs/persistent.yaml");
+  ExperimentConfig paper = LoadExperimentConfig(MMRL_SOURCE_DIR "/configs/paper.yaml");
+  EXPECT_EQ(persistent.name, "persistent");
+  EXPECT_GT(persistent.spec.SwitchSteps(), persistent.spec.episode.max_steps);
+  EXPECT_GT(persistent.spec.SwitchSteps(), persistent.explore.max_steps);
+  paper.name = persistent.name;
+  paper.spec.opponent.switch_period = persistent.spec.opponent.switch_period;
+  EXPECT_EQ(CanonicalDump(paper), CanonicalDump(persistent));
+}
+
 TEST(ConfigLoader, ErrorsFromLowerLayersAreMappedToTheirKeys) {
   // The planner validates its own "discount"; the config layer places it at planner.discount.
   EXPECT_NE(ErrorOf("planner:\n  discount: 1.5\n").find("x.yaml:2:3: planner.discount: expected a number in [0, 1)"),

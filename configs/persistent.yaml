@@ -1,0 +1,96 @@
+# The paper's experiment with a persistent opponent: the behaviour ("stop", "left" or "right") is
+# drawn once at the start of a trial and never changes within it. Everything else is
+# configs/paper.yaml. Why it exists: here the oracle's module is the right one for the whole
+# trial, so the oracle must beat every fixed module (and each fixed module should do about as well
+# as the oracle on the trials of its own behaviour). If the oracle cannot beat every fixed module
+# here, the modules themselves are not competent and no gate can help; compare the gated agents
+# against this ceiling before tuning any gate.
+# The schedule draws at step 0 and at every multiple of round(switch_period / control_period)
+# control steps (TrialSpec::SwitchSteps): 20 s -> 606 steps, beyond both episode.max_steps and
+# explore.max_steps (300), so exploration episodes keep one behaviour too (each still lands in
+# its behaviour's module). Keep switch_period * 30 > max_steps if you lengthen the episodes.
+name: persistent
+seed: 1                    # base seed: trial seeds = mix(seed, sweep point, learning seed, trial)
+
+field:                     # top-down, walled, zero gravity; x across, y from the robot's end
+  width: 3.0               # m
+  length: 4.0              # m
+  wall_thickness: 0.1      # m
+
+robot:                     # power-wheeled steering (two wheels on the lateral axis)
+  half_length: 0.1         # m (a 0.2 m x 0.2 m body)
+  half_width: 0.1          # m
+  density: 25.0            # kg/m^2 -> 1 kg
+  wheel_base: 0.2          # m between the wheels
+  max_wheel_force: 1.0     # N per wheel at command 1: top speed ~1 m/s with the damping below
+  linear_damping: 2.0      # 1/s, floor rolling resistance (plus no sideways skid at the wheels)
+  angular_damping: 4.0     # 1/s
+  catch_depth: 0.04        # m: the ball counts as caught when its centre is within
+  catch_half_width: 0.1    #   [front, front + ball radius + depth] x [-half width, +half width] (the whole front face)
+  wheel_levels: [-1, 0, 1] # per-wheel command levels: 3 x 3 = 9 actions
+
+ball:
+  radius: 0.05             # m
+  density: 10.0            # kg/m^2 (~0.08 kg: robot and opponent push it)
+  linear_damping: 1.0      # 1/s
+  restitution: 0.3
+
+opponent:                  # a heavy box that drives laterally; it stands between robot and ball
+  half_size: 0.15          # m (0.3 m square)
+  density: 200.0           # kg/m^2 (18 kg: the robot cannot shove it aside)
+  speed: 0.4               # m/s for "left" (-x) and "right" (+x); 40% of the robot's top speed
+  switch_period: 20.0      # s (606 control steps > max_steps): one behaviour per trial, drawn uniformly
+  behaviours: [stop, left, right]   # also known: block (follows the ball's x)
+
+camera:                    # omni-directional mirror: image radius r = d / (d + mirror_scale)
+  sectors: 8               # 45-degree bearing sectors, sector 0 centred straight ahead
+  mirror_scale: 0.5        # m
+  ring_edges: [0.4, 0.6, 0.75, 0.9]  # r edges = 0.33, 0.75, 1.5 and 4.5 m; beyond: "not seen"
+                           # -> 8 x 4 = 32 cells + not seen + terminal = 34 cells per object
+
+episode:
+  control_period: 0.033    # s per action, as the paper's 33 ms image processing
+  substeps: 2              # physics steps per action
+  max_steps: 300           # ~10 s, then a timeout (a failure)
+  velocity_iterations: 8
+  position_iterations: 3
+
+spawn:                     # start positions, drawn from the trial's seed, never overlapping
+  robot_y_min: 0.3         # m: the robot starts near its end wall, facing +y
+  robot_y_max: 0.8
+  opponent_y_min: 1.6      # m: the opponent's lane lies across the robot's way to the ball
+  opponent_y_max: 2.2
+  ball_y_min: 2.8          # m: the ball lies beyond the opponent
+  ball_y_max: 3.6
+  heading_spread: 0.5      # rad around +y
+  min_gap: 0.1             # m of free space between bodies at the start
+
+explore:                   # the learning phase: random actions, one opponent behaviour per episode
+  episodes: 6000           # episodes, run in parallel (~1.7 M transitions)
+  max_steps: 300           # steps per exploration episode at most
+  hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
+  spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited
+
+model:                     # experience counts -> forward models (eq. 1) and the reward model
+  prior: 0.5               # Dirichlet pseudo-count per (cell, action) row, spread over all next cells
+  reward_catch: 1.0
+  reward_collision: -1.0
+  reward_step: 0.0
+
+planner:                   # value iteration on each module's model (eq. 2)
+  method: value-iteration  # or policy-iteration (exact evaluation by UMFPACK's sparse LU; slower on these dense rows)
+  form: factored           # factored: Q_a = Pb_a (R + gamma V) Po_a^T, never the joint matrix; explicit: joint matrices
+  discount: 0.99           # horizon ~100 steps = 3.3 s, the time to cross the field
+  tolerance: 1.0e-6        # stop when max |V_k+1 - V_k| < tolerance
+  max_iterations: 5000
+
+gate:                      # eq. 3: g_i = prod over the last T steps of softmax_i(lambda * p^t)
+  kind: softmax-product    # the gating rule (see `mmrl keys`); softmax-product is eq. 3
+  lambda: 20.0
+  window: 30               # T, control steps (1 s)
+
+eval:
+  trials: 2000             # trials per agent, the same seeds for every agent (paired design)
+  # the paper's two systems, the oracle and random floor, and one fixed module per behaviour (controls:
+  # one module for the whole trial, no gate); also known: chaser, fixed-block (see `mmrl keys`)
+  agents: [multi-module, one-module, oracle, random, fixed-stop, fixed-left, fixed-right]
