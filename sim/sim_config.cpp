@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <fmt/format.h>
@@ -28,7 +29,11 @@ constexpr std::uint64_t kSpawnProbeSeed = 0x5350415750524F42ULL;  // "SPAWPROB"
 }  // namespace
 
 int TrialSpec::SwitchSteps() const {
-  return std::max(1, static_cast<int>(std::lround(opponent.switch_period / episode.control_period)));
+  // Clamped before rounding: a period of more than INT_MAX steps means "never switch"; converting
+  // it to int would wrap (1e8 s gave 1 step: a switch every step).
+  const double steps = std::round(opponent.switch_period / episode.control_period);
+  if (!(steps < static_cast<double>(std::numeric_limits<int>::max()))) return std::numeric_limits<int>::max();
+  return std::max(1, static_cast<int>(steps));
 }
 
 void TrialSpec::Validate() const {

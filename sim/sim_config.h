@@ -166,7 +166,7 @@ struct TrialSpec {
 
   /// The robot's action set (the grid of wheel levels).
   core::ActionSet Actions() const { return core::ActionSet(robot.wheel_levels); }
-  /// Control steps between opponent behaviour switches (rounded, >= 1).
+  /// Control steps between opponent behaviour switches (rounded, >= 1; INT_MAX, i.e. never, for longer periods).
   int SwitchSteps() const;
   /// Throws ParameterError naming the first out-of-range field ("opponent.speed"), including
   /// start bands that cannot hold the bodies (checked before any trial could hang on them).

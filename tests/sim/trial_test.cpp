@@ -79,6 +79,23 @@ TEST(Trial, TransitionsEndInTheTerminalCells) {
   }
 }
 
+// A period longer than any int number of steps means "never switch", not an overflowed count.
+TEST(Trial, HugeSwitchPeriodNeverSwitches) {
+  TrialSpec spec = test::DefaultSpec();
+  for (double period : {1.0e8, 1.0e12, 1.0e300}) {
+    spec.opponent.switch_period = period;
+    EXPECT_GE(spec.SwitchSteps(), spec.episode.max_steps) << "switch_period " << period;
+  }
+  spec.opponent.switch_period = 1.0e8;
+  core::RandomAgent agent(spec.Actions().Size());
+  TrialOptions options;
+  options.record_trace = true;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const TrialResult r = RunTrial(spec, agent, seed, options);
+    for (const auto& t : r.trace) EXPECT_EQ(t.behaviour, r.trace.front().behaviour) << "seed " << seed << ", step " << t.step;
+  }
+}
+
 TEST(Trial, BehaviourSwitchesFollowTheConfiguredPeriod) {
   TrialSpec spec = test::DefaultSpec();
   spec.opponent.switch_period = 0.33;  // 10 control steps
