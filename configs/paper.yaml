@@ -93,8 +93,13 @@ gate:                      # eq. 3: g_i = prod over the last T steps of softmax_
                            # modules, so it changes only softmax-product (lambda * p is not scale-free)
 
 eval:
-  trials: 2000             # trials per agent, the same seeds for every agent (paired design)
-  # the paper's two systems, the oracle and random floor, and the controls: one fixed module per behaviour
-  # (the whole trial, no gate) and the shuffled gate (the gate's own module runs, replayed blind to the
-  # observations); also known: chaser, fixed-block (see `mmrl keys`)
-  agents: [multi-module, one-module, oracle, random, fixed-stop, fixed-left, fixed-right, shuffled-gate]
+  # Trials per agent and learning seed, the same seeds for every agent (paired design). 1000, not more:
+  # across 10 learning seeds the rates spread by 4-11 points (sd), while 1000 trials give a seed's rate a
+  # binomial sd of 1.2 points, so more trials per seed would barely narrow the intervals across seeds.
+  trials: 1000
+  # the paper's two systems; the other gates (likelihood, Bayesian filter, filter acting by QMDP); the
+  # oracle and the random floor; and the controls: one fixed module per behaviour (the whole trial, no
+  # gate) and the shuffled gate (the gate's own module runs replayed blind to the observations).
+  # Also known: chaser, fixed-block (see `mmrl keys`).
+  agents: [multi-module, one-module, likelihood-gate, filter-gate, filter-qmdp, oracle, random, fixed-stop,
+           fixed-left, fixed-right, shuffled-gate]

@@ -13,6 +13,7 @@ add_executable(mmrl_tests
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
   core/learned_agents_test.cpp
+  core/mirror_greedy_test.cpp
   solver/value_iteration_test.cpp
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
@@ -23,6 +24,7 @@ add_executable(mmrl_tests
   sim/soccer_world_test.cpp
   sim/trial_test.cpp
   sim/golden_test.cpp
+  sim/mirror_test.cpp
   reports/atomic_file_test.cpp
   reports/subprocess_test.cpp
   bench/runner/batch_runner_test.cpp
