@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "sim/trial.h"
+
 namespace mmrl::bench {
 namespace {
 
@@ -41,6 +43,11 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   const int workers = threads > 0 ? threads : machine.cores;
   const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
   m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + (M + 2) * K * A * K * 8;
+  const std::uint64_t trials = static_cast<std::uint64_t>(config.eval.trials);
+  const std::uint64_t kept = static_cast<std::uint64_t>(config.learn.seeds) * config.eval.agents.size() * trials;
+  constexpr std::uint64_t kRecordBytes = 96;  // reports::TrialRecord with its outcome string
+  m.evaluate = kept * (sizeof(sim::TrialResult) + kRecordBytes) +
+               trials * static_cast<std::uint64_t>(config.spec.episode.max_steps) * sizeof(sim::StepBrief);
   return m;
 }
 
@@ -61,6 +68,12 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   const double budget = 0.8 * static_cast<double>(machine.memory_bytes);
   const std::pair<const char*, std::uint64_t> stages[] = {{"exploration", m.explore}, {"planning", m.plan}};
   const bool fits_alone = threads != 1 && static_cast<double>(EstimateMemory(config, machine, 1).plan) <= budget;
+  if (static_cast<double>(m.evaluate) > budget) {
+    throw ParameterError(std::vector<std::string>{"eval.trials", "learn.seeds", "eval.agents", "episode.max_steps"},
+                         fmt::format("keeping every trial's result would need about {:.1f} GB, more than 80% of this "
+                                     "machine's {:.1f} GB; use fewer trials, learning seeds or agents",
+                                     static_cast<double>(m.evaluate) / kGB, static_cast<double>(machine.memory_bytes) / kGB));
+  }
   for (const auto& [stage, bytes] : stages) {
     if (static_cast<double>(bytes) > budget) {
       throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object: {:.1f} GB per module's "

@@ -26,6 +26,9 @@ struct StageMemory {
   std::uint64_t plan = 0;     ///< joint matrices of the modules planned at once, plus every Q table
   std::uint64_t per_module = 0;        ///< one module's joint matrices
   std::uint64_t nonzeros_per_action = 0;  ///< entries of one joint matrix
+  /// Every trial result kept (all learning seeds and agents, with its report record) plus one
+  /// batch's per-step briefs (dropped once diagnosed).
+  std::uint64_t evaluate = 0;
 };
 
 /// The estimate for `config` on `machine` with `threads` workers (modules planned at once).
@@ -33,7 +36,8 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
 
 /// Throws ParameterError naming camera.sectors and camera.ring_edges (the settings that size the
 /// model) when a stage needs more than 80% of the machine's memory or a joint matrix has more
-/// entries than 32-bit indices address.
+/// entries than 32-bit indices address; for evaluation, naming eval.trials, learn.seeds,
+/// eval.agents and episode.max_steps.
 void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads);
 
 }  // namespace mmrl::bench

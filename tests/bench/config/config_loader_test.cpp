@@ -206,6 +206,25 @@ TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
   EXPECT_EQ(m.nonzeros_per_action, 34ULL * 34 * 34 * 34);  // dense joint rows: K^2 entries per row
 }
 
+// Results are kept for every learning seed, agent and trial: a run too big for memory is refused
+// before it starts, naming the settings that size it.
+TEST(Resources, TooManyTrialsAreRefusedUpFront) {
+  const ExperimentConfig huge =
+      ParseExperimentConfig("", "x.yaml", {"eval.trials=100000000", "learn.seeds=100"});
+  try {
+    CheckResources(huge, Machine{64'000'000'000ULL, 2}, 2);
+    FAIL() << "10^10 trial results fitted in 64 GB";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.Parameters().front(), "eval.trials");
+    EXPECT_NE(std::string(e.what()).find("keeping every trial's result"), std::string::npos) << e.what();
+  }
+  const ExperimentConfig fine = ParseExperimentConfig("", "x.yaml", {"learn.seeds=10"});
+  EXPECT_NO_THROW(CheckResources(fine, Machine{64'000'000'000ULL, 2}, 2));
+  const StageMemory a = EstimateMemory(fine, Machine{}, 2);
+  const ExperimentConfig twice = ParseExperimentConfig("", "x.yaml", {"learn.seeds=20"});
+  EXPECT_GT(EstimateMemory(twice, Machine{}, 2).evaluate, a.evaluate * 3 / 2) << "grows with the seeds";
+}
+
 // Defect 6: a directory is not a config file.
 TEST(ConfigLoader, DirectoryIsNotAConfig) {
   try {
