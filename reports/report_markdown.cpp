@@ -83,14 +83,21 @@ std::string Contrasts(const Summary& s) {
     md += "With one learning seed there is no spread across learned systems, so no interval or test can be given "
           "here: the trial-level tests below are conditional on that one system. Set `learn.seeds` to 5 or more.\n\n";
   }
-  md += "| contrast | question | mean difference (points) | 95% interval | seeds A better | p | Holm p |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md += "| contrast | question | mean difference (points) | 95% interval | seeds A better | p | Holm p | reading |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : s.contrasts) {
     const std::string ci = c.mean.HasInterval()
                                ? fmt::format("[{}, {}]", Points(c.mean.ci.lo), Points(c.mean.ci.hi))
                                : std::string("-");
-    md += fmt::format("| {} - {} | {} | {} | {} | {} of {} | {} | {} |\n", c.a, c.b, c.question, Points(c.mean.mean), ci,
-                      c.seeds_a_better, c.differences.size(), PValue(c.mean.p), PValue(c.holm_p));
+    const std::string reading =
+        !c.mean.HasInterval() ? "needs 2 or more learning seeds"
+        : c.holm_p < 0.05     ? fmt::format("{} is better (Holm p < 0.05)", c.mean.mean > 0 ? c.a : c.b)
+        : c.mean.ci.lo > 0 || c.mean.ci.hi < 0
+            ? fmt::format("{} looks better, but not after correcting for {} contrasts", c.mean.mean > 0 ? c.a : c.b,
+                          s.contrasts.size())
+            : "no difference shown";
+    md += fmt::format("| {} - {} | {} | {} | {} | {} of {} | {} | {} | {} |\n", c.a, c.b, c.question, Points(c.mean.mean),
+                      ci, c.seeds_a_better, c.differences.size(), PValue(c.mean.p), PValue(c.holm_p), reading);
   }
   md += "\n";
   for (const auto& c : s.contrasts) {
