@@ -49,61 +49,34 @@ std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const s
 
 }  // namespace
 
-SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed) {
-  return {config.seed, 0, static_cast<std::uint64_t>(learn_seed)};
-}
-
 namespace {
 
 // One learning seed, start to end.
 LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOptions& options, ExperimentResult& out) {
   LearnSeedResult seed;
   seed.index = k;
-  auto t = Clock::now();
-  const core::Experience experience = Explore(config, EpisodeRange::Fitted(config, k), options.threads, options.progress);
-  const core::Experience heldout = Explore(config, EpisodeRange::HeldOut(config, k), options.threads, options.progress);
-  seed.explore_seconds = Since(t);
-  seed.transitions = experience.Transitions();
-  seed.heldout_transitions = heldout.Transitions();
-  for (int m = 0; m < experience.Modules(); ++m) seed.module_transitions.push_back(experience.Opponent(m).Total());
+  const ExploredSeed explored = ExploreSeed(config, k, options);
+  seed.explore_seconds = explored.seconds;
+  seed.transitions = explored.fitted->Transitions();
+  seed.heldout_transitions = explored.heldout->Transitions();
+  for (int m = 0; m < explored.fitted->Modules(); ++m) seed.module_transitions.push_back(explored.fitted->Opponent(m).Total());
 
-  t = Clock::now();
-  const auto system = Plan(experience, config, options.threads, &seed.plans);
-  seed.plan_seconds = Since(t);
-  if (heldout.Transitions() > 0) seed.cross_logloss = CrossLogLoss(heldout, *system);
+  LearnedSeed learned = LearnSeed(explored, config, options);
+  seed.plan_seconds = learned.seconds;
+  seed.plans = learned.plans;
+  seed.cross_logloss = learned.cross_logloss;
 
-  t = Clock::now();
-  const SeedPlan seeds = EvaluationSeeds(config, k);
-  AgentContext context{&config.spec, system, nullptr};
-  const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
-  // Agents that replay the gate's runs go after the gate; results stay in eval.agents order.
-  std::vector<std::size_t> order;
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t i = 0; i < config.eval.agents.size(); ++i) {
-      if (FindAgent(config.eval.agents[i])->needs_gate_runs == (pass == 1)) order.push_back(i);
-    }
-  }
+  const auto t = Clock::now();
+  std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
   seed.agents.resize(config.eval.agents.size());
-  for (const std::size_t i : order) {
+  for (const std::size_t i : EvaluationOrder(config.eval.agents)) {
     const std::string& name = config.eval.agents[i];
-    const auto agent = MakeAgent(name, context);
-    BatchOptions batch;
-    batch.threads = options.threads;
-    batch.progress = options.progress;
-    batch.brief = true;
-    batch.label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
-    const auto t_agent = Clock::now();
-    AgentRun run{name, RunBatch(config.spec, *agent, seeds, config.eval.trials, batch), 0.0, std::nullopt};
-    run.seconds = Since(t_agent);
-    if (name == "multi-module") {
-      context.gate_runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
-    }
-    if (!ModuleRuns(run.trials).empty()) run.diagnostics = Diagnose(run.trials, *system, behaviours);
+    AgentRun run = EvaluateAgent(config, k, learned, name, gate_runs, options);
     if (k == 0 && out.figure_agent.empty() && FindAgent(name)->reads_gate) {
       out.figure_agent = name;
-      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config.spec, *agent, seeds);
+      const auto agent = MakeAgent(name, {&config.spec, learned.system, gate_runs});
+      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config.spec, *agent, EvaluationSeeds(config, k));
     }
-    for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop
     seed.agents[i] = std::move(run);
   }
   seed.eval_seconds = Since(t);

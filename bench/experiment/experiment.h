@@ -12,23 +12,10 @@
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/diagnostics.h"
 #include "bench/experiment/learning.h"
+#include "bench/experiment/stages.h"
 #include "sim/trial.h"
 
 namespace mmrl::bench {
-
-/// One agent's evaluation on one learned system: per-trial results by trial index.
-struct AgentRun {
-  std::string name;
-  std::vector<sim::TrialResult> trials;  ///< without their per-step briefs (dropped once diagnosed)
-  double seconds = 0.0;
-  std::optional<GateDiagnostics> diagnostics;  ///< for agents with modules
-};
-
-/// How to run it (nothing here changes the results).
-struct RunOptions {
-  int threads = 0;        ///< 0 = all cores
-  bool progress = false;  ///< progress lines on stderr
-};
 
 /// One learning seed: explore, fit and plan anew, then every agent on the seed's trial seeds.
 struct LearnSeedResult {
@@ -61,9 +48,6 @@ struct ExperimentResult {
 
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;  ///< over all seeds
 };
-
-/// The evaluation seed plan of learning seed `learn_seed` (identical for every agent).
-SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed = 0);
 
 /// Runs the experiment on a validated config (ParameterError if it would not fit in memory).
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);

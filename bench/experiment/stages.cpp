@@ -1,0 +1,75 @@
+#include "bench/experiment/stages.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "bench/experiment/agent_registry.h"
+#include "bench/runner/batch_runner.h"
+
+namespace mmrl::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed) {
+  return {config.seed, 0, static_cast<std::uint64_t>(learn_seed)};
+}
+
+ExploredSeed ExploreSeed(const ExperimentConfig& config, int k, const RunOptions& options) {
+  const auto t = Clock::now();
+  ExploredSeed out;
+  out.fitted = std::make_shared<const core::Experience>(
+      Explore(config, EpisodeRange::Fitted(config, k), options.threads, options.progress));
+  out.heldout = std::make_shared<const core::Experience>(
+      Explore(config, EpisodeRange::HeldOut(config, k), options.threads, options.progress));
+  out.seconds = Since(t);
+  return out;
+}
+
+LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& config, const RunOptions& options) {
+  const auto t = Clock::now();
+  LearnedSeed out;
+  out.system = Plan(*explored.fitted, config, options.threads, &out.plans);
+  if (explored.heldout->Transitions() > 0) out.cross_logloss = CrossLogLoss(*explored.heldout, *out.system);
+  out.seconds = Since(t);
+  return out;
+}
+
+AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
+                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
+  const AgentContext context{&config.spec, learned.system, gate_runs};
+  const auto agent = MakeAgent(name, context);
+  BatchOptions batch;
+  batch.threads = options.threads;
+  batch.progress = options.progress;
+  batch.brief = true;
+  batch.label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
+  const auto t = Clock::now();
+  AgentRun run{name, RunBatch(config.spec, *agent, EvaluationSeeds(config, k), config.eval.trials, batch), 0.0,
+               std::nullopt};
+  run.seconds = Since(t);
+  auto runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
+  if (!runs->empty()) {
+    run.diagnostics = Diagnose(run.trials, *learned.system, static_cast<int>(config.spec.opponent.behaviours.size()));
+  }
+  if (name == "multi-module") gate_runs = std::move(runs);
+  for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop
+  return run;
+}
+
+std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents) {
+  std::vector<std::size_t> order;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      const AgentEntry* entry = FindAgent(agents[i]);
+      if ((entry && entry->needs_gate_runs) == (pass == 1)) order.push_back(i);
+    }
+  }
+  return order;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,67 @@
+// The stages of one learning seed, as separate steps so a sweep can cache and reuse them: explore
+// (fitted and held-out episodes), fit and plan, evaluate one agent. The experiment (experiment.h)
+// and the sweep runner (sweep_runner.h) both compose these.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/experiment/diagnostics.h"
+#include "bench/experiment/experiment_config.h"
+#include "bench/experiment/learning.h"
+#include "core/experience.h"
+#include "core/learned_agents.h"
+#include "core/shuffled_agent.h"
+#include "sim/trial.h"
+
+namespace mmrl::bench {
+
+/// How to run (nothing here changes the results).
+struct RunOptions {
+  int threads = 0;        ///< 0 = all cores
+  bool progress = false;  ///< progress lines on stderr
+};
+
+/// What learning seed k explored.
+struct ExploredSeed {
+  std::shared_ptr<const core::Experience> fitted, heldout;
+  double seconds = 0.0;
+};
+
+/// What learning seed k learned from it.
+struct LearnedSeed {
+  std::shared_ptr<const core::LearnedSystem> system;
+  std::vector<PlanStats> plans;                    ///< per module, then the one-module system
+  std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module] (empty: no held-out data)
+  double seconds = 0.0;
+};
+
+/// One agent's evaluation on one learned system: per-trial results by trial index.
+struct AgentRun {
+  std::string name;
+  std::vector<sim::TrialResult> trials;  ///< without their per-step briefs (dropped once diagnosed)
+  double seconds = 0.0;
+  std::optional<GateDiagnostics> diagnostics;  ///< for agents with modules
+};
+
+/// The evaluation seed plan of learning seed `learn_seed` (identical for every agent, and for
+/// every sweep point: common random numbers, so points and baselines are paired).
+SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed = 0);
+
+/// Explores learning seed k's fitted and held-out episodes.
+ExploredSeed ExploreSeed(const ExperimentConfig& config, int k, const RunOptions& options);
+
+/// Fits and plans on what was explored.
+LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& config, const RunOptions& options);
+
+/// Evaluates agent `name` on learning seed k's trial seeds with the learned system, records its
+/// diagnostics, and drops the per-step briefs. `gate_runs` is what an agent that replays the gate
+/// (shuffled-gate) needs; for multi-module the runs it produced are written into it.
+AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
+                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options);
+
+/// Eval agents in the order they must run: those that replay the gate's runs after the others.
+std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents);
+
+}  // namespace mmrl::bench
