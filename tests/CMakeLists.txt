@@ -35,6 +35,7 @@ add_executable(mmrl_tests
   bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp
+  bench/experiment/sweep_runner_test.cpp
   ../app/run_record.cpp
 )
 target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::reports yaml-cpp fmt::fmt

@@ -1,6 +1,7 @@
 #include "bench/experiment/stages.h"
 
 #include <chrono>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -12,6 +13,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The gate settings as text, to compare them.
+std::string CanonicalGate(const core::GateConfig& gate) {
+  ExperimentConfig c;
+  c.gate = gate;
+  std::string out;
+  std::istringstream dump(CanonicalDump(c));
+  for (std::string line; std::getline(dump, line);) {
+    if (line.rfind("gate.", 0) == 0) out += line + "\n";
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -41,7 +54,15 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
 
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
                        std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
-  const AgentContext context{&config.spec, learned.system, gate_runs};
+  // The learned system may come from another sweep point with other evaluation settings (gate.*):
+  // the agent acts with this point's.
+  std::shared_ptr<const core::LearnedSystem> system = learned.system;
+  if (CanonicalGate(system->gate) != CanonicalGate(config.gate)) {
+    auto copy = std::make_shared<core::LearnedSystem>(*system);
+    copy->gate = config.gate;
+    system = std::move(copy);
+  }
+  const AgentContext context{&config.spec, system, gate_runs};
   const auto agent = MakeAgent(name, context);
   BatchOptions batch;
   batch.threads = options.threads;
@@ -54,7 +75,7 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
   run.seconds = Since(t);
   auto runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
   if (!runs->empty()) {
-    run.diagnostics = Diagnose(run.trials, *learned.system, static_cast<int>(config.spec.opponent.behaviours.size()));
+    run.diagnostics = Diagnose(run.trials, *system, static_cast<int>(config.spec.opponent.behaviours.size()));
   }
   if (name == "multi-module") gate_runs = std::move(runs);
   for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop

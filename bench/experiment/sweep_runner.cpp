@@ -1,0 +1,219 @@
+#include "bench/experiment/sweep_runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bench/experiment/agent_registry.h"
+#include "bench/experiment/provenance.h"
+#include "bench/experiment/resources.h"
+#include "bench/runner/threads.h"
+
+namespace mmrl::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+bool Starts(const std::string& line, const char* prefix) { return line.rfind(prefix, 0) == 0; }
+
+// The sections and keys of the canonical dump each stage reads.
+bool ReadBy(const std::string& line, Stage stage, bool gate_dependent) {
+  if (Starts(line, "name:") || Starts(line, "learn.seeds:")) return false;  // neither changes a result
+  const bool simulator = Starts(line, "seed:") || Starts(line, "field.") || Starts(line, "robot.") ||
+                         Starts(line, "ball.") || Starts(line, "opponent.") || Starts(line, "camera.") ||
+                         Starts(line, "episode.") || Starts(line, "spawn.") || Starts(line, "explore.");
+  if (stage == Stage::kExplore) return simulator;
+  const bool learning = simulator || Starts(line, "model.") || Starts(line, "planner.");
+  if (stage == Stage::kLearn) return learning;
+  if (Starts(line, "eval.agents:")) return false;  // the agent is part of the unit, not the list
+  if (Starts(line, "gate.")) return gate_dependent;
+  return true;
+}
+
+bool GateDependent(const std::string& agent) {
+  const AgentEntry* e = FindAgent(agent);
+  return e == nullptr || e->reads_gate || e->needs_gate_runs;
+}
+
+// A progress line over the whole sweep: units done, trials/s, time left.
+class SweepProgress {
+ public:
+  SweepProgress(long total_trials, bool enabled) : total_(total_trials), enabled_(enabled), start_(Clock::now()) {}
+  void Add(long trials, int point, int points, int seed, int seeds) {
+    done_ += trials;
+    if (!enabled_) return;
+    const double s = Since(start_), rate = s > 0 ? static_cast<double>(done_) / s : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
+    std::fprintf(stderr, "\rsweep: point %d/%d, learning seed %d/%d, %ld/%ld trials, %.0f trials/s, %.0f s left   ",
+                 point + 1, points, seed + 1, seeds, done_, total_, rate, left);
+    std::fflush(stderr);
+  }
+  ~SweepProgress() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  long total_, done_ = 0;
+  bool enabled_;
+  Clock::time_point start_;
+};
+
+// A unit's result, with the module runs it produced (multi-module) for agents that replay them.
+struct Evaluated {
+  AgentRun run;
+  std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
+};
+
+}  // namespace
+
+std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent) {
+  std::istringstream dump(CanonicalDump(config));
+  std::string line, kept;
+  while (std::getline(dump, line)) {
+    if (ReadBy(line, stage, gate_dependent)) kept += line + "\n";
+  }
+  return HashText(kept);
+}
+
+SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
+                     SweepStore* store) {
+  const auto start = Clock::now();
+  SweepResult out;
+  if (points.empty()) return out;
+  const int seeds = points.front().config.learn.seeds;
+  long total_trials = 0;
+  for (const auto& p : points) {
+    if (p.config.learn.seeds != seeds || p.config.eval.trials != points.front().config.eval.trials) {
+      throw std::invalid_argument("sweep point '" + p.id + "' changes learn.seeds or eval.trials: sweep them as separate runs");
+    }
+    CheckResources(p.config, MachineResources(), EffectiveThreads(options.threads));
+    total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
+  }
+  const std::string revision = BuildRevision();
+  for (const auto& p : points) {
+    ExperimentResult r;
+    r.config = p.config;
+    r.config_path = base_path;
+    r.config_dump = CanonicalDump(p.config);
+    r.config_hash = HashText(r.config_dump);
+    r.revision = revision;
+    r.threads = EffectiveThreads(options.threads);
+    const core::ModuleMap map = ModuleAssignment(p.config);
+    r.modules = map.Names();
+    r.module_of_behaviour = map.OfBehaviour();
+    r.seeds.resize(static_cast<std::size_t>(seeds));
+    out.points.push_back(std::move(r));
+  }
+
+  SweepProgress progress(total_trials, options.progress);
+  RunOptions quiet = options;
+  quiet.progress = false;  // one sweep line instead of a line per batch
+  for (int k = 0; k < seeds; ++k) {
+    // Caches live for one learning seed: nothing of seed k is reused by seed k + 1.
+    std::map<std::uint64_t, ExploredSeed> explored;
+    std::map<std::uint64_t, LearnedSeed> learned;
+    std::map<std::pair<std::uint64_t, std::string>, Evaluated> evaluated;
+    for (std::size_t pi = 0; pi < points.size(); ++pi) {
+      const ExperimentConfig& config = points[pi].config;
+      const int point = points[pi].index;
+      LearnSeedResult& seed = out.points[pi].seeds[static_cast<std::size_t>(k)];
+      seed.index = k;
+      seed.agents.resize(config.eval.agents.size());
+
+      std::vector<bool> done(config.eval.agents.size(), false);
+      bool all_stored = store != nullptr;
+      if (store) {
+        for (std::size_t i = 0; i < config.eval.agents.size(); ++i) {
+          if (auto run = store->LoadRun(point, k, config.eval.agents[i])) {
+            seed.agents[i] = std::move(*run);
+            done[i] = true;
+            ++out.counts.eval_resumed;
+            progress.Add(config.eval.trials, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds);
+          } else {
+            all_stored = false;
+          }
+        }
+      }
+      std::optional<LearnSeedResult> stored_seed = store ? store->LoadSeed(point, k) : std::nullopt;
+      if (all_stored && stored_seed) {  // a finished unit: nothing to learn or run
+        stored_seed->agents = std::move(seed.agents);
+        seed = std::move(*stored_seed);
+        continue;
+      }
+
+      const std::uint64_t explore_key = StageKey(config, Stage::kExplore);
+      auto e = explored.find(explore_key);
+      if (e == explored.end()) {
+        e = explored.emplace(explore_key, ExploreSeed(config, k, quiet)).first;
+        ++out.counts.explored;
+        out.points[pi].explore_seconds += e->second.seconds;
+        seed.explore_seconds = e->second.seconds;
+      } else {
+        ++out.counts.explore_reused;
+      }
+      const std::uint64_t learn_key = StageKey(config, Stage::kLearn);
+      auto l = learned.find(learn_key);
+      if (l == learned.end()) {
+        l = learned.emplace(learn_key, LearnSeed(e->second, config, quiet)).first;
+        ++out.counts.learned;
+        out.points[pi].plan_seconds += l->second.seconds;
+        seed.plan_seconds = l->second.seconds;
+      } else {
+        ++out.counts.learn_reused;
+      }
+      seed.transitions = e->second.fitted->Transitions();
+      seed.heldout_transitions = e->second.heldout->Transitions();
+      seed.module_transitions.clear();
+      for (int m = 0; m < e->second.fitted->Modules(); ++m) seed.module_transitions.push_back(e->second.fitted->Opponent(m).Total());
+      seed.plans = l->second.plans;
+      seed.cross_logloss = l->second.cross_logloss;
+      if (store && !stored_seed) {
+        LearnSeedResult info = seed;
+        info.agents.clear();
+        store->SaveSeed(point, info);
+      }
+
+      const auto t = Clock::now();
+      std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
+      bool pending_replay = false;  // an agent still to run replays the gate's runs
+      for (std::size_t i = 0; i < done.size(); ++i) pending_replay |= !done[i] && FindAgent(config.eval.agents[i])->needs_gate_runs;
+      for (const std::size_t i : EvaluationOrder(config.eval.agents)) {
+        const std::string& name = config.eval.agents[i];
+        if (done[i]) {
+          // Resumed: the gate's block is stored, but an agent that replays its module runs is not.
+          // Rerun the gate for its runs (the same results, not stored again).
+          if (name == "multi-module" && pending_replay) EvaluateAgent(config, k, l->second, name, gate_runs, quiet);
+          continue;
+        }
+        const auto key = std::make_pair(StageKey(config, Stage::kEvaluate, GateDependent(name)), name);
+        auto hit = evaluated.find(key);
+        if (hit == evaluated.end()) {
+          std::shared_ptr<const std::vector<core::ModuleRun>> runs = gate_runs;
+          AgentRun run = EvaluateAgent(config, k, l->second, name, runs, quiet);
+          hit = evaluated.emplace(key, Evaluated{std::move(run), runs}).first;
+          ++out.counts.evaluated;
+          out.counts.trials_run += config.eval.trials;
+        } else {
+          ++out.counts.eval_reused;
+        }
+        if (name == "multi-module") gate_runs = hit->second.gate_runs;
+        seed.agents[i] = hit->second.run;
+        if (store) store->SaveRun(point, k, seed.agents[i], EvaluationSeeds(config, k));
+        progress.Add(config.eval.trials, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds);
+      }
+      seed.eval_seconds = Since(t);
+      out.points[pi].eval_seconds += seed.eval_seconds;
+    }
+  }
+  out.seconds = Since(start);
+  for (auto& p : out.points) p.total_seconds = p.explore_seconds + p.plan_seconds + p.eval_seconds;
+  return out;
+}
+
+}  // namespace mmrl::bench

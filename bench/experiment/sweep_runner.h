@@ -1,0 +1,73 @@
+// Runs a sweep: many points (configs that differ in a few settings), each over the same learning
+// seeds, with every stage cached by the settings it reads. Exploration is keyed by the simulator,
+// exploration and seed settings; the learned system by those plus model.* and planner.*; an
+// agent's evaluation by everything but the run's name, learn.seeds and eval.agents, and, for an
+// agent that does not depend on the gate, also not gate.*. So a lambda x T sweep explores and
+// learns once per learning seed, and evaluates one-module, the oracle, the fixed modules and
+// random once per learning seed, not once per point. Trial seeds are the same at every point
+// (common random numbers): every point is paired with every other and with the baselines.
+//
+// The unit of work is (point, learning seed, agent): its trials are written to the store as one
+// block, and a resumed sweep skips the blocks the store already holds (their results are read
+// back). A rank or a job-array shard can take any subset of units and get the same results.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/experiment/experiment.h"
+#include "bench/experiment/stages.h"
+
+namespace mmrl::bench {
+
+/// One validated point of a sweep.
+struct SweepPointConfig {
+  int index = 0;
+  std::string id;                      ///< what distinguishes it ("gate.lambda=5,gate.window=10")
+  std::vector<std::string> overrides;  ///< its key=value overrides of the base config
+  ExperimentConfig config;
+};
+
+/// The stages a sweep caches.
+enum class Stage { kExplore, kLearn, kEvaluate };
+
+/// Hash of the settings `stage` reads (for kEvaluate: of an agent that reads the gate when
+/// `gate_dependent`, else without gate.*).
+std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent = true);
+
+/// Where a sweep writes its results as it goes, and where a resumed sweep finds them.
+class SweepStore {
+ public:
+  virtual ~SweepStore() = default;
+  /// The stored trials (and diagnostics) of a unit of work, if it is complete.
+  virtual std::optional<AgentRun> LoadRun(int point, int learn_seed, const std::string& agent) = 0;
+  /// Stores a finished unit of work (one transaction).
+  virtual void SaveRun(int point, int learn_seed, const AgentRun& run, const SeedPlan& seeds) = 0;
+  /// The stored learning record of (point, seed) (transitions, plans, cross log-loss; no agents).
+  virtual std::optional<LearnSeedResult> LoadSeed(int point, int learn_seed) = 0;
+  virtual void SaveSeed(int point, const LearnSeedResult& seed) = 0;
+};
+
+/// What the caches saved.
+struct SweepCounts {
+  long explored = 0, explore_reused = 0;  ///< learning seeds explored / explorations shared by another point
+  long learned = 0, learn_reused = 0;
+  long evaluated = 0, eval_reused = 0, eval_resumed = 0;  ///< units run / shared / read back from the store
+  long trials_run = 0;
+};
+
+/// Every point's results (figures are not traced in a sweep).
+struct SweepResult {
+  std::vector<ExperimentResult> points;
+  SweepCounts counts;
+  double seconds = 0.0;
+};
+
+/// Runs every point (all must share learn.seeds and eval.trials: std::invalid_argument otherwise),
+/// writing into `store` when given. Progress (points, trials/s, time left) on stderr when asked.
+SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
+                     SweepStore* store = nullptr);
+
+}  // namespace mmrl::bench

@@ -1,0 +1,125 @@
+// The sweep runner: stages cached by the settings they read, results equal to running each point
+// alone, and a resumed sweep that reads finished units back instead of running them.
+#include "bench/experiment/sweep_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <tuple>
+
+#include "bench/runner/batch_runner.h"
+
+namespace mmrl::bench {
+namespace {
+
+ExperimentConfig Small(const std::vector<std::string>& more = {}) {
+  std::vector<std::string> o = {"explore.episodes=120", "explore.heldout_episodes=20", "eval.trials=40", "learn.seeds=2",
+                                "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]"};
+  o.insert(o.end(), more.begin(), more.end());
+  return LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", o);
+}
+
+std::vector<SweepPointConfig> GatePoints() {
+  std::vector<SweepPointConfig> points;
+  int index = 0;
+  for (const char* lambda : {"5", "40"}) {
+    for (const char* window : {"4", "20"}) {
+      const std::vector<std::string> o = {std::string("gate.lambda=") + lambda, std::string("gate.window=") + window};
+      points.push_back({index++, o[0] + "," + o[1], o, Small(o)});
+    }
+  }
+  return points;
+}
+
+// A store in memory: what the SQLite store does, minus the file.
+class MemoryStore : public SweepStore {
+ public:
+  std::optional<AgentRun> LoadRun(int point, int seed, const std::string& agent) override {
+    const auto it = runs.find({point, seed, agent});
+    if (it == runs.end()) return std::nullopt;
+    return it->second;
+  }
+  void SaveRun(int point, int seed, const AgentRun& run, const SeedPlan&) override {
+    ++saves;
+    runs[{point, seed, run.name}] = run;
+  }
+  std::optional<LearnSeedResult> LoadSeed(int point, int seed) override {
+    const auto it = seeds.find({point, seed});
+    if (it == seeds.end()) return std::nullopt;
+    return it->second;
+  }
+  void SaveSeed(int point, const LearnSeedResult& seed) override { seeds[{point, seed.index}] = seed; }
+
+  std::map<std::tuple<int, int, std::string>, AgentRun> runs;
+  std::map<std::pair<int, int>, LearnSeedResult> seeds;
+  int saves = 0;
+};
+
+TEST(SweepRunner, StageKeysFollowTheSettingsEachStageReads) {
+  const ExperimentConfig a = Small(), gate = Small({"gate.lambda=5"}), model = Small({"model.prior=2"}),
+                         speed = Small({"opponent.speed=0.5"}), named = Small({"name=other"});
+  EXPECT_EQ(StageKey(a, Stage::kExplore), StageKey(gate, Stage::kExplore));
+  EXPECT_EQ(StageKey(a, Stage::kLearn), StageKey(gate, Stage::kLearn));
+  EXPECT_NE(StageKey(a, Stage::kEvaluate, true), StageKey(gate, Stage::kEvaluate, true));
+  EXPECT_EQ(StageKey(a, Stage::kEvaluate, false), StageKey(gate, Stage::kEvaluate, false));
+  EXPECT_EQ(StageKey(a, Stage::kExplore), StageKey(model, Stage::kExplore));
+  EXPECT_NE(StageKey(a, Stage::kLearn), StageKey(model, Stage::kLearn));
+  EXPECT_NE(StageKey(a, Stage::kExplore), StageKey(speed, Stage::kExplore));
+  EXPECT_EQ(StageKey(a, Stage::kEvaluate), StageKey(named, Stage::kEvaluate)) << "the name changes no result";
+}
+
+TEST(SweepRunner, LearnsOncePerSeedAndMatchesEachPointRunAlone) {
+  const auto points = GatePoints();
+  MemoryStore store;
+  const SweepResult sweep = RunSweep(points, "smoke.yaml", {2, false}, &store);
+  EXPECT_EQ(sweep.counts.explored, 2);  // one exploration per learning seed for all four points
+  EXPECT_EQ(sweep.counts.explore_reused, 2 * 3);
+  EXPECT_EQ(sweep.counts.learned, 2);
+  // Per seed: multi-module and shuffled-gate at each of 4 points, one-module and fixed-stop once.
+  EXPECT_EQ(sweep.counts.evaluated, 2 * (4 * 2 + 2));
+  EXPECT_EQ(sweep.counts.eval_reused, 2 * 3 * 2);
+  EXPECT_EQ(store.saves, 4 * 2 * 4);
+  // Every point's results are those of running that point alone.
+  for (const int p : {0, 3}) {
+    const ExperimentResult alone = RunExperiment(points[p].config, "smoke.yaml", {2, false});
+    for (int k = 0; k < 2; ++k) {
+      for (std::size_t a = 0; a < alone.seeds[k].agents.size(); ++a) {
+        EXPECT_EQ(HashResults(sweep.points[p].seeds[k].agents[a].trials), HashResults(alone.seeds[k].agents[a].trials))
+            << "point " << p << " seed " << k << " " << alone.seeds[k].agents[a].name;
+      }
+      EXPECT_EQ(sweep.points[p].seeds[k].transitions, alone.seeds[k].transitions);
+    }
+  }
+  // Gate settings matter to the gated agent and not to the others.
+  EXPECT_NE(HashResults(sweep.points[0].seeds[0].agents[0].trials), HashResults(sweep.points[3].seeds[0].agents[0].trials));
+  EXPECT_EQ(HashResults(sweep.points[0].seeds[0].agents[1].trials), HashResults(sweep.points[3].seeds[0].agents[1].trials));
+}
+
+TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
+  const auto points = GatePoints();
+  MemoryStore full;
+  const SweepResult first = RunSweep(points, "smoke.yaml", {2, false}, &full);
+  // An interrupted sweep: everything of seed 0 stored, of seed 1 only point 0's gated agent.
+  MemoryStore partial;
+  for (const auto& [key, run] : full.runs) {
+    if (std::get<1>(key) == 0 || (std::get<0>(key) == 0 && std::get<2>(key) == "multi-module")) partial.runs[key] = run;
+  }
+  for (const auto& [key, seed] : full.seeds) {
+    if (key.second == 0) partial.seeds[key] = seed;
+  }
+  const SweepResult resumed = RunSweep(points, "smoke.yaml", {1, false}, &partial);
+  EXPECT_EQ(resumed.counts.eval_resumed, 4 * 4 + 1);
+  EXPECT_EQ(resumed.counts.explored, 1) << "seed 0 is complete: nothing of it is explored again";
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    for (int k = 0; k < 2; ++k) {
+      for (std::size_t a = 0; a < first.points[p].seeds[k].agents.size(); ++a) {
+        EXPECT_EQ(HashResults(resumed.points[p].seeds[k].agents[a].trials), HashResults(first.points[p].seeds[k].agents[a].trials))
+            << p << " " << k << " " << a;
+      }
+    }
+  }
+  EXPECT_EQ(partial.runs.size(), full.runs.size()) << "the resumed sweep stored every missing unit";
+}
+
+}  // namespace
+}  // namespace mmrl::bench
