@@ -59,6 +59,7 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
       if (entry) {
         a.description = entry->description;
         a.group = entry->group;
+        a.gated = entry->reads_gate;
         if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
       }
       for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));

@@ -125,6 +125,11 @@ std::string MarkdownToHtml(const std::string& markdown, const std::string& title
       h += "<p>" + Inline(para) + "</p>\n";
     }
   }
+  // Marks the page once loaded with how many figures rendered ("3/3"), for the browser test and
+  // for anyone checking a report by script; it writes nothing to the console.
+  h += "<script>window.addEventListener('load',function(){var i=Array.prototype.slice.call(document.images);"
+       "document.body.setAttribute('data-figures',i.filter(function(x){return x.complete&&x.naturalWidth>0;}).length"
+       "+'/'+i.length);});</script>\n";
   return h + "</body></html>\n";
 }
 

@@ -45,6 +45,7 @@ struct AgentRecord {
   std::string name;
   std::string description;
   std::string group;                   ///< "fixed", "gate" or "" (contrasts may name "best:<group>")
+  bool gated = false;                  ///< chooses its module by a gate (its results depend on gate.*)
   std::optional<PublishedRate> paper;  ///< the paper's Table 1 value, if any
   std::vector<TrialRecord> trials;
   double seconds = 0.0;

@@ -128,6 +128,30 @@ DiagnosticsSummary Diagnostics(const RunRecord& run, const std::string& name) {
 
 }  // namespace
 
+std::optional<ContrastSummary> CompareAcrossSeeds(const RunRecord& run, const Contrast& contrast,
+                                                  std::vector<Comparison>* per_seed) {
+  ContrastSummary c;
+  c.a = contrast.a;
+  c.b = contrast.b;
+  c.question = contrast.question;
+  c.leave_one_out = run.learn_seeds.size() > 1;
+  if (run.learn_seeds.empty()) return std::nullopt;
+  std::vector<Comparison> comparisons;
+  for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
+    const std::string a = Resolve(run, contrast.a, k), b = Resolve(run, contrast.b, k);
+    if (a.empty() || b.empty() || a == b) return std::nullopt;
+    const Comparison cmp = Compare(*run.learn_seeds[k].Agent(a), *run.learn_seeds[k].Agent(b));
+    c.a_used.push_back(a);
+    c.b_used.push_back(b);
+    c.differences.push_back(cmp.difference);
+    c.seeds_a_better += cmp.difference > 0;
+    comparisons.push_back(cmp);
+  }
+  c.mean = StudentT(c.differences);
+  if (per_seed) *per_seed = std::move(comparisons);
+  return c;
+}
+
 Summary Summarise(const RunRecord& run) {
   Summary s;
   s.learn_seeds = static_cast<int>(run.learn_seeds.size());
@@ -168,32 +192,11 @@ Summary Summarise(const RunRecord& run) {
   }
 
   for (const auto& contrast : run.contrasts) {
-    ContrastSummary c;
-    c.a = contrast.a;
-    c.b = contrast.b;
-    c.question = contrast.question;
-    c.leave_one_out = run.learn_seeds.size() > 1;
-    bool complete = !run.learn_seeds.empty();
-    for (std::size_t k = 0; k < run.learn_seeds.size() && complete; ++k) {
-      const std::string a = Resolve(run, contrast.a, k), b = Resolve(run, contrast.b, k);
-      if (a.empty() || b.empty() || a == b) {
-        complete = false;
-        break;
-      }
-      const AgentRecord &ra = *run.learn_seeds[k].Agent(a), &rb = *run.learn_seeds[k].Agent(b);
-      const Comparison cmp = Compare(ra, rb);
-      c.a_used.push_back(a);
-      c.b_used.push_back(b);
-      c.differences.push_back(cmp.difference);
-      c.seeds_a_better += cmp.difference > 0;
-      s.seeds[k].comparisons.push_back(cmp);
-    }
-    if (!complete) {  // an agent of it did not run: leave the contrast out (and its trial-level tests)
-      for (std::size_t k = 0; k < c.differences.size(); ++k) s.seeds[k].comparisons.pop_back();
-      continue;
-    }
-    c.mean = StudentT(c.differences);
-    s.contrasts.push_back(std::move(c));
+    std::vector<Comparison> per_seed;
+    auto c = CompareAcrossSeeds(run, contrast, &per_seed);
+    if (!c) continue;  // an agent of it did not run: leave the contrast out (and its trial-level tests)
+    for (std::size_t k = 0; k < per_seed.size(); ++k) s.seeds[k].comparisons.push_back(per_seed[k]);
+    s.contrasts.push_back(std::move(*c));
   }
   std::vector<double> p;
   for (const auto& c : s.contrasts) p.push_back(c.mean.p);

@@ -105,6 +105,11 @@ struct Summary {
 AgentSummary SummariseAgent(const AgentRecord& agent);
 /// Compares A and B trial by trial; std::invalid_argument unless they ran the same seeds.
 Comparison Compare(const AgentRecord& a, const AgentRecord& b);
+/// A contrast over the learning seeds of `run` ("best:<group>" resolved per seed, leave one seed
+/// out); the trial-level comparison of every seed into `per_seed`. nullopt when an agent of it did
+/// not run. The Holm adjustment is left to the caller (it depends on the family).
+std::optional<ContrastSummary> CompareAcrossSeeds(const RunRecord& run, const Contrast& contrast,
+                                                  std::vector<Comparison>* per_seed = nullptr);
 /// Everything above for a run (std::invalid_argument if its seeds ran different agents).
 Summary Summarise(const RunRecord& run);
 

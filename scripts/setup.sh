@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libtbb-dev libsuitesparse-dev libbox2d-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libboost-dev libfmt-dev
   python3-matplotlib python3-numpy python3-scipy
+  chromium fonts-dejavu-core sqlite3
 )
 
 missing=()

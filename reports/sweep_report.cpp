@@ -1,0 +1,151 @@
+#include "reports/sweep_report.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "reports/atomic_file.h"
+#include "reports/report_parts.h"
+#include "reports/subprocess.h"
+
+#ifndef MMRL_SOURCE_DIR
+#define MMRL_SOURCE_DIR "."
+#endif
+
+namespace mmrl::reports {
+namespace {
+
+std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
+
+std::string Setting(const SweepRecord& sweep, const SweepPointRecord& p, const std::string& key) {
+  for (const auto& [k, v] : p.settings) {
+    if (k == key) return v;
+  }
+  (void)sweep;
+  return "";
+}
+
+const SweepPointRecord* Point(const SweepRecord& sweep, int index) {
+  for (const auto& p : sweep.points) {
+    if (p.index == index) return &p;
+  }
+  return nullptr;
+}
+
+std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
+  std::string out = "point,id";
+  for (const auto& a : sweep.axes) out += "," + a;
+  out += ",agent,learn_seeds,trials_per_seed,rate,rate_lo,rate_hi,accuracy,accuracy_lo,accuracy_hi";
+  for (const auto& b : s.baselines) {
+    for (const char* f : {"diff", "diff_lo", "diff_hi", "p", "holm_p", "bh_p"}) out += fmt::format(",{}_{}", b, f);
+  }
+  out += "\n";
+  for (const auto& c : s.cells) {
+    const SweepPointRecord* p = Point(sweep, c.point);
+    out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
+    for (const auto& a : sweep.axes) out += "," + (p ? Setting(sweep, *p, a) : "");
+    out += fmt::format(",{},{},{},{},{},{}", c.agent, s.learn_seeds, c.trials, Num(c.rate.mean),
+                       c.rate.HasInterval() ? Num(c.rate.ci.lo) : "", c.rate.HasInterval() ? Num(c.rate.ci.hi) : "");
+    out += c.accuracy.n > 0 ? fmt::format(",{},{},{}", Num(c.accuracy.mean), Num(c.accuracy.ci.lo), Num(c.accuracy.ci.hi))
+                            : std::string(",,,");
+    for (const auto& b : s.baselines) {
+      const SweepContrast* v = nullptr;
+      for (const auto& x : c.vs) {
+        if (x.baseline == b) v = &x;
+      }
+      if (!v) {
+        out += ",,,,,,";
+        continue;
+      }
+      const MeanInterval& m = v->contrast.mean;
+      out += fmt::format(",{},{},{},{},{},{}", Num(m.mean), m.HasInterval() ? Num(m.ci.lo) : "",
+                         m.HasInterval() ? Num(m.ci.hi) : "", Num(m.p), Num(v->holm_p), Num(v->bh_p));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string PValue(double p) {
+  if (std::isnan(p)) return "-";
+  return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
+}
+
+std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figures) {
+  std::string md = fmt::format("# Sweep {}: {} points over {}\n\n", sweep.name, sweep.points.size(),
+                               sweep.axes.empty() ? std::string("(no axes)") : fmt::format("{}", fmt::join(sweep.axes, " x ")));
+  md += fmt::format("Base config `{}`, base seed {}, revision `{}`; {} learning seed(s) per point, the same trial seeds "
+                    "at every point (common random numbers); {:.1f} s. {}\n\n",
+                    sweep.base_config, sweep.seed, sweep.revision, s.learn_seeds, sweep.seconds, sweep.reuse);
+  if (!sweep.sweep_text.empty()) md += "```\n" + sweep.sweep_text + (sweep.sweep_text.back() == '\n' ? "" : "\n") + "```\n\n";
+  md += "Rates and differences are means over learning seeds with Student t 95% intervals across seeds; p-values test "
+        "the per-seed paired differences and are adjusted over every point and gated agent of the sweep, per baseline: "
+        "Holm (family-wise error) and Benjamini-Hochberg (false discovery rate). `best:fixed` is, per seed, the fixed "
+        "module with the best mean on the other seeds. A cell marked * is better than the baseline after Holm (p < 0.05), "
+        "one marked - worse.\n\n";
+  md += "## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
+  for (const auto& b : s.baseline_rates) {
+    md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean,
+                      b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * b.mean.ci.lo, 100 * b.mean.ci.hi) : "-");
+  }
+  md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | identified |";
+  for (const auto& b : s.baselines) md += fmt::format(" vs {} (points, Holm p, BH p) |", b);
+  md += "\n|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < s.baselines.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& c : s.cells) {
+    const SweepPointRecord* p = Point(sweep, c.point);
+    md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {} |", c.point, p ? p->id : "", c.agent, 100 * c.rate.mean,
+                      c.rate.HasInterval() ? fmt::format("[{:.1f}, {:.1f}]", 100 * c.rate.ci.lo, 100 * c.rate.ci.hi) : "-",
+                      c.accuracy.n > 0 ? fmt::format("{:.1f}%", 100 * c.accuracy.mean) : "-");
+    for (const auto& v : c.vs) {
+      const MeanInterval& m = v.contrast.mean;
+      const char* mark = v.holm_p < 0.05 ? (m.mean > 0 ? " *" : " -") : "";
+      md += fmt::format(" {:+.1f}{} ({}, {}) |", 100 * m.mean, mark, PValue(v.holm_p), PValue(v.bh_p));
+    }
+    md += "\n";
+  }
+  if (figures) {
+    md += "\n## Figures\n\nThe data behind each figure is the CSV of the same name.\n\n";
+    for (const auto& agent : s.gated_agents) {
+      md += fmt::format("![success of {0}](heatmap_success_{0}.png)\n\n![identification of {0}](heatmap_accuracy_{0}.png)\n\n"
+                        "![lines of {0}](lines_{0}.png)\n\n",
+                        agent);
+    }
+  }
+  return md;
+}
+
+}  // namespace
+
+ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, const std::string& dir,
+                             const std::string& python) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  ReportFiles files;
+  files.dir = dir;
+  const fs::path d(dir);
+  WriteFileAtomically((d / "sweep.csv").string(), Csv(sweep, s));
+  std::string axes;
+  for (const auto& a : sweep.axes) axes += (axes.empty() ? "" : ", ") + JsonString(a);
+  std::string gated;
+  for (const auto& a : s.gated_agents) gated += (gated.empty() ? "" : ", ") + JsonString(a);
+  WriteFileAtomically((d / "sweep.json").string(),
+                      fmt::format("{{\"name\": {}, \"base_config\": {}, \"revision\": {}, \"seed\": {}, \"learn_seeds\": {}, "
+                                  "\"axes\": [{}], \"gated_agents\": [{}], \"points\": {}, \"seconds\": {:.3f}}}\n",
+                                  JsonString(sweep.name), JsonString(sweep.base_config), JsonString(sweep.revision),
+                                  sweep.seed, s.learn_seeds, axes, gated, sweep.points.size(), sweep.seconds));
+  if (!python.empty()) {
+    const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/plot_sweep.py", dir});
+    files.figures = plot.exit_code == 0;
+    if (!files.figures) files.figure_message = plot.output.empty() ? "could not run " + python : plot.output;
+  }
+  const std::string md = Markdown(sweep, s, files.figures);
+  WriteFileAtomically((d / "sweep.md").string(), md);
+  WriteFileAtomically((d / "sweep.html").string(), MarkdownToHtml(md, "sweep " + sweep.name));
+  return files;
+}
+
+}  // namespace mmrl::reports

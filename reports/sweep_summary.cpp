@@ -1,0 +1,98 @@
+#include "reports/sweep_summary.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmrl::reports {
+namespace {
+
+// Benjamini-Hochberg step-up adjusted p-values in the order given (NaN left out, kept NaN).
+std::vector<double> BenjaminiHochbergLocal(const std::vector<double>& p) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!std::isnan(p[i])) idx.push_back(i);
+  }
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out = p;
+  const double m = static_cast<double>(idx.size());
+  double running = 1.0;
+  for (std::size_t r = idx.size(); r-- > 0;) {
+    running = std::min(running, std::min(1.0, m / static_cast<double>(r + 1) * p[idx[r]]));
+    out[idx[r]] = running;
+  }
+  return out;
+}
+
+bool Ran(const RunRecord& run, const std::string& name) {
+  if (run.learn_seeds.empty()) return false;
+  if (name.rfind("best:", 0) == 0) {
+    for (const auto& a : run.learn_seeds[0].agents) {
+      if (a.group == name.substr(5)) return true;
+    }
+    return false;
+  }
+  return run.learn_seeds[0].Agent(name) != nullptr;
+}
+
+}  // namespace
+
+SweepSummary SummariseSweep(const SweepRecord& sweep) {
+  SweepSummary s;
+  if (sweep.points.empty() || sweep.points[0].run.learn_seeds.empty()) return s;
+  const RunRecord& first = sweep.points[0].run;
+  s.learn_seeds = static_cast<int>(first.learn_seeds.size());
+  for (const auto& a : first.learn_seeds[0].agents) {
+    if (a.gated) s.gated_agents.push_back(a.name);
+  }
+  for (const char* b : {"one-module", "oracle", "best:fixed"}) {
+    if (Ran(first, b)) s.baselines.push_back(b);
+  }
+  const Summary base = Summarise(first);
+  for (const auto& a : base.agents) {
+    const bool is_baseline = std::find(s.baselines.begin(), s.baselines.end(), a.name) != s.baselines.end();
+    if (is_baseline || a.name.rfind("fixed-", 0) == 0) s.baseline_rates.push_back(a);
+  }
+
+  for (const auto& point : sweep.points) {
+    const Summary sum = Summarise(point.run);
+    for (const auto& agent : s.gated_agents) {
+      SweepCell cell;
+      cell.point = point.index;
+      cell.agent = agent;
+      for (const auto& a : sum.agents) {
+        if (a.name == agent) {
+          cell.rate = a.mean;
+          cell.trials = a.trials / std::max<long>(1, static_cast<long>(a.rates.size()));
+        }
+      }
+      for (const auto& d : sum.diagnostics) {
+        if (d.name == agent) cell.accuracy = d.mean_accuracy;
+      }
+      for (const auto& b : s.baselines) {
+        if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
+      }
+      s.cells.push_back(std::move(cell));
+    }
+  }
+  // One family per baseline: every (point, gated agent) against it.
+  for (const auto& b : s.baselines) {
+    std::vector<double> p;
+    std::vector<SweepContrast*> members;
+    for (auto& cell : s.cells) {
+      for (auto& v : cell.vs) {
+        if (v.baseline == b) {
+          p.push_back(v.contrast.mean.p);
+          members.push_back(&v);
+        }
+      }
+    }
+    const std::vector<double> holm = Holm(p), bh = BenjaminiHochbergLocal(p);
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      members[i]->holm_p = holm[i];
+      members[i]->bh_p = bh[i];
+    }
+  }
+  return s;
+}
+
+}  // namespace mmrl::reports

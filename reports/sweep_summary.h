@@ -1,0 +1,63 @@
+// A sweep's numbers: for every point and every gated agent, the success rate and identification
+// accuracy over the learning seeds (t intervals across seeds, never pooled trials), and against
+// each baseline (one-module, oracle, the best fixed module chosen on the other seeds) the per-seed
+// paired difference with its t interval and p-value, adjusted across all points and gated agents
+// of the sweep by Holm (family-wise) and Benjamini-Hochberg (false discovery rate).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "reports/records.h"
+#include "reports/summary.h"
+
+namespace mmrl::reports {
+
+/// One point of a sweep: its settings and its whole run.
+struct SweepPointRecord {
+  int index = 0;
+  std::string id;  ///< "gate.lambda=5,gate.window=10"
+  std::vector<std::pair<std::string, std::string>> settings;  ///< the swept keys and their values here
+  RunRecord run;
+};
+
+/// A whole sweep.
+struct SweepRecord {
+  std::string name, base_config, sweep_text, revision;
+  std::uint64_t seed = 0;
+  std::vector<std::string> axes;  ///< swept keys, in sweep order
+  std::vector<SweepPointRecord> points;
+  double seconds = 0.0;
+  std::string reuse;  ///< what the stage caches saved, in words
+};
+
+/// A gated agent at one point against one baseline.
+struct SweepContrast {
+  std::string baseline;
+  ContrastSummary contrast;  ///< agent - baseline over the learning seeds
+  double holm_p = 1.0, bh_p = 1.0;  ///< adjusted over every (point, gated agent) of the sweep
+};
+
+/// A gated agent at one point.
+struct SweepCell {
+  int point = 0;
+  std::string agent;
+  MeanInterval rate;
+  MeanInterval accuracy;  ///< identification accuracy (n = 0 without diagnostics)
+  long trials = 0;        ///< per learning seed
+  std::vector<SweepContrast> vs;
+};
+
+/// Everything the sweep report shows.
+struct SweepSummary {
+  std::vector<std::string> gated_agents, baselines;
+  std::vector<SweepCell> cells;  ///< point-major, then gated agent
+  std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
+  int learn_seeds = 0;
+};
+
+/// The numbers of a sweep; baselines are those of one-module, oracle and best:fixed that ran.
+SweepSummary SummariseSweep(const SweepRecord& sweep);
+
+}  // namespace mmrl::reports
