@@ -42,10 +42,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # Arrows point one way (tests/layering_test.cpp checks every include line):
 #   common <- solver <- core <- sim <- bench/config, bench/runner <- bench/experiment <- app
 #   common <- reports <- app            (reports know result records, not how they were made)
+#   common, reports <- bench/store <- app (the results store writes and reads reports' records)
 add_subdirectory(common)
 add_subdirectory(solver)
 add_subdirectory(core)

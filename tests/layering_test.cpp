@@ -24,10 +24,11 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"bench/runner", {"common", "solver", "core", "sim"}},
     {"bench/experiment", {"common", "solver", "core", "sim", "bench/config", "bench/runner"}},
     {"bench/planner", {"common", "solver"}},
+    {"bench/store", {"common", "reports"}},
     {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
     {"reports", {"common"}},
     {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
-             "reports"}},
+             "bench/store", "reports"}},
 };
 
 // Third-party headers and the only folders that may include them.
@@ -38,6 +39,7 @@ const std::vector<std::pair<std::regex, std::set<std::string>>> kLibraries = {
     {std::regex(R"(^tbb/)"), {"bench/runner"}},
     {std::regex(R"(^CLI/)"), {"app"}},
     {std::regex(R"(^benchmark/)"), {"bench/micro"}},
+    {std::regex(R"(^sqlite3(ext)?\.h$|^SQLiteCpp/)"), {"bench/store"}},
 };
 
 // The folder (layer) a source path belongs to: "bench/runner", "core", ...
@@ -128,6 +130,8 @@ TEST(Layering, TheRuleSeesAViolation) {
   EXPECT_EQ(LayerOf("bench/runner/progress.h"), "bench/runner");
   EXPECT_FALSE(kAllowed.at("core").count(LayerOf("sim/trial.h")));
   EXPECT_FALSE(kAllowed.at("reports").count(LayerOf("bench/experiment/experiment.h")));
+  EXPECT_FALSE(kAllowed.at("bench/store").count(LayerOf("app/run_record.h")));
+  EXPECT_FALSE(kAllowed.at("bench/store").count(LayerOf("bench/experiment/experiment.h")));
 }
 
 }  // namespace

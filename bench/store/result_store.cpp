@@ -1,0 +1,319 @@
+// Opening a store: the schema, the checks that refuse a foreign or damaged file before anything
+// writes to it, and the identity check that resumes a run or says what changed.
+//
+// The schema (version 1). Every results table is keyed by (run, point, learn_seed[, agent]),
+// where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
+// counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
+// config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
+//   meta(key, value)            format = 'mmrl-results', schema_version = '1'
+//   runs                        one row per run: its identity, started/ended (UTC ISO 8601)
+//   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
+//                               report's set-up (threads, field, behaviours, modules, figure, timings)
+//   contrasts                   the contrasts declared for a point's report, in order
+//   learn_seeds                 transitions explored / held out, cross_logloss (JSON matrix), timings
+//   plans                       one row per module planned on a learn seed
+//   agents                      an agent's place in the report, description, group, paper rate, seconds
+//   models                      serialised models by key (bytes the caller made)
+//   trials                      one row per trial, UNIQUE(run, point, learn_seed, agent, trial_index)
+//   diagnostics, latencies      an agent's gate diagnostics (confusion as a JSON matrix) and its
+//                               times from a switch to the right module, one row each
+//   traces                      per-step traces of chosen trials (gates as a JSON list)
+#include "bench/store/result_store.h"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "bench/store/store_json.h"
+
+namespace mmrl::bench {
+namespace {
+
+constexpr const char* kFormat = "mmrl-results";
+constexpr int kSchemaVersion = 1;
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE runs (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, config_path TEXT NOT NULL,
+  config_dump TEXT NOT NULL, config_hash TEXT NOT NULL, sweep_text TEXT NOT NULL, revision TEXT NOT NULL,
+  base_seed INTEGER NOT NULL, started TEXT NOT NULL, ended TEXT);
+CREATE TABLE points (run INTEGER NOT NULL, point_index INTEGER NOT NULL, point_id TEXT NOT NULL,
+  overrides TEXT NOT NULL, threads INTEGER, field_width REAL, field_length REAL, control_period REAL,
+  behaviours TEXT, modules TEXT, module_of_behaviour TEXT, figure_agent TEXT, figure_trial INTEGER,
+  explore_seconds REAL, plan_seconds REAL, eval_seconds REAL, total_seconds REAL,
+  PRIMARY KEY (run, point_index), UNIQUE (run, point_id));
+CREATE TABLE contrasts (run INTEGER NOT NULL, point INTEGER NOT NULL, contrast_index INTEGER NOT NULL,
+  a TEXT NOT NULL, b TEXT NOT NULL, question TEXT NOT NULL, PRIMARY KEY (run, point, contrast_index));
+CREATE TABLE learn_seeds (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  explored_transitions INTEGER NOT NULL, heldout_transitions INTEGER NOT NULL, cross_logloss TEXT NOT NULL,
+  explore_seconds REAL, plan_seconds REAL, eval_seconds REAL, PRIMARY KEY (run, point, learn_seed));
+CREATE TABLE plans (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  module_index INTEGER NOT NULL, name TEXT NOT NULL, form TEXT NOT NULL, method TEXT NOT NULL,
+  iterations INTEGER NOT NULL, sweeps INTEGER NOT NULL, converged INTEGER NOT NULL, residual REAL,
+  error_bound REAL, nonzeros INTEGER NOT NULL, seconds REAL, PRIMARY KEY (run, point, learn_seed, module_index));
+CREATE TABLE agents (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent_index INTEGER NOT NULL, agent TEXT NOT NULL, description TEXT NOT NULL, agent_group TEXT NOT NULL,
+  paper_successes INTEGER, paper_trials INTEGER, seconds REAL,
+  PRIMARY KEY (run, point, learn_seed, agent_index), UNIQUE (run, point, learn_seed, agent));
+CREATE TABLE models (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  key TEXT NOT NULL, blob BLOB NOT NULL, PRIMARY KEY (run, point, learn_seed, key));
+CREATE TABLE trials (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, trial_index INTEGER NOT NULL, seed INTEGER NOT NULL, outcome TEXT NOT NULL,
+  success INTEGER NOT NULL, steps INTEGER NOT NULL, collided INTEGER NOT NULL, final_ball_distance REAL,
+  final_opponent_distance REAL, UNIQUE (run, point, learn_seed, agent, trial_index));
+CREATE TABLE diagnostics (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, steps INTEGER NOT NULL, correct INTEGER NOT NULL, confusion TEXT NOT NULL,
+  entropy_sum REAL, entropy_steps INTEGER NOT NULL, disagree INTEGER NOT NULL, costly INTEGER NOT NULL,
+  PRIMARY KEY (run, point, learn_seed, agent));
+CREATE TABLE latencies (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, event_index INTEGER NOT NULL, time INTEGER NOT NULL, censored INTEGER NOT NULL,
+  PRIMARY KEY (run, point, learn_seed, agent, event_index));
+CREATE TABLE traces (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, trial_index INTEGER NOT NULL, step INTEGER NOT NULL, robot_x REAL, robot_y REAL,
+  robot_theta REAL, ball_x REAL, ball_y REAL, opp_x REAL, opp_y REAL, behaviour INTEGER NOT NULL,
+  module INTEGER NOT NULL, gates TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent, trial_index, step));
+)sql";
+
+std::string HashHex(std::uint64_t h) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Refuses, before SQLite opens it, a file that is not an SQLite database at all.
+void CheckHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StoreError(path + ": cannot read");
+  char header[16] = {};
+  in.read(header, sizeof header);
+  if (in.gcount() != 16 || std::string(header, 16) != std::string("SQLite format 3\0", 16)) {
+    throw StoreError(path + ": not an mmrl results store (not an SQLite database); left untouched");
+  }
+}
+
+// Refuses, on a read-only connection, an SQLite file that is damaged or not ours. Without a -wal
+// file next to it (no writer was interrupted), the file is opened immutable so that not even an
+// empty -wal or -shm appears beside a file we refuse; with one, a plain read-only connection reads
+// the committed transactions in it too.
+void CheckStore(const std::string& path) {
+  struct stat st {};
+  const bool wal = stat((path + "-wal").c_str(), &st) == 0;
+  try {
+    sql::Database db(path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);
+    auto check = db.Prepare("PRAGMA quick_check");
+    std::string problems;
+    while (check.Step()) {
+      const std::string line = check.TextAt(0);
+      if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
+    }
+    if (!problems.empty()) throw StoreError("quick_check: " + problems);
+    auto tables = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'meta'");
+    tables.Step();
+    if (tables.IntAt(0) == 0) throw StoreError("not an mmrl results store (no meta table)");
+    auto meta = db.Prepare("SELECT key, value FROM meta WHERE key IN ('format', 'schema_version')");
+    std::map<std::string, std::string> values;
+    while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
+    if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
+    if (values["schema_version"] != std::to_string(kSchemaVersion)) {
+      throw StoreError("schema version '" + values["schema_version"] + "', this binary reads version " +
+                       std::to_string(kSchemaVersion));
+    }
+  } catch (const StoreError& e) {
+    throw StoreError(path + ": refused: " + e.what() + "; left untouched");
+  }
+}
+
+std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool create) {
+  auto db = std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
+  db->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
+  if (create) {
+    sql::Transaction t(*db);
+    db->Exec(kSchema);
+    auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
+    meta.BindText(1, "format").BindText(2, kFormat).Run();
+    meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
+    t.Commit();
+  }
+  return db;
+}
+
+RunIdentity IdentityAt(sql::Statement& s) {
+  RunIdentity id;
+  id.name = s.TextAt(1);
+  id.config_path = s.TextAt(2);
+  id.config_dump = s.TextAt(3);
+  id.config_hash = std::stoull(s.TextAt(4), nullptr, 16);
+  id.sweep_text = s.TextAt(5);
+  id.revision = s.TextAt(6);
+  id.base_seed = static_cast<std::uint64_t>(s.IntAt(7));
+  return id;
+}
+
+constexpr const char* kSelectRun =
+    "SELECT id, name, config_path, config_dump, config_hash, sweep_text, revision, base_seed FROM runs";
+
+// Everything that keeps `requested` from resuming `stored`, one line each; "" when it may.
+std::string IdentityDifferences(const RunIdentity& stored, const RunIdentity& requested, const StoreOptions& options) {
+  std::string out;
+  const std::string keys = DiffConfigDumps(stored.config_dump, requested.config_dump);
+  if (!keys.empty()) out += "config keys differ (stored -> requested):\n" + keys;
+  if (keys.empty() && stored.config_hash != requested.config_hash) {
+    out += "config hash " + HashHex(stored.config_hash) + " -> " + HashHex(requested.config_hash) + "\n";
+  }
+  if (stored.sweep_text != requested.sweep_text) {
+    out += "sweep '" + stored.sweep_text + "' -> '" + requested.sweep_text + "'\n";
+  }
+  if (stored.base_seed != requested.base_seed) {
+    out += "base seed " + std::to_string(stored.base_seed) + " -> " + std::to_string(requested.base_seed) + "\n";
+  }
+  if (stored.revision != requested.revision && !options.allow_revision_change) {
+    out += "revision " + stored.revision + " -> " + requested.revision + " (allow_revision_change to resume anyway)\n";
+  }
+  return out;
+}
+
+std::map<std::string, std::string> DumpLines(const std::string& dump) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(dump);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const std::size_t colon = line.find(": ");
+    if (colon == std::string::npos) {
+      out[line] = "";
+    } else {
+      out[line.substr(0, colon)] = line.substr(colon + 2);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string DiffConfigDumps(const std::string& stored, const std::string& requested) {
+  const auto a = DumpLines(stored), b = DumpLines(requested);
+  std::string out;
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) {
+      out += key + ": " + value + " -> (absent)\n";
+    } else if (it->second != value) {
+      out += key + ": " + value + " -> " + it->second + "\n";
+    }
+  }
+  for (const auto& [key, value] : b) {
+    if (!a.count(key)) out += key + ": (absent) -> " + value + "\n";
+  }
+  return out;
+}
+
+ResultStore::ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed)
+    : db_(std::move(db)), run_(run), identity_(std::move(identity)), resumed_(resumed) {}
+
+ResultStore::ResultStore(ResultStore&&) noexcept = default;
+ResultStore::~ResultStore() = default;
+
+ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identity, const StoreOptions& options) {
+  if (identity.name.empty()) throw std::invalid_argument("ResultStore::Open: identity.name must not be empty");
+  struct stat st {};
+  const bool exists = stat(path.c_str(), &st) == 0;
+  if (exists) Verify(path);
+  auto db = OpenForWriting(path, !exists);
+  sql::Transaction t(*db);
+  auto find = db->Prepare(std::string(kSelectRun) + " WHERE name = ?1");
+  find.BindText(1, identity.name);
+  if (find.Step()) {
+    const RunIdentity stored = IdentityAt(find);
+    const std::string why = IdentityDifferences(stored, identity, options);
+    if (!why.empty()) throw StoreError(path + ": cannot resume run '" + identity.name + "':\n" + why);
+    const std::int64_t run = find.IntAt(0);
+    t.Commit();
+    return ResultStore(std::move(db), run, stored, true);
+  }
+  auto insert = db->Prepare(
+      "INSERT INTO runs (name, config_path, config_dump, config_hash, sweep_text, revision, base_seed, started) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  insert.BindText(1, identity.name).BindText(2, identity.config_path).BindText(3, identity.config_dump);
+  insert.BindText(4, HashHex(identity.config_hash)).BindText(5, identity.sweep_text).BindText(6, identity.revision);
+  insert.BindInt(7, static_cast<std::int64_t>(identity.base_seed)).BindText(8, UtcNow()).Run();
+  auto id = db->Prepare("SELECT last_insert_rowid()");
+  id.Step();
+  const std::int64_t run = id.IntAt(0);
+  t.Commit();
+  return ResultStore(std::move(db), run, identity, false);
+}
+
+ResultStore ResultStore::OpenExisting(const std::string& path, const std::string& name) {
+  Verify(path);
+  auto db = OpenForWriting(path, false);
+  auto find = db->Prepare(std::string(kSelectRun) + (name.empty() ? " ORDER BY id" : " WHERE name = ?1"));
+  if (!name.empty()) find.BindText(1, name);
+  if (!find.Step()) throw StoreError(path + ": no run" + (name.empty() ? "" : " named '" + name + "'"));
+  const std::int64_t run = find.IntAt(0);
+  RunIdentity identity = IdentityAt(find);
+  if (name.empty() && find.Step()) {
+    throw StoreError(path + ": holds several runs; name one (mmrl export lists them)");
+  }
+  return ResultStore(std::move(db), run, std::move(identity), true);
+}
+
+void ResultStore::Verify(const std::string& path) {
+  CheckHeader(path);
+  CheckStore(path);
+}
+
+std::vector<std::string> ResultStore::RunNames(const std::string& path) {
+  Verify(path);
+  sql::Database db(path, sql::Database::Mode::kReadOnly);
+  auto s = db.Prepare("SELECT name FROM runs ORDER BY id");
+  std::vector<std::string> out;
+  while (s.Step()) out.push_back(s.TextAt(0));
+  return out;
+}
+
+void ResultStore::MarkEnded() {
+  auto s = db_->Prepare("UPDATE runs SET ended = ?1 WHERE id = ?2");
+  s.BindText(1, UtcNow()).BindInt(2, run_).Run();
+}
+
+void ResultStore::WritePoint(const PointInfo& point) {
+  if (point.index < 0) throw std::invalid_argument("WritePoint: point.index must be >= 0");
+  const std::string overrides = json::Strings(point.overrides);
+  sql::Transaction t(*db_);
+  auto find = db_->Prepare("SELECT point_id, overrides FROM points WHERE run = ?1 AND point_index = ?2");
+  find.BindInt(1, run_).BindInt(2, point.index);
+  if (find.Step()) {
+    if (find.TextAt(0) != point.id || find.TextAt(1) != overrides) {
+      throw StoreError(db_->Path() + ": point " + std::to_string(point.index) + " is stored as '" + find.TextAt(0) +
+                       "' " + find.TextAt(1) + ", not '" + point.id + "' " + overrides);
+    }
+    return;
+  }
+  auto insert = db_->Prepare("INSERT INTO points (run, point_index, point_id, overrides) VALUES (?1, ?2, ?3, ?4)");
+  insert.BindInt(1, run_).BindInt(2, point.index).BindText(3, point.id).BindText(4, overrides).Run();
+  t.Commit();
+}
+
+std::vector<PointInfo> ResultStore::Points() const {
+  auto s = db_->Prepare("SELECT point_index, point_id, overrides FROM points WHERE run = ?1 ORDER BY point_index");
+  s.BindInt(1, run_);
+  std::vector<PointInfo> out;
+  while (s.Step()) out.push_back({static_cast<int>(s.IntAt(0)), s.TextAt(1), json::ParseStrings(s.TextAt(2))});
+  return out;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,148 @@
+// The results store: one SQLite file per study that a sweep writes as it goes and a report can be
+// drawn from alone (readable with `sqlite3` or pandas; the schema is in result_store.cpp and the
+// README of this folder's commit). A run is found by its name; opening it again resumes it, and is
+// refused when the config, sweep, base seed or (unless allowed) revision differ.
+//
+// Durability: WAL journal with synchronous=FULL. Every write call is one transaction, committed
+// before it returns. A kill -9 of the process loses nothing committed under WAL at any
+// synchronous level; FULL also syncs the WAL at every commit, so a power loss loses nothing
+// committed either (NORMAL could lose the last commits, never corrupt). The cost, one fsync per
+// block of trials, is small next to the seconds a block takes to run.
+//
+// Threads: the store is used from one writer thread (the runner's collecting thread); it is not
+// safe to call from several threads at once. Other processes may read the file meanwhile (WAL).
+//
+// Rewrites: results (trials, diagnostics, models) written twice with identical content are a
+// no-op, with different content a StoreError, so a resumed, deterministic run can write again
+// what it already wrote. Descriptions and timings (points' set-up, learn seeds, agents, plans) are
+// replaced by the latest write.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bench/store/sqlite_db.h"
+#include "reports/records.h"
+
+namespace mmrl::bench {
+
+/// What identifies a run. `name` finds it in a store; the rest must match to resume it.
+struct RunIdentity {
+  std::string name;
+  std::string config_path;  ///< where the config was read from; recorded, not compared (files move)
+  std::string config_dump;  ///< canonical `key: value` lines (CanonicalDump)
+  std::uint64_t config_hash = 0;  ///< HashText(config_dump)
+  std::string sweep_text;   ///< the sweep as declared (its points' overrides), "" for one point
+  std::string revision;     ///< BuildRevision() of the binary that wrote it
+  std::uint64_t base_seed = 0;
+};
+
+/// How to open a store.
+struct StoreOptions {
+  /// Resume a run written by another revision of the binary. Results of two revisions then share
+  /// one run, which is only sound when the change cannot alter them; the stored revision is kept.
+  bool allow_revision_change = false;
+};
+
+/// One sweep point: its index in the sweep, a stable id text and its `key=value` overrides.
+struct PointInfo {
+  int index = 0;
+  std::string id;
+  std::vector<std::string> overrides;
+};
+
+/// How many trials of one agent on one learned system are stored, counting from trial 0 up to
+/// the first missing index.
+struct TrialCount {
+  int point = 0, learn_seed = 0;
+  std::string agent;
+  int done = 0;
+};
+
+/// A results store open on one run.
+class ResultStore {
+ public:
+  /// Creates the store at `path` (a new file) with this run, adds the run to an existing store,
+  /// or resumes the run of the same name. Refuses (StoreError, the file left untouched) a file
+  /// that is not an mmrl store or fails `PRAGMA quick_check`, and a run whose identity differs,
+  /// naming the differing config keys (`gate.lambda: 20 -> 30`).
+  static ResultStore Open(const std::string& path, const RunIdentity& identity, const StoreOptions& options = {});
+  /// Opens an existing store on the run `name` ("" when the store holds only one run), to read it.
+  static ResultStore OpenExisting(const std::string& path, const std::string& name = "");
+  /// Checks, reading only, that `path` is an mmrl store passing `PRAGMA quick_check`; StoreError why not.
+  static void Verify(const std::string& path);
+  /// The names of the runs a store holds, in the order they were created.
+  static std::vector<std::string> RunNames(const std::string& path);
+
+  ResultStore(ResultStore&&) noexcept;
+  ResultStore& operator=(ResultStore&&) = delete;
+  ~ResultStore();
+
+  const RunIdentity& Identity() const { return identity_; }
+  /// True when Open found the run already in the store.
+  bool Resumed() const { return resumed_; }
+
+  /// Records a sweep point; again with the same id and overrides is a no-op, otherwise an error.
+  void WritePoint(const PointInfo& point);
+  std::vector<PointInfo> Points() const;
+  /// Records the report's set-up for a point: the non-result fields of `setup` (threads, field,
+  /// behaviours, modules, contrasts, figure choice, stage timings). Replaces an earlier one.
+  void WritePointSetup(int point, const reports::RunRecord& setup);
+
+  /// Records a learn seed's exploration, cross log-loss and timings (not its plans or agents).
+  void WriteLearnSeed(int point, const reports::LearnSeedRecord& seed);
+  /// Replaces the plans of a learn seed (one row per module, in order).
+  void WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans);
+  /// Records an agent (name, description, group, paper rate, seconds; not its trials) at its
+  /// position in the report. A different name at a stored position is an error.
+  void WriteAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent);
+
+  /// Writes trials first_trial.. of an agent (recorded with WriteAgent) in one transaction.
+  void WriteTrials(int point, int learn_seed, const std::string& agent, int first_trial,
+                   std::span<const reports::TrialRecord> trials);
+  /// Trials 0..n-1 of the agent are all stored; returns n.
+  int TrialsDone(int point, int learn_seed, const std::string& agent) const;
+  /// TrialsDone for every agent recorded in the run.
+  std::vector<TrialCount> TrialCounts() const;
+  /// The stored trials of an agent in index order (only the contiguous prefix TrialsDone counts).
+  std::vector<reports::TrialRecord> ReadTrials(int point, int learn_seed, const std::string& agent) const;
+
+  /// Writes an agent's diagnostics over all its trials.
+  void WriteDiagnostics(int point, int learn_seed, const std::string& agent, const reports::DiagnosticsRecord& d);
+  std::optional<reports::DiagnosticsRecord> ReadDiagnostics(int point, int learn_seed, const std::string& agent) const;
+
+  /// Stores a serialised model (bytes the caller made) so a resumed sweep need not learn again.
+  void WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes);
+  std::optional<std::string> ReadModel(int point, int learn_seed, const std::string& key) const;
+
+  /// Replaces the per-step trace of one trial.
+  void WriteTrace(int point, int learn_seed, const std::string& agent, int trial,
+                  const std::vector<reports::TraceRow>& rows);
+  std::vector<reports::TraceRow> ReadTrace(int point, int learn_seed, const std::string& agent, int trial) const;
+
+  /// Everything stored for a point, as the report reads it: provenance, set-up, learn seeds in
+  /// index order with their plans, agents (trials, diagnostics) and the figure's trace.
+  reports::RunRecord ReadPoint(int point) const;
+
+  /// Records the time the run ended (UTC, ISO 8601).
+  void MarkEnded();
+
+ private:
+  ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed);
+  void RequireAgent(int point, int learn_seed, const std::string& agent) const;
+
+  std::unique_ptr<sql::Database> db_;
+  std::int64_t run_ = 0;
+  RunIdentity identity_;
+  bool resumed_ = false;
+};
+
+/// The differences between two canonical dumps, one `key: old -> new` line per changed key
+/// (`(absent)` for a key only one side has); "" when equal.
+std::string DiffConfigDumps(const std::string& stored, const std::string& requested);
+
+}  // namespace mmrl::bench

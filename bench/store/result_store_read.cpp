@@ -1,0 +1,102 @@
+// Reading a whole sweep point back as the report's RunRecord, so a report can be drawn from the
+// store alone.
+
+#include "bench/store/result_store.h"
+#include "bench/store/store_json.h"
+
+namespace mmrl::bench {
+namespace {
+
+double OrZero(const sql::Statement& s, int col) { return s.NullAt(col) ? 0.0 : s.RealAt(col); }
+
+}  // namespace
+
+reports::RunRecord ResultStore::ReadPoint(int point) const {
+  reports::RunRecord r;
+  r.name = identity_.name;
+  r.config_path = identity_.config_path;
+  r.config_dump = identity_.config_dump;
+  r.revision = identity_.revision;
+  r.config_hash = identity_.config_hash;
+  r.seed = identity_.base_seed;
+
+  auto setup = db_->Prepare(
+      "SELECT threads, field_width, field_length, control_period, behaviours, modules, module_of_behaviour, "
+      "figure_agent, figure_trial, explore_seconds, plan_seconds, eval_seconds, total_seconds, behaviours IS NULL "
+      "FROM points WHERE run = ?1 AND point_index = ?2");
+  setup.BindInt(1, run_).BindInt(2, point);
+  if (!setup.Step()) throw std::invalid_argument("ReadPoint: point " + std::to_string(point) + " is not in the store");
+  if (setup.IntAt(13) == 0) {  // WritePointSetup ran
+    r.threads = static_cast<int>(setup.IntAt(0));
+    r.field_width = OrZero(setup, 1);
+    r.field_length = OrZero(setup, 2);
+    r.control_period = OrZero(setup, 3);
+    r.behaviours = json::ParseStrings(setup.TextAt(4));
+    r.modules = json::ParseStrings(setup.TextAt(5));
+    r.module_of_behaviour = json::ParseInts(setup.TextAt(6));
+    r.figure_agent = setup.TextAt(7);
+    r.figure_trial = static_cast<int>(setup.IntAt(8));
+    r.explore_seconds = OrZero(setup, 9);
+    r.plan_seconds = OrZero(setup, 10);
+    r.eval_seconds = OrZero(setup, 11);
+    r.total_seconds = OrZero(setup, 12);
+  }
+  auto contrasts = db_->Prepare("SELECT a, b, question FROM contrasts WHERE run = ?1 AND point = ?2 ORDER BY contrast_index");
+  contrasts.BindInt(1, run_).BindInt(2, point);
+  while (contrasts.Step()) r.contrasts.push_back({contrasts.TextAt(0), contrasts.TextAt(1), contrasts.TextAt(2)});
+
+  // Learn seeds: those recorded, and those with only agents so far.
+  auto seeds = db_->Prepare(
+      "SELECT learn_seed FROM learn_seeds WHERE run = ?1 AND point = ?2 UNION "
+      "SELECT learn_seed FROM agents WHERE run = ?1 AND point = ?2 ORDER BY learn_seed");
+  seeds.BindInt(1, run_).BindInt(2, point);
+  std::vector<int> indices;
+  while (seeds.Step()) indices.push_back(static_cast<int>(seeds.IntAt(0)));
+  for (const int index : indices) {
+    reports::LearnSeedRecord ls;
+    ls.index = index;
+    auto info = db_->Prepare(
+        "SELECT explored_transitions, heldout_transitions, cross_logloss, explore_seconds, plan_seconds, eval_seconds "
+        "FROM learn_seeds WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+    info.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
+    if (info.Step()) {
+      ls.explored_transitions = static_cast<std::uint64_t>(info.IntAt(0));
+      ls.heldout_transitions = static_cast<std::uint64_t>(info.IntAt(1));
+      ls.cross_logloss = json::ParseDoubleMatrix(info.TextAt(2));
+      ls.explore_seconds = OrZero(info, 3);
+      ls.plan_seconds = OrZero(info, 4);
+      ls.eval_seconds = OrZero(info, 5);
+    }
+    auto plans = db_->Prepare(
+        "SELECT name, form, method, iterations, sweeps, converged, residual, error_bound, nonzeros, seconds "
+        "FROM plans WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY module_index");
+    plans.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
+    while (plans.Step()) {
+      ls.plans.push_back({plans.TextAt(0), plans.TextAt(1), plans.TextAt(2), static_cast<int>(plans.IntAt(3)),
+                          static_cast<int>(plans.IntAt(4)), plans.IntAt(5) != 0, plans.RealAt(6), plans.RealAt(7),
+                          plans.IntAt(8), OrZero(plans, 9)});
+    }
+    auto agents = db_->Prepare(
+        "SELECT agent, description, agent_group, paper_successes, paper_trials, seconds "
+        "FROM agents WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY agent_index");
+    agents.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
+    while (agents.Step()) {
+      reports::AgentRecord a;
+      a.name = agents.TextAt(0);
+      a.description = agents.TextAt(1);
+      a.group = agents.TextAt(2);
+      if (!agents.NullAt(3)) a.paper = reports::PublishedRate{agents.IntAt(3), agents.IntAt(4)};
+      a.seconds = OrZero(agents, 5);
+      a.trials = ReadTrials(point, index, a.name);
+      a.diagnostics = ReadDiagnostics(point, index, a.name);
+      ls.agents.push_back(std::move(a));
+    }
+    if (r.figure.empty() && !r.figure_agent.empty() && r.figure_trial >= 0) {
+      r.figure = ReadTrace(point, index, r.figure_agent, r.figure_trial);
+    }
+    r.learn_seeds.push_back(std::move(ls));
+  }
+  return r;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,287 @@
+// Writing and reading the result records of a run: one transaction per call. Results (trials,
+// diagnostics, models) are compared with what is stored: identical is a no-op, different an error.
+#include <cmath>
+#include <map>
+
+#include "bench/store/result_store.h"
+#include "bench/store/store_json.h"
+
+namespace mmrl::bench {
+namespace {
+
+using reports::DiagnosticsRecord;
+using reports::TrialRecord;
+
+std::string Where(int point, int learn_seed, const std::string& agent) {
+  return "point " + std::to_string(point) + ", learn seed " + std::to_string(learn_seed) +
+         (agent.empty() ? "" : ", agent '" + agent + "'");
+}
+
+// Doubles equal bit for bit in value, NaN equal to NaN (both are stored as NULL).
+bool Same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+bool Same(const TrialRecord& a, const TrialRecord& b) {
+  return a.seed == b.seed && a.outcome == b.outcome && a.success == b.success && a.steps == b.steps &&
+         a.collided == b.collided && Same(a.final_ball_distance, b.final_ball_distance) &&
+         Same(a.final_opponent_distance, b.final_opponent_distance);
+}
+
+bool Same(const DiagnosticsRecord& a, const DiagnosticsRecord& b) {
+  if (a.latencies.size() != b.latencies.size()) return false;
+  for (std::size_t i = 0; i < a.latencies.size(); ++i) {
+    if (a.latencies[i].time != b.latencies[i].time || a.latencies[i].censored != b.latencies[i].censored) return false;
+  }
+  return a.steps == b.steps && a.correct == b.correct && a.confusion == b.confusion &&
+         Same(a.entropy_sum, b.entropy_sum) && a.entropy_steps == b.entropy_steps && a.disagree == b.disagree &&
+         a.costly == b.costly;
+}
+
+// Binds (run, point, learn_seed) to ?1..?3, and the agent to ?4 when given.
+void BindKey(sql::Statement& s, std::int64_t run, int point, int learn_seed, const std::string* agent = nullptr) {
+  s.BindInt(1, run).BindInt(2, point).BindInt(3, learn_seed);
+  if (agent) s.BindText(4, *agent);
+}
+
+constexpr const char* kKey = "run = ?1 AND point = ?2 AND learn_seed = ?3";
+constexpr const char* kAgentKey = "run = ?1 AND point = ?2 AND learn_seed = ?3 AND agent = ?4";
+
+}  // namespace
+
+void ResultStore::WritePointSetup(int point, const reports::RunRecord& r) {
+  sql::Transaction t(*db_);
+  auto s = db_->Prepare(
+      "UPDATE points SET threads = ?3, field_width = ?4, field_length = ?5, control_period = ?6, behaviours = ?7, "
+      "modules = ?8, module_of_behaviour = ?9, figure_agent = ?10, figure_trial = ?11, explore_seconds = ?12, "
+      "plan_seconds = ?13, eval_seconds = ?14, total_seconds = ?15 WHERE run = ?1 AND point_index = ?2");
+  s.BindInt(1, run_).BindInt(2, point).BindInt(3, r.threads).BindReal(4, r.field_width).BindReal(5, r.field_length);
+  s.BindReal(6, r.control_period).BindText(7, json::Strings(r.behaviours)).BindText(8, json::Strings(r.modules));
+  s.BindText(9, json::Ints(r.module_of_behaviour)).BindText(10, r.figure_agent).BindInt(11, r.figure_trial);
+  s.BindReal(12, r.explore_seconds).BindReal(13, r.plan_seconds).BindReal(14, r.eval_seconds).BindReal(15, r.total_seconds);
+  s.Run();
+  if (db_->Changes() != 1) throw std::invalid_argument("WritePointSetup: point " + std::to_string(point) + " is not recorded (WritePoint)");
+  auto clear = db_->Prepare("DELETE FROM contrasts WHERE run = ?1 AND point = ?2");
+  clear.BindInt(1, run_).BindInt(2, point).Run();
+  auto add = db_->Prepare("INSERT INTO contrasts VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  for (std::size_t i = 0; i < r.contrasts.size(); ++i) {
+    const auto& c = r.contrasts[i];
+    add.BindInt(1, run_).BindInt(2, point).BindInt(3, static_cast<std::int64_t>(i));
+    add.BindText(4, c.a).BindText(5, c.b).BindText(6, c.question).Run();
+  }
+  t.Commit();
+}
+
+void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed) {
+  auto s = db_->Prepare("INSERT OR REPLACE INTO learn_seeds VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  BindKey(s, run_, point, seed.index);
+  s.BindInt(4, static_cast<std::int64_t>(seed.explored_transitions));
+  s.BindInt(5, static_cast<std::int64_t>(seed.heldout_transitions)).BindText(6, json::Matrix(seed.cross_logloss));
+  s.BindReal(7, seed.explore_seconds).BindReal(8, seed.plan_seconds).BindReal(9, seed.eval_seconds).Run();
+}
+
+void ResultStore::WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans) {
+  sql::Transaction t(*db_);
+  auto clear = db_->Prepare(std::string("DELETE FROM plans WHERE ") + kKey);
+  BindKey(clear, run_, point, learn_seed);
+  clear.Run();
+  auto add = db_->Prepare("INSERT INTO plans VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const auto& p = plans[i];
+    BindKey(add, run_, point, learn_seed);
+    add.BindInt(4, static_cast<std::int64_t>(i)).BindText(5, p.name).BindText(6, p.form).BindText(7, p.method);
+    add.BindInt(8, p.iterations).BindInt(9, p.sweeps).BindInt(10, p.converged).BindReal(11, p.residual);
+    add.BindReal(12, p.error_bound).BindInt(13, p.nonzeros).BindReal(14, p.seconds).Run();
+  }
+  t.Commit();
+}
+
+void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& a) {
+  if (agent_index < 0) throw std::invalid_argument("WriteAgent: agent_index must be >= 0");
+  sql::Transaction t(*db_);
+  auto find = db_->Prepare(std::string("SELECT agent FROM agents WHERE ") + kKey + " AND agent_index = ?4");
+  BindKey(find, run_, point, learn_seed);
+  find.BindInt(4, agent_index);
+  if (find.Step() && find.TextAt(0) != a.name) {
+    throw StoreError(db_->Path() + ": " + Where(point, learn_seed, "") + ": agent " + std::to_string(agent_index) +
+                     " is stored as '" + find.TextAt(0) + "', not '" + a.name + "'");
+  }
+  auto s = db_->Prepare("INSERT OR REPLACE INTO agents VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  BindKey(s, run_, point, learn_seed);
+  s.BindInt(4, agent_index).BindText(5, a.name).BindText(6, a.description).BindText(7, a.group);
+  if (a.paper) s.BindInt(8, a.paper->successes).BindInt(9, a.paper->trials);
+  s.BindReal(10, a.seconds).Run();
+  t.Commit();
+}
+
+void ResultStore::RequireAgent(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT 1 FROM agents WHERE ") + kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  if (!s.Step()) {
+    throw std::invalid_argument(Where(point, learn_seed, agent) + " is not recorded: call WriteAgent first");
+  }
+}
+
+void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agent, int first_trial,
+                              std::span<const TrialRecord> trials) {
+  if (first_trial < 0) throw std::invalid_argument("WriteTrials: first_trial must be >= 0");
+  sql::Transaction t(*db_);
+  RequireAgent(point, learn_seed, agent);
+  const int end = first_trial + static_cast<int>(trials.size());
+  std::map<int, TrialRecord> stored;
+  {
+    auto old = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, "
+                                        "final_ball_distance, final_opponent_distance FROM trials WHERE ") +
+                            kAgentKey + " AND trial_index >= ?5 AND trial_index < ?6");
+    BindKey(old, run_, point, learn_seed, &agent);
+    old.BindInt(5, first_trial).BindInt(6, end);
+    while (old.Step()) {
+      stored[static_cast<int>(old.IntAt(0))] = {static_cast<std::uint64_t>(old.IntAt(1)), old.TextAt(2), old.IntAt(3) != 0,
+                                                static_cast<int>(old.IntAt(4)), old.IntAt(5) != 0, old.RealAt(6),
+                                                old.RealAt(7)};
+    }
+  }
+  auto add = db_->Prepare("INSERT INTO trials VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  for (int i = first_trial; i < end; ++i) {
+    const TrialRecord& r = trials[static_cast<std::size_t>(i - first_trial)];
+    const auto it = stored.find(i);
+    if (it != stored.end()) {
+      if (!Same(it->second, r)) {
+        throw StoreError(db_->Path() + ": " + Where(point, learn_seed, agent) + ": trial " + std::to_string(i) +
+                         " is stored with different content (seed, outcome or measures); refusing to overwrite");
+      }
+      continue;
+    }
+    BindKey(add, run_, point, learn_seed, &agent);
+    add.BindInt(5, i).BindInt(6, static_cast<std::int64_t>(r.seed)).BindText(7, r.outcome).BindInt(8, r.success);
+    add.BindInt(9, r.steps).BindInt(10, r.collided).BindReal(11, r.final_ball_distance);
+    add.BindReal(12, r.final_opponent_distance).Run();
+  }
+  t.Commit();
+}
+
+int ResultStore::TrialsDone(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT trial_index FROM trials WHERE ") + kAgentKey + " ORDER BY trial_index");
+  BindKey(s, run_, point, learn_seed, &agent);
+  int n = 0;
+  while (s.Step() && s.IntAt(0) == n) ++n;
+  return n;
+}
+
+std::vector<TrialCount> ResultStore::TrialCounts() const {
+  auto s = db_->Prepare("SELECT point, learn_seed, agent FROM agents WHERE run = ?1 ORDER BY point, learn_seed, agent_index");
+  s.BindInt(1, run_);
+  std::vector<TrialCount> out;
+  while (s.Step()) out.push_back({static_cast<int>(s.IntAt(0)), static_cast<int>(s.IntAt(1)), s.TextAt(2), 0});
+  for (auto& c : out) c.done = TrialsDone(c.point, c.learn_seed, c.agent);
+  return out;
+}
+
+std::vector<TrialRecord> ResultStore::ReadTrials(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
+                                    "final_opponent_distance FROM trials WHERE ") +
+                        kAgentKey + " ORDER BY trial_index");
+  BindKey(s, run_, point, learn_seed, &agent);
+  std::vector<TrialRecord> out;
+  while (s.Step() && s.IntAt(0) == static_cast<std::int64_t>(out.size())) {
+    out.push_back({static_cast<std::uint64_t>(s.IntAt(1)), s.TextAt(2), s.IntAt(3) != 0, static_cast<int>(s.IntAt(4)),
+                   s.IntAt(5) != 0, s.RealAt(6), s.RealAt(7)});
+  }
+  return out;
+}
+
+void ResultStore::WriteDiagnostics(int point, int learn_seed, const std::string& agent, const DiagnosticsRecord& d) {
+  sql::Transaction t(*db_);
+  RequireAgent(point, learn_seed, agent);
+  if (const auto stored = ReadDiagnostics(point, learn_seed, agent)) {
+    if (!Same(*stored, d)) {
+      throw StoreError(db_->Path() + ": " + Where(point, learn_seed, agent) +
+                       ": diagnostics are stored with different content; refusing to overwrite");
+    }
+    return;
+  }
+  auto s = db_->Prepare("INSERT INTO diagnostics VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  BindKey(s, run_, point, learn_seed, &agent);
+  s.BindInt(5, d.steps).BindInt(6, d.correct).BindText(7, json::Matrix(d.confusion)).BindReal(8, d.entropy_sum);
+  s.BindInt(9, d.entropy_steps).BindInt(10, d.disagree).BindInt(11, d.costly).Run();
+  auto lat = db_->Prepare("INSERT INTO latencies VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  for (std::size_t i = 0; i < d.latencies.size(); ++i) {
+    BindKey(lat, run_, point, learn_seed, &agent);
+    lat.BindInt(5, static_cast<std::int64_t>(i)).BindInt(6, d.latencies[i].time).BindInt(7, d.latencies[i].censored).Run();
+  }
+  t.Commit();
+}
+
+std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
+                                    "FROM diagnostics WHERE ") +
+                        kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  if (!s.Step()) return std::nullopt;
+  DiagnosticsRecord d;
+  d.steps = s.IntAt(0);
+  d.correct = s.IntAt(1);
+  d.confusion = json::ParseLongMatrix(s.TextAt(2));
+  d.entropy_sum = s.RealAt(3);
+  d.entropy_steps = s.IntAt(4);
+  d.disagree = s.IntAt(5);
+  d.costly = s.IntAt(6);
+  auto lat = db_->Prepare(std::string("SELECT time, censored FROM latencies WHERE ") + kAgentKey + " ORDER BY event_index");
+  BindKey(lat, run_, point, learn_seed, &agent);
+  while (lat.Step()) d.latencies.push_back({static_cast<int>(lat.IntAt(0)), lat.IntAt(1) != 0});
+  return d;
+}
+
+void ResultStore::WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes) {
+  sql::Transaction t(*db_);
+  if (const auto stored = ReadModel(point, learn_seed, key)) {
+    if (*stored != bytes) {
+      throw StoreError(db_->Path() + ": " + Where(point, learn_seed, "") + ": model '" + key +
+                       "' is stored with different bytes; refusing to overwrite");
+    }
+    return;
+  }
+  auto s = db_->Prepare("INSERT INTO models VALUES (?1, ?2, ?3, ?4, ?5)");
+  BindKey(s, run_, point, learn_seed);
+  s.BindText(4, key).BindBlob(5, bytes).Run();
+  t.Commit();
+}
+
+std::optional<std::string> ResultStore::ReadModel(int point, int learn_seed, const std::string& key) const {
+  auto s = db_->Prepare(std::string("SELECT blob FROM models WHERE ") + kKey + " AND key = ?4");
+  BindKey(s, run_, point, learn_seed, &key);
+  if (!s.Step()) return std::nullopt;
+  return s.BlobAt(0);
+}
+
+void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent, int trial,
+                             const std::vector<reports::TraceRow>& rows) {
+  sql::Transaction t(*db_);
+  RequireAgent(point, learn_seed, agent);
+  auto clear = db_->Prepare(std::string("DELETE FROM traces WHERE ") + kAgentKey + " AND trial_index = ?5");
+  BindKey(clear, run_, point, learn_seed, &agent);
+  clear.BindInt(5, trial).Run();
+  auto add = db_->Prepare("INSERT INTO traces VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
+  for (const auto& r : rows) {
+    BindKey(add, run_, point, learn_seed, &agent);
+    add.BindInt(5, trial).BindInt(6, r.step).BindReal(7, r.robot_x).BindReal(8, r.robot_y).BindReal(9, r.robot_theta);
+    add.BindReal(10, r.ball_x).BindReal(11, r.ball_y).BindReal(12, r.opp_x).BindReal(13, r.opp_y);
+    add.BindInt(14, r.behaviour).BindInt(15, r.module).BindText(16, json::Doubles(r.gates)).Run();
+  }
+  t.Commit();
+}
+
+std::vector<reports::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent, int trial) const {
+  auto s = db_->Prepare(std::string("SELECT step, robot_x, robot_y, robot_theta, ball_x, ball_y, opp_x, opp_y, behaviour, "
+                                    "module, gates FROM traces WHERE ") +
+                        kAgentKey + " AND trial_index = ?5 ORDER BY step");
+  BindKey(s, run_, point, learn_seed, &agent);
+  s.BindInt(5, trial);
+  std::vector<reports::TraceRow> out;
+  while (s.Step()) {
+    out.push_back({static_cast<int>(s.IntAt(0)), s.RealAt(1), s.RealAt(2), s.RealAt(3), s.RealAt(4), s.RealAt(5),
+                   s.RealAt(6), s.RealAt(7), static_cast<int>(s.IntAt(8)), static_cast<int>(s.IntAt(9)),
+                   json::ParseDoubles(s.TextAt(10))});
+  }
+  return out;
+}
+
+}  // namespace mmrl::bench

@@ -1,0 +1,96 @@
+// A small RAII wrapper over SQLite's C API: a connection, prepared statements with typed binds
+// and column reads, and a transaction that rolls back unless committed. Errors throw StoreError
+// with SQLite's message. Not thread-safe: one connection is used from one thread.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace mmrl::bench {
+
+/// A results store that cannot be opened, is refused, or failed to read or write.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace sql {
+
+/// A prepared statement; binds are 1-based, columns 0-based (as in SQLite).
+class Statement {
+ public:
+  Statement(sqlite3* db, std::string_view text);
+  ~Statement();
+  Statement(Statement&& other) noexcept;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  Statement& operator=(Statement&&) = delete;
+
+  Statement& BindInt(int i, std::int64_t v);
+  Statement& BindReal(int i, double v);  ///< NaN is stored as NULL (SQLite's rule); RealAt reads NULL as NaN
+  Statement& BindText(int i, std::string_view v);
+  Statement& BindBlob(int i, std::string_view bytes);
+  /// Runs to the next row: true when there is one, false when done.
+  bool Step();
+  /// Runs a statement that returns no rows.
+  void Run();
+  /// Ready to bind and run again.
+  void Reset();
+
+  std::int64_t IntAt(int col) const;
+  double RealAt(int col) const;
+  std::string TextAt(int col) const;
+  std::string BlobAt(int col) const;
+  bool NullAt(int col) const;
+  bool TextTypeAt(int col) const;  ///< the value is text (JSON strings such as "Infinity")
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+/// An open connection.
+class Database {
+ public:
+  /// Opens `path`: read-only, read-only on a file nothing else may change (SQLite's `immutable`:
+  /// no locks, no -wal or -shm files created next to it), read-write, or read-write creating the
+  /// file; StoreError on failure.
+  enum class Mode { kReadOnly, kImmutable, kReadWrite, kCreate };
+  Database(const std::string& path, Mode mode);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  /// Runs one or more statements without results.
+  void Exec(std::string_view text);
+  Statement Prepare(std::string_view text) { return Statement(db_, text); }
+  /// Rows changed by the last INSERT, UPDATE or DELETE.
+  int Changes() const;
+  const std::string& Path() const { return path_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+/// BEGIN IMMEDIATE on construction; ROLLBACK on destruction unless Commit() ran.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void Commit();
+
+ private:
+  Database& db_;
+  bool done_ = false;
+};
+
+}  // namespace sql
+}  // namespace mmrl::bench
