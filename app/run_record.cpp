@@ -1,5 +1,7 @@
 #include "app/run_record.h"
 
+#include <stdexcept>
+
 #include "bench/experiment/agent_registry.h"
 
 namespace mmrl::app {
@@ -9,6 +11,15 @@ reports::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
   return {seed, sim::OutcomeName(t.outcome), t.Success(), t.steps, t.collided, t.final_ball_distance,
           t.final_opponent_distance};
 }
+
+sim::Outcome OutcomeNamed(const std::string& name) {
+  for (const sim::Outcome o : sim::kOutcomes) {
+    if (name == sim::OutcomeName(o)) return o;
+  }
+  throw std::invalid_argument("unknown trial outcome '" + name + "' in stored results");
+}
+
+}  // namespace
 
 reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d) {
   reports::DiagnosticsRecord r;
@@ -23,7 +34,42 @@ reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d) {
   return r;
 }
 
-}  // namespace
+reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed) {
+  const bench::AgentEntry* entry = bench::FindAgent(run.name);
+  reports::AgentRecord a;
+  a.name = run.name;
+  a.seconds = run.seconds;
+  if (entry) {
+    a.description = entry->description;
+    a.group = entry->group;
+    a.gated = entry->reads_gate;
+    if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
+  }
+  const bench::SeedPlan seeds = bench::EvaluationSeeds(config, learn_seed);
+  for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
+  if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
+  return a;
+}
+
+reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
+                                  bool with_agents) {
+  reports::LearnSeedRecord rec;
+  rec.index = seed.index;
+  rec.explored_transitions = seed.transitions;
+  rec.heldout_transitions = seed.heldout_transitions;
+  rec.cross_logloss = seed.cross_logloss;
+  rec.explore_seconds = seed.explore_seconds;
+  rec.plan_seconds = seed.plan_seconds;
+  rec.eval_seconds = seed.eval_seconds;
+  if (with_agents) {
+    for (const auto& run : seed.agents) rec.agents.push_back(ToRecord(run, config, seed.index));
+  }
+  for (const auto& p : seed.plans) {
+    rec.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                         p.nonzeros, p.seconds});
+  }
+  return rec;
+}
 
 reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   reports::RunRecord out;
@@ -41,37 +87,7 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   out.modules = r.modules;
   out.module_of_behaviour = r.module_of_behaviour;
   for (const auto& c : bench::DeclaredContrasts()) out.contrasts.push_back({c.a, c.b, c.question});
-  for (const auto& seed : r.seeds) {
-    reports::LearnSeedRecord rec;
-    rec.index = seed.index;
-    rec.explored_transitions = seed.transitions;
-    rec.heldout_transitions = seed.heldout_transitions;
-    rec.cross_logloss = seed.cross_logloss;
-    rec.explore_seconds = seed.explore_seconds;
-    rec.plan_seconds = seed.plan_seconds;
-    rec.eval_seconds = seed.eval_seconds;
-    const bench::SeedPlan seeds = bench::EvaluationSeeds(r.config, seed.index);
-    for (const auto& run : seed.agents) {
-      const bench::AgentEntry* entry = bench::FindAgent(run.name);
-      reports::AgentRecord a;
-      a.name = run.name;
-      a.seconds = run.seconds;
-      if (entry) {
-        a.description = entry->description;
-        a.group = entry->group;
-        a.gated = entry->reads_gate;
-        if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
-      }
-      for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
-      if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
-      rec.agents.push_back(std::move(a));
-    }
-    for (const auto& p : seed.plans) {
-      rec.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                           p.nonzeros, p.seconds});
-    }
-    out.learn_seeds.push_back(std::move(rec));
-  }
+  for (const auto& seed : r.seeds) out.learn_seeds.push_back(ToRecord(seed, r.config));
   out.figure_agent = r.figure_agent;
   out.figure_trial = r.figure_trial;
   for (const auto& s : r.figure.trace) {
@@ -83,6 +99,35 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   out.eval_seconds = r.eval_seconds;
   out.total_seconds = r.total_seconds;
   return out;
+}
+
+bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
+  bench::AgentRun run;
+  run.name = agent.name;
+  run.seconds = agent.seconds;
+  for (const auto& t : agent.trials) {
+    sim::TrialResult r;
+    r.outcome = OutcomeNamed(t.outcome);
+    r.steps = t.steps;
+    r.collided = t.collided;
+    r.final_ball_distance = t.final_ball_distance;
+    r.final_opponent_distance = t.final_opponent_distance;
+    run.trials.push_back(std::move(r));
+  }
+  if (agent.diagnostics) {
+    const reports::DiagnosticsRecord& d = *agent.diagnostics;
+    bench::GateDiagnostics g;
+    g.steps = d.steps;
+    g.correct = d.correct;
+    g.confusion = d.confusion;
+    for (const auto& l : d.latencies) g.latencies.push_back({l.time, l.censored});
+    g.entropy_sum = d.entropy_sum;
+    g.entropy_steps = d.entropy_steps;
+    g.disagree = d.disagree;
+    g.costly = d.costly;
+    run.diagnostics = g;
+  }
+  return run;
 }
 
 }  // namespace mmrl::app

@@ -1,5 +1,6 @@
-// Turns a finished experiment into the plain records the reports read: the only place that knows
-// both how results are made (bench/, sim/) and how they are reported (reports/).
+// Turns finished experiments into the plain records the reports read, and stored records back into
+// results: the only place that knows both how results are made (bench/, sim/) and how they are
+// reported (reports/).
 #pragma once
 
 #include "bench/experiment/experiment.h"
@@ -7,7 +8,16 @@
 
 namespace mmrl::app {
 
-/// The records of `result`, with each agent's registry entry (description, paper value, contrasts).
+/// The records of `result`, with each agent's registry entry (description, paper value, group).
 reports::RunRecord ToRecord(const bench::ExperimentResult& result);
+/// The records of one learning seed (its agents too, unless `with_agents` is false).
+reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
+                                  bool with_agents = true);
+/// One agent's records on learning seed `learn_seed` (trial seeds from the config).
+reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed);
+reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d);
+
+/// A stored agent's results back as an AgentRun (std::invalid_argument for an unknown outcome).
+bench::AgentRun FromRecord(const reports::AgentRecord& agent);
 
 }  // namespace mmrl::app

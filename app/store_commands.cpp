@@ -1,0 +1,129 @@
+#include "app/store_commands.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "app/run_record.h"
+#include "app/store_sink.h"
+#include "reports/atomic_file.h"
+#include "reports/report_writer.h"
+#include "reports/summary.h"
+#include "reports/sweep_report.h"
+
+namespace mmrl::app {
+namespace {
+
+std::pair<std::string, std::string> KeyValue(const std::string& override_text) {
+  const auto eq = override_text.find('=');
+  if (eq == std::string::npos) return {override_text, ""};
+  return {override_text.substr(0, eq), override_text.substr(eq + 1)};
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+void StoreRun(const std::string& db, const bench::ExperimentResult& result, const std::vector<std::string>& overrides) {
+  std::vector<bench::SweepPointConfig> points = {{0, "", overrides, result.config}};
+  bench::ResultStore store =
+      bench::ResultStore::Open(db, SweepIdentity(result.config.name, result.config_path, result.config, points, ""));
+  StoreSink sink(store, points);
+  for (const auto& seed : result.seeds) {
+    sink.SaveSeed(0, seed);
+    for (const auto& run : seed.agents) sink.SaveRun(0, seed.index, run, bench::EvaluationSeeds(result.config, seed.index));
+  }
+  const reports::RunRecord record = ToRecord(result);
+  store.WritePointSetup(0, record);  // with the figure's choice and the timings
+  if (!record.figure.empty()) store.WriteTrace(0, 0, record.figure_agent, record.figure_trial, record.figure);
+  store.MarkEnded();
+}
+
+reports::SweepRecord ReadSweep(const bench::ResultStore& store) {
+  reports::SweepRecord sweep;
+  const bench::RunIdentity& id = store.Identity();
+  sweep.name = id.name;
+  sweep.base_config = id.config_path;
+  sweep.sweep_text = id.sweep_text;
+  sweep.revision = id.revision;
+  sweep.seed = id.base_seed;
+  const auto points = store.Points();
+  // The axes: keys whose value differs between points, in the order the first point lists them.
+  for (const auto& o : points.empty() ? std::vector<std::string>{} : points.front().overrides) {
+    const auto [key, value] = KeyValue(o);
+    bool varies = false;
+    for (const auto& p : points) {
+      for (const auto& q : p.overrides) {
+        const auto [k, v] = KeyValue(q);
+        varies |= k == key && v != value;
+      }
+    }
+    if (varies) sweep.axes.push_back(key);
+  }
+  for (const auto& p : points) {
+    reports::SweepPointRecord rec;
+    rec.index = p.index;
+    rec.id = p.id;
+    for (const auto& o : p.overrides) {
+      const auto kv = KeyValue(o);
+      if (std::find(sweep.axes.begin(), sweep.axes.end(), kv.first) != sweep.axes.end()) rec.settings.push_back(kv);
+    }
+    rec.run = store.ReadPoint(p.index);
+    sweep.seconds = std::max(sweep.seconds, rec.run.total_seconds);
+    sweep.points.push_back(std::move(rec));
+  }
+  return sweep;
+}
+
+int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run) {
+  const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
+  const auto points = store.Points();
+  if (points.size() == 1 && store.Identity().sweep_text.empty()) {
+    const reports::RunRecord record = store.ReadPoint(points.front().index);
+    const reports::ReportFiles files = reports::WriteReport(record, reports::Summarise(record), out_dir);
+    if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+    fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
+    return 0;
+  }
+  const reports::SweepRecord sweep = ReadSweep(store);
+  const reports::ReportFiles files = reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out_dir);
+  if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+  fmt::print("report: {}/sweep.md (and sweep.html, sweep.csv, figures with their data as CSV)\n", out_dir);
+  return 0;
+}
+
+int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run) {
+  const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
+  std::filesystem::create_directories(csv_dir);
+  std::string points = "point,point_id,overrides\n";
+  std::string trials = "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
+  long rows = 0;
+  for (const auto& p : store.Points()) {
+    std::string overrides;
+    for (const auto& o : p.overrides) overrides += (overrides.empty() ? "" : " ") + o;
+    points += fmt::format("{},{},{}\n", p.index, CsvField(p.id), CsvField(overrides));
+    const reports::RunRecord record = store.ReadPoint(p.index);
+    for (const auto& seed : record.learn_seeds) {
+      for (const auto& a : seed.agents) {
+        for (std::size_t i = 0; i < a.trials.size(); ++i) {
+          const auto& t = a.trials[i];
+          trials += fmt::format("{},{},{},{},{},{},{},{},{:.17g},{:.17g}\n", p.index, seed.index, a.name, i, t.seed,
+                                t.outcome, t.steps, t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
+          ++rows;
+        }
+      }
+    }
+  }
+  const std::filesystem::path d(csv_dir);
+  reports::WriteFileAtomically((d / "points.csv").string(), points);
+  reports::WriteFileAtomically((d / "trials.csv").string(), trials);
+  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv\n", db, rows, store.Points().size(), csv_dir);
+  return 0;
+}
+
+}  // namespace mmrl::app

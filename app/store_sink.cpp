@@ -1,0 +1,102 @@
+#include "app/store_sink.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "app/run_record.h"
+#include "bench/experiment/provenance.h"
+
+namespace mmrl::app {
+
+StoreSink::StoreSink(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points)
+    : store_(store), points_(points) {
+  for (const auto& p : points_) {
+    store_.WritePoint({p.index, p.id, p.overrides});
+    bench::ExperimentResult skeleton;
+    skeleton.config = p.config;
+    skeleton.config_dump = bench::CanonicalDump(p.config);
+    skeleton.config_hash = bench::HashText(skeleton.config_dump);
+    skeleton.revision = bench::BuildRevision();
+    const core::ModuleMap map = bench::ModuleAssignment(p.config);
+    skeleton.modules = map.Names();
+    skeleton.module_of_behaviour = map.OfBehaviour();
+    store_.WritePointSetup(p.index, ToRecord(skeleton));
+  }
+}
+
+const bench::SweepPointConfig& StoreSink::Point(int index) const {
+  for (const auto& p : points_) {
+    if (p.index == index) return p;
+  }
+  throw std::invalid_argument("StoreSink: no sweep point " + std::to_string(index));
+}
+
+std::optional<bench::AgentRun> StoreSink::LoadRun(int point, int learn_seed, const std::string& agent) {
+  const bench::ExperimentConfig& config = Point(point).config;
+  if (store_.TrialsDone(point, learn_seed, agent) < config.eval.trials) return std::nullopt;
+  reports::AgentRecord a;
+  a.name = agent;
+  a.trials = store_.ReadTrials(point, learn_seed, agent);
+  a.trials.resize(static_cast<std::size_t>(config.eval.trials));
+  a.diagnostics = store_.ReadDiagnostics(point, learn_seed, agent);
+  return FromRecord(a);
+}
+
+void StoreSink::SaveRun(int point, int learn_seed, const bench::AgentRun& run, const bench::SeedPlan&) {
+  const bench::ExperimentConfig& config = Point(point).config;
+  const auto& agents = config.eval.agents;
+  const int index = static_cast<int>(std::find(agents.begin(), agents.end(), run.name) - agents.begin());
+  reports::AgentRecord record = ToRecord(run, config, learn_seed);
+  std::vector<reports::TrialRecord> trials = std::move(record.trials);
+  record.trials.clear();
+  store_.WriteAgent(point, learn_seed, index, record);
+  if (record.diagnostics) store_.WriteDiagnostics(point, learn_seed, run.name, *record.diagnostics);
+  store_.WriteTrials(point, learn_seed, run.name, 0, trials);  // last: complete trials mean a complete unit
+}
+
+std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_seed) {
+  auto it = stored_.find(point);
+  if (it == stored_.end()) it = stored_.emplace(point, store_.ReadPoint(point)).first;
+  for (const auto& s : it->second.learn_seeds) {
+    if (s.index != learn_seed) continue;
+    bench::LearnSeedResult r;
+    r.index = s.index;
+    r.transitions = s.explored_transitions;
+    r.heldout_transitions = s.heldout_transitions;
+    r.cross_logloss = s.cross_logloss;
+    r.explore_seconds = s.explore_seconds;
+    r.plan_seconds = s.plan_seconds;
+    r.eval_seconds = s.eval_seconds;
+    for (const auto& p : s.plans) {
+      r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                         p.nonzeros, p.seconds});
+    }
+    return r;
+  }
+  return std::nullopt;
+}
+
+void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
+  const reports::LearnSeedRecord record = ToRecord(seed, Point(point).config, false);
+  store_.WriteLearnSeed(point, record);
+  store_.WritePlans(point, seed.index, record.plans);
+}
+
+bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
+                                 const bench::ExperimentConfig& base, const std::vector<bench::SweepPointConfig>& points,
+                                 const std::string& sweep_text) {
+  bench::RunIdentity id;
+  id.name = name;
+  id.config_path = base_path;
+  id.config_dump = bench::CanonicalDump(base);
+  id.config_hash = bench::HashText(id.config_dump);
+  id.sweep_text = sweep_text;
+  if (!sweep_text.empty()) {
+    for (const auto& p : points) id.sweep_text += "\npoint " + std::to_string(p.index) + ": " + p.id;
+  }
+  id.revision = bench::BuildRevision();
+  id.base_seed = base.seed;
+  return id;
+}
+
+}  // namespace mmrl::app
