@@ -1,5 +1,6 @@
 #include "reports/stats.h"
 
+#include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
@@ -30,6 +31,16 @@ Interval Wilson(long k, long n, double confidence) {
   const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / n + z2n / (4.0 * n));
   // At k = 0 (k = n) the bound is exactly 0 (1); the formula only reaches it up to rounding.
   return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+Interval ClopperPearson(long k, long n, double confidence) {
+  if (n < 1 || k < 0 || k > n) throw std::invalid_argument("ClopperPearson: need 0 <= k <= n and n >= 1");
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence must be in (0, 1)");
+  const double tail = 0.5 * (1.0 - confidence);
+  const double kd = static_cast<double>(k), nd = static_cast<double>(n);
+  using Beta = boost::math::beta_distribution<double>;
+  return {k == 0 ? 0.0 : boost::math::quantile(Beta(kd, nd - kd + 1), tail),
+          k == n ? 1.0 : boost::math::quantile(boost::math::complement(Beta(kd + 1, nd - kd), tail))};
 }
 
 double FisherExactTwoSided(long k1, long n1, long k2, long n2) {
@@ -114,6 +125,22 @@ std::vector<double> Holm(std::span<const double> p) {
   double running = 0.0;
   for (std::size_t r = 0; r < idx.size(); ++r) {
     running = std::max(running, std::min(1.0, (m - static_cast<double>(r)) * p[idx[r]]));
+    out[idx[r]] = running;
+  }
+  return out;
+}
+
+std::vector<double> BenjaminiHochberg(std::span<const double> p) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!std::isnan(p[i])) idx.push_back(i);
+  }
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(p.begin(), p.end());
+  const double m = static_cast<double>(idx.size());
+  double running = 1.0;  // step up: the running minimum of m / rank x p from the largest p down
+  for (std::size_t r = idx.size(); r-- > 0;) {
+    running = std::min(running, m / static_cast<double>(r + 1) * p[idx[r]]);
     out[idx[r]] = running;
   }
   return out;

@@ -1,10 +1,10 @@
 // Statistics for success rates, on Boost.Math distributions:
-//   Wilson score interval for one proportion;
+//   Wilson score interval for one proportion, and the Clopper-Pearson exact interval;
 //   Fisher's exact test (two-sided, as R's fisher.test: tables no more likely than the observed);
 //   McNemar's exact test on paired outcomes (binomial on the discordant pairs);
 //   Newcombe's hybrid score interval (method 10, 1998) for a difference of paired proportions;
 //   Student's t interval and test of a mean (the spread across learning seeds);
-//   Holm's step-down adjustment of many p-values;
+//   Holm's step-down and Benjamini-Hochberg step-up adjustments of many p-values;
 //   the Kaplan-Meier estimate of a survival curve with right-censored times.
 #pragma once
 
@@ -21,6 +21,11 @@ struct Interval {
 
 /// Wilson score interval of k successes in n trials at `confidence` (e.g. 0.95). n >= 1.
 Interval Wilson(long k, long n, double confidence = 0.95);
+
+/// Clopper-Pearson exact interval of k successes in n trials (as R's binom.test): the beta
+/// quantiles B(alpha/2; k, n - k + 1) and B(1 - alpha/2; k + 1, n - k), with lo = 0 at k = 0 and
+/// hi = 1 at k = n. Never narrower than the nominal coverage asks; n >= 1.
+Interval ClopperPearson(long k, long n, double confidence = 0.95);
 
 /// Two-sided Fisher exact p for k1/n1 against k2/n2 (unpaired 2x2 table).
 double FisherExactTwoSided(long k1, long n1, long k2, long n2);
@@ -56,6 +61,10 @@ MeanInterval StudentT(std::span<const double> x, double confidence = 0.95);
 /// Holm's step-down adjusted p-values, in the order given; NaN entries are left out of the
 /// family and stay NaN.
 std::vector<double> Holm(std::span<const double> p);
+
+/// Benjamini-Hochberg step-up adjusted p-values (R's p.adjust "BH", false discovery rate), in
+/// the order given; NaN entries are left out of the family and stay NaN, as in Holm.
+std::vector<double> BenjaminiHochberg(std::span<const double> p);
 
 /// A time to an event, or to censoring (the event was not seen by then).
 struct TimeToEvent {

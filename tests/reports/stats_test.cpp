@@ -1,5 +1,6 @@
 #include "reports/stats.h"
 
+#include <boost/math/distributions/binomial.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,33 @@ TEST(Wilson, MatchesTheReferenceValue) {
   const Interval zero = Wilson(0, 2000);
   EXPECT_EQ(zero.lo, 0.0);
   EXPECT_NEAR(zero.hi, 0.00192, 5e-5);  // 3.84 / (2000 + 3.84)
+}
+
+TEST(ClopperPearson, MatchesR) {
+  // R: binom.test(682, 925) (the example of ?binom.test) -> 95% CI 0.7076683 0.7654066.
+  const Interval i = ClopperPearson(682, 925);
+  EXPECT_NEAR(i.lo, 0.7076683, 1e-7);
+  EXPECT_NEAR(i.hi, 0.7654066, 1e-7);
+  // At the bounds the binomial tails are exactly alpha / 2.
+  const boost::math::binomial_distribution<double> at_lo(925, i.lo), at_hi(925, i.hi);
+  EXPECT_NEAR(boost::math::cdf(boost::math::complement(at_lo, 681.0)), 0.025, 1e-9);
+  EXPECT_NEAR(boost::math::cdf(at_hi, 682.0), 0.025, 1e-9);
+}
+
+TEST(ClopperPearson, EdgesAreClosedForm) {
+  // k = 0: [0, 1 - (alpha/2)^(1/n)]; k = n: [(alpha/2)^(1/n), 1] (R: binom.test(0, 10) -> 0 0.3084971).
+  const Interval zero = ClopperPearson(0, 10), all = ClopperPearson(10, 10);
+  EXPECT_EQ(zero.lo, 0.0);
+  EXPECT_NEAR(zero.hi, 1 - std::pow(0.025, 0.1), 1e-12);
+  EXPECT_NEAR(zero.hi, 0.3084971, 1e-7);
+  EXPECT_NEAR(all.lo, std::pow(0.025, 0.1), 1e-12);
+  EXPECT_EQ(all.hi, 1.0);
+  // Wider than Wilson (exact intervals are conservative), and both cover the estimate.
+  const Interval cp = ClopperPearson(61, 100), w = Wilson(61, 100);
+  EXPECT_LT(cp.lo, w.lo);
+  EXPECT_GT(cp.hi, w.hi);
+  EXPECT_THROW(ClopperPearson(3, 2), std::invalid_argument);
+  EXPECT_THROW(ClopperPearson(1, 2, 1.0), std::invalid_argument);
 }
 
 TEST(Fisher, MatchesTheReferenceValue) {
@@ -88,6 +116,28 @@ TEST(Holm, StepsDownAndKeepsOrder) {
   EXPECT_TRUE(std::isnan(g[1]));
   EXPECT_NEAR(g[2], 0.6, 1e-12);
   EXPECT_EQ(Holm(std::vector<double>{0.9, 0.8})[0], 1.0) << "capped at 1";
+}
+
+TEST(BenjaminiHochberg, StepsUpAndKeepsOrder) {
+  // sorted 0.01, 0.03, 0.04 (m = 3): 3/1 x 0.01, 3/2 x 0.03, 3/3 x 0.04 = 0.03, 0.045, 0.04,
+  // then the running minimum from the top: 0.03, 0.04, 0.04 (R: p.adjust(c(.01, .04, .03), "BH")).
+  const std::vector<double> p = {0.01, 0.04, 0.03};
+  const std::vector<double> h = BenjaminiHochberg(p);
+  EXPECT_NEAR(h[0], 0.03, 1e-12);
+  EXPECT_NEAR(h[1], 0.04, 1e-12);
+  EXPECT_NEAR(h[2], 0.04, 1e-12);
+  // R: p.adjust(c(.01, .02, .03, .04, .05), "BH") -> 0.05 each.
+  const std::vector<double> even = BenjaminiHochberg(std::vector<double>{0.01, 0.02, 0.03, 0.04, 0.05});
+  for (double v : even) EXPECT_NEAR(v, 0.05, 1e-12);
+  const std::vector<double> with_nan = {0.2, std::nan(""), 0.6};  // family of 2: 0.4, 0.6
+  const std::vector<double> g = BenjaminiHochberg(with_nan);
+  EXPECT_NEAR(g[0], 0.4, 1e-12);
+  EXPECT_TRUE(std::isnan(g[1]));
+  EXPECT_NEAR(g[2], 0.6, 1e-12);
+  EXPECT_EQ(BenjaminiHochberg(std::vector<double>{0.9, 0.8})[0], 0.9) << "capped by the largest p, never above 1";
+  // Never above Holm's adjustment.
+  const std::vector<double> holm = Holm(p);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LE(h[i], holm[i]);
 }
 
 TEST(KaplanMeier, HandComputedCurveWithCensoring) {
