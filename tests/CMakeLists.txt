@@ -19,6 +19,8 @@ add_executable(mmrl_tests
   solver/cholmod_view_test.cpp
   solver/factored_mdp_test.cpp
   reports/stats_test.cpp
+  reports/barnard_test.cpp
+  reports/power_test.cpp
   reports/end_to_end_test.cpp
   sim/omni_camera_test.cpp
   sim/soccer_world_test.cpp
