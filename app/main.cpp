@@ -5,6 +5,7 @@
 //   mmrl run CONFIG [--out DIR]                    the paper's experiment and its report
 //   mmrl plan --mdp DIR [--method M] [--form F]   solve a benchmark MDP folder, timed
 //   mmrl export-mdp CONFIG --module NAME --out DIR a learned module in that format
+//   mmrl power --p1 P --p2 P [--paired ...]        trials needed to tell two success rates apart
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "app/plan_command.h"
+#include "app/power_command.h"
 #include "app/run_record.h"
 #include "bench/config/config_error.h"
 #include "bench/config/config_schema.h"
@@ -216,6 +218,9 @@ int main(int argc, char** argv) {
   export_mdp->add_flag("--joint", with_joint, "also write the explicit joint matrices P_<a>.mtx (K^4 entries each)");
   export_mdp->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 
+  app::PowerRequest power_request;
+  auto* power = app::AddPowerCommand(app, power_request);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir);
@@ -224,6 +229,10 @@ int main(int argc, char** argv) {
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
     if (*plan) return app::Plan(plan_request);
     if (*export_mdp) return app::ExportMdp(config_path, overrides, module, export_out, with_joint, threads);
+    if (*power) {
+      fmt::print("{}", app::PowerReport(power_request));
+      return 0;
+    }
   } catch (const bench::MdpFileError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -37,10 +37,12 @@ add_executable(mmrl_tests
   bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp
+  app/power_command_test.cpp
   ../app/run_record.cpp
+  ../app/power_command.cpp
 )
 target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::reports yaml-cpp fmt::fmt
-  GTest::gtest_main mmrl_options)
+  CLI11::CLI11 GTest::gtest_main mmrl_options)
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)
