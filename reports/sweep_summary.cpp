@@ -6,23 +6,6 @@
 namespace mmrl::reports {
 namespace {
 
-// Benjamini-Hochberg step-up adjusted p-values in the order given (NaN left out, kept NaN).
-std::vector<double> BenjaminiHochbergLocal(const std::vector<double>& p) {
-  std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!std::isnan(p[i])) idx.push_back(i);
-  }
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
-  std::vector<double> out = p;
-  const double m = static_cast<double>(idx.size());
-  double running = 1.0;
-  for (std::size_t r = idx.size(); r-- > 0;) {
-    running = std::min(running, std::min(1.0, m / static_cast<double>(r + 1) * p[idx[r]]));
-    out[idx[r]] = running;
-  }
-  return out;
-}
-
 bool Ran(const RunRecord& run, const std::string& name) {
   if (run.learn_seeds.empty()) return false;
   if (name.rfind("best:", 0) == 0) {
@@ -86,7 +69,7 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
         }
       }
     }
-    const std::vector<double> holm = Holm(p), bh = BenjaminiHochbergLocal(p);
+    const std::vector<double> holm = Holm(p), bh = BenjaminiHochberg(p);
     for (std::size_t i = 0; i < members.size(); ++i) {
       members[i]->holm_p = holm[i];
       members[i]->bh_p = bh[i];

@@ -19,6 +19,8 @@ add_executable(mmrl_tests
   solver/cholmod_view_test.cpp
   solver/factored_mdp_test.cpp
   reports/stats_test.cpp
+  reports/barnard_test.cpp
+  reports/power_test.cpp
   reports/end_to_end_test.cpp
   sim/omni_camera_test.cpp
   sim/soccer_world_test.cpp
@@ -38,10 +40,12 @@ add_executable(mmrl_tests
   bench/experiment/diagnostics_test.cpp
   bench/experiment/sweep_runner_test.cpp
   bench/store/result_store_test.cpp
+  app/power_command_test.cpp
   ../app/run_record.cpp
+  ../app/power_command.cpp
 )
 target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::bench_store mmrl::reports yaml-cpp fmt::fmt
-  GTest::gtest_main mmrl_options)
+  CLI11::CLI11 GTest::gtest_main mmrl_options)
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)
