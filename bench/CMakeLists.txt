@@ -5,7 +5,8 @@
 #   micro/       Google Benchmark suites
 add_library(mmrl_bench_config STATIC)
 add_library(mmrl::bench_config ALIAS mmrl_bench_config)
-target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp)
+target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp config/sweep_expression.cpp
+  config/sweep.cpp)
 target_include_directories(mmrl_bench_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt::fmt mmrl_options mmrl_warnings)
 

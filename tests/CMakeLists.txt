@@ -32,6 +32,7 @@ add_executable(mmrl_tests
   bench/runner/progress_test.cpp
   bench/runner/tbb_executor_test.cpp
   bench/config/config_loader_test.cpp
+  bench/config/sweep_test.cpp
   bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp

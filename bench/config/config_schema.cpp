@@ -156,16 +156,18 @@ void ConfigSchema::Apply(const YAML::Node& root, const std::string& file) {
 
 void ConfigSchema::ApplyOverride(const std::string& assignment) {
   const auto eq = assignment.find('=');
-  const Location where{"command line", 0, 0};
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError(fmt::format("command line: override '{}': expected key=value", assignment));
   }
-  const std::string key = assignment.substr(0, eq);
+  SetText(assignment.substr(0, eq), assignment.substr(eq + 1), Location{"command line", 0, 0});
+}
+
+void ConfigSchema::SetText(const std::string& key, const std::string& text, const Location& where) {
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(eq + 1));
+    value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("command line: {}: cannot read the value: {}", key, e.msg));
+    throw ConfigError(fmt::format("{}{}: cannot read the value: {}", where.Prefix(), key, e.msg));
   }
   SetOne(key, value, where);
 }

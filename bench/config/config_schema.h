@@ -48,6 +48,11 @@ class ConfigSchema {
   void Apply(const YAML::Node& root, const std::string& file);
   /// Applies one "dotted.key=value" override (value in YAML syntax, e.g. "[1, 2]").
   void ApplyOverride(const std::string& assignment);
+  /// Sets `key` from `value` (YAML syntax), recording `where` as its source (a sweep file's
+  /// expression, a command-line argument): ConfigError "<where>key: expected ..." otherwise.
+  void SetText(const std::string& key, const std::string& value, const Location& where);
+  /// True when `key` is a settable key.
+  bool Has(const std::string& key) const { return entries_.count(key) > 0; }
   /// Where `key` was last set (empty file when never set).
   Location Where(const std::string& key) const;
   /// Where `key` got its value, for people: "configs/x.yaml:12:5", "command line" or "default".
