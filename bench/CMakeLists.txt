@@ -1,7 +1,7 @@
 # The evaluation bench, one library per job:
 #   config/      YAML into settings structs (the only user of yaml-cpp)
 #   runner/      parallel batches over an index range, seeds, progress, hashes (the only user of TBB)
-#   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance
+#   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance; sweeps checked
 #   micro/       Google Benchmark suites
 add_library(mmrl_bench_config STATIC)
 add_library(mmrl::bench_config ALIAS mmrl_bench_config)
@@ -20,7 +20,8 @@ target_link_libraries(mmrl_bench_runner PUBLIC mmrl::sim PRIVATE TBB::tbb fmt::f
 add_library(mmrl_bench_experiment STATIC)
 add_library(mmrl::bench_experiment ALIAS mmrl_bench_experiment)
 target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/agent_registry.cpp
-  experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/diagnostics.cpp experiment/experiment.cpp)
+  experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/diagnostics.cpp experiment/experiment.cpp
+  experiment/sweep_spec.cpp)
 target_include_directories(mmrl_bench_experiment PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::bench_runner

@@ -33,6 +33,7 @@ add_executable(mmrl_tests
   bench/runner/tbb_executor_test.cpp
   bench/config/config_loader_test.cpp
   bench/config/sweep_test.cpp
+  bench/experiment/sweep_spec_test.cpp
   bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp
