@@ -46,9 +46,13 @@ class FileReader {
       if (q == '"' || q == '\'') {
         bool closed = false;
         for (std::size_t i = static_cast<std::size_t>(m.pos) + 1; i < text_.size() && !closed; ++i) {
-          if (q == '"' && text_[i] == '\\') ++i;
-          else if (text_[i] == q && q == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') ++i;
-          else if (text_[i] == q) closed = true;
+          if (q == '"' && text_[i] == '\\') {
+            ++i;  // an escaped character
+          } else if (q == '\'' && text_[i] == q && i + 1 < text_.size() && text_[i + 1] == q) {
+            ++i;  // '' inside single quotes
+          } else if (text_[i] == q) {
+            closed = true;
+          }
         }
         if (!closed) Fail(bench::At(n, file_), key, "unterminated quote");
       }
@@ -68,7 +72,8 @@ class FileReader {
       }
       return s + "]";
     }
-    Fail(bench::At(n, file_), key, n.IsNull() ? "expected a value, got nothing" : "expected a value or a list, got a map");
+    Fail(bench::At(n, file_), key,
+         n.IsNull() ? "expected a value, got nothing" : "expected a value or a list, got a map");
   }
 
   Location At(const YAML::Node& n) const { return bench::At(n, file_); }
@@ -77,8 +82,8 @@ class FileReader {
  private:
   // Scalars that would not read back as the same text are double-quoted.
   static std::string Quoted(const std::string& s) {
-    const bool plain = !s.empty() && s.find_first_of(",[]{}()#:'\"&*!|>%@`") == std::string::npos &&
-                       s.front() != ' ' && s.back() != ' ' && s != "-" && s != "?" &&
+    const bool plain = !s.empty() && s.find_first_of(",[]{}()#:'\"&*!|>%@`") == std::string::npos && s.front() != ' ' &&
+                       s.back() != ' ' && s != "-" && s != "?" &&
                        !(s.size() > 1 && (s[0] == '-' || s[0] == '?') && s[1] == ' ');
     if (plain) return s;
     std::string q = "\"";
@@ -129,7 +134,8 @@ Entry FileSweepEntry(const FileReader& r, const YAML::Node& key, const YAML::Nod
   const std::string lhs = r.Scalar(key, key.Scalar());
   if (value.IsScalar()) return MakeEntry(lhs, r.Scalar(value, lhs), r.At(key), r.At(value));
   if (!value.IsSequence() || value.size() == 0) {
-    Fail(value.IsNull() ? r.At(key) : r.At(value), lhs, "expected an expression (5,10 or range(5,65,10)) or a list of values");
+    Fail(value.IsNull() ? r.At(key) : r.At(value), lhs,
+         "expected an expression (5,10 or range(5,65,10)) or a list of values");
   }
   Entry e;
   e.keys = Keys(lhs, r.At(key));
@@ -139,8 +145,8 @@ Entry FileSweepEntry(const FileReader& r, const YAML::Node& key, const YAML::Nod
   for (const auto& item : value) {
     if (e.keys.size() > 1 && item.IsSequence()) {
       if (item.size() != e.keys.size()) {
-        Fail(r.At(item), lhs, fmt::format("tuple of {} values, expected {} (one per zipped key)", item.size(),
-                                          e.keys.size()));
+        Fail(r.At(item), lhs,
+             fmt::format("tuple of {} values, expected {} (one per zipped key)", item.size(), e.keys.size()));
       }
       std::vector<std::string> tuple;
       for (const auto& v : item) tuple.push_back(r.ValueText(v, lhs));
@@ -180,8 +186,11 @@ void AddEntries(SweepSpec& spec, const std::vector<Entry>& entries) {
              first.line > 0 ? fmt::format("given twice (first at line {})", first.line) : std::string("given twice"));
       }
     }
-    if (e.fixed) spec.fixed.push_back({e.keys[0], e.values[0][0], e.key_where, e.where});
-    else spec.axes.push_back({e.keys, e.values, e.expression, e.key_where, e.where});
+    if (e.fixed) {
+      spec.fixed.push_back({e.keys[0], e.values[0][0], e.key_where, e.where});
+    } else {
+      spec.axes.push_back({e.keys, e.values, e.expression, e.key_where, e.where});
+    }
   }
 }
 
@@ -201,7 +210,8 @@ void ApplyArgs(SweepSpec& spec, const std::vector<std::string>& args) {
     std::size_t insert_at = spec.axes.size();
     for (std::size_t i = spec.axes.size(); i-- > 0;) {
       const auto& axis = spec.axes[i];
-      const auto inside = std::count_if(axis.keys.begin(), axis.keys.end(), [&](const auto& k) { return keys.count(k); });
+      const auto inside =
+          std::count_if(axis.keys.begin(), axis.keys.end(), [&](const auto& k) { return keys.count(k); });
       if (inside == 0) continue;
       if (inside != static_cast<long>(axis.keys.size())) {
         Fail(e.where, KeyText(e.keys),
@@ -212,9 +222,12 @@ void ApplyArgs(SweepSpec& spec, const std::vector<std::string>& args) {
       insert_at = i;
     }
     std::erase_if(spec.fixed, [&](const SweepFixed& f) { return keys.count(f.key) > 0; });
-    if (e.fixed) spec.fixed.push_back({e.keys[0], e.values[0][0], e.key_where, e.where});
-    else spec.axes.insert(spec.axes.begin() + static_cast<long>(insert_at),
-                          SweepAxis{e.keys, e.values, e.expression, e.key_where, e.where});
+    if (e.fixed) {
+      spec.fixed.push_back({e.keys[0], e.values[0][0], e.key_where, e.where});
+    } else {  // in the place of the first entry it replaces, else last
+      spec.axes.insert(spec.axes.begin() + static_cast<long>(insert_at),
+                       SweepAxis{e.keys, e.values, e.expression, e.key_where, e.where});
+    }
   }
 }
 
@@ -252,7 +265,8 @@ void CheckDistinctValues(const SweepAxis& axis) {
       std::string text = v.size() == 1 ? v[0] : "(";
       for (std::size_t i = 0; v.size() > 1 && i < v.size(); ++i) text += (i ? "," : "") + v[i];
       if (v.size() > 1) text += ")";
-      Fail(axis.where, KeyText(axis.keys), fmt::format("value '{}' appears twice (two points would be the same)", text));
+      Fail(axis.where, KeyText(axis.keys),
+           fmt::format("value '{}' appears twice (two points would be the same)", text));
     }
   }
 }
@@ -279,7 +293,8 @@ SweepSpec ParseSweep(const std::string& yaml_text, const std::string& file, cons
     sections[name] = kv.second;
     section_where[name] = r.At(kv.first);
   }
-  if (!sections.count("base")) throw ConfigError(file + ": base: missing: name the base config (relative to this file)");
+  if (!sections.count("base"))
+    throw ConfigError(file + ": base: missing: name the base config (relative to this file)");
   const YAML::Node base = sections["base"];
   if (!base.IsScalar() || base.Scalar().empty()) {
     Fail(base.IsNull() ? section_where["base"] : r.At(base), "base", "expected the path of a config file");
@@ -295,7 +310,8 @@ SweepSpec ParseSweep(const std::string& yaml_text, const std::string& file, cons
     const YAML::Node section = sections[name];
     if (!section.IsMap()) {
       Fail(section.IsNull() ? section_where[name] : r.At(section), name,
-           fmt::format("expected a map of key: {} ({{}} for none)", name == std::string("sweep") ? "expression" : "value"));
+           fmt::format("expected a map of key: {} ({{}} for none)",
+                       name == std::string("sweep") ? "expression" : "value"));
     }
     for (const auto& kv : section) {
       entries.push_back(name == std::string("sweep") ? FileSweepEntry(r, kv.first, kv.second)
@@ -345,7 +361,8 @@ std::vector<SweepPoint> Expand(const SweepSpec& spec) {
     for (const auto& f : spec.fixed) p.overrides.push_back(f.key + "=" + f.value);
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       const auto& axis = spec.axes[a];
-      for (std::size_t k = 0; k < axis.keys.size(); ++k) p.overrides.push_back(axis.keys[k] + "=" + axis.values[digit[a]][k]);
+      for (std::size_t k = 0; k < axis.keys.size(); ++k)
+        p.overrides.push_back(axis.keys[k] + "=" + axis.values[digit[a]][k]);
     }
     points.push_back(std::move(p));
     for (std::size_t a = spec.axes.size(); a-- > 0;) {

@@ -16,6 +16,19 @@
 //                                     value per key
 //   key=value                         no top-level comma, no function: a fixed override
 //
+// A sweep file (YAML) holds exactly these keys:
+//
+//   base: paper.yaml                 required; the base config, relative to the sweep file's folder
+//   sweep:                           required ({} for none); key: expression, or key: a YAML list
+//     gate.lambda: 5,10,20           of values (each a scalar or a list); a plain value here is a
+//     gate.window: [10, 20]          fixed override too; zip(k1,k2): (a1,a2),(b1,b2) or a list
+//     zip(model.prior,planner.discount): [[0.5, 0.99], [1, 0.95]]     of [a1, a2] lists
+//   fixed:                           optional; key: one value (a list is the value itself)
+//     learn.seeds: 5
+//
+// Command-line expressions apply after the file's: each replaces the file's entries for its keys
+// (an axis keeps its place), a file's zip only as a whole. A key given twice is an error.
+//
 // Floats that the grammar computes are written with 12 significant digits (range(0,1,0.1)
 // gives 0.3, not 0.30000000000000004). learn.seeds is a setting of every point, never an axis.
 //
@@ -62,8 +75,8 @@ struct SweepSpec {
 
 /// One point of a sweep.
 struct SweepPoint {
-  int index = 0;       ///< position in the expansion order
-  std::string id;      ///< "gate.lambda=5,gate.window=10": the axes' values; "base" without axes
+  int index = 0;                       ///< position in the expansion order
+  std::string id;                      ///< "gate.lambda=5,gate.window=10": the axes' values; "base" without axes
   std::vector<std::string> overrides;  ///< fixed overrides, then one "key=value" per axis key
 };
 

@@ -1,8 +1,8 @@
 #include "bench/config/sweep_expression.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -110,10 +110,13 @@ std::vector<std::string> Range(const Call& c) {
     const long double span = static_cast<long double>(stop.whole) - start.whole;
     const long double count = std::ceil(span / step.whole);
     if (count > static_cast<long double>(kMaxSweepPoints)) throw too_many();
-    for (long long i = 0; i < static_cast<long long>(count); ++i) out.push_back(std::to_string(start.whole + i * step.whole));
+    for (long long i = 0; i < static_cast<long long>(count); ++i)
+      out.push_back(std::to_string(start.whole + i * step.whole));
   } else {
     // value i = start + i*step, kept while it lies before stop by more than 1e-9 steps
-    const auto before_stop = [&](double i) { return (stop.value - (start.value + i * step.value)) / step.value > 1e-9; };
+    const auto before_stop = [&](double i) {
+      return (stop.value - (start.value + i * step.value)) / step.value > 1e-9;
+    };
     const double estimate = std::ceil((stop.value - start.value) / step.value);
     if (estimate > static_cast<double>(kMaxSweepPoints)) throw too_many();
     double n = std::max(0.0, estimate);
@@ -145,13 +148,17 @@ std::vector<std::string> LogRange(const Call& c) {
   std::vector<std::string> out;
   const double ls = std::log(start), le = std::log(stop);
   for (long long i = 0; i < num; ++i) {
-    const double v = i == 0 ? start : i == num - 1 ? stop : std::exp(ls + (le - ls) * static_cast<double>(i) / static_cast<double>(num - 1));
+    const double v = i == 0         ? start
+                     : i == num - 1 ? stop
+                                    : std::exp(ls + (le - ls) * static_cast<double>(i) / static_cast<double>(num - 1));
     out.push_back(NumberText(v));
   }
   return out;
 }
 
-double Uniform(std::uint64_t seed, std::uint64_t k) { return static_cast<double>(SampleDraw(seed, k) >> 11) * 0x1.0p-53; }
+double Uniform(std::uint64_t seed, std::uint64_t k) {
+  return static_cast<double>(SampleDraw(seed, k) >> 11) * 0x1.0p-53;
+}
 
 std::vector<std::string> Sample(const Call& c) {
   const auto args = Args(c);
@@ -254,13 +261,18 @@ std::vector<std::string> SplitTopLevel(const std::string& text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char ch = text[i];
     if (quote) {
-      if (ch == '\\' && quote == '"') ++i;
-      else if (ch == quote) quote = 0;
+      if (ch == '\\' && quote == '"') {
+        ++i;
+      } else if (ch == quote) {
+        quote = 0;
+      }
       continue;
     }
-    if (ch == '"' || ch == '\'') quote = ch;
-    else if (ch == '(' || ch == '[' || ch == '{') open += ch;
-    else if (ch == ')' || ch == ']' || ch == '}') {
+    if (ch == '"' || ch == '\'') {
+      quote = ch;
+    } else if (ch == '(' || ch == '[' || ch == '{') {
+      open += ch;
+    } else if (ch == ')' || ch == ']' || ch == '}') {
       const char want = ch == ')' ? '(' : ch == ']' ? '[' : '{';
       if (open.empty() || open.back() != want) throw Error(fmt::format("unbalanced '{}' in '{}'", ch, text));
       open.pop_back();

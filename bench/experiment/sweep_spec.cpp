@@ -72,7 +72,8 @@ void Validate(const SweepSpec& spec, const BaseConfig& base) {
       throw ConfigError(e.what() + context);
     } catch (const ParameterError& e) {
       for (const auto& key : e.Parameters()) {
-        if (const auto it = set_by.find(key); it != set_by.end()) throw ConfigError(it->second.Prefix() + e.what() + context);
+        if (const auto it = set_by.find(key); it != set_by.end())
+          throw ConfigError(it->second.Prefix() + e.what() + context);
         const Location in_base = base.Schema().Where(key);
         if (!in_base.file.empty()) throw ConfigError(in_base.Prefix() + e.what() + context);
       }

@@ -125,7 +125,8 @@ TEST(Sweep, SampleDrawsFromTheSplitMix64StreamOfItsSeed) {
 }
 
 TEST(Sweep, ZippedKeysVaryTogether) {
-  const SweepSpec spec = ParseSweepArgs("base.yaml", {"zip(gate.lambda,gate.window)=(5,10),(20,30),(40,60)", "seed=1,2"});
+  const SweepSpec spec =
+      ParseSweepArgs("base.yaml", {"zip(gate.lambda,gate.window)=(5,10),(20,30),(40,60)", "seed=1,2"});
   ASSERT_EQ(spec.axes.size(), 2u);
   EXPECT_EQ(spec.axes[0].keys, (Strings{"gate.lambda", "gate.window"}));
   const auto points = Expand(spec);
@@ -183,7 +184,8 @@ TEST(SweepFile, ReadsAxesListsZipsAndFixedOverrides) {
 }
 
 TEST(SweepFile, ZipTuplesInTheFileAndPlainValuesUnderSweep) {
-  const SweepSpec spec = ParseSweep("base: p.yaml\nsweep:\n  zip(a,b): (5,10),(20,30)\n  c: 7\n  d: [7]\n", "s.yaml", {});
+  const SweepSpec spec =
+      ParseSweep("base: p.yaml\nsweep:\n  zip(a,b): (5,10),(20,30)\n  c: 7\n  d: [7]\n", "s.yaml", {});
   ASSERT_EQ(spec.axes.size(), 2u);  // d: [7] is an axis of one value; c: 7 a fixed override
   EXPECT_EQ(spec.axes[0].values, (std::vector<Strings>{{"5", "10"}, {"20", "30"}}));
   ASSERT_EQ(spec.fixed.size(), 1u);
@@ -211,51 +213,69 @@ TEST(SweepFile, CommandLineReplacesTheFilesEntriesForTheSameKeys) {
 }
 
 TEST(SweepErrors, MalformedExpressionsNameTheArgument) {
-  EXPECT_EQ(ArgsError({"gate.window=range(5,65"}),
-            "command line: gate.window=range(5,65: gate.window: unbalanced parentheses: '(' not closed in 'range(5,65'");
+  EXPECT_EQ(
+      ArgsError({"gate.window=range(5,65"}),
+      "command line: gate.window=range(5,65: gate.window: unbalanced parentheses: '(' not closed in 'range(5,65'");
   EXPECT_EQ(ArgsError({"gate.window=range(5,65))"}),
             "command line: gate.window=range(5,65)): gate.window: unbalanced ')' in 'range(5,65))'");
-  EXPECT_EQ(ArgsError({"gate.window=range(5,65,0)"}), "command line: gate.window=range(5,65,0): gate.window: range step must not be 0");
-  EXPECT_EQ(ArgsError({"k=range(5)"}), "command line: k=range(5): k: range expects (start, stop[, step]), got 1 argument");
-  EXPECT_EQ(ArgsError({"k=range(1,2,3,4)"}), "command line: k=range(1,2,3,4): k: range expects (start, stop[, step]), got 4 arguments");
+  EXPECT_EQ(ArgsError({"gate.window=range(5,65,0)"}),
+            "command line: gate.window=range(5,65,0): gate.window: range step must not be 0");
+  EXPECT_EQ(ArgsError({"k=range(5)"}),
+            "command line: k=range(5): k: range expects (start, stop[, step]), got 1 argument");
+  EXPECT_EQ(ArgsError({"k=range(1,2,3,4)"}),
+            "command line: k=range(1,2,3,4): k: range expects (start, stop[, step]), got 4 arguments");
   EXPECT_EQ(ArgsError({"k=range(5,1)"}), "command line: k=range(5,1): k: range(5,1) is empty");
   EXPECT_EQ(ArgsError({"k=range(a,3)"}), "command line: k=range(a,3): k: range: expected a number, got 'a'");
-  EXPECT_EQ(ArgsError({"k=logrange(0,10,3)"}), "command line: k=logrange(0,10,3): k: logrange ends must be > 0, got 0 and 10");
-  EXPECT_EQ(ArgsError({"k=logrange(1,-10,3)"}), "command line: k=logrange(1,-10,3): k: logrange ends must be > 0, got 1 and -10");
-  EXPECT_EQ(ArgsError({"k=logrange(1,10,0)"}), "command line: k=logrange(1,10,0): k: logrange num must be an integer >= 1, got '0'");
-  EXPECT_EQ(ArgsError({"k=logrange(1,10,2.5)"}), "command line: k=logrange(1,10,2.5): k: logrange num must be an integer >= 1, got '2.5'");
-  EXPECT_EQ(ArgsError({"k=logrange(1,10)"}), "command line: k=logrange(1,10): k: logrange expects (start, stop, num), got 2 arguments");
+  EXPECT_EQ(ArgsError({"k=logrange(0,10,3)"}),
+            "command line: k=logrange(0,10,3): k: logrange ends must be > 0, got 0 and 10");
+  EXPECT_EQ(ArgsError({"k=logrange(1,-10,3)"}),
+            "command line: k=logrange(1,-10,3): k: logrange ends must be > 0, got 1 and -10");
+  EXPECT_EQ(ArgsError({"k=logrange(1,10,0)"}),
+            "command line: k=logrange(1,10,0): k: logrange num must be an integer >= 1, got '0'");
+  EXPECT_EQ(ArgsError({"k=logrange(1,10,2.5)"}),
+            "command line: k=logrange(1,10,2.5): k: logrange num must be an integer >= 1, got '2.5'");
+  EXPECT_EQ(ArgsError({"k=logrange(1,10)"}),
+            "command line: k=logrange(1,10): k: logrange expects (start, stop, num), got 2 arguments");
 }
 
 TEST(SweepErrors, SampleNeedsNAndSeed) {
   const std::string need = "sample needs n=N and seed=S (the sample is drawn from the seed)";
-  EXPECT_EQ(ArgsError({"k=sample(interval(0,1), seed=3)"}), "command line: k=sample(interval(0,1), seed=3): k: " + need);
+  EXPECT_EQ(ArgsError({"k=sample(interval(0,1), seed=3)"}),
+            "command line: k=sample(interval(0,1), seed=3): k: " + need);
   EXPECT_EQ(ArgsError({"k=sample(interval(0,1), n=3)"}), "command line: k=sample(interval(0,1), n=3): k: " + need);
   EXPECT_NE(ArgsError({"k=sample(n=3, seed=1)"}).find("k: sample needs a domain"), std::string::npos);
-  EXPECT_NE(ArgsError({"k=sample(interval(0,1), n=0, seed=1)"}).find("sample n must be an integer >= 1, got '0'"), std::string::npos);
+  EXPECT_NE(ArgsError({"k=sample(interval(0,1), n=0, seed=1)"}).find("sample n must be an integer >= 1, got '0'"),
+            std::string::npos);
   EXPECT_NE(ArgsError({"k=sample(interval(0,1), n=2, seed=-1)"}).find("sample seed must be an integer >= 0, got '-1'"),
             std::string::npos);
-  EXPECT_NE(ArgsError({"k=sample(interval(0,1), n=2, seed=1, m=2)"}).find("sample: unknown argument 'm'"), std::string::npos);
-  EXPECT_NE(ArgsError({"k=sample(interval(2,1), n=2, seed=1)"}).find("interval needs lo < hi, got 2 and 1"), std::string::npos);
-  EXPECT_NE(ArgsError({"k=sample(loginterval(0,1), n=2, seed=1)"}).find("loginterval needs lo > 0, got 0"), std::string::npos);
+  EXPECT_NE(ArgsError({"k=sample(interval(0,1), n=2, seed=1, m=2)"}).find("sample: unknown argument 'm'"),
+            std::string::npos);
+  EXPECT_NE(ArgsError({"k=sample(interval(2,1), n=2, seed=1)"}).find("interval needs lo < hi, got 2 and 1"),
+            std::string::npos);
+  EXPECT_NE(ArgsError({"k=sample(loginterval(0,1), n=2, seed=1)"}).find("loginterval needs lo > 0, got 0"),
+            std::string::npos);
   EXPECT_NE(ArgsError({"k=sample(range(0,3), n=4, seed=1)"}).find("sample n=4 exceeds the 3 values of range(0,3)"),
             std::string::npos);
-  EXPECT_NE(ArgsError({"k=sample(5,6, n=1, seed=1)"}).find("sample: expected range(...), interval(lo,hi) or loginterval"),
-            std::string::npos);
+  EXPECT_NE(
+      ArgsError({"k=sample(5,6, n=1, seed=1)"}).find("sample: expected range(...), interval(lo,hi) or loginterval"),
+      std::string::npos);
   EXPECT_EQ(ArgsError({"k=interval(0,1)"}),
-            "command line: k=interval(0,1): k: interval(...) is a sampling domain: write sample(interval(lo,hi), n=N, seed=S)");
+            "command line: k=interval(0,1): k: interval(...) is a sampling domain: write sample(interval(lo,hi), n=N, "
+            "seed=S)");
 }
 
 TEST(SweepErrors, ZipTuplesMustMatchTheKeys) {
-  EXPECT_EQ(ArgsError({"zip(gate.lambda,gate.window)=(5,10),(20),(40,60)"}),
-            "command line: zip(gate.lambda,gate.window)=(5,10),(20),(40,60): zip(gate.lambda,gate.window): tuple '(20)' "
-            "has 1 value, expected 2 (one per zipped key)");
+  EXPECT_EQ(
+      ArgsError({"zip(gate.lambda,gate.window)=(5,10),(20),(40,60)"}),
+      "command line: zip(gate.lambda,gate.window)=(5,10),(20),(40,60): zip(gate.lambda,gate.window): tuple '(20)' "
+      "has 1 value, expected 2 (one per zipped key)");
   EXPECT_NE(ArgsError({"zip(a,b)=5,10"}).find("zip(a,b): expected tuples of 2 values, (a1,a2),(b1,b2), got '5'"),
             std::string::npos);
   EXPECT_NE(ArgsError({"zip(a)=(5)"}).find("zip needs at least two keys"), std::string::npos);
   EXPECT_NE(ArgsError({"zip(a,a)=(5,6)"}).find("key 'a' zipped twice"), std::string::npos);
   EXPECT_NE(ArgsError({"k=(5,6)"}).find("a tuple '(5,6)' needs zipped keys"), std::string::npos);
-  EXPECT_NE(FileError("base: p.yaml\nsweep:\n  zip(a,b): [[1, 2], [3]]\n").find("sweep.yaml:3:22: zip(a,b): tuple of 1 values, expected 2"),
+  EXPECT_NE(FileError("base: p.yaml\nsweep:\n  zip(a,b): [[1, 2], [3]]\n")
+                .find("sweep.yaml:3:22: zip(a,b): tuple of 1 values, expected 2"),
             std::string::npos);
 }
 
@@ -267,9 +287,12 @@ TEST(SweepErrors, OtherMalformedArguments) {
   EXPECT_EQ(ArgsError({"k=rnage(1,5)"}),
             "command line: k=rnage(1,5): k: unknown sweep function 'rnage' (known: choice, range, logrange, sample "
             "(over range, interval, loginterval))");
-  EXPECT_EQ(ArgsError({"k=1,range(2,4)"}), "command line: k=1,range(2,4): k: 'range(2,4)' inside a list of values: a list holds plain values only");
-  EXPECT_EQ(ArgsError({"a b=1,2"}), "command line: a b=1,2: a b: malformed key 'a b' (expected dotted.key or zip(k1,k2,...))");
-  EXPECT_EQ(ArgsError({"k=5,10,5"}), "command line: k=5,10,5: k: value '5' appears twice (two points would be the same)");
+  EXPECT_EQ(ArgsError({"k=1,range(2,4)"}),
+            "command line: k=1,range(2,4): k: 'range(2,4)' inside a list of values: a list holds plain values only");
+  EXPECT_EQ(ArgsError({"a b=1,2"}),
+            "command line: a b=1,2: a b: malformed key 'a b' (expected dotted.key or zip(k1,k2,...))");
+  EXPECT_EQ(ArgsError({"k=5,10,5"}),
+            "command line: k=5,10,5: k: value '5' appears twice (two points would be the same)");
   EXPECT_EQ(ArgsError({"k=1,2", "k=3"}), "command line: k=3: k: given twice");
   EXPECT_EQ(ArgsError({"k='a,b"}), "command line: k='a,b: k: unclosed quote in ''a,b'");
   EXPECT_EQ(ArgsError({"a=range(0,1000)", "b=range(0,1000)", "c=range(0,2)"}),
@@ -283,18 +306,22 @@ TEST(SweepErrors, FileErrorsNameLineAndColumn) {
             "sweep.yaml:4:3: gate.lambda: given twice (first at line 3)");
   EXPECT_EQ(FileError("base: paper.yaml\nsweep:\n  gate.lambda: 5,10\nfixed:\n  gate.lambda: 20\n"),
             "sweep.yaml:5:3: gate.lambda: given twice (first at line 3)");
-  EXPECT_EQ(FileError("base: paper.yaml\nsweep:\n  zip(a,b): (1,2)\n  b: 3,4\n"), "sweep.yaml:4:3: b: given twice (first at line 3)");
+  EXPECT_EQ(FileError("base: paper.yaml\nsweep:\n  zip(a,b): (1,2)\n  b: 3,4\n"),
+            "sweep.yaml:4:3: b: given twice (first at line 3)");
   EXPECT_EQ(FileError("base: paper.yaml\nsweeps:\n  gate.lambda: 5,10\n"),
             "sweep.yaml:2:1: sweeps: unknown key (a sweep file has base, sweep and fixed)");
   EXPECT_EQ(FileError(""), "sweep.yaml: empty sweep file: expected base:, sweep: and optionally fixed:");
-  EXPECT_EQ(FileError("# nothing but a comment\n"), "sweep.yaml: empty sweep file: expected base:, sweep: and optionally fixed:");
+  EXPECT_EQ(FileError("# nothing but a comment\n"),
+            "sweep.yaml: empty sweep file: expected base:, sweep: and optionally fixed:");
   EXPECT_EQ(FileError("sweep:\n  gate.lambda: 5,10\n"),
             "sweep.yaml: base: missing: name the base config (relative to this file)");
   EXPECT_EQ(FileError("base: p.yaml\n"), "sweep.yaml: sweep: missing: the axes to vary (sweep: {} for none)");
-  EXPECT_EQ(FileError("base: p.yaml\nsweep:\n"), "sweep.yaml:2:1: sweep: expected a map of key: expression ({} for none)");
+  EXPECT_EQ(FileError("base: p.yaml\nsweep:\n"),
+            "sweep.yaml:2:1: sweep: expected a map of key: expression ({} for none)");
   EXPECT_EQ(FileError("base:\nsweep: {}\n"), "sweep.yaml:1:1: base: expected the path of a config file");
   EXPECT_EQ(FileError("base: p.yaml\nbase: q.yaml\nsweep: {}\n"), "sweep.yaml:2:1: base: given twice");
-  EXPECT_EQ(FileError("- base: p.yaml\n"), "sweep.yaml:1:1: sweep file: expected a map with base:, sweep: and optionally fixed:");
+  EXPECT_EQ(FileError("- base: p.yaml\n"),
+            "sweep.yaml:1:1: sweep file: expected a map with base:, sweep: and optionally fixed:");
   EXPECT_EQ(FileError("base: p.yaml\nsweep:\n  gate.lambda:\n    x: 1\n"),
             "sweep.yaml:4:5: gate.lambda: expected an expression (5,10 or range(5,65,10)) or a list of values");
   EXPECT_EQ(FileError("base: p.yaml\nsweep:\n  gate.lambda:\n  gate.window: 5,10\n"),

@@ -52,9 +52,11 @@ TEST(SweepSpec, ValuesOfTheWrongTypeAreRefusedAtTheirExpression) {
 
 TEST(SweepSpec, EveryPointIsValidatedAndTheFirstFailureNamed) {
   EXPECT_EQ(CheckError("base: paper.yaml\nsweep:\n  gate.lambda: 5,10\n  gate.window: range(0,20,10)\n"),
-            "sweep.yaml:4:16: gate.window: expected an integer in [1, 100000], got 0 (sweep point 0: gate.lambda=5,gate.window=0)");
-  EXPECT_EQ(CheckError("base: paper.yaml\nsweep:\n  gate.window: 5,10\n  gate.lambda: 5,-1\n"),
-            "sweep.yaml:4:16: gate.lambda: expected a number > 0, got -1 (sweep point 1: gate.window=5,gate.lambda=-1)");
+            "sweep.yaml:4:16: gate.window: expected an integer in [1, 100000], got 0 (sweep point 0: "
+            "gate.lambda=5,gate.window=0)");
+  EXPECT_EQ(
+      CheckError("base: paper.yaml\nsweep:\n  gate.window: 5,10\n  gate.lambda: 5,-1\n"),
+      "sweep.yaml:4:16: gate.lambda: expected a number > 0, got -1 (sweep point 1: gate.window=5,gate.lambda=-1)");
   // a rule across keys, broken at one point only: blamed on the expression that set the first key
   const std::string cross =
       CheckError("base: paper.yaml\nsweep:\n  eval.agents:\n    - [multi-module]\n    - [multi-module, fixed-block]\n");
@@ -70,8 +72,9 @@ TEST(SweepSpec, EveryPointIsValidatedAndTheFirstFailureNamed) {
 
 TEST(SweepSpec, ValuesAreRewrittenInTheirKeysCanonicalText) {
   const SweepSpec spec = CheckSweep(
-      ParseSweep("base: p.yaml\nsweep:\n  gate.lambda: 5.0,1e1\n  gate.window: 010,20\n  eval.agents: [[oracle,  random]]\n",
-                 "sweep.yaml", {}),
+      ParseSweep(
+          "base: p.yaml\nsweep:\n  gate.lambda: 5.0,1e1\n  gate.window: 010,20\n  eval.agents: [[oracle,  random]]\n",
+          "sweep.yaml", {}),
       "");
   EXPECT_EQ(spec.axes[0].values, (std::vector<Strings>{{"5"}, {"10"}}));
   EXPECT_EQ(spec.axes[1].values, (std::vector<Strings>{{"10"}, {"20"}}));  // 010 is ten, not octal eight
@@ -82,8 +85,9 @@ TEST(SweepSpec, ValuesAreRewrittenInTheirKeysCanonicalText) {
 }
 
 TEST(SweepSpec, LearningSeedsAreASettingOfEveryPoint) {
-  EXPECT_EQ(CheckError("base: p.yaml\nsweep:\n  learn.seeds: 5,10\n"),
-            "sweep.yaml:3:16: learn.seeds: the learning seeds are a setting of every point, not an axis: give one value");
+  EXPECT_EQ(
+      CheckError("base: p.yaml\nsweep:\n  learn.seeds: 5,10\n"),
+      "sweep.yaml:3:16: learn.seeds: the learning seeds are a setting of every point, not an axis: give one value");
   const SweepSpec fixed = CheckSweep(ParseSweepArgs("p.yaml", {"learn.seeds=5"}), "");
   ASSERT_EQ(fixed.fixed.size(), 1u);
   EXPECT_EQ(Expand(fixed).at(0).overrides, (Strings{"learn.seeds=5"}));
@@ -101,7 +105,8 @@ TEST(SweepSpec, GateSweepIsSixBySixOverFiveSeedsAndFiveHundredTrials) {
   const ExperimentConfig c = LoadExperimentConfig(spec.base_path, points[14].overrides);
   EXPECT_EQ(c.learn.seeds, 5);
   EXPECT_EQ(c.eval.trials, 500);
-  EXPECT_EQ(c.eval.agents, (Strings{"multi-module", "one-module", "oracle", "fixed-stop", "fixed-left", "fixed-right"}));
+  EXPECT_EQ(c.eval.agents,
+            (Strings{"multi-module", "one-module", "oracle", "fixed-stop", "fixed-left", "fixed-right"}));
   EXPECT_DOUBLE_EQ(c.gate.lambda, 20.0);
   EXPECT_EQ(c.gate.window, 30);
   // command-line expressions apply after the file's
@@ -114,8 +119,9 @@ TEST(SweepSpec, ExamplesFileShowsEveryFormAndLoads) {
   const SweepSpec spec = LoadSweep(Path("configs/sweep_examples.yaml"), {});
   EXPECT_EQ(spec.Size(), 864u);
   const std::string text = ReadConfigFile(Path("configs/sweep_examples.yaml"));
-  for (const char* form : {"5,10,20", "range(", "logrange(", "sample(interval(", "loginterval(", "sample(range(", "zip(",
-                           "choice(", "eval.agents=[multi-module,oracle],[multi-module,one-module]", "learn.seeds=5"}) {
+  for (const char* form :
+       {"5,10,20", "range(", "logrange(", "sample(interval(", "loginterval(", "sample(range(", "zip(", "choice(",
+        "eval.agents=[multi-module,oracle],[multi-module,one-module]", "learn.seeds=5"}) {
     EXPECT_NE(text.find(form), std::string::npos) << form;
   }
   const auto points = Expand(spec);
