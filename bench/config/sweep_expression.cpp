@@ -110,8 +110,12 @@ std::vector<std::string> Range(const Call& c) {
     const long double span = static_cast<long double>(stop.whole) - start.whole;
     const long double count = std::ceil(span / step.whole);
     if (count > static_cast<long double>(kMaxSweepPoints)) throw too_many();
-    for (long long i = 0; i < static_cast<long long>(count); ++i)
-      out.push_back(std::to_string(start.whole + i * step.whole));
+    for (long long i = 0; i < static_cast<long long>(count); ++i) {
+      // modular arithmetic: exact whenever the value itself fits, even when i * step does not
+      const auto v = static_cast<unsigned long long>(start.whole) +
+                     static_cast<unsigned long long>(i) * static_cast<unsigned long long>(step.whole);
+      out.push_back(std::to_string(static_cast<long long>(v)));
+    }
   } else {
     // value i = start + i*step, kept while it lies before stop by more than 1e-9 steps
     const auto before_stop = [&](double i) {

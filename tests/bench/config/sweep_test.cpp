@@ -73,6 +73,8 @@ TEST(Sweep, RangeFollowsPython) {
   EXPECT_EQ(ValuesOf("range(0,1,0.25)"), (Strings{"0", "0.25", "0.5", "0.75"}));
   EXPECT_EQ(ValuesOf("range(0.1,0.4,0.1)"), (Strings{"0.1", "0.2", "0.3"}));  // 0.1 + 3 * 0.1 > 0.4 is stop
   EXPECT_EQ(ValuesOf("range(1,2.5)"), (Strings{"1", "2"}));
+  EXPECT_EQ(ValuesOf("range(-9000000000000000000,9000000000000000000,6000000000000000000)"),
+            (Strings{"-9000000000000000000", "-3000000000000000000", "3000000000000000000"}));
   // start + i*step, not summed up: summing 0.1 a thousand times drifts past 100.00000000000001
   const Strings many = ValuesOf("range(0,100.05,0.1)");
   ASSERT_EQ(many.size(), 1001u);
