@@ -1,12 +1,13 @@
 # The evaluation bench, one library per job:
 #   config/      YAML into settings structs (the only user of yaml-cpp)
 #   runner/      parallel batches over an index range, seeds, progress, hashes (the only user of TBB)
-#   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance
+#   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance; sweeps
 #   store/       the results store, one SQLite file (the only user of SQLite); knows reports' records
 #   micro/       Google Benchmark suites
 add_library(mmrl_bench_config STATIC)
 add_library(mmrl::bench_config ALIAS mmrl_bench_config)
-target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp)
+target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp config/sweep_expression.cpp
+  config/sweep.cpp)
 target_include_directories(mmrl_bench_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt::fmt mmrl_options mmrl_warnings)
 
@@ -20,8 +21,8 @@ target_link_libraries(mmrl_bench_runner PUBLIC mmrl::sim PRIVATE TBB::tbb fmt::f
 add_library(mmrl_bench_experiment STATIC)
 add_library(mmrl::bench_experiment ALIAS mmrl_bench_experiment)
 target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/agent_registry.cpp
-  experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/diagnostics.cpp experiment/stages.cpp experiment/sweep_runner.cpp
-  experiment/experiment.cpp)
+  experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/diagnostics.cpp experiment/stages.cpp
+  experiment/sweep_runner.cpp experiment/sweep_spec.cpp experiment/experiment.cpp)
 target_include_directories(mmrl_bench_experiment PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::bench_runner
