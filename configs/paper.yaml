@@ -103,3 +103,7 @@ eval:
   # Also known: chaser, fixed-block (see `mmrl keys`).
   agents: [multi-module, one-module, likelihood-gate, filter-gate, filter-qmdp, oracle, random, fixed-stop,
            fixed-left, fixed-right, shuffled-gate]
+  # Learned agents choose a new action every decision_steps control steps and hold it between; the gates
+  # still observe every step. 1: re-decide every 33 ms step, the paper's reading. Exploration holds each
+  # random action explore.hold_steps (8), so the models never saw actions changed faster than that.
+  decision_steps: 1

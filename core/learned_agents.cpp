@@ -13,6 +13,10 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
                                                     int fixed_module) {
   if (!system) throw std::invalid_argument("ModuleAgent: no learned system");
   if (system->modules.empty()) throw std::invalid_argument("ModuleAgent: the system has no modules");
+  if (system->decision_steps < 1) {
+    throw std::invalid_argument("ModuleAgent: decision_steps " + std::to_string(system->decision_steps) +
+                                " out of range, expected >= 1");
+  }
   if (static_cast<int>(system->modules.size()) != system->map.Modules()) {
     throw std::invalid_argument("ModuleAgent: the system's modules do not match its module map");
   }
@@ -52,6 +56,7 @@ void ModuleAgent::Reset(const Observation& first) {
   if (gate_) gate_->Reset();
   previous_ = first;
   previous_action_ = -1;
+  step_ = 0;
   active_ = kind_ == AgentKind::kFixed ? fixed_module_ : 0;
   gates_.clear();
 }
@@ -59,9 +64,11 @@ void ModuleAgent::Reset(const Observation& first) {
 int ModuleAgent::Act(const Observation& obs, Rng&) {
   const LearnedSystem& sys = *system_;
   const int s = JointState(obs.ball_cell, obs.opp_cell, sys.cells.Count());
-  int action = 0;
+  const bool decide = IsDecisionStep(step_, sys.decision_steps);
+  ++step_;
+  int action = previous_action_;
   if (kind_ == AgentKind::kMultiModule) {
-    action = ActGated(obs, s);
+    action = ActGated(obs, s, decide);
   } else {
     const Eigen::MatrixXd* Q = &sys.pooled.Q;
     switch (kind_) {
@@ -79,15 +86,17 @@ int ModuleAgent::Act(const Observation& obs, Rng&) {
       case AgentKind::kMultiModule:
         break;
     }
-    MMRL_VALIDATE(s >= 0 && s < Q->rows());
-    action = solver::GreedyAction(*Q, s);
+    if (decide) {
+      MMRL_VALIDATE(s >= 0 && s < Q->rows());
+      action = solver::GreedyAction(*Q, s);
+    }
   }
   previous_ = obs;
   previous_action_ = action;
   return action;
 }
 
-int ModuleAgent::ActGated(const Observation& obs, int s) {
+int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
   const LearnedSystem& sys = *system_;
   if (previous_action_ >= 0) {
     // The ball factor is the same for every module; with signal "opponent" it is exactly 1.
@@ -99,6 +108,7 @@ int ModuleAgent::ActGated(const Observation& obs, int s) {
   }
   active_ = gate_->Selected();
   gate_->NormalisedInto(gates_);  // per step: reuse the buffer
+  if (!decide) return previous_action_;
   if (!qmdp_) {
     const Eigen::MatrixXd& Q = sys.modules[static_cast<std::size_t>(active_)].Q;
     MMRL_VALIDATE(s >= 0 && s < Q.rows());

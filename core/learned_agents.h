@@ -5,6 +5,11 @@
 //   one-module:   one model of the pooled experience, one policy;
 //   oracle:       always the module of the opponent's true current behaviour (via the ModuleMap);
 //   fixed:        one module for the whole trial, no gate (a control).
+// Every one of them decides only every `decision_steps` control steps (the system's) and holds the
+// action in between, as exploration holds its random actions: the models were fitted on held
+// actions, so re-deciding every step visits dynamics they never saw. The gate still observes every
+// step's transition with the action actually executed, and the module in control is updated every
+// step; only the choice of action waits.
 // The random and chaser baselines are in baseline_agents.h.
 #pragma once
 
@@ -41,7 +46,12 @@ struct LearnedSystem {
   std::shared_ptr<const CategoricalModel> ball;  ///< the shared ball model (gate.signal: joint)
   GateConfig gate;
   GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
+  int decision_steps = 1;    ///< agents choose a new action at steps 0, k, 2k, ... and hold it between; >= 1
 };
+
+/// True when control step `step` (0 = the episode's first) is one at which an agent holding each
+/// action `decision_steps` steps chooses a new one.
+inline bool IsDecisionStep(int step, int decision_steps) { return step % decision_steps == 0; }
 
 /// Which agent to build.
 enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
@@ -51,7 +61,7 @@ class ModuleAgent final : public Agent {
  public:
   /// `fixed_module` is the module a kFixed agent uses (ignored otherwise). A kMultiModule agent's
   /// gate settings are `gate` when given, else the system's. Checks the system (modules present
-  /// and matching the map, a ball model for gate.signal: joint) before building anything:
+  /// and matching the map, a ball model for gate.signal: joint, decision_steps >= 1) before building anything:
   /// std::invalid_argument (ParameterError for bad gate settings).
   ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module = 0,
               std::optional<GateConfig> gate = std::nullopt);
@@ -64,8 +74,9 @@ class ModuleAgent final : public Agent {
   const GateConfig& GateSettings() const { return gate_config_; }
 
  private:
-  /// Feeds the gate the transition previous_ -> obs, picks the module; returns the action.
-  int ActGated(const Observation& obs, int s);
+  /// Feeds the gate the transition previous_ -> obs, picks the module; returns its action when
+  /// `decide`, else the held one.
+  int ActGated(const Observation& obs, int s, bool decide);
 
   std::shared_ptr<const LearnedSystem> system_;
   AgentKind kind_;
@@ -75,6 +86,7 @@ class ModuleAgent final : public Agent {
   std::unique_ptr<Gate> gate_;  // multi-module only
   Observation previous_;
   int previous_action_ = -1;
+  int step_ = 0;  // control steps acted this episode
   int active_ = 0;
   std::vector<double> p_, gates_, q_;
 };

@@ -12,6 +12,7 @@ namespace {
 const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_ptr<const LearnedSystem>& system,
                                                              const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
   if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
+  if (system->decision_steps < 1) throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1");
   if (!runs || runs->empty()) throw std::invalid_argument("ShuffledModuleAgent: no gate runs to replay");
   for (const ModuleRun& r : *runs) {
     if (r.module < 0 || r.module >= static_cast<int>(system->modules.size()) || r.length < 1) {
@@ -31,6 +32,8 @@ ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> sy
 void ShuffledModuleAgent::Reset(const Observation&) {
   active_ = 0;
   remaining_ = 0;
+  step_ = 0;
+  action_ = -1;
 }
 
 int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
@@ -40,10 +43,14 @@ int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
     remaining_ = run.length;
   }
   --remaining_;
+  const bool decide = IsDecisionStep(step_, system_->decision_steps);
+  ++step_;
+  if (!decide) return action_;
   const Eigen::MatrixXd& Q = system_->modules[static_cast<std::size_t>(active_)].Q;
   const int s = JointState(obs.ball_cell, obs.opp_cell, system_->cells.Count());
   MMRL_VALIDATE(s >= 0 && s < Q.rows());
-  return solver::GreedyAction(Q, s);
+  action_ = solver::GreedyAction(Q, s);
+  return action_;
 }
 
 std::unique_ptr<Agent> ShuffledModuleAgent::Fresh() const { return std::make_unique<ShuffledModuleAgent>(system_, runs_); }

@@ -57,12 +57,21 @@ struct LearnConfig {
 struct EvalConfig {
   int trials = 2000;  ///< trials per agent, >= 1 (the same seeds for every agent: paired design)
   std::vector<std::string> agents = {"multi-module", "one-module", "oracle", "random"};  ///< agents to evaluate
+  /// Learned agents choose a new action every this many control steps and hold it between (as
+  /// exploration holds its random actions explore.hold_steps); the gate still sees every step. >= 1
+  int decision_steps = 1;
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("trials", s.trials, Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1));
     v("agents", s.agents,
       Spec("", "agents to evaluate, in report order").NonEmpty().Unique().OneOf(IsKnownAgent, KnownAgentNames, "agent"));
+    v("decision_steps", s.decision_steps,
+      Spec("control steps",
+           "every learned agent (modules, gates, oracle, fixed, shuffled) chooses a new action only every this many "
+           "steps and holds it between, as exploration holds its random actions (explore.hold_steps); the gates "
+           "still observe every step's transition. 1: decide every step")
+          .AtLeast(1).AtMost(100000));
   }
 };
 

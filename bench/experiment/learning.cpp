@@ -92,6 +92,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->map = experience.Map();
   // The evaluation trials' switching structure: what the filter gate conditions on.
   system->gate_context = core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
+  system->decision_steps = config.eval.decision_steps;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;
   const core::RewardModel reward(experience, config.model);
