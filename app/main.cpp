@@ -6,6 +6,9 @@
 //   mmrl plan --mdp DIR [--method M] [--form F]   solve a benchmark MDP folder, timed
 //   mmrl export-mdp CONFIG --module NAME --out DIR a learned module in that format
 //   mmrl power --p1 P --p2 P [--paired ...]        trials needed to tell two success rates apart
+//   mmrl sweep SWEEP|CONFIG [expr ...] [--db DB]   a sweep into the results store, and its report
+//   mmrl report DB --out DIR                       the report of a stored run or sweep
+//   mmrl export DB --csv DIR                       every stored trial as CSV
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -16,6 +19,9 @@
 
 #include "app/plan_command.h"
 #include "app/power_command.h"
+#include "app/store_commands.h"
+#include "app/sweep_command.h"
+#include "bench/store/result_store.h"
 #include "app/run_record.h"
 #include "bench/config/config_error.h"
 #include "bench/config/config_schema.h"
@@ -78,7 +84,8 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
   return 0;
 }
 
-int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir) {
+int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir,
+             const std::string& db) {
   if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
   if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
@@ -88,6 +95,7 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
   } catch (const ParameterError& e) {  // the resource check, before any work
     throw bench::LocateError(path, overrides, e);
   }
+  if (!db.empty()) app::StoreRun(db, result, overrides);
   const reports::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
@@ -187,6 +195,40 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
   run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(CLI::PositiveNumber);
   run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  std::string db;
+  run->add_option("--db", db, "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
+
+  app::SweepRequest sweep_request;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a sweep: a sweep file (configs/sweep_gate.yaml) or a config with sweep expressions, e.g.\n"
+               "  mmrl sweep configs/paper.yaml gate.lambda=5,10,20,40 gate.window=range(5,65,10) --db out/gate.db\n"
+               "Expressions: key=a,b,c  key=range(start,stop[,step])  key=logrange(start,stop,num)\n"
+               "  key=sample(interval(lo,hi)|loginterval(lo,hi)|range(...),n=N,seed=S)  zip(k1,k2)=(a,b),(c,d)\n"
+               "  key=value (fixed). Every point is validated before any work. Stages are cached by the settings they\n"
+               "read; results go into the store unit by unit, and the same command again resumes. The report is\n"
+               "drawn from the store (see configs/sweep_examples.yaml for every form)");
+  sweep->add_option("sweep", sweep_request.path, "sweep file (with a top-level `base:`) or config file")->required();
+  sweep->add_option("exprs", sweep_request.exprs, "sweep expressions and key=value overrides");
+  sweep->add_option("--db", sweep_request.db, "results store (default: <out>/results.db)");
+  sweep->add_option("--out,-o", sweep_request.out, "report folder (default: out/<name>)");
+  sweep->add_option("--name", sweep_request.name, "run name in the store (default: the sweep file's name, or <config name>-sweep)");
+  sweep->add_option("--threads,-j", sweep_request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
+  sweep->add_flag("--allow-revision-change", sweep_request.allow_revision_change,
+                  "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");
+
+  std::string report_db, report_out, report_run;
+  auto* report = app.add_subcommand("report", "Write the report of a stored run (report.md/.html) or sweep (sweep.md/.html,\n"
+                                              "heatmaps, line plots) from the results store alone");
+  report->add_option("db", report_db, "results store")->required();
+  report->add_option("--out,-o", report_out, "report folder")->required();
+  report->add_option("--run", report_run, "which run of the store (needed when it holds several)");
+
+  std::string export_db, export_csv, export_run;
+  auto* export_cmd = app.add_subcommand("export", "Export every stored trial as CSV (trials.csv, points.csv), for pandas or R");
+  export_cmd->add_option("db", export_db, "results store")->required();
+  export_cmd->add_option("--csv", export_csv, "output folder")->required();
+  export_cmd->add_option("--run", export_run, "which run of the store (needed when it holds several)");
 
   app::PlanRequest plan_request;
   auto* plan = app.add_subcommand("plan", "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
@@ -223,7 +265,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir);
+    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db);
+    if (*sweep) return app::SweepCommand(sweep_request);
+    if (*report) return app::ReportCommand(report_db, report_out, report_run);
+    if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run);
     if (*check) return Check(config_path, overrides);
     if (*keys) return Keys(markdown);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
@@ -233,6 +278,9 @@ int main(int argc, char** argv) {
       fmt::print("{}", app::PowerReport(power_request));
       return 0;
     }
+  } catch (const bench::StoreError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const bench::MdpFileError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

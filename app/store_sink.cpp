@@ -1,6 +1,7 @@
 #include "app/store_sink.h"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/run_record.h"
@@ -88,14 +89,38 @@ bench::RunIdentity SweepIdentity(const std::string& name, const std::string& bas
   bench::RunIdentity id;
   id.name = name;
   id.config_path = base_path;
-  id.config_dump = bench::CanonicalDump(base);
-  id.config_hash = bench::HashText(id.config_dump);
-  id.sweep_text = sweep_text;
-  if (!sweep_text.empty()) {
-    for (const auto& p : points) id.sweep_text += "\npoint " + std::to_string(p.index) + ": " + p.id;
-  }
   id.revision = bench::BuildRevision();
   id.base_seed = base.seed;
+  if (sweep_text.empty() || points.empty()) {
+    id.config_dump = bench::CanonicalDump(points.empty() ? base : points.front().config);
+  } else {
+    // The settings every point shares (so a changed one is named key by key on resume), and the
+    // values of those that vary, axis by axis.
+    std::vector<std::vector<std::string>> dumps;
+    for (const auto& p : points) {
+      std::vector<std::string> lines;
+      std::istringstream in(bench::CanonicalDump(p.config));
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+      dumps.push_back(std::move(lines));
+    }
+    id.sweep_text = sweep_text + "\n";
+    for (std::size_t l = 0; l < dumps.front().size(); ++l) {
+      bool shared = true;
+      for (const auto& d : dumps) shared = shared && l < d.size() && d[l] == dumps.front()[l];
+      if (shared) {
+        id.config_dump += dumps.front()[l] + "\n";
+        continue;
+      }
+      const std::string key = dumps.front()[l].substr(0, dumps.front()[l].find(':'));
+      std::string values;
+      for (const auto& d : dumps) {
+        const std::string v = l < d.size() ? d[l].substr(d[l].find(':') + 2) : "";
+        if (values.find(" " + v + ",") == std::string::npos) values += " " + v + ",";
+      }
+      id.sweep_text += key + ":" + values.substr(0, values.size() - 1) + "\n";
+    }
+  }
+  id.config_hash = bench::HashText(id.config_dump);
   return id;
 }
 

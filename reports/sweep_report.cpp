@@ -1,5 +1,6 @@
 #include "reports/sweep_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -88,7 +89,9 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
   md += "## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
   for (const auto& b : s.baseline_rates) {
     md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean,
-                      b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * b.mean.ci.lo, 100 * b.mean.ci.hi) : "-");
+                      b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo),
+                                                         100 * std::min(1.0, b.mean.ci.hi))
+                                           : "-");
   }
   md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | identified |";
   for (const auto& b : s.baselines) md += fmt::format(" vs {} (points, Holm p, BH p) |", b);
@@ -98,7 +101,9 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
     md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {} |", c.point, p ? p->id : "", c.agent, 100 * c.rate.mean,
-                      c.rate.HasInterval() ? fmt::format("[{:.1f}, {:.1f}]", 100 * c.rate.ci.lo, 100 * c.rate.ci.hi) : "-",
+                      c.rate.HasInterval() ? fmt::format("[{:.1f}, {:.1f}]", 100 * std::max(0.0, c.rate.ci.lo),
+                                                         100 * std::min(1.0, c.rate.ci.hi))
+                                           : "-",
                       c.accuracy.n > 0 ? fmt::format("{:.1f}%", 100 * c.accuracy.mean) : "-");
     for (const auto& v : c.vs) {
       const MeanInterval& m = v.contrast.mean;

@@ -328,6 +328,15 @@ SweepSpec ReadSweepFile(const std::string& path, const std::vector<std::string>&
   return ParseSweep(ReadConfigFile(path), path, cli_exprs);
 }
 
+bool IsSweepFile(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::Load(ReadConfigFile(path));
+    return root.IsMap() && root["base"].IsDefined();
+  } catch (const YAML::Exception&) {
+    return false;  // not YAML at all: the config loader will say why
+  }
+}
+
 SweepSpec ParseSweepArgs(const std::string& base_path, const std::vector<std::string>& cli_exprs) {
   SweepSpec spec;
   spec.base_path = base_path;

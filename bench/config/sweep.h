@@ -95,6 +95,10 @@ SweepSpec ReadSweepFile(const std::string& path, const std::vector<std::string>&
 /// A sweep given on the command line alone, over the config file `base_path`.
 SweepSpec ParseSweepArgs(const std::string& base_path, const std::vector<std::string>& cli_exprs);
 
+/// True when the YAML file at `path` is a sweep file (a map with a top-level `base` key), false
+/// for anything else (a config); ConfigError when it cannot be read.
+bool IsSweepFile(const std::string& path);
+
 /// Every point, in index order.
 std::vector<SweepPoint> Expand(const SweepSpec& spec);
 

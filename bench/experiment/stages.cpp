@@ -54,12 +54,13 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
 
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
                        std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
-  // The learned system may come from another sweep point with other evaluation settings (gate.*):
-  // the agent acts with this point's.
+  // The learned system may come from another sweep point with other evaluation settings (gate.*,
+  // eval.decision_steps): the agent acts with this point's.
   std::shared_ptr<const core::LearnedSystem> system = learned.system;
-  if (CanonicalGate(system->gate) != CanonicalGate(config.gate)) {
+  if (CanonicalGate(system->gate) != CanonicalGate(config.gate) || system->decision_steps != config.eval.decision_steps) {
     auto copy = std::make_shared<core::LearnedSystem>(*system);
     copy->gate = config.gate;
+    copy->decision_steps = config.eval.decision_steps;
     system = std::move(copy);
   }
   const AgentContext context{&config.spec, system, gate_runs};

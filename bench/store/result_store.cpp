@@ -12,7 +12,7 @@
 //   contrasts                   the contrasts declared for a point's report, in order
 //   learn_seeds                 transitions explored / held out, cross_logloss (JSON matrix), timings
 //   plans                       one row per module planned on a learn seed
-//   agents                      an agent's place in the report, description, group, paper rate, seconds
+//   agents                      an agent's place in the report, description, group, paper rate, seconds, gated
 //   models                      serialised models by key (bytes the caller made)
 //   trials                      one row per trial, UNIQUE(run, point, learn_seed, agent, trial_index)
 //   diagnostics, latencies      an agent's gate diagnostics (confusion as a JSON matrix) and its
@@ -58,7 +58,7 @@ CREATE TABLE plans (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INT
   error_bound REAL, nonzeros INTEGER NOT NULL, seconds REAL, PRIMARY KEY (run, point, learn_seed, module_index));
 CREATE TABLE agents (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   agent_index INTEGER NOT NULL, agent TEXT NOT NULL, description TEXT NOT NULL, agent_group TEXT NOT NULL,
-  paper_successes INTEGER, paper_trials INTEGER, seconds REAL,
+  paper_successes INTEGER, paper_trials INTEGER, seconds REAL, gated INTEGER NOT NULL DEFAULT 0,
   PRIMARY KEY (run, point, learn_seed, agent_index), UNIQUE (run, point, learn_seed, agent));
 CREATE TABLE models (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   key TEXT NOT NULL, blob BLOB NOT NULL, PRIMARY KEY (run, point, learn_seed, key));

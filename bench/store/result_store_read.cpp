@@ -77,7 +77,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
                           plans.IntAt(8), OrZero(plans, 9)});
     }
     auto agents = db_->Prepare(
-        "SELECT agent, description, agent_group, paper_successes, paper_trials, seconds "
+        "SELECT agent, description, agent_group, paper_successes, paper_trials, seconds, gated "
         "FROM agents WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY agent_index");
     agents.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
     while (agents.Step()) {
@@ -87,6 +87,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
       a.group = agents.TextAt(2);
       if (!agents.NullAt(3)) a.paper = reports::PublishedRate{agents.IntAt(3), agents.IntAt(4)};
       a.seconds = OrZero(agents, 5);
+      a.gated = agents.IntAt(6) != 0;
       a.trials = ReadTrials(point, index, a.name);
       a.diagnostics = ReadDiagnostics(point, index, a.name);
       ls.agents.push_back(std::move(a));

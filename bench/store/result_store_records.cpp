@@ -104,11 +104,11 @@ void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const r
     throw StoreError(db_->Path() + ": " + Where(point, learn_seed, "") + ": agent " + std::to_string(agent_index) +
                      " is stored as '" + find.TextAt(0) + "', not '" + a.name + "'");
   }
-  auto s = db_->Prepare("INSERT OR REPLACE INTO agents VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  auto s = db_->Prepare("INSERT OR REPLACE INTO agents VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   BindKey(s, run_, point, learn_seed);
   s.BindInt(4, agent_index).BindText(5, a.name).BindText(6, a.description).BindText(7, a.group);
   if (a.paper) s.BindInt(8, a.paper->successes).BindInt(9, a.paper->trials);
-  s.BindReal(10, a.seconds).Run();
+  s.BindReal(10, a.seconds).BindInt(11, a.gated ? 1 : 0).Run();
   t.Commit();
 }
 

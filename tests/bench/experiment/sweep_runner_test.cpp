@@ -90,6 +90,15 @@ TEST(SweepRunner, LearnsOncePerSeedAndMatchesEachPointRunAlone) {
       EXPECT_EQ(sweep.points[p].seeds[k].transitions, alone.seeds[k].transitions);
     }
   }
+  // Evaluation settings of a point apply although its learned system is shared.
+  std::vector<SweepPointConfig> held = {points[0], points[0]};
+  held[1].index = 1;
+  held[1].overrides.push_back("eval.decision_steps=4");
+  held[1].config = Small({"gate.lambda=5", "gate.window=4", "eval.decision_steps=4"});
+  const SweepResult h = RunSweep(held, "smoke.yaml", {2, false});
+  EXPECT_EQ(h.counts.learned, 2);
+  EXPECT_NE(HashResults(h.points[0].seeds[0].agents[1].trials), HashResults(h.points[1].seeds[0].agents[1].trials))
+      << "decision_steps is read at evaluation";
   // Gate settings matter to the gated agent and not to the others.
   EXPECT_NE(HashResults(sweep.points[0].seeds[0].agents[0].trials), HashResults(sweep.points[3].seeds[0].agents[0].trials));
   EXPECT_EQ(HashResults(sweep.points[0].seeds[0].agents[1].trials), HashResults(sweep.points[3].seeds[0].agents[1].trials));

@@ -101,6 +101,7 @@ RunRecord Sample() {
     multi.name = "multi";
     multi.description = "modules gated by likelihood";
     multi.group = "gate";
+    multi.gated = true;
     multi.paper = reports::PublishedRate{412, 500};
     multi.trials = Trials(0, 10);
     multi.seconds = 9.5;
@@ -154,7 +155,7 @@ std::string Text(const RunRecord& r) {
         << p.converged << ' ' << p.residual << ' ' << p.error_bound << ' ' << p.nonzeros << ' ' << p.seconds << '\n';
     }
     for (const auto& a : ls.agents) {
-      o << "agent " << a.name << '|' << a.description << '|' << a.group << '|' << a.seconds << '|'
+      o << "agent " << a.name << '|' << a.description << '|' << a.group << '|' << a.gated << '|' << a.seconds << '|'
         << (a.paper ? std::to_string(a.paper->successes) + "/" + std::to_string(a.paper->trials) : "-") << '\n';
       for (const auto& t : a.trials) {
         o << "trial " << t.seed << ' ' << t.outcome << ' ' << t.success << ' ' << t.steps << ' ' << t.collided << ' '
