@@ -44,6 +44,7 @@ add_executable(mmrl_tests
   bench/experiment/sweep_runner_test.cpp
   bench/store/result_store_test.cpp
   app/power_command_test.cpp
+  app/sweep_resume_test.cpp
   ../app/run_record.cpp
   ../app/power_command.cpp
 )
@@ -52,3 +53,4 @@ target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experimen
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)
+add_dependencies(mmrl_tests mmrl)  # the fault-injection test runs the tool itself

@@ -1,0 +1,120 @@
+// Fault injection on the real tool: `mmrl sweep` killed with SIGKILL while it writes its store,
+// then the same command again, must end with exactly the rows of an uninterrupted sweep; a store
+// with other settings is refused and left as it was.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "bench/store/result_store.h"
+#include "reports/subprocess.h"
+
+namespace mmrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = std::string(MMRL_BINARY_DIR) + "/mmrl";
+
+std::vector<std::string> SweepArgs(const fs::path& out) {
+  return {kTool, "sweep", std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", "gate.lambda=5,40", "gate.window=4,20",
+          "learn.seeds=2", "eval.trials=150", "explore.episodes=200", "explore.heldout_episodes=20",
+          "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]", "--out", out.string(), "-j", "2"};
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+long StoredTrials(const fs::path& db) {
+  try {
+    long n = 0;
+    for (const auto& c : bench::ResultStore::OpenExisting(db.string()).TrialCounts()) n += c.done;
+    return n;
+  } catch (const std::exception&) {
+    return 0;  // not created yet
+  }
+}
+
+TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
+  ASSERT_TRUE(fs::exists(kTool)) << kTool;
+  const fs::path root = fs::temp_directory_path() / "mmrl_sweep_resume";
+  fs::remove_all(root);
+  const auto whole = reports::RunProgram(SweepArgs(root / "whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  ASSERT_EQ(reports::RunProgram({kTool, "export", (root / "whole" / "results.db").string(), "--csv", (root / "whole_csv").string()}).exit_code, 0);
+  const long total = StoredTrials(root / "whole" / "results.db");
+  ASSERT_EQ(total, 4L * 2 * 4 * 150) << "every unit of every point is stored";
+
+  // The same sweep, killed with SIGKILL once some units are stored but not all.
+  const fs::path db = root / "killed" / "results.db";
+  const std::vector<std::string> args = SweepArgs(root / "killed");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  long seen = 0;
+  while ((seen = StoredTrials(db)) < total / 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed (" << seen << " trials stored)";
+  const long after_kill = StoredTrials(db);
+  EXPECT_GT(after_kill, 0);
+  EXPECT_LT(after_kill, total) << "killed midway";
+  EXPECT_NO_THROW(bench::ResultStore::Verify(db.string())) << "the store is intact after SIGKILL";
+
+  // The same command again resumes and completes.
+  const auto resumed = reports::RunProgram(args);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("back from the store"), std::string::npos);
+  ASSERT_EQ(reports::RunProgram({kTool, "export", db.string(), "--csv", (root / "killed_csv").string()}).exit_code, 0);
+  EXPECT_EQ(Slurp(root / "killed_csv" / "trials.csv"), Slurp(root / "whole_csv" / "trials.csv"))
+      << "the resumed sweep holds exactly the uninterrupted sweep's rows";
+
+  // Resuming with a changed setting is refused, naming it, and the store is left as it was.
+  const std::string before = Slurp(db);
+  std::vector<std::string> changed = args;
+  changed[7] = "explore.episodes=300";
+  const auto refused = reports::RunProgram(changed);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("explore.episodes: 200 -> 300"), std::string::npos) << refused.output;
+  EXPECT_EQ(Slurp(db), before);
+
+  // A file that is not a store is refused and left untouched.
+  const fs::path text = root / "notes.db";
+  std::ofstream(text) << "not a database\n";
+  std::vector<std::string> onto = args;
+  onto.push_back("--db");
+  onto.push_back(text.string());
+  const auto foreign = reports::RunProgram(onto);
+  EXPECT_EQ(foreign.exit_code, 2) << foreign.output;
+  EXPECT_EQ(Slurp(text), "not a database\n");
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace mmrl::app
