@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+
+#include "core/rng.h"
 
 namespace mmrl::core {
 namespace {
@@ -55,6 +58,28 @@ TEST(Gate, LongWindowsDoNotUnderflow) {
   EXPECT_TRUE(std::isfinite(gate.LogSignals()[0]));
   EXPECT_EQ(gate.Selected(), 1);
   EXPECT_NEAR(gate.Normalised()[1], 1.0, 1e-12);
+}
+
+// What the lambda x T sweep found: under eq. 3 the per-step normaliser logsumexp_j(lambda p_j) is
+// the same for every module, so log g_i = lambda sum_t p_i^t - const and the module that acts,
+// argmax_i g_i, is argmax_i sum_t p_i^t for every lambda > 0. Lambda only changes the gate values.
+TEST(Gate, LambdaNeverChangesWhichModuleActs) {
+  core::Rng rng(11);
+  GateConfig low, high;
+  low.lambda = 0.5;
+  high.lambda = 500.0;
+  low.window = high.window = 7;
+  SoftmaxProductGate a(3, low), b(3, high);
+  double entropy_a = 0, entropy_b = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const std::vector<double> p = {rng.Uniform(), rng.Uniform(), rng.Uniform()};
+    a.Observe(p);
+    b.Observe(p);
+    ASSERT_EQ(a.Selected(), b.Selected()) << "step " << t;
+    for (double g : a.Normalised()) entropy_a -= g > 0 ? g * std::log(g) : 0;
+    for (double g : b.Normalised()) entropy_b -= g > 0 ? g * std::log(g) : 0;
+  }
+  EXPECT_GT(entropy_a, 2 * entropy_b) << "but the gate values do depend on lambda";
 }
 
 TEST(GateConfig, RefusesBadValues) {
