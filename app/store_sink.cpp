@@ -83,6 +83,15 @@ void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
   store_.WritePlans(point, seed.index, record.plans);
 }
 
+// Blobs belong to the whole sweep, not to a point: point -1 in the models table.
+std::optional<std::string> StoreSink::LoadBlob(int learn_seed, const std::string& key) {
+  return store_.ReadModel(-1, learn_seed, key);
+}
+
+void StoreSink::SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) {
+  store_.WriteModel(-1, learn_seed, key, bytes);
+}
+
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
                                  const bench::ExperimentConfig& base, const std::vector<bench::SweepPointConfig>& points,
                                  const std::string& sweep_text) {

@@ -21,6 +21,8 @@ class StoreSink final : public bench::SweepStore {
   void SaveRun(int point, int learn_seed, const bench::AgentRun& run, const bench::SeedPlan& seeds) override;
   std::optional<bench::LearnSeedResult> LoadSeed(int point, int learn_seed) override;
   void SaveSeed(int point, const bench::LearnSeedResult& seed) override;
+  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override;
+  void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override;
 
  private:
   const bench::SweepPointConfig& Point(int index) const;

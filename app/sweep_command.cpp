@@ -49,9 +49,10 @@ int SweepCommand(const SweepRequest& request) {
   store.MarkEnded();
   const bench::SweepCounts& c = result.counts;
   const std::string reuse = fmt::format(
-      "Explored {} time(s), reused an exploration {} time(s); learned {} system(s), reused {}; ran {} units of "
-      "(point, learning seed, agent), shared {} between points, read {} back from the store.",
-      c.explored, c.explore_reused, c.learned, c.learn_reused, c.evaluated, c.eval_reused, c.eval_resumed);
+      "Explored {} time(s), reused an exploration {} time(s), read {} back from the store; learned {} system(s), "
+      "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the store.",
+      c.explored, c.explore_reused, c.explore_resumed, c.learned, c.learn_reused, c.evaluated, c.eval_reused,
+      c.eval_resumed);
   fmt::print("{}\n{} trials run in {:.1f} s\n", reuse, c.trials_run, result.seconds);
 
   reports::SweepRecord sweep = ReadSweep(store);  // the report is drawn from the store alone

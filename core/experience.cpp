@@ -1,5 +1,6 @@
 #include "core/experience.h"
 
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,56 @@ void Experience::Merge(const Experience& other) {
   ball_.Merge(other.ball_);
   for (int m = 0; m < Modules(); ++m) opponent_[m].Merge(other.opponent_[m]);
   for (std::size_t i = 0; i < entered_.size(); ++i) entered_[i] += other.entered_[i];
+}
+
+namespace {
+
+constexpr char kMagic[8] = {'M', 'M', 'R', 'L', 'E', 'X', 'P', '1'};
+
+template <class T>
+void Put(std::string& out, const std::vector<T>& v) {
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));  // little-endian on our targets
+}
+
+template <class T>
+void Take(const std::string& in, std::size_t& at, std::vector<T>& v) {
+  const std::size_t n = v.size() * sizeof(T);
+  if (at + n > in.size()) throw std::invalid_argument("Experience::Deserialize: the bytes end early");
+  std::memcpy(v.data(), in.data() + at, n);
+  at += n;
+}
+
+}  // namespace
+
+std::string Experience::Serialize() const {
+  std::string out(kMagic, sizeof kMagic);
+  const std::vector<std::uint32_t> shape = {static_cast<std::uint32_t>(cells_.Count()),
+                                            static_cast<std::uint32_t>(ball_.Actions()),
+                                            static_cast<std::uint32_t>(Modules())};
+  Put(out, shape);
+  Put(out, ball_.Raw());
+  for (const auto& m : opponent_) Put(out, m.Raw());
+  Put(out, entered_);
+  return out;
+}
+
+Experience Experience::Deserialize(const std::string& bytes, const CellLayout& cells, int actions, const ModuleMap& modules) {
+  Experience e(cells, actions, modules);
+  if (bytes.size() < sizeof kMagic || bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) {
+    throw std::invalid_argument("Experience::Deserialize: not serialised experience");
+  }
+  std::size_t at = sizeof kMagic;
+  std::vector<std::uint32_t> shape(3);
+  Take(bytes, at, shape);
+  if (shape[0] != static_cast<std::uint32_t>(cells.Count()) || shape[1] != static_cast<std::uint32_t>(actions) ||
+      shape[2] != static_cast<std::uint32_t>(modules.Modules())) {
+    throw std::invalid_argument("Experience::Deserialize: the bytes hold another shape (cells, actions, modules)");
+  }
+  Take(bytes, at, e.ball_.Raw());
+  for (auto& m : e.opponent_) Take(bytes, at, m.Raw());
+  Take(bytes, at, e.entered_);
+  if (at != bytes.size()) throw std::invalid_argument("Experience::Deserialize: trailing bytes");
+  return e;
 }
 
 TransitionCounts Experience::PooledOpponent() const {

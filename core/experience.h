@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/agent.h"
@@ -25,6 +26,9 @@ class TransitionCounts {
   std::uint64_t RowTotal(int x, int a) const;
   std::uint64_t Total() const;
   void Merge(const TransitionCounts& other);
+  /// The counts in index order ((x * actions + a) * cells + x').
+  const std::vector<std::uint32_t>& Raw() const { return counts_; }
+  std::vector<std::uint32_t>& Raw() { return counts_; }
   int Cells() const { return cells_; }
   int Actions() const { return actions_; }
 
@@ -55,6 +59,13 @@ class Experience {
   /// How often joint state s' (b' * K + o') was entered.
   std::uint64_t Entered(int s1) const { return entered_[static_cast<std::size_t>(s1)]; }
   std::uint64_t Transitions() const { return ball_.Total(); }
+
+  /// Every count as bytes (a header naming the shape, then the arrays): what a results store
+  /// keeps so a resumed sweep need not explore again.
+  std::string Serialize() const;
+  /// The Experience of `bytes` for this shape; std::invalid_argument when they are not one
+  /// (wrong header, shape or length).
+  static Experience Deserialize(const std::string& bytes, const CellLayout& cells, int actions, const ModuleMap& modules);
 
  private:
   CellLayout cells_;

@@ -70,6 +70,17 @@ struct Evaluated {
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
 };
 
+// An exploration read back from the store.
+ExploredSeed Deserialized(const std::string& fitted, const std::string& heldout, const ExperimentConfig& config) {
+  const core::CellLayout cells = config.spec.camera.Layout();
+  const int actions = config.spec.Actions().Size();
+  const core::ModuleMap map = ModuleAssignment(config);
+  ExploredSeed e;
+  e.fitted = std::make_shared<const core::Experience>(core::Experience::Deserialize(fitted, cells, actions, map));
+  e.heldout = std::make_shared<const core::Experience>(core::Experience::Deserialize(heldout, cells, actions, map));
+  return e;
+}
+
 }  // namespace
 
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent) {
@@ -150,10 +161,25 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       const std::uint64_t explore_key = StageKey(config, Stage::kExplore);
       auto e = explored.find(explore_key);
       if (e == explored.end()) {
-        e = explored.emplace(explore_key, ExploreSeed(config, k, quiet)).first;
-        ++out.counts.explored;
-        out.points[pi].explore_seconds += e->second.seconds;
-        seed.explore_seconds = e->second.seconds;
+        const std::string key = fmt::format("experience {:016x}", explore_key);
+        std::optional<ExploredSeed> loaded;
+        if (store) {
+          const auto fitted = store->LoadBlob(k, key + " fitted"), heldout = store->LoadBlob(k, key + " held-out");
+          if (fitted && heldout) loaded = Deserialized(*fitted, *heldout, config);
+        }
+        if (loaded) {
+          e = explored.emplace(explore_key, std::move(*loaded)).first;
+          ++out.counts.explore_resumed;
+        } else {
+          e = explored.emplace(explore_key, ExploreSeed(config, k, quiet)).first;
+          ++out.counts.explored;
+          out.points[pi].explore_seconds += e->second.seconds;
+          seed.explore_seconds = e->second.seconds;
+          if (store) {
+            store->SaveBlob(k, key + " fitted", e->second.fitted->Serialize());
+            store->SaveBlob(k, key + " held-out", e->second.heldout->Serialize());
+          }
+        }
       } else {
         ++out.counts.explore_reused;
       }

@@ -48,11 +48,16 @@ class SweepStore {
   /// The stored learning record of (point, seed) (transitions, plans, cross log-loss; no agents).
   virtual std::optional<LearnSeedResult> LoadSeed(int point, int learn_seed) = 0;
   virtual void SaveSeed(int point, const LearnSeedResult& seed) = 0;
+  /// Bytes kept for the whole sweep under `key` (the explored experience of a learning seed, so a
+  /// resumed sweep need not explore again).
+  virtual std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) = 0;
+  virtual void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) = 0;
 };
 
 /// What the caches saved.
 struct SweepCounts {
   long explored = 0, explore_reused = 0;  ///< learning seeds explored / explorations shared by another point
+  long explore_resumed = 0;               ///< explorations read back from the store
   long learned = 0, learn_reused = 0;
   long evaluated = 0, eval_reused = 0, eval_resumed = 0;  ///< units run / shared / read back from the store
   long trials_run = 0;

@@ -193,4 +193,24 @@ TEST(JointModel, FactoredAndExplicitFormsPlanTheSame) {
 }
 
 }  // namespace
+// A results store keeps explored experience as bytes: they must come back count for count, and
+// bytes of another shape must be refused.
+TEST(Experience, SerialisesAndRefusesAnotherShape) {
+  const CellLayout cells{3, 1};
+  const ModuleMap map = ModuleMap::OnePerBehaviour({"stop", "left"});
+  Experience e(cells, 2, map);
+  e.Add({0, 1, 0, 0.0}, 1, {2, 3, 0, 0.0});
+  e.Add({4, 1, 1, 0.0}, 0, {4, 4, 1, 0.0});
+  e.Add({4, 1, 1, 0.0}, 0, {4, 4, 1, 0.0});
+  const std::string bytes = e.Serialize();
+  const Experience back = Experience::Deserialize(bytes, cells, 2, map);
+  EXPECT_EQ(back.Serialize(), bytes);
+  EXPECT_EQ(back.Transitions(), 3u);
+  EXPECT_EQ(back.Opponent(1).At(1, 0, 4), 2u);
+  EXPECT_EQ(back.Entered(JointState(4, 4, cells.Count())), 2u);
+  EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{4, 1}, 2, map), std::invalid_argument);
+  EXPECT_THROW(Experience::Deserialize(bytes.substr(0, bytes.size() - 1), cells, 2, map), std::invalid_argument);
+  EXPECT_THROW(Experience::Deserialize("not experience", cells, 2, map), std::invalid_argument);
+}
+
 }  // namespace mmrl::core

@@ -49,7 +49,14 @@ class MemoryStore : public SweepStore {
     return it->second;
   }
   void SaveSeed(int point, const LearnSeedResult& seed) override { seeds[{point, seed.index}] = seed; }
+  std::optional<std::string> LoadBlob(int seed, const std::string& key) override {
+    const auto it = blobs.find({seed, key});
+    if (it == blobs.end()) return std::nullopt;
+    return it->second;
+  }
+  void SaveBlob(int seed, const std::string& key, const std::string& bytes) override { blobs[{seed, key}] = bytes; }
 
+  std::map<std::pair<int, std::string>, std::string> blobs;
   std::map<std::tuple<int, int, std::string>, AgentRun> runs;
   std::map<std::pair<int, int>, LearnSeedResult> seeds;
   int saves = 0;
@@ -119,6 +126,16 @@ TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
   const SweepResult resumed = RunSweep(points, "smoke.yaml", {1, false}, &partial);
   EXPECT_EQ(resumed.counts.eval_resumed, 4 * 4 + 1);
   EXPECT_EQ(resumed.counts.explored, 1) << "seed 0 is complete: nothing of it is explored again";
+  EXPECT_EQ(full.blobs.size(), 2u * 2) << "each learning seed's fitted and held-out experience";
+  // With the explored experience stored, a resumed seed is not explored again, and gives the same.
+  MemoryStore with_blobs = partial;
+  with_blobs.runs.clear();
+  with_blobs.seeds.clear();
+  with_blobs.blobs = full.blobs;
+  const SweepResult from_blobs = RunSweep(points, "smoke.yaml", {2, false}, &with_blobs);
+  EXPECT_EQ(from_blobs.counts.explored, 0);
+  EXPECT_EQ(from_blobs.counts.explore_resumed, 2);
+  EXPECT_EQ(HashResults(from_blobs.points[3].seeds[1].agents[0].trials), HashResults(first.points[3].seeds[1].agents[0].trials));
   for (std::size_t p = 0; p < points.size(); ++p) {
     for (int k = 0; k < 2; ++k) {
       for (std::size_t a = 0; a < first.points[p].seeds[k].agents.size(); ++a) {
