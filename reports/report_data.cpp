@@ -141,9 +141,9 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   for (std::size_t i = 0; i < cmp.size(); ++i) {
     const auto& c = cmp[i];
     out += fmt::format("{}\n    {{\"a\": {}, \"b\": {}, \"difference\": {:.6f}, \"newcombe95\": [{:.6f}, {:.6f}], "
-                       "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"pairs\": {{\"both\": {}, \"a_only\": {}, \"b_only\": {}, \"neither\": {}}}}}",
+                       "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"barnard_p\": {}, \"pairs\": {{\"both\": {}, \"a_only\": {}, \"b_only\": {}, \"neither\": {}}}}}",
                        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi,
-                       c.fisher_p, c.mcnemar_p, c.pairs.both, c.pairs.a_only, c.pairs.b_only, c.pairs.neither);
+                       c.fisher_p, c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only, c.pairs.b_only, c.pairs.neither);
   }
   out += "\n  ],\n  \"diagnostics\": [";
   for (std::size_t i = 0; i < s.diagnostics.size(); ++i) {

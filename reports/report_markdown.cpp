@@ -113,11 +113,12 @@ std::string Verdict(const Comparison& c) {
   return fmt::format(
       "**{} vs {}**: difference {:+.1f} points, 95% interval {:+.1f} to {:+.1f} points ({}). Of {} paired trials, "
       "{} were won by {} only and {} by {} only; McNemar's exact test on these gives p = {}. Treating the two "
-      "samples as independent, Fisher's exact test gives p = {}.",
+      "samples as independent, Fisher's exact test gives p = {}{}.",
       c.a, c.b, 100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi,
       above ? fmt::format("entirely above 0: {} is better", c.a)
             : below ? fmt::format("entirely below 0: {} is better", c.b) : "it includes 0: no difference shown",
-      c.pairs.N(), c.pairs.a_only, c.a, c.pairs.b_only, c.b, PValue(c.mcnemar_p), PValue(c.fisher_p));
+      c.pairs.N(), c.pairs.a_only, c.a, c.pairs.b_only, c.b, PValue(c.mcnemar_p), PValue(c.fisher_p),
+      c.barnard_p ? fmt::format(" and Barnard's exact test p = {}", PValue(*c.barnard_p)) : std::string());
 }
 
 std::string TrialLevel(const Summary& s) {

@@ -1,5 +1,7 @@
 #include "reports/summary.h"
 
+#include "reports/barnard.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -197,6 +199,14 @@ Summary Summarise(const RunRecord& run) {
     if (!c) continue;  // an agent of it did not run: leave the contrast out (and its trial-level tests)
     for (std::size_t k = 0; k < per_seed.size(); ++k) s.seeds[k].comparisons.push_back(per_seed[k]);
     s.contrasts.push_back(std::move(*c));
+  }
+  if (!s.seeds.empty()) {  // Barnard's test is costly (about 0.05 s at 1000 per arm): learning seed 0's only
+    for (auto& c : s.seeds[0].comparisons) {
+      const long n = c.pairs.N();
+      if (n > 0 && n <= 5000) {
+        c.barnard_p = BarnardExact(c.pairs.both + c.pairs.a_only, n, c.pairs.both + c.pairs.b_only, n).p;
+      }
+    }
   }
   std::vector<double> p;
   for (const auto& c : s.contrasts) p.push_back(c.mean.p);

@@ -43,6 +43,7 @@ struct Comparison {
   Interval interval;        ///< Newcombe paired, 95%
   double fisher_p = 1.0;
   double mcnemar_p = 1.0;
+  std::optional<double> barnard_p;       ///< Barnard's unconditional exact p (unpaired; learning seed 0's tests only)
   std::optional<double> paper_fisher_p;  ///< Fisher's p of the paper's own counts, when it reports both
 };
 

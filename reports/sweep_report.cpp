@@ -38,7 +38,8 @@ const SweepPointRecord* Point(const SweepRecord& sweep, int index) {
 std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   std::string out = "point,id";
   for (const auto& a : sweep.axes) out += "," + a;
-  out += ",agent,learn_seeds,trials_per_seed,rate,rate_lo,rate_hi,accuracy,accuracy_lo,accuracy_hi";
+  out += ",agent,learn_seeds,trials_per_seed,rate,rate_lo,rate_hi,accuracy,accuracy_lo,accuracy_hi,pooled_successes,"
+         "pooled_trials,pooled_wilson_lo,pooled_wilson_hi,pooled_clopper_pearson_lo,pooled_clopper_pearson_hi";
   for (const auto& b : s.baselines) {
     for (const char* f : {"diff", "diff_lo", "diff_hi", "p", "holm_p", "bh_p"}) out += fmt::format(",{}_{}", b, f);
   }
@@ -51,6 +52,8 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
                        c.rate.HasInterval() ? Num(c.rate.ci.lo) : "", c.rate.HasInterval() ? Num(c.rate.ci.hi) : "");
     out += c.accuracy.n > 0 ? fmt::format(",{},{},{}", Num(c.accuracy.mean), Num(c.accuracy.ci.lo), Num(c.accuracy.ci.hi))
                             : std::string(",,,");
+    out += fmt::format(",{},{},{},{},{},{}", c.pooled_successes, c.pooled_trials, Num(c.wilson.lo), Num(c.wilson.hi),
+                       Num(c.clopper_pearson.lo), Num(c.clopper_pearson.hi));
     for (const auto& b : s.baselines) {
       const SweepContrast* v = nullptr;
       for (const auto& x : c.vs) {
@@ -85,7 +88,8 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
         "the per-seed paired differences and are adjusted over every point and gated agent of the sweep, per baseline: "
         "Holm (family-wise error) and Benjamini-Hochberg (false discovery rate). `best:fixed` is, per seed, the fixed "
         "module with the best mean on the other seeds. A cell marked * is better than the baseline after Holm (p < 0.05), "
-        "one marked - worse.\n\n";
+        "one marked - worse. sweep.csv also has each cell's pooled counts with Wilson and Clopper-Pearson intervals, "
+        "for reference only: they treat the trials of a learned system as independent evidence about the method.\n\n";
   md += "## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
   for (const auto& b : s.baseline_rates) {
     md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean,

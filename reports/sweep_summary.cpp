@@ -46,6 +46,12 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
         if (a.name == agent) {
           cell.rate = a.mean;
           cell.trials = a.trials / std::max<long>(1, static_cast<long>(a.rates.size()));
+          cell.pooled_successes = a.successes;
+          cell.pooled_trials = a.trials;
+          if (a.trials > 0) {
+            cell.wilson = Wilson(a.successes, a.trials);
+            cell.clopper_pearson = ClopperPearson(a.successes, a.trials);
+          }
         }
       }
       for (const auto& d : sum.diagnostics) {

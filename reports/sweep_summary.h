@@ -46,6 +46,8 @@ struct SweepCell {
   MeanInterval rate;
   MeanInterval accuracy;  ///< identification accuracy (n = 0 without diagnostics)
   long trials = 0;        ///< per learning seed
+  long pooled_successes = 0, pooled_trials = 0;  ///< over all seeds (for reference: not independent trials)
+  Interval wilson, clopper_pearson;              ///< of the pooled counts (for reference only)
   std::vector<SweepContrast> vs;
 };
 
