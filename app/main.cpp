@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -51,7 +52,7 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
     throw bench::ConfigError(fmt::format("--policy: {} '{}', expected one of {} (learned agents run with `mmrl run`)",
                                          entry ? "needs learning:" : "unknown policy", policy, usable));
   }
-  const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr});
+  const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr, nullptr});
   const int n = trials > 0 ? trials : config.eval.trials;
   bench::BatchOptions options;
   options.threads = threads;
@@ -89,16 +90,18 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
   if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
   if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
+  std::optional<bench::ResultStore> store;  // opened first: a bad store is refused before any work
+  if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides));
   bench::ExperimentResult result;
   try {
     result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
   } catch (const ParameterError& e) {  // the resource check, before any work
     throw bench::LocateError(path, overrides, e);
   }
-  if (!db.empty()) app::StoreRun(db, result, overrides);
   const reports::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
+  if (store) app::StoreRun(*store, result, overrides);
   fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
              summary.learn_seeds, summary.trials_per_seed);
   for (const auto& a : summary.agents) {
@@ -118,6 +121,7 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
              result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
   if (!files.figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
   fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
+  if (store) fmt::print("store: {}\n", db);
   return 0;
 }
 

@@ -29,10 +29,14 @@ std::string CsvField(const std::string& s) {
 
 }  // namespace
 
-void StoreRun(const std::string& db, const bench::ExperimentResult& result, const std::vector<std::string>& overrides) {
+bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  const std::vector<bench::SweepPointConfig> points = {{0, "", overrides, config}};
+  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""));
+}
+
+void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides) {
   std::vector<bench::SweepPointConfig> points = {{0, "", overrides, result.config}};
-  bench::ResultStore store =
-      bench::ResultStore::Open(db, SweepIdentity(result.config.name, result.config_path, result.config, points, ""));
   StoreSink sink(store, points);
   for (const auto& seed : result.seeds) {
     sink.SaveSeed(0, seed);
@@ -80,9 +84,40 @@ reports::SweepRecord ReadSweep(const bench::ResultStore& store) {
   return sweep;
 }
 
+std::string Unfinished(const reports::SweepRecord& sweep) {
+  std::size_t seeds = 0, trials = 0;
+  for (const auto& p : sweep.points) {
+    seeds = std::max(seeds, p.run.learn_seeds.size());
+    for (const auto& k : p.run.learn_seeds) {
+      for (const auto& a : k.agents) trials = std::max(trials, a.trials.size());
+    }
+  }
+  std::string missing;
+  for (const auto& p : sweep.points) {
+    const std::vector<std::string> names = p.run.AgentNames();
+    if (p.run.learn_seeds.size() < seeds || names.empty()) {
+      missing += fmt::format("; point {} has {} of {} learning seeds", p.index, p.run.learn_seeds.size(), seeds);
+      continue;
+    }
+    for (const auto& k : p.run.learn_seeds) {
+      for (const auto& name : names) {
+        const reports::AgentRecord* a = k.Agent(name);
+        const std::size_t n = a ? a->trials.size() : 0;
+        if (n < trials) missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials", p.index, k.index, name, n, trials);
+      }
+    }
+  }
+  return missing.empty() ? "" : missing.substr(2);
+}
+
 int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run) {
   const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
   const auto points = store.Points();
+  const reports::SweepRecord sweep = ReadSweep(store);
+  if (const std::string missing = Unfinished(sweep); !missing.empty()) {
+    throw bench::StoreError(db + ": run '" + store.Identity().name + "' is unfinished (" + missing +
+                            "); rerun the same command to finish it, then report");
+  }
   if (points.size() == 1 && store.Identity().sweep_text.empty()) {
     const reports::RunRecord record = store.ReadPoint(points.front().index);
     const reports::ReportFiles files = reports::WriteReport(record, reports::Summarise(record), out_dir);
@@ -90,7 +125,6 @@ int ReportCommand(const std::string& db, const std::string& out_dir, const std::
     fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
     return 0;
   }
-  const reports::SweepRecord sweep = ReadSweep(store);
   const reports::ReportFiles files = reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out_dir);
   if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("report: {}/sweep.md (and sweep.html, sweep.csv, figures with their data as CSV)\n", out_dir);

@@ -11,9 +11,16 @@
 
 namespace mmrl::app {
 
-/// Stores a finished run as point 0 of run `result.config.name` in the store at `db` (created if
-/// missing; storing the same run again is a no-op, a different config is refused naming the keys).
-void StoreRun(const std::string& db, const bench::ExperimentResult& result, const std::vector<std::string>& overrides);
+/// Opens (or creates) the store at `db` for the run of `config` before any work, so a foreign file
+/// or a stored run of the same name with other settings is refused up front (StoreError).
+bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
+                                const std::vector<std::string>& overrides);
+/// Stores a finished run as point 0 (storing the same run again is a no-op).
+void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides);
+
+/// "" when every point of the stored run holds every unit of every learning seed; else what is
+/// missing, in words (the report refuses such a store: rerun the sweep to finish it).
+std::string Unfinished(const reports::SweepRecord& sweep);
 
 /// The sweep a store holds, as the sweep report reads it.
 reports::SweepRecord ReadSweep(const bench::ResultStore& store);

@@ -52,7 +52,7 @@ void StoreSink::SaveRun(int point, int learn_seed, const bench::AgentRun& run, c
   record.trials.clear();
   store_.WriteAgent(point, learn_seed, index, record);
   if (record.diagnostics) store_.WriteDiagnostics(point, learn_seed, run.name, *record.diagnostics);
-  store_.WriteTrials(point, learn_seed, run.name, 0, trials);  // last: complete trials mean a complete unit
+  store_.WriteTrials(point, learn_seed, run.name, 0, trials);  // last, in one transaction: complete trials mean a complete unit
 }
 
 std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_seed) {
@@ -60,6 +60,7 @@ std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_s
   if (it == stored_.end()) it = stored_.emplace(point, store_.ReadPoint(point)).first;
   for (const auto& s : it->second.learn_seeds) {
     if (s.index != learn_seed) continue;
+    if (s.plans.empty()) return std::nullopt;  // written by an older store, or cut short: store it again
     bench::LearnSeedResult r;
     r.index = s.index;
     r.transitions = s.explored_transitions;
@@ -79,8 +80,8 @@ std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_s
 
 void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
   const reports::LearnSeedRecord record = ToRecord(seed, Point(point).config, false);
+  store_.WritePlans(point, seed.index, record.plans);  // first: a learn-seed row means its plans are stored
   store_.WriteLearnSeed(point, record);
-  store_.WritePlans(point, seed.index, record.plans);
 }
 
 // Blobs belong to the whole sweep, not to a point: point -1 in the models table.

@@ -59,8 +59,8 @@ std::string Spec::Range(bool integer) const {
   return "";
 }
 
-std::string Spec::Expected(const char* noun) const {
-  const std::string n = noun;
+std::string Spec::Expected(const char* kind) const {
+  const std::string n = kind;
   const bool integer = n.find("integer") != std::string::npos;
   const bool list = n.find("list") != std::string::npos;
   std::string out = n;

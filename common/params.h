@@ -88,7 +88,7 @@ struct Spec {
   }
 
   /// "a number > 0", "an integer in [1, 10]", "a list of at least 1 distinct names from a, b"...
-  std::string Expected(const char* noun) const;
+  std::string Expected(const char* kind) const;
   /// The range alone ("> 0", "in [0, 1)"), empty when unbounded.
   std::string Range(bool integer) const;
 };

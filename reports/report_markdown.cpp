@@ -144,7 +144,7 @@ std::string Confusion(const RunRecord& r, const DiagnosticsSummary& d) {
     long row = 0;
     for (long v : d.confusion[b]) row += v;
     md += "| " + r.behaviours[b] + " |";
-    for (long v : d.confusion[b]) md += fmt::format(" {} ({:.0f}%) |", v, row > 0 ? 100.0 * v / row : 0.0);
+    for (long v : d.confusion[b]) md += fmt::format(" {} ({:.0f}%) |", v, row > 0 ? 100.0 * static_cast<double>(v) / static_cast<double>(row) : 0.0);
     md += "\n";
   }
   return md + "\n";

@@ -25,10 +25,11 @@ double Z(double confidence) {
 Interval Wilson(long k, long n, double confidence) {
   if (n < 1 || k < 0 || k > n) throw std::invalid_argument("Wilson: need 0 <= k <= n and n >= 1");
   const double z = Z(confidence);
-  const double p = static_cast<double>(k) / n;
-  const double z2n = z * z / n;
+  const double nd = static_cast<double>(n);
+  const double p = static_cast<double>(k) / nd;
+  const double z2n = z * z / nd;
   const double centre = (p + z2n / 2) / (1 + z2n);
-  const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / n + z2n / (4.0 * n));
+  const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / nd + z2n / (4.0 * nd));
   // At k = 0 (k = n) the bound is exactly 0 (1); the formula only reaches it up to rounding.
   return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
@@ -73,7 +74,7 @@ Interval NewcombePairedDifference(const PairedCounts& c, double confidence) {
   const long N = c.N();
   if (N < 1) throw std::invalid_argument("NewcombePairedDifference: no pairs");
   const long ka = c.both + c.a_only, kb = c.both + c.b_only;
-  const double pa = static_cast<double>(ka) / N, pb = static_cast<double>(kb) / N;
+  const double pa = static_cast<double>(ka) / static_cast<double>(N), pb = static_cast<double>(kb) / static_cast<double>(N);
   const Interval wa = Wilson(ka, N, confidence), wb = Wilson(kb, N, confidence);
   // phi: the correlation of the paired outcomes (0 when a margin is empty).
   const double a = static_cast<double>(c.both), b = static_cast<double>(c.a_only), cc = static_cast<double>(c.b_only),
@@ -103,8 +104,8 @@ MeanInterval StudentT(std::span<const double> x, double confidence) {
   for (double v : x) ss += (v - m.mean) * (v - m.mean);
   m.sd = std::sqrt(ss / static_cast<double>(m.n - 1));
   const double se = m.sd / std::sqrt(static_cast<double>(m.n));
-  if (se == 0.0) {
-    m.p = m.mean == 0.0 ? 1.0 : 0.0;
+  if (se == 0.0) {  // every value the same: no spread to test against (NaN, left out of Holm)
+    m.p = m.mean == 0.0 ? 1.0 : std::numeric_limits<double>::quiet_NaN();
     return m;
   }
   const boost::math::students_t_distribution<double> t(static_cast<double>(m.n - 1));

@@ -51,7 +51,7 @@ struct MeanInterval {
   double mean = 0.0;
   double sd = 0.0;  ///< sample standard deviation (n - 1); 0 for n < 2
   Interval ci;      ///< [mean, mean] for n < 2 (no spread to go on)
-  double p = 1.0;   ///< NaN for n < 2; 0 or 1 when sd is 0 (mean != 0 or = 0)
+  double p = 1.0;   ///< NaN for n < 2 and when sd is 0 with mean != 0 (no spread to test); 1 when all are 0
   bool HasInterval() const { return n >= 2; }
 };
 

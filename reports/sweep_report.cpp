@@ -48,9 +48,10 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
     const SweepPointRecord* p = Point(sweep, c.point);
     out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
     for (const auto& a : sweep.axes) out += "," + (p ? Setting(sweep, *p, a) : "");
-    out += fmt::format(",{},{},{},{},{},{}", c.agent, s.learn_seeds, c.trials, Num(c.rate.mean),
-                       c.rate.HasInterval() ? Num(c.rate.ci.lo) : "", c.rate.HasInterval() ? Num(c.rate.ci.hi) : "");
-    out += c.accuracy.n > 0 ? fmt::format(",{},{},{}", Num(c.accuracy.mean), Num(c.accuracy.ci.lo), Num(c.accuracy.ci.hi))
+    const auto lo = [](const MeanInterval& m) { return m.HasInterval() ? Num(std::max(0.0, m.ci.lo)) : std::string(); };
+    const auto hi = [](const MeanInterval& m) { return m.HasInterval() ? Num(std::min(1.0, m.ci.hi)) : std::string(); };
+    out += fmt::format(",{},{},{},{},{},{}", c.agent, c.rate.n, c.trials, Num(c.rate.mean), lo(c.rate), hi(c.rate));
+    out += c.accuracy.n > 0 ? fmt::format(",{},{},{}", Num(c.accuracy.mean), lo(c.accuracy), hi(c.accuracy))
                             : std::string(",,,");
     out += fmt::format(",{},{},{},{},{},{}", c.pooled_successes, c.pooled_trials, Num(c.wilson.lo), Num(c.wilson.hi),
                        Num(c.clopper_pearson.lo), Num(c.clopper_pearson.hi));
@@ -90,7 +91,11 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
         "module with the best mean on the other seeds. A cell marked * is better than the baseline after Holm (p < 0.05), "
         "one marked - worse. sweep.csv also has each cell's pooled counts with Wilson and Clopper-Pearson intervals, "
         "for reference only: they treat the trials of a learned system as independent evidence about the method.\n\n";
-  md += "## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
+  for (const auto& [b, n] : s.hypotheses) {
+    md += fmt::format("Against {}: {} distinct results among {} cells (points with identical per-seed results count "
+                      "once in the adjustment).\n", b, n, s.cells.size());
+  }
+  md += "\n## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
   for (const auto& b : s.baseline_rates) {
     md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean,
                       b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo),

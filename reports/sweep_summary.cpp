@@ -63,23 +63,32 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       s.cells.push_back(std::move(cell));
     }
   }
-  // One family per baseline: every (point, gated agent) against it.
+  // One family per baseline: every (point, gated agent) against it. Points whose per-seed results
+  // are identical (a setting that cannot change what the agent does, such as eq. 3's lambda) are
+  // one hypothesis, not several: the adjustment counts distinct results only.
   for (const auto& b : s.baselines) {
+    std::vector<std::pair<std::string, std::vector<double>>> distinct;  // (agent, per-seed differences)
     std::vector<double> p;
-    std::vector<SweepContrast*> members;
+    std::vector<std::pair<SweepContrast*, std::size_t>> members;
     for (auto& cell : s.cells) {
       for (auto& v : cell.vs) {
-        if (v.baseline == b) {
+        if (v.baseline != b) continue;
+        const std::pair<std::string, std::vector<double>> key{cell.agent, v.contrast.differences};
+        auto it = std::find(distinct.begin(), distinct.end(), key);
+        if (it == distinct.end()) {
+          distinct.push_back(key);
           p.push_back(v.contrast.mean.p);
-          members.push_back(&v);
+          it = distinct.end() - 1;
         }
+        members.push_back({&v, static_cast<std::size_t>(it - distinct.begin())});
       }
     }
     const std::vector<double> holm = Holm(p), bh = BenjaminiHochberg(p);
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      members[i]->holm_p = holm[i];
-      members[i]->bh_p = bh[i];
+    for (const auto& [v, h] : members) {
+      v->holm_p = holm[h];
+      v->bh_p = bh[h];
     }
+    s.hypotheses[b] = static_cast<int>(distinct.size());
   }
   return s;
 }

@@ -5,6 +5,7 @@
 // of the sweep by Holm (family-wise) and Benjamini-Hochberg (false discovery rate).
 #pragma once
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,6 +58,7 @@ struct SweepSummary {
   std::vector<SweepCell> cells;  ///< point-major, then gated agent
   std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
   int learn_seeds = 0;
+  std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
 };
 
 /// The numbers of a sweep; baselines are those of one-module, oracle and best:fixed that ran.

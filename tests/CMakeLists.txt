@@ -31,6 +31,7 @@ add_executable(mmrl_tests
   reports/atomic_file_test.cpp
   reports/subprocess_test.cpp
   reports/browser_test.cpp
+  reports/summary_test.cpp
   bench/runner/batch_runner_test.cpp
   bench/runner/parallel_for_test.cpp
   bench/runner/progress_test.cpp

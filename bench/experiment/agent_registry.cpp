@@ -30,7 +30,7 @@ std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Gated(std::stri
 std::vector<AgentEntry> MakeTable() {
   std::vector<AgentEntry> t;
   t.push_back({"multi-module", "the paper's system: the gate of eq. 3 (gate.*) picks the module that acts", true, false,
-               true, PaperResult{61, 100}, Modules(core::AgentKind::kMultiModule)});
+               true, PaperResult{61, 100}, Modules(core::AgentKind::kMultiModule), ""});
   // Gate variants (gate.kind / gate.act fixed here, the other gate.* settings read from the run).
   t.push_back({"likelihood-gate",
                "multi-module with the likelihood gate: sum of log p over the last T steps (MOSAIC-style, no lambda)",
@@ -41,9 +41,9 @@ std::vector<AgentEntry> MakeTable() {
   t.push_back({"filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", true, false, true,
                std::nullopt, Gated("filter", "qmdp"), "gate"});
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
-               PaperResult{50, 100}, Modules(core::AgentKind::kOneModule)});
+               PaperResult{50, 100}, Modules(core::AgentKind::kOneModule), ""});
   t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
-               std::nullopt, Modules(core::AgentKind::kOracle)});
+               std::nullopt, Modules(core::AgentKind::kOracle), ""});
   t.push_back({"shuffled-gate",
                "control: modules replayed in runs drawn from multi-module's own, blind to the observations", true, false,
                false, std::nullopt,
@@ -55,12 +55,14 @@ std::vector<AgentEntry> MakeTable() {
   t.push_back({"random", "a uniformly random action every step (the floor)", false, false, false, std::nullopt,
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::RandomAgent>(c.spec->Actions().Size());
-               }});
+               },
+               ""});
   t.push_back({"chaser", "scripted: turns to the ball's true bearing and drives at it, ignoring the opponent", false,
                true, false, std::nullopt,
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::ChaserAgent>(c.spec->Actions());
-               }});
+               },
+               ""});
   // Controls: one module for the whole trial, no gate, for every behaviour's module. They show
   // what identification can add over simply picking a module (the gate study's baseline).
   for (const auto& behaviour : sim::BehaviourNames()) {

@@ -26,7 +26,8 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
       const int truth = system.map.ModuleOf(b.behaviour);
       const bool right = b.module == truth;
       if (t > 0 && system.map.ModuleOf(brief[t - 1].behaviour) != truth) {
-        if (open_switch >= 0) d.latencies.push_back({static_cast<int>(t) - open_switch, true});  // switched again
+        // Switched again before identification: no event at latencies 0 .. t-1-open, censored there.
+        if (open_switch >= 0) d.latencies.push_back({static_cast<int>(t) - 1 - open_switch, true});
         open_switch = static_cast<int>(t);
       }
       if (open_switch >= 0 && right) {
@@ -49,7 +50,8 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
       d.disagree += !all_same;
       d.costly += greedy[static_cast<std::size_t>(b.module)] != greedy[static_cast<std::size_t>(truth)];
     }
-    if (open_switch >= 0) d.latencies.push_back({static_cast<int>(brief.size()) - open_switch, true});
+    // The trial ended first: the last latency observed without the event is size-1-open.
+    if (open_switch >= 0) d.latencies.push_back({static_cast<int>(brief.size()) - 1 - open_switch, true});
   }
   return d;
 }

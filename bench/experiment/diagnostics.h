@@ -18,7 +18,9 @@ namespace mmrl::bench {
 /// Steps from a switch of the true behaviour's module to the first step the agent's module is it.
 struct SwitchLatency {
   int steps = 0;          ///< 0: right at the switch step itself
-  bool censored = false;  ///< the trial ended, or the behaviour switched again, before that
+  /// The trial ended, or the behaviour switched again, before that; `steps` is then the last
+  /// latency observed without the event (the event time is known to be larger).
+  bool censored = false;
 };
 
 /// The identification record of one agent on one learned system.

@@ -39,8 +39,8 @@ void ExperimentConfig::Validate() const {
                                "', but opponent.behaviours does not list it");
     }
   }
-  const auto has = [&](const char* name) {
-    return std::find(eval.agents.begin(), eval.agents.end(), name) != eval.agents.end();
+  const auto has = [&](const char* agent) {
+    return std::find(eval.agents.begin(), eval.agents.end(), agent) != eval.agents.end();
   };
   if (has("shuffled-gate") && !has("multi-module")) {  // it replays the gate's own module runs
     throw ParameterError("eval.agents", "agent 'shuffled-gate' replays the module runs of 'multi-module', so "

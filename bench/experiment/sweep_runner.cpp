@@ -22,15 +22,15 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 bool Starts(const std::string& line, const char* prefix) { return line.rfind(prefix, 0) == 0; }
 
-// The sections and keys of the canonical dump each stage reads.
+// The settings of the canonical dump each stage reads. Fail-safe: a setting counts as read
+// unless it is known not to be, so a section added later can only cost a cache miss, never let
+// two points share a result they should not.
 bool ReadBy(const std::string& line, Stage stage, bool gate_dependent) {
   if (Starts(line, "name:") || Starts(line, "learn.seeds:")) return false;  // neither changes a result
-  const bool simulator = Starts(line, "seed:") || Starts(line, "field.") || Starts(line, "robot.") ||
-                         Starts(line, "ball.") || Starts(line, "opponent.") || Starts(line, "camera.") ||
-                         Starts(line, "episode.") || Starts(line, "spawn.") || Starts(line, "explore.");
-  if (stage == Stage::kExplore) return simulator;
-  const bool learning = simulator || Starts(line, "model.") || Starts(line, "planner.");
-  if (stage == Stage::kLearn) return learning;
+  const bool evaluation = Starts(line, "eval.") || Starts(line, "gate.");
+  const bool model = Starts(line, "model.") || Starts(line, "planner.");
+  if (stage == Stage::kExplore) return !evaluation && !model;
+  if (stage == Stage::kLearn) return !evaluation;
   if (Starts(line, "eval.agents:")) return false;  // the agent is part of the unit, not the list
   if (Starts(line, "gate.")) return gate_dependent;
   return true;

@@ -49,6 +49,7 @@ long StoredTrials(const fs::path& db) {
 
 TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
   ASSERT_TRUE(fs::exists(kTool)) << kTool;
+  ASSERT_TRUE(fs::exists("/usr/bin/sqlite3")) << "the sqlite3 shell is missing: run ./scripts/setup.sh";
   const fs::path root = fs::temp_directory_path() / "mmrl_sweep_resume";
   fs::remove_all(root);
   const auto whole = reports::RunProgram(SweepArgs(root / "whole"));
@@ -85,6 +86,9 @@ TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
   EXPECT_GT(after_kill, 0);
   EXPECT_LT(after_kill, total) << "killed midway";
   EXPECT_NO_THROW(bench::ResultStore::Verify(db.string())) << "the store is intact after SIGKILL";
+  const auto early = reports::RunProgram({kTool, "report", db.string(), "--out", (root / "early").string()});
+  EXPECT_EQ(early.exit_code, 2) << early.output;
+  EXPECT_NE(early.output.find("unfinished"), std::string::npos) << early.output;
 
   // The same command again resumes and completes.
   const auto resumed = reports::RunProgram(args);
@@ -94,6 +98,21 @@ TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
   ASSERT_EQ(reports::RunProgram({kTool, "export", db.string(), "--csv", (root / "killed_csv").string()}).exit_code, 0);
   EXPECT_EQ(Slurp(root / "killed_csv" / "trials.csv"), Slurp(root / "whole_csv" / "trials.csv"))
       << "the resumed sweep holds exactly the uninterrupted sweep's rows";
+  // Every other table too (all but timings and timestamps), through the sqlite3 shell.
+  for (const char* query :
+       {"SELECT point, learn_seed, agent, steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
+        "FROM diagnostics ORDER BY point, learn_seed, agent",
+        "SELECT * FROM latencies ORDER BY 1, 2, 3, 4, 5",
+        "SELECT point, learn_seed, module_index, name, iterations, sweeps, converged, residual FROM plans ORDER BY 1, 2, 3",
+        "SELECT point, learn_seed, explored_transitions, heldout_transitions, cross_logloss FROM learn_seeds ORDER BY 1, 2",
+        "SELECT point, learn_seed, agent_index, agent, agent_group, gated FROM agents ORDER BY 1, 2, 3",
+        "SELECT point, learn_seed, key, length(blob), hex(substr(blob, 1, 64)) FROM models ORDER BY 1, 2, 3"}) {
+    const auto a = reports::RunProgram({"/usr/bin/sqlite3", db.string(), query});
+    const auto b = reports::RunProgram({"/usr/bin/sqlite3", (root / "whole" / "results.db").string(), query});
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    EXPECT_FALSE(b.output.empty()) << query;
+    EXPECT_EQ(a.output, b.output) << query;
+  }
 
   // Resuming with a changed setting is refused, naming it, and the store is left as it was.
   const std::string before = Slurp(db);
@@ -112,6 +131,12 @@ TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
   onto.push_back(text.string());
   const auto foreign = reports::RunProgram(onto);
   EXPECT_EQ(foreign.exit_code, 2) << foreign.output;
+  EXPECT_EQ(Slurp(text), "not a database\n");
+  // So is `mmrl run --db` onto it, before any work (no report written).
+  const auto run = reports::RunProgram({kTool, "run", std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", "--db",
+                                        text.string(), "--out", (root / "run").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_FALSE(fs::exists(root / "run" / "trials.csv")) << "refused before any work";
   EXPECT_EQ(Slurp(text), "not a database\n");
   fs::remove_all(root);
 }

@@ -56,7 +56,7 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
   ASSERT_EQ(d.latencies.size(), 2u);
   EXPECT_EQ(d.latencies[0].steps, 2);
   EXPECT_FALSE(d.latencies[0].censored);
-  EXPECT_EQ(d.latencies[1].steps, 2);  // switched at step 2 of a 4-step trial
+  EXPECT_EQ(d.latencies[1].steps, 1);  // switched at step 2 of a 4-step trial: steps 2 and 3 observed, latencies 0 and 1
   EXPECT_TRUE(d.latencies[1].censored);
   EXPECT_EQ(d.entropy_steps, 11);
   EXPECT_NEAR(d.entropy_sum, 5.5, 1e-6);
@@ -70,7 +70,7 @@ TEST(Diagnose, SwitchingAgainBeforeIdentificationCensors) {
   const GateDiagnostics d = Diagnose(trials, *sys, 3);
   ASSERT_EQ(d.latencies.size(), 2u);
   EXPECT_TRUE(d.latencies[0].censored);  // 0 -> 1 at step 1, back at step 2 before the agent followed
-  EXPECT_EQ(d.latencies[0].steps, 1);
+  EXPECT_EQ(d.latencies[0].steps, 0) << "only latency 0 (step 1) was observed";
   EXPECT_FALSE(d.latencies[1].censored);  // back to module 0, already in control
   EXPECT_EQ(d.latencies[1].steps, 0);
 }
