@@ -3,7 +3,9 @@
 // the runs the gated agent produced, one after another, so in the long run each module holds
 // control for the same share of steps as under the gate, for stretches of the same lengths, but
 // never because of what the opponent did. If it scores as well as the gate, the gate's choices
-// carry no information the policy can use.
+// carry no information the policy can use. Its draws come from the trial's own random stream,
+// which also draws the opponent's later behaviours, so (as for the random agent) its pairing with
+// the other agents holds for the start positions and the first behaviour, not for later switches.
 #pragma once
 
 #include <memory>
