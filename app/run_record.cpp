@@ -101,6 +101,22 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   return out;
 }
 
+bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& s) {
+  bench::LearnSeedResult r;
+  r.index = s.index;
+  r.transitions = s.explored_transitions;
+  r.heldout_transitions = s.heldout_transitions;
+  r.cross_logloss = s.cross_logloss;
+  r.explore_seconds = s.explore_seconds;
+  r.plan_seconds = s.plan_seconds;
+  r.eval_seconds = s.eval_seconds;
+  for (const auto& p : s.plans) {
+    r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                       p.nonzeros, p.seconds});
+  }
+  return r;
+}
+
 bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
   bench::AgentRun run;
   run.name = agent.name;

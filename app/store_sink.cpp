@@ -61,19 +61,7 @@ std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_s
   for (const auto& s : it->second.learn_seeds) {
     if (s.index != learn_seed) continue;
     if (s.plans.empty()) return std::nullopt;  // written by an older store, or cut short: store it again
-    bench::LearnSeedResult r;
-    r.index = s.index;
-    r.transitions = s.explored_transitions;
-    r.heldout_transitions = s.heldout_transitions;
-    r.cross_logloss = s.cross_logloss;
-    r.explore_seconds = s.explore_seconds;
-    r.plan_seconds = s.plan_seconds;
-    r.eval_seconds = s.eval_seconds;
-    for (const auto& p : s.plans) {
-      r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                         p.nonzeros, p.seconds});
-    }
-    return r;
+    return FromRecord(s);
   }
   return std::nullopt;
 }
