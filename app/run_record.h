@@ -4,7 +4,7 @@
 #pragma once
 
 #include "bench/experiment/experiment.h"
-#include "reports/records.h"
+#include "common/records.h"
 
 namespace mmrl::app {
 

@@ -9,7 +9,7 @@
 
 #include "bench/experiment/sweep_runner.h"
 #include "bench/store/result_store.h"
-#include "reports/records.h"
+#include "common/records.h"
 
 namespace mmrl::app {
 

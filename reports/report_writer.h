@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "reports/records.h"
+#include "common/records.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {

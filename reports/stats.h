@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include "common/records.h"
+
 namespace mmrl::reports {
 
 /// A two-sided interval.
@@ -65,12 +67,6 @@ std::vector<double> Holm(std::span<const double> p);
 /// Benjamini-Hochberg step-up adjusted p-values (R's p.adjust "BH", false discovery rate), in
 /// the order given; NaN entries are left out of the family and stay NaN, as in Holm.
 std::vector<double> BenjaminiHochberg(std::span<const double> p);
-
-/// A time to an event, or to censoring (the event was not seen by then).
-struct TimeToEvent {
-  int time = 0;
-  bool censored = false;
-};
 
 /// One step of a Kaplan-Meier curve: S(t) just after time t, and how many were at risk at t.
 struct SurvivalPoint {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/records.h"
+#include "common/records.h"
 #include "reports/stats.h"
 
 namespace mmrl::reports {

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "reports/records.h"
+#include "common/records.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {

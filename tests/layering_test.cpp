@@ -24,7 +24,7 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"bench/runner", {"common", "solver", "core", "sim"}},
     {"bench/experiment", {"common", "solver", "core", "sim", "bench/config", "bench/runner"}},
     {"bench/planner", {"common", "solver"}},
-    {"bench/store", {"common", "reports"}},
+    {"bench/store", {"common"}},
     {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
     {"reports", {"common"}},
     {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",

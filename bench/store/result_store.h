@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "bench/store/sqlite_db.h"
-#include "reports/records.h"
+#include "common/records.h"
 
 namespace mmrl::bench {
 

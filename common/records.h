@@ -1,6 +1,8 @@
 // Plain result records: what a run stored, as the report reads it. They carry no types of the
 // pipeline that made them (bench/, sim/), so a report can be drawn from trials.csv, from a results
-// store, or from a run just finished alike. The `mmrl` tool (app/) fills them from a run.
+// store, or from a run just finished alike. The `mmrl` tool (app/) fills them from a run. They are
+// named in the reports namespace, the reader they are shaped for, and live in common/ so that the
+// results store (bench/store) can write and read them without an include pointing up the layers.
 #pragma once
 
 #include <cstdint>
@@ -8,9 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "reports/stats.h"
-
 namespace mmrl::reports {
+
+/// A time to an event, or to censoring (the event was not seen by then).
+struct TimeToEvent {
+  int time = 0;
+  bool censored = false;
+};
 
 /// One trial of one agent, at its index in the agent's trial list.
 struct TrialRecord {
