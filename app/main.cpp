@@ -217,6 +217,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--out,-o", sweep_request.out, "report folder (default: out/<name>)");
   sweep->add_option("--name", sweep_request.name, "run name in the store (default: the sweep file's name, or <config name>-sweep)");
   sweep->add_option("--threads,-j", sweep_request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--traces", sweep_request.traces,
+                    "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
+                    "every gated agent at every point and learning seed (table traces)")
+      ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
   sweep->add_flag("--allow-revision-change", sweep_request.allow_revision_change,
                   "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");

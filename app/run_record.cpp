@@ -90,15 +90,21 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   for (const auto& seed : r.seeds) out.learn_seeds.push_back(ToRecord(seed, r.config));
   out.figure_agent = r.figure_agent;
   out.figure_trial = r.figure_trial;
-  for (const auto& s : r.figure.trace) {
-    out.figure.push_back({s.step, s.robot_x, s.robot_y, s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour,
-                          s.module, s.gates});
-  }
+  out.figure = ToTraceRows(r.figure);
   out.explore_seconds = r.explore_seconds;
   out.plan_seconds = r.plan_seconds;
   out.eval_seconds = r.eval_seconds;
   out.total_seconds = r.total_seconds;
   return out;
+}
+
+std::vector<reports::TraceRow> ToTraceRows(const sim::TrialResult& traced) {
+  std::vector<reports::TraceRow> rows;
+  for (const auto& s : traced.trace) {
+    rows.push_back({s.step, s.robot_x, s.robot_y, s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour,
+                    s.module, s.gates});
+  }
+  return rows;
 }
 
 bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& s) {

@@ -17,6 +17,8 @@ reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const benc
 reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed);
 reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d);
 
+/// The per-step trace of a traced trial as report rows.
+std::vector<reports::TraceRow> ToTraceRows(const sim::TrialResult& traced);
 /// A stored learning seed's record back as a LearnSeedResult, without its agents.
 bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& seed);
 /// A stored agent's results back as an AgentRun (std::invalid_argument for an unknown outcome).

@@ -72,6 +72,19 @@ void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
   store_.WriteLearnSeed(point, record);
 }
 
+void StoreSink::SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) {
+  const bench::ExperimentConfig& config = Point(point).config;
+  const auto& agents = config.eval.agents;
+  bench::AgentRun bare;
+  bare.name = agent;
+  reports::AgentRecord record = ToRecord(bare, config, learn_seed);
+  // Recorded before the unit's trials (WriteAgent again later is a replace), so traces of a unit cut
+  // short are written again when it is rerun.
+  store_.WriteAgent(point, learn_seed, static_cast<int>(std::find(agents.begin(), agents.end(), agent) - agents.begin()),
+                    record);
+  store_.WriteTrace(point, learn_seed, agent, trial, ToTraceRows(traced));
+}
+
 // Blobs belong to the whole sweep, not to a point: point -1 in the models table.
 std::optional<std::string> StoreSink::LoadBlob(int learn_seed, const std::string& key) {
   return store_.ReadModel(-1, learn_seed, key);

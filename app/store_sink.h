@@ -23,6 +23,7 @@ class StoreSink final : public bench::SweepStore {
   void SaveSeed(int point, const bench::LearnSeedResult& seed) override;
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override;
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override;
+  void SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) override;
 
  private:
   const bench::SweepPointConfig& Point(int index) const;

@@ -45,7 +45,7 @@ int SweepCommand(const SweepRequest& request) {
       bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options);
   if (store.Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
   StoreSink sink(store, points);
-  const bench::SweepResult result = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink);
+  const bench::SweepResult result = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces);
   store.MarkEnded();
   const bench::SweepCounts& c = result.counts;
   const std::string reuse = fmt::format(
@@ -53,7 +53,8 @@ int SweepCommand(const SweepRequest& request) {
       "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the store.",
       c.explored, c.explore_reused, c.explore_resumed, c.learned, c.learn_reused, c.evaluated, c.eval_reused,
       c.eval_resumed);
-  fmt::print("{}\n{} trials run in {:.1f} s\n", reuse, c.trials_run, result.seconds);
+  fmt::print("{}\n{} trials run in {:.1f} s{}\n", reuse, c.trials_run, result.seconds,
+             c.traces > 0 ? fmt::format("; {} per-step traces stored (table traces)", c.traces) : "");
 
   reports::SweepRecord sweep = ReadSweep(store);  // the report is drawn from the store alone
   sweep.seconds = result.seconds;

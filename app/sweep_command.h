@@ -15,6 +15,7 @@ struct SweepRequest {
   std::string out;                 ///< report folder (default: out/<name>)
   std::string name;                ///< run name in the store (default: the sweep file's stem, or <config name>-sweep)
   int threads = 0;
+  int traces = 0;                  ///< per-step traces of the first N trials of every gated unit, into the store
   bool dry_run = false;            ///< list the points and what would be reused, run nothing
   bool allow_revision_change = false;
 };

@@ -52,10 +52,10 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
   return out;
 }
 
-AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
-                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
-  // The learned system may come from another sweep point with other evaluation settings (gate.*,
-  // eval.decision_steps): the agent acts with this point's.
+namespace {
+
+// The learned system with this point's evaluation settings (gate.*, eval.decision_steps).
+std::shared_ptr<const core::LearnedSystem> ForEvaluation(const LearnedSeed& learned, const ExperimentConfig& config) {
   std::shared_ptr<const core::LearnedSystem> system = learned.system;
   if (CanonicalGate(system->gate) != CanonicalGate(config.gate) || system->decision_steps != config.eval.decision_steps) {
     auto copy = std::make_shared<core::LearnedSystem>(*system);
@@ -63,6 +63,24 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
     copy->decision_steps = config.eval.decision_steps;
     system = std::move(copy);
   }
+  return system;
+}
+
+}  // namespace
+
+sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
+                            const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, int trial) {
+  const auto agent = MakeAgent(name, {&config.spec, ForEvaluation(learned, config), gate_runs});
+  sim::TrialOptions traced;
+  traced.record_trace = true;
+  return sim::RunTrial(config.spec, *agent, EvaluationSeeds(config, k).Seed(static_cast<std::uint64_t>(trial)), traced);
+}
+
+AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
+                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
+  // The learned system may come from another sweep point with other evaluation settings (gate.*,
+  // eval.decision_steps): the agent acts with this point's.
+  const std::shared_ptr<const core::LearnedSystem> system = ForEvaluation(learned, config);
   const AgentContext context{&config.spec, system, gate_runs};
   const auto agent = MakeAgent(name, context);
   BatchOptions batch;

@@ -61,6 +61,11 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
                        std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options);
 
+/// Trial `trial` of agent `name` on learning seed k again, with its per-step trace (the same
+/// trial EvaluateAgent ran: same seed, same agent).
+sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
+                            const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, int trial);
+
 /// Eval agents in the order they must run: those that replay the gate's runs after the others.
 std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents);
 

@@ -93,7 +93,7 @@ std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_de
 }
 
 SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
-                     SweepStore* store) {
+                     SweepStore* store, int trace_trials) {
   const auto start = Clock::now();
   SweepResult out;
   if (points.empty()) return out;
@@ -228,8 +228,15 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         } else {
           ++out.counts.eval_reused;
         }
+        const std::shared_ptr<const std::vector<core::ModuleRun>> runs_before = gate_runs;
         if (name == "multi-module") gate_runs = hit->second.gate_runs;
         seed.agents[i] = hit->second.run;
+        if (store && trace_trials > 0 && FindAgent(name)->reads_gate) {
+          for (int trial = 0; trial < std::min(trace_trials, config.eval.trials); ++trial) {
+            store->SaveTrace(point, k, name, trial, TraceTrial(config, k, l->second, name, runs_before, trial));
+            ++out.counts.traces;
+          }
+        }
         if (store) store->SaveRun(point, k, seed.agents[i], EvaluationSeeds(config, k));
         progress.Add(config.eval.trials, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds);
       }

@@ -52,6 +52,8 @@ class SweepStore {
   /// resumed sweep need not explore again).
   virtual std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) = 0;
   virtual void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) = 0;
+  /// The per-step trace of one trial of a gated agent (when the sweep records traces).
+  virtual void SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) = 0;
 };
 
 /// What the caches saved.
@@ -61,6 +63,7 @@ struct SweepCounts {
   long learned = 0, learn_reused = 0;
   long evaluated = 0, eval_reused = 0, eval_resumed = 0;  ///< units run / shared / read back from the store
   long trials_run = 0;
+  long traces = 0;  ///< traced trials stored
 };
 
 /// Every point's results (figures are not traced in a sweep).
@@ -72,7 +75,10 @@ struct SweepResult {
 
 /// Runs every point (all must share learn.seeds and eval.trials: std::invalid_argument otherwise),
 /// writing into `store` when given. Progress (points, trials/s, time left) on stderr when asked.
+/// With `trace_trials` > 0 and a store, the first `trace_trials` trials of every gated agent's
+/// unit are run again with their per-step trace (positions, true behaviour, module, gates) and
+/// stored; the results are the same trials, so nothing else changes.
 SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
-                     SweepStore* store = nullptr);
+                     SweepStore* store = nullptr, int trace_trials = 0);
 
 }  // namespace mmrl::bench

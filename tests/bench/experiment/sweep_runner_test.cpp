@@ -55,7 +55,11 @@ class MemoryStore : public SweepStore {
     return it->second;
   }
   void SaveBlob(int seed, const std::string& key, const std::string& bytes) override { blobs[{seed, key}] = bytes; }
+  void SaveTrace(int point, int seed, const std::string& agent, int trial, const sim::TrialResult& traced) override {
+    traces[{point, seed, agent + "#" + std::to_string(trial)}] = traced;
+  }
 
+  std::map<std::tuple<int, int, std::string>, sim::TrialResult> traces;
   std::map<std::pair<int, std::string>, std::string> blobs;
   std::map<std::tuple<int, int, std::string>, AgentRun> runs;
   std::map<std::pair<int, int>, LearnSeedResult> seeds;
@@ -108,6 +112,23 @@ TEST(SweepRunner, LearnsOncePerSeedAndMatchesEachPointRunAlone) {
       << "decision_steps is read at evaluation";
   // Gate settings matter to the gated agent.
   EXPECT_NE(HashResults(sweep.points[0].seeds[0].agents[0].trials), HashResults(sweep.points[3].seeds[0].agents[0].trials));
+}
+
+TEST(SweepRunner, TracesTheFirstTrialsOfEveryGatedUnit) {
+  const auto points = GatePoints();
+  MemoryStore store;
+  const SweepResult sweep = RunSweep(points, "smoke.yaml", {2, false}, &store, 3);
+  EXPECT_EQ(sweep.counts.traces, 4 * 2 * 3) << "multi-module only: 4 points x 2 seeds x 3 trials";
+  EXPECT_EQ(store.traces.size(), 4u * 2 * 3);
+  for (const auto& [key, traced] : store.traces) {
+    const int trial = std::stoi(std::get<2>(key).substr(std::get<2>(key).find('#') + 1));
+    const sim::TrialResult& ran = sweep.points[std::get<0>(key)].seeds[std::get<1>(key)].agents[0].trials[trial];
+    EXPECT_EQ(traced.steps, ran.steps) << "the traced trial is the trial that ran";
+    EXPECT_EQ(traced.outcome, ran.outcome);
+    ASSERT_EQ(static_cast<int>(traced.trace.size()), traced.steps);
+    EXPECT_EQ(traced.trace.back().gates.size(), 3u) << "the gates of every module";
+  }
+  EXPECT_EQ(RunSweep(points, "smoke.yaml", {2, false}, nullptr, 3).counts.traces, 0) << "nowhere to store them";
 }
 
 TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
