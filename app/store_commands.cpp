@@ -78,7 +78,7 @@ reports::SweepRecord ReadSweep(const bench::ResultStore& store) {
       if (std::find(sweep.axes.begin(), sweep.axes.end(), kv.first) != sweep.axes.end()) rec.settings.push_back(kv);
     }
     rec.run = store.ReadPoint(p.index);
-    sweep.seconds = std::max(sweep.seconds, rec.run.total_seconds);
+    sweep.seconds += rec.run.total_seconds;  // the work of its points (the sweep command sets its wall time)
     sweep.points.push_back(std::move(rec));
   }
   return sweep;

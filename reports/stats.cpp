@@ -115,12 +115,22 @@ MeanInterval StudentT(std::span<const double> x, double confidence) {
   return m;
 }
 
-std::vector<double> Holm(std::span<const double> p) {
+namespace {
+
+// Indices of the p-values that are in the family (not NaN), by ascending p (ties keep their order).
+std::vector<std::size_t> FamilyByP(std::span<const double> p) {
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!std::isnan(p[i])) idx.push_back(i);
   }
   std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  return idx;
+}
+
+}  // namespace
+
+std::vector<double> Holm(std::span<const double> p) {
+  const std::vector<std::size_t> idx = FamilyByP(p);
   std::vector<double> out(p.begin(), p.end());
   const double m = static_cast<double>(idx.size());
   double running = 0.0;
@@ -132,11 +142,7 @@ std::vector<double> Holm(std::span<const double> p) {
 }
 
 std::vector<double> BenjaminiHochberg(std::span<const double> p) {
-  std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!std::isnan(p[i])) idx.push_back(i);
-  }
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  const std::vector<std::size_t> idx = FamilyByP(p);
   std::vector<double> out(p.begin(), p.end());
   const double m = static_cast<double>(idx.size());
   double running = 1.0;  // step up: the running minimum of m / rank x p from the largest p down

@@ -20,11 +20,10 @@ namespace {
 
 std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
 
-std::string Setting(const SweepRecord& sweep, const SweepPointRecord& p, const std::string& key) {
+std::string Setting(const SweepPointRecord& p, const std::string& key) {
   for (const auto& [k, v] : p.settings) {
     if (k == key) return v;
   }
-  (void)sweep;
   return "";
 }
 
@@ -47,7 +46,7 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
     out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
-    for (const auto& a : sweep.axes) out += "," + (p ? Setting(sweep, *p, a) : "");
+    for (const auto& a : sweep.axes) out += "," + (p ? Setting(*p, a) : "");
     const auto lo = [](const MeanInterval& m) { return m.HasInterval() ? Num(std::max(0.0, m.ci.lo)) : std::string(); };
     const auto hi = [](const MeanInterval& m) { return m.HasInterval() ? Num(std::min(1.0, m.ci.hi)) : std::string(); };
     out += fmt::format(",{},{},{},{},{},{}", c.agent, c.rate.n, c.trials, Num(c.rate.mean), lo(c.rate), hi(c.rate));

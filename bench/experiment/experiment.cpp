@@ -21,14 +21,10 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // The first successful trial of a gated agent (within the first 400) in which the gate changed
 // module (the most telling one for Fig. 6), else the first successful one, else trial 0; traced.
-std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const sim::TrialSpec& spec,
-                                                  const core::Agent& agent, const SeedPlan& seeds) {
-  sim::TrialOptions traced;
-  traced.record_trace = true;
-  auto run = [&](int i) {
-    auto fresh = agent.Fresh();
-    return sim::RunTrial(spec, *fresh, seeds.Seed(i), traced);
-  };
+std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const ExperimentConfig& config, int k,
+                                                  const LearnedSeed& learned,
+                                                  const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs) {
+  auto run = [&](int i) { return TraceTrial(config, k, learned, multi.name, gate_runs, i); };
   int first_success = -1;
   sim::TrialResult first_trace;
   for (int i = 0; i < static_cast<int>(multi.trials.size()) && i < 400; ++i) {
@@ -74,8 +70,7 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
     AgentRun run = EvaluateAgent(config, k, learned, name, gate_runs, options);
     if (k == 0 && out.figure_agent.empty() && FindAgent(name)->reads_gate) {
       out.figure_agent = name;
-      const auto agent = MakeAgent(name, {&config.spec, learned.system, gate_runs});
-      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config.spec, *agent, EvaluationSeeds(config, k));
+      std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config, k, learned, gate_runs);
     }
     seed.agents[i] = std::move(run);
   }
