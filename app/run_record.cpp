@@ -48,6 +48,11 @@ reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::Experimen
   const bench::SeedPlan seeds = bench::EvaluationSeeds(config, learn_seed);
   for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
   if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
+  if (run.stop) {
+    const bench::SequentialStop& st = *run.stop;
+    a.stop = reports::StopRecord{st.baseline, st.alpha, st.block, st.trials, st.e_value, st.agent_wins,
+                                 st.baseline_wins, st.decided};
+  }
   return a;
 }
 
@@ -148,6 +153,11 @@ bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
     g.disagree = d.disagree;
     g.costly = d.costly;
     run.diagnostics = g;
+  }
+  if (agent.stop) {
+    const reports::StopRecord& st = *agent.stop;
+    run.stop = bench::SequentialStop{st.baseline, st.alpha, st.block, st.trials, st.e_value, st.agent_wins,
+                                     st.baseline_wins, st.decided};
   }
   return run;
 }

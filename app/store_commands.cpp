@@ -103,7 +103,9 @@ std::string Unfinished(const reports::SweepRecord& sweep) {
       for (const auto& name : names) {
         const reports::AgentRecord* a = k.Agent(name);
         const std::size_t n = a ? a->trials.size() : 0;
-        if (n < trials) missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials", p.index, k.index, name, n, trials);
+        // An adaptive unit is complete with the trials its stop names (its trials are written last).
+        const std::size_t needed = a && a->stop ? static_cast<std::size_t>(a->stop->trials) : trials;
+        if (n < needed) missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials", p.index, k.index, name, n, needed);
       }
     }
   }

@@ -34,12 +34,18 @@ const bench::SweepPointConfig& StoreSink::Point(int index) const {
 
 std::optional<bench::AgentRun> StoreSink::LoadRun(int point, int learn_seed, const std::string& agent) {
   const bench::ExperimentConfig& config = Point(point).config;
-  if (store_.TrialsDone(point, learn_seed, agent) < config.eval.trials) return std::nullopt;
+  // Complete: all eval.trials, or an adaptive unit with the trials its stop row names.
+  const std::optional<reports::StopRecord> stop =
+      bench::Adaptive(config, agent) ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  const int needed = stop ? stop->trials : config.eval.trials;
+  if (bench::Adaptive(config, agent) && !stop) return std::nullopt;
+  if (store_.TrialsDone(point, learn_seed, agent) < needed) return std::nullopt;
   reports::AgentRecord a;
   a.name = agent;
   a.trials = store_.ReadTrials(point, learn_seed, agent);
-  a.trials.resize(static_cast<std::size_t>(config.eval.trials));
+  a.trials.resize(static_cast<std::size_t>(needed));
   a.diagnostics = store_.ReadDiagnostics(point, learn_seed, agent);
+  a.stop = stop;
   return FromRecord(a);
 }
 
@@ -52,6 +58,7 @@ void StoreSink::SaveRun(int point, int learn_seed, const bench::AgentRun& run, c
   record.trials.clear();
   store_.WriteAgent(point, learn_seed, index, record);
   if (record.diagnostics) store_.WriteDiagnostics(point, learn_seed, run.name, *record.diagnostics);
+  if (record.stop) store_.WriteStop(point, learn_seed, run.name, *record.stop);
   store_.WriteTrials(point, learn_seed, run.name, 0, trials);  // last, in one transaction: complete trials mean a complete unit
 }
 

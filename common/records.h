@@ -46,6 +46,18 @@ struct DiagnosticsRecord {
   long costly = 0;    ///< steps where the module in control acts unlike the true behaviour's module
 };
 
+/// Where a unit of work with an adaptive budget ended (bench/experiment/sequential.h): its trials
+/// ran in blocks until the e-value of its paired comparison with `baseline` reached 1/alpha.
+struct StopRecord {
+  std::string baseline;
+  double alpha = 0.05;
+  int block = 0;
+  int trials = 0;         ///< trials run
+  double e_value = 1.0;   ///< at the end
+  long agent_wins = 0, baseline_wins = 0;  ///< discordant pairs
+  bool decided = false;   ///< stopped because E >= 1/alpha (else it ran its whole budget)
+};
+
 /// One agent's trials on one learned system, with what the registry says about it.
 struct AgentRecord {
   std::string name;
@@ -56,6 +68,7 @@ struct AgentRecord {
   std::vector<TrialRecord> trials;
   double seconds = 0.0;
   std::optional<DiagnosticsRecord> diagnostics;  ///< agents with modules only
+  std::optional<StopRecord> stop;                ///< units run with an adaptive budget only
 };
 
 /// A contrast declared before the run: rate(a) - rate(b) on the same trial seeds; "best:<group>"

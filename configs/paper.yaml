@@ -107,3 +107,12 @@ eval:
   # still observe every step. 1: re-decide every 33 ms step, the paper's reading. Exploration holds each
   # random action explore.hold_steps (8), so the models never saw actions changed faster than that.
   decision_steps: 1
+  # Adaptive budgets (off: every agent runs all its trials, as the paper's comparison needs). On, a gated
+  # agent's trials on a learning seed run in blocks and stop once its paired comparison with the baseline
+  # is decided by an anytime-valid rule (type-I error <= alpha however often it looks); the baseline and
+  # the other agents run in full. Trials saved are the gated agents'; see README "Adaptive budgets".
+  adaptive:
+    enabled: false
+    baseline: one-module   # an agent of eval.agents that does not read the gate
+    alpha: 0.05            # stop once the e-value reaches 1/alpha = 20
+    block: 100             # trials between looks

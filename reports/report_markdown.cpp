@@ -211,6 +211,34 @@ std::string PerSeed(const Summary& s) {
   return md + "\n";
 }
 
+// The units that ran with an adaptive budget: where each stopped and why.
+std::string AdaptiveStops(const RunRecord& r) {
+  std::string rows;
+  std::string baseline;
+  double alpha = 0.05;
+  for (const auto& seed : r.learn_seeds) {
+    for (const auto& a : seed.agents) {
+      if (!a.stop) continue;
+      baseline = a.stop->baseline;
+      alpha = a.stop->alpha;
+      rows += fmt::format("| {} | {} | {} | {} - {} | {:.3g} | {} |\n", a.name, seed.index, a.stop->trials,
+                          a.stop->agent_wins, a.stop->baseline_wins, a.stop->e_value,
+                          a.stop->decided ? (a.stop->agent_wins > a.stop->baseline_wins ? "decided: better" : "decided: worse")
+                                          : "budget ran out");
+    }
+  }
+  if (rows.empty()) return "";
+  return fmt::format(
+             "## Adaptive budget\n\nThe gated agents ran their trials in blocks and stopped on a learning seed once their "
+             "paired comparison with {0} was decided: the Beta(1/2, 1/2)-mixture e-value of the discordant pairs reached "
+             "1/alpha = {1:g}. On a seed where the two succeed equally often this happens with probability at most alpha = "
+             "{2:g}, however often one looks (Ville's inequality). Comparisons above use the trials both agents ran; a "
+             "rate measured where the rule stopped is biased away from {0}.\n\n"
+             "| agent | learning seed | trials run | discordant pairs won - lost | e-value | ended |\n|---|---|---|---|---|---|\n",
+             baseline, 1.0 / alpha, alpha) +
+         rows + "\n";
+}
+
 std::string Figures(const RunRecord& r, const Summary& s) {
   std::string md = "## Figures\n\n![Success rates](success_rates.png)\n\n";
   if (!s.contrasts.empty()) md += "Per-seed differences of each declared contrast, with the t interval:\n\n![Contrasts](contrasts.png)\n\n";
@@ -255,7 +283,7 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
                     "folder.\n\n",
                     r.config_path, r.config_hash, r.seed, r.revision, r.threads, s.learn_seeds, s.trials_per_seed,
                     r.learn_seeds.empty() ? 0 : explored / r.learn_seeds.size());
-  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + PerSeed(s);
+  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + PerSeed(s) + AdaptiveStops(r);
   if (figures) md += Figures(r, s);
   md += Timing(r);
   md += "## Settings\n\n```\n" + r.config_dump + "```\n";

@@ -153,6 +153,12 @@ std::vector<double> BenjaminiHochberg(std::span<const double> p) {
   return out;
 }
 
+std::vector<double> EBenjaminiHochberg(std::span<const double> e) {
+  std::vector<double> p;
+  for (const double v : e) p.push_back(std::isnan(v) ? v : (v > 1.0 ? 1.0 / v : 1.0));
+  return BenjaminiHochberg(p);
+}
+
 std::vector<SurvivalPoint> KaplanMeier(std::span<const TimeToEvent> times) {
   std::vector<TimeToEvent> sorted(times.begin(), times.end());
   std::sort(sorted.begin(), sorted.end(), [](const TimeToEvent& a, const TimeToEvent& b) {

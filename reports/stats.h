@@ -68,6 +68,11 @@ std::vector<double> Holm(std::span<const double> p);
 /// the order given; NaN entries are left out of the family and stay NaN, as in Holm.
 std::vector<double> BenjaminiHochberg(std::span<const double> p);
 
+/// e-BH (Wang and Ramdas 2022) of e-values, as adjusted levels in the order given: hypothesis i is
+/// rejected at FDR level alpha iff its value is <= alpha. Equal to BH applied to min(1, 1/e), but
+/// valid under any dependence between the e-values (BH on p-values needs PRDS). NaN stays NaN.
+std::vector<double> EBenjaminiHochberg(std::span<const double> e);
+
 /// One step of a Kaplan-Meier curve: S(t) just after time t, and how many were at risk at t.
 struct SurvivalPoint {
   int time = 0;

@@ -30,13 +30,12 @@ AgentSummary SummariseAgent(const AgentRecord& agent) {
 }
 
 Comparison Compare(const AgentRecord& a, const AgentRecord& b) {
-  if (a.trials.size() != b.trials.size() || a.trials.empty()) {
-    throw std::invalid_argument("Compare: '" + a.name + "' and '" + b.name + "' must have run the same non-empty set of trials");
-  }
+  const std::size_t common = std::min(a.trials.size(), b.trials.size());
+  if (common == 0) throw std::invalid_argument("Compare: '" + a.name + "' and '" + b.name + "' share no trials");
   Comparison c;
   c.a = a.name;
   c.b = b.name;
-  for (std::size_t i = 0; i < a.trials.size(); ++i) {
+  for (std::size_t i = 0; i < common; ++i) {
     if (a.trials[i].seed != b.trials[i].seed) {
       throw std::invalid_argument("Compare: trial " + std::to_string(i) + " of '" + a.name + "' and '" + b.name +
                                   "' ran different seeds: the comparison would not be paired");
@@ -164,8 +163,8 @@ Summary Summarise(const RunRecord& run) {
       if (seed.agents[i].name != names[i]) throw std::invalid_argument("Summarise: learning seeds ran different agents");
     }
   }
-  if (!run.learn_seeds.empty() && !run.learn_seeds[0].agents.empty()) {
-    s.trials_per_seed = static_cast<long>(run.learn_seeds[0].agents[0].trials.size());
+  if (!run.learn_seeds.empty()) {  // the budget: an adaptive unit may have stopped before it
+    for (const auto& a : run.learn_seeds[0].agents) s.trials_per_seed = std::max(s.trials_per_seed, static_cast<long>(a.trials.size()));
   }
 
   for (std::size_t i = 0; i < names.size(); ++i) {

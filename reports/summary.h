@@ -38,7 +38,7 @@ struct AgentSummary {
 /// Agent A against agent B on the same trial seeds of one learned system.
 struct Comparison {
   std::string a, b;
-  PairedCounts pairs;
+  PairedCounts pairs;  ///< over the trials both ran (pairs.N())
   double difference = 0.0;  ///< rate A - rate B
   Interval interval;        ///< Newcombe paired, 95%
   double fisher_p = 1.0;
@@ -104,7 +104,9 @@ struct Summary {
 
 /// Summarises one agent's trials.
 AgentSummary SummariseAgent(const AgentRecord& agent);
-/// Compares A and B trial by trial; std::invalid_argument unless they ran the same seeds.
+/// Compares A and B trial by trial on the trials both ran (the first min(n_A, n_B): a unit with
+/// an adaptive budget may have stopped early); std::invalid_argument when they share none or a
+/// shared trial index ran different seeds.
 Comparison Compare(const AgentRecord& a, const AgentRecord& b);
 /// A contrast over the learning seeds of `run` ("best:<group>" resolved per seed, leave one seed
 /// out); the trial-level comparison of every seed into `per_seed`. nullopt when an agent of it did

@@ -42,7 +42,7 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   for (const auto& b : s.baselines) {
     for (const char* f : {"diff", "diff_lo", "diff_hi", "p", "holm_p", "bh_p"}) out += fmt::format(",{}_{}", b, f);
   }
-  out += "\n";
+  out += ",min_trials,max_trials,adaptive_baseline,adaptive_seeds_decided,adaptive_log_e,adaptive_ebh\n";
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
     out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
@@ -67,6 +67,9 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
       out += fmt::format(",{},{},{},{},{},{}", Num(m.mean), m.HasInterval() ? Num(m.ci.lo) : "",
                          m.HasInterval() ? Num(m.ci.hi) : "", Num(m.p), Num(v->holm_p), Num(v->bh_p));
     }
+    out += fmt::format(",{},{}", c.min_trials, c.max_trials);
+    out += c.stop ? fmt::format(",{},{},{},{}", c.stop->baseline, c.stop->decided, Num(c.stop->log_e), Num(c.stop->ebh))
+                  : std::string(",,,,");
     out += "\n";
   }
   return out;
@@ -101,22 +104,55 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
                                                          100 * std::min(1.0, b.mean.ci.hi))
                                            : "-");
   }
-  md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | identified |";
+  const bool adaptive = s.adaptive_hypotheses > 0;
+  std::string stop_baseline;
+  double stop_alpha = 0.05;
+  for (const auto& c : s.cells) {
+    if (c.stop) {
+      stop_baseline = c.stop->baseline;
+      stop_alpha = c.stop->alpha;
+    }
+  }
+  if (adaptive) {
+    md += fmt::format(
+        "\n## Adaptive budgets\n\nGated agents ran their trials in blocks and stopped on a learning seed once their "
+        "paired comparison with {0} was decided: a Beta(1/2, 1/2)-mixture e-process on the discordant pairs reached "
+        "1/alpha = {1:g}. By Ville's inequality a seed on which the agent and {0} succeed equally often stops decided "
+        "with probability at most alpha = {2:g}, whenever one looks (checked by simulation in "
+        "tests/bench/experiment/sequential_test.cpp). Column `vs {0} (anytime)` gives the seeds decided (and those of "
+        "them the agent won), log E summed over the seeds (the e-values of independent learning seeds multiply, to "
+        "test \"equal to {0} on every learned system\") and its e-BH level over the {3} distinct cells: a cell is "
+        "decided at false discovery rate {2:g} when that level is at most {2:g}, under any dependence between cells. "
+        "Gated trials run: {4} of {5} ({6:.0f}%). The other columns compare on the trials both agents ran on each seed "
+        "(n below); a rate measured where a rule stopped is biased away from {0}, so read them as descriptive.\n",
+        stop_baseline, 1.0 / stop_alpha, stop_alpha, s.adaptive_hypotheses, s.adaptive_trials_run, s.adaptive_budget,
+        s.adaptive_budget > 0 ? 100.0 * static_cast<double>(s.adaptive_trials_run) / static_cast<double>(s.adaptive_budget)
+                              : 0.0);
+  }
+  md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | n (seeds x trials) | identified |";
   for (const auto& b : s.baselines) md += fmt::format(" vs {} (points, Holm p, BH p) |", b);
-  md += "\n|---|---|---|---|---|---|";
-  for (std::size_t i = 0; i < s.baselines.size(); ++i) md += "---|";
+  if (adaptive) md += fmt::format(" vs {} (anytime: decided, log E, e-BH) |", stop_baseline);
+  md += "\n|---|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < s.baselines.size() + (adaptive ? 1 : 0); ++i) md += "---|";
   md += "\n";
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
-    md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {} |", c.point, p ? p->id : "", c.agent, 100 * c.rate.mean,
+    const std::string n = c.min_trials == c.max_trials ? fmt::format("{} x {}", c.rate.n, c.max_trials)
+                                                        : fmt::format("{} x {}-{}", c.rate.n, c.min_trials, c.max_trials);
+    md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {} | {} |", c.point, p ? p->id : "", c.agent, 100 * c.rate.mean,
                       c.rate.HasInterval() ? fmt::format("[{:.1f}, {:.1f}]", 100 * std::max(0.0, c.rate.ci.lo),
                                                          100 * std::min(1.0, c.rate.ci.hi))
                                            : "-",
-                      c.accuracy.n > 0 ? fmt::format("{:.1f}%", 100 * c.accuracy.mean) : "-");
+                      n, c.accuracy.n > 0 ? fmt::format("{:.1f}%", 100 * c.accuracy.mean) : "-");
     for (const auto& v : c.vs) {
       const MeanInterval& m = v.contrast.mean;
       const char* mark = v.holm_p < 0.05 ? (m.mean > 0 ? " *" : " -") : "";
       md += fmt::format(" {:+.1f}{} ({}, {}) |", 100 * m.mean, mark, PValue(v.holm_p), PValue(v.bh_p));
+    }
+    if (adaptive) {
+      md += c.stop ? fmt::format(" {}/{} ({} won), {:.1f}, {}{} |", c.stop->decided, c.stop->seeds, c.stop->agent_better,
+                                 c.stop->log_e, PValue(c.stop->ebh), c.stop->ebh <= c.stop->alpha ? " *" : "")
+                   : " - |";
     }
     md += "\n";
   }

@@ -36,8 +36,12 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
     if (is_baseline || a.name.rfind("fixed-", 0) == 0) s.baseline_rates.push_back(a);
   }
 
+  std::map<int, long> budget;  // per point: the trials of a whole unit (the baselines always run them all)
   for (const auto& point : sweep.points) {
     const Summary sum = Summarise(point.run);
+    for (const auto& seed : point.run.learn_seeds) {
+      for (const auto& a : seed.agents) budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
+    }
     for (const auto& agent : s.gated_agents) {
       SweepCell cell;
       cell.point = point.index;
@@ -56,6 +60,19 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       }
       for (const auto& d : sum.diagnostics) {
         if (d.name == agent) cell.accuracy = d.mean_accuracy;
+      }
+      for (const auto& seed : point.run.learn_seeds) {
+        const AgentRecord* a = seed.Agent(agent);
+        if (a == nullptr) continue;
+        const long n = static_cast<long>(a->trials.size());
+        cell.min_trials = cell.min_trials == 0 ? n : std::min(cell.min_trials, n);
+        cell.max_trials = std::max(cell.max_trials, n);
+        if (!a->stop) continue;
+        if (!cell.stop) cell.stop = SweepStop{a->stop->baseline, a->stop->alpha, 0, 0, 0, 0.0, 1.0};
+        ++cell.stop->seeds;
+        cell.stop->decided += a->stop->decided;
+        cell.stop->agent_better += a->stop->decided && a->stop->agent_wins > a->stop->baseline_wins;
+        cell.stop->log_e += std::log(a->stop->e_value);
       }
       for (const auto& b : s.baselines) {
         if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
@@ -90,6 +107,26 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
     }
     s.hypotheses[b] = static_cast<int>(distinct.size());
   }
+  // e-BH over the cells with adaptive budgets; identical e-values of one agent count once, as above.
+  std::vector<std::pair<std::string, double>> distinct;
+  std::vector<double> e;
+  std::vector<std::pair<SweepStop*, std::size_t>> members;
+  for (auto& cell : s.cells) {
+    if (!cell.stop) continue;
+    const std::pair<std::string, double> key{cell.agent, cell.stop->log_e};
+    auto it = std::find(distinct.begin(), distinct.end(), key);
+    if (it == distinct.end()) {
+      distinct.push_back(key);
+      e.push_back(std::exp(std::min(cell.stop->log_e, 700.0)));
+      it = distinct.end() - 1;
+    }
+    members.push_back({&*cell.stop, static_cast<std::size_t>(it - distinct.begin())});
+    s.adaptive_trials_run += cell.pooled_trials;
+    s.adaptive_budget += static_cast<long>(cell.stop->seeds) * budget[cell.point];
+  }
+  const std::vector<double> ebh = EBenjaminiHochberg(e);
+  for (const auto& [stop, i] : members) stop->ebh = ebh[i];
+  s.adaptive_hypotheses = static_cast<int>(distinct.size());
   return s;
 }
 

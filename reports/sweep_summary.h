@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,16 +41,31 @@ struct SweepContrast {
   double holm_p = 1.0, bh_p = 1.0;  ///< adjusted over every (point, gated agent) of the sweep
 };
 
+/// A gated agent's adaptive budget at one point (sequential.h in bench/experiment): per learning
+/// seed its trials stopped once the e-value against `baseline` reached 1/alpha. The e-values of
+/// the seeds multiply (independent learned systems) to one for "equal to the baseline on every
+/// learned system"; e-BH adjusts them over the sweep's cells.
+struct SweepStop {
+  std::string baseline;
+  double alpha = 0.05;
+  int seeds = 0, decided = 0;  ///< learning seeds with a stop record / that stopped decided
+  int agent_better = 0;        ///< decided seeds where the agent won more discordant pairs
+  double log_e = 0.0;          ///< sum over the seeds of log E (natural log)
+  double ebh = 1.0;            ///< e-BH adjusted level over the sweep (reject at FDR alpha iff <= alpha)
+};
+
 /// A gated agent at one point.
 struct SweepCell {
   int point = 0;
   std::string agent;
   MeanInterval rate;
   MeanInterval accuracy;  ///< identification accuracy (n = 0 without diagnostics)
-  long trials = 0;        ///< per learning seed
+  long trials = 0;        ///< per learning seed (the mean when an adaptive budget stopped some early)
+  long min_trials = 0, max_trials = 0;  ///< fewest and most trials on one learning seed
   long pooled_successes = 0, pooled_trials = 0;  ///< over all seeds (for reference: not independent trials)
   Interval wilson, clopper_pearson;              ///< of the pooled counts (for reference only)
-  std::vector<SweepContrast> vs;
+  std::vector<SweepContrast> vs;  ///< over the trials both ran on each seed (an adaptive unit may have stopped)
+  std::optional<SweepStop> stop;  ///< units run with an adaptive budget only
 };
 
 /// Everything the sweep report shows.
@@ -59,6 +75,8 @@ struct SweepSummary {
   std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
   int learn_seeds = 0;
   std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
+  int adaptive_hypotheses = 0;            ///< distinct e-values adjusted by e-BH (0: no adaptive budgets)
+  long adaptive_trials_run = 0, adaptive_budget = 0;  ///< gated trials run / the trials a fixed budget would run
 };
 
 /// The numbers of a sweep; baselines are those of one-module, oracle and best:fixed that ran.

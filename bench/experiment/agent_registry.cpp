@@ -117,6 +117,11 @@ std::string KnownAgentNames() {
   return out;
 }
 
+bool DependsOnGate(const std::string& name) {
+  const AgentEntry* e = FindAgent(name);
+  return e == nullptr || e->reads_gate || e->needs_gate_runs;
+}
+
 std::unique_ptr<core::Agent> MakeAgent(const std::string& name, const AgentContext& context) {
   const AgentEntry* e = FindAgent(name);
   if (e == nullptr) throw std::invalid_argument("unknown agent '" + name + "', expected one of " + KnownAgentNames());

@@ -62,6 +62,9 @@ const std::vector<DeclaredContrast>& DeclaredContrasts();
 const std::vector<AgentEntry>& Agents();
 /// The entry named `name`, or nullptr.
 const AgentEntry* FindAgent(const std::string& name);
+/// True when agent `name`'s results can depend on gate.* (it reads the gate or replays its runs;
+/// unknown names count as dependent).
+bool DependsOnGate(const std::string& name);
 /// Builds agent `name`; std::invalid_argument when it is unknown or needs a system that is missing.
 std::unique_ptr<core::Agent> MakeAgent(const std::string& name, const AgentContext& context);
 

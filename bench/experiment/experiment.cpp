@@ -31,8 +31,8 @@ std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const E
     if (!multi.trials[i].Success()) continue;
     sim::TrialResult r = run(i);
     const bool long_enough = r.trace.size() > 40;
-    for (std::size_t k = 1; long_enough && k < r.trace.size(); ++k) {
-      if (r.trace[k].module != r.trace[k - 1].module) return {i, std::move(r)};
+    for (std::size_t j = 1; long_enough && j < r.trace.size(); ++j) {
+      if (r.trace[j].module != r.trace[j - 1].module) return {i, std::move(r)};
     }
     if (first_success < 0) {
       first_success = i;
@@ -65,14 +65,16 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
   const auto t = Clock::now();
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
   seed.agents.resize(config.eval.agents.size());
-  for (const std::size_t i : EvaluationOrder(config.eval.agents)) {
+  const AgentRun* baseline = nullptr;  // the adaptive budget's baseline, run first
+  for (const std::size_t i : EvaluationOrder(config)) {
     const std::string& name = config.eval.agents[i];
-    AgentRun run = EvaluateAgent(config, k, learned, name, gate_runs, options);
+    AgentRun run = EvaluateAgent(config, k, learned, name, gate_runs, options, baseline);
     if (k == 0 && out.figure_agent.empty() && FindAgent(name)->reads_gate) {
       out.figure_agent = name;
       std::tie(out.figure_trial, out.figure) = TraceFigureTrial(run, config, k, learned, gate_runs);
     }
     seed.agents[i] = std::move(run);
+    if (config.eval.adaptive.enabled && name == config.eval.adaptive.baseline) baseline = &seed.agents[i];
   }
   seed.eval_seconds = Since(t);
   return seed;

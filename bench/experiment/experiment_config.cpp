@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "bench/config/config_loader.h"
+#include "bench/experiment/agent_registry.h"
 
 namespace mmrl::bench {
 
@@ -45,6 +46,23 @@ void ExperimentConfig::Validate() const {
   if (has("shuffled-gate") && !has("multi-module")) {  // it replays the gate's own module runs
     throw ParameterError("eval.agents", "agent 'shuffled-gate' replays the module runs of 'multi-module', so "
                                         "eval.agents must list 'multi-module' too");
+  }
+  if (eval.adaptive.enabled) {  // the baseline runs in full, once per learning seed, before the gated agents
+    const AgentEntry* b = FindAgent(eval.adaptive.baseline);
+    if (!has(eval.adaptive.baseline.c_str())) {
+      throw ParameterError(std::vector<std::string>{"eval.adaptive.baseline", "eval.agents"},
+                           "the adaptive baseline '" + eval.adaptive.baseline + "' must be one of eval.agents");
+    }
+    if (b == nullptr || b->reads_gate || b->needs_gate_runs) {
+      throw ParameterError("eval.adaptive.baseline", "the adaptive baseline '" + eval.adaptive.baseline +
+                                                         "' depends on the gate; choose an agent that does not "
+                                                         "(one-module, oracle, fixed-<behaviour>, random)");
+    }
+    if (eval.adaptive.block > eval.trials) {
+      throw ParameterError(std::vector<std::string>{"eval.adaptive.block", "eval.trials"},
+                           "eval.adaptive.block (" + std::to_string(eval.adaptive.block) +
+                               ") must not exceed eval.trials (" + std::to_string(eval.trials) + ")");
+    }
   }
   ValidateWithin("planner", [&] { planner.vi.Validate(); });
 }

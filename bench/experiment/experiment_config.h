@@ -54,12 +54,35 @@ struct LearnConfig {
 };
 
 /// Evaluation trials.
+/// Adaptive budgets (sequential.h): a gated agent's unit of work (point, learning seed, agent)
+/// runs its trials in blocks and stops once its paired comparison with `baseline` is decided by
+/// the anytime-valid rule E >= 1/alpha; otherwise it runs all eval.trials.
+struct AdaptiveConfig {
+  bool enabled = false;
+  std::string baseline = "one-module";  ///< an agent of eval.agents that does not read the gate
+  double alpha = 0.05;
+  int block = 100;  ///< trials between looks
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("enabled", s.enabled,
+      Spec("", "stop a gated agent's trials on a learning seed once its comparison with the baseline is decided "
+               "(anytime-valid, error <= alpha at any stopping time)"));
+    v("baseline", s.baseline,
+      Spec("", "the agent every gated agent is compared with; it runs all its trials")
+          .OneOf(IsKnownAgent, KnownAgentNames, "agent"));
+    v("alpha", s.alpha, Spec("", "level of the stopping rule: stop once the e-value reaches 1/alpha").Above(0).Below(1));
+    v("block", s.block, Spec("", "trials between looks at the e-value").AtLeast(1));
+  }
+};
+
 struct EvalConfig {
   int trials = 2000;  ///< trials per agent, >= 1 (the same seeds for every agent: paired design)
   std::vector<std::string> agents = {"multi-module", "one-module", "oracle", "random"};  ///< agents to evaluate
   /// Learned agents choose a new action every this many control steps and hold it between (as
   /// exploration holds its random actions explore.hold_steps); the gate still sees every step. >= 1
   int decision_steps = 1;
+  AdaptiveConfig adaptive;
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -72,6 +95,7 @@ struct EvalConfig {
            "steps and holds it between, as exploration holds its random actions (explore.hold_steps); the gates "
            "still observe every step's transition. 1: decide every step")
           .AtLeast(1).AtMost(100000));
+    v.Section("adaptive", s.adaptive);
   }
 };
 

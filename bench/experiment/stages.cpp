@@ -1,6 +1,8 @@
 #include "bench/experiment/stages.h"
 
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -76,8 +78,13 @@ sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const Learned
   return sim::RunTrial(config.spec, *agent, EvaluationSeeds(config, k).Seed(static_cast<std::uint64_t>(trial)), traced);
 }
 
+bool Adaptive(const ExperimentConfig& config, const std::string& name) {
+  return config.eval.adaptive.enabled && DependsOnGate(name);
+}
+
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
-                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options) {
+                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options,
+                       const AgentRun* baseline) {
   // The learned system may come from another sweep point with other evaluation settings (gate.*,
   // eval.decision_steps): the agent acts with this point's.
   const std::shared_ptr<const core::LearnedSystem> system = ForEvaluation(learned, config);
@@ -89,8 +96,35 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
   batch.brief = true;
   batch.label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
   const auto t = Clock::now();
-  AgentRun run{name, RunBatch(config.spec, *agent, EvaluationSeeds(config, k), config.eval.trials, batch), 0.0,
-               std::nullopt};
+  AgentRun run{name, {}, 0.0, std::nullopt, std::nullopt};
+  const SeedPlan seeds = EvaluationSeeds(config, k);
+  if (!Adaptive(config, name)) {
+    run.trials = RunBatch(config.spec, *agent, seeds, config.eval.trials, batch);
+  } else {
+    const AdaptiveConfig& rule = config.eval.adaptive;
+    if (baseline == nullptr || baseline->name != rule.baseline ||
+        baseline->trials.size() != static_cast<std::size_t>(config.eval.trials)) {
+      throw std::invalid_argument("EvaluateAgent: adaptive agent '" + name + "' needs the whole run of its baseline '" +
+                                  rule.baseline + "' on learning seed " + std::to_string(k));
+    }
+    SequentialStop stop{rule.baseline, rule.alpha, rule.block, 0, 1.0, 0, 0, false};
+    PairedEProcess e;
+    while (run.trials.size() < static_cast<std::size_t>(config.eval.trials) && !stop.decided) {
+      batch.first = static_cast<int>(run.trials.size());
+      std::vector<sim::TrialResult> block =
+          RunBatch(config.spec, *agent, seeds, std::min(rule.block, config.eval.trials - batch.first), batch);
+      for (auto& trial : block) {
+        e.Add(trial.Success(), baseline->trials[run.trials.size()].Success());
+        run.trials.push_back(std::move(trial));
+      }
+      stop.decided = e.Decided(rule.alpha);  // looked at after whole blocks only
+    }
+    stop.trials = static_cast<int>(run.trials.size());
+    stop.e_value = e.E();
+    stop.agent_wins = e.AgentWins();
+    stop.baseline_wins = e.BaselineWins();
+    run.stop = stop;
+  }
   run.seconds = Since(t);
   auto runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
   if (!runs->empty()) {
@@ -101,15 +135,22 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
   return run;
 }
 
-std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents) {
+std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents, const std::string& first) {
   std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    if (agents[i] == first) order.push_back(i);
+  }
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < agents.size(); ++i) {
       const AgentEntry* entry = FindAgent(agents[i]);
-      if ((entry && entry->needs_gate_runs) == (pass == 1)) order.push_back(i);
+      if (agents[i] != first && (entry && entry->needs_gate_runs) == (pass == 1)) order.push_back(i);
     }
   }
   return order;
+}
+
+std::vector<std::size_t> EvaluationOrder(const ExperimentConfig& config) {
+  return EvaluationOrder(config.eval.agents, config.eval.adaptive.enabled ? config.eval.adaptive.baseline : "");
 }
 
 }  // namespace mmrl::bench

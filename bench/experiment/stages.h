@@ -10,6 +10,7 @@
 #include "bench/experiment/diagnostics.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/learning.h"
+#include "bench/experiment/sequential.h"
 #include "core/experience.h"
 #include "core/learned_agents.h"
 #include "core/shuffled_agent.h"
@@ -43,7 +44,12 @@ struct AgentRun {
   std::vector<sim::TrialResult> trials;  ///< without their per-step briefs (dropped once diagnosed)
   double seconds = 0.0;
   std::optional<GateDiagnostics> diagnostics;  ///< for agents with modules
+  std::optional<SequentialStop> stop;          ///< with an adaptive budget: where the unit ended
 };
+
+/// True when agent `name` runs with an adaptive budget under `config` (eval.adaptive.enabled and
+/// its results depend on the gate).
+bool Adaptive(const ExperimentConfig& config, const std::string& name);
 
 /// The evaluation seed plan of learning seed `learn_seed` (identical for every agent, and for
 /// every sweep point: common random numbers, so points and baselines are paired).
@@ -57,16 +63,23 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
 
 /// Evaluates agent `name` on learning seed k's trial seeds with the learned system, records its
 /// diagnostics, and drops the per-step briefs. `gate_runs` is what an agent that replays the gate
-/// (shuffled-gate) needs; for multi-module the runs it produced are written into it.
+/// (shuffled-gate) needs; for multi-module the runs it produced are written into it. When
+/// Adaptive(config, name), `baseline` must be the run of eval.adaptive.baseline on the same seed:
+/// the trials then run in blocks of eval.adaptive.block and stop once the paired comparison with
+/// it is decided (sequential.h); the trials run are the first ones of the full run, unchanged.
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
-                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options);
+                       std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, const RunOptions& options,
+                       const AgentRun* baseline = nullptr);
 
 /// Trial `trial` of agent `name` on learning seed k again, with its per-step trace (the same
 /// trial EvaluateAgent ran: same seed, same agent).
 sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
                             const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, int trial);
 
-/// Eval agents in the order they must run: those that replay the gate's runs after the others.
-std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents);
+/// Eval agents in the order they must run: the adaptive baseline (when given) first, those that
+/// replay the gate's runs after the others.
+std::vector<std::size_t> EvaluationOrder(const std::vector<std::string>& agents, const std::string& first = "");
+/// EvaluationOrder with config's adaptive baseline first when adaptive budgets are on.
+std::vector<std::size_t> EvaluationOrder(const ExperimentConfig& config);
 
 }  // namespace mmrl::bench

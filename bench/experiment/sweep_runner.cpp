@@ -32,21 +32,18 @@ bool ReadBy(const std::string& line, Stage stage, bool gate_dependent) {
   if (stage == Stage::kExplore) return !evaluation && !model;
   if (stage == Stage::kLearn) return !evaluation;
   if (Starts(line, "eval.agents:")) return false;  // the agent is part of the unit, not the list
-  if (Starts(line, "gate.")) return gate_dependent;
+  if (Starts(line, "gate.") || Starts(line, "eval.adaptive.")) return gate_dependent;  // only gated agents stop early
   return true;
-}
-
-bool GateDependent(const std::string& agent) {
-  const AgentEntry* e = FindAgent(agent);
-  return e == nullptr || e->reads_gate || e->needs_gate_runs;
 }
 
 // A progress line over the whole sweep: units done, trials/s, time left.
 class SweepProgress {
  public:
   SweepProgress(long total_trials, bool enabled) : total_(total_trials), enabled_(enabled), start_(Clock::now()) {}
-  void Add(long trials, int point, int points, int seed, int seeds) {
+  /// `trials` run or read back; `skipped` trials of the budget an adaptive unit did not need.
+  void Add(long trials, int point, int points, int seed, int seeds, long skipped = 0) {
     done_ += trials;
+    total_ -= skipped;
     if (!enabled_) return;
     const double s = Since(start_), rate = s > 0 ? static_cast<double>(done_) / s : 0.0;
     const double left = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
@@ -145,7 +142,8 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
             seed.agents[i] = std::move(*run);
             done[i] = true;
             ++out.counts.eval_resumed;
-            progress.Add(config.eval.trials, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds);
+            const long n = static_cast<long>(seed.agents[i].trials.size());
+            progress.Add(n, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds, config.eval.trials - n);
           } else {
             all_stored = false;
           }
@@ -209,36 +207,41 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
       bool pending_replay = false;  // an agent still to run replays the gate's runs
       for (std::size_t i = 0; i < done.size(); ++i) pending_replay |= !done[i] && FindAgent(config.eval.agents[i])->needs_gate_runs;
-      for (const std::size_t i : EvaluationOrder(config.eval.agents)) {
+      const AgentRun* baseline = nullptr;  // the adaptive budget's baseline (evaluated first)
+      for (const std::size_t i : EvaluationOrder(config)) {
         const std::string& name = config.eval.agents[i];
+        const bool is_baseline = config.eval.adaptive.enabled && name == config.eval.adaptive.baseline;
         if (done[i]) {
+          if (is_baseline) baseline = &seed.agents[i];
           // Resumed: the gate's block is stored, but an agent that replays its module runs is not.
           // Rerun the gate for its runs (the same results, not stored again).
-          if (name == "multi-module" && pending_replay) EvaluateAgent(config, k, l->second, name, gate_runs, quiet);
+          if (name == "multi-module" && pending_replay) EvaluateAgent(config, k, l->second, name, gate_runs, quiet, baseline);
           continue;
         }
-        const auto key = std::make_pair(StageKey(config, Stage::kEvaluate, GateDependent(name)), name);
+        const auto key = std::make_pair(StageKey(config, Stage::kEvaluate, DependsOnGate(name)), name);
         auto hit = evaluated.find(key);
         if (hit == evaluated.end()) {
           std::shared_ptr<const std::vector<core::ModuleRun>> runs = gate_runs;
-          AgentRun run = EvaluateAgent(config, k, l->second, name, runs, quiet);
+          AgentRun run = EvaluateAgent(config, k, l->second, name, runs, quiet, baseline);
+          out.counts.trials_run += static_cast<long>(run.trials.size());
           hit = evaluated.emplace(key, Evaluated{std::move(run), runs}).first;
           ++out.counts.evaluated;
-          out.counts.trials_run += config.eval.trials;
         } else {
           ++out.counts.eval_reused;
         }
         const std::shared_ptr<const std::vector<core::ModuleRun>> runs_before = gate_runs;
         if (name == "multi-module") gate_runs = hit->second.gate_runs;
         seed.agents[i] = hit->second.run;
+        if (is_baseline) baseline = &seed.agents[i];
+        const int ran = static_cast<int>(seed.agents[i].trials.size());
         if (store && trace_trials > 0 && FindAgent(name)->reads_gate) {
-          for (int trial = 0; trial < std::min(trace_trials, config.eval.trials); ++trial) {
+          for (int trial = 0; trial < std::min(trace_trials, ran); ++trial) {
             store->SaveTrace(point, k, name, trial, TraceTrial(config, k, l->second, name, runs_before, trial));
             ++out.counts.traces;
           }
         }
         if (store) store->SaveRun(point, k, seed.agents[i], EvaluationSeeds(config, k));
-        progress.Add(config.eval.trials, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds);
+        progress.Add(ran, static_cast<int>(pi), static_cast<int>(points.size()), k, seeds, config.eval.trials - ran);
       }
       seed.eval_seconds = Since(t);
       out.points[pi].eval_seconds += seed.eval_seconds;

@@ -29,10 +29,13 @@ struct BatchOptions {
   std::string label = "trials";
   std::vector<int> traced;     ///< trial indices whose per-step trace is recorded
   bool brief = false;          ///< record every trial's per-step brief (sim::StepBrief)
+  int first = 0;               ///< index of the batch's first trial (a block of a longer run)
 };
 
-/// Runs `count` trials of fresh copies of `prototype` (indices 0..count-1). Every trial runs even
-/// if some throw; then one std::runtime_error "trial <i> (seed <s>) failed: ..." names the lowest.
+/// Runs `count` trials of fresh copies of `prototype` (indices first..first+count-1, results in
+/// that order: a block gives the same trials as the same indices of one longer batch). Every trial
+/// runs even if some throw; then one std::runtime_error "trial <i> (seed <s>) failed: ..." names
+/// the lowest.
 std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
                                        int count, const BatchOptions& options);
 

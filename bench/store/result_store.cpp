@@ -5,7 +5,7 @@
 // where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
-//   meta(key, value)            format = 'mmrl-results', schema_version = '1'
+//   meta(key, value)            format = 'mmrl-results', schema_version = '2'
 //   runs                        one row per run: its identity, started/ended (UTC ISO 8601)
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
 //                               report's set-up (threads, field, behaviours, modules, figure, timings)
@@ -18,6 +18,10 @@
 //   diagnostics, latencies      an agent's gate diagnostics (confusion as a JSON matrix) and its
 //                               times from a switch to the right module, one row each
 //   traces                      per-step traces of chosen trials (gates as a JSON list)
+//   stops                       (version 2) where a unit with an adaptive budget ended: baseline,
+//                               alpha, block, trials run, e-value, discordant pairs, decided
+// A version-1 store (no stops table: it holds no adaptive runs) is upgraded to version 2 in one
+// transaction, by adding the empty stops table, when it is opened.
 #include "bench/store/result_store.h"
 
 #include <sys/stat.h>
@@ -35,7 +39,7 @@ namespace mmrl::bench {
 namespace {
 
 constexpr const char* kFormat = "mmrl-results";
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -77,6 +81,14 @@ CREATE TABLE traces (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed IN
   agent TEXT NOT NULL, trial_index INTEGER NOT NULL, step INTEGER NOT NULL, robot_x REAL, robot_y REAL,
   robot_theta REAL, ball_x REAL, ball_y REAL, opp_x REAL, opp_y REAL, behaviour INTEGER NOT NULL,
   module INTEGER NOT NULL, gates TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent, trial_index, step));
+)sql";
+
+// Added by schema version 2 (upgrading a version-1 store adds it, empty).
+constexpr const char* kStopsTable = R"sql(
+CREATE TABLE stops (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, baseline TEXT NOT NULL, alpha REAL NOT NULL, block INTEGER NOT NULL, trials INTEGER NOT NULL,
+  e_value REAL NOT NULL, agent_wins INTEGER NOT NULL, baseline_wins INTEGER NOT NULL, decided INTEGER NOT NULL,
+  PRIMARY KEY (run, point, learn_seed, agent));
 )sql";
 
 std::string HashHex(std::uint64_t h) {
@@ -128,8 +140,8 @@ void CheckStore(const std::string& path) {
     std::map<std::string, std::string> values;
     while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
     if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
-    if (values["schema_version"] != std::to_string(kSchemaVersion)) {
-      throw StoreError("schema version '" + values["schema_version"] + "', this binary reads version " +
+    if (values["schema_version"] != std::to_string(kSchemaVersion) && values["schema_version"] != "1") {
+      throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
                        std::to_string(kSchemaVersion));
     }
   } catch (const StoreError& e) {
@@ -143,11 +155,20 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
   if (create) {
     sql::Transaction t(*db);
     db->Exec(kSchema);
+    db->Exec(kStopsTable);
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
     t.Commit();
+    return db;
   }
+  sql::Transaction t(*db);
+  auto version = db->Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+  if (version.Step() && version.TextAt(0) == "1") {  // upgrade: version 2 only adds the stops table
+    db->Exec(kStopsTable);
+    db->Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  }
+  t.Commit();
   return db;
 }
 

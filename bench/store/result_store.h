@@ -115,6 +115,11 @@ class ResultStore {
   void WriteDiagnostics(int point, int learn_seed, const std::string& agent, const reports::DiagnosticsRecord& d);
   std::optional<reports::DiagnosticsRecord> ReadDiagnostics(int point, int learn_seed, const std::string& agent) const;
 
+  /// Records where an adaptive unit of work ended (before its trials: complete trials mean a
+  /// complete unit). Again with identical content is a no-op, different an error.
+  void WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& stop);
+  std::optional<reports::StopRecord> ReadStop(int point, int learn_seed, const std::string& agent) const;
+
   /// Stores a serialised model (bytes the caller made) so a resumed sweep need not learn again.
   void WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes);
   std::optional<std::string> ReadModel(int point, int learn_seed, const std::string& key) const;

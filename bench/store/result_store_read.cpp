@@ -90,6 +90,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
       a.gated = agents.IntAt(6) != 0;
       a.trials = ReadTrials(point, index, a.name);
       a.diagnostics = ReadDiagnostics(point, index, a.name);
+      a.stop = ReadStop(point, index, a.name);
       ls.agents.push_back(std::move(a));
     }
     if (r.figure.empty() && !r.figure_agent.empty() && r.figure_trial >= 0) {

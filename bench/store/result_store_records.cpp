@@ -230,6 +230,37 @@ std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int lea
   return d;
 }
 
+void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& st) {
+  sql::Transaction t(*db_);
+  RequireAgent(point, learn_seed, agent);
+  if (const auto stored = ReadStop(point, learn_seed, agent)) {
+    const bool same = stored->baseline == st.baseline && stored->alpha == st.alpha && stored->block == st.block &&
+                      stored->trials == st.trials && Same(stored->e_value, st.e_value) &&
+                      stored->agent_wins == st.agent_wins && stored->baseline_wins == st.baseline_wins &&
+                      stored->decided == st.decided;
+    if (!same) {
+      throw StoreError(db_->Path() + ": " + Where(point, learn_seed, agent) +
+                       ": its adaptive stop is stored with different content; refusing to overwrite");
+    }
+    return;
+  }
+  auto s = db_->Prepare("INSERT INTO stops VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  BindKey(s, run_, point, learn_seed, &agent);
+  s.BindText(5, st.baseline).BindReal(6, st.alpha).BindInt(7, st.block).BindInt(8, st.trials).BindReal(9, st.e_value);
+  s.BindInt(10, st.agent_wins).BindInt(11, st.baseline_wins).BindInt(12, st.decided ? 1 : 0).Run();
+  t.Commit();
+}
+
+std::optional<reports::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
+                                    "FROM stops WHERE ") +
+                        kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  if (!s.Step()) return std::nullopt;
+  return reports::StopRecord{s.TextAt(0), s.RealAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)),
+                             s.RealAt(4), s.IntAt(5), s.IntAt(6), s.IntAt(7) != 0};
+}
+
 void ResultStore::WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes) {
   sql::Transaction t(*db_);
   if (const auto stored = ReadModel(point, learn_seed, key)) {

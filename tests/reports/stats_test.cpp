@@ -140,6 +140,20 @@ TEST(BenjaminiHochberg, StepsUpAndKeepsOrder) {
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LE(h[i], holm[i]);
 }
 
+TEST(EBenjaminiHochberg, IsBhOnTheReciprocalsAndRejectsByTheERule) {
+  // K = 4, alpha = 0.05: e-BH rejects the k largest with e_[k] >= K / (alpha k) = 80 / k: only
+  // e = 100 (30 < 40). As levels: BH of 1/e = (0.01, 1/30, 0.5, 1) -> 0.04, 0.0667, 0.667, 1.
+  const std::vector<double> e = {100, 30, 2, 0.5};
+  const std::vector<double> a = EBenjaminiHochberg(e);
+  EXPECT_NEAR(a[0], 0.04, 1e-12);
+  EXPECT_NEAR(a[1], 2.0 / 30, 1e-12);
+  EXPECT_NEAR(a[2], 2.0 / 3, 1e-12);
+  EXPECT_NEAR(a[3], 1.0, 1e-12);
+  int rejected = 0;
+  for (const double v : a) rejected += v <= 0.05;
+  EXPECT_EQ(rejected, 1);
+}
+
 TEST(KaplanMeier, HandComputedCurveWithCensoring) {
   // events at 1 and 3 (twice), censored at 2 and 5: S(1) = 4/5, then 3 at risk at t = 3: S = 0.8 x 1/3.
   const std::vector<TimeToEvent> t = {{3, false}, {1, false}, {2, true}, {5, true}, {3, false}};

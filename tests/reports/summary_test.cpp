@@ -1,7 +1,15 @@
 // The contrasts across learning seeds: "best:<group>" is chosen for each seed on the other seeds.
 #include "reports/summary.h"
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
+
+#include "reports/sweep_report.h"
+#include "reports/sweep_summary.h"
 
 namespace mmrl::reports {
 namespace {
@@ -54,6 +62,72 @@ TEST(CompareAcrossSeeds, TiesGoToTheFirstAndOneSeedIsInSample) {
   EXPECT_FALSE(o->leave_one_out) << "with one seed the choice is in-sample, and says so";
   EXPECT_FALSE(o->mean.HasInterval());
   EXPECT_FALSE(CompareAcrossSeeds(one, {"multi", "best:gate", ""}).has_value()) << "no member of the group ran";
+}
+
+// A unit with an adaptive budget stopped early: comparisons use the trials both ran.
+TEST(Compare, UsesTheTrialsBothRan) {
+  const Comparison c = Compare(Agent("multi", "", 5, 6), Agent("one", "", 2, 10));
+  EXPECT_EQ(c.pairs.N(), 6);
+  EXPECT_EQ(c.pairs.both, 2);
+  EXPECT_EQ(c.pairs.a_only, 3);
+  EXPECT_NEAR(c.difference, 0.5, 1e-12);
+  AgentRecord other = Agent("one", "", 2, 10);
+  other.trials[3].seed = 99;
+  EXPECT_THROW(Compare(Agent("multi", "", 5, 6), other), std::invalid_argument) << "a shared index with another seed";
+  EXPECT_THROW(Compare(Agent("multi", "", 0, 0), other), std::invalid_argument);
+}
+
+// The sweep summary of adaptive units: trials per seed as a range, e-values multiplied over the
+// seeds, e-BH over the distinct cells, and the budget saved; the report says so.
+TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
+  SweepRecord sweep;
+  sweep.name = "adaptive";
+  sweep.axes = {"gate.window"};
+  const int stopped_at[2][2] = {{4, 10}, {10, 10}};
+  const double e[2][2] = {{40.0, 5.0}, {2.0, 0.5}};
+  for (int p = 0; p < 2; ++p) {
+    SweepPointRecord point;
+    point.index = p;
+    point.id = "gate.window=" + std::to_string(p);
+    point.settings = {{"gate.window", std::to_string(p)}};
+    for (int k = 0; k < 2; ++k) {
+      LearnSeedRecord seed;
+      seed.index = k;
+      AgentRecord multi = Agent("multi-module", "", 4 + p, stopped_at[p][k]);
+      multi.gated = true;
+      multi.stop = StopRecord{"one-module", 0.05, 2, stopped_at[p][k], e[p][k], 4, 0, stopped_at[p][k] < 10};
+      seed.agents = {multi, Agent("one-module", "", 3, 10)};
+      point.run.learn_seeds.push_back(seed);
+    }
+    sweep.points.push_back(point);
+  }
+  const SweepSummary s = SummariseSweep(sweep);
+  ASSERT_EQ(s.cells.size(), 2u);
+  const SweepCell& c = s.cells[0];
+  EXPECT_EQ(c.min_trials, 4);
+  EXPECT_EQ(c.max_trials, 10);
+  ASSERT_TRUE(c.stop.has_value());
+  EXPECT_EQ(c.stop->seeds, 2);
+  EXPECT_EQ(c.stop->decided, 1);
+  EXPECT_EQ(c.stop->agent_better, 1);
+  EXPECT_NEAR(c.stop->log_e, std::log(200.0), 1e-12);
+  // e-values 200 and 1: e-BH over K = 2 gives 2 / 200 and 1.
+  EXPECT_NEAR(c.stop->ebh, 0.01, 1e-12);
+  EXPECT_NEAR(s.cells[1].stop->ebh, 1.0, 1e-12);
+  EXPECT_EQ(s.adaptive_hypotheses, 2);
+  EXPECT_EQ(s.adaptive_trials_run, 4 + 10 + 10 + 10);
+  EXPECT_EQ(s.adaptive_budget, 40);
+  EXPECT_EQ(c.vs.front().contrast.differences.size(), 2u);
+  const auto dir = std::filesystem::temp_directory_path() / "mmrl_adaptive_report";
+  WriteSweepReport(sweep, s, dir.string(), "");
+  std::ifstream in(dir / "sweep.md");
+  std::stringstream md;
+  md << in.rdbuf();
+  EXPECT_NE(md.str().find("## Adaptive budgets"), std::string::npos);
+  EXPECT_NE(md.str().find("Gated trials run: 34 of 40 (85%)"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("| 2 x 4-10 |"), std::string::npos) << "n per cell";
+  EXPECT_NE(md.str().find("1/2 (1 won), 5.3, 0.0100 * |"), std::string::npos) << md.str();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

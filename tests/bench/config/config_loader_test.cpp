@@ -350,5 +350,28 @@ TEST(AgentRegistry, ShuffledGateNeedsTheGatedAgentAndSeedsArePositive) {
   EXPECT_NE(ErrorOf("explore:\n  heldout_episodes: -1\n").find("explore.heldout_episodes"), std::string::npos);
 }
 
+// An adaptive budget needs a baseline that runs in full, before the gated agents, and a block
+// no longer than the budget; each mistake is named at its key.
+TEST(AdaptiveBudget, BaselineAndBlockAreChecked) {
+  const std::string on = "eval:\n  trials: 200\n  agents: [multi-module, one-module]\n  adaptive:\n    enabled: true\n";
+  EXPECT_EQ(ErrorOf(on), "");
+  EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module]\n  adaptive:\n    baseline: oracle\n"), "")
+      << "not checked while adaptive budgets are off";
+  const std::string missing = ErrorOf(on + "    baseline: oracle\n");
+  EXPECT_NE(missing.find("eval.adaptive.baseline, eval.agents: the adaptive baseline 'oracle' must be one of eval.agents"),
+            std::string::npos) << missing;
+  EXPECT_NE(missing.find("x.yaml:6:5"), std::string::npos) << "at the baseline's line: " << missing;
+  const std::string gated = ErrorOf(on + "    baseline: multi-module\n");
+  EXPECT_NE(gated.find("eval.adaptive.baseline: the adaptive baseline 'multi-module' depends on the gate"),
+            std::string::npos) << gated;
+  const std::string block = ErrorOf(on + "    block: 500\n");
+  EXPECT_NE(block.find("eval.adaptive.block (500) must not exceed eval.trials (200)"), std::string::npos) << block;
+  EXPECT_NE(ErrorOf(on + "    alpha: 1\n").find("eval.adaptive.alpha"), std::string::npos);
+  EXPECT_NE(ErrorOf(on + "    alpha: 0\n").find("eval.adaptive.alpha"), std::string::npos);
+  EXPECT_NE(ErrorOf(on + "    block: 0\n").find("eval.adaptive.block"), std::string::npos);
+  EXPECT_NE(ErrorOf(on + "    baseline: nobody\n").find("eval.adaptive.baseline"), std::string::npos);
+  EXPECT_NE(ErrorOf(on + "    stop: yes\n").find("eval.adaptive.stop"), std::string::npos) << "unknown key";
+}
+
 }  // namespace
 }  // namespace mmrl::bench

@@ -167,5 +167,83 @@ TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
   EXPECT_EQ(partial.runs.size(), full.runs.size()) << "the resumed sweep stored every missing unit";
 }
 
+// Adaptive budgets: the gated agents stop a learning seed's trials at the first block whose
+// e-value against the baseline reaches 1/alpha; the trials they ran are the first trials of the
+// full run, unchanged; the other agents run everything; a resumed sweep reads the stopped units
+// back as complete; a single run stops at the same trials.
+std::vector<SweepPointConfig> AdaptivePoints(bool adaptive, const std::string& alpha = "0.05") {
+  std::vector<SweepPointConfig> points;
+  int index = 0;
+  for (const char* window : {"4", "20"}) {
+    std::vector<std::string> o = {std::string("gate.window=") + window, "eval.trials=60",
+                                  "eval.agents=[multi-module,random,one-module,shuffled-gate]",
+                                  std::string("eval.adaptive.enabled=") + (adaptive ? "true" : "false"),
+                                  "eval.adaptive.baseline=random", "eval.adaptive.block=10", "eval.adaptive.alpha=" + alpha};
+    points.push_back({index++, o[0], o, Small(o)});
+  }
+  return points;
+}
+
+TEST(SweepRunner, AdaptiveUnitsStopAtTheFirstDecidedBlockOnTheFullRunsTrials) {
+  MemoryStore store;
+  const SweepResult adaptive = RunSweep(AdaptivePoints(true), "smoke.yaml", {2, false}, &store);
+  const SweepResult full = RunSweep(AdaptivePoints(false), "smoke.yaml", {2, false});
+  int stopped_early = 0, ran_out = 0;
+  for (std::size_t p = 0; p < 2; ++p) {
+    for (int k = 0; k < 2; ++k) {
+      const auto& agents = adaptive.points[p].seeds[k].agents;
+      const AgentRun& random = agents[1];
+      ASSERT_EQ(random.trials.size(), 60u);
+      EXPECT_FALSE(random.stop.has_value()) << "the baseline runs in full";
+      EXPECT_FALSE(agents[2].stop.has_value()) << "one-module does not read the gate";
+      EXPECT_EQ(HashResults(agents[2].trials), HashResults(full.points[p].seeds[k].agents[2].trials));
+      for (const std::size_t a : {0u, 3u}) {
+        const AgentRun& run = agents[a];
+        ASSERT_TRUE(run.stop.has_value()) << run.name;
+        const SequentialStop& stop = *run.stop;
+        ASSERT_EQ(static_cast<int>(run.trials.size()), stop.trials);
+        EXPECT_EQ(stop.baseline, "random");
+        // The rule, recomputed from the trials: not decided at any earlier block, decided at the
+        // last one unless the budget ran out.
+        PairedEProcess e;
+        for (int t = 0; t < stop.trials; ++t) {
+          e.Add(run.trials[t].Success(), random.trials[t].Success());
+          if ((t + 1) % 10 == 0 && t + 1 < stop.trials) EXPECT_FALSE(e.Decided(0.05)) << run.name << " at " << t + 1;
+        }
+        EXPECT_DOUBLE_EQ(e.E(), stop.e_value);
+        EXPECT_EQ(e.Decided(0.05), stop.decided);
+        EXPECT_TRUE(stop.decided || stop.trials == 60);
+        stopped_early += stop.decided && stop.trials < 60;
+        ran_out += !stop.decided;
+      }
+      // multi-module's trials are the first ones of its full run (shuffled-gate's pool of module
+      // runs comes from them, so it is the same only when multi-module ran in full).
+      const std::vector<sim::TrialResult>& whole = full.points[p].seeds[k].agents[0].trials;
+      const std::vector<sim::TrialResult> prefix(whole.begin(), whole.begin() + static_cast<long>(agents[0].trials.size()));
+      EXPECT_EQ(HashResults(agents[0].trials), HashResults(prefix)) << p << " " << k;
+    }
+  }
+  EXPECT_GT(stopped_early, 0) << "some gated unit beats random decisively within 60 trials";
+  EXPECT_LT(adaptive.counts.trials_run, full.counts.trials_run);
+  // Resumed: every unit, stopped or not, is read back as complete.
+  const SweepResult resumed = RunSweep(AdaptivePoints(true), "smoke.yaml", {1, false}, &store);
+  EXPECT_EQ(resumed.counts.evaluated, 0);
+  EXPECT_EQ(resumed.counts.eval_resumed, 2 * 2 * 4);
+  // One point alone (mmrl run) stops at the same trials.
+  const ExperimentResult alone = RunExperiment(AdaptivePoints(true)[1].config, "smoke.yaml", {2, false});
+  for (int k = 0; k < 2; ++k) {
+    for (std::size_t a = 0; a < 4; ++a) {
+      EXPECT_EQ(HashResults(alone.seeds[k].agents[a].trials), HashResults(adaptive.points[1].seeds[k].agents[a].trials)) << a;
+    }
+  }
+  // A rule that can never be met (1/alpha beyond any e-value 60 trials can reach) runs everything.
+  const SweepResult strict = RunSweep(AdaptivePoints(true, "1e-30"), "smoke.yaml", {2, false});
+  for (const auto& seed : strict.points[0].seeds) {
+    EXPECT_EQ(seed.agents[0].trials.size(), 60u);
+    EXPECT_FALSE(seed.agents[0].stop->decided);
+  }
+  EXPECT_EQ(strict.counts.trials_run, full.counts.trials_run);
+}
+
 }  // namespace
 }  // namespace mmrl::bench

@@ -115,6 +115,7 @@ RunRecord Sample() {
     d.disagree = 77;
     d.costly = 5;
     multi.diagnostics = d;
+    if (s == 1) multi.stop = reports::StopRecord{"random", 0.05, 5, 10, 1.0 / 3.0 * 1e3, 9, 1, true};
     AgentRecord random;
     random.name = "random";
     random.trials = Trials(100, 4);
@@ -171,6 +172,10 @@ std::string Text(const RunRecord& r) {
         }
         for (const auto& l : d->latencies) o << "latency " << l.time << ' ' << l.censored << '\n';
       }
+      if (const auto& st = a.stop) {
+        o << "stop " << st->baseline << ' ' << st->alpha << ' ' << st->block << ' ' << st->trials << ' ' << st->e_value << ' '
+          << st->agent_wins << ' ' << st->baseline_wins << ' ' << st->decided << '\n';
+      }
     }
   }
   return o.str();
@@ -186,6 +191,7 @@ void Write(ResultStore& store, const RunRecord& r) {
     for (std::size_t i = 0; i < ls.agents.size(); ++i) {
       const auto& a = ls.agents[i];
       store.WriteAgent(0, ls.index, static_cast<int>(i), a);
+      if (a.stop) store.WriteStop(0, ls.index, a.name, *a.stop);
       store.WriteTrials(0, ls.index, a.name, 0, a.trials);
       if (a.diagnostics) store.WriteDiagnostics(0, ls.index, a.name, *a.diagnostics);
     }
@@ -254,6 +260,46 @@ TEST_F(StoreTest, ResumeReturnsExactlyWhatWasWritten) {
   auto reader = ResultStore::OpenExisting(Path());
   EXPECT_EQ(Text(reader.ReadPoint(0)), Text(expected));
   EXPECT_EQ(ResultStore::RunNames(Path()), std::vector<std::string>{"paper"});
+}
+
+// Schema version 2 added the stops table: a version-1 store is upgraded in place when opened,
+// keeping every row; a store stopped with other content is refused; a newer version is refused.
+TEST_F(StoreTest, VersionOneStoresAreUpgradedAndStopsAreWrittenOnce) {
+  RunRecord sample = Sample();
+  for (auto& ls : sample.learn_seeds) ls.agents[0].stop.reset();
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    Write(store, sample);
+  }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+  }
+  {
+    auto store = ResultStore::OpenExisting(Path());
+    EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "read as it was";
+    const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
+    store.WriteStop(0, 1, "multi", stop);
+    store.WriteStop(0, 1, "multi", stop);  // the same again: a no-op
+    reports::StopRecord other = stop;
+    other.trials = 5;
+    EXPECT_NE(ErrorOf([&] { store.WriteStop(0, 1, "multi", other); }).find("adaptive stop is stored with different content"),
+              std::string::npos);
+    EXPECT_EQ(store.ReadStop(0, 1, "multi")->trials, 10);
+    EXPECT_FALSE(store.ReadStop(0, 0, "multi").has_value());
+  }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadOnly);
+    auto v = db.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+    ASSERT_TRUE(v.Step());
+    EXPECT_EQ(v.TextAt(0), "2");
+  }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("UPDATE meta SET value = '3' WHERE key = 'schema_version';");
+  }
+  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '3', this binary reads versions 1 to 2"),
+            std::string::npos);
 }
 
 TEST_F(StoreTest, TrialsDoneCountsOnlyTheContiguousPrefix) {
