@@ -1,6 +1,8 @@
 #include "bench/experiment/sequential.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -21,7 +23,9 @@ double PairedEProcess::LogE() const {
   return n * std::numbers::ln2 + LogBeta(s + 0.5, n - s + 0.5) - LogBeta(0.5, 0.5);
 }
 
-double PairedEProcess::E() const { return std::exp(LogE()); }
+double PairedEProcess::E() const {  // finite: capped at the largest double (log E past about 709)
+  return std::min(std::exp(LogE()), std::numeric_limits<double>::max());
+}
 
 bool PairedEProcess::Decided(double alpha) const {
   if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("PairedEProcess: alpha must be in (0, 1)");

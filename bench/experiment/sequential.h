@@ -36,6 +36,7 @@ class PairedEProcess {
   void Add(bool agent_success, bool baseline_success);
   /// log E_n (natural log); 0 before any discordant pair.
   double LogE() const;
+  /// exp(LogE()), capped at the largest finite double.
   double E() const;
   /// True once E >= 1/alpha (alpha in (0, 1)).
   bool Decided(double alpha) const;

@@ -94,7 +94,8 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
   batch.threads = options.threads;
   batch.progress = options.progress;
   batch.brief = true;
-  batch.label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
+  const std::string label = config.learn.seeds > 1 ? fmt::format("seed {} evaluate {}", k, name) : "evaluate " + name;
+  batch.label = label;
   const auto t = Clock::now();
   AgentRun run{name, {}, 0.0, std::nullopt, std::nullopt};
   const SeedPlan seeds = EvaluationSeeds(config, k);
@@ -111,8 +112,9 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
     PairedEProcess e;
     while (run.trials.size() < static_cast<std::size_t>(config.eval.trials) && !stop.decided) {
       batch.first = static_cast<int>(run.trials.size());
-      std::vector<sim::TrialResult> block =
-          RunBatch(config.spec, *agent, seeds, std::min(rule.block, config.eval.trials - batch.first), batch);
+      const int count = std::min(rule.block, config.eval.trials - batch.first);
+      batch.label = fmt::format("{} (adaptive: trials {}-{}, E = {:.3g})", label, batch.first, batch.first + count - 1, e.E());
+      std::vector<sim::TrialResult> block = RunBatch(config.spec, *agent, seeds, count, batch);
       for (auto& trial : block) {
         e.Add(trial.Success(), baseline->trials[run.trials.size()].Success());
         run.trials.push_back(std::move(trial));

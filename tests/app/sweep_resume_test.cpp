@@ -24,10 +24,15 @@ namespace fs = std::filesystem;
 
 const std::string kTool = std::string(MMRL_BINARY_DIR) + "/mmrl";
 
-std::vector<std::string> SweepArgs(const fs::path& out) {
-  return {kTool, "sweep", std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", "gate.lambda=5,40", "gate.window=4,20",
-          "learn.seeds=2", "eval.trials=150", "explore.episodes=200", "explore.heldout_episodes=20",
-          "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]", "--out", out.string(), "-j", "2"};
+std::vector<std::string> SweepArgs(const fs::path& out, bool adaptive = false) {
+  std::vector<std::string> args = {kTool, "sweep", std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", "gate.lambda=5,40",
+                                   "gate.window=4,20", "learn.seeds=2", "eval.trials=150", "explore.episodes=200",
+                                   "explore.heldout_episodes=20", "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate,random]",
+                                   "--out", out.string(), "-j", "2"};
+  if (adaptive) {  // gated units stop early against random, so units end at different trial counts
+    for (const char* a : {"eval.adaptive.enabled=true", "eval.adaptive.baseline=random", "eval.adaptive.block=10"}) args.push_back(a);
+  }
+  return args;
 }
 
 std::string Slurp(const fs::path& p) {
@@ -47,20 +52,20 @@ long StoredTrials(const fs::path& db) {
   }
 }
 
-TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
-  ASSERT_TRUE(fs::exists(kTool)) << kTool;
-  ASSERT_TRUE(fs::exists("/usr/bin/sqlite3")) << "the sqlite3 shell is missing: run ./scripts/setup.sh";
-  const fs::path root = fs::temp_directory_path() / "mmrl_sweep_resume";
+// Runs the sweep whole, then again killed with SIGKILL midway and rerun, and checks that both
+// stores hold the same rows, table by table. Leaves the command of the killed-and-resumed sweep in args_out.
+void KillAndResume(const fs::path& root, bool adaptive, std::vector<std::string>& args_out) {
   fs::remove_all(root);
-  const auto whole = reports::RunProgram(SweepArgs(root / "whole"));
+  const auto whole = reports::RunProgram(SweepArgs(root / "whole", adaptive));
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   ASSERT_EQ(reports::RunProgram({kTool, "export", (root / "whole" / "results.db").string(), "--csv", (root / "whole_csv").string()}).exit_code, 0);
   const long total = StoredTrials(root / "whole" / "results.db");
-  ASSERT_EQ(total, 4L * 2 * 4 * 150) << "every unit of every point is stored";
+  if (!adaptive) EXPECT_EQ(total, 4L * 2 * 5 * 150) << "every unit of every point is stored";
+  if (adaptive) EXPECT_LT(total, 4L * 2 * 5 * 150) << "some gated unit stopped early";
 
   // The same sweep, killed with SIGKILL once some units are stored but not all.
   const fs::path db = root / "killed" / "results.db";
-  const std::vector<std::string> args = SweepArgs(root / "killed");
+  const std::vector<std::string> args = SweepArgs(root / "killed", adaptive);
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -106,13 +111,26 @@ TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
         "SELECT point, learn_seed, module_index, name, iterations, sweeps, converged, residual FROM plans ORDER BY 1, 2, 3",
         "SELECT point, learn_seed, explored_transitions, heldout_transitions, cross_logloss FROM learn_seeds ORDER BY 1, 2",
         "SELECT point, learn_seed, agent_index, agent, agent_group, gated FROM agents ORDER BY 1, 2, 3",
-        "SELECT point, learn_seed, key, length(blob), hex(substr(blob, 1, 64)) FROM models ORDER BY 1, 2, 3"}) {
+        "SELECT point, learn_seed, key, length(blob), hex(substr(blob, 1, 64)) FROM models ORDER BY 1, 2, 3",
+        "SELECT point, learn_seed, agent, baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
+        "FROM stops ORDER BY 1, 2, 3"}) {
     const auto a = reports::RunProgram({"/usr/bin/sqlite3", db.string(), query});
     const auto b = reports::RunProgram({"/usr/bin/sqlite3", (root / "whole" / "results.db").string(), query});
     ASSERT_EQ(a.exit_code, 0) << a.output;
-    EXPECT_FALSE(b.output.empty()) << query;
+    EXPECT_EQ(b.output.empty(), !adaptive && std::string(query).find("FROM stops") != std::string::npos) << query;
     EXPECT_EQ(a.output, b.output) << query;
   }
+  args_out = args;
+}
+
+TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
+  ASSERT_TRUE(fs::exists(kTool)) << kTool;
+  ASSERT_TRUE(fs::exists("/usr/bin/sqlite3")) << "the sqlite3 shell is missing: run ./scripts/setup.sh";
+  const fs::path root = fs::temp_directory_path() / "mmrl_sweep_resume";
+  std::vector<std::string> args;
+  KillAndResume(root, false, args);
+  ASSERT_FALSE(args.empty());
+  const fs::path db = root / "killed" / "results.db";
 
   // Resuming with a changed setting is refused, naming it, and the store is left as it was.
   const std::string before = Slurp(db);
@@ -138,6 +156,22 @@ TEST(SweepResume, KilledMidwayThenRerunEndsWithTheRowsOfAnUninterruptedSweep) {
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_FALSE(fs::exists(root / "run" / "trials.csv")) << "refused before any work";
   EXPECT_EQ(Slurp(text), "not a database\n");
+  fs::remove_all(root);
+}
+
+// With adaptive budgets units end at different trial counts: a stopped unit is complete with the
+// trials its stop names, so the killed sweep resumes to the same rows (stops included) and reports.
+TEST(SweepResume, AdaptiveSweepKilledMidwayResumesToTheSameRowsAndReports) {
+  ASSERT_TRUE(fs::exists(kTool)) << kTool;
+  ASSERT_TRUE(fs::exists("/usr/bin/sqlite3")) << "the sqlite3 shell is missing: run ./scripts/setup.sh";
+  const fs::path root = fs::temp_directory_path() / "mmrl_sweep_resume_adaptive";
+  std::vector<std::string> args;
+  KillAndResume(root, true, args);
+  ASSERT_FALSE(args.empty());
+  const auto report = reports::RunProgram({kTool, "report", (root / "killed" / "results.db").string(), "--out",
+                                           (root / "report").string()});
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  EXPECT_NE(Slurp(root / "report" / "sweep.md").find("## Adaptive budgets"), std::string::npos);
   fs::remove_all(root);
 }
 

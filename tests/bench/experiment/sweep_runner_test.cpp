@@ -229,8 +229,8 @@ TEST(SweepRunner, AdaptiveUnitsStopAtTheFirstDecidedBlockOnTheFullRunsTrials) {
   const SweepResult resumed = RunSweep(AdaptivePoints(true), "smoke.yaml", {1, false}, &store);
   EXPECT_EQ(resumed.counts.evaluated, 0);
   EXPECT_EQ(resumed.counts.eval_resumed, 2 * 2 * 4);
-  // One point alone (mmrl run) stops at the same trials.
-  const ExperimentResult alone = RunExperiment(AdaptivePoints(true)[1].config, "smoke.yaml", {2, false});
+  // One point alone (mmrl run), on one thread instead of two, stops at the same trials.
+  const ExperimentResult alone = RunExperiment(AdaptivePoints(true)[1].config, "smoke.yaml", {1, false});
   for (int k = 0; k < 2; ++k) {
     for (std::size_t a = 0; a < 4; ++a) {
       EXPECT_EQ(HashResults(alone.seeds[k].agents[a].trials), HashResults(adaptive.points[1].seeds[k].agents[a].trials)) << a;
