@@ -4,7 +4,10 @@ behind each figure as a CSV of the same name.
 
   heatmap_success_<agent>.png   success over the first two swept keys; in each cell the rate, and a
                                 mark per baseline it beats after Holm (p < 0.05): 1 one-module,
-                                O oracle, F best fixed module (a lower-case letter: worse)
+                                O oracle, F best fixed module (a lower-case letter: worse); a cell
+                                run with an adaptive budget gets only E (e: worse) when e-BH
+                                decides it against its adaptive baseline at 0.05, since t tests
+                                on stopped seeds are not valid
   heatmap_accuracy_<agent>.png  identification accuracy (share of steps in the true module)
   lines_<agent>.png             success against the first swept key, one line per value of the
                                 second, with the 95% interval across learning seeds as a band
@@ -67,11 +70,16 @@ def heatmap(out, agent, rows, axes, value, title, name, baselines):
     im = ax.imshow(data, origin="lower", cmap="viridis", aspect="auto", vmin=0, vmax=100)
     for (i, j), r in cells.items():
         marks = ""
-        for b in baselines:
+        adaptive = r.get("adaptive_baseline", "")
+        for b in ([] if adaptive else baselines):
             p = number(r.get(f"{b}_holm_p", ""))
             d = number(r.get(f"{b}_diff", ""))
             if p is not None and d is not None and p < 0.05:
                 marks += MARKS.get(b, "?") if d > 0 else MARKS.get(b, "?").lower()
+        if adaptive and baselines:
+            level, d = number(r.get("adaptive_ebh", "")), number(r.get(f"{adaptive}_diff", ""))
+            if level is not None and d is not None and level <= 0.05:
+                marks += "E" if d > 0 else "e"
         v = z[i][j]
         label = ("-" if v is None else f"{100 * v:.0f}") + (f"\n{marks}" if marks else "")
         ax.text(j, i, label, ha="center", va="center", color="white", fontsize=8)

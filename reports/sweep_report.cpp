@@ -124,7 +124,9 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
         "test \"equal to {0} on every learned system\") and its e-BH level over the {3} distinct cells: a cell is "
         "decided at false discovery rate {2:g} when that level is at most {2:g}, under any dependence between cells. "
         "Gated trials run: {4} of {5} ({6:.0f}%). The other columns compare on the trials both agents ran on each seed "
-        "(n below); a rate measured where a rule stopped is biased away from {0}, so read them as descriptive.\n",
+        "(n below); a rate measured where a rule stopped is biased away from {0}, so they are descriptive: their "
+        "t tests are not valid for stopped seeds and the table marks none of them (the anytime column carries the "
+        "decision, marked * when e-BH decides it). In the heatmap such a cell is marked E (e: worse) instead.\n",
         stop_baseline, 1.0 / stop_alpha, stop_alpha, s.adaptive_hypotheses, s.adaptive_trials_run, s.adaptive_budget,
         s.adaptive_budget > 0 ? 100.0 * static_cast<double>(s.adaptive_trials_run) / static_cast<double>(s.adaptive_budget)
                               : 0.0);
@@ -146,7 +148,10 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
                       n, c.accuracy.n > 0 ? fmt::format("{:.1f}%", 100 * c.accuracy.mean) : "-");
     for (const auto& v : c.vs) {
       const MeanInterval& m = v.contrast.mean;
-      const char* mark = v.holm_p < 0.05 ? (m.mean > 0 ? " *" : " -") : "";
+      // No mark on a cell with an adaptive budget: a t test on seeds stopped where they looked
+      // decided is not valid (its differences are biased away from the baseline); the anytime
+      // column decides it.
+      const char* mark = !c.stop && v.holm_p < 0.05 ? (m.mean > 0 ? " *" : " -") : "";
       md += fmt::format(" {:+.1f}{} ({}, {}) |", 100 * m.mean, mark, PValue(v.holm_p), PValue(v.bh_p));
     }
     if (adaptive) {
