@@ -210,7 +210,9 @@ int main(int argc, char** argv) {
                "  key=sample(interval(lo,hi)|loginterval(lo,hi)|range(...),n=N,seed=S)  zip(k1,k2)=(a,b),(c,d)\n"
                "  key=value (fixed). Every point is validated before any work. Stages are cached by the settings they\n"
                "read; results go into the store unit by unit, and the same command again resumes. The report is\n"
-               "drawn from the store (see configs/sweep_examples.yaml for every form)");
+               "drawn from the store (see configs/sweep_examples.yaml for every form). Adaptive budgets:\n"
+               "  eval.adaptive.enabled=true stops a gated agent's trials on a learning seed once its comparison with\n"
+               "  eval.adaptive.baseline is decided (anytime-valid, error <= eval.adaptive.alpha; configs/sweep_gate_adaptive.yaml)");
   sweep->add_option("sweep", sweep_request.path, "sweep file (with a top-level `base:`) or config file")->required();
   sweep->add_option("exprs", sweep_request.exprs, "sweep expressions and key=value overrides");
   sweep->add_option("--db", sweep_request.db, "results store (default: <out>/results.db)");

@@ -159,6 +159,20 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   }
   out += "\n  ],\n  \"cross_logloss_nats\": " +
          List(s.cross_logloss, [](const std::vector<double>& row) { return List(row, [](double v) { return Num(v); }); });
+  out += ",\n  \"adaptive_stops\": [";  // units run with an adaptive budget (empty without)
+  bool first = true;
+  for (const auto& seed : r.learn_seeds) {
+    for (const auto& a : seed.agents) {
+      if (!a.stop) continue;
+      const StopRecord& st = *a.stop;
+      out += fmt::format("{}\n    {{\"agent\": {}, \"learn_seed\": {}, \"baseline\": {}, \"alpha\": {}, \"block\": {}, "
+                         "\"trials\": {}, \"e_value\": {}, \"agent_wins\": {}, \"baseline_wins\": {}, \"decided\": {}}}",
+                         first ? "" : ",", JsonString(a.name), seed.index, JsonString(st.baseline), Num(st.alpha), st.block,
+                         st.trials, Num(st.e_value), st.agent_wins, st.baseline_wins, st.decided ? "true" : "false");
+      first = false;
+    }
+  }
+  out += first ? "]" : "\n  ]";
   out += fmt::format(",\n  \"figure_agent\": {},\n  \"figure_trial\": {}\n}}\n", JsonString(r.figure_agent), r.figure_trial);
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "reports/report_writer.h"
 #include "reports/sweep_report.h"
 #include "reports/sweep_summary.h"
 
@@ -127,6 +128,38 @@ TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
   EXPECT_NE(md.str().find("Gated trials run: 34 of 40 (85%)"), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("| 2 x 4-10 |"), std::string::npos) << "n per cell";
   EXPECT_NE(md.str().find("1/2 (1 won), 5.3, 0.0100 * |"), std::string::npos) << md.str();
+  std::filesystem::remove_all(dir);
+}
+
+// A run's report lists where each adaptive unit stopped, in the page and in summary.json.
+TEST(RunReport, ListsTheAdaptiveStops) {
+  RunRecord r;
+  r.name = "adaptive-run";
+  for (int k = 0; k < 2; ++k) {
+    LearnSeedRecord seed;
+    seed.index = k;
+    AgentRecord multi = Agent("multi-module", "", 6, 10 - 4 * k);
+    multi.gated = true;
+    multi.stop = StopRecord{"one-module", 0.05, 2, 10 - 4 * k, k == 1 ? 21.5 : 3.0, 5 - k, 1, k == 1};
+    seed.agents = {multi, Agent("one-module", "", 3, 10)};
+    r.learn_seeds.push_back(seed);
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "mmrl_adaptive_run_report";
+  WriteReport(r, Summarise(r), dir.string(), "");
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  const std::string md = slurp(dir / "report.md"), json = slurp(dir / "summary.json");
+  EXPECT_NE(md.find("## Adaptive budget"), std::string::npos);
+  EXPECT_NE(md.find("| multi-module | 1 | 6 | 4 - 1 | 21.5 | decided: better |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| multi-module | 0 | 10 | 5 - 1 | 3 | budget ran out |"), std::string::npos) << md;
+  EXPECT_NE(md.find("10 trials per agent and seed"), std::string::npos) << "the budget, not the stopped count";
+  EXPECT_NE(json.find("\"learn_seed\": 1, \"baseline\": \"one-module\", \"alpha\": 0.05, \"block\": 2, \"trials\": 6, "
+                      "\"e_value\": 21.5, \"agent_wins\": 4, \"baseline_wins\": 1, \"decided\": true"),
+            std::string::npos) << json;
   std::filesystem::remove_all(dir);
 }
 
