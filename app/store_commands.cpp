@@ -32,7 +32,9 @@ std::string CsvField(const std::string& s) {
 bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
                                 const std::vector<std::string>& overrides) {
   const std::vector<bench::SweepPointConfig> points = {{0, "", overrides, config}};
-  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""));
+  bench::StoreOptions options;
+  options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""), options);
 }
 
 void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides) {

@@ -41,6 +41,7 @@ int SweepCommand(const SweepRequest& request) {
   std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
   bench::StoreOptions store_options;
   store_options.allow_revision_change = request.allow_revision_change;
+  store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
   bench::ResultStore store =
       bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options);
   if (store.Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);

@@ -20,8 +20,9 @@
 //   traces                      per-step traces of chosen trials (gates as a JSON list)
 //   stops                       (version 2) where a unit with an adaptive budget ended: baseline,
 //                               alpha, block, trials run, e-value, discordant pairs, decided
-// A version-1 store (no stops table: it holds no adaptive runs) is upgraded to version 2 in one
-// transaction, by adding the empty stops table, when it is opened.
+// A version-1 store (no stops table: it holds no adaptive runs) is read as it is; it is upgraded to
+// version 2, by adding the empty stops table, in the transaction in which Open accepts a run to
+// write (after the identity check, so a refused file is left untouched).
 #include "bench/store/result_store.h"
 
 #include <sys/stat.h>
@@ -160,16 +161,21 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
     t.Commit();
-    return db;
   }
-  sql::Transaction t(*db);
-  auto version = db->Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
-  if (version.Step() && version.TextAt(0) == "1") {  // upgrade: version 2 only adds the stops table
-    db->Exec(kStopsTable);
-    db->Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
-  }
-  t.Commit();
   return db;
+}
+
+bool HasStopsTable(sql::Database& db) {
+  auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'stops'");
+  s.Step();
+  return s.IntAt(0) != 0;
+}
+
+// Inside the caller's transaction, once it has decided to write: version 2 only adds the stops table.
+void UpgradeToVersion2(sql::Database& db) {
+  if (HasStopsTable(db)) return;
+  db.Exec(kStopsTable);
+  db.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
 }
 
 RunIdentity IdentityAt(sql::Statement& s) {
@@ -190,9 +196,10 @@ constexpr const char* kSelectRun =
 // Everything that keeps `requested` from resuming `stored`, one line each; "" when it may.
 std::string IdentityDifferences(const RunIdentity& stored, const RunIdentity& requested, const StoreOptions& options) {
   std::string out;
-  const std::string keys = DiffConfigDumps(stored.config_dump, requested.config_dump);
+  const std::string keys = DiffConfigDumps(stored.config_dump, requested.config_dump, options.default_dump);
+  const bool only_new_defaults = keys.empty() && stored.config_dump != requested.config_dump;
   if (!keys.empty()) out += "config keys differ (stored -> requested):\n" + keys;
-  if (keys.empty() && stored.config_hash != requested.config_hash) {
+  if (keys.empty() && !only_new_defaults && stored.config_hash != requested.config_hash) {
     out += "config hash " + HashHex(stored.config_hash) + " -> " + HashHex(requested.config_hash) + "\n";
   }
   if (stored.sweep_text != requested.sweep_text) {
@@ -225,8 +232,8 @@ std::map<std::string, std::string> DumpLines(const std::string& dump) {
 
 }  // namespace
 
-std::string DiffConfigDumps(const std::string& stored, const std::string& requested) {
-  const auto a = DumpLines(stored), b = DumpLines(requested);
+std::string DiffConfigDumps(const std::string& stored, const std::string& requested, const std::string& defaults) {
+  const auto a = DumpLines(stored), b = DumpLines(requested), d = DumpLines(defaults);
   std::string out;
   for (const auto& [key, value] : a) {
     const auto it = b.find(key);
@@ -237,13 +244,16 @@ std::string DiffConfigDumps(const std::string& stored, const std::string& reques
     }
   }
   for (const auto& [key, value] : b) {
-    if (!a.count(key)) out += key + ": (absent) -> " + value + "\n";
+    if (a.count(key)) continue;
+    const auto def = d.find(key);
+    if (def != d.end() && def->second == value) continue;  // added since, at the default that keeps the old behaviour
+    out += key + ": (absent) -> " + value + "\n";
   }
   return out;
 }
 
 ResultStore::ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed)
-    : db_(std::move(db)), run_(run), identity_(std::move(identity)), resumed_(resumed) {}
+    : db_(std::move(db)), run_(run), identity_(std::move(identity)), resumed_(resumed), has_stops_(HasStopsTable(*db_)) {}
 
 ResultStore::ResultStore(ResultStore&&) noexcept = default;
 ResultStore::~ResultStore() = default;
@@ -262,9 +272,11 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
     const std::string why = IdentityDifferences(stored, identity, options);
     if (!why.empty()) throw StoreError(path + ": cannot resume run '" + identity.name + "':\n" + why);
     const std::int64_t run = find.IntAt(0);
+    UpgradeToVersion2(*db);
     t.Commit();
     return ResultStore(std::move(db), run, stored, true);
   }
+  UpgradeToVersion2(*db);
   auto insert = db->Prepare(
       "INSERT INTO runs (name, config_path, config_dump, config_hash, sweep_text, revision, base_seed, started) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");

@@ -46,6 +46,10 @@ struct StoreOptions {
   /// Resume a run written by another revision of the binary. Results of two revisions then share
   /// one run, which is only sound when the change cannot alter them; the stored revision is kept.
   bool allow_revision_change = false;
+  /// The canonical dump of the default config: a key the stored run lacks (added to mmrl since)
+  /// whose requested value is its default does not count as a change, since a new setting's
+  /// default keeps the old behaviour. Empty: every absent key counts.
+  std::string default_dump;
 };
 
 /// One sweep point: its index in the sweep, a stable id text and its `key=value` overrides.
@@ -144,10 +148,12 @@ class ResultStore {
   std::int64_t run_ = 0;
   RunIdentity identity_;
   bool resumed_ = false;
+  bool has_stops_ = false;  ///< the stops table exists (a version-1 store read as it is has none)
 };
 
 /// The differences between two canonical dumps, one `key: old -> new` line per changed key
-/// (`(absent)` for a key only one side has); "" when equal.
-std::string DiffConfigDumps(const std::string& stored, const std::string& requested);
+/// (`(absent)` for a key only one side has); "" when equal. A key only `requested` has, with the
+/// value `defaults` (a canonical dump) gives it, is not a difference.
+std::string DiffConfigDumps(const std::string& stored, const std::string& requested, const std::string& defaults = "");
 
 }  // namespace mmrl::bench

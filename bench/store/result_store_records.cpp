@@ -231,6 +231,7 @@ std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int lea
 }
 
 void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& st) {
+  if (!has_stops_) throw StoreError(db_->Path() + ": a version-1 store opened to read has no stops table; open it to write (Open)");
   sql::Transaction t(*db_);
   RequireAgent(point, learn_seed, agent);
   if (const auto stored = ReadStop(point, learn_seed, agent)) {
@@ -252,6 +253,7 @@ void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent,
 }
 
 std::optional<reports::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
+  if (!has_stops_) return std::nullopt;  // a version-1 store, read as it is: no adaptive units
   auto s = db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
                                     "FROM stops WHERE ") +
                         kAgentKey);

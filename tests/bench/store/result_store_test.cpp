@@ -262,9 +262,10 @@ TEST_F(StoreTest, ResumeReturnsExactlyWhatWasWritten) {
   EXPECT_EQ(ResultStore::RunNames(Path()), std::vector<std::string>{"paper"});
 }
 
-// Schema version 2 added the stops table: a version-1 store is upgraded in place when opened,
-// keeping every row; a store stopped with other content is refused; a newer version is refused.
-TEST_F(StoreTest, VersionOneStoresAreUpgradedAndStopsAreWrittenOnce) {
+// Schema version 2 added the stops table. A version-1 store is read as it is (no stops) without
+// a byte changing, a run refused on it leaves it untouched, and the run accepted to write upgrades
+// it in place keeping every row; a stop is written once; a newer version is refused.
+TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   RunRecord sample = Sample();
   for (auto& ls : sample.learn_seeds) ls.agents[0].stop.reset();
   {
@@ -275,24 +276,40 @@ TEST_F(StoreTest, VersionOneStoresAreUpgradedAndStopsAreWrittenOnce) {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
+  const auto version = [&] {
+    sql::Database db(Path(), sql::Database::Mode::kReadOnly);
+    auto v = db.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+    v.Step();
+    return v.TextAt(0);
+  };
+  // Checkpointed, so the bytes of the file are all of the store.
+  { sql::Database db(Path(), sql::Database::Mode::kReadWrite); db.Exec("PRAGMA wal_checkpoint(TRUNCATE);"); }
+  const std::string before = Bytes(Path());
   {
-    auto store = ResultStore::OpenExisting(Path());
-    EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "read as it was";
+    auto reader = ResultStore::OpenExisting(Path());
+    EXPECT_EQ(Text(reader.ReadPoint(0)), Text(sample)) << "read as it was";
+    EXPECT_FALSE(reader.ReadStop(0, 1, "multi").has_value());
+    EXPECT_NE(ErrorOf([&] { reader.WriteStop(0, 1, "multi", {}); }).find("opened to read"), std::string::npos);
+  }
+  RunIdentity other = Identity();
+  other.config_dump += "model.prior: 2\n";
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), other); }).find("cannot resume"), std::string::npos);
+  { sql::Database db(Path(), sql::Database::Mode::kReadWrite); db.Exec("PRAGMA wal_checkpoint(TRUNCATE);"); }
+  EXPECT_EQ(version(), "1") << "neither reading nor a refused run upgrades it";
+  EXPECT_EQ(Bytes(Path()), before) << "left untouched";
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    EXPECT_EQ(version(), "2");
+    EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
     const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
     store.WriteStop(0, 1, "multi", stop);  // the same again: a no-op
-    reports::StopRecord other = stop;
-    other.trials = 5;
-    EXPECT_NE(ErrorOf([&] { store.WriteStop(0, 1, "multi", other); }).find("adaptive stop is stored with different content"),
+    reports::StopRecord changed = stop;
+    changed.trials = 5;
+    EXPECT_NE(ErrorOf([&] { store.WriteStop(0, 1, "multi", changed); }).find("adaptive stop is stored with different content"),
               std::string::npos);
     EXPECT_EQ(store.ReadStop(0, 1, "multi")->trials, 10);
     EXPECT_FALSE(store.ReadStop(0, 0, "multi").has_value());
-  }
-  {
-    sql::Database db(Path(), sql::Database::Mode::kReadOnly);
-    auto v = db.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
-    ASSERT_TRUE(v.Step());
-    EXPECT_EQ(v.TextAt(0), "2");
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
@@ -300,6 +317,23 @@ TEST_F(StoreTest, VersionOneStoresAreUpgradedAndStopsAreWrittenOnce) {
   }
   EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '3', this binary reads versions 1 to 2"),
             std::string::npos);
+}
+
+// A setting added to mmrl after a run was stored, requested at its default (which keeps the old
+// behaviour), does not keep the run from resuming; at another value it does.
+TEST_F(StoreTest, SettingsAddedSinceAtTheirDefaultDoNotBlockResume) {
+  { auto store = ResultStore::Open(Path(), Identity()); }
+  RunIdentity newer = Identity();
+  newer.config_dump += "zeta.enabled: false\n";
+  newer.config_hash ^= 1;
+  StoreOptions options;
+  options.default_dump = "gate.lambda: 20\nzeta.enabled: false\n";
+  EXPECT_TRUE(ResultStore::Open(Path(), newer, options).Resumed());
+  newer.config_dump = Identity().config_dump + "zeta.enabled: true\n";
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer, options); }).find("zeta.enabled: (absent) -> true"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer); }).find("zeta.enabled: (absent) -> true"), std::string::npos)
+      << "without defaults every absent key counts";
 }
 
 TEST_F(StoreTest, TrialsDoneCountsOnlyTheContiguousPrefix) {
