@@ -32,6 +32,14 @@ AgentSummary SummariseAgent(const AgentRecord& agent) {
 Comparison Compare(const AgentRecord& a, const AgentRecord& b) {
   const std::size_t common = std::min(a.trials.size(), b.trials.size());
   if (common == 0) throw std::invalid_argument("Compare: '" + a.name + "' and '" + b.name + "' share no trials");
+  const auto stopped_there = [common](const AgentRecord& r) {  // an adaptive unit that stopped after `common` trials
+    return r.trials.size() == common && r.stop && static_cast<std::size_t>(r.stop->trials) == common;
+  };
+  if (a.trials.size() != b.trials.size() && !stopped_there(a) && !stopped_there(b)) {
+    throw std::invalid_argument("Compare: '" + a.name + "' ran " + std::to_string(a.trials.size()) + " trials and '" +
+                                b.name + "' " + std::to_string(b.trials.size()) +
+                                ", and the shorter is not an adaptive unit that stopped there (a record cut short?)");
+  }
   Comparison c;
   c.a = a.name;
   c.b = b.name;

@@ -104,9 +104,9 @@ struct Summary {
 
 /// Summarises one agent's trials.
 AgentSummary SummariseAgent(const AgentRecord& agent);
-/// Compares A and B trial by trial on the trials both ran (the first min(n_A, n_B): a unit with
-/// an adaptive budget may have stopped early); std::invalid_argument when they share none or a
-/// shared trial index ran different seeds.
+/// Compares A and B trial by trial on the trials both ran: all of them, or, when the shorter is an
+/// adaptive unit that stopped early (its stop names its length), its trials. std::invalid_argument
+/// when they share none, differ in length otherwise, or a shared trial index ran different seeds.
 Comparison Compare(const AgentRecord& a, const AgentRecord& b);
 /// A contrast over the learning seeds of `run` ("best:<group>" resolved per seed, leave one seed
 /// out); the trial-level comparison of every seed into `per_seed`. nullopt when an agent of it did

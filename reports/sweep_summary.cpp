@@ -37,6 +37,7 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   }
 
   std::map<int, long> budget;  // per point: the trials of a whole unit (the baselines always run them all)
+  std::vector<std::string> same;  // per cell: its agent's trials on every seed, as text (equal text: one result)
   for (const auto& point : sweep.points) {
     const Summary sum = Summarise(point.run);
     for (const auto& seed : point.run.learn_seeds) {
@@ -61,9 +62,12 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       for (const auto& d : sum.diagnostics) {
         if (d.name == agent) cell.accuracy = d.mean_accuracy;
       }
+      std::string key = agent;
       for (const auto& seed : point.run.learn_seeds) {
         const AgentRecord* a = seed.Agent(agent);
         if (a == nullptr) continue;
+        key += "|";
+        for (const auto& t : a->trials) key += t.outcome.substr(0, 1) + std::to_string(t.steps) + ",";
         const long n = static_cast<long>(a->trials.size());
         cell.min_trials = cell.min_trials == 0 ? n : std::min(cell.min_trials, n);
         cell.max_trials = std::max(cell.max_trials, n);
@@ -77,20 +81,22 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       for (const auto& b : s.baselines) {
         if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
       }
+      same.push_back(std::move(key));
       s.cells.push_back(std::move(cell));
     }
   }
-  // One family per baseline: every (point, gated agent) against it. Points whose per-seed results
-  // are identical (a setting that cannot change what the agent does, such as eq. 3's lambda) are
-  // one hypothesis, not several: the adjustment counts distinct results only.
+  // One family per baseline: every (point, gated agent) against it. Points where the agent ran
+  // exactly the same trials on every seed (a setting that cannot change what it does, such as
+  // eq. 3's lambda) are one hypothesis, not several: the adjustment counts distinct results only.
   for (const auto& b : s.baselines) {
-    std::vector<std::pair<std::string, std::vector<double>>> distinct;  // (agent, per-seed differences)
+    std::vector<std::string> distinct;
     std::vector<double> p;
     std::vector<std::pair<SweepContrast*, std::size_t>> members;
-    for (auto& cell : s.cells) {
+    for (std::size_t c = 0; c < s.cells.size(); ++c) {
+      SweepCell& cell = s.cells[c];
       for (auto& v : cell.vs) {
         if (v.baseline != b) continue;
-        const std::pair<std::string, std::vector<double>> key{cell.agent, v.contrast.differences};
+        const std::string& key = same[c];
         auto it = std::find(distinct.begin(), distinct.end(), key);
         if (it == distinct.end()) {
           distinct.push_back(key);
@@ -107,13 +113,14 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
     }
     s.hypotheses[b] = static_cast<int>(distinct.size());
   }
-  // e-BH over the cells with adaptive budgets; identical e-values of one agent count once, as above.
-  std::vector<std::pair<std::string, double>> distinct;
+  // e-BH over the cells with adaptive budgets; cells with the same trials count once, as above.
+  std::vector<std::string> distinct;
   std::vector<double> e;
   std::vector<std::pair<SweepStop*, std::size_t>> members;
-  for (auto& cell : s.cells) {
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    SweepCell& cell = s.cells[c];
     if (!cell.stop) continue;
-    const std::pair<std::string, double> key{cell.agent, cell.stop->log_e};
+    const std::string& key = same[c];
     auto it = std::find(distinct.begin(), distinct.end(), key);
     if (it == distinct.end()) {
       distinct.push_back(key);

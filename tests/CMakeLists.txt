@@ -47,7 +47,10 @@ add_executable(mmrl_tests
   bench/store/result_store_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp
+  app/store_sink_test.cpp
   ../app/run_record.cpp
+  ../app/store_sink.cpp
+  ../app/store_commands.cpp
   ../app/power_command.cpp
 )
 target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::bench_store mmrl::reports yaml-cpp fmt::fmt

@@ -79,7 +79,16 @@ sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const Learned
 }
 
 bool Adaptive(const ExperimentConfig& config, const std::string& name) {
-  return config.eval.adaptive.enabled && DependsOnGate(name);
+  if (!config.eval.adaptive.enabled || !DependsOnGate(name)) return false;
+  const AgentEntry* entry = FindAgent(name);
+  if (entry && entry->needs_gate_runs) return false;  // a control replaying the gate's runs: all of them
+  if (name == "multi-module") {  // the source of those runs runs in full when a listed agent replays them
+    for (const auto& other : config.eval.agents) {
+      const AgentEntry* e = FindAgent(other);
+      if (e && e->needs_gate_runs) return false;
+    }
+  }
+  return true;
 }
 
 AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,

@@ -47,8 +47,10 @@ struct AgentRun {
   std::optional<SequentialStop> stop;          ///< with an adaptive budget: where the unit ended
 };
 
-/// True when agent `name` runs with an adaptive budget under `config` (eval.adaptive.enabled and
-/// its results depend on the gate).
+/// True when agent `name` runs with an adaptive budget under `config`: eval.adaptive.enabled and
+/// its results depend on the gate, except a control that replays multi-module's module runs
+/// (shuffled-gate) and, when such a control is listed, multi-module itself: the control's pool
+/// of runs must be the full run's, or it would depend on where multi-module stopped.
 bool Adaptive(const ExperimentConfig& config, const std::string& name);
 
 /// The evaluation seed plan of learning seed `learn_seed` (identical for every agent, and for

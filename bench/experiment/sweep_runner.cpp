@@ -100,6 +100,11 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
     if (p.config.learn.seeds != seeds || p.config.eval.trials != points.front().config.eval.trials) {
       throw std::invalid_argument("sweep point '" + p.id + "' changes learn.seeds or eval.trials: sweep them as separate runs");
     }
+    const AdaptiveConfig &a = p.config.eval.adaptive, &first = points.front().config.eval.adaptive;
+    if (a.enabled != first.enabled || a.baseline != first.baseline || a.alpha != first.alpha || a.block != first.block) {
+      throw std::invalid_argument("sweep point '" + p.id + "' changes eval.adaptive.*: one sweep has one stopping rule "
+                                  "(its e-BH adjustment is at one level against one baseline); sweep them as separate runs");
+    }
     CheckResources(p.config, MachineResources(), EffectiveThreads(options.threads));
     total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
   }

@@ -67,14 +67,18 @@ TEST(CompareAcrossSeeds, TiesGoToTheFirstAndOneSeedIsInSample) {
 
 // A unit with an adaptive budget stopped early: comparisons use the trials both ran.
 TEST(Compare, UsesTheTrialsBothRan) {
-  const Comparison c = Compare(Agent("multi", "", 5, 6), Agent("one", "", 2, 10));
+  AgentRecord stopped = Agent("multi", "", 5, 6);
+  EXPECT_THROW(Compare(stopped, Agent("one", "", 2, 10)), std::invalid_argument) << "cut short, not stopped";
+  stopped.stop = StopRecord{"one", 0.05, 3, 6, 25.0, 3, 0, true};
+  const Comparison c = Compare(stopped, Agent("one", "", 2, 10));
+  EXPECT_EQ(Compare(Agent("one", "", 2, 10), stopped).pairs.N(), 6) << "either side may be the stopped one";
   EXPECT_EQ(c.pairs.N(), 6);
   EXPECT_EQ(c.pairs.both, 2);
   EXPECT_EQ(c.pairs.a_only, 3);
   EXPECT_NEAR(c.difference, 0.5, 1e-12);
   AgentRecord other = Agent("one", "", 2, 10);
   other.trials[3].seed = 99;
-  EXPECT_THROW(Compare(Agent("multi", "", 5, 6), other), std::invalid_argument) << "a shared index with another seed";
+  EXPECT_THROW(Compare(stopped, other), std::invalid_argument) << "a shared index with another seed";
   EXPECT_THROW(Compare(Agent("multi", "", 0, 0), other), std::invalid_argument);
 }
 
@@ -102,6 +106,20 @@ TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
     }
     sweep.points.push_back(point);
   }
+  // Point 2 ran exactly point 0's trials (one hypothesis with it); point 3 has point 1's e-values
+  // but other trials (a hypothesis of its own).
+  SweepPointRecord twin = sweep.points[0], look_alike = sweep.points[1];
+  twin.index = 2;
+  look_alike.index = 3;
+  for (auto& seed : look_alike.run.learn_seeds) seed.agents[0].trials[9].steps += 1;
+  SweepRecord with_twins = sweep;
+  with_twins.points.push_back(twin);
+  with_twins.points.push_back(look_alike);
+  const SweepSummary t = SummariseSweep(with_twins);
+  EXPECT_EQ(t.adaptive_hypotheses, 3);
+  EXPECT_EQ(t.hypotheses.at("one-module"), 3);
+  EXPECT_DOUBLE_EQ(t.cells[2].stop->ebh, t.cells[0].stop->ebh);
+
   const SweepSummary s = SummariseSweep(sweep);
   ASSERT_EQ(s.cells.size(), 2u);
   const SweepCell& c = s.cells[0];

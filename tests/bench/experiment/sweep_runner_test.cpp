@@ -7,6 +7,7 @@
 #include <map>
 #include <tuple>
 
+#include "bench/experiment/agent_registry.h"
 #include "bench/runner/batch_runner.h"
 
 namespace mmrl::bench {
@@ -169,66 +170,81 @@ TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
 
 // Adaptive budgets: the gated agents stop a learning seed's trials at the first block whose
 // e-value against the baseline reaches 1/alpha; the trials they ran are the first trials of the
-// full run, unchanged; the other agents run everything; a resumed sweep reads the stopped units
-// back as complete; a single run stops at the same trials.
-std::vector<SweepPointConfig> AdaptivePoints(bool adaptive, const std::string& alpha = "0.05") {
+// full run, unchanged; the other agents run everything; a single run stops at the same trials.
+std::vector<SweepPointConfig> AdaptivePoints(bool adaptive, const std::string& baseline = "random",
+                                             const std::string& alpha = "0.05",
+                                             const std::string& agents = "[multi-module,random,one-module,likelihood-gate]") {
   std::vector<SweepPointConfig> points;
   int index = 0;
   for (const char* window : {"4", "20"}) {
-    std::vector<std::string> o = {std::string("gate.window=") + window, "eval.trials=60",
-                                  "eval.agents=[multi-module,random,one-module,shuffled-gate]",
+    std::vector<std::string> o = {std::string("gate.window=") + window, "eval.trials=60", "eval.agents=" + agents,
                                   std::string("eval.adaptive.enabled=") + (adaptive ? "true" : "false"),
-                                  "eval.adaptive.baseline=random", "eval.adaptive.block=10", "eval.adaptive.alpha=" + alpha};
+                                  "eval.adaptive.baseline=" + baseline, "eval.adaptive.block=10", "eval.adaptive.alpha=" + alpha};
     points.push_back({index++, o[0], o, Small(o)});
   }
   return points;
+}
+
+// Checks every gated unit of `sweep` against the rule, recomputed from its trials and those of
+// the baseline (agent index `b`) at the same trial indices; counts the stops.
+struct StopCounts {
+  int early = 0, ran_out = 0, baseline_won_pairs = 0;
+};
+StopCounts CheckStops(const SweepResult& sweep, std::size_t b) {
+  StopCounts n;
+  for (const auto& point : sweep.points) {
+    for (const auto& seed : point.seeds) {
+      const AgentRun& baseline = seed.agents[b];
+      EXPECT_EQ(baseline.trials.size(), 60u);
+      EXPECT_FALSE(baseline.stop.has_value()) << "the baseline runs in full";
+      for (const auto& run : seed.agents) {
+        if (!DependsOnGate(run.name)) {
+          EXPECT_FALSE(run.stop.has_value()) << run.name << " does not read the gate";
+          EXPECT_EQ(run.trials.size(), 60u);
+          continue;
+        }
+        EXPECT_TRUE(run.stop.has_value()) << run.name;
+        if (!run.stop) continue;
+        const SequentialStop& stop = *run.stop;
+        EXPECT_EQ(static_cast<int>(run.trials.size()), stop.trials);
+        EXPECT_EQ(stop.baseline, baseline.name);
+        // Not decided at any earlier block; decided at the last one unless the budget ran out.
+        PairedEProcess e;
+        for (int t = 0; t < stop.trials; ++t) {
+          e.Add(run.trials[t].Success(), baseline.trials[t].Success());
+          if ((t + 1) % 10 == 0 && t + 1 < stop.trials) EXPECT_FALSE(e.Decided(0.05)) << run.name << " at " << t + 1;
+        }
+        EXPECT_EQ(e.AgentWins(), stop.agent_wins) << "paired with the baseline's trial of the same index";
+        EXPECT_EQ(e.BaselineWins(), stop.baseline_wins);
+        EXPECT_DOUBLE_EQ(e.E(), stop.e_value);
+        EXPECT_EQ(e.Decided(0.05), stop.decided);
+        EXPECT_TRUE(stop.decided || stop.trials == 60);
+        n.early += stop.decided && stop.trials < 60;
+        n.ran_out += !stop.decided;
+        n.baseline_won_pairs += static_cast<int>(stop.baseline_wins);
+      }
+    }
+  }
+  return n;
 }
 
 TEST(SweepRunner, AdaptiveUnitsStopAtTheFirstDecidedBlockOnTheFullRunsTrials) {
   MemoryStore store;
   const SweepResult adaptive = RunSweep(AdaptivePoints(true), "smoke.yaml", {2, false}, &store);
   const SweepResult full = RunSweep(AdaptivePoints(false), "smoke.yaml", {2, false});
-  int stopped_early = 0, ran_out = 0;
+  const StopCounts n = CheckStops(adaptive, 1);
+  EXPECT_GT(n.early, 0) << "some gated unit beats random decisively within 60 trials";
+  EXPECT_LT(adaptive.counts.trials_run, full.counts.trials_run);
   for (std::size_t p = 0; p < 2; ++p) {
     for (int k = 0; k < 2; ++k) {
-      const auto& agents = adaptive.points[p].seeds[k].agents;
-      const AgentRun& random = agents[1];
-      ASSERT_EQ(random.trials.size(), 60u);
-      EXPECT_FALSE(random.stop.has_value()) << "the baseline runs in full";
-      EXPECT_FALSE(agents[2].stop.has_value()) << "one-module does not read the gate";
-      EXPECT_EQ(HashResults(agents[2].trials), HashResults(full.points[p].seeds[k].agents[2].trials));
-      for (const std::size_t a : {0u, 3u}) {
-        const AgentRun& run = agents[a];
-        ASSERT_TRUE(run.stop.has_value()) << run.name;
-        const SequentialStop& stop = *run.stop;
-        ASSERT_EQ(static_cast<int>(run.trials.size()), stop.trials);
-        EXPECT_EQ(stop.baseline, "random");
-        // The rule, recomputed from the trials: not decided at any earlier block, decided at the
-        // last one unless the budget ran out.
-        PairedEProcess e;
-        for (int t = 0; t < stop.trials; ++t) {
-          e.Add(run.trials[t].Success(), random.trials[t].Success());
-          if ((t + 1) % 10 == 0 && t + 1 < stop.trials) EXPECT_FALSE(e.Decided(0.05)) << run.name << " at " << t + 1;
-        }
-        EXPECT_DOUBLE_EQ(e.E(), stop.e_value);
-        EXPECT_EQ(e.Decided(0.05), stop.decided);
-        EXPECT_TRUE(stop.decided || stop.trials == 60);
-        stopped_early += stop.decided && stop.trials < 60;
-        ran_out += !stop.decided;
+      for (const std::size_t a : {0u, 2u, 3u}) {  // stopped or not, the first trials of the full run
+        const std::vector<sim::TrialResult>& ran = adaptive.points[p].seeds[k].agents[a].trials;
+        const std::vector<sim::TrialResult>& whole = full.points[p].seeds[k].agents[a].trials;
+        const std::vector<sim::TrialResult> prefix(whole.begin(), whole.begin() + static_cast<long>(ran.size()));
+        EXPECT_EQ(HashResults(ran), HashResults(prefix)) << p << " " << k << " " << a;
       }
-      // multi-module's trials are the first ones of its full run (shuffled-gate's pool of module
-      // runs comes from them, so it is the same only when multi-module ran in full).
-      const std::vector<sim::TrialResult>& whole = full.points[p].seeds[k].agents[0].trials;
-      const std::vector<sim::TrialResult> prefix(whole.begin(), whole.begin() + static_cast<long>(agents[0].trials.size()));
-      EXPECT_EQ(HashResults(agents[0].trials), HashResults(prefix)) << p << " " << k;
     }
   }
-  EXPECT_GT(stopped_early, 0) << "some gated unit beats random decisively within 60 trials";
-  EXPECT_LT(adaptive.counts.trials_run, full.counts.trials_run);
-  // Resumed: every unit, stopped or not, is read back as complete.
-  const SweepResult resumed = RunSweep(AdaptivePoints(true), "smoke.yaml", {1, false}, &store);
-  EXPECT_EQ(resumed.counts.evaluated, 0);
-  EXPECT_EQ(resumed.counts.eval_resumed, 2 * 2 * 4);
   // One point alone (mmrl run), on one thread instead of two, stops at the same trials.
   const ExperimentResult alone = RunExperiment(AdaptivePoints(true)[1].config, "smoke.yaml", {1, false});
   for (int k = 0; k < 2; ++k) {
@@ -237,12 +253,42 @@ TEST(SweepRunner, AdaptiveUnitsStopAtTheFirstDecidedBlockOnTheFullRunsTrials) {
     }
   }
   // A rule that can never be met (1/alpha beyond any e-value 60 trials can reach) runs everything.
-  const SweepResult strict = RunSweep(AdaptivePoints(true, "1e-30"), "smoke.yaml", {2, false});
+  const SweepResult strict = RunSweep(AdaptivePoints(true, "random", "1e-30"), "smoke.yaml", {2, false});
   for (const auto& seed : strict.points[0].seeds) {
     EXPECT_EQ(seed.agents[0].trials.size(), 60u);
     EXPECT_FALSE(seed.agents[0].stop->decided);
   }
   EXPECT_EQ(strict.counts.trials_run, full.counts.trials_run);
+}
+
+// Against one-module (which succeeds about as often) both sides win discordant pairs, so the
+// e-value's pairing with the baseline's trials is checked where a wrong index would show.
+TEST(SweepRunner, AdaptiveStopsPairEachTrialWithTheBaselinesTrialOfTheSameIndex) {
+  const StopCounts n = CheckStops(RunSweep(AdaptivePoints(true, "one-module"), "smoke.yaml", {2, false}), 2);
+  EXPECT_GT(n.baseline_won_pairs, 0);
+  EXPECT_GT(n.ran_out, 0);
+}
+
+// A control that replays multi-module's module runs needs the whole run's pool: with it listed,
+// multi-module and the control run in full, while the other gated agents still stop; one sweep
+// has one stopping rule.
+TEST(SweepRunner, AdaptiveBudgetsKeepTheShuffledControlsPoolAndOneRulePerSweep) {
+  const SweepResult s = RunSweep(AdaptivePoints(true, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
+                                 "smoke.yaml", {2, false});
+  const SweepResult full = RunSweep(AdaptivePoints(false, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
+                                    "smoke.yaml", {2, false});
+  for (std::size_t p = 0; p < 2; ++p) {
+    for (int k = 0; k < 2; ++k) {
+      const auto& agents = s.points[p].seeds[k].agents;
+      EXPECT_FALSE(agents[0].stop.has_value());
+      EXPECT_FALSE(agents[3].stop.has_value());
+      EXPECT_TRUE(agents[2].stop.has_value()) << "likelihood-gate still stops";
+      EXPECT_EQ(HashResults(agents[3].trials), HashResults(full.points[p].seeds[k].agents[3].trials));
+    }
+  }
+  std::vector<SweepPointConfig> mixed = AdaptivePoints(true);
+  mixed[1].config.eval.adaptive.alpha = 0.01;
+  EXPECT_THROW(RunSweep(mixed, "smoke.yaml", {2, false}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,72 @@
+// The results store as a sweep's sink, with adaptive budgets: a stopped unit is complete when the
+// trials its stop names are stored, and not before; the report's check names what is missing.
+#include "app/store_sink.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "app/store_commands.h"
+#include "bench/experiment/experiment_config.h"
+
+namespace mmrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+bench::AgentRun UnitRun(const std::string& name, int trials, std::optional<bench::SequentialStop> stop = std::nullopt) {
+  bench::AgentRun run;
+  run.name = name;
+  for (int i = 0; i < trials; ++i) {
+    sim::TrialResult t;
+    t.outcome = i % 3 == 0 ? sim::Outcome::kCaught : sim::Outcome::kTimeout;
+    t.steps = 50 + i;
+    run.trials.push_back(t);
+  }
+  run.stop = stop;
+  return run;
+}
+
+TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
+  const fs::path dir = fs::temp_directory_path() / ("mmrl_store_sink_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(
+      std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
+      {"eval.trials=60", "learn.seeds=2", "eval.agents=[multi-module,random]", "eval.adaptive.enabled=true",
+       "eval.adaptive.baseline=random", "eval.adaptive.block=10"});
+  const std::vector<bench::SweepPointConfig> points = {{0, "", {}, config}};
+  bench::ResultStore store = bench::ResultStore::Open((dir / "r.db").string(), SweepIdentity("t", "smoke.yaml", config, points, ""));
+  StoreSink sink(store, points);
+  const bench::SeedPlan seeds = bench::EvaluationSeeds(config, 0);
+  const bench::SequentialStop stop{"random", 0.05, 10, 20, 31.5, 7, 0, true};
+  sink.SaveRun(0, 0, UnitRun("random", 60), seeds);
+  sink.SaveRun(0, 0, UnitRun("multi-module", 20, stop), seeds);
+  const auto loaded = sink.LoadRun(0, 0, "multi-module");
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->trials.size(), 20u);
+  ASSERT_TRUE(loaded->stop.has_value());
+  EXPECT_EQ(loaded->stop->trials, 20);
+  EXPECT_DOUBLE_EQ(loaded->stop->e_value, 31.5);
+  EXPECT_EQ(sink.LoadRun(0, 0, "random")->trials.size(), 60u);
+
+  // Seed 1 cut short: the stop row and only 10 of its 20 trials stored, as a kill between the
+  // unit's transactions would leave it.
+  sink.SaveRun(0, 1, UnitRun("random", 60), bench::EvaluationSeeds(config, 1));
+  reports::AgentRecord bare;
+  bare.name = "multi-module";
+  store.WriteAgent(0, 1, 0, bare);
+  store.WriteStop(0, 1, "multi-module", reports::StopRecord{"random", 0.05, 10, 20, 31.5, 7, 0, true});
+  std::vector<reports::TrialRecord> ten;
+  for (std::size_t i = 0; i < 10; ++i) ten.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
+  store.WriteTrials(0, 1, "multi-module", 0, ten);
+  EXPECT_FALSE(sink.LoadRun(0, 1, "multi-module").has_value()) << "10 of the 20 trials its stop names";
+  const std::string missing = Unfinished(ReadSweep(store));
+  EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials"), std::string::npos) << missing;
+  EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mmrl::app
