@@ -30,6 +30,8 @@ std::vector<std::string> SweepArgs(const fs::path& out, bool adaptive = false) {
                                    "explore.heldout_episodes=20", "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate,random]",
                                    "--out", out.string(), "-j", "2"};
   if (adaptive) {  // gated units stop early against random, so units end at different trial counts
+    // (without shuffled-gate, which would keep multi-module's budget whole)
+    args[9] = "eval.agents=[multi-module,one-module,fixed-stop,likelihood-gate,random]";
     for (const char* a : {"eval.adaptive.enabled=true", "eval.adaptive.baseline=random", "eval.adaptive.block=10"}) args.push_back(a);
   }
   return args;
@@ -168,10 +170,14 @@ TEST(SweepResume, AdaptiveSweepKilledMidwayResumesToTheSameRowsAndReports) {
   std::vector<std::string> args;
   KillAndResume(root, true, args);
   ASSERT_FALSE(args.empty());
-  const auto report = reports::RunProgram({kTool, "report", (root / "killed" / "results.db").string(), "--out",
-                                           (root / "report").string()});
-  ASSERT_EQ(report.exit_code, 0) << report.output;
-  EXPECT_NE(Slurp(root / "report" / "sweep.md").find("## Adaptive budgets"), std::string::npos);
+  for (const char* which : {"killed", "whole"}) {
+    const auto report = reports::RunProgram({kTool, "report", (root / which / "results.db").string(), "--out",
+                                             (root / (std::string(which) + "_report")).string()});
+    ASSERT_EQ(report.exit_code, 0) << report.output;
+  }
+  EXPECT_NE(Slurp(root / "killed_report" / "sweep.md").find("## Adaptive budgets"), std::string::npos);
+  EXPECT_EQ(Slurp(root / "killed_report" / "sweep.csv"), Slurp(root / "whole_report" / "sweep.csv"))
+      << "the same numbers as the uninterrupted sweep's report";
   fs::remove_all(root);
 }
 
