@@ -3,6 +3,7 @@
 // where the time went and every setting.
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -49,20 +50,41 @@ std::string SeedInterval(const MeanInterval& m) {
   return fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, m.ci.lo), 100 * std::min(1.0, m.ci.hi));
 }
 
-std::string Table1(const Summary& s) {
+// The agents that ran with an adaptive budget (a stop record on some seed).
+using Names = std::set<std::string>;
+Names AdaptiveAgents(const RunRecord& r) {
+  Names out;
+  for (const auto& seed : r.learn_seeds) {
+    for (const auto& a : seed.agents) {
+      if (a.stop) out.insert(a.name);
+    }
+  }
+  return out;
+}
+
+bool Involves(const Names& adaptive, const std::vector<std::string>& used) {
+  for (const auto& u : used) {
+    if (adaptive.count(u)) return true;
+  }
+  return false;
+}
+
+std::string Table1(const Summary& s, const Names& adaptive) {
   std::string md = fmt::format(
       "## Table 1, the paper's and ours\n\nOurs is the mean success rate over {} learning seed(s) (each explores, fits and "
-      "plans anew), {} trials per agent and seed, the same trial seeds for every agent within a seed. The interval is "
+      "plans anew), {} trials per agent and seed{}, the same trial seeds for every agent within a seed. The interval is "
       "Student's t across the learning seeds, the unit of inference; the pooled Wilson interval would treat every trial "
       "as independent evidence and is in summary.json for reference only.\n\n",
-      s.learn_seeds, s.trials_per_seed);
-  md += "| system | paper | ours | 95% interval across seeds | seed min - max | collided | timeout | what it is |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+      s.learn_seeds, s.trials_per_seed,
+      adaptive.empty() ? "" : " (the budget: agents marked (adaptive) stopped earlier on some seeds, so their trials "
+                              "column is smaller and their rates are measured where a stopping rule fired)");
+  md += "| system | paper | ours | 95% interval across seeds | seed min - max | trials (all seeds) | collided | timeout | what it is |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& a : s.agents) {
     auto outcome = [&](const char* o) { return a.outcomes.count(o) ? a.outcomes.at(o) : 0L; };
-    md += fmt::format("| {} | {} | {} | {} | {:.1f}% - {:.1f}% | {} | {} | {} |\n", a.name, PaperCell(a.paper),
-                      Pct(a.mean.mean), SeedInterval(a.mean), 100 * a.min, 100 * a.max, outcome("collided"),
-                      outcome("timeout"), a.description);
+    md += fmt::format("| {}{} | {} | {} | {} | {:.1f}% - {:.1f}% | {} | {} | {} | {} |\n", a.name,
+                      adaptive.count(a.name) ? " (adaptive)" : "", PaperCell(a.paper), Pct(a.mean.mean), SeedInterval(a.mean),
+                      100 * a.min, 100 * a.max, a.trials, outcome("collided"), outcome("timeout"), a.description);
   }
   return md + "\n" + PaperNote(s) + "\n";
 }
@@ -73,7 +95,7 @@ std::string UsedNames(const std::vector<std::string>& used) {
   return out;
 }
 
-std::string Contrasts(const Summary& s) {
+std::string Contrasts(const Summary& s, const Names& adaptive) {
   std::string md = "## Declared contrasts, across learning seeds\n\n";
   md += "Declared before the run (in the agent registry), tested on the per-seed paired differences of success rate "
         "(t test across learning seeds), Holm-adjusted over all the contrasts below. `best:fixed` is, for each seed, "
@@ -91,6 +113,8 @@ std::string Contrasts(const Summary& s) {
                                : std::string("-");
     const std::string reading =
         !c.mean.HasInterval() ? "needs 2 or more learning seeds"
+        : Involves(adaptive, c.a_used) || Involves(adaptive, c.b_used)
+            ? "descriptive only: an agent of it stopped by its adaptive budget (see Adaptive budget)"
         : c.holm_p < 0.05     ? fmt::format("{} is better (Holm p < 0.05)", c.mean.mean > 0 ? c.a : c.b)
         : c.mean.ci.lo > 0 || c.mean.ci.hi < 0
             ? fmt::format("{} looks better, but not after correcting for {} contrasts", c.mean.mean > 0 ? c.a : c.b,
@@ -108,27 +132,31 @@ std::string Contrasts(const Summary& s) {
 }
 
 // What a trial-level comparison says, in words a reader can check against the table.
-std::string Verdict(const Comparison& c) {
+std::string Verdict(const Comparison& c, const Names& adaptive) {
   const bool above = c.interval.lo > 0, below = c.interval.hi < 0;
+  const bool stopped = adaptive.count(c.a) || adaptive.count(c.b);
   return fmt::format(
       "**{} vs {}**: difference {:+.1f} points, 95% interval {:+.1f} to {:+.1f} points ({}). Of {} paired trials, "
       "{} were won by {} only and {} by {} only; McNemar's exact test on these gives p = {}. Treating the two "
       "samples as independent, Fisher's exact test gives p = {}{}.",
       c.a, c.b, 100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi,
-      above ? fmt::format("entirely above 0: {} is better", c.a)
-            : below ? fmt::format("entirely below 0: {} is better", c.b) : "it includes 0: no difference shown",
+      stopped ? std::string("descriptive only: the trials ran until an adaptive stopping rule fired, which these "
+                            "fixed-n tests do not allow for")
+      : above ? fmt::format("entirely above 0: {} is better", c.a)
+      : below ? fmt::format("entirely below 0: {} is better", c.b)
+              : "it includes 0: no difference shown",
       c.pairs.N(), c.pairs.a_only, c.a, c.pairs.b_only, c.b, PValue(c.mcnemar_p), PValue(c.fisher_p),
       c.barnard_p ? fmt::format(" and Barnard's exact test p = {}", PValue(*c.barnard_p)) : std::string());
 }
 
-std::string TrialLevel(const Summary& s) {
+std::string TrialLevel(const Summary& s, const Names& adaptive) {
   if (s.seeds.empty()) return "";
   std::string md = fmt::format(
       "## Trial-level tests on learning seed {} (conditional on that one learned system)\n\nThese pair the trials of one "
       "learned system. They say whether the difference between these two learned policies is real, not whether the "
       "method is better: for that, see the contrasts across seeds above.\n\n",
       s.seeds[0].index);
-  for (const auto& c : s.seeds[0].comparisons) md += "- " + Verdict(c) + "\n";
+  for (const auto& c : s.seeds[0].comparisons) md += "- " + Verdict(c, adaptive) + "\n";
   return md + "\n";
 }
 
@@ -283,7 +311,15 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
                     "folder.\n\n",
                     r.config_path, r.config_hash, r.seed, r.revision, r.threads, s.learn_seeds, s.trials_per_seed,
                     r.learn_seeds.empty() ? 0 : explored / r.learn_seeds.size());
-  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + PerSeed(s) + AdaptiveStops(r);
+  const Names adaptive = AdaptiveAgents(r);
+  if (!adaptive.empty()) {
+    md += "**Adaptive budget.** Some agents stopped their trials on a learning seed once an anytime-valid rule "
+          "decided their comparison with a baseline (section Adaptive budget below). That rule's decisions are the "
+          "valid tests for them; the intervals and tests elsewhere in this report that involve them are descriptive, "
+          "since their rates are measured where the rule fired (biased away from the baseline).\n\n";
+  }
+  md += Table1(s, adaptive) + Contrasts(s, adaptive) + TrialLevel(s, adaptive) + Diagnostics(r, s) + PerSeed(s) +
+        AdaptiveStops(r);
   if (figures) md += Figures(r, s);
   md += Timing(r);
   md += "## Settings\n\n```\n" + r.config_dump + "```\n";

@@ -153,13 +153,14 @@ TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
 TEST(RunReport, ListsTheAdaptiveStops) {
   RunRecord r;
   r.name = "adaptive-run";
+  r.contrasts = {{"multi-module", "one-module", "does it beat one module?"}};
   for (int k = 0; k < 2; ++k) {
     LearnSeedRecord seed;
     seed.index = k;
-    AgentRecord multi = Agent("multi-module", "", 6, 10 - 4 * k);
+    AgentRecord multi = Agent("multi-module", "", 10, 10 - 4 * k);
     multi.gated = true;
     multi.stop = StopRecord{"one-module", 0.05, 2, 10 - 4 * k, k == 1 ? 21.5 : 3.0, 5 - k, 1, k == 1};
-    seed.agents = {multi, Agent("one-module", "", 3, 10)};
+    seed.agents = {multi, Agent("one-module", "", 0, 10)};
     r.learn_seeds.push_back(seed);
   }
   const auto dir = std::filesystem::temp_directory_path() / "mmrl_adaptive_run_report";
@@ -175,6 +176,12 @@ TEST(RunReport, ListsTheAdaptiveStops) {
   EXPECT_NE(md.find("| multi-module | 1 | 6 | 4 - 1 | 21.5 | decided: better |"), std::string::npos) << md;
   EXPECT_NE(md.find("| multi-module | 0 | 10 | 5 - 1 | 3 | budget ran out |"), std::string::npos) << md;
   EXPECT_NE(md.find("10 trials per agent and seed"), std::string::npos) << "the budget, not the stopped count";
+  EXPECT_NE(md.find("| multi-module (adaptive) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 16 |"), std::string::npos) << "n: 10 + 6 trials over the seeds";
+  EXPECT_NE(md.find("descriptive only: an agent of it stopped by its adaptive budget"), std::string::npos) << md;
+  EXPECT_NE(md.find("descriptive only: the trials ran until an adaptive stopping rule fired"), std::string::npos) << md;
+  EXPECT_EQ(md.find("multi-module is better"), std::string::npos) << "no verdict from a test the stopping invalidates: " << md;
+  EXPECT_EQ(md.find("one-module is better"), std::string::npos) << md;
   EXPECT_NE(json.find("\"learn_seed\": 1, \"baseline\": \"one-module\", \"alpha\": 0.05, \"block\": 2, \"trials\": 6, "
                       "\"e_value\": 21.5, \"agent_wins\": 4, \"baseline_wins\": 1, \"decided\": true"),
             std::string::npos) << json;
