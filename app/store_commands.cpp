@@ -140,6 +140,7 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   std::filesystem::create_directories(csv_dir);
   std::string points = "point,point_id,overrides\n";
   std::string trials = "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
+  std::string stops = "point,learn_seed,agent,baseline,alpha,block,trials,e_value,agent_wins,baseline_wins,decided\n";
   long rows = 0;
   for (const auto& p : store.Points()) {
     std::string overrides;
@@ -148,6 +149,11 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
     const reports::RunRecord record = store.ReadPoint(p.index);
     for (const auto& seed : record.learn_seeds) {
       for (const auto& a : seed.agents) {
+        if (const auto& st = a.stop) {  // a unit run with an adaptive budget: where it stopped
+          stops += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", p.index, seed.index, a.name,
+                               CsvField(st->baseline), st->alpha, st->block, st->trials, st->e_value, st->agent_wins,
+                               st->baseline_wins, st->decided ? 1 : 0);
+        }
         for (std::size_t i = 0; i < a.trials.size(); ++i) {
           const auto& t = a.trials[i];
           trials += fmt::format("{},{},{},{},{},{},{},{},{:.17g},{:.17g}\n", p.index, seed.index, a.name, i, t.seed,
@@ -160,7 +166,8 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   const std::filesystem::path d(csv_dir);
   reports::WriteFileAtomically((d / "points.csv").string(), points);
   reports::WriteFileAtomically((d / "trials.csv").string(), trials);
-  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv\n", db, rows, store.Points().size(), csv_dir);
+  reports::WriteFileAtomically((d / "stops.csv").string(), stops);
+  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv\n", db, rows, store.Points().size(), csv_dir);
   return 0;
 }
 

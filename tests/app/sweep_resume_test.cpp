@@ -105,6 +105,9 @@ void KillAndResume(const fs::path& root, bool adaptive, std::vector<std::string>
   ASSERT_EQ(reports::RunProgram({kTool, "export", db.string(), "--csv", (root / "killed_csv").string()}).exit_code, 0);
   EXPECT_EQ(Slurp(root / "killed_csv" / "trials.csv"), Slurp(root / "whole_csv" / "trials.csv"))
       << "the resumed sweep holds exactly the uninterrupted sweep's rows";
+  EXPECT_EQ(Slurp(root / "killed_csv" / "stops.csv"), Slurp(root / "whole_csv" / "stops.csv"));
+  EXPECT_EQ(Slurp(root / "whole_csv" / "stops.csv").find("\n") + 1 < Slurp(root / "whole_csv" / "stops.csv").size(), adaptive)
+      << "stops.csv has rows exactly when the sweep ran with adaptive budgets";
   // Every other table too (all but timings and timestamps), through the sqlite3 shell.
   for (const char* query :
        {"SELECT point, learn_seed, agent, steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
