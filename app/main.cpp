@@ -86,12 +86,12 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
 }
 
 int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir,
-             const std::string& db) {
+             const std::string& db, bool allow_revision_change) {
   if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
   if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
   std::optional<bench::ResultStore> store;  // opened first: a bad store is refused before any work
-  if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides));
+  if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides, allow_revision_change));
   bench::ExperimentResult result;
   try {
     result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
@@ -201,6 +201,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   std::string db;
   run->add_option("--db", db, "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
+  bool run_allow_revision_change = false;
+  run->add_flag("--allow-revision-change", run_allow_revision_change,
+                "write into a run of the same name stored by another revision of mmrl (only sound if the change cannot alter results)");
 
   app::SweepRequest sweep_request;
   auto* sweep = app.add_subcommand(
@@ -235,7 +238,8 @@ int main(int argc, char** argv) {
   report->add_option("--run", report_run, "which run of the store (needed when it holds several)");
 
   std::string export_db, export_csv, export_run;
-  auto* export_cmd = app.add_subcommand("export", "Export every stored trial as CSV (trials.csv, points.csv), for pandas or R");
+  auto* export_cmd = app.add_subcommand("export", "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
+                                                      "adaptive units stopped), for pandas or R");
   export_cmd->add_option("db", export_db, "results store")->required();
   export_cmd->add_option("--csv", export_csv, "output folder")->required();
   export_cmd->add_option("--run", export_run, "which run of the store (needed when it holds several)");
@@ -275,7 +279,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db);
+    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
     if (*sweep) return app::SweepCommand(sweep_request);
     if (*report) return app::ReportCommand(report_db, report_out, report_run);
     if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run);

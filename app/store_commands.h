@@ -12,9 +12,10 @@
 namespace mmrl::app {
 
 /// Opens (or creates) the store at `db` for the run of `config` before any work, so a foreign file
-/// or a stored run of the same name with other settings is refused up front (StoreError).
+/// or a stored run of the same name with other settings (or, unless allowed, another revision)
+/// is refused up front (StoreError).
 bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
-                                const std::vector<std::string>& overrides);
+                                const std::vector<std::string>& overrides, bool allow_revision_change = false);
 /// Stores a finished run as point 0 (storing the same run again is a no-op).
 void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides);
 
@@ -28,7 +29,8 @@ reports::SweepRecord ReadSweep(const bench::ResultStore& store);
 /// `mmrl report DB --out DIR [--run NAME]`: the run report (one point) or the sweep report.
 int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run);
 
-/// `mmrl export DB --csv DIR [--run NAME]`: trials.csv (every trial of every point) and points.csv.
+/// `mmrl export DB --csv DIR [--run NAME]`: trials.csv (every trial of every point), points.csv and
+/// stops.csv (where each unit run with an adaptive budget stopped; only a header without any).
 int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run);
 
 }  // namespace mmrl::app

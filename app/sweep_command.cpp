@@ -29,6 +29,7 @@ int SweepCommand(const SweepRequest& request) {
       !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
   const std::string out = request.out.empty() ? "out/" + name : request.out;
   const std::string db = request.db.empty() ? out + "/results.db" : request.db;
+  bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
   const bench::ExperimentConfig& first = points.front().config;
   fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}\n", name, points.size(),
              first.learn.seeds, first.eval.trials, spec.base_path);

@@ -17,6 +17,46 @@ bool Ran(const RunRecord& run, const std::string& name) {
   return run.learn_seeds[0].Agent(name) != nullptr;
 }
 
+// 64-bit FNV-1a over what makes two comparisons the same hypothesis: which agents, on which
+// learning seeds, ran which trials (index, seed, outcome, steps).
+class Fingerprint {
+ public:
+  void Text(const std::string& s) {
+    for (const unsigned char c : s) h_ = (h_ ^ c) * 0x100000001b3ULL;
+    h_ = (h_ ^ 0xff) * 0x100000001b3ULL;  // a separator no text ends with
+  }
+  void Number(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) h_ = (h_ ^ ((v >> (8 * i)) & 0xff)) * 0x100000001b3ULL;
+  }
+  void Trials(int seed, const AgentRecord& a) {
+    Number(static_cast<std::uint64_t>(seed));
+    Text(a.name);
+    Number(a.trials.size());
+    for (const auto& t : a.trials) {
+      Number(t.seed);
+      Text(t.outcome);
+      Number(static_cast<std::uint64_t>(t.steps));
+    }
+  }
+  std::uint64_t Value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+// The fingerprint of `agent` against `baseline` (resolved per seed in `used`, or itself) at a point.
+std::uint64_t Hypothesis(const RunRecord& run, const std::string& agent, const std::vector<std::string>& used) {
+  Fingerprint f;
+  for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
+    const LearnSeedRecord& seed = run.learn_seeds[k];
+    if (const AgentRecord* a = seed.Agent(agent)) f.Trials(seed.index, *a);
+    if (k < used.size()) {
+      if (const AgentRecord* b = seed.Agent(used[k])) f.Trials(seed.index, *b);
+    }
+  }
+  return f.Value();
+}
+
 }  // namespace
 
 SweepSummary SummariseSweep(const SweepRecord& sweep) {
@@ -37,7 +77,9 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   }
 
   std::map<int, long> budget;  // per point: the trials of a whole unit (the baselines always run them all)
-  std::vector<std::string> same;  // per cell: its agent's trials on every seed, as text (equal text: one result)
+  // Per cell: per baseline, and for its adaptive stops, the fingerprint of the comparison (equal
+  // fingerprints: one hypothesis).
+  std::vector<std::map<std::string, std::uint64_t>> same;
   for (const auto& point : sweep.points) {
     const Summary sum = Summarise(point.run);
     for (const auto& seed : point.run.learn_seeds) {
@@ -62,12 +104,9 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       for (const auto& d : sum.diagnostics) {
         if (d.name == agent) cell.accuracy = d.mean_accuracy;
       }
-      std::string key = agent;
       for (const auto& seed : point.run.learn_seeds) {
         const AgentRecord* a = seed.Agent(agent);
         if (a == nullptr) continue;
-        key += "|";
-        for (const auto& t : a->trials) key += t.outcome.substr(0, 1) + std::to_string(t.steps) + ",";
         const long n = static_cast<long>(a->trials.size());
         cell.min_trials = cell.min_trials == 0 ? n : std::min(cell.min_trials, n);
         cell.max_trials = std::max(cell.max_trials, n);
@@ -78,32 +117,33 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
         cell.stop->agent_better += a->stop->decided && a->stop->agent_wins > a->stop->baseline_wins;
         cell.stop->log_e += std::log(a->stop->e_value);
       }
+      std::map<std::string, std::uint64_t> key;
       for (const auto& b : s.baselines) {
-        if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
+        if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) {
+          key[b] = Hypothesis(point.run, agent, c->b_used);
+          cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
+        }
       }
+      if (cell.stop) key[""] = Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
       same.push_back(std::move(key));
       s.cells.push_back(std::move(cell));
     }
   }
-  // One family per baseline: every (point, gated agent) against it. Points where the agent ran
-  // exactly the same trials on every seed (a setting that cannot change what it does, such as
-  // eq. 3's lambda) are one hypothesis, not several: the adjustment counts distinct results only.
+  // One family per baseline: every (point, gated agent) against it. Points where the agent and the
+  // baseline ran exactly the same trials on every seed (a setting that cannot change what the agent
+  // does, such as eq. 3's lambda) are one hypothesis, not several: the adjustment counts distinct
+  // results only.
   for (const auto& b : s.baselines) {
-    std::vector<std::string> distinct;
+    std::map<std::uint64_t, std::size_t> distinct;  // fingerprint -> index into p
     std::vector<double> p;
     std::vector<std::pair<SweepContrast*, std::size_t>> members;
     for (std::size_t c = 0; c < s.cells.size(); ++c) {
       SweepCell& cell = s.cells[c];
       for (auto& v : cell.vs) {
         if (v.baseline != b) continue;
-        const std::string& key = same[c];
-        auto it = std::find(distinct.begin(), distinct.end(), key);
-        if (it == distinct.end()) {
-          distinct.push_back(key);
-          p.push_back(v.contrast.mean.p);
-          it = distinct.end() - 1;
-        }
-        members.push_back({&v, static_cast<std::size_t>(it - distinct.begin())});
+        const auto [it, added] = distinct.emplace(same[c].at(b), p.size());
+        if (added) p.push_back(v.contrast.mean.p);
+        members.push_back({&v, it->second});
       }
     }
     const std::vector<double> holm = Holm(p), bh = BenjaminiHochberg(p);
@@ -114,20 +154,15 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
     s.hypotheses[b] = static_cast<int>(distinct.size());
   }
   // e-BH over the cells with adaptive budgets; cells with the same trials count once, as above.
-  std::vector<std::string> distinct;
+  std::map<std::uint64_t, std::size_t> distinct;
   std::vector<double> e;
   std::vector<std::pair<SweepStop*, std::size_t>> members;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
     SweepCell& cell = s.cells[c];
     if (!cell.stop) continue;
-    const std::string& key = same[c];
-    auto it = std::find(distinct.begin(), distinct.end(), key);
-    if (it == distinct.end()) {
-      distinct.push_back(key);
-      e.push_back(std::exp(std::min(cell.stop->log_e, 700.0)));
-      it = distinct.end() - 1;
-    }
-    members.push_back({&*cell.stop, static_cast<std::size_t>(it - distinct.begin())});
+    const auto [it, added] = distinct.emplace(same[c].at(""), e.size());
+    if (added) e.push_back(std::exp(std::min(cell.stop->log_e, 700.0)));
+    members.push_back({&*cell.stop, it->second});
     s.adaptive_trials_run += cell.pooled_trials;
     s.adaptive_budget += static_cast<long>(cell.stop->seeds) * budget[cell.point];
   }

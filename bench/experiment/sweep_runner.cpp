@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -89,25 +90,31 @@ std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_de
   return HashText(kept);
 }
 
+void CheckSweepPoints(const std::vector<SweepPointConfig>& points, const RunOptions& options) {
+  if (points.empty()) return;
+  const ExperimentConfig& first = points.front().config;
+  for (const auto& p : points) {
+    if (p.config.learn.seeds != first.learn.seeds || p.config.eval.trials != first.eval.trials) {
+      throw std::invalid_argument("sweep point '" + p.id + "' changes learn.seeds or eval.trials: sweep them as separate runs");
+    }
+    const AdaptiveConfig &a = p.config.eval.adaptive, &f = first.eval.adaptive;
+    if (a.enabled != f.enabled || a.baseline != f.baseline || a.alpha != f.alpha || a.block != f.block) {
+      throw std::invalid_argument("sweep point '" + p.id + "' changes eval.adaptive.*: one sweep has one stopping rule "
+                                  "(its e-BH adjustment is at one level against one baseline); sweep them as separate runs");
+    }
+    CheckResources(p.config, MachineResources(), EffectiveThreads(options.threads));
+  }
+}
+
 SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
                      SweepStore* store, int trace_trials) {
   const auto start = Clock::now();
   SweepResult out;
   if (points.empty()) return out;
+  CheckSweepPoints(points, options);
   const int seeds = points.front().config.learn.seeds;
   long total_trials = 0;
-  for (const auto& p : points) {
-    if (p.config.learn.seeds != seeds || p.config.eval.trials != points.front().config.eval.trials) {
-      throw std::invalid_argument("sweep point '" + p.id + "' changes learn.seeds or eval.trials: sweep them as separate runs");
-    }
-    const AdaptiveConfig &a = p.config.eval.adaptive, &first = points.front().config.eval.adaptive;
-    if (a.enabled != first.enabled || a.baseline != first.baseline || a.alpha != first.alpha || a.block != first.block) {
-      throw std::invalid_argument("sweep point '" + p.id + "' changes eval.adaptive.*: one sweep has one stopping rule "
-                                  "(its e-BH adjustment is at one level against one baseline); sweep them as separate runs");
-    }
-    CheckResources(p.config, MachineResources(), EffectiveThreads(options.threads));
-    total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
-  }
+  for (const auto& p : points) total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
   const std::string revision = BuildRevision();
   for (const auto& p : points) {
     ExperimentResult r;
@@ -131,7 +138,9 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
     // Caches live for one learning seed: nothing of seed k is reused by seed k + 1.
     std::map<std::uint64_t, ExploredSeed> explored;
     std::map<std::uint64_t, LearnedSeed> learned;
-    std::map<std::pair<std::uint64_t, std::string>, Evaluated> evaluated;
+    // An evaluation is shared by units of the same settings, agent and budget rule (whether it
+    // stops early can depend on the other agents listed: see Adaptive()).
+    std::map<std::tuple<std::uint64_t, std::string, bool>, Evaluated> evaluated;
     for (std::size_t pi = 0; pi < points.size(); ++pi) {
       const ExperimentConfig& config = points[pi].config;
       const int point = points[pi].index;
@@ -223,7 +232,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
           if (name == "multi-module" && pending_replay) EvaluateAgent(config, k, l->second, name, gate_runs, quiet, baseline);
           continue;
         }
-        const auto key = std::make_pair(StageKey(config, Stage::kEvaluate, DependsOnGate(name)), name);
+        const auto key = std::make_tuple(StageKey(config, Stage::kEvaluate, DependsOnGate(name)), name, Adaptive(config, name));
         auto hit = evaluated.find(key);
         if (hit == evaluated.end()) {
           std::shared_ptr<const std::vector<core::ModuleRun>> runs = gate_runs;

@@ -73,7 +73,12 @@ struct SweepResult {
   double seconds = 0.0;
 };
 
-/// Runs every point (all must share learn.seeds and eval.trials: std::invalid_argument otherwise),
+/// Checks, before any work or any write, what RunSweep needs of its points: the same learn.seeds,
+/// eval.trials and eval.adaptive.* at every point (std::invalid_argument), each within this
+/// machine's resources (ParameterError).
+void CheckSweepPoints(const std::vector<SweepPointConfig>& points, const RunOptions& options);
+
+/// Runs every point (CheckSweepPoints first),
 /// writing into `store` when given. Progress (points, trials/s, time left) on stderr when asked.
 /// With `trace_trials` > 0 and a store, the first `trace_trials` trials of every gated agent's
 /// unit are run again with their per-step trace (positions, true behaviour, module, gates) and

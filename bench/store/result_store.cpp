@@ -194,10 +194,32 @@ constexpr const char* kSelectRun =
     "SELECT id, name, config_path, config_dump, config_hash, sweep_text, revision, base_seed FROM runs";
 
 // Everything that keeps `requested` from resuming `stored`, one line each; "" when it may.
+std::map<std::string, std::string> DumpLines(const std::string& dump);
+
+// `requested` without its lines for keys `stored` lacks whose value is the default's: the dump the
+// stored run would have had, if the run asks for nothing new.
+std::string WithoutNewDefaults(const std::string& stored, const std::string& requested, const std::string& defaults) {
+  const auto old_keys = DumpLines(stored), def = DumpLines(defaults);
+  std::istringstream in(requested);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t colon = line.find(": ");
+    const std::string key = colon == std::string::npos ? line : line.substr(0, colon);
+    const auto d = def.find(key);
+    if (!old_keys.count(key) && d != def.end() && colon != std::string::npos && d->second == line.substr(colon + 2)) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
 std::string IdentityDifferences(const RunIdentity& stored, const RunIdentity& requested, const StoreOptions& options) {
   std::string out;
   const std::string keys = DiffConfigDumps(stored.config_dump, requested.config_dump, options.default_dump);
-  const bool only_new_defaults = keys.empty() && stored.config_dump != requested.config_dump;
+  // Settings added since, at their defaults, and nothing else: byte for byte the stored dump once
+  // they are left out (otherwise the hash check below still applies).
+  const bool only_new_defaults =
+      keys.empty() && !options.default_dump.empty() &&
+      WithoutNewDefaults(stored.config_dump, requested.config_dump, options.default_dump) == stored.config_dump;
   if (!keys.empty()) out += "config keys differ (stored -> requested):\n" + keys;
   if (keys.empty() && !only_new_defaults && stored.config_hash != requested.config_hash) {
     out += "config hash " + HashHex(stored.config_hash) + " -> " + HashHex(requested.config_hash) + "\n";

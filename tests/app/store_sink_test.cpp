@@ -9,6 +9,7 @@
 
 #include "app/store_commands.h"
 #include "bench/experiment/experiment_config.h"
+#include "bench/experiment/provenance.h"
 
 namespace mmrl::app {
 namespace {
@@ -65,6 +66,39 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   const std::string missing = Unfinished(ReadSweep(store));
   EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials"), std::string::npos) << missing;
   EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
+  fs::remove_all(dir);
+}
+
+// A store written before eval.adaptive.* existed (its run's dump lacks those keys) is resumed by
+// today's tool with those settings at their defaults, and refused with adaptive budgets on.
+TEST(StoreSink, RunsStoredBeforeAdaptiveBudgetsResumeAtTheirDefaults) {
+  const fs::path dir = fs::temp_directory_path() / ("mmrl_store_old_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml";
+  const bench::ExperimentConfig now = bench::LoadExperimentConfig(path);
+  const std::vector<bench::SweepPointConfig> points = {{0, "", {}, now}};
+  bench::RunIdentity old = SweepIdentity(now.name, path, now, points, "");  // the name OpenRunStore uses
+  std::string dump;
+  for (std::size_t at = 0, next; at < old.config_dump.size(); at = next + 1) {
+    next = old.config_dump.find('\n', at);
+    const std::string line = old.config_dump.substr(at, next - at);
+    if (line.rfind("eval.adaptive.", 0) != 0) dump += line + "\n";
+  }
+  ASSERT_NE(dump, old.config_dump);
+  old.config_dump = dump;
+  old.config_hash = bench::HashText(dump);
+  const std::string db = (dir / "old.db").string();
+  { bench::ResultStore::Open(db, old); }
+  EXPECT_TRUE(OpenRunStore(db, now, path, {}).Resumed()) << "the new keys at their defaults: the same run";
+  std::string refused;
+  try {
+    const bench::ExperimentConfig on = bench::LoadExperimentConfig(path, {"eval.adaptive.enabled=true"});
+    OpenRunStore(db, on, path, {"eval.adaptive.enabled=true"});
+  } catch (const bench::StoreError& e) {
+    refused = e.what();
+  }
+  EXPECT_NE(refused.find("eval.adaptive.enabled: (absent) -> true"), std::string::npos) << refused;
   fs::remove_all(dir);
 }
 

@@ -112,12 +112,17 @@ TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
   twin.index = 2;
   look_alike.index = 3;
   for (auto& seed : look_alike.run.learn_seeds) seed.agents[0].trials[9].steps += 1;
+  // Point 4 ran point 0's agent trials against another baseline's trials: another hypothesis too.
+  SweepPointRecord other_baseline = sweep.points[0];
+  other_baseline.index = 4;
+  for (auto& seed : other_baseline.run.learn_seeds) seed.agents[1].trials[0].steps += 1;
   SweepRecord with_twins = sweep;
   with_twins.points.push_back(twin);
   with_twins.points.push_back(look_alike);
+  with_twins.points.push_back(other_baseline);
   const SweepSummary t = SummariseSweep(with_twins);
-  EXPECT_EQ(t.adaptive_hypotheses, 3);
-  EXPECT_EQ(t.hypotheses.at("one-module"), 3);
+  EXPECT_EQ(t.adaptive_hypotheses, 4);
+  EXPECT_EQ(t.hypotheses.at("one-module"), 4);
   EXPECT_DOUBLE_EQ(t.cells[2].stop->ebh, t.cells[0].stop->ebh);
 
   const SweepSummary s = SummariseSweep(sweep);
@@ -177,11 +182,16 @@ TEST(RunReport, ListsTheAdaptiveStops) {
   EXPECT_NE(md.find("| multi-module | 0 | 10 | 5 - 1 | 3 | budget ran out |"), std::string::npos) << md;
   EXPECT_NE(md.find("10 trials per agent and seed"), std::string::npos) << "the budget, not the stopped count";
   EXPECT_NE(md.find("| multi-module (adaptive) |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 16 |"), std::string::npos) << "n: 10 + 6 trials over the seeds";
+  const std::size_t row = md.find("| multi-module (adaptive) |");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(line.find("| 16 |"), std::string::npos) << "n: 10 + 6 trials over the seeds: " << line;
   EXPECT_NE(md.find("descriptive only: an agent of it stopped by its adaptive budget"), std::string::npos) << md;
   EXPECT_NE(md.find("descriptive only: the trials ran until an adaptive stopping rule fired"), std::string::npos) << md;
   EXPECT_EQ(md.find("multi-module is better"), std::string::npos) << "no verdict from a test the stopping invalidates: " << md;
   EXPECT_EQ(md.find("one-module is better"), std::string::npos) << md;
+  EXPECT_NE(json.find("\"leave_one_seed_out\": true, \"descriptive_only\": true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"neither\": 0}, \"descriptive_only\": true"), std::string::npos) << json;
   EXPECT_NE(json.find("\"learn_seed\": 1, \"baseline\": \"one-module\", \"alpha\": 0.05, \"block\": 2, \"trials\": 6, "
                       "\"e_value\": 21.5, \"agent_wins\": 4, \"baseline_wins\": 1, \"decided\": true"),
             std::string::npos) << json;

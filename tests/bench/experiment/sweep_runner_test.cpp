@@ -286,9 +286,45 @@ TEST(SweepRunner, AdaptiveBudgetsKeepTheShuffledControlsPoolAndOneRulePerSweep) 
       EXPECT_EQ(HashResults(agents[3].trials), HashResults(full.points[p].seeds[k].agents[3].trials));
     }
   }
-  std::vector<SweepPointConfig> mixed = AdaptivePoints(true);
-  mixed[1].config.eval.adaptive.alpha = 0.01;
-  EXPECT_THROW(RunSweep(mixed, "smoke.yaml", {2, false}), std::invalid_argument);
+  for (const std::string change : {"eval.adaptive.alpha=0.01", "eval.adaptive.block=20", "eval.adaptive.baseline=one-module",
+                                   "eval.adaptive.enabled=false"}) {
+    std::vector<SweepPointConfig> mixed = AdaptivePoints(true);
+    std::vector<std::string> o = mixed[1].overrides;
+    o.push_back(change);
+    mixed[1].config = Small(o);
+    EXPECT_THROW(CheckSweepPoints(mixed, {2, false}), std::invalid_argument) << change;
+    EXPECT_THROW(RunSweep(mixed, "smoke.yaml", {2, false}), std::invalid_argument) << change;
+  }
+}
+
+// Whether multi-module stops early depends on the other agents listed (a shuffled-gate keeps it
+// whole), so points that differ in eval.agents do not share its evaluation, in either order.
+TEST(SweepRunner, AdaptiveEvaluationsAreSharedOnlyUnderTheSameBudgetRule) {
+  const auto point = [](int index, const std::string& agents) {
+    std::vector<std::string> o = {"eval.trials=60", "eval.agents=" + agents, "eval.adaptive.enabled=true",
+                                  "eval.adaptive.baseline=random", "eval.adaptive.block=10"};
+    return SweepPointConfig{index, agents, o, Small(o)};
+  };
+  const std::string without = "[multi-module,random,likelihood-gate]", with = "[multi-module,random,likelihood-gate,shuffled-gate]";
+  const SweepResult alone = RunSweep({point(0, with)}, "smoke.yaml", {2, false});
+  for (const bool with_first : {false, true}) {
+    const std::vector<SweepPointConfig> points = with_first ? std::vector{point(0, with), point(1, without)}
+                                                            : std::vector{point(0, without), point(1, with)};
+    const SweepResult s = RunSweep(points, "smoke.yaml", {2, false});
+    const std::size_t w = with_first ? 0 : 1;
+    bool stopped_somewhere = false;
+    for (int k = 0; k < 2; ++k) {
+      const auto& kept = s.points[w].seeds[k].agents;
+      EXPECT_FALSE(kept[0].stop.has_value()) << "multi-module stays whole beside shuffled-gate";
+      EXPECT_EQ(kept[0].trials.size(), 60u);
+      EXPECT_EQ(HashResults(kept[3].trials), HashResults(alone.points[0].seeds[k].agents[3].trials))
+          << "shuffled-gate replays the whole run's pool";
+      const auto& free = s.points[1 - w].seeds[k].agents;
+      ASSERT_TRUE(free[0].stop.has_value()) << "without shuffled-gate multi-module runs with its budget";
+      stopped_somewhere |= free[0].stop->trials < 60;
+    }
+    EXPECT_TRUE(stopped_somewhere) << "so the two points really differ in multi-module's trials";
+  }
 }
 
 }  // namespace

@@ -298,6 +298,12 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   EXPECT_EQ(version(), "1") << "neither reading nor a refused run upgrades it";
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
+    ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
+    EXPECT_EQ(version(), "2") << "a new run accepted into it upgrades it too";
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+  }
+  {
     auto store = ResultStore::Open(Path(), Identity());
     EXPECT_EQ(version(), "2");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
@@ -334,6 +340,12 @@ TEST_F(StoreTest, SettingsAddedSinceAtTheirDefaultDoNotBlockResume) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer); }).find("zeta.enabled: (absent) -> true"), std::string::npos)
       << "without defaults every absent key counts";
+  // A dump the key-by-key comparison sees as equal (lines in another order) but whose hash differs
+  // is still refused, new defaults or not.
+  RunIdentity reordered = Identity();
+  reordered.config_dump = "seed: 7\ngate.lambda: 20\ngate.window: 30\ntrials: 1000\nzeta.enabled: false\n";
+  reordered.config_hash ^= 2;
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), reordered, options); }).find("config hash"), std::string::npos);
 }
 
 TEST_F(StoreTest, TrialsDoneCountsOnlyTheContiguousPrefix) {
