@@ -33,6 +33,16 @@ int SweepCommand(const SweepRequest& request) {
   const bench::ExperimentConfig& first = points.front().config;
   fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}\n", name, points.size(),
              first.learn.seeds, first.eval.trials, spec.base_path);
+  if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
+    std::string stopping;
+    for (const auto& agent : first.eval.agents) {
+      if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
+    }
+    fmt::print("adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
+               "trials){}\n",
+               stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
+               first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
+  }
   std::fflush(stdout);
   if (request.dry_run) {
     for (const auto& p : points) fmt::print("  point {}: {}\n", p.index, p.id);

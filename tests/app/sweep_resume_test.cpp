@@ -60,6 +60,10 @@ void KillAndResume(const fs::path& root, bool adaptive, std::vector<std::string>
   fs::remove_all(root);
   const auto whole = reports::RunProgram(SweepArgs(root / "whole", adaptive));
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_EQ(whole.output.find("adaptive budgets: multi-module, likelihood-gate stop a learning seed once decided against random") !=
+                std::string::npos,
+            adaptive)
+      << "the sweep says up front which agents may stop: " << whole.output;
   ASSERT_EQ(reports::RunProgram({kTool, "export", (root / "whole" / "results.db").string(), "--csv", (root / "whole_csv").string()}).exit_code, 0);
   const long total = StoredTrials(root / "whole" / "results.db");
   if (!adaptive) EXPECT_EQ(total, 4L * 2 * 5 * 150) << "every unit of every point is stored";
