@@ -48,11 +48,7 @@ reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::Experimen
   const bench::SeedPlan seeds = bench::EvaluationSeeds(config, learn_seed);
   for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
   if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
-  if (run.stop) {
-    const bench::SequentialStop& st = *run.stop;
-    a.stop = reports::StopRecord{st.baseline, st.alpha, st.block, st.trials, st.e_value, st.agent_wins,
-                                 st.baseline_wins, st.decided};
-  }
+  a.stop = run.stop;
   return a;
 }
 
@@ -154,11 +150,7 @@ bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
     g.costly = d.costly;
     run.diagnostics = g;
   }
-  if (agent.stop) {
-    const reports::StopRecord& st = *agent.stop;
-    run.stop = bench::SequentialStop{st.baseline, st.alpha, st.block, st.trials, st.e_value, st.agent_wins,
-                                     st.baseline_wins, st.decided};
-  }
+  run.stop = agent.stop;
   return run;
 }
 

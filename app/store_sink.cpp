@@ -35,10 +35,10 @@ const bench::SweepPointConfig& StoreSink::Point(int index) const {
 std::optional<bench::AgentRun> StoreSink::LoadRun(int point, int learn_seed, const std::string& agent) {
   const bench::ExperimentConfig& config = Point(point).config;
   // Complete: all eval.trials, or an adaptive unit with the trials its stop row names.
-  const std::optional<reports::StopRecord> stop =
-      bench::Adaptive(config, agent) ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  const bool adaptive = bench::Adaptive(config, agent);
+  const std::optional<reports::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  if (adaptive && !stop) return std::nullopt;
   const int needed = stop ? stop->trials : config.eval.trials;
-  if (bench::Adaptive(config, agent) && !stop) return std::nullopt;
   if (store_.TrialsDone(point, learn_seed, agent) < needed) return std::nullopt;
   reports::AgentRecord a;
   a.name = agent;

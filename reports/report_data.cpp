@@ -126,19 +126,6 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
                        a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
                                : std::string("null"));
   }
-  // Agents that stopped by an adaptive budget: tests involving them are descriptive only.
-  std::vector<std::string> adaptive;
-  for (const auto& seed : r.learn_seeds) {
-    for (const auto& a : seed.agents) {
-      if (a.stop && std::find(adaptive.begin(), adaptive.end(), a.name) == adaptive.end()) adaptive.push_back(a.name);
-    }
-  }
-  const auto stopped = [&](const std::vector<std::string>& names) {
-    for (const auto& n : names) {
-      if (std::find(adaptive.begin(), adaptive.end(), n) != adaptive.end()) return true;
-    }
-    return false;
-  };
   out += "\n  ],\n  \"contrasts\": [";
   for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
     const auto& c = s.contrasts[i];
@@ -148,7 +135,7 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
                        i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
                        Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
                        Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false",
-                       stopped(c.a_used) || stopped(c.b_used) ? "true" : "false");
+                       c.descriptive_only ? "true" : "false");
   }
   out += "\n  ],\n  \"comparisons_seed0\": [";
   const auto& cmp = s.seeds.empty() ? std::vector<Comparison>{} : s.seeds[0].comparisons;
@@ -159,7 +146,7 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
                        "\"descriptive_only\": {}}}",
                        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi,
                        c.fisher_p, c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only, c.pairs.b_only, c.pairs.neither,
-                       stopped({c.a, c.b}) ? "true" : "false");
+                       c.descriptive_only ? "true" : "false");
   }
   out += "\n  ],\n  \"diagnostics\": [";
   for (std::size_t i = 0; i < s.diagnostics.size(); ++i) {

@@ -3,7 +3,6 @@
 // where the time went and every setting.
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -50,26 +49,8 @@ std::string SeedInterval(const MeanInterval& m) {
   return fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, m.ci.lo), 100 * std::min(1.0, m.ci.hi));
 }
 
-// The agents that ran with an adaptive budget (a stop record on some seed).
-using Names = std::set<std::string>;
-Names AdaptiveAgents(const RunRecord& r) {
-  Names out;
-  for (const auto& seed : r.learn_seeds) {
-    for (const auto& a : seed.agents) {
-      if (a.stop) out.insert(a.name);
-    }
-  }
-  return out;
-}
-
-bool Involves(const Names& adaptive, const std::vector<std::string>& used) {
-  for (const auto& u : used) {
-    if (adaptive.count(u)) return true;
-  }
-  return false;
-}
-
-std::string Table1(const Summary& s, const Names& adaptive) {
+std::string Table1(const Summary& s) {
+  const auto& adaptive = s.adaptive_agents;
   std::string md = fmt::format(
       "## Table 1, the paper's and ours\n\nOurs is the mean success rate over {} learning seed(s) (each explores, fits and "
       "plans anew), {} trials per agent and seed{}, the same trial seeds for every agent within a seed. The interval is "
@@ -83,7 +64,7 @@ std::string Table1(const Summary& s, const Names& adaptive) {
   for (const auto& a : s.agents) {
     auto outcome = [&](const char* o) { return a.outcomes.count(o) ? a.outcomes.at(o) : 0L; };
     md += fmt::format("| {}{} | {} | {} | {} | {:.1f}% - {:.1f}% | {} | {} | {} | {} |\n", a.name,
-                      adaptive.count(a.name) ? " (adaptive)" : "", PaperCell(a.paper), Pct(a.mean.mean), SeedInterval(a.mean),
+                      std::find(adaptive.begin(), adaptive.end(), a.name) != adaptive.end() ? " (adaptive)" : "", PaperCell(a.paper), Pct(a.mean.mean), SeedInterval(a.mean),
                       100 * a.min, 100 * a.max, a.trials, outcome("collided"), outcome("timeout"), a.description);
   }
   return md + "\n" + PaperNote(s) + "\n";
@@ -95,7 +76,7 @@ std::string UsedNames(const std::vector<std::string>& used) {
   return out;
 }
 
-std::string Contrasts(const Summary& s, const Names& adaptive) {
+std::string Contrasts(const Summary& s) {
   std::string md = "## Declared contrasts, across learning seeds\n\n";
   md += "Declared before the run (in the agent registry), tested on the per-seed paired differences of success rate "
         "(t test across learning seeds), Holm-adjusted over all the contrasts below. `best:fixed` is, for each seed, "
@@ -113,8 +94,7 @@ std::string Contrasts(const Summary& s, const Names& adaptive) {
                                : std::string("-");
     const std::string reading =
         !c.mean.HasInterval() ? "needs 2 or more learning seeds"
-        : Involves(adaptive, c.a_used) || Involves(adaptive, c.b_used)
-            ? "descriptive only: an agent of it stopped by its adaptive budget (see Adaptive budget)"
+        : c.descriptive_only ? "descriptive only: an agent of it stopped by its adaptive budget (see Adaptive budget)"
         : c.holm_p < 0.05     ? fmt::format("{} is better (Holm p < 0.05)", c.mean.mean > 0 ? c.a : c.b)
         : c.mean.ci.lo > 0 || c.mean.ci.hi < 0
             ? fmt::format("{} looks better, but not after correcting for {} contrasts", c.mean.mean > 0 ? c.a : c.b,
@@ -132,15 +112,14 @@ std::string Contrasts(const Summary& s, const Names& adaptive) {
 }
 
 // What a trial-level comparison says, in words a reader can check against the table.
-std::string Verdict(const Comparison& c, const Names& adaptive) {
+std::string Verdict(const Comparison& c) {
   const bool above = c.interval.lo > 0, below = c.interval.hi < 0;
-  const bool stopped = adaptive.count(c.a) || adaptive.count(c.b);
   return fmt::format(
       "**{} vs {}**: difference {:+.1f} points, 95% interval {:+.1f} to {:+.1f} points ({}). Of {} paired trials, "
       "{} were won by {} only and {} by {} only; McNemar's exact test on these gives p = {}. Treating the two "
       "samples as independent, Fisher's exact test gives p = {}{}.",
       c.a, c.b, 100 * c.difference, 100 * c.interval.lo, 100 * c.interval.hi,
-      stopped ? std::string("descriptive only: the trials ran until an adaptive stopping rule fired, which these "
+      c.descriptive_only ? std::string("descriptive only: the trials ran until an adaptive stopping rule fired, which these "
                             "fixed-n tests do not allow for")
       : above ? fmt::format("entirely above 0: {} is better", c.a)
       : below ? fmt::format("entirely below 0: {} is better", c.b)
@@ -149,14 +128,14 @@ std::string Verdict(const Comparison& c, const Names& adaptive) {
       c.barnard_p ? fmt::format(" and Barnard's exact test p = {}", PValue(*c.barnard_p)) : std::string());
 }
 
-std::string TrialLevel(const Summary& s, const Names& adaptive) {
+std::string TrialLevel(const Summary& s) {
   if (s.seeds.empty()) return "";
   std::string md = fmt::format(
       "## Trial-level tests on learning seed {} (conditional on that one learned system)\n\nThese pair the trials of one "
       "learned system. They say whether the difference between these two learned policies is real, not whether the "
       "method is better: for that, see the contrasts across seeds above.\n\n",
       s.seeds[0].index);
-  for (const auto& c : s.seeds[0].comparisons) md += "- " + Verdict(c, adaptive) + "\n";
+  for (const auto& c : s.seeds[0].comparisons) md += "- " + Verdict(c) + "\n";
   return md + "\n";
 }
 
@@ -311,15 +290,13 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
                     "folder.\n\n",
                     r.config_path, r.config_hash, r.seed, r.revision, r.threads, s.learn_seeds, s.trials_per_seed,
                     r.learn_seeds.empty() ? 0 : explored / r.learn_seeds.size());
-  const Names adaptive = AdaptiveAgents(r);
-  if (!adaptive.empty()) {
+  if (!s.adaptive_agents.empty()) {
     md += "**Adaptive budget.** Some agents stopped their trials on a learning seed once an anytime-valid rule "
           "decided their comparison with a baseline (section Adaptive budget below). That rule's decisions are the "
           "valid tests for them; the intervals and tests elsewhere in this report that involve them are descriptive, "
           "since their rates are measured where the rule fired (biased away from the baseline).\n\n";
   }
-  md += Table1(s, adaptive) + Contrasts(s, adaptive) + TrialLevel(s, adaptive) + Diagnostics(r, s) + PerSeed(s) +
-        AdaptiveStops(r);
+  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + PerSeed(s) + AdaptiveStops(r);
   if (figures) md += Figures(r, s);
   md += Timing(r);
   md += "## Settings\n\n```\n" + r.config_dump + "```\n";

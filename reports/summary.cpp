@@ -171,6 +171,18 @@ Summary Summarise(const RunRecord& run) {
       if (seed.agents[i].name != names[i]) throw std::invalid_argument("Summarise: learning seeds ran different agents");
     }
   }
+  for (const auto& seed : run.learn_seeds) {
+    for (const auto& a : seed.agents) {
+      const auto& adaptive = s.adaptive_agents;
+      if (a.stop && std::find(adaptive.begin(), adaptive.end(), a.name) == adaptive.end()) s.adaptive_agents.push_back(a.name);
+    }
+  }
+  const auto stopped = [&](const std::vector<std::string>& names) {
+    for (const auto& n : names) {
+      if (std::find(s.adaptive_agents.begin(), s.adaptive_agents.end(), n) != s.adaptive_agents.end()) return true;
+    }
+    return false;
+  };
   if (!run.learn_seeds.empty()) {  // the budget: an adaptive unit may have stopped before it
     for (const auto& a : run.learn_seeds[0].agents) s.trials_per_seed = std::max(s.trials_per_seed, static_cast<long>(a.trials.size()));
   }
@@ -204,7 +216,11 @@ Summary Summarise(const RunRecord& run) {
     std::vector<Comparison> per_seed;
     auto c = CompareAcrossSeeds(run, contrast, &per_seed);
     if (!c) continue;  // an agent of it did not run: leave the contrast out (and its trial-level tests)
-    for (std::size_t k = 0; k < per_seed.size(); ++k) s.seeds[k].comparisons.push_back(per_seed[k]);
+    for (std::size_t k = 0; k < per_seed.size(); ++k) {
+      per_seed[k].descriptive_only = stopped({per_seed[k].a, per_seed[k].b});
+      s.seeds[k].comparisons.push_back(per_seed[k]);
+    }
+    c->descriptive_only = stopped(c->a_used) || stopped(c->b_used);
     s.contrasts.push_back(std::move(*c));
   }
   if (!s.seeds.empty()) {  // Barnard's test is costly (about 0.05 s at 1000 per arm): learning seed 0's only

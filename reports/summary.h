@@ -45,6 +45,7 @@ struct Comparison {
   double mcnemar_p = 1.0;
   std::optional<double> barnard_p;       ///< Barnard's unconditional exact p (unpaired; learning seed 0's tests only)
   std::optional<double> paper_fisher_p;  ///< Fisher's p of the paper's own counts, when it reports both
+  bool descriptive_only = false;  ///< A or B stopped by an adaptive budget: these fixed-n tests do not hold
 };
 
 /// One learning seed's table and trial-level tests.
@@ -74,6 +75,7 @@ struct ContrastSummary {
   double holm_p = 1.0;                      ///< NaN with one seed
   int seeds_a_better = 0;                   ///< seeds with difference > 0
   bool leave_one_out = true;                ///< "best:" chosen on other seeds (false with one seed: in-sample)
+  bool descriptive_only = false;            ///< an agent of it stopped by an adaptive budget: the t test does not hold
 };
 
 /// The identification record of one agent over the learning seeds.
@@ -100,6 +102,7 @@ struct Summary {
   std::vector<std::vector<double>> cross_logloss;  ///< mean over seeds, [model][behaviour's module]
   int learn_seeds = 0;
   long trials_per_seed = 0;
+  std::vector<std::string> adaptive_agents;  ///< agents that ran with an adaptive budget (a stop on some seed)
 };
 
 /// Summarises one agent's trials.

@@ -105,14 +105,8 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
                                            : "-");
   }
   const bool adaptive = s.adaptive_hypotheses > 0;
-  std::string stop_baseline;
-  double stop_alpha = 0.05;
-  for (const auto& c : s.cells) {
-    if (c.stop) {
-      stop_baseline = c.stop->baseline;
-      stop_alpha = c.stop->alpha;
-    }
-  }
+  const std::string& stop_baseline = s.adaptive_baseline;
+  const double stop_alpha = s.adaptive_alpha;
   if (adaptive) {
     md += fmt::format(
         "\n## Adaptive budgets\n\nGated agents ran their trials in blocks and stopped on a learning seed once their "

@@ -163,6 +163,8 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
     const auto [it, added] = distinct.emplace(same[c].at(""), e.size());
     if (added) e.push_back(std::exp(std::min(cell.stop->log_e, 700.0)));
     members.push_back({&*cell.stop, it->second});
+    s.adaptive_baseline = cell.stop->baseline;
+    s.adaptive_alpha = cell.stop->alpha;
     s.adaptive_trials_run += cell.pooled_trials;
     s.adaptive_budget += static_cast<long>(cell.stop->seeds) * budget[cell.point];
   }

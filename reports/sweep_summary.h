@@ -76,6 +76,8 @@ struct SweepSummary {
   int learn_seeds = 0;
   std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
   int adaptive_hypotheses = 0;            ///< distinct e-values adjusted by e-BH (0: no adaptive budgets)
+  std::string adaptive_baseline;          ///< the stopping rule's baseline and level (one rule per sweep)
+  double adaptive_alpha = 0.05;
   long adaptive_trials_run = 0, adaptive_budget = 0;  ///< gated trials run / the trials a fixed budget would run
 };
 

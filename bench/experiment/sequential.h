@@ -24,8 +24,7 @@
 // rate by simulation.
 #pragma once
 
-#include <cstdint>
-#include <string>
+#include "common/records.h"
 
 namespace mmrl::bench {
 
@@ -48,15 +47,8 @@ class PairedEProcess {
   long agent_wins_ = 0, baseline_wins_ = 0;
 };
 
-/// Where a unit of work with an adaptive budget ended.
-struct SequentialStop {
-  std::string baseline;     ///< the agent compared with
-  double alpha = 0.05;      ///< level of the rule (stop once E >= 1/alpha)
-  int block = 0;            ///< trials between looks
-  int trials = 0;           ///< trials run (a multiple of block, or the whole budget)
-  double e_value = 1.0;     ///< E at the end
-  long agent_wins = 0, baseline_wins = 0;  ///< discordant pairs at the end
-  bool decided = false;     ///< stopped because E >= 1/alpha (else the budget ran out)
-};
+/// Where a unit of work with an adaptive budget ended: the plain record the store and the reports
+/// keep (common/records.h), filled by the runner.
+using SequentialStop = reports::StopRecord;
 
 }  // namespace mmrl::bench
