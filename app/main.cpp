@@ -6,6 +6,7 @@
 //   mmrl plan --mdp DIR [--method M] [--form F]   solve a benchmark MDP folder, timed
 //   mmrl export-mdp CONFIG --module NAME --out DIR a learned module in that format
 //   mmrl power --p1 P --p2 P [--paired ...]        trials needed to tell two success rates apart
+//   mmrl identifiability CONFIG [key=value ...]    the ceiling any gate can reach on this observation design
 //   mmrl sweep SWEEP|CONFIG [expr ...] [--db DB]   a sweep into the results store, and its report
 //   mmrl report DB --out DIR                       the report of a stored run or sweep
 //   mmrl export DB --csv DIR                       every stored trial as CSV
@@ -18,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "app/identifiability_command.h"
 #include "app/plan_command.h"
 #include "app/power_command.h"
 #include "app/store_commands.h"
@@ -277,6 +279,9 @@ int main(int argc, char** argv) {
   app::PowerRequest power_request;
   auto* power = app::AddPowerCommand(app, power_request);
 
+  app::IdentifiabilityRequest identifiability_request;
+  auto* identifiability = app::AddIdentifiabilityCommand(app, identifiability_request);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
@@ -287,6 +292,7 @@ int main(int argc, char** argv) {
     if (*keys) return Keys(markdown);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
     if (*plan) return app::Plan(plan_request);
+    if (*identifiability) return app::IdentifiabilityCommand(identifiability_request);
     if (*export_mdp) return app::ExportMdp(config_path, overrides, module, export_out, with_joint, threads);
     if (*power) {
       fmt::print("{}", app::PowerReport(power_request));

@@ -13,6 +13,7 @@ add_executable(mmrl_tests
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
   core/decision_steps_test.cpp
+  core/identifiability_test.cpp
   core/learned_agents_test.cpp
   core/mirror_greedy_test.cpp
   solver/value_iteration_test.cpp

@@ -70,14 +70,21 @@ std::vector<core::ModuleRun> ModuleRuns(std::span<const sim::TrialResult> trials
 }
 
 std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout, const core::LearnedSystem& system) {
-  const int M = static_cast<int>(system.modules.size());
+  std::vector<const core::CategoricalModel*> models;
+  for (const auto& module : system.modules) models.push_back(module.opponent.get());
+  return CrossLogLoss(heldout, models);
+}
+
+std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout,
+                                              std::span<const core::CategoricalModel* const> models) {
+  const int M = static_cast<int>(models.size());
   if (heldout.Modules() != M) throw std::invalid_argument("CrossLogLoss: held-out data and system differ in modules");
   std::vector<std::vector<double>> L(static_cast<std::size_t>(M), std::vector<double>(static_cast<std::size_t>(M)));
   for (int j = 0; j < M; ++j) {
     const core::TransitionCounts& n = heldout.Opponent(j);
     const double total = static_cast<double>(n.Total());
     for (int i = 0; i < M; ++i) {
-      const core::CategoricalModel& model = *system.modules[static_cast<std::size_t>(i)].opponent;
+      const core::CategoricalModel& model = *models[static_cast<std::size_t>(i)];
       double loss = 0.0;
       for (int x = 0; x < n.Cells(); ++x) {
         for (int a = 0; a < n.Actions(); ++a) {

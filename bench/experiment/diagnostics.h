@@ -50,5 +50,8 @@ std::vector<core::ModuleRun> ModuleRuns(std::span<const sim::TrialResult> trials
 /// step, for every opponent model i of `system`. L[i][j] - L[j][j] is the evidence per step that
 /// behaviour j gives against module i; a row of `heldout` with no transitions gives NaN.
 std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout, const core::LearnedSystem& system);
+/// The same for any opponent models, one per module of `heldout`.
+std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout,
+                                              std::span<const core::CategoricalModel* const> models);
 
 }  // namespace mmrl::bench

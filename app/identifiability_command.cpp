@@ -1,0 +1,192 @@
+#include "app/identifiability_command.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "bench/config/config_error.h"
+#include "bench/experiment/ceiling.h"
+#include "bench/experiment/resources.h"
+#include "bench/runner/progress.h"
+#include "bench/runner/threads.h"
+#include "reports/report_parts.h"
+
+namespace mmrl::app {
+namespace {
+
+using core::Estimate;
+
+// Ages at which the filter's accuracy is printed: the first steps, then every tenth of the period.
+std::vector<std::size_t> PrintedAges(std::size_t n) {
+  std::vector<std::size_t> ages;
+  for (std::size_t k : {0, 1, 2, 5, 10, 20, 30, 45, 60, 90, 120, 180, 240, 300}) {
+    if (k < n) ages.push_back(k);
+  }
+  if (n > 0 && ages.back() != n - 1) ages.push_back(n - 1);
+  return ages;
+}
+
+std::string Json(const Estimate& e) {
+  const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
+  return fmt::format("{{\"mean\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, \"episodes\": {}}}",
+                     num(e.mean), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
+}
+
+std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
+  std::string kl;
+  for (std::size_t i = 0; i < r.kl.size(); ++i) {
+    std::string row;
+    for (const auto& e : r.kl[i]) row += (row.empty() ? "" : ", ") + Json(e);
+    kl += fmt::format("{}[{}]", kl.empty() ? "" : ", ", row);
+  }
+  std::string ages;
+  for (const auto& e : r.accuracy_by_age) ages += (ages.empty() ? "" : ", ") + Json(e);
+  std::string change;
+  for (double v : r.change_rate) change += fmt::format("{}{:.6g}", change.empty() ? "" : ", ", v);
+  const double per_second = r.mutual_information.mean / c.control_period;
+  return fmt::format(
+      "{{\"fit_steps\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
+      "\"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {:.6g}, "
+      "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
+      "\"cell_change_rate_per_step\": [{}]}}",
+      r.fit_steps, r.test_steps, r.test_episodes, kl, Json(r.mutual_information), per_second, Json(r.accuracy), ages,
+      change);
+}
+
+void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
+               int threads) {
+  const core::Identifiability& r = c.ceiling;
+  const auto& names = c.behaviours;
+  const core::CellLayout cells = config.spec.camera.Layout();
+  fmt::print("identifiability of {} (seed {}): {} fit episodes ({:.2f} M steps), {} test episodes ({:.2f} M steps), "
+             "{:.1f} s on {} threads\n",
+             request.config, config.seed, c.fit_episodes, static_cast<double>(r.fit_steps) / 1e6, c.test_episodes, static_cast<double>(r.test_steps) / 1e6,
+             c.seconds, threads);
+  fmt::print("observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells), {} actions; "
+             "exploration policy (random actions held {} steps, episodes of at most {} steps{})\n",
+             cells.sectors, cells.rings, cells.Count(), config.spec.Actions().Size(), config.explore.hold_steps,
+             config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
+  fmt::print("behaviour period: {} steps ({:.3g} s at {:.0f} ms per step); behaviours redrawn uniformly\n\n",
+             c.period_steps, c.period_steps * c.control_period, 1000 * c.control_period);
+  fmt::print("per-step KL(row || column), nats (standard error), on {} test episodes:\n{:<10}", r.test_episodes, "");
+  for (const auto& n : names) fmt::print("{:>24}", n);
+  fmt::print("\n");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    fmt::print("{:<10}", names[i]);
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const Estimate& e = r.kl[i][j];
+      fmt::print("{:>24}", i == j ? std::string("-") : fmt::format("{:.5f} ({:.5f})", e.mean, e.se));
+    }
+    fmt::print("   ({} steps)\n", r.kl[i][i].steps);
+  }
+  const Estimate& mi = r.mutual_information;
+  fmt::print("\nmutual information I(behaviour; next cell | cell, action): {:.5f} nats per step (SE {:.5f}) = {:.4f} "
+             "nats per second, {:.3f} nats per behaviour period\n",
+             mi.mean, mi.se, mi.mean / c.control_period, mi.mean * c.period_steps);
+  fmt::print("Bayes-optimal filter (knows the laws and the redraw times; chance {:.3f}): accuracy {:.3f} (SE {:.3f}) over "
+             "{} steps within a period\n  after k steps since a redraw:",
+             1.0 / static_cast<double>(names.size()), r.accuracy.mean, r.accuracy.se, r.accuracy.steps);
+  for (std::size_t k : PrintedAges(r.accuracy_by_age.size())) {
+    fmt::print("  {}: {:.3f}", k, r.accuracy_by_age[k].mean);
+  }
+  fmt::print("\n  opponent cell changes per step:");
+  for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
+  double fit_share = 0.0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (i != j) fit_share = std::max(fit_share, r.kl[i][j].se_fit / r.kl[i][j].se);
+    }
+  }
+  fmt::print("\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
+             "episodes);\n  the fit's share of a KL's standard error is at most {:.0f}% (more fit episodes shrink it)\n",
+             r.fit_groups, 100 * fit_share);
+  if (c.learned) {
+    const core::Identifiability& l = c.learned_on_test;
+    fmt::print("\nlearning seed 0 ({} episodes, model.prior {}), KL(row || column) of its models on the same test episodes, "
+               "and the gap of its own held-out cross log-loss (as the run report gives it):\n",
+               c.learned_episodes, config.model.prior);
+    bool below = true;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      for (std::size_t j = 0; j < names.size(); ++j) {
+        if (i == j) continue;
+        const double bound = r.kl[i][j].mean + 2 * std::hypot(r.kl[i][j].se, l.kl[i][j].se);
+        const bool ok = l.kl[i][j].mean <= bound;
+        below = below && ok;
+        const std::string gap = c.learned_heldout_gap.empty() ? std::string("-")
+                                                              : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
+        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f}{}\n", names[i],
+                   names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, ok ? "" : "  ABOVE the ceiling");
+      }
+    }
+    fmt::print("  learned filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f}\n",
+               l.accuracy.mean, l.accuracy.se, r.accuracy.mean);
+    fmt::print("  every learned KL at or below the ceiling's (within 2 standard errors): {}\n", below ? "yes" : "no");
+  }
+}
+
+}  // namespace
+
+CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& request) {
+  auto* cmd = app.add_subcommand(
+      "identifiability",
+      "The identifiability ceiling of a config's observation design, from the simulator: how much the\n"
+      "observed opponent transition (cell, action -> next cell) says about the opponent's behaviour.\n"
+      "Simulates many exploration episodes (the same cells, actions and random policy as learning, a seed\n"
+      "stream of its own), fits each behaviour's true law on the fit episodes and scores disjoint test\n"
+      "episodes: per-step KL between behaviours, mutual information per step and per second, and the\n"
+      "accuracy of the Bayes-optimal filter (knows the laws and the redraw times) by steps since a redraw.\n"
+      "Standard errors treat episodes as independent. Learning seed 0's own models are scored beside it.");
+  cmd->add_option("config", request.config, "YAML config file")->required();
+  cmd->add_option("overrides", request.overrides, "dotted key=value overrides, e.g. camera.sectors=16");
+  cmd->add_option("--fit-episodes", request.fit_episodes, "episodes the true laws are fitted on (default 10 x explore.episodes)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--test-episodes", request.test_episodes,
+                  "disjoint episodes every figure is computed on (default 2 x explore.episodes)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-learned", request.no_learned, "skip learning seed 0's models (saves one exploration)");
+  cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", request.json, "one JSON object on stdout (keys name their units)");
+  return cmd;
+}
+
+int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
+  const bench::ExperimentConfig config = bench::LoadExperimentConfig(request.config, request.overrides);
+  bench::CeilingOptions options;
+  options.fit_episodes = request.fit_episodes;
+  options.test_episodes = request.test_episodes;
+  options.learned = !request.no_learned;
+  options.threads = request.threads;
+  options.progress = bench::StderrIsTerminal();
+  const std::uint64_t need = bench::CeilingMemory(config, options);
+  const std::uint64_t have = bench::MachineResources().memory_bytes;
+  if (have > 0 && static_cast<double>(need) > 0.8 * static_cast<double>(have)) {
+    throw bench::ConfigError(fmt::format("--test-episodes, --fit-episodes, camera.sectors, camera.ring_edges: the "
+                                         "ceiling would hold about {:.1f} GB, more than 80% of this machine's {:.1f} GB",
+                                         static_cast<double>(need) / 1e9, static_cast<double>(have) / 1e9));
+  }
+  const int threads = bench::EffectiveThreads(request.threads);
+  const bench::Ceiling c = bench::MeasureCeiling(config, options);
+  if (!request.json) {
+    PrintText(config, request, c, threads);
+    return 0;
+  }
+  std::string names;
+  for (const auto& n : c.behaviours) names += (names.empty() ? "" : ", ") + reports::JsonString(n);
+  std::string gap;
+  for (const auto& row : c.learned_heldout_gap) {
+    std::string r;
+    for (double v : row) r += fmt::format("{}{:.6g}", r.empty() ? "" : ", ", v);
+    gap += fmt::format("{}[{}]", gap.empty() ? "" : ", ", r);
+  }
+  fmt::print("{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
+             "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"threads\": {}, \"seconds\": {:.3f}, "
+             "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}]}}\n",
+             reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps, c.control_period,
+             threads, c.seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
+             gap);
+  return 0;
+}
+
+}  // namespace mmrl::app

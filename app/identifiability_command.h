@@ -1,0 +1,32 @@
+// `mmrl identifiability CONFIG [key=value ...]`: the ceiling any gate built on this observation
+// design can reach (bench/experiment/ceiling.h), printed as text or one JSON object.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace mmrl::app {
+
+/// What `mmrl identifiability` was asked.
+struct IdentifiabilityRequest {
+  std::string config;
+  std::vector<std::string> overrides;
+  int fit_episodes = 0;   ///< 0: 10 x explore.episodes
+  int test_episodes = 0;  ///< 0: 2 x explore.episodes
+  bool no_learned = false;
+  int threads = 0;
+  bool json = false;
+};
+
+/// Adds the subcommand to `app`, parsing into `request` (which must outlive the parse).
+CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& request);
+
+/// Runs it: loads and checks the config (and the memory the budget implies) before any work,
+/// measures, prints. Returns the exit code.
+int IdentifiabilityCommand(const IdentifiabilityRequest& request);
+
+}  // namespace mmrl::app

@@ -1,0 +1,259 @@
+#include "core/identifiability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mmrl::core {
+namespace {
+
+// A ratio sum(values) / sum(weights) with its standard error, episodes as the clusters. Steps
+// arrive in episode order, so each episode's partial sums are closed when the next one starts.
+class ClusteredRatio {
+ public:
+  void Add(int episode, double value, double weight = 1.0) {
+    if (episode != current_) Close(), current_ = episode;
+    s_ += value;
+    w_ += weight;
+  }
+  Estimate Result() {
+    Close();
+    Estimate e;
+    e.episodes = static_cast<long>(sums_.size());
+    double S = 0.0, W = 0.0;
+    for (std::size_t i = 0; i < sums_.size(); ++i) S += sums_[i], W += weights_[i];
+    e.steps = static_cast<long>(W);
+    if (W <= 0.0) {
+      e.mean = e.raw = e.se = e.se_test = std::nan("");
+      return e;
+    }
+    e.mean = e.raw = S / W;
+    const double n = static_cast<double>(sums_.size());
+    if (n < 2) {
+      e.se = e.se_test = std::nan("");
+      return e;
+    }
+    double v = 0.0;
+    for (std::size_t i = 0; i < sums_.size(); ++i) {
+      const double r = sums_[i] - e.mean * weights_[i];
+      v += r * r;
+    }
+    e.se = e.se_test = std::sqrt(n / (n - 1) * v) / W;
+    return e;
+  }
+
+ private:
+  void Close() {
+    if (w_ > 0.0) sums_.push_back(s_), weights_.push_back(w_);
+    s_ = w_ = 0.0;
+  }
+  int current_ = -1;
+  double s_ = 0.0, w_ = 0.0;
+  std::vector<double> sums_, weights_;
+};
+
+}  // namespace
+
+BehaviourCounts::BehaviourCounts(int behaviours, int contexts, int actions, int outcomes)
+    : behaviours_(behaviours), contexts_(contexts), actions_(actions), outcomes_(outcomes) {
+  if (behaviours < 1 || contexts < 1 || actions < 1 || outcomes < 1) {
+    throw std::invalid_argument("BehaviourCounts: every dimension must be >= 1");
+  }
+  n_.assign(static_cast<std::size_t>(behaviours) * contexts * actions * outcomes, 0);
+}
+
+BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
+  const int K = experience.Cells().Count();
+  const int A = experience.Ball().Actions();
+  BehaviourCounts out(experience.Modules(), K, A, K);
+  for (int m = 0; m < experience.Modules(); ++m) {
+    const TransitionCounts& n = experience.Opponent(m);
+    for (int x = 0; x < K; ++x) {
+      for (int a = 0; a < A; ++a) {
+        for (int y = 0; y < K; ++y) out.n_[out.Index(m, x, a, y)] = n.At(x, a, y);
+      }
+    }
+  }
+  return out;
+}
+
+void BehaviourCounts::Merge(const BehaviourCounts& other) {
+  if (other.n_.size() != n_.size() || other.contexts_ != contexts_ || other.outcomes_ != outcomes_) {
+    throw std::invalid_argument("BehaviourCounts::Merge: shapes differ");
+  }
+  for (std::size_t i = 0; i < n_.size(); ++i) n_[i] += other.n_[i];
+}
+
+std::uint64_t BehaviourCounts::Total() const {
+  std::uint64_t t = 0;
+  for (const std::uint32_t v : n_) t += v;
+  return t;
+}
+
+namespace {
+
+// Every estimate of `r`, in a fixed order, for the fit groups' spread.
+std::vector<Estimate*> Estimates(Identifiability& r) {
+  std::vector<Estimate*> out;
+  for (auto& row : r.kl) {
+    for (auto& e : row) out.push_back(&e);
+  }
+  out.push_back(&r.mutual_information);
+  out.push_back(&r.accuracy);
+  for (auto& e : r.accuracy_by_age) out.push_back(&e);
+  return out;
+}
+
+Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior, int period);
+
+}  // namespace
+
+Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior,
+                                        int period) {
+  return Evaluate(fit, test, prior, period);
+}
+
+Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_groups, std::span<const LabelledStep> test,
+                                        double prior, int period) {
+  if (fit_groups.empty()) throw std::invalid_argument("EstimateIdentifiability: no fit counts");
+  BehaviourCounts all = fit_groups[0];
+  for (std::size_t g = 1; g < fit_groups.size(); ++g) all.Merge(fit_groups[g]);
+  Identifiability out = Evaluate(all, test, prior, period);
+  out.fit_groups = static_cast<int>(fit_groups.size());
+  if (fit_groups.size() < 2) return out;
+  std::vector<Identifiability> groups;
+  for (const auto& g : fit_groups) groups.push_back(Evaluate(g, test, prior, period));
+  const std::vector<Estimate*> target = Estimates(out);
+  std::vector<std::vector<Estimate*>> of_group;
+  for (auto& g : groups) of_group.push_back(Estimates(g));
+  const double G = static_cast<double>(groups.size());
+  for (std::size_t k = 0; k < target.size(); ++k) {
+    double sum = 0.0, sum2 = 0.0;
+    bool finite = true;
+    for (const auto& mine : of_group) {
+      if (k >= mine.size() || !std::isfinite(mine[k]->mean)) {
+        finite = false;
+        break;
+      }
+      sum += mine[k]->mean;
+      sum2 += mine[k]->mean * mine[k]->mean;
+    }
+    Estimate& e = *target[k];
+    if (!finite) {
+      e.se_fit = std::nan("");
+    } else {
+      const double var = std::max(0.0, (sum2 - sum * sum / G) / (G - 1));  // of one group's estimate
+      e.se_fit = std::sqrt(var / G);  // a group holds 1/G of the fit data: the full fit's variance is var / G
+      e.mean = (G * e.raw - sum / G) / (G - 1);  // the 1/N bias term removed
+    }
+    e.se = std::hypot(e.se_test, e.se_fit);
+  }
+  return out;
+}
+
+namespace {
+
+Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior, int period) {
+  if (!(prior > 0.0)) throw std::invalid_argument("EstimateIdentifiability: prior must be > 0");
+  if (period < 1) throw std::invalid_argument("EstimateIdentifiability: period must be >= 1");
+  const int B = fit.Behaviours(), X = fit.Contexts(), A = fit.Actions(), Y = fit.Outcomes();
+  // log P_b(y | x, a), the posterior-mean law of each behaviour, and log w_b(x, a).
+  std::vector<double> logp(static_cast<std::size_t>(B) * X * A * Y);
+  std::vector<double> logw(static_cast<std::size_t>(B) * X * A);
+  const auto P = [&](int b, int x, int a, int y) -> double& {
+    return logp[((static_cast<std::size_t>(b) * X + x) * A + a) * Y + y];
+  };
+  const auto W = [&](int b, int x, int a) -> double& { return logw[(static_cast<std::size_t>(b) * X + x) * A + a]; };
+  for (int x = 0; x < X; ++x) {
+    for (int a = 0; a < A; ++a) {
+      double all = 0.0;
+      std::vector<double> rows(static_cast<std::size_t>(B), 0.0);
+      for (int b = 0; b < B; ++b) {
+        double n = 0.0;
+        for (int y = 0; y < Y; ++y) n += fit.At(b, x, a, y);
+        rows[static_cast<std::size_t>(b)] = n;
+        all += n;
+        for (int y = 0; y < Y; ++y) P(b, x, a, y) = std::log((fit.At(b, x, a, y) + prior / Y) / (n + prior));
+      }
+      for (int b = 0; b < B; ++b) W(b, x, a) = std::log((rows[static_cast<std::size_t>(b)] + 0.5) / (all + 0.5 * B));
+    }
+  }
+
+  Identifiability out;
+  out.behaviours = B;
+  out.fit_steps = static_cast<long>(fit.Total());
+  out.test_steps = static_cast<long>(test.size());
+  std::vector<std::vector<ClusteredRatio>> kl(static_cast<std::size_t>(B), std::vector<ClusteredRatio>(static_cast<std::size_t>(B)));
+  ClusteredRatio mi, accuracy;
+  std::vector<ClusteredRatio> by_age;
+  std::vector<long> steps_of(static_cast<std::size_t>(B), 0), changes_of(static_cast<std::size_t>(B), 0);
+  std::vector<double> post(static_cast<std::size_t>(B), 0.0), mix(static_cast<std::size_t>(B));
+  int episode = -1;
+  for (const LabelledStep& s : test) {
+    if (s.x < 0 || s.x >= X || s.a < 0 || s.a >= A || s.y < 0 || s.y >= Y || s.behaviour < 0 || s.behaviour >= B ||
+        s.age < 0) {
+      throw std::invalid_argument("EstimateIdentifiability: test step of episode " + std::to_string(s.episode) +
+                                  " lies outside the fitted laws' shape");
+    }
+    if (s.episode != episode) episode = s.episode, out.test_episodes++;
+    const int b = s.behaviour;
+    // The filter's decision at this step, from the transitions since the redraw.
+    if (s.age == 0) std::fill(post.begin(), post.end(), 0.0);
+    if (s.age < period) {
+      const double best = *std::max_element(post.begin(), post.end());
+      int tied = 0;
+      for (const double v : post) tied += v >= best - 1e-12;
+      const double credit = post[static_cast<std::size_t>(b)] >= best - 1e-12 ? 1.0 / tied : 0.0;
+      accuracy.Add(s.episode, credit);
+      if (static_cast<std::size_t>(s.age) >= by_age.size()) by_age.resize(static_cast<std::size_t>(s.age) + 1);
+      by_age[static_cast<std::size_t>(s.age)].Add(s.episode, credit);
+    }
+    // What this step's transition says.
+    const double own = P(b, s.x, s.a, s.y);
+    double top = -INFINITY;
+    for (int j = 0; j < B; ++j) {
+      const double lj = P(j, s.x, s.a, s.y);
+      kl[static_cast<std::size_t>(b)][static_cast<std::size_t>(j)].Add(s.episode, own - lj);
+      post[static_cast<std::size_t>(j)] += lj;
+      mix[static_cast<std::size_t>(j)] = W(j, s.x, s.a) + lj;
+      top = std::max(top, mix[static_cast<std::size_t>(j)]);
+    }
+    double sum = 0.0;
+    for (const double v : mix) sum += std::exp(v - top);
+    mi.Add(s.episode, own - (top + std::log(sum)));
+    ++steps_of[static_cast<std::size_t>(b)];
+    changes_of[static_cast<std::size_t>(b)] += s.y != s.cell;
+  }
+  out.kl.resize(static_cast<std::size_t>(B));
+  for (int i = 0; i < B; ++i) {
+    for (int j = 0; j < B; ++j) {
+      out.kl[static_cast<std::size_t>(i)].push_back(kl[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].Result());
+    }
+  }
+  out.mutual_information = mi.Result();
+  out.accuracy = accuracy.Result();
+  for (auto& r : by_age) out.accuracy_by_age.push_back(r.Result());
+  for (int i = 0; i < B; ++i) {
+    const long n = steps_of[static_cast<std::size_t>(i)];
+    out.behaviour_share.push_back(test.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(test.size()));
+    out.change_rate.push_back(n > 0 ? static_cast<double>(changes_of[static_cast<std::size_t>(i)]) / static_cast<double>(n) : std::nan(""));
+  }
+  return out;
+}
+
+}  // namespace
+
+double TwoCoinAccuracy(double q, int k) {
+  if (!(q > 0.0 && q < 0.5) || k < 0) throw std::invalid_argument("TwoCoinAccuracy: needs 0 < q < 1/2 and k >= 0");
+  double acc = 0.0;
+  for (int m = 0; m <= k; ++m) {  // m draws favour the true behaviour, each with probability 1 - q
+    const double logc = std::lgamma(k + 1.0) - std::lgamma(m + 1.0) - std::lgamma(k - m + 1.0);
+    const double pm = std::exp(logc + m * std::log1p(-q) + (k - m) * std::log(q));
+    if (2 * m > k) acc += pm;
+    else if (2 * m == k) acc += 0.5 * pm;
+  }
+  return acc;
+}
+
+}  // namespace mmrl::core

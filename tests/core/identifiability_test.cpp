@@ -1,0 +1,228 @@
+// The identifiability estimator against synthetic processes whose answers are known in closed
+// form: KL and mutual information of fixed categorical laws, the Bayes filter's accuracy between
+// two coins, and a process where the behaviours are the same (everything at chance, KL 0).
+#include "core/identifiability.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/rng.h"
+
+namespace mmrl::core {
+namespace {
+
+using Laws = std::vector<std::vector<std::vector<double>>>;  // [b][x][y], the same for every action
+
+int Draw(const std::vector<double>& p, Rng& rng) {
+  double u = rng.Uniform();
+  for (std::size_t y = 0; y + 1 < p.size(); ++y) {
+    if (u < p[y]) return static_cast<int>(y);
+    u -= p[y];
+  }
+  return static_cast<int>(p.size()) - 1;
+}
+
+// A synthetic process: contexts drawn uniformly and independently every step (so the share of a
+// behaviour in a context is 1/B), the behaviour redrawn uniformly every `period` steps.
+struct Synthetic {
+  Laws laws;
+  int actions = 2;
+  int period = 10;
+  int episode_steps = 40;
+
+  int B() const { return static_cast<int>(laws.size()); }
+  int X() const { return static_cast<int>(laws[0].size()); }
+  int Y() const { return static_cast<int>(laws[0][0].size()); }
+
+  std::vector<LabelledStep> Steps(int episodes, std::uint64_t seed, BehaviourCounts* counts = nullptr) const {
+    Rng rng(seed);
+    std::vector<LabelledStep> out;
+    for (int e = 0; e < episodes; ++e) {
+      int b = 0;
+      for (int t = 0; t < episode_steps; ++t) {
+        if (t % period == 0) b = rng.Index(B());
+        const int x = rng.Index(X());
+        const int a = rng.Index(actions);
+        const int y = Draw(laws[static_cast<std::size_t>(b)][static_cast<std::size_t>(x)], rng);
+        if (counts) counts->Add(b, x, a, y);
+        else out.push_back({e, x, static_cast<std::int16_t>(x), static_cast<std::int16_t>(a), static_cast<std::int16_t>(y),
+                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period)});
+      }
+    }
+    return out;
+  }
+
+  // Fit on `fit_episodes` split into 4 groups, test on `test_episodes`.
+  Identifiability Estimate(int fit_episodes, int test_episodes, std::uint64_t seed) const {
+    std::vector<BehaviourCounts> fit(4, BehaviourCounts(B(), X(), actions, Y()));
+    for (std::size_t g = 0; g < fit.size(); ++g) Steps(fit_episodes / 4, seed * 8 + g, &fit[g]);
+    const auto test = Steps(test_episodes, seed * 8 + 7);
+    return EstimateIdentifiability(fit, test, 0.5, period);
+  }
+
+  double KL(int i, int j) const {
+    double d = 0.0;
+    for (int x = 0; x < X(); ++x) {
+      for (int y = 0; y < Y(); ++y) {
+        const double p = laws[i][x][y], q = laws[j][x][y];
+        d += p * std::log(p / q);
+      }
+    }
+    return d / X();
+  }
+
+  double MI() const {
+    double d = 0.0;
+    for (int x = 0; x < X(); ++x) {
+      for (int y = 0; y < Y(); ++y) {
+        double m = 0.0;
+        for (int b = 0; b < B(); ++b) m += laws[b][x][y] / B();
+        for (int b = 0; b < B(); ++b) d += laws[b][x][y] * std::log(laws[b][x][y] / m) / B();
+      }
+    }
+    return d / X();
+  }
+};
+
+Synthetic ThreeBehaviours() {
+  Synthetic s;
+  s.laws = {{{0.7, 0.2, 0.1}, {0.3, 0.4, 0.3}, {0.2, 0.2, 0.6}, {0.5, 0.25, 0.25}},
+            {{0.6, 0.3, 0.1}, {0.3, 0.3, 0.4}, {0.25, 0.15, 0.6}, {0.4, 0.3, 0.3}},
+            {{0.65, 0.15, 0.2}, {0.2, 0.5, 0.3}, {0.2, 0.3, 0.5}, {0.5, 0.2, 0.3}}};
+  return s;
+}
+
+TEST(Identifiability, KlAndMutualInformationMatchClosedForm) {
+  const Synthetic s = ThreeBehaviours();
+  const Identifiability r = s.Estimate(20000, 5000, 11);
+  ASSERT_EQ(r.behaviours, 3);
+  EXPECT_EQ(r.test_steps, 5000L * 40);
+  EXPECT_EQ(r.test_episodes, 5000);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Estimate& e = r.kl[i][j];
+      if (i == j) {
+        EXPECT_EQ(e.mean, 0.0);
+        continue;
+      }
+      const double truth = s.KL(i, j);
+      ASSERT_GT(truth, 0.005);
+      EXPECT_GT(e.se, 0.0);
+      EXPECT_LT(e.se, 0.1 * truth) << i << " " << j;  // the estimate is informative
+      EXPECT_NEAR(e.mean, truth, 4 * e.se) << "KL(" << i << "||" << j << ")";
+    }
+  }
+  EXPECT_NEAR(r.mutual_information.mean, s.MI(), 4 * r.mutual_information.se);
+  for (double share : r.behaviour_share) EXPECT_NEAR(share, 1.0 / 3, 0.01);
+}
+
+TEST(Identifiability, FilterAccuracyMatchesTheTwoCoinClosedForm) {
+  Synthetic s;
+  const double q = 0.35;
+  s.laws = {{{1 - q, q}}, {{q, 1 - q}}};  // one context; behaviour 0 emits 1 with probability q
+  s.period = 12;
+  s.episode_steps = 48;
+  const Identifiability r = s.Estimate(20000, 20000, 5);
+  ASSERT_EQ(r.accuracy_by_age.size(), 12u);
+  EXPECT_DOUBLE_EQ(r.accuracy_by_age[0].mean, 0.5);  // no evidence yet: a tie, credit shared
+  double mean = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const double exact = TwoCoinAccuracy(q, k);
+    mean += exact / 12;
+    const Estimate& e = r.accuracy_by_age[static_cast<std::size_t>(k)];
+    EXPECT_NEAR(e.mean, exact, 4 * e.se + 1e-12) << "after " << k << " draws";
+  }
+  EXPECT_NEAR(r.accuracy.mean, mean, 4 * r.accuracy.se);
+  EXPECT_GT(r.accuracy_by_age[11].mean, 0.8);  // the evidence accumulates
+  EXPECT_NEAR(r.kl[0][1].mean, (1 - 2 * q) * std::log((1 - q) / q), 4 * r.kl[0][1].se);
+}
+
+TEST(TwoCoinAccuracy, KnownValues) {
+  EXPECT_DOUBLE_EQ(TwoCoinAccuracy(0.3, 0), 0.5);
+  EXPECT_NEAR(TwoCoinAccuracy(0.3, 1), 0.7, 1e-15);
+  EXPECT_NEAR(TwoCoinAccuracy(0.3, 2), 0.49 + 0.5 * 0.42, 1e-15);  // 0.7^2 + half the 2 x 0.7 x 0.3 tie
+  EXPECT_NEAR(TwoCoinAccuracy(0.3, 3), 0.343 + 3 * 0.49 * 0.3, 1e-15);
+  EXPECT_THROW(TwoCoinAccuracy(0.5, 3), std::invalid_argument);
+}
+
+TEST(Identifiability, IdenticalBehavioursSitAtChance) {
+  Synthetic s = ThreeBehaviours();
+  s.laws = {s.laws[0], s.laws[0], s.laws[0]};
+  const Identifiability r = s.Estimate(20000, 5000, 3);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i != j) EXPECT_NEAR(r.kl[i][j].mean, 0.0, 4 * r.kl[i][j].se);
+    }
+  }
+  EXPECT_NEAR(r.mutual_information.mean, 0.0, 4 * r.mutual_information.se);
+  EXPECT_NEAR(r.accuracy.mean, 1.0 / 3, 4 * r.accuracy.se);
+  EXPECT_LT(r.accuracy.se, 0.01);
+}
+
+// Over independent replications, the z-scores (estimate - truth) / standard error spread like a
+// standard normal's: the standard error neither hides nor inflates the noise (one half or twice
+// the true one would give a spread of 2 or 0.5). Once where the test set's noise dominates, once
+// where the fit set's does (the laws estimated from little data).
+void ExpectHonestErrors(int fit_episodes, int test_episodes, bool fit_dominates) {
+  const Synthetic s = ThreeBehaviours();
+  const double truth = s.KL(0, 1);
+  const int reps = 40;
+  double sum = 0.0, sum2 = 0.0, fit_share = 0.0;
+  for (int rep = 0; rep < reps; ++rep) {
+    const Identifiability r = s.Estimate(fit_episodes, test_episodes, 1000 + rep);
+    const Estimate& e = r.kl[0][1];
+    const double z = (e.mean - truth) / e.se;
+    sum += z;
+    sum2 += z * z;
+    fit_share += e.se_fit * e.se_fit / (e.se * e.se) / reps;
+  }
+  const double mean = sum / reps;
+  const double sd = std::sqrt((sum2 - reps * mean * mean) / (reps - 1));
+  EXPECT_GT(sd, 0.6);  // the spread of 40 standard normals' sd: 1 +- 0.11
+  EXPECT_LT(sd, 1.45);
+  EXPECT_LT(std::abs(mean), 0.6);  // no bias worth a standard error
+  if (fit_dominates) EXPECT_GT(fit_share, 0.6);
+  else EXPECT_LT(fit_share, 0.4);
+}
+
+TEST(Identifiability, ExtrapolationRemovesTheSmallFitBias) {
+  // Identical behaviours, laws fitted on little data: the held-out mutual information of the
+  // noisy laws is below 0 (each behaviour's law is noisier than their mixture); extrapolated to
+  // infinite fit data it is 0. Averaged over replications, with the replications' own spread as
+  // the yardstick.
+  Synthetic s = ThreeBehaviours();
+  s.laws = {s.laws[0], s.laws[0], s.laws[0]};
+  const int reps = 20;
+  std::vector<double> raw, extrapolated;
+  for (int rep = 0; rep < reps; ++rep) {
+    const Identifiability r = s.Estimate(200, 2000, 500 + rep);
+    raw.push_back(r.mutual_information.raw);
+    extrapolated.push_back(r.mutual_information.mean);
+  }
+  const auto mean_se = [&](const std::vector<double>& v) {
+    double m = 0.0, m2 = 0.0;
+    for (double x : v) m += x / reps, m2 += x * x / reps;
+    return std::pair{m, std::sqrt((m2 - m * m) * reps / (reps - 1) / reps)};
+  };
+  const auto [raw_mean, raw_se] = mean_se(raw);
+  const auto [mean, se] = mean_se(extrapolated);
+  EXPECT_LT(raw_mean, -5 * raw_se);
+  EXPECT_NEAR(mean, 0.0, 3 * se);
+  EXPECT_LT(std::abs(mean), 0.25 * std::abs(raw_mean));
+}
+
+TEST(Identifiability, StandardErrorsAreHonestWhenTheTestSetIsSmall) { ExpectHonestErrors(16000, 400, false); }
+
+TEST(Identifiability, StandardErrorsAreHonestWhenTheFitIsSmall) { ExpectHonestErrors(200, 2000, true); }
+
+TEST(Identifiability, RefusesStepsOutsideTheLaws) {
+  BehaviourCounts fit(2, 3, 1, 3);
+  const std::vector<LabelledStep> bad = {{0, 3, 0, 0, 1, 0, 0}};
+  EXPECT_THROW(EstimateIdentifiability(fit, bad, 0.5, 10), std::invalid_argument);
+  EXPECT_THROW(EstimateIdentifiability(fit, {}, 0.0, 10), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::core
