@@ -30,8 +30,8 @@ std::vector<std::size_t> PrintedAges(std::size_t n) {
 
 std::string Json(const Estimate& e) {
   const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
-  return fmt::format("{{\"mean\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, \"episodes\": {}}}",
-                     num(e.mean), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
+  return fmt::format("{{\"mean\": {}, \"raw\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, \"episodes\": {}}}",
+                     num(e.mean), num(e.raw), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
 }
 
 std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
@@ -93,36 +93,41 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   }
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
-  double fit_share = 0.0;
+  const double G = r.fit_groups;
+  fmt::print("\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
+             "episodes).\nA held-out KL from estimated laws is biased by a term shrinking as 1/(fit steps); the figures "
+             "above are extrapolated to infinite fit data.\nKL(row || column) with laws fitted on 1/{} of the fit "
+             "episodes -> on all of them -> extrapolated:\n",
+             r.fit_groups, r.fit_groups);
   for (std::size_t i = 0; i < names.size(); ++i) {
     for (std::size_t j = 0; j < names.size(); ++j) {
-      if (i != j) fit_share = std::max(fit_share, r.kl[i][j].se_fit / r.kl[i][j].se);
+      if (i == j) continue;
+      const Estimate& e = r.kl[i][j];
+      const double quarter = G > 1 ? G * e.raw - (G - 1) * e.mean : e.raw;  // the groups' mean
+      fmt::print("  {:>6} || {:<6} {:.5f} -> {:.5f} -> {:.5f}\n", names[i], names[j], quarter, e.raw, e.mean);
     }
   }
-  fmt::print("\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
-             "episodes);\n  the fit's share of a KL's standard error is at most {:.0f}% (more fit episodes shrink it)\n",
-             r.fit_groups, 100 * fit_share);
   if (c.learned) {
     const core::Identifiability& l = c.learned_on_test;
-    fmt::print("\nlearning seed 0 ({} episodes, model.prior {}), KL(row || column) of its models on the same test episodes, "
-               "and the gap of its own held-out cross log-loss (as the run report gives it):\n",
-               c.learned_episodes, config.model.prior);
-    bool below = true;
+    const double bound = r.accuracy.mean + 2 * std::hypot(r.accuracy.se, l.accuracy.se);
+    fmt::print("\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
+               "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
+               c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
+               l.accuracy.mean <= bound ? "at or below the ceiling (within 2 standard errors), as a Bayes-optimal "
+                                          "ceiling must be"
+                                        : "ABOVE the ceiling: the ceiling's laws are not the best model of this design");
+    fmt::print("  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
+               "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
+               "ceiling's: it bounds accuracy, not KL.\n");
     for (std::size_t i = 0; i < names.size(); ++i) {
       for (std::size_t j = 0; j < names.size(); ++j) {
         if (i == j) continue;
-        const double bound = r.kl[i][j].mean + 2 * std::hypot(r.kl[i][j].se, l.kl[i][j].se);
-        const bool ok = l.kl[i][j].mean <= bound;
-        below = below && ok;
         const std::string gap = c.learned_heldout_gap.empty() ? std::string("-")
                                                               : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
-        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f}{}\n", names[i],
-                   names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, ok ? "" : "  ABOVE the ceiling");
+        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n", names[i],
+                   names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
       }
     }
-    fmt::print("  learned filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f}\n",
-               l.accuracy.mean, l.accuracy.se, r.accuracy.mean);
-    fmt::print("  every learned KL at or below the ceiling's (within 2 standard errors): {}\n", below ? "yes" : "no");
   }
 }
 
