@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "sim/soccer_world.h"
+#include "sim/synthetic_world.h"
 
 namespace mmrl::sim {
 namespace {
@@ -38,6 +39,7 @@ int TrialSpec::SwitchSteps() const {
 
 void TrialSpec::Validate() const {
   CheckFields(*this);
+  if (synthetic.enabled) ValidateSynthetic(*this);
   RequireBand("spawn.robot_y_min", "spawn.robot_y_max", spawn.robot_y_min, spawn.robot_y_max, field.length);
   RequireBand("spawn.opponent_y_min", "spawn.opponent_y_max", spawn.opponent_y_min, spawn.opponent_y_max, field.length);
   RequireBand("spawn.ball_y_min", "spawn.ball_y_max", spawn.ball_y_min, spawn.ball_y_max, field.length);

@@ -154,6 +154,37 @@ struct SpawnConfig {
   }
 };
 
+/// A discrete stand-in for the field, without Box2D: the positive control of the learning
+/// machinery (sim/synthetic_world.h). The opponent sits in one of camera.sectors sectors of the
+/// nearest ring; "left" moves it one sector counter-clockwise with probability move_prob each
+/// step, "right" clockwise, "stop" not at all, and any behaviour jitters one sector either way
+/// with probability noise. The ball lies ahead, camera.ring_edges rings out (one ring per edge).
+/// Actions 0 .. sectors-1 try to catch through that sector: the ball is caught from the nearest
+/// ring, and the robot collides when the opponent's new sector is the one chosen; action
+/// `sectors` approaches the ball one ring with probability approach_prob; the rest wait. With
+/// three sectors every behaviour has its own safe sector and none is safe under all: knowing the
+/// behaviour is what wins, and the per-step KL between behaviours is set by move_prob and noise.
+struct SyntheticConfig {
+  bool enabled = false;        ///< run this world instead of the Box2D field
+  double move_prob = 0.9;      ///< per step, a moving behaviour moves one sector its way, [0, 1]
+  double noise = 0.05;         ///< per step, any behaviour otherwise moves one sector either way, [0, 1]
+  double approach_prob = 0.1;  ///< per approach action, the ball comes one ring nearer, (0, 1]
+  bool random_start = false;   ///< the ball starts at a uniformly drawn ring (exploration sets it with explore.spawn_anywhere)
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("enabled", s.enabled,
+      Spec("", "run the discrete synthetic world (no Box2D): the positive control of explore, fit, plan, gate "
+               "and diagnostics, with a per-step KL between behaviours set by move_prob and noise"));
+    v("move_prob", s.move_prob, Spec("", "synthetic world: chance per step that left/right move one sector their way").AtLeast(0).AtMost(1));
+    v("noise", s.noise, Spec("", "synthetic world: chance per step that the opponent otherwise moves one sector either way").AtLeast(0).AtMost(1));
+    v("approach_prob", s.approach_prob,
+      Spec("", "synthetic world: chance that an approach action brings the ball one ring nearer").Above(0).AtMost(1));
+    v("random_start", s.random_start,
+      Spec("", "synthetic world: the ball starts at a uniformly drawn ring (set for exploration by explore.spawn_anywhere)"));
+  }
+};
+
 /// Everything a trial needs to know about the world.
 struct TrialSpec {
   FieldConfig field;
@@ -163,6 +194,7 @@ struct TrialSpec {
   CameraConfig camera;
   EpisodeConfig episode;
   SpawnConfig spawn;
+  SyntheticConfig synthetic;
 
   /// The robot's action set (the grid of wheel levels).
   core::ActionSet Actions() const { return core::ActionSet(robot.wheel_levels); }
@@ -181,6 +213,7 @@ struct TrialSpec {
     v.Section("camera", s.camera);
     v.Section("episode", s.episode);
     v.Section("spawn", s.spawn);
+    v.Section("synthetic", s.synthetic);
   }
 };
 

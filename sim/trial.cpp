@@ -7,6 +7,7 @@
 #include "sim/omni_camera.h"
 #include "sim/opponent.h"
 #include "sim/soccer_world.h"
+#include "sim/synthetic_world.h"
 
 namespace mmrl::sim {
 namespace {
@@ -55,7 +56,29 @@ OutcomeCounts CountOutcomes(std::span<const TrialResult> results) {
   return c;
 }
 
+void RecordStep(const core::Agent& agent, const core::Observation& obs, int action, int step, const BodyPositions& at,
+                TrialResult& result, const TrialOptions& options) {
+  if (options.record_brief) {
+    double entropy = -1.0;
+    const auto gates = agent.Gates();
+    if (!gates.empty()) {
+      entropy = 0.0;
+      for (double g : gates) entropy -= g > 0.0 ? g * std::log(g) : 0.0;
+    }
+    result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
+                            static_cast<std::int8_t>(obs.true_behaviour), static_cast<std::int8_t>(agent.ActiveModule()),
+                            static_cast<float>(entropy)});
+  }
+  if (options.record_trace) {
+    const auto gates = agent.Gates();
+    result.trace.push_back({step, at.robot_x, at.robot_y, at.robot_theta, at.ball_x, at.ball_y, at.opp_x, at.opp_y,
+                            obs.true_behaviour, obs.ball_cell, obs.opp_cell, action, agent.ActiveModule(),
+                            {gates.begin(), gates.end()}});
+  }
+}
+
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
+  if (spec.synthetic.enabled) return RunSyntheticTrial(spec, agent, seed, options);
   core::Rng rng(seed);
   TrialResult result;
   const std::optional<Spawn> spawn = TrySampleSpawn(spec, rng);
@@ -95,23 +118,10 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
     else if (caught) next.ball_cell = cells.Terminal();
 
     if (options.on_transition) options.on_transition(obs, action, next);
-    if (options.record_brief) {
-      double entropy = -1.0;
-      const auto gates = agent.Gates();
-      if (!gates.empty()) {
-        entropy = 0.0;
-        for (double g : gates) entropy -= g > 0.0 ? g * std::log(g) : 0.0;
-      }
-      result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
-                              static_cast<std::int8_t>(obs.true_behaviour), static_cast<std::int8_t>(agent.ActiveModule()),
-                              static_cast<float>(entropy)});
-    }
-    if (options.record_trace) {
+    if (options.record_brief || options.record_trace) {
       const Pose r = world.Robot();
       const Vec2 b = world.Ball(), o = world.Opponent();
-      const auto gates = agent.Gates();
-      result.trace.push_back({step, r.x, r.y, r.theta, b.x, b.y, o.x, o.y, obs.true_behaviour, obs.ball_cell,
-                              obs.opp_cell, action, agent.ActiveModule(), {gates.begin(), gates.end()}});
+      RecordStep(agent, obs, action, step, {r.x, r.y, r.theta, b.x, b.y, o.x, o.y}, result, options);
     }
     if (world.Collided()) {
       result.outcome = Outcome::kCollided;

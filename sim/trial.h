@@ -88,7 +88,18 @@ struct TrialOptions {
   TransitionSink on_transition;
 };
 
-/// Runs one episode of `agent` (reset at the start) in a fresh world.
+/// Where the bodies are after a step, for the trace (m, m, rad; all 0 in the synthetic world).
+struct BodyPositions {
+  double robot_x = 0, robot_y = 0, robot_theta = 0, ball_x = 0, ball_y = 0, opp_x = 0, opp_y = 0;
+};
+
+/// Records control step `step` (`obs` before the action) into `result`'s brief and trace, as
+/// `options` ask: the one recorder of every world.
+void RecordStep(const core::Agent& agent, const core::Observation& obs, int action, int step, const BodyPositions& at,
+                TrialResult& result, const TrialOptions& options);
+
+/// Runs one episode of `agent` (reset at the start) in a fresh world: the Box2D field, or the
+/// synthetic world when spec.synthetic.enabled (sim/synthetic_world.h).
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options = {});
 
 }  // namespace mmrl::sim

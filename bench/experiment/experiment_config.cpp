@@ -24,6 +24,7 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
     s.spawn.robot_y_min = s.spawn.opponent_y_min = s.spawn.ball_y_min = 0.0;
     s.spawn.robot_y_max = s.spawn.opponent_y_max = s.spawn.ball_y_max = L;
     s.spawn.heading_spread = std::numbers::pi;
+    s.synthetic.random_start = true;  // the synthetic world's "anywhere": the ball at any ring
   }
   return s;
 }

@@ -1,0 +1,112 @@
+#include "sim/synthetic_world.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "sim/opponent.h"
+#include "sim/trial.h"
+
+namespace mmrl::sim {
+namespace {
+
+// Direction of behaviour `name`: +1 counter-clockwise (left), -1 clockwise (right), 0 (stop).
+int Direction(const std::string& name) {
+  if (name == "left") return 1;
+  if (name == "right") return -1;
+  return 0;
+}
+
+}  // namespace
+
+void ValidateSynthetic(const TrialSpec& spec) {
+  const int sectors = spec.camera.sectors;
+  if (sectors < 2) throw ParameterError("camera.sectors", fmt::format("the synthetic world needs >= 2 sectors, got {}", sectors));
+  const int actions = spec.Actions().Size();
+  if (actions < sectors + 1) {
+    throw ParameterError(std::vector<std::string>{"robot.wheel_levels", "camera.sectors"},
+                         fmt::format("the synthetic world needs sectors + 1 = {} actions (a catch per sector and an "
+                                     "approach), the wheel levels give {}",
+                                     sectors + 1, actions));
+  }
+  for (const auto& name : spec.opponent.behaviours) {
+    if (name != "stop" && name != "left" && name != "right") {
+      throw ParameterError("opponent.behaviours",
+                           fmt::format("the synthetic world knows stop, left and right, got '{}'", name));
+    }
+  }
+}
+
+std::vector<double> SyntheticMoveLaw(const SyntheticConfig& config, const std::string& name) {
+  const int d = Direction(name);
+  const double p = d != 0 ? config.move_prob : 0.0;
+  const double jitter = (1.0 - p) * config.noise / 2;  // each way
+  std::vector<double> law = {jitter, (1.0 - p) * (1.0 - config.noise), jitter};  // -1, 0, +1
+  law[static_cast<std::size_t>(d + 1)] += p;
+  return law;
+}
+
+double SyntheticKl(const SyntheticConfig& config, const std::string& i, const std::string& j) {
+  const auto p = SyntheticMoveLaw(config, i), q = SyntheticMoveLaw(config, j);
+  double kl = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p[k] > 0.0) kl += q[k] > 0.0 ? p[k] * std::log(p[k] / q[k]) : INFINITY;
+  }
+  return kl;
+}
+
+TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
+  core::Rng rng(seed);
+  TrialResult result;
+  const core::CellLayout cells = spec.camera.Layout();
+  const int sectors = cells.sectors, rings = cells.rings;
+  const SyntheticConfig& world = spec.synthetic;
+  std::vector<int> direction;
+  for (const auto& name : spec.opponent.behaviours) direction.push_back(Direction(name));
+  BehaviourSchedule schedule(static_cast<int>(spec.opponent.behaviours.size()), spec.SwitchSteps());
+
+  int ring = world.random_start ? rng.Index(rings) : rings - 1;
+  int sector = rng.Index(sectors);
+  core::Observation obs{cells.Cell(0, ring), cells.Cell(sector, 0), schedule.At(0, rng), 0.0};
+  agent.Reset(obs);
+  bool collided = false, caught = false;
+  for (int step = 0; step < spec.episode.max_steps; ++step) {
+    obs.true_behaviour = schedule.At(step, rng);
+    const int action = agent.Act(obs, rng);
+    // The opponent moves first: its behaviour's way with move_prob, else jitters with noise.
+    const int d = direction[static_cast<std::size_t>(obs.true_behaviour)];
+    if (d != 0 && rng.Uniform() < world.move_prob) {
+      sector += d;
+    } else if (rng.Uniform() < world.noise) {
+      sector += rng.Uniform() < 0.5 ? -1 : 1;
+    }
+    sector = ((sector % sectors) + sectors) % sectors;
+    if (action < sectors) {  // catch through sector `action`
+      collided = sector == action;
+      caught = !collided && ring == 0;
+    } else if (action == sectors && ring > 0 && rng.Uniform() < world.approach_prob) {
+      --ring;
+    }
+    result.steps = step + 1;
+    core::Observation next{cells.Cell(0, ring), cells.Cell(sector, 0), obs.true_behaviour, 0.0};
+    if (collided) next.opp_cell = cells.Terminal();
+    else if (caught) next.ball_cell = cells.Terminal();
+    if (options.on_transition) options.on_transition(obs, action, next);
+    RecordStep(agent, obs, action, step, {}, result, options);
+    if (collided) {
+      result.outcome = Outcome::kCollided;
+      break;
+    }
+    if (caught) {
+      result.outcome = Outcome::kCaught;
+      break;
+    }
+    obs = next;
+  }
+  result.collided = collided;
+  result.final_ball_distance = caught ? 0.0 : ring + 1.0;  // in rings, not metres: there are none here
+  result.final_opponent_distance = 1.0;
+  return result;
+}
+
+}  // namespace mmrl::sim
