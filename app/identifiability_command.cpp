@@ -45,13 +45,13 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
   for (const auto& e : r.accuracy_by_age) ages += (ages.empty() ? "" : ", ") + Json(e);
   std::string change;
   for (double v : r.change_rate) change += fmt::format("{}{:.6g}", change.empty() ? "" : ", ", v);
-  const double per_second = r.mutual_information.mean / c.control_period;
+  const double per_second = r.mutual_information.mean / (r.frames_per_step * c.control_period);
   return fmt::format(
       "{{\"fit_steps\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
-      "\"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {:.6g}, "
+      "\"control_steps_per_step\": {:.6g}, \"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {:.6g}, "
       "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
       "\"cell_change_rate_per_step\": [{}]}}",
-      r.fit_steps, r.test_steps, r.test_episodes, kl, Json(r.mutual_information), per_second, Json(r.accuracy), ages,
+      r.fit_steps, r.test_steps, r.test_episodes, kl, r.frames_per_step, Json(r.mutual_information), per_second, Json(r.accuracy), ages,
       change);
 }
 
@@ -64,9 +64,17 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
              "{:.1f} s on {} threads\n",
              request.config, config.seed, c.fit_episodes, static_cast<double>(r.fit_steps) / 1e6, c.test_episodes, static_cast<double>(r.test_steps) / 1e6,
              c.seconds, threads);
-  fmt::print("observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells), {} actions; "
-             "exploration policy (random actions held {} steps, episodes of at most {} steps{})\n",
-             cells.sectors, cells.rings, cells.Count(), config.spec.Actions().Size(), config.explore.hold_steps,
+  fmt::print("observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells){}, {} actions; "
+             "exploration policy (random actions {}, episodes of at most {} steps{})\n",
+             cells.sectors, cells.rings, cells.Count(),
+             c.heading_sectors > 0 ? fmt::format(" x the landmark's bearing sector ({} sectors: heading in the state)", c.heading_sectors)
+                                   : std::string(),
+             config.spec.Actions().Size(),
+             c.decide_at_changes > 0
+                 ? fmt::format("held until the observed cells change or {} steps pass: one transition per decision, its "
+                               "outcome the next cell and the steps it lasted; {:.2f} control steps per decision",
+                               c.decide_at_changes, r.frames_per_step)
+                 : fmt::format("held {} steps", config.explore.hold_steps),
              config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
   fmt::print("behaviour period: {} steps ({:.3g} s at {:.0f} ms per step); behaviours redrawn uniformly\n\n",
              c.period_steps, c.period_steps * c.control_period, 1000 * c.control_period);
@@ -82,9 +90,10 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
     fmt::print("   ({} steps)\n", r.kl[i][i].steps);
   }
   const Estimate& mi = r.mutual_information;
+  const double per_second = mi.mean / (r.frames_per_step * c.control_period);
   fmt::print("\nmutual information I(behaviour; next cell | cell, action): {:.5f} nats per step (SE {:.5f}) = {:.4f} "
              "nats per second, {:.3f} nats per behaviour period\n",
-             mi.mean, mi.se, mi.mean / c.control_period, mi.mean * c.period_steps);
+             mi.mean, mi.se, per_second, per_second * c.period_steps * c.control_period);
   fmt::print("Bayes-optimal filter (knows the laws and the redraw times; chance {:.3f}): accuracy {:.3f} (SE {:.3f}) over "
              "{} steps within a period\n  after k steps since a redraw:",
              1.0 / static_cast<double>(names.size()), r.accuracy.mean, r.accuracy.se, r.accuracy.steps);
@@ -150,7 +159,16 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
   cmd->add_option("--test-episodes", request.test_episodes,
                   "disjoint episodes every figure is computed on (default 2 x explore.episodes)")
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--no-learned", request.no_learned, "skip learning seed 0's models (saves one exploration)");
+  cmd->add_option("--heading-sectors", request.heading_sectors,
+                  "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
+                  "as the context, P(o' | o, h, a) (0: off, the pipeline's design)")
+      ->check(CLI::Range(0, 64));
+  cmd->add_option("--decide-at-changes", request.decide_at_changes,
+                  "decisions at state changes: each random action is held until the observed cells change or this many\n"
+                  "control steps pass; a transition is one decision, its outcome the next cell and its length (0: off)")
+      ->check(CLI::Range(0, 250));
+  cmd->add_flag("--no-learned", request.no_learned,
+                "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");
   cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", request.json, "one JSON object on stdout (keys name their units)");
   return cmd;
@@ -162,6 +180,8 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   options.fit_episodes = request.fit_episodes;
   options.test_episodes = request.test_episodes;
   options.learned = !request.no_learned;
+  options.heading_sectors = request.heading_sectors;
+  options.decide_at_changes = request.decide_at_changes;
   options.threads = request.threads;
   options.progress = bench::StderrIsTerminal();
   const std::uint64_t need = bench::CeilingMemory(config, options);
@@ -186,10 +206,11 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
     gap += fmt::format("{}[{}]", gap.empty() ? "" : ", ", r);
   }
   fmt::print("{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
-             "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"threads\": {}, \"seconds\": {:.3f}, "
+             "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
+             "\"threads\": {}, \"seconds\": {:.3f}, "
              "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}]}}\n",
              reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps, c.control_period,
-             threads, c.seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
+             c.heading_sectors, c.decide_at_changes, threads, c.seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
              gap);
   return 0;
 }

@@ -8,7 +8,7 @@
 # moves into that sector. Each behaviour has its own safe sector and none is safe under all
 # three, so knowing the behaviour is what wins: the oracle must beat every fixed module, and a gate
 # that identifies the behaviour must come close to the oracle. The per-step KL between behaviours
-# is known in closed form (stop vs left here: 2.00 nats); set synthetic.move_prob=0 to make the
+# is known in closed form (stop to left here: 2.16 nats per step); set synthetic.move_prob=0 to make the
 # behaviours identical (KL 0: every gate at chance). Runs in seconds.
 name: synthetic
 seed: 1

@@ -15,6 +15,10 @@ struct Observation {
   int opp_cell = 0;            ///< opponent cell (CellLayout indexing)
   int true_behaviour = 0;      ///< opponent's current behaviour; only the oracle may use it
   double ball_bearing = 0.0;   ///< ball bearing in rad (egocentric); scripted baselines only
+  /// Bearing in rad (egocentric) of a fixed landmark, the far goal's centre: what the robot's
+  /// world heading looks like in its image. Not in the learned state; `mmrl identifiability
+  /// --heading-sectors` measures what it would add.
+  double landmark_bearing = 0.0;
 };
 
 /// A policy with per-episode memory. One instance serves one trial at a time (not thread-safe);

@@ -20,6 +20,22 @@ class RandomAgent final : public Agent {
   int held_ = 0, action_ = 0;
 };
 
+/// Random actions, each held until the observed cells (ball, opponent) change or `cap` control
+/// steps pass: the exploration policy of decisions at state changes (Asada et al., Machine
+/// Learning 23, 1996: one action is a primitive repeated until the state changes).
+class RandomUntilChangeAgent final : public Agent {
+ public:
+  RandomUntilChangeAgent(int num_actions, int cap);
+  void Reset(const Observation&) override { started_ = false; }
+  int Act(const Observation& obs, Rng& rng) override;
+  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomUntilChangeAgent>(num_actions_, cap_); }
+
+ private:
+  int num_actions_, cap_;
+  bool started_ = false;
+  int held_ = 0, action_ = 0, ball_ = 0, opp_ = 0;
+};
+
 /// Drives at the ball: turns on the spot towards the ball's true bearing (the camera centroid
 /// before discretisation), goes straight when it is within `aim_rad` ahead; ignores the opponent.
 class ChaserAgent final : public Agent {

@@ -190,9 +190,10 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   std::vector<long> steps_of(static_cast<std::size_t>(B), 0), changes_of(static_cast<std::size_t>(B), 0);
   std::vector<double> post(static_cast<std::size_t>(B), 0.0), mix(static_cast<std::size_t>(B));
   int episode = -1;
+  long frames = 0;
   for (const LabelledStep& s : test) {
     if (s.x < 0 || s.x >= X || s.a < 0 || s.a >= A || s.y < 0 || s.y >= Y || s.behaviour < 0 || s.behaviour >= B ||
-        s.age < 0) {
+        s.age < 0 || s.frames < 1) {
       throw std::invalid_argument("EstimateIdentifiability: test step of episode " + std::to_string(s.episode) +
                                   " lies outside the fitted laws' shape");
     }
@@ -205,7 +206,7 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
       int tied = 0;
       for (const double v : post) tied += v >= best - 1e-12;
       const double credit = post[static_cast<std::size_t>(b)] >= best - 1e-12 ? 1.0 / tied : 0.0;
-      accuracy.Add(s.episode, credit);
+      accuracy.Add(s.episode, credit * s.frames, s.frames);
       if (static_cast<std::size_t>(s.age) >= by_age.size()) by_age.resize(static_cast<std::size_t>(s.age) + 1);
       by_age[static_cast<std::size_t>(s.age)].Add(s.episode, credit);
     }
@@ -223,8 +224,10 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
     for (const double v : mix) sum += std::exp(v - top);
     mi.Add(s.episode, own - (top + std::log(sum)));
     ++steps_of[static_cast<std::size_t>(b)];
-    changes_of[static_cast<std::size_t>(b)] += s.y != s.cell;
+    changes_of[static_cast<std::size_t>(b)] += s.next_cell != s.cell;
+    frames += s.frames;
   }
+  out.frames_per_step = test.empty() ? 1.0 : static_cast<double>(frames) / static_cast<double>(test.size());
   out.kl.resize(static_cast<std::size_t>(B));
   for (int i = 0; i < B; ++i) {
     for (int j = 0; j < B; ++j) {

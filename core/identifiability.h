@@ -67,7 +67,9 @@ struct LabelledStep {
   std::int16_t a = 0;        ///< action
   std::int16_t y = 0;        ///< outcome (next opponent cell)
   std::int16_t behaviour = 0;  ///< behaviour in force during the step
-  std::int16_t age = 0;        ///< steps since the last redraw of the behaviour (0: drawn at this step)
+  std::int16_t age = 0;        ///< control steps since the last redraw of the behaviour (0: drawn at this step)
+  std::int16_t next_cell = 0;  ///< the opponent's cell after the step
+  std::int16_t frames = 1;     ///< control steps the step lasted (> 1 when an action is held until the state changes)
 };
 
 /// An estimate with its standard error and the number of steps it rests on.
@@ -91,9 +93,10 @@ struct Identifiability {
   std::vector<std::vector<Estimate>> kl;  ///< [i][j]: KL(P_i || P_j) per step, nats (diagonal 0)
   Estimate mutual_information;            ///< I(B; Y | X, A), nats per step
   std::vector<Estimate> accuracy_by_age;  ///< [k]: filter accuracy after k transitions since a redraw
-  Estimate accuracy;                      ///< filter accuracy over every test step of age < period
+  Estimate accuracy;                      ///< filter accuracy over every test step of age < period, per control step
+  double frames_per_step = 1.0;           ///< mean control steps per test step
   std::vector<double> behaviour_share;    ///< share of test steps under each behaviour
-  std::vector<double> change_rate;        ///< share of a behaviour's test steps whose opponent cell changed (y != cell)
+  std::vector<double> change_rate;        ///< share of a behaviour's test steps whose opponent cell changed
 };
 
 /// Estimates on `test` (ordered by episode, then step) with the laws of the fit counts, merged

@@ -31,13 +31,17 @@ ImagePoint OmniCamera::See(double rx, double ry, double theta, double x, double 
     p.cell = layout_.NotSeen();
     return p;
   }
-  const double width = 2.0 * std::numbers::pi / layout_.sectors;
-  double a = p.bearing + 0.5 * width;  // sector 0 is centred on the heading
+  p.cell = layout_.Cell(BearingSector(p.bearing, layout_.sectors), ring);
+  return p;
+}
+
+int BearingSector(double bearing, int sectors) {
+  const double width = 2.0 * std::numbers::pi / sectors;
+  double a = bearing + 0.5 * width;  // sector 0 is centred on the heading
   if (a < 0.0) a += 2.0 * std::numbers::pi;
   int sector = static_cast<int>(a / width);
-  if (sector >= layout_.sectors) sector = 0;
-  p.cell = layout_.Cell(sector, ring);
-  return p;
+  if (sector >= sectors) sector = 0;
+  return sector;
 }
 
 }  // namespace mmrl::sim

@@ -16,6 +16,10 @@ struct ImagePoint {
   int cell = 0;               ///< CellLayout cell, or NotSeen()
 };
 
+/// Sector of `bearing` (rad, counter-clockwise from the heading) among `sectors` equal sectors,
+/// sector 0 centred on the heading.
+int BearingSector(double bearing, int sectors);
+
 /// Maps field positions to image points and cells.
 class OmniCamera {
  public:

@@ -12,13 +12,13 @@
 namespace mmrl::sim {
 namespace {
 
-core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, int behaviour) {
+core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, const Vec2& landmark, int behaviour) {
   const Pose r = world.Robot();
   const Vec2 b = world.Ball();
   const Vec2 o = world.Opponent();
   const ImagePoint ball = camera.See(r.x, r.y, r.theta, b.x, b.y);
   const ImagePoint opp = camera.See(r.x, r.y, r.theta, o.x, o.y);
-  return {ball.cell, opp.cell, behaviour, ball.bearing};
+  return {ball.cell, opp.cell, behaviour, ball.bearing, camera.See(r.x, r.y, r.theta, landmark.x, landmark.y).bearing};
 }
 
 bool Finite(const SoccerWorld& world) {
@@ -94,8 +94,9 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
   std::vector<BehaviourFn> behaviours;
   for (const auto& name : spec.opponent.behaviours) behaviours.push_back(FindBehaviour(name));
   const double dt = spec.episode.control_period / spec.episode.substeps;
+  const Vec2 landmark{0.5 * spec.field.width, spec.field.length};  // the far goal's centre
 
-  core::Observation obs = Observe(world, camera, schedule.At(0, rng));
+  core::Observation obs = Observe(world, camera, landmark, schedule.At(0, rng));
   agent.Reset(obs);
   for (int step = 0; step < spec.episode.max_steps; ++step) {
     obs.true_behaviour = schedule.At(step, rng);  // drawn once per switch (At(0) above already drew step 0)
@@ -113,7 +114,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       result.outcome = Outcome::kInvalid;
       break;
     }
-    core::Observation next = Observe(world, camera, obs.true_behaviour);
+    core::Observation next = Observe(world, camera, landmark, obs.true_behaviour);
     if (world.Collided()) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
 

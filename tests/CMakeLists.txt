@@ -46,6 +46,7 @@ add_executable(mmrl_tests
   bench/experiment/sweep_runner_test.cpp
   bench/experiment/sequential_test.cpp
   bench/experiment/positive_control_test.cpp
+  bench/experiment/ceiling_test.cpp
   bench/store/result_store_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp

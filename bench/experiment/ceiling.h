@@ -17,11 +17,19 @@
 
 namespace mmrl::bench {
 
-/// How much to simulate (nothing here is a config setting: the tool's budget, not the design's).
+/// How much to simulate, and designs the learning pipeline does not have yet, measured here first
+/// (the ceiling says whether building them is worth it).
 struct CeilingOptions {
   int fit_episodes = 0;   ///< episodes the true laws are fitted on; 0: 10 x explore.episodes
   int test_episodes = 0;  ///< disjoint episodes every figure is computed on; 0: 2 x explore.episodes
-  bool learned = true;    ///< also score learning seed 0's models
+  /// Heading in the state: the landmark's (far goal centre's) bearing sector, of this many
+  /// sectors, joins the opponent's cell as the context: P_b(o' | o, h, a). 0: off.
+  int heading_sectors = 0;
+  /// Decisions at state changes: exploration holds each random action until the observed cells
+  /// change or this many control steps pass, and a transition is one such decision, its outcome
+  /// (next opponent cell, control steps it lasted). 0: off (a transition per control step).
+  int decide_at_changes = 0;
+  bool learned = true;    ///< also score learning seed 0's models (only for the pipeline's own design)
   int threads = 0;
   bool progress = false;
 };
@@ -31,6 +39,7 @@ struct Ceiling {
   std::vector<std::string> behaviours;
   int fit_episodes = 0, test_episodes = 0;
   int period_steps = 0;           ///< control steps per behaviour period (the filter's horizon)
+  int heading_sectors = 0, decide_at_changes = 0;  ///< the design measured (CeilingOptions)
   double control_period = 0.0;    ///< s per step
   core::Identifiability ceiling;  ///< laws fitted on every fit episode (4 groups: standard errors of test and fit)
   bool learned = false;

@@ -48,7 +48,7 @@ struct Synthetic {
         const int y = Draw(laws[static_cast<std::size_t>(b)][static_cast<std::size_t>(x)], rng);
         if (counts) counts->Add(b, x, a, y);
         else out.push_back({e, x, static_cast<std::int16_t>(x), static_cast<std::int16_t>(a), static_cast<std::int16_t>(y),
-                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period)});
+                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period), static_cast<std::int16_t>(y)});
       }
     }
     return out;

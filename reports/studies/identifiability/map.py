@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""The ceiling map: one row and one point per design of designs.txt, from the JSON that
+`mmrl identifiability --json` wrote for it. Usage: map.py DESIGNS OUT (writes OUT/map.md, OUT/map.png)."""
+import json
+import math
+import os
+import sys
+
+
+def row(name, d):
+    c, names = d["ceiling"], d["behaviours"]
+    kl = c["kl_nats_per_step"]
+    pairs = [(i, j) for i in range(len(names)) for j in range(len(names)) if i != j]
+    worst = max(pairs, key=lambda p: kl[p[0]][p[1]]["mean"])
+    lr = (names.index("left"), names.index("right")) if "left" in names and "right" in names else None
+    ages = c["filter_accuracy_by_steps_since_redraw"]
+    learned = d.get("learned")
+    return {
+        "name": name,
+        "fit": c["fit_steps"], "test": c["test_steps"],
+        "period": d["period_steps"], "dt": d["control_period_s"],
+        "kl_max": kl[worst[0]][worst[1]], "kl_max_pair": f"{names[worst[0]]}‖{names[worst[1]]}",
+        "kl_lr": kl[lr[0]][lr[1]] if lr else None,
+        "mi": c["mutual_information_nats_per_step"], "mi_s": c["mutual_information_nats_per_second"],
+        "acc": c["filter_accuracy_within_period"], "acc_end": ages[-1],
+        "learned_acc": learned["filter_accuracy_within_period"] if learned else None,
+        "change": c["cell_change_rate_per_step"], "seconds": d["seconds"],
+    }
+
+
+def pm(e, digits=4):
+    return f"{e['mean']:.{digits}f} ± {e['se']:.{digits}f}"
+
+
+def main():
+    designs, out = sys.argv[1], sys.argv[2]
+    rows = []
+    with open(designs) as f:
+        for line in f:
+            parts = line.split()
+            if not parts or parts[0].startswith("#"):
+                continue
+            path = os.path.join(out, parts[0] + ".json")
+            if os.path.exists(path):
+                with open(path) as j:
+                    rows.append((row(parts[0], json.load(j)), " ".join(parts[1:])))
+    lines = [
+        "| design | settings | fit / test steps | steps per period | largest KL per step (nats) | KL left‖right | "
+        "MI per step (nats) | MI per second | MI per period | Bayes filter accuracy in a period | at the period's end | "
+        "learned seed 0's filter | opponent cell changes per step | seconds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r, settings in rows:
+        lines.append(
+            f"| {r['name']} | `{settings}` | {r['fit'] / 1e6:.1f} M / {r['test'] / 1e6:.2f} M | {r['period']} | "
+            f"{pm(r['kl_max'], 5)} ({r['kl_max_pair']}) | {pm(r['kl_lr'], 5) if r['kl_lr'] else '-'} | {pm(r['mi'], 5)} | "
+            f"{r['mi_s']:.4f} | {r['mi']['mean'] * r['period']:.3f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | "
+            f"{pm(r['learned_acc'], 3) if r['learned_acc'] else '-'} | {' / '.join(f'{v:.3f}' for v in r['change'])} | "
+            f"{r['seconds']:.0f} |")
+    with open(os.path.join(out, "map.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # the table is the result; the figure is a view of it
+        print(f"no figure: {e}", file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    for r, _ in rows:
+        x = max(r["mi"]["mean"] * r["period"], 1e-4)
+        ax.errorbar(x, r["acc"]["mean"], yerr=2 * r["acc"]["se"], fmt="o", color="C0")
+        if r["learned_acc"]:
+            ax.errorbar(x, r["learned_acc"]["mean"], yerr=2 * r["learned_acc"]["se"], fmt="s", color="C1", mfc="none")
+        ax.annotate(r["name"], (x, r["acc"]["mean"]), textcoords="offset points", xytext=(5, 4), fontsize=8)
+    ax.axhline(1 / 3, color="grey", ls=":", lw=1)
+    ax.set_xscale("log")
+    ax.set_xlabel("information about the behaviour per period (nats; MI per step x steps per period)")
+    ax.set_ylabel("identification accuracy within a period")
+    ax.set_title("Identifiability ceiling per observation design\n(circles: Bayes-optimal filter on the true laws; "
+                 "squares: learning seed 0's models; bars 2 SE)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "map.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()

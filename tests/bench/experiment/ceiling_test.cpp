@@ -1,0 +1,140 @@
+// The identifiability ceiling's simulator side: deterministic at any thread count, its designs
+// wired as documented (decisions at state changes with a cap of one step are the per-step design;
+// the heading context is the landmark's bearing sector), and its memory estimate honest.
+#include "bench/experiment/ceiling.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/baseline_agents.h"
+#include "sim/omni_camera.h"
+#include "sim/trial.h"
+
+namespace mmrl::bench {
+namespace {
+
+const std::string kSynthetic = std::string(MMRL_SOURCE_DIR) + "/configs/synthetic.yaml";
+const std::string kSmoke = std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml";
+
+CeilingOptions Small(int threads) {
+  CeilingOptions o;
+  o.fit_episodes = 400;
+  o.test_episodes = 200;
+  o.learned = false;
+  o.threads = threads;
+  return o;
+}
+
+void ExpectSame(const core::Identifiability& a, const core::Identifiability& b) {
+  ASSERT_EQ(a.kl.size(), b.kl.size());
+  EXPECT_EQ(a.fit_steps, b.fit_steps);
+  EXPECT_EQ(a.test_steps, b.test_steps);
+  for (std::size_t i = 0; i < a.kl.size(); ++i) {
+    for (std::size_t j = 0; j < a.kl.size(); ++j) {
+      EXPECT_EQ(a.kl[i][j].mean, b.kl[i][j].mean);
+      EXPECT_EQ(a.kl[i][j].se, b.kl[i][j].se);
+    }
+  }
+  EXPECT_EQ(a.mutual_information.mean, b.mutual_information.mean);
+  EXPECT_EQ(a.accuracy.mean, b.accuracy.mean);
+  EXPECT_EQ(a.accuracy_by_age.size(), b.accuracy_by_age.size());
+}
+
+TEST(Ceiling, SameResultsAtAnyThreadCount) {
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  const Ceiling one = MeasureCeiling(config, Small(1));
+  const Ceiling two = MeasureCeiling(config, Small(2));
+  ExpectSame(one.ceiling, two.ceiling);
+  EXPECT_GT(one.ceiling.test_steps, 10000);
+}
+
+TEST(Ceiling, DecisionsCappedAtOneStepAreThePerStepDesign) {
+  // Held until the state changes, at most 1 step: a fresh random action every step, one
+  // transition per step, exactly the per-step design with explore.hold_steps = 1.
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke, {"explore.hold_steps=1"});
+  CeilingOptions capped = Small(2);
+  capped.decide_at_changes = 1;
+  const Ceiling a = MeasureCeiling(config, capped);
+  const Ceiling b = MeasureCeiling(config, Small(2));
+  ExpectSame(a.ceiling, b.ceiling);
+  EXPECT_EQ(a.ceiling.frames_per_step, 1.0);
+}
+
+TEST(Ceiling, DecisionsAtStateChangesLastUntilTheCellsChange) {
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  CeilingOptions o = Small(2);
+  o.decide_at_changes = 12;
+  const Ceiling c = MeasureCeiling(config, o);
+  EXPECT_GT(c.ceiling.frames_per_step, 1.5);  // most steps leave both cells unchanged
+  EXPECT_LE(c.ceiling.frames_per_step, 12.0);
+  EXPECT_LT(c.ceiling.test_steps, MeasureCeiling(config, Small(2)).ceiling.test_steps);
+}
+
+TEST(RandomUntilChangeAgent, HoldsUntilTheCellsChangeOrTheCap) {
+  core::RandomUntilChangeAgent agent(9, 3);
+  core::Rng rng(5);
+  core::Observation o{1, 2, 0, 0.0};
+  agent.Reset(o);
+  const int first = agent.Act(o, rng);
+  EXPECT_EQ(agent.Act(o, rng), first);  // same cells, held
+  EXPECT_EQ(agent.Act(o, rng), first);
+  int changes = 0;  // the cap (3) passed: a fresh draw (it may repeat the action); count fresh draws by rng use
+  core::Rng probe = rng;
+  agent.Act(o, rng);
+  changes += rng.Next() != probe.Next();
+  EXPECT_EQ(changes, 1) << "a fourth step under the cap of 3 draws again";
+  core::Rng before = rng;
+  o.opp_cell = 3;  // the opponent's cell changed: a fresh draw at once
+  agent.Act(o, rng);
+  EXPECT_NE(rng.Next(), before.Next());
+}
+
+TEST(Ceiling, HeadingContextIsTheLandmarkBearing) {
+  // The landmark is the far goal's centre: every observation's landmark_bearing is its egocentric
+  // bearing from the robot's pose, which the trace records after each step.
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  core::RandomAgent agent(config.spec.Actions().Size(), 8);
+  std::vector<double> bearings;
+  sim::TrialOptions options;
+  options.record_trace = true;
+  options.on_transition = [&](const core::Observation&, int, const core::Observation& to) {
+    bearings.push_back(to.landmark_bearing);
+  };
+  const sim::TrialResult r = sim::RunTrial(config.spec, agent, 99, options);
+  ASSERT_EQ(bearings.size(), r.trace.size());
+  ASSERT_GT(r.trace.size(), 10u);
+  for (std::size_t t = 0; t < r.trace.size(); ++t) {
+    const auto& s = r.trace[t];
+    double expected = std::atan2(config.spec.field.length - s.robot_y, 0.5 * config.spec.field.width - s.robot_x) - s.robot_theta;
+    expected = std::remainder(expected, 2 * std::numbers::pi);
+    EXPECT_NEAR(std::remainder(bearings[t] - expected, 2 * std::numbers::pi), 0.0, 1e-9) << "step " << t;
+  }
+  EXPECT_EQ(sim::BearingSector(0.0, 8), 0);
+  EXPECT_EQ(sim::BearingSector(std::numbers::pi / 4, 8), 1);
+  EXPECT_EQ(sim::BearingSector(-std::numbers::pi / 4, 8), 7);
+  EXPECT_EQ(sim::BearingSector(std::numbers::pi, 8), 4);
+}
+
+TEST(Ceiling, HeadingAddsContextsNotInformationWhereThereIsNone) {
+  // In the synthetic world the landmark bearing is always 0: one heading sector of many is ever
+  // seen, so the laws and every figure are those without heading.
+  const ExperimentConfig config = LoadExperimentConfig(kSynthetic);
+  CeilingOptions with = Small(2);
+  with.heading_sectors = 4;
+  ExpectSame(MeasureCeiling(config, with).ceiling, MeasureCeiling(config, Small(2)).ceiling);
+}
+
+TEST(Ceiling, MemoryEstimateGrowsWithTheDesign) {
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  CeilingOptions o = Small(2);
+  const std::uint64_t base = CeilingMemory(config, o);
+  o.heading_sectors = 8;
+  o.decide_at_changes = 30;
+  EXPECT_GT(CeilingMemory(config, o), 8 * base / 2);
+  EXPECT_LT(CeilingMemory(config, o), 4ULL << 30);  // the fit blocks are capped at 1 GiB of counts
+}
+
+}  // namespace
+}  // namespace mmrl::bench
