@@ -50,9 +50,9 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
       "{{\"fit_steps\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
       "\"control_steps_per_step\": {:.6g}, \"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {:.6g}, "
       "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
-      "\"cell_change_rate_per_step\": [{}]}}",
+      "\"cell_change_rate_per_step\": [{}], \"settled\": {}}}",
       r.fit_steps, r.test_steps, r.test_episodes, kl, r.frames_per_step, Json(r.mutual_information), per_second, Json(r.accuracy), ages,
-      change);
+      change, core::Settled(r) ? "true" : "false");
 }
 
 void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
@@ -61,9 +61,9 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   const auto& names = c.behaviours;
   const core::CellLayout cells = config.spec.camera.Layout();
   fmt::print("identifiability of {} (seed {}): {} fit episodes ({:.2f} M steps), {} test episodes ({:.2f} M steps), "
-             "{:.1f} s on {} threads\n",
+             "{:.1f} s on {} threads ({:.1f} s of it estimating, the rest simulating)\n",
              request.config, config.seed, c.fit_episodes, static_cast<double>(r.fit_steps) / 1e6, c.test_episodes, static_cast<double>(r.test_steps) / 1e6,
-             c.seconds, threads);
+             c.seconds, threads, c.estimate_seconds);
   fmt::print("observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells){}, {} actions; "
              "exploration policy (random actions {}, episodes of at most {} steps{})\n",
              cells.sectors, cells.rings, cells.Count(),
@@ -72,7 +72,7 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
              config.spec.Actions().Size(),
              c.decide_at_changes > 0
                  ? fmt::format("held until the observed cells change or {} steps pass: one transition per decision, its "
-                               "outcome the next cell and the steps it lasted; {:.2f} control steps per decision",
+                               "outcome the next cell and its length (bins 1, 2-3, 4-7, ...); {:.2f} control steps per decision",
                                c.decide_at_changes, r.frames_per_step)
                  : fmt::format("held {} steps", config.explore.hold_steps),
              config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
@@ -102,6 +102,14 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   }
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
+  if (!core::Settled(r)) {
+    fmt::print("\nNOT SETTLED: extrapolating to infinite fit data moved a figure by more than two standard errors; the "
+               "laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
+               "a guess. Raise --fit-episodes.\n",
+               static_cast<double>(r.fit_steps) /
+                   (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
+                    static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));
+  }
   const double G = r.fit_groups;
   fmt::print("\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
              "episodes).\nA held-out KL from estimated laws is biased by a term shrinking as 1/(fit steps); the figures "
@@ -165,7 +173,8 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
       ->check(CLI::Range(0, 64));
   cmd->add_option("--decide-at-changes", request.decide_at_changes,
                   "decisions at state changes: each random action is held until the observed cells change or this many\n"
-                  "control steps pass; a transition is one decision, its outcome the next cell and its length (0: off)")
+                  "control steps pass; a transition is one decision, its outcome the next cell and its length in\n"
+                  "bins 1, 2-3, 4-7, ... (0: off)")
       ->check(CLI::Range(0, 250));
   cmd->add_flag("--no-learned", request.no_learned,
                 "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");
@@ -207,10 +216,10 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   }
   fmt::print("{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
              "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
-             "\"threads\": {}, \"seconds\": {:.3f}, "
+             "\"threads\": {}, \"seconds\": {:.3f}, \"estimate_seconds\": {:.3f}, "
              "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}]}}\n",
              reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps, c.control_period,
-             c.heading_sectors, c.decide_at_changes, threads, c.seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
+             c.heading_sectors, c.decide_at_changes, threads, c.seconds, c.estimate_seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
              gap);
   return 0;
 }

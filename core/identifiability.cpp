@@ -114,6 +114,16 @@ Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<co
   return Evaluate(fit, test, prior, period);
 }
 
+bool Settled(const Identifiability& r) {
+  const auto ok = [](const Estimate& e) { return std::abs(e.mean - e.raw) <= 2 * e.se; };
+  for (std::size_t i = 0; i < r.kl.size(); ++i) {
+    for (std::size_t j = 0; j < r.kl.size(); ++j) {
+      if (i != j && !ok(r.kl[i][j])) return false;
+    }
+  }
+  return ok(r.mutual_information) && ok(r.accuracy);
+}
+
 Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_groups, std::span<const LabelledStep> test,
                                         double prior, int period) {
   if (fit_groups.empty()) throw std::invalid_argument("EstimateIdentifiability: no fit counts");

@@ -107,6 +107,12 @@ struct Identifiability {
 /// there are none, or prior <= 0.
 Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_groups, std::span<const LabelledStep> test,
                                         double prior, int period);
+/// True when the fit is large enough for the figures to have settled: for every KL between
+/// behaviours, the mutual information and the accuracy, extrapolating to infinite fit data moved
+/// the figure by at most two standard errors. When not, the 1/N expansion does not hold yet (the
+/// laws are too sparse for the design) and every figure is a guess: more fit episodes are needed.
+bool Settled(const Identifiability& r);
+
 /// With one fit set (its standard errors are the test set's only: right for a fixed model).
 Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior,
                                         int period);

@@ -21,12 +21,21 @@ constexpr int kFitGroups = 4;  // disjoint groups of fit episodes: their spread 
 constexpr int kBlocks = 64;    // episodes run in at most this many blocks, fixed by the design, never by the threads
 constexpr std::uint64_t kBlockCountBytes = 1ULL << 30;  // all blocks' fit counts together at most
 
+// The bin of a decision's length tau (control steps): floor(log2 tau), so 1 | 2-3 | 4-7 | 8-15 | ...
+// (the length carries the speed of what changed; exact lengths would spread the laws too thin).
+int LengthBin(int tau) {
+  int bin = 0;
+  while (tau > 1) tau >>= 1, ++bin;
+  return bin;
+}
+
 // The shape of the laws: contexts (opponent cell, with the heading sector), outcomes (next cell,
-// with the control steps a decision lasted).
+// with the length bin of a decision).
 struct Shape {
   int K = 0, H = 1, cap = 1, actions = 0, behaviours = 0;
+  int Bins() const { return LengthBin(cap) + 1; }
   int Contexts() const { return K * H; }
-  int Outcomes() const { return K * cap; }
+  int Outcomes() const { return K * Bins(); }
   std::uint64_t LawEntries() const {
     return static_cast<std::uint64_t>(behaviours) * Contexts() * actions * Outcomes();
   }
@@ -88,7 +97,7 @@ void RunEpisodes(const ExperimentConfig& config, const Shape& shape, int first, 
       const auto emit = [&](const core::Observation& to) {
         const int h = shape.H > 1 ? sim::BearingSector(start.landmark_bearing, shape.H) : 0;
         const int x = start.opp_cell * shape.H + h;
-        const int y = to.opp_cell * shape.cap + (frames - 1);
+        const int y = to.opp_cell * shape.Bins() + LengthBin(frames);
         if (mine.counts) {
           mine.counts->Add(start.true_behaviour, x, action, y);
         } else {
@@ -167,7 +176,9 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   for (auto& b : blocks) test.insert(test.end(), b.steps.begin(), b.steps.end());
   blocks.clear();
 
+  const auto estimating = std::chrono::steady_clock::now();
   out.ceiling = core::EstimateIdentifiability(groups, test, prior, out.period_steps);
+  out.estimate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - estimating).count();
 
   if (options.learned && options.heading_sectors == 0 && options.decide_at_changes == 0) {
     // learning seed 0, explored exactly as `mmrl run` explores it (its models have the pipeline's design only)

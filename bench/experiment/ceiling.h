@@ -27,7 +27,8 @@ struct CeilingOptions {
   int heading_sectors = 0;
   /// Decisions at state changes: exploration holds each random action until the observed cells
   /// change or this many control steps pass, and a transition is one such decision, its outcome
-  /// (next opponent cell, control steps it lasted). 0: off (a transition per control step).
+  /// (next opponent cell, the bin floor(log2) of the control steps it lasted). 0: off (a
+  /// transition per control step).
   int decide_at_changes = 0;
   bool learned = true;    ///< also score learning seed 0's models (only for the pipeline's own design)
   int threads = 0;
@@ -48,7 +49,8 @@ struct Ceiling {
   /// [i][j]: L[j][i] - L[i][i] of the run's held-out cross log-loss (model j on behaviour i's
   /// held-out data, minus model i's), the figure a run report gives, comparable to kl[i][j].
   std::vector<std::vector<double>> learned_heldout_gap;
-  double seconds = 0.0;
+  double seconds = 0.0;           ///< in all
+  double estimate_seconds = 0.0;  ///< of which the estimator (the rest simulates episodes)
 };
 
 /// Peak bytes MeasureCeiling holds (test steps at most max_steps per episode, fit counts per block).

@@ -217,6 +217,30 @@ TEST(Identifiability, StandardErrorsAreHonestWhenTheTestSetIsSmall) { ExpectHone
 
 TEST(Identifiability, StandardErrorsAreHonestWhenTheFitIsSmall) { ExpectHonestErrors(200, 2000, true); }
 
+TEST(Identifiability, SettledOnlyWithEnoughFitData) {
+  const Synthetic s = ThreeBehaviours();
+  EXPECT_TRUE(Settled(s.Estimate(20000, 2000, 21)));
+  Synthetic sparse = ThreeBehaviours();  // 64 contexts x 2 actions and 16 fit episodes: rows of a step or two
+  std::vector<std::vector<double>> law;
+  for (int copy = 0; copy < 16; ++copy) law.insert(law.end(), sparse.laws[1].begin(), sparse.laws[1].end());
+  sparse.laws = {law, law, law};
+  EXPECT_FALSE(Settled(sparse.Estimate(16, 4000, 21)));
+}
+
+TEST(Identifiability, AccuracyCountsControlSteps) {
+  // One behaviour-0 step that lasts 3 control steps and is decided right (after evidence), one
+  // that lasts 1 and is decided at a tie: accuracy (3 x 1 + 1 x 1/2) / 4, by age unweighted.
+  BehaviourCounts fit(2, 1, 1, 2);
+  for (int k = 0; k < 90; ++k) fit.Add(0, 0, 0, 0), fit.Add(1, 0, 0, 1);
+  for (int k = 0; k < 10; ++k) fit.Add(0, 0, 0, 1), fit.Add(1, 0, 0, 0);
+  const std::vector<LabelledStep> test = {{0, 0, 0, 0, 0, 0, 0, 0, 1}, {0, 0, 0, 0, 0, 0, 1, 0, 3}};
+  const Identifiability r = EstimateIdentifiability(fit, test, 0.5, 10);
+  EXPECT_DOUBLE_EQ(r.accuracy.mean, (0.5 * 1 + 1.0 * 3) / 4);
+  EXPECT_DOUBLE_EQ(r.frames_per_step, 2.0);
+  EXPECT_DOUBLE_EQ(r.accuracy_by_age[0].mean, 0.5);
+  EXPECT_DOUBLE_EQ(r.accuracy_by_age[1].mean, 1.0);
+}
+
 TEST(Identifiability, RefusesStepsOutsideTheLaws) {
   BehaviourCounts fit(2, 3, 1, 3);
   const std::vector<LabelledStep> bad = {{0, 3, 0, 0, 1, 0, 0}};

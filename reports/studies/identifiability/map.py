@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""The ceiling map: one row and one point per design of designs.txt, from the JSON that
-`mmrl identifiability --json` wrote for it. Usage: map.py DESIGNS OUT (writes OUT/map.md, OUT/map.png)."""
+"""The ceiling map: one row and one point per design of a designs file, from the JSON that
+`mmrl identifiability --json` wrote for it. Usage: map.py DESIGNS OUT (writes OUT/<designs name>.md
+and OUT/<designs name>.png)."""
 import json
 import math
 import os
@@ -25,6 +26,7 @@ def row(name, d):
         "acc": c["filter_accuracy_within_period"], "acc_end": ages[-1],
         "learned_acc": learned["filter_accuracy_within_period"] if learned else None,
         "change": c["cell_change_rate_per_step"], "seconds": d["seconds"],
+        "settled": c.get("settled"), "frames": c.get("control_steps_per_step", 1.0),
     }
 
 
@@ -34,6 +36,7 @@ def pm(e, digits=4):
 
 def main():
     designs, out = sys.argv[1], sys.argv[2]
+    stem = os.path.splitext(os.path.basename(designs))[0]
     rows = []
     with open(designs) as f:
         for line in f:
@@ -47,17 +50,17 @@ def main():
     lines = [
         "| design | settings | fit / test steps | steps per period | largest KL per step (nats) | KL left‖right | "
         "MI per step (nats) | MI per second | MI per period | Bayes filter accuracy in a period | at the period's end | "
-        "learned seed 0's filter | opponent cell changes per step | seconds |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "learned seed 0's filter | opponent cell changes per step | control steps per step | settled | seconds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r, settings in rows:
         lines.append(
             f"| {r['name']} | `{settings}` | {r['fit'] / 1e6:.1f} M / {r['test'] / 1e6:.2f} M | {r['period']} | "
             f"{pm(r['kl_max'], 5)} ({r['kl_max_pair']}) | {pm(r['kl_lr'], 5) if r['kl_lr'] else '-'} | {pm(r['mi'], 5)} | "
-            f"{r['mi_s']:.4f} | {r['mi']['mean'] * r['period']:.3f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | "
+            f"{r['mi_s']:.4f} | {r['mi_s'] * r['period'] * r['dt']:.3f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | "
             f"{pm(r['learned_acc'], 3) if r['learned_acc'] else '-'} | {' / '.join(f'{v:.3f}' for v in r['change'])} | "
-            f"{r['seconds']:.0f} |")
-    with open(os.path.join(out, "map.md"), "w") as f:
+            f"{r['frames']:.2f} | {'-' if r['settled'] is None else ('yes' if r['settled'] else '**no**')} | {r['seconds']:.0f} |")
+    with open(os.path.join(out, stem + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
     try:
@@ -69,19 +72,19 @@ def main():
         return
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for r, _ in rows:
-        x = max(r["mi"]["mean"] * r["period"], 1e-4)
+        x = max(r["mi_s"] * r["period"] * r["dt"], 1e-4)
         ax.errorbar(x, r["acc"]["mean"], yerr=2 * r["acc"]["se"], fmt="o", color="C0")
         if r["learned_acc"]:
             ax.errorbar(x, r["learned_acc"]["mean"], yerr=2 * r["learned_acc"]["se"], fmt="s", color="C1", mfc="none")
         ax.annotate(r["name"], (x, r["acc"]["mean"]), textcoords="offset points", xytext=(5, 4), fontsize=8)
     ax.axhline(1 / 3, color="grey", ls=":", lw=1)
     ax.set_xscale("log")
-    ax.set_xlabel("information about the behaviour per period (nats; MI per step x steps per period)")
+    ax.set_xlabel("information about the behaviour per period (nats; MI per second x the period)")
     ax.set_ylabel("identification accuracy within a period")
     ax.set_title("Identifiability ceiling per observation design\n(circles: Bayes-optimal filter on the true laws; "
                  "squares: learning seed 0's models; bars 2 SE)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "map.png"), dpi=120)
+    fig.savefig(os.path.join(out, stem + ".png"), dpi=120)
 
 
 if __name__ == "__main__":
