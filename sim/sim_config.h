@@ -164,6 +164,8 @@ struct SpawnConfig {
 /// `sectors` approaches the ball one ring with probability approach_prob; the rest wait. With
 /// three sectors every behaviour has its own safe sector and none is safe under all: knowing the
 /// behaviour is what wins, and the per-step KL between behaviours is set by move_prob and noise.
+/// The world has no positions: a trace draws a schematic (robot on the centre line facing +y, the
+/// ball 0.5 m ahead per ring, the opponent 0.5 m away in its sector's direction).
 struct SyntheticConfig {
   bool enabled = false;        ///< run this world instead of the Box2D field
   double move_prob = 0.9;      ///< per step, a moving behaviour moves one sector its way, [0, 1]

@@ -1,6 +1,7 @@
 #include "sim/synthetic_world.h"
 
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -15,6 +16,22 @@ int Direction(const std::string& name) {
   if (name == "left") return 1;
   if (name == "right") return -1;
   return 0;
+}
+
+// Where the trace draws the bodies: a schematic on the field (this world has no positions). The
+// robot stands on the centre line facing +y, the ball lies 0.5 m per ring ahead of it (at its front
+// once caught), the opponent 0.5 m away in the direction of its sector.
+BodyPositions Schematic(const TrialSpec& spec, int ring, int sector, bool caught) {
+  BodyPositions at;
+  at.robot_x = 0.5 * spec.field.width;
+  at.robot_y = 0.5;
+  at.robot_theta = 0.5 * std::numbers::pi;
+  at.ball_x = at.robot_x;
+  at.ball_y = at.robot_y + (caught ? 0.15 : 0.5 * (ring + 1));
+  const double bearing = at.robot_theta + 2.0 * std::numbers::pi * sector / spec.camera.sectors;
+  at.opp_x = at.robot_x + 0.5 * std::cos(bearing);
+  at.opp_y = at.robot_y + 0.5 * std::sin(bearing);
+  return at;
 }
 
 }  // namespace
@@ -92,7 +109,7 @@ TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::ui
     if (collided) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
     if (options.on_transition) options.on_transition(obs, action, next);
-    RecordStep(agent, obs, action, step, {}, result, options);
+    RecordStep(agent, obs, action, step, Schematic(spec, ring, sector, caught), result, options);
     if (collided) {
       result.outcome = Outcome::kCollided;
       break;
