@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -28,8 +29,19 @@ std::vector<std::size_t> PrintedAges(std::size_t n) {
   return ages;
 }
 
+// A JSON number, or null for NaN and infinities (which JSON does not have).
+std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); }
+
+// The filter's information at the last age of the period that has steps (nats), or NaN.
+const Estimate* InformationAtPeriodEnd(const core::Identifiability& r) {
+  for (std::size_t k = r.information_by_age.size(); k-- > 0;) {
+    if (r.information_by_age[k].steps > 0) return &r.information_by_age[k];
+  }
+  return nullptr;
+}
+
 std::string Json(const Estimate& e) {
-  const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); };
+  const auto num = Num;
   return fmt::format("{{\"mean\": {}, \"raw\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, \"episodes\": {}}}",
                      num(e.mean), num(e.raw), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
 }
@@ -43,16 +55,21 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
   }
   std::string ages;
   for (const auto& e : r.accuracy_by_age) ages += (ages.empty() ? "" : ", ") + Json(e);
+  std::string info;
+  for (const auto& e : r.information_by_age) info += (info.empty() ? "" : ", ") + Json(e);
   std::string change;
-  for (double v : r.change_rate) change += fmt::format("{}{:.6g}", change.empty() ? "" : ", ", v);
+  for (double v : r.change_rate) change += (change.empty() ? "" : ", ") + Num(v);
   const double per_second = r.mutual_information.mean / (r.frames_per_step * c.control_period);
+  const Estimate* end = InformationAtPeriodEnd(r);
   return fmt::format(
-      "{{\"fit_steps\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
-      "\"control_steps_per_step\": {:.6g}, \"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {:.6g}, "
+      "{{\"fit_steps\": {}, \"fit_groups\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
+      "\"control_steps_per_step\": {}, \"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {}, "
       "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
+      "\"information_nats_by_steps_since_redraw\": [{}], \"information_nats_at_period_end\": {}, "
       "\"cell_change_rate_per_step\": [{}], \"settled\": {}}}",
-      r.fit_steps, r.test_steps, r.test_episodes, kl, r.frames_per_step, Json(r.mutual_information), per_second, Json(r.accuracy), ages,
-      change, core::Settled(r) ? "true" : "false");
+      r.fit_steps, r.fit_groups, r.test_steps, r.test_episodes, kl, Num(r.frames_per_step), Json(r.mutual_information),
+      Num(per_second), Json(r.accuracy), ages, info, end ? Json(*end) : std::string("null"), change,
+      core::Settled(r) ? "true" : "false");
 }
 
 void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
@@ -91,20 +108,24 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   }
   const Estimate& mi = r.mutual_information;
   const double per_second = mi.mean / (r.frames_per_step * c.control_period);
-  fmt::print("\nmutual information I(behaviour; next cell | cell, action): {:.5f} nats per step (SE {:.5f}) = {:.4f} "
-             "nats per second, {:.3f} nats per behaviour period\n",
-             mi.mean, mi.se, per_second, per_second * c.period_steps * c.control_period);
-  fmt::print("Bayes-optimal filter (knows the laws and the redraw times; chance {:.3f}): accuracy {:.3f} (SE {:.3f}) over "
-             "{} steps within a period\n  after k steps since a redraw:",
+  fmt::print("\nmutual information I(behaviour; next cell | cell, action), against the behaviours' shares in each cell: "
+             "{:.5f} nats per step (SE {:.5f}) = {:.4f} nats per second\n",
+             mi.mean, mi.se, per_second);
+  fmt::print("filter on these laws (knows the redraw times; the Bayes filter if the cells were Markov; chance {:.3f}): "
+             "accuracy {:.3f} (SE {:.3f}) over {} control steps within a period\n  after k steps since a redraw:",
              1.0 / static_cast<double>(names.size()), r.accuracy.mean, r.accuracy.se, r.accuracy.steps);
   for (std::size_t k : PrintedAges(r.accuracy_by_age.size())) {
-    fmt::print("  {}: {:.3f}", k, r.accuracy_by_age[k].mean);
+    if (r.accuracy_by_age[k].steps > 0) fmt::print("  {}: {:.3f}", k, r.accuracy_by_age[k].mean);
+  }
+  if (const Estimate* end = InformationAtPeriodEnd(r)) {
+    fmt::print("\n  information it holds about the behaviour by the period's end: {:.4f} nats (SE {:.4f}) of log {} = {:.3f}",
+               end->mean, end->se, names.size(), std::log(static_cast<double>(names.size())));
   }
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
   if (!core::Settled(r)) {
-    fmt::print("\nNOT SETTLED: extrapolating to infinite fit data moved a figure by more than two standard errors; the "
-               "laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
+    fmt::print("\nNOT SETTLED: extrapolating to infinite fit data moved a figure by more than two standard errors (or "
+               "there was one fit group); the laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
                "a guess. Raise --fit-episodes.\n",
                static_cast<double>(r.fit_steps) /
                    (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
@@ -126,13 +147,27 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   }
   if (c.learned) {
     const core::Identifiability& l = c.learned_on_test;
-    const double bound = r.accuracy.mean + 2 * std::hypot(r.accuracy.se, l.accuracy.se);
+    const auto verdict = [](const Estimate& learned, const Estimate& ceiling) {
+      // conservative: the two share the test steps, so their difference varies less than this
+      return learned.mean <= ceiling.mean + 2 * std::hypot(ceiling.se, learned.se)
+                 ? "at or below it (within 2 standard errors)"
+                 : "ABOVE the ceiling's filter: something beyond these laws helps (the behaviours' shares of the steps, "
+                   "or laws fitted under this policy: the cells are not Markov)";
+    };
     fmt::print("\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
                "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
                c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
-               l.accuracy.mean <= bound ? "at or below the ceiling (within 2 standard errors), as a Bayes-optimal "
-                                          "ceiling must be"
-                                        : "ABOVE the ceiling: the ceiling's laws are not the best model of this design");
+               verdict(l.accuracy, r.accuracy));
+    const auto& shares = c.ceiling_on_policy.behaviour_share;
+    const double majority = shares.empty() ? 0.0 : *std::max_element(shares.begin(), shares.end());
+    fmt::print("  under the learned policy (its multi-module agent's first {} evaluation trials, every step): the gate "
+               "identifies {:.3f} (SE {:.3f}), a filter on the learned laws {:.3f} (SE {:.3f}), on the ceiling's laws "
+               "{:.3f} (SE {:.3f}); the gate is {}.\n  There the most common behaviour holds {:.3f} of the steps (trials "
+               "end sooner under some behaviours): a gate leaning towards it scores that much without identifying "
+               "anything, and the filters, which start each draw from a uniform prior, do not use it.\n",
+               c.policy_trials, c.gate_on_policy.mean, c.gate_on_policy.se, c.learned_on_policy.accuracy.mean,
+               c.learned_on_policy.accuracy.se, c.ceiling_on_policy.accuracy.mean, c.ceiling_on_policy.accuracy.se,
+               verdict(c.gate_on_policy, c.ceiling_on_policy.accuracy), majority);
     fmt::print("  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
                "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
                "ceiling's: it bounds accuracy, not KL.\n");
@@ -163,10 +198,13 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
   cmd->add_option("config", request.config, "YAML config file")->required();
   cmd->add_option("overrides", request.overrides, "dotted key=value overrides, e.g. camera.sectors=16");
   cmd->add_option("--fit-episodes", request.fit_episodes, "episodes the true laws are fitted on (default 10 x explore.episodes)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
   cmd->add_option("--test-episodes", request.test_episodes,
                   "disjoint episodes every figure is computed on (default 2 x explore.episodes)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
+  cmd->add_option("--policy-trials", request.policy_trials,
+                  "evaluation trials of learning seed 0's multi-module agent the ceiling is also scored on (default eval.trials)")
+      ->check(CLI::Range(1, 100000000));
   cmd->add_option("--heading-sectors", request.heading_sectors,
                   "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
                   "as the context, P(o' | o, h, a) (0: off, the pipeline's design)")
@@ -190,6 +228,7 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   options.test_episodes = request.test_episodes;
   options.learned = !request.no_learned;
   options.heading_sectors = request.heading_sectors;
+  options.policy_trials = request.policy_trials;
   options.decide_at_changes = request.decide_at_changes;
   options.threads = request.threads;
   options.progress = bench::StderrIsTerminal();
@@ -211,16 +250,18 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   std::string gap;
   for (const auto& row : c.learned_heldout_gap) {
     std::string r;
-    for (double v : row) r += fmt::format("{}{:.6g}", r.empty() ? "" : ", ", v);
+    for (double v : row) r += (r.empty() ? "" : ", ") + Num(v);
     gap += fmt::format("{}[{}]", gap.empty() ? "" : ", ", r);
   }
   fmt::print("{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
              "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
              "\"threads\": {}, \"seconds\": {:.3f}, \"estimate_seconds\": {:.3f}, "
-             "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}]}}\n",
+             "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}], \"policy_trials\": {}, "
+             "\"ceiling_on_policy\": {}, \"learned_on_policy\": {}, \"gate_on_policy\": {}}}\n",
              reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps, c.control_period,
              c.heading_sectors, c.decide_at_changes, threads, c.seconds, c.estimate_seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
-             gap);
+             gap, c.policy_trials, c.learned ? JsonOf(c.ceiling_on_policy, c) : "null",
+             c.learned ? JsonOf(c.learned_on_policy, c) : "null", c.learned ? Json(c.gate_on_policy) : "null");
   return 0;
 }
 

@@ -19,6 +19,7 @@ struct IdentifiabilityRequest {
   int test_episodes = 0;  ///< 0: 2 x explore.episodes
   int heading_sectors = 0;    ///< the landmark's bearing sector joins the context (0: off)
   int decide_at_changes = 0;  ///< hold each action until the state changes, at most this many steps (0: off)
+  int policy_trials = 0;      ///< 0: eval.trials
   bool no_learned = false;
   int threads = 0;
   bool json = false;

@@ -5,7 +5,7 @@
 # not at all, and every behaviour jitters one sector either way with probability synthetic.noise.
 # The robot approaches the ball (action 3, one ring nearer with probability approach_prob) and
 # then catches it through one of the three sectors (actions 0-2); it collides if the opponent
-# moves into that sector. Each behaviour has its own safe sector and none is safe under all
+# moves into that sector. Every sector is safe under exactly two behaviours and none under all
 # three, so knowing the behaviour is what wins: the oracle must beat every fixed module, and a gate
 # that identifies the behaviour must come close to the oracle. The per-step KL between behaviours
 # is known in closed form (stop to left here: 2.16 nats per step); set synthetic.move_prob=0 to make the

@@ -79,7 +79,8 @@ BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
 }
 
 void BehaviourCounts::Merge(const BehaviourCounts& other) {
-  if (other.n_.size() != n_.size() || other.contexts_ != contexts_ || other.outcomes_ != outcomes_) {
+  if (other.behaviours_ != behaviours_ || other.contexts_ != contexts_ || other.actions_ != actions_ ||
+      other.outcomes_ != outcomes_) {
     throw std::invalid_argument("BehaviourCounts::Merge: shapes differ");
   }
   for (std::size_t i = 0; i < n_.size(); ++i) n_[i] += other.n_[i];
@@ -102,6 +103,7 @@ std::vector<Estimate*> Estimates(Identifiability& r) {
   out.push_back(&r.mutual_information);
   out.push_back(&r.accuracy);
   for (auto& e : r.accuracy_by_age) out.push_back(&e);
+  for (auto& e : r.information_by_age) out.push_back(&e);
   return out;
 }
 
@@ -115,6 +117,7 @@ Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<co
 }
 
 bool Settled(const Identifiability& r) {
+  if (r.fit_groups < 2) return false;  // nothing to see the fit's noise or bias with
   const auto ok = [](const Estimate& e) { return std::abs(e.mean - e.raw) <= 2 * e.se; };
   for (std::size_t i = 0; i < r.kl.size(); ++i) {
     for (std::size_t j = 0; j < r.kl.size(); ++j) {
@@ -196,10 +199,11 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   out.test_steps = static_cast<long>(test.size());
   std::vector<std::vector<ClusteredRatio>> kl(static_cast<std::size_t>(B), std::vector<ClusteredRatio>(static_cast<std::size_t>(B)));
   ClusteredRatio mi, accuracy;
-  std::vector<ClusteredRatio> by_age;
+  std::vector<ClusteredRatio> by_age, info_by_age;
+  const double log_b = std::log(static_cast<double>(B));
   std::vector<long> steps_of(static_cast<std::size_t>(B), 0), changes_of(static_cast<std::size_t>(B), 0);
   std::vector<double> post(static_cast<std::size_t>(B), 0.0), mix(static_cast<std::size_t>(B));
-  int episode = -1;
+  int episode = -1, draw = -1;
   long frames = 0;
   for (const LabelledStep& s : test) {
     if (s.x < 0 || s.x >= X || s.a < 0 || s.a >= A || s.y < 0 || s.y >= Y || s.behaviour < 0 || s.behaviour >= B ||
@@ -207,18 +211,30 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
       throw std::invalid_argument("EstimateIdentifiability: test step of episode " + std::to_string(s.episode) +
                                   " lies outside the fitted laws' shape");
     }
+    if (s.episode < episode) {
+      throw std::invalid_argument("EstimateIdentifiability: test steps out of episode order (episode " +
+                                  std::to_string(s.episode) + " after " + std::to_string(episode) + ")");
+    }
+    // The filter's decision at this step, from the transitions of this draw so far: a new
+    // episode or a new draw resets it to the uniform prior.
+    if (s.episode != episode || s.draw != draw) std::fill(post.begin(), post.end(), 0.0);
     if (s.episode != episode) episode = s.episode, out.test_episodes++;
+    draw = s.draw;
     const int b = s.behaviour;
-    // The filter's decision at this step, from the transitions since the redraw.
-    if (s.age == 0) std::fill(post.begin(), post.end(), 0.0);
     if (s.age < period) {
       const double best = *std::max_element(post.begin(), post.end());
       int tied = 0;
-      for (const double v : post) tied += v >= best - 1e-12;
+      double norm = 0.0;
+      for (const double v : post) tied += v >= best - 1e-12, norm += std::exp(v - best);
       const double credit = post[static_cast<std::size_t>(b)] >= best - 1e-12 ? 1.0 / tied : 0.0;
       accuracy.Add(s.episode, credit * s.frames, s.frames);
-      if (static_cast<std::size_t>(s.age) >= by_age.size()) by_age.resize(static_cast<std::size_t>(s.age) + 1);
+      if (static_cast<std::size_t>(s.age) >= by_age.size()) {
+        by_age.resize(static_cast<std::size_t>(s.age) + 1);
+        info_by_age.resize(static_cast<std::size_t>(s.age) + 1);
+      }
       by_age[static_cast<std::size_t>(s.age)].Add(s.episode, credit);
+      info_by_age[static_cast<std::size_t>(s.age)].Add(s.episode,
+                                                       log_b + post[static_cast<std::size_t>(b)] - best - std::log(norm));
     }
     // What this step's transition says.
     const double own = P(b, s.x, s.a, s.y);
@@ -247,6 +263,7 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   out.mutual_information = mi.Result();
   out.accuracy = accuracy.Result();
   for (auto& r : by_age) out.accuracy_by_age.push_back(r.Result());
+  for (auto& r : info_by_age) out.information_by_age.push_back(r.Result());
   for (int i = 0; i < B; ++i) {
     const long n = steps_of[static_cast<std::size_t>(i)];
     out.behaviour_share.push_back(test.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(test.size()));
@@ -256,6 +273,12 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
 }
 
 }  // namespace
+
+Estimate ClusteredMean(std::span<const std::pair<int, double>> values) {
+  ClusteredRatio r;
+  for (const auto& [episode, v] : values) r.Add(episode, v);
+  return r.Result();
+}
 
 double TwoCoinAccuracy(double q, int k) {
   if (!(q > 0.0 && q < 0.5) || k < 0) throw std::invalid_argument("TwoCoinAccuracy: needs 0 < q < 1/2 and k >= 0");

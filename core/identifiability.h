@@ -70,6 +70,7 @@ struct LabelledStep {
   std::int16_t age = 0;        ///< control steps since the last redraw of the behaviour (0: drawn at this step)
   std::int16_t next_cell = 0;  ///< the opponent's cell after the step
   std::int16_t frames = 1;     ///< control steps the step lasted (> 1 when an action is held until the state changes)
+  std::int32_t draw = 0;       ///< which behaviour draw of its episode the step lies in (the filter resets at a new one)
 };
 
 /// An estimate with its standard error and the number of steps it rests on.
@@ -92,7 +93,13 @@ struct Identifiability {
   long test_episodes = 0;
   std::vector<std::vector<Estimate>> kl;  ///< [i][j]: KL(P_i || P_j) per step, nats (diagonal 0)
   Estimate mutual_information;            ///< I(B; Y | X, A), nats per step
-  std::vector<Estimate> accuracy_by_age;  ///< [k]: filter accuracy after k transitions since a redraw
+  /// [k]: filter accuracy at a step k control steps after a redraw (the transitions of the draw so
+  /// far seen); with decisions held until the state changes, at the decision's first step
+  std::vector<Estimate> accuracy_by_age;
+  /// [k]: the information the filter holds about the behaviour there, log B + E[log posterior of
+  /// the true behaviour] in nats (0 at a redraw, at most log B): I(B; the draw's transitions so
+  /// far), estimated; unlike summed per-step informations it is a real information about B
+  std::vector<Estimate> information_by_age;
   Estimate accuracy;                      ///< filter accuracy over every test step of age < period, per control step
   double frames_per_step = 1.0;           ///< mean control steps per test step
   std::vector<double> behaviour_share;    ///< share of test steps under each behaviour
@@ -103,19 +110,24 @@ struct Identifiability {
 /// over `fit_groups` (disjoint groups of fit episodes; with two or more the fit's standard error
 /// is their spread), under a symmetric Dirichlet prior of `prior` per (x, a) row (as the learned
 /// models use). `period` caps the ages the filter is scored at (the switch period in steps).
-/// std::invalid_argument when a step lies outside the counts' shape, the groups' shapes differ,
-/// there are none, or prior <= 0.
+/// std::invalid_argument when a step lies outside the counts' shape, the steps are not in
+/// episode order, the groups' shapes differ, there are none, or prior <= 0.
 Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_groups, std::span<const LabelledStep> test,
                                         double prior, int period);
-/// True when the fit is large enough for the figures to have settled: for every KL between
-/// behaviours, the mutual information and the accuracy, extrapolating to infinite fit data moved
-/// the figure by at most two standard errors. When not, the 1/N expansion does not hold yet (the
-/// laws are too sparse for the design) and every figure is a guess: more fit episodes are needed.
+/// True when the fit is large enough for the figures to have settled: there were at least two fit
+/// groups and, for every KL between behaviours, the mutual information and the accuracy,
+/// extrapolating to infinite fit data moved the figure by at most two standard errors. When not,
+/// the 1/N expansion does not hold yet (the laws are too sparse for the design) and every figure
+/// is a guess: more fit episodes are needed.
 bool Settled(const Identifiability& r);
 
 /// With one fit set (its standard errors are the test set's only: right for a fixed model).
 Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior,
                                         int period);
+
+/// The mean of per-step values (episode, value), in episode order, with its episode-clustered
+/// standard error (the gate's own identification on the same trials, say).
+Estimate ClusteredMean(std::span<const std::pair<int, double>> values);
 
 /// Accuracy of the Bayes decision between two behaviours that emit 1 with probability q and
 /// 1 - q (q < 1/2) after k draws, ties split: P(Bin(k, 1 - q) > k/2) + P(= k/2) / 2. The

@@ -162,8 +162,8 @@ struct SpawnConfig {
 /// Actions 0 .. sectors-1 try to catch through that sector: the ball is caught from the nearest
 /// ring, and the robot collides when the opponent's new sector is the one chosen; action
 /// `sectors` approaches the ball one ring with probability approach_prob; the rest wait. With
-/// three sectors every behaviour has its own safe sector and none is safe under all: knowing the
-/// behaviour is what wins, and the per-step KL between behaviours is set by move_prob and noise.
+/// three sectors every sector is safe under exactly two behaviours and none under all three:
+/// knowing the behaviour is what wins, and the per-step KL between behaviours is set by move_prob and noise.
 /// The world has no positions: a trace draws a schematic (robot on the centre line facing +y, the
 /// ball 0.5 m ahead per ring, the opponent 0.5 m away in its sector's direction).
 struct SyntheticConfig {

@@ -38,7 +38,9 @@ BodyPositions Schematic(const TrialSpec& spec, int ring, int sector, bool caught
 
 void ValidateSynthetic(const TrialSpec& spec) {
   const int sectors = spec.camera.sectors;
-  if (sectors < 2) throw ParameterError("camera.sectors", fmt::format("the synthetic world needs >= 2 sectors, got {}", sectors));
+  if (sectors < 3) {  // with 2, moving either way lands in the same sector: left and right would be one law
+    throw ParameterError("camera.sectors", fmt::format("the synthetic world needs >= 3 sectors, got {}", sectors));
+  }
   const int actions = spec.Actions().Size();
   if (actions < sectors + 1) {
     throw ParameterError(std::vector<std::string>{"robot.wheel_levels", "camera.sectors"},

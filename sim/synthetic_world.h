@@ -18,7 +18,7 @@ struct TrialResult;
 struct TrialOptions;
 
 /// Throws ParameterError naming the key when the synthetic world cannot run these settings
-/// (fewer than 2 sectors, fewer actions than sectors + 1, a behaviour other than stop/left/right).
+/// (fewer than 3 sectors, fewer actions than sectors + 1, a behaviour other than stop/left/right).
 void ValidateSynthetic(const TrialSpec& spec);
 
 /// One episode in the synthetic world: the same contract as RunTrial (sim/trial.h).

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <climits>
 
+#include "bench/experiment/agent_registry.h"
 #include "bench/experiment/diagnostics.h"
 #include "bench/experiment/learning.h"
 #include "bench/experiment/stages.h"
@@ -17,17 +18,9 @@ namespace mmrl::bench {
 namespace {
 
 constexpr int kMaxAge = SHRT_MAX;
-constexpr int kFitGroups = 4;  // disjoint groups of fit episodes: their spread is the fit's standard error
-constexpr int kBlocks = 64;    // episodes run in at most this many blocks, fixed by the design, never by the threads
+constexpr int kFitGroups = 16;  // disjoint groups of fit episodes at most: their spread is the fit's standard error
+constexpr int kBlocks = 64;     // episodes run in at most this many blocks, fixed by the design, never by the threads
 constexpr std::uint64_t kBlockCountBytes = 1ULL << 30;  // all blocks' fit counts together at most
-
-// The bin of a decision's length tau (control steps): floor(log2 tau), so 1 | 2-3 | 4-7 | 8-15 | ...
-// (the length carries the speed of what changed; exact lengths would spread the laws too thin).
-int LengthBin(int tau) {
-  int bin = 0;
-  while (tau > 1) tau >>= 1, ++bin;
-  return bin;
-}
 
 // The shape of the laws: contexts (opponent cell, with the heading sector), outcomes (next cell,
 // with the length bin of a decision).
@@ -52,15 +45,17 @@ Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {
   return s;
 }
 
-// Fit blocks: as many as kBlocks, fewer when their counts would not fit kBlockCountBytes, always
-// a multiple of the fit groups (block b feeds group b mod kFitGroups). A function of the design only.
+// Fit blocks: 64, or fewer (48, 32, 16, 8, 4, 2, 1) when their counts would not fit
+// kBlockCountBytes or there are fewer episodes; block b feeds fit group b mod FitGroups(blocks),
+// so the groups hold equal shares. A function of the design and the budget only, never of threads.
 int FitBlocks(const Shape& shape, int episodes) {
-  const std::uint64_t per_block = shape.LawEntries() * sizeof(std::uint32_t);
-  const std::uint64_t fit = std::max<std::uint64_t>(1, kBlockCountBytes / std::max<std::uint64_t>(1, per_block));
-  int blocks = static_cast<int>(std::min<std::uint64_t>(kBlocks, fit));
-  blocks = std::max(kFitGroups, blocks - blocks % kFitGroups);
-  return std::max(1, std::min(blocks, episodes));
+  const std::uint64_t per_block = std::max<std::uint64_t>(1, shape.LawEntries() * sizeof(std::uint32_t));
+  for (const int blocks : {64, 48, 32, 16, 8, 4, 2}) {
+    if (blocks <= episodes && static_cast<std::uint64_t>(blocks) * per_block <= kBlockCountBytes) return blocks;
+  }
+  return 1;
 }
+int FitGroups(int blocks) { return std::min(kFitGroups, blocks); }
 
 // What one block of ceiling episodes produced: fit counts or labelled test steps.
 struct Block {
@@ -68,14 +63,13 @@ struct Block {
   std::unique_ptr<core::BehaviourCounts> counts;
 };
 
-// Runs ceiling episodes [first, first + count) of the ceiling stream: fit episodes go into
-// counts, test episodes into labelled steps numbered from 0.
-void RunEpisodes(const ExperimentConfig& config, const Shape& shape, int first, int count, bool fit, int nblocks,
-                 const CeilingOptions& options, const std::string& label, std::vector<Block>& blocks) {
-  const sim::TrialSpec spec = config.ExplorationSpec();
+// Runs `count` trials of `prototype` on `spec` with seeds [first, first + count) of `seeds` in
+// `nblocks` blocks: fit trials go into counts, test trials into labelled steps numbered from 0.
+void RunEpisodes(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds, const Shape& shape,
+                 int first, int count, bool fit, bool decisions, int nblocks, const CeilingOptions& options,
+                 const std::string& label, std::vector<Block>& blocks) {
   const int switch_steps = spec.SwitchSteps();
   const int terminal = spec.camera.Layout().Terminal();
-  const SeedPlan seeds = CeilingSeeds(config);
   blocks.clear();
   blocks.resize(static_cast<std::size_t>(nblocks));
   Progress bar(label, count, options.progress);
@@ -84,43 +78,22 @@ void RunEpisodes(const ExperimentConfig& config, const Shape& shape, int first, 
     if (fit) {
       mine.counts = std::make_unique<core::BehaviourCounts>(shape.behaviours, shape.Contexts(), shape.actions, shape.Outcomes());
     }
-    std::unique_ptr<core::Agent> agent;
-    if (options.decide_at_changes > 0) agent = std::make_unique<core::RandomUntilChangeAgent>(shape.actions, shape.cap);
-    else agent = std::make_unique<core::RandomAgent>(shape.actions, config.explore.hold_steps);
+    const std::unique_ptr<core::Agent> agent = prototype.Fresh();
     const int lo = first + static_cast<int>(static_cast<long>(count) * bi / nblocks);
     const int hi = first + static_cast<int>(static_cast<long>(count) * (bi + 1) / nblocks);
     for (int e = lo; e < hi; ++e) {
-      int step = 0;
-      // The decision in progress: its first observation, action, age and length so far.
-      core::Observation start;
-      int action = -1, age = 0, frames = 0;
-      const auto emit = [&](const core::Observation& to) {
-        const int h = shape.H > 1 ? sim::BearingSector(start.landmark_bearing, shape.H) : 0;
-        const int x = start.opp_cell * shape.H + h;
-        const int y = to.opp_cell * shape.Bins() + LengthBin(frames);
+      DecisionSegmenter segments(shape.H, shape.cap, switch_steps, terminal, decisions);
+      const auto emit = [&](core::LabelledStep s) {
         if (mine.counts) {
-          mine.counts->Add(start.true_behaviour, x, action, y);
+          mine.counts->Add(s.behaviour, s.x, s.a, s.y);
         } else {
-          mine.steps.push_back({e - first, x, static_cast<std::int16_t>(start.opp_cell), static_cast<std::int16_t>(action),
-                                static_cast<std::int16_t>(y), static_cast<std::int16_t>(start.true_behaviour),
-                                static_cast<std::int16_t>(std::min(age, kMaxAge)), static_cast<std::int16_t>(to.opp_cell),
-                                static_cast<std::int16_t>(frames)});
+          s.episode = e - first;
+          mine.steps.push_back(s);
         }
-        action = -1;
       };
       sim::TrialOptions trial;
       trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
-        if (action < 0) {
-          start = from;
-          action = a;
-          age = switch_steps == INT_MAX ? step : step % switch_steps;
-          frames = 0;
-        }
-        ++frames;
-        ++step;
-        const bool ends = options.decide_at_changes == 0 || frames >= shape.cap || to.ball_cell != start.ball_cell ||
-                          to.opp_cell != start.opp_cell || to.ball_cell == terminal || to.opp_cell == terminal;
-        if (ends) emit(to);  // a decision cut by the episode's end (a timeout) is dropped: its length is unknown
+        segments.Step(from, a, to, emit);
       };
       sim::RunTrial(spec, *agent, seeds.Seed(static_cast<std::uint64_t>(e)), trial);
       bar.Add();
@@ -128,7 +101,59 @@ void RunEpisodes(const ExperimentConfig& config, const Shape& shape, int first, 
   });
 }
 
+std::vector<core::LabelledStep> Concatenate(std::vector<Block>& blocks) {
+  std::size_t n = 0;
+  for (const auto& b : blocks) n += b.steps.size();
+  std::vector<core::LabelledStep> all;
+  all.reserve(n);
+  for (auto& b : blocks) {
+    all.insert(all.end(), b.steps.begin(), b.steps.end());
+    std::vector<core::LabelledStep>().swap(b.steps);
+  }
+  return all;
+}
+
 }  // namespace
+
+int LengthBin(int tau) {
+  int bin = 0;
+  while (tau > 1) tau >>= 1, ++bin;
+  return bin;
+}
+
+void DecisionSegmenter::Step(const core::Observation& from, int a, const core::Observation& to,
+                             const std::function<void(const core::LabelledStep&)>& emit) {
+  if (!open_) {
+    start_ = from;
+    action_ = a;
+    age_ = switch_steps_ == INT_MAX ? step_ : step_ % switch_steps_;
+    draw_ = switch_steps_ == INT_MAX ? 0 : step_ / switch_steps_;
+    frames_ = 0;
+    valid_ = open_ = true;
+  } else if (a != action_) {
+    throw std::logic_error("ceiling: the exploring agent changed its action inside a decision");
+  }
+  ++frames_;
+  ++step_;
+  const bool ends = !decisions_ || frames_ >= cap_ || to.ball_cell != start_.ball_cell || to.opp_cell != start_.opp_cell ||
+                    to.ball_cell == terminal_ || to.opp_cell == terminal_;
+  if (!ends && switch_steps_ != INT_MAX && step_ % switch_steps_ == 0) valid_ = false;  // a redraw comes next
+  if (!ends) return;
+  open_ = false;
+  if (!valid_) return;
+  const int h = heading_ > 1 ? sim::BearingSector(start_.landmark_bearing, heading_) : 0;
+  core::LabelledStep s;
+  s.x = start_.opp_cell * heading_ + h;
+  s.cell = static_cast<std::int16_t>(start_.opp_cell);
+  s.a = static_cast<std::int16_t>(action_);
+  s.y = static_cast<std::int16_t>(to.opp_cell * (LengthBin(cap_) + 1) + LengthBin(frames_));
+  s.behaviour = static_cast<std::int16_t>(start_.true_behaviour);
+  s.age = static_cast<std::int16_t>(std::min(age_, kMaxAge));
+  s.next_cell = static_cast<std::int16_t>(to.opp_cell);
+  s.frames = static_cast<std::int16_t>(frames_);
+  s.draw = draw_;
+  emit(s);
+}
 
 SeedPlan CeilingSeeds(const ExperimentConfig& config) {
   return {core::SplitMix64(config.seed ^ 0x6365696C696E67ULL), 0, 0};  // "ceiling"
@@ -140,18 +165,29 @@ std::uint64_t CeilingMemory(const ExperimentConfig& config, const CeilingOptions
   const Shape shape = ShapeOf(config, options);
   const std::uint64_t law = shape.LawEntries();
   const std::uint64_t blocks = static_cast<std::uint64_t>(FitBlocks(shape, static_cast<int>(std::min<std::uint64_t>(fit, INT_MAX))));
+  const std::uint64_t groups = static_cast<std::uint64_t>(FitGroups(static_cast<int>(blocks)));
   const std::uint64_t per_context = static_cast<std::uint64_t>(shape.behaviours) * shape.actions;  // the estimator's weights
-  return test * static_cast<std::uint64_t>(config.explore.max_steps) * sizeof(core::LabelledStep) +
-         (blocks + kFitGroups) * law * sizeof(std::uint32_t) + law * sizeof(double) +
+  // Test steps twice (the blocks' and the joined copy while joining), every block's and group's
+  // counts, and the estimator's log-probabilities.
+  return 2 * test * static_cast<std::uint64_t>(std::max(config.explore.max_steps, config.spec.episode.max_steps)) *
+             sizeof(core::LabelledStep) +
+         (blocks + groups) * law * sizeof(std::uint32_t) + law * sizeof(double) +
          per_context * shape.Contexts() * sizeof(double);
 }
 
 Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (options.heading_sectors < 0 || options.heading_sectors > 64 || options.decide_at_changes < 0 ||
+      options.decide_at_changes > 250 || options.fit_episodes < 0 || options.test_episodes < 0 || options.policy_trials < 0) {
+    throw std::invalid_argument("MeasureCeiling: heading_sectors in [0, 64], decide_at_changes in [0, 250], counts >= 0");
+  }
   Ceiling out;
   out.behaviours = config.spec.opponent.behaviours;
   out.fit_episodes = options.fit_episodes > 0 ? options.fit_episodes : 10 * config.explore.episodes;
   out.test_episodes = options.test_episodes > 0 ? options.test_episodes : 2 * config.explore.episodes;
+  if (static_cast<long long>(out.fit_episodes) + out.test_episodes > INT_MAX) {
+    throw std::invalid_argument("MeasureCeiling: fit + test episodes exceed 2^31 - 1");
+  }
   out.control_period = config.spec.episode.control_period;
   out.period_steps = std::min({config.spec.SwitchSteps(), config.explore.max_steps, kMaxAge});
   out.heading_sectors = options.heading_sectors;
@@ -159,34 +195,40 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   const double prior = config.model.prior;
   const Shape shape = ShapeOf(config, options);
   if (static_cast<std::uint64_t>(shape.Outcomes()) > static_cast<std::uint64_t>(SHRT_MAX)) {
-    throw std::invalid_argument("MeasureCeiling: cells x decide_at_changes exceeds 32767 outcomes");
+    throw std::invalid_argument("MeasureCeiling: cells x length bins exceed 32767 outcomes");
   }
+  const sim::TrialSpec explore = config.ExplorationSpec();
+  const bool decisions = options.decide_at_changes > 0;
+  std::unique_ptr<core::Agent> explorer;
+  if (decisions) explorer = std::make_unique<core::RandomUntilChangeAgent>(shape.actions, shape.cap);
+  else explorer = std::make_unique<core::RandomAgent>(shape.actions, config.explore.hold_steps);
 
   std::vector<Block> blocks;
-  RunEpisodes(config, shape, 0, out.fit_episodes, true, FitBlocks(shape, out.fit_episodes), options,
+  const int fit_blocks = FitBlocks(shape, out.fit_episodes);
+  RunEpisodes(explore, *explorer, CeilingSeeds(config), shape, 0, out.fit_episodes, true, decisions, fit_blocks, options,
               "ceiling: fit episodes", blocks);
-  std::vector<core::BehaviourCounts> groups;  // block b into group b mod kFitGroups
+  const int G = FitGroups(fit_blocks);
+  std::vector<core::BehaviourCounts> groups;  // block b into group b mod G
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (b < kFitGroups) groups.push_back(std::move(*blocks[b].counts));
-    else groups[b % kFitGroups].Merge(*blocks[b].counts);
+    if (b < static_cast<std::size_t>(G)) groups.push_back(std::move(*blocks[b].counts));
+    else groups[b % static_cast<std::size_t>(G)].Merge(*blocks[b].counts);
   }
-  RunEpisodes(config, shape, out.fit_episodes, out.test_episodes, false, std::max(1, std::min(out.test_episodes, kBlocks)),
-              options, "ceiling: test episodes", blocks);
-  std::vector<core::LabelledStep> test;
-  for (auto& b : blocks) test.insert(test.end(), b.steps.begin(), b.steps.end());
-  blocks.clear();
+  RunEpisodes(explore, *explorer, CeilingSeeds(config), shape, out.fit_episodes, out.test_episodes, false, decisions,
+              std::max(1, std::min(out.test_episodes, kBlocks)), options, "ceiling: test episodes", blocks);
+  const std::vector<core::LabelledStep> test = Concatenate(blocks);
 
   const auto estimating = std::chrono::steady_clock::now();
   out.ceiling = core::EstimateIdentifiability(groups, test, prior, out.period_steps);
   out.estimate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - estimating).count();
 
-  if (options.learned && options.heading_sectors == 0 && options.decide_at_changes == 0) {
-    // learning seed 0, explored exactly as `mmrl run` explores it (its models have the pipeline's design only)
-    const ExploredSeed explored = ExploreSeed(config, 0, {options.threads, options.progress});
+  if (options.learned && !decisions && options.heading_sectors == 0) {
+    // learning seed 0, explored and learned exactly as `mmrl run` does (its models have the pipeline's design only)
+    const RunOptions run{options.threads, options.progress};
+    const ExploredSeed explored = ExploreSeed(config, 0, run);
     out.learned = true;
     out.learned_episodes = config.explore.episodes;
-    out.learned_on_test =
-        core::EstimateIdentifiability(core::BehaviourCounts::FromExperience(*explored.fitted), test, prior, out.period_steps);
+    const core::BehaviourCounts learned_laws = core::BehaviourCounts::FromExperience(*explored.fitted);
+    out.learned_on_test = core::EstimateIdentifiability(learned_laws, test, prior, out.period_steps);
     if (explored.heldout->Transitions() > 0) {
       std::vector<core::CategoricalModel> models;
       for (int m = 0; m < explored.fitted->Modules(); ++m) {
@@ -201,6 +243,43 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
         for (std::size_t j = 0; j < M; ++j) out.learned_heldout_gap[i][j] = L[j][i] - L[i][i];
       }
     }
+    // The same under the learned policy: the multi-module agent's own evaluation trials.
+    const LearnedSeed learned = LearnSeed(explored, config, run);
+    const auto agent = MakeAgent("multi-module", {&config.spec, learned.system, nullptr});
+    out.policy_trials = options.policy_trials > 0 ? options.policy_trials : config.eval.trials;
+    const core::ModuleMap map = ModuleAssignment(config);
+    const int trial_blocks = std::max(1, std::min(out.policy_trials, kBlocks));
+    std::vector<std::vector<std::pair<int, double>>> gate(static_cast<std::size_t>(trial_blocks));
+    blocks.clear();
+    blocks.resize(static_cast<std::size_t>(trial_blocks));
+    const SeedPlan seeds = EvaluationSeeds(config, 0);
+    Progress bar("ceiling: multi-module trials", out.policy_trials, options.progress);
+    ParallelFor(trial_blocks, options.threads, [&](int bi) {
+      const auto mine = agent->Fresh();
+      Block& steps = blocks[static_cast<std::size_t>(bi)];
+      const int lo = static_cast<int>(static_cast<long>(out.policy_trials) * bi / trial_blocks);
+      const int hi = static_cast<int>(static_cast<long>(out.policy_trials) * (bi + 1) / trial_blocks);
+      for (int t = lo; t < hi; ++t) {
+        DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(), config.spec.camera.Layout().Terminal(), false);
+        sim::TrialOptions trial;
+        trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
+          gate[static_cast<std::size_t>(bi)].push_back({t, mine->ActiveModule() == map.ModuleOf(from.true_behaviour)});
+          segments.Step(from, a, to, [&](core::LabelledStep s) {
+            s.episode = t;
+            steps.steps.push_back(s);
+          });
+        };
+        sim::RunTrial(config.spec, *mine, seeds.Seed(static_cast<std::uint64_t>(t)), trial);
+        bar.Add();
+      }
+    });
+    const std::vector<core::LabelledStep> on_policy = Concatenate(blocks);
+    std::vector<std::pair<int, double>> gate_steps;
+    for (const auto& g : gate) gate_steps.insert(gate_steps.end(), g.begin(), g.end());
+    const int period = std::min({config.spec.SwitchSteps(), config.spec.episode.max_steps, kMaxAge});
+    out.ceiling_on_policy = core::EstimateIdentifiability(groups, on_policy, prior, period);
+    out.learned_on_policy = core::EstimateIdentifiability(learned_laws, on_policy, prior, period);
+    out.gate_on_policy = core::ClusteredMean(gate_steps);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

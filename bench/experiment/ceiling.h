@@ -8,6 +8,8 @@
 // the run report does: how far the learned system is from the ceiling.
 #pragma once
 
+#include <algorithm>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,7 @@ struct CeilingOptions {
   /// transition per control step).
   int decide_at_changes = 0;
   bool learned = true;    ///< also score learning seed 0's models (only for the pipeline's own design)
+  int policy_trials = 0;  ///< trials of learning seed 0's multi-module agent the ceiling is also scored on; 0: eval.trials
   int threads = 0;
   bool progress = false;
 };
@@ -49,8 +52,43 @@ struct Ceiling {
   /// [i][j]: L[j][i] - L[i][i] of the run's held-out cross log-loss (model j on behaviour i's
   /// held-out data, minus model i's), the figure a run report gives, comparable to kl[i][j].
   std::vector<std::vector<double>> learned_heldout_gap;
+  /// Under the learned policy instead of the exploration policy: learning seed 0's multi-module
+  /// agent on its first policy_trials evaluation trials (the same trials `mmrl run` scores it on),
+  /// every step scored by the ceiling's laws, by its own learned laws, and by its gate.
+  int policy_trials = 0;
+  core::Identifiability ceiling_on_policy, learned_on_policy;
+  core::Estimate gate_on_policy;  ///< share of those steps the gate's module is the true behaviour's
   double seconds = 0.0;           ///< in all
   double estimate_seconds = 0.0;  ///< of which the estimator (the rest simulates episodes)
+};
+
+/// The bin of a decision's length tau (control steps): floor(log2 tau), so 1 | 2-3 | 4-7 | 8-15 | ...
+/// (the length carries the speed of what changed; exact lengths would spread the laws too thin).
+int LengthBin(int tau);
+
+/// Turns one trial's control steps into the ceiling's steps, one per decision of the exploring
+/// agent (core::RandomUntilChangeAgent): a decision starts at the first step and after one ends,
+/// and ends when the observed cells change, `cap` steps pass or a terminal cell is reached;
+/// without `decisions` every step is one. A decision that runs into a behaviour redraw is dropped
+/// (its steps are under two behaviours), and so is one cut by a timeout (its length is unknown).
+/// A step's context is the opponent's cell x the landmark's bearing sector (of `heading` > 1),
+/// its outcome the next cell x the length bin. std::logic_error if the action changes inside a
+/// decision (the agent and the segmenter disagree on where decisions end).
+class DecisionSegmenter {
+ public:
+  DecisionSegmenter(int heading, int cap, int switch_steps, int terminal, bool decisions)
+      : heading_(std::max(1, heading)), cap_(std::max(1, cap)), switch_steps_(switch_steps), terminal_(terminal),
+        decisions_(decisions) {}
+  /// One control step (as sim::TransitionSink sees it); `emit` gets each finished decision.
+  void Step(const core::Observation& from, int a, const core::Observation& to,
+            const std::function<void(const core::LabelledStep&)>& emit);
+
+ private:
+  int heading_, cap_, switch_steps_, terminal_;
+  bool decisions_;
+  bool open_ = false, valid_ = true;
+  core::Observation start_;
+  int action_ = 0, age_ = 0, draw_ = 0, frames_ = 0, step_ = 0;
 };
 
 /// Peak bytes MeasureCeiling holds (test steps at most max_steps per episode, fit counts per block).

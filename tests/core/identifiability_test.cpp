@@ -31,6 +31,8 @@ struct Synthetic {
   int actions = 2;
   int period = 10;
   int episode_steps = 40;
+  double sticky = 0.0;  // chance a step keeps the previous step's context (correlated steps within an episode)
+  bool tilted = false;  // behaviour b draws context b with probability 1/2 (else uniformly): w_b(x) not uniform
 
   int B() const { return static_cast<int>(laws.size()); }
   int X() const { return static_cast<int>(laws[0].size()); }
@@ -40,15 +42,16 @@ struct Synthetic {
     Rng rng(seed);
     std::vector<LabelledStep> out;
     for (int e = 0; e < episodes; ++e) {
-      int b = 0;
+      int b = 0, x = 0;
       for (int t = 0; t < episode_steps; ++t) {
         if (t % period == 0) b = rng.Index(B());
-        const int x = rng.Index(X());
+        if (t == 0 || rng.Uniform() >= sticky) x = tilted && rng.Uniform() < 0.5 ? b % X() : rng.Index(X());
         const int a = rng.Index(actions);
         const int y = Draw(laws[static_cast<std::size_t>(b)][static_cast<std::size_t>(x)], rng);
         if (counts) counts->Add(b, x, a, y);
         else out.push_back({e, x, static_cast<std::int16_t>(x), static_cast<std::int16_t>(a), static_cast<std::int16_t>(y),
-                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period), static_cast<std::int16_t>(y)});
+                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period), static_cast<std::int16_t>(y),
+                            1, t / period});
       }
     }
     return out;
@@ -73,16 +76,24 @@ struct Synthetic {
     return d / X();
   }
 
+  // P(x | b) of the context draw, and I(B; Y | X) = sum_x P(x) sum_b P(b|x) KL(P_b(.|x) || sum_j P(j|x) P_j(.|x)).
+  double ContextGivenBehaviour(int x, int b) const {
+    return tilted ? 0.5 * (x == b % X()) + 0.5 / X() : 1.0 / X();
+  }
   double MI() const {
     double d = 0.0;
     for (int x = 0; x < X(); ++x) {
+      double px = 0.0;
+      for (int b = 0; b < B(); ++b) px += ContextGivenBehaviour(x, b) / B();
       for (int y = 0; y < Y(); ++y) {
         double m = 0.0;
-        for (int b = 0; b < B(); ++b) m += laws[b][x][y] / B();
-        for (int b = 0; b < B(); ++b) d += laws[b][x][y] * std::log(laws[b][x][y] / m) / B();
+        for (int b = 0; b < B(); ++b) m += ContextGivenBehaviour(x, b) / B() / px * laws[b][x][y];
+        for (int b = 0; b < B(); ++b) {
+          d += ContextGivenBehaviour(x, b) / B() * laws[b][x][y] * std::log(laws[b][x][y] / m);
+        }
       }
     }
-    return d / X();
+    return d;
   }
 };
 
@@ -118,6 +129,17 @@ TEST(Identifiability, KlAndMutualInformationMatchClosedForm) {
   for (double share : r.behaviour_share) EXPECT_NEAR(share, 1.0 / 3, 0.01);
 }
 
+TEST(Identifiability, MutualInformationWeighsBehavioursByTheirShareInEachContext) {
+  // Behaviour b favours context b: the mixture each step is scored against is weighted by the
+  // behaviours' shares in that context (w_b(x, a)), not uniformly; KL is unaffected.
+  Synthetic s = ThreeBehaviours();
+  s.tilted = true;
+  const Identifiability r = s.Estimate(20000, 5000, 17);
+  Synthetic flat = ThreeBehaviours();
+  EXPECT_GT(std::abs(s.MI() - flat.MI()), 10 * r.mutual_information.se);  // the test can tell the two apart
+  EXPECT_NEAR(r.mutual_information.mean, s.MI(), 4 * r.mutual_information.se);
+}
+
 TEST(Identifiability, FilterAccuracyMatchesTheTwoCoinClosedForm) {
   Synthetic s;
   const double q = 0.35;
@@ -136,6 +158,18 @@ TEST(Identifiability, FilterAccuracyMatchesTheTwoCoinClosedForm) {
   }
   EXPECT_NEAR(r.accuracy.mean, mean, 4 * r.accuracy.se);
   EXPECT_GT(r.accuracy_by_age[11].mean, 0.8);  // the evidence accumulates
+  // The information held after k draws: log 2 + E[log posterior of the truth], in closed form.
+  for (int k : {0, 1, 4, 11}) {
+    double info = std::log(2.0);
+    for (int m = 0; m <= k; ++m) {  // m draws favour the truth
+      const double pm = std::exp(std::lgamma(k + 1.0) - std::lgamma(m + 1.0) - std::lgamma(k - m + 1.0) +
+                                 m * std::log(1 - q) + (k - m) * std::log(q));
+      const double llr = (2 * m - k) * std::log((1 - q) / q);
+      info += pm * -std::log1p(std::exp(-llr));
+    }
+    const Estimate& e = r.information_by_age[static_cast<std::size_t>(k)];
+    EXPECT_NEAR(e.mean, info, 4 * e.se + 1e-12) << "after " << k << " draws";
+  }
   EXPECT_NEAR(r.kl[0][1].mean, (1 - 2 * q) * std::log((1 - q) / q), 4 * r.kl[0][1].se);
 }
 
@@ -217,6 +251,56 @@ TEST(Identifiability, StandardErrorsAreHonestWhenTheTestSetIsSmall) { ExpectHone
 
 TEST(Identifiability, StandardErrorsAreHonestWhenTheFitIsSmall) { ExpectHonestErrors(200, 2000, true); }
 
+TEST(Identifiability, StandardErrorsAreHonestWhenStepsAreCorrelated) {
+  // Contexts persist within an episode (90% of steps keep the last one): steps are not
+  // independent, and the episode-clustered standard errors must still match the spread over
+  // replications, for the KL and for the filter's accuracy (whose steps within a draw are as
+  // dependent as steps get).
+  Synthetic s = ThreeBehaviours();
+  s.sticky = 0.9;
+  const double truth = s.KL(0, 1);
+  const int reps = 40;
+  double sum = 0.0, sum2 = 0.0, sum_acc = 0.0, sum_acc2 = 0.0;
+  std::vector<double> acc;
+  for (int rep = 0; rep < reps; ++rep) {
+    const Identifiability r = s.Estimate(16000, 400, 3000 + rep);
+    const double z = (r.kl[0][1].mean - truth) / r.kl[0][1].se;
+    sum += z, sum2 += z * z;
+    acc.push_back(r.accuracy.mean);
+    sum_acc += r.accuracy.se / reps;
+  }
+  const double sd = std::sqrt((sum2 - sum * sum / reps) / (reps - 1));
+  EXPECT_GT(sd, 0.6);
+  EXPECT_LT(sd, 1.45);
+  // The accuracy's spread over replications against its mean standard error.
+  double m = 0.0;
+  for (double a : acc) m += a / reps;
+  for (double a : acc) sum_acc2 += (a - m) * (a - m) / (reps - 1);
+  EXPECT_GT(std::sqrt(sum_acc2) / sum_acc, 0.6);
+  EXPECT_LT(std::sqrt(sum_acc2) / sum_acc, 1.45);
+}
+
+TEST(Identifiability, TheFilterResetsAtEveryDraw) {
+  // Decisions that span several control steps: a new draw can start at any age. Episode 0 has
+  // two draws of behaviour 0 and 1; the second starts at age 2 (its first decision began 2 steps
+  // after the redraw). With no evidence of its own yet, its first step is a tie (credit 1/2),
+  // whatever the first draw's transitions said.
+  BehaviourCounts fit(2, 1, 1, 2);
+  for (int k = 0; k < 90; ++k) fit.Add(0, 0, 0, 0), fit.Add(1, 0, 0, 1);
+  for (int k = 0; k < 10; ++k) fit.Add(0, 0, 0, 1), fit.Add(1, 0, 0, 0);
+  const std::vector<LabelledStep> test = {{0, 0, 0, 0, 0, 0, 0, 0, 3, 0},
+                                          {0, 0, 0, 0, 0, 0, 3, 0, 3, 0},
+                                          {0, 0, 0, 0, 1, 1, 2, 0, 2, 1},
+                                          {0, 0, 0, 0, 1, 1, 4, 0, 2, 1}};
+  const Identifiability r = EstimateIdentifiability(fit, test, 0.5, 10);
+  EXPECT_DOUBLE_EQ(r.accuracy_by_age[2].mean, 0.5);  // the second draw's first step
+  EXPECT_DOUBLE_EQ(r.accuracy_by_age[4].mean, 1.0);  // after one transition of its own
+  EXPECT_DOUBLE_EQ(r.information_by_age[2].mean, 0.0);
+  EXPECT_THROW(EstimateIdentifiability(fit, std::vector<LabelledStep>{{1, 0, 0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 1, 0}},
+                                       0.5, 10),
+               std::invalid_argument);
+}
+
 TEST(Identifiability, SettledOnlyWithEnoughFitData) {
   const Synthetic s = ThreeBehaviours();
   EXPECT_TRUE(Settled(s.Estimate(20000, 2000, 21)));
@@ -225,6 +309,10 @@ TEST(Identifiability, SettledOnlyWithEnoughFitData) {
   for (int copy = 0; copy < 16; ++copy) law.insert(law.end(), sparse.laws[1].begin(), sparse.laws[1].end());
   sparse.laws = {law, law, law};
   EXPECT_FALSE(Settled(sparse.Estimate(16, 4000, 21)));
+  BehaviourCounts one(3, 4, 2, 3);  // a single fit group cannot show its own noise
+  const Synthetic plain = ThreeBehaviours();
+  plain.Steps(20000, 4, &one);
+  EXPECT_FALSE(Settled(EstimateIdentifiability(one, plain.Steps(500, 5), 0.5, 10)));
 }
 
 TEST(Identifiability, AccuracyCountsControlSteps) {

@@ -72,6 +72,43 @@ TEST(Ceiling, DecisionsAtStateChangesLastUntilTheCellsChange) {
   EXPECT_LT(c.ceiling.test_steps, MeasureCeiling(config, Small(2)).ceiling.test_steps);
 }
 
+TEST(DecisionSegmenter, DropsDecisionsThatSpanARedrawAndLabelsTheRest) {
+  // Behaviour redrawn every 5 steps, decisions capped at 10. Steps 0-6 keep the cells (a decision
+  // over the redraw at step 5: dropped); the cells change after step 6; a decision at step 7
+  // lasts until the cells change again after step 8 (age 2 of draw 1, 2 steps long); step 9 is a
+  // decision of one step that reaches the terminal cell.
+  DecisionSegmenter seg(1, 10, 5, 9, true);
+  std::vector<core::LabelledStep> out;
+  const auto emit = [&](const core::LabelledStep& s) { out.push_back(s); };
+  const auto obs = [](int ball, int opp, int b) { return core::Observation{ball, opp, b, 0.0}; };
+  for (int t = 0; t < 6; ++t) seg.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
+  seg.Step(obs(1, 2, 1), 4, obs(1, 3, 1), emit);  // step 6 ends the decision begun at step 0
+  EXPECT_TRUE(out.empty());
+  seg.Step(obs(1, 3, 1), 7, obs(1, 3, 1), emit);  // step 7
+  EXPECT_THROW(seg.Step(obs(1, 3, 1), 6, obs(1, 4, 1), emit), std::logic_error);  // a changed action inside a decision
+  DecisionSegmenter again(1, 10, 5, 9, true);
+  for (int t = 0; t < 6; ++t) again.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
+  again.Step(obs(1, 2, 1), 4, obs(1, 3, 1), emit);
+  again.Step(obs(1, 3, 1), 7, obs(1, 3, 1), emit);
+  again.Step(obs(1, 3, 1), 7, obs(1, 4, 1), emit);  // step 8: the cells change
+  again.Step(obs(1, 4, 1), 2, obs(1, 9, 1), emit);  // step 9: collided (terminal)
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].a, 7);
+  EXPECT_EQ(out[0].age, 2);
+  EXPECT_EQ(out[0].draw, 1);
+  EXPECT_EQ(out[0].frames, 2);
+  EXPECT_EQ(out[0].cell, 3);
+  EXPECT_EQ(out[0].next_cell, 4);
+  EXPECT_EQ(out[0].y, 4 * (LengthBin(10) + 1) + LengthBin(2));
+  EXPECT_EQ(out[1].frames, 1);
+  EXPECT_EQ(out[1].age, 4);
+  EXPECT_EQ(out[1].next_cell, 9);
+  EXPECT_EQ(LengthBin(1), 0);
+  EXPECT_EQ(LengthBin(3), 1);
+  EXPECT_EQ(LengthBin(4), 2);
+  EXPECT_EQ(LengthBin(30), 4);
+}
+
 TEST(RandomUntilChangeAgent, HoldsUntilTheCellsChangeOrTheCap) {
   core::RandomUntilChangeAgent agent(9, 3);
   core::Rng rng(5);
@@ -115,6 +152,13 @@ TEST(Ceiling, HeadingContextIsTheLandmarkBearing) {
   EXPECT_EQ(sim::BearingSector(std::numbers::pi / 4, 8), 1);
   EXPECT_EQ(sim::BearingSector(-std::numbers::pi / 4, 8), 7);
   EXPECT_EQ(sim::BearingSector(std::numbers::pi, 8), 4);
+  // And the ceiling uses it: on the field the heading sectors split the contexts, so the laws
+  // (and the figures) change, while the steps they rest on do not.
+  CeilingOptions heading = Small(2);
+  heading.heading_sectors = 4;
+  const Ceiling with = MeasureCeiling(config, heading), without = MeasureCeiling(config, Small(2));
+  EXPECT_EQ(with.ceiling.test_steps, without.ceiling.test_steps);
+  EXPECT_NE(with.ceiling.mutual_information.raw, without.ceiling.mutual_information.raw);
 }
 
 TEST(Ceiling, HeadingAddsContextsNotInformationWhereThereIsNone) {
@@ -134,6 +178,11 @@ TEST(Ceiling, MemoryEstimateGrowsWithTheDesign) {
   o.decide_at_changes = 30;
   EXPECT_GT(CeilingMemory(config, o), 8 * base / 2);
   EXPECT_LT(CeilingMemory(config, o), 4ULL << 30);  // the fit blocks are capped at 1 GiB of counts
+  // Honest for the test steps: at least two copies of every step a test episode can hold.
+  o = Small(2);
+  o.test_episodes = 1000;
+  EXPECT_GE(CeilingMemory(config, o), 2ULL * 1000 * static_cast<std::uint64_t>(config.spec.episode.max_steps) *
+                                          sizeof(core::LabelledStep));
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ TEST(SyntheticWorld, KlOfTheMoveLaws) {
 }
 
 TEST(SyntheticWorld, RefusesWhatItCannotRun) {
-  EXPECT_THROW(Synthetic({"camera.sectors=1"}), ConfigError);
+  EXPECT_THROW(Synthetic({"camera.sectors=2"}), ConfigError);
   EXPECT_THROW(Synthetic({"robot.wheel_levels=[0, 1]", "camera.sectors=4"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, block]"}), ConfigError);
 }
