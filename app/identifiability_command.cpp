@@ -42,8 +42,9 @@ const Estimate* InformationAtPeriodEnd(const core::Identifiability& r) {
 
 std::string Json(const Estimate& e) {
   const auto num = Num;
-  return fmt::format("{{\"mean\": {}, \"raw\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, \"episodes\": {}}}",
-                     num(e.mean), num(e.raw), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
+  return fmt::format("{{\"mean\": {}, \"raw\": {}, \"check\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, "
+                     "\"episodes\": {}}}",
+                     num(e.mean), num(e.raw), num(e.check), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
 }
 
 std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
@@ -124,8 +125,8 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
   if (!core::Settled(r)) {
-    fmt::print("\nNOT SETTLED: extrapolating to infinite fit data moved a figure by more than two standard errors (or "
-               "there was one fit group); the laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
+    fmt::print("\nNOT SETTLED: the extrapolations to infinite fit data from the 1/G groups and from the halves differ "
+               "by more than two standard errors (or there were fewer than 4 groups); the laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
                "a guess. Raise --fit-episodes.\n",
                static_cast<double>(r.fit_steps) /
                    (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *

@@ -21,7 +21,7 @@ opponent:
   switch_period: 1000.0    # s: one behaviour per trial (30303 steps > max_steps)
   behaviours: [stop, left, right]
 camera:
-  sectors: 3               # three sectors: every behaviour has its own safe sector
+  sectors: 3               # three sectors: each is safe under two behaviours, none under all three
   ring_edges: [0.2, 0.4, 0.6, 0.8]   # four rings between robot and ball (the values only count them)
                            # -> 3 x 4 = 12 cells + not seen + terminal = 14 cells per object
 episode:

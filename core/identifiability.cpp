@@ -117,8 +117,8 @@ Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<co
 }
 
 bool Settled(const Identifiability& r) {
-  if (r.fit_groups < 2) return false;  // nothing to see the fit's noise or bias with
-  const auto ok = [](const Estimate& e) { return std::abs(e.mean - e.raw) <= 2 * e.se; };
+  if (r.fit_groups < 4) return false;  // too few to see the fit's bias shrink
+  const auto ok = [](const Estimate& e) { return std::abs(e.mean - e.check) <= 2 * e.se; };
   for (std::size_t i = 0; i < r.kl.size(); ++i) {
     for (std::size_t j = 0; j < r.kl.size(); ++j) {
       if (i != j && !ok(r.kl[i][j])) return false;
@@ -137,9 +137,19 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
   if (fit_groups.size() < 2) return out;
   std::vector<Identifiability> groups;
   for (const auto& g : fit_groups) groups.push_back(Evaluate(g, test, prior, period));
+  std::vector<Identifiability> halves;  // the first and the second half of the groups, when there are 4 or more
+  if (fit_groups.size() >= 4) {
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::size_t lo = h * fit_groups.size() / 2, hi = (h + 1) * fit_groups.size() / 2;
+      BehaviourCounts half = fit_groups[lo];
+      for (std::size_t g = lo + 1; g < hi; ++g) half.Merge(fit_groups[g]);
+      halves.push_back(Evaluate(half, test, prior, period));
+    }
+  }
   const std::vector<Estimate*> target = Estimates(out);
-  std::vector<std::vector<Estimate*>> of_group;
+  std::vector<std::vector<Estimate*>> of_group, of_half;
   for (auto& g : groups) of_group.push_back(Estimates(g));
+  for (auto& h : halves) of_half.push_back(Estimates(h));
   const double G = static_cast<double>(groups.size());
   for (std::size_t k = 0; k < target.size(); ++k) {
     double sum = 0.0, sum2 = 0.0;
@@ -159,6 +169,9 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
       const double var = std::max(0.0, (sum2 - sum * sum / G) / (G - 1));  // of one group's estimate
       e.se_fit = std::sqrt(var / G);  // a group holds 1/G of the fit data: the full fit's variance is var / G
       e.mean = (G * e.raw - sum / G) / (G - 1);  // the 1/N bias term removed
+      if (of_half.size() == 2 && k < of_half[0].size() && k < of_half[1].size()) {
+        e.check = 2 * e.raw - 0.5 * (of_half[0][k]->mean + of_half[1][k]->mean);
+      }
     }
     e.se = std::hypot(e.se_test, e.se_fit);
   }

@@ -26,6 +26,7 @@
 // order. `raw` keeps what laws fitted on the whole fit set reach.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -80,6 +81,9 @@ struct Estimate {
   double se = 0.0;       ///< sqrt(se_test^2 + se_fit^2)
   double se_test = 0.0;  ///< from the test episodes' spread
   double se_fit = 0.0;   ///< from the fit groups' spread (0 with one group)
+  /// The same extrapolation from the two halves of the fit groups instead: 2 full - mean of the
+  /// halves. Where the bias shrinks as 1/N, both extrapolations agree (NaN: fewer than 4 groups).
+  double check = std::nan("");
   long steps = 0;     ///< test steps behind it
   long episodes = 0;  ///< test episodes behind it (the clusters)
 };
@@ -114,11 +118,11 @@ struct Identifiability {
 /// episode order, the groups' shapes differ, there are none, or prior <= 0.
 Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_groups, std::span<const LabelledStep> test,
                                         double prior, int period);
-/// True when the fit is large enough for the figures to have settled: there were at least two fit
-/// groups and, for every KL between behaviours, the mutual information and the accuracy,
-/// extrapolating to infinite fit data moved the figure by at most two standard errors. When not,
-/// the 1/N expansion does not hold yet (the laws are too sparse for the design) and every figure
-/// is a guess: more fit episodes are needed.
+/// True when the fit is large enough for the figures to have settled: there were at least four
+/// fit groups and, for every KL between behaviours, the mutual information and the accuracy, the
+/// extrapolations to infinite fit data from the groups and from the halves agree within two
+/// standard errors. When not, the bias does not shrink as 1/N yet (the laws are too sparse for the
+/// design) and every figure is a guess: more fit episodes are needed.
 bool Settled(const Identifiability& r);
 
 /// With one fit set (its standard errors are the test set's only: right for a fixed model).

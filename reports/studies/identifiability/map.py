@@ -27,6 +27,8 @@ def row(name, d):
         "learned_acc": learned["filter_accuracy_within_period"] if learned else None,
         "change": c["cell_change_rate_per_step"], "seconds": d["seconds"],
         "settled": c.get("settled"), "frames": c.get("control_steps_per_step", 1.0),
+        "info_end": c.get("information_nats_at_period_end"),
+        "policy": d.get("ceiling_on_policy"), "gate": d.get("gate_on_policy"),
     }
 
 
@@ -49,16 +51,18 @@ def main():
                     rows.append((row(parts[0], json.load(j)), " ".join(parts[1:])))
     lines = [
         "| design | settings | fit / test steps | steps per period | largest KL per step (nats) | KL left‖right | "
-        "MI per step (nats) | MI per second | MI per period | Bayes filter accuracy in a period | at the period's end | "
-        "learned seed 0's filter | opponent cell changes per step | control steps per step | settled | seconds |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "MI per step (nats) | MI per second | filter accuracy in a period | at the period's end | information by the period's end (nats of 1.10) | "
+        "learned seed 0's filter | under the learned policy: ceiling's filter / gate | opponent cell changes per step | control steps per step | settled | seconds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r, settings in rows:
         lines.append(
             f"| {r['name']} | `{settings}` | {r['fit'] / 1e6:.1f} M / {r['test'] / 1e6:.2f} M | {r['period']} | "
             f"{pm(r['kl_max'], 5)} ({r['kl_max_pair']}) | {pm(r['kl_lr'], 5) if r['kl_lr'] else '-'} | {pm(r['mi'], 5)} | "
-            f"{r['mi_s']:.4f} | {r['mi_s'] * r['period'] * r['dt']:.3f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | "
-            f"{pm(r['learned_acc'], 3) if r['learned_acc'] else '-'} | {' / '.join(f'{v:.3f}' for v in r['change'])} | "
+            f"{r['mi_s']:.4f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | {pm(r['info_end'], 3) if r['info_end'] else '-'} | "
+            f"{pm(r['learned_acc'], 3) if r['learned_acc'] else '-'} | "
+            f"{(pm(r['policy']['filter_accuracy_within_period'], 3) + ' / ' + pm(r['gate'], 3)) if r['policy'] else '-'} | "
+            f"{' / '.join(f'{v:.3f}' for v in r['change'])} | "
             f"{r['frames']:.2f} | {'-' if r['settled'] is None else ('yes' if r['settled'] else '**no**')} | {r['seconds']:.0f} |")
     with open(os.path.join(out, stem + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -72,14 +76,14 @@ def main():
         return
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for r, _ in rows:
-        x = max(r["mi_s"] * r["period"] * r["dt"], 1e-4)
+        x = max(r["info_end"]["mean"], 1e-3) if r["info_end"] else 1e-3
         ax.errorbar(x, r["acc"]["mean"], yerr=2 * r["acc"]["se"], fmt="o", color="C0")
         if r["learned_acc"]:
             ax.errorbar(x, r["learned_acc"]["mean"], yerr=2 * r["learned_acc"]["se"], fmt="s", color="C1", mfc="none")
         ax.annotate(r["name"], (x, r["acc"]["mean"]), textcoords="offset points", xytext=(5, 4), fontsize=8)
     ax.axhline(1 / 3, color="grey", ls=":", lw=1)
     ax.set_xscale("log")
-    ax.set_xlabel("information about the behaviour per period (nats; MI per second x the period)")
+    ax.set_xlabel("information the filter holds about the behaviour by the period's end (nats; log 3 = 1.10)")
     ax.set_ylabel("identification accuracy within a period")
     ax.set_title("Identifiability ceiling per observation design\n(circles: Bayes-optimal filter on the true laws; "
                  "squares: learning seed 0's models; bars 2 SE)", fontsize=9)
