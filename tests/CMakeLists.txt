@@ -51,6 +51,7 @@ add_executable(mmrl_tests
   app/power_command_test.cpp
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp
+  app/identifiability_command_test.cpp
   ../app/run_record.cpp
   ../app/store_sink.cpp
   ../app/store_commands.cpp
