@@ -43,8 +43,9 @@ const Estimate* InformationAtPeriodEnd(const core::Identifiability& r) {
 std::string Json(const Estimate& e) {
   const auto num = Num;
   return fmt::format("{{\"mean\": {}, \"raw\": {}, \"check\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, "
-                     "\"episodes\": {}}}",
-                     num(e.mean), num(e.raw), num(e.check), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes);
+                     "\"episodes\": {}, \"settled\": {}}}",
+                     num(e.mean), num(e.raw), num(e.check), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes,
+                     core::Settled(e) ? "true" : "false");
 }
 
 std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
@@ -125,9 +126,18 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
   if (!core::Settled(r)) {
-    fmt::print("\nNOT SETTLED: the extrapolations to infinite fit data from the 1/G groups and from the halves differ "
-               "by more than two standard errors (or there were fewer than 4 groups); the laws are too sparse for this design ({:.0f} fit steps per context and action), so every figure above is "
-               "a guess. Raise --fit-episodes.\n",
+    std::string which;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      for (std::size_t j = 0; j < names.size(); ++j) {
+        if (i != j && !core::Settled(r.kl[i][j])) which += fmt::format(" KL({}||{})", names[i], names[j]);
+      }
+    }
+    if (!core::Settled(r.mutual_information)) which += " the mutual information";
+    if (!core::Settled(r.accuracy)) which += " the accuracy";
+    fmt::print("\nNOT SETTLED:{}.", which.empty() ? " too few fit groups" : which);
+    fmt::print(" For these the extrapolations to infinite fit data from the 1/G groups and from the halves differ by "
+               "more than two standard errors: their bias does not shrink as 1/N yet, the laws are too sparse for this "
+               "design ({:.0f} fit steps per context and action), and they are guesses. Raise --fit-episodes.\n",
                static_cast<double>(r.fit_steps) /
                    (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
                     static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));

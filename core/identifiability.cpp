@@ -116,9 +116,11 @@ Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<co
   return Evaluate(fit, test, prior, period);
 }
 
+bool Settled(const Estimate& e) { return std::abs(e.mean - e.check) <= 2 * e.se; }  // false for NaN
+
 bool Settled(const Identifiability& r) {
   if (r.fit_groups < 4) return false;  // too few to see the fit's bias shrink
-  const auto ok = [](const Estimate& e) { return std::abs(e.mean - e.check) <= 2 * e.se; };
+  const auto ok = [](const Estimate& e) { return Settled(e); };
   for (std::size_t i = 0; i < r.kl.size(); ++i) {
     for (std::size_t j = 0; j < r.kl.size(); ++j) {
       if (i != j && !ok(r.kl[i][j])) return false;

@@ -124,6 +124,8 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
 /// standard errors. When not, the bias does not shrink as 1/N yet (the laws are too sparse for the
 /// design) and every figure is a guess: more fit episodes are needed.
 bool Settled(const Identifiability& r);
+/// The same for one figure: its two extrapolations agree within two standard errors.
+bool Settled(const Estimate& e);
 
 /// With one fit set (its standard errors are the test set's only: right for a fixed model).
 Identifiability EstimateIdentifiability(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior,

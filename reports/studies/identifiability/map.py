@@ -32,8 +32,17 @@ def row(name, d):
     }
 
 
-def pm(e, digits=4):
-    return f"{e['mean']:.{digits}f} ± {e['se']:.{digits}f}"
+def settled(e):
+    """The two extrapolations (from the fit groups, from the halves) agree within 2 standard errors."""
+    if e.get("check") is None or e.get("mean") is None or e.get("se") is None:
+        return False
+    return abs(e["mean"] - e["check"]) <= 2 * e["se"]
+
+
+def pm(e, digits=4, star=True):
+    """mean ± se, starred when a ceiling's figure has not settled (see docs/identifiability.md); a
+    fixed model's figures (the learned laws, the gate) have no fit to settle."""
+    return f"{e['mean']:.{digits}f} ± {e['se']:.{digits}f}{'' if settled(e) or not star else '*'}"
 
 
 def main():
@@ -60,10 +69,15 @@ def main():
             f"| {r['name']} | `{settings}` | {r['fit'] / 1e6:.1f} M / {r['test'] / 1e6:.2f} M | {r['period']} | "
             f"{pm(r['kl_max'], 5)} ({r['kl_max_pair']}) | {pm(r['kl_lr'], 5) if r['kl_lr'] else '-'} | {pm(r['mi'], 5)} | "
             f"{r['mi_s']:.4f} | {pm(r['acc'], 3)} | {r['acc_end']['mean']:.3f} | {pm(r['info_end'], 3) if r['info_end'] else '-'} | "
-            f"{pm(r['learned_acc'], 3) if r['learned_acc'] else '-'} | "
-            f"{(pm(r['policy']['filter_accuracy_within_period'], 3) + ' / ' + pm(r['gate'], 3)) if r['policy'] else '-'} | "
+            f"{pm(r['learned_acc'], 3, False) if r['learned_acc'] else '-'} | "
+            f"{(pm(r['policy']['filter_accuracy_within_period'], 3) + ' / ' + pm(r['gate'], 3, False)) if r['policy'] else '-'} | "
             f"{' / '.join(f'{v:.3f}' for v in r['change'])} | "
             f"{r['frames']:.2f} | {'-' if r['settled'] is None else ('yes' if r['settled'] else '**no**')} | {r['seconds']:.0f} |")
+    lines.append("")
+    lines.append("\\* not settled: the extrapolations to infinite fit data from the 16 fit groups and from their halves "
+                 "differ by more than 2 standard errors (the figure's bias does not shrink as 1/N yet at this budget). "
+                 "Figures are extrapolated to infinite fit data; ± is one standard error (test and fit noise). "
+                 "Seconds were measured with other work on the machine.")
     with open(os.path.join(out, stem + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
