@@ -58,6 +58,13 @@ spawn:                     # start positions, drawn from the trial's seed, never
   heading_spread: 0.5      # rad around +y
   min_gap: 0.1             # m of free space between bodies at the start
 
+synthetic:                 # off: the Box2D field above. On: the discrete positive-control world instead (no
+  enabled: false           # Box2D; configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
+  move_prob: 0.9           # synthetic world only: chance per step that left/right move one sector their way
+  noise: 0.05              #   chance per step that the opponent otherwise jitters one sector either way
+  approach_prob: 0.1       #   chance that an approach action brings the ball one ring nearer
+  random_start: false      #   the ball starts at any ring (exploration sets it with explore.spawn_anywhere)
+
 explore:                   # the learning phase: random actions, opponent switching as usual
   episodes: 6000           # episodes, run in parallel (~1.7 M transitions)
   max_steps: 300           # steps per exploration episode at most
