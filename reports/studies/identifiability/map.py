@@ -88,21 +88,40 @@ def main():
     except ImportError as e:  # the table is the result; the figure is a view of it
         print(f"no figure: {e}", file=sys.stderr)
         return
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5.2), gridspec_kw={"width_ratios": [1, 1.2]})
+    # (a) accuracy against information per second, one point per design
     for r, _ in rows:
-        x = max(r["info_end"]["mean"], 1e-3) if r["info_end"] else 1e-3
-        ax.errorbar(x, r["acc"]["mean"], yerr=2 * r["acc"]["se"], fmt="o", color="C0")
+        colour = "C2" if "_h8_" in r["name"] or "heading" in r["name"] else "C0"
+        ax.errorbar(r["mi_s"], r["acc"]["mean"], yerr=2 * r["acc"]["se"], fmt="o", color=colour,
+                    mfc=colour if settled(r["acc"]) else "none")
         if r["learned_acc"]:
-            ax.errorbar(x, r["learned_acc"]["mean"], yerr=2 * r["learned_acc"]["se"], fmt="s", color="C1", mfc="none")
-        ax.annotate(r["name"], (x, r["acc"]["mean"]), textcoords="offset points", xytext=(5, 4), fontsize=8)
+            ax.errorbar(r["mi_s"], r["learned_acc"]["mean"], yerr=2 * r["learned_acc"]["se"], fmt="s", color="C1", mfc="none")
+        if r["gate"]:
+            ax.errorbar(r["mi_s"], r["gate"]["mean"], yerr=2 * r["gate"]["se"], fmt="^", color="C3", mfc="none")
     ax.axhline(1 / 3, color="grey", ls=":", lw=1)
-    ax.set_xscale("log")
-    ax.set_xlabel("information the filter holds about the behaviour by the period's end (nats; log 3 = 1.10)")
+    ax.axhline(0.8, color="C3", ls="--", lw=1)
+    ax.set_xscale("symlog", linthresh=1e-3)
+    ax.set_xlabel("mutual information per second (nats/s; symlog)")
     ax.set_ylabel("identification accuracy within a period")
-    ax.set_title("Identifiability ceiling per observation design\n(circles: Bayes-optimal filter on the true laws; "
-                 "squares: learning seed 0's models; bars 2 SE)", fontsize=9)
+    ax.set_title("circles: filter on the true laws (green: heading in the state; hollow: not settled)\n"
+                 "squares: learning seed 0's laws; triangles: its gate on its own trials", fontsize=8)
+    # (b) every design's ceiling, sorted, against chance and the mechanism's 80%
+    order = sorted(rows, key=lambda t: t[0]["acc"]["mean"])
+    ys = range(len(order))
+    for y, (r, _) in zip(ys, order):
+        colour = "C2" if "_h8_" in r["name"] or "heading" in r["name"] else "C0"
+        bx.errorbar(r["acc"]["mean"], y, xerr=2 * r["acc"]["se"], fmt="o", color=colour,
+                    mfc=colour if settled(r["acc"]) else "none")
+        bx.plot(r["acc_end"]["mean"], y, "|", color=colour, ms=8)
+    bx.set_yticks(list(ys))
+    bx.set_yticklabels([r["name"] for r, _ in order], fontsize=7)
+    bx.axvline(1 / 3, color="grey", ls=":", lw=1)
+    bx.axvline(0.8, color="C3", ls="--", lw=1)
+    bx.set_xlim(0.3, 1.0)
+    bx.set_xlabel("ceiling: filter accuracy within a period (| at the period's end); dashed: the 80% criterion")
+    fig.suptitle("Identifiability ceiling per observation design (bars: 2 standard errors)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, stem + ".png"), dpi=120)
+    fig.savefig(os.path.join(out, stem + ".png"), dpi=110)
 
 
 if __name__ == "__main__":
