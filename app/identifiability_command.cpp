@@ -152,8 +152,8 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
     for (std::size_t j = 0; j < names.size(); ++j) {
       if (i == j) continue;
       const Estimate& e = r.kl[i][j];
-      const double quarter = G > 1 ? G * e.raw - (G - 1) * e.mean : e.raw;  // the groups' mean
-      fmt::print("  {:>6} || {:<6} {:.5f} -> {:.5f} -> {:.5f}\n", names[i], names[j], quarter, e.raw, e.mean);
+      const double groups_mean = G > 1 ? G * e.raw - (G - 1) * e.mean : e.raw;
+      fmt::print("  {:>6} || {:<6} {:.5f} -> {:.5f} -> {:.5f}\n", names[i], names[j], groups_mean, e.raw, e.mean);
     }
   }
   if (c.learned) {

@@ -45,7 +45,7 @@ struct Ceiling {
   int period_steps = 0;           ///< control steps per behaviour period (the filter's horizon)
   int heading_sectors = 0, decide_at_changes = 0;  ///< the design measured (CeilingOptions)
   double control_period = 0.0;    ///< s per step
-  core::Identifiability ceiling;  ///< laws fitted on every fit episode (4 groups: standard errors of test and fit)
+  core::Identifiability ceiling;  ///< laws fitted on every fit episode (up to 16 groups: standard errors of test and fit)
   bool learned = false;
   int learned_episodes = 0;
   core::Identifiability learned_on_test;  ///< learning seed 0's laws (model.prior) on the ceiling's test episodes
