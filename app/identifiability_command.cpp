@@ -93,7 +93,7 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
                  ? fmt::format("held until the observed cells change or {} steps pass: one transition per decision, its "
                                "outcome the next cell and its length (bins 1, 2-3, 4-7, ...); {:.2f} control steps per decision",
                                c.decide_at_changes, r.frames_per_step)
-                 : fmt::format("held {} steps", config.explore.hold_steps),
+                 : fmt::format("held {} step{}", config.explore.hold_steps, config.explore.hold_steps == 1 ? "" : "s"),
              config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
   fmt::print("behaviour period: {} steps ({:.3g} s at {:.0f} ms per step); behaviours redrawn uniformly\n\n",
              c.period_steps, c.period_steps * c.control_period, 1000 * c.control_period);

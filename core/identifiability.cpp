@@ -177,6 +177,14 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
     }
     e.se = std::hypot(e.se_test, e.se_fit);
   }
+  // The extrapolation is not bounded; the quantities are: an accuracy lies in [0, 1], the
+  // information held about B at most log B.
+  const auto clamp = [](Estimate& e, double lo, double hi) {
+    if (std::isfinite(e.mean)) e.mean = std::clamp(e.mean, lo, hi);
+  };
+  clamp(out.accuracy, 0.0, 1.0);
+  for (auto& e : out.accuracy_by_age) clamp(e, 0.0, 1.0);
+  for (auto& e : out.information_by_age) clamp(e, -INFINITY, std::log(static_cast<double>(out.behaviours)));
   return out;
 }
 

@@ -19,11 +19,12 @@
 // episodes as the clusters) and the fit set's (the laws are themselves estimates, and a KL
 // between estimated laws moves to first order with them: the spread of the estimate over
 // disjoint groups of fit episodes, each scoring the same test set, divided by sqrt(groups)).
-// A held-out figure from estimated laws is also biased (down: noisy laws predict worse, and a
-// noisy filter decides worse) by a term that shrinks as 1/(fit steps); with G groups, each of
-// 1/G of the data, the leading term is removed by extrapolating to infinite fit data:
+// A held-out figure from estimated laws is also biased (a noisy filter decides worse; a KL
+// between noisy laws moves either way) by a term that shrinks as 1/(fit steps); with G groups,
+// each of 1/G of the data, the leading term is removed by extrapolating to infinite fit data:
 // mean = (G full - mean of groups) / (G - 1), whose fit variance is the full fit's to first
-// order. `raw` keeps what laws fitted on the whole fit set reach.
+// order, clamped to the quantity's range (an accuracy to [0, 1], the information to at most
+// log B). `raw` keeps what laws fitted on the whole fit set reach.
 #pragma once
 
 #include <cmath>
