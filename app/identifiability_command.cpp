@@ -218,7 +218,7 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--heading-sectors", request.heading_sectors,
                   "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
-                  "as the context, P(o' | o, h, a) (0: off, the pipeline's design)")
+                  "as the context, P(o' | o, h, a) (0: the config's camera.heading_sectors, none when it is 1)")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--decide-at-changes", request.decide_at_changes,
                   "decisions at state changes: each random action is held until the observed cells change or this many\n"

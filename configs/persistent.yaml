@@ -47,6 +47,8 @@ camera:                    # omni-directional mirror: image radius r = d / (d + 
   mirror_scale: 0.5        # m
   ring_edges: [0.4, 0.6, 0.75, 0.9]  # r edges = 0.33, 0.75, 1.5 and 4.5 m; beyond: "not seen"
                            # -> 8 x 4 = 32 cells + not seen + terminal = 34 cells per object
+  heading_sectors: 1       # >1: the far goal centre's bearing sector joins the state (heading factor);
+                           # 1: none, the paper's state (docs/identifiability.md)
 
 episode:
   control_period: 0.033    # s per action, as the paper's 33 ms image processing

@@ -4,6 +4,7 @@
 #include <memory>
 #include <span>
 
+#include "core/cells.h"
 #include "core/rng.h"
 
 namespace mmrl::core {
@@ -16,10 +17,17 @@ struct Observation {
   int true_behaviour = 0;      ///< opponent's current behaviour; only the oracle may use it
   double ball_bearing = 0.0;   ///< ball bearing in rad (egocentric); scripted baselines only
   /// Bearing in rad (egocentric) of a fixed landmark, the far goal's centre: what the robot's
-  /// world heading looks like in its image. Not in the learned state; `mmrl identifiability
-  /// --heading-sectors` measures what it would add.
+  /// world heading looks like in its image.
   double landmark_bearing = 0.0;
+  /// Bearing sector of the landmark over camera.heading_sectors sectors: the heading factor of
+  /// the state (always 0 with one heading sector, the paper's state).
+  int heading = 0;
 };
+
+/// The planner's state index of an observation (CellLayout::State).
+inline int StateOf(const CellLayout& cells, const Observation& o) { return cells.State(o.ball_cell, o.heading, o.opp_cell); }
+/// The opponent model's context of an observation (CellLayout::Context).
+inline int ContextOf(const CellLayout& cells, const Observation& o) { return cells.Context(o.heading, o.opp_cell); }
 
 /// A policy with per-episode memory. One instance serves one trial at a time (not thread-safe);
 /// `Fresh()` gives an independent instance sharing the immutable learned parts.

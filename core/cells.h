@@ -1,6 +1,9 @@
 // The discrete state space of section 3.1: each object (ball, opponent) is one cell of the
 // omni-directional image, sectors x rings, plus "not seen" and one absorbing terminal cell
-// (ball: caught; opponent: collided). A state is the pair (ball cell, opponent cell).
+// (ball: caught; opponent: collided). A state is the pair (ball cell, opponent cell); with the
+// heading factor on (camera.heading_sectors H > 1) it is the triple (ball cell, heading sector,
+// opponent cell), the heading sector being the bearing sector of a fixed landmark (the far goal's
+// centre) in the image. H = 1 is the paper's state space, index for index.
 #pragma once
 
 #include <stdexcept>
@@ -12,6 +15,7 @@ namespace mmrl::core {
 struct CellLayout {
   int sectors = 8;  ///< bearing sectors around the robot, >= 1
   int rings = 3;    ///< image-radius rings, >= 1
+  int headings = 1; ///< heading sectors (the landmark's bearing sector), >= 1; 1: no heading factor
 
   /// Number of cells where the object is seen.
   int Seen() const { return sectors * rings; }
@@ -35,11 +39,25 @@ struct CellLayout {
     return Cell(MirrorSector(cell % sectors), cell / sectors);
   }
 
-  /// Throws std::invalid_argument unless sectors and rings are >= 1.
+  /// The opponent model's contexts: (heading sector, opponent cell) pairs, c = h * Count() + o.
+  /// The opponent model is P(o' | c, a); with H = 1, c = o.
+  int Contexts() const { return headings * Count(); }
+  int Context(int heading, int opp_cell) const { return heading * Count() + opp_cell; }
+  /// States of the planner: ball cells x contexts, s = b * Contexts() + h * Count() + o.
+  int States() const { return Count() * Contexts(); }
+  int State(int ball_cell, int heading, int opp_cell) const { return ball_cell * Contexts() + Context(heading, opp_cell); }
+  /// True when the ball is caught or the opponent touched in state s.
+  bool IsTerminalState(int s) const { return s / Contexts() == Terminal() || s % Count() == Terminal(); }
+  /// Heading sector of the mirror image: a landmark on the field's centre line keeps it, so its
+  /// bearing flips sign (the sector map of MirrorSector over `headings` sectors).
+  int MirrorHeading(int h) const { return (headings - h) % headings; }
+
+  /// Throws std::invalid_argument unless sectors, rings and headings are >= 1.
   void Validate() const {
-    if (sectors < 1 || rings < 1) {
-      throw std::invalid_argument("CellLayout: sectors and rings must be >= 1, got " +
-                                  std::to_string(sectors) + " x " + std::to_string(rings));
+    if (sectors < 1 || rings < 1 || headings < 1) {
+      throw std::invalid_argument("CellLayout: sectors, rings and headings must be >= 1, got " +
+                                  std::to_string(sectors) + " x " + std::to_string(rings) + " x " +
+                                  std::to_string(headings));
     }
   }
 };
@@ -49,10 +67,11 @@ inline int JointState(int ball_cell, int opp_cell, int opponent_cells) {
   return ball_cell * opponent_cells + opp_cell;
 }
 
-/// Joint state of the mirror image: both objects' cells mirrored (see CellLayout::MirrorCell).
+/// State of the mirror image: both objects' cells and the heading sector mirrored (see
+/// CellLayout::MirrorCell and MirrorHeading).
 inline int MirrorJointState(const CellLayout& cells, int s) {
-  const int n = cells.Count();
-  return JointState(cells.MirrorCell(s / n), cells.MirrorCell(s % n), n);
+  const int n = cells.Count(), c = s % cells.Contexts();
+  return cells.State(cells.MirrorCell(s / cells.Contexts()), cells.MirrorHeading(c / n), cells.MirrorCell(c % n));
 }
 
 }  // namespace mmrl::core

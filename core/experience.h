@@ -1,6 +1,8 @@
 // Stored experience (section 3.1): transition counts of the ball (shared by all modules), of the
-// opponent per module (the module of the behaviour in force, from the ModuleMap), and how often
-// each joint state was entered (shared). Only counts are stored: reward values are applied when
+// opponent per module (the module of the behaviour in force, from the ModuleMap), of the heading
+// sector when the layout has a heading factor (shared, like the ball), and how often each
+// (ball cell, opponent cell) pair was entered (shared). The opponent's counts are kept per context
+// (heading sector, opponent cell): n(h, o, a, o'). Only counts are stored: reward values are applied when
 // the models are fitted (forward_model.h), so changing a reward needs no new exploration. Counts
 // are integers, so merging in any order gives the same model; the one-module system pools every
 // module's opponent counts into one.
@@ -16,10 +18,13 @@
 
 namespace mmrl::core {
 
-/// Counts n(x, a, x') for one object, dense over cells x actions x cells.
+/// Counts n(x, a, x') for one object, dense over contexts x actions x cells (a context is a cell,
+/// or for the opponent with a heading factor a (heading, cell) pair).
 class TransitionCounts {
  public:
-  TransitionCounts(int cells, int actions);
+  /// Square: contexts = cells.
+  TransitionCounts(int cells, int actions) : TransitionCounts(cells, actions, cells) {}
+  TransitionCounts(int contexts, int actions, int cells);
   void Add(int x, int a, int x1, std::uint32_t n = 1) { counts_[Index(x, a, x1)] += n; }
   std::uint32_t At(int x, int a, int x1) const { return counts_[Index(x, a, x1)]; }
   /// n(x, a) = sum over x'.
@@ -30,11 +35,12 @@ class TransitionCounts {
   const std::vector<std::uint32_t>& Raw() const { return counts_; }
   std::vector<std::uint32_t>& Raw() { return counts_; }
   int Cells() const { return cells_; }
+  int Contexts() const { return contexts_; }
   int Actions() const { return actions_; }
 
  private:
   std::size_t Index(int x, int a, int x1) const { return (static_cast<std::size_t>(x) * actions_ + a) * cells_ + x1; }
-  int cells_, actions_;
+  int contexts_, cells_, actions_;
   std::vector<std::uint32_t> counts_;
 };
 
@@ -50,6 +56,8 @@ class Experience {
   void Merge(const Experience& other);
 
   const TransitionCounts& Ball() const { return ball_; }
+  /// Heading sector counts n(h, a, h') (1 x A x 1 without a heading factor).
+  const TransitionCounts& Heading() const { return heading_; }
   const TransitionCounts& Opponent(int module) const { return opponent_[module]; }
   /// All modules' opponent counts pooled (the one-module system's experience).
   TransitionCounts PooledOpponent() const;
@@ -61,7 +69,9 @@ class Experience {
   std::uint64_t Transitions() const { return ball_.Total(); }
 
   /// Every count as bytes (a header naming the shape, then the arrays): what a results store
-  /// keeps so a resumed sweep need not explore again.
+  /// keeps so a resumed sweep need not explore again. Without a heading factor the bytes are
+  /// those of the first format (MMRLEXP1); with one, MMRLEXP2 adds the heading count to the
+  /// header and the heading counts after the ball's.
   std::string Serialize() const;
   /// The Experience of `bytes` for this shape; std::invalid_argument when they are not one
   /// (wrong header, shape or length).
@@ -70,7 +80,7 @@ class Experience {
  private:
   CellLayout cells_;
   ModuleMap map_;
-  TransitionCounts ball_;
+  TransitionCounts ball_, heading_;
   std::vector<TransitionCounts> opponent_;
   std::vector<std::uint64_t> entered_;
 };

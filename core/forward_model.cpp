@@ -1,19 +1,36 @@
 #include "core/forward_model.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace mmrl::core {
 
+namespace {
+
+const TransitionCounts& CheckedCounts(const TransitionCounts& counts, const CellLayout& cells) {
+  if (counts.Cells() != cells.Count() || (counts.Contexts() != cells.Count() && counts.Contexts() != cells.Contexts())) {
+    throw std::invalid_argument("CategoricalModel: counts do not match the cell layout");
+  }
+  return counts;
+}
+
+}  // namespace
+
 CategoricalModel::CategoricalModel(const TransitionCounts& counts, const CellLayout& cells, double prior)
-    : cells_(cells.Count()), actions_(counts.Actions()), p_(static_cast<std::size_t>(cells_) * actions_ * cells_) {
-  if (counts.Cells() != cells_) throw std::invalid_argument("CategoricalModel: counts do not match the cell layout");
+    : CategoricalModel(CheckedCounts(counts, cells), prior, cells.Terminal()) {}
+
+CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior) : CategoricalModel(counts, prior, -1) {}
+
+CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior, int terminal)
+    : contexts_(counts.Contexts()), cells_(counts.Cells()), actions_(counts.Actions()),
+      p_(static_cast<std::size_t>(contexts_) * actions_ * cells_) {
   if (!(prior > 0.0)) throw std::invalid_argument("CategoricalModel: prior must be > 0");
   const double share = prior / cells_;
-  for (int x = 0; x < cells_; ++x) {
+  for (int x = 0; x < contexts_; ++x) {
     for (int a = 0; a < actions_; ++a) {
       double* row = &p_[Index(x, a, 0)];
-      if (x == cells.Terminal()) {  // absorbing, whatever was (not) observed
-        for (int x1 = 0; x1 < cells_; ++x1) row[x1] = x1 == x ? 1.0 : 0.0;
+      if (terminal >= 0 && x % cells_ == terminal) {  // absorbing, whatever was (not) observed
+        for (int x1 = 0; x1 < cells_; ++x1) row[x1] = x1 == terminal ? 1.0 : 0.0;
         continue;
       }
       const double total = static_cast<double>(counts.RowTotal(x, a)) + prior;
@@ -42,12 +59,13 @@ RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
 
 namespace {
 
-solver::Factor FactorOf(const CategoricalModel& m, int a) {
+// The K x K factor of action a over the contexts [first, first + K) (one heading sector's).
+solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
   const int K = m.Cells();
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(static_cast<std::size_t>(K) * static_cast<std::size_t>(K));
   for (int x = 0; x < K; ++x) {
-    const double* row = m.Row(x, a);
+    const double* row = m.Row(first + x, a);
     for (int x1 = 0; x1 < K; ++x1) {
       if (row[x1] != 0.0) entries.emplace_back(x, x1, row[x1]);
     }
@@ -57,16 +75,109 @@ solver::Factor FactorOf(const CategoricalModel& m, int a) {
   return f;
 }
 
+// The heading factor's H x H matrix of action a.
+solver::Factor HeadingFactorOf(const CategoricalModel& m, int a) {
+  const int H = m.Cells();
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int h = 0; h < H; ++h) {
+    for (int h1 = 0; h1 < H; ++h1) {
+      if (m.Prob(h, a, h1) != 0.0) entries.emplace_back(h, h1, m.Prob(h, a, h1));
+    }
+  }
+  solver::Factor f(H, H);
+  f.setFromTriplets(entries.begin(), entries.end());
+  return f;
+}
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
+                                   const CellLayout& cells, const CategoricalModel& heading) {
+  const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
+  RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o'), whatever the heading
+  for (int s1 = 0; s1 < K * K; ++s1) r(s1 / K, s1 % K) = reward.Of(s1);
+  solver::FactoredMdp mdp;
+  mdp.nb = mdp.no = K;
+  mdp.nh = H;
+  mdp.R = Eigen::MatrixXd::Zero(S, A);
+  mdp.terminal.assign(static_cast<std::size_t>(S), 0);
+  for (int s = 0; s < S; ++s) mdp.terminal[static_cast<std::size_t>(s)] = cells.IsTerminalState(s) ? 1 : 0;
+  for (int a = 0; a < A; ++a) {
+    mdp.Pb.push_back(FactorOf(ball, a));
+    mdp.Ph.push_back(HeadingFactorOf(heading, a));
+    const RowMatrix pr = mdp.Pb.back() * r;  // sum over b'
+    for (int h = 0; h < H; ++h) {
+      mdp.Po.push_back(FactorOf(opponent, a, cells.Context(h, 0)));
+      const RowMatrix expected = pr * RowMatrix(mdp.Po.back()).transpose();  // the heading's rows sum to 1
+      for (int b = 0; b < K; ++b) {
+        for (int o = 0; o < K; ++o) {
+          const int s = cells.State(b, h, o);
+          mdp.R(s, a) = mdp.terminal[static_cast<std::size_t>(s)] ? 0.0 : expected(b, o);
+        }
+      }
+    }
+  }
+  mdp.Densify();
+  return mdp;
+}
+
+// The explicit reference: every joint entry Pb(b'|b,a) Ph(h'|h,a) Po(o'|o,h,a) written out.
+solver::SparseMdp BuildHeadedJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                      const RewardModel& reward, const CellLayout& cells, const CategoricalModel& heading) {
+  const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
+  solver::SparseMdp mdp;
+  mdp.R = Eigen::MatrixXd::Zero(S, A);
+  mdp.terminal.assign(static_cast<std::size_t>(S), 0);
+  for (int s = 0; s < S; ++s) mdp.terminal[static_cast<std::size_t>(s)] = cells.IsTerminalState(s) ? 1 : 0;
+  for (int a = 0; a < A; ++a) {
+    solver::RowBuilder rows(S, static_cast<long>(S) * K * K * H);
+    for (int s = 0; s < S; ++s) {
+      if (mdp.terminal[static_cast<std::size_t>(s)]) {
+        rows.Add(s, 1.0);
+        rows.NextRow();
+        continue;
+      }
+      const int b = s / cells.Contexts(), c = s % cells.Contexts(), h = c / K;
+      double r = 0.0;
+      for (int b1 = 0; b1 < K; ++b1) {
+        for (int h1 = 0; h1 < H; ++h1) {
+          for (int o1 = 0; o1 < K; ++o1) {
+            const double p = ball.Prob(b, a, b1) * heading.Prob(h, a, h1) * opponent.Prob(c, a, o1);
+            if (p == 0.0) continue;
+            rows.Add(cells.State(b1, h1, o1), p);
+            r += p * reward.Of(b1 * K + o1);
+          }
+        }
+      }
+      mdp.R(s, a) = r;
+      rows.NextRow();
+    }
+    mdp.P.push_back(rows.Finish());
+  }
+  return mdp;
+}
+
+void CheckModels(const char* who, const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
+                 const CellLayout& cells, const CategoricalModel* heading) {
+  const int K = cells.Count(), H = cells.headings, A = ball.Actions();
+  const bool headed = H > 1;
+  if (opponent.Actions() != A || ball.Cells() != K || ball.Contexts() != K || opponent.Cells() != K ||
+      opponent.Contexts() != cells.Contexts() || reward.States() != K * K ||
+      (headed && (!heading || heading->Actions() != A || heading->Cells() != H || heading->Contexts() != H))) {
+    throw std::invalid_argument(std::string(who) + ": models do not share one cell layout and action set" +
+                                (headed && !heading ? " (a heading factor needs the heading model)" : ""));
+  }
+}
+
 }  // namespace
 
 solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                     const RewardModel& reward, const CellLayout& cells) {
+                                     const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
+  CheckModels("BuildFactoredMdp", ball, opponent, reward, cells, heading);
+  if (cells.headings > 1) return BuildHeadedMdp(ball, opponent, reward, cells, *heading);
   const int K = cells.Count();
   const int S = K * K;
   const int A = ball.Actions();
-  if (opponent.Actions() != A || ball.Cells() != K || opponent.Cells() != K || reward.States() != S) {
-    throw std::invalid_argument("BuildFactoredMdp: models do not share one cell layout and action set");
-  }
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o')
   for (int s1 = 0; s1 < S; ++s1) r(s1 / K, s1 % K) = reward.Of(s1);
@@ -86,13 +197,12 @@ solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const Categor
 }
 
 solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                                const CellLayout& cells) {
+                                const CellLayout& cells, const CategoricalModel* heading) {
+  CheckModels("BuildJointMdp", ball, opponent, reward, cells, heading);
+  if (cells.headings > 1) return BuildHeadedJointMdp(ball, opponent, reward, cells, *heading);
   const int K = cells.Count();
   const int S = K * K;
   const int A = ball.Actions();
-  if (opponent.Actions() != A || ball.Cells() != K || opponent.Cells() != K || reward.States() != S) {
-    throw std::invalid_argument("BuildJointMdp: models do not share one cell layout and action set");
-  }
   solver::SparseMdp mdp;
   mdp.R = Eigen::MatrixXd::Zero(S, A);
   mdp.terminal.assign(S, 0);

@@ -14,20 +14,26 @@
 
 namespace mmrl::core {
 
-/// P(x' | x, a) for one object, dense. The terminal cell is absorbing.
+/// P(x' | x, a) for one object, dense; x is a context (a cell, or for the opponent with a heading
+/// factor a CellLayout::Context), x' a cell. The terminal cell is absorbing.
 class CategoricalModel {
  public:
-  /// Posterior mean under a symmetric Dirichlet: (n(x,a,x') + prior/K) / (n(x,a) + prior).
+  /// Posterior mean under a symmetric Dirichlet: (n(x,a,x') + prior/K) / (n(x,a) + prior). The
+  /// counts' cells are the layout's cells, their contexts its cells or its opponent contexts.
   CategoricalModel(const TransitionCounts& counts, const CellLayout& cells, double prior);
+  /// The same estimate for a factor without a terminal cell (the heading sectors).
+  CategoricalModel(const TransitionCounts& counts, double prior);
   double Prob(int x, int a, int x1) const { return p_[Index(x, a, x1)]; }
   /// The K probabilities of row (x, a).
   const double* Row(int x, int a) const { return &p_[Index(x, a, 0)]; }
   int Cells() const { return cells_; }
+  int Contexts() const { return contexts_; }
   int Actions() const { return actions_; }
 
  private:
+  CategoricalModel(const TransitionCounts& counts, double prior, int terminal);
   std::size_t Index(int x, int a, int x1) const { return (static_cast<std::size_t>(x) * actions_ + a) * cells_ + x1; }
-  int cells_, actions_;
+  int contexts_, cells_, actions_;
   std::vector<double> p_;
 };
 
@@ -49,14 +55,17 @@ class RewardModel {
 /// The MDP of one module in factored form: eq. 1 is exactly a Kronecker product of the ball and
 /// opponent models, and a reward on the state entered factors the same way,
 /// R_a = Pb_a r Po_a^T. States (b, o) with b caught or o collided are terminal. The default model
-/// form of the learned modules: O(A K^2) memory, O(A K^3) work per sweep.
+/// form of the learned modules: O(A K^2) memory, O(A K^3) work per sweep. With a heading factor
+/// (cells.headings > 1) `heading` is the shared P(h'|h,a), the opponent model P(o'|o,h,a), and
+/// the MDP has three factors (solver/factored_mdp.h); the reward does not depend on the heading.
 solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                     const RewardModel& reward, const CellLayout& cells);
+                                     const RewardModel& reward, const CellLayout& cells,
+                                     const CategoricalModel* heading = nullptr);
 
 /// The joint MDP of one module (eq. 1 for P, the shared reward model for R), every joint matrix
-/// held explicitly (O(A K^4)): the reference form, and the one for models that do not factor.
-/// States (b, o) with b caught or o collided are terminal.
+/// held explicitly (O(A K^4), times H^2 with a heading factor): the reference form, and the one
+/// for models that do not factor. States with the ball caught or the opponent collided are terminal.
 solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                                const CellLayout& cells);
+                                const CellLayout& cells, const CategoricalModel* heading = nullptr);
 
 }  // namespace mmrl::core

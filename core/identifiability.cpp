@@ -65,13 +65,17 @@ BehaviourCounts::BehaviourCounts(int behaviours, int contexts, int actions, int 
 
 BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
   const int K = experience.Cells().Count();
+  const int H = experience.Cells().headings;
   const int A = experience.Ball().Actions();
-  BehaviourCounts out(experience.Modules(), K, A, K);
+  BehaviourCounts out(experience.Modules(), K * H, A, K);
   for (int m = 0; m < experience.Modules(); ++m) {
     const TransitionCounts& n = experience.Opponent(m);
-    for (int x = 0; x < K; ++x) {
-      for (int a = 0; a < A; ++a) {
-        for (int y = 0; y < K; ++y) out.n_[out.Index(m, x, a, y)] = n.At(x, a, y);
+    for (int h = 0; h < H; ++h) {
+      for (int o = 0; o < K; ++o) {
+        const int c = experience.Cells().Context(h, o), x = o * H + h;  // the ceiling's context order: cell, then heading
+        for (int a = 0; a < A; ++a) {
+          for (int y = 0; y < K; ++y) out.n_[out.Index(m, x, a, y)] = n.At(c, a, y);
+        }
       }
     }
   }

@@ -63,7 +63,7 @@ void ModuleAgent::Reset(const Observation& first) {
 
 int ModuleAgent::Act(const Observation& obs, Rng&) {
   const LearnedSystem& sys = *system_;
-  const int s = JointState(obs.ball_cell, obs.opp_cell, sys.cells.Count());
+  const int s = StateOf(sys.cells, obs);
   const bool decide = IsDecisionStep(step_, sys.decision_steps);
   ++step_;
   int action = previous_action_;
@@ -102,7 +102,7 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
     // The ball factor is the same for every module; with signal "opponent" it is exactly 1.
     const double ball = joint_signal_ ? sys.ball->Prob(previous_.ball_cell, previous_action_, obs.ball_cell) : 1.0;
     for (std::size_t i = 0; i < sys.modules.size(); ++i) {
-      p_[i] = ball * sys.modules[i].opponent->Prob(previous_.opp_cell, previous_action_, obs.opp_cell);
+      p_[i] = ball * sys.modules[i].opponent->Prob(ContextOf(sys.cells, previous_), previous_action_, obs.opp_cell);
     }
     gate_->Observe(p_);
   }

@@ -28,7 +28,8 @@
 
 namespace mmrl::core {
 
-/// A planned learning module: its opponent model (for the gate) and its action values.
+/// A planned learning module: its opponent model (for the gate; over the layout's contexts) and
+/// its action values (over CellLayout::States()).
 struct PlannedModule {
   std::string name;                    ///< the module's name ("stop", ...) or "pooled"
   std::shared_ptr<const CategoricalModel> opponent;
@@ -44,6 +45,9 @@ struct LearnedSystem {
   std::vector<PlannedModule> modules;  ///< index = module index of `map`
   PlannedModule pooled;                ///< the one-module system
   std::shared_ptr<const CategoricalModel> ball;  ///< the shared ball model (gate.signal: joint)
+  /// The shared heading model P(h'|h,a) (1 x A x 1 without a heading factor). Shared by every
+  /// module, like the ball's, so no gate signal includes it.
+  std::shared_ptr<const CategoricalModel> heading;
   GateConfig gate;
   GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
   int decision_steps = 1;    ///< agents choose a new action at steps 0, k, 2k, ... and hold it between; >= 1

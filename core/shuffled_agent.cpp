@@ -47,7 +47,7 @@ int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
   ++step_;
   if (!decide) return action_;
   const Eigen::MatrixXd& Q = system_->modules[static_cast<std::size_t>(active_)].Q;
-  const int s = JointState(obs.ball_cell, obs.opp_cell, system_->cells.Count());
+  const int s = StateOf(system_->cells, obs);
   MMRL_VALIDATE(s >= 0 && s < Q.rows());
   action_ = solver::GreedyAction(Q, s);
   return action_;

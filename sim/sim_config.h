@@ -102,9 +102,10 @@ struct CameraConfig {
   int sectors = 8;                                 ///< bearing sectors, >= 1
   double mirror_scale = 0.5;                       ///< m; image radius r = d / (d + mirror_scale), > 0
   std::vector<double> ring_edges = {0.4, 0.6, 0.75, 0.9};  ///< increasing image radii in (0, 1); last = visible limit
+  int heading_sectors = 1;  ///< bearing sectors of the far goal's centre, a third state factor; 1: none (the paper)
 
   /// The cell layout this camera produces.
-  core::CellLayout Layout() const { return {sectors, static_cast<int>(ring_edges.size())}; }
+  core::CellLayout Layout() const { return {sectors, static_cast<int>(ring_edges.size()), heading_sectors}; }
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -112,6 +113,12 @@ struct CameraConfig {
     v("mirror_scale", s.mirror_scale, Spec("m", "mirror mapping r = d / (d + mirror_scale)").Above(0));
     v("ring_edges", s.ring_edges,
       Spec("", "image-radius ring edges; beyond the last: not seen").Above(0).Below(1).NonEmpty().Increasing());
+    v("heading_sectors", s.heading_sectors,
+      Spec("", "heading factor: the far goal centre's bearing sector (sector 0 centred ahead) joins the state as a "
+               "third factor; the opponent model becomes P(o'|o,h,a) and a shared heading model P(h'|h,a) is fitted. "
+               "1: no heading factor (the paper's state)")
+          .AtLeast(1)
+          .AtMost(64));
   }
 };
 

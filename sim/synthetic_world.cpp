@@ -41,6 +41,11 @@ void ValidateSynthetic(const TrialSpec& spec) {
   if (sectors < 3) {  // with 2, moving either way lands in the same sector: left and right would be one law
     throw ParameterError("camera.sectors", fmt::format("the synthetic world needs >= 3 sectors, got {}", sectors));
   }
+  if (spec.camera.heading_sectors != 1) {  // the world has no landmark: a heading factor would be constant
+    throw ParameterError("camera.heading_sectors",
+                         fmt::format("the synthetic world has no heading: camera.heading_sectors must be 1, got {}",
+                                     spec.camera.heading_sectors));
+  }
   const int actions = spec.Actions().Size();
   if (actions < sectors + 1) {
     throw ParameterError(std::vector<std::string>{"robot.wheel_levels", "camera.sectors"},

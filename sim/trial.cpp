@@ -18,7 +18,10 @@ core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, co
   const Vec2 o = world.Opponent();
   const ImagePoint ball = camera.See(r.x, r.y, r.theta, b.x, b.y);
   const ImagePoint opp = camera.See(r.x, r.y, r.theta, o.x, o.y);
-  return {ball.cell, opp.cell, behaviour, ball.bearing, camera.See(r.x, r.y, r.theta, landmark.x, landmark.y).bearing};
+  const double landmark_bearing = camera.See(r.x, r.y, r.theta, landmark.x, landmark.y).bearing;
+  const int headings = camera.Layout().headings;
+  return {ball.cell, opp.cell, behaviour, ball.bearing, landmark_bearing,
+          headings > 1 ? BearingSector(landmark_bearing, headings) : 0};
 }
 
 bool Finite(const SoccerWorld& world) {
@@ -67,7 +70,7 @@ void RecordStep(const core::Agent& agent, const core::Observation& obs, int acti
     }
     result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
                             static_cast<std::int8_t>(obs.true_behaviour), static_cast<std::int8_t>(agent.ActiveModule()),
-                            static_cast<float>(entropy)});
+                            static_cast<std::int8_t>(obs.heading), static_cast<float>(entropy)});
   }
   if (options.record_trace) {
     const auto gates = agent.Gates();

@@ -28,24 +28,34 @@ void CheckFactor(const Factor& f, int n, const char* name, int a) {
 void FactoredMdp::Densify(double min_density) {
   Pb_dense.clear();
   Po_dense.clear();
-  const double full = static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(no) * no);
-  if (Actions() == 0 || static_cast<double>(NonZeros()) < min_density * full) return;
-  for (int a = 0; a < Actions(); ++a) {
-    Pb_dense.emplace_back(Pb[a]);
-    Po_dense.emplace_back(Po[a]);
+  Ph_dense.clear();
+  const double full = static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nh) * no * no);
+  if (Actions() == 0 || (nh == 1 && static_cast<double>(NonZeros()) < min_density * full)) return;
+  for (const Factor& f : Pb) Pb_dense.emplace_back(f);
+  for (const Factor& f : Po) Po_dense.emplace_back(f);
+  if (nh > 1) {
+    for (const Factor& f : Ph) Ph_dense.emplace_back(f);
   }
 }
 
 long FactoredMdp::NonZeros() const {
   long n = 0;
-  for (std::size_t a = 0; a < Pb.size(); ++a) n += Pb[a].nonZeros() + Po[a].nonZeros();
+  for (const auto* factors : {&Pb, &Po, &Ph}) {
+    for (const Factor& f : *factors) n += f.nonZeros();
+  }
   return n;
 }
 
 void FactoredMdp::Validate() const {
-  if (nb < 1 || no < 1) throw std::invalid_argument("FactoredMdp: nb and no must be >= 1");
-  if (Pb.empty() || Po.size() != Pb.size()) {
-    throw std::invalid_argument("FactoredMdp: one Pb and one Po per action, at least one action");
+  if (nb < 1 || no < 1 || nh < 1) throw std::invalid_argument("FactoredMdp: nb, no and nh must be >= 1");
+  if (Pb.empty() || Po.size() != Pb.size() * static_cast<std::size_t>(nh)) {
+    throw std::invalid_argument("FactoredMdp: one Pb per action and one Po per (action, heading), at least one action");
+  }
+  if (Ph.size() != (nh > 1 ? Pb.size() : 0)) {
+    throw std::invalid_argument("FactoredMdp: one Ph per action with a heading factor (nh > 1), none without");
+  }
+  if (nh > 1 && (Pb_dense.size() != Pb.size() || Po_dense.size() != Po.size() || Ph_dense.size() != Ph.size())) {
+    throw std::invalid_argument("FactoredMdp: a heading factor needs the dense copies (call Densify())");
   }
   if (R.rows() != States() || R.cols() != Actions()) {
     throw std::invalid_argument("FactoredMdp: R must be S x A = " + std::to_string(States()) + " x " +
@@ -54,8 +64,12 @@ void FactoredMdp::Validate() const {
   if (static_cast<int>(terminal.size()) != States()) throw std::invalid_argument("FactoredMdp: terminal must have S flags");
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
-    CheckFactor(Po[a], no, "Po", a);
-    if (!Pb[a].isCompressed() || !Po[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
+    if (!Pb[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
+    if (nh > 1) CheckFactor(Ph[a], nh, "Ph", a);
+    for (int h = 0; h < nh; ++h) {
+      CheckFactor(OpponentFactor(a, h), no, "Po", a * nh + h);
+      if (!OpponentFactor(a, h).isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
+    }
   }
 }
 
@@ -125,19 +139,58 @@ bool UsingAvx2() {
 }
 
 int FactoredMdp::SweepBlocks() const {
-  const int rows = RowsPerBlock(no);
+  const int rows = RowsPerBlock(nh * no);
   return (nb + rows - 1) / rows;
 }
 
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The three-factor backup of ball rows [b0, b1) for action a into u ((b1 - b0) x nh no, row-major).
+void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, std::vector<double>& t,
+                  std::vector<double>& t2, double* u) {
+  const int rows = b1 - b0, width = m.nh * m.no;
+  const Eigen::Map<const RowMatrix> W(v, m.nb, width);
+  Eigen::Map<RowMatrix> T(t.data(), rows, width);
+  T.noalias() = m.Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, rows) * W;  // over b'
+  const RowMatrix& ph = m.Ph_dense[static_cast<std::size_t>(a)];
+  for (int r = 0; r < rows; ++r) {  // over h', one ball row at a time
+    const Eigen::Map<const RowMatrix> Tb(t.data() + static_cast<std::ptrdiff_t>(r) * width, m.nh, m.no);
+    Eigen::Map<RowMatrix>(t2.data() + static_cast<std::ptrdiff_t>(r) * width, m.nh, m.no).noalias() = ph * Tb;
+  }
+  using Strided = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
+  for (int h = 0; h < m.nh; ++h) {  // over o', with the opponent's law seen from h
+    const Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>> T2h(t2.data() + static_cast<std::ptrdiff_t>(h) * m.no, rows,
+                                                                  m.no, Eigen::OuterStride<>(width));
+    Strided Uh(u + static_cast<std::ptrdiff_t>(h) * m.no, rows, m.no, Eigen::OuterStride<>(width));
+    Uh.noalias() = T2h * m.Po_dense[static_cast<std::size_t>(a) * m.nh + h].transpose();
+  }
+}
+
+}  // namespace
+
 double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
                                Eigen::VectorXd& next) const {
-  const int rows = RowsPerBlock(no);
+  const int rows = RowsPerBlock(nh * no);
   const int b0 = block * rows, b1 = std::min(nb, b0 + rows);
-  const int s0 = b0 * no, s1 = b1 * no;
+  const int s0 = b0 * nh * no, s1 = b1 * nh * no;
+  if (nh > 1) {
+    thread_local std::vector<double> t, t2, u;  // scratch of this task's thread
+    t.resize(static_cast<std::size_t>(s1 - s0));
+    t2.resize(static_cast<std::size_t>(s1 - s0));
+    u.resize(static_cast<std::size_t>(s1 - s0));
+    for (int a = 0; a < Actions(); ++a) {
+      HeadingBlock(*this, a, b0, b1, V.data(), t, t2, u.data());
+      for (int s = s0; s < s1; ++s) {
+        Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
+      }
+    }
+    return MaxOverActions(Q, V, next, s0, s1);
+  }
   thread_local std::vector<double> t, u;  // scratch of this task's thread
   t.resize(static_cast<std::size_t>(s1 - s0));
   u.resize(static_cast<std::size_t>(s1 - s0));
-  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const Eigen::Map<const RowMatrix> W(V.data(), nb, no);
   for (int a = 0; a < Actions(); ++a) {
     if (!Pb_dense.empty()) {  // blocked dense products: U = Pb[b0:b1, :] W Po^T
@@ -155,6 +208,20 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
 }
 
 void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row) {
+  if (mdp.nh > 1) {
+    const int nho = mdp.nh * mdp.no;
+    const int b = s / nho, h = (s / mdp.no) % mdp.nh, o = s % mdp.no;
+    const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &ph = mdp.Ph[static_cast<std::size_t>(a)];
+    const Factor& po = mdp.OpponentFactor(a, h);
+    for (Factor::InnerIterator ib(pb, b); ib; ++ib) {
+      for (Factor::InnerIterator ih(ph, h); ih; ++ih) {
+        const double p = ib.value() * ih.value();
+        const int base = (static_cast<int>(ib.col()) * mdp.nh + static_cast<int>(ih.col())) * mdp.no;
+        for (Factor::InnerIterator io(po, o); io; ++io) row.emplace_back(base + static_cast<int>(io.col()), p * io.value());
+      }
+    }
+    return;
+  }
   const int b = s / mdp.no, o = s % mdp.no;
   const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &po = mdp.Po[static_cast<std::size_t>(a)];
   for (Factor::InnerIterator ib(pb, b); ib; ++ib) {
@@ -168,7 +235,8 @@ SparseMdp ToExplicit(const FactoredMdp& mdp) {
   SparseMdp out;
   std::vector<std::pair<int, double>> row;
   for (int a = 0; a < mdp.Actions(); ++a) {
-    RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * mdp.Po[a].nonZeros());
+    const long ph = mdp.nh > 1 ? mdp.Ph[static_cast<std::size_t>(a)].nonZeros() : 1;
+    RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * mdp.Po[a].nonZeros() * ph);
     for (int s = 0; s < mdp.States(); ++s) {
       row.clear();
       KroneckerRow(mdp, a, s, row);

@@ -9,6 +9,7 @@ add_executable(mmrl_tests
   layering_test.cpp
   common/params_test.cpp
   core/forward_model_test.cpp
+  core/heading_factor_test.cpp
   core/gate_test.cpp
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
@@ -46,6 +47,7 @@ add_executable(mmrl_tests
   bench/experiment/sweep_runner_test.cpp
   bench/experiment/sequential_test.cpp
   bench/experiment/positive_control_test.cpp
+  bench/experiment/heading_pipeline_test.cpp
   bench/experiment/ceiling_test.cpp
   bench/store/result_store_test.cpp
   app/power_command_test.cpp

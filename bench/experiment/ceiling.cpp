@@ -34,11 +34,18 @@ struct Shape {
   }
 };
 
+// The heading sectors measured: the option's, else the config's heading factor (0: none).
+int HeadingSectors(const ExperimentConfig& config, const CeilingOptions& options) {
+  if (options.heading_sectors > 0) return options.heading_sectors;
+  const int configured = config.spec.camera.heading_sectors;
+  return configured > 1 ? configured : 0;
+}
+
 Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {
   const sim::TrialSpec spec = config.ExplorationSpec();
   Shape s;
   s.K = spec.camera.Layout().Count();
-  s.H = std::max(1, options.heading_sectors);
+  s.H = std::max(1, HeadingSectors(config, options));
   s.cap = std::max(1, options.decide_at_changes);
   s.actions = spec.Actions().Size();
   s.behaviours = static_cast<int>(spec.opponent.behaviours.size());
@@ -190,7 +197,7 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   }
   out.control_period = config.spec.episode.control_period;
   out.period_steps = std::min({config.spec.SwitchSteps(), config.explore.max_steps, kMaxAge});
-  out.heading_sectors = options.heading_sectors;
+  out.heading_sectors = HeadingSectors(config, options);
   out.decide_at_changes = options.decide_at_changes;
   const double prior = config.model.prior;
   const Shape shape = ShapeOf(config, options);
@@ -221,8 +228,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   out.ceiling = core::EstimateIdentifiability(groups, test, prior, out.period_steps);
   out.estimate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - estimating).count();
 
-  if (options.learned && !decisions && options.heading_sectors == 0) {
-    // learning seed 0, explored and learned exactly as `mmrl run` does (its models have the pipeline's design only)
+  if (options.learned && !decisions && std::max(1, out.heading_sectors) == config.spec.camera.heading_sectors) {
+    // learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the pipeline has)
     const RunOptions run{options.threads, options.progress};
     const ExploredSeed explored = ExploreSeed(config, 0, run);
     out.learned = true;

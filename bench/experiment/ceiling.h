@@ -25,7 +25,8 @@ struct CeilingOptions {
   int fit_episodes = 0;   ///< episodes the true laws are fitted on; 0: 10 x explore.episodes
   int test_episodes = 0;  ///< disjoint episodes every figure is computed on; 0: 2 x explore.episodes
   /// Heading in the state: the landmark's (far goal centre's) bearing sector, of this many
-  /// sectors, joins the opponent's cell as the context: P_b(o' | o, h, a). 0: off.
+  /// sectors, joins the opponent's cell as the context: P_b(o' | o, h, a). 0: the config's
+  /// camera.heading_sectors (none when it is 1).
   int heading_sectors = 0;
   /// Decisions at state changes: exploration holds each random action until the observed cells
   /// change or this many control steps pass, and a transition is one such decision, its outcome

@@ -10,7 +10,6 @@ namespace mmrl::bench {
 
 GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours) {
   const int M = static_cast<int>(system.modules.size());
-  const int K = system.cells.Count();
   GateDiagnostics d;
   d.confusion.assign(static_cast<std::size_t>(behaviours), std::vector<long>(static_cast<std::size_t>(M), 0));
   std::vector<int> greedy(static_cast<std::size_t>(M));
@@ -41,7 +40,7 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
         d.entropy_sum += b.gate_entropy;
         ++d.entropy_steps;
       }
-      const int s = core::JointState(b.ball_cell, b.opp_cell, K);
+      const int s = system.cells.State(b.ball_cell, b.heading, b.opp_cell);
       bool all_same = true;
       for (int m = 0; m < M; ++m) {
         greedy[static_cast<std::size_t>(m)] = solver::GreedyAction(system.modules[static_cast<std::size_t>(m)].Q, s);
@@ -86,7 +85,7 @@ std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout,
     for (int i = 0; i < M; ++i) {
       const core::CategoricalModel& model = *models[static_cast<std::size_t>(i)];
       double loss = 0.0;
-      for (int x = 0; x < n.Cells(); ++x) {
+      for (int x = 0; x < n.Contexts(); ++x) {
         for (int a = 0; a < n.Actions(); ++a) {
           if (n.RowTotal(x, a) == 0) continue;
           for (int x1 = 0; x1 < n.Cells(); ++x1) {

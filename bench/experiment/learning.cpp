@@ -67,15 +67,16 @@ solver::FactoredMdp ModuleModel(const core::Experience& experience, const Experi
                                 const std::string& module) {
   const core::CellLayout& cells = experience.Cells();
   const core::CategoricalModel ball(experience.Ball(), cells, config.model.prior);
+  const core::CategoricalModel heading(experience.Heading(), config.model.prior);
   const core::RewardModel reward(experience, config.model);
   if (module == "pooled") {
     return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.PooledOpponent(), cells, config.model.prior),
-                                  reward, cells);
+                                  reward, cells, &heading);
   }
   for (int m = 0; m < experience.Modules(); ++m) {
     if (experience.Map().Name(m) == module) {
       return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.Opponent(m), cells, config.model.prior),
-                                    reward, cells);
+                                    reward, cells, &heading);
     }
   }
   std::string names = "pooled";
@@ -95,6 +96,8 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->decision_steps = config.eval.decision_steps;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;
+  const auto heading = std::make_shared<const core::CategoricalModel>(experience.Heading(), config.model.prior);
+  system->heading = heading;
   const core::RewardModel reward(experience, config.model);
 
   const int M = experience.Modules();
@@ -116,11 +119,11 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     long nonzeros = 0;
     solver::ValueIterationResult vi;
     if (config.planner.form == "explicit") {
-      const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells);
+      const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
       vi = Solve(mdp, config.planner);
     } else {
-      const solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells);
+      const solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
       vi = Solve(mdp, config.planner);
     }

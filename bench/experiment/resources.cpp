@@ -30,19 +30,22 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   const std::uint64_t K = static_cast<std::uint64_t>(config.spec.camera.Layout().Count());
   const std::uint64_t A = static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
   const std::uint64_t M = config.spec.opponent.behaviours.size();
-  const std::uint64_t S = K * K;
+  const std::uint64_t H = static_cast<std::uint64_t>(config.spec.camera.Layout().headings);
+  const std::uint64_t S = K * K * H;
   StageMemory m;
-  // Ball and per-module opponent counts (uint32) plus entered-state counts (uint64), per block.
-  const std::uint64_t experience = (M + 1) * K * A * K * 4 + S * 8;
+  // Ball, heading and per-module opponent counts (uint32) plus entered-pair counts (uint64), per block.
+  const std::uint64_t experience = (M * H + 1) * K * A * K * 4 + H * A * H * 4 + K * K * 8;
   m.explore = experience * static_cast<std::uint64_t>(std::min(config.explore.episodes, kExploreBlocks));
-  // Explicit, per action: S rows of K^2 entries (column int32 + value double) and row pointers;
-  // factored: two K x K factors (Eigen sparse: index + value, plus outer offsets). Both: R and Q.
+  // Explicit, per action: S rows of K^2 H entries (column int32 + value double) and row pointers;
+  // factored: the K x K ball factor, H opponent factors and the H x H heading factor (Eigen
+  // sparse: index + value, plus outer offsets; with a heading factor also a dense copy of each,
+  // counted as 12 bytes an entry too). Both: R and Q.
   const bool explicit_form = config.planner.form == "explicit";
-  m.nonzeros_per_action = explicit_form ? S * K * K : 2 * K * K;
+  m.nonzeros_per_action = explicit_form ? S * K * K * H : ((1 + H) * K * K + (H > 1 ? H * H : 0)) * (H > 1 ? 2 : 1);
   m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + 2 * S * A * 8;
   const int workers = threads > 0 ? threads : machine.cores;
   const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
-  m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + (M + 2) * K * A * K * 8;
+  m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + ((M + 1) * H + 1) * K * A * K * 8;
   const std::uint64_t trials = static_cast<std::uint64_t>(config.eval.trials);
   const std::uint64_t kept = static_cast<std::uint64_t>(config.learn.seeds) * config.eval.agents.size() * trials;
   constexpr std::uint64_t kRecordBytes = 96;  // reports::TrialRecord with its outcome string
@@ -55,6 +58,7 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   const StageMemory m = EstimateMemory(config, machine, threads);
   const bool explicit_form = config.planner.form == "explicit";
   std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
+  if (config.spec.camera.heading_sectors > 1) keys.push_back("camera.heading_sectors");
   if (explicit_form) keys.push_back("planner.form");
   const char* advice = explicit_form ? "use planner.form=factored, or fewer camera sectors or rings"
                                      : "use fewer camera sectors or rings";

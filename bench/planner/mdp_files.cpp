@@ -252,6 +252,10 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
 
 void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with_joint) {
   m.Validate();
+  if (m.nh > 1) {
+    throw std::invalid_argument("WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a heading "
+                                "factor of " + std::to_string(m.nh) + " sectors");
+  }
   const fs::path dir(folder);
   fs::create_directories(dir);
   for (int a = 0; a < m.Actions(); ++a) {

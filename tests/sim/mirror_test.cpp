@@ -109,6 +109,32 @@ TEST(MirrorCamera, MirroredPoseAndObjectSeeTheMirroredCell) {
   }
 }
 
+// The heading factor's landmark, the far goal's centre, lies on the centre line: the mirrored
+// pose sees it at the negated bearing, so in the mirrored heading sector (CellLayout::MirrorHeading).
+TEST(MirrorCamera, MirroredPoseSeesTheLandmarkInTheMirroredHeadingSector) {
+  const double width = 3.0, length = 4.0;
+  for (int headings : {8, 5, 2}) {
+    CameraConfig config;
+    config.heading_sectors = headings;
+    const OmniCamera camera(config);
+    const std::uint64_t seed = 20261217 + headings;
+    SCOPED_TRACE("heading sectors " + std::to_string(headings) + ", seed " + std::to_string(seed));
+    core::Rng rng(seed);
+    int compared = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Pose r{rng.Uniform(0.0, width), rng.Uniform(0.0, length), rng.Uniform(-4.0, 4.0)};
+      const Pose mr = Mirror(r, width);
+      const double p = camera.See(r.x, r.y, r.theta, 0.5 * width, length).bearing;
+      const double q = camera.See(mr.x, mr.y, mr.theta, 0.5 * width, length).bearing;
+      ASSERT_LT(AngleGap(q, -p), 1e-9) << "draw " << i;
+      if (DistanceToSectorEdge(p, headings) < 1e-9) continue;
+      ++compared;
+      ASSERT_EQ(BearingSector(q, headings), camera.Layout().MirrorHeading(BearingSector(p, headings))) << "draw " << i;
+    }
+    EXPECT_GT(compared, 19900);
+  }
+}
+
 TEST(MirrorActions, MirrorSwapsTheWheels) {
   const core::ActionSet nine;  // {-1, 0, 1}^2, action = 3 * left index + right index
   const int expected[] = {0, 3, 6, 1, 4, 7, 2, 5, 8};

@@ -33,7 +33,7 @@ sim::TrialResult Trial(const std::vector<std::pair<int, int>>& steps, int state 
   sim::TrialResult t;
   for (const auto& [b, m] : steps) {
     t.brief.push_back({static_cast<std::int16_t>(state / 3), static_cast<std::int16_t>(state % 3),
-                       static_cast<std::int8_t>(b), static_cast<std::int8_t>(m), 0.5f});
+                       static_cast<std::int8_t>(b), static_cast<std::int8_t>(m), 0, 0.5f});
   }
   return t;
 }
