@@ -66,6 +66,7 @@ spawn:                     # start positions, drawn from the trial's seed, never
   ball_y_max: 3.6
   heading_spread: 0.5      # rad around +y
   min_gap: 0.1             # m of free space between bodies at the start
+  opponent_side_margin: 0.0  # m further from the side walls the opponent starts
 
 synthetic:                 # off: the Box2D field above. On: the discrete positive-control world instead (no
   enabled: false           # Box2D; configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
@@ -80,6 +81,8 @@ explore:                   # the learning phase: random actions, one opponent be
   hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
   spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited
   heldout_episodes: 500    # further episodes never fitted: each opponent model's log-loss on each behaviour's data
+  heading_spread: 3.141592653589793  # rad: the robot's start heading, +y +- this (pi: any heading)
+  opponent_side_margin: 0.0  # m: the exploring opponent starts this much further from the side walls
 
 learn:                     # learning seeds, the unit of inference: each explores, fits and plans anew, and
   seeds: 10                # every agent is evaluated on that seed's trial seeds; intervals and tests run across them

@@ -54,6 +54,12 @@ void TrialSpec::Validate() const {
       {&regions.robot, "robot"}, {&regions.opponent, "opponent"}, {&regions.ball, "ball"}};
   for (const auto& [box, body] : boxes) {
     if (box->Empty()) {
+      if (box == &regions.opponent && box->x_lo >= box->x_hi) {
+        throw ParameterError(std::vector<std::string>{"spawn.opponent_side_margin", "field.width"},
+                             fmt::format("spawn.opponent_side_margin = {} m leaves the opponent no room between the side "
+                                         "walls of a {} m field",
+                                         spawn.opponent_side_margin, field.width));
+      }
       throw ParameterError({fmt::format("spawn.{}_y_min", body), fmt::format("spawn.{}_y_max", body), "spawn.min_gap"},
                            fmt::format("the {} start band leaves no room for its body ({:.3f} m from each wall)", body,
                                        box->radius + spawn.min_gap));

@@ -147,6 +147,7 @@ struct SpawnConfig {
   double ball_y_min = 2.8, ball_y_max = 3.6;          ///< m
   double heading_spread = 0.5;   ///< rad; heading drawn in +y +- spread, >= 0
   double min_gap = 0.1;          ///< m of free space between any two bodies at the start, >= 0
+  double opponent_side_margin = 0.0;  ///< m; the opponent starts at least this much further from the side walls, >= 0
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -158,6 +159,9 @@ struct SpawnConfig {
     v("ball_y_max", s.ball_y_max, Spec("m", "end of the ball start band").AtLeast(0));
     v("heading_spread", s.heading_spread, Spec("rad", "robot heading drawn in +y +- spread").AtLeast(0));
     v("min_gap", s.min_gap, Spec("m", "free space between any two bodies at the start").AtLeast(0));
+    v("opponent_side_margin", s.opponent_side_margin,
+      Spec("m", "the opponent starts at least this much further from the side walls (x = 0 and x = field.width), so a "
+                "moving opponent is not pinned at a wall at once").AtLeast(0));
   }
 };
 

@@ -9,9 +9,10 @@ namespace {
 
 double Distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-SpawnRegions::Box BoxOf(const TrialSpec& spec, double r, double y_min, double y_max) {
+SpawnRegions::Box BoxOf(const TrialSpec& spec, double r, double y_min, double y_max, double side_margin = 0.0) {
   const double g = spec.spawn.min_gap;
-  return {r + g, spec.field.width - r - g, std::max(y_min, r + g), std::min(y_max, spec.field.length - r - g), r};
+  return {r + g + side_margin, spec.field.width - r - g - side_margin, std::max(y_min, r + g),
+          std::min(y_max, spec.field.length - r - g), r};
 }
 
 }  // namespace
@@ -20,7 +21,8 @@ SpawnRegions SpawnRegionsOf(const TrialSpec& spec) {
   const auto& s = spec.spawn;
   SpawnRegions out;
   out.robot = BoxOf(spec, std::hypot(spec.robot.half_length, spec.robot.half_width), s.robot_y_min, s.robot_y_max);
-  out.opponent = BoxOf(spec, spec.opponent.half_size * std::numbers::sqrt2, s.opponent_y_min, s.opponent_y_max);
+  out.opponent = BoxOf(spec, spec.opponent.half_size * std::numbers::sqrt2, s.opponent_y_min, s.opponent_y_max,
+                       s.opponent_side_margin);
   out.ball = BoxOf(spec, spec.ball.radius, s.ball_y_min, s.ball_y_max);
   return out;
 }

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "bench/config/config_loader.h"
 #include "bench/experiment/agent_registry.h"
+#include "sim/spawn.h"
 
 namespace mmrl::bench {
 
@@ -23,15 +26,24 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
     const double L = s.field.length;
     s.spawn.robot_y_min = s.spawn.opponent_y_min = s.spawn.ball_y_min = 0.0;
     s.spawn.robot_y_max = s.spawn.opponent_y_max = s.spawn.ball_y_max = L;
-    s.spawn.heading_spread = std::numbers::pi;
     s.synthetic.random_start = true;  // the synthetic world's "anywhere": the ball at any ring
   }
+  s.spawn.heading_spread = explore.heading_spread;
+  s.spawn.opponent_side_margin = explore.opponent_side_margin;
   return s;
 }
 
 void ExperimentConfig::Validate() const {
   CheckFields(*this);
   spec.Validate();
+  const sim::TrialSpec exploring = ExplorationSpec();
+  const sim::SpawnRegions regions = sim::SpawnRegionsOf(exploring);
+  if (regions.opponent.x_lo >= regions.opponent.x_hi) {
+    throw ParameterError(std::vector<std::string>{"explore.opponent_side_margin", "field.width"},
+                         fmt::format("explore.opponent_side_margin = {} m leaves the exploring opponent no room between "
+                                     "the side walls of a {} m field",
+                                     explore.opponent_side_margin, spec.field.width));
+  }
   const auto& behaviours = spec.opponent.behaviours;
   for (const auto& agent : eval.agents) {  // a fixed-module control needs its module in this run
     if (agent.rfind("fixed-", 0) == 0 &&

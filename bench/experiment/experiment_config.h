@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct ExploreConfig {
   int hold_steps = 8;      ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
   bool spawn_anywhere = true;  ///< robot, ball and opponent start anywhere on the field (all cells get visited)
   int heldout_episodes = 500;  ///< further episodes of the same stream, never fitted: the models' held-out log-loss
+  double heading_spread = std::numbers::pi;  ///< rad; the robot's start heading, +y +- this (pi: any), [0, pi]
+  double opponent_side_margin = 0.0;  ///< m; spawn.opponent_side_margin during exploration, >= 0
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -37,6 +40,14 @@ struct ExploreConfig {
     v("heldout_episodes", s.heldout_episodes,
       Spec("", "further exploration episodes kept out of fitting, to score every opponent model on every "
                "behaviour's data (held-out cross log-loss); 0: none").AtLeast(0));
+    v("heading_spread", s.heading_spread,
+      Spec("rad", "the robot's start heading in exploration episodes is drawn in +y +- this, whatever spawn_anywhere "
+                  "says about positions (pi: any heading; smaller spreads keep the heading factor's rarer sectors "
+                  "rare)").AtLeast(0).AtMost(std::numbers::pi));
+    v("opponent_side_margin", s.opponent_side_margin,
+      Spec("m", "in exploration the opponent starts at least this much further from the side walls: with "
+                "explore.max_steps near the switch period, a moving opponent is seen moving rather than pinned at a "
+                "wall").AtLeast(0));
   }
 };
 
