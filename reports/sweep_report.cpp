@@ -75,6 +75,33 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   return out;
 }
 
+// A CSV field in double quotes, inner quotes doubled (RFC 4180).
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
+  std::string out = "point,id";
+  for (const auto& a : sweep.axes) out += "," + a;
+  out += ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,a_used,b_used\n";
+  for (const auto& d : s.declared) {
+    const SweepPointRecord* p = Point(sweep, d.point);
+    for (const auto& c : d.contrasts) {
+      std::string a_used, b_used;
+      for (const auto& u : c.a_used) a_used += (a_used.empty() ? "" : " ") + u;
+      for (const auto& u : c.b_used) b_used += (b_used.empty() ? "" : " ") + u;
+      out += fmt::format("{},{}", d.point, Quoted(p ? p->id : ""));
+      for (const auto& a : sweep.axes) out += "," + Quoted(p ? Setting(*p, a) : std::string());
+      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question), c.differences.size(),
+                         c.seeds_a_better, Num(c.mean.mean), Num(c.mean.ci.lo), Num(c.mean.ci.hi), Num(c.mean.p),
+                         Num(c.holm_p), a_used, b_used);
+    }
+  }
+  return out;
+}
+
 std::string PValue(double p) {
   if (std::isnan(p)) return "-";
   return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
@@ -155,6 +182,22 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
     }
     md += "\n";
   }
+  if (!s.declared.empty() && !s.declared[0].contrasts.empty()) {
+    md += fmt::format("\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
+                      "registry's: are the modules competent, do the gate's choices carry information, ...) at each "
+                      "point, over its learning seeds; Holm p over all {} distinct results of the sweep. Every row "
+                      "is in sweep_contrasts.csv.\n\n| point | settings | contrast | mean difference (points) | 95% "
+                      "interval | seeds A better | p | Holm p (sweep) |\n|---|---|---|---|---|---|---|---|\n",
+                      s.declared_hypotheses);
+    for (const auto& d : s.declared) {
+      const SweepPointRecord* p = Point(sweep, d.point);
+      for (const auto& c : d.contrasts) {
+        md += fmt::format("| {} | {} | {} - {} | {:+.1f} | [{:+.1f}, {:+.1f}] | {} of {} | {} | {} |\n", d.point,
+                          p ? p->id : "", c.a, c.b, 100 * c.mean.mean, 100 * c.mean.ci.lo, 100 * c.mean.ci.hi,
+                          c.seeds_a_better, c.differences.size(), PValue(c.mean.p), PValue(c.holm_p));
+      }
+    }
+  }
   if (figures) {
     md += "\n## Figures\n\nThe data behind each figure is the CSV of the same name.\n\n";
     for (const auto& agent : s.gated_agents) {
@@ -176,6 +219,7 @@ ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, co
   files.dir = dir;
   const fs::path d(dir);
   WriteFileAtomically((d / "sweep.csv").string(), Csv(sweep, s));
+  WriteFileAtomically((d / "sweep_contrasts.csv").string(), DeclaredCsv(sweep, s));
   std::string axes;
   for (const auto& a : sweep.axes) axes += (axes.empty() ? "" : ", ") + JsonString(a);
   std::string gated;

@@ -57,6 +57,41 @@ std::uint64_t Hypothesis(const RunRecord& run, const std::string& agent, const s
   return f.Value();
 }
 
+// The fingerprint of a declared contrast at a point: the concrete agents of each seed and their trials.
+std::uint64_t Hypothesis(const RunRecord& run, const ContrastSummary& c) {
+  Fingerprint f;
+  f.Text(c.a + " - " + c.b);
+  for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
+    const LearnSeedRecord& seed = run.learn_seeds[k];
+    for (const auto* used : {&c.a_used, &c.b_used}) {
+      if (k >= used->size()) continue;
+      if (const AgentRecord* a = seed.Agent((*used)[k])) f.Trials(seed.index, *a);
+    }
+  }
+  return f.Value();
+}
+
+// The declared contrasts of every point, Holm-adjusted over the whole sweep.
+void Declared(const SweepRecord& sweep, SweepSummary& s) {
+  std::map<std::uint64_t, std::size_t> distinct;
+  std::vector<double> p;
+  std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> members;  // ((point, contrast), p index)
+  for (const auto& point : sweep.points) {
+    SweepDeclared d{point.index, Summarise(point.run).contrasts};
+    for (std::size_t c = 0; c < d.contrasts.size(); ++c) {
+      const ContrastSummary& contrast = d.contrasts[c];
+      if (!std::isfinite(contrast.mean.p)) continue;  // one seed: no test
+      const auto [it, added] = distinct.emplace(Hypothesis(point.run, contrast), p.size());
+      if (added) p.push_back(contrast.mean.p);
+      members.push_back({{s.declared.size(), c}, it->second});
+    }
+    s.declared.push_back(std::move(d));
+  }
+  const std::vector<double> holm = Holm(p);
+  for (const auto& [at, i] : members) s.declared[at.first].contrasts[at.second].holm_p = holm[i];
+  s.declared_hypotheses = static_cast<int>(distinct.size());
+}
+
 }  // namespace
 
 SweepSummary SummariseSweep(const SweepRecord& sweep) {
@@ -171,6 +206,7 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   const std::vector<double> ebh = EBenjaminiHochberg(e);
   for (const auto& [stop, i] : members) stop->ebh = ebh[i];
   s.adaptive_hypotheses = static_cast<int>(distinct.size());
+  Declared(sweep, s);
   return s;
 }
 

@@ -68,6 +68,14 @@ struct SweepCell {
   std::optional<SweepStop> stop;  ///< units run with an adaptive budget only
 };
 
+/// The run report's declared contrasts (agent registry) at one point, their Holm p adjusted over
+/// every (point, declared contrast) of the sweep (distinct results counted once), replacing the
+/// run's own within-point adjustment.
+struct SweepDeclared {
+  int point = 0;
+  std::vector<ContrastSummary> contrasts;  ///< in declared order, those whose agents ran
+};
+
 /// Everything the sweep report shows.
 struct SweepSummary {
   std::vector<std::string> gated_agents, baselines;
@@ -75,6 +83,8 @@ struct SweepSummary {
   std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
   int learn_seeds = 0;
   std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
+  std::vector<SweepDeclared> declared;    ///< per point: the declared contrasts (oracle - best:fixed, ...)
+  int declared_hypotheses = 0;            ///< distinct results their Holm adjustment runs over
   int adaptive_hypotheses = 0;            ///< distinct e-values adjusted by e-BH (0: no adaptive budgets)
   std::string adaptive_baseline;          ///< the stopping rule's baseline and level (one rule per sweep)
   double adaptive_alpha = 0.05;

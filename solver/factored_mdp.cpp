@@ -129,6 +129,14 @@ void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* 
 
 int RowsPerBlock(int no) { return std::max(1, kStatesPerBlock / std::max(1, no)); }
 
+// With a heading factor a block's products are matrix-matrix only with several ball rows: one
+// row makes every product a matrix-vector product that re-reads all H opponent factors (A H K^2
+// numbers, megabytes) per ball row. 16 rows of 8 x 130 states keep a block's scratch ~0.4 MB.
+constexpr int kStatesPerHeadedBlock = 16384;
+int RowsPerBlock(int nh, int no) {
+  return nh == 1 ? RowsPerBlock(no) : std::max(1, kStatesPerHeadedBlock / std::max(1, nh * no));
+}
+
 }  // namespace
 
 void AllowAvx2(bool allow) { allow_avx2.store(allow); }
@@ -139,7 +147,7 @@ bool UsingAvx2() {
 }
 
 int FactoredMdp::SweepBlocks() const {
-  const int rows = RowsPerBlock(nh * no);
+  const int rows = RowsPerBlock(nh, no);
   return (nb + rows - 1) / rows;
 }
 
@@ -172,7 +180,7 @@ void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, 
 
 double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
                                Eigen::VectorXd& next) const {
-  const int rows = RowsPerBlock(nh * no);
+  const int rows = RowsPerBlock(nh, no);
   const int b0 = block * rows, b1 = std::min(nb, b0 + rows);
   const int s0 = b0 * nh * no, s1 = b1 * nh * no;
   if (nh > 1) {

@@ -1,6 +1,7 @@
 // The contrasts across learning seeds: "best:<group>" is chosen for each seed on the other seeds.
 #include "reports/summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -151,6 +152,60 @@ TEST(SweepSummary, AdaptiveCellsCarryTheirStopsAndEBh) {
   EXPECT_NE(md.str().find("Gated trials run: 34 of 40 (85%)"), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("| 2 x 4-10 |"), std::string::npos) << "n per cell";
   EXPECT_NE(md.str().find("1/2 (1 won), 5.3, 0.0100 * |"), std::string::npos) << md.str();
+  std::filesystem::remove_all(dir);
+}
+
+// The run report's declared contrasts at every point of a sweep, Holm-adjusted over the whole sweep
+// (a point that ran exactly another's trials counts once), in sweep.md and sweep_contrasts.csv.
+TEST(SweepSummary, DeclaredContrastsAtEveryPointAreHolmAdjustedOverTheSweep) {
+  SweepRecord sweep;
+  sweep.name = "declared";
+  sweep.axes = {"opponent.speed"};
+  const int oracle[2][3] = {{9, 8, 9}, {5, 6, 4}}, multi[2][3] = {{6, 7, 5}, {6, 5, 6}};
+  for (int p = 0; p < 3; ++p) {  // point 2 is point 0 again
+    const int q = p == 2 ? 0 : p;
+    SweepPointRecord point;
+    point.index = p;
+    point.id = "opponent.speed=" + std::to_string(p);
+    point.settings = {{"opponent.speed", std::to_string(p)}};
+    point.run.contrasts = {{"oracle", "best:fixed", "are the modules competent, \"really\"?"},
+                           {"multi-module", "one-module", "the paper's claim"}};
+    for (int k = 0; k < 3; ++k) {
+      LearnSeedRecord seed;
+      seed.index = k;
+      seed.agents = {Agent("multi-module", "", multi[q][k]), Agent("one-module", "", 4 + k % 2),
+                     Agent("oracle", "", oracle[q][k]), Agent("fixed-a", "fixed", 5), Agent("fixed-b", "fixed", 4 + k)};
+      point.run.learn_seeds.push_back(seed);
+    }
+    sweep.points.push_back(point);
+  }
+  const SweepSummary s = SummariseSweep(sweep);
+  ASSERT_EQ(s.declared.size(), 3u);
+  EXPECT_EQ(s.declared_hypotheses, 4);
+  std::vector<double> p;
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(s.declared[i].contrasts.size(), 2u);
+    for (const auto& c : s.declared[i].contrasts) p.push_back(c.mean.p);
+  }
+  const std::vector<double> holm = Holm(p);
+  for (int i = 0; i < 2; ++i) {
+    for (int c = 0; c < 2; ++c) EXPECT_DOUBLE_EQ(s.declared[i].contrasts[c].holm_p, holm[2 * i + c]);
+  }
+  EXPECT_DOUBLE_EQ(s.declared[2].contrasts[0].holm_p, s.declared[0].contrasts[0].holm_p);
+  // best:fixed chosen on the other seeds: fixed-b (4, 5, 6 of 10) on seed 0, fixed-a (5) on seeds 1 (a tie) and 2.
+  EXPECT_NEAR(s.declared[0].contrasts[0].mean.mean, (0.9 - 0.4 + 0.8 - 0.5 + 0.9 - 0.5) / 3, 1e-12);
+
+  const auto dir = std::filesystem::temp_directory_path() / "mmrl_declared_report";
+  WriteSweepReport(sweep, s, dir.string(), "");
+  std::ifstream md_in(dir / "sweep.md"), csv_in(dir / "sweep_contrasts.csv");
+  std::stringstream md, csv;
+  md << md_in.rdbuf();
+  csv << csv_in.rdbuf();
+  EXPECT_NE(md.str().find("## Declared contrasts at every point"), std::string::npos);
+  EXPECT_NE(md.str().find("Holm p over all 4 distinct results"), std::string::npos) << md.str();
+  EXPECT_NE(csv.str().find("\"are the modules competent, \"\"really\"\"?\""), std::string::npos) << csv.str();
+  const std::string rows = csv.str();
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 3 * 2);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,0 +1,94 @@
+// The three-factor sweep (heading factor, camera.heading_sectors > 1) against the two-factor sweep
+// of the same cells, measured alternately in one run: per state, the heading factor should cost
+// what the paper's model costs (its extra work per state is H multiply-adds beside 2 K), so the
+// target is a states-per-second ratio near 1. Models are random dense factors the size of a
+// 16 x 8 camera (130 cells per object), 9 actions, 8 heading sectors.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "bench/micro/ratio_main.h"
+#include "core/rng.h"
+#include "solver/factored_mdp.h"
+
+namespace {
+
+using namespace mmrl;
+
+constexpr int kCells = 130, kActions = 9, kHeadings = 8;
+
+solver::Factor RandomStochastic(int n, core::Rng& rng) {
+  Eigen::MatrixXd d(n, n);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += d(i, j) = 0.01 + rng.Uniform();
+    d.row(i) /= sum;
+  }
+  return d.sparseView().eval();
+}
+
+solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed) {
+  core::Rng rng(seed);
+  solver::FactoredMdp m;
+  m.nb = m.no = kCells;
+  m.nh = headings;
+  for (int a = 0; a < kActions; ++a) {
+    m.Pb.push_back(RandomStochastic(kCells, rng));
+    for (int h = 0; h < headings; ++h) m.Po.push_back(RandomStochastic(kCells, rng));
+    if (headings > 1) m.Ph.push_back(RandomStochastic(headings, rng));
+  }
+  for (auto& f : m.Pb) f.makeCompressed();
+  for (auto& f : m.Po) f.makeCompressed();
+  for (auto& f : m.Ph) f.makeCompressed();
+  m.R = Eigen::MatrixXd::Random(m.States(), kActions) * 0.01;
+  m.terminal.assign(static_cast<std::size_t>(m.States()), 0);
+  m.Densify();
+  m.Validate();
+  return m;
+}
+
+// One synchronous sweep on one thread; returns the states swept.
+long Sweep(const solver::FactoredMdp& m, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) {
+  double residual = 0.0;
+  for (int b = 0; b < m.SweepBlocks(); ++b) residual = std::max(residual, m.SweepBlock(b, 0.99, V, Q, next));
+  benchmark::DoNotOptimize(residual);
+  return m.States();
+}
+
+struct Case {
+  solver::FactoredMdp mdp;
+  Eigen::VectorXd V, next;
+  Eigen::MatrixXd Q;
+  explicit Case(int headings)
+      : mdp(RandomMdp(headings, 17 + headings)), V(Eigen::VectorXd::Random(mdp.States())), next(mdp.States()),
+        Q(mdp.States(), kActions) {}
+  long Run() { return Sweep(mdp, V, Q, next); }
+};
+
+void BM_HeadedSweep(benchmark::State& state) {
+  Case c(kHeadings);
+  for (auto _ : state) c.Run();
+  state.counters["states"] = c.mdp.States();
+}
+BENCHMARK(BM_HeadedSweep)->Unit(benchmark::kMillisecond);
+
+void BM_TwoFactorSweep(benchmark::State& state) {
+  Case c(1);
+  for (auto _ : state) c.Run();
+  state.counters["states"] = c.mdp.States();
+}
+BENCHMARK(BM_TwoFactorSweep)->Unit(benchmark::kMillisecond);
+
+// States per second of the three-factor sweep (candidate) against the two-factor sweep (baseline).
+void BM_Ratio_HeadedVsTwoFactorPerState(benchmark::State& state) {
+  Case headed(kHeadings), plain(1);
+  micro::PairedRatio(state, [&] { return headed.Run(); }, [&] { return plain.Run(); });
+}
+BENCHMARK(BM_Ratio_HeadedVsTwoFactorPerState)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mmrl::micro::RunWithTargets(
+      argc, argv, {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80}});
+}
