@@ -132,6 +132,11 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
     for (const auto& n : names) known += ", " + n;
     throw bench::ConfigError(fmt::format("--module: unknown module '{}', expected one of {}", module, known));
   }
+  if (config.spec.camera.heading_sectors > 1) {  // refused before exploring, not after
+    throw bench::ConfigError(fmt::format("camera.heading_sectors: export-mdp writes the two-factor benchmark format (gen_mdp.py); a model with a heading "
+                                     "factor of {} sectors has three factors",
+                                         config.spec.camera.heading_sectors));
+  }
   const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
   const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
   bench::WriteMdp(mdp, out, with_joint);

@@ -74,8 +74,8 @@ explore:                   # the learning phase: random actions, opponent switch
   hold_steps: 8            # each random action is held 8 steps (0.26 s) so the robot gets up to speed
   spawn_anywhere: true     # robot, ball and opponent start anywhere, so every cell gets visited
   heldout_episodes: 500    # further episodes never fitted: each opponent model's log-loss on each behaviour's data
-  heading_spread: 3.141592653589793  # rad: the robot's start heading, +y +- this (pi: any heading)
-  opponent_side_margin: 0.0  # m: the exploring opponent starts this much further from the side walls
+  heading_spread: -1       # rad: the robot's start heading, +y +- this; -1: pi with spawn_anywhere, else spawn's
+  opponent_side_margin: -1 # m further from the side walls the exploring opponent starts; -1: spawn's
 
 learn:                     # learning seeds, the unit of inference: each explores, fits and plans anew, and
   seeds: 10                # every agent is evaluated on that seed's trial seeds; intervals and tests run across them

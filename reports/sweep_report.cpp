@@ -85,7 +85,7 @@ std::string Quoted(const std::string& text) {
 std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
   std::string out = "point,id";
   for (const auto& a : sweep.axes) out += "," + a;
-  out += ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,a_used,b_used\n";
+  out += ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,descriptive_only,a_used,b_used\n";
   for (const auto& d : s.declared) {
     const SweepPointRecord* p = Point(sweep, d.point);
     for (const auto& c : d.contrasts) {
@@ -94,9 +94,11 @@ std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
       for (const auto& u : c.b_used) b_used += (b_used.empty() ? "" : " ") + u;
       out += fmt::format("{},{}", d.point, Quoted(p ? p->id : ""));
       for (const auto& a : sweep.axes) out += "," + Quoted(p ? Setting(*p, a) : std::string());
-      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question), c.differences.size(),
-                         c.seeds_a_better, Num(c.mean.mean), Num(c.mean.ci.lo), Num(c.mean.ci.hi), Num(c.mean.p),
-                         Num(c.holm_p), a_used, b_used);
+      const bool interval = c.mean.HasInterval();
+      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question), c.differences.size(),
+                         c.seeds_a_better, Num(c.mean.mean), interval ? Num(c.mean.ci.lo) : "",
+                         interval ? Num(c.mean.ci.hi) : "", Num(c.mean.p), Num(c.holm_p), c.descriptive_only ? 1 : 0,
+                         a_used, b_used);
     }
   }
   return out;
@@ -182,7 +184,7 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
     }
     md += "\n";
   }
-  if (!s.declared.empty() && !s.declared[0].contrasts.empty()) {
+  if (std::any_of(s.declared.begin(), s.declared.end(), [](const SweepDeclared& d) { return !d.contrasts.empty(); })) {
     md += fmt::format("\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
                       "registry's: are the modules competent, do the gate's choices carry information, ...) at each "
                       "point, over its learning seeds; Holm p over all {} distinct results of the sweep. Every row "
@@ -192,9 +194,12 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
     for (const auto& d : s.declared) {
       const SweepPointRecord* p = Point(sweep, d.point);
       for (const auto& c : d.contrasts) {
-        md += fmt::format("| {} | {} | {} - {} | {:+.1f} | [{:+.1f}, {:+.1f}] | {} of {} | {} | {} |\n", d.point,
-                          p ? p->id : "", c.a, c.b, 100 * c.mean.mean, 100 * c.mean.ci.lo, 100 * c.mean.ci.hi,
-                          c.seeds_a_better, c.differences.size(), PValue(c.mean.p), PValue(c.holm_p));
+        const std::string interval = c.mean.HasInterval()
+                                         ? fmt::format("[{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
+                                         : std::string("- (one seed)");
+        md += fmt::format("| {} | {} | {} - {} | {:+.1f} | {} | {} of {} | {} | {}{} |\n", d.point, p ? p->id : "", c.a,
+                          c.b, 100 * c.mean.mean, interval, c.seeds_a_better, c.differences.size(), PValue(c.mean.p),
+                          PValue(c.holm_p), c.descriptive_only ? " (descriptive: adaptive stop)" : "");
       }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mmrl::reports {
 namespace {
@@ -71,21 +72,23 @@ std::uint64_t Hypothesis(const RunRecord& run, const ContrastSummary& c) {
   return f.Value();
 }
 
-// The declared contrasts of every point, Holm-adjusted over the whole sweep.
-void Declared(const SweepRecord& sweep, SweepSummary& s) {
+// The declared contrasts of every point (s.declared, filled per point), Holm-adjusted over the
+// whole sweep. Contrasts without a test (one seed) or whose t test does not hold (an agent
+// stopped by an adaptive budget) are not in the family: their Holm p stays NaN.
+void AdjustDeclared(const SweepRecord& sweep, SweepSummary& s) {
   std::map<std::uint64_t, std::size_t> distinct;
   std::vector<double> p;
   std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> members;  // ((point, contrast), p index)
-  for (const auto& point : sweep.points) {
-    SweepDeclared d{point.index, Summarise(point.run).contrasts};
-    for (std::size_t c = 0; c < d.contrasts.size(); ++c) {
-      const ContrastSummary& contrast = d.contrasts[c];
-      if (!std::isfinite(contrast.mean.p)) continue;  // one seed: no test
-      const auto [it, added] = distinct.emplace(Hypothesis(point.run, contrast), p.size());
+  for (std::size_t i = 0; i < s.declared.size(); ++i) {
+    const RunRecord& run = sweep.points[i].run;
+    for (std::size_t c = 0; c < s.declared[i].contrasts.size(); ++c) {
+      ContrastSummary& contrast = s.declared[i].contrasts[c];
+      contrast.holm_p = std::numeric_limits<double>::quiet_NaN();
+      if (!std::isfinite(contrast.mean.p) || contrast.descriptive_only) continue;
+      const auto [it, added] = distinct.emplace(Hypothesis(run, contrast), p.size());
       if (added) p.push_back(contrast.mean.p);
-      members.push_back({{s.declared.size(), c}, it->second});
+      members.push_back({{i, c}, it->second});
     }
-    s.declared.push_back(std::move(d));
   }
   const std::vector<double> holm = Holm(p);
   for (const auto& [at, i] : members) s.declared[at.first].contrasts[at.second].holm_p = holm[i];
@@ -117,6 +120,7 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   std::vector<std::map<std::string, std::uint64_t>> same;
   for (const auto& point : sweep.points) {
     const Summary sum = Summarise(point.run);
+    s.declared.push_back({point.index, sum.contrasts});
     for (const auto& seed : point.run.learn_seeds) {
       for (const auto& a : seed.agents) budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
     }
@@ -206,7 +210,7 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   const std::vector<double> ebh = EBenjaminiHochberg(e);
   for (const auto& [stop, i] : members) stop->ebh = ebh[i];
   s.adaptive_hypotheses = static_cast<int>(distinct.size());
-  Declared(sweep, s);
+  AdjustDeclared(sweep, s);
   return s;
 }
 

@@ -54,7 +54,8 @@ void TrialSpec::Validate() const {
       {&regions.robot, "robot"}, {&regions.opponent, "opponent"}, {&regions.ball, "ball"}};
   for (const auto& [box, body] : boxes) {
     if (box->Empty()) {
-      if (box == &regions.opponent && box->x_lo >= box->x_hi) {
+      if (box == &regions.opponent && box->x_lo > box->x_hi && spawn.opponent_side_margin > 0.0 &&
+          box->x_lo - spawn.opponent_side_margin <= box->x_hi + spawn.opponent_side_margin) {
         throw ParameterError(std::vector<std::string>{"spawn.opponent_side_margin", "field.width"},
                              fmt::format("spawn.opponent_side_margin = {} m leaves the opponent no room between the side "
                                          "walls of a {} m field",

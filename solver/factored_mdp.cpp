@@ -243,8 +243,10 @@ SparseMdp ToExplicit(const FactoredMdp& mdp) {
   SparseMdp out;
   std::vector<std::pair<int, double>> row;
   for (int a = 0; a < mdp.Actions(); ++a) {
-    const long ph = mdp.nh > 1 ? mdp.Ph[static_cast<std::size_t>(a)].nonZeros() : 1;
-    RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * mdp.Po[a].nonZeros() * ph);
+    long po = 0;  // entries of the opponent factors of action a, over the headings
+    for (int h = 0; h < mdp.nh; ++h) po += mdp.OpponentFactor(a, h).nonZeros();
+    const long ph = mdp.nh > 1 ? mdp.Ph[static_cast<std::size_t>(a)].nonZeros() / mdp.nh : 1;  // per heading row
+    RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * po * std::max(1L, ph));
     for (int s = 0; s < mdp.States(); ++s) {
       row.clear();
       KroneckerRow(mdp, a, s, row);

@@ -49,6 +49,7 @@ add_executable(mmrl_tests
   bench/experiment/positive_control_test.cpp
   bench/experiment/heading_pipeline_test.cpp
   bench/experiment/exploration_spec_test.cpp
+  bench/experiment/golden_learned_test.cpp
   bench/experiment/ceiling_test.cpp
   bench/store/result_store_test.cpp
   app/power_command_test.cpp

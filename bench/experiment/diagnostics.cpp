@@ -84,6 +84,9 @@ std::vector<std::vector<double>> CrossLogLoss(const core::Experience& heldout,
     const double total = static_cast<double>(n.Total());
     for (int i = 0; i < M; ++i) {
       const core::CategoricalModel& model = *models[static_cast<std::size_t>(i)];
+      if (model.Contexts() != n.Contexts() || model.Cells() != n.Cells() || model.Actions() != n.Actions()) {
+        throw std::invalid_argument("CrossLogLoss: a model's shape differs from the held-out counts'");
+      }
       double loss = 0.0;
       for (int x = 0; x < n.Contexts(); ++x) {
         for (int a = 0; a < n.Actions(); ++a) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -26,23 +27,31 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
     const double L = s.field.length;
     s.spawn.robot_y_min = s.spawn.opponent_y_min = s.spawn.ball_y_min = 0.0;
     s.spawn.robot_y_max = s.spawn.opponent_y_max = s.spawn.ball_y_max = L;
+    s.spawn.heading_spread = std::numbers::pi;
     s.synthetic.random_start = true;  // the synthetic world's "anywhere": the ball at any ring
   }
-  s.spawn.heading_spread = explore.heading_spread;
-  s.spawn.opponent_side_margin = explore.opponent_side_margin;
+  if (explore.heading_spread >= 0.0) s.spawn.heading_spread = explore.heading_spread;
+  if (explore.opponent_side_margin >= 0.0) s.spawn.opponent_side_margin = explore.opponent_side_margin;
   return s;
 }
 
 void ExperimentConfig::Validate() const {
   CheckFields(*this);
   spec.Validate();
-  const sim::TrialSpec exploring = ExplorationSpec();
-  const sim::SpawnRegions regions = sim::SpawnRegionsOf(exploring);
-  if (regions.opponent.x_lo >= regions.opponent.x_hi) {
-    throw ParameterError(std::vector<std::string>{"explore.opponent_side_margin", "field.width"},
-                         fmt::format("explore.opponent_side_margin = {} m leaves the exploring opponent no room between "
-                                     "the side walls of a {} m field",
-                                     explore.opponent_side_margin, spec.field.width));
+  for (const char* key : {"heading_spread", "opponent_side_margin"}) {  // -1 (inherit) or a value
+    const double v = std::string(key) == "heading_spread" ? explore.heading_spread : explore.opponent_side_margin;
+    if (v < 0.0 && v != -1.0) {
+      throw ParameterError(std::string("explore.") + key, fmt::format("expected -1 (inherit) or a value >= 0, got {}", v));
+    }
+  }
+  // The exploration's own spawn (other bands, heading spread, margin) must work too: its errors
+  // name the explore.* keys that made it, beside the spawn.* ones.
+  try {
+    ExplorationSpec().Validate();
+  } catch (const ParameterError& e) {
+    std::vector<std::string> keys = {"explore.opponent_side_margin", "explore.heading_spread", "explore.spawn_anywhere"};
+    keys.insert(keys.end(), e.Parameters().begin(), e.Parameters().end());
+    throw ParameterError(keys, "in exploration episodes: " + e.Problem());
   }
   const auto& behaviours = spec.opponent.behaviours;
   for (const auto& agent : eval.agents) {  // a fixed-module control needs its module in this run

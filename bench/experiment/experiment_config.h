@@ -28,8 +28,11 @@ struct ExploreConfig {
   int hold_steps = 8;      ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
   bool spawn_anywhere = true;  ///< robot, ball and opponent start anywhere on the field (all cells get visited)
   int heldout_episodes = 500;  ///< further episodes of the same stream, never fitted: the models' held-out log-loss
-  double heading_spread = std::numbers::pi;  ///< rad; the robot's start heading, +y +- this (pi: any), [0, pi]
-  double opponent_side_margin = 0.0;  ///< m; spawn.opponent_side_margin during exploration, >= 0
+  /// rad; the robot's start heading in exploration, +y +- this, [0, pi]; -1: inherit (pi with
+  /// spawn_anywhere, spawn.heading_spread without, as before the key existed)
+  double heading_spread = -1.0;
+  /// m; the exploring opponent's spawn.opponent_side_margin, >= 0; -1: inherit spawn.opponent_side_margin
+  double opponent_side_margin = -1.0;
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -42,12 +45,12 @@ struct ExploreConfig {
                "behaviour's data (held-out cross log-loss); 0: none").AtLeast(0));
     v("heading_spread", s.heading_spread,
       Spec("rad", "the robot's start heading in exploration episodes is drawn in +y +- this, whatever spawn_anywhere "
-                  "says about positions (pi: any heading; smaller spreads keep the heading factor's rarer sectors "
-                  "rare)").AtLeast(0).AtMost(std::numbers::pi));
+                  "says about positions (pi: any heading). -1: inherit, i.e. pi with spawn_anywhere and "
+                  "spawn.heading_spread without").AtLeast(-1).AtMost(std::numbers::pi));
     v("opponent_side_margin", s.opponent_side_margin,
       Spec("m", "in exploration the opponent starts at least this much further from the side walls: with "
                 "explore.max_steps near the switch period, a moving opponent is seen moving rather than pinned at a "
-                "wall").AtLeast(0));
+                "wall. -1: inherit spawn.opponent_side_margin").AtLeast(-1));
   }
 };
 

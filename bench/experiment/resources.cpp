@@ -60,8 +60,11 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
   if (config.spec.camera.heading_sectors > 1) keys.push_back("camera.heading_sectors");
   if (explicit_form) keys.push_back("planner.form");
-  const char* advice = explicit_form ? "use planner.form=factored, or fewer camera sectors or rings"
-                                     : "use fewer camera sectors or rings";
+  const bool headed = config.spec.camera.heading_sectors > 1;
+  const char* advice = explicit_form ? (headed ? "use planner.form=factored, or fewer camera sectors, rings or heading sectors"
+                                               : "use planner.form=factored, or fewer camera sectors or rings")
+                                     : (headed ? "use fewer camera sectors, rings or heading sectors"
+                                               : "use fewer camera sectors or rings");
   const int K = config.spec.camera.Layout().Count();
   if (m.nonzeros_per_action > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
     throw ParameterError(keys, fmt::format("{} cells per object make a joint matrix of {:.3g} entries per action, more "
@@ -80,9 +83,11 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   }
   for (const auto& [stage, bytes] : stages) {
     if (static_cast<double>(bytes) > budget) {
-      throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object: {:.1f} GB per module's "
+      throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object{}: {:.1f} GB per module's "
                                              "model), more than 80% of this machine's {:.1f} GB; {}{}",
                                              stage, static_cast<double>(bytes) / kGB, K,
+                                             headed ? fmt::format(" x {} heading sectors", config.spec.camera.heading_sectors)
+                                                    : std::string(),
                                              static_cast<double>(m.per_module) / kGB,
                                              static_cast<double>(machine.memory_bytes) / kGB, advice,
                                              fits_alone ? ", or plan one module at a time (--threads 1)" : ""));

@@ -96,7 +96,57 @@ TEST(HeadingFactor, ThreeFactorSweepEqualsAnExplicitReference) {
   EXPECT_EQ(rf.iterations, rj.iterations);
 }
 
-TEST(HeadingFactor, OneHeadingSectorIsTheTwoFactorModelBitForBit) {
+// Large enough for several sweep blocks (the first test's model is one block): 50 cells, 8
+// headings, 20,000 states in blocks of 40 and 10 ball rows; every state's backup against its
+// explicit row (KroneckerRow, a sparse walk independent of the dense block products).
+TEST(HeadingFactor, EveryBlockOfALargeSweepMatchesItsExplicitRows) {
+  const int K = 50, H = 8, A = 2;
+  Rng rng(7);
+  const auto stochastic = [&](int n) {
+    Eigen::MatrixXd d(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) d(i, j) = rng.Uniform() < 0.3 ? rng.Uniform() : 0.0;
+      d(i, i) += 0.1;
+      d.row(i) /= d.row(i).sum();
+    }
+    solver::Factor f = d.sparseView();
+    f.makeCompressed();
+    return f;
+  };
+  solver::FactoredMdp m;
+  m.nb = m.no = K;
+  m.nh = H;
+  for (int a = 0; a < A; ++a) {
+    m.Pb.push_back(stochastic(K));
+    m.Ph.push_back(stochastic(H));
+    for (int h = 0; h < H; ++h) m.Po.push_back(stochastic(K));
+  }
+  m.R = Eigen::MatrixXd::Random(m.States(), A);
+  m.terminal.assign(static_cast<std::size_t>(m.States()), 0);
+  for (int s = 0; s < m.States(); s += 97) m.terminal[static_cast<std::size_t>(s)] = 1;
+  m.Densify();
+  m.Validate();
+  ASSERT_GE(m.SweepBlocks(), 2);
+  const Eigen::VectorXd V = Eigen::VectorXd::Random(m.States());
+  Eigen::MatrixXd Q(m.States(), A);
+  Eigen::VectorXd next(m.States());
+  for (int b = 0; b < m.SweepBlocks(); ++b) m.SweepBlock(b, 0.9, V, Q, next);
+  std::vector<std::pair<int, double>> row;
+  for (int s = 0; s < m.States(); ++s) {
+    for (int a = 0; a < A; ++a) {
+      row.clear();
+      solver::KroneckerRow(m, a, s, row);
+      double ev = 0.0;
+      for (const auto& [c, p] : row) ev += p * V(c);
+      const double expected = m.terminal[static_cast<std::size_t>(s)] ? 0.0 : m.R(s, a) + 0.9 * ev;
+      ASSERT_NEAR(Q(s, a), expected, 1e-12) << "state " << s << " (block " << s / (40 * H * K) << "), action " << a;
+    }
+  }
+}
+
+// With one heading sector the heading model is ignored and the two-factor path runs (the paper's
+// bits: guarded by Golden.SmallLearnedRunHashIsCommitted and the paper reference's trials.csv).
+TEST(HeadingFactor, OneHeadingSectorTakesTheTwoFactorPath) {
   const CellLayout cells{3, 2};  // headings = 1
   const int A = 4;
   const Experience e = RandomHeadedExperience(cells, A, ModuleMap::OnePerBehaviour({"only"}), 3000, 5);

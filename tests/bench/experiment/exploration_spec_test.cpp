@@ -33,6 +33,18 @@ TEST(ExplorationSpec, ThePapersExplorationIsUnchanged) {
   EXPECT_EQ(s.camera.heading_sectors, 1);
 }
 
+TEST(ExplorationSpec, WithoutSpawnAnywhereItInheritsTheEvaluationSpawnAsBefore) {
+  const ExperimentConfig c = LoadExperimentConfig(kPaper, {"explore.spawn_anywhere=false", "spawn.opponent_side_margin=0.3"});
+  const sim::TrialSpec s = c.ExplorationSpec();
+  EXPECT_EQ(s.spawn.heading_spread, c.spec.spawn.heading_spread);
+  EXPECT_EQ(s.spawn.heading_spread, 0.5);
+  EXPECT_EQ(s.spawn.opponent_side_margin, 0.3);
+  EXPECT_EQ(s.spawn.opponent_y_min, c.spec.spawn.opponent_y_min);
+  const ExperimentConfig d = LoadExperimentConfig(kPaper, {"explore.spawn_anywhere=false", "explore.heading_spread=3"});
+  EXPECT_EQ(d.ExplorationSpec().spawn.heading_spread, 3.0);  // the heading spread apart from the spawn area
+  EXPECT_EQ(d.ExplorationSpec().spawn.opponent_y_max, d.spec.spawn.opponent_y_max);
+}
+
 TEST(ExplorationSpec, HeadingSpreadAndOpponentMarginReachTheSpawns) {
   const ExperimentConfig c =
       LoadExperimentConfig(kPaper, {"explore.heading_spread=0.25", "explore.opponent_side_margin=0.9"});
@@ -61,6 +73,9 @@ TEST(ExplorationSpec, SettingsThatCannotWorkAreRefusedAtTheirKeys) {
   EXPECT_NE(ErrorOf({"spawn.opponent_side_margin=1.4"}).find("spawn.opponent_side_margin"), std::string::npos)
       << ErrorOf({"spawn.opponent_side_margin=1.4"});
   EXPECT_NE(ErrorOf({"explore.heading_spread=4"}).find("explore.heading_spread"), std::string::npos);
+  EXPECT_NE(ErrorOf({"explore.heading_spread=-0.5"}).find("explore.heading_spread"), std::string::npos)
+      << ErrorOf({"explore.heading_spread=-0.5"});
+  EXPECT_NE(ErrorOf({"explore.opponent_side_margin=-2"}).find("explore.opponent_side_margin"), std::string::npos);
   EXPECT_NE(ErrorOf({"camera.heading_sectors=0"}).find("camera.heading_sectors"), std::string::npos);
   EXPECT_NE(ErrorOf({"camera.heading_sectors=65"}).find("camera.heading_sectors"), std::string::npos);
   EXPECT_EQ(ErrorOf({"camera.heading_sectors=8", "explore.opponent_side_margin=0.5"}), "");
