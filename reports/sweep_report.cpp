@@ -126,12 +126,25 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
     md += fmt::format("Against {}: {} distinct results among {} cells (points with identical per-seed results count "
                       "once in the adjustment).\n", b, n, s.cells.size());
   }
-  md += "\n## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
-  for (const auto& b : s.baseline_rates) {
-    md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean,
-                      b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo),
-                                                         100 * std::min(1.0, b.mean.ci.hi))
-                                           : "-");
+  const auto interval = [](const AgentAcross& b) {
+    return b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo),
+                                              100 * std::min(1.0, b.mean.ci.hi))
+                                : std::string("-");
+  };
+  const bool gate_only = std::all_of(sweep.axes.begin(), sweep.axes.end(),
+                                     [](const std::string& a) { return a.rfind("gate.", 0) == 0; });
+  if (gate_only) {
+    md += "\n## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
+    for (const auto& b : s.baseline_rates) md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean, interval(b));
+  } else {  // the sweep varies what the baselines learn or face: they differ by point
+    md += "\n## Baselines at every point (the sweep varies more than gate.*, so they learn and act anew at each)\n\n"
+          "| point | settings | agent | rate | 95% interval |\n|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < s.baseline_rates_by_point.size() && i < sweep.points.size(); ++i) {
+      for (const auto& b : s.baseline_rates_by_point[i]) {
+        md += fmt::format("| {} | {} | {} | {:.1f}% | {} |\n", sweep.points[i].index, sweep.points[i].id, b.name,
+                          100 * b.mean.mean, interval(b));
+      }
+    }
   }
   const bool adaptive = s.adaptive_hypotheses > 0;
   const std::string& stop_baseline = s.adaptive_baseline;

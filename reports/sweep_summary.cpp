@@ -121,6 +121,11 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   for (const auto& point : sweep.points) {
     const Summary sum = Summarise(point.run);
     s.declared.push_back({point.index, sum.contrasts});
+    std::vector<AgentAcross>& rates = s.baseline_rates_by_point.emplace_back();
+    for (const auto& a : sum.agents) {
+      const bool is_baseline = std::find(s.baselines.begin(), s.baselines.end(), a.name) != s.baselines.end();
+      if (is_baseline || a.name.rfind("fixed-", 0) == 0) rates.push_back(a);
+    }
     for (const auto& seed : point.run.learn_seeds) {
       for (const auto& a : seed.agents) budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
     }

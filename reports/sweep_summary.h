@@ -81,6 +81,9 @@ struct SweepSummary {
   std::vector<std::string> gated_agents, baselines;
   std::vector<SweepCell> cells;  ///< point-major, then gated agent
   std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
+  /// The baselines at every point, by point: they differ between points when the sweep varies
+  /// more than gate.* (camera cells, opponent speed, ...).
+  std::vector<std::vector<AgentAcross>> baseline_rates_by_point;
   int learn_seeds = 0;
   std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
   std::vector<SweepDeclared> declared;    ///< per point: the declared contrasts (oracle - best:fixed, ...)

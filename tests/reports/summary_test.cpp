@@ -202,6 +202,8 @@ TEST(SweepSummary, DeclaredContrastsAtEveryPointAreHolmAdjustedOverTheSweep) {
   md << md_in.rdbuf();
   csv << csv_in.rdbuf();
   EXPECT_NE(md.str().find("## Declared contrasts at every point"), std::string::npos);
+  EXPECT_NE(md.str().find("## Baselines at every point"), std::string::npos) << "the sweep varies opponent.speed";
+  EXPECT_NE(md.str().find("| 1 | opponent.speed=1 | oracle | 50.0% |"), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("Holm p over all 4 distinct results"), std::string::npos) << md.str();
   EXPECT_NE(csv.str().find("\"are the modules competent, \"\"really\"\"?\""), std::string::npos) << csv.str();
   const std::string rows = csv.str();
