@@ -42,7 +42,8 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   for (const auto& b : s.baselines) {
     for (const char* f : {"diff", "diff_lo", "diff_hi", "p", "holm_p", "bh_p"}) out += fmt::format(",{}_{}", b, f);
   }
-  out += ",min_trials,max_trials,adaptive_baseline,adaptive_seeds_decided,adaptive_log_e,adaptive_ebh\n";
+  out += ",min_trials,max_trials,adaptive_baseline,adaptive_seeds_decided,adaptive_log_e,adaptive_ebh,"
+         "median_switch_latency_steps,identified_within_30\n";
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
     out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
@@ -70,6 +71,7 @@ std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
     out += fmt::format(",{},{}", c.min_trials, c.max_trials);
     out += c.stop ? fmt::format(",{},{},{},{}", c.stop->baseline, c.stop->decided, Num(c.stop->log_e), Num(c.stop->ebh))
                   : std::string(",,,,");
+    out += c.accuracy.n > 0 ? fmt::format(",{},{}", c.median_latency, Num(c.identified_within_30)) : std::string(",,");
     out += "\n";
   }
   return out;

@@ -146,7 +146,11 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
         }
       }
       for (const auto& d : sum.diagnostics) {
-        if (d.name == agent) cell.accuracy = d.mean_accuracy;
+        if (d.name == agent) {
+          cell.accuracy = d.mean_accuracy;
+          cell.median_latency = d.median_latency;
+          cell.identified_within_30 = d.identified_within_30;
+        }
       }
       for (const auto& seed : point.run.learn_seeds) {
         const AgentRecord* a = seed.Agent(agent);

@@ -60,6 +60,8 @@ struct SweepCell {
   std::string agent;
   MeanInterval rate;
   MeanInterval accuracy;  ///< identification accuracy (n = 0 without diagnostics)
+  int median_latency = -1;          ///< steps from a switch to the right module, pooled Kaplan-Meier; -1: never half
+  double identified_within_30 = 0;  ///< share of switches identified within 30 steps (pooled)
   long trials = 0;        ///< per learning seed (the mean when an adaptive budget stopped some early)
   long min_trials = 0, max_trials = 0;  ///< fewest and most trials on one learning seed
   long pooled_successes = 0, pooled_trials = 0;  ///< over all seeds (for reference: not independent trials)
