@@ -112,6 +112,22 @@ def markdown(rows):
     return "\n".join(md) + "\n"
 
 
+def compact(rows):
+    """The study file's table: the ceiling, eq. 3's gate and the best filter gate, the criterion's contrasts."""
+    md = ["| cell | ceiling | multi-module (eq. 3) | filter-gate | oracle - best:fixed | multi - shuffled | "
+          "multi - one-module | shown |", "|---|---|---|---|---|---|---|---|"]
+    short = lambda c: "-" if not c or c.get("diff") is None else \
+        f"{100 * c['diff']:+.1f} [{100 * c['diff_lo']:+.1f}, {100 * c['diff_hi']:+.1f}]{' *' if c.get('holm', 1) < 0.05 else ''}"
+    for cell in rows:
+        g = lambda name: pct(cell["gates"].get(name, {}).get("accuracy"))
+        get = lambda c: cell.get("contrasts", {}).get(c)
+        md.append(f"| {cell['config']} {cell['camera']}, heading {cell['heading']}, {cell['speed']} m/s | "
+                  f"{pct(cell['ceiling'])} | {g('multi-module')} | {g('filter-gate')} | "
+                  f"{short(get('oracle - best:fixed'))} | {short(get('multi-module - shuffled-gate'))} | "
+                  f"{short(get('multi-module - one-module'))} | {'yes' if cell['shown'] else 'no'} |")
+    return "\n".join(md) + "\n\n(* Holm p < 0.05 over all the cells' contrasts.)\n"
+
+
 def figures(rows, out):
     import matplotlib
     matplotlib.use("Agg")
@@ -147,7 +163,8 @@ def figures(rows, out):
     ax.axhline(0, color="grey", ls=":")
     ax.set_xlabel("best gate's identification accuracy")
     ax.set_ylabel("oracle - best fixed module (points)")
-    ax.set_title("does knowing the behaviour pay? (circles: paper; squares: persistent; red: heading)")
+    ax.set_title("does knowing the behaviour pay?\n(circles: paper's config; squares: persistent; red: heading in the state)",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "learning_payoff.png"), dpi=110)
 
@@ -157,6 +174,8 @@ def main():
     rows = cells(learning, grid)
     with open(os.path.join(learning, "learning.md"), "w") as f:
         f.write(markdown(rows))
+    with open(os.path.join(learning, "learning_compact.md"), "w") as f:
+        f.write(compact(rows))
     figures(rows, learning)
     print(f"{len(rows)} cells; mechanism shown in {sum(c['shown'] for c in rows)}")
 
