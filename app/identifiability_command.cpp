@@ -90,7 +90,7 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
                                    : std::string(),
              config.spec.Actions().Size(),
              c.decide_at_changes > 0
-                 ? fmt::format("held until the observed cells change or {} steps pass: one transition per decision, its "
+                 ? fmt::format("held until the observed state changes or {} steps pass: one transition per decision, its "
                                "outcome the next cell and its length (bins 1, 2-3, 4-7, ...); {:.2f} control steps per decision",
                                c.decide_at_changes, r.frames_per_step)
                  : fmt::format("held {} step{}", config.explore.hold_steps, config.explore.hold_steps == 1 ? "" : "s"),
@@ -221,9 +221,9 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
                   "as the context, P(o' | o, h, a) (0: the config's camera.heading_sectors, none when it is 1)")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--decide-at-changes", request.decide_at_changes,
-                  "decisions at state changes: each random action is held until the observed cells change or this many\n"
+                  "decisions at state changes: each random action is held until the observed state changes or this many\n"
                   "control steps pass; a transition is one decision, its outcome the next cell and its length in\n"
-                  "bins 1, 2-3, 4-7, ... (0: off)")
+                  "bins 1, 2-3, 4-7, ... (0: off; default: the config's, decisions.max_hold with decisions.at_state_changes)")
       ->check(CLI::Range(0, 250));
   cmd->add_flag("--no-learned", request.no_learned,
                 "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");

@@ -137,6 +137,10 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
                                      "factor of {} sectors has three factors",
                                          config.spec.camera.heading_sectors));
   }
+  if (config.decisions.at_state_changes) {
+    throw bench::ConfigError("decisions.at_state_changes: export-mdp writes a per-step MDP (gen_mdp.py's format); decisions "
+                             "at state changes plan a semi-MDP of holds, which that format cannot hold");
+  }
   const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
   const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
   bench::WriteMdp(mdp, out, with_joint);

@@ -135,3 +135,12 @@ eval:
     baseline: one-module   # an agent of eval.agents that does not read the gate
     alpha: 0.05            # stop once the e-value reaches 1/alpha = 20
     block: 100             # trials between looks
+
+decisions:
+  # false: decide every step (eval.decision_steps) and explore with actions held explore.hold_steps, the
+  # paper's reading. true (Asada et al., Machine Learning 23, 1996): every action, exploration's and every
+  # learned agent's, is held until the observed state (ball cell, heading sector, opponent cell) changes or
+  # max_hold steps pass; the models are the same per-step counts (a hold of t steps is t - 1 stays and one
+  # exit), the planner discounts by the steps held (a semi-MDP), and the gates score whole holds.
+  at_state_changes: false
+  max_hold: 30             # control steps (1 s) a decision is held at most

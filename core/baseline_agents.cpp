@@ -16,20 +16,14 @@ int RandomAgent::Act(const Observation&, Rng& rng) {
   return action_;
 }
 
-RandomUntilChangeAgent::RandomUntilChangeAgent(int num_actions, int cap) : num_actions_(num_actions), cap_(cap) {
+RandomUntilChangeAgent::RandomUntilChangeAgent(int num_actions, int cap)
+    : num_actions_(num_actions), cap_(cap), clock_({.every = 1, .change_cap = cap}) {
   if (num_actions < 1) throw std::invalid_argument("RandomUntilChangeAgent: num_actions must be >= 1");
   if (cap < 1) throw std::invalid_argument("RandomUntilChangeAgent: cap must be >= 1");
 }
 
 int RandomUntilChangeAgent::Act(const Observation& obs, Rng& rng) {
-  if (!started_ || obs.ball_cell != ball_ || obs.opp_cell != opp_ || held_ >= cap_) {
-    action_ = rng.Index(num_actions_);
-    ball_ = obs.ball_cell;
-    opp_ = obs.opp_cell;
-    held_ = 0;
-    started_ = true;
-  }
-  ++held_;
+  if (clock_.Decide(obs)) action_ = rng.Index(num_actions_);
   return action_;
 }
 

@@ -3,6 +3,7 @@
 
 #include "core/action_set.h"
 #include "core/agent.h"
+#include "core/decision_clock.h"
 
 namespace mmrl::core {
 
@@ -20,20 +21,20 @@ class RandomAgent final : public Agent {
   int held_ = 0, action_ = 0;
 };
 
-/// Random actions, each held until the observed cells (ball, opponent) change or `cap` control
-/// steps pass: the exploration policy of decisions at state changes (Asada et al., Machine
-/// Learning 23, 1996: one action is a primitive repeated until the state changes).
+/// Random actions, each held until the observed state (ball cell, heading sector, opponent cell)
+/// changes or `cap` control steps pass: the exploration policy of decisions at state changes
+/// (core/decision_clock.h).
 class RandomUntilChangeAgent final : public Agent {
  public:
   RandomUntilChangeAgent(int num_actions, int cap);
-  void Reset(const Observation&) override { started_ = false; }
+  void Reset(const Observation&) override { clock_.Reset(); }
   int Act(const Observation& obs, Rng& rng) override;
   std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomUntilChangeAgent>(num_actions_, cap_); }
 
  private:
   int num_actions_, cap_;
-  bool started_ = false;
-  int held_ = 0, action_ = 0, ball_ = 0, opp_ = 0;
+  DecisionClock clock_;
+  int action_ = 0;
 };
 
 /// Drives at the ball: turns on the spot towards the ball's true bearing (the camera centroid

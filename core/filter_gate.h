@@ -33,6 +33,10 @@ class FilterGate final : public Gate {
   FilterGate(int modules, const GateConfig& config, const GateContext& context);
   void Reset() override;
   void Observe(std::span<const double> p) override;
+  /// A hold of `frames` steps: b_i *= exp(log_p_i), then the steps count `frames` towards the
+  /// redraws. A hold that runs over a redraw resets b to the prior at its end, so the evidence of
+  /// its steps after the redraw is lost (the product cannot be split; exact when a hold ends on one).
+  void ObserveHeld(std::span<const double> log_p, int frames) override;
   int Selected() const override { return ArgMaxFirst(log_b_); }
   void NormalisedInto(std::vector<double>& out) const override { SoftmaxOfLogsInto(log_b_, out); }
   int Modules() const override { return static_cast<int>(log_b_.size()); }
@@ -42,7 +46,9 @@ class FilterGate final : public Gate {
  private:
   int switch_steps_;
   std::vector<double> log_prior_, log_b_, scratch_;
-  long observed_ = 0;  // n: transitions since Reset
+  long observed_ = 0;  // n: steps observed since Reset
+
+  void Update(std::span<const double> log_p);  // b_i *= exp(log_p_i), renormalised
 };
 
 }  // namespace mmrl::core

@@ -26,6 +26,14 @@ GateContext GateContext::UniformDraws(const ModuleMap& map, int switch_steps) {
   return c;
 }
 
+void Gate::ObserveHeld(std::span<const double> log_p, int frames) {
+  if (frames < 1) throw std::invalid_argument("Gate::ObserveHeld: frames must be >= 1, got " + std::to_string(frames));
+  thread_local std::vector<double> p;  // one buffer per thread: a gate serves one trial at a time
+  p.resize(log_p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = std::exp(log_p[i]);
+  Observe(p);
+}
+
 SoftmaxProductGate::SoftmaxProductGate(int modules, const GateConfig& config)
     : config_(Checked(modules, config)), window_(modules, config_.window) {}
 

@@ -34,6 +34,10 @@ class Gate {
   virtual void Reset() = 0;
   /// Adds one step's probabilities p_i (one per module, in [0, 1]).
   virtual void Observe(std::span<const double> p) = 0;
+  /// Adds one held transition (decisions at state changes, core/decision_clock.h): log_p_i is
+  /// module i's log-probability of the whole hold, the sum of its `frames` steps' log-probabilities.
+  /// Default: Observe(exp(log_p)), one term per decision (eq. 3 over the last T decisions).
+  virtual void ObserveHeld(std::span<const double> log_p, int frames);
   /// Index of the module that should act now.
   virtual int Selected() const = 0;
   /// The signals g_i normalised to sum 1 into `out` (resized; no allocation once sized).

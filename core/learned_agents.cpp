@@ -1,6 +1,7 @@
 #include "core/learned_agents.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "common/check.h"
@@ -13,9 +14,10 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
                                                     int fixed_module) {
   if (!system) throw std::invalid_argument("ModuleAgent: no learned system");
   if (system->modules.empty()) throw std::invalid_argument("ModuleAgent: the system has no modules");
-  if (system->decision_steps < 1) {
+  if (system->decision_steps < 1 || system->change_cap < 0) {
     throw std::invalid_argument("ModuleAgent: decision_steps " + std::to_string(system->decision_steps) +
-                                " out of range, expected >= 1");
+                                " and change_cap " + std::to_string(system->change_cap) +
+                                " out of range, expected >= 1 and >= 0");
   }
   if (static_cast<int>(system->modules.size()) != system->map.Modules()) {
     throw std::invalid_argument("ModuleAgent: the system's modules do not match its module map");
@@ -33,7 +35,8 @@ ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind 
     : system_(Checked(system, kind, fixed_module)),
       kind_(kind),
       fixed_module_(fixed_module),
-      gate_config_(gate ? std::move(*gate) : system_->gate) {
+      gate_config_(gate ? std::move(*gate) : system_->gate),
+      clock_(system_->Decisions()) {
   if (kind_ == AgentKind::kMultiModule) {
     gate_config_.Validate();
     joint_signal_ = gate_config_.signal == "joint";
@@ -49,6 +52,7 @@ ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind 
     gate_ = MakeGate(system_->map.Modules(), gate_config_, system_->gate_context);
   }
   p_.assign(system_->modules.size(), 0.0);
+  held_log_p_.assign(system_->modules.size(), 0.0);
   q_.assign(static_cast<std::size_t>(system_->modules[0].Q.cols()), 0.0);
 }
 
@@ -56,7 +60,9 @@ void ModuleAgent::Reset(const Observation& first) {
   if (gate_) gate_->Reset();
   previous_ = first;
   previous_action_ = -1;
-  step_ = 0;
+  clock_.Reset();
+  std::fill(held_log_p_.begin(), held_log_p_.end(), 0.0);
+  held_frames_ = 0;
   active_ = kind_ == AgentKind::kFixed ? fixed_module_ : 0;
   gates_.clear();
 }
@@ -64,8 +70,7 @@ void ModuleAgent::Reset(const Observation& first) {
 int ModuleAgent::Act(const Observation& obs, Rng&) {
   const LearnedSystem& sys = *system_;
   const int s = StateOf(sys.cells, obs);
-  const bool decide = IsDecisionStep(step_, sys.decision_steps);
-  ++step_;
+  const bool decide = clock_.Decide(obs);
   int action = previous_action_;
   if (kind_ == AgentKind::kMultiModule) {
     action = ActGated(obs, s, decide);
@@ -104,7 +109,17 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
     for (std::size_t i = 0; i < sys.modules.size(); ++i) {
       p_[i] = ball * sys.modules[i].opponent->Prob(ContextOf(sys.cells, previous_), previous_action_, obs.opp_cell);
     }
-    gate_->Observe(p_);
+    if (!clock_.Rule().AtChanges()) {
+      gate_->Observe(p_);
+    } else {  // the hold's probability is the product over its steps; scored when it ends
+      for (std::size_t i = 0; i < p_.size(); ++i) held_log_p_[i] += std::log(p_[i]);
+      ++held_frames_;
+      if (decide) {
+        gate_->ObserveHeld(held_log_p_, held_frames_);
+        std::fill(held_log_p_.begin(), held_log_p_.end(), 0.0);
+        held_frames_ = 0;
+      }
+    }
   }
   active_ = gate_->Selected();
   gate_->NormalisedInto(gates_);  // per step: reuse the buffer

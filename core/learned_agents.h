@@ -5,11 +5,13 @@
 //   one-module:   one model of the pooled experience, one policy;
 //   oracle:       always the module of the opponent's true current behaviour (via the ModuleMap);
 //   fixed:        one module for the whole trial, no gate (a control).
-// Every one of them decides only every `decision_steps` control steps (the system's) and holds the
-// action in between, as exploration holds its random actions: the models were fitted on held
-// actions, so re-deciding every step visits dynamics they never saw. The gate still observes every
-// step's transition with the action actually executed, and the module in control is updated every
-// step; only the choice of action waits.
+// Every one of them decides by the system's DecisionRule (core/decision_clock.h) and holds the
+// action in between. Every `decision_steps` steps: the gate still observes every step's transition
+// with the action actually executed, and the module in control is updated every step; only the
+// choice of action waits. At state changes (change_cap > 0): the gate observes one transition per
+// decision, the whole hold, with each module's probability of it (the product over its steps), and
+// the module in control changes only at decisions; the modules were planned for the same rule
+// (a semi-MDP, solver/held_actions.h).
 // The random and chaser baselines are in baseline_agents.h.
 #pragma once
 
@@ -22,6 +24,7 @@
 
 #include "core/agent.h"
 #include "core/cells.h"
+#include "core/decision_clock.h"
 #include "core/forward_model.h"
 #include "core/gate.h"
 #include "core/module_map.h"
@@ -51,11 +54,13 @@ struct LearnedSystem {
   GateConfig gate;
   GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
   int decision_steps = 1;    ///< agents choose a new action at steps 0, k, 2k, ... and hold it between; >= 1
-};
+  /// > 0: agents choose a new action when the state changes or after this many steps of holding,
+  /// instead of every decision_steps (decisions at state changes); 0: off
+  int change_cap = 0;
 
-/// True when control step `step` (0 = the episode's first) is one at which an agent holding each
-/// action `decision_steps` steps chooses a new one.
-inline bool IsDecisionStep(int step, int decision_steps) { return step % decision_steps == 0; }
+  /// The agents' decision rule.
+  DecisionRule Decisions() const { return {decision_steps, change_cap}; }
+};
 
 /// Which agent to build.
 enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
@@ -78,8 +83,8 @@ class ModuleAgent final : public Agent {
   const GateConfig& GateSettings() const { return gate_config_; }
 
  private:
-  /// Feeds the gate the transition previous_ -> obs, picks the module; returns its action when
-  /// `decide`, else the held one.
+  /// Feeds the gate the transition previous_ -> obs (at state changes: the hold, when it ends
+  /// here), picks the module; returns its action when `decide`, else the held one.
   int ActGated(const Observation& obs, int s, bool decide);
 
   std::shared_ptr<const LearnedSystem> system_;
@@ -90,9 +95,11 @@ class ModuleAgent final : public Agent {
   std::unique_ptr<Gate> gate_;  // multi-module only
   Observation previous_;
   int previous_action_ = -1;
-  int step_ = 0;  // control steps acted this episode
+  DecisionClock clock_;
   int active_ = 0;
   std::vector<double> p_, gates_, q_;
+  std::vector<double> held_log_p_;  // at state changes: each module's log-probability of the hold so far
+  int held_frames_ = 0;
 };
 
 }  // namespace mmrl::core

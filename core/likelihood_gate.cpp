@@ -25,4 +25,12 @@ void LikelihoodGate::Observe(std::span<const double> p) {
   window_.Commit();
 }
 
+void LikelihoodGate::ObserveHeld(std::span<const double> log_p, int frames) {
+  if (static_cast<int>(log_p.size()) != Modules()) throw std::invalid_argument("Gate::ObserveHeld: one value per module");
+  if (frames < 1) throw std::invalid_argument("Gate::ObserveHeld: frames must be >= 1, got " + std::to_string(frames));
+  const std::span<double> slot = window_.Next();
+  for (std::size_t i = 0; i < log_p.size(); ++i) slot[i] = log_p[i];
+  window_.Commit();
+}
+
 }  // namespace mmrl::core

@@ -21,6 +21,8 @@ class LikelihoodGate final : public Gate {
   LikelihoodGate(int modules, const GateConfig& config);
   void Reset() override { window_.Reset(); }
   void Observe(std::span<const double> p) override;
+  /// One window slot per held transition, its log-probability as given (no round trip through exp).
+  void ObserveHeld(std::span<const double> log_p, int frames) override;
   int Selected() const override { return ArgMaxFirst(window_.Sums()); }
   void NormalisedInto(std::vector<double>& out) const override { SoftmaxOfLogsInto(window_.Sums(), out); }
   int Modules() const override { return window_.Modules(); }

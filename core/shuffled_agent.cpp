@@ -12,7 +12,9 @@ namespace {
 const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_ptr<const LearnedSystem>& system,
                                                              const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
   if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
-  if (system->decision_steps < 1) throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1");
+  if (system->decision_steps < 1 || system->change_cap < 0) {
+    throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1 and change_cap >= 0");
+  }
   if (!runs || runs->empty()) throw std::invalid_argument("ShuffledModuleAgent: no gate runs to replay");
   for (const ModuleRun& r : *runs) {
     if (r.module < 0 || r.module >= static_cast<int>(system->modules.size()) || r.length < 1) {
@@ -27,12 +29,12 @@ const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_p
 
 ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
                                          std::shared_ptr<const std::vector<ModuleRun>> runs)
-    : system_(std::move(system)), runs_(Checked(system_, runs)) {}
+    : system_(std::move(system)), runs_(Checked(system_, runs)), clock_(system_->Decisions()) {}
 
 void ShuffledModuleAgent::Reset(const Observation&) {
   active_ = 0;
   remaining_ = 0;
-  step_ = 0;
+  clock_.Reset();
   action_ = -1;
 }
 
@@ -43,8 +45,7 @@ int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
     remaining_ = run.length;
   }
   --remaining_;
-  const bool decide = IsDecisionStep(step_, system_->decision_steps);
-  ++step_;
+  const bool decide = clock_.Decide(obs);
   if (!decide) return action_;
   const Eigen::MatrixXd& Q = system_->modules[static_cast<std::size_t>(active_)].Q;
   const int s = StateOf(system_->cells, obs);

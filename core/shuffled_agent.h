@@ -26,11 +26,11 @@ struct ModuleRun {
 class ShuffledModuleAgent final : public Agent {
  public:
   /// `runs` non-empty, every module index valid for `system`, every length >= 1, the system's
-  /// decision_steps >= 1 (std::invalid_argument).
+  /// decision_steps >= 1 and change_cap >= 0 (std::invalid_argument).
   ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs);
   void Reset(const Observation& first) override;
   /// Draws a new run from `rng` whenever the current one is used up (the trial's own stream);
-  /// runs advance every step, the action changes only at decision steps.
+  /// runs advance every step, the action changes only at decisions (the system's rule).
   int Act(const Observation& obs, Rng& rng) override;
   int ActiveModule() const override { return active_; }
   std::unique_ptr<Agent> Fresh() const override;
@@ -40,8 +40,8 @@ class ShuffledModuleAgent final : public Agent {
   std::shared_ptr<const std::vector<ModuleRun>> runs_;
   int active_ = 0;
   int remaining_ = 0;
-  int step_ = 0;     // control steps acted this episode
-  int action_ = -1;  // the action held until the next decision step (LearnedSystem::decision_steps)
+  DecisionClock clock_;  // the system's decision rule
+  int action_ = -1;      // the action held until the next decision
 };
 
 }  // namespace mmrl::core

@@ -1,5 +1,5 @@
 add_library(mmrl_solver STATIC)
 add_library(mmrl::solver ALIAS mmrl_solver)
-target_sources(mmrl_solver PRIVATE sparse_mdp.cpp value_iteration.cpp factored_mdp.cpp cholmod_mdp.cpp policy_iteration.cpp dense_reference.cpp)
+target_sources(mmrl_solver PRIVATE sparse_mdp.cpp value_iteration.cpp factored_mdp.cpp cholmod_mdp.cpp policy_iteration.cpp dense_reference.cpp held_actions.cpp)
 target_include_directories(mmrl_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_solver PUBLIC mmrl::common SuiteSparse::CHOLMOD Eigen3::Eigen PRIVATE SuiteSparse::UMFPACK mmrl_options mmrl_warnings)

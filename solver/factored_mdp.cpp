@@ -62,6 +62,7 @@ void FactoredMdp::Validate() const {
                                 std::to_string(Actions()));
   }
   if (static_cast<int>(terminal.size()) != States()) throw std::invalid_argument("FactoredMdp: terminal must have S flags");
+  held.Check(States(), Actions(), held.discount);
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
     if (!Pb[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
@@ -194,6 +195,10 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
         Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
       }
     }
+    if (held.Active()) {
+      held.Check(States(), Actions(), discount);
+      held.Apply(s0, s1, V, terminal.data(), Q);
+    }
     return MaxOverActions(Q, V, next, s0, s1);
   }
   thread_local std::vector<double> t, u;  // scratch of this task's thread
@@ -212,7 +217,26 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
       Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
     }
   }
+  if (held.Active()) {
+    held.Check(States(), Actions(), discount);
+    held.Apply(s0, s1, V, terminal.data(), Q);
+  }
   return MaxOverActions(Q, V, next, s0, s1);
+}
+
+Eigen::MatrixXd FactoredMdp::StayProbabilities() const {
+  Eigen::MatrixXd q(States(), Actions());
+  for (int a = 0; a < Actions(); ++a) {
+    const Factor& pb = Pb[static_cast<std::size_t>(a)];
+    for (int b = 0; b < nb; ++b) {
+      for (int h = 0; h < nh; ++h) {
+        const double qbh = pb.coeff(b, b) * (nh > 1 ? Ph[static_cast<std::size_t>(a)].coeff(h, h) : 1.0);
+        const Factor& po = OpponentFactor(a, h);
+        for (int o = 0; o < no; ++o) q((b * nh + h) * no + o, a) = qbh * po.coeff(o, o);
+      }
+    }
+  }
+  return q;
 }
 
 void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row) {
@@ -257,6 +281,7 @@ SparseMdp ToExplicit(const FactoredMdp& mdp) {
   }
   out.R = mdp.R;
   out.terminal = mdp.terminal;
+  out.held = mdp.held;
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "solver/held_actions.h"
 #include "solver/sparse_mdp.h"
 
 namespace mmrl::solver {
@@ -38,6 +39,8 @@ struct FactoredMdp {
   /// full (a Dirichlet prior makes the learned ones full), blocked dense products beat the
   /// sparse walk's gathers. Empty: the sparse kernel runs.
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, Po_dense, Ph_dense;
+  /// Decisions at state changes (held_actions.h); inactive: the per-step MDP.
+  HeldActions held;
 
   /// Fills the dense copies when at least `min_density` of the factors' entries are stored, and
   /// always with a heading factor (its sweep is dense only).
@@ -52,10 +55,13 @@ struct FactoredMdp {
   /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
   /// every factor row sums to 1.
   void Validate() const;
+  /// S x A: P_a(s, s), the chance the state stays one step (the product of the factors' diagonals).
+  Eigen::MatrixXd StayProbabilities() const;
   /// Blocks of ball cells (all their states) a sweep is split into.
   int SweepBlocks() const;
   /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
-  /// (0 at terminal states) and next(s) = max_a Q(s, a); returns max |next(s) - V(s)| over the block.
+  /// (0 at terminal states; held by `held` when active) and next(s) = max_a Q(s, a); returns
+  /// max |next(s) - V(s)| over the block.
   double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
 };
 

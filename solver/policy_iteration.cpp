@@ -60,6 +60,9 @@ template <class Model, class RowOf>
 ValueIterationResult Run(const Model& mdp, const ValueIterationConfig& config, RowOf row_of) {
   config.Validate();
   mdp.Validate();
+  if (mdp.held.Active()) {
+    throw std::invalid_argument("PolicyIteration: held actions (decisions at state changes) are planned by value iteration only");
+  }
   const int S = mdp.States(), A = mdp.Actions();
   ValueIterationResult out;
   out.Q = Eigen::MatrixXd::Zero(S, A);

@@ -91,6 +91,7 @@ void SparseMdp::Validate() const {
   for (const auto& p : P) {
     if (p.Size() != S) throw std::invalid_argument("SparseMdp: every P[a] must be S x S");
   }
+  held.Check(S, Actions(), held.discount);
   // Costly, so only in builds with the validator (CMake option MMRL_VALIDATE=ON).
   for (std::size_t a = 0; a < P.size(); ++a) MMRL_VALIDATE(RowsSumToOne(P[a], terminal, a));
 }
@@ -121,7 +122,24 @@ double SparseMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& 
                                                       : R(s, a) + discount * RowDot(p.RowPtr(), p.Col(), p.Val(), s, V.data());
     }
   }
+  if (held.Active()) {
+    held.Check(States(), Actions(), discount);
+    held.Apply(begin, end, V, terminal.data(), Q);
+  }
   return MaxOverActions(Q, V, next, begin, end);
+}
+
+Eigen::MatrixXd SparseMdp::StayProbabilities() const {
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(States(), Actions());
+  for (int a = 0; a < Actions(); ++a) {
+    const SparseRows& p = P[static_cast<std::size_t>(a)];
+    for (int s = 0; s < States(); ++s) {
+      for (int k = p.RowPtr()[s]; k < p.RowPtr()[s + 1]; ++k) {
+        if (p.Col()[k] == s) q(s, a) = p.Val()[k];
+      }
+    }
+  }
+  return q;
 }
 
 RowBuilder::RowBuilder(int size, long reserve) : size_(size) {

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "solver/held_actions.h"
+
 namespace mmrl::solver {
 
 /// One row-stochastic S x S matrix in compressed rows.
@@ -46,7 +48,10 @@ struct SparseMdp {
   std::vector<SparseRows> P;      ///< P[a], row-stochastic
   Eigen::MatrixXd R;              ///< S x A expected reward of taking a in s
   std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
+  HeldActions held;               ///< decisions at state changes (held_actions.h); inactive: per step
 
+  /// S x A: P_a(s, s), the chance the state stays one step.
+  Eigen::MatrixXd StayProbabilities() const;
   /// S, the size of the terminal mask.
   int States() const { return static_cast<int>(terminal.size()); }
   /// A, the number of transition matrices.
@@ -59,7 +64,8 @@ struct SparseMdp {
   /// Blocks of states a sweep is split into (each written by one task).
   int SweepBlocks() const;
   /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
-  /// (0 at terminal states) and next(s) = max_a Q(s, a); returns max |next(s) - V(s)| over the block.
+  /// (0 at terminal states; held by `held` when active) and next(s) = max_a Q(s, a); returns
+  /// max |next(s) - V(s)| over the block.
   double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
 };
 

@@ -14,6 +14,7 @@ add_executable(mmrl_tests
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
   core/decision_steps_test.cpp
+  core/decision_clock_test.cpp
   core/identifiability_test.cpp
   core/learned_agents_test.cpp
   core/mirror_greedy_test.cpp
@@ -21,6 +22,7 @@ add_executable(mmrl_tests
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
   solver/factored_mdp_test.cpp
+  solver/held_actions_test.cpp
   reports/stats_test.cpp
   reports/barnard_test.cpp
   reports/power_test.cpp
@@ -48,6 +50,7 @@ add_executable(mmrl_tests
   bench/experiment/sequential_test.cpp
   bench/experiment/positive_control_test.cpp
   bench/experiment/heading_pipeline_test.cpp
+  bench/experiment/decisions_pipeline_test.cpp
   bench/experiment/exploration_spec_test.cpp
   bench/experiment/golden_learned_test.cpp
   bench/experiment/ceiling_test.cpp

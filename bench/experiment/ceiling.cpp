@@ -41,12 +41,18 @@ int HeadingSectors(const ExperimentConfig& config, const CeilingOptions& options
   return configured > 1 ? configured : 0;
 }
 
+// The decisions' cap measured: the option's, else the config's (0: a decision every step).
+int DecideAtChanges(const ExperimentConfig& config, const CeilingOptions& options) {
+  if (options.decide_at_changes >= 0) return options.decide_at_changes;
+  return config.decisions.at_state_changes ? config.decisions.max_hold : 0;
+}
+
 Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {
   const sim::TrialSpec spec = config.ExplorationSpec();
   Shape s;
   s.K = spec.camera.Layout().Count();
   s.H = std::max(1, HeadingSectors(config, options));
-  s.cap = std::max(1, options.decide_at_changes);
+  s.cap = std::max(1, DecideAtChanges(config, options));
   s.actions = spec.Actions().Size();
   s.behaviours = static_cast<int>(spec.opponent.behaviours.size());
   return s;
@@ -184,9 +190,10 @@ std::uint64_t CeilingMemory(const ExperimentConfig& config, const CeilingOptions
 
 Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  if (options.heading_sectors < 0 || options.heading_sectors > 64 || options.decide_at_changes < 0 ||
-      options.decide_at_changes > 250 || options.fit_episodes < 0 || options.test_episodes < 0 || options.policy_trials < 0) {
-    throw std::invalid_argument("MeasureCeiling: heading_sectors in [0, 64], decide_at_changes in [0, 250], counts >= 0");
+  if (options.heading_sectors < 0 || options.heading_sectors > 64 || options.decide_at_changes < -1 ||
+      DecideAtChanges(config, options) > 250 || options.fit_episodes < 0 || options.test_episodes < 0 ||
+      options.policy_trials < 0) {
+    throw std::invalid_argument("MeasureCeiling: heading_sectors in [0, 64], decide_at_changes in [-1, 250], counts >= 0");
   }
   Ceiling out;
   out.behaviours = config.spec.opponent.behaviours;
@@ -198,14 +205,14 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   out.control_period = config.spec.episode.control_period;
   out.period_steps = std::min({config.spec.SwitchSteps(), config.explore.max_steps, kMaxAge});
   out.heading_sectors = HeadingSectors(config, options);
-  out.decide_at_changes = options.decide_at_changes;
+  out.decide_at_changes = DecideAtChanges(config, options);
   const double prior = config.model.prior;
   const Shape shape = ShapeOf(config, options);
   if (static_cast<std::uint64_t>(shape.Outcomes()) > static_cast<std::uint64_t>(SHRT_MAX)) {
     throw std::invalid_argument("MeasureCeiling: cells x length bins exceed 32767 outcomes");
   }
   const sim::TrialSpec explore = config.ExplorationSpec();
-  const bool decisions = options.decide_at_changes > 0;
+  const bool decisions = out.decide_at_changes > 0;
   std::unique_ptr<core::Agent> explorer;
   if (decisions) explorer = std::make_unique<core::RandomUntilChangeAgent>(shape.actions, shape.cap);
   else explorer = std::make_unique<core::RandomAgent>(shape.actions, config.explore.hold_steps);

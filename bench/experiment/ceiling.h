@@ -31,8 +31,9 @@ struct CeilingOptions {
   /// Decisions at state changes: exploration holds each random action until the observed cells
   /// change or this many control steps pass, and a transition is one such decision, its outcome
   /// (next opponent cell, the bin floor(log2) of the control steps it lasted). 0: off (a
-  /// transition per control step).
-  int decide_at_changes = 0;
+  /// transition per control step); -1: the config's (decisions.max_hold with
+  /// decisions.at_state_changes, else off).
+  int decide_at_changes = -1;
   bool learned = true;    ///< also score learning seed 0's models (only for the pipeline's own design)
   int policy_trials = 0;  ///< trials of learning seed 0's multi-module agent the ceiling is also scored on; 0: eval.trials
   int threads = 0;

@@ -86,6 +86,16 @@ void ExperimentConfig::Validate() const {
                                ") must not exceed eval.trials (" + std::to_string(eval.trials) + ")");
     }
   }
+  if (decisions.at_state_changes && eval.decision_steps != 1) {
+    throw ParameterError(std::vector<std::string>{"eval.decision_steps", "decisions.at_state_changes"},
+                         "with decisions at state changes the agents decide when the state changes: eval.decision_steps "
+                         "must be 1, got " + std::to_string(eval.decision_steps));
+  }
+  if (decisions.at_state_changes && planner.method != "value-iteration") {
+    throw ParameterError(std::vector<std::string>{"planner.method", "decisions.at_state_changes"},
+                         "decisions at state changes (a semi-MDP) are planned by value-iteration only, got '" +
+                             planner.method + "'");
+  }
   ValidateWithin("planner", [&] { planner.vi.Validate(); });
 }
 

@@ -9,6 +9,7 @@
 
 #include "bench/config/config_error.h"
 #include "common/params.h"
+#include "core/decision_clock.h"
 #include "core/learning_config.h"
 #include "sim/sim_config.h"
 #include "solver/value_iteration.h"
@@ -113,6 +114,26 @@ struct EvalConfig {
   }
 };
 
+/// When actions are chosen, in exploration and evaluation alike (core/decision_clock.h).
+struct DecisionConfig {
+  /// Hold every action (exploration's random ones and every learned agent's) until the observed
+  /// state changes or max_hold steps pass; the planner discounts by the steps held (a semi-MDP,
+  /// solver/held_actions.h) and the gates score whole holds. false: the paper's every-step decisions.
+  bool at_state_changes = false;
+  int max_hold = 30;  ///< control steps a decision is held at most (30: 1 s at 33 ms), in [1, 250]
+
+  template <class S, class V>
+  static void Fields(S& s, V& v) {
+    v("at_state_changes", s.at_state_changes,
+      Spec("", "hold every action, exploration's and every learned agent's, until the state (ball cell, heading "
+               "sector, opponent cell) changes or decisions.max_hold steps pass (Asada et al. 1996); the planner "
+               "discounts by the steps held (a semi-MDP) and the gates score whole holds. Replaces "
+               "explore.hold_steps and needs eval.decision_steps 1 and planner.method value-iteration"));
+    v("max_hold", s.max_hold,
+      Spec("control steps", "with decisions.at_state_changes, a decision is held at most this long").AtLeast(1).AtMost(250));
+  }
+};
+
 /// True for the model forms the learned modules can be planned in ("factored", "explicit").
 bool IsKnownModelForm(const std::string& name);
 /// "factored, explicit".
@@ -156,7 +177,13 @@ struct ExperimentConfig {
   PlannerConfig planner;
   core::GateConfig gate;
   EvalConfig eval;
+  DecisionConfig decisions;
 
+  /// The agents' decision rule (core/decision_clock.h): every eval.decision_steps, or at state
+  /// changes.
+  core::DecisionRule Decisions() const {
+    return {eval.decision_steps, decisions.at_state_changes ? decisions.max_hold : 0};
+  }
   /// The spec exploration episodes run in (spawn anywhere, exploration episode length).
   sim::TrialSpec ExplorationSpec() const;
   /// Throws ParameterError naming the offending dotted key(s).
@@ -173,6 +200,7 @@ struct ExperimentConfig {
     v.Section("planner", s.planner);
     v.Section("gate", s.gate);
     v.Section("eval", s.eval);
+    v.Section("decisions", s.decisions);
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
@@ -17,7 +18,11 @@ namespace mmrl::bench {
 namespace {
 
 template <class Model>
-solver::ValueIterationResult Solve(const Model& mdp, const PlannerConfig& planner) {
+solver::ValueIterationResult Solve(Model& mdp, const ExperimentConfig& config) {
+  const PlannerConfig& planner = config.planner;
+  if (config.decisions.at_state_changes) {  // the semi-MDP of holds (solver/held_actions.h)
+    mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), planner.vi.discount, config.decisions.max_hold);
+  }
   if (planner.method == "policy-iteration") return solver::PolicyIteration(mdp, planner.vi);
   return solver::ValueIteration(mdp, planner.vi, TbbExecutor());  // blocks share the modules' workers
 }
@@ -46,7 +51,10 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
   Progress bar(range.first == 0 ? "explore" : "explore held-out", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
     core::Experience& mine = partial[b];
-    core::RandomAgent agent(actions, config.explore.hold_steps);
+    // Exploration holds its random actions by the agents' rule: hold_steps, or until the state changes.
+    std::unique_ptr<core::Agent> agent;
+    if (config.decisions.at_state_changes) agent = std::make_unique<core::RandomUntilChangeAgent>(actions, config.decisions.max_hold);
+    else agent = std::make_unique<core::RandomAgent>(actions, config.explore.hold_steps);
     sim::TrialOptions options;
     options.on_transition = [&mine](const core::Observation& from, int a, const core::Observation& to) {
       mine.Add(from, a, to);
@@ -54,7 +62,7 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
     const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
     const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
     for (int e = first; e < last; ++e) {
-      sim::RunTrial(spec, agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
+      sim::RunTrial(spec, *agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
       bar.Add();
     }
   });
@@ -94,6 +102,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   // The evaluation trials' switching structure: what the filter gate conditions on.
   system->gate_context = core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
   system->decision_steps = config.eval.decision_steps;
+  system->change_cap = config.Decisions().change_cap;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;
   const auto heading = std::make_shared<const core::CategoricalModel>(experience.Heading(), config.model.prior);
@@ -119,13 +128,13 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     long nonzeros = 0;
     solver::ValueIterationResult vi;
     if (config.planner.form == "explicit") {
-      const solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
+      solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
-      vi = Solve(mdp, config.planner);
+      vi = Solve(mdp, config);
     } else {
-      const solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, heading.get());
+      solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
-      vi = Solve(mdp, config.planner);
+      vi = Solve(mdp, config);
     }
     module.Q = std::move(vi.Q);
     module.iterations = vi.iterations;

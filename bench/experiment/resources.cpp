@@ -39,10 +39,11 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   // Explicit, per action: S rows of K^2 H entries (column int32 + value double) and row pointers;
   // factored: the K x K ball factor, H opponent factors and the H x H heading factor (Eigen
   // sparse: index + value, plus outer offsets; with a heading factor also a dense copy of each,
-  // counted as 12 bytes an entry too). Both: R and Q.
+  // counted as 12 bytes an entry too). Both: R and Q, and with decisions at state changes the
+  // hold's two coefficients per (s, a) and the stay probabilities they are made from.
   const bool explicit_form = config.planner.form == "explicit";
   m.nonzeros_per_action = explicit_form ? S * K * K * H : ((1 + H) * K * K + (H > 1 ? H * H : 0)) * (H > 1 ? 2 : 1);
-  m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + 2 * S * A * 8;
+  m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + (config.decisions.at_state_changes ? 5 : 2) * S * A * 8;
   const int workers = threads > 0 ? threads : machine.cores;
   const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
   m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + ((M + 1) * H + 1) * K * A * K * 8;
