@@ -59,7 +59,8 @@ RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
 
 namespace {
 
-// The K x K factor of action a over the contexts [first, first + K) (one heading sector's).
+// The K x K factor of action a over the contexts [first, first + K) (one heading sector's; the
+// heading model's own H x H factor with first = 0).
 solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
   const int K = m.Cells();
   std::vector<Eigen::Triplet<double>> entries;
@@ -71,20 +72,6 @@ solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
     }
   }
   solver::Factor f(K, K);
-  f.setFromTriplets(entries.begin(), entries.end());
-  return f;
-}
-
-// The heading factor's H x H matrix of action a.
-solver::Factor HeadingFactorOf(const CategoricalModel& m, int a) {
-  const int H = m.Cells();
-  std::vector<Eigen::Triplet<double>> entries;
-  for (int h = 0; h < H; ++h) {
-    for (int h1 = 0; h1 < H; ++h1) {
-      if (m.Prob(h, a, h1) != 0.0) entries.emplace_back(h, h1, m.Prob(h, a, h1));
-    }
-  }
-  solver::Factor f(H, H);
   f.setFromTriplets(entries.begin(), entries.end());
   return f;
 }
@@ -104,7 +91,7 @@ solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const Categoric
   for (int s = 0; s < S; ++s) mdp.terminal[static_cast<std::size_t>(s)] = cells.IsTerminalState(s) ? 1 : 0;
   for (int a = 0; a < A; ++a) {
     mdp.Pb.push_back(FactorOf(ball, a));
-    mdp.Ph.push_back(HeadingFactorOf(heading, a));
+    mdp.Ph.push_back(FactorOf(heading, a));
     const RowMatrix pr = mdp.Pb.back() * r;  // sum over b'
     for (int h = 0; h < H; ++h) {
       mdp.Po.push_back(FactorOf(opponent, a, cells.Context(h, 0)));

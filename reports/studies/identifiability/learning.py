@@ -2,17 +2,22 @@
 """The learning runs of the identifiability study: per cell (a point of one of the sweeps) the
 ceiling (the grid's JSON for the same design), each gate's identification over the learning seeds
 (sweep.csv) and the run report's declared contrasts (sweep_contrasts.csv), Holm-adjusted over every
-(cell, contrast) of all the sweeps together, and whether the declared criterion is met.
-Usage: learning.py LEARNING_DIR GRID_DIR (writes LEARNING_DIR/learning.md and two figures)."""
+(cell, contrast) of all the sweeps together, and whether the declared criterion is met; with the
+results store, also the effect of decisions at state changes itself (held - every step, per cell,
+paired by learning seed, Holm over those tests).
+Usage: learning.py LEARNING_DIR GRID_DIR [STORE] (writes LEARNING_DIR/learning.md, learning_compact.md,
+two figures, and with STORE held_vs_every.md)."""
 import csv
 import json
 import os
 import sys
 
-SWEEPS = {  # sweep name -> (config stem of the grid's JSON names, camera)
-    "persistent-8x4": ("persistent", "8x4"),
-    "paper-8x4": ("paper", "8x4"),
-    "persistent-16x8": ("persistent", "16x8"),
+SWEEPS = {  # sweep name -> (config stem of the grid's JSON names, camera, decisions' cap: 0 every step)
+    "persistent-8x4": ("persistent", "8x4", 0),
+    "paper-8x4": ("paper", "8x4", 0),
+    "persistent-16x8": ("persistent", "16x8", 0),
+    "persistent-8x4-held": ("persistent", "8x4", 30),
+    "paper-8x4-held": ("paper", "8x4", 30),
 }
 GATES = ["multi-module", "likelihood-gate", "filter-gate", "filter-qmdp"]
 CONTRASTS = ["multi-module - one-module", "multi-module - best:fixed", "oracle - best:fixed",
@@ -30,7 +35,7 @@ def holm(p):
 
 def cells(learning, grid):
     rows = []
-    for sweep, (config, camera) in SWEEPS.items():
+    for sweep, (config, camera, held) in SWEEPS.items():
         folder = os.path.join(learning, sweep)
         if not os.path.exists(os.path.join(folder, "sweep_contrasts.csv")):
             continue
@@ -49,10 +54,10 @@ def cells(learning, grid):
                     k: float(r[k]) if r[k] else None for k in ("diff", "diff_lo", "diff_hi", "p")}
         for point, cell in sorted(per_point.items()):
             speed = "0.4" if abs(cell["speed"] - 0.4) < 1e-9 else "0.8"
-            name = f"{config}_h{0 if cell['heading'] == 1 else cell['heading']}_d0_{camera}_v{speed}"
+            name = f"{config}_h{0 if cell['heading'] == 1 else cell['heading']}_d{held}_{camera}_v{speed}"
             with open(os.path.join(grid, name + ".json")) as f:
                 ceiling = json.load(f)["ceiling"]
-            cell.update(sweep=sweep, point=point, config=config, camera=camera, design=name,
+            cell.update(sweep=sweep, point=point, config=config, camera=camera, design=name, held=held,
                         ceiling=ceiling["filter_accuracy_within_period"]["mean"],
                         ceiling_se=ceiling["filter_accuracy_within_period"]["se"],
                         mi_s=ceiling["mutual_information_nats_per_second"])
@@ -70,6 +75,11 @@ def cells(learning, grid):
             (get("multi-module - shuffled-gate").get("diff_lo") or -1) > 0 and \
             cell["gates"][cell["best_gate"]]["accuracy"] >= 0.8
     return rows
+
+
+def label(cell):
+    held = ", held" if cell["held"] else ""
+    return f"{cell['config']} {cell['camera']}, heading {cell['heading']}, {cell['speed']} m/s{held}"
 
 
 def pct(x):
@@ -104,7 +114,7 @@ def markdown(rows):
         lat = lambda g: ("-" if g not in cell["gates"] or cell["gates"][g]["median_switch_latency_steps"] in (None, -1)
                          else f"{cell['gates'][g]['median_switch_latency_steps']:.0f}")
         multi = cell["gates"].get("multi-module", {}).get("rate")
-        md.append(f"| {cell['config']} {cell['camera']}, heading {cell['heading']}, {cell['speed']} m/s | "
+        md.append(f"| {label(cell)} | "
                   f"{pct(cell['ceiling'])} | " + " | ".join(gates) +
                   f" | {lat('multi-module')} / {lat('filter-gate')} | {pct(multi)} | {diff(get('oracle - best:fixed'))} | "
                   f"{diff(get('multi-module - shuffled-gate'))} | {diff(get('multi-module - one-module'))} | "
@@ -121,7 +131,7 @@ def compact(rows):
     for cell in rows:
         g = lambda name: pct(cell["gates"].get(name, {}).get("accuracy"))
         get = lambda c: cell.get("contrasts", {}).get(c)
-        md.append(f"| {cell['config']} {cell['camera']}, heading {cell['heading']}, {cell['speed']} m/s | "
+        md.append(f"| {label(cell)} | "
                   f"{pct(cell['ceiling'])} | {g('multi-module')} | {g('filter-gate')} | "
                   f"{short(get('oracle - best:fixed'))} | {short(get('multi-module - shuffled-gate'))} | "
                   f"{short(get('multi-module - one-module'))} | {'yes' if cell['shown'] else 'no'} |")
@@ -157,21 +167,69 @@ def figures(rows, out):
             continue
         a = cell["gates"][cell["best_gate"]]["accuracy"]
         ax.errorbar([a], [100 * c["diff"]], yerr=[[100 * (c["diff"] - c["diff_lo"])], [100 * (c["diff_hi"] - c["diff"])]],
-                    fmt="o" if cell["config"] == "paper" else "s", color="C0" if cell["heading"] == 1 else "C3")
-        ax.annotate(f"{cell['config']} {cell['camera']} h{cell['heading']} {cell['speed']}", (a, 100 * c["diff"]),
+                    fmt="o" if cell["config"] == "paper" else "s", color="C0" if cell["heading"] == 1 else "C3",
+                    mfc="none" if cell["held"] else None)
+        ax.annotate(f"{cell['config']} {cell['camera']} h{cell['heading']} {cell['speed']}{' held' if cell['held'] else ''}",
+                    (a, 100 * c["diff"]),
                     fontsize=6, xytext=(4, 3), textcoords="offset points")
     ax.axhline(0, color="grey", ls=":")
     ax.set_xlabel("best gate's identification accuracy")
     ax.set_ylabel("oracle - best fixed module (points)")
-    ax.set_title("does knowing the behaviour pay?\n(circles: paper's config; squares: persistent; red: heading in the state)",
+    ax.set_title("does knowing the behaviour pay?\n(circles: paper's config; squares: persistent; red: heading in the "
+                 "state; hollow: decisions at state changes)",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "learning_payoff.png"), dpi=110)
 
 
+def held_vs_every(rows, store):
+    """Held - every step on success, per held cell and agent (multi-module, one-module): per-seed rates
+    from the store, paired by learning seed with the same cell of the every-step sweeps."""
+    import sqlite3
+    from scipy import stats
+    db = sqlite3.connect(f"file:{store}?mode=ro", uri=True)
+    def rates(sweep, point, agent):
+        q = ("select t.learn_seed, avg(t.success) from trials t join runs r on r.id = t.run "
+             "where r.name = ? and t.point = ? and t.agent = ? group by t.learn_seed order by t.learn_seed")
+        return dict(db.execute(q, (sweep, point, agent)).fetchall())
+    tests = []
+    for cell in rows:
+        if not cell["held"]:
+            continue
+        twin = [c for c in rows if not c["held"] and c["config"] == cell["config"] and c["camera"] == cell["camera"]
+                and c["heading"] == cell["heading"] and abs(c["speed"] - cell["speed"]) < 1e-9]
+        if not twin:
+            continue
+        for agent in ("multi-module", "one-module"):
+            h, e = rates(cell["sweep"], cell["point"], agent), rates(twin[0]["sweep"], twin[0]["point"], agent)
+            seeds = sorted(set(h) & set(e))
+            d = [h[k] - e[k] for k in seeds]
+            n = len(d)
+            mean = sum(d) / n
+            sd = (sum((x - mean) ** 2 for x in d) / (n - 1)) ** 0.5
+            half = stats.t.ppf(0.975, n - 1) * sd / n ** 0.5
+            p = 2 * stats.t.sf(abs(mean) / (sd / n ** 0.5), n - 1) if sd > 0 else (0.0 if mean else 1.0)
+            tests.append(dict(cell=label(cell), agent=agent, n=n, held=sum(h[k] for k in seeds) / n,
+                              every=sum(e[k] for k in seeds) / n, diff=mean, lo=mean - half, hi=mean + half, p=p))
+    for t, a in zip(tests, holm([t["p"] for t in tests])):
+        t["holm"] = a
+    md = ["# Decisions at state changes: held - every step", "",
+          f"Success of each agent with decisions at state changes minus the same cell with decisions every step "
+          f"(the heading runs' sweeps), per learning seed (paired: the same seeds draw the same trial starts), "
+          f"t 95% intervals across the seeds, Holm over these {len(tests)} tests. From the store by learning.py.", "",
+          "| cell | agent | seeds | held | every step | held - every step, points | Holm p |", "|---|---|---|---|---|---|---|"]
+    for t in tests:
+        md.append(f"| {t['cell']} | {t['agent']} | {t['n']} | {pct(t['held'])} | {pct(t['every'])} | "
+                  f"{100 * t['diff']:+.1f} [{100 * t['lo']:+.1f}, {100 * t['hi']:+.1f}] | {t['holm']:.3g} |")
+    return "\n".join(md) + "\n"
+
+
 def main():
     learning, grid = sys.argv[1], sys.argv[2]
     rows = cells(learning, grid)
+    if len(sys.argv) > 3:
+        with open(os.path.join(learning, "held_vs_every.md"), "w") as f:
+            f.write(held_vs_every(rows, sys.argv[3]))
     with open(os.path.join(learning, "learning.md"), "w") as f:
         f.write(markdown(rows))
     with open(os.path.join(learning, "learning_compact.md"), "w") as f:
