@@ -148,8 +148,12 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   }
   ++frames_;
   ++step_;
+  // A decision ends where learning's do (core/decision_clock.h): the ball cell, the opponent cell
+  // or the heading sector changes, or the cap passes.
+  const bool turned = heading_ > 1 && sim::BearingSector(to.landmark_bearing, heading_) !=
+                                          sim::BearingSector(start_.landmark_bearing, heading_);
   const bool ends = !decisions_ || frames_ >= cap_ || to.ball_cell != start_.ball_cell || to.opp_cell != start_.opp_cell ||
-                    to.ball_cell == terminal_ || to.opp_cell == terminal_;
+                    turned || to.ball_cell == terminal_ || to.opp_cell == terminal_;
   if (!ends && switch_steps_ != INT_MAX && step_ % switch_steps_ == 0) valid_ = false;  // a redraw comes next
   if (!ends) return;
   open_ = false;
@@ -211,7 +215,10 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   if (static_cast<std::uint64_t>(shape.Outcomes()) > static_cast<std::uint64_t>(SHRT_MAX)) {
     throw std::invalid_argument("MeasureCeiling: cells x length bins exceed 32767 outcomes");
   }
-  const sim::TrialSpec explore = config.ExplorationSpec();
+  // The observations carry the measured heading sector, so decisions end at its changes as
+  // learning's do, however the heading was asked for (--heading-sectors or the config's key).
+  sim::TrialSpec explore = config.ExplorationSpec();
+  explore.camera.heading_sectors = std::max(1, out.heading_sectors);
   const bool decisions = out.decide_at_changes > 0;
   std::unique_ptr<core::Agent> explorer;
   if (decisions) explorer = std::make_unique<core::RandomUntilChangeAgent>(shape.actions, shape.cap);

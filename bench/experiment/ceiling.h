@@ -28,7 +28,7 @@ struct CeilingOptions {
   /// sectors, joins the opponent's cell as the context: P_b(o' | o, h, a). 0: the config's
   /// camera.heading_sectors (none when it is 1).
   int heading_sectors = 0;
-  /// Decisions at state changes: exploration holds each random action until the observed cells
+  /// Decisions at state changes: exploration holds each random action until the observed state
   /// change or this many control steps pass, and a transition is one such decision, its outcome
   /// (next opponent cell, the bin floor(log2) of the control steps it lasted). 0: off (a
   /// transition per control step); -1: the config's (decisions.max_hold with
@@ -70,7 +70,8 @@ int LengthBin(int tau);
 
 /// Turns one trial's control steps into the ceiling's steps, one per decision of the exploring
 /// agent (core::RandomUntilChangeAgent): a decision starts at the first step and after one ends,
-/// and ends when the observed cells change, `cap` steps pass or a terminal cell is reached;
+/// and ends when the observed cells or the landmark's bearing sector (with `heading` > 1) change,
+/// `cap` steps pass or a terminal cell is reached;
 /// without `decisions` every step is one. A decision that runs into a behaviour redraw is dropped
 /// (its steps are under two behaviours), and so is one cut by a timeout (its length is unknown).
 /// A step's context is the opponent's cell x the landmark's bearing sector (of `heading` > 1),

@@ -75,6 +75,22 @@ TEST(DecisionsPipeline, SameResultsAtAnyThreadCountAndTheCeilingTakesTheRule) {
   EXPECT_EQ(MeasureCeiling(config, options).decide_at_changes, 0);
 }
 
+TEST(DecisionsPipeline, TheCeilingsHoldsEndAtHeadingChangesHoweverTheHeadingIsAskedFor) {
+  CeilingOptions options;
+  options.fit_episodes = 200;
+  options.test_episodes = 60;
+  options.threads = 2;
+  options.learned = false;
+  options.heading_sectors = 4;
+  const Ceiling by_option = MeasureCeiling(Small(true), options);
+  options.heading_sectors = 0;  // the config's
+  const Ceiling by_key = MeasureCeiling(Small(true, {"camera.heading_sectors=4"}), options);
+  EXPECT_EQ(by_option.heading_sectors, 4);
+  EXPECT_EQ(by_key.heading_sectors, 4);
+  EXPECT_EQ(by_option.ceiling.test_steps, by_key.ceiling.test_steps);
+  EXPECT_EQ(by_option.ceiling.accuracy.mean, by_key.ceiling.accuracy.mean);
+}
+
 TEST(DecisionsPipeline, SettingsThatCannotWorkAreRefusedAtTheirKeys) {
   EXPECT_NE(ErrorOf({"decisions.at_state_changes=true", "eval.decision_steps=4"}).find("eval.decision_steps"),
             std::string::npos);
