@@ -29,7 +29,7 @@ struct CeilingOptions {
   /// camera.heading_sectors (none when it is 1).
   int heading_sectors = 0;
   /// Decisions at state changes: exploration holds each random action until the observed state
-  /// change or this many control steps pass, and a transition is one such decision, its outcome
+  /// changes or this many control steps pass, and a transition is one such decision, its outcome
   /// (next opponent cell, the bin floor(log2) of the control steps it lasted). 0: off (a
   /// transition per control step); -1: the config's (decisions.max_hold with
   /// decisions.at_state_changes, else off).
