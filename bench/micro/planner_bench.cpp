@@ -2,10 +2,14 @@
 // of the same cells, measured alternately in one run: per state, the heading factor should cost
 // what the paper's model costs (its extra work per state is H multiply-adds beside 2 K), so the
 // target is a states-per-second ratio near 1. Models are random dense factors the size of a
-// 16 x 8 camera (130 cells per object), 9 actions, 8 heading sectors.
+// 16 x 8 camera (130 cells per object), 9 actions, 8 heading sectors. Also the held sweep
+// (decisions at state changes, solver/held_actions.h) against the per-step one of the same model:
+// two multiply-adds per (s, a) beside the products, so the target is a ratio near 1.
 #include <benchmark/benchmark.h>
 
 #include <vector>
+
+#include "solver/held_actions.h"
 
 #include "bench/micro/ratio_main.h"
 #include "core/rng.h"
@@ -59,9 +63,11 @@ struct Case {
   solver::FactoredMdp mdp;
   Eigen::VectorXd V, next;
   Eigen::MatrixXd Q;
-  explicit Case(int headings)
+  explicit Case(int headings, bool held = false)
       : mdp(RandomMdp(headings, 17 + headings)), V(Eigen::VectorXd::Random(mdp.States())), next(mdp.States()),
-        Q(mdp.States(), kActions) {}
+        Q(mdp.States(), kActions) {
+    if (held) mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), 0.99, 30);
+  }
   long Run() { return Sweep(mdp, V, Q, next); }
 };
 
@@ -86,9 +92,25 @@ void BM_Ratio_HeadedVsTwoFactorPerState(benchmark::State& state) {
 }
 BENCHMARK(BM_Ratio_HeadedVsTwoFactorPerState)->Unit(benchmark::kMillisecond);
 
+// States per second of the held sweep (candidate) against the per-step sweep (baseline), both
+// two-factor and three-factor.
+void BM_Ratio_HeldVsPerStepTwoFactor(benchmark::State& state) {
+  Case held(1, true), plain(1);
+  micro::PairedRatio(state, [&] { return held.Run(); }, [&] { return plain.Run(); });
+}
+BENCHMARK(BM_Ratio_HeldVsPerStepTwoFactor)->Unit(benchmark::kMillisecond);
+
+void BM_Ratio_HeldVsPerStepHeaded(benchmark::State& state) {
+  Case held(kHeadings, true), plain(kHeadings);
+  micro::PairedRatio(state, [&] { return held.Run(); }, [&] { return plain.Run(); });
+}
+BENCHMARK(BM_Ratio_HeldVsPerStepHeaded)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return mmrl::micro::RunWithTargets(
-      argc, argv, {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80}});
+      argc, argv, {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80},
+                   {"BM_Ratio_HeldVsPerStepTwoFactor", "held / per-step sweep, 2 factors, states per s", 0.90},
+                   {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90}});
 }
