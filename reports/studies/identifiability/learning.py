@@ -18,6 +18,9 @@ SWEEPS = {  # sweep name -> (config stem of the grid's JSON names, camera, decis
     "persistent-16x8": ("persistent", "16x8", 0),
     "persistent-8x4-held": ("persistent", "8x4", 30),
     "paper-8x4-held": ("paper", "8x4", 30),
+    "paper-16x8": ("paper", "16x8", 0),
+    "persistent-16x8-held": ("persistent", "16x8", 30),
+    "paper-16x8-held": ("paper", "16x8", 30),
 }
 GATES = ["multi-module", "likelihood-gate", "filter-gate", "filter-qmdp"]
 CONTRASTS = ["multi-module - one-module", "multi-module - best:fixed", "oracle - best:fixed",
