@@ -98,7 +98,7 @@ gate:                      # eq. 3: g_i = prod over the last T steps of softmax_
                            # likelihood (sum of log p over the last T steps, no lambda) and filter (exact
                            # Bayesian posterior over modules, reset at each behaviour redraw; no window)
   lambda: 20.0
-  window: 30               # T, control steps (1 s)
+  window: 30               # T, observed transitions: control steps (1 s), or holds with decisions at state changes
   act: select              # select: greedy on the selected module's Q (the paper's); qmdp: argmax_a sum_i g_i Q_i(s,a)
   signal: opponent         # p_i = P_opp,i(o'|o,a), the opponent transition; joint: P_ball(b'|b,a) P_opp,i(o'|o,a),
                            # the paper's wording ("the observed state transition"); the ball factor is common to all

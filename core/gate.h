@@ -36,7 +36,9 @@ class Gate {
   virtual void Observe(std::span<const double> p) = 0;
   /// Adds one held transition (decisions at state changes, core/decision_clock.h): log_p_i is
   /// module i's log-probability of the whole hold, the sum of its `frames` steps' log-probabilities.
-  /// Default: Observe(exp(log_p)), one term per decision (eq. 3 over the last T decisions).
+  /// Default: Observe(exp(log_p)), one term per decision (eq. 3 over the last T decisions). Eq. 3
+  /// is not scale-free: a long hold's probability is small for every module, so lambda P differs
+  /// little between them and the hold weighs little; the likelihood and filter gates use log_p.
   virtual void ObserveHeld(std::span<const double> log_p, int frames);
   /// Index of the module that should act now.
   virtual int Selected() const = 0;

@@ -48,7 +48,7 @@ inline std::string GateSignalNames() { return "opponent, joint"; }
 struct GateConfig {
   std::string kind = "softmax-product";  ///< registered gate; "softmax-product" is eq. 3
   double lambda = 20.0;  ///< scaling factor, > 0 (softmax-product only)
-  int window = 30;       ///< T, control steps, >= 1 (softmax-product, likelihood)
+  int window = 30;       ///< T, observed transitions (steps; holds at state changes), >= 1 (softmax-product, likelihood)
   /// "select": the greedy action of the selected module; "qmdp": argmax_a sum_i g_i Q_i(s, a).
   std::string act = "select";
   /// p_i fed to the gate: "opponent": P_opp,i(o'|o,a); "joint": P_ball(b'|b,a) P_opp,i(o'|o,a).
@@ -67,7 +67,8 @@ struct GateConfig {
     v("lambda", s.lambda,
       Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities (softmax-product only)").Above(0));
     v("window", s.window,
-      Spec("control steps", "T of eq. 3: the product runs over the last T steps (softmax-product, likelihood)")
+      Spec("transitions", "T of eq. 3: the product runs over the last T observed transitions: control steps, or holds "
+                          "with decisions.at_state_changes (softmax-product, likelihood)")
           .AtLeast(1)
           .AtMost(100000));
     v("act", s.act,

@@ -16,6 +16,7 @@ struct CholmodMdp::State {
 };
 
 CholmodMdp::CholmodMdp(const SparseMdp& mdp) : mdp_(mdp), state_(std::make_unique<State>()) {
+  if (mdp.held.Active()) throw std::invalid_argument("CholmodMdp: held actions (decisions at state changes) are not supported");
   cholmod_start(&state_->common);
   for (const auto& p : mdp.P) state_->views.push_back(CholmodView(p));
 }

@@ -1,8 +1,11 @@
 #include "solver/dense_reference.h"
 
+#include <stdexcept>
+
 namespace mmrl::solver {
 
 DenseMdp ToDense(const SparseMdp& mdp) {
+  if (mdp.held.Active()) throw std::invalid_argument("ToDense: held actions (decisions at state changes) are not supported");
   DenseMdp d;
   const int S = mdp.States();
   for (const auto& p : mdp.P) {

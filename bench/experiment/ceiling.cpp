@@ -242,7 +242,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   out.ceiling = core::EstimateIdentifiability(groups, test, prior, out.period_steps);
   out.estimate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - estimating).count();
 
-  if (options.learned && !decisions && std::max(1, out.heading_sectors) == config.spec.camera.heading_sectors) {
+  if (options.learned && !decisions && !config.decisions.at_state_changes &&
+      std::max(1, out.heading_sectors) == config.spec.camera.heading_sectors) {
     // learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the pipeline has)
     const RunOptions run{options.threads, options.progress};
     const ExploredSeed explored = ExploreSeed(config, 0, run);

@@ -39,7 +39,9 @@ struct ExploreConfig {
   static void Fields(S& s, V& v) {
     v("episodes", s.episodes, Spec("", "random exploration episodes, run in parallel").AtLeast(1));
     v("max_steps", s.max_steps, Spec("control steps", "length of an exploration episode at most").AtLeast(1));
-    v("hold_steps", s.hold_steps, Spec("control steps", "a random action is held this long").AtLeast(1));
+    v("hold_steps", s.hold_steps,
+      Spec("control steps", "a random action is held this long (unused with decisions.at_state_changes: then until "
+                            "the state changes)").AtLeast(1));
     v("spawn_anywhere", s.spawn_anywhere, Spec("", "bodies start anywhere on the field, so every cell gets visited"));
     v("heldout_episodes", s.heldout_episodes,
       Spec("", "further exploration episodes kept out of fitting, to score every opponent model on every "

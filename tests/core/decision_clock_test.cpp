@@ -122,6 +122,50 @@ TEST(DecisionsAtChanges, EveryLearnedAgentHoldsUntilTheStateChangesOrTheCap) {
   }
 }
 
+TEST(DecisionsAtChanges, TheOracleKeepsItsActionWhenTheBehaviourChangesInsideAHold) {
+  // The state stays; the true behaviour changes inside the hold (0 1 0 1, then 1 at the cap).
+  // Deciding every step, the oracle would follow it between module 0's and module 1's greedy
+  // actions; holding, it keeps the first until the cap (4 steps), then decides for behaviour 1.
+  constexpr int cap = 4;
+  for (const int rule_cap : {0, cap}) {
+    ModuleAgent oracle(System(rule_cap), AgentKind::kOracle);
+    Rng rng(1);
+    Observation obs = At(0, 0);
+    oracle.Reset(obs);
+    std::vector<int> actions;
+    const int behaviour[] = {0, 1, 0, 1, 1, 1};
+    for (int t = 0; t < 6; ++t) {
+      obs.true_behaviour = behaviour[t];
+      actions.push_back(oracle.Act(obs, rng));
+    }
+    if (rule_cap == 0) {
+      EXPECT_NE(actions[0], actions[1]);  // per step: the behaviour's module decides at once
+    } else {
+      for (int t = 1; t < cap; ++t) EXPECT_EQ(actions[static_cast<std::size_t>(t)], actions[0]) << "step " << t;
+      EXPECT_NE(actions[cap], actions[0]);  // step 4 decides anew, with module 1
+    }
+  }
+}
+
+TEST(DecisionsAtChanges, AHoldEndedByTheCapIsScoredWithAllItsSteps) {
+  // The state never changes; cap 3: the likelihood gate sees one hold of 3 steps at step 3, its
+  // log-probability the sum of the 3 steps' (the opponent staying in cell 0 under the held action).
+  const auto sys = System(3, {.kind = "likelihood", .window = 50});
+  ModuleAgent agent(sys, AgentKind::kMultiModule);
+  Rng rng(1);
+  agent.Reset(At(0, 0));
+  const int a0 = agent.Act(At(0, 0), rng);
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(agent.Act(At(0, 0), rng), a0);
+    EXPECT_EQ(agent.Gates()[0], 0.5) << "nothing scored inside the hold";
+  }
+  agent.Act(At(0, 0), rng);  // step 3: the cap ends the hold
+  double log_g[2];
+  for (int i = 0; i < 2; ++i) log_g[i] = 3.0 * std::log(sys->modules[static_cast<std::size_t>(i)].opponent->Prob(0, a0, 0));
+  EXPECT_NEAR(agent.Gates()[0], 1.0 / (1.0 + std::exp(log_g[1] - log_g[0])), 1e-12);
+  EXPECT_GT(std::abs(agent.Gates()[0] - 0.5), 0.05);
+}
+
 TEST(DecisionsAtChanges, TheGateScoresEachHoldWithTheProductOfItsSteps) {
   // Eq. 3 on holds: log g_i = sum over holds of lambda P_i - logsumexp_j lambda P_j, where P_i is the
   // product over the hold's steps of module i's probability of the opponent staying in cell 0

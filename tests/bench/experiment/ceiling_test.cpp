@@ -109,6 +109,34 @@ TEST(DecisionSegmenter, DropsDecisionsThatSpanARedrawAndLabelsTheRest) {
   EXPECT_EQ(LengthBin(30), 4);
 }
 
+TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
+  // 4 heading sectors (90 degrees wide, sector 0 centred on 0): the landmark drifts from 0.1 rad to
+  // 1.0 rad (sector 1 from pi/4 = 0.785) while the cells stay, so the decision ends at the 4th step,
+  // as the agents' DecisionClock ends it. With one sector nothing changes: it runs on to the cap.
+  const auto obs = [](double bearing) {
+    core::Observation o{1, 2, 0, 0.0};
+    o.landmark_bearing = bearing;
+    return o;
+  };
+  const double bearings[] = {0.1, 0.3, 0.5, 0.7, 1.0, 1.0};
+  for (const int sectors : {4, 1}) {
+    DecisionSegmenter seg(sectors, 5, INT_MAX, 9, true);
+    std::vector<core::LabelledStep> out;
+    const auto emit = [&](const core::LabelledStep& s) { out.push_back(s); };
+    for (int t = 0; t < 4; ++t) seg.Step(obs(bearings[t]), 3, obs(bearings[t + 1]), emit);
+    if (sectors == 4) {
+      ASSERT_EQ(out.size(), 1u);
+      EXPECT_EQ(out[0].frames, 4);
+      EXPECT_EQ(out[0].x, 2 * 4 + 0);  // context: opponent cell 2 x the start's sector 0
+    } else {
+      EXPECT_TRUE(out.empty());
+      seg.Step(obs(bearings[4]), 3, obs(bearings[5]), emit);  // the 5th step: the cap
+      ASSERT_EQ(out.size(), 1u);
+      EXPECT_EQ(out[0].frames, 5);
+    }
+  }
+}
+
 TEST(RandomUntilChangeAgent, HoldsUntilTheCellsChangeOrTheCap) {
   core::RandomUntilChangeAgent agent(9, 3);
   core::Rng rng(5);
