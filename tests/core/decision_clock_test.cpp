@@ -92,34 +92,34 @@ std::shared_ptr<LearnedSystem> System(int cap, GateConfig gate = {.lambda = 3.0,
 // The ball's cell at step t: 0 0 0 1 1 2 2 2 2 2 2 0 ... (holds of 3, 2 and 6 steps); opponent in 0.
 int BallAt(int t) { return t < 3 ? 0 : t < 5 ? 1 : t < 11 ? 2 : 0; }
 
-TEST(DecisionsAtChanges, EveryLearnedAgentHoldsUntilTheStateChangesOrTheCap) {
+TEST(DecisionsAtChanges, TheShuffledControlHoldsUntilTheStateChangesOrTheCap) {
+  // Its replayed module runs (1 and 2 steps) change the module inside every hold, so deciding
+  // every step would change the action. (The gated agents' holds are checked by the gate tests
+  // below and the oracle's by the next test. A fixed or one-module agent acts greedily on one Q, so
+  // in an unchanged state it repeats its action whether it holds or not: holding changes only its
+  // plan, the semi-MDP of tests/solver/held_actions_test.cpp.)
   constexpr int cap = 4;
   const auto sys = System(cap);
   const auto runs = std::make_shared<const std::vector<ModuleRun>>(std::vector<ModuleRun>{{0, 1}, {1, 2}});
-  std::vector<std::unique_ptr<Agent>> agents;
-  for (const AgentKind kind : {AgentKind::kFixed, AgentKind::kOracle, AgentKind::kOneModule, AgentKind::kMultiModule}) {
-    agents.push_back(std::make_unique<ModuleAgent>(sys, kind, 0));
-  }
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter"}));
-  agents.push_back(std::make_unique<ShuffledModuleAgent>(sys, runs));
-  for (auto& agent : agents) {
-    Rng rng(1);
-    agent->Reset(At(0, 0));
-    DecisionClock clock(sys->Decisions());
-    clock.Reset();
-    int held = -1, decisions = 0;
-    for (int t = 0; t < 16; ++t) {
-      const Observation obs = At(BallAt(t), 0);
-      const int a = agent->Act(obs, rng);
-      if (clock.Decide(obs)) {
-        ++decisions;
-        held = a;
-      } else {
-        EXPECT_EQ(a, held) << "step " << t << ": the action changed within a hold";
-      }
+  ShuffledModuleAgent agent(sys, runs);
+  Rng rng(1);
+  agent.Reset(At(0, 0));
+  DecisionClock clock(sys->Decisions());
+  clock.Reset();
+  int held = -1, decisions = 0, modules_seen_in_holds = 0;
+  for (int t = 0; t < 16; ++t) {
+    const Observation obs = At(BallAt(t), 0);
+    const int a = agent.Act(obs, rng);
+    if (clock.Decide(obs)) {
+      ++decisions;
+      held = a;
+    } else {
+      EXPECT_EQ(a, held) << "step " << t << ": the action changed within a hold";
+      modules_seen_in_holds += agent.ActiveModule();
     }
-    EXPECT_EQ(decisions, 6);  // steps 0, 3, 5, 9 (cap), 11, 15 (cap)
   }
+  EXPECT_EQ(decisions, 6);  // steps 0, 3, 5, 9 (cap), 11, 15 (cap)
+  EXPECT_GT(modules_seen_in_holds, 0);  // the module did change inside holds
 }
 
 TEST(DecisionsAtChanges, TheOracleKeepsItsActionWhenTheBehaviourChangesInsideAHold) {
