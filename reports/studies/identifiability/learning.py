@@ -178,8 +178,8 @@ def figures(rows, out):
     ax.axhline(0, color="grey", ls=":")
     ax.set_xlabel("best gate's identification accuracy")
     ax.set_ylabel("oracle - best fixed module (points)")
-    ax.set_title("does knowing the behaviour pay?\n(circles: paper's config; squares: persistent; red: heading in the "
-                 "state; hollow: decisions at state changes)",
+    ax.set_title("does knowing the behaviour pay?\ncircles: paper's config; squares: persistent; red: heading in the "
+                 "state;\nhollow: decisions at state changes",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "learning_payoff.png"), dpi=110)
