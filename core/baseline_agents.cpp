@@ -5,24 +5,14 @@
 
 namespace mmrl::core {
 
-RandomAgent::RandomAgent(int num_actions, int hold) : num_actions_(num_actions), hold_(hold) {
+RandomAgent::RandomAgent(int num_actions, DecisionRule rule) : num_actions_(num_actions), clock_(rule) {
   if (num_actions < 1) throw std::invalid_argument("RandomAgent: num_actions must be >= 1");
-  if (hold < 1) throw std::invalid_argument("RandomAgent: hold must be >= 1");
+  if (rule.every < 1 || rule.change_cap < 0) {
+    throw std::invalid_argument("RandomAgent: hold must be >= 1 and change_cap >= 0");
+  }
 }
 
-int RandomAgent::Act(const Observation&, Rng& rng) {
-  if (held_ == 0) action_ = rng.Index(num_actions_);
-  held_ = (held_ + 1) % hold_;
-  return action_;
-}
-
-RandomUntilChangeAgent::RandomUntilChangeAgent(int num_actions, int cap)
-    : num_actions_(num_actions), cap_(cap), clock_({.every = 1, .change_cap = cap}) {
-  if (num_actions < 1) throw std::invalid_argument("RandomUntilChangeAgent: num_actions must be >= 1");
-  if (cap < 1) throw std::invalid_argument("RandomUntilChangeAgent: cap must be >= 1");
-}
-
-int RandomUntilChangeAgent::Act(const Observation& obs, Rng& rng) {
+int RandomAgent::Act(const Observation& obs, Rng& rng) {
   if (clock_.Decide(obs)) action_ = rng.Index(num_actions_);
   return action_;
 }

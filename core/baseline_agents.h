@@ -7,32 +7,21 @@
 
 namespace mmrl::core {
 
-/// A uniformly random action, held for `hold` control steps (the lower bound with hold = 1;
-/// the exploration policy with a longer hold, so random motion covers more of the field).
+/// A uniformly random action, held by a DecisionRule: `hold` control steps (the lower bound with
+/// hold = 1; the exploration policy with a longer hold, so random motion covers more of the field),
+/// or until the observed state changes (rule.change_cap > 0: the exploration policy of decisions at
+/// state changes, core/decision_clock.h).
 class RandomAgent final : public Agent {
  public:
-  explicit RandomAgent(int num_actions, int hold = 1);
-  void Reset(const Observation&) override { held_ = 0; }
-  int Act(const Observation& obs, Rng& rng) override;
-  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomAgent>(num_actions_, hold_); }
-
- private:
-  int num_actions_, hold_;
-  int held_ = 0, action_ = 0;
-};
-
-/// Random actions, each held until the observed state (ball cell, heading sector, opponent cell)
-/// changes or `cap` control steps pass: the exploration policy of decisions at state changes
-/// (core/decision_clock.h).
-class RandomUntilChangeAgent final : public Agent {
- public:
-  RandomUntilChangeAgent(int num_actions, int cap);
+  explicit RandomAgent(int num_actions, int hold = 1) : RandomAgent(num_actions, DecisionRule{hold, 0}) {}
+  /// `num_actions` >= 1, rule.every >= 1, rule.change_cap >= 0 (std::invalid_argument).
+  RandomAgent(int num_actions, DecisionRule rule);
   void Reset(const Observation&) override { clock_.Reset(); }
   int Act(const Observation& obs, Rng& rng) override;
-  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomUntilChangeAgent>(num_actions_, cap_); }
+  std::unique_ptr<Agent> Fresh() const override { return std::make_unique<RandomAgent>(num_actions_, clock_.Rule()); }
 
  private:
-  int num_actions_, cap_;
+  int num_actions_;
   DecisionClock clock_;
   int action_ = 0;
 };

@@ -62,7 +62,7 @@ void FactoredMdp::Validate() const {
                                 std::to_string(Actions()));
   }
   if (static_cast<int>(terminal.size()) != States()) throw std::invalid_argument("FactoredMdp: terminal must have S flags");
-  held.Check(States(), Actions(), held.discount);
+  held.Check(States(), Actions());
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
     if (!Pb[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
@@ -195,10 +195,7 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
         Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
       }
     }
-    if (held.Active()) {
-      held.Check(States(), Actions(), discount);
-      held.Apply(s0, s1, V, terminal.data(), Q);
-    }
+    held.Apply(s0, s1, discount, V, terminal.data(), Q);
     return MaxOverActions(Q, V, next, s0, s1);
   }
   thread_local std::vector<double> t, u;  // scratch of this task's thread
@@ -217,10 +214,7 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
       Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
     }
   }
-  if (held.Active()) {
-    held.Check(States(), Actions(), discount);
-    held.Apply(s0, s1, V, terminal.data(), Q);
-  }
+  held.Apply(s0, s1, discount, V, terminal.data(), Q);
   return MaxOverActions(Q, V, next, s0, s1);
 }
 

@@ -7,19 +7,22 @@
 
 namespace mmrl::solver {
 
-void HeldActions::Check(int states, int actions, double gamma) const {
+void HeldActions::Check(int states, int actions) const {
   if (!Active()) return;
   if (scale.rows() != states || scale.cols() != actions || self.rows() != states || self.cols() != actions) {
     throw std::invalid_argument("HeldActions: coefficients must be S x A = " + std::to_string(states) + " x " +
                                 std::to_string(actions));
   }
+}
+
+void HeldActions::Apply(int s0, int s1, double gamma, const Eigen::VectorXd& V, const unsigned char* terminal,
+                        Eigen::MatrixXd& Q) const {
+  if (!Active()) return;
+  Check(static_cast<int>(Q.rows()), static_cast<int>(Q.cols()));
   if (gamma != discount) {
     throw std::invalid_argument("HeldActions: made for discount " + std::to_string(discount) + ", swept with " +
                                 std::to_string(gamma));
   }
-}
-
-void HeldActions::Apply(int s0, int s1, const Eigen::VectorXd& V, const unsigned char* terminal, Eigen::MatrixXd& Q) const {
   for (int a = 0; a < Q.cols(); ++a) {
     for (int s = s0; s < s1; ++s) {
       if (!terminal[s]) Q(s, a) = scale(s, a) * Q(s, a) + self(s, a) * V[s];

@@ -31,11 +31,13 @@ struct HeldActions {
   Eigen::MatrixXd self;   ///< S x A: (gamma q)^cap - G gamma q
 
   bool Active() const { return cap > 0; }
-  /// Throws std::invalid_argument unless inactive, or S x A with a discount equal to `discount`.
-  void Check(int states, int actions, double discount) const;
-  /// Turns per-step backups Q(s, a) of states [s0, s1) into held ones, given the V they were
-  /// made from: Q = scale Q + self V(s). Terminal states keep Q = 0.
-  void Apply(int s0, int s1, const Eigen::VectorXd& V, const unsigned char* terminal, Eigen::MatrixXd& Q) const;
+  /// Throws std::invalid_argument unless inactive or S x A.
+  void Check(int states, int actions) const;
+  /// When active, turns per-step backups Q(s, a) of states [s0, s1) into held ones, given the V
+  /// they were made from: Q = scale Q + self V(s); terminal states keep Q = 0. Throws
+  /// std::invalid_argument (before changing Q) unless Q's shape fits and `gamma` is `discount`.
+  void Apply(int s0, int s1, double gamma, const Eigen::VectorXd& V, const unsigned char* terminal,
+             Eigen::MatrixXd& Q) const;
 };
 
 /// The coefficients for `stay` (S x A, q = P_a(s, s) of the per-step model), `discount` in [0, 1)

@@ -91,7 +91,7 @@ void SparseMdp::Validate() const {
   for (const auto& p : P) {
     if (p.Size() != S) throw std::invalid_argument("SparseMdp: every P[a] must be S x S");
   }
-  held.Check(S, Actions(), held.discount);
+  held.Check(S, Actions());
   // Costly, so only in builds with the validator (CMake option MMRL_VALIDATE=ON).
   for (std::size_t a = 0; a < P.size(); ++a) MMRL_VALIDATE(RowsSumToOne(P[a], terminal, a));
 }
@@ -122,10 +122,7 @@ double SparseMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& 
                                                       : R(s, a) + discount * RowDot(p.RowPtr(), p.Col(), p.Val(), s, V.data());
     }
   }
-  if (held.Active()) {
-    held.Check(States(), Actions(), discount);
-    held.Apply(begin, end, V, terminal.data(), Q);
-  }
+  held.Apply(begin, end, discount, V, terminal.data(), Q);
   return MaxOverActions(Q, V, next, begin, end);
 }
 

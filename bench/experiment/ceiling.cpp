@@ -220,13 +220,11 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   sim::TrialSpec explore = config.ExplorationSpec();
   explore.camera.heading_sectors = std::max(1, out.heading_sectors);
   const bool decisions = out.decide_at_changes > 0;
-  std::unique_ptr<core::Agent> explorer;
-  if (decisions) explorer = std::make_unique<core::RandomUntilChangeAgent>(shape.actions, shape.cap);
-  else explorer = std::make_unique<core::RandomAgent>(shape.actions, config.explore.hold_steps);
+  const core::RandomAgent explorer(shape.actions, {config.explore.hold_steps, decisions ? shape.cap : 0});
 
   std::vector<Block> blocks;
   const int fit_blocks = FitBlocks(shape, out.fit_episodes);
-  RunEpisodes(explore, *explorer, CeilingSeeds(config), shape, 0, out.fit_episodes, true, decisions, fit_blocks, options,
+  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, 0, out.fit_episodes, true, decisions, fit_blocks, options,
               "ceiling: fit episodes", blocks);
   const int G = FitGroups(fit_blocks);
   std::vector<core::BehaviourCounts> groups;  // block b into group b mod G
@@ -234,7 +232,7 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
     if (b < static_cast<std::size_t>(G)) groups.push_back(std::move(*blocks[b].counts));
     else groups[b % static_cast<std::size_t>(G)].Merge(*blocks[b].counts);
   }
-  RunEpisodes(explore, *explorer, CeilingSeeds(config), shape, out.fit_episodes, out.test_episodes, false, decisions,
+  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, out.fit_episodes, out.test_episodes, false, decisions,
               std::max(1, std::min(out.test_episodes, kBlocks)), options, "ceiling: test episodes", blocks);
   const std::vector<core::LabelledStep> test = Concatenate(blocks);
 

@@ -69,7 +69,7 @@ struct Ceiling {
 int LengthBin(int tau);
 
 /// Turns one trial's control steps into the ceiling's steps, one per decision of the exploring
-/// agent (core::RandomUntilChangeAgent): a decision starts at the first step and after one ends,
+/// agent (core::RandomAgent at state changes): a decision starts at the first step and after one ends,
 /// and ends when the observed cells or the landmark's bearing sector (with `heading` > 1) change,
 /// `cap` steps pass or a terminal cell is reached;
 /// without `decisions` every step is one. A decision that runs into a behaviour redraw is dropped

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
@@ -51,10 +50,8 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
   Progress bar(range.first == 0 ? "explore" : "explore held-out", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
     core::Experience& mine = partial[b];
-    // Exploration holds its random actions by the agents' rule: hold_steps, or until the state changes.
-    std::unique_ptr<core::Agent> agent;
-    if (config.decisions.at_state_changes) agent = std::make_unique<core::RandomUntilChangeAgent>(actions, config.decisions.max_hold);
-    else agent = std::make_unique<core::RandomAgent>(actions, config.explore.hold_steps);
+    // Exploration holds its random actions hold_steps, or until the state changes as the agents do.
+    core::RandomAgent agent(actions, {config.explore.hold_steps, config.Decisions().change_cap});
     sim::TrialOptions options;
     options.on_transition = [&mine](const core::Observation& from, int a, const core::Observation& to) {
       mine.Add(from, a, to);
@@ -62,7 +59,7 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
     const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
     const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
     for (int e = first; e < last; ++e) {
-      sim::RunTrial(spec, *agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
+      sim::RunTrial(spec, agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
       bar.Add();
     }
   });

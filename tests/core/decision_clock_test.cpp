@@ -49,7 +49,7 @@ TEST(DecisionClock, DecidesWhenAnyFactorChangesOrTheCapPasses) {
 }
 
 TEST(DecisionClock, RandomExplorationHoldsUntilTheStateChanges) {
-  RandomUntilChangeAgent agent(50, 4);
+  RandomAgent agent(50, DecisionRule{.every = 1, .change_cap = 4});
   Rng rng(3);
   agent.Reset(At(0, 0));
   int a = agent.Act(At(0, 0), rng), changes = 0;

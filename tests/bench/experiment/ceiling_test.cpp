@@ -137,8 +137,8 @@ TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
   }
 }
 
-TEST(RandomUntilChangeAgent, HoldsUntilTheCellsChangeOrTheCap) {
-  core::RandomUntilChangeAgent agent(9, 3);
+TEST(RandomAgent, AtStateChangesHoldsUntilTheCellsChangeOrTheCap) {
+  core::RandomAgent agent(9, core::DecisionRule{.every = 1, .change_cap = 3});
   core::Rng rng(5);
   core::Observation o{1, 2, 0, 0.0};
   agent.Reset(o);
