@@ -43,6 +43,13 @@ find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(SQLite3 REQUIRED)
+# Open MPI scale-out (app/mpi/, the only user of mpi.h): on wherever MPI is found; without it mmrl
+# builds and runs as one process (job arrays with --shard still work).
+find_package(MPI COMPONENTS CXX QUIET)
+option(MMRL_WITH_MPI "Build the Open MPI scale-out: mpirun -np K mmrl sweep ..." ${MPI_CXX_FOUND})
+if(MMRL_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "MMRL_WITH_MPI is ON but no MPI was found: apt-get install libopenmpi-dev openmpi-bin, or -DMMRL_WITH_MPI=OFF")
+endif()
 
 # Arrows point one way (tests/layering_test.cpp checks every include line):
 #   common <- solver <- core <- sim <- bench/config, bench/runner <- bench/experiment <- app

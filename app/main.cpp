@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "app/cluster.h"
 #include "app/identifiability_command.h"
 #include "app/plan_command.h"
 #include "app/power_command.h"
@@ -37,6 +38,9 @@
 #include "bench/runner/threads.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
+#ifdef MMRL_WITH_MPI
+#include "app/mpi/mpi_cluster.h"
+#endif
 
 namespace {
 
@@ -163,6 +167,12 @@ int Keys(bool markdown) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun every rank runs this program: MPI starts before the command line is read.
+  std::unique_ptr<app::Cluster> cluster;
+#ifdef MMRL_WITH_MPI
+  if (app::LaunchedByMpirun()) cluster = app::MakeMpiCluster(&argc, &argv);
+#endif
+  const int rank = cluster ? cluster->Rank() : 0;
   CLI::App app{"mmrl: multi-module model-based RL (Takahashi, Edazawa & Asada) on a Box2D soccer field,\n"
                "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value\n"
                "(see `mmrl keys`). Same config and seed give the same results at any thread count."};
@@ -229,6 +239,20 @@ int main(int argc, char** argv) {
                     "every gated agent at every point and learning seed (table traces)")
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
+  sweep->add_option("--shard", sweep_request.shard,
+                    "i/N: run job-array shard i of N (0 <= i < N) into its own store (default <out>/shard-i-of-N.db),\n"
+                    "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; join the N stores with `mmrl merge`.\n"
+                    "Under mpirun (mpirun -np K mmrl sweep ...) the ranks share the units instead: no --shard");
+
+  std::vector<std::string> merge_shards;
+  std::string merge_db, merge_out;
+  auto* merge = app.add_subcommand("merge", "Join the stores of a sweep's job-array shards (mmrl sweep ... --shard i/N) into one\n"
+                                            "store whose rows are those of the sweep run unsharded. Refuses shards of different\n"
+                                            "runs, configs or builds, and missing or overlapping shards, before writing anything;\n"
+                                            "never changes the shards; merging again is a no-op");
+  merge->add_option("shards", merge_shards, "the N shard stores")->required();
+  merge->add_option("--db", merge_db, "the merged store (created if missing)")->required();
+  merge->add_option("--out,-o", merge_out, "also write the sweep report into this folder");
   sweep->add_flag("--allow-revision-change", sweep_request.allow_revision_change,
                   "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");
 
@@ -282,11 +306,17 @@ int main(int argc, char** argv) {
   app::IdentifiabilityRequest identifiability_request;
   auto* identifiability = app::AddIdentifiabilityCommand(app, identifiability_request);
 
-  CLI11_PARSE(app, argc, argv);
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);  // one message, from rank 0
+  }
+  try {
+    if (*sweep) return app::SweepCommand(sweep_request, cluster.get());
+    if (cluster && rank != 0) return 0;  // the other commands run on rank 0 alone
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
-    if (*sweep) return app::SweepCommand(sweep_request);
     if (*report) return app::ReportCommand(report_db, report_out, report_run);
+    if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out);
     if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run);
     if (*check) return Check(config_path, overrides);
     if (*keys) return Keys(markdown);

@@ -6,6 +6,7 @@
 
 #include "app/run_record.h"
 #include "app/store_sink.h"
+#include "bench/store/store_merge.h"
 #include "reports/atomic_file.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
@@ -169,6 +170,15 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   reports::WriteFileAtomically((d / "trials.csv").string(), trials);
   reports::WriteFileAtomically((d / "stops.csv").string(), stops);
   fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv\n", db, rows, store.Points().size(), csv_dir);
+  return 0;
+}
+
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir) {
+  const bench::MergeSummary m = bench::MergeShards(db, shards);
+  fmt::print("merged {} of {} shard(s) of run '{}' into {} ({} already there); {} units of (point, learning seed, agent)\n",
+             m.merged, m.shards, m.run, db, m.shards - m.merged, m.units);
+  if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run);
+  fmt::print("report: mmrl report {} --out DIR\n", db);
   return 0;
 }
 

@@ -33,4 +33,8 @@ int ReportCommand(const std::string& db, const std::string& out_dir, const std::
 /// stops.csv (where each unit run with an adaptive budget stopped; only a header without any).
 int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run);
 
+/// `mmrl merge SHARD... --db FILE [--out DIR]`: joins job-array shard stores (store_merge.h), then
+/// writes the sweep report when asked.
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir);
+
 }  // namespace mmrl::app

@@ -9,10 +9,9 @@
 
 namespace mmrl::app {
 
-StoreSink::StoreSink(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points)
-    : store_(store), points_(points) {
-  for (const auto& p : points_) {
-    store_.WritePoint({p.index, p.id, p.overrides});
+void WritePointSetups(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points) {
+  for (const auto& p : points) {
+    store.WritePoint({p.index, p.id, p.overrides});
     bench::ExperimentResult skeleton;
     skeleton.config = p.config;
     skeleton.config_dump = bench::CanonicalDump(p.config);
@@ -21,9 +20,18 @@ StoreSink::StoreSink(bench::ResultStore& store, const std::vector<bench::SweepPo
     const core::ModuleMap map = bench::ModuleAssignment(p.config);
     skeleton.modules = map.Names();
     skeleton.module_of_behaviour = map.OfBehaviour();
-    store_.WritePointSetup(p.index, ToRecord(skeleton));
+    store.WritePointSetup(p.index, ToRecord(skeleton));
   }
 }
+
+StoreSink::StoreSink(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points,
+                     const bench::ShardShare* shard)
+    : owned_(std::make_unique<LocalRecords>(store)), records_(owned_.get()), points_(points), shard_(shard) {
+  WritePointSetups(store, points);
+}
+
+StoreSink::StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points, const bench::ShardShare* shard)
+    : records_(&records), points_(points), shard_(shard) {}
 
 const bench::SweepPointConfig& StoreSink::Point(int index) const {
   for (const auto& p : points_) {
@@ -32,73 +40,72 @@ const bench::SweepPointConfig& StoreSink::Point(int index) const {
   throw std::invalid_argument("StoreSink: no sweep point " + std::to_string(index));
 }
 
+int StoreSink::AgentIndex(int point, const std::string& agent) const {
+  const auto& agents = Point(point).config.eval.agents;
+  return static_cast<int>(std::find(agents.begin(), agents.end(), agent) - agents.begin());
+}
+
 std::optional<bench::AgentRun> StoreSink::LoadRun(int point, int learn_seed, const std::string& agent) {
   const bench::ExperimentConfig& config = Point(point).config;
   // Complete: all eval.trials, or an adaptive unit with the trials its stop row names.
-  const bool adaptive = bench::Adaptive(config, agent);
-  const std::optional<reports::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
-  if (adaptive && !stop) return std::nullopt;
-  const int needed = stop ? stop->trials : config.eval.trials;
-  if (store_.TrialsDone(point, learn_seed, agent) < needed) return std::nullopt;
-  reports::AgentRecord a;
-  a.name = agent;
-  a.trials = store_.ReadTrials(point, learn_seed, agent);
-  a.trials.resize(static_cast<std::size_t>(needed));
-  a.diagnostics = store_.ReadDiagnostics(point, learn_seed, agent);
-  a.stop = stop;
-  return FromRecord(a);
+  const auto a = records_->LoadAgent(point, learn_seed, agent, bench::Adaptive(config, agent), config.eval.trials);
+  if (!a) return std::nullopt;
+  return FromRecord(*a);
+}
+
+std::optional<bench::AgentRun> StoreSink::AwaitRun(int point, int learn_seed, const std::string& agent) {
+  const bench::ExperimentConfig& config = Point(point).config;
+  const auto a = records_->AwaitAgent(point, learn_seed, agent, bench::Adaptive(config, agent), config.eval.trials);
+  if (!a) return std::nullopt;
+  return FromRecord(*a);
 }
 
 void StoreSink::SaveRun(int point, int learn_seed, const bench::AgentRun& run, const bench::SeedPlan&) {
-  const bench::ExperimentConfig& config = Point(point).config;
-  const auto& agents = config.eval.agents;
-  const int index = static_cast<int>(std::find(agents.begin(), agents.end(), run.name) - agents.begin());
-  reports::AgentRecord record = ToRecord(run, config, learn_seed);
-  std::vector<reports::TrialRecord> trials = std::move(record.trials);
-  record.trials.clear();
-  store_.WriteAgent(point, learn_seed, index, record);
-  if (record.diagnostics) store_.WriteDiagnostics(point, learn_seed, run.name, *record.diagnostics);
-  if (record.stop) store_.WriteStop(point, learn_seed, run.name, *record.stop);
-  store_.WriteTrials(point, learn_seed, run.name, 0, trials);  // last, in one transaction: complete trials mean a complete unit
+  records_->SaveAgent(point, learn_seed, AgentIndex(point, run.name), ToRecord(run, Point(point).config, learn_seed));
 }
 
 std::optional<bench::LearnSeedResult> StoreSink::LoadSeed(int point, int learn_seed) {
-  auto it = stored_.find(point);
-  if (it == stored_.end()) it = stored_.emplace(point, store_.ReadPoint(point)).first;
-  for (const auto& s : it->second.learn_seeds) {
-    if (s.index != learn_seed) continue;
-    if (s.plans.empty()) return std::nullopt;  // written by an older store, or cut short: store it again
-    return FromRecord(s);
-  }
-  return std::nullopt;
+  const auto s = records_->LoadLearnSeed(point, learn_seed);
+  if (!s) return std::nullopt;
+  return FromRecord(*s);
 }
 
 void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
-  const reports::LearnSeedRecord record = ToRecord(seed, Point(point).config, false);
-  store_.WritePlans(point, seed.index, record.plans);  // first: a learn-seed row means its plans are stored
-  store_.WriteLearnSeed(point, record);
+  records_->SaveLearnSeed(point, ToRecord(seed, Point(point).config, false));
 }
 
 void StoreSink::SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) {
-  const bench::ExperimentConfig& config = Point(point).config;
-  const auto& agents = config.eval.agents;
   bench::AgentRun bare;
   bare.name = agent;
-  reports::AgentRecord record = ToRecord(bare, config, learn_seed);
-  // Recorded before the unit's trials (WriteAgent again later is a replace), so traces of a unit cut
-  // short are written again when it is rerun.
-  store_.WriteAgent(point, learn_seed, static_cast<int>(std::find(agents.begin(), agents.end(), agent) - agents.begin()),
-                    record);
-  store_.WriteTrace(point, learn_seed, agent, trial, ToTraceRows(traced));
+  records_->SaveTrace(point, learn_seed, AgentIndex(point, agent), ToRecord(bare, Point(point).config, learn_seed), trial,
+                      ToTraceRows(traced));
 }
 
-// Blobs belong to the whole sweep, not to a point: point -1 in the models table.
 std::optional<std::string> StoreSink::LoadBlob(int learn_seed, const std::string& key) {
-  return store_.ReadModel(-1, learn_seed, key);
+  return records_->LoadBlob(learn_seed, key);
+}
+
+std::optional<std::string> StoreSink::AwaitBlob(int learn_seed, const std::string& key) {
+  return records_->AwaitBlob(learn_seed, key);
 }
 
 void StoreSink::SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) {
-  store_.WriteModel(-1, learn_seed, key, bytes);
+  records_->SaveBlob(learn_seed, key, bytes);
+}
+
+bool StoreSink::Claim(const bench::UnitKey& unit) {
+  if (shard_ && !shard_->Owns(unit)) return false;
+  return records_->Claim(unit.Text());
+}
+
+// Ranks start their walks spread over the learning seeds, so each learns about seeds / ranks
+// systems instead of all of them.
+int StoreSink::FirstSeed(int seeds) { return seeds > 0 ? static_cast<int>(static_cast<long>(records_->Rank()) * seeds / records_->Ranks()) % seeds : 0; }
+
+void StoreSink::RecordUnit(const bench::UnitCost& cost) {
+  const char* kind = cost.unit.stage == bench::Stage::kExplore ? "explore" : cost.unit.stage == bench::Stage::kLearn ? "learn" : "evaluate";
+  records_->SaveUnit({cost.unit.Text(), kind, cost.unit.learn_seed, cost.point, cost.unit.agent, cost.seconds, cost.trials,
+                      records_->Rank()});
 }
 
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,

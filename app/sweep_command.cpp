@@ -1,75 +1,237 @@
 #include "app/sweep_command.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "app/cluster.h"
+#include "app/record_store.h"
 #include "app/store_commands.h"
 #include "app/store_sink.h"
 #include "bench/config/sweep.h"
 #include "bench/experiment/sweep_runner.h"
 #include "bench/experiment/sweep_spec.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/threads.h"
 #include "reports/sweep_report.h"
 
 namespace mmrl::app {
+namespace {
 
-int SweepCommand(const SweepRequest& request) {
-  namespace fs = std::filesystem;
-  const bool file = bench::IsSweepFile(request.path);
-  const bench::SweepSpec spec =
-      file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
-  const bench::ExperimentConfig base = bench::LoadExperimentConfig(spec.base_path);
+namespace fs = std::filesystem;
+
+// The progress line of a sweep on several ranks, counted where the trials are stored (rank 0):
+// trials stored over the budget left when the run started, trials/s, time left.
+class ProgressRecords final : public RecordStore {
+ public:
+  ProgressRecords(RecordStore& inner, long budget, int trials_per_unit, int ranks, bool enabled)
+      : inner_(inner), left_(budget), per_unit_(trials_per_unit), ranks_(ranks), enabled_(enabled),
+        start_(std::chrono::steady_clock::now()) {}
+  ~ProgressRecords() override {
+    if (enabled_ && done_ > 0) std::fprintf(stderr, "\n");
+  }
+  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+                                                int trials) override {
+    return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
+  }
+  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
+    inner_.SaveAgent(point, learn_seed, agent_index, agent);
+    std::lock_guard lock(mutex_);
+    done_ += static_cast<long>(agent.trials.size());
+    if (agent.stop) left_ -= per_unit_ - static_cast<long>(agent.trials.size());  // an adaptive unit's unused budget
+    ++units_;
+    if (!enabled_) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = s > 0 ? static_cast<double>(done_) / s : 0.0;
+    fmt::print(stderr, "\rsweep on {} ranks: {} units, {}/{} trials, {:.0f} trials/s, {:.0f} s left   ", ranks_, units_, done_,
+               left_, rate, rate > 0 ? static_cast<double>(left_ - done_) / rate : 0.0);
+    std::fflush(stderr);
+  }
+  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
+    return inner_.LoadLearnSeed(point, learn_seed);
+  }
+  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
+  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override { return inner_.LoadBlob(learn_seed, key); }
+  void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
+    inner_.SaveBlob(learn_seed, key, bytes);
+  }
+  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
+                 const std::vector<reports::TraceRow>& rows) override {
+    inner_.SaveTrace(point, learn_seed, agent_index, bare, trial, rows);
+  }
+  void SaveUnit(const bench::UnitRow& unit) override { inner_.SaveUnit(unit); }
+  bool ClaimFor(const std::string& unit, int rank) override { return inner_.ClaimFor(unit, rank); }
+
+ private:
+  RecordStore& inner_;
+  std::mutex mutex_;
+  long left_, done_ = 0, units_ = 0, per_unit_;
+  int ranks_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(s);
+  };
+  const int i = slash == std::string::npos ? -1 : number(text.substr(0, slash));
+  const int n = slash == std::string::npos ? -1 : number(text.substr(slash + 1));
+  if (i < 0 || n < 1 || i >= n) {
+    throw std::invalid_argument("--shard '" + text + "': expected i/N with 0 <= i < N (e.g. --shard 0/4; Slurm: "
+                                "--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)");
+  }
+  return {i, n};
+}
+
+int SweepCommand(const SweepRequest& request, Cluster* cluster) {
+  const int rank = cluster ? cluster->Rank() : 0, ranks = cluster ? cluster->Size() : 1;
+  // Every rank reads the sweep itself (the same files give the same points); rank 0 alone opens
+  // the store, and the others start only once it has.
+  std::optional<std::pair<int, int>> shard;
   std::vector<bench::SweepPointConfig> points;
-  for (const auto& p : bench::Expand(spec)) {
-    points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(spec.base_path, p.overrides)});
-  }
-  const std::string name =
-      !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
-  const std::string out = request.out.empty() ? "out/" + name : request.out;
-  const std::string db = request.db.empty() ? out + "/results.db" : request.db;
-  bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
-  const bench::ExperimentConfig& first = points.front().config;
-  fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}\n", name, points.size(),
-             first.learn.seeds, first.eval.trials, spec.base_path);
-  if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
-    std::string stopping;
-    for (const auto& agent : first.eval.agents) {
-      if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
+  bench::SweepSpec spec;
+  bench::ExperimentConfig base;
+  std::string name, out, db;
+  bool file = false;
+  std::optional<bench::ResultStore> store;
+  std::string verdict;
+  try {
+    if (!request.shard.empty()) shard = ParseShard(request.shard);
+    if (shard && cluster) throw std::invalid_argument("--shard is for job arrays without MPI: under mpirun the ranks share the units");
+    file = bench::IsSweepFile(request.path);
+    spec = file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
+    base = bench::LoadExperimentConfig(spec.base_path);
+    for (const auto& p : bench::Expand(spec)) {
+      points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(spec.base_path, p.overrides)});
     }
-    fmt::print("adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
-               "trials){}\n",
-               stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
-               first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
+    name = !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
+    out = request.out.empty() ? "out/" + name : request.out;
+    const std::string default_db = shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
+    db = request.db.empty() ? default_db : request.db;
+    bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
+  } catch (const std::exception& e) {
+    if (!cluster) throw;
+    verdict = e.what();
+    if (rank != 0) {  // rank 0 meets the same error and reports it, unless only this rank failed
+      if (!cluster->Agree("").empty()) return 2;
+      fmt::print(stderr, "error (rank {}): {}\n", rank, e.what());
+      cluster->Abort(2);
+    }
   }
-  std::fflush(stdout);
+  const bench::ExperimentConfig& first = points.empty() ? base : points.front().config;
+  if (rank == 0 && verdict.empty()) {
+    fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", name, points.size(),
+               first.learn.seeds, first.eval.trials, spec.base_path,
+               cluster ? fmt::format(", on {} MPI ranks x {} threads", ranks, bench::EffectiveThreads(request.threads))
+                       : shard ? fmt::format(", shard {}/{}", shard->first, shard->second) : std::string());
+    if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
+      std::string stopping;
+      for (const auto& agent : first.eval.agents) {
+        if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
+      }
+      fmt::print("adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
+                 "trials){}\n",
+                 stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
+                 first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
+    }
+    std::fflush(stdout);
+  }
   if (request.dry_run) {
-    for (const auto& p : points) fmt::print("  point {}: {}\n", p.index, p.id);
+    if (cluster && !cluster->Agree(verdict).empty()) {
+      if (rank == 0) throw std::invalid_argument(verdict);
+      return 2;
+    }
+    if (rank == 0) {
+      for (const auto& p : points) fmt::print("  point {}: {}\n", p.index, p.id);
+    }
     return 0;
   }
-  if (!db.empty() && fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
-  std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
-  bench::StoreOptions store_options;
-  store_options.allow_revision_change = request.allow_revision_change;
-  store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
-  bench::ResultStore store =
-      bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options);
-  if (store.Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
-  StoreSink sink(store, points);
-  const bench::SweepResult result = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces);
-  store.MarkEnded();
-  const bench::SweepCounts& c = result.counts;
+  std::optional<bench::ShardShare> share;
+  if (rank == 0 && verdict.empty()) {
+    try {
+      if (!db.empty() && fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
+      std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
+      bench::StoreOptions store_options;
+      store_options.allow_revision_change = request.allow_revision_change;
+      store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+      store.emplace(bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options));
+      const auto info = store->ReadRunInfo();
+      const std::string stored_shard = info.count("shard") ? info.at("shard") : "";
+      const std::string asked = shard ? fmt::format("{}/{}", shard->first, shard->second) : "";
+      if (store->Resumed() && stored_shard != asked) {
+        throw bench::StoreError(db + ": the run '" + name + "' there is " +
+                                (stored_shard.empty() ? "not a shard" : "shard " + stored_shard) + "; asked for " +
+                                (asked.empty() ? "the whole sweep" : "shard " + asked) + ": use its own store (--db)");
+      }
+      if (shard) {
+        share.emplace(points, shard->first, shard->second);
+        store->WriteRunInfo("shard", asked);
+      }
+      store->WriteRunInfo("ranks", std::to_string(ranks));
+      store->WriteRunInfo("threads_per_rank", std::to_string(bench::EffectiveThreads(request.threads)));
+      if (store->Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
+    } catch (const std::exception& e) {
+      if (!cluster) throw;
+      verdict = e.what();
+    }
+  }
+  if (cluster && !cluster->Agree(verdict).empty()) {
+    if (rank == 0) throw bench::StoreError(verdict);
+    return 2;
+  }
+  if (share && share->Owned() == 0) {
+    fmt::print("shard {}: no units (the sweep has {} learned systems, one per learning seed and learn setting, dealt out in turn)\n",
+               request.shard, share->Systems());
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  bench::SweepCounts c;
+  if (cluster) {
+    std::optional<LocalRecords> local;
+    std::optional<ProgressRecords> progress;
+    if (rank == 0) {
+      WritePointSetups(*store, points);
+      long budget = 0, stored = 0;
+      for (const auto& p : points) budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
+      for (const auto& t : store->TrialCounts()) stored += t.done;
+      local.emplace(*store);
+      progress.emplace(*local, budget - stored, first.eval.trials, ranks, bench::StderrIsTerminal());
+    }
+    c = cluster->Run(progress ? &*progress : nullptr, [&](RecordStore& records) {
+      StoreSink sink(records, points);
+      return bench::RunSweep(points, spec.base_path, {request.threads, false}, &sink, request.traces).counts;
+    });
+    if (rank != 0) return 0;
+  } else {
+    StoreSink sink(*store, points, share ? &*share : nullptr);
+    c = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces).counts;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  store->MarkEnded();
   const std::string reuse = fmt::format(
       "Explored {} time(s), reused an exploration {} time(s), read {} back from the store; learned {} system(s), "
       "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the store.",
       c.explored, c.explore_reused, c.explore_resumed, c.learned, c.learn_reused, c.evaluated, c.eval_reused,
       c.eval_resumed);
-  fmt::print("{}\n{} trials run in {:.1f} s{}\n", reuse, c.trials_run, result.seconds,
+  fmt::print("{}{}\n{} trials run in {:.1f} s{}\n", reuse, ranks > 1 ? " (summed over ranks)" : "", c.trials_run, seconds,
              c.traces > 0 ? fmt::format("; {} per-step traces stored (table traces)", c.traces) : "");
+  if (shard) {
+    fmt::print("store: {} (shard {}); when every shard is done: mmrl merge SHARD_DBS... --db FILE\n", db, request.shard);
+    return 0;
+  }
 
-  reports::SweepRecord sweep = ReadSweep(store);  // the report is drawn from the store alone
-  sweep.seconds = result.seconds;
+  reports::SweepRecord sweep = ReadSweep(*store);  // the report is drawn from the store alone
+  sweep.seconds = seconds;
   sweep.reuse = reuse;
   const reports::ReportFiles files = reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
   if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);

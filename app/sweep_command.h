@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mmrl::app {
@@ -18,8 +19,15 @@ struct SweepRequest {
   int traces = 0;                  ///< per-step traces of the first N trials of every gated unit, into the store
   bool dry_run = false;            ///< list the points and what would be reused, run nothing
   bool allow_revision_change = false;
+  std::string shard;               ///< "i/N": run job-array shard i of N into its own store (see `mmrl merge`)
 };
 
-int SweepCommand(const SweepRequest& request);
+class Cluster;
+
+/// Runs the sweep in this process, or, given a cluster, on every MPI rank (each rank calls it).
+int SweepCommand(const SweepRequest& request, Cluster* cluster = nullptr);
+
+/// Parses a shard "i/N" (0 <= i < N); std::invalid_argument naming what was expected.
+std::pair<int, int> ParseShard(const std::string& text);
 
 }  // namespace mmrl::app

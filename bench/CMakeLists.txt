@@ -31,7 +31,7 @@ target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::benc
 add_library(mmrl_bench_store STATIC)
 add_library(mmrl::bench_store ALIAS mmrl_bench_store)
 target_sources(mmrl_bench_store PRIVATE store/sqlite_db.cpp store/store_json.cpp store/result_store.cpp
-  store/result_store_records.cpp store/result_store_read.cpp)
+  store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp)
 target_include_directories(mmrl_bench_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_store PUBLIC mmrl::common mmrl::reports PRIVATE SQLite::SQLite3 mmrl_options mmrl_warnings)
 

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libboost-dev libfmt-dev
   python3-matplotlib python3-numpy python3-scipy
   chromium fonts-dejavu-core sqlite3
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

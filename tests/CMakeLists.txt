@@ -60,6 +60,8 @@ add_executable(mmrl_tests
   app/store_sink_test.cpp
   app/identifiability_command_test.cpp
   ../app/run_record.cpp
+  ../app/record_store.cpp
+  ../app/record_wire.cpp
   ../app/store_sink.cpp
   ../app/store_commands.cpp
   ../app/power_command.cpp
@@ -70,3 +72,18 @@ target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)
 add_dependencies(mmrl_tests mmrl)  # the fault-injection test runs the tool itself
+
+# Scale-out, through the real tool: job-array shards and `mmrl merge` (always), and the real
+# mpirun (when built with MPI; Debian's openmpi-bin, installed by scripts/setup.sh).
+find_program(MMRL_SQLITE3 sqlite3 REQUIRED)
+add_test(NAME ScaleOut.ShardsMergeIntoTheUnshardedRows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/shard_merge_work)
+set_tests_properties(ScaleOut.ShardsMergeIntoTheUnshardedRows PROPERTIES TIMEOUT 600)
+if(MMRL_WITH_MPI)
+  find_program(MMRL_MPIRUN NAMES mpirun REQUIRED HINTS ${MPIEXEC_EXECUTABLE})
+  add_test(NAME ScaleOut.MpiRanksStoreTheSameRowsAndSurviveAKilledRank
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/mpi/mpi_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
+  set_tests_properties(ScaleOut.MpiRanksStoreTheSameRowsAndSurviveAKilledRank PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()

@@ -29,6 +29,10 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"reports", {"common"}},
     {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
              "bench/store", "reports"}},
+    // Open MPI's ranks, under app/: they implement app's interfaces (app/cluster.h, record_store.h),
+    // and of app only main.cpp, which makes the cluster, includes them.
+    {"app/mpi", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
+                 "bench/store", "reports", "app"}},
 };
 
 // Third-party headers and the only folders that may include them.
@@ -40,14 +44,17 @@ const std::vector<std::pair<std::regex, std::set<std::string>>> kLibraries = {
     {std::regex(R"(^CLI/)"), {"app"}},
     {std::regex(R"(^benchmark/)"), {"bench/micro"}},
     {std::regex(R"(^sqlite3(ext)?\.h$|^SQLiteCpp/)"), {"bench/store"}},
+    {std::regex(R"(^mpi\.h$|^mpi/|^openmpi/)"), {"app/mpi"}},
 };
 
-// The folder (layer) a source path belongs to: "bench/runner", "core", ...
+// The folder (layer) a source path belongs to: "bench/runner", "core", ... (the longest that
+// matches: app/mpi/x.cpp is in app/mpi, not app).
 std::string LayerOf(const std::string& relative) {
+  std::string best;
   for (const auto& [layer, allowed] : kAllowed) {
-    if (relative.rfind(layer + "/", 0) == 0) return layer;
+    if (relative.rfind(layer + "/", 0) == 0 && layer.size() > best.size()) best = layer;
   }
-  return "";
+  return best;
 }
 
 struct Include {
@@ -93,6 +100,7 @@ TEST(Layering, NoIncludePointsUpOrSideways) {
     EXPECT_FALSE(to.empty()) << inc.file << ":" << inc.line << ": includes \"" << inc.target
                              << "\", which is not in a layer (include paths start at the repository root)";
     if (to.empty() || to == from) continue;
+    if (inc.file == "app/main.cpp" && inc.target == "app/mpi/mpi_cluster.h") continue;  // the one factory call
     EXPECT_TRUE(kAllowed.at(from).count(to)) << inc.file << ":" << inc.line << ": " << from << " must not include "
                                              << inc.target << " (" << to << " is not below it)";
   }
@@ -132,6 +140,9 @@ TEST(Layering, TheRuleSeesAViolation) {
   EXPECT_FALSE(kAllowed.at("reports").count(LayerOf("bench/experiment/experiment.h")));
   EXPECT_FALSE(kAllowed.at("bench/store").count(LayerOf("app/run_record.h")));
   EXPECT_FALSE(kAllowed.at("bench/store").count(LayerOf("bench/experiment/experiment.h")));
+  EXPECT_EQ(LayerOf("app/mpi/mpi_cluster.cpp"), "app/mpi");
+  EXPECT_FALSE(kAllowed.at("app").count(LayerOf("app/mpi/mpi_cluster.h"))) << "app sees MPI only through app/cluster.h";
+  EXPECT_FALSE(kAllowed.at("bench/experiment").count(LayerOf("app/mpi/mpi_cluster.h")));
 }
 
 }  // namespace

@@ -106,6 +106,48 @@ void CheckSweepPoints(const std::vector<SweepPointConfig>& points, const RunOpti
   }
 }
 
+std::string UnitKey::Text() const {
+  const char* kind = stage == Stage::kExplore ? "explore" : stage == Stage::kLearn ? "learn" : "evaluate";
+  std::string text = fmt::format("{} {} {:016x}", kind, learn_seed, key);
+  if (stage == Stage::kEvaluate) text += fmt::format(":{}:{}", agent, adaptive ? "adaptive" : "fixed");
+  return text;
+}
+
+ShardShare::ShardShare(const std::vector<SweepPointConfig>& points, int index, int count) : index_(index), count_(count) {
+  if (count < 1 || index < 0 || index >= count) throw std::invalid_argument(fmt::format("shard {}/{}: expected 0 <= i < N", index, count));
+  if (points.empty()) return;
+  const int seeds = points.front().config.learn.seeds;
+  int next = 0;
+  for (int k = 0; k < seeds; ++k) {
+    for (const auto& p : points) {
+      const std::uint64_t lkey = StageKey(p.config, Stage::kLearn), ekey = StageKey(p.config, Stage::kExplore);
+      if (owner_.emplace(std::make_pair(k, lkey), next % count).second) {
+        ++next;
+        learns_of_[{k, ekey}].push_back(lkey);
+      }
+    }
+  }
+}
+
+bool ShardShare::Owns(const UnitKey& unit) const {
+  if (unit.stage != Stage::kExplore) {
+    const auto it = owner_.find({unit.learn_seed, unit.learn_key});
+    return it != owner_.end() && it->second == index_;
+  }
+  const auto it = learns_of_.find({unit.learn_seed, unit.key});
+  if (it == learns_of_.end()) return false;
+  for (const std::uint64_t lkey : it->second) {
+    if (owner_.at({unit.learn_seed, lkey}) == index_) return true;
+  }
+  return false;
+}
+
+int ShardShare::Owned() const {
+  int n = 0;
+  for (const auto& [group, shard] : owner_) n += shard == index_;
+  return n;
+}
+
 SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
                      SweepStore* store, int trace_trials) {
   const auto start = Clock::now();
@@ -134,7 +176,39 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
   SweepProgress progress(total_trials, options.progress);
   RunOptions quiet = options;
   quiet.progress = false;  // one sweep line instead of a line per batch
-  for (int k = 0; k < seeds; ++k) {
+  auto claim = [&](const UnitKey& unit) { return store == nullptr || store->Claim(unit); };
+  auto explore_key_text = [](std::uint64_t key) { return fmt::format("experience {:016x}", key); };
+  auto explore = [&](const ExperimentConfig& config, int k, std::size_t pi) {
+    const std::uint64_t key = StageKey(config, Stage::kExplore);
+    ExploredSeed e = ExploreSeed(config, k, quiet);
+    ++out.counts.explored;
+    out.points[pi].explore_seconds += e.seconds;
+    out.points[pi].seeds[static_cast<std::size_t>(k)].explore_seconds = e.seconds;
+    if (store) {
+      store->SaveBlob(k, explore_key_text(key) + " fitted", e.fitted->Serialize());
+      store->SaveBlob(k, explore_key_text(key) + " held-out", e.heldout->Serialize());
+      store->RecordUnit({{Stage::kExplore, k, key, 0, "", false}, points[pi].index, e.seconds, 0});
+    }
+    return e;
+  };
+
+  // Shared: every exploration this process claims runs first, so that explorations (the longest
+  // units) run side by side on different processes instead of one after another.
+  std::map<std::pair<int, std::uint64_t>, ExploredSeed> early;
+  if (store && store->Shared()) {
+    for (int step = 0, k0 = store->FirstSeed(seeds); step < seeds; ++step) {
+      const int k = (k0 + step) % seeds;
+      for (std::size_t pi = 0; pi < points.size(); ++pi) {
+        const ExperimentConfig& config = points[pi].config;
+        const std::uint64_t key = StageKey(config, Stage::kExplore);
+        if (early.count({k, key}) || store->LoadBlob(k, explore_key_text(key) + " held-out")) continue;
+        if (claim({Stage::kExplore, k, key, 0, "", false})) early.emplace(std::make_pair(k, key), explore(config, k, pi));
+      }
+    }
+  }
+
+  for (int step = 0, k0 = store ? store->FirstSeed(seeds) : 0; step < seeds; ++step) {
+    const int k = (k0 + step) % seeds;
     // Caches live for one learning seed: nothing of seed k is reused by seed k + 1.
     std::map<std::uint64_t, ExploredSeed> explored;
     std::map<std::uint64_t, LearnedSeed> learned;
@@ -169,49 +243,74 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         seed = std::move(*stored_seed);
         continue;
       }
+      if (stored_seed) {  // its learning record is stored: only agents are left to run
+        std::vector<AgentRun> agents = std::move(seed.agents);
+        seed = *stored_seed;
+        seed.agents = std::move(agents);
+      }
 
-      const std::uint64_t explore_key = StageKey(config, Stage::kExplore);
-      auto e = explored.find(explore_key);
-      if (e == explored.end()) {
-        const std::string key = fmt::format("experience {:016x}", explore_key);
+      // Explored and learned when a unit this process runs needs them, not before.
+      const std::uint64_t explore_key = StageKey(config, Stage::kExplore), learn_key = StageKey(config, Stage::kLearn);
+      bool explore_asked = false, learn_asked = false;  // counts a reuse once per point
+      auto explored_seed = [&]() -> const ExploredSeed& {
+        auto e = explored.find(explore_key);
+        if (e != explored.end()) {
+          out.counts.explore_reused += !explore_asked;
+          explore_asked = true;
+          return e->second;
+        }
+        explore_asked = true;
+        if (auto it = early.find({k, explore_key}); it != early.end()) {
+          e = explored.emplace(explore_key, std::move(it->second)).first;
+          early.erase(it);
+          return e->second;
+        }
+        const std::string key = explore_key_text(explore_key);
         std::optional<ExploredSeed> loaded;
         if (store) {
-          const auto fitted = store->LoadBlob(k, key + " fitted"), heldout = store->LoadBlob(k, key + " held-out");
+          // Claimed by another process: wait for it to be stored.
+          const bool mine = !store->Shared() || claim({Stage::kExplore, k, explore_key, 0, "", false});
+          const auto heldout = mine ? store->LoadBlob(k, key + " held-out") : store->AwaitBlob(k, key + " held-out");
+          const auto fitted = heldout ? store->LoadBlob(k, key + " fitted") : std::nullopt;
           if (fitted && heldout) loaded = Deserialized(*fitted, *heldout, config);
+          if (!loaded && !mine) throw std::runtime_error("sweep: the exploration " + key + " of learning seed " +
+                                                         std::to_string(k) + " was claimed elsewhere but never stored");
         }
         if (loaded) {
-          e = explored.emplace(explore_key, std::move(*loaded)).first;
           ++out.counts.explore_resumed;
-        } else {
-          e = explored.emplace(explore_key, ExploreSeed(config, k, quiet)).first;
-          ++out.counts.explored;
-          out.points[pi].explore_seconds += e->second.seconds;
-          seed.explore_seconds = e->second.seconds;
-          if (store) {
-            store->SaveBlob(k, key + " fitted", e->second.fitted->Serialize());
-            store->SaveBlob(k, key + " held-out", e->second.heldout->Serialize());
-          }
+          return explored.emplace(explore_key, std::move(*loaded)).first->second;
         }
-      } else {
-        ++out.counts.explore_reused;
-      }
-      const std::uint64_t learn_key = StageKey(config, Stage::kLearn);
-      auto l = learned.find(learn_key);
-      if (l == learned.end()) {
-        l = learned.emplace(learn_key, LearnSeed(e->second, config, quiet)).first;
+        return explored.emplace(explore_key, explore(config, k, pi)).first->second;
+      };
+      auto learned_seed = [&]() -> const LearnedSeed& {
+        auto l = learned.find(learn_key);
+        if (l != learned.end()) {
+          out.counts.learn_reused += !learn_asked;
+          learn_asked = true;
+          return l->second;
+        }
+        learn_asked = true;
+        const ExploredSeed& e = explored_seed();
+        l = learned.emplace(learn_key, LearnSeed(e, config, quiet)).first;
         ++out.counts.learned;
         out.points[pi].plan_seconds += l->second.seconds;
         seed.plan_seconds = l->second.seconds;
-      } else {
-        ++out.counts.learn_reused;
-      }
-      seed.transitions = e->second.fitted->Transitions();
-      seed.heldout_transitions = e->second.heldout->Transitions();
-      seed.module_transitions.clear();
-      for (int m = 0; m < e->second.fitted->Modules(); ++m) seed.module_transitions.push_back(e->second.fitted->Opponent(m).Total());
-      seed.plans = l->second.plans;
-      seed.cross_logloss = l->second.cross_logloss;
-      if (store && !stored_seed) {
+        if (store) store->RecordUnit({{Stage::kLearn, k, learn_key, learn_key, "", false}, point, l->second.seconds, 0});
+        return l->second;
+      };
+      auto fill_seed = [&]() {
+        const ExploredSeed& e = explored_seed();
+        const LearnedSeed& l = learned_seed();
+        seed.transitions = e.fitted->Transitions();
+        seed.heldout_transitions = e.heldout->Transitions();
+        seed.module_transitions.clear();
+        for (int m = 0; m < e.fitted->Modules(); ++m) seed.module_transitions.push_back(e.fitted->Opponent(m).Total());
+        seed.plans = l.plans;
+        seed.cross_logloss = l.cross_logloss;
+      };
+      const bool owns_learning = claim({Stage::kLearn, k, learn_key, learn_key, "", false});
+      if (owns_learning && (!store || !stored_seed)) fill_seed();
+      if (store && !stored_seed && owns_learning) {
         LearnSeedResult info = seed;
         info.agents.clear();
         store->SaveSeed(point, info);
@@ -219,25 +318,41 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
 
       const auto t = Clock::now();
       std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
-      bool pending_replay = false;  // an agent still to run replays the gate's runs
-      for (std::size_t i = 0; i < done.size(); ++i) pending_replay |= !done[i] && FindAgent(config.eval.agents[i])->needs_gate_runs;
+      // The gate's module runs, for an agent that replays them: from this point's multi-module
+      // unit when it ran here, else run again (the same results, not stored again).
+      auto replayed_runs = [&]() {
+        if (!gate_runs) EvaluateAgent(config, k, learned_seed(), "multi-module", gate_runs, quiet);
+        return gate_runs;
+      };
       const AgentRun* baseline = nullptr;  // the adaptive budget's baseline (evaluated first)
+      std::optional<AgentRun> awaited_baseline;
+      auto baseline_run = [&]() -> const AgentRun* {
+        if (baseline || !config.eval.adaptive.enabled) return baseline;
+        awaited_baseline = store ? store->AwaitRun(point, k, config.eval.adaptive.baseline) : std::nullopt;
+        if (!awaited_baseline) throw std::runtime_error("sweep: the adaptive baseline " + config.eval.adaptive.baseline +
+                                                        " of learning seed " + std::to_string(k) + " was never stored");
+        return baseline = &*awaited_baseline;
+      };
       for (const std::size_t i : EvaluationOrder(config)) {
         const std::string& name = config.eval.agents[i];
         const bool is_baseline = config.eval.adaptive.enabled && name == config.eval.adaptive.baseline;
         if (done[i]) {
           if (is_baseline) baseline = &seed.agents[i];
-          // Resumed: the gate's block is stored, but an agent that replays its module runs is not.
-          // Rerun the gate for its runs (the same results, not stored again).
-          if (name == "multi-module" && pending_replay) EvaluateAgent(config, k, l->second, name, gate_runs, quiet, baseline);
           continue;
         }
-        const auto key = std::make_tuple(StageKey(config, Stage::kEvaluate, DependsOnGate(name)), name, Adaptive(config, name));
+        const bool adaptive = Adaptive(config, name);
+        const std::uint64_t eval_key = StageKey(config, Stage::kEvaluate, DependsOnGate(name));
+        const auto key = std::make_tuple(eval_key, name, adaptive);
         auto hit = evaluated.find(key);
         if (hit == evaluated.end()) {
-          std::shared_ptr<const std::vector<core::ModuleRun>> runs = gate_runs;
-          AgentRun run = EvaluateAgent(config, k, l->second, name, runs, quiet, baseline);
+          if (!claim({Stage::kEvaluate, k, eval_key, learn_key, name, adaptive})) continue;  // another process runs it
+          std::shared_ptr<const std::vector<core::ModuleRun>> runs =
+              FindAgent(name)->needs_gate_runs ? replayed_runs() : gate_runs;
+          const AgentRun* against = adaptive ? baseline_run() : baseline;
+          AgentRun run = EvaluateAgent(config, k, learned_seed(), name, runs, quiet, against);
           out.counts.trials_run += static_cast<long>(run.trials.size());
+          if (store) store->RecordUnit({{Stage::kEvaluate, k, eval_key, learn_key, name, adaptive}, point, run.seconds,
+                                        static_cast<long>(run.trials.size())});
           hit = evaluated.emplace(key, Evaluated{std::move(run), runs}).first;
           ++out.counts.evaluated;
         } else {
@@ -249,8 +364,9 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         if (is_baseline) baseline = &seed.agents[i];
         const int ran = static_cast<int>(seed.agents[i].trials.size());
         if (store && trace_trials > 0 && FindAgent(name)->reads_gate) {
+          const auto trace_runs = FindAgent(name)->needs_gate_runs ? replayed_runs() : runs_before;
           for (int trial = 0; trial < std::min(trace_trials, ran); ++trial) {
-            store->SaveTrace(point, k, name, trial, TraceTrial(config, k, l->second, name, runs_before, trial));
+            store->SaveTrace(point, k, name, trial, TraceTrial(config, k, learned_seed(), name, trace_runs, trial));
             ++out.counts.traces;
           }
         }

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,10 +38,67 @@ enum class Stage { kExplore, kLearn, kEvaluate };
 /// `gate_dependent`, else without gate.*).
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent = true);
 
-/// Where a sweep writes its results as it goes, and where a resumed sweep finds them.
+
+/// A unit of work that processes (MPI ranks, job-array shards) share out: an exploration, a
+/// learned system, or an evaluation (which may serve several points: the runner's cache key).
+struct UnitKey {
+  Stage stage = Stage::kEvaluate;
+  int learn_seed = 0;
+  std::uint64_t key = 0;        ///< StageKey of its stage (an evaluation's: with its agent's gate dependence)
+  std::uint64_t learn_key = 0;  ///< the learned system it belongs to (0 for an exploration)
+  std::string agent;            ///< evaluations only
+  bool adaptive = false;        ///< evaluations only: run with an adaptive budget
+  /// A stable text naming the unit ("evaluate 3 9f0c...:multi-module:fixed").
+  std::string Text() const;
+};
+
+/// A deterministic share of a sweep's units for job-array shard `index` of `count`: whole
+/// learned systems (learning seed, learn key) in the order the sweep meets them, dealt out in
+/// turn, so a shard's evaluations never wait for another shard. A shard explores what its
+/// systems need (an exploration two shards need is explored by both).
+class ShardShare {
+ public:
+  ShardShare(const std::vector<SweepPointConfig>& points, int index, int count);
+  bool Owns(const UnitKey& unit) const;
+  /// How many learned systems the sweep has, and how many are this shard's.
+  int Systems() const { return static_cast<int>(owner_.size()); }
+  int Owned() const;
+
+ private:
+  int index_, count_;
+  std::map<std::pair<int, std::uint64_t>, int> owner_;                  ///< (seed, learn key) -> shard
+  std::map<std::pair<int, std::uint64_t>, std::vector<std::uint64_t>> learns_of_;  ///< (seed, explore key) -> learn keys
+};
+
+/// What a unit cost where it ran (for the scaling model).
+struct UnitCost {
+  UnitKey unit;
+  int point = 0;      ///< the first point it served
+  double seconds = 0; ///< wall time of the work itself
+  long trials = 0;    ///< trials run (evaluations)
+};
+
+/// Where a sweep writes its results as it goes, and where a resumed sweep finds them. When
+/// several processes share a sweep, each runs the units it Claims and waits (Await*) for the
+/// results of units others claimed that its own units need.
 class SweepStore {
  public:
   virtual ~SweepStore() = default;
+  /// May this process run `unit`? Once true for a unit, true again for it in this process.
+  virtual bool Claim(const UnitKey& /*unit*/) { return true; }
+  /// The learning seed this process starts its walk at (processes start apart so that each
+  /// learns fewer systems; the walk wraps around).
+  virtual int FirstSeed(int /*seeds*/) { return 0; }
+  /// Whether other processes share the sweep (the runner then explores every learning seed it
+  /// claims before any evaluation, so that explorations run side by side).
+  virtual bool Shared() const { return false; }
+  /// A unit another process claimed: its result once stored. Single process: LoadRun.
+  virtual std::optional<AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) {
+    return LoadRun(point, learn_seed, agent);
+  }
+  virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key); }
+  /// A unit this process ran (not one it shared or read back).
+  virtual void RecordUnit(const UnitCost& /*cost*/) {}
   /// The stored trials (and diagnostics) of a unit of work, if it is complete.
   virtual std::optional<AgentRun> LoadRun(int point, int learn_seed, const std::string& agent) = 0;
   /// Stores a finished unit of work (one transaction).
@@ -66,7 +124,8 @@ struct SweepCounts {
   long traces = 0;  ///< traced trials stored
 };
 
-/// Every point's results (figures are not traced in a sweep).
+/// Every point's results (figures are not traced in a sweep). When processes share the sweep,
+/// each one's result holds the units it ran or read; the store holds them all.
 struct SweepResult {
   std::vector<ExperimentResult> points;
   SweepCounts counts;

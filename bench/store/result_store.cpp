@@ -5,7 +5,7 @@
 // where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
-//   meta(key, value)            format = 'mmrl-results', schema_version = '2'
+//   meta(key, value)            format = 'mmrl-results', schema_version = '3'
 //   runs                        one row per run: its identity, started/ended (UTC ISO 8601)
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
 //                               report's set-up (threads, field, behaviours, modules, figure, timings)
@@ -20,9 +20,14 @@
 //   traces                      per-step traces of chosen trials (gates as a JSON list)
 //   stops                       (version 2) where a unit with an adaptive budget ended: baseline,
 //                               alpha, block, trials run, e-value, discordant pairs, decided
-// A version-1 store (no stops table: it holds no adaptive runs) is read as it is; it is upgraded to
-// version 2, by adding the empty stops table, in the transaction in which Open accepts a run to
-// write (after the identity check, so a refused file is left untouched).
+//   run_info                    (version 3) a run's provenance by key: ranks, threads per rank,
+//                               its job-array shard ("i/N") or the shards merged into it
+//   units                       (version 3) every unit of work as it ran: kind, learning seed,
+//                               key, first point, agent, seconds, trials, the rank that ran it
+// A version-1 or -2 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
+// recorded them) is read as it is; it is upgraded to version 3, by adding the empty tables, in the
+// transaction in which Open accepts a run to write (after the identity check, so a refused file is
+// left untouched).
 #include "bench/store/result_store.h"
 
 #include <sys/stat.h>
@@ -40,7 +45,7 @@ namespace mmrl::bench {
 namespace {
 
 constexpr const char* kFormat = "mmrl-results";
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -82,6 +87,14 @@ CREATE TABLE traces (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed IN
   agent TEXT NOT NULL, trial_index INTEGER NOT NULL, step INTEGER NOT NULL, robot_x REAL, robot_y REAL,
   robot_theta REAL, ball_x REAL, ball_y REAL, opp_x REAL, opp_y REAL, behaviour INTEGER NOT NULL,
   module INTEGER NOT NULL, gates TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent, trial_index, step));
+)sql";
+
+// Added by schema version 3 (upgrading an older store adds them, empty).
+constexpr const char* kVersion3Tables = R"sql(
+CREATE TABLE IF NOT EXISTS run_info (run INTEGER NOT NULL, key TEXT NOT NULL, value TEXT NOT NULL, PRIMARY KEY (run, key));
+CREATE TABLE IF NOT EXISTS units (run INTEGER NOT NULL, unit TEXT NOT NULL, kind TEXT NOT NULL, learn_seed INTEGER NOT NULL,
+  point INTEGER NOT NULL, agent TEXT NOT NULL, seconds REAL NOT NULL, trials INTEGER NOT NULL, rank INTEGER NOT NULL,
+  PRIMARY KEY (run, unit));
 )sql";
 
 // Added by schema version 2 (upgrading a version-1 store adds it, empty).
@@ -141,7 +154,8 @@ void CheckStore(const std::string& path) {
     std::map<std::string, std::string> values;
     while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
     if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
-    if (values["schema_version"] != std::to_string(kSchemaVersion) && values["schema_version"] != "1") {
+    const std::string& v = values["schema_version"];
+    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2") {
       throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
                        std::to_string(kSchemaVersion));
     }
@@ -157,6 +171,7 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     sql::Transaction t(*db);
     db->Exec(kSchema);
     db->Exec(kStopsTable);
+    db->Exec(kVersion3Tables);
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
@@ -171,11 +186,11 @@ bool HasStopsTable(sql::Database& db) {
   return s.IntAt(0) != 0;
 }
 
-// Inside the caller's transaction, once it has decided to write: version 2 only adds the stops table.
-void UpgradeToVersion2(sql::Database& db) {
-  if (HasStopsTable(db)) return;
-  db.Exec(kStopsTable);
-  db.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+// Inside the caller's transaction, once it has decided to write: versions 2 and 3 only add tables.
+void UpgradeSchema(sql::Database& db) {
+  if (!HasStopsTable(db)) db.Exec(kStopsTable);
+  db.Exec(kVersion3Tables);
+  db.Exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) + "' WHERE key = 'schema_version'");
 }
 
 RunIdentity IdentityAt(sql::Statement& s) {
@@ -294,11 +309,11 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
     const std::string why = IdentityDifferences(stored, identity, options);
     if (!why.empty()) throw StoreError(path + ": cannot resume run '" + identity.name + "':\n" + why);
     const std::int64_t run = find.IntAt(0);
-    UpgradeToVersion2(*db);
+    UpgradeSchema(*db);
     t.Commit();
     return ResultStore(std::move(db), run, stored, true);
   }
-  UpgradeToVersion2(*db);
+  UpgradeSchema(*db);
   auto insert = db->Prepare(
       "INSERT INTO runs (name, config_path, config_dump, config_hash, sweep_text, revision, base_seed, started) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
@@ -338,6 +353,97 @@ std::vector<std::string> ResultStore::RunNames(const std::string& path) {
   std::vector<std::string> out;
   while (s.Step()) out.push_back(s.TextAt(0));
   return out;
+}
+
+bool ResultStore::Ended() const {
+  auto s = db_->Prepare("SELECT ended IS NOT NULL FROM runs WHERE id = ?1");
+  s.BindInt(1, run_);
+  return s.Step() && s.IntAt(0) != 0;
+}
+
+const std::string& ResultStore::Path() const { return db_->Path(); }
+
+namespace {
+bool HasTable(sql::Database& db, const char* name) {
+  auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
+  s.BindText(1, name);
+  s.Step();
+  return s.IntAt(0) != 0;
+}
+}  // namespace
+
+void ResultStore::WriteRunInfo(const std::string& key, const std::string& value) {
+  auto s = db_->Prepare("INSERT OR REPLACE INTO run_info (run, key, value) VALUES (?1, ?2, ?3)");
+  s.BindInt(1, run_).BindText(2, key).BindText(3, value).Run();
+}
+
+std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
+  std::map<std::string, std::string> out;
+  if (!HasTable(*db_, "run_info")) return out;  // an older store, read as it is
+  auto s = db_->Prepare("SELECT key, value FROM run_info WHERE run = ?1");
+  s.BindInt(1, run_);
+  while (s.Step()) out[s.TextAt(0)] = s.TextAt(1);
+  return out;
+}
+
+void ResultStore::WriteUnit(const UnitRow& u) {
+  auto s = db_->Prepare("INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, seconds, trials, rank) "
+                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  s.BindInt(1, run_).BindText(2, u.unit).BindText(3, u.kind).BindInt(4, u.learn_seed).BindInt(5, u.point);
+  s.BindText(6, u.agent).BindReal(7, u.seconds).BindInt(8, u.trials).BindInt(9, u.rank).Run();
+}
+
+std::vector<UnitRow> ResultStore::ReadUnits() const {
+  std::vector<UnitRow> out;
+  if (!HasTable(*db_, "units")) return out;
+  auto s = db_->Prepare("SELECT unit, kind, learn_seed, point, agent, seconds, trials, rank FROM units WHERE run = ?1 ORDER BY rowid");
+  s.BindInt(1, run_);
+  while (s.Step()) {
+    out.push_back({s.TextAt(0), s.TextAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.TextAt(4),
+                   s.RealAt(5), static_cast<long>(s.IntAt(6)), static_cast<int>(s.IntAt(7))});
+  }
+  return out;
+}
+
+void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
+  // Read-only; immutable (no -wal or -shm made beside it) when no writer left a -wal behind.
+  struct stat st {};
+  const bool wal = stat((path + "-wal").c_str(), &st) == 0;
+  auto attach = db_->Prepare("ATTACH DATABASE ?1 AS shard");
+  attach.BindText(1, sql::FileUri(path) + (wal ? "?mode=ro" : "?immutable=1")).Run();
+  try {
+    sql::Transaction t(*db_);
+    auto clash = db_->Prepare(
+        "SELECT s.point, s.learn_seed, s.key FROM shard.models s JOIN main.models m ON m.run = ?1 AND m.point = s.point "
+        "AND m.learn_seed = s.learn_seed AND m.key = s.key WHERE s.run = ?2 AND m.blob != s.blob LIMIT 1");
+    clash.BindInt(1, run_).BindInt(2, run);
+    if (clash.Step()) {
+      throw StoreError(path + ": model '" + clash.TextAt(2) + "' of learning seed " + std::to_string(clash.IntAt(1)) +
+                       " differs from the one stored in " + db_->Path() + "; nothing merged");
+    }
+    for (const char* table : {"points", "contrasts", "learn_seeds", "plans", "agents", "models", "trials", "diagnostics",
+                              "latencies", "traces", "stops", "units"}) {
+      auto exists = db_->Prepare("SELECT count(*) FROM shard.sqlite_schema WHERE type = 'table' AND name = ?1");
+      exists.BindText(1, table);
+      exists.Step();
+      if (exists.IntAt(0) == 0) continue;  // an older shard store without it
+      auto columns = db_->Prepare(std::string("SELECT name FROM pragma_table_info('") + table + "', 'shard')");
+      std::string names, values;
+      while (columns.Step()) {
+        const std::string c = columns.TextAt(0);
+        names += (names.empty() ? "" : ", ") + c;
+        values += (values.empty() ? "" : ", ") + (c == "run" ? std::string("?1") : c);
+      }
+      auto copy = db_->Prepare(std::string("INSERT OR IGNORE INTO main.") + table + " (" + names + ") SELECT " + values +
+                               " FROM shard." + table + " WHERE run = ?2");
+      copy.BindInt(1, run_).BindInt(2, run).Run();
+    }
+    t.Commit();
+  } catch (...) {
+    db_->Exec("DETACH DATABASE shard");
+    throw;
+  }
+  db_->Exec("DETACH DATABASE shard");
 }
 
 void ResultStore::MarkEnded() {

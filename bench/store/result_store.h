@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -65,6 +66,17 @@ struct TrialCount {
   int point = 0, learn_seed = 0;
   std::string agent;
   int done = 0;
+};
+
+/// One unit of work as it ran (table units): what the scaling model replays.
+struct UnitRow {
+  std::string unit;  ///< its stable name (bench::UnitKey::Text)
+  std::string kind;  ///< "explore", "learn" or "evaluate"
+  int learn_seed = 0, point = 0;
+  std::string agent;  ///< evaluations only
+  double seconds = 0;
+  long trials = 0;
+  int rank = 0;  ///< the MPI rank (or 0) that ran it
 };
 
 /// A results store open on one run.
@@ -139,6 +151,22 @@ class ResultStore {
 
   /// Records the time the run ended (UTC, ISO 8601).
   void MarkEnded();
+  /// Whether the run has ended (MarkEnded was called).
+  bool Ended() const;
+
+  /// The run's provenance by key (ranks, threads_per_rank, shard, ...): replaces a key's value.
+  void WriteRunInfo(const std::string& key, const std::string& value);
+  std::map<std::string, std::string> ReadRunInfo() const;
+  /// Records a unit of work (a unit run again replaces its row: the latest cost).
+  void WriteUnit(const UnitRow& unit);
+  std::vector<UnitRow> ReadUnits() const;
+  /// Copies every row of run `run` of the store at `path` (opened read-only) into this run, in one
+  /// transaction: rows already here are kept (a row stored twice is stored once); a model stored
+  /// here with other bytes is a StoreError. For merging shards (store_merge.h).
+  void CopyRunFrom(const std::string& path, std::int64_t run);
+  /// The file and the run's id in it (for merging stores).
+  const std::string& Path() const;
+  std::int64_t RunId() const { return run_; }
 
  private:
   ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed);

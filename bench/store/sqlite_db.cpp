@@ -14,6 +14,8 @@ namespace {
   throw StoreError(std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
 
+}  // namespace
+
 // `path` as a file: URI, every byte but unreserved ones and '/' percent-encoded.
 std::string FileUri(const std::string& path) {
   std::string out = "file:";
@@ -29,8 +31,6 @@ std::string FileUri(const std::string& path) {
   }
   return out;
 }
-
-}  // namespace
 
 Statement::Statement(sqlite3* db, std::string_view text) : db_(db) {
   if (sqlite3_prepare_v2(db_, text.data(), static_cast<int>(text.size()), &stmt_, nullptr) != SQLITE_OK) {
@@ -105,11 +105,13 @@ bool Statement::NullAt(int col) const { return sqlite3_column_type(stmt_, col) =
 bool Statement::TextTypeAt(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_TEXT; }
 
 Database::Database(const std::string& path, Mode mode) : path_(path) {
-  const int flags = mode == Mode::kReadOnly    ? SQLITE_OPEN_READONLY
-                    : mode == Mode::kImmutable ? SQLITE_OPEN_READONLY | SQLITE_OPEN_URI
-                    : mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE
-                                               : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  const std::string name = mode == Mode::kImmutable ? FileUri(path) + "?immutable=1" : path;
+  // Every path goes in as a file: URI (ours, percent-encoded), so that ATTACH may name a file
+  // read-only (`?mode=ro`) and no user path is ever parsed as a URI.
+  const int flags = SQLITE_OPEN_URI | (mode == Mode::kReadOnly    ? SQLITE_OPEN_READONLY
+                                       : mode == Mode::kImmutable ? SQLITE_OPEN_READONLY
+                                       : mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE
+                                                                  : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const std::string name = FileUri(path) + (mode == Mode::kImmutable ? "?immutable=1" : "");
   if (sqlite3_open_v2(name.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);

@@ -22,6 +22,9 @@ class StoreError : public std::runtime_error {
 namespace sql {
 
 /// A prepared statement; binds are 1-based, columns 0-based (as in SQLite).
+/// `path` as an SQLite file: URI (every byte but unreserved ones and '/' percent-encoded).
+std::string FileUri(const std::string& path);
+
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view text);

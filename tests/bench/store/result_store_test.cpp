@@ -299,13 +299,13 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
-    EXPECT_EQ(version(), "2") << "a new run accepted into it upgrades it too";
+    EXPECT_EQ(version(), "3") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
-    EXPECT_EQ(version(), "2");
+    EXPECT_EQ(version(), "3");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
     const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
@@ -319,9 +319,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("UPDATE meta SET value = '3' WHERE key = 'schema_version';");
+    db.Exec("UPDATE meta SET value = '4' WHERE key = 'schema_version';");
   }
-  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '3', this binary reads versions 1 to 2"),
+  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '4', this binary reads versions 1 to 3"),
             std::string::npos);
 }
 

@@ -1,0 +1,31 @@
+// The processes a sweep runs on, as the sweep command sees them: one process (no Cluster at all)
+// or MPI ranks (app/mpi/, the only code that knows MPI). Rank 0 alone opens and writes the
+// store; it serves it to the other ranks while it runs units itself.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "app/record_store.h"
+#include "bench/experiment/sweep_runner.h"
+
+namespace mmrl::app {
+
+class Cluster {
+ public:
+  virtual ~Cluster() = default;
+  virtual int Rank() const = 0;
+  virtual int Size() const = 0;
+  /// Every rank learns rank 0's verdict on starting: "" to go on, else the error rank 0 reports
+  /// (the other ranks then stop quietly).
+  virtual std::string Agree(const std::string& verdict) = 0;
+  /// Ends every rank of the job with `code` (after this rank has said why).
+  [[noreturn]] virtual void Abort(int code) = 0;
+  /// Runs `work` on every rank. On rank 0, `served` (the open store) is served to the other ranks
+  /// while `work` runs here on it too; Run returns once every rank is done, with the counts of all
+  /// ranks summed. On the other ranks `work` runs on records that live on rank 0 (`served` is
+  /// unused) and Run returns its own counts. A rank that fails ends the job with its message.
+  virtual bench::SweepCounts Run(RecordStore* served, const std::function<bench::SweepCounts(RecordStore&)>& work) = 0;
+};
+
+}  // namespace mmrl::app

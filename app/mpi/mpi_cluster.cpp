@@ -1,0 +1,363 @@
+// Rank 0 serves the store; every rank (rank 0 too, on a second thread) walks the sweep and runs
+// the units it claims. A request is one message (tag = operation, bytes = app/record_wire.h) and
+// gets one reply. Nobody spins: waits poll with short sleeps, so a rank's cores are left to TBB.
+#include "app/mpi/mpi_cluster.h"
+
+#include <mpi.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <thread>
+
+#include "app/record_wire.h"
+
+namespace mmrl::app {
+namespace {
+
+enum Op : int {
+  kLoadAgent = 1, kSaveAgent, kLoadSeed, kSaveSeed, kLoadBlob, kSaveBlob, kSaveTrace, kSaveUnit, kClaim, kDone, kFailed,
+  kReply = 100, kVerdict
+};
+
+void Sleep(std::chrono::microseconds& wait, std::chrono::microseconds cap) {
+  std::this_thread::sleep_for(wait);
+  wait = std::min(wait * 2, cap);
+}
+
+// Waits for `request` without spinning a core.
+void Await(MPI_Request& request, MPI_Status* status) {
+  auto wait = std::chrono::microseconds(20);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, status);
+    if (done) return;
+    Sleep(wait, std::chrono::microseconds(1000));
+  }
+}
+
+void Send(const std::string& bytes, int to, int tag) {
+  MPI_Request r;
+  MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &r);
+  Await(r, MPI_STATUS_IGNORE);
+}
+
+// The next message from `from` with `tag` (any when negative), waiting without spinning.
+std::string Receive(int from, int tag, MPI_Status* status) {
+  MPI_Status st;
+  auto wait = std::chrono::microseconds(20);
+  for (int flag = 0;;) {
+    MPI_Iprobe(from < 0 ? MPI_ANY_SOURCE : from, tag < 0 ? MPI_ANY_TAG : tag, MPI_COMM_WORLD, &flag, &st);
+    if (flag) break;
+    Sleep(wait, std::chrono::microseconds(1000));
+  }
+  int n = 0;
+  MPI_Get_count(&st, MPI_BYTE, &n);
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(bytes.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (status) *status = st;
+  return bytes;
+}
+
+wire::Writer& Counts(wire::Writer& w, const bench::SweepCounts& c) {
+  return w.Int(c.explored).Int(c.explore_reused).Int(c.explore_resumed).Int(c.learned).Int(c.learn_reused).Int(c.evaluated)
+      .Int(c.eval_reused).Int(c.eval_resumed).Int(c.trials_run).Int(c.traces);
+}
+
+bench::SweepCounts Counts(wire::Reader& r) {
+  bench::SweepCounts c;
+  for (long* f : {&c.explored, &c.explore_reused, &c.explore_resumed, &c.learned, &c.learn_reused, &c.evaluated,
+                  &c.eval_reused, &c.eval_resumed, &c.trials_run, &c.traces}) {
+    *f = static_cast<long>(r.Int());
+  }
+  return c;
+}
+
+void Add(bench::SweepCounts& a, const bench::SweepCounts& b) {
+  a.explored += b.explored, a.explore_reused += b.explore_reused, a.explore_resumed += b.explore_resumed;
+  a.learned += b.learned, a.learn_reused += b.learn_reused, a.evaluated += b.evaluated, a.eval_reused += b.eval_reused;
+  a.eval_resumed += b.eval_resumed, a.trials_run += b.trials_run, a.traces += b.traces;
+}
+
+// The records of rank 0, as another rank reaches them: one request, one reply.
+class RemoteRecords final : public RecordStore {
+ public:
+  RemoteRecords(int rank, int ranks) : rank_(rank), ranks_(ranks) {}
+  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+                                                int trials) override {
+    wire::Writer w;
+    w.Int(point).Int(learn_seed).Text(agent).Int(adaptive).Int(trials);
+    const std::string reply = Call(kLoadAgent, w.Bytes());
+    wire::Reader r(reply);
+    if (r.Int() == 0) return std::nullopt;
+    return r.Agent();
+  }
+  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
+    wire::Writer w;
+    w.Int(point).Int(learn_seed).Int(agent_index).Agent(agent);
+    Call(kSaveAgent, w.Bytes());
+  }
+  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
+    wire::Writer w;
+    w.Int(point).Int(learn_seed);
+    const std::string reply = Call(kLoadSeed, w.Bytes());
+    wire::Reader r(reply);
+    if (r.Int() == 0) return std::nullopt;
+    return r.Seed();
+  }
+  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override {
+    wire::Writer w;
+    w.Int(point).Seed(seed);
+    Call(kSaveSeed, w.Bytes());
+  }
+  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override {
+    wire::Writer w;
+    w.Int(learn_seed).Text(key);
+    const std::string reply = Call(kLoadBlob, w.Bytes());
+    wire::Reader r(reply);
+    if (r.Int() == 0) return std::nullopt;
+    return r.Text();
+  }
+  void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
+    wire::Writer w;
+    w.Int(learn_seed).Text(key).Text(bytes);
+    Call(kSaveBlob, w.Bytes());
+  }
+  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
+                 const std::vector<reports::TraceRow>& rows) override {
+    wire::Writer w;
+    w.Int(point).Int(learn_seed).Int(agent_index).Agent(bare).Int(trial).Trace(rows);
+    Call(kSaveTrace, w.Bytes());
+  }
+  void SaveUnit(const bench::UnitRow& unit) override {
+    wire::Writer w;
+    w.Unit(unit);
+    Call(kSaveUnit, w.Bytes());
+  }
+  bool ClaimFor(const std::string& unit, int rank) override {
+    wire::Writer w;
+    w.Text(unit).Int(rank);
+    const std::string reply = Call(kClaim, w.Bytes());
+    wire::Reader r(reply);
+    return r.Int() != 0;
+  }
+  int Rank() const override { return rank_; }
+  int Ranks() const override { return ranks_; }
+
+ private:
+  std::string Call(int op, const std::string& request) {
+    Send(request, 0, op);
+    return Receive(0, kReply, nullptr);
+  }
+  int rank_, ranks_;
+};
+
+// Rank 0's answer to one request.
+std::string Serve(RecordStore& store, int op, const std::string& request) {
+  wire::Reader r(request);
+  wire::Writer w;
+  switch (op) {
+    case kLoadAgent: {
+      const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int());
+      const std::string agent = r.Text();
+      const bool adaptive = r.Int() != 0;
+      const int trials = static_cast<int>(r.Int());
+      const auto a = store.LoadAgent(point, seed, agent, adaptive, trials);
+      w.Int(a.has_value());
+      if (a) w.Agent(*a);
+      break;
+    }
+    case kSaveAgent: {
+      const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int()), index = static_cast<int>(r.Int());
+      store.SaveAgent(point, seed, index, r.Agent());
+      break;
+    }
+    case kLoadSeed: {
+      const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int());
+      const auto s = store.LoadLearnSeed(point, seed);
+      w.Int(s.has_value());
+      if (s) w.Seed(*s);
+      break;
+    }
+    case kSaveSeed: {
+      const int point = static_cast<int>(r.Int());
+      store.SaveLearnSeed(point, r.Seed());
+      break;
+    }
+    case kLoadBlob: {
+      const int seed = static_cast<int>(r.Int());
+      const auto b = store.LoadBlob(seed, r.Text());
+      w.Int(b.has_value());
+      if (b) w.Text(*b);
+      break;
+    }
+    case kSaveBlob: {
+      const int seed = static_cast<int>(r.Int());
+      const std::string key = r.Text();
+      store.SaveBlob(seed, key, r.Text());
+      break;
+    }
+    case kSaveTrace: {
+      const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int()), index = static_cast<int>(r.Int());
+      const reports::AgentRecord bare = r.Agent();
+      const int trial = static_cast<int>(r.Int());
+      store.SaveTrace(point, seed, index, bare, trial, r.Trace());
+      break;
+    }
+    case kSaveUnit:
+      store.SaveUnit(r.Unit());
+      break;
+    case kClaim: {
+      const std::string unit = r.Text();
+      w.Int(store.ClaimFor(unit, static_cast<int>(r.Int())));
+      break;
+    }
+    default:
+      throw std::runtime_error("mpi: unknown request " + std::to_string(op));
+  }
+  return w.Bytes();
+}
+
+// Rank 0 stopped from outside (mpirun ends the job when a rank dies): say what is kept.
+void OnTerminate(int) {
+  static const char message[] =
+      "\nerror: the MPI job was stopped while the sweep ran (a rank died, or the job was cancelled; mpirun names the "
+      "rank). Every unit finished so far is in the store: run the same command again, with any number of ranks, to "
+      "resume.\n";
+  const ssize_t ignored = write(STDERR_FILENO, message, sizeof message - 1);
+  (void)ignored;
+  // Alive a moment longer, so that mpirun forwards the message before it sees this rank end (it
+  // sends SIGKILL only after odls_base_sigkill_timeout, 1 s by default).
+  const timespec pause{0, 300'000'000};
+  nanosleep(&pause, nullptr);
+  _exit(1);
+}
+
+class MpiCluster final : public Cluster {
+ public:
+  MpiCluster(int* argc, char*** argv) {
+    int provided = 0;
+    MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    if (provided < MPI_THREAD_FUNNELED) {
+      std::fprintf(stderr, "error: this MPI library gives no MPI_THREAD_FUNNELED; mmrl needs it\n");
+      MPI_Abort(MPI_COMM_WORLD, 2);
+    }
+  }
+  ~MpiCluster() override { MPI_Finalize(); }
+  int Rank() const override { return rank_; }
+  int Size() const override { return size_; }
+
+  std::string Agree(const std::string& verdict) override {
+    std::string v = verdict;
+    long n = static_cast<long>(v.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    v.resize(static_cast<std::size_t>(n));
+    MPI_Bcast(v.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD);
+    return v;
+  }
+
+  [[noreturn]] void Abort(int code) override {
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::_Exit(code);
+  }
+
+  bench::SweepCounts Run(RecordStore* served, const std::function<bench::SweepCounts(RecordStore&)>& work) override {
+    if (rank_ != 0) return RunWorker(work);
+    std::signal(SIGTERM, OnTerminate);
+    std::signal(SIGINT, OnTerminate);
+    SharedRecords local(*served, 0, size_);
+    bench::SweepCounts total;
+    std::exception_ptr failed;
+    std::atomic<bool> local_done{false};
+    std::thread worker([&] {
+      try {
+        total = work(local);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      local_done = true;
+    });
+    int finished = 0;
+    std::string error;
+    while (error.empty() && (finished < size_ - 1 || !local_done)) {
+      if (local_done && failed) break;
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        continue;
+      }
+      const std::string request = Receive(st.MPI_SOURCE, st.MPI_TAG, nullptr);
+      if (st.MPI_TAG == kDone) {
+        wire::Reader r(request);
+        remote_.push_back(Counts(r));
+        ++finished;
+        continue;
+      }
+      if (st.MPI_TAG == kFailed) {
+        error = "rank " + std::to_string(st.MPI_SOURCE) + ": " + request;
+        break;
+      }
+      try {
+        Send(Serve(*served, st.MPI_TAG, request), st.MPI_SOURCE, kReply);
+      } catch (const std::exception& e) {
+        error = std::string("rank 0, serving rank ") + std::to_string(st.MPI_SOURCE) + ": " + e.what();
+      }
+    }
+    if (error.empty() && failed) {
+      try {
+        std::rethrow_exception(failed);
+      } catch (const std::exception& e) {
+        error = std::string("rank 0: ") + e.what();
+      }
+    }
+    if (!error.empty()) {
+      // The store holds every unit finished so far (each is one transaction): a rerun resumes.
+      std::fprintf(stderr, "\nerror: %s\nThe store holds every unit finished so far: run the same command again to resume.\n",
+                   error.c_str());
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    worker.join();
+    std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGINT, SIG_DFL);
+    for (const auto& c : remote_) Add(total, c);
+    return total;
+  }
+
+ private:
+  bench::SweepCounts RunWorker(const std::function<bench::SweepCounts(RecordStore&)>& work) {
+    RemoteRecords remote(rank_, size_);
+    SharedRecords shared(remote, rank_, size_);
+    try {
+      const bench::SweepCounts counts = work(shared);
+      wire::Writer w;
+      Send(Counts(w, counts).Bytes(), 0, kDone);
+      return counts;
+    } catch (const std::exception& e) {
+      Send(e.what(), 0, kFailed);
+      std::this_thread::sleep_for(std::chrono::seconds(30));  // rank 0 ends the job meanwhile
+      MPI_Abort(MPI_COMM_WORLD, 1);
+      throw;
+    }
+  }
+
+  int rank_ = 0, size_ = 1;
+  std::vector<bench::SweepCounts> remote_;
+};
+
+}  // namespace
+
+bool LaunchedByMpirun() { return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr; }
+
+std::unique_ptr<Cluster> MakeMpiCluster(int* argc, char*** argv) { return std::make_unique<MpiCluster>(argc, argv); }
+
+}  // namespace mmrl::app

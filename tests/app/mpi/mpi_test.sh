@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The real mpirun: a sweep stores the same rows from one process (no MPI), -np 1, 2, 3 and
+# 8 --oversubscribe; a rank killed with SIGKILL mid-sweep ends the job, without a hang, with
+# rank 0's message; the same command again, on another number of ranks, resumes and ends with the
+# rows of an uninterrupted run. Usage: mpi_test.sh MMRL SOURCE_DIR WORK_DIR
+set -euo pipefail
+mmrl=$1 src=$2 work=$3
+rows="$src/tests/app/mpi/store_rows.sh"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+small=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=3 eval.trials=30 --traces 1)
+
+"$mmrl" sweep "${small[@]}" --threads 2 --db one.db -o one >/dev/null 2>&1
+"$rows" one.db >one.rows
+for n in 1 2 3 8; do
+  timeout 300 mpirun -np $n "$mmrl" sweep "${small[@]}" --threads 1 --db np$n.db -o np$n >np$n.out 2>np$n.err ||
+    { cat np$n.err >&2; fail "mpirun -np $n failed"; }
+  "$rows" np$n.db | cmp -s - one.rows || fail "-np $n stored other rows than one process"
+  grep -q "on $n MPI ranks" np$n.out || fail "-np $n: the sweep does not say it ran on $n ranks"
+  [ "$(sqlite3 np$n.db "SELECT value FROM run_info WHERE key = 'ranks'")" = "$n" ] || fail "-np $n: ranks not recorded"
+done
+cmp -s one/sweep.csv np3/sweep.csv || fail "the report of -np 3 differs"
+
+# A worker rank killed mid-sweep.
+long=("$src/configs/smoke.yaml" gate.lambda=5,10,20,40 learn.seeds=3 eval.trials=600)
+# In a session of its own: mpirun ending the job signals its process group, which is not ours.
+( rc=0; setsid --wait timeout 120 mpirun -np 3 "$mmrl" sweep "${long[@]}" --threads 1 --db killed.db -o killed >killed.out 2>killed.err || rc=$?
+  echo $rc >killed.rc ) &
+job=$!
+victim=""
+for _ in $(seq 1 600); do  # wait for the first stored trials, then kill a rank that is not rank 0
+  if [ -s killed.db ] && [ "$(sqlite3 killed.db 'SELECT count(*) FROM trials' 2>/dev/null || echo 0)" -gt 0 ]; then
+    for pid in $(pgrep -f "^$mmrl sweep .*killed.db" || true); do
+      r=$(tr '\0' '\n' </proc/$pid/environ 2>/dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p')
+      if [ -n "$r" ] && [ "$r" != 0 ]; then victim=$pid; break; fi
+    done
+    [ -n "$victim" ] && break
+  fi
+  sleep 0.1
+done
+[ -n "$victim" ] || fail "no worker rank to kill"
+kill -9 "$victim"
+wait $job
+rc=$(cat killed.rc)
+[ "$rc" != 0 ] || fail "the job with a killed rank exited 0"
+[ "$rc" != 124 ] || fail "the job with a killed rank hung (timeout)"
+grep -q "Every unit finished so far is in the store" killed.err || { cat killed.err >&2; fail "no message from rank 0"; }
+stored=$(sqlite3 killed.db 'SELECT count(*) FROM trials')
+timeout 300 mpirun -np 2 "$mmrl" sweep "${long[@]}" --threads 1 --db killed.db -o killed >resumed.out 2>resumed.err ||
+  { cat resumed.err >&2; fail "the resumed run failed"; }
+grep -q "resuming the run" resumed.out || fail "the rerun did not resume"
+"$mmrl" sweep "${long[@]}" --threads 2 --db whole.db -o whole >/dev/null 2>&1
+"$rows" killed.db | cmp -s - <("$rows" whole.db) || fail "killed and resumed rows differ from an uninterrupted run's"
+echo "mpi: identical rows at 1, 2, 3 and 8 ranks; a killed rank ended the job (rc $rc, $stored trials kept); resumed on 2 ranks to the uninterrupted rows"
