@@ -34,6 +34,7 @@ class Writer {
 class Reader {
  public:
   explicit Reader(const std::string& bytes) : in_(bytes) {}
+  explicit Reader(std::string&&) = delete;  ///< reads in place: the bytes must outlive the reader
   std::int64_t Int();
   double Real();
   std::string Text();

@@ -59,6 +59,7 @@ add_executable(mmrl_tests
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp
   app/identifiability_command_test.cpp
+  app/record_wire_test.cpp
   ../app/run_record.cpp
   ../app/record_store.cpp
   ../app/record_wire.cpp

@@ -327,5 +327,55 @@ TEST(SweepRunner, AdaptiveEvaluationsAreSharedOnlyUnderTheSameBudgetRule) {
   }
 }
 
+// Job-array shards: every unit belongs to exactly one shard (an exploration to each shard whose
+// learned systems need it), and the shards' stores together hold the unsharded sweep's results.
+class ShardStore : public MemoryStore {
+ public:
+  explicit ShardStore(const ShardShare& share) : share_(share) {}
+  bool Claim(const UnitKey& unit) override { return share_.Owns(unit); }
+
+ private:
+  const ShardShare& share_;
+};
+
+TEST(SweepRunner, ShardsSplitTheUnitsAndTogetherGiveTheUnshardedResults) {
+  std::vector<SweepPointConfig> points;
+  int index = 0;
+  for (const char* prior : {"0.5", "2"}) {
+    for (const char* lambda : {"5", "40"}) {
+      const std::vector<std::string> o = {std::string("model.prior=") + prior, std::string("gate.lambda=") + lambda};
+      points.push_back({index++, o[0] + "," + o[1], o, Small(o)});
+    }
+  }
+  MemoryStore whole;
+  RunSweep(points, "smoke.yaml", {2, false}, &whole);
+  const int n = 3;
+  std::map<std::tuple<int, int, std::string>, AgentRun> joined;
+  std::map<std::pair<int, int>, int> seed_records;
+  long explored = 0;
+  int systems = 0;
+  for (int i = 0; i < n; ++i) {
+    const ShardShare share(points, i, n);
+    EXPECT_EQ(share.Systems(), 2 * 2) << "2 learning seeds x 2 model.prior values";
+    systems += share.Owned();
+    ShardStore shard(share);
+    explored += RunSweep(points, "smoke.yaml", {2, false}, &shard).counts.explored;
+    for (const auto& [key, run] : shard.runs) {
+      EXPECT_TRUE(joined.emplace(key, run).second) << "a unit in two shards";
+    }
+    for (const auto& [key, seed] : shard.seeds) ++seed_records[key];
+  }
+  EXPECT_EQ(systems, 4) << "every learned system in exactly one shard";
+  EXPECT_EQ(explored, 4) << "each shard explores only the seeds its systems need: 2 seeds, 2 shards need each";
+  ASSERT_EQ(joined.size(), whole.runs.size());
+  for (const auto& [key, run] : whole.runs) {
+    EXPECT_EQ(HashResults(joined.at(key).trials), HashResults(run.trials)) << std::get<2>(key);
+  }
+  EXPECT_EQ(seed_records.size(), whole.seeds.size());
+  for (const auto& [key, count] : seed_records) EXPECT_EQ(count, 1) << "a learning record stored by one shard";
+  EXPECT_THROW(ShardShare(points, 3, 3), std::invalid_argument);
+  EXPECT_THROW(ShardShare(points, 0, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace mmrl::bench
