@@ -23,6 +23,7 @@
 #include "app/identifiability_command.h"
 #include "app/plan_command.h"
 #include "app/power_command.h"
+#include "app/scaling_command.h"
 #include "app/store_commands.h"
 #include "app/sweep_command.h"
 #include "bench/store/result_store.h"
@@ -303,6 +304,9 @@ int main(int argc, char** argv) {
   app::PowerRequest power_request;
   auto* power = app::AddPowerCommand(app, power_request);
 
+  app::ScalingRequest scaling_request;
+  auto* scaling = app::AddScalingCommand(app, scaling_request);
+
   app::IdentifiabilityRequest identifiability_request;
   auto* identifiability = app::AddIdentifiabilityCommand(app, identifiability_request);
 
@@ -317,6 +321,7 @@ int main(int argc, char** argv) {
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
     if (*report) return app::ReportCommand(report_db, report_out, report_run);
     if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out);
+    if (*scaling) return app::ScalingCommand(scaling_request);
     if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run);
     if (*check) return Check(config_path, overrides);
     if (*keys) return Keys(markdown);

@@ -83,7 +83,8 @@ Writer& Writer::Trace(const std::vector<reports::TraceRow>& rows) {
 }
 
 Writer& Writer::Unit(const bench::UnitRow& u) {
-  return Text(u.unit).Text(u.kind).Int(u.learn_seed).Int(u.point).Text(u.agent).Real(u.seconds).Int(u.trials).Int(u.rank);
+  Text(u.unit).Text(u.kind).Int(u.learn_seed).Int(u.point).Text(u.agent).Text(u.learn_key).Int(u.adaptive);
+  return Real(u.seconds).Int(u.trials).Int(u.rank);
 }
 
 std::int64_t Reader::Int() {
@@ -233,6 +234,8 @@ bench::UnitRow Reader::Unit() {
   u.learn_seed = static_cast<int>(Int());
   u.point = static_cast<int>(Int());
   u.agent = Text();
+  u.learn_key = Text();
+  u.adaptive = Int() != 0;
   u.seconds = Real();
   u.trials = static_cast<long>(Int());
   u.rank = static_cast<int>(Int());

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "app/run_record.h"
 #include "bench/experiment/provenance.h"
 
@@ -104,8 +106,9 @@ int StoreSink::FirstSeed(int seeds) { return seeds > 0 ? static_cast<int>(static
 
 void StoreSink::RecordUnit(const bench::UnitCost& cost) {
   const char* kind = cost.unit.stage == bench::Stage::kExplore ? "explore" : cost.unit.stage == bench::Stage::kLearn ? "learn" : "evaluate";
-  records_->SaveUnit({cost.unit.Text(), kind, cost.unit.learn_seed, cost.point, cost.unit.agent, cost.seconds, cost.trials,
-                      records_->Rank()});
+  records_->SaveUnit({cost.unit.Text(), kind, cost.unit.learn_seed, cost.point, cost.unit.agent,
+                      cost.unit.stage == bench::Stage::kExplore ? "" : fmt::format("{:016x}", cost.unit.learn_key),
+                      cost.unit.adaptive, cost.seconds, cost.trials, records_->Rank()});
 }
 
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,

@@ -54,6 +54,7 @@ add_executable(mmrl_tests
   bench/experiment/exploration_spec_test.cpp
   bench/experiment/golden_learned_test.cpp
   bench/experiment/ceiling_test.cpp
+  bench/experiment/scaling_model_test.cpp
   bench/store/result_store_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp

@@ -93,8 +93,8 @@ CREATE TABLE traces (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed IN
 constexpr const char* kVersion3Tables = R"sql(
 CREATE TABLE IF NOT EXISTS run_info (run INTEGER NOT NULL, key TEXT NOT NULL, value TEXT NOT NULL, PRIMARY KEY (run, key));
 CREATE TABLE IF NOT EXISTS units (run INTEGER NOT NULL, unit TEXT NOT NULL, kind TEXT NOT NULL, learn_seed INTEGER NOT NULL,
-  point INTEGER NOT NULL, agent TEXT NOT NULL, seconds REAL NOT NULL, trials INTEGER NOT NULL, rank INTEGER NOT NULL,
-  PRIMARY KEY (run, unit));
+  point INTEGER NOT NULL, agent TEXT NOT NULL, learn_key TEXT NOT NULL, adaptive INTEGER NOT NULL, seconds REAL NOT NULL,
+  trials INTEGER NOT NULL, rank INTEGER NOT NULL, PRIMARY KEY (run, unit));
 )sql";
 
 // Added by schema version 2 (upgrading a version-1 store adds it, empty).
@@ -387,20 +387,22 @@ std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
 }
 
 void ResultStore::WriteUnit(const UnitRow& u) {
-  auto s = db_->Prepare("INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, seconds, trials, rank) "
-                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  auto s = db_->Prepare("INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, "
+                        "trials, rank) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   s.BindInt(1, run_).BindText(2, u.unit).BindText(3, u.kind).BindInt(4, u.learn_seed).BindInt(5, u.point);
-  s.BindText(6, u.agent).BindReal(7, u.seconds).BindInt(8, u.trials).BindInt(9, u.rank).Run();
+  s.BindText(6, u.agent).BindText(7, u.learn_key).BindInt(8, u.adaptive).BindReal(9, u.seconds).BindInt(10, u.trials);
+  s.BindInt(11, u.rank).Run();
 }
 
 std::vector<UnitRow> ResultStore::ReadUnits() const {
   std::vector<UnitRow> out;
   if (!HasTable(*db_, "units")) return out;
-  auto s = db_->Prepare("SELECT unit, kind, learn_seed, point, agent, seconds, trials, rank FROM units WHERE run = ?1 ORDER BY rowid");
+  auto s = db_->Prepare("SELECT unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, trials, rank FROM units "
+                        "WHERE run = ?1 ORDER BY rowid");
   s.BindInt(1, run_);
   while (s.Step()) {
     out.push_back({s.TextAt(0), s.TextAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.TextAt(4),
-                   s.RealAt(5), static_cast<long>(s.IntAt(6)), static_cast<int>(s.IntAt(7))});
+                   s.TextAt(5), s.IntAt(6) != 0, s.RealAt(7), static_cast<long>(s.IntAt(8)), static_cast<int>(s.IntAt(9))});
   }
   return out;
 }

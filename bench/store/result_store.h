@@ -73,7 +73,9 @@ struct UnitRow {
   std::string unit;  ///< its stable name (bench::UnitKey::Text)
   std::string kind;  ///< "explore", "learn" or "evaluate"
   int learn_seed = 0, point = 0;
-  std::string agent;  ///< evaluations only
+  std::string agent;      ///< evaluations only
+  std::string learn_key;  ///< the learned system it needs (16 hex digits; "" for an exploration)
+  bool adaptive = false;  ///< an evaluation with an adaptive budget
   double seconds = 0;
   long trials = 0;
   int rank = 0;  ///< the MPI rank (or 0) that ran it

@@ -71,7 +71,8 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   s.explore_seconds = 1, s.plan_seconds = 2, s.eval_seconds = 3;
   s.agents = {Sample()};
   std::vector<reports::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}}, {8, 0, 0, 0, 0, 0, 0, 0, 0, 0, {}}};
-  const bench::UnitRow u{"evaluate 3 00ff:multi-module:fixed", "evaluate", 3, 11, "multi-module", 2.5, 500, 7};
+  const bench::UnitRow u{"evaluate 3 00ff:multi-module:fixed", "evaluate", 3, 11, "multi-module", "00000000000000aa", true,
+                         2.5, 500, 7};
   const std::string bytes = Writer().Seed(s).Trace(rows).Unit(u).Bytes();
   Reader r(bytes);
   const auto s2 = r.Seed();
@@ -90,6 +91,8 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   EXPECT_EQ(rows2[0].gates, rows[0].gates);
   EXPECT_EQ(u2.unit, u.unit);
   EXPECT_EQ(u2.rank, 7);
+  EXPECT_EQ(u2.learn_key, "00000000000000aa");
+  EXPECT_TRUE(u2.adaptive);
   EXPECT_EQ(u2.trials, 500);
 }
 

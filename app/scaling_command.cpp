@@ -1,0 +1,212 @@
+#include "app/scaling_command.h"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "app/record_store.h"
+#include "app/record_wire.h"
+#include "bench/experiment/scaling_model.h"
+#include "bench/experiment/stages.h"
+#include "bench/store/result_store.h"
+#include "reports/atomic_file.h"
+#include "reports/subprocess.h"
+
+namespace mmrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double Time(int n, F f) {
+  const auto t = Clock::now();
+  for (int i = 0; i < n; ++i) f(i);
+  return std::chrono::duration<double>(Clock::now() - t).count() / n;
+}
+
+std::string DumpValue(const std::string& dump, const std::string& key) {
+  std::istringstream in(dump);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
+  }
+  return "";
+}
+
+// Rank 0's request costs, measured on a scratch store beside nothing of the user's: writing and
+// reading back a unit like `sample`, a miss, a claim, and an exploration of `blob` bytes.
+bench::ServerCosts MeasureServer(const reports::AgentRecord& sample, const std::string& blob) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("mmrl_scaling_{}", getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  bench::ServerCosts c;
+  {
+    bench::ResultStore store = bench::ResultStore::Open((dir / "scratch.db").string(), {"scratch", "", "x: 1\n", 1, "", "r", 1});
+    LocalRecords records(store);
+    for (int p = 0; p < 2; ++p) store.WritePoint({p, std::to_string(p), {}});
+    reports::AgentRecord one = sample;
+    one.trials.resize(1);
+    const int n = 40;
+    const double full = Time(n, [&](int i) { records.SaveAgent(0, i, 0, sample); });
+    const double single = Time(n, [&](int i) { records.SaveAgent(1, i, 0, one); });
+    const double t = static_cast<double>(sample.trials.size());
+    c.write_trial = t > 1 ? std::max(0.0, (full - single) / (t - 1)) : 0;
+    c.write_unit = std::max(0.0, single - c.write_trial);
+    c.read_miss = Time(400, [&](int i) { records.LoadAgent(0, 1000 + i, sample.name, false, static_cast<int>(t)); });
+    const double hit = Time(n, [&](int i) { records.LoadAgent(0, i, sample.name, false, static_cast<int>(t)); });
+    c.read_trial = t > 0 ? hit / t : 0;
+    c.read_unit = 0;
+    c.claim = Time(20000, [&](int i) { records.ClaimFor("evaluate " + std::to_string(i), 1); });
+    if (!blob.empty()) {
+      const double w = Time(5, [&](int i) { records.SaveBlob(i, "blob", blob); });
+      const double r = Time(5, [&](int i) { records.LoadBlob(i, "blob"); });
+      c.blob_byte = (w + r) / 2 / static_cast<double>(blob.size());
+    }
+  }
+  fs::remove_all(dir);
+  c.bytes_per_trial = sample.trials.empty() ? 71
+                                            : static_cast<double>(wire::Writer().Agent(sample).Bytes().size()) /
+                                                  static_cast<double>(sample.trials.size());
+  return c;
+}
+
+std::vector<int> ParseRanks(const std::string& text) {
+  std::vector<int> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 7 || std::stoi(item) < 1) {
+      throw std::invalid_argument("--ranks '" + text + "': expected positive whole numbers separated by commas, e.g. 1,2,8,64");
+    }
+    out.push_back(std::stoi(item));
+  }
+  if (out.empty()) throw std::invalid_argument("--ranks: give at least one rank count");
+  return out;
+}
+
+}  // namespace
+
+CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
+  auto* c = app.add_subcommand(
+      "scaling", "Predict a stored sweep's wall time on R MPI ranks: replays the unit costs its run recorded through\n"
+                 "the ranks' scheduler (a discrete-event model of claims, rank 0's single server and the network),\n"
+                 "with rank 0's request costs measured now; prints wall, efficiency and what limits it, and writes\n"
+                 "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
+  c->add_option("db", request.db, "results store of a finished sweep")->required();
+  c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
+  c->add_option("--ranks", request.ranks, "rank counts to predict")->capture_default_str();
+  c->add_option("--latency-us", request.latency_us, "network latency one way, microseconds (an assumption)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  c->add_option("--bandwidth-gbs", request.bandwidth_gbs, "network bandwidth, GB/s (an assumption)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--measured", request.measured, "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
+  c->add_option("--out,-o", request.out, "folder for scaling.md, scaling.csv, scaling.png");
+  return c;
+}
+
+int ScalingCommand(const ScalingRequest& request) {
+  const std::vector<int> ranks = ParseRanks(request.ranks);
+  std::map<int, double> measured;
+  for (const auto& m : request.measured) {
+    const std::size_t eq = m.find('=');
+    try {
+      if (eq == std::string::npos) throw std::invalid_argument(m);
+      measured[std::stoi(m.substr(0, eq))] = std::stod(m.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--measured '" + m + "': expected R=SECONDS, e.g. 2=61.0");
+    }
+  }
+  bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
+  const std::vector<bench::UnitRow> rows = store.ReadUnits();
+  if (rows.empty()) {
+    throw bench::StoreError(request.db + ": run '" + store.Identity().name +
+                            "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
+  }
+  std::vector<bench::ModelUnit> units;
+  int seeds = 0;
+  const reports::AgentRecord* sample = nullptr;
+  for (const auto& r : rows) {
+    const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore : r.kind == "learn" ? bench::Stage::kLearn : bench::Stage::kEvaluate;
+    units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
+    seeds = std::max(seeds, r.learn_seed + 1);
+  }
+  const reports::RunRecord point0 = store.ReadPoint(0);
+  bench::SweepShape shape;
+  shape.points = static_cast<int>(store.Points().size());
+  shape.seeds = seeds;
+  const std::string& dump = store.Identity().config_dump;
+  if (DumpValue(dump, "eval.adaptive.enabled") == "true") shape.baseline = DumpValue(dump, "eval.adaptive.baseline");
+  const std::vector<std::string> names = point0.AgentNames();
+  for (const std::size_t i : bench::EvaluationOrder(names, shape.baseline)) shape.agents.push_back(names[i]);
+  for (const auto& ls : point0.learn_seeds) {
+    for (const auto& a : ls.agents) {
+      if (!sample || a.trials.size() > sample->trials.size()) sample = &a;
+    }
+  }
+  std::string blob;
+  for (int k = 0; k < seeds && blob.empty(); ++k) {
+    for (const auto& r : rows) {
+      if (r.kind != "explore" || r.learn_seed != k) continue;
+      const std::string key = r.unit.substr(r.unit.rfind(' ') + 1);
+      const auto fitted = store.ReadModel(-1, k, "experience " + key + " fitted");
+      const auto heldout = store.ReadModel(-1, k, "experience " + key + " held-out");
+      if (fitted && heldout) blob = *fitted + *heldout;
+      break;
+    }
+  }
+  bench::ServerCosts costs = MeasureServer(sample ? *sample : reports::AgentRecord{}, blob);
+  costs.latency = request.latency_us * 1e-6;
+  costs.bandwidth = request.bandwidth_gbs * 1e9;
+  costs.blob_bytes = static_cast<double>(blob.size());
+  const std::vector<bench::ScalingPoint> predicted = bench::PredictScaling(units, shape, costs, ranks);
+
+  const auto info = store.ReadRunInfo();
+  const std::string threads = info.count("threads_per_rank") ? info.at("threads_per_rank") : "?";
+  const std::string recorded = info.count("ranks") ? info.at("ranks") : "?";
+  double work = 0;
+  for (const auto& u : units) work += u.seconds;
+  std::string md = fmt::format(
+      "# Scaling model: run '{}' ({})\n\n"
+      "Replays the {} unit costs the run recorded ({} ranks x {} threads; {:.1f} s of work: explorations, learned systems, "
+      "evaluations) through the ranks' scheduler. Every rank has {} threads. Rank 0's request costs, measured now on a "
+      "scratch store: write {:.2f} ms per unit + {:.2f} us per trial, miss {:.3f} ms, claim {:.2f} us, exploration "
+      "{:.1f} MB at {:.2f} ms per MB; {:.0f} bytes per trial on the wire. Assumed network: {:g} us latency one way, "
+      "{:g} GB/s.\n\n"
+      "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems learned | "
+      "requests | bound by | measured wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+      store.Identity().name, request.db, units.size(), recorded, threads, work, threads, costs.write_unit * 1e3,
+      costs.write_trial * 1e6, costs.read_miss * 1e3, costs.claim * 1e6, costs.blob_bytes / 1e6, costs.blob_byte * 1e9,
+      costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
+  std::string csv = "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,limit,measured_wall_s\n";
+  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8} {:>9}  {}\n", "ranks", "wall s", "efficiency", "server", "work/R s",
+             "crit. s", "learned", "requests", "bound by");
+  for (const auto& p : predicted) {
+    const auto m = measured.find(p.ranks);
+    const std::string ms = m == measured.end() ? "" : fmt::format("{:.1f}", m->second);
+    fmt::print("{:>6} {:>10.2f} {:>9.1f}% {:>7.1f}% {:>10.2f} {:>10.2f} {:>8} {:>9}  {}{}\n", p.ranks, p.wall, 100 * p.efficiency,
+               100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
+               ms.empty() ? "" : "  (measured " + ms + " s)");
+    md += fmt::format("| {} | {:.2f} | {:.1f}% | {:.1f}% | {:.2f} | {:.2f} | {} | {} | {} | {} |\n", p.ranks, p.wall,
+                      100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
+                      ms.empty() ? "-" : ms);
+    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", p.ranks, p.wall, p.efficiency, p.server_busy,
+                       p.work_bound, p.critical_path, p.learned, p.requests, p.limit, ms);
+  }
+  if (!request.out.empty()) {
+    fs::create_directories(request.out);
+    reports::WriteFileAtomically((fs::path(request.out) / "scaling.md").string(), md);
+    reports::WriteFileAtomically((fs::path(request.out) / "scaling.csv").string(), csv);
+    const reports::ProgramResult plot =
+        reports::RunProgram({"/usr/bin/python3", std::string(MMRL_SOURCE_DIR) + "/reports/plot_scaling.py", request.out});
+    if (plot.exit_code != 0) fmt::print(stderr, "warning: no figure: {}\n", plot.output);
+    fmt::print("written: {}/scaling.md, scaling.csv{}\n", request.out, plot.exit_code == 0 ? ", scaling.png" : "");
+  }
+  return 0;
+}
+
+}  // namespace mmrl::app

@@ -1,0 +1,65 @@
+// The scaling model against cases whose answer is known: one rank does all the work in sequence;
+// many ranks cannot beat one learning seed's chain (exploration, learning, its longest unit);
+// a slow server bounds everything; and the units are shared, never run twice.
+#include "bench/experiment/scaling_model.h"
+
+#include <gtest/gtest.h>
+
+namespace mmrl::bench {
+namespace {
+
+// `seeds` learning seeds, each: explore 2 s, learn 0.5 s, then `evals` units of 1 s over `points`
+// points (a multi-module unit per point and one shared baseline).
+std::vector<ModelUnit> Units(int seeds, int points) {
+  std::vector<ModelUnit> u;
+  for (int k = 0; k < seeds; ++k) {
+    u.push_back({Stage::kExplore, k, 0, "", "", false, 2.0, 0});
+    u.push_back({Stage::kLearn, k, 0, "", "L", false, 0.5, 0});
+    u.push_back({Stage::kEvaluate, k, 0, "one-module", "L", false, 1.0, 100});
+    for (int p = 0; p < points; ++p) u.push_back({Stage::kEvaluate, k, p, "multi-module", "L", false, 1.0, 100});
+  }
+  return u;
+}
+
+SweepShape Shape(int seeds, int points) { return {points, seeds, {"one-module", "multi-module"}, ""}; }
+
+TEST(ScalingModel, OneRankIsTheWorkAndManyRanksTheCriticalPath) {
+  const auto units = Units(4, 8);  // 4 x (2 + 0.5 + 9) = 46 s of work
+  ServerCosts c;  // a free server and network
+  const auto p = PredictScaling(units, Shape(4, 8), c, {1, 2, 4, 1000});
+  EXPECT_NEAR(p[0].wall, 46.0, 1e-6);
+  EXPECT_DOUBLE_EQ(p[0].efficiency, 1.0);
+  EXPECT_NEAR(p[0].critical_path, 3.5, 1e-9) << "explore + learn + the longest unit of one seed";
+  EXPECT_LT(p[1].wall, 0.6 * p[0].wall) << "two ranks share the units";
+  EXPECT_GE(p[1].wall, 23.0 - 1e-9) << "but cannot beat work / ranks";
+  EXPECT_GE(p[3].wall, p[3].critical_path - 1e-9);
+  EXPECT_LT(p[3].wall, p[3].critical_path + 0.5) << "1000 ranks: one seed's chain, plus learning where a unit lands";
+  EXPECT_EQ(p[3].limit, "critical path");
+  EXPECT_GT(p[3].learned, 4) << "ranks that run a seed's units learn its system themselves";
+  EXPECT_EQ(p[0].learned, 4);
+}
+
+TEST(ScalingModel, ASlowServerBoundsTheWall) {
+  const auto units = Units(2, 4);
+  ServerCosts c;
+  c.write_unit = 0.5;  // every stored unit holds rank 0 for half a second
+  const auto p = PredictScaling(units, Shape(2, 4), c, {1, 64});
+  EXPECT_EQ(p[1].limit, "server");
+  EXPECT_GE(p[1].wall, p[1].server_busy * p[1].wall - 1e-9);
+  EXPECT_GT(p[1].server_busy, 0.8) << "the server is the bottleneck, busy nearly all the time";
+  // 2 seeds x (4 points x 2 agents + 1 seed record per point... ) writes of 0.5 s at least
+  EXPECT_GE(p[1].wall, 0.5 * 2 * 4 * 2);
+}
+
+TEST(ScalingModel, LatencyCostsEveryRemoteRequest) {
+  const auto units = Units(2, 4);
+  ServerCosts fast, slow;
+  slow.latency = 0.01;
+  const auto f = PredictScaling(units, Shape(2, 4), fast, {4});
+  const auto s = PredictScaling(units, Shape(2, 4), slow, {4});
+  EXPECT_GT(s[0].wall, f[0].wall) << "10 ms each way on every claim and read";
+  EXPECT_THROW(PredictScaling(units, Shape(2, 4), fast, {0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::bench
