@@ -21,6 +21,13 @@ std::optional<reports::AgentRecord> LocalRecords::LoadAgent(int point, int learn
   return a;
 }
 
+bool LocalRecords::HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) {
+  std::lock_guard lock(mutex_);
+  const std::optional<reports::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  if (adaptive && !stop) return false;
+  return store_.TrialsDone(point, learn_seed, agent) >= (stop ? stop->trials : trials);
+}
+
 void LocalRecords::SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) {
   std::lock_guard lock(mutex_);
   reports::AgentRecord row = agent;

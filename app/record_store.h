@@ -21,6 +21,8 @@ class RecordStore {
   /// A complete unit (all `trials`, or for an `adaptive` one the trials its stop row names), or nothing.
   virtual std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                         int trials) = 0;
+  /// Whether LoadAgent would find the unit complete (without reading its trials).
+  virtual bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) = 0;
   /// Writes a finished unit (agent row, diagnostics, stop, then its trials, last).
   virtual void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) = 0;
   /// A learning seed's stored record with its plans (what the store held when the point was first asked about).
@@ -57,6 +59,7 @@ class LocalRecords : public RecordStore {
   explicit LocalRecords(bench::ResultStore& store) : store_(store) {}
   std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override;
+  bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override;
   void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override;
   std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override;
   void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override;
@@ -89,6 +92,9 @@ class SharedRecords : public RecordStore {
   std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override {
     return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
+  }
+  bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
+    return inner_.HasAgent(point, learn_seed, agent, adaptive, trials);
   }
   void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
     inner_.SaveAgent(point, learn_seed, agent_index, agent);

@@ -25,6 +25,7 @@ class StoreSink final : public bench::SweepStore {
   StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points, const bench::ShardShare* shard = nullptr);
 
   std::optional<bench::AgentRun> LoadRun(int point, int learn_seed, const std::string& agent) override;
+  bool HasRun(int point, int learn_seed, const std::string& agent) override;
   void SaveRun(int point, int learn_seed, const bench::AgentRun& run, const bench::SeedPlan& seeds) override;
   std::optional<bench::LearnSeedResult> LoadSeed(int point, int learn_seed) override;
   void SaveSeed(int point, const bench::LearnSeedResult& seed) override;

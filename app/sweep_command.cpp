@@ -39,6 +39,9 @@ class ProgressRecords final : public RecordStore {
                                                 int trials) override {
     return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
   }
+  bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
+    return inner_.HasAgent(point, learn_seed, agent, adaptive, trials);
+  }
   void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
     inner_.SaveAgent(point, learn_seed, agent_index, agent);
     std::lock_guard lock(mutex_);

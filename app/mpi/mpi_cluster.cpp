@@ -21,6 +21,7 @@ namespace mmrl::app {
 namespace {
 
 enum Op : int {
+  kHasAgent = 20,
   kLoadAgent = 1, kSaveAgent, kLoadSeed, kSaveSeed, kLoadBlob, kSaveBlob, kSaveTrace, kSaveUnit, kClaim, kDone, kFailed,
   kReply = 100, kVerdict
 };
@@ -96,6 +97,13 @@ class RemoteRecords final : public RecordStore {
     if (r.Int() == 0) return std::nullopt;
     return r.Agent();
   }
+  bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
+    wire::Writer w;
+    w.Int(point).Int(learn_seed).Text(agent).Int(adaptive).Int(trials);
+    const std::string reply = Call(kHasAgent, w.Bytes());
+    wire::Reader r(reply);
+    return r.Int() != 0;
+  }
   void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
     wire::Writer w;
     w.Int(point).Int(learn_seed).Int(agent_index).Agent(agent);
@@ -169,6 +177,13 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
       const auto a = store.LoadAgent(point, seed, agent, adaptive, trials);
       w.Int(a.has_value());
       if (a) w.Agent(*a);
+      break;
+    }
+    case kHasAgent: {
+      const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int());
+      const std::string agent = r.Text();
+      const bool adaptive = r.Int() != 0;
+      w.Int(store.HasAgent(point, seed, agent, adaptive, static_cast<int>(r.Int())));
       break;
     }
     case kSaveAgent: {

@@ -224,7 +224,16 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
 
       std::vector<bool> done(config.eval.agents.size(), false);
       bool all_stored = store != nullptr;
-      if (store) {
+      // Shared with other processes: whether a unit is stored is enough (its results are read
+      // only if a unit run here needs them); alone: read back for the returned result.
+      const bool shared = store && store->Shared();
+      if (shared) {
+        for (std::size_t i = 0; i < config.eval.agents.size(); ++i) {
+          done[i] = store->HasRun(point, k, config.eval.agents[i]);
+          all_stored = all_stored && done[i];
+          out.counts.eval_resumed += done[i];
+        }
+      } else if (store) {
         for (std::size_t i = 0; i < config.eval.agents.size(); ++i) {
           if (auto run = store->LoadRun(point, k, config.eval.agents[i])) {
             seed.agents[i] = std::move(*run);
@@ -337,7 +346,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         const std::string& name = config.eval.agents[i];
         const bool is_baseline = config.eval.adaptive.enabled && name == config.eval.adaptive.baseline;
         if (done[i]) {
-          if (is_baseline) baseline = &seed.agents[i];
+          if (is_baseline && !shared) baseline = &seed.agents[i];  // shared: read when needed (baseline_run)
           continue;
         }
         const bool adaptive = Adaptive(config, name);

@@ -92,6 +92,8 @@ class SweepStore {
   /// Whether other processes share the sweep (the runner then explores every learning seed it
   /// claims before any evaluation, so that explorations run side by side).
   virtual bool Shared() const { return false; }
+  /// Whether a unit is complete in the store (without reading its trials).
+  virtual bool HasRun(int point, int learn_seed, const std::string& agent) { return LoadRun(point, learn_seed, agent).has_value(); }
   /// A unit another process claimed: its result once stored. Single process: LoadRun.
   virtual std::optional<AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) {
     return LoadRun(point, learn_seed, agent);
