@@ -19,6 +19,9 @@ class Cluster {
   /// Every rank learns rank 0's verdict on starting: "" to go on, else the error rank 0 reports
   /// (the other ranks then stop quietly).
   virtual std::string Agree(const std::string& verdict) = 0;
+  /// The cores this rank may run on (mpirun binds each rank, by default to one core when there
+  /// are at most two ranks): more threads than this share them.
+  virtual int BoundCores() const = 0;
   /// Ends every rank of the job with `code` (after this rank has said why).
   [[noreturn]] virtual void Abort(int code) = 0;
   /// Runs `work` on every rank. On rank 0, `served` (the open store) is served to the other ranks
@@ -27,5 +30,12 @@ class Cluster {
   /// unused) and Run returns its own counts. A rank that fails ends the job with its message.
   virtual bench::SweepCounts Run(RecordStore* served, const std::function<bench::SweepCounts(RecordStore&)>& work) = 0;
 };
+
+}  // namespace mmrl::app
+
+namespace mmrl::app {
+
+/// Warns (on rank 0) when `threads` per rank is more than the cores mpirun bound a rank to.
+void WarnIfOverbound(const Cluster& cluster, int threads);
 
 }  // namespace mmrl::app

@@ -23,6 +23,7 @@
 #include "app/identifiability_command.h"
 #include "app/plan_command.h"
 #include "app/power_command.h"
+#include "app/run_on_ranks.h"
 #include "app/scaling_command.h"
 #include "app/store_commands.h"
 #include "app/sweep_command.h"
@@ -109,21 +110,7 @@ int RunPaper(const std::string& path, std::vector<std::string> overrides, int th
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
   if (store) app::StoreRun(*store, result, overrides);
-  fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
-             summary.learn_seeds, summary.trials_per_seed);
-  for (const auto& a : summary.agents) {
-    const std::string ci = a.mean.HasInterval() ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
-                                                : std::string("(one seed: no interval)");
-    fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min, 100 * a.max);
-  }
-  for (const auto& c : summary.contrasts) {
-    auto p = [](double v) { return std::isnan(v) ? std::string("-") : v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
-    const std::string ci = c.mean.HasInterval()
-                               ? fmt::format("95% [{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
-                               : std::string("(one seed)");
-    fmt::print("{} - {}: {:+.1f} points {}, {} of {} seeds positive, Holm p = {}\n", c.a, c.b, 100 * c.mean.mean, ci,
-               c.seeds_a_better, c.differences.size(), p(c.holm_p));
-  }
+  app::PrintRunSummary(summary);
   fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n", result.explore_seconds,
              result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
   if (!files.figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
@@ -317,6 +304,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sweep) return app::SweepCommand(sweep_request, cluster.get());
+    if (*run && cluster && cluster->Size() > 1) {
+      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change});
+    }
     if (cluster && rank != 0) return 0;  // the other commands run on rank 0 alone
     if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
     if (*report) return app::ReportCommand(report_db, report_out, report_run);
@@ -333,18 +323,13 @@ int main(int argc, char** argv) {
       fmt::print("{}", app::PowerReport(power_request));
       return 0;
     }
-  } catch (const bench::StoreError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const bench::MdpFileError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const bench::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
   } catch (const std::exception& e) {
+    const bool input = dynamic_cast<const bench::StoreError*>(&e) || dynamic_cast<const bench::MdpFileError*>(&e) ||
+                       dynamic_cast<const bench::ConfigError*>(&e);
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    // On MPI ranks the others may be waiting for this one: end the job rather than leave them.
+    if (cluster && cluster->Size() > 1) cluster->Abort(input ? 2 : 1);
+    return input ? 2 : 1;
   }
   return 0;
 }

@@ -29,6 +29,7 @@ class RecordStore {
   virtual std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) = 0;
   virtual void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) = 0;
   virtual std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) = 0;
+  virtual bool HasBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key).has_value(); }
   virtual void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) = 0;
   virtual void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
                          const std::vector<reports::TraceRow>& rows) = 0;
@@ -104,6 +105,7 @@ class SharedRecords : public RecordStore {
   }
   void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override { return inner_.LoadBlob(learn_seed, key); }
+  bool HasBlob(int learn_seed, const std::string& key) override { return inner_.HasBlob(learn_seed, key); }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
     inner_.SaveBlob(learn_seed, key, bytes);
   }

@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -76,16 +78,19 @@ bench::ServerCosts MeasureServer(const reports::AgentRecord& sample, const std::
   return c;
 }
 
-std::vector<int> ParseRanks(const std::string& text) {
+std::vector<int> ParseRanks(const std::string& text, const std::string& option = "--ranks") {
   std::vector<int> out;
   std::istringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 7 || std::stoi(item) < 1) {
-      throw std::invalid_argument("--ranks '" + text + "': expected positive whole numbers separated by commas, e.g. 1,2,8,64");
+      throw std::invalid_argument(option + " '" + text + "': expected rank counts >= 1 separated by commas, e.g. 1,2,8,64");
+    }
+    if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end()) {
+      throw std::invalid_argument(option + " '" + text + "': " + item + " is given twice");
     }
     out.push_back(std::stoi(item));
   }
-  if (out.empty()) throw std::invalid_argument("--ranks: give at least one rank count");
+  if (out.empty() || text.back() == ',') throw std::invalid_argument(option + " '" + text + "': expected rank counts, e.g. 1,2,8,64");
   return out;
 }
 
@@ -114,12 +119,21 @@ int ScalingCommand(const ScalingRequest& request) {
   std::map<int, double> measured;
   for (const auto& m : request.measured) {
     const std::size_t eq = m.find('=');
+    const std::vector<int> r = eq == std::string::npos ? std::vector<int>{} : ParseRanks(m.substr(0, eq), "--measured");
+    std::size_t used = 0;
+    double seconds = -1;
     try {
-      if (eq == std::string::npos) throw std::invalid_argument(m);
-      measured[std::stoi(m.substr(0, eq))] = std::stod(m.substr(eq + 1));
+      seconds = std::stod(m.substr(eq + 1), &used);
     } catch (const std::exception&) {
-      throw std::invalid_argument("--measured '" + m + "': expected R=SECONDS, e.g. 2=61.0");
+      used = 0;
     }
+    if (r.size() != 1 || used != m.size() - eq - 1 || !(seconds > 0) || !std::isfinite(seconds)) {
+      throw std::invalid_argument("--measured '" + m + "': expected RANKS=SECONDS with RANKS >= 1 and SECONDS > 0, e.g. 2=61.0");
+    }
+    if (std::find(ranks.begin(), ranks.end(), r[0]) == ranks.end()) {
+      throw std::invalid_argument("--measured '" + m + "': " + std::to_string(r[0]) + " ranks is not in --ranks " + request.ranks);
+    }
+    measured[r[0]] = seconds;
   }
   bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
   const std::vector<bench::UnitRow> rows = store.ReadUnits();

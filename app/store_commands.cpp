@@ -49,6 +49,7 @@ void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, 
   const reports::RunRecord record = ToRecord(result);
   store.WritePointSetup(0, record);  // with the figure's choice and the timings
   if (!record.figure.empty()) store.WriteTrace(0, 0, record.figure_agent, record.figure_trial, record.figure);
+  store.WriteScale(1, result.threads);
   store.MarkEnded();
 }
 

@@ -37,6 +37,7 @@ class StoreSink final : public bench::SweepStore {
   bool Shared() const override { return records_->Shared(); }
   std::optional<bench::AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) override;
   std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override;
+  bool HasBlob(int learn_seed, const std::string& key) override { return records_->HasBlob(learn_seed, key); }
   void RecordUnit(const bench::UnitCost& cost) override;
 
  private:

@@ -60,6 +60,7 @@ class ProgressRecords final : public RecordStore {
   }
   void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override { return inner_.LoadBlob(learn_seed, key); }
+  bool HasBlob(int learn_seed, const std::string& key) override { return inner_.HasBlob(learn_seed, key); }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
     inner_.SaveBlob(learn_seed, key, bytes);
   }
@@ -94,6 +95,15 @@ std::pair<int, int> ParseShard(const std::string& text) {
                                 "--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)");
   }
   return {i, n};
+}
+
+void WarnIfOverbound(const Cluster& cluster, int threads) {
+  const int cores = cluster.BoundCores();
+  if (cluster.Rank() != 0 || cores <= 0 || threads <= cores) return;
+  fmt::print(stderr,
+             "warning: mpirun bound this rank to {} core(s) but --threads {} runs {} threads on them; give each rank its "
+             "cores (mpirun --map-by slot:PE={} ...) or let it use any (mpirun --bind-to none ...)\n",
+             cores, threads, threads, threads);
 }
 
 int SweepCommand(const SweepRequest& request, Cluster* cluster) {
@@ -151,7 +161,7 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   }
   if (request.dry_run) {
     if (cluster && !cluster->Agree(verdict).empty()) {
-      if (rank == 0) throw std::invalid_argument(verdict);
+      if (rank == 0) fmt::print(stderr, "error: {}\n", verdict);
       return 2;
     }
     if (rank == 0) {
@@ -160,6 +170,7 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
     return 0;
   }
   std::optional<bench::ShardShare> share;
+  long budget = 0, resumed_units = 0;  // MPI: the trials left to run, the units stored before this session
   if (rank == 0 && verdict.empty()) {
     try {
       if (!db.empty() && fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
@@ -180,16 +191,27 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
         share.emplace(points, shard->first, shard->second);
         store->WriteRunInfo("shard", asked);
       }
-      store->WriteRunInfo("ranks", std::to_string(ranks));
-      store->WriteRunInfo("threads_per_rank", std::to_string(bench::EffectiveThreads(request.threads)));
+      store->WriteScale(ranks, bench::EffectiveThreads(request.threads));
       if (store->Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
+      if (cluster) {  // before the other ranks are told to start: they would wait on a rank 0 that failed here
+        WritePointSetups(*store, points);
+        for (const auto& p : points) budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
+        for (const auto& t : store->TrialCounts()) budget -= t.done;
+        for (const auto& p : points) {
+          for (int k = 0; k < p.config.learn.seeds; ++k) {
+            for (const auto& agent : p.config.eval.agents) {
+              resumed_units += LocalRecords(*store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent), p.config.eval.trials);
+            }
+          }
+        }
+      }
     } catch (const std::exception& e) {
       if (!cluster) throw;
       verdict = e.what();
     }
   }
   if (cluster && !cluster->Agree(verdict).empty()) {
-    if (rank == 0) throw bench::StoreError(verdict);
+    if (rank == 0) fmt::print(stderr, "error: {}\n", verdict);  // once, from rank 0; the job ends cleanly
     return 2;
   }
   if (share && share->Owned() == 0) {
@@ -199,22 +221,20 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
 
   const auto start = std::chrono::steady_clock::now();
   bench::SweepCounts c;
+  if (cluster) WarnIfOverbound(*cluster, request.threads);
   if (cluster) {
     std::optional<LocalRecords> local;
     std::optional<ProgressRecords> progress;
     if (rank == 0) {
-      WritePointSetups(*store, points);
-      long budget = 0, stored = 0;
-      for (const auto& p : points) budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
-      for (const auto& t : store->TrialCounts()) stored += t.done;
       local.emplace(*store);
-      progress.emplace(*local, budget - stored, first.eval.trials, ranks, bench::StderrIsTerminal());
+      progress.emplace(*local, budget, first.eval.trials, ranks, bench::StderrIsTerminal());
     }
     c = cluster->Run(progress ? &*progress : nullptr, [&](RecordStore& records) {
       StoreSink sink(records, points);
       return bench::RunSweep(points, spec.base_path, {request.threads, false}, &sink, request.traces).counts;
     });
     if (rank != 0) return 0;
+    c.eval_resumed = resumed_units;  // each rank counted what others stored this session too
   } else {
     StoreSink sink(*store, points, share ? &*share : nullptr);
     c = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces).counts;

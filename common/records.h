@@ -122,7 +122,8 @@ struct RunRecord {
   // provenance
   std::string name, config_path, config_dump, revision;
   std::uint64_t config_hash = 0, seed = 0;
-  int threads = 0;
+  int threads = 0;  ///< per process (per MPI rank)
+  int ranks = 1;    ///< MPI ranks the run was spread over (1: one process)
   // the set-up the figures need
   double field_width = 0, field_length = 0, control_period = 0;
   std::vector<std::string> behaviours, modules;

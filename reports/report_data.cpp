@@ -94,8 +94,8 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   std::string out = "{\n";
   out += fmt::format("  \"name\": {},\n  \"config\": {},\n  \"config_hash\": \"{:016x}\",\n  \"seed\": {},\n",
                      JsonString(r.name), JsonString(r.config_path), r.config_hash, r.seed);
-  out += fmt::format("  \"revision\": {},\n  \"threads\": {},\n  \"learn_seeds\": {},\n  \"trials_per_agent\": {},\n",
-                     JsonString(r.revision), r.threads, s.learn_seeds, s.trials_per_seed);
+  out += fmt::format("  \"revision\": {},\n  \"threads\": {},\n  \"ranks\": {},\n  \"learn_seeds\": {},\n  \"trials_per_agent\": {},\n",
+                     JsonString(r.revision), r.threads, r.ranks, s.learn_seeds, s.trials_per_seed);
   out += "  \"explored_transitions\": " +
          List(r.learn_seeds, [](const LearnSeedRecord& k) { return std::to_string(k.explored_transitions); }) + ",\n";
   out += fmt::format("  \"field\": {{\"width\": {}, \"length\": {}}},\n  \"control_period\": {},\n", r.field_width,

@@ -284,12 +284,13 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
   std::uint64_t explored = 0;
   for (const auto& k : r.learn_seeds) explored += k.explored_transitions;
   std::string md = fmt::format("# {}: multi-module vs one-module learning\n\n", r.name);
-  md += fmt::format("Run of `{}` (config hash `{:016x}`, base seed {}, revision `{}`, {} threads): {} learning seed(s), "
+  md += fmt::format("Run of `{}` (config hash `{:016x}`, base seed {}, revision `{}`, {} threads{}): {} learning seed(s), "
                     "{} trials per agent and seed, {} explored transitions per seed on average. Every number below is "
                     "computed from [trials.csv](trials.csv) and the diagnostics in [summary.json](summary.json) in this "
                     "folder.\n\n",
-                    r.config_path, r.config_hash, r.seed, r.revision, r.threads, s.learn_seeds, s.trials_per_seed,
-                    r.learn_seeds.empty() ? 0 : explored / r.learn_seeds.size());
+                    r.config_path, r.config_hash, r.seed, r.revision, r.threads,
+                    r.ranks > 1 ? fmt::format(" on each of {} MPI ranks", r.ranks) : std::string(), s.learn_seeds,
+                    s.trials_per_seed, r.learn_seeds.empty() ? 0 : explored / r.learn_seeds.size());
   if (!s.adaptive_agents.empty()) {
     md += "**Adaptive budget.** Some agents stopped their trials on a learning seed once an anytime-valid rule "
           "decided their comparison with a baseline (section Adaptive budget below). That rule's decisions are the "

@@ -4,6 +4,7 @@
 #include "app/mpi/mpi_cluster.h"
 
 #include <mpi.h>
+#include <sched.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -13,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include "app/record_wire.h"
@@ -21,7 +24,7 @@ namespace mmrl::app {
 namespace {
 
 enum Op : int {
-  kHasAgent = 20,
+  kHasAgent = 20, kHasBlob,
   kLoadAgent = 1, kSaveAgent, kLoadSeed, kSaveSeed, kLoadBlob, kSaveBlob, kSaveTrace, kSaveUnit, kClaim, kDone, kFailed,
   kReply = 100, kVerdict
 };
@@ -42,6 +45,9 @@ void Await(MPI_Request& request, MPI_Status* status) {
 }
 
 void Send(const std::string& bytes, int to, int tag) {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::runtime_error("mpi: a message of " + std::to_string(bytes.size()) + " bytes is over MPI's 2 GiB count limit");
+  }
   MPI_Request r;
   MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &r);
   Await(r, MPI_STATUS_IGNORE);
@@ -130,6 +136,13 @@ class RemoteRecords final : public RecordStore {
     if (r.Int() == 0) return std::nullopt;
     return r.Text();
   }
+  bool HasBlob(int learn_seed, const std::string& key) override {
+    wire::Writer w;
+    w.Int(learn_seed).Text(key);
+    const std::string reply = Call(kHasBlob, w.Bytes());
+    wire::Reader r(reply);
+    return r.Int() != 0;
+  }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
     wire::Writer w;
     w.Int(learn_seed).Text(key).Text(bytes);
@@ -210,6 +223,11 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
       if (b) w.Text(*b);
       break;
     }
+    case kHasBlob: {
+      const int seed = static_cast<int>(r.Int());
+      w.Int(store.HasBlob(seed, r.Text()));
+      break;
+    }
     case kSaveBlob: {
       const int seed = static_cast<int>(r.Int());
       const std::string key = r.Text();
@@ -267,6 +285,12 @@ class MpiCluster final : public Cluster {
   ~MpiCluster() override { MPI_Finalize(); }
   int Rank() const override { return rank_; }
   int Size() const override { return size_; }
+  int BoundCores() const override {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return 0;  // unknown
+    return CPU_COUNT(&set);
+  }
 
   std::string Agree(const std::string& verdict) override {
     std::string v = verdict;
@@ -301,15 +325,17 @@ class MpiCluster final : public Cluster {
     });
     int finished = 0;
     std::string error;
+    auto idle = std::chrono::microseconds(20);  // backs off to 1 ms while no request comes: few wake-ups
     while (error.empty() && (finished < size_ - 1 || !local_done)) {
       if (local_done && failed) break;
       int flag = 0;
       MPI_Status st;
       MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
       if (!flag) {
-        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        Sleep(idle, std::chrono::microseconds(1000));
         continue;
       }
+      idle = std::chrono::microseconds(20);
       const std::string request = Receive(st.MPI_SOURCE, st.MPI_TAG, nullptr);
       if (st.MPI_TAG == kDone) {
         wire::Reader r(request);

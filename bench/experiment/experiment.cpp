@@ -82,6 +82,19 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
 
 }  // namespace
 
+void TraceFigure(const ExperimentConfig& config, const LearnedSeed& learned, const std::vector<AgentRun>& agents,
+                 const RunOptions& options, ExperimentResult& out) {
+  for (const std::size_t i : EvaluationOrder(config)) {
+    const std::string& name = config.eval.agents[i];
+    if (!FindAgent(name)->reads_gate || i >= agents.size()) continue;
+    std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;  // what a replaying control replays
+    if (FindAgent(name)->needs_gate_runs) EvaluateAgent(config, 0, learned, "multi-module", gate_runs, options);
+    out.figure_agent = name;
+    std::tie(out.figure_trial, out.figure) = TraceFigureTrial(agents[i], config, 0, learned, gate_runs);
+    return;
+  }
+}
+
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options) {
   const auto start = Clock::now();
   ExperimentResult out;

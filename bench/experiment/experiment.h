@@ -49,6 +49,12 @@ struct ExperimentResult {
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;  ///< over all seeds
 };
 
+/// The trial RunExperiment traces for the report's figures (Fig. 5 and 6), into out.figure*: of
+/// the first gated agent in evaluation order on learning seed 0, whose results are `agents` (in
+/// eval.agents order) on the system `learned`. For a run whose units ran elsewhere (MPI ranks).
+void TraceFigure(const ExperimentConfig& config, const LearnedSeed& learned, const std::vector<AgentRun>& agents,
+                 const RunOptions& options, ExperimentResult& out);
+
 /// Runs the experiment on a validated config (ParameterError if it would not fit in memory).
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);
 

@@ -251,14 +251,15 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
   out.learned = learned;
   out.requests = server.requests;
   double work = 0;
-  std::map<int, double> chain;  // seed -> exploration + learning + its longest evaluation
-  std::map<int, double> longest;
+  // Per seed: its longest exploration, then its longest learning, then its longest evaluation
+  // (a learned system waits for the seed's explorations; an evaluation for its system).
+  std::map<int, double> explore, learn_most, longest;
   for (const auto& u : units) {
     work += u.seconds;
-    if (u.stage != Stage::kEvaluate) chain[u.learn_seed] += u.seconds;
-    else longest[u.learn_seed] = std::max(longest[u.learn_seed], u.seconds);
+    double& slot = u.stage == Stage::kExplore ? explore[u.learn_seed] : u.stage == Stage::kLearn ? learn_most[u.learn_seed] : longest[u.learn_seed];
+    slot = std::max(slot, u.seconds);
   }
-  for (const auto& [k, s] : chain) out.critical_path = std::max(out.critical_path, s + longest[k]);
+  for (const auto& [k, e] : explore) out.critical_path = std::max(out.critical_path, e + learn_most[k] + longest[k]);
   out.work_bound = work / ranks;
   const double bound = std::max({out.work_bound, out.critical_path, server.busy});
   out.limit = bound == server.busy ? "server" : bound == out.critical_path ? "critical path" : "work";

@@ -68,8 +68,9 @@ struct Evaluated {
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
 };
 
-// An exploration read back from the store.
-ExploredSeed Deserialized(const std::string& fitted, const std::string& heldout, const ExperimentConfig& config) {
+}  // namespace
+
+ExploredSeed DeserializeExplored(const std::string& fitted, const std::string& heldout, const ExperimentConfig& config) {
   const core::CellLayout cells = config.spec.camera.Layout();
   const int actions = config.spec.Actions().Size();
   const core::ModuleMap map = ModuleAssignment(config);
@@ -79,7 +80,7 @@ ExploredSeed Deserialized(const std::string& fitted, const std::string& heldout,
   return e;
 }
 
-}  // namespace
+std::string ExperienceKey(const ExperimentConfig& config) { return fmt::format("experience {:016x}", StageKey(config, Stage::kExplore)); }
 
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent) {
   std::istringstream dump(CanonicalDump(config));
@@ -201,7 +202,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       for (std::size_t pi = 0; pi < points.size(); ++pi) {
         const ExperimentConfig& config = points[pi].config;
         const std::uint64_t key = StageKey(config, Stage::kExplore);
-        if (early.count({k, key}) || store->LoadBlob(k, explore_key_text(key) + " held-out")) continue;
+        if (early.count({k, key}) || store->HasBlob(k, explore_key_text(key) + " held-out")) continue;
         if (claim({Stage::kExplore, k, key, 0, "", false})) early.emplace(std::make_pair(k, key), explore(config, k, pi));
       }
     }
@@ -281,7 +282,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
           const bool mine = !store->Shared() || claim({Stage::kExplore, k, explore_key, 0, "", false});
           const auto heldout = mine ? store->LoadBlob(k, key + " held-out") : store->AwaitBlob(k, key + " held-out");
           const auto fitted = heldout ? store->LoadBlob(k, key + " fitted") : std::nullopt;
-          if (fitted && heldout) loaded = Deserialized(*fitted, *heldout, config);
+          if (fitted && heldout) loaded = DeserializeExplored(*fitted, *heldout, config);
           if (!loaded && !mine) throw std::runtime_error("sweep: the exploration " + key + " of learning seed " +
                                                          std::to_string(k) + " was claimed elsewhere but never stored");
         }

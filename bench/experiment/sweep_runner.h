@@ -99,6 +99,8 @@ class SweepStore {
     return LoadRun(point, learn_seed, agent);
   }
   virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key); }
+  /// Whether bytes are kept under `key` (without sending them).
+  virtual bool HasBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key).has_value(); }
   /// A unit this process ran (not one it shared or read back).
   virtual void RecordUnit(const UnitCost& /*cost*/) {}
   /// The stored trials (and diagnostics) of a unit of work, if it is complete.
@@ -133,6 +135,11 @@ struct SweepResult {
   SweepCounts counts;
   double seconds = 0.0;
 };
+
+/// The store key of the experience a config explores ("experience <explore key>"; + " fitted" / " held-out").
+std::string ExperienceKey(const ExperimentConfig& config);
+/// An exploration read back from the bytes stored under ExperienceKey.
+ExploredSeed DeserializeExplored(const std::string& fitted, const std::string& heldout, const ExperimentConfig& config);
 
 /// Checks, before any work or any write, what RunSweep needs of its points: the same learn.seeds,
 /// eval.trials and eval.adaptive.* at every point (std::invalid_argument), each within this

@@ -6,7 +6,8 @@
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
 //   meta(key, value)            format = 'mmrl-results', schema_version = '3'
-//   runs                        one row per run: its identity, started/ended (UTC ISO 8601)
+//   runs                        one row per run: its identity, started/ended (UTC ISO 8601), and
+//                               (version 3) the ranks and threads per rank that last ran it
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
 //                               report's set-up (threads, field, behaviours, modules, figure, timings)
 //   contrasts                   the contrasts declared for a point's report, in order
@@ -190,6 +191,10 @@ bool HasStopsTable(sql::Database& db) {
 void UpgradeSchema(sql::Database& db) {
   if (!HasStopsTable(db)) db.Exec(kStopsTable);
   db.Exec(kVersion3Tables);
+  // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
+  auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
+  has.Step();
+  if (has.IntAt(0) == 0) db.Exec("ALTER TABLE runs ADD COLUMN ranks INTEGER; ALTER TABLE runs ADD COLUMN threads_per_rank INTEGER;");
   db.Exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) + "' WHERE key = 'schema_version'");
 }
 
@@ -371,6 +376,13 @@ bool HasTable(sql::Database& db, const char* name) {
   return s.IntAt(0) != 0;
 }
 }  // namespace
+
+void ResultStore::WriteScale(int ranks, int threads_per_rank) {
+  auto s = db_->Prepare("UPDATE runs SET ranks = ?1, threads_per_rank = ?2 WHERE id = ?3");
+  s.BindInt(1, ranks).BindInt(2, threads_per_rank).BindInt(3, run_).Run();
+  WriteRunInfo("ranks", std::to_string(ranks));
+  WriteRunInfo("threads_per_rank", std::to_string(threads_per_rank));
+}
 
 void ResultStore::WriteRunInfo(const std::string& key, const std::string& value) {
   auto s = db_->Prepare("INSERT OR REPLACE INTO run_info (run, key, value) VALUES (?1, ?2, ?3)");

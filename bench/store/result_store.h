@@ -156,6 +156,9 @@ class ResultStore {
   /// Whether the run has ended (MarkEnded was called).
   bool Ended() const;
 
+  /// Records the MPI ranks (1: one process) and threads per rank running the run (columns of its
+  /// runs row, and run_info keys), replacing what an earlier session recorded.
+  void WriteScale(int ranks, int threads_per_rank);
   /// The run's provenance by key (ranks, threads_per_rank, shard, ...): replaces a key's value.
   void WriteRunInfo(const std::string& key, const std::string& value);
   std::map<std::string, std::string> ReadRunInfo() const;

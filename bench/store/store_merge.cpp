@@ -3,6 +3,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <tuple>
@@ -20,7 +22,14 @@ struct Shard {
   int index = 0, count = 0;
   bool ended = false;
   std::set<std::tuple<int, int, std::string>> units;  ///< (point, learning seed, agent) with trials
+  std::map<std::pair<int, std::string>, std::size_t> models;  ///< (learning seed, key) -> hash of the bytes (point -1)
 };
+
+// A whole number of at most 6 digits, or -1.
+int Number(const std::string& s) {
+  if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stoi(s);
+}
 
 // The shard's run, read on a read-only connection.
 Shard ReadShard(const std::string& path) {
@@ -48,8 +57,14 @@ Shard ReadShard(const std::string& path) {
   }
   const std::size_t slash = shard.find('/');
   if (slash == std::string::npos) throw StoreError(path + ": not a shard's store (its run was not made with --shard i/N)");
-  s.index = std::stoi(shard.substr(0, slash));
-  s.count = std::stoi(shard.substr(slash + 1));
+  s.index = Number(shard.substr(0, slash));
+  s.count = Number(shard.substr(slash + 1));
+  if (s.index < 0 || s.count < 1 || s.index >= s.count) {
+    throw StoreError(path + ": run_info has shard = '" + shard + "', expected i/N with 0 <= i < N: not written by mmrl");
+  }
+  auto models = db.Prepare("SELECT learn_seed, key, blob FROM models WHERE run = ?1 AND point = -1");
+  models.BindInt(1, s.run);
+  while (models.Step()) s.models[{static_cast<int>(models.IntAt(0)), models.TextAt(1)}] = std::hash<std::string>{}(models.BlobAt(2));
   auto units = db.Prepare("SELECT DISTINCT point, learn_seed, agent FROM trials WHERE run = ?1");
   units.BindInt(1, s.run);
   while (units.Step()) s.units.emplace(static_cast<int>(units.IntAt(0)), static_cast<int>(units.IntAt(1)), units.TextAt(2));
@@ -74,6 +89,13 @@ void CheckSameRun(const Shard& first, const Shard& s) {
 
 MergeSummary MergeShards(const std::string& target, const std::vector<std::string>& paths) {
   if (paths.empty()) throw StoreError("merge: no shard stores given");
+  namespace fs = std::filesystem;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    if (fs::exists(target) && fs::equivalent(target, p, ec)) {
+      throw StoreError("merge: the target store " + target + " is one of the shards (" + p + "): name a new file with --db");
+    }
+  }
   std::vector<Shard> shards;
   for (const auto& p : paths) shards.push_back(ReadShard(p));
   const Shard& first = shards.front();
@@ -102,8 +124,23 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
     }
   }
 
+  std::map<std::pair<int, std::string>, const Shard*> model_of;  // explorations two shards both made: the same bytes
+  for (const Shard& s : shards) {
+    for (const auto& [key, hash] : s.models) {
+      const auto [it, fresh] = model_of.emplace(key, &s);
+      if (!fresh && it->second->models.at(key) != hash) {
+        throw StoreError("merge: shards " + Name(*it->second) + " and " + Name(s) + " hold different bytes for '" + key.second +
+                         "' of learning seed " + std::to_string(key.first) + ": not the same build or config");
+      }
+    }
+  }
+
   ResultStore store = ResultStore::Open(target, first.identity);
   const std::map<std::string, std::string> info = store.ReadRunInfo();
+  if (info.count("shards") && info.at("shards") != std::to_string(first.count)) {
+    throw StoreError("merge: " + target + " holds a merge of " + info.at("shards") + " shards of run '" + first.identity.name +
+                     "', these are " + std::to_string(first.count) + ": merge into a new file");
+  }
   const std::string done = info.count("merged_shards") ? info.at("merged_shards") : "";
   MergeSummary out{first.identity.name, first.count, 0, static_cast<long>(owner.size())};
   std::string merged = done;

@@ -2,8 +2,10 @@
 // rows are those of the same sweep run unsharded. Every check runs, reading the shards only,
 // before anything is written: the shards must be one run (same name, config, sweep, base seed and
 // build: the differing key is named), all N of them, each once and each finished, and no unit of
-// work may be in two shards. The shards are opened read-only and never changed. Merging again is
-// a no-op (a shard already merged is skipped), so an interrupted merge can simply be rerun.
+// work may be in two shards, nor an exploration with different bytes, and the target must not be
+// a shard. The shards are opened read-only and never changed. Each shard is copied in one
+// transaction, then recorded as merged; merging again skips recorded shards and copies nothing
+// twice (rows already there are kept), so an interrupted merge can simply be rerun.
 #pragma once
 
 #include <string>

@@ -8,7 +8,7 @@ mmrl=$1 src=$2 work=$3
 rows="$src/tests/app/mpi/store_rows.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 axes=("$src/configs/smoke.yaml" gate.lambda=5,40 model.prior=0.5,2 learn.seeds=2
-      "eval.agents=[multi-module,one-module,fixed-stop]" --threads 2)
+      "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]" --threads 2)
 sweep=("${axes[@]}" eval.trials=30)
 fail() { echo "FAIL: $*" >&2; exit 1; }
 expect_error() {  # expect_error TEXT command...: the command fails and its stderr holds TEXT
@@ -43,6 +43,11 @@ sqlite3 unfinished.db "UPDATE runs SET ended = NULL"
 expect_error "shard 1/3 (unfinished.db) is not finished" "$mmrl" merge sharded/shard-{0,2}-of-3.db unfinished.db --db m5.db
 "$mmrl" sweep "${axes[@]}" eval.trials=20 -o other --shard 1/3 >/dev/null 2>&1
 expect_error "eval.trials: 30 -> 20" "$mmrl" merge sharded/shard-{0,2}-of-3.db other/shard-1-of-3.db --db m6.db
+expect_error "is one of the shards" "$mmrl" merge sharded/shard-{0,1,2}-of-3.db --db sharded/shard-1-of-3.db
+"$mmrl" sweep "${axes[@]}" eval.trials=30 -o two --shard 0/2 >/dev/null 2>&1
+"$mmrl" sweep "${axes[@]}" eval.trials=30 -o two --shard 1/2 >/dev/null 2>&1
+expect_error "holds a merge of 3 shards" "$mmrl" merge two/shard-{0,1}-of-2.db --db merged.db
+md5sum --quiet -c inputs.md5 || fail "a refused merge changed a shard"
 for f in m1 m2 m3 m4 m5 m6; do [ ! -e $f.db ] || fail "a refused merge wrote $f.db"; done
 expect_error "is shard 0/3; asked for shard 1/3" "$mmrl" sweep "${sweep[@]}" -o sharded --shard 1/3 --db sharded/shard-0-of-3.db
 expect_error "expected i/N with 0 <= i < N" "$mmrl" sweep "${sweep[@]}" --shard 3/3

@@ -9,18 +9,31 @@ rows="$src/tests/app/mpi/store_rows.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-small=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=3 eval.trials=30 --traces 1)
+# Adaptive budgets (a gated unit waits for its baseline's trials, run on any rank) and the shuffled
+# control (it replays multi-module's module runs: rerun where multi-module ran elsewhere).
+small=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=3 eval.trials=30 --traces 1
+       "eval.agents=[multi-module,one-module,likelihood-gate,shuffled-gate]" eval.adaptive.enabled=true eval.adaptive.block=10)
 
 "$mmrl" sweep "${small[@]}" --threads 2 --db one.db -o one >/dev/null 2>&1
 "$rows" one.db >one.rows
+[ "$(sqlite3 one.db 'SELECT count(*) FROM stops')" -gt 0 ] || fail "no adaptive unit in the test sweep"
 for n in 1 2 3 8; do
   timeout 300 mpirun -np $n "$mmrl" sweep "${small[@]}" --threads 1 --db np$n.db -o np$n >np$n.out 2>np$n.err ||
     { cat np$n.err >&2; fail "mpirun -np $n failed"; }
   "$rows" np$n.db | cmp -s - one.rows || fail "-np $n stored other rows than one process"
   grep -q "on $n MPI ranks" np$n.out || fail "-np $n: the sweep does not say it ran on $n ranks"
-  [ "$(sqlite3 np$n.db "SELECT value FROM run_info WHERE key = 'ranks'")" = "$n" ] || fail "-np $n: ranks not recorded"
+  [ "$(sqlite3 np$n.db "SELECT ranks || 'x' || threads_per_rank FROM runs")" = "${n}x1" ] || fail "-np $n: ranks not recorded"
 done
 cmp -s one/sweep.csv np3/sweep.csv || fail "the report of -np 3 differs"
+
+# `mmrl run` on ranks: the same trials and figure as one process, ranks recorded.
+run=("$src/configs/smoke.yaml" learn.seeds=2 eval.trials=30)
+"$mmrl" run "${run[@]}" --threads 2 -o run1 >/dev/null 2>&1
+timeout 300 mpirun -np 3 "$mmrl" run "${run[@]}" --threads 1 -o run3 >run3.out 2>run3.err || { cat run3.err >&2; fail "mpirun run failed"; }
+cmp -s run1/trials.csv run3/trials.csv || fail "mpirun -np 3 mmrl run: trials.csv differs from one process's"
+cmp -s run1/figure_trace.csv run3/figure_trace.csv || fail "mpirun -np 3 mmrl run: the figure's trace differs"
+grep -q '"ranks": 3' run3/summary.json || fail "summary.json does not record 3 ranks"
+grep -q '"ranks": 1' run1/summary.json || fail "summary.json does not record 1 rank"
 
 # A worker rank killed mid-sweep.
 long=("$src/configs/smoke.yaml" gate.lambda=5,10,20,40 learn.seeds=3 eval.trials=600)
@@ -52,4 +65,4 @@ timeout 300 mpirun -np 2 "$mmrl" sweep "${long[@]}" --threads 1 --db killed.db -
 grep -q "resuming the run" resumed.out || fail "the rerun did not resume"
 "$mmrl" sweep "${long[@]}" --threads 2 --db whole.db -o whole >/dev/null 2>&1
 "$rows" killed.db | cmp -s - <("$rows" whole.db) || fail "killed and resumed rows differ from an uninterrupted run's"
-echo "mpi: identical rows at 1, 2, 3 and 8 ranks; a killed rank ended the job (rc $rc, $stored trials kept); resumed on 2 ranks to the uninterrupted rows"
+echo "mpi: identical rows at 1, 2, 3 and 8 ranks; mmrl run on 3 ranks gives one process's trials and figure; a killed rank ended the job (rc $rc, $stored trials kept); resumed on 2 ranks to the uninterrupted rows"

@@ -45,10 +45,10 @@ TEST(ScalingModel, ASlowServerBoundsTheWall) {
   c.write_unit = 0.5;  // every stored unit holds rank 0 for half a second
   const auto p = PredictScaling(units, Shape(2, 4), c, {1, 64});
   EXPECT_EQ(p[1].limit, "server");
-  EXPECT_GE(p[1].wall, p[1].server_busy * p[1].wall - 1e-9);
   EXPECT_GT(p[1].server_busy, 0.8) << "the server is the bottleneck, busy nearly all the time";
-  // 2 seeds x (4 points x 2 agents + 1 seed record per point... ) writes of 0.5 s at least
-  EXPECT_GE(p[1].wall, 0.5 * 2 * 4 * 2);
+  // At least every stored (point, learning seed, agent) unit and learning record, 0.5 s each, one after another.
+  EXPECT_GE(p[1].wall, 0.5 * 2 * 4 * (2 + 1));
+  EXPECT_LT(p[1].wall, 1.5 * 0.5 * 2 * 4 * (2 + 1) + 11.5) << "and not much more";
 }
 
 TEST(ScalingModel, LatencyCostsEveryRemoteRequest) {

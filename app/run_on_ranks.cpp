@@ -1,0 +1,122 @@
+#include "app/run_on_ranks.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "app/record_store.h"
+#include "app/run_record.h"
+#include "app/store_commands.h"
+#include "app/store_sink.h"
+#include "bench/config/config_error.h"
+#include "bench/experiment/experiment.h"
+#include "bench/experiment/sweep_runner.h"
+#include "bench/runner/threads.h"
+#include "reports/report_writer.h"
+
+namespace mmrl::app {
+
+void PrintRunSummary(const reports::Summary& summary) {
+  fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
+             summary.learn_seeds, summary.trials_per_seed);
+  for (const auto& a : summary.agents) {
+    const std::string ci = a.mean.HasInterval() ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
+                                                : std::string("(one seed: no interval)");
+    fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min, 100 * a.max);
+  }
+  for (const auto& c : summary.contrasts) {
+    auto p = [](double v) { return std::isnan(v) ? std::string("-") : v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
+    const std::string ci = c.mean.HasInterval()
+                               ? fmt::format("95% [{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
+                               : std::string("(one seed)");
+    fmt::print("{} - {}: {:+.1f} points {}, {} of {} seeds positive, Holm p = {}\n", c.a, c.b, 100 * c.mean.mean, ci,
+               c.seeds_a_better, c.differences.size(), p(c.holm_p));
+  }
+}
+
+int RunOnRanks(Cluster& cluster, const RunRequest& request) {
+  namespace fs = std::filesystem;
+  const int rank = cluster.Rank(), ranks = cluster.Size();
+  std::vector<std::string> overrides = request.overrides;
+  if (request.trials > 0) overrides.push_back(fmt::format("eval.trials={}", request.trials));
+  std::vector<bench::SweepPointConfig> points;
+  std::optional<bench::ResultStore> store;
+  std::string verdict, out_dir = request.out_dir, db = request.db;
+  try {
+    points.push_back({0, "", overrides, bench::LoadExperimentConfig(request.path, overrides)});
+    if (out_dir.empty()) out_dir = "out/" + points.front().config.name;  // the name is a safe file name (checked)
+    if (db.empty()) db = out_dir + "/results.db";  // the ranks meet in a store
+    try {
+      bench::CheckSweepPoints(points, {request.threads, false});
+    } catch (const ParameterError& e) {  // the resource check, before any work
+      throw bench::LocateError(request.path, overrides, e);
+    }
+    if (rank == 0) {
+      if (fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
+      store.emplace(OpenRunStore(db, points.front().config, request.path, overrides, request.allow_revision_change));
+      store->WriteScale(ranks, bench::EffectiveThreads(request.threads));
+      WritePointSetups(*store, points);  // before the other ranks start: they would wait on a rank 0 that failed here
+    }
+  } catch (const std::exception& e) {
+    verdict = e.what();
+    if (rank != 0) {
+      if (!cluster.Agree("").empty()) return 2;
+      fmt::print(stderr, "error (rank {}): {}\n", rank, e.what());
+      cluster.Abort(2);
+    }
+  }
+  if (!cluster.Agree(verdict).empty()) {
+    if (rank == 0) fmt::print(stderr, "error: {}\n", verdict);  // once, from rank 0; the job ends cleanly
+    return 2;
+  }
+  const bench::ExperimentConfig& config = points.front().config;
+  if (rank == 0) {
+    fmt::print("run {}: {} learning seeds x {} agents x {} trials, on {} MPI ranks x {} threads; store {}\n", config.name,
+               config.learn.seeds, config.eval.agents.size(), config.eval.trials, ranks, bench::EffectiveThreads(request.threads), db);
+    std::fflush(stdout);
+  }
+  WarnIfOverbound(cluster, request.threads);
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<LocalRecords> local;
+  if (rank == 0) local.emplace(*store);
+  cluster.Run(local ? &*local : nullptr, [&](RecordStore& records) {
+    StoreSink sink(records, points);
+    return bench::RunSweep(points, request.path, {request.threads, false}, &sink).counts;
+  });
+  if (rank != 0) return 0;
+
+  // The figure: rank 0 learns seed 0 again from its stored exploration and traces the trial
+  // `mmrl run` would (the same system, bits for bits: learning is deterministic).
+  reports::RunRecord record = store->ReadPoint(0);
+  const std::string key = bench::ExperienceKey(config);
+  const auto fitted = store->ReadModel(-1, 0, key + " fitted"), heldout = store->ReadModel(-1, 0, key + " held-out");
+  if (fitted && heldout && !record.learn_seeds.empty()) {
+    const bench::LearnedSeed learned =
+        bench::LearnSeed(bench::DeserializeExplored(*fitted, *heldout, config), config, {request.threads, false});
+    std::vector<bench::AgentRun> agents;
+    for (const auto& a : record.learn_seeds.front().agents) agents.push_back(FromRecord(a));
+    bench::ExperimentResult figure;
+    bench::TraceFigure(config, learned, agents, {request.threads, false}, figure);
+    record.figure_agent = figure.figure_agent;
+    record.figure_trial = figure.figure_trial;
+    record.figure = ToTraceRows(figure.figure);
+  }
+  record.threads = bench::EffectiveThreads(request.threads);
+  record.ranks = ranks;
+  record.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  store->WritePointSetup(0, record);
+  if (!record.figure.empty()) store->WriteTrace(0, 0, record.figure_agent, record.figure_trial, record.figure);
+  store->MarkEnded();
+  const reports::Summary summary = reports::Summarise(record);
+  const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
+  PrintRunSummary(summary);
+  fmt::print("total {:.1f} s on {} ranks x {} threads\n", record.total_seconds, ranks, record.threads);
+  if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+  fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\nstore: {}\n", out_dir, db);
+  return 0;
+}
+
+}  // namespace mmrl::app
