@@ -185,7 +185,7 @@ int ScalingCommand(const ScalingRequest& request) {
   double work = 0;
   for (const auto& u : units) work += u.seconds;
   std::string md = fmt::format(
-      "# Scaling model: run '{}' ({})\n\n"
+      "# Scaling model: run '{}' ({}, base seed {}, revision `{}`; store {})\n\n"
       "Replays the {} unit costs the run recorded ({} ranks x {} threads; {:.1f} s of work: explorations, learned systems, "
       "evaluations) through the ranks' scheduler. Every rank has {} threads. Rank 0's request costs, measured now on a "
       "scratch store: write {:.2f} ms per unit + {:.2f} us per trial, miss {:.3f} ms, claim {:.2f} us, exploration "
@@ -193,7 +193,8 @@ int ScalingCommand(const ScalingRequest& request) {
       "{:g} GB/s.\n\n"
       "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems learned | "
       "requests | bound by | measured wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
-      store.Identity().name, request.db, units.size(), recorded, threads, work, threads, costs.write_unit * 1e3,
+      store.Identity().name, store.Identity().config_path, store.Identity().base_seed, store.Identity().revision, request.db,
+      units.size(), recorded, threads, work, threads, costs.write_unit * 1e3,
       costs.write_trial * 1e6, costs.read_miss * 1e3, costs.claim * 1e6, costs.blob_bytes / 1e6, costs.blob_byte * 1e9,
       costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
   std::string csv = "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,limit,measured_wall_s\n";

@@ -2,7 +2,7 @@
 # Job arrays without MPI: `mmrl sweep --shard i/N` runs a share of the units into its own store
 # and `mmrl merge` joins them into the rows (and the report) of the unsharded sweep. Merge refuses
 # missing, repeated, foreign and unfinished shards, naming them, and leaves its inputs untouched;
-# merging again changes nothing. Usage: shard_merge_test.sh MMRL SOURCE_DIR WORK_DIR
+# merging again changes nothing. `mmrl scaling` reads the sweep's recorded unit costs. Usage: shard_merge_test.sh MMRL SOURCE_DIR WORK_DIR
 set -euo pipefail
 mmrl=$1 src=$2 work=$3
 rows="$src/tests/app/mpi/store_rows.sh"
@@ -52,4 +52,12 @@ for f in m1 m2 m3 m4 m5 m6; do [ ! -e $f.db ] || fail "a refused merge wrote $f.
 expect_error "is shard 0/3; asked for shard 1/3" "$mmrl" sweep "${sweep[@]}" -o sharded --shard 1/3 --db sharded/shard-0-of-3.db
 expect_error "expected i/N with 0 <= i < N" "$mmrl" sweep "${sweep[@]}" --shard 3/3
 expect_error "expected i/N with 0 <= i < N" "$mmrl" sweep "${sweep[@]}" --shard 1/x
+# The scaling model on the stored sweep: one row per rank count, and bad counts refused.
+"$mmrl" scaling whole/results.db --ranks 1,2,4 --measured 1=5.5 -o scaling >scaling.txt
+[ "$(grep -c '^[124],' scaling/scaling.csv)" = 3 ] || fail "scaling.csv lacks a rank count"
+grep -q "measured 5.5 s" scaling.txt || fail "the measured wall is not shown"
+expect_error "expected rank counts >= 1" "$mmrl" scaling whole/results.db --ranks 0,2
+expect_error "is given twice" "$mmrl" scaling whole/results.db --ranks 2,2
+expect_error "3 ranks is not in --ranks" "$mmrl" scaling whole/results.db --ranks 1,2 --measured 3=5
+expect_error "expected RANKS=SECONDS" "$mmrl" scaling whole/results.db --ranks 1,2 --measured 2=5s
 echo "shards: merged rows and report equal the unsharded sweep's; every refusal names its cause"
