@@ -84,12 +84,10 @@ class LocalRecords : public RecordStore {
 
 namespace mmrl::app {
 
-/// `inner` shared by `ranks` processes, as this process (`rank`) sees it: units claimed elsewhere
-/// are waited for by polling the store (a claimed unit is being run by a live rank; if a rank
-/// dies, mpirun ends the job, so a wait never outlives it).
-class SharedRecords : public RecordStore {
+/// Passes every call to `inner`: the base of a store that changes a few of them.
+class ForwardingRecords : public RecordStore {
  public:
-  SharedRecords(RecordStore& inner, int rank, int ranks) : inner_(inner), rank_(rank), ranks_(ranks) {}
+  explicit ForwardingRecords(RecordStore& inner) : inner_(inner) {}
   std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override {
     return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
@@ -115,6 +113,17 @@ class SharedRecords : public RecordStore {
   }
   void SaveUnit(const bench::UnitRow& unit) override { inner_.SaveUnit(unit); }
   bool ClaimFor(const std::string& unit, int rank) override { return inner_.ClaimFor(unit, rank); }
+
+ protected:
+  RecordStore& inner_;
+};
+
+/// `inner` shared by `ranks` processes, as this process (`rank`) sees it: units claimed elsewhere
+/// are waited for by polling the store (a claimed unit is being run by a live rank; if a rank
+/// dies, mpirun ends the job, so a wait never outlives it).
+class SharedRecords final : public ForwardingRecords {
+ public:
+  SharedRecords(RecordStore& inner, int rank, int ranks) : ForwardingRecords(inner), rank_(rank), ranks_(ranks) {}
   bool Shared() const override { return true; }
   int Rank() const override { return rank_; }
   int Ranks() const override { return ranks_; }
@@ -123,7 +132,6 @@ class SharedRecords : public RecordStore {
   std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override;
 
  private:
-  RecordStore& inner_;
   int rank_, ranks_;
 };
 

@@ -27,20 +27,13 @@ namespace fs = std::filesystem;
 
 // The progress line of a sweep on several ranks, counted where the trials are stored (rank 0):
 // trials stored over the budget left when the run started, trials/s, time left.
-class ProgressRecords final : public RecordStore {
+class ProgressRecords final : public ForwardingRecords {
  public:
   ProgressRecords(RecordStore& inner, long budget, int trials_per_unit, int ranks, bool enabled)
-      : inner_(inner), left_(budget), per_unit_(trials_per_unit), ranks_(ranks), enabled_(enabled),
+      : ForwardingRecords(inner), left_(budget), per_unit_(trials_per_unit), ranks_(ranks), enabled_(enabled),
         start_(std::chrono::steady_clock::now()) {}
   ~ProgressRecords() override {
     if (enabled_ && done_ > 0) std::fprintf(stderr, "\n");
-  }
-  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
-                                                int trials) override {
-    return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
-  }
-  bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
-    return inner_.HasAgent(point, learn_seed, agent, adaptive, trials);
   }
   void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
     inner_.SaveAgent(point, learn_seed, agent_index, agent);
@@ -55,24 +48,8 @@ class ProgressRecords final : public RecordStore {
                left_, rate, rate > 0 ? static_cast<double>(left_ - done_) / rate : 0.0);
     std::fflush(stderr);
   }
-  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
-    return inner_.LoadLearnSeed(point, learn_seed);
-  }
-  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
-  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override { return inner_.LoadBlob(learn_seed, key); }
-  bool HasBlob(int learn_seed, const std::string& key) override { return inner_.HasBlob(learn_seed, key); }
-  void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
-    inner_.SaveBlob(learn_seed, key, bytes);
-  }
-  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                 const std::vector<reports::TraceRow>& rows) override {
-    inner_.SaveTrace(point, learn_seed, agent_index, bare, trial, rows);
-  }
-  void SaveUnit(const bench::UnitRow& unit) override { inner_.SaveUnit(unit); }
-  bool ClaimFor(const std::string& unit, int rank) override { return inner_.ClaimFor(unit, rank); }
 
  private:
-  RecordStore& inner_;
   std::mutex mutex_;
   long left_, done_ = 0, units_ = 0, per_unit_;
   int ranks_;
