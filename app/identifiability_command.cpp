@@ -1,5 +1,7 @@
 #include "app/identifiability_command.h"
 
+#include "app/cli_checks.h"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -227,7 +229,7 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
       ->check(CLI::Range(0, 250));
   cmd->add_flag("--no-learned", request.no_learned,
                 "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");
-  cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(ThreadCount());
   cmd->add_flag("--json", request.json, "one JSON object on stdout (keys name their units)");
   return cmd;
 }

@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "app/cli_checks.h"
 #include "app/cluster.h"
 #include "app/identifiability_command.h"
 #include "app/plan_command.h"
@@ -28,6 +29,7 @@
 #include "app/store_commands.h"
 #include "app/sweep_command.h"
 #include "bench/store/result_store.h"
+#include "reports/output_folder.h"
 #include "app/run_record.h"
 #include "bench/config/config_error.h"
 #include "bench/config/config_schema.h"
@@ -48,9 +50,15 @@ namespace {
 
 using namespace mmrl;
 
-int RunTrials(const std::string& path, const std::vector<std::string>& overrides, const std::string& policy,
-              int trials, int threads, bool json) {
+int RunTrials(const std::string& path, std::vector<std::string> overrides, const std::string& policy, int trials,
+              int threads, bool json) {
+  if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));  // checked as the config's own value is
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
+  try {
+    bench::CheckTrialBatch(config, bench::MachineResources());
+  } catch (const ParameterError& e) {
+    throw bench::LocateError(path, overrides, e);
+  }
   const bench::AgentEntry* entry = bench::FindAgent(policy);
   if (entry == nullptr || entry->needs_learning) {
     std::string usable;
@@ -61,7 +69,7 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
                                          entry ? "needs learning:" : "unknown policy", policy, usable));
   }
   const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr, nullptr});
-  const int n = trials > 0 ? trials : config.eval.trials;
+  const int n = config.eval.trials;
   bench::BatchOptions options;
   options.threads = threads;
   options.progress = bench::StderrIsTerminal();
@@ -93,16 +101,19 @@ int RunTrials(const std::string& path, const std::vector<std::string>& overrides
   return 0;
 }
 
-int RunPaper(const std::string& path, std::vector<std::string> overrides, int threads, int trials, std::string out_dir,
-             const std::string& db, bool allow_revision_change) {
-  if (trials > 0) overrides.push_back(fmt::format("eval.trials={}", trials));
+int RunPaper(const app::RunRequest& r) {
+  const std::string& path = r.path;
+  const std::string& db = r.db;
+  std::vector<std::string> overrides = r.overrides;
+  if (r.trials > 0) overrides.push_back(fmt::format("eval.trials={}", r.trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
-  if (out_dir.empty()) out_dir = "out/" + config.name;  // the name is a safe file name (checked)
+  const std::string out_dir = r.out_dir.empty() ? "out/" + config.name : r.out_dir;  // the name is a safe file name (checked)
+  reports::CheckOutputFolder(r.out_dir.empty() ? "the default folder" : "--out", out_dir, r.force);
   std::optional<bench::ResultStore> store;  // opened first: a bad store is refused before any work
-  if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides, allow_revision_change));
+  if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides, r.allow_revision_change));
   bench::ExperimentResult result;
   try {
-    result = bench::RunExperiment(config, path, {threads, bench::StderrIsTerminal()});
+    result = bench::RunExperiment(config, path, {r.threads, bench::StderrIsTerminal()});
   } catch (const ParameterError& e) {  // the resource check, before any work
     throw bench::LocateError(path, overrides, e);
   }
@@ -187,7 +198,7 @@ int main(int argc, char** argv) {
   run_trials->add_option("--policy", policy, "agent: random or chaser")->capture_default_str();
   run_trials->add_option("--trials,-n", trials, "number of trials (default: eval.trials from the config)")
       ->check(CLI::PositiveNumber);
-  run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   run_trials->add_flag("--json", json, "print a machine-readable summary on stdout");
 
   std::string out_dir;
@@ -198,9 +209,12 @@ int main(int argc, char** argv) {
   run->add_option("overrides", overrides, "dotted key=value overrides, e.g. gate.lambda=30");
   run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
   run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(CLI::PositiveNumber);
-  run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   std::string db;
   run->add_option("--db", db, "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
+  bool force = false;  // one flag, on each command that writes a folder (only one command runs)
+  constexpr const char* kForceHelp = "write into an existing folder that is not an mmrl output folder (one without .mmrl-output)";
+  run->add_flag("--force", force, kForceHelp);
   bool run_allow_revision_change = false;
   run->add_flag("--allow-revision-change", run_allow_revision_change,
                 "write into a run of the same name stored by another revision of mmrl (only sound if the change cannot alter results)");
@@ -221,12 +235,13 @@ int main(int argc, char** argv) {
   sweep->add_option("--db", sweep_request.db, "results store (default: <out>/results.db)");
   sweep->add_option("--out,-o", sweep_request.out, "report folder (default: out/<name>)");
   sweep->add_option("--name", sweep_request.name, "run name in the store (default: the sweep file's name, or <config name>-sweep)");
-  sweep->add_option("--threads,-j", sweep_request.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--threads,-j", sweep_request.threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   sweep->add_option("--traces", sweep_request.traces,
                     "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
                     "every gated agent at every point and learning seed (table traces)")
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
+  sweep->add_flag("--force", sweep_request.force, kForceHelp);
   sweep->add_option("--shard", sweep_request.shard,
                     "i/N: run job-array shard i of N (0 <= i < N) into its own store (default <out>/shard-i-of-N.db),\n"
                     "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; join the N stores with `mmrl merge`.\n"
@@ -241,6 +256,7 @@ int main(int argc, char** argv) {
   merge->add_option("shards", merge_shards, "the N shard stores")->required();
   merge->add_option("--db", merge_db, "the merged store (created if missing)")->required();
   merge->add_option("--out,-o", merge_out, "also write the sweep report into this folder");
+  merge->add_flag("--force", force, kForceHelp);
   sweep->add_flag("--allow-revision-change", sweep_request.allow_revision_change,
                   "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");
 
@@ -250,13 +266,18 @@ int main(int argc, char** argv) {
   report->add_option("db", report_db, "results store")->required();
   report->add_option("--out,-o", report_out, "report folder")->required();
   report->add_option("--run", report_run, "which run of the store (needed when it holds several)");
+  report->add_flag("--force", force, kForceHelp);
 
   std::string export_db, export_csv, export_run;
+  bool export_allow_unfinished = false;
   auto* export_cmd = app.add_subcommand("export", "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
                                                       "adaptive units stopped), for pandas or R");
   export_cmd->add_option("db", export_db, "results store")->required();
   export_cmd->add_option("--csv", export_csv, "output folder")->required();
   export_cmd->add_option("--run", export_run, "which run of the store (needed when it holds several)");
+  export_cmd->add_flag("--force", force, kForceHelp);
+  export_cmd->add_flag("--allow-unfinished", export_allow_unfinished,
+                       "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
 
   app::PlanRequest plan_request;
   auto* plan = app.add_subcommand("plan", "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
@@ -273,7 +294,7 @@ int main(int argc, char** argv) {
   plan->add_option("--max-iterations", plan_request.max_iterations, "sweep (or improvement) cap")
       ->capture_default_str()->check(CLI::PositiveNumber);
   plan->add_option("--threads,-j", plan_request.threads, "workers for a sweep's blocks (0 = all cores)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(app::ThreadCount());
   plan->add_flag("--json", plan_request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");
   plan->add_option("--save-v", plan_request.save_v, "write V as raw float64 in state order s = b * no + o");
 
@@ -286,7 +307,7 @@ int main(int argc, char** argv) {
   export_mdp->add_option("--module", module, "module name (a behaviour, e.g. stop) or pooled")->capture_default_str();
   export_mdp->add_option("--out,-o", export_out, "output folder")->required();
   export_mdp->add_flag("--joint", with_joint, "also write the explicit joint matrices P_<a>.mtx (K^4 entries each)");
-  export_mdp->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  export_mdp->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
 
   app::PowerRequest power_request;
   auto* power = app::AddPowerCommand(app, power_request);
@@ -300,19 +321,22 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);  // one message, from rank 0
+    // One message, from rank 0; every bad command line exits 2, as every other bad input does.
+    const int code = rank == 0 ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? 0 : 2;
   }
   try {
-    if (*sweep) return app::SweepCommand(sweep_request, cluster.get());
+    // One rank has no one to serve: it runs as a plain process (the same results, no server thread).
+    if (*sweep) return app::SweepCommand(sweep_request, cluster && cluster->Size() > 1 ? cluster.get() : nullptr);
     if (*run && cluster && cluster->Size() > 1) {
-      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change});
+      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force});
     }
     if (cluster && rank != 0) return 0;  // the other commands run on rank 0 alone
-    if (*run) return RunPaper(config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change);
-    if (*report) return app::ReportCommand(report_db, report_out, report_run);
-    if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out);
+    if (*run) return RunPaper({config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force});
+    if (*report) return app::ReportCommand(report_db, report_out, report_run, force);
+    if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out, force);
     if (*scaling) return app::ScalingCommand(scaling_request);
-    if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run);
+    if (*export_cmd) return app::ExportCommand(export_db, export_csv, export_run, export_allow_unfinished, force);
     if (*check) return Check(config_path, overrides);
     if (*keys) return Keys(markdown);
     if (*run_trials) return RunTrials(config_path, overrides, policy, trials, threads, json);
@@ -325,8 +349,8 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     const bool input = dynamic_cast<const bench::StoreError*>(&e) || dynamic_cast<const bench::MdpFileError*>(&e) ||
-                       dynamic_cast<const bench::ConfigError*>(&e);
-    std::fprintf(stderr, "error: %s\n", e.what());
+                       dynamic_cast<const bench::ConfigError*>(&e) || dynamic_cast<const reports::OutputFolderError*>(&e);
+    std::fprintf(stderr, "error: %s\n", bench::Printable(e.what()).c_str());  // input echoed never drives the terminal
     // On MPI ranks the others may be waiting for this one: end the job rather than leave them.
     if (cluster && cluster->Size() > 1) cluster->Abort(input ? 2 : 1);
     return input ? 2 : 1;

@@ -141,6 +141,7 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
     throw bench::ConfigError("decisions.at_state_changes: export-mdp writes a per-step MDP (gen_mdp.py's format); decisions "
                              "at state changes plan a semi-MDP of holds, which that format cannot hold");
   }
+  bench::CheckMdpOutput(out);  // before exploring, not after
   const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
   const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
   bench::WriteMdp(mdp, out, with_joint);

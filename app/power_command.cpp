@@ -7,13 +7,19 @@
 
 #include <fmt/format.h>
 
+#include "bench/config/config_error.h"
 #include "reports/power.h"
 
 namespace mmrl::app {
 namespace {
 
+// Beyond this many trials a plan is no plan: refused with the figure rather than rounded into a
+// long (whose overflow once printed a negative count).
+constexpr double kMostTrials = 1e12;
+
 // Rounds a sample size up to whole trials; the slack keeps an exact 320 computed as 320.0000000001 at 320.
 long Whole(double n) { return static_cast<long>(std::ceil(n - 1e-9)); }
+
 
 // Exact McNemar power is O(pairs) and the search for the exact pair count O(pairs^2) at worst:
 // print them while that stays instant.
@@ -39,8 +45,16 @@ std::string Target(const PowerRequest& r) {
   return fmt::format("power {:g}, alpha {:g} {}", r.power, r.alpha, r.one_sided ? "one-sided" : "two-sided");
 }
 
+void CheckFeasible(double n, const PowerRequest& r, const char* unit) {
+  if (n <= kMostTrials) return;
+  throw bench::ConfigError(fmt::format("--p1 {:g} and --p2 {:g} differ by {:.3g}: telling them apart at {} needs about {:.3g} {}, "
+                                       "more than {:g}; no experiment can (is the difference you expect this small?)",
+                                       r.p1, r.p2, std::fabs(r.p2 - r.p1), Target(r), n, unit, kMostTrials));
+}
+
 std::string TwoArms(const PowerRequest& r) {
   const reports::TwoArmSize s = reports::TrialsPerArm(r.p1, r.p2, Options(r));
+  CheckFeasible(s.corrected, r, "trials per arm");
   if (r.json) {
     return fmt::format("{{\"design\": \"independent\", \"p1\": {:g}, \"p2\": {:g}, \"power\": {:g}, \"alpha\": {:g}, "
                        "\"two_sided\": {}, \"n_normal\": {:.3f}, \"trials_per_arm\": {}, \"n_corrected\": {:.3f}, "
@@ -57,6 +71,7 @@ std::string TwoArms(const PowerRequest& r) {
 
 std::string Paired(const PowerRequest& r) {
   const double n = reports::PairsForMcNemar(r.p1, r.p2, r.discordant, Options(r));
+  CheckFeasible(n, r, "pairs");
   const long pairs = Whole(n);
   const double p10 = (r.discordant + (r.p1 - r.p2)) / 2, p01 = (r.discordant - (r.p1 - r.p2)) / 2;
   // The exact test's power is for the two-sided test McNemarExact runs (at level alpha).

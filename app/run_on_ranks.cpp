@@ -1,5 +1,7 @@
 #include "app/run_on_ranks.h"
 
+#include "reports/output_folder.h"
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -48,6 +50,7 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   try {
     points.push_back({0, "", overrides, bench::LoadExperimentConfig(request.path, overrides)});
     if (out_dir.empty()) out_dir = "out/" + points.front().config.name;  // the name is a safe file name (checked)
+    reports::CheckOutputFolder(request.out_dir.empty() ? "the default folder" : "--out", out_dir, request.force);
     if (db.empty()) db = out_dir + "/results.db";  // the ranks meet in a store
     try {
       bench::CheckSweepPoints(points, {request.threads, false});
@@ -55,6 +58,7 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
       throw bench::LocateError(request.path, overrides, e);
     }
     if (rank == 0) {
+      if (request.db.empty()) reports::MarkOutputFolder(out_dir);  // the store lives in the output folder
       if (fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
       store.emplace(OpenRunStore(db, points.front().config, request.path, overrides, request.allow_revision_change));
       store->WriteScale(ranks, bench::EffectiveThreads(request.threads));

@@ -18,6 +18,7 @@
 #include "bench/experiment/stages.h"
 #include "bench/store/result_store.h"
 #include "reports/atomic_file.h"
+#include "reports/output_folder.h"
 #include "reports/subprocess.h"
 
 namespace mmrl::app {
@@ -116,6 +117,7 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
 
 int ScalingCommand(const ScalingRequest& request) {
   const std::vector<int> ranks = ParseRanks(request.ranks);
+  if (!request.out.empty()) reports::CheckOutputFolder("-o", request.out);
   std::map<int, double> measured;
   for (const auto& m : request.measured) {
     const std::size_t eq = m.find('=');
@@ -213,11 +215,12 @@ int ScalingCommand(const ScalingRequest& request) {
                        p.work_bound, p.critical_path, p.learned, p.requests, p.limit, ms);
   }
   if (!request.out.empty()) {
-    fs::create_directories(request.out);
+    reports::OutputFolder folder(request.out, "the scaling report");
     reports::WriteFileAtomically((fs::path(request.out) / "scaling.md").string(), md);
     reports::WriteFileAtomically((fs::path(request.out) / "scaling.csv").string(), csv);
     const reports::ProgramResult plot =
         reports::RunProgram({"/usr/bin/python3", std::string(MMRL_SOURCE_DIR) + "/reports/plot_scaling.py", request.out});
+    folder.Done();
     if (plot.exit_code != 0) fmt::print(stderr, "warning: no figure: {}\n", plot.output);
     fmt::print("written: {}/scaling.md, scaling.csv{}\n", request.out, plot.exit_code == 0 ? ", scaling.png" : "");
   }

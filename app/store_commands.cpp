@@ -8,6 +8,7 @@
 #include "app/store_sink.h"
 #include "bench/store/store_merge.h"
 #include "reports/atomic_file.h"
+#include "reports/output_folder.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
 #include "reports/sweep_report.h"
@@ -89,7 +90,7 @@ reports::SweepRecord ReadSweep(const bench::ResultStore& store) {
   return sweep;
 }
 
-std::string Unfinished(const reports::SweepRecord& sweep) {
+std::string Unfinished(const reports::SweepRecord& sweep, const bench::ResultStore& store) {
   std::size_t seeds = 0, trials = 0;
   for (const auto& p : sweep.points) {
     seeds = std::max(seeds, p.run.learn_seeds.size());
@@ -110,18 +111,24 @@ std::string Unfinished(const reports::SweepRecord& sweep) {
         const std::size_t n = a ? a->trials.size() : 0;
         // An adaptive unit is complete with the trials its stop names (its trials are written last).
         const std::size_t needed = a && a->stop ? static_cast<std::size_t>(a->stop->trials) : trials;
-        if (n < needed) missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials", p.index, k.index, name, n, needed);
+        if (n >= needed) continue;
+        // The rows stored may go past a gap: say how many are there, and where the first is missing.
+        const int stored = a ? store.StoredTrials(p.index, k.index, name) : 0;
+        missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials stored", p.index, k.index, name,
+                               std::min<std::size_t>(static_cast<std::size_t>(stored), needed), needed);
+        if (static_cast<std::size_t>(stored) > n) missing += fmt::format(" (trial {} missing)", n);
       }
     }
   }
   return missing.empty() ? "" : missing.substr(2);
 }
 
-int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run) {
+int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run, bool force) {
+  reports::CheckOutputFolder("--out", out_dir, force);
   const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
   const auto points = store.Points();
   const reports::SweepRecord sweep = ReadSweep(store);
-  if (const std::string missing = Unfinished(sweep); !missing.empty()) {
+  if (const std::string missing = Unfinished(sweep, store); !missing.empty()) {
     throw bench::StoreError(db + ": run '" + store.Identity().name + "' is unfinished (" + missing +
                             "); rerun the same command to finish it, then report");
   }
@@ -138,18 +145,29 @@ int ReportCommand(const std::string& db, const std::string& out_dir, const std::
   return 0;
 }
 
-int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run) {
+int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run, bool allow_unfinished,
+                  bool force) {
+  reports::CheckOutputFolder("--csv", csv_dir, force);
   const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
-  std::filesystem::create_directories(csv_dir);
+  // As the report does: an unfinished run is refused (or, when asked, exported with what is missing named).
+  const reports::SweepRecord sweep = ReadSweep(store);
+  const std::string missing = Unfinished(sweep, store);
+  if (!missing.empty() && !allow_unfinished) {
+    throw bench::StoreError(db + ": run '" + store.Identity().name + "' is unfinished (" + missing +
+                            "); rerun the same command to finish it, or export what is there with --allow-unfinished");
+  }
+  reports::OutputFolder folder(csv_dir, "the CSV export of " + db);
   std::string points = "point,point_id,overrides\n";
   std::string trials = "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
   std::string stops = "point,learn_seed,agent,baseline,alpha,block,trials,e_value,agent_wins,baseline_wins,decided\n";
   long rows = 0;
-  for (const auto& p : store.Points()) {
+  const auto infos = store.Points();
+  for (std::size_t at = 0; at < infos.size(); ++at) {
+    const bench::PointInfo& p = infos[at];
     std::string overrides;
     for (const auto& o : p.overrides) overrides += (overrides.empty() ? "" : " ") + o;
     points += fmt::format("{},{},{}\n", p.index, CsvField(p.id), CsvField(overrides));
-    const reports::RunRecord record = store.ReadPoint(p.index);
+    const reports::RunRecord& record = sweep.points[at].run;
     for (const auto& seed : record.learn_seeds) {
       for (const auto& a : seed.agents) {
         if (const auto& st = a.stop) {  // a unit run with an adaptive budget: where it stopped
@@ -170,15 +188,24 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   reports::WriteFileAtomically((d / "points.csv").string(), points);
   reports::WriteFileAtomically((d / "trials.csv").string(), trials);
   reports::WriteFileAtomically((d / "stops.csv").string(), stops);
-  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv\n", db, rows, store.Points().size(), csv_dir);
+  std::string missing_csv = "missing\n";
+  for (std::size_t at = 0, next = 0; !missing.empty() && at <= missing.size(); at = next + 2) {
+    next = std::min(missing.find("; ", at), missing.size());
+    missing_csv += CsvField(missing.substr(at, next - at)) + "\n";
+  }
+  reports::WriteFileAtomically((d / "missing.csv").string(), missing_csv);
+  folder.Done();
+  if (!missing.empty()) fmt::print(stderr, "warning: {}: unfinished, exported as it is; missing.csv lists what is missing\n", db);
+  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv, missing.csv\n", db, rows, infos.size(), csv_dir);
   return 0;
 }
 
-int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir) {
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir, bool force) {
+  if (!out_dir.empty()) reports::CheckOutputFolder("--out", out_dir, force);
   const bench::MergeSummary m = bench::MergeShards(db, shards);
   fmt::print("merged {} of {} shard(s) of run '{}' into {} ({} already there); {} units of (point, learning seed, agent)\n",
              m.merged, m.shards, m.run, db, m.shards - m.merged, m.units);
-  if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run);
+  if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run, force);
   fmt::print("report: mmrl report {} --out DIR\n", db);
   return 0;
 }

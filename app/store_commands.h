@@ -20,21 +20,25 @@ bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentCo
 void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides);
 
 /// "" when every point of the stored run holds every unit of every learning seed; else what is
-/// missing, in words (the report refuses such a store: rerun the sweep to finish it).
-std::string Unfinished(const reports::SweepRecord& sweep);
+/// missing, in words, "; "-separated (the report refuses such a store: rerun the sweep to finish
+/// it), counting every stored row of a unit and naming its first missing trial.
+std::string Unfinished(const reports::SweepRecord& sweep, const bench::ResultStore& store);
 
 /// The sweep a store holds, as the sweep report reads it.
 reports::SweepRecord ReadSweep(const bench::ResultStore& store);
 
 /// `mmrl report DB --out DIR [--run NAME]`: the run report (one point) or the sweep report.
-int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run);
+int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run, bool force = false);
 
-/// `mmrl export DB --csv DIR [--run NAME]`: trials.csv (every trial of every point), points.csv and
-/// stops.csv (where each unit run with an adaptive budget stopped; only a header without any).
-int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run);
+/// `mmrl export DB --csv DIR [--run NAME] [--allow-unfinished]`: trials.csv (every trial of every
+/// point), points.csv, stops.csv (where each unit run with an adaptive budget stopped; only a
+/// header without any) and missing.csv (what an unfinished run lacks; refused unless allowed).
+int ExportCommand(const std::string& db, const std::string& csv_dir, const std::string& run, bool allow_unfinished,
+                  bool force = false);
 
 /// `mmrl merge SHARD... --db FILE [--out DIR]`: joins job-array shard stores (store_merge.h), then
 /// writes the sweep report when asked.
-int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir);
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir,
+                 bool force = false);
 
 }  // namespace mmrl::app

@@ -13,11 +13,14 @@
 #include "app/record_store.h"
 #include "app/store_commands.h"
 #include "app/store_sink.h"
+#include "bench/config/config_error.h"
 #include "bench/config/sweep.h"
 #include "bench/experiment/sweep_runner.h"
 #include "bench/experiment/sweep_spec.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/threads.h"
+#include "common/params.h"
+#include "reports/output_folder.h"
 #include "reports/sweep_report.h"
 
 namespace mmrl::app {
@@ -105,7 +108,14 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
       points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(spec.base_path, p.overrides)});
     }
     name = !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
+    if (!SafeFileName(name)) {  // it names the default folder out/<name>: never a path
+      throw bench::ConfigError(fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.'), "
+                                           "got '{}'{}",
+                                           request.name.empty() ? "the sweep file's name" : "--name", name,
+                                           request.name.empty() ? "; give one with --name" : ""));
+    }
     out = request.out.empty() ? "out/" + name : request.out;
+    reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", out, request.force);
     const std::string default_db = shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
     db = request.db.empty() ? default_db : request.db;
     bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
@@ -150,6 +160,7 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   long budget = 0, resumed_units = 0;  // MPI: the trials left to run, the units stored before this session
   if (rank == 0 && verdict.empty()) {
     try {
+      if (request.db.empty()) reports::MarkOutputFolder(out);  // the store lives in the output folder
       if (!db.empty() && fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
       std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
       bench::StoreOptions store_options;

@@ -20,6 +20,7 @@ struct SweepRequest {
   bool dry_run = false;            ///< list the points and what would be reused, run nothing
   bool allow_revision_change = false;
   std::string shard;               ///< "i/N": run job-array shard i of N into its own store (see `mmrl merge`)
+  bool force = false;              ///< write into an existing folder that is not an mmrl output folder
 };
 
 class Cluster;

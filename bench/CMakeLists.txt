@@ -7,7 +7,7 @@
 add_library(mmrl_bench_config STATIC)
 add_library(mmrl::bench_config ALIAS mmrl_bench_config)
 target_sources(mmrl_bench_config PRIVATE config/config_schema.cpp config/config_loader.cpp config/sweep_expression.cpp
-  config/sweep.cpp)
+  config/sweep.cpp config/mdp_manifest.cpp config/yaml_input.cpp)
 target_include_directories(mmrl_bench_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_config PUBLIC mmrl::common PRIVATE yaml-cpp fmt::fmt mmrl_options mmrl_warnings)
 
@@ -31,9 +31,9 @@ target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::benc
 add_library(mmrl_bench_store STATIC)
 add_library(mmrl::bench_store ALIAS mmrl_bench_store)
 target_sources(mmrl_bench_store PRIVATE store/sqlite_db.cpp store/store_json.cpp store/result_store.cpp
-  store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp)
+  store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp store/trial_sums.cpp)
 target_include_directories(mmrl_bench_store PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mmrl_bench_store PUBLIC mmrl::common mmrl::reports PRIVATE SQLite::SQLite3 mmrl_options mmrl_warnings)
+target_link_libraries(mmrl_bench_store PUBLIC mmrl::common mmrl::reports PRIVATE SQLite::SQLite3 fmt::fmt mmrl_options mmrl_warnings)
 
 # The revision the binary is built from, regenerated at every build (cmake/revision.cmake).
 add_custom_target(mmrl_revision
@@ -48,7 +48,7 @@ add_library(mmrl_bench_planner STATIC)
 add_library(mmrl::bench_planner ALIAS mmrl_bench_planner)
 target_sources(mmrl_bench_planner PRIVATE planner/mdp_files.cpp)
 target_include_directories(mmrl_bench_planner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mmrl_bench_planner PUBLIC mmrl::solver PRIVATE fmt::fmt mmrl_options mmrl_warnings)
+target_link_libraries(mmrl_bench_planner PUBLIC mmrl::solver PRIVATE mmrl::bench_config fmt::fmt mmrl_options mmrl_warnings)
 
 if(MMRL_BUILD_BENCH)
   add_subdirectory(micro)

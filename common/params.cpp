@@ -21,6 +21,13 @@ bool InRange(double v, const Spec& s) {
   return lo_ok && hi_ok;
 }
 
+
+[[noreturn]] void Fail(const std::string& key, const Spec& spec, const char* noun, const std::string& got) {
+  throw ParameterError(key, fmt::format("expected {}, got {}", spec.Expected(noun), got));
+}
+
+}  // namespace
+
 bool SafeFileName(const std::string& v) {
   if (v.empty() || v.front() == '.') return false;
   return std::all_of(v.begin(), v.end(), [](char c) {
@@ -28,12 +35,6 @@ bool SafeFileName(const std::string& v) {
            c == '-';
   });
 }
-
-[[noreturn]] void Fail(const std::string& key, const Spec& spec, const char* noun, const std::string& got) {
-  throw ParameterError(key, fmt::format("expected {}, got {}", spec.Expected(noun), got));
-}
-
-}  // namespace
 
 ParameterError::ParameterError(std::string parameter, std::string problem)
     : ParameterError(std::vector<std::string>{std::move(parameter)}, std::move(problem)) {}

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "reports/atomic_file.h"
+#include "reports/output_folder.h"
 #include "reports/report_parts.h"
 #include "reports/subprocess.h"
 
@@ -14,7 +15,7 @@ namespace mmrl::reports {
 
 ReportFiles WriteReport(const RunRecord& r, const Summary& s, const std::string& dir, const std::string& python) {
   namespace fs = std::filesystem;
-  fs::create_directories(dir);
+  OutputFolder folder(dir, "the report of run '" + r.name + "'");
   ReportFiles files;
   files.dir = dir;
   const fs::path d(dir);
@@ -30,6 +31,7 @@ ReportFiles WriteReport(const RunRecord& r, const Summary& s, const std::string&
   const std::string md = ReportMarkdown(r, s, files.figures);
   WriteFileAtomically((d / "report.md").string(), md);
   WriteFileAtomically((d / "report.html").string(), MarkdownToHtml(md, r.name + " report"));
+  folder.Done();
   return files;
 }
 

@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "reports/atomic_file.h"
+#include "reports/output_folder.h"
 #include "reports/report_parts.h"
 #include "reports/subprocess.h"
 
@@ -234,7 +235,7 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
 ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, const std::string& dir,
                              const std::string& python) {
   namespace fs = std::filesystem;
-  fs::create_directories(dir);
+  OutputFolder folder(dir, "the report of sweep '" + sweep.name + "'");
   ReportFiles files;
   files.dir = dir;
   const fs::path d(dir);
@@ -257,6 +258,7 @@ ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, co
   const std::string md = Markdown(sweep, s, files.figures);
   WriteFileAtomically((d / "sweep.md").string(), md);
   WriteFileAtomically((d / "sweep.html").string(), MarkdownToHtml(md, "sweep " + sweep.name));
+  folder.Done();
   return files;
 }
 

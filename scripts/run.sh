@@ -3,7 +3,7 @@
 #   ./scripts/run.sh [CONFIG] [key=value ...] [--out DIR] [--threads K]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/build.sh
+./scripts/build.sh mmrl  # the tool alone: the test suite is built by scripts/test.sh
 config=${1:-configs/paper.yaml}
 shift || true
 exec ./build/release/mmrl run "$config" "$@"

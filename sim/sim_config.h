@@ -18,6 +18,18 @@ std::string KnownBehaviourNames();
 /// The registered behaviour names, in table order.
 std::vector<std::string> BehaviourNames();
 
+/// Ranges Box2D can simulate (Box2D 2.4's b2_settings.h and its manual): lengths in metres, with
+/// b2_linearSlop = 0.005 m the collision tolerance (a polygon narrower than a few slops has no hull
+/// and asserts), moving bodies meant to be 0.1 to 10 m and static ones up to about 50 m (float
+/// coordinates), and mass = density * area positive and finite in float. Outside them Box2D
+/// asserts and aborts the process, so the config refuses them, naming the key.
+inline constexpr double kMinBodyLength = 0.01, kMaxBodyLength = 10.0;    // m: half sizes, radii
+inline constexpr double kMinFieldLength = 0.2, kMaxFieldLength = 100.0;  // m: the field's sides
+inline constexpr double kMinDensity = 1e-3, kMaxDensity = 1e5;           // kg/m^2
+inline constexpr double kMaxForce = 1e4;                                 // N per wheel
+inline constexpr double kMaxDamping = 1e3;                               // 1/s
+inline constexpr double kMaxSpeed = 100.0;                               // m/s
+
 /// The walled field, seen from above; the robot starts near y = 0 and the ball lies near y = length.
 struct FieldConfig {
   double width = 3.0;            ///< m, along x, > 0
@@ -26,9 +38,9 @@ struct FieldConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("width", s.width, Spec("m", "field size across (x)").Above(0));
-    v("length", s.length, Spec("m", "field size from the robot's end wall to the far end (y)").Above(0));
-    v("wall_thickness", s.wall_thickness, Spec("m", "thickness of the walls").Above(0));
+    v("width", s.width, Spec("m", "field size across (x)").AtLeast(kMinFieldLength).AtMost(kMaxFieldLength));
+    v("length", s.length, Spec("m", "field size from the robot's end wall to the far end (y)").AtLeast(kMinFieldLength).AtMost(kMaxFieldLength));
+    v("wall_thickness", s.wall_thickness, Spec("m", "thickness of the walls").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
   }
 };
 
@@ -47,15 +59,15 @@ struct RobotConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("half_length", s.half_length, Spec("m", "half the body length along the heading").Above(0));
-    v("half_width", s.half_width, Spec("m", "half the body width").Above(0));
-    v("density", s.density, Spec("kg/m^2", "mass per area (mass = 4 half_length half_width density)").Above(0));
-    v("wheel_base", s.wheel_base, Spec("m", "distance between the two wheels").Above(0));
-    v("max_wheel_force", s.max_wheel_force, Spec("N", "force per wheel at command 1").Above(0));
-    v("linear_damping", s.linear_damping, Spec("1/s", "floor rolling resistance").AtLeast(0));
-    v("angular_damping", s.angular_damping, Spec("1/s", "resistance to turning").AtLeast(0));
-    v("catch_depth", s.catch_depth, Spec("m", "depth of the catch zone beyond the ball radius").Above(0));
-    v("catch_half_width", s.catch_half_width, Spec("m", "half width of the catch zone").Above(0));
+    v("half_length", s.half_length, Spec("m", "half the body length along the heading").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("half_width", s.half_width, Spec("m", "half the body width").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("density", s.density, Spec("kg/m^2", "mass per area (mass = 4 half_length half_width density)").AtLeast(kMinDensity).AtMost(kMaxDensity));
+    v("wheel_base", s.wheel_base, Spec("m", "distance between the two wheels").AtLeast(kMinBodyLength).AtMost(2 * kMaxBodyLength));
+    v("max_wheel_force", s.max_wheel_force, Spec("N", "force per wheel at command 1").Above(0).AtMost(kMaxForce));
+    v("linear_damping", s.linear_damping, Spec("1/s", "floor rolling resistance").AtLeast(0).AtMost(kMaxDamping));
+    v("angular_damping", s.angular_damping, Spec("1/s", "resistance to turning").AtLeast(0).AtMost(kMaxDamping));
+    v("catch_depth", s.catch_depth, Spec("m", "depth of the catch zone beyond the ball radius").Above(0).AtMost(kMaxBodyLength));
+    v("catch_half_width", s.catch_half_width, Spec("m", "half width of the catch zone").Above(0).AtMost(kMaxBodyLength));
     v("wheel_levels", s.wheel_levels,
       Spec("", "command levels per wheel; actions = every (left, right) pair").AtLeast(-1).AtMost(1).NonEmpty().Unique());
   }
@@ -70,9 +82,9 @@ struct BallConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("radius", s.radius, Spec("m", "ball radius").Above(0));
-    v("density", s.density, Spec("kg/m^2", "mass per area").Above(0));
-    v("linear_damping", s.linear_damping, Spec("1/s", "rolling friction").AtLeast(0));
+    v("radius", s.radius, Spec("m", "ball radius").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("density", s.density, Spec("kg/m^2", "mass per area").AtLeast(kMinDensity).AtMost(kMaxDensity));
+    v("linear_damping", s.linear_damping, Spec("1/s", "rolling friction").AtLeast(0).AtMost(kMaxDamping));
     v("restitution", s.restitution, Spec("", "bounciness").AtLeast(0).AtMost(1));
   }
 };
@@ -87,9 +99,9 @@ struct OpponentConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("half_size", s.half_size, Spec("m", "half the side of the square body").Above(0));
-    v("density", s.density, Spec("kg/m^2", "mass per area (heavy: the robot cannot shove it)").Above(0));
-    v("speed", s.speed, Spec("m/s", "speed of the moving behaviours").Above(0));
+    v("half_size", s.half_size, Spec("m", "half the side of the square body").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("density", s.density, Spec("kg/m^2", "mass per area (heavy: the robot cannot shove it)").AtLeast(kMinDensity).AtMost(kMaxDensity));
+    v("speed", s.speed, Spec("m/s", "speed of the moving behaviours").Above(0).AtMost(kMaxSpeed));
     v("switch_period", s.switch_period, Spec("s", "time between behaviour draws").Above(0));
     v("behaviours", s.behaviours,
       Spec("", "behaviours drawn uniformly every switch_period").NonEmpty().Unique().OneOf(IsKnownBehaviour, KnownBehaviourNames,
@@ -132,11 +144,11 @@ struct EpisodeConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("control_period", s.control_period, Spec("s", "time per action (the paper's 33 ms image rate)").Above(0));
+    v("control_period", s.control_period, Spec("s", "time per action (the paper's 33 ms image rate)").Above(0).AtMost(10));
     v("substeps", s.substeps, Spec("", "physics steps per control period").AtLeast(1).AtMost(1000));
     v("max_steps", s.max_steps, Spec("", "control steps before a timeout").AtLeast(1));
-    v("velocity_iterations", s.velocity_iterations, Spec("", "Box2D velocity solver iterations").AtLeast(1));
-    v("position_iterations", s.position_iterations, Spec("", "Box2D position solver iterations").AtLeast(1));
+    v("velocity_iterations", s.velocity_iterations, Spec("", "Box2D velocity solver iterations").AtLeast(1).AtMost(1000));
+    v("position_iterations", s.position_iterations, Spec("", "Box2D position solver iterations").AtLeast(1).AtMost(1000));
   }
 };
 

@@ -33,6 +33,7 @@ add_executable(mmrl_tests
   sim/golden_test.cpp
   sim/mirror_test.cpp
   reports/atomic_file_test.cpp
+  reports/output_folder_test.cpp
   reports/subprocess_test.cpp
   reports/browser_test.cpp
   reports/summary_test.cpp
@@ -43,6 +44,7 @@ add_executable(mmrl_tests
   bench/config/config_loader_test.cpp
   bench/config/sweep_test.cpp
   bench/experiment/sweep_spec_test.cpp
+  bench/experiment/physical_ranges_test.cpp
   bench/experiment/agent_registry_test.cpp
   bench/planner/mdp_files_test.cpp
   bench/experiment/diagnostics_test.cpp
@@ -78,6 +80,10 @@ add_dependencies(mmrl_tests mmrl)  # the fault-injection test runs the tool itse
 # Scale-out, through the real tool: job-array shards and `mmrl merge` (always), and the real
 # mpirun (when built with MPI; Debian's openmpi-bin, installed by scripts/setup.sh).
 find_program(MMRL_SQLITE3 sqlite3 REQUIRED)
+add_test(NAME Trust.BadCommandLinesAreRefusedBeforeAnyWork
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bad_input_work)
+set_tests_properties(Trust.BadCommandLinesAreRefusedBeforeAnyWork PROPERTIES TIMEOUT 300)
 add_test(NAME ScaleOut.ShardsMergeIntoTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/shard_merge_work)

@@ -23,7 +23,7 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"bench/config", {"common"}},
     {"bench/runner", {"common", "solver", "core", "sim"}},
     {"bench/experiment", {"common", "solver", "core", "sim", "bench/config", "bench/runner"}},
-    {"bench/planner", {"common", "solver"}},
+    {"bench/planner", {"common", "solver", "bench/config"}},
     {"bench/store", {"common"}},
     {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
     {"reports", {"common"}},

@@ -12,4 +12,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// `text` with control characters (but newline and tab) shown as \xNN: input echoed in a message
+/// never drives the user's terminal.
+std::string Printable(const std::string& text);
+
 }  // namespace mmrl::bench

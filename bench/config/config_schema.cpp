@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "bench/config/config_error.h"
+#include "bench/config/yaml_input.h"
 
 namespace mmrl::bench {
 namespace {
@@ -119,10 +120,21 @@ void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t, cons
   }, [t] { return ShowList(*t); });
 }
 
+bool ConfigSchema::IsSection(const std::string& key) const {
+  const auto it = entries_.lower_bound(key + ".");
+  return it != entries_.end() && it->first.rfind(key + ".", 0) == 0;
+}
+
 void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const Location& where) {
   const auto it = entries_.find(key);
   if (it == entries_.end()) {
-    throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones)", where.Prefix(), key));
+    if (IsSection(key)) {
+      throw ConfigError(fmt::format("{}{}: a section, expected its keys below it ({}.<key>: value, or `mmrl keys` for them), "
+                                    "got a single value",
+                                    where.Prefix(), Printable(key), Printable(key)));
+    }
+    throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)", where.Prefix(),
+                                  Printable(key)));
   }
   try {
     it->second.set(value);
@@ -140,13 +152,24 @@ void ConfigSchema::Walk(const YAML::Node& node, const std::string& prefix, const
     const bool is_section = value.IsMap() && entries_.find(key) == entries_.end();
     if (is_section) {
       Walk(value, key, file);
+    } else if (value.IsNull() && entries_.find(key) == entries_.end() && IsSection(key)) {
+      continue;  // `gate:` with every key below it commented out: the section's defaults
     } else {
-      SetOne(key, value, LocationOf(kv.first, file));
+      // Once per file: `seed:` twice, or `gate.lambda:` beside `gate: {lambda: ...}`, would keep
+      // whichever YAML gave last without a word.
+      const Location here = LocationOf(kv.first, file);
+      if (const auto first = in_file_.find(key); first != in_file_.end()) {
+        throw ConfigError(fmt::format("{}{}: set twice in this file (first at line {}); remove one of them", here.Prefix(),
+                                      Printable(key), first->second.line));
+      }
+      in_file_[key] = here;
+      SetOne(key, value, here);
     }
   }
 }
 
 void ConfigSchema::Apply(const YAML::Node& root, const std::string& file) {
+  in_file_.clear();
   if (root.IsNull()) return;
   if (!root.IsMap()) {
     throw ConfigError(fmt::format("{}expected a map of settings at the top level", LocationOf(root, file).Prefix()));

@@ -77,10 +77,12 @@ class ConfigSchema {
   void AddEntry(const std::string& key, std::string type, const Spec& spec, std::function<void(const YAML::Node&)> set,
                 std::function<std::string()> show);
   void Walk(const YAML::Node& node, const std::string& prefix, const std::string& file);
+  bool IsSection(const std::string& key) const;
   void SetOne(const std::string& key, const YAML::Node& value, const Location& where);
 
   std::map<std::string, Entry> entries_;
   std::map<std::string, Location> where_;
+  std::map<std::string, Location> in_file_;  ///< keys the file being applied set, and where (duplicates are refused)
 };
 
 /// The visitor of BuildSchema: one schema entry per field.

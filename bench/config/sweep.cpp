@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "bench/config/yaml_input.h"
+
 #include "bench/config/config_loader.h"
 #include "bench/config/sweep_expression.h"
 
@@ -272,12 +274,7 @@ void CheckDistinctValues(const SweepAxis& axis) {
 }
 
 SweepSpec ParseSweep(const std::string& yaml_text, const std::string& file, const std::vector<std::string>& cli_exprs) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  const YAML::Node root = LoadYaml(yaml_text, file);
   const FileReader r(yaml_text, file);
   if (root.IsNull()) throw ConfigError(file + ": empty sweep file: expected base:, sweep: and optionally fixed:");
   if (!root.IsMap()) Fail(r.At(root), "sweep file", "expected a map with base:, sweep: and optionally fixed:");
@@ -330,10 +327,10 @@ SweepSpec ReadSweepFile(const std::string& path, const std::vector<std::string>&
 
 bool IsSweepFile(const std::string& path) {
   try {
-    const YAML::Node root = YAML::Load(ReadConfigFile(path));
+    const YAML::Node root = LoadYaml(ReadConfigFile(path), path);
     return root.IsMap() && root["base"].IsDefined();
-  } catch (const YAML::Exception&) {
-    return false;  // not YAML at all: the config loader will say why
+  } catch (const ConfigError&) {
+    return false;  // not YAML at all, or refused: the config loader will say why
   }
 }
 

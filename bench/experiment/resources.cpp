@@ -96,4 +96,15 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   }
 }
 
+void CheckTrialBatch(const ExperimentConfig& config, const Machine& machine) {
+  if (machine.memory_bytes == 0) return;
+  const double bytes = static_cast<double>(config.eval.trials) * static_cast<double>(sizeof(sim::TrialResult));
+  if (bytes > 0.8 * static_cast<double>(machine.memory_bytes)) {
+    throw ParameterError("eval.trials", fmt::format("{} trials' results would need about {:.1f} GB, more than 80% of this "
+                                                    "machine's {:.1f} GB; run fewer trials",
+                                                    config.eval.trials, bytes / kGB,
+                                                    static_cast<double>(machine.memory_bytes) / kGB));
+  }
+}
+
 }  // namespace mmrl::bench

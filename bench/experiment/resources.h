@@ -40,4 +40,8 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
 /// eval.agents and episode.max_steps.
 void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads);
 
+/// For `mmrl trials`: one batch of config.eval.trials trials of one agent, every result kept.
+/// Throws ParameterError naming eval.trials when it needs more than 80% of the machine's memory.
+void CheckTrialBatch(const ExperimentConfig& config, const Machine& machine);
+
 }  // namespace mmrl::bench

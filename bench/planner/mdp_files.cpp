@@ -2,12 +2,20 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
+
+#include "bench/config/config_error.h"
+#include "bench/config/mdp_manifest.h"
 
 namespace mmrl::bench {
 namespace {
@@ -45,6 +53,10 @@ class Lines {
     return text_.substr(0, end);
   }
   [[noreturn]] void Fail(const std::string& what) const { throw MdpFileError(fmt::format("{}:{}: {}", path_, number_, what)); }
+  /// Bytes not yet read: a header's counts are checked against them before anything is allocated.
+  std::size_t Remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
+  int Number() const { return number_; }
+  const std::string& Path() const { return path_; }
 
  private:
   std::string path_, text_;
@@ -85,9 +97,23 @@ bool ParseEntry(std::string_view line, int& row, int& col, double& value) {
   return ok && p == end;
 }
 
+// The shortest line an entry can take ("1 1 1\n"), and a value ("0\n"): a header that declares
+// more entries than its file could hold is refused before anything is allocated.
+constexpr std::size_t kMinEntryBytes = 6, kMinValueBytes = 2;
+// Rows of a transition matrix must sum to 1 within this (files print 7 or more digits).
+constexpr double kRowSumTolerance = 1e-6;
+
+struct Entry {
+  int row = 0, col = 0;  // 0-based
+  double value = 0;
+  int line = 0;          // where it was read, for messages
+  bool operator<(const Entry& o) const { return row != o.row ? row < o.row : col < o.col; }
+};
+
 struct Coordinate {
+  std::string path;
   int rows = 0, cols = 0;
-  std::vector<std::pair<std::pair<int, int>, double>> entries;  // 0-based (row, col), value
+  std::vector<Entry> entries;  // sorted by (row, col)
 };
 
 Coordinate ReadCoordinate(const fs::path& path) {
@@ -97,10 +123,20 @@ Coordinate ReadCoordinate(const fs::path& path) {
   }
   std::string_view line;
   long size[3];
-  if (!lines.Next(line) || !Parse(line, size, 3) || size[0] < 1 || size[1] < 1 || size[2] < 0) {
-    lines.Fail("expected 'rows cols nonzeros'");
+  if (!lines.Next(line) || !Parse(line, size, 3)) lines.Fail("expected 'rows cols nonzeros' (three whole numbers)");
+  if (size[0] < 1 || size[1] < 1 || size[0] > kMaxMdpDimension || size[1] > kMaxMdpDimension) {
+    lines.Fail(fmt::format("expected 1 to {} rows and columns, got {} x {}", kMaxMdpDimension, size[0], size[1]));
+  }
+  if (size[2] < 0 || static_cast<double>(size[2]) > static_cast<double>(size[0]) * static_cast<double>(size[1])) {
+    lines.Fail(fmt::format("expected 0 to rows x cols = {} nonzeros, got {}",
+                           static_cast<double>(size[0]) * static_cast<double>(size[1]), size[2]));
+  }
+  if (static_cast<std::size_t>(size[2]) > lines.Remaining() / kMinEntryBytes + 1) {
+    lines.Fail(fmt::format("declares {} entries, but the {} bytes after the header hold at most {} (is the file cut short?)",
+                           size[2], lines.Remaining(), lines.Remaining() / kMinEntryBytes + 1));
   }
   Coordinate c;
+  c.path = path.string();
   c.rows = static_cast<int>(size[0]);
   c.cols = static_cast<int>(size[1]);
   c.entries.reserve(static_cast<std::size_t>(size[2]));
@@ -112,23 +148,44 @@ Coordinate ReadCoordinate(const fs::path& path) {
     if (rc[0] < 1 || rc[0] > c.rows || rc[1] < 1 || rc[1] > c.cols) {
       lines.Fail(fmt::format("entry ({}, {}) outside the {} x {} matrix", rc[0], rc[1], c.rows, c.cols));
     }
-    c.entries.push_back({{rc[0] - 1, rc[1] - 1}, v});
+    if (!std::isfinite(v) || v < 0 || v > 1) lines.Fail(fmt::format("expected a probability in [0, 1], got {}", line));
+    c.entries.push_back({rc[0] - 1, rc[1] - 1, v, lines.Number()});
   }
+  if (lines.Next(line)) lines.Fail(fmt::format("more entries than the {} the header declares", size[2]));
   std::sort(c.entries.begin(), c.entries.end());
   for (std::size_t k = 1; k < c.entries.size(); ++k) {
-    if (c.entries[k].first == c.entries[k - 1].first) {
-      throw MdpFileError(fmt::format("{}: entry ({}, {}) appears twice", path.string(), c.entries[k].first.first + 1,
-                                     c.entries[k].first.second + 1));
+    if (!(c.entries[k - 1] < c.entries[k])) {
+      throw MdpFileError(fmt::format("{}:{}: entry ({}, {}) appears twice (first on line {})", c.path, c.entries[k].line,
+                                     c.entries[k].row + 1, c.entries[k].col + 1, c.entries[k - 1].line));
     }
   }
   return c;
+}
+
+// Every row of a transition matrix sums to 1, except the rows `may_be_empty` allows to have no
+// entries (terminal states of a joint matrix: their successors are never read).
+void CheckStochastic(const Coordinate& c, const std::vector<unsigned char>* may_be_empty) {
+  std::size_t k = 0;
+  for (int row = 0; row < c.rows; ++row) {
+    const std::size_t first = k;
+    double sum = 0;
+    for (; k < c.entries.size() && c.entries[k].row == row; ++k) sum += c.entries[k].value;
+    if (first == k && may_be_empty && (*may_be_empty)[static_cast<std::size_t>(row)]) continue;
+    if (std::abs(sum - 1.0) > kRowSumTolerance) {
+      const std::string where = first == k ? "it has no entries"
+                                           : fmt::format("entries on lines {} to {}", c.entries[first].line, c.entries[k - 1].line);
+      throw MdpFileError(fmt::format("{}: row {} sums to {:.9g}, expected 1 (within {:g}; {}): a transition matrix's rows are "
+                                     "probability distributions",
+                                     c.path, row + 1, sum, kRowSumTolerance, where));
+    }
+  }
 }
 
 solver::Factor ToFactor(const Coordinate& c, const fs::path& path) {
   if (c.rows != c.cols) throw MdpFileError(fmt::format("{}: a factor must be square, got {} x {}", path.string(), c.rows, c.cols));
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(c.entries.size());
-  for (const auto& [rc, v] : c.entries) t.emplace_back(rc.first, rc.second, v);
+  for (const Entry& e : c.entries) t.emplace_back(e.row, e.col, e.value);
   solver::Factor f(c.rows, c.cols);
   f.setFromTriplets(t.begin(), t.end());
   return f;
@@ -138,12 +195,12 @@ solver::SparseRows ToRows(const Coordinate& c, const fs::path& path) {
   if (c.rows != c.cols) throw MdpFileError(fmt::format("{}: P must be square, got {} x {}", path.string(), c.rows, c.cols));
   solver::RowBuilder rows(c.rows, static_cast<long>(c.entries.size()));
   int row = 0;
-  for (const auto& [rc, v] : c.entries) {
-    while (row < rc.first) {
+  for (const Entry& e : c.entries) {
+    while (row < e.row) {
       rows.NextRow();
       ++row;
     }
-    rows.Add(rc.second, v);
+    rows.Add(e.col, e.value);
   }
   while (row < c.rows) {
     rows.NextRow();
@@ -157,7 +214,54 @@ int CountActions(const fs::path& dir) {
   int a = 0;
   while (fs::exists(dir / fmt::format("Pb_{}.mtx", a))) ++a;
   if (a == 0) throw MdpFileError((dir / "Pb_0.mtx").string() + ": missing (is this an MDP folder written by gen_mdp.py?)");
+  // Every Po_<a> of the A actions, and P_<a> for all of them or none; nothing beyond A - 1.
+  auto fail = [&](const std::string& file, const char* what) {
+    throw MdpFileError(fmt::format("{}: {} (the folder has Pb_0.mtx to Pb_{}.mtx, so {} actions)", (dir / file).string(), what,
+                                   a - 1, a));
+  };
+  const bool joint = fs::exists(dir / "P_0.mtx");
+  for (int b = 0; b < a; ++b) {
+    if (!fs::exists(dir / fmt::format("Po_{}.mtx", b))) fail(fmt::format("Po_{}.mtx", b), "missing");
+    if (joint && !fs::exists(dir / fmt::format("P_{}.mtx", b))) fail(fmt::format("P_{}.mtx", b), "missing while P_0.mtx is there");
+  }
+  for (const char* prefix : {"Po", "P"}) {
+    if (fs::exists(dir / fmt::format("{}_{}.mtx", prefix, a))) fail(fmt::format("{}_{}.mtx", prefix, a), "one action too many");
+  }
   return a;
+}
+
+// A folder written by gen_mdp.py or export-mdp lists its files and their sizes in meta.json: a
+// folder whose files do not all belong to that model (a joint matrix left by an older export, a
+// factor rewritten by hand) is refused rather than solved as a mixture of two models.
+void CheckBelongTogether(const fs::path& dir, int A) {
+  const fs::path meta_path = dir / "meta.json";
+  std::optional<MdpManifest> meta;
+  try {
+    meta = ReadMdpManifest(meta_path.string());
+  } catch (const ConfigError& e) {
+    throw MdpFileError(e.what());
+  }
+  if (!meta || !meta->lists_files) return;  // hand-made, or an older meta.json: nothing to check against
+  if (meta->joint.empty() && fs::exists(dir / "P_0.mtx")) {
+    throw MdpFileError(fmt::format("{}: not part of this model: {} lists no joint matrices (P_<a>.mtx), so this one is left "
+                                   "from an older export; write the model into a fresh folder",
+                                   (dir / "P_0.mtx").string(), meta_path.string()));
+  }
+  for (const auto& [kind, names] : {std::pair{"Pb", &meta->pb}, std::pair{"Po", &meta->po}, std::pair{"P", &meta->joint}}) {
+    if (!names->empty() && static_cast<int>(names->size()) != A) {
+      throw MdpFileError(fmt::format("{}: lists {} {} files, the folder has {} actions", meta_path.string(), names->size(), kind, A));
+    }
+  }
+  for (const auto& [name, want] : meta->bytes) {
+    const fs::path f = dir / name;
+    if (!fs::exists(f)) throw MdpFileError(fmt::format("{}: missing ({} lists it)", f.string(), meta_path.string()));
+    const auto got = fs::file_size(f);
+    if (got != want) {
+      throw MdpFileError(fmt::format("{}: {} bytes, but {} says {}: the folder's files do not belong to one model (rewritten "
+                                     "since?); write the model into a fresh folder",
+                                     f.string(), got, meta_path.string(), want));
+    }
+  }
 }
 
 Eigen::MatrixXd ReadRewards(const fs::path& path, int S, int A) {
@@ -169,12 +273,19 @@ Eigen::MatrixXd ReadRewards(const fs::path& path, int S, int A) {
   long size[2];
   if (!lines.Next(line) || !Parse(line, size, 2)) lines.Fail("expected 'rows cols'");
   if (size[0] != S || size[1] != A) lines.Fail(fmt::format("expected R of {} x {} (S x A), got {} x {}", S, A, size[0], size[1]));
+  const double values = static_cast<double>(S) * A;
+  if (values > static_cast<double>(lines.Remaining() / kMinValueBytes + 1)) {
+    lines.Fail(fmt::format("S x A = {} values, but the {} bytes after the header hold at most {} (is the file cut short?)",
+                           values, lines.Remaining(), lines.Remaining() / kMinValueBytes + 1));
+  }
   Eigen::MatrixXd R(S, A);
   for (long k = 0; k < static_cast<long>(S) * A; ++k) {  // column-major, as the format says
     double v = 0;
     if (!lines.Next(line) || !Parse(line, &v, 1)) lines.Fail("expected one number per line");
+    if (!std::isfinite(v)) lines.Fail(fmt::format("expected a finite reward, got {}", line));
     R(k % S, k / S) = v;
   }
+  if (lines.Next(line)) lines.Fail(fmt::format("more values than S x A = {}", values));
   return R;
 }
 
@@ -184,10 +295,24 @@ std::vector<unsigned char> ReadTerminal(const fs::path& path, int S) {
   std::string_view line;
   while (lines.Next(line)) {
     if (line != "0" && line != "1") lines.Fail("expected 0 or 1");
+    if (static_cast<int>(t.size()) == S) lines.Fail(fmt::format("more than S = {} lines", S));
     t.push_back(line == "1" ? 1 : 0);
   }
   if (static_cast<int>(t.size()) != S) throw MdpFileError(fmt::format("{}: expected {} lines (S), got {}", path.string(), S, t.size()));
   return t;
+}
+
+// S = nb * no states must be addressable by the solvers' 32-bit indices.
+int StatesOf(long nb, long no, const fs::path& dir) {
+  if (static_cast<double>(nb) * static_cast<double>(no) > kMaxMdpDimension) {
+    throw MdpFileError(fmt::format("{}: Pb of {} x {} and Po of {} x {} give {} states; the solvers address at most {}", dir.string(),
+                                   nb, nb, no, no, static_cast<long long>(nb) * no, kMaxMdpDimension));
+  }
+  return static_cast<int>(nb * no);
+}
+
+std::uint64_t PhysicalMemory() {
+  return static_cast<std::uint64_t>(sysconf(_SC_PHYS_PAGES)) * static_cast<std::uint64_t>(sysconf(_SC_PAGE_SIZE));
 }
 
 void WriteCoordinate(const fs::path& path, const solver::Factor& f, const std::string& comment) {
@@ -206,16 +331,22 @@ void WriteCoordinate(const fs::path& path, const solver::Factor& f, const std::s
 solver::FactoredMdp ReadFactoredMdp(const std::string& folder) {
   const fs::path dir(folder);
   const int A = CountActions(dir);
+  CheckBelongTogether(dir, A);
   solver::FactoredMdp m;
   for (int a = 0; a < A; ++a) {
     const fs::path pb = dir / fmt::format("Pb_{}.mtx", a), po = dir / fmt::format("Po_{}.mtx", a);
-    m.Pb.push_back(ToFactor(ReadCoordinate(pb), pb));
-    m.Po.push_back(ToFactor(ReadCoordinate(po), po));
+    const Coordinate b = ReadCoordinate(pb), o = ReadCoordinate(po);
+    if (a == 0) StatesOf(b.rows, o.rows, dir);  // before a row is checked: the sizes may be absurd
+    CheckStochastic(b, nullptr);
+    CheckStochastic(o, nullptr);
+    m.Pb.push_back(ToFactor(b, pb));
+    m.Po.push_back(ToFactor(o, po));
   }
+  const int S = StatesOf(m.Pb[0].rows(), m.Po[0].rows(), dir);
   m.nb = static_cast<int>(m.Pb[0].rows());
   m.no = static_cast<int>(m.Po[0].rows());
-  m.R = ReadRewards(dir / "R.mtx", m.States(), A);
-  m.terminal = ReadTerminal(dir / "terminal.txt", m.States());
+  m.R = ReadRewards(dir / "R.mtx", S, A);
+  m.terminal = ReadTerminal(dir / "terminal.txt", S);
   try {
     m.Validate();
   } catch (const std::invalid_argument& e) {
@@ -227,20 +358,29 @@ solver::FactoredMdp ReadFactoredMdp(const std::string& folder) {
 solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
   const fs::path dir(folder);
   const int A = CountActions(dir);
+  CheckBelongTogether(dir, A);
   solver::SparseMdp m;
   if (fs::exists(dir / "P_0.mtx")) {
-    for (int a = 0; a < A; ++a) {
-      const fs::path p = dir / fmt::format("P_{}.mtx", a);
-      try {
-        m.P.push_back(ToRows(ReadCoordinate(p), p));
-      } catch (const std::invalid_argument& e) {
-        throw MdpFileError(p.string() + ": " + e.what());
-      }
+    std::vector<Coordinate> joint;
+    for (int a = 0; a < A; ++a) joint.push_back(ReadCoordinate(dir / fmt::format("P_{}.mtx", a)));
+    const int S = joint[0].rows;
+    m.terminal = ReadTerminal(dir / "terminal.txt", S);
+    for (const Coordinate& c : joint) {
+      if (c.rows != S || c.cols != S) throw MdpFileError(fmt::format("{}: expected {} x {} like P_0.mtx, got {} x {}", c.path, S, S, c.rows, c.cols));
+      CheckStochastic(c, &m.terminal);
+      m.P.push_back(ToRows(c, c.path));
     }
-    m.terminal = ReadTerminal(dir / "terminal.txt", m.P[0].Size());
-    m.R = ReadRewards(dir / "R.mtx", m.P[0].Size(), A);
-  } else {  // written with --no-joint: the joint matrices are the Kronecker products of the factors
-    m = solver::ToExplicit(ReadFactoredMdp(folder));
+    m.R = ReadRewards(dir / "R.mtx", S, A);
+  } else {  // written without --joint: the joint matrices are the Kronecker products of the factors
+    const solver::FactoredMdp f = ReadFactoredMdp(folder);
+    double entries = 0;
+    for (int a = 0; a < f.Actions(); ++a) entries += static_cast<double>(f.Pb[a].nonZeros()) * static_cast<double>(f.Po[a].nonZeros());
+    if (entries * 12.0 > 0.8 * static_cast<double>(PhysicalMemory()) || entries / A > kMaxMdpDimension) {
+      throw MdpFileError(fmt::format("{}: the explicit form of these factors holds {:.3g} entries ({:.3g} GiB), more than this "
+                                     "machine's memory or 32-bit indices allow; use --form factored",
+                                     folder, entries, entries * 12.0 / (1u << 30)));
+    }
+    m = solver::ToExplicit(f);
   }
   try {
     m.Validate();
@@ -250,21 +390,39 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
   return m;
 }
 
+void CheckMdpOutput(const std::string& folder) {
+  const fs::path dir(folder);
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir)) throw MdpFileError(folder + ": exists and is not a folder");
+  if (fs::is_empty(dir) || fs::exists(dir / "meta.json")) return;  // fresh, or an MDP folder to be replaced whole
+  throw MdpFileError(folder + ": a folder that holds other files and no meta.json, so not an MDP folder; refusing to write "
+                              "into it (give a new folder)");
+}
+
 void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with_joint) {
   m.Validate();
   if (m.nh > 1) {
     throw std::invalid_argument("WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a heading "
                                 "factor of " + std::to_string(m.nh) + " sectors");
   }
-  const fs::path dir(folder);
-  fs::create_directories(dir);
+  CheckMdpOutput(folder);
+  // Written whole into a sibling, then renamed into place: a reader never sees files of two models.
+  const fs::path dir = fs::absolute(folder).lexically_normal();
+  const fs::path tmp = dir.parent_path() / (dir.filename().string() + ".writing");
+  fs::remove_all(tmp);  // left by a crash
+  fs::create_directories(tmp);
+  std::vector<std::string> pb, po, joint;
   for (int a = 0; a < m.Actions(); ++a) {
-    WriteCoordinate(dir / fmt::format("Pb_{}.mtx", a), m.Pb[a], fmt::format("Pb action {}, written by mmrl", a));
-    WriteCoordinate(dir / fmt::format("Po_{}.mtx", a), m.Po[a], fmt::format("Po action {}, written by mmrl", a));
+    pb.push_back(fmt::format("Pb_{}.mtx", a));
+    po.push_back(fmt::format("Po_{}.mtx", a));
+    WriteCoordinate(tmp / pb.back(), m.Pb[a], fmt::format("Pb action {}, written by mmrl", a));
+    WriteCoordinate(tmp / po.back(), m.Po[a], fmt::format("Po action {}, written by mmrl", a));
   }
   if (with_joint) {
     for (int a = 0; a < m.Actions(); ++a) {
-      std::ofstream out(dir / fmt::format("P_{}.mtx", a));
+      joint.push_back(fmt::format("P_{}.mtx", a));
+      std::ofstream out(tmp / joint.back());
       out << "%%MatrixMarket matrix coordinate real general\n% P action " << a << " = kron(Pb, Po), written by mmrl\n"
           << m.States() << " " << m.States() << " " << m.Pb[a].nonZeros() * m.Po[a].nonZeros() << "\n";
       std::vector<std::pair<int, double>> row;
@@ -274,26 +432,42 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
         for (const auto& [c, p] : row) out << fmt::format("{} {} {:.17g}\n", s + 1, c + 1, p);
       }
       out.flush();
-      if (!out) throw MdpFileError((dir / fmt::format("P_{}.mtx", a)).string() + ": write failed");
+      if (!out) throw MdpFileError((tmp / joint.back()).string() + ": write failed");
     }
   }
-  std::ofstream r(dir / "R.mtx");
-  r << "%%MatrixMarket matrix array real general\n% expected reward R[s,a], S x A, column-major\n"
-    << m.States() << " " << m.Actions() << "\n";
-  for (int a = 0; a < m.Actions(); ++a) {
-    for (int s = 0; s < m.States(); ++s) r << fmt::format("{:.17g}\n", m.R(s, a));
+  {
+    std::ofstream r(tmp / "R.mtx");
+    r << "%%MatrixMarket matrix array real general\n% expected reward R[s,a], S x A, column-major\n"
+      << m.States() << " " << m.Actions() << "\n";
+    for (int a = 0; a < m.Actions(); ++a) {
+      for (int s = 0; s < m.States(); ++s) r << fmt::format("{:.17g}\n", m.R(s, a));
+    }
+    std::ofstream t(tmp / "terminal.txt");
+    for (unsigned char v : m.terminal) t << (v ? "1\n" : "0\n");
+    r.flush();
+    t.flush();
+    if (!r || !t) throw MdpFileError(folder + ": write failed");
   }
-  std::ofstream t(dir / "terminal.txt");
-  for (unsigned char v : m.terminal) t << (v ? "1\n" : "0\n");
-  std::ofstream meta(dir / "meta.json");
+  auto list = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "\"" : ", \"") + n + "\"";
+    return "[" + out + "]";
+  };
+  std::string sizes;
+  for (const auto& names : {pb, po, joint, std::vector<std::string>{"R.mtx"}}) {
+    for (const auto& n : names) sizes += fmt::format("{}\n  \"{}\": {}", sizes.empty() ? "" : ",", n, fs::file_size(tmp / n));
+  }
+  std::ofstream meta(tmp / "meta.json");
   meta << fmt::format("{{\n \"generator\": \"mmrl export-mdp\",\n \"nb\": {},\n \"no\": {},\n \"S\": {},\n \"A\": {},\n"
                       " \"state_index\": \"s = b*no + o (0-based); .mtx files are 1-based\",\n"
-                      " \"terminal_semantics\": \"V(s)=0 for terminal s; equivalently absorbing self-loop with reward 0\"\n}}\n",
-                      m.nb, m.no, m.States(), m.Actions());
-  r.flush();
-  t.flush();
+                      " \"terminal_semantics\": \"V(s)=0 for terminal s; equivalently absorbing self-loop with reward 0\",\n"
+                      " \"files\": {{\"Pb\": {}, \"Po\": {}, \"P\": {}}},\n \"mtx_bytes\": {{{}\n }}\n}}\n",
+                      m.nb, m.no, m.States(), m.Actions(), list(pb), list(po), list(joint), sizes);
   meta.flush();
-  if (!r || !t || !meta) throw MdpFileError(folder + ": write failed");
+  if (!meta) throw MdpFileError(folder + ": write failed");
+  meta.close();
+  fs::remove_all(dir);  // an older model of this folder (CheckMdpOutput allowed only that)
+  fs::rename(tmp, dir);
 }
 
 }  // namespace mmrl::bench

@@ -1,5 +1,7 @@
 #include "bench/runner/parallel_for.h"
 
+#include "bench/runner/threads.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -45,7 +47,7 @@ void ThrowFirstFailure(const std::vector<std::exception_ptr>& errors, const Inde
 
 #ifndef MMRL_PARALLEL_FOR_STD_THREADS
 void RunOnTbb(int n, int threads, const std::function<void(int)>& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(EffectiveThreads(threads));  // beyond the cores TBB adds no threads: the count used
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
       for (int i = r.begin(); i != r.end(); ++i) body(i);

@@ -1,5 +1,7 @@
 #include "bench/runner/tbb_executor.h"
 
+#include "bench/runner/threads.h"
+
 #include "bench/runner/parallel_for.h"
 
 #ifndef MMRL_PARALLEL_FOR_STD_THREADS
@@ -25,7 +27,7 @@ void WithThreads(int threads, const std::function<void()>& fn) {
   (void)threads;
   fn();
 #else
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(EffectiveThreads(threads));  // an arena beyond the cores gets no more threads
   arena.execute(fn);
 #endif
 }

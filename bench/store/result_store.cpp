@@ -5,7 +5,7 @@
 // where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
-//   meta(key, value)            format = 'mmrl-results', schema_version = '3'
+//   meta(key, value)            format = 'mmrl-results', schema_version = '4'
 //   runs                        one row per run: its identity, started/ended (UTC ISO 8601), and
 //                               (version 3) the ranks and threads per rank that last ran it
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
@@ -25,10 +25,14 @@
 //                               its job-array shard ("i/N") or the shards merged into it
 //   units                       (version 3) every unit of work as it ran: kind, learning seed,
 //                               key, first point, agent, seconds, trials, the rank that ran it
-// A version-1 or -2 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
-// recorded them) is read as it is; it is upgraded to version 3, by adding the empty tables, in the
-// transaction in which Open accepts a run to write (after the identity check, so a refused file is
-// left untouched).
+//   trial_sums                  (version 4) per (run, point, learn_seed, agent): its trial rows'
+//                               count and checksum, written in the transactions of the rows;
+//                               ReadTrials refuses a unit whose rows no longer match (trial_sums.h)
+// A version-1 to -3 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
+// recorded them; no trial_sums: its rows are not verified) is read as it is; it is upgraded to
+// version 4, by adding the tables (trial_sums computed from the rows stored), in the transaction
+// in which Open accepts a run to write (after the identity check, so a refused file is left
+// untouched).
 #include "bench/store/result_store.h"
 
 #include <sys/stat.h>
@@ -39,14 +43,16 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "bench/store/store_json.h"
+#include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
 namespace {
 
 constexpr const char* kFormat = "mmrl-results";
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -98,6 +104,12 @@ CREATE TABLE IF NOT EXISTS units (run INTEGER NOT NULL, unit TEXT NOT NULL, kind
   trials INTEGER NOT NULL, rank INTEGER NOT NULL, PRIMARY KEY (run, unit));
 )sql";
 
+// Added by schema version 4: each agent's trial rows, counted and summed (see VerifyTrials).
+constexpr const char* kVersion4Tables = R"sql(
+CREATE TABLE IF NOT EXISTS trial_sums (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  agent TEXT NOT NULL, trials INTEGER NOT NULL, checksum TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent));
+)sql";
+
 // Added by schema version 2 (upgrading a version-1 store adds it, empty).
 constexpr const char* kStopsTable = R"sql(
 CREATE TABLE stops (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
@@ -123,6 +135,16 @@ std::string UtcNow() {
 
 // Refuses, before SQLite opens it, a file that is not an SQLite database at all.
 void CheckHeader(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw StoreError(path + ": a folder, not a results store file (give a file, e.g. " + path + "/results.db)");
+  }
+  // An empty file may be a store another process is creating this moment (two sweeps started
+  // together): SQLite writes its header with the first commit, within milliseconds. Wait for it
+  // a little; a file that stays empty is not a store.
+  for (int i = 0; i < 50 && stat(path.c_str(), &st) == 0 && st.st_size == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw StoreError(path + ": cannot read");
   char header[16] = {};
@@ -156,7 +178,7 @@ void CheckStore(const std::string& path) {
     while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
     if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
     const std::string& v = values["schema_version"];
-    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2") {
+    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3") {
       throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
                        std::to_string(kSchemaVersion));
     }
@@ -169,10 +191,14 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
   auto db = std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
   db->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
   if (create) {
-    sql::Transaction t(*db);
+    sql::Transaction t(*db);  // waits for another process creating the same store at the same moment
+    auto made = db->Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'meta'");
+    made.Step();
+    if (made.IntAt(0) != 0) return db;  // it did: the caller checks the store it made
     db->Exec(kSchema);
     db->Exec(kStopsTable);
     db->Exec(kVersion3Tables);
+    db->Exec(kVersion4Tables);
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
@@ -187,8 +213,21 @@ bool HasStopsTable(sql::Database& db) {
   return s.IntAt(0) != 0;
 }
 
-// Inside the caller's transaction, once it has decided to write: versions 2 and 3 only add tables.
+bool HasTable(sql::Database& db, const char* name) {
+  auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
+  s.BindText(1, name);
+  s.Step();
+  return s.IntAt(0) != 0;
+}
+
+// Inside the caller's transaction, once it has decided to write: versions 2 to 4 add tables (and
+// version 3 two columns). Version 4's checksums of the trials already stored are computed from
+// them here: they vouch for the rows from the upgrade on, not before.
 void UpgradeSchema(sql::Database& db) {
+  if (!HasTable(db, "trial_sums")) {
+    db.Exec(kVersion4Tables);
+    WriteAllTrialSums(db);
+  }
   if (!HasStopsTable(db)) db.Exec(kStopsTable);
   db.Exec(kVersion3Tables);
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
@@ -295,7 +334,12 @@ std::string DiffConfigDumps(const std::string& stored, const std::string& reques
 }
 
 ResultStore::ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed)
-    : db_(std::move(db)), run_(run), identity_(std::move(identity)), resumed_(resumed), has_stops_(HasStopsTable(*db_)) {}
+    : db_(std::move(db)),
+      run_(run),
+      identity_(std::move(identity)),
+      resumed_(resumed),
+      has_stops_(HasStopsTable(*db_)),
+      has_sums_(HasTable(*db_, "trial_sums")) {}
 
 ResultStore::ResultStore(ResultStore&&) noexcept = default;
 ResultStore::~ResultStore() = default;
@@ -368,15 +412,6 @@ bool ResultStore::Ended() const {
 
 const std::string& ResultStore::Path() const { return db_->Path(); }
 
-namespace {
-bool HasTable(sql::Database& db, const char* name) {
-  auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
-  s.BindText(1, name);
-  s.Step();
-  return s.IntAt(0) != 0;
-}
-}  // namespace
-
 void ResultStore::WriteScale(int ranks, int threads_per_rank) {
   auto s = db_->Prepare("UPDATE runs SET ranks = ?1, threads_per_rank = ?2 WHERE id = ?3");
   s.BindInt(1, ranks).BindInt(2, threads_per_rank).BindInt(3, run_).Run();
@@ -436,7 +471,7 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
                        " differs from the one stored in " + db_->Path() + "; nothing merged");
     }
     for (const char* table : {"points", "contrasts", "learn_seeds", "plans", "agents", "models", "trials", "diagnostics",
-                              "latencies", "traces", "stops", "units"}) {
+                              "latencies", "traces", "stops", "units", "trial_sums"}) {
       auto exists = db_->Prepare("SELECT count(*) FROM shard.sqlite_schema WHERE type = 'table' AND name = ?1");
       exists.BindText(1, table);
       exists.Step();

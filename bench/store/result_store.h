@@ -124,10 +124,17 @@ class ResultStore {
                    std::span<const reports::TrialRecord> trials);
   /// Trials 0..n-1 of the agent are all stored; returns n.
   int TrialsDone(int point, int learn_seed, const std::string& agent) const;
+  /// How many trial rows of the agent are stored (past any gap).
+  int StoredTrials(int point, int learn_seed, const std::string& agent) const;
   /// TrialsDone for every agent recorded in the run.
   std::vector<TrialCount> TrialCounts() const;
-  /// The stored trials of an agent in index order (only the contiguous prefix TrialsDone counts).
+  /// The stored trials of an agent in index order (only the contiguous prefix TrialsDone counts),
+  /// after VerifyTrials.
   std::vector<reports::TrialRecord> ReadTrials(int point, int learn_seed, const std::string& agent) const;
+  /// Checks the agent's trial rows against the checksum WriteTrials stored with them in the same
+  /// transactions (table trial_sums: row count and a sum of row hashes); StoreError naming the
+  /// unit when a row was edited, added or deleted since. A no-op on a store of schema 3 or older.
+  void VerifyTrials(int point, int learn_seed, const std::string& agent) const;
 
   /// Writes an agent's diagnostics over all its trials.
   void WriteDiagnostics(int point, int learn_seed, const std::string& agent, const reports::DiagnosticsRecord& d);
@@ -176,12 +183,15 @@ class ResultStore {
  private:
   ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed);
   void RequireAgent(int point, int learn_seed, const std::string& agent) const;
+  std::optional<std::pair<std::int64_t, std::uint64_t>> StoredSum(int point, int learn_seed, const std::string& agent) const;
+  void SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows, std::uint64_t& sum) const;
 
   std::unique_ptr<sql::Database> db_;
   std::int64_t run_ = 0;
   RunIdentity identity_;
   bool resumed_ = false;
   bool has_stops_ = false;  ///< the stops table exists (a version-1 store read as it is has none)
+  bool has_sums_ = false;   ///< the trial_sums table exists (version 4)
 };
 
 /// The differences between two canonical dumps, one `key: old -> new` line per changed key

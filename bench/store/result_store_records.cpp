@@ -1,10 +1,15 @@
 // Writing and reading the result records of a run: one transaction per call. Results (trials,
 // diagnostics, models) are compared with what is stored: identical is a no-op, different an error.
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <map>
+
+#include <fmt/format.h>
 
 #include "bench/store/result_store.h"
 #include "bench/store/store_json.h"
+#include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
 namespace {
@@ -140,6 +145,8 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
     }
   }
   auto add = db_->Prepare("INSERT INTO trials VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  std::uint64_t sum = 0;
+  std::int64_t added = 0;
   for (int i = first_trial; i < end; ++i) {
     const TrialRecord& r = trials[static_cast<std::size_t>(i - first_trial)];
     const auto it = stored.find(i);
@@ -154,8 +161,55 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
     add.BindInt(5, i).BindInt(6, static_cast<std::int64_t>(r.seed)).BindText(7, r.outcome).BindInt(8, r.success);
     add.BindInt(9, r.steps).BindInt(10, r.collided).BindReal(11, r.final_ball_distance);
     add.BindReal(12, r.final_opponent_distance).Run();
+    sum += TrialRowHash(i, r);
+    ++added;
+  }
+  if (added > 0) {  // the unit's checksum, in the transaction of its rows
+    const auto [rows, old] = StoredSum(point, learn_seed, agent).value_or(std::pair<std::int64_t, std::uint64_t>{0, 0});
+    auto put = db_->Prepare("INSERT OR REPLACE INTO trial_sums (run, point, learn_seed, agent, trials, checksum) "
+                            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    BindKey(put, run_, point, learn_seed, &agent);
+    put.BindInt(5, rows + added).BindText(6, SumHex(old + sum)).Run();
   }
   t.Commit();
+}
+
+std::optional<std::pair<std::int64_t, std::uint64_t>> ResultStore::StoredSum(int point, int learn_seed,
+                                                                              const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT trials, checksum FROM trial_sums WHERE ") + kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  if (!s.Step()) return std::nullopt;
+  return std::pair<std::int64_t, std::uint64_t>{s.IntAt(0), std::stoull(s.TextAt(1), nullptr, 16)};
+}
+
+void ResultStore::SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows, std::uint64_t& sum) const {
+  auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
+                                    "final_opponent_distance FROM trials WHERE ") + kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  rows = 0;
+  sum = 0;
+  while (s.Step()) {
+    const TrialRecord r{static_cast<std::uint64_t>(s.IntAt(1)), s.TextAt(2), s.IntAt(3) != 0, static_cast<int>(s.IntAt(4)),
+                        s.IntAt(5) != 0, s.RealAt(6), s.RealAt(7)};
+    sum += TrialRowHash(static_cast<int>(s.IntAt(0)), r);
+    ++rows;
+  }
+}
+
+void ResultStore::VerifyTrials(int point, int learn_seed, const std::string& agent) const {
+  if (!has_sums_) return;  // a store of schema 3 or older, read as it is: written before checksums
+  std::int64_t rows = 0;
+  std::uint64_t sum = 0;
+  SumTrials(point, learn_seed, agent, rows, sum);
+  const auto stored = StoredSum(point, learn_seed, agent);
+  if (!stored && rows == 0) return;
+  if (!stored || stored->first != rows || stored->second != sum) {
+    throw StoreError(fmt::format(
+        "{}: {}: its {} trial rows do not match the checksum written with them ({}); the store was changed behind mmrl's "
+        "back, and nothing is reported from it (rerun the unit into a fresh store)",
+        db_->Path(), Where(point, learn_seed, agent), rows,
+        stored ? fmt::format("{} rows, sum {}; now sum {}", stored->first, SumHex(stored->second), SumHex(sum)) : "none stored"));
+  }
 }
 
 int ResultStore::TrialsDone(int point, int learn_seed, const std::string& agent) const {
@@ -164,6 +218,13 @@ int ResultStore::TrialsDone(int point, int learn_seed, const std::string& agent)
   int n = 0;
   while (s.Step() && s.IntAt(0) == n) ++n;
   return n;
+}
+
+int ResultStore::StoredTrials(int point, int learn_seed, const std::string& agent) const {
+  auto s = db_->Prepare(std::string("SELECT count(*) FROM trials WHERE ") + kAgentKey);
+  BindKey(s, run_, point, learn_seed, &agent);
+  s.Step();
+  return static_cast<int>(s.IntAt(0));
 }
 
 std::vector<TrialCount> ResultStore::TrialCounts() const {
@@ -176,6 +237,7 @@ std::vector<TrialCount> ResultStore::TrialCounts() const {
 }
 
 std::vector<TrialRecord> ResultStore::ReadTrials(int point, int learn_seed, const std::string& agent) const {
+  VerifyTrials(point, learn_seed, agent);
   auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
                                     "final_opponent_distance FROM trials WHERE ") +
                         kAgentKey + " ORDER BY trial_index");

@@ -10,8 +10,19 @@
 namespace mmrl::bench::sql {
 namespace {
 
+// "<file>: <what>: <SQLite's message>", with what to do for the failures a user can fix.
 [[noreturn]] void Fail(sqlite3* db, std::string_view what) {
-  throw StoreError(std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  if (!db) throw StoreError(std::string(what) + ": out of memory");
+  const char* file = sqlite3_db_filename(db, "main");
+  std::string message = std::string(file && *file ? file : "(in memory)") + ": " + std::string(what) + ": " + sqlite3_errmsg(db);
+  switch (sqlite3_errcode(db)) {
+    case SQLITE_FULL: message += " (the disk holding the store is full: free space, then run the same command again to resume)"; break;
+    case SQLITE_READONLY: message += " (the store or its folder is read-only for this user)"; break;
+    case SQLITE_BUSY: message += " (another process held the store's lock for more than 5 s)"; break;
+    case SQLITE_IOERR: message += " (the disk or file system failed a read or write)"; break;
+    default: break;
+  }
+  throw StoreError(message);
 }
 
 }  // namespace

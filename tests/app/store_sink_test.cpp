@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "app/store_commands.h"
 #include "bench/experiment/experiment_config.h"
@@ -63,9 +65,29 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   for (std::size_t i = 0; i < 10; ++i) ten.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 0, ten);
   EXPECT_FALSE(sink.LoadRun(0, 1, "multi-module").has_value()) << "10 of the 20 trials its stop names";
-  const std::string missing = Unfinished(ReadSweep(store));
-  EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials"), std::string::npos) << missing;
+  std::string missing = Unfinished(ReadSweep(store), store);
+  EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials stored"), std::string::npos) << missing;
   EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
+  // Trials past a gap are counted, and the gap named: 19 of 20 stored, trial 10 the one missing.
+  std::vector<reports::TrialRecord> nine;
+  for (std::size_t i = 11; i < 20; ++i) nine.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
+  store.WriteTrials(0, 1, "multi-module", 11, nine);
+  missing = Unfinished(ReadSweep(store), store);
+  EXPECT_NE(missing.find("agent multi-module: 19 of 20 trials stored (trial 10 missing)"), std::string::npos) << missing;
+  // export refuses it as report does, unless asked; then missing.csv names what is missing.
+  const std::string db = (dir / "r.db").string(), csv = (dir / "csv").string();
+  try {
+    ExportCommand(db, csv, "", false);
+    ADD_FAILURE() << "an unfinished run exported";
+  } catch (const bench::StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("is unfinished (point 0 learning seed 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--allow-unfinished"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(csv)) << "refused before writing";
+  ASSERT_EQ(ExportCommand(db, csv, "", true), 0);
+  std::ifstream in(fs::path(csv) / "missing.csv");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "missing\npoint 0 learning seed 1 agent multi-module: 19 of 20 trials stored (trial 10 missing)\n");
   fs::remove_all(dir);
 }
 

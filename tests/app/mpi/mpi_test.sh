@@ -21,7 +21,8 @@ for n in 1 2 3 8; do
   timeout 300 mpirun -np $n "$mmrl" sweep "${small[@]}" --threads 1 --db np$n.db -o np$n >np$n.out 2>np$n.err ||
     { cat np$n.err >&2; fail "mpirun -np $n failed"; }
   "$rows" np$n.db | cmp -s - one.rows || fail "-np $n stored other rows than one process"
-  grep -q "on $n MPI ranks" np$n.out || fail "-np $n: the sweep does not say it ran on $n ranks"
+  # One rank has no one to share with: it runs as a plain process, and says nothing of ranks.
+  [ $n = 1 ] || grep -q "on $n MPI ranks" np$n.out || fail "-np $n: the sweep does not say it ran on $n ranks"
   [ "$(sqlite3 np$n.db "SELECT ranks || 'x' || threads_per_rank FROM runs")" = "${n}x1" ] || fail "-np $n: ranks not recorded"
 done
 cmp -s one/sweep.csv np3/sweep.csv || fail "the report of -np 3 differs"

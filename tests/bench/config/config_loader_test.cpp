@@ -36,7 +36,7 @@ camera:
 
 TEST(ConfigLoader, NegativeSizeNamesKeyAndLine) {
   const std::string e = ErrorOf("seed: 1\nfield:\n  width: -3\n");
-  EXPECT_EQ(e, "x.yaml:3:3: field.width: expected a number > 0, got -3");
+  EXPECT_EQ(e, "x.yaml:3:3: field.width: expected a number in [0.2, 100], got -3");
 }
 
 TEST(ConfigLoader, ZeroPeriodIsRefused) {
@@ -57,7 +57,42 @@ TEST(ConfigLoader, WrongTypesAreRefused) {
   EXPECT_NE(ErrorOf("seed: -1\n").find("seed: expected an integer >= 0"), std::string::npos);
   EXPECT_NE(ErrorOf("camera:\n  ring_edges: 0.5\n").find("camera.ring_edges: expected a list of numbers"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("field: 3\n").find("field: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf("field: 3\n").find("x.yaml:1:1: field: a section, expected its keys below it"), std::string::npos)
+      << ErrorOf("field: 3\n");
+}
+
+// Inputs a careless or hostile hand gives: each refused naming file, line and what was expected,
+// before it costs anything (an alias bomb expands to billions of values; refused at the cap).
+TEST(ConfigLoader, HostileAndCarelessYamlIsRefusedNamingTheLine) {
+  // Twice the same key, and a dotted key beside the same key in a nested map.
+  EXPECT_EQ(ErrorOf("seed: 1\nfield:\n  width: 3\nseed: 2\n"), "x.yaml:4:1: seed: set twice in this file (first at line 1); remove one of them");
+  EXPECT_EQ(ErrorOf("gate:\n  lambda: 5\ngate.lambda: 6\n"),
+            "x.yaml:3:1: gate.lambda: set twice in this file (first at line 2); remove one of them");
+  // Overrides still replace what the file says: that is what they are for.
+  EXPECT_EQ(ErrorOf("seed: 1\n", {"seed=2"}), "");
+  // A second document, an unknown tag, an alias bomb, deep nesting.
+  EXPECT_NE(ErrorOf("seed: 1\n---\nseed: 2\n").find("x.yaml:3:1: a second YAML document"), std::string::npos)
+      << ErrorOf("seed: 1\n---\nseed: 2\n");
+  EXPECT_NE(ErrorOf("seed: !!python/object:os.system 1\n").find("unknown YAML tag"), std::string::npos)
+      << ErrorOf("seed: !!python/object:os.system 1\n");
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  EXPECT_NE(ErrorOf(bomb).find("expands to more than 100000 values"), std::string::npos) << ErrorOf(bomb);
+  EXPECT_NE(ErrorOf(std::string(100, '[') + std::string(100, ']')).find("nested more than 64 levels deep"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string((1 << 20) + 1, '#')).find("bytes; a YAML file mmrl reads is at most 1048576"), std::string::npos);
+  // A section left empty (every key under it commented out) is its defaults; given a value, it says so.
+  EXPECT_EQ(ErrorOf("gate:\n#  lambda: 5\nseed: 3\n"), "");
+  // A sweep file given to run, control characters echoed as escapes.
+  EXPECT_NE(ErrorOf("base: paper.yaml\nsweep: {}\n").find("a sweep file (it has base: and sweep:), not a config: run it with "
+                                                          "`mmrl sweep x.yaml`"),
+            std::string::npos);
+  const std::string control = ErrorOf("fie\x1b[31mld: 3\n");
+  EXPECT_EQ(control.find('\x1b'), std::string::npos) << control;
+  EXPECT_NE(control.find("fie\\x1b[31mld: unknown key"), std::string::npos) << control;
 }
 
 TEST(ConfigLoader, UnknownBehaviourIsRefused) {
@@ -82,7 +117,7 @@ TEST(ConfigLoader, OverridesApplyAfterTheFileAndAreChecked) {
   EXPECT_DOUBLE_EQ(c.spec.opponent.speed, 0.7);
   EXPECT_EQ(c.seed, 3u);
   EXPECT_NE(ErrorOf("", {"opponent.sped=1"}).find("command line: opponent.sped: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf("", {"opponent.speed=-1"}).find("opponent.speed: expected a number > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"opponent.speed=-1"}).find("opponent.speed: expected a number in (0, 100]"), std::string::npos);
   EXPECT_NE(ErrorOf("", {"noequals"}).find("expected key=value"), std::string::npos);
 }
 

@@ -78,7 +78,7 @@ TEST(SweepSpec, ValidatePointsChecksASpecAsGiven) {
   EXPECT_EQ(ErrorOf([&] { ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5,x"}), base); }),
             "command line: gate.lambda=5,x: gate.lambda: expected a number, got 'x' (sweep point 1: gate.lambda=x)");
   EXPECT_EQ(ErrorOf([&] { ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5"}), "gate:\n  windw: 3\n"); }),
-            "p.yaml:2:3: gate.windw: unknown key (see configs/paper.yaml for the known ones)");
+            "p.yaml:2:3: gate.windw: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)");
 }
 
 TEST(SweepSpec, ValuesAreRewrittenInTheirKeysCanonicalText) {

@@ -1,4 +1,5 @@
 #include "bench/runner/parallel_for.h"
+#include "bench/runner/threads.h"
 
 #include <gtest/gtest.h>
 
@@ -35,6 +36,19 @@ TEST(ParallelFor, RunsEveryIndexOnceAtAnyThreadCount) {
     ParallelFor(1000, threads, [&](int i) { hits[static_cast<std::size_t>(i)].fetch_add(1); });
     for (std::size_t i = 0; i < hits.size(); ++i) ASSERT_EQ(hits[i].load(), 1) << "threads " << threads << " i " << i;
   }
+}
+
+// The count reported is the count used: never more than the cores TBB runs (asking for 100000
+// once crashed TBB's allocator), and at least one.
+TEST(ParallelFor, ThreadCountsBeyondTheCoresRunOnTheCoresAndSaySo) {
+  const int cores = EffectiveThreads(0);
+  EXPECT_GE(cores, 1);
+  EXPECT_EQ(EffectiveThreads(1), 1);
+  EXPECT_EQ(EffectiveThreads(100000), cores);
+  EXPECT_EQ(EffectiveThreads(kMaxThreads), cores);
+  std::vector<std::atomic<int>> hits(64);
+  ParallelFor(64, 100000, [&](int i) { hits[static_cast<std::size_t>(i)].fetch_add(1); });
+  for (const auto& h : hits) ASSERT_EQ(h.load(), 1);
 }
 
 TEST(ParallelFor, OneClearErrorForTheLowestFailingIndexAtOneAndTwoThreads) {

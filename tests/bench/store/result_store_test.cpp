@@ -274,7 +274,7 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   const auto version = [&] {
     sql::Database db(Path(), sql::Database::Mode::kReadOnly);
@@ -299,13 +299,13 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
-    EXPECT_EQ(version(), "3") << "a new run accepted into it upgrades it too";
+    EXPECT_EQ(version(), "4") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
-    EXPECT_EQ(version(), "3");
+    EXPECT_EQ(version(), "4");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
     const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
@@ -319,10 +319,48 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("UPDATE meta SET value = '4' WHERE key = 'schema_version';");
+    db.Exec("UPDATE meta SET value = '5' WHERE key = 'schema_version';");
   }
-  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '4', this binary reads versions 1 to 3"),
+  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '5', this binary reads versions 1 to 4"),
             std::string::npos);
+}
+
+// Every unit's trial rows carry a checksum written with them: a row edited (an outcome of
+// "banana"), deleted or added behind the store's back is refused when read, naming the unit.
+TEST_F(StoreTest, TrialRowsChangedBehindTheStoresBackAreRefusedNamingTheUnit) {
+  const RunRecord sample = Sample();
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    Write(store, sample);
+  }
+  auto tamper = [&](const std::string& sql_text) {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec(sql_text);
+  };
+  auto refusal = [&] { return ErrorOf([&] { ResultStore::OpenExisting(Path()).ReadPoint(0); }); };
+  ASSERT_EQ(refusal(), "");
+  const std::string unit = "point 0, learn seed 1, agent 'multi': its ";
+  tamper("UPDATE trials SET outcome = 'banana' WHERE learn_seed = 1 AND agent = 'multi' AND trial_index = 0");
+  EXPECT_NE(refusal().find(unit), std::string::npos) << refusal();
+  EXPECT_NE(refusal().find("do not match the checksum written with them"), std::string::npos) << refusal();
+  tamper("UPDATE trials SET outcome = '" + sample.learn_seeds[1].agents[0].trials[0].outcome +
+         "' WHERE learn_seed = 1 AND agent = 'multi' AND trial_index = 0");
+  EXPECT_EQ(refusal(), "") << "put back as it was";
+  tamper("UPDATE trials SET final_ball_distance = final_ball_distance + 1e-9 WHERE learn_seed = 1 AND agent = 'multi'");
+  EXPECT_NE(refusal().find(unit), std::string::npos) << "a measure nudged";
+  tamper("DELETE FROM trials WHERE learn_seed = 1 AND agent = 'multi' AND trial_index = 9");
+  EXPECT_NE(refusal().find(unit + "9 trial rows"), std::string::npos) << refusal();
+  {
+    // Writing the deleted row again does not make the unit whole: the checksum vouches only for
+    // rows written with it, so a store changed behind its back stays refused (use a fresh one).
+    auto store = ResultStore::Open(Path(), Identity());
+    const auto& trials = sample.learn_seeds[1].agents[0].trials;
+    store.WriteTrials(0, 1, "multi", 9, std::span(trials).subspan(9));
+    EXPECT_NE(ErrorOf([&] { store.ReadPoint(0); }).find(unit + "10 trial rows"), std::string::npos);
+  }
+  tamper("DELETE FROM trial_sums WHERE learn_seed = 0");
+  EXPECT_NE(refusal().find("point 0, learn seed 0, agent"), std::string::npos) << refusal();
+  EXPECT_NE(refusal().find("none stored"), std::string::npos) << refusal();
 }
 
 // A setting added to mmrl after a run was stored, requested at its default (which keeps the old

@@ -1,0 +1,80 @@
+#include "bench/config/yaml_input.h"
+
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bench/config/config_error.h"
+
+namespace mmrl::bench {
+namespace {
+
+[[noreturn]] void Fail(const std::string& file, const YAML::Mark& mark, const std::string& what) {
+  if (mark.line >= 0) throw ConfigError(fmt::format("{}:{}:{}: {}", file, mark.line + 1, mark.column + 1, what));
+  throw ConfigError(fmt::format("{}: {}", file, what));
+}
+
+// Counts nodes as the document expands them (an alias counts each time it is used), and checks
+// tags: "?" (a plain scalar or collection) and "!" (a quoted scalar) are what plain YAML gives;
+// any other tag (!!python/object, !include, !!binary, ...) asks for a meaning mmrl does not give.
+void Check(const YAML::Node& n, const std::string& file, int depth, long& nodes) {
+  if (++nodes > kMaxYamlNodes) {
+    Fail(file, n.Mark(), fmt::format("the document expands to more than {} values (aliases used over and over?); a config "
+                                     "is a few hundred",
+                                     kMaxYamlNodes));
+  }
+  if (depth > kMaxYamlDepth) Fail(file, n.Mark(), fmt::format("nested more than {} levels deep", kMaxYamlDepth));
+  const std::string& tag = n.Tag();
+  if (!tag.empty() && tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str" && tag != "tag:yaml.org,2002:map" &&
+      tag != "tag:yaml.org,2002:seq") {
+    Fail(file, n.Mark(), fmt::format("unknown YAML tag '{}': mmrl reads plain values, lists and maps", Printable(tag)));
+  }
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      Check(kv.first, file, depth + 1, nodes);
+      Check(kv.second, file, depth + 1, nodes);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) Check(item, file, depth + 1, nodes);
+  }
+}
+
+}  // namespace
+
+YAML::Node LoadYaml(const std::string& text, const std::string& file) {
+  if (text.size() > kMaxYamlBytes) {
+    throw ConfigError(fmt::format("{}: {} bytes; a YAML file mmrl reads is at most {} (a config is a few kB): is this the "
+                                  "right file?",
+                                  file, text.size(), kMaxYamlBytes));
+  }
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    Fail(file, e.mark, "YAML syntax error: " + Printable(e.msg));
+  }
+  if (docs.size() > 1) {
+    Fail(file, docs[1].Mark(), "a second YAML document (after '---'): a file holds one config, and the rest would be ignored");
+  }
+  if (docs.empty()) return YAML::Node();
+  long nodes = 0;
+  Check(docs[0], file, 0, nodes);
+  return docs[0];
+}
+
+std::string Printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace mmrl::bench

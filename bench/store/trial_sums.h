@@ -1,0 +1,24 @@
+// The checksum of a unit's trial rows (table trial_sums, schema version 4): a row count and the
+// sum, mod 2^64, of a hash of each row's every field. Order-free, so blocks of trials add to it
+// in the transactions that write them; any row edited, added or deleted behind the store's back
+// changes it. Internal to bench/store.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "bench/store/sqlite_db.h"
+#include "common/records.h"
+
+namespace mmrl::bench {
+
+/// One row's hash: FNV-1a over its fields (doubles by their bits, every NaN as one), finalised
+/// with SplitMix64's mixer.
+std::uint64_t TrialRowHash(int index, const reports::TrialRecord& r);
+/// 16 hex digits.
+std::string SumHex(std::uint64_t v);
+/// Computes and writes the sums of every unit of every run from the rows stored (the upgrade to
+/// version 4, inside the caller's transaction).
+void WriteAllTrialSums(sql::Database& db);
+
+}  // namespace mmrl::bench
