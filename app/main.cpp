@@ -119,12 +119,13 @@ int RunPaper(const app::RunRequest& r) {
   }
   const reports::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
-  const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
+  const reports::ReportFiles files = r.no_figures ? reports::WriteReport(record, summary, out_dir, "")
+                                                  : reports::WriteReport(record, summary, out_dir);
   if (store) app::StoreRun(*store, result, overrides);
   app::PrintRunSummary(summary);
   fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n", result.explore_seconds,
              result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
-  if (!files.figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
+  if (!files.figures && !r.no_figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
   fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
   if (store) fmt::print("store: {}\n", db);
   return 0;
@@ -215,6 +216,8 @@ int main(int argc, char** argv) {
   bool force = false;  // one flag, on each command that writes a folder (only one command runs)
   constexpr const char* kForceHelp = "write into an existing folder that is not an mmrl output folder (one without .mmrl-output)";
   run->add_flag("--force", force, kForceHelp);
+  bool no_figures = false;
+  run->add_flag("--no-figures", no_figures, "write the report without its PNG figures (no matplotlib run: faster, or where it is missing)");
   bool run_allow_revision_change = false;
   run->add_flag("--allow-revision-change", run_allow_revision_change,
                 "write into a run of the same name stored by another revision of mmrl (only sound if the change cannot alter results)");
@@ -242,6 +245,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
   sweep->add_flag("--force", sweep_request.force, kForceHelp);
+  sweep->add_flag("--no-figures", sweep_request.no_figures, "write the sweep report without its PNG figures (no matplotlib run)");
   sweep->add_option("--shard", sweep_request.shard,
                     "i/N: run job-array shard i of N (0 <= i < N) into its own store (default <out>/shard-i-of-N.db),\n"
                     "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; join the N stores with `mmrl merge`.\n"
@@ -329,10 +333,10 @@ int main(int argc, char** argv) {
     // One rank has no one to serve: it runs as a plain process (the same results, no server thread).
     if (*sweep) return app::SweepCommand(sweep_request, cluster && cluster->Size() > 1 ? cluster.get() : nullptr);
     if (*run && cluster && cluster->Size() > 1) {
-      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force});
+      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force, no_figures});
     }
     if (cluster && rank != 0) return 0;  // the other commands run on rank 0 alone
-    if (*run) return RunPaper({config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force});
+    if (*run) return RunPaper({config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force, no_figures});
     if (*report) return app::ReportCommand(report_db, report_out, report_run, force);
     if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out, force);
     if (*scaling) return app::ScalingCommand(scaling_request);

@@ -115,10 +115,11 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   if (!record.figure.empty()) store->WriteTrace(0, 0, record.figure_agent, record.figure_trial, record.figure);
   store->MarkEnded();
   const reports::Summary summary = reports::Summarise(record);
-  const reports::ReportFiles files = reports::WriteReport(record, summary, out_dir);
+  const reports::ReportFiles files = request.no_figures ? reports::WriteReport(record, summary, out_dir, "")
+                                                        : reports::WriteReport(record, summary, out_dir);
   PrintRunSummary(summary);
   fmt::print("total {:.1f} s on {} ranks x {} threads\n", record.total_seconds, ranks, record.threads);
-  if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+  if (!files.figures && !request.no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\nstore: {}\n", out_dir, db);
   return 0;
 }

@@ -18,6 +18,7 @@ struct RunRequest {
   std::string out_dir, db;
   bool allow_revision_change = false;
   bool force = false;  ///< write into an existing folder that is not an mmrl output folder
+  bool no_figures = false;  ///< the report without its PNG figures
 };
 
 int RunOnRanks(Cluster& cluster, const RunRequest& request);

@@ -244,8 +244,9 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   reports::SweepRecord sweep = ReadSweep(*store);  // the report is drawn from the store alone
   sweep.seconds = seconds;
   sweep.reuse = reuse;
-  const reports::ReportFiles files = reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
-  if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+  const reports::ReportFiles files = request.no_figures ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out, "")
+                                                        : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
+  if (!files.figures && !request.no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("store: {}\nreport: {}/sweep.md (and sweep.html, sweep.csv)\n", db, out);
   return 0;
 }

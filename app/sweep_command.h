@@ -21,6 +21,7 @@ struct SweepRequest {
   bool allow_revision_change = false;
   std::string shard;               ///< "i/N": run job-array shard i of N into its own store (see `mmrl merge`)
   bool force = false;              ///< write into an existing folder that is not an mmrl output folder
+  bool no_figures = false;         ///< the sweep report without its PNG figures
 };
 
 class Cluster;

@@ -75,11 +75,23 @@ target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experimen
 target_compile_definitions(mmrl_tests PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MMRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(mmrl_tests DISCOVERY_TIMEOUT 60)
-add_dependencies(mmrl_tests mmrl)  # the fault-injection test runs the tool itself
+# Tests that run the tool itself need it built; the tsan preset runs none of them and builds
+# mmrl_tests alone (CMakePresets.json), which saves compiling the tool under ThreadSanitizer.
+if(NOT MMRL_SANITIZE STREQUAL "thread")
+  add_dependencies(mmrl_tests mmrl)
+endif()
 
 # Scale-out, through the real tool: job-array shards and `mmrl merge` (always), and the real
 # mpirun (when built with MPI; Debian's openmpi-bin, installed by scripts/setup.sh).
 find_program(MMRL_SQLITE3 sqlite3 REQUIRED)
+add_test(NAME Docs.QuickExamplesRunAsWritten
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/docs_commands_work)
+set_tests_properties(Docs.QuickExamplesRunAsWritten PROPERTIES TIMEOUT 600)
+add_test(NAME Trust.CrashesAtEveryWriteBoundaryResumeToTheSameRows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/fault_injection_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/fault_injection_work)
+set_tests_properties(Trust.CrashesAtEveryWriteBoundaryResumeToTheSameRows PROPERTIES TIMEOUT 900)
 add_test(NAME Trust.BadCommandLinesAreRefusedBeforeAnyWork
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bad_input_work)
@@ -95,3 +107,5 @@ if(MMRL_WITH_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
   set_tests_properties(ScaleOut.MpiRanksStoreTheSameRowsAndSurviveAKilledRank PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+
+add_subdirectory(fuzz)

@@ -1,6 +1,8 @@
 #include "bench/config/yaml_input.h"
 
+#include <algorithm>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -40,6 +42,33 @@ void Check(const YAML::Node& n, const std::string& file, int depth, long& nodes)
   }
 }
 
+// The 1-based line of a document marker after the first document's content, 0 when none: a
+// "---" before any content starts the first document; "..." ends one.
+int SecondDocumentLine(const std::string& text) {
+  bool content = false, ended = false;
+  int number = 0;
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    std::string_view line(text.data() + at, end - at);
+    ++number;
+    at = end + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const bool marker = (line.substr(0, 3) == "---" || line.substr(0, 3) == "...") &&
+                        (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+    if (marker) {
+      if (content || ended) return number;
+      if (line.substr(0, 3) == "...") ended = true;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (ended) return number;  // content after "..."
+    content = true;
+    if (end == text.size()) break;
+  }
+  return 0;
+}
+
 }  // namespace
 
 YAML::Node LoadYaml(const std::string& text, const std::string& file) {
@@ -48,19 +77,23 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file) {
                                   "right file?",
                                   file, text.size(), kMaxYamlBytes));
   }
-  std::vector<YAML::Node> docs;
+  // yaml-cpp 0.7's LoadAll loops without end on some malformed input (found by fuzzing:
+  // tests/fuzz/crashes/config/), so the first document is read with Load, and a second one is
+  // found by its marker: a line "---" or "..." after the first document's content.
+  if (const int line = SecondDocumentLine(text); line > 0) {
+    throw ConfigError(fmt::format("{}:{}:1: a second YAML document (after '---' or '...'): a file holds one config, and the rest "
+                                  "would be ignored",
+                                  file, line));
+  }
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     Fail(file, e.mark, "YAML syntax error: " + Printable(e.msg));
   }
-  if (docs.size() > 1) {
-    Fail(file, docs[1].Mark(), "a second YAML document (after '---'): a file holds one config, and the rest would be ignored");
-  }
-  if (docs.empty()) return YAML::Node();
   long nodes = 0;
-  Check(docs[0], file, 0, nodes);
-  return docs[0];
+  Check(doc, file, 0, nodes);
+  return doc;
 }
 
 std::string Printable(const std::string& text) {

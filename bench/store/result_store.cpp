@@ -187,6 +187,23 @@ void CheckStore(const std::string& path) {
   }
 }
 
+// An SQLite file without a single table: a store whose creation was interrupted (a crash between
+// SQLite writing the file's header and the schema's commit). There is nothing in it to damage, so
+// opening it to write creates the schema, as for a new file.
+bool EmptySqliteFile(const std::string& path) {
+  try {
+    CheckHeader(path);
+    struct stat st {};  // immutable unless a -wal is there, so nothing appears beside a file refused later
+    const bool wal = stat((path + "-wal").c_str(), &st) == 0;
+    sql::Database db(path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);
+    auto n = db.Prepare("SELECT count(*) FROM sqlite_schema");
+    n.Step();
+    return n.IntAt(0) == 0;
+  } catch (const StoreError&) {
+    return false;
+  }
+}
+
 std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool create) {
   auto db = std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
   db->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
@@ -347,7 +364,7 @@ ResultStore::~ResultStore() = default;
 ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identity, const StoreOptions& options) {
   if (identity.name.empty()) throw std::invalid_argument("ResultStore::Open: identity.name must not be empty");
   struct stat st {};
-  const bool exists = stat(path.c_str(), &st) == 0;
+  const bool exists = stat(path.c_str(), &st) == 0 && !EmptySqliteFile(path);
   if (exists) Verify(path);
   auto db = OpenForWriting(path, !exists);
   sql::Transaction t(*db);

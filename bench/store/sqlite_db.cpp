@@ -5,6 +5,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <limits>
 
 namespace mmrl::bench::sql {
@@ -23,6 +25,39 @@ namespace {
     default: break;
   }
   throw StoreError(message);
+}
+
+// Fault injection for the crash tests: MMRL_FAULT_AT=K ends the process hard (_exit, no
+// destructors, no flush, as a kill would) at the K-th write boundary of this process: just
+// before and just after every commit (a transaction's, or a lone statement's autocommit).
+// MMRL_FAULT_AT=count prints how many boundaries the process passed, at exit. Unset: one branch.
+struct FaultPlan {
+  long at = 0;  // 0: off
+  bool count = false;
+  long seen = 0;
+  FaultPlan() {
+    const char* v = std::getenv("MMRL_FAULT_AT");
+    if (v == nullptr || *v == '\0') return;
+    if (std::string(v) == "count") {
+      count = true;
+      std::atexit([] { std::fprintf(stderr, "mmrl: %ld write boundaries (MMRL_FAULT_AT)\n", Plan().seen); });
+      return;
+    }
+    at = std::strtol(v, nullptr, 10);
+  }
+  static FaultPlan& Plan() {
+    static FaultPlan plan;
+    return plan;
+  }
+};
+
+void WriteBoundary() {
+  FaultPlan& plan = FaultPlan::Plan();
+  if (plan.at == 0 && !plan.count) return;
+  if (++plan.seen == plan.at) {
+    std::fprintf(stderr, "mmrl: fault injected at write boundary %ld (MMRL_FAULT_AT)\n", plan.seen);
+    std::_Exit(86);
+  }
 }
 
 }  // namespace
@@ -84,9 +119,13 @@ bool Statement::Step() {
 }
 
 void Statement::Run() {
+  // A write outside a transaction commits on its own: a boundary before and after it.
+  const bool lone_write = sqlite3_get_autocommit(db_) != 0 && sqlite3_stmt_readonly(stmt_) == 0;
+  if (lone_write) WriteBoundary();
   while (Step()) {
   }
   Reset();
+  if (lone_write) WriteBoundary();
 }
 
 void Statement::Reset() {
@@ -153,8 +192,10 @@ Transaction::~Transaction() {
 }
 
 void Transaction::Commit() {
+  WriteBoundary();
   db_.Exec("COMMIT");
   done_ = true;
+  WriteBoundary();
 }
 
 }  // namespace mmrl::bench::sql

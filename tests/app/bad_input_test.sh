@@ -38,7 +38,7 @@ refused "no experiment can" "$mmrl" power --p1 0.5 --p2 0.5000000001
 # Files of the wrong kind or shape.
 refused "a sweep file (it has base: and sweep:), not a config: run it with \`mmrl sweep" "$mmrl" run "$src/configs/sweep_gate.yaml"
 printf 'seed: 1\n---\nseed: 2\n' >two.yaml
-refused "two.yaml:3:1: a second YAML document" "$mmrl" check two.yaml
+refused "two.yaml:2:1: a second YAML document" "$mmrl" check two.yaml
 printf 'seed: 1\nname: a\nseed: 2\n' >twice.yaml
 refused "twice.yaml:3:1: seed: set twice in this file (first at line 1)" "$mmrl" check twice.yaml
 refused 'fie\x1bld: unknown key' "$mmrl" check "$smoke" $'fie\x1bld=3'

@@ -71,7 +71,7 @@ TEST(ConfigLoader, HostileAndCarelessYamlIsRefusedNamingTheLine) {
   // Overrides still replace what the file says: that is what they are for.
   EXPECT_EQ(ErrorOf("seed: 1\n", {"seed=2"}), "");
   // A second document, an unknown tag, an alias bomb, deep nesting.
-  EXPECT_NE(ErrorOf("seed: 1\n---\nseed: 2\n").find("x.yaml:3:1: a second YAML document"), std::string::npos)
+  EXPECT_NE(ErrorOf("seed: 1\n---\nseed: 2\n").find("x.yaml:2:1: a second YAML document"), std::string::npos)
       << ErrorOf("seed: 1\n---\nseed: 2\n");
   EXPECT_NE(ErrorOf("seed: !!python/object:os.system 1\n").find("unknown YAML tag"), std::string::npos)
       << ErrorOf("seed: !!python/object:os.system 1\n");

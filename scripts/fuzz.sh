@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# libFuzzer on the four parsers (tests/fuzz), each for a bounded time:
+#   ./scripts/fuzz.sh [SECONDS_PER_TARGET]    default 60
+# Builds the targets with clang (preset fuzz: every library instrumented, ASan on) into
+# build/fuzz, seeds each from tests/fuzz/corpus (the config target also from configs/, the store
+# target from a small store the tool writes), and prints executions per second and coverage per
+# target. A crash's input is written to tests/fuzz/crashes/<target>/ (commit it with the fix:
+# the test suite replays that folder) and fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:-60}
+./scripts/setup.sh
+# clang 14 ships libFuzzer in its runtime (libclang_rt.fuzzer); GCC has no -fsanitize=fuzzer.
+if ! dpkg -s clang >/dev/null 2>&1; then
+  $( [ "$(id -u)" = 0 ] || echo sudo ) apt-get install -y --no-install-recommends clang
+fi
+./scripts/build.sh mmrl >/dev/null  # writes the store target's seed
+[ -f build/fuzz/CMakeCache.txt ] || cmake --preset fuzz >/dev/null
+targets=(config sweep_expression mdp_reader store_reader)
+cmake --build --preset fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+tests/fuzz/make_store_seed.sh build/release/mmrl "$PWD" build/fuzz/store_seed
+status=0
+printf '%-18s %10s %12s %8s %8s\n' target seconds exec/s cov ft
+for t in "${targets[@]}"; do
+  work=build/fuzz/corpus/$t && mkdir -p "$work" "tests/fuzz/crashes/$t"
+  seeds=("tests/fuzz/corpus/$t")
+  [ "$t" = config ] && seeds+=(configs)
+  [ "$t" = store_reader ] && seeds=(build/fuzz/store_seed)
+  log=build/fuzz/$t.log
+  rc=0
+  "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$secs" -print_final_stats=1 -rss_limit_mb=4096 -timeout=20 \
+    -artifact_prefix="tests/fuzz/crashes/$t/" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
+  execs=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  printf '%-18s %10s %12s %8s %8s\n' "$t" "$secs" "${execs:-?}" "${cov:-?}" "${ft:-?}"
+  if [ $rc != 0 ]; then
+    echo "fuzz_$t failed (exit $rc): see $log; the input is in tests/fuzz/crashes/$t/" >&2
+    status=1
+  fi
+done
+exit $status
