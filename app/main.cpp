@@ -325,9 +325,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // One message, from rank 0; every bad command line exits 2, as every other bad input does.
-    const int code = rank == 0 ? app.exit(e) : e.get_exit_code();
-    return code == 0 ? 0 : 2;
+    // One message, from rank 0; every bad command line exits 2, as every other bad input does, and
+    // the values it echoes are shown with their control characters escaped.
+    if (e.get_exit_code() == 0) return rank == 0 ? app.exit(e) : 0;  // --help
+    if (rank == 0) {
+      std::fprintf(stderr, "%s\nRun with --help for more information.\n", bench::Printable(e.what()).c_str());
+    }
+    return 2;
   }
   try {
     // One rank has no one to serve: it runs as a plain process (the same results, no server thread).

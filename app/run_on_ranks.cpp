@@ -50,7 +50,9 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   try {
     points.push_back({0, "", overrides, bench::LoadExperimentConfig(request.path, overrides)});
     if (out_dir.empty()) out_dir = "out/" + points.front().config.name;  // the name is a safe file name (checked)
-    reports::CheckOutputFolder(request.out_dir.empty() ? "the default folder" : "--out", out_dir, request.force);
+    if (rank == 0) {  // rank 0 alone: it writes the folder, and another rank could look while rank 0 creates it
+      reports::CheckOutputFolder(request.out_dir.empty() ? "the default folder" : "--out", out_dir, request.force);
+    }
     if (db.empty()) db = out_dir + "/results.db";  // the ranks meet in a store
     try {
       bench::CheckSweepPoints(points, {request.threads, false});

@@ -115,7 +115,8 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
                                            request.name.empty() ? "; give one with --name" : ""));
     }
     out = request.out.empty() ? "out/" + name : request.out;
-    reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", out, request.force);
+    // Rank 0 alone: it writes the folder, and another rank could look while rank 0 creates it.
+    if (rank == 0) reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", out, request.force);
     const std::string default_db = shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
     db = request.db.empty() ? default_db : request.db;
     bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)

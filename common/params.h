@@ -93,10 +93,10 @@ struct Spec {
   std::string Range(bool integer) const;
 };
 
-/// Value checks against a Spec; each throws ParameterError(key, "expected ..., got ...").
 /// A plain file name: letters, digits, '.', '_', '-', not starting with '.' (so never a path).
 bool SafeFileName(const std::string& v);
 
+/// Value checks against a Spec; each throws ParameterError(key, "expected ..., got ...").
 void CheckValue(const std::string& key, double v, const Spec& spec);
 void CheckValue(const std::string& key, int v, const Spec& spec);
 void CheckValue(const std::string& key, std::uint64_t v, const Spec& spec);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -20,8 +21,20 @@ namespace {
 // A folder an older mmrl wrote before the marker existed: its files say so.
 bool WrittenByOlderMmrl(const fs::path& p) {
   auto has = [&](const char* a, const char* b) { return fs::exists(p / a) && fs::exists(p / b); };
-  return has("report.md", "summary.json") || has("sweep.md", "sweep.json") || has("trials.csv", "stops.csv") ||
-         has("scaling.md", "scaling.csv");
+  if (has("report.md", "summary.json") || has("sweep.md", "sweep.json") || has("trials.csv", "stops.csv") ||
+      has("scaling.md", "scaling.csv")) {
+    return true;
+  }
+  // A sweep killed before its first report: its store (or a shard's), an SQLite file.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(p, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name != "results.db" && !(name.rfind("shard-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == ".db")) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    char header[16] = {};
+    if (in.read(header, sizeof header) && std::string(header, 16) == std::string("SQLite format 3\0", 16)) return true;
+  }
+  return false;
 }
 
 }  // namespace

@@ -10,9 +10,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-60}
 ./scripts/setup.sh
-# clang 14 ships libFuzzer in its runtime (libclang_rt.fuzzer); GCC has no -fsanitize=fuzzer.
-if ! dpkg -s clang >/dev/null 2>&1; then
-  $( [ "$(id -u)" = 0 ] || echo sudo ) apt-get install -y --no-install-recommends clang
+# libFuzzer and the ASan runtime are in clang 14's runtime package (a Recommends of clang, so
+# named here); GCC has no -fsanitize=fuzzer.
+missing=()
+for p in clang libclang-rt-14-dev; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  $( [ "$(id -u)" = 0 ] || echo sudo ) apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 ./scripts/build.sh mmrl >/dev/null  # writes the store target's seed
 [ -f build/fuzz/CMakeCache.txt ] || cmake --preset fuzz >/dev/null

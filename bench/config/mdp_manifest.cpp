@@ -19,6 +19,7 @@ std::optional<MdpManifest> ReadMdpManifest(const std::string& path) {
   const YAML::Node meta = LoadYaml(ReadConfigFile(path), path);  // JSON is YAML
   MdpManifest m;
   if (!meta.IsMap()) throw fail(meta.Mark(), "expected a JSON object");
+  if (meta["generator"] && meta["generator"].IsScalar()) m.generator = meta["generator"].Scalar();
   const YAML::Node files = meta["files"], bytes = meta["mtx_bytes"];
   if (!files) return m;
   if (!files.IsMap()) throw fail(files.Mark(), "files: expected an object of file lists");

@@ -56,13 +56,15 @@ int SecondDocumentLine(const std::string& text) {
     const bool marker = (line.substr(0, 3) == "---" || line.substr(0, 3) == "...") &&
                         (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
     if (marker) {
-      if (content || ended) return number;
-      if (line.substr(0, 3) == "...") ended = true;
+      const bool start = line.substr(0, 3) == "---";
+      if (start && (content || ended)) return number;  // "---" after a document: a second one
+      if (!start) ended = content || ended;            // "..." ends the document
       continue;
     }
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string_view::npos || line[first] == '#') continue;
-    if (ended) return number;  // content after "..."
+    if (!content && !ended && line[0] == '%') continue;  // a directive (%YAML 1.2) before the document
+    if (ended) return number;  // content after "...": a second document
     content = true;
     if (end == text.size()) break;
   }

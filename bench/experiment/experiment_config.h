@@ -103,7 +103,7 @@ struct EvalConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("trials", s.trials, Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1));
+    v("trials", s.trials, Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1).AtMost(100000000));
     v("agents", s.agents,
       Spec("", "agents to evaluate, in report order").NonEmpty().Unique().OneOf(IsKnownAgent, KnownAgentNames, "agent"));
     v("decision_steps", s.decision_steps,

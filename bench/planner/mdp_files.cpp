@@ -108,6 +108,7 @@ struct Entry {
   double value = 0;
   int line = 0;          // where it was read, for messages
   bool operator<(const Entry& o) const { return row != o.row ? row < o.row : col < o.col; }
+  bool SamePlace(const Entry& o) const { return row == o.row && col == o.col; }
 };
 
 struct Coordinate {
@@ -152,9 +153,9 @@ Coordinate ReadCoordinate(const fs::path& path) {
     c.entries.push_back({rc[0] - 1, rc[1] - 1, v, lines.Number()});
   }
   if (lines.Next(line)) lines.Fail(fmt::format("more entries than the {} the header declares", size[2]));
-  std::sort(c.entries.begin(), c.entries.end());
+  std::stable_sort(c.entries.begin(), c.entries.end());  // stable: of two duplicates, the earlier line first
   for (std::size_t k = 1; k < c.entries.size(); ++k) {
-    if (!(c.entries[k - 1] < c.entries[k])) {
+    if (c.entries[k - 1].SamePlace(c.entries[k])) {
       throw MdpFileError(fmt::format("{}:{}: entry ({}, {}) appears twice (first on line {})", c.path, c.entries[k].line,
                                      c.entries[k].row + 1, c.entries[k].col + 1, c.entries[k - 1].line));
     }
@@ -233,7 +234,7 @@ int CountActions(const fs::path& dir) {
 // A folder written by gen_mdp.py or export-mdp lists its files and their sizes in meta.json: a
 // folder whose files do not all belong to that model (a joint matrix left by an older export, a
 // factor rewritten by hand) is refused rather than solved as a mixture of two models.
-void CheckBelongTogether(const fs::path& dir, int A) {
+void CheckBelongTogether(const fs::path& dir, int A, bool joint) {
   const fs::path meta_path = dir / "meta.json";
   std::optional<MdpManifest> meta;
   try {
@@ -253,6 +254,7 @@ void CheckBelongTogether(const fs::path& dir, int A) {
     }
   }
   for (const auto& [name, want] : meta->bytes) {
+    if (!joint && name.rfind("P_", 0) == 0) continue;  // the factored form does not read them (deleting them saves disk)
     const fs::path f = dir / name;
     if (!fs::exists(f)) throw MdpFileError(fmt::format("{}: missing ({} lists it)", f.string(), meta_path.string()));
     const auto got = fs::file_size(f);
@@ -331,7 +333,7 @@ void WriteCoordinate(const fs::path& path, const solver::Factor& f, const std::s
 solver::FactoredMdp ReadFactoredMdp(const std::string& folder) {
   const fs::path dir(folder);
   const int A = CountActions(dir);
-  CheckBelongTogether(dir, A);
+  CheckBelongTogether(dir, A, /*joint=*/false);
   solver::FactoredMdp m;
   for (int a = 0; a < A; ++a) {
     const fs::path pb = dir / fmt::format("Pb_{}.mtx", a), po = dir / fmt::format("Po_{}.mtx", a);
@@ -358,7 +360,7 @@ solver::FactoredMdp ReadFactoredMdp(const std::string& folder) {
 solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
   const fs::path dir(folder);
   const int A = CountActions(dir);
-  CheckBelongTogether(dir, A);
+  CheckBelongTogether(dir, A, /*joint=*/fs::exists(dir / "P_0.mtx"));
   solver::SparseMdp m;
   if (fs::exists(dir / "P_0.mtx")) {
     std::vector<Coordinate> joint;
@@ -373,9 +375,13 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
     m.R = ReadRewards(dir / "R.mtx", S, A);
   } else {  // written without --joint: the joint matrices are the Kronecker products of the factors
     const solver::FactoredMdp f = ReadFactoredMdp(folder);
-    double entries = 0;
-    for (int a = 0; a < f.Actions(); ++a) entries += static_cast<double>(f.Pb[a].nonZeros()) * static_cast<double>(f.Po[a].nonZeros());
-    if (entries * 12.0 > 0.8 * static_cast<double>(PhysicalMemory()) || entries / A > kMaxMdpDimension) {
+    double entries = 0, most = 0;  // in all, and in one action's matrix (each is indexed by 32 bits)
+    for (int a = 0; a < f.Actions(); ++a) {
+      const double n = static_cast<double>(f.Pb[a].nonZeros()) * static_cast<double>(f.Po[a].nonZeros());
+      entries += n;
+      most = std::max(most, n);
+    }
+    if (entries * 12.0 > 0.8 * static_cast<double>(PhysicalMemory()) || most > kMaxMdpDimension) {
       throw MdpFileError(fmt::format("{}: the explicit form of these factors holds {:.3g} entries ({:.3g} GiB), more than this "
                                      "machine's memory or 32-bit indices allow; use --form factored",
                                      folder, entries, entries * 12.0 / (1u << 30)));
@@ -390,14 +396,58 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
   return m;
 }
 
+namespace {
+
+// The folder as a plain absolute path without "." or ".." parts or a trailing separator.
+fs::path Normal(const std::string& folder) {
+  fs::path p = fs::weakly_canonical(fs::absolute(folder));
+  if (p.filename().empty()) p = p.parent_path();
+  return p;
+}
+
+// Only the files an MDP folder holds (gen_mdp.py also writes R.npy and terminal.npy).
+bool IsMdpFile(const std::string& name) {
+  auto numbered = [&](const char* prefix) {
+    const std::string pre(prefix);
+    if (name.rfind(pre, 0) != 0 || name.size() <= pre.size() + 4 || name.substr(name.size() - 4) != ".mtx") return false;
+    const std::string digits = name.substr(pre.size(), name.size() - pre.size() - 4);
+    return !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return numbered("Pb_") || numbered("Po_") || numbered("P_") || name == "R.mtx" || name == "R.npy" ||
+         name == "terminal.txt" || name == "terminal.npy" || name == "meta.json";
+}
+
+}  // namespace
+
 void CheckMdpOutput(const std::string& folder) {
-  const fs::path dir(folder);
+  const fs::path dir = Normal(folder);
   std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (dir == dir.root_path() || (!ec && (cwd == dir || fs::relative(cwd, dir, ec).string().rfind("..", 0) != 0))) {
+    throw MdpFileError(folder + ": the root, the current folder or one of its parents; give a folder of its own for the model");
+  }
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir)) throw MdpFileError(folder + ": exists and is not a folder");
-  if (fs::is_empty(dir) || fs::exists(dir / "meta.json")) return;  // fresh, or an MDP folder to be replaced whole
-  throw MdpFileError(folder + ": a folder that holds other files and no meta.json, so not an MDP folder; refusing to write "
-                              "into it (give a new folder)");
+  if (fs::is_empty(dir)) return;
+  // An MDP folder to be replaced whole: a meta.json gen_mdp.py or mmrl wrote, and nothing else
+  // than the files such a folder holds (a project that happens to have a meta.json is not one).
+  std::string generator;
+  try {
+    const auto meta = ReadMdpManifest((dir / "meta.json").string());
+    generator = meta ? meta->generator : "";
+  } catch (const ConfigError&) {
+  }
+  if (generator != "gen_mdp.py" && generator != "mmrl export-mdp") {
+    throw MdpFileError(folder + ": a folder that holds other files and no meta.json of gen_mdp.py or mmrl export-mdp, so not an "
+                                "MDP folder; refusing to write into it (give a new folder)");
+  }
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file() || !IsMdpFile(e.path().filename().string())) {
+      throw MdpFileError(fmt::format("{}: an MDP folder, but it also holds {}, which an MDP folder does not; refusing to replace "
+                                     "it (give a new folder)",
+                                     folder, e.path().filename().string()));
+    }
+  }
 }
 
 void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with_joint) {
@@ -407,10 +457,12 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
                                 "factor of " + std::to_string(m.nh) + " sectors");
   }
   CheckMdpOutput(folder);
-  // Written whole into a sibling, then renamed into place: a reader never sees files of two models.
-  const fs::path dir = fs::absolute(folder).lexically_normal();
-  const fs::path tmp = dir.parent_path() / (dir.filename().string() + ".writing");
-  fs::remove_all(tmp);  // left by a crash
+  // Written whole into a sibling of this process's own, then renamed into place: a reader never
+  // sees files of two models, and a crash leaves the old model or the new one.
+  const fs::path dir = Normal(folder);
+  const std::string stem = "." + dir.filename().string() + ".mmrl-" + std::to_string(getpid());
+  const fs::path tmp = dir.parent_path() / (stem + "-writing"), old = dir.parent_path() / (stem + "-old");
+  if (fs::exists(tmp) || fs::exists(old)) throw MdpFileError(tmp.string() + ": exists; remove it, or give another folder");
   fs::create_directories(tmp);
   std::vector<std::string> pb, po, joint;
   for (int a = 0; a < m.Actions(); ++a) {
@@ -454,7 +506,7 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
     return "[" + out + "]";
   };
   std::string sizes;
-  for (const auto& names : {pb, po, joint, std::vector<std::string>{"R.mtx"}}) {
+  for (const auto& names : {pb, po, joint, std::vector<std::string>{"R.mtx", "terminal.txt"}}) {
     for (const auto& n : names) sizes += fmt::format("{}\n  \"{}\": {}", sizes.empty() ? "" : ",", n, fs::file_size(tmp / n));
   }
   std::ofstream meta(tmp / "meta.json");
@@ -466,8 +518,10 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
   meta.flush();
   if (!meta) throw MdpFileError(folder + ": write failed");
   meta.close();
-  fs::remove_all(dir);  // an older model of this folder (CheckMdpOutput allowed only that)
+  const bool replace = fs::exists(dir);  // an older model (CheckMdpOutput allowed only that)
+  if (replace) fs::rename(dir, old);
   fs::rename(tmp, dir);
+  if (replace) fs::remove_all(old);
 }
 
 }  // namespace mmrl::bench

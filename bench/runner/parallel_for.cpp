@@ -92,8 +92,7 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn, const I
     }
   };
 #ifdef MMRL_PARALLEL_FOR_STD_THREADS
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  detail::RunOnStdThreads(n, threads > 0 ? threads : cores, body);
+  detail::RunOnStdThreads(n, EffectiveThreads(threads), body);  // the count used is the count reported
 #else
   RunOnTbb(n, threads, body);
 #endif

@@ -204,9 +204,11 @@ bool EmptySqliteFile(const std::string& path) {
   }
 }
 
-std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool create) {
+std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool create, bool set_journal = true) {
   auto db = std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
-  db->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
+  // Setting WAL rewrites the header of a store kept in rollback mode: only when writing to it.
+  if (set_journal) db->Exec("PRAGMA journal_mode = WAL;");
+  db->Exec("PRAGMA synchronous = FULL;");
   if (create) {
     sql::Transaction t(*db);  // waits for another process creating the same store at the same moment
     auto made = db->Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'meta'");
@@ -259,7 +261,7 @@ RunIdentity IdentityAt(sql::Statement& s) {
   id.name = s.TextAt(1);
   id.config_path = s.TextAt(2);
   id.config_dump = s.TextAt(3);
-  id.config_hash = std::stoull(s.TextAt(4), nullptr, 16);
+  id.config_hash = ParseHex(s.TextAt(4), "run '" + id.name + "': config_hash");
   id.sweep_text = s.TextAt(5);
   id.revision = s.TextAt(6);
   id.base_seed = static_cast<std::uint64_t>(s.IntAt(7));
@@ -395,7 +397,7 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
 
 ResultStore ResultStore::OpenExisting(const std::string& path, const std::string& name) {
   Verify(path);
-  auto db = OpenForWriting(path, false);
+  auto db = OpenForWriting(path, false, /*set_journal=*/false);  // to read: nothing in the file changes
   auto find = db->Prepare(std::string(kSelectRun) + (name.empty() ? " ORDER BY id" : " WHERE name = ?1"));
   if (!name.empty()) find.BindText(1, name);
   if (!find.Step()) throw StoreError(path + ": no run" + (name.empty() ? "" : " named '" + name + "'"));
@@ -504,6 +506,7 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
                                " FROM shard." + table + " WHERE run = ?2");
       copy.BindInt(1, run_).BindInt(2, run).Run();
     }
+    WriteMissingTrialSums(*db_, run_);  // a shard written before version 4 has rows but no sums
     t.Commit();
   } catch (...) {
     db_->Exec("DETACH DATABASE shard");

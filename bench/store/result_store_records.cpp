@@ -179,7 +179,8 @@ std::optional<std::pair<std::int64_t, std::uint64_t>> ResultStore::StoredSum(int
   auto s = db_->Prepare(std::string("SELECT trials, checksum FROM trial_sums WHERE ") + kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
-  return std::pair<std::int64_t, std::uint64_t>{s.IntAt(0), std::stoull(s.TextAt(1), nullptr, 16)};
+  return std::pair<std::int64_t, std::uint64_t>{s.IntAt(0), ParseHex(s.TextAt(1), db_->Path() + ": " + Where(point, learn_seed, agent) +
+                                                                                      ": trial checksum")};
 }
 
 void ResultStore::SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows, std::uint64_t& sum) const {

@@ -1,5 +1,7 @@
 #include "bench/store/store_merge.h"
 
+#include "bench/store/trial_sums.h"
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -43,7 +45,7 @@ Shard ReadShard(const std::string& path) {
                          "ended IS NOT NULL FROM runs ORDER BY id");
   if (!runs.Step()) throw StoreError(path + ": holds no run");
   s.run = runs.IntAt(0);
-  s.identity = {runs.TextAt(1), runs.TextAt(2), runs.TextAt(3), std::stoull(runs.TextAt(4), nullptr, 16), runs.TextAt(5),
+  s.identity = {runs.TextAt(1), runs.TextAt(2), runs.TextAt(3), ParseHex(runs.TextAt(4), path + ": config_hash"), runs.TextAt(5),
                 runs.TextAt(6), static_cast<std::uint64_t>(runs.IntAt(7))};
   s.ended = runs.IntAt(8) != 0;
   if (runs.Step()) throw StoreError(path + ": holds several runs; a shard's store holds one (its --db)");

@@ -17,8 +17,13 @@ namespace mmrl::bench {
 std::uint64_t TrialRowHash(int index, const reports::TrialRecord& r);
 /// 16 hex digits.
 std::string SumHex(std::uint64_t v);
+/// The value of 16 hex digits; StoreError naming `what` for any other text (an edited store).
+std::uint64_t ParseHex(const std::string& text, const std::string& what);
 /// Computes and writes the sums of every unit of every run from the rows stored (the upgrade to
 /// version 4, inside the caller's transaction).
 void WriteAllTrialSums(sql::Database& db);
+/// The same for the units of run `run` that have no sum yet (rows merged from a store written
+/// before version 4).
+void WriteMissingTrialSums(sql::Database& db, std::int64_t run);
 
 }  // namespace mmrl::bench

@@ -19,7 +19,7 @@ refused() {  # refused TEXT command...: exit code 2 within 20 s (no work done), 
 # Output locations: a name is a plain file name; a folder is new, empty or an mmrl output folder.
 refused "--name: expected a plain name" "$mmrl" sweep "$smoke" gate.lambda=5,10 --name ../../escaped
 [ ! -e ../../escaped ] && [ ! -e out ] || fail "a refused --name wrote something"
-refused "--out /: an existing folder that is not an mmrl output folder" "$mmrl" run "$smoke" --out /
+refused "--out /: " "$mmrl" run "$smoke" --out /  # not mmrl's folder (as root), or not writable (as a user)
 [ ! -e /report.md ] || fail "wrote into /"
 mkdir notes && echo precious >notes/thesis.tex
 refused "--out notes: an existing folder that is not an mmrl output folder" "$mmrl" run "$smoke" --out notes
@@ -32,7 +32,8 @@ refused "a folder, not a results store file" "$mmrl" sweep "$smoke" gate.lambda=
 
 # Counts: threads, trials, power.
 refused "expected a whole number of worker threads from 0 (all cores) to 1024" "$mmrl" trials "$smoke" -j 100000
-refused "eval.trials" "$mmrl" trials "$smoke" -n 2147483647
+refused "got '\\x1b[31m'" "$mmrl" trials "$smoke" -j $'\x1b[31m'  # a command-line value echoed, escaped
+refused "eval.trials: expected an integer in [1, 100000000]" "$mmrl" trials "$smoke" -n 2147483647
 refused "no experiment can" "$mmrl" power --p1 0.5 --p2 0.5000000001
 
 # Files of the wrong kind or shape.

@@ -33,7 +33,7 @@ TEST(OutputFolder, WritesOnlyNewEmptyOrMarkedFoldersUnlessForced) {
   EXPECT_NE(ErrorOf((root / "notes").string()).find("not an mmrl output folder"), std::string::npos);
   EXPECT_NE(ErrorOf((root / "notes").string()).find("--force"), std::string::npos) << "says how to insist";
   EXPECT_EQ(ErrorOf((root / "notes").string(), true), "");
-  EXPECT_NE(ErrorOf("/").find("--out /: an existing folder that is not an mmrl output folder"), std::string::npos);
+  EXPECT_NE(ErrorOf("/").find("--out /: "), std::string::npos) << "not mmrl's (as root), or not writable (as a user)";
   EXPECT_NE(ErrorOf((root / "notes" / "thesis.tex").string()).find("exists and is not a folder"), std::string::npos);
   EXPECT_NE(ErrorOf((root / "notes" / "thesis.tex" / "sub").string()).find("is not a folder"), std::string::npos);
   EXPECT_NE(ErrorOf("").find("expected a folder"), std::string::npos);

@@ -68,6 +68,9 @@ TEST(ConfigLoader, HostileAndCarelessYamlIsRefusedNamingTheLine) {
   EXPECT_EQ(ErrorOf("seed: 1\nfield:\n  width: 3\nseed: 2\n"), "x.yaml:4:1: seed: set twice in this file (first at line 1); remove one of them");
   EXPECT_EQ(ErrorOf("gate:\n  lambda: 5\ngate.lambda: 6\n"),
             "x.yaml:3:1: gate.lambda: set twice in this file (first at line 2); remove one of them");
+  // A directive, a start marker and an end marker around one document are one document.
+  EXPECT_EQ(ErrorOf("%YAML 1.2\n---\nseed: 1\n...\n"), "");
+  EXPECT_NE(ErrorOf("seed: 1\n...\nseed: 2\n").find("x.yaml:3:1: a second YAML document"), std::string::npos);
   // Overrides still replace what the file says: that is what they are for.
   EXPECT_EQ(ErrorOf("seed: 1\n", {"seed=2"}), "");
   // A second document, an unknown tag, an alias bomb, deep nesting.

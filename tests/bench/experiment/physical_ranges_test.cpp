@@ -35,13 +35,22 @@ const std::vector<Range> kRanges = {
     {"opponent.half_size", sim::kMinBodyLength, sim::kMaxBodyLength},
     {"opponent.density", sim::kMinDensity, sim::kMaxDensity},
     {"opponent.speed", 1e-6, sim::kMaxSpeed},
+    {"robot.wheel_base", sim::kMinBodyLength, 2 * sim::kMaxBodyLength},
+    {"robot.angular_damping", 0, sim::kMaxDamping},
+    {"robot.catch_depth", 1e-6, sim::kMaxBodyLength},
+    {"robot.catch_half_width", 1e-6, sim::kMaxBodyLength},
+    {"ball.linear_damping", 0, sim::kMaxDamping},
+    {"episode.control_period", 1e-6, 10},
+    {"episode.velocity_iterations", 1, 1000},
+    {"episode.position_iterations", 1, 1000},
 };
 
 TEST(PhysicalRanges, BothEndsOfEveryRangeSimulateOrAreRefusedByOurCheck) {
   int simulated = 0;
   for (const Range& r : kRanges) {
     for (const double v : {r.lo, r.hi}) {
-      const std::string o = fmt::format("{}={}", r.key, v);
+      const bool integer = std::string(r.key).find("iterations") != std::string::npos;
+      const std::string o = integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
       ExperimentConfig c;
       try {
         c = ParseExperimentConfig("episode:\n  max_steps: 40\n", "x.yaml", {o});
@@ -57,13 +66,14 @@ TEST(PhysicalRanges, BothEndsOfEveryRangeSimulateOrAreRefusedByOurCheck) {
       ++simulated;
     }
   }
-  EXPECT_GE(simulated, 20) << "most ends must be simulable, not refused";
+  EXPECT_GE(simulated, 30) << "most ends must be simulable, not refused";
 }
 
 TEST(PhysicalRanges, JustOutsideEveryRangeTheConfigRefusesNamingTheKey) {
   for (const Range& r : kRanges) {
-    for (const double v : {r.lo > 1e-5 ? r.lo / 2 : -1.0, r.hi * 2, 1e40}) {
-      const std::string o = fmt::format("{}={}", r.key, v);
+    const bool integer = std::string(r.key).find("iterations") != std::string::npos;
+    for (const double v : {r.lo > 1e-5 && !integer ? r.lo / 2 : -1.0, r.hi * 2, integer ? 2e9 : 1e40}) {
+      const std::string o = integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
       try {
         ParseExperimentConfig("", "x.yaml", {o});
         ADD_FAILURE() << o << " accepted";

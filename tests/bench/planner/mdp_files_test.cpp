@@ -209,6 +209,26 @@ TEST(MdpFiles, AnExportReplacesAnOlderOneWholeAndMixedFoldersAreRefused) {
   EXPECT_THROW(WriteMdp(Tiny(), notes.string(), false), MdpFileError);
   EXPECT_TRUE(fs::exists(notes / "thesis.tex"));
   EXPECT_FALSE(fs::exists(notes / "Pb_0.mtx"));
+  // A project that happens to hold a meta.json is not an MDP folder, nor is an MDP folder with
+  // other files in it: neither is replaced.
+  Write(notes / "meta.json", "{\"name\": \"my project\"}");
+  EXPECT_THROW(WriteMdp(Tiny(), notes.string(), false), MdpFileError);
+  fs::copy_file(notes / "thesis.tex", dir / "thesis.tex");
+  EXPECT_THROW(WriteMdp(Tiny(), dir.string(), false), MdpFileError);
+  EXPECT_TRUE(fs::exists(dir / "thesis.tex") && fs::exists(notes / "thesis.tex"));
+  fs::remove(dir / "thesis.tex");
+  // A trailing separator names the same folder (once it made the sibling inside the target).
+  WriteMdp(Tiny(), dir.string() + "/", false);
+  EXPECT_EQ(RefusalOf(dir), "");
+  for (const auto& e : fs::directory_iterator(dir.parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(".mmrl-"), std::string::npos) << "left behind: " << e.path();
+  }
+  // The current folder and its parents are never replaced.
+  const fs::path here = fs::current_path();
+  fs::current_path(dir);
+  EXPECT_THROW(CheckMdpOutput("."), MdpFileError);
+  EXPECT_THROW(CheckMdpOutput(".."), MdpFileError);
+  fs::current_path(here);
   for (const auto& d : {dir, old, notes}) fs::remove_all(d);
 }
 

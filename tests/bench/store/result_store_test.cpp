@@ -358,9 +358,39 @@ TEST_F(StoreTest, TrialRowsChangedBehindTheStoresBackAreRefusedNamingTheUnit) {
     store.WriteTrials(0, 1, "multi", 9, std::span(trials).subspan(9));
     EXPECT_NE(ErrorOf([&] { store.ReadPoint(0); }).find(unit + "10 trial rows"), std::string::npos);
   }
+  tamper("INSERT INTO trials SELECT run, point, learn_seed, agent, 50, seed, outcome, success, steps, collided, "
+         "final_ball_distance, final_opponent_distance FROM trials WHERE learn_seed = 0 AND agent = 'multi' AND trial_index = 0");
+  EXPECT_NE(refusal().find("point 0, learn seed 0, agent 'multi': its 11 trial rows"), std::string::npos) << "a row added: " << refusal();
+  tamper("DELETE FROM trials WHERE trial_index = 50");
+  tamper("UPDATE trial_sums SET checksum = 'zz' WHERE learn_seed = 0 AND agent = 'random'");
+  EXPECT_NE(refusal().find("trial checksum: 'zz' is not 16 hex digits"), std::string::npos) << refusal();
   tamper("DELETE FROM trial_sums WHERE learn_seed = 0");
   EXPECT_NE(refusal().find("point 0, learn seed 0, agent"), std::string::npos) << refusal();
   EXPECT_NE(refusal().find("none stored"), std::string::npos) << refusal();
+}
+
+// Reading never changes the file, even one kept in rollback mode (opening to write would switch
+// it to WAL); rows merged from a store written before checksums get theirs when merged.
+TEST_F(StoreTest, ReadingLeavesTheFileAsItIsAndOlderRowsAreSummedWhenMerged) {
+  const RunRecord sample = Sample();
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    Write(store, sample);
+  }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("PRAGMA wal_checkpoint(TRUNCATE); PRAGMA journal_mode = DELETE;");
+  }
+  const std::string before = Bytes(Path());
+  EXPECT_EQ(Text(ResultStore::OpenExisting(Path()).ReadPoint(0)), Text(sample));
+  EXPECT_EQ(Bytes(Path()), before) << "reading changed the file";
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);  // as a version-3 store has it
+    db.Exec("DROP TABLE trial_sums; UPDATE meta SET value = '3' WHERE key = 'schema_version';");
+  }
+  auto merged = ResultStore::Open(Path("merged.db"), Identity());
+  merged.CopyRunFrom(Path(), 1);
+  EXPECT_EQ(Text(merged.ReadPoint(0)), Text(sample)) << "the merged rows verify";
 }
 
 // A setting added to mmrl after a run was stored, requested at its default (which keeps the old
