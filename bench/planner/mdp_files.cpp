@@ -56,7 +56,6 @@ class Lines {
   /// Bytes not yet read: a header's counts are checked against them before anything is allocated.
   std::size_t Remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
   int Number() const { return number_; }
-  const std::string& Path() const { return path_; }
 
  private:
   std::string path_, text_;

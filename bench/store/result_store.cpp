@@ -226,12 +226,6 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
   return db;
 }
 
-bool HasStopsTable(sql::Database& db) {
-  auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'stops'");
-  s.Step();
-  return s.IntAt(0) != 0;
-}
-
 bool HasTable(sql::Database& db, const char* name) {
   auto s = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
   s.BindText(1, name);
@@ -247,7 +241,7 @@ void UpgradeSchema(sql::Database& db) {
     db.Exec(kVersion4Tables);
     WriteAllTrialSums(db);
   }
-  if (!HasStopsTable(db)) db.Exec(kStopsTable);
+  if (!HasTable(db, "stops")) db.Exec(kStopsTable);
   db.Exec(kVersion3Tables);
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
   auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
@@ -357,7 +351,7 @@ ResultStore::ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, Ru
       run_(run),
       identity_(std::move(identity)),
       resumed_(resumed),
-      has_stops_(HasStopsTable(*db_)),
+      has_stops_(HasTable(*db_, "stops")),
       has_sums_(HasTable(*db_, "trial_sums")) {}
 
 ResultStore::ResultStore(ResultStore&&) noexcept = default;
