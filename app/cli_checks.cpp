@@ -1,6 +1,8 @@
 #include "app/cli_checks.h"
 
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -10,6 +12,28 @@
 
 namespace mmrl::app {
 
+namespace {
+
+std::string Shown(const std::string& s) { return s.size() > 40 ? s.substr(0, 40) + "..." : s; }
+
+CLI::Validator AtLeastZero(bool strict) {
+  return CLI::Validator(
+      [strict](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || v < 0 || (strict && v == 0)) {
+          return fmt::format("expected a number {} 0, got '{}'", strict ? ">" : ">=", Shown(s));
+        }
+        return "";
+      },
+      strict ? "> 0" : ">= 0", strict ? "positive" : "non-negative");
+}
+
+}  // namespace
+
+CLI::Validator PositiveNumber() { return AtLeastZero(true); }
+CLI::Validator NonNegativeNumber() { return AtLeastZero(false); }
+
 CLI::Validator ThreadCount() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
@@ -18,7 +42,7 @@ CLI::Validator ThreadCount() {
         if (ec != std::errc() || end != s.data() + s.size() || v < 0 || v > bench::kMaxThreads) {
           return fmt::format("expected a whole number of worker threads from 0 (all cores) to {} (this machine has {} "
                              "cores), got '{}'",
-                             bench::kMaxThreads, std::thread::hardware_concurrency(), s.size() > 40 ? s.substr(0, 40) + "..." : s);
+                             bench::kMaxThreads, std::thread::hardware_concurrency(), Shown(s));
         }
         return "";
       },

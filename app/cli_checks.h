@@ -10,4 +10,9 @@ namespace mmrl::app {
 /// is accepted and runs on the cores (the count printed is the count used).
 CLI::Validator ThreadCount();
 
+/// A number > 0 (PositiveNumber), or >= 0 (NonNegativeNumber), finite. CLI11's own validators of
+/// those names print their bound, the largest double, as 309 digits.
+CLI::Validator PositiveNumber();
+CLI::Validator NonNegativeNumber();
+
 }  // namespace mmrl::app

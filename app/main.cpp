@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
   run_trials->add_option("overrides", overrides, "dotted key=value overrides, e.g. eval.trials=500");
   run_trials->add_option("--policy", policy, "agent: random or chaser")->capture_default_str();
   run_trials->add_option("--trials,-n", trials, "number of trials (default: eval.trials from the config)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::PositiveNumber());
   run_trials->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   run_trials->add_flag("--json", json, "print a machine-readable summary on stdout");
 
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
   run->add_option("config", config_path, "YAML config file")->required();
   run->add_option("overrides", overrides, "dotted key=value overrides, e.g. gate.lambda=30");
   run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
-  run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(CLI::PositiveNumber);
+  run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(app::PositiveNumber());
   run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   std::string db;
   run->add_option("--db", db, "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--traces", sweep_request.traces,
                     "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
                     "every gated agent at every point and learning seed (table traces)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegativeNumber());
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
   sweep->add_flag("--force", sweep_request.force, kForceHelp);
   sweep->add_flag("--no-figures", sweep_request.no_figures, "write the sweep report without its PNG figures (no matplotlib run)");
@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
   plan->add_option("--tolerance", plan_request.tolerance, "stop when the Bellman residual is below this")
       ->capture_default_str();
   plan->add_option("--max-iterations", plan_request.max_iterations, "sweep (or improvement) cap")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(app::PositiveNumber());
   plan->add_option("--threads,-j", plan_request.threads, "workers for a sweep's blocks (0 = all cores)")
       ->capture_default_str()->check(app::ThreadCount());
   plan->add_flag("--json", plan_request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");

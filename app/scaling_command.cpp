@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "app/cli_checks.h"
 #include "app/record_store.h"
 #include "app/record_wire.h"
 #include "bench/experiment/scaling_model.h"
@@ -107,9 +108,9 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
   c->add_option("--ranks", request.ranks, "rank counts to predict")->capture_default_str();
   c->add_option("--latency-us", request.latency_us, "network latency one way, microseconds (an assumption)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(NonNegativeNumber());
   c->add_option("--bandwidth-gbs", request.bandwidth_gbs, "network bandwidth, GB/s (an assumption)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(PositiveNumber());
   c->add_option("--measured", request.measured, "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
   c->add_option("--out,-o", request.out, "folder for scaling.md, scaling.csv, scaling.png");
   return c;

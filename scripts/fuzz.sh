@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # libFuzzer on the four parsers (tests/fuzz), each for a bounded time:
-#   ./scripts/fuzz.sh [SECONDS_PER_TARGET]    default 60
+#   ./scripts/fuzz.sh [SECONDS_PER_TARGET [SEED]]    default 60 s, a fresh random seed
+# (CI passes a fixed seed: the same mutations in the same order, so a run that fails, fails again)
 # Builds the targets with clang (preset fuzz: every library instrumented, ASan on) into
 # build/fuzz, seeds each from tests/fuzz/corpus (the config target also from configs/, the store
 # target from a small store the tool writes), and prints executions per second and coverage per
@@ -9,6 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-60}
+seed=${2:-0}  # libFuzzer's -seed: 0 draws one
+case "$secs$seed" in *[!0-9]*) echo "usage: $0 [SECONDS_PER_TARGET [SEED]] (whole numbers)" >&2; exit 2 ;; esac
 ./scripts/setup.sh
 # libFuzzer and the ASan runtime are in clang 14's runtime package (a Recommends of clang, so
 # named here); GCC has no -fsanitize=fuzzer.
@@ -31,7 +34,7 @@ for t in "${targets[@]}"; do
   [ "$t" = store_reader ] && seeds=(build/fuzz/store_seed)
   log=build/fuzz/$t.log
   rc=0
-  "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$secs" -print_final_stats=1 -rss_limit_mb=4096 -timeout=20 \
+  "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$secs" -seed="$seed" -print_final_stats=1 -rss_limit_mb=4096 -timeout=20 \
     -artifact_prefix="tests/fuzz/crashes/$t/" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)

@@ -92,6 +92,12 @@ add_test(NAME Trust.CrashesAtEveryWriteBoundaryResumeToTheSameRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/fault_injection_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/fault_injection_work)
 set_tests_properties(Trust.CrashesAtEveryWriteBoundaryResumeToTheSameRows PROPERTIES TIMEOUT 900)
+# The read-only fault (LD_PRELOAD; not in sanitizer builds, whose runtime must load first).
+add_library(mmrl_test_erofs_shim MODULE app/erofs_shim.cpp)
+add_test(NAME Trust.ReadOnlyStoreMidSweepResumesToTheSameRows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/read_only_store_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/read_only_work $<TARGET_FILE:mmrl_test_erofs_shim>)
+set_tests_properties(Trust.ReadOnlyStoreMidSweepResumesToTheSameRows PROPERTIES TIMEOUT 600)
 add_test(NAME Trust.BadCommandLinesAreRefusedBeforeAnyWork
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bad_input_work)

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <sys/statvfs.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -17,12 +19,23 @@ namespace {
   if (!db) throw StoreError(std::string(what) + ": out of memory");
   const char* file = sqlite3_db_filename(db, "main");
   std::string message = std::string(file && *file ? file : "(in memory)") + ": " + std::string(what) + ": " + sqlite3_errmsg(db);
-  switch (sqlite3_errcode(db)) {
-    case SQLITE_FULL: message += " (the disk holding the store is full: free space, then run the same command again to resume)"; break;
-    case SQLITE_READONLY: message += " (the store or its folder is read-only for this user)"; break;
-    case SQLITE_BUSY: message += " (another process held the store's lock for more than 5 s)"; break;
-    case SQLITE_IOERR: message += " (the disk or file system failed a read or write)"; break;
-    default: break;
+  // Extended result codes are on (Open): the switch is on the primary code. SQLite does not keep
+  // the system's error of a failed write (sqlite3_system_errno reads errno later), so a failure to
+  // write asks the file system whether it is read-only (remounted so after a disk error, say).
+  const int code = sqlite3_errcode(db) & 0xff;
+  struct statvfs fs {};
+  const bool read_only_fs = (code == SQLITE_IOERR || code == SQLITE_READONLY || code == SQLITE_CANTOPEN) && file && *file &&
+                            statvfs(file, &fs) == 0 && (fs.f_flag & ST_RDONLY) != 0;
+  if (read_only_fs) {
+    message += " (the file system holding the store is read-only: make it writable, then run the same command again to resume)";
+  } else {
+    switch (code) {
+      case SQLITE_FULL: message += " (the disk holding the store is full: free space, then run the same command again to resume)"; break;
+      case SQLITE_READONLY: message += " (the store or its folder is read-only for this user)"; break;
+      case SQLITE_BUSY: message += " (another process held the store's lock for more than 5 s)"; break;
+      case SQLITE_IOERR: message += " (the disk or file system failed a read or write)"; break;
+      default: break;
+    }
   }
   throw StoreError(message);
 }

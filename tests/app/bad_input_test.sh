@@ -14,6 +14,7 @@ refused() {  # refused TEXT command...: exit code 2 within 20 s (no work done), 
   [ "$code" = 2 ] || { cat out.txt err.txt >&2; fail "exit code $code, expected 2 ($text): $*"; }
   grep -qF -- "$text" err.txt || { cat err.txt >&2; fail "error without '$text': $*"; }
   if grep -q $'\x1b' err.txt; then fail "a raw escape character reached the terminal: $*"; fi
+  if grep -qE '[0-9]{40}' err.txt; then cat err.txt >&2; fail "a number of 40 or more digits in the message: $*"; fi
 }
 
 # Output locations: a name is a plain file name; a folder is new, empty or an mmrl output folder.
@@ -34,6 +35,10 @@ refused "a folder, not a results store file" "$mmrl" sweep "$smoke" gate.lambda=
 refused "expected a whole number of worker threads from 0 (all cores) to 1024" "$mmrl" trials "$smoke" -j 100000
 refused "got '\\x1b[31m'" "$mmrl" trials "$smoke" -j $'\x1b[31m'  # a command-line value echoed, escaped
 refused "eval.trials: expected an integer in [1, 100000000]" "$mmrl" trials "$smoke" -n 2147483647
+refused "--trials: expected a number > 0, got '0'" "$mmrl" trials "$smoke" -n 0
+refused "--trials: expected a number > 0, got '-3'" "$mmrl" run "$smoke" --trials -3
+refused "--traces: expected a number >= 0, got '-1'" "$mmrl" sweep "$smoke" gate.lambda=5,10 --traces -1
+refused "--bandwidth-gbs: expected a number > 0, got 'inf'" "$mmrl" scaling nothing.db --bandwidth-gbs inf
 refused "no experiment can" "$mmrl" power --p1 0.5 --p2 0.5000000001
 
 # Files of the wrong kind or shape.
