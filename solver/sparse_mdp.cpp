@@ -98,23 +98,55 @@ void SparseMdp::Validate() const {
 
 namespace {
 
-constexpr int kRowsPerBlock = 1024;
+// A block holds about this many stored entries over all actions (about 3 MB of the model), so a
+// small model with dense rows (a learned module: 1,156 states, ~1,090 entries per row) still gives
+// each thread many blocks, and a large sparse one is not cut into tiny tasks. Rows per block stay in
+// [16, 1024]. Block boundaries depend on the model only, never on the thread count.
+constexpr long kEntriesPerBlock = 1L << 18;
+constexpr int kMinRowsPerBlock = 16, kMaxRowsPerBlock = 1024;
 
-// Row s of P times x; kept out of line so the compiler does not assume aliasing between the row
-// walk and the caller's matrices (an inlined loop over small rows measured 40% slower).
+// Row s of P times x, with four partial sums (entries k = 0, 1, 2, 3 mod 4 of the row), added as
+// (s0 + s1) + (s2 + s3): one chain of dependent additions per entry bounds the loop at the adder's
+// latency; four chains let it run at the memory's rate. The order is fixed, so the bits are too.
+// Kept out of line so the compiler does not assume aliasing between the row walk and the
+// caller's matrices (an inlined loop over small rows measured 40% slower).
 __attribute__((noinline)) double RowDot(const int* rp, const int* col, const double* val, int s, const double* x) {
-  double acc = 0.0;
-  for (int k = rp[s]; k < rp[s + 1]; ++k) acc += val[k] * x[col[k]];
-  return acc;
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int k = rp[s];
+  const int end = rp[s + 1];
+  for (; k + 4 <= end; k += 4) {
+    s0 += val[k] * x[col[k]];
+    s1 += val[k + 1] * x[col[k + 1]];
+    s2 += val[k + 2] * x[col[k + 2]];
+    s3 += val[k + 3] * x[col[k + 3]];
+  }
+  if (k < end) s0 += val[k] * x[col[k]];
+  if (k + 1 < end) s1 += val[k + 1] * x[col[k + 1]];
+  if (k + 2 < end) s2 += val[k + 2] * x[col[k + 2]];
+  return (s0 + s1) + (s2 + s3);
 }
 
 }  // namespace
 
-int SparseMdp::SweepBlocks() const { return (States() + kRowsPerBlock - 1) / kRowsPerBlock; }
+int SparseMdp::RowsPerBlock() const {
+  const long per_row = States() > 0 ? std::max(1L, NonZeros() / States()) : 1;
+  return static_cast<int>(std::clamp(kEntriesPerBlock / per_row, static_cast<long>(kMinRowsPerBlock),
+                                     static_cast<long>(kMaxRowsPerBlock)));
+}
+
+int SparseMdp::SweepBlocks() const {
+  const int rows = RowsPerBlock();
+  return (States() + rows - 1) / rows;
+}
+
+std::pair<int, int> SparseMdp::BlockRows(int block) const {
+  const int rows = RowsPerBlock(), begin = block * rows;
+  return {begin, std::min(States(), begin + rows)};
+}
 
 double SparseMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
                              Eigen::VectorXd& next) const {
-  const int begin = block * kRowsPerBlock, end = std::min(States(), begin + kRowsPerBlock);
+  const auto [begin, end] = BlockRows(block);
   for (int a = 0; a < Actions(); ++a) {
     const SparseRows& p = P[static_cast<std::size_t>(a)];
     for (int s = begin; s < end; ++s) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "solver/held_actions.h"
@@ -63,6 +64,11 @@ struct SparseMdp {
   void Validate() const;
   /// Blocks of states a sweep is split into (each written by one task).
   int SweepBlocks() const;
+  /// The states [first, second) of block `block`.
+  std::pair<int, int> BlockRows(int block) const;
+  /// States per block (the last may hold fewer): about 2^18 stored entries over all actions, from
+  /// 16 to 1024 states.
+  int RowsPerBlock() const;
   /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
   /// (0 at terminal states; held by `held` when active) and next(s) = max_a Q(s, a); returns
   /// max |next(s) - V(s)| over the block.

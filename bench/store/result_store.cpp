@@ -133,8 +133,9 @@ std::string UtcNow() {
   return buf;
 }
 
-// Refuses, before SQLite opens it, a file that is not an SQLite database at all.
-void CheckHeader(const std::string& path) {
+// Refuses, before SQLite opens it, a file that is not an SQLite database at all (an empty file
+// after waiting for it, when `wait`).
+void CheckHeader(const std::string& path, bool wait = true) {
   struct stat st {};
   if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
     throw StoreError(path + ": a folder, not a results store file (give a file, e.g. " + path + "/results.db)");
@@ -142,7 +143,7 @@ void CheckHeader(const std::string& path) {
   // An empty file may be a store another process is creating this moment (two sweeps started
   // together): SQLite writes its header with the first commit, within milliseconds. Wait for it
   // a little; a file that stays empty is not a store.
-  for (int i = 0; i < 50 && stat(path.c_str(), &st) == 0 && st.st_size == 0; ++i) {
+  for (int i = 0; wait && i < 50 && stat(path.c_str(), &st) == 0 && st.st_size == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(40));
   }
   std::ifstream in(path, std::ios::binary);
@@ -192,7 +193,7 @@ void CheckStore(const std::string& path) {
 // opening it to write creates the schema, as for a new file.
 bool EmptySqliteFile(const std::string& path) {
   try {
-    CheckHeader(path);
+    CheckHeader(path, /*wait=*/false);  // an empty file is waited for once, by Verify
     struct stat st {};  // immutable unless a -wal is there, so nothing appears beside a file refused later
     const bool wal = stat((path + "-wal").c_str(), &st) == 0;
     sql::Database db(path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);

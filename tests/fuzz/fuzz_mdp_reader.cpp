@@ -10,7 +10,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bench/planner/mdp_files.h"
 
@@ -40,6 +43,21 @@ const fs::path& Template() {
   return dir;
 }
 
+// The template's files in memory: each case writes them anew with ofstream (whose writes retry
+// when a signal interrupts them; std::filesystem::copy throws on EINTR, and libFuzzer's timer
+// sends SIGALRM every second).
+const std::vector<std::pair<std::string, std::string>>& TemplateFiles() {
+  static const auto files = [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& e : fs::directory_iterator(Template())) {
+      std::ifstream in(e.path(), std::ios::binary);
+      out.emplace_back(e.path().filename().string(), std::string(std::istreambuf_iterator<char>(in), {}));
+    }
+    return out;
+  }();
+  return files;
+}
+
 void Check(bool ok, const char* what) {
   if (!ok) {
     std::fprintf(stderr, "an MDP was read that is not %s\n", what);
@@ -65,7 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const char* kFiles[] = {"Pb_0.mtx", "Po_0.mtx", "P_0.mtx", "R.mtx", "terminal.txt", "meta.json"};
   const fs::path work = Template().string() + "_case";
   fs::remove_all(work);
-  fs::copy(Template(), work);
+  fs::create_directory(work);
+  for (const auto& [name, bytes] : TemplateFiles()) std::ofstream(work / name, std::ios::binary) << bytes;
   {
     std::ofstream out(work / kFiles[data[0] % 6], std::ios::binary);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));

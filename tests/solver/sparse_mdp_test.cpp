@@ -127,5 +127,67 @@ TEST(SparseMdp, IgnoresTerminalRowSums) {
   EXPECT_NO_THROW(mdp.Validate());
 }
 
+// A sweep's backup sums each row in four partial sums: every row length (0 to 11, so every
+// remainder of 4) gives R + gamma P V to rounding, against the same sum taken entry by entry.
+TEST(SparseMdp, BacksUpRowsOfEveryLengthToRounding) {
+  const int S = 12;
+  RowBuilder b(S);
+  std::vector<std::vector<std::pair<int, double>>> rows(S);
+  for (int s = 0; s < S; ++s) {  // row s holds s entries (row 0 none: a terminal state)
+    for (int j = 0; j < s; ++j) rows[s].emplace_back(j, 1.0 / s);
+    for (const auto& [c, p] : rows[s]) b.Add(c, p);
+    b.NextRow();
+  }
+  SparseMdp mdp;
+  mdp.P.push_back(b.Finish());
+  mdp.R = Eigen::VectorXd::LinSpaced(S, -1.0, 1.0);
+  mdp.terminal.assign(S, 0);
+  mdp.terminal[0] = 1;
+  mdp.Validate();
+  Eigen::VectorXd V = Eigen::VectorXd::LinSpaced(S, 0.5, 7.25), next(S);
+  Eigen::MatrixXd Q(S, 1);
+  ASSERT_EQ(mdp.SweepBlocks(), 1);
+  mdp.SweepBlock(0, 0.9, V, Q, next);
+  EXPECT_EQ(Q(0, 0), 0.0);
+  for (int s = 1; s < S; ++s) {
+    double sum = 0.0;
+    for (const auto& [c, p] : rows[s]) sum += p * V[c];
+    EXPECT_NEAR(Q(s, 0), mdp.R(s, 0) + 0.9 * sum, 1e-14) << "row of " << s << " entries";
+  }
+}
+
+// Blocks are sized by stored entries: a small model with dense rows still gives several blocks,
+// a sparse one blocks of at most 1024 states; they tile the states in order.
+TEST(SparseMdp, SizesSweepBlocksByStoredEntries) {
+  const auto model = [](int S, int per_row) {
+    SparseMdp mdp;
+    for (int a = 0; a < 9; ++a) {
+      RowBuilder b(S, static_cast<long>(S) * per_row);
+      for (int s = 0; s < S; ++s) {
+        for (int j = 0; j < per_row; ++j) b.Add(j, 1.0 / per_row);
+        b.NextRow();
+      }
+      mdp.P.push_back(b.Finish());
+    }
+    mdp.R = Eigen::MatrixXd::Zero(S, 9);
+    mdp.terminal.assign(static_cast<std::size_t>(S), 0);
+    return mdp;
+  };
+  const SparseMdp dense = model(1156, 1090), sparse = model(14641, 49);
+  EXPECT_GE(dense.SweepBlocks(), 16);  // a learned module: 26 states per block, 45 blocks
+  EXPECT_EQ(sparse.RowsPerBlock(), 594);
+  for (const SparseMdp* m : {&dense, &sparse}) {
+    int expected_begin = 0;
+    for (int k = 0; k < m->SweepBlocks(); ++k) {
+      const auto [begin, end] = m->BlockRows(k);
+      EXPECT_EQ(begin, expected_begin);
+      EXPECT_GT(end, begin);
+      EXPECT_LE(end - begin, 1024);
+      expected_begin = end;
+    }
+    EXPECT_EQ(expected_begin, m->States());
+  }
+}
+
 }  // namespace
 }  // namespace mmrl::solver

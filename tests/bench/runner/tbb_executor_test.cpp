@@ -7,6 +7,7 @@
 #include <random>
 
 #include "solver/factored_mdp.h"
+#include "solver/sparse_mdp.h"
 #include "solver/value_iteration.h"
 
 namespace mmrl::bench {
@@ -76,6 +77,39 @@ TEST(TbbExecutor, DenseKernelGivesTheSameBitsAtAnyThreadCount) {
   ASSERT_EQ(two.iterations, serial.iterations);
   for (int s = 0; s < m.States(); ++s) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(two.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << "state " << s;
+  }
+}
+
+// The explicit form too: blocks sized by stored entries (a small model with dense rows gives
+// several), each row summed in a fixed order.
+TEST(TbbExecutor, ExplicitFormGivesTheSameBitsAtAnyThreadCount) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  const int S = 600;
+  solver::SparseMdp m;
+  for (int a = 0; a < 3; ++a) {
+    solver::RowBuilder b(S, static_cast<long>(S) * S);
+    for (int s = 0; s < S; ++s) {
+      std::vector<double> p(static_cast<std::size_t>(S));
+      double sum = 0.0;
+      for (double& x : p) sum += x = u(rng);
+      for (int j = 0; j < S; ++j) b.Add(j, p[static_cast<std::size_t>(j)] / sum);
+      b.NextRow();
+    }
+    m.P.push_back(b.Finish());
+  }
+  m.R = Eigen::MatrixXd::NullaryExpr(S, 3, [&] { return u(rng) - 0.5; });
+  m.terminal.assign(static_cast<std::size_t>(S), 0);
+  ASSERT_GT(m.SweepBlocks(), 2);
+  const solver::ValueIterationConfig config{0.95, 1e-9, 10000};
+  const auto serial = solver::ValueIteration(m, config);
+  for (int threads : {1, 2}) {
+    solver::ValueIterationResult r;
+    WithThreads(threads, [&] { r = solver::ValueIteration(m, config, TbbExecutor()); });
+    EXPECT_EQ(r.iterations, serial.iterations);
+    for (int s = 0; s < S; ++s) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(r.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << threads << " threads, state " << s;
+    }
   }
 }
 
