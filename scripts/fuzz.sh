@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # libFuzzer on the four parsers (tests/fuzz), each for a bounded time:
 #   ./scripts/fuzz.sh [SECONDS_PER_TARGET [SEED]]    default 60 s, a fresh random seed
-# (CI passes a fixed seed: the same mutations in the same order, so a run that fails, fails again)
+# (CI passes a fixed seed, so each run starts from the same mutation sequence; how far it gets in
+# SECONDS depends on the machine's speed, and build/fuzz/corpus grows between local runs)
 # Builds the targets with clang (preset fuzz: every library instrumented, ASan on) into
 # build/fuzz, seeds each from tests/fuzz/corpus (the config target also from configs/, the store
 # target from a small store the tool writes), and prints executions per second and coverage per

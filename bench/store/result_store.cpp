@@ -188,12 +188,20 @@ void CheckStore(const std::string& path) {
   }
 }
 
-// An SQLite file without a single table: a store whose creation was interrupted (a crash between
-// SQLite writing the file's header and the schema's commit). There is nothing in it to damage, so
-// opening it to write creates the schema, as for a new file.
+// An SQLite file without a single table, or a file of 0 bytes that stays so for 2 s: a store whose
+// creation was interrupted (a crash, or a file system turning read-only, before SQLite's first
+// write or between the header and the schema's commit). There is nothing in it to damage, so
+// opening it to write creates the schema, as for a new file. (A 0-byte file that gets its header
+// while waited for is another process creating the store: the schema's transaction then waits for
+// it and finds its tables.)
 bool EmptySqliteFile(const std::string& path) {
   try {
-    CheckHeader(path, /*wait=*/false);  // an empty file is waited for once, by Verify
+    CheckHeader(path);
+  } catch (const StoreError&) {
+    struct stat st {};
+    return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0;
+  }
+  try {
     struct stat st {};  // immutable unless a -wal is there, so nothing appears beside a file refused later
     const bool wal = stat((path + "-wal").c_str(), &st) == 0;
     sql::Database db(path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);
@@ -362,7 +370,10 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
   if (identity.name.empty()) throw std::invalid_argument("ResultStore::Open: identity.name must not be empty");
   struct stat st {};
   const bool exists = stat(path.c_str(), &st) == 0 && !EmptySqliteFile(path);
-  if (exists) Verify(path);
+  if (exists) {  // Verify, but an empty file was already waited for
+    CheckHeader(path, /*wait=*/false);
+    CheckStore(path);
+  }
   auto db = OpenForWriting(path, !exists);
   sql::Transaction t(*db);
   auto find = db->Prepare(std::string(kSelectRun) + " WHERE name = ?1");

@@ -9,6 +9,7 @@
 set -euo pipefail
 mmrl=$1 src=$2 work=$3
 rows="$src/tests/app/mpi/store_rows.sh"
+umount "$work/small" 2>/dev/null || true  # left mounted by a run that was killed
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 sweep=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=1 explore.episodes=150 eval.trials=10

@@ -10,7 +10,8 @@
 set -euo pipefail
 mmrl=$1 src=$2 work=$3 shim=$4
 rows="$src/tests/app/mpi/store_rows.sh"
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
+umount "$work/small" 2>/dev/null || true  # left mounted by a run that was killed
+rm -rf "$work" && mkdir -p "$work" && cd "$work" && work=$(pwd -P)  # the shim sees resolved paths
 fail() { echo "FAIL: $*" >&2; exit 1; }
 sweep=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=1 explore.episodes=150 eval.trials=10
        "eval.agents=[multi-module,one-module]" --threads 2 --no-figures)
@@ -39,9 +40,8 @@ for pct in 10 50 55 60 65 70 75 80 85 90 95; do
     [ "$stored" = "$total" ] || fail "read-only after $after writes: the sweep succeeded with $stored of $total rows"
   else
     [ $rc = 2 ] || { cat ro.out >&2; fail "read-only after $after writes: expected exit code 2 with a message, got $rc"; }
-    grep -q "ro/results.db" ro.out || { cat ro.out >&2; fail "read-only after $after writes: the message does not name the store"; }
-    grep -q "file system holding the store is read-only" ro.out ||
-      { cat ro.out >&2; fail "read-only after $after writes: the message does not say the file system is read-only"; }
+    grep "file system holding the store is read-only" ro.out | grep -qF "$work/ro/results.db" ||
+      { cat ro.out >&2; fail "read-only after $after writes: no message naming the store and saying its file system is read-only"; }
     [ "$stored" -lt "$total" ] || fail "read-only after $after writes: refused, yet all $total rows are stored"
   fi
   "$mmrl" sweep "${sweep[@]}" -o ro >resume.out 2>&1 || { cat resume.out >&2; fail "read-only after $after writes: the resumed sweep failed"; }
@@ -66,8 +66,8 @@ rc=0
 start=$SECONDS
 "$mmrl" sweep "${sweep[@]}" --db small/part.db -o part >part.out 2>&1 || rc=$?
 [ $rc = 2 ] || { cat part.out >&2; fail "read-only mount: expected exit code 2 with a message, got $rc"; }
-grep -q "small/part.db" part.out || { cat part.out >&2; fail "read-only mount: the message does not name the store"; }
-grep -qi "read-only" part.out || { cat part.out >&2; fail "read-only mount: the message does not say read-only"; }
+grep "file system holding the store is read-only" part.out | grep -qF "$work/small/part.db" ||
+  { cat part.out >&2; fail "read-only mount: no message naming the store and saying its file system is read-only"; }
 if grep -q "explor" part.out; then cat part.out >&2; fail "read-only mount: work started before the refusal"; fi
 [ "$(cd small && sha256sum part.db* | sha256sum)" = "$sum_before" ] || fail "read-only mount: the store's files changed"
 echo "read-only store: a store on a read-only mount refused in $((SECONDS - start)) s, before any work, its bytes unchanged"

@@ -173,9 +173,11 @@ TEST(SparseMdp, SizesSweepBlocksByStoredEntries) {
     mdp.terminal.assign(static_cast<std::size_t>(S), 0);
     return mdp;
   };
-  const SparseMdp dense = model(1156, 1090), sparse = model(14641, 49);
-  EXPECT_GE(dense.SweepBlocks(), 16);  // a learned module: 26 states per block, 45 blocks
-  EXPECT_EQ(sparse.RowsPerBlock(), 594);
+  const SparseMdp dense = model(1156, 1090), sparse = model(4000, 49);
+  EXPECT_EQ(dense.RowsPerBlock(), 26);  // a learned module: 2^18 / (9 x 1090) states per block
+  EXPECT_EQ(dense.SweepBlocks(), 45);
+  EXPECT_EQ(sparse.RowsPerBlock(), 594);  // the benchmark's rows: 2^18 / (9 x 49)
+  EXPECT_EQ(model(300, 5).RowsPerBlock(), 1024);  // very sparse rows: at most 1024 states
   for (const SparseMdp* m : {&dense, &sparse}) {
     int expected_begin = 0;
     for (int k = 0; k < m->SweepBlocks(); ++k) {
