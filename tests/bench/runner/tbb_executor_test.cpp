@@ -37,15 +37,10 @@ solver::FactoredMdp RandomModel(int n, std::uint64_t seed) {
   return m;
 }
 
-TEST(TbbExecutor, RunsEveryIndexOnce) {
-  std::vector<std::atomic<int>> seen(1000);
-  WithThreads(2, [&] { TbbExecutor().For(1000, [&](int i) { ++seen[static_cast<std::size_t>(i)]; }); });
-  for (const auto& s : seen) EXPECT_EQ(s.load(), 1);
-}
-
-// Sweep blocks write disjoint states and the residual is a max: the same bits at any thread count.
-TEST(TbbExecutor, ValueIterationGivesTheSameBitsAtAnyThreadCount) {
-  const solver::FactoredMdp m = RandomModel(70, 3);  // 4900 states: several blocks
+// Value iteration on TBB at 1 and 2 threads gives V bit for bit as the serial run (a model of
+// several blocks).
+template <class Model>
+void ExpectTheSameBitsAtAnyThreadCount(const Model& m) {
   ASSERT_GT(m.SweepBlocks(), 2);
   const solver::ValueIterationConfig config{0.95, 1e-9, 10000};
   const auto serial = solver::ValueIteration(m, config);
@@ -57,6 +52,18 @@ TEST(TbbExecutor, ValueIterationGivesTheSameBitsAtAnyThreadCount) {
       ASSERT_EQ(std::bit_cast<std::uint64_t>(r.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << threads << " threads, state " << s;
     }
   }
+}
+
+TEST(TbbExecutor, RunsEveryIndexOnce) {
+  std::vector<std::atomic<int>> seen(1000);
+  WithThreads(2, [&] { TbbExecutor().For(1000, [&](int i) { ++seen[static_cast<std::size_t>(i)]; }); });
+  for (const auto& s : seen) EXPECT_EQ(s.load(), 1);
+}
+
+// Sweep blocks write disjoint states and the residual is a max: the same bits at any thread count.
+TEST(TbbExecutor, ValueIterationGivesTheSameBitsAtAnyThreadCount) {
+  const solver::FactoredMdp m = RandomModel(70, 3);  // 4900 states: several blocks
+  ExpectTheSameBitsAtAnyThreadCount(m);
 }
 
 }  // namespace
@@ -100,17 +107,7 @@ TEST(TbbExecutor, ExplicitFormGivesTheSameBitsAtAnyThreadCount) {
   }
   m.R = Eigen::MatrixXd::NullaryExpr(S, 3, [&] { return u(rng) - 0.5; });
   m.terminal.assign(static_cast<std::size_t>(S), 0);
-  ASSERT_GT(m.SweepBlocks(), 2);
-  const solver::ValueIterationConfig config{0.95, 1e-9, 10000};
-  const auto serial = solver::ValueIteration(m, config);
-  for (int threads : {1, 2}) {
-    solver::ValueIterationResult r;
-    WithThreads(threads, [&] { r = solver::ValueIteration(m, config, TbbExecutor()); });
-    EXPECT_EQ(r.iterations, serial.iterations);
-    for (int s = 0; s < S; ++s) {
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(r.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << threads << " threads, state " << s;
-    }
-  }
+  ExpectTheSameBitsAtAnyThreadCount(m);
 }
 
 }  // namespace

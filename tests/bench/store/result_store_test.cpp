@@ -477,9 +477,7 @@ TEST_F(StoreTest, ForeignAndDamagedFilesAreRefusedAndLeftUntouched) {
   {
     std::ofstream(Path("notes.txt")) << "gate.lambda: 20\nthese are my notes, not a database\n";
     refused(Path("notes.txt"), "not an SQLite database");
-  }
-  {  // A 0-byte file is a store whose creation stopped before SQLite's first write: nothing in it to
-     // damage, so it is made a store (after the 2 s given to another process creating it).
+    // A 0-byte file (a creation stopped before SQLite's first write) is made a store: nothing to lose.
     std::ofstream(Path("empty.db"));
     EXPECT_FALSE(ResultStore::Open(Path("empty.db"), Identity()).Resumed());
     EXPECT_NO_THROW(ResultStore::Verify(Path("empty.db")));
