@@ -20,7 +20,6 @@
 #include "core/rng.h"
 #include "solver/sparse_mdp.h"
 #include "solver/sweep_max.h"
-#include "solver/value_iteration.h"
 
 namespace {
 
@@ -32,7 +31,6 @@ constexpr double kGamma = 0.95;
 // A random row-stochastic matrix: each row holds `per_row` distinct columns in [0, S).
 solver::SparseRows RandomRows(int S, int per_row, core::Rng& rng) {
   solver::RowBuilder b(S, static_cast<long>(S) * per_row);
-  std::vector<int> cols(static_cast<std::size_t>(S));
   for (int s = 0; s < S; ++s) {
     std::vector<int> pick;
     if (per_row * 2 > S) {  // dense-ish: keep each column with probability per_row / S

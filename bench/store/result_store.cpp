@@ -142,7 +142,7 @@ void CheckHeader(const std::string& path, bool wait = true) {
   }
   // An empty file may be a store another process is creating this moment (two sweeps started
   // together): SQLite writes its header with the first commit, within milliseconds. Wait for it
-  // a little; a file that stays empty is not a store.
+  // a little; a file that stays empty is not a store (Open makes it one: EmptySqliteFile).
   for (int i = 0; wait && i < 50 && stat(path.c_str(), &st) == 0 && st.st_size == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(40));
   }

@@ -1,9 +1,8 @@
 // A fault for the read-only test (read_only_store_test.sh), loaded with LD_PRELOAD: after the first
 // MMRL_TEST_EROFS_AFTER writes to files whose path contains MMRL_TEST_EROFS_MATCH, every further
 // one fails as the kernel fails it on a file system remounted read-only (EROFS), and statvfs of
-// such a path says ST_RDONLY from then on. Deterministic:
-// the same N fails the same write of the same sweep. MMRL_TEST_EROFS_AFTER=count fails nothing and
-// prints "erofs_shim: N writes" at exit.
+// such a path says ST_RDONLY from then on. Deterministic: the same N fails the same write of the
+// same sweep. MMRL_TEST_EROFS_AFTER=count fails nothing and prints "erofs_shim: N writes" at exit.
 // A tmpfs cannot be remounted read-only while the store is open for writing (EBUSY), so the fault
 // is injected at the system-call boundary SQLite calls, and SQLite's own error path runs unchanged.
 #include <dlfcn.h>
