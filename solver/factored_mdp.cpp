@@ -128,14 +128,27 @@ void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* 
   else KroneckerRowsBase(pb, po, w, t, u, b0, b1, no);
 }
 
-int RowsPerBlock(int no) { return std::max(1, kStatesPerBlock / std::max(1, no)); }
+// At most kStatesPerBlock states per block, at least kMinBlocks blocks where there are ball rows
+// for them, and blocks of equal size (the last at most a row short): a learned module (34 x 34
+// cells) was one block of 1,020 states and one of 136, which left a second thread idle. Blocks of
+// fewer ball rows make the dense products smaller and slower per state (measured on that module:
+// 4 blocks cost 11% on one thread, 8 blocks 20%; 2 cost nothing), so the minimum is 2; more
+// threads than that are used by planning the modules in parallel. Each state's sums run in the
+// same order whatever the block's size, so the bits do not depend on it (tested at any thread
+// count, and by the golden results).
+constexpr int kMinBlocks = 2;
+int RowsPerBlock(int nb, int no) {
+  const int max_rows = std::max(1, kStatesPerBlock / std::max(1, no));
+  const int blocks = std::max(kMinBlocks, (nb + max_rows - 1) / max_rows);
+  return std::max(1, (nb + blocks - 1) / blocks);
+}
 
 // With a heading factor a block's products are matrix-matrix only with several ball rows: one
 // row makes every product a matrix-vector product that re-reads all H opponent factors (A H K^2
 // numbers, megabytes) per ball row. 16 rows of 8 x 130 states keep a block's scratch ~0.4 MB.
 constexpr int kStatesPerHeadedBlock = 16384;
-int RowsPerBlock(int nh, int no) {
-  return nh == 1 ? RowsPerBlock(no) : std::max(1, kStatesPerHeadedBlock / std::max(1, nh * no));
+int RowsPerBlock(int nb, int nh, int no) {
+  return nh == 1 ? RowsPerBlock(nb, no) : std::max(1, kStatesPerHeadedBlock / std::max(1, nh * no));
 }
 
 }  // namespace
@@ -148,7 +161,7 @@ bool UsingAvx2() {
 }
 
 int FactoredMdp::SweepBlocks() const {
-  const int rows = RowsPerBlock(nh, no);
+  const int rows = RowsPerBlock(nb, nh, no);
   return (nb + rows - 1) / rows;
 }
 
@@ -181,7 +194,7 @@ void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, 
 
 double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
                                Eigen::VectorXd& next) const {
-  const int rows = RowsPerBlock(nh, no);
+  const int rows = RowsPerBlock(nb, nh, no);
   const int b0 = block * rows, b1 = std::min(nb, b0 + rows);
   const int s0 = b0 * nh * no, s1 = b1 * nh * no;
   if (nh > 1) {

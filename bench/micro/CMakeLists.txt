@@ -4,6 +4,6 @@ target_link_libraries(mmrl_bench_trials PRIVATE mmrl::bench_experiment benchmark
 add_executable(mmrl_machine_limits machine_limits.cpp)
 target_link_libraries(mmrl_machine_limits PRIVATE mmrl_options)
 add_executable(mmrl_bench_planner_headed planner_bench.cpp)
-target_link_libraries(mmrl_bench_planner_headed PRIVATE mmrl::solver mmrl::core benchmark::benchmark mmrl_options)
+target_link_libraries(mmrl_bench_planner_headed PRIVATE mmrl::bench_runner mmrl::solver mmrl::core benchmark::benchmark mmrl_options)
 add_executable(mmrl_bench_explicit explicit_bench.cpp)
 target_link_libraries(mmrl_bench_explicit PRIVATE mmrl::bench_runner mmrl::solver mmrl::core benchmark::benchmark mmrl_options)

@@ -4,16 +4,18 @@
 // target is a states-per-second ratio near 1. Models are random dense factors the size of a
 // 16 x 8 camera (130 cells per object), 9 actions, 8 heading sectors. Also the held sweep
 // (decisions at state changes, solver/held_actions.h) against the per-step one of the same model:
-// two multiply-adds per (s, a) beside the products, so the target is a ratio near 1.
+// two multiply-adds per (s, a) beside the products, so the target is a ratio near 1. And the
+// factored sweep on 2 threads against 1, on a learned module's size and on the 16 x 8 camera's.
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
-#include "solver/held_actions.h"
-
 #include "bench/micro/ratio_main.h"
+#include "bench/runner/tbb_executor.h"
 #include "core/rng.h"
+#include "solver/executor.h"
 #include "solver/factored_mdp.h"
+#include "solver/held_actions.h"
 
 namespace {
 
@@ -31,14 +33,14 @@ solver::Factor RandomStochastic(int n, core::Rng& rng) {
   return d.sparseView().eval();
 }
 
-solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed) {
+solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed, int cells = kCells) {
   core::Rng rng(seed);
   solver::FactoredMdp m;
-  m.nb = m.no = kCells;
+  m.nb = m.no = cells;
   m.nh = headings;
   for (int a = 0; a < kActions; ++a) {
-    m.Pb.push_back(RandomStochastic(kCells, rng));
-    for (int h = 0; h < headings; ++h) m.Po.push_back(RandomStochastic(kCells, rng));
+    m.Pb.push_back(RandomStochastic(cells, rng));
+    for (int h = 0; h < headings; ++h) m.Po.push_back(RandomStochastic(cells, rng));
     if (headings > 1) m.Ph.push_back(RandomStochastic(headings, rng));
   }
   for (auto& f : m.Pb) f.makeCompressed();
@@ -51,11 +53,12 @@ solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed) {
   return m;
 }
 
-// One synchronous sweep on one thread; returns the states swept.
-long Sweep(const solver::FactoredMdp& m, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) {
-  double residual = 0.0;
-  for (int b = 0; b < m.SweepBlocks(); ++b) residual = std::max(residual, m.SweepBlock(b, 0.99, V, Q, next));
-  benchmark::DoNotOptimize(residual);
+// One synchronous sweep (on one thread unless an executor is given); returns the states swept.
+long Sweep(const solver::FactoredMdp& m, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next,
+           const solver::Executor& executor = solver::Serial()) {
+  std::vector<double> residual(static_cast<std::size_t>(m.SweepBlocks()));
+  executor.For(m.SweepBlocks(), [&](int b) { residual[static_cast<std::size_t>(b)] = m.SweepBlock(b, 0.99, V, Q, next); });
+  benchmark::DoNotOptimize(residual.data());
   return m.States();
 }
 
@@ -63,12 +66,12 @@ struct Case {
   solver::FactoredMdp mdp;
   Eigen::VectorXd V, next;
   Eigen::MatrixXd Q;
-  explicit Case(int headings, bool held = false)
-      : mdp(RandomMdp(headings, 17 + headings)), V(Eigen::VectorXd::Random(mdp.States())), next(mdp.States()),
+  explicit Case(int headings, bool held = false, int cells = kCells)
+      : mdp(RandomMdp(headings, 17 + headings, cells)), V(Eigen::VectorXd::Random(mdp.States())), next(mdp.States()),
         Q(mdp.States(), kActions) {
     if (held) mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), 0.99, 30);
   }
-  long Run() { return Sweep(mdp, V, Q, next); }
+  long Run(const solver::Executor& executor = solver::Serial()) { return Sweep(mdp, V, Q, next, executor); }
 };
 
 void BM_HeadedSweep(benchmark::State& state) {
@@ -106,11 +109,31 @@ void BM_Ratio_HeldVsPerStepHeaded(benchmark::State& state) {
 }
 BENCHMARK(BM_Ratio_HeldVsPerStepHeaded)->Unit(benchmark::kMillisecond);
 
+// The factored sweep on 2 threads (candidate) against 1 (baseline), on a learned module's size
+// (34 x 34 cells: 1,156 states, dense factors) and on the 16 x 8 camera's (130 x 130 cells).
+void BM_Ratio_FactoredTwoThreadsVsOneLearned(benchmark::State& state) {
+  Case c(1, false, 34);
+  const bench::TbbExecutor tbb;
+  bench::WithThreads(2, [&] { micro::PairedRatio(state, [&] { return c.Run(tbb); }, [&] { return c.Run(); }); });
+  state.counters["blocks"] = c.mdp.SweepBlocks();
+}
+BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneLearned)->Unit(benchmark::kMillisecond);
+
+void BM_Ratio_FactoredTwoThreadsVsOneCamera16x8(benchmark::State& state) {
+  Case c(1);
+  const bench::TbbExecutor tbb;
+  bench::WithThreads(2, [&] { micro::PairedRatio(state, [&] { return c.Run(tbb); }, [&] { return c.Run(); }); });
+  state.counters["blocks"] = c.mdp.SweepBlocks();
+}
+BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneCamera16x8)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return mmrl::micro::RunWithTargets(
       argc, argv, {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80},
                    {"BM_Ratio_HeldVsPerStepTwoFactor", "held / per-step sweep, 2 factors, states per s", 0.90},
-                   {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90}});
+                   {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90},
+                   {"BM_Ratio_FactoredTwoThreadsVsOneLearned", "factored 2 / 1 threads, 1,156 states", 1.6},
+                   {"BM_Ratio_FactoredTwoThreadsVsOneCamera16x8", "factored 2 / 1 threads, 16,900 states", 1.6}});
 }

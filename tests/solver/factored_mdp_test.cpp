@@ -207,6 +207,23 @@ TEST(FactoredMdp, DenseAndSparseKernelsAgree) {
 namespace mmrl::solver {
 namespace {
 
+// Blocks of ball rows: at most 1024 states each, at least two, of equal size. A learned module
+// (34 x 34 cells) is two blocks of 17 ball rows (it was 30 + 4, which left a second thread idle);
+// large models keep their blocks of up to 1024 states.
+TEST(FactoredMdp, SplitsSweepsIntoAtLeastTwoEqualBlocks) {
+  const auto blocks = [](int nb, int no) {
+    FactoredMdp m;
+    m.nb = nb;
+    m.no = no;
+    return m.SweepBlocks();
+  };
+  EXPECT_EQ(blocks(34, 34), 2);
+  EXPECT_EQ(blocks(41, 41), 2);     // 21 + 20 rows (was 24 + 17)
+  EXPECT_EQ(blocks(130, 130), 19);  // 7 rows of 130 states each, as before
+  EXPECT_EQ(blocks(241, 241), 61);
+  EXPECT_EQ(blocks(1, 5), 1);
+}
+
 // The AVX2 and baseline kernels round alike (no fused multiply-add): the same bits.
 TEST(FactoredMdp, Avx2AndBaselineKernelsGiveTheSameBits) {
   const FactoredMdp f = RandomFactored(61, 53, 3, 41);
