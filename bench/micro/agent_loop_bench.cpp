@@ -1,0 +1,148 @@
+// Every learned agent's trial loop against bare physics of the same worlds through the same
+// motions (as trial_bench.cpp does for the chaser): a fixed module, one pooled module, the gate of
+// eq. 3 with and without its per-step diagnostics (the brief the report's gate diagnostics read),
+// the likelihood gate, the filter gate and QMDP on the filter's belief. The learned system is the
+// paper's (configs/paper.yaml, learning seed 0, 1500 exploration episodes to keep the set-up short:
+// the loop's cost does not depend on how well the models fit). Target: every loop >= 0.9 of bare
+// physics. Not here: shuffled-gate (it replays multi-module's recorded module runs) and
+// exploration, whose loop is measured by the paper run's explore stage.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/experiment/agent_registry.h"
+#include "bench/experiment/experiment_config.h"
+#include "bench/experiment/stages.h"
+#include "bench/micro/ratio_main.h"
+#include "core/rng.h"
+#include "sim/opponent.h"
+#include "sim/soccer_world.h"
+#include "sim/trial.h"
+
+namespace {
+
+using namespace mmrl;
+
+constexpr int kTrials = 64;
+
+struct Replay {
+  std::vector<core::WheelCommand> commands;
+  std::vector<sim::BehaviourFn> behaviours;
+};
+
+const bench::ExperimentConfig& Config() {
+  static const bench::ExperimentConfig config =
+      bench::LoadExperimentConfig(MMRL_SOURCE_DIR "/configs/paper.yaml", {"explore.episodes=1500", "learn.seeds=1"});
+  return config;
+}
+
+const bench::LearnedSeed& Learned() {
+  static const bench::LearnedSeed learned = [] {
+    const bench::RunOptions options{0, false};
+    return bench::LearnSeed(bench::ExploreSeed(Config(), 0, options), Config(), options);
+  }();
+  return learned;
+}
+
+std::unique_ptr<core::Agent> Make(const std::string& name) {
+  const bench::AgentContext context{&Config().spec, Learned().system, nullptr};
+  return bench::MakeAgent(name, context);
+}
+
+// The agent's trials, `brief` recording the per-step diagnostics; returns the control steps.
+long AgentLoop(core::Agent& agent, bool brief) {
+  sim::TrialOptions options;
+  options.record_brief = brief;
+  long steps = 0;
+  for (int i = 0; i < kTrials; ++i) {
+    const auto r = sim::RunTrial(Config().spec, agent, i, options);
+    steps += r.steps;
+    benchmark::DoNotOptimize(r.final_ball_distance);
+  }
+  return steps;
+}
+
+std::vector<Replay> Replays(core::Agent& agent) {
+  const sim::TrialSpec& spec = Config().spec;
+  const core::ActionSet actions = spec.Actions();
+  sim::TrialOptions options;
+  options.record_trace = true;
+  std::vector<Replay> out;
+  for (int i = 0; i < kTrials; ++i) {
+    Replay r;
+    for (const auto& step : sim::RunTrial(spec, agent, i, options).trace) {
+      r.commands.push_back(actions.Command(step.action));
+      r.behaviours.push_back(sim::FindBehaviour(spec.opponent.behaviours[static_cast<std::size_t>(step.behaviour)]));
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+long BarePhysics(const std::vector<Replay>& replays) {
+  const sim::TrialSpec& spec = Config().spec;
+  const double dt = spec.episode.control_period / spec.episode.substeps;
+  long steps = 0;
+  for (int i = 0; i < kTrials; ++i) {
+    core::Rng rng(i);
+    sim::SoccerWorld world(spec, *sim::TrySampleSpawn(spec, rng));
+    const Replay& r = replays[static_cast<std::size_t>(i)];
+    for (std::size_t t = 0; t < r.commands.size(); ++t) {
+      for (int k = 0; k < spec.episode.substeps; ++k) {
+        const sim::Pose p = world.Robot();
+        const sim::OpponentView view{world.Opponent(), {p.x, p.y}, world.Ball()};
+        world.Step(r.commands[t], r.behaviours[t](view, spec.opponent.speed), dt);
+      }
+    }
+    steps += static_cast<long>(r.commands.size());
+    benchmark::DoNotOptimize(world.Robot().x);
+  }
+  return steps;
+}
+
+// Agent `name`'s loop (candidate) against bare stepping of the worlds it drove (baseline).
+void LoopVsBare(benchmark::State& state, const std::string& name, bool brief) {
+  const auto agent = Make(name);
+  const auto replays = Replays(*agent);
+  micro::PairedRatio(state, [&] { return AgentLoop(*agent, brief); }, [&] { return BarePhysics(replays); });
+}
+
+struct Case {
+  std::string agent;
+  bool brief;
+  std::string benchmark, label;
+};
+
+const std::vector<Case>& Cases() {
+  static const std::vector<Case> cases = [] {
+    std::vector<Case> out;
+    for (const auto& [agent, brief] : std::vector<std::pair<std::string, bool>>{{"fixed-stop", false},
+                                                                              {"one-module", false},
+                                                                              {"multi-module", false},
+                                                                              {"multi-module", true},
+                                                                              {"likelihood-gate", false},
+                                                                              {"filter-gate", false},
+                                                                              {"filter-qmdp", false}}) {
+      std::string id = agent;
+      for (char& c : id) c = c == '-' ? '_' : c;
+      out.push_back({agent, brief, "BM_Ratio_" + id + (brief ? "_Brief" : "") + "_LoopVsBarePhysics",
+                     agent + (brief ? " (with diagnostics)" : "") + " loop / bare physics"});
+    }
+    return out;
+  }();
+  return cases;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<micro::Target> targets;
+  for (const Case& c : Cases()) {
+    benchmark::RegisterBenchmark(c.benchmark.c_str(), [c](benchmark::State& state) { LoopVsBare(state, c.agent, c.brief); })
+        ->Unit(benchmark::kMillisecond);
+    targets.push_back({c.benchmark, c.label, 0.90});
+  }
+  return micro::RunWithTargets(argc, argv, targets);
+}
