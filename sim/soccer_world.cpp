@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 
 namespace mmrl::sim {
@@ -55,6 +56,8 @@ std::once_flag warm_up_once;
 
 }  // namespace
 
+extern const bool kBox2dTimersOff;  // sim/box2d_timer.cpp: Box2D's profiling timers, turned off
+
 struct SoccerWorld::Contacts : public b2ContactListener {
   bool robot_opponent = false;
   void BeginContact(b2Contact* contact) override {
@@ -67,6 +70,7 @@ struct SoccerWorld::Contacts : public b2ContactListener {
 SoccerWorld::SoccerWorld(const TrialSpec& spec, const Spawn& spawn)
     : spec_(spec), contacts_(std::make_unique<Contacts>()) {
   std::call_once(warm_up_once, WarmUpContactTables);
+  if (!kBox2dTimersOff) std::abort();  // never: the reference links sim/box2d_timer.cpp in
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   world_->SetContactListener(contacts_.get());
   const float w = F(spec.field.width), l = F(spec.field.length), t = F(spec.field.wall_thickness);

@@ -32,6 +32,7 @@ add_executable(mmrl_tests
   sim/trial_test.cpp
   sim/golden_test.cpp
   sim/mirror_test.cpp
+  sim/box2d_timer_test.cpp
   reports/atomic_file_test.cpp
   reports/output_folder_test.cpp
   reports/subprocess_test.cpp
