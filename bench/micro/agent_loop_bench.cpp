@@ -15,10 +15,8 @@
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/stages.h"
+#include "bench/micro/bare_physics.h"
 #include "bench/micro/ratio_main.h"
-#include "core/rng.h"
-#include "sim/opponent.h"
-#include "sim/soccer_world.h"
 #include "sim/trial.h"
 
 namespace {
@@ -26,11 +24,6 @@ namespace {
 using namespace mmrl;
 
 constexpr int kTrials = 64;
-
-struct Replay {
-  std::vector<core::WheelCommand> commands;
-  std::vector<sim::BehaviourFn> behaviours;
-};
 
 const bench::ExperimentConfig& Config() {
   static const bench::ExperimentConfig config =
@@ -64,49 +57,11 @@ long AgentLoop(core::Agent& agent, bool brief) {
   return steps;
 }
 
-std::vector<Replay> Replays(core::Agent& agent) {
-  const sim::TrialSpec& spec = Config().spec;
-  const core::ActionSet actions = spec.Actions();
-  sim::TrialOptions options;
-  options.record_trace = true;
-  std::vector<Replay> out;
-  for (int i = 0; i < kTrials; ++i) {
-    Replay r;
-    for (const auto& step : sim::RunTrial(spec, agent, i, options).trace) {
-      r.commands.push_back(actions.Command(step.action));
-      r.behaviours.push_back(sim::FindBehaviour(spec.opponent.behaviours[static_cast<std::size_t>(step.behaviour)]));
-    }
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
-long BarePhysics(const std::vector<Replay>& replays) {
-  const sim::TrialSpec& spec = Config().spec;
-  const double dt = spec.episode.control_period / spec.episode.substeps;
-  long steps = 0;
-  for (int i = 0; i < kTrials; ++i) {
-    core::Rng rng(i);
-    sim::SoccerWorld world(spec, *sim::TrySampleSpawn(spec, rng));
-    const Replay& r = replays[static_cast<std::size_t>(i)];
-    for (std::size_t t = 0; t < r.commands.size(); ++t) {
-      for (int k = 0; k < spec.episode.substeps; ++k) {
-        const sim::Pose p = world.Robot();
-        const sim::OpponentView view{world.Opponent(), {p.x, p.y}, world.Ball()};
-        world.Step(r.commands[t], r.behaviours[t](view, spec.opponent.speed), dt);
-      }
-    }
-    steps += static_cast<long>(r.commands.size());
-    benchmark::DoNotOptimize(world.Robot().x);
-  }
-  return steps;
-}
-
 // Agent `name`'s loop (candidate) against bare stepping of the worlds it drove (baseline).
 void LoopVsBare(benchmark::State& state, const std::string& name, bool brief) {
   const auto agent = Make(name);
-  const auto replays = Replays(*agent);
-  micro::PairedRatio(state, [&] { return AgentLoop(*agent, brief); }, [&] { return BarePhysics(replays); });
+  const auto replays = micro::RecordReplays(Config().spec, *agent, kTrials);
+  micro::PairedRatio(state, [&] { return AgentLoop(*agent, brief); }, [&] { return micro::BarePhysics(Config().spec, replays); });
 }
 
 struct Case {
