@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -78,27 +79,79 @@ namespace {
 
 constexpr int kStatesPerBlock = 1024;
 
-// For ball rows [b0, b1): T = Pb W (each row of T a weighted sum of whole rows of W: contiguous,
-// vectorisable), then U(b, o) = sum_j Po(o, j) T(b, j), a short gather along row b of T. Out of
-// line so the compiler sees no aliasing between the factor walk and the dense buffers.
-inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, const Factor& po, const double* w, double* t, double* u,
-                                                 int b0, int b1, int no) {
+// Four doubles, added and multiplied lane by lane (GCC's vector extension: AVX2 registers in the
+// AVX2 build, pairs of SSE2 registers in the baseline; never fused, -ffp-contract=off).
+using Lanes = double __attribute__((vector_size(32)));
+inline __attribute__((always_inline)) Lanes Load(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline __attribute__((always_inline)) void Store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+inline __attribute__((always_inline)) Lanes Splat(double x) { return Lanes{x, x, x, x}; }
+
+// For ball rows [b0, b1): T = Pb W (each row of T a weighted sum of whole rows of W), then
+// U(b, o) = sum_j Po(o, j) T(b, j). Every sum starts at 0 and adds its terms in the factors'
+// column order, so each number rounds as in the plain loops (tested against them); how the loops
+// are arranged around that order is free:
+//  - the first product keeps 16 columns of a row of T in registers while it walks the row of Pb
+//    (no load and store of T per term: it was the y += p x loop, bound by memory operations);
+//  - the second runs four ball rows side by side, on T transposed four rows at a time (tt), so a
+//    term of Po is one broadcast, one load and two vector operations for four states (it was a
+//    scalar gather with one dependent addition per term, 60% of the sweep).
+// Out of line so the compiler sees no aliasing between the factor walk and the dense buffers.
+inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, const Factor& po, const double* w, double* t,
+                                                             double* tt, double* u, int b0, int b1, int no) {
   const int* pb_ptr = pb.outerIndexPtr();
   const int* pb_col = pb.innerIndexPtr();
   const double* pb_val = pb.valuePtr();
   for (int b = b0; b < b1; ++b) {
     double* tb = t + static_cast<std::ptrdiff_t>(b - b0) * no;
-    for (int o = 0; o < no; ++o) tb[o] = 0.0;
-    for (int k = pb_ptr[b]; k < pb_ptr[b + 1]; ++k) {
-      const double p = pb_val[k];
-      const double* wk = w + static_cast<std::ptrdiff_t>(pb_col[k]) * no;
-      for (int o = 0; o < no; ++o) tb[o] += p * wk[o];
+    const int k0 = pb_ptr[b], k1 = pb_ptr[b + 1];
+    int o = 0;
+    for (; o + 16 <= no; o += 16) {
+      Lanes a0 = Splat(0.0), a1 = a0, a2 = a0, a3 = a0;
+      for (int k = k0; k < k1; ++k) {
+        const Lanes p = Splat(pb_val[k]);
+        const double* wk = w + static_cast<std::ptrdiff_t>(pb_col[k]) * no + o;
+        a0 += p * Load(wk);
+        a1 += p * Load(wk + 4);
+        a2 += p * Load(wk + 8);
+        a3 += p * Load(wk + 12);
+      }
+      Store(tb + o, a0);
+      Store(tb + o + 4, a1);
+      Store(tb + o + 8, a2);
+      Store(tb + o + 12, a3);
+    }
+    for (; o + 4 <= no; o += 4) {
+      Lanes a0 = Splat(0.0);
+      for (int k = k0; k < k1; ++k) a0 += Splat(pb_val[k]) * Load(w + static_cast<std::ptrdiff_t>(pb_col[k]) * no + o);
+      Store(tb + o, a0);
+    }
+    for (; o < no; ++o) {
+      double acc = 0.0;
+      for (int k = k0; k < k1; ++k) acc += pb_val[k] * w[static_cast<std::ptrdiff_t>(pb_col[k]) * no + o];
+      tb[o] = acc;
     }
   }
   const int* po_ptr = po.outerIndexPtr();
   const int* po_col = po.innerIndexPtr();
   const double* po_val = po.valuePtr();
-  for (int b = b0; b < b1; ++b) {
+  int b = b0;
+  for (; b + 4 <= b1; b += 4) {
+    const double* t4 = t + static_cast<std::ptrdiff_t>(b - b0) * no;
+    for (int j = 0; j < no; ++j) {
+      for (int l = 0; l < 4; ++l) tt[4 * j + l] = t4[static_cast<std::ptrdiff_t>(l) * no + j];
+    }
+    double* u4 = u + static_cast<std::ptrdiff_t>(b - b0) * no;
+    for (int o = 0; o < no; ++o) {
+      Lanes acc = Splat(0.0);
+      for (int k = po_ptr[o]; k < po_ptr[o + 1]; ++k) acc += Splat(po_val[k]) * Load(tt + 4 * po_col[k]);
+      for (int l = 0; l < 4; ++l) u4[static_cast<std::ptrdiff_t>(l) * no + o] = acc[l];
+    }
+  }
+  for (; b < b1; ++b) {
     const double* tb = t + static_cast<std::ptrdiff_t>(b - b0) * no;
     double* ub = u + static_cast<std::ptrdiff_t>(b - b0) * no;
     for (int o = 0; o < no; ++o) {
@@ -112,20 +165,22 @@ inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, c
 // The same loops compiled for AVX2 (4 doubles per instruction, still no fused multiply-add, so
 // every sum rounds as in the baseline build: the bits do not depend on which version runs).
 __attribute__((target("avx2"), noinline)) void KroneckerRowsAvx2(const Factor& pb, const Factor& po, const double* w,
-                                                                 double* t, double* u, int b0, int b1, int no) {
-  KroneckerRowsImpl(pb, po, w, t, u, b0, b1, no);
+                                                                 double* t, double* tt, double* u, int b0, int b1, int no) {
+  KroneckerRowsImpl(pb, po, w, t, tt, u, b0, b1, no);
 }
 
 __attribute__((noinline)) void KroneckerRowsBase(const Factor& pb, const Factor& po, const double* w, double* t,
-                                                 double* u, int b0, int b1, int no) {
-  KroneckerRowsImpl(pb, po, w, t, u, b0, b1, no);
+                                                 double* tt, double* u, int b0, int b1, int no) {
+  KroneckerRowsImpl(pb, po, w, t, tt, u, b0, b1, no);
 }
 
 std::atomic<bool> allow_avx2{true};
 
-void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* u, int b0, int b1, int no) {
-  if (UsingAvx2()) KroneckerRowsAvx2(pb, po, w, t, u, b0, b1, no);
-  else KroneckerRowsBase(pb, po, w, t, u, b0, b1, no);
+// tt: scratch of 4 no numbers.
+void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* tt, double* u, int b0, int b1,
+                   int no) {
+  if (UsingAvx2()) KroneckerRowsAvx2(pb, po, w, t, tt, u, b0, b1, no);
+  else KroneckerRowsBase(pb, po, w, t, tt, u, b0, b1, no);
 }
 
 // At most kStatesPerBlock states per block, at least kMinBlocks blocks where there are ball rows
@@ -204,15 +259,14 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
     u.resize(static_cast<std::size_t>(s1 - s0));
     for (int a = 0; a < Actions(); ++a) {
       HeadingBlock(*this, a, b0, b1, V.data(), t, t2, u.data());
-      for (int s = s0; s < s1; ++s) {
-        Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
-      }
+      BackupColumn(&Q(s0, a), &R(s0, a), u.data(), terminal.data() + s0, s1 - s0, discount);
     }
     held.Apply(s0, s1, discount, V, terminal.data(), Q);
     return MaxOverActions(Q, V, next, s0, s1);
   }
-  thread_local std::vector<double> t, u;  // scratch of this task's thread
+  thread_local std::vector<double> t, tt, u;  // scratch of this task's thread
   t.resize(static_cast<std::size_t>(s1 - s0));
+  tt.resize(4 * static_cast<std::size_t>(no));
   u.resize(static_cast<std::size_t>(s1 - s0));
   const Eigen::Map<const RowMatrix> W(V.data(), nb, no);
   for (int a = 0; a < Actions(); ++a) {
@@ -221,11 +275,9 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
       T.noalias() = Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, b1 - b0) * W;
       U.noalias() = T * Po_dense[static_cast<std::size_t>(a)].transpose();
     } else {
-      KroneckerRows(Pb[a], Po[a], V.data(), t.data(), u.data(), b0, b1, no);
+      KroneckerRows(Pb[a], Po[a], V.data(), t.data(), tt.data(), u.data(), b0, b1, no);
     }
-    for (int s = s0; s < s1; ++s) {
-      Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0 : R(s, a) + discount * u[static_cast<std::size_t>(s - s0)];
-    }
+    BackupColumn(&Q(s0, a), &R(s0, a), u.data(), terminal.data() + s0, s1 - s0, discount);
   }
   held.Apply(s0, s1, discount, V, terminal.data(), Q);
   return MaxOverActions(Q, V, next, s0, s1);
