@@ -52,6 +52,7 @@ struct Solved {
   int states = 0, actions = 0;
   long nonzeros = 0;
   double load_ms = 0, solve_ms = 0, model_mib = 0;
+  double flops_per_sweep = 0;  // factored form only (its kernel's arithmetic); 0 otherwise
 };
 
 template <class Model>
@@ -94,6 +95,7 @@ int Plan(const PlanRequest& r) {
   } else {
     const solver::FactoredMdp m = bench::ReadFactoredMdp(r.mdp_dir);
     s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
+    s.flops_per_sweep = m.FlopsPerSweep();
   }
   const auto& v = s.result;
   const double per_sweep = v.sweeps > 0 ? s.solve_ms / v.sweeps : 0.0;
@@ -106,12 +108,12 @@ int Plan(const PlanRequest& r) {
     fmt::print("{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": {}, "
                "\"gamma\": {}, \"tolerance\": {}, \"nonzeros\": {}, \"iterations\": {}, \"sweeps\": {}, \"converged\": {}, "
                "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
-               "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}}}\n",
+               "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}, \"flops_per_sweep\": {:.6g}}}\n",
                r.mdp_dir, s.states, s.actions, r.form, r.method,
                r.method == "policy-iteration" || r.form == "explicit-cholmod" ? 1 : bench::EffectiveThreads(r.threads),
                r.discount, r.tolerance, s.nonzeros, v.iterations,
                v.sweeps, v.converged ? "true" : "false", per_sweep, s.solve_ms, s.load_ms, v.residual, v.error_bound,
-               s.model_mib, PeakRssMiB());
+               s.model_mib, PeakRssMiB(), s.flops_per_sweep);
   } else {
     fmt::print("{}: {} states, {} actions, {} stored entries ({} form, {:.1f} MiB), loaded in {:.0f} ms\n", r.mdp_dir,
                s.states, s.actions, s.nonzeros, r.form, s.model_mib, s.load_ms);

@@ -28,14 +28,33 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
   return system;
 }
 
+std::shared_ptr<const std::vector<std::vector<int>>> MakeGreedyTables(const LearnedSystem& sys) {
+  auto tables = std::make_shared<std::vector<std::vector<int>>>();
+  const auto add = [&](const Eigen::MatrixXd& Q) {
+    std::vector<int> best(static_cast<std::size_t>(Q.rows()));
+    for (int s = 0; s < Q.rows(); ++s) best[static_cast<std::size_t>(s)] = solver::GreedyAction(Q, s);
+    tables->push_back(std::move(best));
+  };
+  for (const auto& m : sys.modules) add(m.Q);
+  add(sys.pooled.Q);
+  return tables;
+}
+
 }  // namespace
 
 ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module,
                          std::optional<GateConfig> gate)
-    : system_(Checked(system, kind, fixed_module)),
+    : ModuleAgent(Checked(system, kind, fixed_module), kind, fixed_module,
+                  gate ? std::move(*gate) : Checked(system, kind, fixed_module)->gate,
+                  MakeGreedyTables(*Checked(system, kind, fixed_module))) {}
+
+ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, GateConfig gate,
+                         std::shared_ptr<const GreedyTables> greedy)
+    : system_(std::move(system)),
+      greedy_(std::move(greedy)),
       kind_(kind),
       fixed_module_(fixed_module),
-      gate_config_(gate ? std::move(*gate) : system_->gate),
+      gate_config_(std::move(gate)),
       clock_(system_->Decisions()) {
   if (kind_ == AgentKind::kMultiModule) {
     gate_config_.Validate();
@@ -56,6 +75,20 @@ ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind 
   q_.assign(static_cast<std::size_t>(system_->modules[0].Q.cols()), 0.0);
 }
 
+int ModuleAgent::Greedy(int module, int s) const {
+  const std::vector<int>& best = (*greedy_)[module < 0 ? greedy_->size() - 1 : static_cast<std::size_t>(module)];
+  MMRL_VALIDATE(s >= 0 && s < static_cast<int>(best.size()));
+  return best[static_cast<std::size_t>(s)];
+}
+
+std::span<const double> ModuleAgent::Gates() const {
+  if (gates_stale_) {
+    gate_->NormalisedInto(gates_);
+    gates_stale_ = false;
+  }
+  return gates_;
+}
+
 void ModuleAgent::Reset(const Observation& first) {
   if (gate_) gate_->Reset();
   previous_ = first;
@@ -65,6 +98,7 @@ void ModuleAgent::Reset(const Observation& first) {
   held_frames_ = 0;
   active_ = kind_ == AgentKind::kFixed ? fixed_module_ : 0;
   gates_.clear();
+  gates_stale_ = false;
 }
 
 int ModuleAgent::Act(const Observation& obs, Rng&) {
@@ -75,26 +109,20 @@ int ModuleAgent::Act(const Observation& obs, Rng&) {
   if (kind_ == AgentKind::kMultiModule) {
     action = ActGated(obs, s, decide);
   } else {
-    const Eigen::MatrixXd* Q = &sys.pooled.Q;
     switch (kind_) {
       case AgentKind::kOneModule:
         active_ = -1;
         break;
       case AgentKind::kOracle:
         active_ = sys.map.ModuleOf(obs.true_behaviour);
-        Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
         break;
       case AgentKind::kFixed:
         active_ = fixed_module_;
-        Q = &sys.modules[static_cast<std::size_t>(active_)].Q;
         break;
       case AgentKind::kMultiModule:
         break;
     }
-    if (decide) {
-      MMRL_VALIDATE(s >= 0 && s < Q->rows());
-      action = solver::GreedyAction(*Q, s);
-    }
+    if (decide) action = Greedy(active_, s);  // active_ -1: the pooled module
   }
   previous_ = obs;
   previous_action_ = action;
@@ -106,8 +134,9 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
   if (previous_action_ >= 0) {
     // The ball factor is the same for every module; with signal "opponent" it is exactly 1.
     const double ball = joint_signal_ ? sys.ball->Prob(previous_.ball_cell, previous_action_, obs.ball_cell) : 1.0;
+    const int context = ContextOf(sys.cells, previous_);
     for (std::size_t i = 0; i < sys.modules.size(); ++i) {
-      p_[i] = ball * sys.modules[i].opponent->Prob(ContextOf(sys.cells, previous_), previous_action_, obs.opp_cell);
+      p_[i] = ball * sys.modules[i].opponent->Prob(context, previous_action_, obs.opp_cell);
     }
     if (!clock_.Rule().AtChanges()) {
       gate_->Observe(p_);
@@ -122,13 +151,10 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
     }
   }
   active_ = gate_->Selected();
-  gate_->NormalisedInto(gates_);  // per step: reuse the buffer
+  gates_stale_ = true;  // normalised only when read (the per-step diagnostics, QMDP)
   if (!decide) return previous_action_;
-  if (!qmdp_) {
-    const Eigen::MatrixXd& Q = sys.modules[static_cast<std::size_t>(active_)].Q;
-    MMRL_VALIDATE(s >= 0 && s < Q.rows());
-    return solver::GreedyAction(Q, s);
-  }
+  if (!qmdp_) return Greedy(active_, s);
+  Gates();
   // QMDP: the action best on average over the belief, as if the module became known after this
   // step. Ties go to the lowest action, as in GreedyAction.
   std::fill(q_.begin(), q_.end(), 0.0);
@@ -141,7 +167,7 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
 }
 
 std::unique_ptr<Agent> ModuleAgent::Fresh() const {
-  return std::make_unique<ModuleAgent>(system_, kind_, fixed_module_, gate_config_);
+  return std::unique_ptr<Agent>(new ModuleAgent(system_, kind_, fixed_module_, gate_config_, greedy_));
 }
 
 }  // namespace mmrl::core

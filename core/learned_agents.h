@@ -77,7 +77,7 @@ class ModuleAgent final : public Agent {
   void Reset(const Observation& first) override;
   int Act(const Observation& obs, Rng& rng) override;
   int ActiveModule() const override { return active_; }
-  std::span<const double> Gates() const override { return gates_; }
+  std::span<const double> Gates() const override;
   std::unique_ptr<Agent> Fresh() const override;
   /// The gate settings in force (kMultiModule; the system's for the other kinds).
   const GateConfig& GateSettings() const { return gate_config_; }
@@ -87,7 +87,15 @@ class ModuleAgent final : public Agent {
   /// here), picks the module; returns its action when `decide`, else the held one.
   int ActGated(const Observation& obs, int s, bool decide);
 
+  /// Each module's greedy action per state (GreedyAction of its Q; the pooled module last): made
+  /// once by the public constructor and shared by every Fresh() copy, so a decision is a lookup.
+  using GreedyTables = std::vector<std::vector<int>>;
+  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, GateConfig gate,
+              std::shared_ptr<const GreedyTables> greedy);
+  int Greedy(int module, int s) const;  // module -1: the pooled one
+
   std::shared_ptr<const LearnedSystem> system_;
+  std::shared_ptr<const GreedyTables> greedy_;
   AgentKind kind_;
   int fixed_module_;
   GateConfig gate_config_;
@@ -97,7 +105,9 @@ class ModuleAgent final : public Agent {
   int previous_action_ = -1;
   DecisionClock clock_;
   int active_ = 0;
-  std::vector<double> p_, gates_, q_;
+  std::vector<double> p_, q_;
+  mutable std::vector<double> gates_;  // the gate's normalised weights, made when asked (Gates(), QMDP)
+  mutable bool gates_stale_ = false;
   std::vector<double> held_log_p_;  // at state changes: each module's log-probability of the hold so far
   int held_frames_ = 0;
 };

@@ -9,21 +9,29 @@ LogWindow::LogWindow(int modules, int window)
     : modules_(modules),
       window_(window),
       terms_(static_cast<std::size_t>(window) * static_cast<std::size_t>(modules), 0.0),
+      prefix_(static_cast<std::size_t>(window + 1) * static_cast<std::size_t>(modules), 0.0),
       sums_(static_cast<std::size_t>(modules), 0.0) {}
 
 void LogWindow::Reset() {
   std::fill(terms_.begin(), terms_.end(), 0.0);
+  std::fill(prefix_.begin(), prefix_.end(), 0.0);
   std::fill(sums_.begin(), sums_.end(), 0.0);
   filled_ = head_ = 0;
 }
 
 void LogWindow::Commit() {
+  const int written = head_;
   filled_ = std::min(filled_ + 1, window_);
   head_ = (head_ + 1) % window_;
-  std::fill(sums_.begin(), sums_.end(), 0.0);
-  for (int k = 0; k < filled_; ++k) {
-    for (int i = 0; i < modules_; ++i) sums_[i] += terms_[static_cast<std::size_t>(k) * modules_ + i];
+  // Slots before `written` are unchanged since their partial sums were made; re-add from there.
+  const std::size_t M = static_cast<std::size_t>(modules_);
+  for (int k = written; k < filled_; ++k) {
+    const double* before = &prefix_[static_cast<std::size_t>(k) * M];
+    const double* term = &terms_[static_cast<std::size_t>(k) * M];
+    double* after = &prefix_[static_cast<std::size_t>(k + 1) * M];
+    for (std::size_t i = 0; i < M; ++i) after[i] = before[i] + term[i];
   }
+  std::copy_n(&prefix_[static_cast<std::size_t>(filled_) * M], M, sums_.begin());
 }
 
 void SoftmaxOfLogsInto(std::span<const double> log_g, std::vector<double>& g) {

@@ -10,9 +10,11 @@
 namespace mmrl::core {
 
 /// The per-module sum of log terms over the last T steps (T = window), as a ring buffer of T x M.
-/// The sum is recomputed over the window after every step (T x M additions) rather than updated
-/// incrementally, so no rounding drift accumulates over long episodes and a -inf term (p = 0)
-/// leaves the window cleanly instead of poisoning the sum with inf - inf.
+/// The sum is a fresh sum over the window's slots, in slot order, after every step (never a
+/// running total minus the oldest term), so no rounding drift accumulates over long episodes and
+/// a -inf term (p = 0) leaves the window cleanly instead of poisoning the sum with inf - inf. The
+/// partial sums over slots 0 .. j are kept, so a step re-adds only the slots from the one it
+/// overwrote onwards (T / 2 on average instead of T): the same additions in the same order.
 class LogWindow {
  public:
   /// `modules` >= 1 and `window` >= 1 (checked by the caller's config validation).
@@ -29,7 +31,8 @@ class LogWindow {
 
  private:
   int modules_, window_;
-  std::vector<double> terms_;  // window x modules
+  std::vector<double> terms_;   // window x modules
+  std::vector<double> prefix_;  // (window + 1) x modules: row j = sum over slots 0 .. j-1
   std::vector<double> sums_;
   int filled_ = 0, head_ = 0;
 };

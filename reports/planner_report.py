@@ -2,13 +2,17 @@
 """The planner benchmark: every method x form x size, timed side by side in one run.
 
 Generates the benchmark MDPs once (bench/planner/gen_mdp.py; sizes small nb = no = 41, k = 5;
-medium 121, k = 7; large 241, k = 9; 9 actions), measures the machine's limits in the same run
-(mmrl_machine_limits: a STREAM-style read, the multiply-add rate), solves each MDP with
+medium 121, k = 7; large 241, k = 9; 9 actions) and exports a learned module of the paper's
+experiment (learned-left: `mmrl export-mdp configs/paper.yaml --module left --joint`, 34 x 34
+cells, solved at gamma 0.99 as the engine plans it), measures the machine's limits in the same
+run (mmrl_machine_limits: a STREAM-style read, the multiply-add rate), solves each MDP with
 `mmrl plan --json` (gamma 0.95, tolerance 1e-6) and times scipy's factored sweep
-(Pb_a @ W @ Po_a.T) on the same files as an outside reference. Writes planner.json (every
-measurement), planner.md, planner.html and time_to_bound.png into OUT.
+(Pb_a @ W @ Po_a.T) on the same files as an outside reference. With --aitoolbox BIN, also
+AI-Toolbox's sparse value iteration (bench/planner/aitoolbox_vi.cpp) on the explicit files, its
+V compared with ours. Writes planner.json (every measurement), planner.md, planner.html and
+time_to_bound.png into OUT.
 
-Usage: planner_report.py --mmrl BIN --limits BIN --mdp-root DIR --out OUT [--sizes small,medium,large]
+Usage: planner_report.py --mmrl BIN --limits BIN --mdp-root DIR --out OUT [--sizes ...] [--aitoolbox BIN]
 Every program is started from an argument list (no shell).
 """
 import argparse
@@ -26,7 +30,8 @@ import numpy as np  # noqa: E402
 import scipy.io  # noqa: E402
 
 SIZES = {"small": (41, 5), "medium": (121, 7), "large": (241, 9)}
-GAMMA, TOL = 0.95, 1e-6
+LEARNED = {"learned-left": ("configs/paper.yaml", "left")}  # exported modules: (config, module)
+GAMMA, LEARNED_GAMMA, TOL = 0.95, 0.99, 1e-6
 # Policy iteration factorises I - gamma P_pi by sparse LU at every improvement; on the large
 # model one LU alone runs for many minutes (fill-in), so it is measured on small and medium only.
 PI_SIZES = {"small", "medium"}
@@ -37,31 +42,43 @@ def run_json(argv):
     return json.loads(out.strip().splitlines()[-1])
 
 
-def generate(root, name, here):
-    nb, k = SIZES[name]
+def generate(root, name, here, mmrl):
     folder = os.path.join(root, name)
-    if not os.path.exists(os.path.join(folder, "meta.json")):
-        gen = os.path.join(here, "..", "bench", "planner", "gen_mdp.py")
-        subprocess.run([sys.executable, gen, "--nb", str(nb), "--no", str(nb), "--kb", str(k), "--ko", str(k),
-                        "--out", folder], check=True, capture_output=True)
+    if os.path.exists(os.path.join(folder, "meta.json")):
+        return folder
+    if name in LEARNED:
+        config, module = LEARNED[name]
+        subprocess.run([mmrl, "export-mdp", os.path.join(here, "..", config), "--module", module, "--joint",
+                        "-o", folder], check=True, capture_output=True)
+        return folder
+    nb, k = SIZES[name]
+    gen = os.path.join(here, "..", "bench", "planner", "gen_mdp.py")
+    subprocess.run([sys.executable, gen, "--nb", str(nb), "--no", str(nb), "--kb", str(k), "--ko", str(k),
+                    "--out", folder], check=True, capture_output=True)
     return folder
 
 
-def scipy_factored_ms_per_sweep(folder, sweeps=20):
+def max_abs_diff(path_a, path_b):
+    return float(np.max(np.abs(np.fromfile(path_a) - np.fromfile(path_b))))
+
+
+def scipy_factored_ms_per_sweep(folder, gamma, sweeps=20):
     meta = json.load(open(os.path.join(folder, "meta.json")))
     A, nb, no = meta["A"], meta["nb"], meta["no"]
     Pb = [scipy.io.mmread(os.path.join(folder, f"Pb_{a}.mtx")).tocsr() for a in range(A)]
     Po = [scipy.io.mmread(os.path.join(folder, f"Po_{a}.mtx")).tocsr() for a in range(A)]
     PoT = [p.T.tocsr() for p in Po]
-    R = np.load(os.path.join(folder, "R.npy"))
-    term = np.load(os.path.join(folder, "terminal.npy"))
+    # gen_mdp.py also writes numpy copies; mmrl export-mdp writes only the format's own files
+    R = (np.load(os.path.join(folder, "R.npy")) if os.path.exists(os.path.join(folder, "R.npy"))
+         else np.asarray(scipy.io.mmread(os.path.join(folder, "R.mtx"))))
+    term = np.loadtxt(os.path.join(folder, "terminal.txt"), dtype=np.int64).astype(bool)
     V = np.zeros(nb * no)
     t = time.perf_counter()
     for _ in range(sweeps):
         W = V.reshape(nb, no)
         Q = np.empty((nb * no, A))
         for a in range(A):
-            Q[:, a] = R[:, a] + GAMMA * (Pb[a] @ (PoT[a].T @ W.T).T).ravel()  # Pb W Po^T
+            Q[:, a] = R[:, a] + gamma * (Pb[a] @ (PoT[a].T @ W.T).T).ravel()  # Pb W Po^T
         Q[term] = 0.0
         V = Q.max(axis=1)
     return 1e3 * (time.perf_counter() - t) / sweeps
@@ -77,20 +94,15 @@ def bytes_per_explicit_sweep(r):
     return r["nonzeros"] * 12 + (S + 1) * 4 * A + 2 * S * A * 8  # values + columns, row pointers, R and Q
 
 
-def flops_per_factored_sweep(meta):
-    A, nb, no = meta["A"], meta["nb"], meta["no"]
-    nnz_b, nnz_o = meta["nnz_factor_b_per_action"], meta["nnz_factor_o_per_action"]
-    return 2 * A * (nnz_b * no + nnz_o * nb) + 2 * A * nb * no
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mmrl", required=True)
     ap.add_argument("--limits", required=True)
     ap.add_argument("--mdp-root", required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--sizes", default="small,medium,large")
+    ap.add_argument("--sizes", default="small,medium,large,learned-left")
     ap.add_argument("--revision", default="unknown")
+    ap.add_argument("--aitoolbox", help="mmrl_aitoolbox_vi (built with -DMMRL_AITOOLBOX_DIR): AI-Toolbox as a peer")
     args = ap.parse_args()
     here = os.path.dirname(os.path.abspath(__file__))
     os.makedirs(args.out, exist_ok=True)
@@ -99,10 +111,14 @@ def main():
     readings = [run_json([args.limits])]
     rows = []
     for name in args.sizes.split(","):
-        folder = generate(args.mdp_root, name, here)
+        if name not in SIZES and name not in LEARNED:
+            sys.exit(f"planner bench: --sizes: unknown size '{name}' (expected {', '.join([*SIZES, *LEARNED])})")
+    for name in args.sizes.split(","):
+        folder = generate(args.mdp_root, name, here, args.mmrl)
+        gamma = LEARNED_GAMMA if name in LEARNED else GAMMA
         readings.append(run_json([args.limits]))
-        meta = json.load(open(os.path.join(folder, "meta.json")))
-        scipy_ms = scipy_factored_ms_per_sweep(folder)
+        scipy_ms = scipy_factored_ms_per_sweep(folder, gamma)
+        v_ours = os.path.join(args.out, f"V_{name}_mmrl.bin")
         for method in ("value-iteration", "policy-iteration"):
             if method == "policy-iteration" and name not in PI_SIZES:
                 continue
@@ -110,15 +126,28 @@ def main():
             for form in forms:
                 for threads in (1, 2) if method == "value-iteration" and form != "explicit-cholmod" else (1,):
                     print(f"planner bench: {name} {method} {form} {threads} thread(s)", file=sys.stderr, flush=True)
-                    r = run_json([args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
-                                  "--gamma", str(GAMMA), "--tolerance", str(TOL), "--threads", str(threads), "--json"])
-                    r.update(size=name, scipy_factored_ms_per_sweep=scipy_ms)
+                    argv = [args.mmrl, "plan", "--mdp", folder, "--method", method, "--form", form,
+                            "--gamma", str(gamma), "--tolerance", str(TOL), "--threads", str(threads), "--json"]
+                    if (method, form, threads) == ("value-iteration", "factored", 1):
+                        argv += ["--save-v", v_ours]
+                    r = run_json(argv)
+                    r.update(size=name, solver="mmrl", scipy_factored_ms_per_sweep=scipy_ms)
                     if form.startswith("explicit"):
                         r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
                     else:
-                        r["gflop_per_s"] = flops_per_factored_sweep(meta) / (r["ms_per_sweep"] * 1e6)
+                        r["gflop_per_s"] = r["flops_per_sweep"] / (r["ms_per_sweep"] * 1e6)
                         r["speedup_vs_scipy_per_sweep"] = scipy_ms / r["ms_per_sweep"]
                     rows.append(r)
+        if args.aitoolbox:
+            print(f"planner bench: {name} AI-Toolbox value-iteration", file=sys.stderr, flush=True)
+            v_peer = os.path.join(args.out, f"V_{name}_aitoolbox.bin")
+            r = run_json([args.aitoolbox, "--mdp", folder, "--gamma", str(gamma), "--tolerance", str(TOL),
+                          "--save-v", v_peer])
+            r.update(size=name, method="value-iteration", form="AI-Toolbox (explicit, Eigen)", threads=1,
+                     scipy_factored_ms_per_sweep=scipy_ms, max_abs_v_diff_vs_mmrl=max_abs_diff(v_peer, v_ours))
+            ours = [x for x in rows if x["size"] == name and x["method"] == "value-iteration" and x["form"] == "factored"]
+            r["mmrl_factored_speedup"] = {str(x["threads"]): r["solve_ms"] / x["solve_ms"] for x in ours}
+            rows.append(r)
     readings.append(run_json([args.limits]))
     limits = best_of(readings)
     for r in rows:  # ratios against the best limits of the whole run
@@ -127,7 +156,8 @@ def main():
             r["share_of_read_bandwidth"] = r["gb_per_s"] / limits["read_gb_per_s"][t]
         if "gflop_per_s" in r:
             r["share_of_multiply_add_rate"] = r["gflop_per_s"] / limits["multiply_add_gflop_per_s"][t]
-    result = {"revision": args.revision, "gamma": GAMMA, "tolerance": TOL, "limits": limits,
+            r["times_the_bound"] = 1.0 / r["share_of_multiply_add_rate"]  # ms per sweep / (flops / rate)
+    result = {"revision": args.revision, "gamma": GAMMA, "learned_gamma": LEARNED_GAMMA, "tolerance": TOL, "limits": limits,
               "limit_readings": readings, "runs": rows}
     json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
     write_tables(result, args.out)
@@ -140,17 +170,26 @@ def write_tables(result, out):
             "| model MiB | peak RSS MiB | vs the machine | scipy factored ms/sweep |\n" + "|---" * 13 + "|\n")
     lines = []
     for r in result["runs"]:
+        if r.get("solver") == "AI-Toolbox":
+            speed = " / ".join(f"{v:.1f}x" for t, v in sorted(r["mmrl_factored_speedup"].items()))
+            machine = (f"peer; max abs(V - V_mmrl) {r['max_abs_v_diff_vs_mmrl']:.1g}; mmrl factored reaches the bound "
+                       f"{speed} sooner on 1 / 2 threads")
+            lines.append(f"| {r['size']} | {r['states']} | {r['method']} | {r['form']} | {r['threads']} | {r['sweeps']} | "
+                         f"{r['ms_per_sweep']:.3f} | {r['solve_ms']:.1f} | - | - | - | {machine} | "
+                         f"{r['scipy_factored_ms_per_sweep']:.3f} |")
+            continue
         if r["method"] != "value-iteration":
             machine = "- (LU-bound, not a sweep)"
         elif r["form"].startswith("explicit"):
             machine = f"{r['gb_per_s']:.1f} GB/s = {100 * r['share_of_read_bandwidth']:.0f}% of read bandwidth"
         else:
             machine = (f"{r['gflop_per_s']:.2f} GFLOP/s = {100 * r['share_of_multiply_add_rate']:.0f}% of multiply-add "
-                       f"rate; {r['speedup_vs_scipy_per_sweep']:.1f}x scipy")
+                       f"rate ({r['times_the_bound']:.2f}x the bound); {r['speedup_vs_scipy_per_sweep']:.1f}x scipy")
         lines.append(f"| {r['size']} | {r['states']} | {r['method']} | {r['form']} | {r['threads']} | {r['sweeps']} | "
                      f"{r['ms_per_sweep']:.3f} | {r['solve_ms']:.1f} | {r['error_bound']:.2g} | {r['model_mib']:.1f} | "
                      f"{r['peak_rss_mib']:.0f} | {machine} | {r['scipy_factored_ms_per_sweep']:.3f} |")
-    md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']}, tolerance {result['tolerance']} "
+    md = (f"# Planner benchmark\n\nRevision `{result['revision']}`; gamma {result['gamma']} (learned modules "
+          f"{result['learned_gamma']}), tolerance {result['tolerance']} "
           f"on the Bellman residual (the bound is gamma / (1 - gamma) x residual). Machine limits: the best of {len(result['limit_readings'])} readings taken during the run: "
           f"read {lim['read_gb_per_s']['1']:.1f} GB/s on 1 thread, {lim['read_gb_per_s']['2']:.1f} on 2; multiply-add "
           f"{lim['multiply_add_gflop_per_s']['1']:.1f} GFLOP/s on 1 thread, {lim['multiply_add_gflop_per_s']['2']:.1f} on 2. scipy's factored sweep (Pb_a @ W @ Po_a.T, "
@@ -176,7 +215,8 @@ def write_tables(result, out):
 def plot(rows, out):
     fig, ax = plt.subplots(figsize=(6, 4))
     for method in ("value-iteration", "policy-iteration"):
-        for form, style in (("factored", "-o"), ("explicit", "--s"), ("explicit-cholmod", ":^")):
+        for form, style in (("factored", "-o"), ("explicit", "--s"), ("explicit-cholmod", ":^"),
+                            ("AI-Toolbox (explicit, Eigen)", "-.x")):
             for threads in (1, 2):
                 pts = [(r["states"], r["solve_ms"]) for r in rows
                        if r["method"] == method and r["form"] == form and r["threads"] == threads]

@@ -9,10 +9,12 @@ OmniCamera::OmniCamera(const CameraConfig& config) : config_(config), layout_(co
   layout_.Validate();
 }
 
-ImagePoint OmniCamera::See(double rx, double ry, double theta, double x, double y) const {
-  const double dx = x - rx;
-  const double dy = y - ry;
-  const double c = std::cos(theta), s = std::sin(theta);
+Viewpoint::Viewpoint(double rx, double ry, double theta) : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
+
+ImagePoint OmniCamera::See(const Viewpoint& at, double x, double y) const {
+  const double dx = x - at.x;
+  const double dy = y - at.y;
+  const double c = at.cos_theta, s = at.sin_theta;
   const double local_x = c * dx + s * dy;
   const double local_y = -s * dx + c * dy;
   ImagePoint p;

@@ -20,12 +20,21 @@ struct ImagePoint {
 /// sector 0 centred on the heading.
 int BearingSector(double bearing, int sectors);
 
+/// Where the camera stands: the robot's position and the cosine and sine of its heading, taken
+/// once for every object seen in one image.
+struct Viewpoint {
+  Viewpoint(double rx, double ry, double theta);
+  double x, y, cos_theta, sin_theta;
+};
+
 /// Maps field positions to image points and cells.
 class OmniCamera {
  public:
   explicit OmniCamera(const CameraConfig& config);
   /// Image point of an object at (x, y) for a robot at (rx, ry) with heading `theta` (rad).
-  ImagePoint See(double rx, double ry, double theta, double x, double y) const;
+  ImagePoint See(double rx, double ry, double theta, double x, double y) const { return See(Viewpoint(rx, ry, theta), x, y); }
+  /// The same, from a viewpoint shared by the objects of one image (the same numbers).
+  ImagePoint See(const Viewpoint& at, double x, double y) const;
   /// The cell layout (sectors x rings).
   const core::CellLayout& Layout() const { return layout_; }
 

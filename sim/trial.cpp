@@ -16,9 +16,10 @@ core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, co
   const Pose r = world.Robot();
   const Vec2 b = world.Ball();
   const Vec2 o = world.Opponent();
-  const ImagePoint ball = camera.See(r.x, r.y, r.theta, b.x, b.y);
-  const ImagePoint opp = camera.See(r.x, r.y, r.theta, o.x, o.y);
-  const double landmark_bearing = camera.See(r.x, r.y, r.theta, landmark.x, landmark.y).bearing;
+  const Viewpoint at(r.x, r.y, r.theta);  // one cosine and sine of the heading for the three objects
+  const ImagePoint ball = camera.See(at, b.x, b.y);
+  const ImagePoint opp = camera.See(at, o.x, o.y);
+  const double landmark_bearing = camera.See(at, landmark.x, landmark.y).bearing;
   const int headings = camera.Layout().headings;
   return {ball.cell, opp.cell, behaviour, ball.bearing, landmark_bearing,
           headings > 1 ? BearingSector(landmark_bearing, headings) : 0};

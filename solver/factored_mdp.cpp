@@ -47,6 +47,19 @@ long FactoredMdp::NonZeros() const {
   return n;
 }
 
+double FactoredMdp::FlopsPerSweep() const {
+  const double A = Actions(), S = States(), b = nb, h = nh, o = no;
+  const double backup = 2.0 * S * A;
+  if (!Pb_dense.empty()) {  // T = Pb W (nb x nb times nb x h o), [Ph per ball row], U_h = T_h Po_h^T
+    const double heading = nh > 1 ? 2.0 * b * h * h * o : 0.0;
+    return A * (2.0 * b * b * h * o + heading + 2.0 * b * h * o * o) + backup;
+  }
+  double pb = 0, po = 0;
+  for (const Factor& f : Pb) pb += static_cast<double>(f.nonZeros());
+  for (const Factor& f : Po) po += static_cast<double>(f.nonZeros());
+  return 2.0 * (pb * o + po * b) + backup;
+}
+
 void FactoredMdp::Validate() const {
   if (nb < 1 || no < 1 || nh < 1) throw std::invalid_argument("FactoredMdp: nb, no and nh must be >= 1");
   if (Pb.empty() || Po.size() != Pb.size() * static_cast<std::size_t>(nh)) {

@@ -52,6 +52,11 @@ struct FactoredMdp {
   int Actions() const { return static_cast<int>(Pb.size()); }
   /// Entries of the factors over all actions.
   long NonZeros() const;
+  /// Floating-point operations of one sweep as its kernel performs them (a multiply and an add
+  /// are two): per stored entry of the factors on the sparse kernel, per entry of the dense copies
+  /// on the dense one, plus R + gamma U per (state, action). What the planner benchmark divides by
+  /// the machine's multiply-add rate to get the bound of a sweep.
+  double FlopsPerSweep() const;
   /// Throws std::invalid_argument on inconsistent sizes; with MMRL_VALIDATION also checks that
   /// every factor row sums to 1.
   void Validate() const;

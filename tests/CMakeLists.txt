@@ -11,6 +11,7 @@ add_executable(mmrl_tests
   core/forward_model_test.cpp
   core/heading_factor_test.cpp
   core/gate_test.cpp
+  core/log_window_test.cpp
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
   core/decision_steps_test.cpp
