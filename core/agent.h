@@ -1,6 +1,7 @@
 // What an acting agent sees and how it chooses: the interface a trial drives every control step.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <span>
 
@@ -9,16 +10,26 @@
 
 namespace mmrl::core {
 
+/// An egocentric direction, held as a point in the robot's frame (x ahead, y to the left); its
+/// bearing is computed when read, so the agents that read only cells pay no arc tangent per step.
+struct Direction {
+  double x = 1.0, y = 0.0;
+  /// Bearing in rad in [-pi, pi], counter-clockwise from the heading: std::atan2(y, x).
+  double Radians() const { return std::atan2(y, x); }
+  /// The unit direction at `rad` (for tests and schematic worlds).
+  static Direction FromRadians(double rad) { return {std::cos(rad), std::sin(rad)}; }
+};
+
 /// What the robot perceives at one control step (camera cells), plus the ground truth an oracle
 /// is allowed to read.
 struct Observation {
   int ball_cell = 0;           ///< ball cell (CellLayout indexing)
   int opp_cell = 0;            ///< opponent cell (CellLayout indexing)
   int true_behaviour = 0;      ///< opponent's current behaviour; only the oracle may use it
-  double ball_bearing = 0.0;   ///< ball bearing in rad (egocentric); scripted baselines only
-  /// Bearing in rad (egocentric) of a fixed landmark, the far goal's centre: what the robot's
-  /// world heading looks like in its image.
-  double landmark_bearing = 0.0;
+  Direction ball_bearing;      ///< the ball's direction (egocentric); scripted baselines only
+  /// Direction (egocentric) of a fixed landmark, the far goal's centre: what the robot's world
+  /// heading looks like in its image.
+  Direction landmark_bearing;
   /// Bearing sector of the landmark over camera.heading_sectors sectors: the heading factor of
   /// the state (always 0 with one heading sector, the paper's state).
   int heading = 0;

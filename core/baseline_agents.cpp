@@ -24,8 +24,9 @@ ChaserAgent::ChaserAgent(const ActionSet& actions, double aim_rad)
       right_(actions.Nearest(1.0, -1.0)) {}
 
 int ChaserAgent::Act(const Observation& obs, Rng&) {
-  if (std::abs(obs.ball_bearing) <= aim_) return forward_;
-  return obs.ball_bearing > 0.0 ? left_ : right_;  // bearing counter-clockwise positive
+  const double bearing = obs.ball_bearing.Radians();
+  if (std::abs(bearing) <= aim_) return forward_;
+  return bearing > 0.0 ? left_ : right_;  // bearing counter-clockwise positive
 }
 
 }  // namespace mmrl::core

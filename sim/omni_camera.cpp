@@ -1,13 +1,13 @@
 #include "sim/omni_camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace mmrl::sim {
 
-OmniCamera::OmniCamera(const CameraConfig& config) : config_(config), layout_(config.Layout()) {
-  layout_.Validate();
-}
+OmniCamera::OmniCamera(const CameraConfig& config)
+    : config_(config), layout_(config.Layout()), sectors_((layout_.Validate(), layout_.sectors)) {}
 
 Viewpoint::Viewpoint(double rx, double ry, double theta) : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
 
@@ -18,7 +18,7 @@ ImagePoint OmniCamera::See(const Viewpoint& at, double x, double y) const {
   const double local_x = c * dx + s * dy;
   const double local_y = -s * dx + c * dy;
   ImagePoint p;
-  p.bearing = std::atan2(local_y, local_x);
+  p.direction = {local_x, local_y};
   const double d = std::hypot(dx, dy);
   p.image_radius = d / (d + config_.mirror_scale);
 
@@ -33,7 +33,7 @@ ImagePoint OmniCamera::See(const Viewpoint& at, double x, double y) const {
     p.cell = layout_.NotSeen();
     return p;
   }
-  p.cell = layout_.Cell(BearingSector(p.bearing, layout_.sectors), ring);
+  p.cell = layout_.Cell(sectors_.Of(local_x, local_y), ring);
   return p;
 }
 
@@ -44,6 +44,48 @@ int BearingSector(double bearing, int sectors) {
   int sector = static_cast<int>(a / width);
   if (sector >= sectors) sector = 0;
   return sector;
+}
+
+}  // namespace mmrl::sim
+
+namespace mmrl::sim {
+namespace {
+
+// atan2(y, x) within about 1e-5 rad (a minimax polynomial in min / max on [0, 1], then the
+// octant): it only names the candidate sector, which the edge test then confirms or refuses.
+double ApproxAtan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay), lo = std::min(ax, ay);
+  if (!(hi > 0.0)) return 0.0;
+  const double a = lo / hi, s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = 0.5 * std::numbers::pi - r;
+  if (x < 0.0) r = std::numbers::pi - r;
+  return y < 0.0 ? -r : r;
+}
+
+constexpr double kEdgeMargin = 1e-9;  // rad: far above the rounding of atan2 and of BearingSector
+
+}  // namespace
+
+SectorFinder::SectorFinder(int sectors) : sectors_(sectors) {
+  const double width = 2.0 * std::numbers::pi / sectors;
+  for (int k = 0; k <= sectors; ++k) {  // edge k at (k - 1/2) width: sector k spans [(k - 1/2) w, (k + 1/2) w)
+    edge_x_.push_back(std::cos((k - 0.5) * width));
+    edge_y_.push_back(std::sin((k - 0.5) * width));
+  }
+}
+
+int SectorFinder::Of(double x, double y) const {
+  const int k = BearingSector(ApproxAtan2(y, x), sectors_);
+  const double k0x = edge_x_[static_cast<std::size_t>(k)], k0y = edge_y_[static_cast<std::size_t>(k)];
+  const double k1x = edge_x_[static_cast<std::size_t>(k) + 1], k1y = edge_y_[static_cast<std::size_t>(k) + 1];
+  // cross(e, v) = |v| sin(angle from e to v); |v| <= |x| + |y|. Inside the wedge (narrower than
+  // pi for 3 or more sectors, a half-plane for 2) by the margin from both edges: sector k. With
+  // one sector the two edges coincide behind the robot and the test never passes: atan2 decides.
+  const double margin = kEdgeMargin * (std::abs(x) + std::abs(y));
+  if (k0x * y - k0y * x > margin && x * k1y - y * k1x > margin) return k;
+  return BearingSector(std::atan2(y, x), sectors_);
 }
 
 }  // namespace mmrl::sim

@@ -4,6 +4,9 @@
 // last edge is "not seen". Sector 0 is centred straight ahead; sectors go counter-clockwise.
 #pragma once
 
+#include <vector>
+
+#include "core/agent.h"
 #include "core/cells.h"
 #include "sim/sim_config.h"
 
@@ -11,14 +14,32 @@ namespace mmrl::sim {
 
 /// One object in the image.
 struct ImagePoint {
-  double bearing = 0.0;       ///< rad in (-pi, pi], counter-clockwise from the heading
+  core::Direction direction;  ///< where it is, in the robot's frame
   double image_radius = 0.0;  ///< mirror image radius in [0, 1)
   int cell = 0;               ///< CellLayout cell, or NotSeen()
+  /// rad in [-pi, pi], counter-clockwise from the heading.
+  double Bearing() const { return direction.Radians(); }
 };
 
 /// Sector of `bearing` (rad, counter-clockwise from the heading) among `sectors` equal sectors,
 /// sector 0 centred on the heading.
 int BearingSector(double bearing, int sectors);
+
+/// BearingSector(atan2(y, x), sectors), the same integer, mostly without the arc tangent: a cheap
+/// approximate angle names a sector, and two cross products with that sector's edges confirm
+/// that (x, y) lies inside it by more than 1e-9 rad (a million times any rounding of atan2 or of
+/// BearingSector's arithmetic); only a direction that close to an edge (or (0, 0), or not finite)
+/// takes the arc tangent and BearingSector itself.
+class SectorFinder {
+ public:
+  /// `sectors` >= 1.
+  explicit SectorFinder(int sectors);
+  int Of(double x, double y) const;
+
+ private:
+  int sectors_;
+  std::vector<double> edge_x_, edge_y_;  // sectors + 1 unit vectors: sector k lies between edges k and k + 1
+};
 
 /// Where the camera stands: the robot's position and the cosine and sine of its heading, taken
 /// once for every object seen in one image.
@@ -41,6 +62,7 @@ class OmniCamera {
  private:
   CameraConfig config_;
   core::CellLayout layout_;
+  SectorFinder sectors_;
 };
 
 }  // namespace mmrl::sim

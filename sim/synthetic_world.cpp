@@ -91,7 +91,7 @@ TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::ui
 
   int ring = world.random_start ? rng.Index(rings) : rings - 1;
   int sector = rng.Index(sectors);
-  core::Observation obs{cells.Cell(0, ring), cells.Cell(sector, 0), schedule.At(0, rng), 0.0};
+  core::Observation obs{cells.Cell(0, ring), cells.Cell(sector, 0), schedule.At(0, rng), {}, {}, 0};
   agent.Reset(obs);
   bool collided = false, caught = false;
   for (int step = 0; step < spec.episode.max_steps; ++step) {
@@ -112,7 +112,7 @@ TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::ui
       --ring;
     }
     result.steps = step + 1;
-    core::Observation next{cells.Cell(0, ring), cells.Cell(sector, 0), obs.true_behaviour, 0.0};
+    core::Observation next{cells.Cell(0, ring), cells.Cell(sector, 0), obs.true_behaviour, {}, {}, 0};
     if (collided) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
     if (options.on_transition) options.on_transition(obs, action, next);

@@ -12,17 +12,17 @@
 namespace mmrl::sim {
 namespace {
 
-core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, const Vec2& landmark, int behaviour) {
+core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, const SectorFinder& headings,
+                          const Vec2& landmark, int behaviour) {
   const Pose r = world.Robot();
   const Vec2 b = world.Ball();
   const Vec2 o = world.Opponent();
   const Viewpoint at(r.x, r.y, r.theta);  // one cosine and sine of the heading for the three objects
   const ImagePoint ball = camera.See(at, b.x, b.y);
   const ImagePoint opp = camera.See(at, o.x, o.y);
-  const double landmark_bearing = camera.See(at, landmark.x, landmark.y).bearing;
-  const int headings = camera.Layout().headings;
-  return {ball.cell, opp.cell, behaviour, ball.bearing, landmark_bearing,
-          headings > 1 ? BearingSector(landmark_bearing, headings) : 0};
+  const core::Direction to_landmark = camera.See(at, landmark.x, landmark.y).direction;
+  return {ball.cell, opp.cell, behaviour, ball.direction, to_landmark,
+          camera.Layout().headings > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
 }
 
 bool Finite(const SoccerWorld& world) {
@@ -93,6 +93,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
   SoccerWorld world(spec, *spawn);
   const OmniCamera camera(spec.camera);
   const core::CellLayout& cells = camera.Layout();
+  const SectorFinder headings(cells.headings);
   const core::ActionSet actions = spec.Actions();
   BehaviourSchedule schedule(static_cast<int>(spec.opponent.behaviours.size()), spec.SwitchSteps());
   std::vector<BehaviourFn> behaviours;
@@ -100,7 +101,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
   const double dt = spec.episode.control_period / spec.episode.substeps;
   const Vec2 landmark{0.5 * spec.field.width, spec.field.length};  // the far goal's centre
 
-  core::Observation obs = Observe(world, camera, landmark, schedule.At(0, rng));
+  core::Observation obs = Observe(world, camera, headings, landmark, schedule.At(0, rng));
   agent.Reset(obs);
   for (int step = 0; step < spec.episode.max_steps; ++step) {
     obs.true_behaviour = schedule.At(step, rng);  // drawn once per switch (At(0) above already drew step 0)
@@ -118,7 +119,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       result.outcome = Outcome::kInvalid;
       break;
     }
-    core::Observation next = Observe(world, camera, landmark, obs.true_behaviour);
+    core::Observation next = Observe(world, camera, headings, landmark, obs.true_behaviour);
     if (world.Collided()) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
 

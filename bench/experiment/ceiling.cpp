@@ -150,15 +150,15 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   ++step_;
   // A decision ends where learning's do (core/decision_clock.h): the ball cell, the opponent cell
   // or the heading sector changes, or the cap passes.
-  const bool turned = heading_ > 1 && sim::BearingSector(to.landmark_bearing, heading_) !=
-                                          sim::BearingSector(start_.landmark_bearing, heading_);
+  const bool turned = heading_ > 1 && sim::BearingSector(to.landmark_bearing.Radians(), heading_) !=
+                                          sim::BearingSector(start_.landmark_bearing.Radians(), heading_);
   const bool ends = !decisions_ || frames_ >= cap_ || to.ball_cell != start_.ball_cell || to.opp_cell != start_.opp_cell ||
                     turned || to.ball_cell == terminal_ || to.opp_cell == terminal_;
   if (!ends && switch_steps_ != INT_MAX && step_ % switch_steps_ == 0) valid_ = false;  // a redraw comes next
   if (!ends) return;
   open_ = false;
   if (!valid_) return;
-  const int h = heading_ > 1 ? sim::BearingSector(start_.landmark_bearing, heading_) : 0;
+  const int h = heading_ > 1 ? sim::BearingSector(start_.landmark_bearing.Radians(), heading_) : 0;
   core::LabelledStep s;
   s.x = start_.opp_cell * heading_ + h;
   s.cell = static_cast<std::int16_t>(start_.opp_cell);

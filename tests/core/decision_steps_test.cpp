@@ -41,7 +41,7 @@ std::shared_ptr<LearnedSystem> System(int decision_steps) {
 }
 
 // Step t sees the ball in cell t % 3 and the opponent in cell 0, the truth being behaviour 1.
-Observation At(int t) { return Observation{t % 3, 0, 1, 0.0}; }
+Observation At(int t) { return Observation{t % 3, 0, 1}; }
 
 std::vector<std::unique_ptr<Agent>> EveryKind(const std::shared_ptr<LearnedSystem>& sys) {
   std::vector<std::unique_ptr<Agent>> agents;

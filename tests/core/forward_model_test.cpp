@@ -46,7 +46,7 @@ TEST(CategoricalModel, RowsSumToOne) {
 
 TEST(Experience, AssignsTransitionsToTheModuleOfTheBehaviour) {
   Experience e(kCells, 2, ModuleMap::OnePerBehaviour({"a", "b", "c"}));
-  Observation from{0, 1, 2, 0.0}, to{1, 0, 2, 0.0};
+  Observation from{0, 1, 2}, to{1, 0, 2};
   e.Add(from, 1, to);
   from.true_behaviour = 0;
   e.Add(from, 1, to);

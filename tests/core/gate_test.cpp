@@ -145,7 +145,7 @@ TEST(ModuleAgent, OracleActsWithTheModuleOfTheTrueBehaviour) {
   }
   sys->pooled = sys->modules[0];
   ModuleAgent oracle(sys, AgentKind::kOracle);
-  Observation obs{0, 0, 2, 0.0};
+  Observation obs{0, 0, 2};
   Rng rng(1);
   oracle.Reset(obs);
   EXPECT_EQ(oracle.Act(obs, rng), 1);  // behaviour 2 belongs to module 1

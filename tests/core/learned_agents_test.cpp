@@ -46,7 +46,7 @@ const ModuleMap kStillMoving({"still", "moving"}, {0, 1, 1});  // prior (1/3, 2/
 TEST(GateAct, QmdpTakesTheBeliefWeightedActionWhereSelectTakesTheModules) {
   const auto sys = TwoModuleSystem(GateConfig{.kind = "filter"}, kStillMoving);
   Rng rng(1);
-  const Observation start{0, 0, 0, 0.0};
+  const Observation start{0, 0, 0};
   ModuleAgent select(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "select"});
   ModuleAgent qmdp(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "qmdp"});
   select.Reset(start);
@@ -59,7 +59,7 @@ TEST(GateAct, QmdpTakesTheBeliefWeightedActionWhereSelectTakesTheModules) {
   ASSERT_EQ(qmdp.Gates().size(), 2u);
   EXPECT_NEAR(qmdp.Gates()[1], 2.0 / 3.0, 1e-12);
   // The opponent moves 0 -> 1: module 1 becomes near certain and QMDP agrees with select.
-  const Observation moved{0, 1, 1, 0.0};
+  const Observation moved{0, 1, 1};
   EXPECT_EQ(qmdp.Act(moved, rng), 1);
   EXPECT_GT(qmdp.Gates()[1], 0.99);
   // A fresh instance keeps the overriding settings.
@@ -74,7 +74,7 @@ TEST(GateAct, QmdpWorksWithEveryGateKind) {
   for (const char* kind : {"softmax-product", "likelihood"}) {
     const auto sys = TwoModuleSystem(GateConfig{.kind = kind}, kStillMoving);
     Rng rng(1);
-    const Observation start{0, 0, 0, 0.0};
+    const Observation start{0, 0, 0};
     ModuleAgent select(sys, AgentKind::kMultiModule);
     ModuleAgent qmdp(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = kind, .act = "qmdp"});
     select.Reset(start);
@@ -95,8 +95,8 @@ TEST(GateSignal, JointMultipliesByTheBallsProbability) {
   joint.signal = "joint";
   const auto sys = TwoModuleSystem(opponent, ModuleMap::OnePerBehaviour({"still", "moving"}));
   Rng rng(1);
-  const Observation start{0, 0, 0, 0.0};
-  const Observation next{1, 1, 1, 0.0};  // ball 0 -> 1 (unlikely), opponent 0 -> 1
+  const Observation start{0, 0, 0};
+  const Observation next{1, 1, 1};  // ball 0 -> 1 (unlikely), opponent 0 -> 1
   ModuleAgent a(sys, AgentKind::kMultiModule);
   ModuleAgent b(sys, AgentKind::kMultiModule, 0, joint);
   a.Reset(start);

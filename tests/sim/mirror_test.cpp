@@ -99,11 +99,11 @@ TEST(MirrorCamera, MirroredPoseAndObjectSeeTheMirroredCell) {
       const Pose mr = Mirror(r, width);
       const Vec2 mo = Mirror(o, width);
       const ImagePoint q = camera.See(mr.x, mr.y, mr.theta, mo.x, mo.y);
-      ASSERT_LT(AngleGap(q.bearing, -p.bearing), 1e-9) << "draw " << i;
+      ASSERT_LT(AngleGap(q.Bearing(), -p.Bearing()), 1e-9) << "draw " << i;
       ASSERT_NEAR(q.image_radius, p.image_radius, 1e-12) << "draw " << i;
-      if (DistanceToSectorEdge(p.bearing, sectors) < 1e-9) continue;  // an edge belongs to one side
+      if (DistanceToSectorEdge(p.Bearing(), sectors) < 1e-9) continue;  // an edge belongs to one side
       ++compared;
-      ASSERT_EQ(q.cell, camera.Layout().MirrorCell(p.cell)) << "draw " << i << ": bearing " << p.bearing;
+      ASSERT_EQ(q.cell, camera.Layout().MirrorCell(p.cell)) << "draw " << i << ": bearing " << p.Bearing();
     }
     EXPECT_GT(compared, 19900);
   }
@@ -124,8 +124,8 @@ TEST(MirrorCamera, MirroredPoseSeesTheLandmarkInTheMirroredHeadingSector) {
     for (int i = 0; i < 20000; ++i) {
       const Pose r{rng.Uniform(0.0, width), rng.Uniform(0.0, length), rng.Uniform(-4.0, 4.0)};
       const Pose mr = Mirror(r, width);
-      const double p = camera.See(r.x, r.y, r.theta, 0.5 * width, length).bearing;
-      const double q = camera.See(mr.x, mr.y, mr.theta, 0.5 * width, length).bearing;
+      const double p = camera.See(r.x, r.y, r.theta, 0.5 * width, length).Bearing();
+      const double q = camera.See(mr.x, mr.y, mr.theta, 0.5 * width, length).Bearing();
       ASSERT_LT(AngleGap(q, -p), 1e-9) << "draw " << i;
       if (DistanceToSectorEdge(p, headings) < 1e-9) continue;
       ++compared;
@@ -181,7 +181,7 @@ MirrorDeviation DriveMirrored(const TrialSpec& spec, const Spawn& spawn, core::R
     if (step % 8 == 0) chase = rng.Uniform() < 0.6;
     if (chase) {  // steer at the ball as seen in the first world; the mirror gets the mirrored command
       const Pose r = world.Robot();
-      const double bearing = camera.See(r.x, r.y, r.theta, world.Ball().x, world.Ball().y).bearing;
+      const double bearing = camera.See(r.x, r.y, r.theta, world.Ball().x, world.Ball().y).Bearing();
       action = bearing > 0.15 ? actions.Nearest(0.0, 1.0) : bearing < -0.15 ? actions.Nearest(1.0, 0.0) : actions.Nearest(1.0, 1.0);
     } else if (step % 8 == 0) {
       action = rng.Index(actions.Size());
@@ -208,7 +208,7 @@ MirrorDeviation DriveMirrored(const TrialSpec& spec, const Spawn& spawn, core::R
     for (const auto& [obj, mobj] : {std::pair{b, mirror.Ball()}, std::pair{o, mirror.Opponent()}}) {
       const ImagePoint p = camera.See(r.x, r.y, r.theta, obj.x, obj.y);
       const ImagePoint q = camera.See(m.x, m.y, m.theta, mobj.x, mobj.y);
-      if (DistanceToSectorEdge(p.bearing, spec.camera.sectors) > 1e-3 && q.cell != camera.Layout().MirrorCell(p.cell)) {
+      if (DistanceToSectorEdge(p.Bearing(), spec.camera.sectors) > 1e-3 && q.cell != camera.Layout().MirrorCell(p.cell)) {
         ++dev.cell_mismatches;
       }
     }

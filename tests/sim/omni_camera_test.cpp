@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace mmrl::sim {
 namespace {
@@ -27,11 +30,11 @@ TEST(OmniCamera, BearingIsEgocentric) {
   const OmniCamera cam(CameraConfig{});
   // Robot at (1, 1) facing +y: a point further along +y is straight ahead.
   const ImagePoint p = cam.See(1.0, 1.0, 0.5 * kPi, 1.0, 2.0);
-  EXPECT_NEAR(p.bearing, 0.0, 1e-12);
+  EXPECT_NEAR(p.Bearing(), 0.0, 1e-12);
   EXPECT_EQ(p.cell, cam.Layout().Cell(0, 2));
   // A point at +x is then to the right (negative bearing, sector 6).
   const ImagePoint q = cam.See(1.0, 1.0, 0.5 * kPi, 2.0, 1.0);
-  EXPECT_NEAR(q.bearing, -0.5 * kPi, 1e-12);
+  EXPECT_NEAR(q.Bearing(), -0.5 * kPi, 1e-12);
   EXPECT_EQ(q.cell, cam.Layout().Cell(6, 2));
 }
 
@@ -60,6 +63,43 @@ TEST(CellLayout, IndexesSeenThenNotSeenThenTerminal) {
   EXPECT_EQ(L.Count(), 34);
   EXPECT_EQ(L.Cell(7, 3), 31);
   EXPECT_THROW((core::CellLayout{0, 3}.Validate()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mmrl::sim
+
+namespace mmrl::sim {
+namespace {
+
+// SectorFinder gives BearingSector(atan2(y, x)) exactly: on random directions at every scale, on
+// directions at, just inside and just outside every sector edge (where the fast path must step
+// aside), on the axes, at the branch cut behind the robot and at (0, 0). (Non-finite positions
+// never reach the camera: a trial stops at the first non-finite step.)
+TEST(SectorFinder, EqualsBearingSectorOfTheArcTangentEverywhere) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), scale_exp(-6.0, 3.0);
+  for (const int sectors : {1, 2, 3, 4, 5, 8, 12, 16, 360}) {
+    const SectorFinder finder(sectors);
+    const auto check = [&](double x, double y) {
+      ASSERT_EQ(finder.Of(x, y), BearingSector(std::atan2(y, x), sectors)) << sectors << " sectors, x " << x << " y " << y;
+    };
+    for (int i = 0; i < 20000; ++i) {
+      const double a = angle(rng), r = std::pow(10.0, scale_exp(rng));
+      check(r * std::cos(a), r * std::sin(a));
+    }
+    const double width = 2.0 * kPi / sectors;
+    for (int k = 0; k <= sectors; ++k) {
+      for (const double off : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 2e-9, -2e-9, 1e-6, -1e-6}) {
+        const double a = (k - 0.5) * width + off;
+        check(std::cos(a), std::sin(a));
+        check(3.7 * std::cos(a), 3.7 * std::sin(a));
+      }
+    }
+    for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+             {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {-1, 1e-300}, {-1, -1e-300}, {-1, -0.0}, {0, 0}, {1e-300, 1e-300}}) {
+      check(x, y);
+    }
+  }
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ TEST(DecisionSegmenter, DropsDecisionsThatSpanARedrawAndLabelsTheRest) {
   DecisionSegmenter seg(1, 10, 5, 9, true);
   std::vector<core::LabelledStep> out;
   const auto emit = [&](const core::LabelledStep& s) { out.push_back(s); };
-  const auto obs = [](int ball, int opp, int b) { return core::Observation{ball, opp, b, 0.0}; };
+  const auto obs = [](int ball, int opp, int b) { return core::Observation{ball, opp, b}; };
   for (int t = 0; t < 6; ++t) seg.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
   seg.Step(obs(1, 2, 1), 4, obs(1, 3, 1), emit);  // step 6 ends the decision begun at step 0
   EXPECT_TRUE(out.empty());
@@ -114,8 +114,8 @@ TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
   // 1.0 rad (sector 1 from pi/4 = 0.785) while the cells stay, so the decision ends at the 4th step,
   // as the agents' DecisionClock ends it. With one sector nothing changes: it runs on to the cap.
   const auto obs = [](double bearing) {
-    core::Observation o{1, 2, 0, 0.0};
-    o.landmark_bearing = bearing;
+    core::Observation o{1, 2, 0};
+    o.landmark_bearing = core::Direction::FromRadians(bearing);
     return o;
   };
   const double bearings[] = {0.1, 0.3, 0.5, 0.7, 1.0, 1.0};
@@ -140,7 +140,7 @@ TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
 TEST(RandomAgent, AtStateChangesHoldsUntilTheCellsChangeOrTheCap) {
   core::RandomAgent agent(9, core::DecisionRule{.every = 1, .change_cap = 3});
   core::Rng rng(5);
-  core::Observation o{1, 2, 0, 0.0};
+  core::Observation o{1, 2, 0};
   agent.Reset(o);
   const int first = agent.Act(o, rng);
   EXPECT_EQ(agent.Act(o, rng), first);  // same cells, held
@@ -165,7 +165,7 @@ TEST(Ceiling, HeadingContextIsTheLandmarkBearing) {
   sim::TrialOptions options;
   options.record_trace = true;
   options.on_transition = [&](const core::Observation&, int, const core::Observation& to) {
-    bearings.push_back(to.landmark_bearing);
+    bearings.push_back(to.landmark_bearing.Radians());
   };
   const sim::TrialResult r = sim::RunTrial(config.spec, agent, 99, options);
   ASSERT_EQ(bearings.size(), r.trace.size());

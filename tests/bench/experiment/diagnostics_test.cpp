@@ -98,7 +98,7 @@ TEST(ShuffledModuleAgent, ReplaysRunsWithTheGatesTimeShares) {
   auto runs = std::make_shared<const std::vector<core::ModuleRun>>(std::vector<core::ModuleRun>{{0, 1}, {1, 3}});
   core::ShuffledModuleAgent agent(sys, runs);
   core::Rng rng(3);
-  const core::Observation obs{1, 1, 0, 0.0};
+  const core::Observation obs{1, 1, 0};
   agent.Reset(obs);
   std::map<int, long> steps;
   int previous = -1, length = 0;
