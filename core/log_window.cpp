@@ -19,18 +19,42 @@ void LogWindow::Reset() {
   filled_ = head_ = 0;
 }
 
+namespace {
+
+// prefix row k + 1 = prefix row k + terms row k, for k in [from, to): the running sums stay in
+// registers (M fixed at compile time) instead of going through memory from one row to the next.
+template <int M>
+void AddRows(const double* terms, double* prefix, int from, int to) {
+  double acc[M];
+  for (int i = 0; i < M; ++i) acc[i] = prefix[from * M + i];
+  for (int k = from; k < to; ++k) {
+    for (int i = 0; i < M; ++i) prefix[(k + 1) * M + i] = acc[i] = acc[i] + terms[k * M + i];
+  }
+}
+
+void AddRows(const double* terms, double* prefix, int from, int to, int M) {
+  for (int k = from; k < to; ++k) {
+    for (int i = 0; i < M; ++i) prefix[(k + 1) * M + i] = prefix[k * M + i] + terms[k * M + i];
+  }
+}
+
+}  // namespace
+
 void LogWindow::Commit() {
   const int written = head_;
   filled_ = std::min(filled_ + 1, window_);
   head_ = (head_ + 1) % window_;
   // Slots before `written` are unchanged since their partial sums were made; re-add from there.
-  const std::size_t M = static_cast<std::size_t>(modules_);
-  for (int k = written; k < filled_; ++k) {
-    const double* before = &prefix_[static_cast<std::size_t>(k) * M];
-    const double* term = &terms_[static_cast<std::size_t>(k) * M];
-    double* after = &prefix_[static_cast<std::size_t>(k + 1) * M];
-    for (std::size_t i = 0; i < M; ++i) after[i] = before[i] + term[i];
+  const double* terms = terms_.data();
+  double* prefix = prefix_.data();
+  switch (modules_) {
+    case 1: AddRows<1>(terms, prefix, written, filled_); break;
+    case 2: AddRows<2>(terms, prefix, written, filled_); break;
+    case 3: AddRows<3>(terms, prefix, written, filled_); break;
+    case 4: AddRows<4>(terms, prefix, written, filled_); break;
+    default: AddRows(terms, prefix, written, filled_, modules_);
   }
+  const std::size_t M = static_cast<std::size_t>(modules_);
   std::copy_n(&prefix_[static_cast<std::size_t>(filled_) * M], M, sums_.begin());
 }
 

@@ -68,8 +68,9 @@ constexpr double kEdgeMargin = 1e-9;  // rad: far above the rounding of atan2 an
 
 }  // namespace
 
-SectorFinder::SectorFinder(int sectors) : sectors_(sectors) {
-  const double width = 2.0 * std::numbers::pi / sectors;
+SectorFinder::SectorFinder(int sectors)
+    : sectors_(sectors), width_(2.0 * std::numbers::pi / sectors), inverse_width_(sectors / (2.0 * std::numbers::pi)) {
+  const double width = width_;
   for (int k = 0; k <= sectors; ++k) {  // edge k at (k - 1/2) width: sector k spans [(k - 1/2) w, (k + 1/2) w)
     edge_x_.push_back(std::cos((k - 0.5) * width));
     edge_y_.push_back(std::sin((k - 0.5) * width));
@@ -77,7 +78,12 @@ SectorFinder::SectorFinder(int sectors) : sectors_(sectors) {
 }
 
 int SectorFinder::Of(double x, double y) const {
-  const int k = BearingSector(ApproxAtan2(y, x), sectors_);
+  // The candidate: BearingSector's formula with a multiplication for its division (a candidate
+  // only, so its rounding does not matter), kept in range.
+  double a = ApproxAtan2(y, x) + 0.5 * width_;
+  if (a < 0.0) a += 2.0 * std::numbers::pi;
+  int k = static_cast<int>(a * inverse_width_);
+  if (k >= sectors_ || k < 0) k = 0;
   const double k0x = edge_x_[static_cast<std::size_t>(k)], k0y = edge_y_[static_cast<std::size_t>(k)];
   const double k1x = edge_x_[static_cast<std::size_t>(k) + 1], k1y = edge_y_[static_cast<std::size_t>(k) + 1];
   // cross(e, v) = |v| sin(angle from e to v); |v| <= |x| + |y|. Inside the wedge (narrower than

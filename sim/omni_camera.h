@@ -38,6 +38,7 @@ class SectorFinder {
 
  private:
   int sectors_;
+  double width_, inverse_width_;
   std::vector<double> edge_x_, edge_y_;  // sectors + 1 unit vectors: sector k lies between edges k and k + 1
 };
 
