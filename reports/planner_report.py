@@ -18,8 +18,10 @@ Every program is started from an argument list (no shell).
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 import matplotlib
@@ -110,6 +112,7 @@ def main():
     # the best of all (its capability), keeping every reading in planner.json.
     readings = [run_json([args.limits])]
     rows = []
+    scratch = tempfile.mkdtemp(prefix="mmrl_planner_v_")  # V of each solver, to compare; removed at the end
     for name in args.sizes.split(","):
         if name not in SIZES and name not in LEARNED:
             sys.exit(f"planner bench: --sizes: unknown size '{name}' (expected {', '.join([*SIZES, *LEARNED])})")
@@ -118,7 +121,7 @@ def main():
         gamma = LEARNED_GAMMA if name in LEARNED else GAMMA
         readings.append(run_json([args.limits]))
         scipy_ms = scipy_factored_ms_per_sweep(folder, gamma)
-        v_ours = os.path.join(args.out, f"V_{name}_mmrl.bin")
+        v_ours = os.path.join(scratch, f"V_{name}_mmrl.bin")
         for method in ("value-iteration", "policy-iteration"):
             if method == "policy-iteration" and name not in PI_SIZES:
                 continue
@@ -140,7 +143,7 @@ def main():
                     rows.append(r)
         if args.aitoolbox:
             print(f"planner bench: {name} AI-Toolbox value-iteration", file=sys.stderr, flush=True)
-            v_peer = os.path.join(args.out, f"V_{name}_aitoolbox.bin")
+            v_peer = os.path.join(scratch, f"V_{name}_aitoolbox.bin")
             r = run_json([args.aitoolbox, "--mdp", folder, "--gamma", str(gamma), "--tolerance", str(TOL),
                           "--save-v", v_peer])
             r.update(size=name, method="value-iteration", form="AI-Toolbox (explicit, Eigen)", threads=1,
@@ -159,6 +162,7 @@ def main():
             r["times_the_bound"] = 1.0 / r["share_of_multiply_add_rate"]  # ms per sweep / (flops / rate)
     result = {"revision": args.revision, "gamma": GAMMA, "learned_gamma": LEARNED_GAMMA, "tolerance": TOL, "limits": limits,
               "limit_readings": readings, "runs": rows}
+    shutil.rmtree(scratch, ignore_errors=True)
     json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
     write_tables(result, args.out)
     plot(rows, args.out)
@@ -213,20 +217,31 @@ def write_tables(result, out):
 
 
 def plot(rows, out):
-    fig, ax = plt.subplots(figsize=(6, 4))
+    # Lines join the generated benchmark sizes (gamma 0.95); an exported learned module (gamma
+    # 0.99, more sweeps) is drawn as a lone marker of the same colour, not joined to them.
+    fig, ax = plt.subplots(figsize=(10, 5))
+    styles = (("factored", "o", "-"), ("explicit", "s", "--"), ("explicit-cholmod", "^", ":"),
+              ("AI-Toolbox (explicit, Eigen)", "x", "-."))
     for method in ("value-iteration", "policy-iteration"):
-        for form, style in (("factored", "-o"), ("explicit", "--s"), ("explicit-cholmod", ":^"),
-                            ("AI-Toolbox (explicit, Eigen)", "-.x")):
+        for form, marker, line in styles:
             for threads in (1, 2):
-                pts = [(r["states"], r["solve_ms"]) for r in rows
-                       if r["method"] == method and r["form"] == form and r["threads"] == threads]
-                if pts:
-                    ax.plot(*zip(*pts), style, label=f"{method}, {form}, {threads} thread(s)", alpha=1.0 if threads == 2 else 0.5)
+                mine = [r for r in rows if r["method"] == method and r["form"] == form and r["threads"] == threads]
+                if not mine:
+                    continue
+                label = f"{method}, {form}, {threads} thread(s)"
+                alpha = 1.0 if threads == 2 else 0.55
+                bench = [(r["states"], r["solve_ms"]) for r in mine if r["size"] in SIZES]
+                learned = [(r["states"], r["solve_ms"]) for r in mine if r["size"] in LEARNED]
+                (handle,) = ax.plot(*zip(*bench), marker=marker, linestyle=line, label=label, alpha=alpha) if bench else \
+                    ax.plot([], [], marker=marker, linestyle=line, label=label, alpha=alpha)
+                if learned:
+                    ax.plot(*zip(*learned), marker=marker, linestyle="none", markersize=9, markerfacecolor="none",
+                            color=handle.get_color(), alpha=alpha)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("states")
+    ax.set_xlabel("states (hollow markers: the learned module, gamma 0.99)")
     ax.set_ylabel("ms to the error bound (tolerance 1e-6)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "time_to_bound.png"), dpi=120)
