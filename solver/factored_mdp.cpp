@@ -267,17 +267,21 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
   const int s0 = b0 * nh * no, s1 = b1 * nh * no;
   if (nh > 1) {
     thread_local std::vector<double> t, t2, u;  // scratch of this task's thread
+    thread_local std::vector<int> dead;
     t.resize(static_cast<std::size_t>(s1 - s0));
     t2.resize(static_cast<std::size_t>(s1 - s0));
     u.resize(static_cast<std::size_t>(s1 - s0));
+    TerminalOffsets(terminal.data() + s0, s1 - s0, dead);
     for (int a = 0; a < Actions(); ++a) {
       HeadingBlock(*this, a, b0, b1, V.data(), t, t2, u.data());
-      BackupColumn(&Q(s0, a), &R(s0, a), u.data(), terminal.data() + s0, s1 - s0, discount);
+      BackupColumn(&Q(s0, a), &R(s0, a), u.data(), dead, s1 - s0, discount);
     }
     held.Apply(s0, s1, discount, V, terminal.data(), Q);
     return MaxOverActions(Q, V, next, s0, s1);
   }
   thread_local std::vector<double> t, tt, u;  // scratch of this task's thread
+  thread_local std::vector<int> dead;
+  TerminalOffsets(terminal.data() + s0, s1 - s0, dead);
   t.resize(static_cast<std::size_t>(s1 - s0));
   tt.resize(4 * static_cast<std::size_t>(no));
   u.resize(static_cast<std::size_t>(s1 - s0));
@@ -290,7 +294,7 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
     } else {
       KroneckerRows(Pb[a], Po[a], V.data(), t.data(), tt.data(), u.data(), b0, b1, no);
     }
-    BackupColumn(&Q(s0, a), &R(s0, a), u.data(), terminal.data() + s0, s1 - s0, discount);
+    BackupColumn(&Q(s0, a), &R(s0, a), u.data(), dead, s1 - s0, discount);
   }
   held.Apply(s0, s1, discount, V, terminal.data(), Q);
   return MaxOverActions(Q, V, next, s0, s1);

@@ -6,19 +6,28 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace mmrl::solver {
 
-/// q[i] = terminal[i] ? 0 : r[i] + discount * pv[i] for i in [0, n): one action's column of a
-/// block of Q from its rewards and its backed-up values (P V). Terminal states are few, so the
-/// column is computed whole (a loop of one type, which the compiler vectorises) and they are
-/// zeroed after; their stored value is the same 0.
-inline void BackupColumn(double* __restrict q, const double* __restrict r, const double* __restrict pv,
-                         const unsigned char* __restrict terminal, int n, double discount) {
-  for (int i = 0; i < n; ++i) q[i] = r[i] + discount * pv[i];
+/// The offsets i in [0, n) of the terminal states of a block (terminal[i] != 0), into `out`.
+inline void TerminalOffsets(const unsigned char* terminal, int n, std::vector<int>& out) {
+  out.clear();
   for (int i = 0; i < n; ++i) {
-    if (terminal[i]) q[i] = 0.0;
+    if (terminal[i]) out.push_back(i);
   }
+}
+
+/// q[i] = terminal ? 0 : r[i] + discount * pv[i] for i in [0, n), the terminal offsets listed
+/// in `terminal` (TerminalOffsets): one action's column of a block of Q from its rewards and its
+/// backed-up values (P V). Terminal states are few, so the column is computed whole (a loop of
+/// one type, which the compiler vectorises) and they are zeroed after; their stored value is the
+/// same 0. The list is made once per block, not per action: scanning the flags per action was
+/// 12% of a sweep on the medium benchmark MDP.
+inline void BackupColumn(double* __restrict q, const double* __restrict r, const double* __restrict pv,
+                         const std::vector<int>& terminal, int n, double discount) {
+  for (int i = 0; i < n; ++i) q[i] = r[i] + discount * pv[i];
+  for (const int i : terminal) q[i] = 0.0;
 }
 
 /// For states [begin, end): next(s) = max_a Q(s, a); returns max |next(s) - V(s)| (the block's
