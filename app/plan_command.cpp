@@ -93,8 +93,14 @@ int Plan(const PlanRequest& r) {
     const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
     s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
   } else {
-    const solver::FactoredMdp m = bench::ReadFactoredMdp(r.mdp_dir);
-    s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
+    solver::FactoredMdp m = bench::ReadFactoredMdp(r.mdp_dir);
+    m.Densify();  // as the engine plans its learned modules: mostly full factors take the dense products
+    double dense_bytes = 0;
+    for (const auto* copies : {&m.Pb_dense, &m.Po_dense, &m.Ph_dense}) {
+      for (const auto& f : *copies) dense_bytes += static_cast<double>(f.size()) * 8.0;
+    }
+    s = Run(m, r, MsSince(t),
+            static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0 + dense_bytes);
     s.flops_per_sweep = m.FlopsPerSweep();
   }
   const auto& v = s.result;

@@ -55,9 +55,11 @@ if(MMRL_BUILD_BENCH)
 endif()
 
 # AI-Toolbox's value iteration as a measured peer of `mmrl plan` (scripts/planner_bench.sh
-# --aitoolbox): built only when MMRL_AITOOLBOX_DIR names a copy of AI-Toolbox's source (its
-# include/ and src/), which never enters this repository. Its five MDP sources are compiled here
-# with our flags, so both solvers get the same g++ and options.
+# --aitoolbox): configured only when MMRL_AITOOLBOX_DIR names a copy of AI-Toolbox's source (its
+# include/ and src/), which never enters this repository, and built only when asked for by name
+# (EXCLUDE_FROM_ALL: the suite's builds never compile it). The five AI-Toolbox sources its value
+# iteration needs (sparse model, value iteration, MDP utilities, seeder, probability utilities)
+# are compiled here with our flags, so both solvers get the same g++ and options.
 set(MMRL_AITOOLBOX_DIR "" CACHE PATH "a copy of AI-Toolbox's source, for the planner benchmark's peer (empty: not built)")
 if(MMRL_AITOOLBOX_DIR)
   set(aitoolbox_sources MDP/SparseModel.cpp MDP/Algorithms/ValueIteration.cpp MDP/Utils.cpp Seeder.cpp Utils/Probability.cpp)
@@ -67,7 +69,7 @@ if(MMRL_AITOOLBOX_DIR)
       message(FATAL_ERROR "MMRL_AITOOLBOX_DIR=${MMRL_AITOOLBOX_DIR}: ${f} is missing (expected AI-Toolbox's source tree)")
     endif()
   endforeach()
-  add_executable(mmrl_aitoolbox_vi planner/aitoolbox_vi.cpp ${aitoolbox_sources})
+  add_executable(mmrl_aitoolbox_vi EXCLUDE_FROM_ALL planner/aitoolbox_vi.cpp ${aitoolbox_sources})
   target_include_directories(mmrl_aitoolbox_vi SYSTEM PRIVATE "${MMRL_AITOOLBOX_DIR}/include")
   target_link_libraries(mmrl_aitoolbox_vi PRIVATE mmrl::bench_planner fmt::fmt Boost::headers Eigen3::Eigen mmrl_options)
 endif()

@@ -18,7 +18,6 @@ Every program is started from an argument list (no shell).
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -46,12 +45,12 @@ def run_json(argv):
 
 def generate(root, name, here, mmrl):
     folder = os.path.join(root, name)
-    if os.path.exists(os.path.join(folder, "meta.json")):
-        return folder
-    if name in LEARNED:
+    if name in LEARNED:  # exported anew every run (a few seconds): it follows the config and the code
         config, module = LEARNED[name]
         subprocess.run([mmrl, "export-mdp", os.path.join(here, "..", config), "--module", module, "--joint",
                         "-o", folder], check=True, capture_output=True)
+        return folder
+    if os.path.exists(os.path.join(folder, "meta.json")):  # generated once: gen_mdp.py is deterministic
         return folder
     nb, k = SIZES[name]
     gen = os.path.join(here, "..", "bench", "planner", "gen_mdp.py")
@@ -96,26 +95,12 @@ def bytes_per_explicit_sweep(r):
     return r["nonzeros"] * 12 + (S + 1) * 4 * A + 2 * S * A * 8  # values + columns, row pointers, R and Q
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--mmrl", required=True)
-    ap.add_argument("--limits", required=True)
-    ap.add_argument("--mdp-root", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--sizes", default="small,medium,large,learned-left")
-    ap.add_argument("--revision", default="unknown")
-    ap.add_argument("--aitoolbox", help="mmrl_aitoolbox_vi (built with -DMMRL_AITOOLBOX_DIR): AI-Toolbox as a peer")
-    args = ap.parse_args()
-    here = os.path.dirname(os.path.abspath(__file__))
-    os.makedirs(args.out, exist_ok=True)
+def measure(args, here, scratch):
+    """Every run of every size, and the machine's limits read before each size and after the last."""
     # The machine swings about 2x between moments: measure its limits before every size and take
     # the best of all (its capability), keeping every reading in planner.json.
     readings = [run_json([args.limits])]
     rows = []
-    scratch = tempfile.mkdtemp(prefix="mmrl_planner_v_")  # V of each solver, to compare; removed at the end
-    for name in args.sizes.split(","):
-        if name not in SIZES and name not in LEARNED:
-            sys.exit(f"planner bench: --sizes: unknown size '{name}' (expected {', '.join([*SIZES, *LEARNED])})")
     for name in args.sizes.split(","):
         folder = generate(args.mdp_root, name, here, args.mmrl)
         gamma = LEARNED_GAMMA if name in LEARNED else GAMMA
@@ -135,7 +120,9 @@ def main():
                         argv += ["--save-v", v_ours]
                     r = run_json(argv)
                     r.update(size=name, solver="mmrl", scipy_factored_ms_per_sweep=scipy_ms)
-                    if form.startswith("explicit"):
+                    if method != "value-iteration":
+                        pass  # an LU per improvement: no sweep rate to set against the machine
+                    elif form.startswith("explicit"):
                         r["gb_per_s"] = bytes_per_explicit_sweep(r) / (r["ms_per_sweep"] * 1e6)
                     else:
                         r["gflop_per_s"] = r["flops_per_sweep"] / (r["ms_per_sweep"] * 1e6)
@@ -152,6 +139,26 @@ def main():
             r["mmrl_factored_speedup"] = {str(x["threads"]): r["solve_ms"] / x["solve_ms"] for x in ours}
             rows.append(r)
     readings.append(run_json([args.limits]))
+    return readings, rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mmrl", required=True)
+    ap.add_argument("--limits", required=True)
+    ap.add_argument("--mdp-root", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--sizes", default="small,medium,large,learned-left")
+    ap.add_argument("--revision", default="unknown")
+    ap.add_argument("--aitoolbox", help="mmrl_aitoolbox_vi (built with -DMMRL_AITOOLBOX_DIR): AI-Toolbox as a peer")
+    args = ap.parse_args()
+    here = os.path.dirname(os.path.abspath(__file__))
+    os.makedirs(args.out, exist_ok=True)
+    for name in args.sizes.split(","):
+        if name not in SIZES and name not in LEARNED:
+            sys.exit(f"planner bench: --sizes: unknown size '{name}' (expected {', '.join([*SIZES, *LEARNED])})")
+    with tempfile.TemporaryDirectory(prefix="mmrl_planner_v_") as scratch:  # each solver's V, to compare
+        readings, rows = measure(args, here, scratch)
     limits = best_of(readings)
     for r in rows:  # ratios against the best limits of the whole run
         t = str(r["threads"])
@@ -162,7 +169,6 @@ def main():
             r["times_the_bound"] = 1.0 / r["share_of_multiply_add_rate"]  # ms per sweep / (flops / rate)
     result = {"revision": args.revision, "gamma": GAMMA, "learned_gamma": LEARNED_GAMMA, "tolerance": TOL, "limits": limits,
               "limit_readings": readings, "runs": rows}
-    shutil.rmtree(scratch, ignore_errors=True)
     json.dump(result, open(os.path.join(args.out, "planner.json"), "w"), indent=1)
     write_tables(result, args.out)
     plot(rows, args.out)

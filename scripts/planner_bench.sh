@@ -8,17 +8,20 @@
 # include/ and src/, or a git repository, which is exported into build/aitoolbox-src); it is built
 # into build/release with our flags and never enters this repository.
 set -euo pipefail
-cd "$(dirname "$0")/.."
 out=out/planner
 aitoolbox=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --aitoolbox) [ $# -ge 2 ] || { echo "planner_bench.sh: --aitoolbox needs a folder" >&2; exit 2; }; aitoolbox=$2; shift 2 ;;
+    --aitoolbox)
+      [ $# -ge 2 ] || { echo "planner_bench.sh: --aitoolbox needs a folder" >&2; exit 2; }
+      [ -d "$2" ] || { echo "planner_bench.sh: --aitoolbox '$2': no such folder" >&2; exit 2; }
+      aitoolbox=$(cd "$2" && pwd); shift 2 ;;  # absolute, before the cd below
     -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     -*) echo "planner_bench.sh: unknown option '$1' (expected [OUT] [--aitoolbox DIR])" >&2; exit 2 ;;
-    *) out=$1; shift ;;
+    *) out=$(realpath -m -- "$1"); shift ;;
   esac
 done
+cd "$(dirname "$0")/.."
 ./scripts/build.sh
 peer=()
 if [ -n "$aitoolbox" ]; then

@@ -82,8 +82,9 @@ int SectorFinder::Of(double x, double y) const {
   // only, so its rounding does not matter), kept in range.
   double a = ApproxAtan2(y, x) + 0.5 * width_;
   if (a < 0.0) a += 2.0 * std::numbers::pi;
+  if (!(a >= 0.0 && a < 8.0)) return BearingSector(std::atan2(y, x), sectors_);  // not finite: as before
   int k = static_cast<int>(a * inverse_width_);
-  if (k >= sectors_ || k < 0) k = 0;
+  if (k >= sectors_) k = 0;
   const double k0x = edge_x_[static_cast<std::size_t>(k)], k0y = edge_y_[static_cast<std::size_t>(k)];
   const double k1x = edge_x_[static_cast<std::size_t>(k) + 1], k1y = edge_y_[static_cast<std::size_t>(k) + 1];
   // cross(e, v) = |v| sin(angle from e to v); |v| <= |x| + |y|. Inside the wedge (narrower than

@@ -8,9 +8,9 @@
 // that knows no terminal mask (gen_mdp.py's rule): a terminal state's row becomes a self-loop with
 // reward 0 in every action, so its value stays 0. AI-Toolbox stops when max |V_k - V_(k-1)| is not
 // above the tolerance, but treats any tolerance within 1e-6 of 0 as 0 and then runs the whole
-// horizon (checkDifferentSmall), so the tolerance it is given is the next double above the one
-// asked for when that lies within 1e-6 of 0; the stopping rule is then ours (our residual is the
-// same max |V_k - V_(k-1)|).
+// horizon (checkDifferentSmall), so a tolerance of exactly 1e-6 (the benchmark's) is given as the
+// next double above it, and one below 1e-6 is refused: AI-Toolbox cannot stop there. The stopping
+// rule is then ours (our residual is the same max |V_k - V_(k-1)|).
 #include <AIToolbox/MDP/Algorithms/ValueIteration.hpp>
 #include <AIToolbox/MDP/SparseModel.hpp>
 #include <fmt/format.h>
@@ -18,9 +18,11 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,7 +64,7 @@ Args Parse(int argc, char** argv) {
     if (flag == "--mdp") a.mdp = value;
     else if (flag == "--save-v") a.save_v = value;
     else if (flag == "--gamma") a.gamma = Number(flag, value, 0.0, 0.999999999);
-    else if (flag == "--tolerance") a.tolerance = Number(flag, value, 0.0, 1.0);
+    else if (flag == "--tolerance") a.tolerance = Number(flag + " (AI-Toolbox reads one below 1e-6 as none)", value, 1e-6, 1.0);
     else if (flag == "--horizon") a.horizon = Number(flag, value, 1u, 100000000u);
     else throw std::invalid_argument("unknown option '" + flag + "'\n" + kUsage);
   }
@@ -111,9 +113,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const AIToolbox::MDP::SparseModel model = ToModel(mmrl::bench::ReadExplicitMdp(args.mdp), args.gamma);
     const auto t1 = std::chrono::steady_clock::now();
-    // The pitfall above: a tolerance within 1e-6 of 0 would mean "no tolerance".
-    double tolerance = args.tolerance;
-    while (tolerance > 0.0 && tolerance <= 1e-6) tolerance = std::nextafter(tolerance, 1.0);
+    // The pitfall above: 1e-6 itself would mean "no tolerance" (smaller ones are refused by Parse).
+    const double tolerance = args.tolerance <= 1e-6 ? std::nextafter(1e-6, 1.0) : args.tolerance;
     AIToolbox::MDP::ValueIteration vi(args.horizon, tolerance);
     const auto [variation, vf, q] = vi(model);
     const auto t2 = std::chrono::steady_clock::now();

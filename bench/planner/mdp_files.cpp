@@ -353,7 +353,6 @@ solver::FactoredMdp ReadFactoredMdp(const std::string& folder) {
   } catch (const std::invalid_argument& e) {
     throw MdpFileError(folder + ": " + e.what());
   }
-  m.Densify();  // as the engine plans its learned modules: mostly full factors take the dense products
   return m;
 }
 

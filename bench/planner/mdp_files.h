@@ -29,9 +29,8 @@ inline constexpr long kMaxMdpDimension = 2147483647;
 /// the file holds (before anything is allocated), every probability finite and in [0, 1], every
 /// row of a factor (and every non-terminal row of a joint matrix) summing to 1 within 1e-6, every
 /// reward finite, and the files listed in meta.json present with the sizes it records.
-/// Reads the factored form from `dir` (MdpFileError on any problem, naming file and line), with
-/// the dense copies filled when the factors are mostly full (FactoredMdp::Densify), as the engine
-/// plans its own learned modules.
+/// Reads the factored form from `dir` (MdpFileError on any problem, naming file and line); the
+/// dense copies are left empty (FactoredMdp::Densify fills them).
 solver::FactoredMdp ReadFactoredMdp(const std::string& dir);
 /// Reads the explicit form: the P_<a>.mtx files when present, else kron(Pb_a, Po_a) of the factors.
 solver::SparseMdp ReadExplicitMdp(const std::string& dir);

@@ -96,7 +96,7 @@ TEST(SectorFinder, EqualsBearingSectorOfTheArcTangentEverywhere) {
       }
     }
     for (const auto& [x, y] : std::vector<std::pair<double, double>>{
-             {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {-1, 1e-300}, {-1, -1e-300}, {-1, -0.0}, {0, 0}, {1e-300, 1e-300}}) {
+             {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {-1, 1e-300}, {-1, -1e-300}, {-1, -0.0}, {0, 0}, {-0.0, 0.0}, {-0.0, -0.0}, {0.0, -0.0}, {1e-300, 1e-300}}) {
       check(x, y);
     }
   }

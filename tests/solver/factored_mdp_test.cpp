@@ -267,45 +267,48 @@ namespace {
 // The sparse kernel's loops (16 columns in registers, four ball rows side by side, tails of each)
 // must round every number as the plain loops do: T = Pb W, then U = T Po^T, each sum from 0 in
 // the factors' column order, then Q = R + gamma U (0 at terminals). 53 opponent cells = 3 x 16
-// + 4 + 1 and 61 ball rows in blocks that are not multiples of 4 reach every tail.
+// + 4 + 1 reach both column tails; 61, 42 and 23 ball rows make blocks of 16/16/16/13, 14/14/14
+// and 12/11 rows: row tails of 1, 2 and 3 beside the groups of four.
 TEST(FactoredMdp, SparseKernelRoundsAsThePlainLoops) {
-  FactoredMdp f = RandomFactored(61, 53, 3, 43);
-  for (int a = 0; a < f.Actions(); ++a) {  // rows of up to 9 terms, as the benchmark's
-    std::mt19937_64 rng(77 + a);
-    f.Pb[a] = RandomFactor(f.nb, 9, rng);
-    f.Po[a] = RandomFactor(f.no, 7, rng);
-  }
-  ASSERT_GT(f.SweepBlocks(), 1);
-  Eigen::VectorXd V(f.States());
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-3.0, 3.0);
-  for (int s = 0; s < f.States(); ++s) V[s] = f.terminal[static_cast<std::size_t>(s)] ? 0.0 : u(rng);
-  const double gamma = 0.95;
-  for (const bool avx2 : {false, true}) {
-    AllowAvx2(avx2);
-    Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(f.States(), f.Actions());
-    Backup(f, gamma, V, Q);
-    for (int a = 0; a < f.Actions(); ++a) {
-      const Factor &pb = f.Pb[a], &po = f.Po[a];
-      std::vector<double> t(static_cast<std::size_t>(f.no));
-      for (int b = 0; b < f.nb; ++b) {
-        for (int o = 0; o < f.no; ++o) {
-          double acc = 0.0;
-          for (Factor::InnerIterator it(pb, b); it; ++it) acc += it.value() * V[it.col() * f.no + o];
-          t[static_cast<std::size_t>(o)] = acc;
-        }
-        for (int o = 0; o < f.no; ++o) {
-          double acc = 0.0;
-          for (Factor::InnerIterator it(po, o); it; ++it) acc += it.value() * t[static_cast<std::size_t>(it.col())];
-          const int s = b * f.no + o;
-          const double want = f.terminal[static_cast<std::size_t>(s)] ? 0.0 : f.R(s, a) + gamma * acc;
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(want), std::bit_cast<std::uint64_t>(Q(s, a)))
-              << "avx2 " << avx2 << " action " << a << " state " << s;
+  for (const int nb : {61, 42, 23}) {
+    FactoredMdp f = RandomFactored(nb, 53, 3, 43);
+    for (int a = 0; a < f.Actions(); ++a) {  // rows of up to 9 terms, as the benchmark's
+      std::mt19937_64 rng(77 + a);
+      f.Pb[a] = RandomFactor(f.nb, 9, rng);
+      f.Po[a] = RandomFactor(f.no, 7, rng);
+    }
+    ASSERT_GT(f.SweepBlocks(), 1);
+    Eigen::VectorXd V(f.States());
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (int s = 0; s < f.States(); ++s) V[s] = f.terminal[static_cast<std::size_t>(s)] ? 0.0 : u(rng);
+    const double gamma = 0.95;
+    for (const bool avx2 : {false, true}) {
+      AllowAvx2(avx2);
+      Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(f.States(), f.Actions());
+      Backup(f, gamma, V, Q);
+      for (int a = 0; a < f.Actions(); ++a) {
+        const Factor &pb = f.Pb[a], &po = f.Po[a];
+        std::vector<double> t(static_cast<std::size_t>(f.no));
+        for (int b = 0; b < f.nb; ++b) {
+          for (int o = 0; o < f.no; ++o) {
+            double acc = 0.0;
+            for (Factor::InnerIterator it(pb, b); it; ++it) acc += it.value() * V[it.col() * f.no + o];
+            t[static_cast<std::size_t>(o)] = acc;
+          }
+          for (int o = 0; o < f.no; ++o) {
+            double acc = 0.0;
+            for (Factor::InnerIterator it(po, o); it; ++it) acc += it.value() * t[static_cast<std::size_t>(it.col())];
+            const int s = b * f.no + o;
+            const double want = f.terminal[static_cast<std::size_t>(s)] ? 0.0 : f.R(s, a) + gamma * acc;
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(want), std::bit_cast<std::uint64_t>(Q(s, a)))
+                << "nb " << nb << " avx2 " << avx2 << " action " << a << " state " << s;
+          }
         }
       }
     }
+    AllowAvx2(true);
   }
-  AllowAvx2(true);
 }
 
 }  // namespace
