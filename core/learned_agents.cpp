@@ -28,8 +28,10 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
   return system;
 }
 
-std::shared_ptr<const std::vector<std::vector<int>>> MakeGreedyTables(const LearnedSystem& sys) {
-  auto tables = std::make_shared<std::vector<std::vector<int>>>();
+}  // namespace
+
+std::shared_ptr<const GreedyTables> MakeGreedyTables(const LearnedSystem& sys) {
+  auto tables = std::make_shared<GreedyTables>();
   const auto add = [&](const Eigen::MatrixXd& Q) {
     std::vector<int> best(static_cast<std::size_t>(Q.rows()));
     for (int s = 0; s < Q.rows(); ++s) best[static_cast<std::size_t>(s)] = solver::GreedyAction(Q, s);
@@ -39,8 +41,6 @@ std::shared_ptr<const std::vector<std::vector<int>>> MakeGreedyTables(const Lear
   add(sys.pooled.Q);
   return tables;
 }
-
-}  // namespace
 
 ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module,
                          std::optional<GateConfig> gate)

@@ -62,6 +62,12 @@ struct LearnedSystem {
   DecisionRule Decisions() const { return {decision_steps, change_cap}; }
 };
 
+/// Each module's greedy action per state (solver::GreedyAction of its Q), the pooled module's
+/// last: made once per agent prototype and shared by its Fresh() copies, so a decision is a
+/// lookup instead of a walk across a row of a column-major Q.
+using GreedyTables = std::vector<std::vector<int>>;
+std::shared_ptr<const GreedyTables> MakeGreedyTables(const LearnedSystem& system);
+
 /// Which agent to build.
 enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
 
@@ -87,9 +93,7 @@ class ModuleAgent final : public Agent {
   /// here), picks the module; returns its action when `decide`, else the held one.
   int ActGated(const Observation& obs, int s, bool decide);
 
-  /// Each module's greedy action per state (GreedyAction of its Q; the pooled module last): made
-  /// once by the public constructor and shared by every Fresh() copy, so a decision is a lookup.
-  using GreedyTables = std::vector<std::vector<int>>;
+  /// The tables are made by the public constructor and shared by every Fresh() copy.
   ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, GateConfig gate,
               std::shared_ptr<const GreedyTables> greedy);
   int Greedy(int module, int s) const;  // module -1: the pooled one

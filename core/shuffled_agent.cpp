@@ -29,7 +29,12 @@ const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_p
 
 ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
                                          std::shared_ptr<const std::vector<ModuleRun>> runs)
-    : system_(std::move(system)), runs_(Checked(system_, runs)), clock_(system_->Decisions()) {}
+    : ShuffledModuleAgent(system, runs, system ? MakeGreedyTables(*system) : nullptr) {}
+
+ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
+                                         std::shared_ptr<const std::vector<ModuleRun>> runs,
+                                         std::shared_ptr<const GreedyTables> greedy)
+    : system_(std::move(system)), runs_(Checked(system_, runs)), greedy_(std::move(greedy)), clock_(system_->Decisions()) {}
 
 void ShuffledModuleAgent::Reset(const Observation&) {
   active_ = 0;
@@ -47,13 +52,15 @@ int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
   --remaining_;
   const bool decide = clock_.Decide(obs);
   if (!decide) return action_;
-  const Eigen::MatrixXd& Q = system_->modules[static_cast<std::size_t>(active_)].Q;
+  const std::vector<int>& best = (*greedy_)[static_cast<std::size_t>(active_)];
   const int s = StateOf(system_->cells, obs);
-  MMRL_VALIDATE(s >= 0 && s < Q.rows());
-  action_ = solver::GreedyAction(Q, s);
+  MMRL_VALIDATE(s >= 0 && s < static_cast<int>(best.size()));
+  action_ = best[static_cast<std::size_t>(s)];
   return action_;
 }
 
-std::unique_ptr<Agent> ShuffledModuleAgent::Fresh() const { return std::make_unique<ShuffledModuleAgent>(system_, runs_); }
+std::unique_ptr<Agent> ShuffledModuleAgent::Fresh() const {
+  return std::unique_ptr<Agent>(new ShuffledModuleAgent(system_, runs_, greedy_));
+}
 
 }  // namespace mmrl::core

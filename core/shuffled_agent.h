@@ -36,8 +36,12 @@ class ShuffledModuleAgent final : public Agent {
   std::unique_ptr<Agent> Fresh() const override;
 
  private:
+  ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs,
+                      std::shared_ptr<const GreedyTables> greedy);
+
   std::shared_ptr<const LearnedSystem> system_;
   std::shared_ptr<const std::vector<ModuleRun>> runs_;
+  std::shared_ptr<const GreedyTables> greedy_;  // shared by Fresh() copies
   int active_ = 0;
   int remaining_ = 0;
   DecisionClock clock_;  // the system's decision rule
