@@ -9,16 +9,19 @@ namespace mmrl::sim {
 OmniCamera::OmniCamera(const CameraConfig& config)
     : config_(config), layout_(config.Layout()), sectors_((layout_.Validate(), layout_.sectors)) {}
 
-Viewpoint::Viewpoint(double rx, double ry, double theta) : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
+core::Direction OmniCamera::Toward(const Viewpoint& at, double x, double y) {
+  const double dx = x - at.x;
+  const double dy = y - at.y;
+  const double c = at.cos_theta, s = at.sin_theta;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
 
 ImagePoint OmniCamera::See(const Viewpoint& at, double x, double y) const {
   const double dx = x - at.x;
   const double dy = y - at.y;
-  const double c = at.cos_theta, s = at.sin_theta;
-  const double local_x = c * dx + s * dy;
-  const double local_y = -s * dx + c * dy;
   ImagePoint p;
-  p.direction = {local_x, local_y};
+  p.direction = Toward(at, x, y);
+  const double local_x = p.direction.x, local_y = p.direction.y;
   const double d = std::hypot(dx, dy);
   p.image_radius = d / (d + config_.mirror_scale);
 

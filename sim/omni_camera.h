@@ -4,6 +4,7 @@
 // last edge is "not seen". Sector 0 is centred straight ahead; sectors go counter-clockwise.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "core/agent.h"
@@ -45,7 +46,7 @@ class SectorFinder {
 /// Where the camera stands: the robot's position and the cosine and sine of its heading, taken
 /// once for every object seen in one image.
 struct Viewpoint {
-  Viewpoint(double rx, double ry, double theta);
+  Viewpoint(double rx, double ry, double theta) : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
   double x, y, cos_theta, sin_theta;
 };
 
@@ -57,6 +58,9 @@ class OmniCamera {
   ImagePoint See(double rx, double ry, double theta, double x, double y) const { return See(Viewpoint(rx, ry, theta), x, y); }
   /// The same, from a viewpoint shared by the objects of one image (the same numbers).
   ImagePoint See(const Viewpoint& at, double x, double y) const;
+  /// Only the direction See(at, x, y) gives (no ring, no cell): for a landmark whose bearing is
+  /// all that is used.
+  static core::Direction Toward(const Viewpoint& at, double x, double y);
   /// The cell layout (sectors x rings).
   const core::CellLayout& Layout() const { return layout_; }
 

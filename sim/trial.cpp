@@ -12,24 +12,26 @@
 namespace mmrl::sim {
 namespace {
 
-core::Observation Observe(const SoccerWorld& world, const OmniCamera& camera, const SectorFinder& headings,
-                          const Vec2& landmark, int behaviour) {
+// Where the three bodies are after a step: read once for the finite check, the image and the trace.
+BodyPositions Positions(const SoccerWorld& world) {
   const Pose r = world.Robot();
-  const Vec2 b = world.Ball();
-  const Vec2 o = world.Opponent();
-  const Viewpoint at(r.x, r.y, r.theta);  // one cosine and sine of the heading for the three objects
-  const ImagePoint ball = camera.See(at, b.x, b.y);
-  const ImagePoint opp = camera.See(at, o.x, o.y);
-  const core::Direction to_landmark = camera.See(at, landmark.x, landmark.y).direction;
+  const Vec2 b = world.Ball(), o = world.Opponent();
+  return {r.x, r.y, r.theta, b.x, b.y, o.x, o.y};
+}
+
+core::Observation Observe(const BodyPositions& p, const OmniCamera& camera, const SectorFinder& headings,
+                          const Vec2& landmark, int behaviour) {
+  const Viewpoint at(p.robot_x, p.robot_y, p.robot_theta);  // one cosine and sine of the heading per image
+  const ImagePoint ball = camera.See(at, p.ball_x, p.ball_y);
+  const ImagePoint opp = camera.See(at, p.opp_x, p.opp_y);
+  const core::Direction to_landmark = OmniCamera::Toward(at, landmark.x, landmark.y);  // its bearing only
   return {ball.cell, opp.cell, behaviour, ball.direction, to_landmark,
           camera.Layout().headings > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
 }
 
-bool Finite(const SoccerWorld& world) {
-  const Pose r = world.Robot();
-  const Vec2 b = world.Ball(), o = world.Opponent();
-  return std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.theta) && std::isfinite(b.x) &&
-         std::isfinite(b.y) && std::isfinite(o.x) && std::isfinite(o.y);
+bool Finite(const BodyPositions& p) {
+  return std::isfinite(p.robot_x) && std::isfinite(p.robot_y) && std::isfinite(p.robot_theta) &&
+         std::isfinite(p.ball_x) && std::isfinite(p.ball_y) && std::isfinite(p.opp_x) && std::isfinite(p.opp_y);
 }
 
 }  // namespace
@@ -101,7 +103,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
   const double dt = spec.episode.control_period / spec.episode.substeps;
   const Vec2 landmark{0.5 * spec.field.width, spec.field.length};  // the far goal's centre
 
-  core::Observation obs = Observe(world, camera, headings, landmark, schedule.At(0, rng));
+  core::Observation obs = Observe(Positions(world), camera, headings, landmark, schedule.At(0, rng));
   agent.Reset(obs);
   for (int step = 0; step < spec.episode.max_steps; ++step) {
     obs.true_behaviour = schedule.At(step, rng);  // drawn once per switch (At(0) above already drew step 0)
@@ -115,20 +117,17 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       caught = world.BallInCatchZone();
     }
     result.steps = step + 1;
-    if (!Finite(world)) {  // a non-finite step never reaches the models or the trace
+    const BodyPositions at = Positions(world);
+    if (!Finite(at)) {  // a non-finite step never reaches the models or the trace
       result.outcome = Outcome::kInvalid;
       break;
     }
-    core::Observation next = Observe(world, camera, headings, landmark, obs.true_behaviour);
+    core::Observation next = Observe(at, camera, headings, landmark, obs.true_behaviour);
     if (world.Collided()) next.opp_cell = cells.Terminal();
     else if (caught) next.ball_cell = cells.Terminal();
 
     if (options.on_transition) options.on_transition(obs, action, next);
-    if (options.record_brief || options.record_trace) {
-      const Pose r = world.Robot();
-      const Vec2 b = world.Ball(), o = world.Opponent();
-      RecordStep(agent, obs, action, step, {r.x, r.y, r.theta, b.x, b.y, o.x, o.y}, result, options);
-    }
+    if (options.record_brief || options.record_trace) RecordStep(agent, obs, action, step, at, result, options);
     if (world.Collided()) {
       result.outcome = Outcome::kCollided;
       break;
