@@ -7,7 +7,31 @@
 namespace mmrl::sim {
 
 OmniCamera::OmniCamera(const CameraConfig& config)
-    : config_(config), layout_(config.Layout()), sectors_((layout_.Validate(), layout_.sectors)) {}
+    : config_(config), layout_(config.Layout()), sectors_((layout_.Validate(), layout_.sectors)) {
+  for (const double e : config_.ring_edges) {
+    // r = d / (d + s) is below e exactly when d < D. A relative change delta in d moves r by
+    // delta (1 - e) relatively, so delta (1 - e) = 1e-9 keeps every test a million times wider
+    // than the roundings of hypot, the division and dx^2 + dy^2 (each below 1e-15).
+    // Edges within 1e-6 of 1 (r hardly moves with d there) always take the exact radius.
+    const double D = e * config_.mirror_scale / (1.0 - e);
+    const double delta = 1e-9 / (1.0 - e);
+    const bool usable = e > 0.0 && e <= 1.0 - 1e-6 && std::isfinite(D) && D > 0.0;
+    sure_inside_.push_back(usable ? D * D * (1.0 - 2.0 * delta) : -1.0);  // -1 / +inf: always exact
+    sure_outside_.push_back(usable ? D * D * (1.0 + 2.0 * delta) : INFINITY);
+  }
+}
+
+int OmniCamera::RingOfRadius(double image_radius) const {
+  for (int i = 0; i < static_cast<int>(config_.ring_edges.size()); ++i) {
+    if (image_radius < config_.ring_edges[i]) return i;
+  }
+  return -1;
+}
+
+double OmniCamera::ImageRadius(const ImagePoint& p) const {
+  const double d = std::hypot(p.offset_x, p.offset_y);
+  return d / (d + config_.mirror_scale);
+}
 
 core::Direction OmniCamera::Toward(const Viewpoint& at, double x, double y) {
   const double dx = x - at.x;
@@ -21,14 +45,22 @@ ImagePoint OmniCamera::See(const Viewpoint& at, double x, double y) const {
   const double dy = y - at.y;
   ImagePoint p;
   p.direction = Toward(at, x, y);
+  p.offset_x = dx;
+  p.offset_y = dy;
   const double local_x = p.direction.x, local_y = p.direction.y;
-  const double d = std::hypot(dx, dy);
-  p.image_radius = d / (d + config_.mirror_scale);
-
+  // The first edge with r < e, as RingOfRadius(ImageRadius(p)) finds it: edges surely passed or
+  // surely not are read off the squared distance; the first one too close to call (or a
+  // non-finite distance) hands the whole decision to the exact radius.
+  const double q = dx * dx + dy * dy;
+  const int edges = static_cast<int>(sure_inside_.size());
   int ring = -1;
-  for (int i = 0; i < static_cast<int>(config_.ring_edges.size()); ++i) {
-    if (p.image_radius < config_.ring_edges[i]) {
+  for (int i = 0; i < edges; ++i) {
+    if (q < sure_inside_[static_cast<std::size_t>(i)]) {
       ring = i;
+      break;
+    }
+    if (!(q > sure_outside_[static_cast<std::size_t>(i)])) {
+      ring = RingOfRadius(ImageRadius(p));
       break;
     }
   }

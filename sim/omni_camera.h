@@ -15,9 +15,9 @@ namespace mmrl::sim {
 
 /// One object in the image.
 struct ImagePoint {
-  core::Direction direction;  ///< where it is, in the robot's frame
-  double image_radius = 0.0;  ///< mirror image radius in [0, 1)
-  int cell = 0;               ///< CellLayout cell, or NotSeen()
+  core::Direction direction;   ///< where it is, in the robot's frame
+  double offset_x = 0.0, offset_y = 0.0;  ///< where it is from the robot, in the field's frame (m)
+  int cell = 0;                ///< CellLayout cell, or NotSeen()
   /// rad in [-pi, pi], counter-clockwise from the heading.
   double Bearing() const { return direction.Radians(); }
 };
@@ -61,13 +61,24 @@ class OmniCamera {
   /// Only the direction See(at, x, y) gives (no ring, no cell): for a landmark whose bearing is
   /// all that is used.
   static core::Direction Toward(const Viewpoint& at, double x, double y);
+  /// The mirror image radius r = d / (d + mirror_scale) in [0, 1) of a point See() gave, d its
+  /// distance (std::hypot). See() itself reads the ring from the squared distance where that is
+  /// clear by a wide margin, and from this r otherwise: the same ring either way.
+  double ImageRadius(const ImagePoint& p) const;
   /// The cell layout (sectors x rings).
   const core::CellLayout& Layout() const { return layout_; }
 
  private:
+  int RingOfRadius(double image_radius) const;  // -1: beyond the last edge
+
   CameraConfig config_;
   core::CellLayout layout_;
   SectorFinder sectors_;
+  // Per ring edge e: the squared distances below which r < e surely holds and above which r >= e
+  // surely does (D^2 (1 -+ 2 delta), D = e s / (1 - e) the edge's distance, delta = 1e-9 / (1 - e)
+  // for r's sensitivity to d near the edge); between them the exact radius decides (always, for
+  // an edge within 1e-6 of 1).
+  std::vector<double> sure_inside_, sure_outside_;
 };
 
 }  // namespace mmrl::sim

@@ -100,7 +100,7 @@ TEST(MirrorCamera, MirroredPoseAndObjectSeeTheMirroredCell) {
       const Vec2 mo = Mirror(o, width);
       const ImagePoint q = camera.See(mr.x, mr.y, mr.theta, mo.x, mo.y);
       ASSERT_LT(AngleGap(q.Bearing(), -p.Bearing()), 1e-9) << "draw " << i;
-      ASSERT_NEAR(q.image_radius, p.image_radius, 1e-12) << "draw " << i;
+      ASSERT_NEAR(camera.ImageRadius(q), camera.ImageRadius(p), 1e-12) << "draw " << i;
       if (DistanceToSectorEdge(p.Bearing(), sectors) < 1e-9) continue;  // an edge belongs to one side
       ++compared;
       ASSERT_EQ(q.cell, camera.Layout().MirrorCell(p.cell)) << "draw " << i << ": bearing " << p.Bearing();

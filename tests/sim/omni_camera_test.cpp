@@ -48,9 +48,9 @@ TEST(OmniCamera, SectorBoundariesAreCentredOnTheHeading) {
 
 TEST(OmniCamera, MirrorCompressesDistance) {
   const OmniCamera cam(CameraConfig{});
-  const double r1 = cam.See(0, 0, 0, 1.0, 0.0).image_radius;
-  const double r2 = cam.See(0, 0, 0, 2.0, 0.0).image_radius;
-  const double r3 = cam.See(0, 0, 0, 3.0, 0.0).image_radius;
+  const double r1 = cam.ImageRadius(cam.See(0, 0, 0, 1.0, 0.0));
+  const double r2 = cam.ImageRadius(cam.See(0, 0, 0, 2.0, 0.0));
+  const double r3 = cam.ImageRadius(cam.See(0, 0, 0, 3.0, 0.0));
   EXPECT_NEAR(r1, 1.0 / 1.5, 1e-12);
   EXPECT_GT(r2 - r1, r3 - r2);  // equal steps in distance shrink in the image
 }
@@ -98,6 +98,53 @@ TEST(SectorFinder, EqualsBearingSectorOfTheArcTangentEverywhere) {
     for (const auto& [x, y] : std::vector<std::pair<double, double>>{
              {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {-1, 1e-300}, {-1, -1e-300}, {-1, -0.0}, {0, 0}, {-0.0, 0.0}, {-0.0, -0.0}, {0.0, -0.0}, {1e-300, 1e-300}}) {
       check(x, y);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mmrl::sim
+
+namespace mmrl::sim {
+namespace {
+
+// The ring See() reads off the squared distance is the ring of the exact image radius
+// (the first edge e with hypot(dx, dy) / (hypot + s) < e): on random distances at every scale, at
+// each edge's distance and within 1e-15 to 1e-6 of it on both sides, with an edge within 1e-6 of
+// 1 (always exact) and with a mirror scale far from the default.
+TEST(OmniCamera, RingFromTheSquaredDistanceIsTheRingOfTheExactRadius) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), scale_exp(-4.0, 2.5);
+  for (const auto& [edges, scale] : std::vector<std::pair<std::vector<double>, double>>{
+           {{0.4, 0.6, 0.75, 0.9}, 0.5}, {{0.1, 0.5, 0.9999995}, 3.0}, {{0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9}, 0.05}}) {
+    CameraConfig config;
+    config.ring_edges = edges;
+    config.mirror_scale = scale;
+    const OmniCamera cam(config);
+    const auto& L = cam.Layout();
+    const auto check = [&](double d, double a) {
+      const ImagePoint p = cam.See(0.0, 0.0, 0.0, d * std::cos(a), d * std::sin(a));
+      const double r = cam.ImageRadius(p);
+      int ring = -1;
+      for (std::size_t i = 0; i < edges.size(); ++i) {
+        if (r < edges[i]) {
+          ring = static_cast<int>(i);
+          break;
+        }
+      }
+      if (ring < 0) {
+        ASSERT_EQ(p.cell, L.NotSeen()) << "d " << d;
+      } else {
+        ASSERT_NE(p.cell, L.NotSeen()) << "d " << d;
+        ASSERT_EQ(p.cell / L.sectors, ring) << "d " << d << " r " << r;  // Cell = ring * sectors + sector
+      }
+    };
+    for (int i = 0; i < 20000; ++i) check(std::pow(10.0, scale_exp(rng)), angle(rng));
+    for (const double e : edges) {
+      const double D = e * scale / (1.0 - e);
+      for (const double rel : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 3e-9, -3e-9, 1e-6, -1e-6}) {
+        for (const double a : {0.0, 0.3, 1.0, 2.5}) check(D * (1.0 + rel), a);
+      }
     }
   }
 }
