@@ -12,10 +12,13 @@ OmniCamera::OmniCamera(const CameraConfig& config)
     // r = d / (d + s) is below e exactly when d < D. A relative change delta in d moves r by
     // delta (1 - e) relatively, so delta (1 - e) = 1e-9 keeps every test a million times wider
     // than the roundings of hypot, the division and dx^2 + dy^2 (each below 1e-15).
-    // Edges within 1e-6 of 1 (r hardly moves with d there) always take the exact radius.
+    // Edges within 1e-6 of 1 (r hardly moves with d there) always take the exact radius, as do
+    // edge distances and mirror scales so extreme that D^2 would round in subnormal steps or
+    // overflow, or d + s could overflow in the exact rule (2^+-450: far outside any field).
     const double D = e * config_.mirror_scale / (1.0 - e);
     const double delta = 1e-9 / (1.0 - e);
-    const bool usable = e > 0.0 && e <= 1.0 - 1e-6 && std::isfinite(D) && D > 0.0;
+    const bool usable = e > 0.0 && e <= 1.0 - 1e-6 && std::isfinite(D) && D >= 0x1p-450 && D <= 0x1p450 &&
+                        config_.mirror_scale <= 0x1p450;
     sure_inside_.push_back(usable ? D * D * (1.0 - 2.0 * delta) : -1.0);  // -1 / +inf: always exact
     sure_outside_.push_back(usable ? D * D * (1.0 + 2.0 * delta) : INFINITY);
   }

@@ -109,22 +109,32 @@ namespace mmrl::sim {
 namespace {
 
 // The ring See() reads off the squared distance is the ring of the exact image radius
-// (the first edge e with hypot(dx, dy) / (hypot + s) < e): on random distances at every scale, at
-// each edge's distance and within 1e-15 to 1e-6 of it on both sides, with an edge within 1e-6 of
-// 1 (always exact) and with a mirror scale far from the default.
+// (the first edge e with hypot(dx, dy) / (hypot + s) < e, computed here from the inputs): on random
+// distances at every scale, at each edge's distance, within 1e-15 to 1e-6 of it and right at the
+// fast path's thresholds on both sides, with unsorted edges, an edge within 1e-6 of 1 (always
+// exact), mirror scales far from the default and extreme ones (the fast path must step aside).
 TEST(OmniCamera, RingFromTheSquaredDistanceIsTheRingOfTheExactRadius) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> angle(-kPi, kPi), scale_exp(-4.0, 2.5);
   for (const auto& [edges, scale] : std::vector<std::pair<std::vector<double>, double>>{
-           {{0.4, 0.6, 0.75, 0.9}, 0.5}, {{0.1, 0.5, 0.9999995}, 3.0}, {{0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9}, 0.05}}) {
+           {{0.4, 0.6, 0.75, 0.9}, 0.5},
+           {{0.1, 0.5, 0.9999995}, 3.0},
+           {{0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9}, 0.05},
+           {{0.75, 0.4, 0.9, 0.6}, 0.5},  // unsorted: still the first edge passed, in order
+           {{0.4, 0.6, 0.75, 0.9}, 1e-160},
+           {{0.5}, 0x1p512},
+           {{1e-200, 0.5}, 1e308}}) {
     CameraConfig config;
     config.ring_edges = edges;
     config.mirror_scale = scale;
     const OmniCamera cam(config);
     const auto& L = cam.Layout();
     const auto check = [&](double d, double a) {
-      const ImagePoint p = cam.See(0.0, 0.0, 0.0, d * std::cos(a), d * std::sin(a));
-      const double r = cam.ImageRadius(p);
+      const double x = d * std::cos(a), y = d * std::sin(a);
+      const ImagePoint p = cam.See(0.0, 0.0, 0.0, x, y);
+      ASSERT_EQ(p.offset_x, x);
+      ASSERT_EQ(p.offset_y, y);
+      const double h = std::hypot(x, y), r = h / (h + scale);
       int ring = -1;
       for (std::size_t i = 0; i < edges.size(); ++i) {
         if (r < edges[i]) {
@@ -133,20 +143,28 @@ TEST(OmniCamera, RingFromTheSquaredDistanceIsTheRingOfTheExactRadius) {
         }
       }
       if (ring < 0) {
-        ASSERT_EQ(p.cell, L.NotSeen()) << "d " << d;
+        ASSERT_EQ(p.cell, L.NotSeen()) << "scale " << scale << " d " << d;
       } else {
-        ASSERT_NE(p.cell, L.NotSeen()) << "d " << d;
-        ASSERT_EQ(p.cell / L.sectors, ring) << "d " << d << " r " << r;  // Cell = ring * sectors + sector
+        ASSERT_NE(p.cell, L.NotSeen()) << "scale " << scale << " d " << d;
+        ASSERT_EQ(p.cell / L.sectors, ring) << "scale " << scale << " d " << d << " r " << r;  // ring * sectors + sector
       }
     };
-    for (int i = 0; i < 20000; ++i) check(std::pow(10.0, scale_exp(rng)), angle(rng));
+    for (int i = 0; i < 20000 && !HasFatalFailure(); ++i) check(scale * std::pow(10.0, scale_exp(rng)), angle(rng));
     for (const double e : edges) {
-      const double D = e * scale / (1.0 - e);
-      for (const double rel : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 3e-9, -3e-9, 1e-6, -1e-6}) {
-        for (const double a : {0.0, 0.3, 1.0, 2.5}) check(D * (1.0 + rel), a);
+      const double D = e * scale / (1.0 - e), t = 1e-9 / (1.0 - e);
+      for (const double rel : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 3e-9, -3e-9, 1e-6, -1e-6, t * 0.999,
+                               -t * 0.999, t * 1.001, -t * 1.001}) {
+        for (const double a : {0.0, 0.3, 1.0, 2.5}) {
+          check(D * (1.0 + rel), a);
+          if (HasFatalFailure()) return;
+        }
       }
     }
   }
+  // Non-finite positions are never seen (a trial stops before they reach the camera; here the
+  // fast path must just not call them inside a ring).
+  const OmniCamera cam(CameraConfig{});
+  EXPECT_EQ(cam.See(0, 0, 0, INFINITY, 0.0).cell, cam.Layout().NotSeen());
 }
 
 }  // namespace
