@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -16,16 +15,8 @@ std::vector<double> LogPrior(int modules, const GateConfig& config, const GateCo
   if (context.switch_steps < 0) {
     throw std::invalid_argument("FilterGate: switch_steps must be >= 0, got " + std::to_string(context.switch_steps));
   }
-  std::vector<double> prior = context.prior;
-  if (prior.empty()) prior.assign(static_cast<std::size_t>(modules), 1.0);
-  if (static_cast<int>(prior.size()) != modules) {
-    throw std::invalid_argument("FilterGate: prior has " + std::to_string(prior.size()) + " weights for " +
-                                std::to_string(modules) + " modules");
-  }
-  const bool valid = std::all_of(prior.begin(), prior.end(), [](double w) { return std::isfinite(w) && w >= 0.0; });
-  const double total = std::accumulate(prior.begin(), prior.end(), 0.0);
-  if (!valid || !(total > 0.0)) throw std::invalid_argument("FilterGate: prior weights must be >= 0 with a positive sum");
-  for (double& w : prior) w = std::log(w / total);
+  std::vector<double> prior = NormalisedPrior(modules, context, "FilterGate");
+  for (double& w : prior) w = std::log(w);
   return prior;
 }
 

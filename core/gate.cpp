@@ -26,6 +26,24 @@ GateContext GateContext::UniformDraws(const ModuleMap& map, int switch_steps) {
   return c;
 }
 
+std::vector<double> NormalisedPrior(int modules, const GateContext& context, const char* who) {
+  std::vector<double> prior = context.prior;
+  if (prior.empty()) prior.assign(static_cast<std::size_t>(modules), 1.0);
+  if (static_cast<int>(prior.size()) != modules) {
+    throw std::invalid_argument(std::string(who) + ": prior has " + std::to_string(prior.size()) + " weights for " +
+                                std::to_string(modules) + " modules");
+  }
+  double total = 0.0;
+  bool valid = true;
+  for (double w : prior) {
+    valid = valid && std::isfinite(w) && w >= 0.0;
+    total += w;
+  }
+  if (!valid || !(total > 0.0)) throw std::invalid_argument(std::string(who) + ": prior weights must be >= 0 with a positive sum");
+  for (double& w : prior) w /= total;
+  return prior;
+}
+
 void Gate::ObserveHeld(std::span<const double> log_p, int frames) {
   if (frames < 1) throw std::invalid_argument("Gate::ObserveHeld: frames must be >= 1, got " + std::to_string(frames));
   thread_local std::vector<double> p;  // one buffer per thread: a gate serves one trial at a time

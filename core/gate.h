@@ -26,6 +26,10 @@ struct GateContext {
   static GateContext UniformDraws(const ModuleMap& map, int switch_steps);
 };
 
+/// `context.prior` checked and normalised to sum 1 (uniform when empty): std::invalid_argument
+/// naming `who` unless it has one finite weight >= 0 per module with a positive sum.
+std::vector<double> NormalisedPrior(int modules, const GateContext& context, const char* who);
+
 /// A gate over a fixed number of modules. One instance serves one trial at a time.
 class Gate {
  public:

@@ -3,6 +3,7 @@
 
 #include "core/filter_gate.h"
 #include "core/gate.h"
+#include "core/hmm_gate.h"
 #include "core/likelihood_gate.h"
 
 namespace mmrl::core {
@@ -25,6 +26,10 @@ constexpr GateRow kGates[] = {
     {"filter",
      [](int modules, const GateConfig& c, const GateContext& context) -> std::unique_ptr<Gate> {
        return std::make_unique<FilterGate>(modules, c, context);
+     }},
+    {"hmm",  // switching-aware, not told the period (issue 18)
+     [](int modules, const GateConfig& c, const GateContext& context) -> std::unique_ptr<Gate> {
+       return std::make_unique<HmmGate>(modules, c, context);
      }},
 };
 

@@ -14,6 +14,7 @@ add_executable(mmrl_tests
   core/log_window_test.cpp
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
+  core/hmm_gate_test.cpp
   core/decision_steps_test.cpp
   core/decision_clock_test.cpp
   core/identifiability_test.cpp

@@ -40,6 +40,9 @@ std::vector<AgentEntry> MakeTable() {
                true, false, true, std::nullopt, Gated("filter", "select"), "gate"});
   t.push_back({"filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", true, false, true,
                std::nullopt, Gated("filter", "qmdp"), "gate"});
+  t.push_back({"hmm-gate",
+               "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
+               true, false, true, std::nullopt, Gated("hmm", "select"), "gate"});
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
                PaperResult{50, 100}, Modules(core::AgentKind::kOneModule), ""});
   t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,

@@ -32,7 +32,7 @@ TEST(AgentRegistry, GateVariantsFixKindAndActAndReadTheRest) {
     const char* kind;
     const char* act;
   } variants[] = {{"likelihood-gate", "likelihood", "select"}, {"filter-gate", "filter", "select"},
-                  {"filter-qmdp", "filter", "qmdp"}};
+                  {"filter-qmdp", "filter", "qmdp"}, {"hmm-gate", "hmm", "select"}};
   for (const auto& v : variants) {
     const AgentEntry* entry = FindAgent(v.name);
     ASSERT_NE(entry, nullptr) << v.name;
@@ -53,6 +53,7 @@ TEST(AgentRegistry, GateVariantsFixKindAndActAndReadTheRest) {
   };
   EXPECT_EQ(at("likelihood-gate"), at("multi-module") + 1);
   EXPECT_EQ(at("filter-qmdp"), at("multi-module") + 3);
+  EXPECT_EQ(at("hmm-gate"), at("multi-module") + 4);
 }
 
 }  // namespace
