@@ -20,7 +20,8 @@ HmmGate::HmmGate(int modules, const GateConfig& config, const GateContext& conte
     : hazard_(CheckedHazard(modules, config)),
       prior_(NormalisedPrior(modules, context, "HmmGate")),
       b_(prior_),
-      scratch_(prior_.size()) {}
+      scratch_(prior_.size()),
+      weights_(prior_.size()) {}
 
 void HmmGate::Reset() { b_ = prior_; }
 
@@ -47,10 +48,8 @@ void HmmGate::ObserveHeld(std::span<const double> log_p, int frames) {
   Predict(std::pow(1.0 - hazard_, frames));
   const double top = *std::max_element(log_p.begin(), log_p.end());
   if (!(top > -INFINITY)) return;  // every module calls the hold impossible: the prediction stands
-  thread_local std::vector<double> w;  // one buffer per thread: a gate serves one trial at a time
-  w.resize(log_p.size());
-  for (std::size_t i = 0; i < w.size(); ++i) w[i] = std::exp(log_p[i] - top);  // scaled: the product can underflow
-  Update(w);
+  for (std::size_t i = 0; i < weights_.size(); ++i) weights_[i] = std::exp(log_p[i] - top);  // scaled: the product can underflow
+  Update(weights_);
 }
 
 }  // namespace mmrl::core

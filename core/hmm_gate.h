@@ -45,7 +45,7 @@ class HmmGate final : public Gate {
   void Update(std::span<const double> w);  // b_i <- b_i w_i, renormalised (kept if the sum is not > 0)
 
   double hazard_;
-  std::vector<double> prior_, b_, scratch_;
+  std::vector<double> prior_, b_, scratch_, weights_;  // weights_: a hold's scaled likelihoods
 };
 
 }  // namespace mmrl::core

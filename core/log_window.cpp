@@ -9,13 +9,11 @@ LogWindow::LogWindow(int modules, int window)
     : modules_(modules),
       window_(window),
       terms_(static_cast<std::size_t>(window) * static_cast<std::size_t>(modules), 0.0),
-      prefix_(static_cast<std::size_t>(window + 1) * static_cast<std::size_t>(modules), 0.0),
-      sums_(static_cast<std::size_t>(modules), 0.0) {}
+      prefix_(static_cast<std::size_t>(window + 1) * static_cast<std::size_t>(modules), 0.0) {}
 
 void LogWindow::Reset() {
   std::fill(terms_.begin(), terms_.end(), 0.0);
   std::fill(prefix_.begin(), prefix_.end(), 0.0);
-  std::fill(sums_.begin(), sums_.end(), 0.0);
   filled_ = head_ = 0;
 }
 
@@ -54,8 +52,6 @@ void LogWindow::Commit() {
     case 4: AddRows<4>(terms, prefix, written, filled_); break;
     default: AddRows(terms, prefix, written, filled_, modules_);
   }
-  const std::size_t M = static_cast<std::size_t>(modules_);
-  std::copy_n(&prefix_[static_cast<std::size_t>(filled_) * M], M, sums_.begin());
 }
 
 void SoftmaxOfLogsInto(std::span<const double> log_g, std::vector<double>& g) {

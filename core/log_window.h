@@ -26,14 +26,15 @@ class LogWindow {
   /// Adds the step filled through Next() (dropping the oldest when the window is full).
   void Commit();
   /// Per-module sums over the window.
-  std::span<const double> Sums() const { return sums_; }
+  std::span<const double> Sums() const {
+    return {&prefix_[static_cast<std::size_t>(filled_) * static_cast<std::size_t>(modules_)], static_cast<std::size_t>(modules_)};
+  }
   int Modules() const { return modules_; }
 
  private:
   int modules_, window_;
   std::vector<double> terms_;   // window x modules
-  std::vector<double> prefix_;  // (window + 1) x modules: row j = sum over slots 0 .. j-1
-  std::vector<double> sums_;
+  std::vector<double> prefix_;  // (window + 1) x modules: row j = sum over slots 0 .. j-1; row filled_ = the sums
   int filled_ = 0, head_ = 0;
 };
 
