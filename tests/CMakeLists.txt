@@ -15,6 +15,7 @@ add_executable(mmrl_tests
   core/likelihood_gate_test.cpp
   core/filter_gate_test.cpp
   core/hmm_gate_test.cpp
+  core/self_assignment_test.cpp
   core/decision_steps_test.cpp
   core/decision_clock_test.cpp
   core/identifiability_test.cpp

@@ -1,0 +1,355 @@
+#include "core/self_assignment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace mmrl::core {
+namespace {
+
+constexpr double kNoScore = -std::numeric_limits<double>::infinity();
+
+// The shape every count table of the rule has.
+struct Shape {
+  int contexts, actions, cells;
+  std::size_t Row(int x, int a) const { return (static_cast<std::size_t>(x) * actions + a) * cells; }
+  std::size_t Size() const { return static_cast<std::size_t>(contexts) * actions * cells; }
+};
+
+// log P_m(y | x, a) of every module, the models' own estimate (n + prior / K) / (n(x, a) + prior).
+std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& counts, const Shape& shape, double prior) {
+  std::vector<std::vector<double>> out(counts.size(), std::vector<double>(shape.Size()));
+  const double spread = prior / shape.cells;
+  for (std::size_t m = 0; m < counts.size(); ++m) {
+    const auto& n = counts[m].Raw();
+    auto& lp = out[m];
+    for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
+      std::uint64_t total = 0;
+      for (int y = 0; y < shape.cells; ++y) total += n[row + y];
+      const double log_total = std::log(static_cast<double>(total) + prior);
+      for (int y = 0; y < shape.cells; ++y) lp[row + y] = std::log(n[row + y] + spread) - log_total;
+    }
+  }
+  return out;
+}
+
+// Runs [begin, end) of one module's labels shorter than `min_segment` go to the run before them
+// (the first run of an episode to the run after it); then adjacent runs of one module join.
+void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment) {
+  if (min_segment <= 1 || n == 0) return;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    std::size_t begin = 0;
+    while (begin < n) {
+      std::size_t end = begin;
+      while (end < n && label[end] == label[begin]) ++end;
+      const bool whole = begin == 0 && end == n;
+      if (!whole && end - begin < static_cast<std::size_t>(min_segment)) {
+        const std::int8_t to = begin > 0 ? label[begin - 1] : label[end];
+        std::fill(label + begin, label + end, to);
+        changed = true;
+        break;  // rescan from the start: the merged run may have grown its neighbour past the limit
+      }
+      begin = end;
+    }
+  }
+}
+
+// The most probable module sequence of one episode under the laws and the switching prior.
+void Viterbi(std::span<const OpponentStep> steps, const std::vector<std::vector<double>>& lp, const Shape& shape,
+             double log_stay, double log_switch, std::int8_t* label, std::vector<double>& delta,
+             std::vector<double>& next, std::vector<std::int8_t>& back) {
+  const int K = static_cast<int>(lp.size());
+  const std::size_t T = steps.size();
+  if (K == 1) {
+    std::fill(label, label + T, std::int8_t{0});
+    return;
+  }
+  delta.assign(static_cast<std::size_t>(K), 0.0);
+  next.assign(static_cast<std::size_t>(K), 0.0);
+  back.assign(T * static_cast<std::size_t>(K), 0);
+  auto emit = [&](std::size_t t, int m) {
+    const OpponentStep& s = steps[t];
+    return lp[static_cast<std::size_t>(m)][shape.Row(s.x, s.a) + static_cast<std::size_t>(s.y)];
+  };
+  for (int m = 0; m < K; ++m) delta[m] = emit(0, m);  // -log K at the start is common to all
+  for (std::size_t t = 1; t < T; ++t) {
+    int best = 0, second = -1;  // the two best predecessors (lowest index on ties)
+    for (int m = 1; m < K; ++m) {
+      if (delta[m] > delta[best]) {
+        second = best;
+        best = m;
+      } else if (second < 0 || delta[m] > delta[second]) {
+        second = m;
+      }
+    }
+    std::int8_t* bp = &back[t * static_cast<std::size_t>(K)];
+    for (int m = 0; m < K; ++m) {
+      const int other = m == best ? second : best;
+      const double stay = delta[m] + log_stay, sw = delta[other] + log_switch;
+      if (stay >= sw) {
+        next[m] = stay;
+        bp[m] = static_cast<std::int8_t>(m);
+      } else {
+        next[m] = sw;
+        bp[m] = static_cast<std::int8_t>(other);
+      }
+      next[m] += emit(t, m);
+    }
+    std::swap(delta, next);
+  }
+  int m = 0;
+  for (int i = 1; i < K; ++i) {
+    if (delta[i] > delta[m]) m = i;
+  }
+  for (std::size_t t = T; t-- > 0;) {
+    label[t] = static_cast<std::int8_t>(m);
+    if (t > 0) m = back[t * static_cast<std::size_t>(K) + static_cast<std::size_t>(m)];
+  }
+}
+
+std::vector<TransitionCounts> Count(const TransitionStream& stream, const std::vector<std::int8_t>& label, int modules,
+                                    const Shape& shape) {
+  std::vector<TransitionCounts> counts(static_cast<std::size_t>(modules),
+                                       TransitionCounts(shape.contexts, shape.actions, shape.cells));
+  const auto& steps = stream.AllSteps();
+  for (std::size_t i = 0; i < steps.size(); ++i) counts[static_cast<std::size_t>(label[i])].Add(steps[i].x, steps[i].a, steps[i].y);
+  return counts;
+}
+
+// One proposal's hard EM: from `counts`, until no label changes.
+struct Fit {
+  std::vector<std::int8_t> label;
+  std::vector<TransitionCounts> counts;
+  double score = kNoScore;
+  int iterations = 0;
+};
+
+Fit HardEm(const TransitionStream& stream, std::vector<TransitionCounts> counts, const Shape& shape, double prior,
+           const SelfAssignmentConfig& config, const solver::Executor& executor) {
+  const int K = static_cast<int>(counts.size());
+  const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
+  const double log_switch = K > 1 ? std::log(config.hazard / (K - 1)) : kNoScore;
+  Fit fit;
+  fit.label.assign(stream.Steps(), -1);
+  const int episodes = stream.Episodes();
+  const int blocks = std::min(episodes, 64);
+  for (int it = 0; it < config.max_iterations; ++it) {
+    const auto lp = LogLaws(counts, shape, prior);
+    std::vector<std::int8_t> label(stream.Steps());
+    executor.For(blocks, [&](int b) {
+      std::vector<double> delta, next;
+      std::vector<std::int8_t> back;
+      const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
+      const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
+      for (int e = first; e < last; ++e) {
+        std::int8_t* out = label.data() + stream.EpisodeBegin(e);
+        const auto steps = stream.Episode(e);
+        Viterbi(steps, lp, shape, log_stay, log_switch, out, delta, next, back);
+        MergeShortRuns(out, steps.size(), config.min_segment);
+      }
+    });
+    ++fit.iterations;
+    const bool same = label == fit.label;
+    fit.label = std::move(label);
+    counts = Count(stream, fit.label, K, shape);
+    if (same) break;
+  }
+  fit.counts = std::move(counts);
+  for (const auto& c : fit.counts) {
+    if (c.Total() < static_cast<std::uint64_t>(config.min_segment)) return fit;  // a module left (nearly) empty: no fit
+  }
+  fit.score = AssignmentScore(fit.counts, stream, fit.label, K, prior, config.hazard);
+  return fit;
+}
+
+// A run of one module's consecutive transitions within an episode, and how badly it fits.
+struct Run {
+  std::size_t begin, end;
+  int module;
+  double surprise;  // mean -log P_module(y | x, a) over the run
+};
+
+// The `n` runs the current modules explain worst, taken in turn over the modules (each module's
+// worst first), among runs of at least 2 x min_segment transitions.
+std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const Shape& shape, double prior, int n,
+                           int min_segment) {
+  const int K = static_cast<int>(fit.counts.size());
+  const auto lp = LogLaws(fit.counts, shape, prior);
+  std::vector<std::vector<Run>> by_module(static_cast<std::size_t>(K));
+  const auto& steps = stream.AllSteps();
+  const std::size_t min_length = 2 * static_cast<std::size_t>(min_segment);
+  for (int e = 0; e < stream.Episodes(); ++e) {
+    const std::size_t first = stream.EpisodeBegin(e), last = stream.EpisodeBegin(e + 1);
+    for (std::size_t b = first; b < last;) {
+      std::size_t end = b;
+      double sum = 0.0;
+      const int m = fit.label[b];
+      for (; end < last && fit.label[end] == m; ++end) {
+        sum -= lp[static_cast<std::size_t>(m)][shape.Row(steps[end].x, steps[end].a) + static_cast<std::size_t>(steps[end].y)];
+      }
+      if (end - b >= min_length) by_module[static_cast<std::size_t>(m)].push_back({b, end, m, sum / static_cast<double>(end - b)});
+      b = end;
+    }
+  }
+  for (auto& runs : by_module) {
+    std::stable_sort(runs.begin(), runs.end(), [](const Run& p, const Run& q) { return p.surprise > q.surprise; });
+  }
+  std::vector<Run> out;
+  for (std::size_t rank = 0; static_cast<int>(out.size()) < n; ++rank) {
+    bool any = false;
+    for (const auto& runs : by_module) {
+      if (rank < runs.size() && static_cast<int>(out.size()) < n) {
+        out.push_back(runs[rank]);
+        any = true;
+      }
+    }
+    if (!any) break;
+  }
+  return out;
+}
+
+// Renumbers modules in the order the stream first uses them.
+void Canonical(Fit& fit) {
+  const int K = static_cast<int>(fit.counts.size());
+  std::vector<int> to(static_cast<std::size_t>(K), -1);
+  int next = 0;
+  for (const auto l : fit.label) {
+    if (to[static_cast<std::size_t>(l)] < 0) to[static_cast<std::size_t>(l)] = next++;
+  }
+  for (auto& t : to) {
+    if (t < 0) t = next++;
+  }
+  for (auto& l : fit.label) l = static_cast<std::int8_t>(to[static_cast<std::size_t>(l)]);
+  std::vector<TransitionCounts> counts(fit.counts.size(), fit.counts[0]);
+  for (int m = 0; m < K; ++m) counts[static_cast<std::size_t>(to[static_cast<std::size_t>(m)])] = std::move(fit.counts[m]);
+  fit.counts = std::move(counts);
+}
+
+}  // namespace
+
+double AssignmentScore(const std::vector<TransitionCounts>& counts, const TransitionStream& stream,
+                       const std::vector<std::int8_t>& label, int modules, double prior, double hazard) {
+  double score = 0.0;
+  // Dirichlet-multinomial evidence per (module, context, action) row: symmetric prior/K per cell.
+  for (const auto& c : counts) {
+    const int K = c.Cells();
+    const double spread = prior / K, lg_spread = std::lgamma(spread), lg_prior = std::lgamma(prior);
+    const auto& n = c.Raw();
+    for (std::size_t row = 0; row < n.size(); row += static_cast<std::size_t>(K)) {
+      std::uint64_t total = 0;
+      double cells = 0.0;
+      for (int y = 0; y < K; ++y) {
+        if (n[row + y] == 0) continue;
+        total += n[row + y];
+        cells += std::lgamma(n[row + y] + spread) - lg_spread;
+      }
+      if (total > 0) score += lg_prior - std::lgamma(static_cast<double>(total) + prior) + cells;
+    }
+  }
+  if (modules > 1) {  // the switching prior
+    const double log_stay = std::log1p(-hazard), log_switch = std::log(hazard / (modules - 1));
+    for (int e = 0; e < stream.Episodes(); ++e) {
+      const std::size_t first = stream.EpisodeBegin(e), last = stream.EpisodeBegin(e + 1);
+      score -= std::log(static_cast<double>(modules));
+      for (std::size_t i = first + 1; i < last; ++i) score += label[i] == label[i - 1] ? log_stay : log_switch;
+    }
+  }
+  return score;
+}
+
+SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,
+                             const SelfAssignmentConfig& config, const solver::Executor& executor) {
+  config.Validate();
+  if (!(prior > 0.0)) throw std::invalid_argument("AssignModules: prior must be > 0");
+  const Shape shape{cells.Contexts(), actions, cells.Count()};
+  for (const auto& s : stream.AllSteps()) {
+    if (s.x >= shape.contexts || s.a >= shape.actions || s.y >= shape.cells) {
+      throw std::invalid_argument(fmt::format("AssignModules: a step (x {}, a {}, y {}) lies outside {} contexts x {} "
+                                              "actions x {} cells", s.x, s.a, s.y, shape.contexts, shape.actions, shape.cells));
+    }
+  }
+  SelfAssignment out;
+  Fit best;
+  best.label.assign(stream.Steps(), 0);
+  best.counts = Count(stream, best.label, 1, shape);
+  best.score = AssignmentScore(best.counts, stream, best.label, 1, prior, config.hazard);
+  out.score_by_modules.push_back(best.score);
+  const int limit = std::min(config.max_modules, 127);
+  while (static_cast<int>(best.counts.size()) < limit && stream.Steps() > 0) {
+    const int K = static_cast<int>(best.counts.size());
+    Fit proposal;
+    for (const Run& run : WorstRuns(stream, best, shape, prior, config.candidates, config.min_segment)) {
+      std::vector<TransitionCounts> counts = best.counts;
+      counts.emplace_back(shape.contexts, shape.actions, shape.cells);
+      const auto& steps = stream.AllSteps();
+      for (std::size_t i = run.begin; i < run.end; ++i) {  // the seed run leaves its module for the new one
+        counts[static_cast<std::size_t>(run.module)].Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
+        counts[static_cast<std::size_t>(K)].Add(steps[i].x, steps[i].a, steps[i].y);
+      }
+      Fit fit = HardEm(stream, std::move(counts), shape, prior, config, executor);
+      ++out.proposals;
+      out.iterations += fit.iterations;
+      if (fit.score > proposal.score) proposal = std::move(fit);
+    }
+    if (proposal.score == kNoScore) break;
+    out.score_by_modules.push_back(proposal.score);
+    if (!(proposal.score - best.score > config.creation_threshold)) break;
+    best = std::move(proposal);
+  }
+  Canonical(best);
+  out.modules = static_cast<int>(best.counts.size());
+  out.label = std::move(best.label);
+  out.counts = std::move(best.counts);
+  out.score = best.score;
+  return out;
+}
+
+AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int modules, const TransitionStream& stream,
+                                  int behaviours) {
+  const auto& truth = stream.Behaviours();
+  if (label.size() != truth.size()) throw std::invalid_argument("ScoreAssignment: one label per step of the stream");
+  AssignmentQuality q;
+  q.modules = modules;
+  q.behaviours = behaviours;
+  std::vector<std::vector<std::uint64_t>> table(static_cast<std::size_t>(modules),
+                                                std::vector<std::uint64_t>(static_cast<std::size_t>(behaviours), 0));
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (label[i] < 0 || label[i] >= modules || truth[i] < 0 || truth[i] >= behaviours) {
+      throw std::invalid_argument("ScoreAssignment: a label or behaviour out of range");
+    }
+    ++table[static_cast<std::size_t>(label[i])][static_cast<std::size_t>(truth[i])];
+  }
+  auto pairs = [](std::uint64_t n) { return 0.5 * static_cast<double>(n) * (static_cast<double>(n) - 1.0); };
+  double sum_cells = 0.0, sum_rows = 0.0, sum_cols = 0.0, majority_total = 0.0;
+  std::vector<std::uint64_t> cols(static_cast<std::size_t>(behaviours), 0);
+  for (int m = 0; m < modules; ++m) {
+    const auto& row = table[static_cast<std::size_t>(m)];
+    std::uint64_t n = 0;
+    int major = 0;
+    for (int b = 0; b < behaviours; ++b) {
+      n += row[b];
+      cols[b] += row[b];
+      sum_cells += pairs(row[b]);
+      if (row[b] > row[major]) major = b;
+    }
+    sum_rows += pairs(n);
+    q.transitions.push_back(n);
+    q.majority.push_back(major);
+    q.purity.push_back(n > 0 ? static_cast<double>(row[major]) / static_cast<double>(n) : 0.0);
+    majority_total += static_cast<double>(row[major]);
+  }
+  for (const auto c : cols) sum_cols += pairs(c);
+  const double total = pairs(label.size());
+  q.purity_overall = label.empty() ? 0.0 : majority_total / static_cast<double>(label.size());
+  const double expected = total > 0 ? sum_rows * sum_cols / total : 0.0, top = 0.5 * (sum_rows + sum_cols);
+  // Both partitions trivial (one cluster each, or every point alone): agreement is perfect.
+  q.ari = top == expected ? 1.0 : (sum_cells - expected) / (top - expected);
+  return q;
+}
+
+}  // namespace mmrl::core

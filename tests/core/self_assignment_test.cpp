@@ -1,0 +1,201 @@
+#include "core/self_assignment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "core/rng.h"
+
+namespace mmrl::core {
+namespace {
+
+// A process whose truth is known: the opponent walks over 6 sectors (one ring); under behaviour b
+// its next cell is its cell + shift[b] (mod 6) with probability `keep`, else any of the 6 sectors
+// uniformly. Actions are random and do not matter. The behaviour is redrawn uniformly every
+// `period` steps (and at each episode start).
+const CellLayout kCells{6, 1, 1};
+constexpr int kActions = 3;
+
+TransitionStream Walk(const std::vector<int>& shift, double keep, int episodes, int steps, int period, std::uint64_t seed) {
+  Rng rng(seed);
+  TransitionStream s;
+  for (int e = 0; e < episodes; ++e) {
+    int x = rng.Index(6), b = 0;
+    for (int t = 0; t < steps; ++t) {
+      if (t % period == 0) b = rng.Index(static_cast<int>(shift.size()));
+      const int a = rng.Index(kActions);
+      const int y = rng.Uniform() < keep ? (x + shift[static_cast<std::size_t>(b)]) % 6 : rng.Index(6);
+      s.Add(x, a, y, b);
+      x = y;
+    }
+    s.EndEpisode();
+  }
+  return s;
+}
+
+SelfAssignment Assign(const TransitionStream& s, const SelfAssignmentConfig& config = {}) {
+  return AssignModules(s, kCells, kActions, 0.5, config);
+}
+
+TEST(SelfAssignment, OneBehaviourIsNeverSplit) {
+  int single = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto s = Walk({1}, 0.6, 300, 60, 1000, seed);
+    const SelfAssignment a = Assign(s);
+    single += a.modules == 1;
+    EXPECT_EQ(a.label.size(), s.Steps());
+    EXPECT_GE(a.proposals, 1) << "a second module was proposed and refused";
+  }
+  EXPECT_GE(single, 9);
+}
+
+TEST(SelfAssignment, IdenticalBehavioursAreOneModule) {
+  // Three labels, one law: nothing in the data separates them.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto s = Walk({2, 2, 2}, 0.6, 300, 60, 20, seed);
+    EXPECT_EQ(Assign(s).modules, 1) << seed;
+  }
+}
+
+void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t seed) {
+  const int B = static_cast<int>(shift.size());
+  const auto s = Walk(shift, 0.7, 400, 60, period, seed);
+  const SelfAssignment a = Assign(s);
+  ASSERT_EQ(a.modules, B) << "seed " << seed;
+  const AssignmentQuality q = ScoreAssignment(a.label, a.modules, s, B);
+  for (int m = 0; m < a.modules; ++m) EXPECT_GE(q.purity[m], 0.9) << "module " << m << " seed " << seed;
+  EXPECT_GE(q.ari, 0.8);
+  // Each module's majority is a different behaviour.
+  std::vector<int> seen(static_cast<std::size_t>(B), 0);
+  for (int m : q.majority) ++seen[static_cast<std::size_t>(m)];
+  for (int n : seen) EXPECT_EQ(n, 1);
+  EXPECT_EQ(static_cast<int>(a.score_by_modules.size()), B + 1) << "the last proposal is refused";
+}
+
+TEST(SelfAssignment, RecoversThreeBehavioursThatSwitchInsideEpisodes) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 5}, 20, seed);
+}
+
+TEST(SelfAssignment, RecoversFiveBehaviours) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 2, 4, 5}, 30, seed);
+}
+
+TEST(SelfAssignment, TheThresholdAndTheCapBindAndModulesComeInStreamOrder) {
+  const auto s = Walk({0, 1, 5}, 0.7, 200, 60, 20, 7);
+  SelfAssignmentConfig capped;
+  capped.max_modules = 2;
+  EXPECT_EQ(Assign(s, capped).modules, 2);
+  SelfAssignmentConfig strict;
+  strict.creation_threshold = 1e12;
+  const SelfAssignment one = Assign(s, strict);
+  EXPECT_EQ(one.modules, 1);
+  EXPECT_EQ(one.score_by_modules.size(), 2u);
+  const SelfAssignment a = Assign(s);
+  EXPECT_EQ(a.label.front(), 0);  // the first step's module is module 0
+  for (std::size_t i = 1, top = 0; i < a.label.size(); ++i) {
+    EXPECT_LE(static_cast<std::size_t>(a.label[i]), top + 1);
+    top = std::max<std::size_t>(top, static_cast<std::size_t>(a.label[i]));
+  }
+  // The counts are the labels' counts.
+  std::uint64_t total = 0;
+  for (const auto& c : a.counts) total += c.Total();
+  EXPECT_EQ(total, s.Steps());
+}
+
+// Runs the blocks backwards on separate threads: the result must not depend on the executor.
+class ThreadedBackwards final : public solver::Executor {
+ public:
+  void For(int n, const std::function<void(int)>& fn) const override {
+    std::vector<std::thread> threads;
+    for (int i = n - 1; i >= 0; i -= 2) {
+      threads.emplace_back([&fn, i] {
+        fn(i);
+      });
+      if (i - 1 >= 0) fn(i - 1);
+    }
+    for (auto& t : threads) t.join();
+  }
+};
+
+TEST(SelfAssignment, TheExecutorDoesNotChangeTheResult) {
+  const auto s = Walk({0, 1, 5}, 0.7, 200, 60, 20, 3);
+  const SelfAssignment serial = Assign(s);
+  const SelfAssignment threaded = AssignModules(s, kCells, kActions, 0.5, {}, ThreadedBackwards());
+  EXPECT_EQ(serial.label, threaded.label);
+  EXPECT_EQ(serial.score, threaded.score);
+}
+
+TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
+  // One row (x 0, a 0) over K = 8 cells (kCells.Count()), prior 0.5: counts y0 x2, y1 x1.
+  TransitionStream s;
+  s.Add(0, 0, 0, 0);
+  s.Add(0, 0, 0, 0);
+  s.Add(0, 0, 1, 0);
+  s.EndEpisode();
+  TransitionCounts c(kCells.Contexts(), kActions, kCells.Count());
+  c.Add(0, 0, 0, 2);
+  c.Add(0, 0, 1, 1);
+  const double u = 0.5 / 8;
+  const double evidence = std::lgamma(0.5) - std::lgamma(3.5) + std::lgamma(2 + u) + std::lgamma(1 + u) - 2 * std::lgamma(u);
+  EXPECT_NEAR(AssignmentScore({c}, s, {0, 0, 0}, 1, 0.5, 0.1), evidence, 1e-12);
+  // Two modules, labels 0 0 1: module 0 holds y0 x2, module 1 y1 x1; one start, one stay, one switch.
+  TransitionCounts c0(kCells.Contexts(), kActions, kCells.Count()), c1 = c0;
+  c0.Add(0, 0, 0, 2);
+  c1.Add(0, 0, 1, 1);
+  const double e0 = std::lgamma(0.5) - std::lgamma(2.5) + std::lgamma(2 + u) - std::lgamma(u);
+  const double e1 = std::lgamma(0.5) - std::lgamma(1.5) + std::lgamma(1 + u) - std::lgamma(u);
+  EXPECT_NEAR(AssignmentScore({c0, c1}, s, {0, 0, 1}, 2, 0.5, 0.1), e0 + e1 - std::log(2.0) + std::log(0.9) + std::log(0.1),
+              1e-12);
+}
+
+TEST(SelfAssignment, QualityByHand) {
+  TransitionStream s;
+  for (int b : {0, 0, 1, 1, 1, 1}) s.Add(0, 0, 0, b);
+  s.EndEpisode();
+  const AssignmentQuality q = ScoreAssignment({0, 0, 1, 1, 2, 2}, 3, s, 2);
+  // pairs within cells 3, within modules 3, within behaviours 1 + 6 = 7, of 15: (3 - 1.4) / (5 - 1.4).
+  EXPECT_NEAR(q.ari, 1.6 / 3.6, 1e-12);
+  EXPECT_EQ(q.majority, (std::vector<int>{0, 1, 1}));
+  EXPECT_EQ(q.purity, (std::vector<double>{1.0, 1.0, 1.0}));
+  EXPECT_EQ(q.transitions, (std::vector<std::uint64_t>{2, 2, 2}));
+  const AssignmentQuality one = ScoreAssignment({0, 0, 0, 0, 0, 0}, 1, s, 2);
+  EXPECT_DOUBLE_EQ(one.ari, 0.0);
+  EXPECT_NEAR(one.purity_overall, 4.0 / 6.0, 1e-15);
+  EXPECT_DOUBLE_EQ(ScoreAssignment({0, 0, 1, 1, 1, 1}, 2, s, 2).ari, 1.0);
+  EXPECT_THROW(ScoreAssignment({0, 0}, 1, s, 2), std::invalid_argument);
+}
+
+TEST(SelfAssignment, BadInputIsRefused) {
+  TransitionStream s;
+  s.Add(kCells.Contexts(), 0, 0, 0);  // a context outside the layout
+  s.EndEpisode();
+  EXPECT_THROW(Assign(s), std::invalid_argument);
+  SelfAssignmentConfig bad;
+  bad.hazard = 1.0;
+  EXPECT_THROW(Assign(TransitionStream{}, bad), ParameterError);
+}
+
+TEST(TransitionStream, RoundTripsAndRefusesOtherBytes) {
+  const auto s = Walk({0, 1}, 0.7, 5, 7, 3, 1);
+  ASSERT_EQ(s.Episodes(), 5);
+  const TransitionStream back = TransitionStream::Deserialize(s.Serialize());
+  EXPECT_EQ(back.Serialize(), s.Serialize());
+  EXPECT_EQ(back.Episodes(), 5);
+  EXPECT_EQ(back.Episode(4).size(), 7u);
+  EXPECT_EQ(back.Behaviours(), s.Behaviours());
+  std::string bytes = s.Serialize();
+  EXPECT_THROW(TransitionStream::Deserialize(bytes.substr(0, bytes.size() - 1)), std::invalid_argument);
+  EXPECT_THROW(TransitionStream::Deserialize(bytes + "x"), std::invalid_argument);
+  EXPECT_THROW(TransitionStream::Deserialize("MMRLEXP1"), std::invalid_argument);
+  TransitionStream joined = s;
+  joined.Append(back);
+  EXPECT_EQ(joined.Episodes(), 10);
+  EXPECT_EQ(joined.Steps(), 70u);
+  EXPECT_EQ(joined.EpisodeBegin(5), 35u);
+}
+
+}  // namespace
+}  // namespace mmrl::core
