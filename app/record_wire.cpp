@@ -69,6 +69,22 @@ Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
     Int(static_cast<std::int64_t>(row.size()));
     for (const double v : row) Real(v);
   }
+  Int(s.self_assignment.has_value());
+  if (const auto& a = s.self_assignment) {
+    Int(a->modules).Int(a->behaviours).Int(static_cast<std::int64_t>(a->transitions));
+    for (const auto* v : {&a->module_transitions, &a->purity, &a->score_by_modules}) {
+      Int(static_cast<std::int64_t>(v->size()));
+      for (const double x : *v) Real(x);
+    }
+    Int(static_cast<std::int64_t>(a->majority.size()));
+    for (const int m : a->majority) Int(m);
+    Real(a->purity_overall).Real(a->ari).Int(a->proposals).Real(a->seconds);
+    Int(static_cast<std::int64_t>(a->plans.size()));
+    for (const auto& p : a->plans) {
+      Text(p.name).Text(p.form).Text(p.method).Int(p.iterations).Int(p.sweeps).Int(p.converged).Real(p.residual);
+      Real(p.error_bound).Int(p.nonzeros).Real(p.seconds);
+    }
+  }
   return Real(s.explore_seconds).Real(s.plan_seconds).Real(s.eval_seconds);
 }
 
@@ -201,6 +217,36 @@ reports::LearnSeedRecord Reader::Seed() {
   for (auto& row : s.cross_logloss) {
     row.resize(Count(*this, in_.size() - at_));
     for (double& v : row) v = Real();
+  }
+  if (Int() != 0) {
+    reports::SelfAssignmentRecord a;
+    a.modules = static_cast<int>(Int());
+    a.behaviours = static_cast<int>(Int());
+    a.transitions = static_cast<std::uint64_t>(Int());
+    for (auto* v : {&a.module_transitions, &a.purity, &a.score_by_modules}) {
+      v->resize(Count(*this, in_.size() - at_));
+      for (double& x : *v) x = Real();
+    }
+    a.majority.resize(Count(*this, in_.size() - at_));
+    for (int& m : a.majority) m = static_cast<int>(Int());
+    a.purity_overall = Real();
+    a.ari = Real();
+    a.proposals = static_cast<int>(Int());
+    a.seconds = Real();
+    a.plans.resize(Count(*this, in_.size() - at_));
+    for (auto& p : a.plans) {
+      p.name = Text();
+      p.form = Text();
+      p.method = Text();
+      p.iterations = static_cast<int>(Int());
+      p.sweeps = static_cast<int>(Int());
+      p.converged = Int() != 0;
+      p.residual = Real();
+      p.error_bound = Real();
+      p.nonzeros = static_cast<long>(Int());
+      p.seconds = Real();
+    }
+    s.self_assignment = std::move(a);
   }
   s.explore_seconds = Real();
   s.plan_seconds = Real();

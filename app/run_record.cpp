@@ -59,6 +59,7 @@ reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const benc
   rec.explored_transitions = seed.transitions;
   rec.heldout_transitions = seed.heldout_transitions;
   rec.cross_logloss = seed.cross_logloss;
+  rec.self_assignment = seed.self_assignment;
   rec.explore_seconds = seed.explore_seconds;
   rec.plan_seconds = seed.plan_seconds;
   rec.eval_seconds = seed.eval_seconds;
@@ -114,6 +115,7 @@ bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& s) {
   r.transitions = s.explored_transitions;
   r.heldout_transitions = s.heldout_transitions;
   r.cross_logloss = s.cross_logloss;
+  r.self_assignment = s.self_assignment;
   r.explore_seconds = s.explore_seconds;
   r.plan_seconds = s.plan_seconds;
   r.eval_seconds = s.eval_seconds;

@@ -99,6 +99,23 @@ struct TraceRow {
   std::vector<double> gates;  ///< gating signals by module
 };
 
+/// What self module assignment found on one learning seed (learn.assignment: self; core/self_assignment.h).
+/// The behaviours are the truth, used to score the assignment only.
+struct SelfAssignmentRecord {
+  int modules = 0;                      ///< modules created
+  int behaviours = 0;                   ///< the true number of behaviours
+  std::uint64_t transitions = 0;        ///< transitions assigned
+  std::vector<double> module_transitions;  ///< per module (whole numbers)
+  std::vector<int> majority;            ///< per module, its most frequent behaviour (index into RunRecord::behaviours)
+  std::vector<double> purity;           ///< per module, the share of its transitions from its majority behaviour
+  double purity_overall = 0.0;          ///< over all transitions
+  double ari = 0.0;                     ///< adjusted Rand index between modules and behaviours
+  std::vector<double> score_by_modules; ///< best log posterior reached with 1, 2, ... modules (nats)
+  int proposals = 0;                    ///< hard-EM proposals tried
+  std::vector<PlanRecord> plans;        ///< its modules' planning
+  double seconds = 0.0;                 ///< assignment and planning
+};
+
 /// One learning seed: what it explored, how it planned, how every agent did.
 struct LearnSeedRecord {
   int index = 0;
@@ -106,6 +123,7 @@ struct LearnSeedRecord {
   std::vector<PlanRecord> plans;
   std::vector<AgentRecord> agents;
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step; empty: none
+  std::optional<SelfAssignmentRecord> self_assignment;  ///< learn.assignment: self only
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
 
   /// The agent named `name`, or nullptr.

@@ -42,6 +42,19 @@ void Experience::Add(const Observation& from, int action, const Observation& to)
   ++entered_[static_cast<std::size_t>(JointState(to.ball_cell, to.opp_cell, K))];
 }
 
+Experience Experience::WithOpponents(const ModuleMap& map, std::vector<TransitionCounts> opponent) const {
+  if (static_cast<int>(opponent.size()) != map.Modules()) throw std::invalid_argument("Experience::WithOpponents: one table per module");
+  for (const auto& o : opponent) {
+    if (o.Contexts() != cells_.Contexts() || o.Actions() != ball_.Actions() || o.Cells() != cells_.Count()) {
+      throw std::invalid_argument("Experience::WithOpponents: an opponent table of another shape");
+    }
+  }
+  Experience out = *this;
+  out.map_ = map;
+  out.opponent_ = std::move(opponent);
+  return out;
+}
+
 void Experience::Merge(const Experience& other) {
   if (other.map_.OfBehaviour() != map_.OfBehaviour() || other.Modules() != Modules()) throw std::invalid_argument("Experience: module count mismatch");
   ball_.Merge(other.ball_);

@@ -52,6 +52,10 @@ class Experience {
 
   /// Records one transition; the opponent part goes to the module of `from.true_behaviour`.
   void Add(const Observation& from, int action, const Observation& to);
+  /// This experience with its opponent counts replaced by `opponent` (one table per module of
+  /// `map`, this shape): the ball, heading and entered counts are shared by every module
+  /// assignment. std::invalid_argument when the shapes differ.
+  Experience WithOpponents(const ModuleMap& map, std::vector<TransitionCounts> opponent) const;
   /// Adds another Experience's counts (same shape).
   void Merge(const Experience& other);
 

@@ -13,6 +13,13 @@ ModuleMap ModuleMap::OnePerBehaviour(const std::vector<std::string>& behaviours)
 }
 
 ModuleMap::ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour)
+    : ModuleMap(std::move(module_names), std::move(module_of_behaviour), true) {}
+
+ModuleMap ModuleMap::Learned(std::vector<std::string> module_names, std::vector<int> module_of_behaviour) {
+  return ModuleMap(std::move(module_names), std::move(module_of_behaviour), false);
+}
+
+ModuleMap::ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour, bool every_module_used)
     : names_(std::move(module_names)), module_of_(std::move(module_of_behaviour)) {
   if (names_.empty()) throw std::invalid_argument("ModuleMap: at least one module is required");
   std::vector<bool> used(names_.size(), false);
@@ -23,7 +30,7 @@ ModuleMap::ModuleMap(std::vector<std::string> module_names, std::vector<int> mod
     }
     used[static_cast<std::size_t>(m)] = true;
   }
-  for (std::size_t m = 0; m < used.size(); ++m) {
+  for (std::size_t m = 0; m < used.size() && every_module_used; ++m) {
     if (!used[m]) throw std::invalid_argument("ModuleMap: module '" + names_[m] + "' has no behaviour");
   }
 }

@@ -17,6 +17,10 @@ class ModuleMap {
   /// `module_of_behaviour[b]` is the module of behaviour b, each in [0, module_names.size());
   /// every module must receive some behaviour. std::invalid_argument otherwise.
   ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour);
+  /// Modules found in the data (self module assignment): `module_of_behaviour[b]` is the module
+  /// most of behaviour b's experience went to, for reports and diagnostics only; a module may
+  /// stand for no behaviour (split off one, or holding none's majority).
+  static ModuleMap Learned(std::vector<std::string> module_names, std::vector<int> module_of_behaviour);
 
   int Modules() const { return static_cast<int>(names_.size()); }
   int Behaviours() const { return static_cast<int>(module_of_.size()); }
@@ -29,6 +33,7 @@ class ModuleMap {
   const std::vector<int>& OfBehaviour() const { return module_of_; }
 
  private:
+  ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour, bool every_module_used);
   std::vector<std::string> names_;
   std::vector<int> module_of_;
 };

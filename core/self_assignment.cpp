@@ -129,9 +129,10 @@ struct Fit {
   int iterations = 0;
 };
 
-Fit HardEm(const TransitionStream& stream, std::vector<TransitionCounts> counts, const Shape& shape, double prior,
+Fit HardEm(const TransitionStream& stream, std::vector<std::vector<double>> laws, const Shape& shape, double prior,
            const SelfAssignmentConfig& config, const solver::Executor& executor) {
-  const int K = static_cast<int>(counts.size());
+  const int K = static_cast<int>(laws.size());
+  std::vector<TransitionCounts> counts;
   const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
   const double log_switch = K > 1 ? std::log(config.hazard / (K - 1)) : kNoScore;
   Fit fit;
@@ -139,7 +140,7 @@ Fit HardEm(const TransitionStream& stream, std::vector<TransitionCounts> counts,
   const int episodes = stream.Episodes();
   const int blocks = std::min(episodes, 64);
   for (int it = 0; it < config.max_iterations; ++it) {
-    const auto lp = LogLaws(counts, shape, prior);
+    const auto lp = it == 0 ? std::move(laws) : LogLaws(counts, shape, prior);
     std::vector<std::int8_t> label(stream.Steps());
     executor.For(blocks, [&](int b) {
       std::vector<double> delta, next;
@@ -213,6 +214,39 @@ std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const
   return out;
 }
 
+// The first laws of a proposal: the current modules', with the seed run moved out of its module,
+// and a new module whose law in each (x, a) row is the seed run's counts on top of its old
+// module's law with the weight of kSplitWeight observations (the new module starts as a
+// sharpened copy of the module it splits: where the seed says nothing, the two agree, so the
+// runs like the seed can move over without paying for the rows it did not visit).
+constexpr double kSplitWeight = 2.0;
+
+std::vector<std::vector<double>> SplitLaws(const TransitionStream& stream, const std::vector<TransitionCounts>& current,
+                                           const Run& run, const Shape& shape, double prior) {
+  std::vector<TransitionCounts> counts = current;
+  TransitionCounts seed(shape.contexts, shape.actions, shape.cells);
+  const auto& steps = stream.AllSteps();
+  for (std::size_t i = run.begin; i < run.end; ++i) {
+    counts[static_cast<std::size_t>(run.module)].Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
+    seed.Add(steps[i].x, steps[i].a, steps[i].y);
+  }
+  std::vector<std::vector<double>> laws = LogLaws(counts, shape, prior);
+  const std::vector<double>& parent = laws[static_cast<std::size_t>(run.module)];
+  std::vector<double> fresh(shape.Size());
+  const double spread = prior / shape.cells;
+  const auto& n = seed.Raw();
+  for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
+    std::uint64_t total = 0;
+    for (int y = 0; y < shape.cells; ++y) total += n[row + y];
+    const double log_total = std::log(static_cast<double>(total) + kSplitWeight + prior);
+    for (int y = 0; y < shape.cells; ++y) {
+      fresh[row + y] = std::log(n[row + y] + kSplitWeight * std::exp(parent[row + y]) + spread) - log_total;
+    }
+  }
+  laws.push_back(std::move(fresh));
+  return laws;
+}
+
 // Renumbers modules in the order the stream first uses them.
 void Canonical(Fit& fit) {
   const int K = static_cast<int>(fit.counts.size());
@@ -284,14 +318,7 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
     const int K = static_cast<int>(best.counts.size());
     Fit proposal;
     for (const Run& run : WorstRuns(stream, best, shape, prior, config.candidates, config.min_segment)) {
-      std::vector<TransitionCounts> counts = best.counts;
-      counts.emplace_back(shape.contexts, shape.actions, shape.cells);
-      const auto& steps = stream.AllSteps();
-      for (std::size_t i = run.begin; i < run.end; ++i) {  // the seed run leaves its module for the new one
-        counts[static_cast<std::size_t>(run.module)].Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
-        counts[static_cast<std::size_t>(K)].Add(steps[i].x, steps[i].a, steps[i].y);
-      }
-      Fit fit = HardEm(stream, std::move(counts), shape, prior, config, executor);
+      Fit fit = HardEm(stream, SplitLaws(stream, best.counts, run, shape, prior), shape, prior, config, executor);
       ++out.proposals;
       out.iterations += fit.iterations;
       if (fit.score > proposal.score) proposal = std::move(fit);

@@ -162,6 +162,7 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   }
   out += "\n  ],\n  \"cross_logloss_nats\": " +
          List(s.cross_logloss, [](const std::vector<double>& row) { return List(row, [](double v) { return Num(v); }); });
+  out += ",\n  \"self_assignment\": " + SelfAssignmentJson(r, s);
   out += ",\n  \"adaptive_stops\": [";  // units run with an adaptive budget (empty without)
   bool first = true;
   for (const auto& seed : r.learn_seeds) {

@@ -297,7 +297,8 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures) {
           "valid tests for them; the intervals and tests elsewhere in this report that involve them are descriptive, "
           "since their rates are measured where the rule fired (biased away from the baseline).\n\n";
   }
-  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + PerSeed(s) + AdaptiveStops(r);
+  md += Table1(s) + Contrasts(s) + TrialLevel(s) + Diagnostics(r, s) + SelfAssignmentMarkdown(r, s) + PerSeed(s) +
+        AdaptiveStops(r);
   if (figures) md += Figures(r, s);
   md += Timing(r);
   md += "## Settings\n\n```\n" + r.config_dump + "```\n";

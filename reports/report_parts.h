@@ -22,6 +22,10 @@ std::string ReportMarkdown(const RunRecord& r, const Summary& s, bool figures);
 /// A self-contained HTML page from the Markdown subset ReportMarkdown writes (headings,
 /// paragraphs, lists, pipe tables, images, fenced code, **bold**, `code`).
 std::string MarkdownToHtml(const std::string& markdown, const std::string& title);
+/// report.md's section on self module assignment ("" without one).
+std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s);
+/// summary.json's "self_assignment" value ("null" without one).
+std::string SelfAssignmentJson(const RunRecord& r, const Summary& s);
 /// A JSON string literal.
 std::string JsonString(const std::string& s);
 

@@ -256,6 +256,7 @@ Summary Summarise(const RunRecord& run) {
   for (auto& row : s.cross_logloss) {
     for (double& v : row) v /= with_loss;
   }
+  s.self_assignment = SummariseSelfAssignment(run);
   return s;
 }
 

@@ -93,6 +93,22 @@ struct DiagnosticsSummary {
   double costly = 0.0;                       ///< share of its steps acted unlike the true module would
 };
 
+/// What self module assignment found over the learning seeds (learn.assignment: self).
+struct SelfAssignmentSummary {
+  int behaviours = 0;                ///< the true number
+  std::vector<int> modules;          ///< per learning seed, modules created
+  std::vector<double> purity;        ///< per seed, over all transitions
+  std::vector<double> worst_purity;  ///< per seed, its least pure module's
+  std::vector<double> ari;           ///< per seed, adjusted Rand index against the behaviours
+  MeanInterval mean_modules, mean_purity, mean_ari;  ///< t over the seeds
+  int seeds_right_count = 0;         ///< seeds that created exactly `behaviours` modules
+  int seeds_one_module = 0;          ///< seeds that created one module
+  double mean_seconds = 0.0;         ///< assignment + planning per seed
+};
+
+/// The self-assignment summary of `run`, or nullopt when no seed self-assigned.
+std::optional<SelfAssignmentSummary> SummariseSelfAssignment(const RunRecord& run);
+
 /// Summary of a whole run.
 struct Summary {
   std::vector<SeedSummary> seeds;
@@ -100,6 +116,7 @@ struct Summary {
   std::vector<ContrastSummary> contrasts;     ///< declared, in order, those whose agents ran
   std::vector<DiagnosticsSummary> diagnostics;  ///< agents with modules, in report order
   std::vector<std::vector<double>> cross_logloss;  ///< mean over seeds, [model][behaviour's module]
+  std::optional<SelfAssignmentSummary> self_assignment;  ///< learn.assignment: self only
   int learn_seeds = 0;
   long trials_per_seed = 0;
   std::vector<std::string> adaptive_agents;  ///< agents that ran with an adaptive budget (a stop on some seed)

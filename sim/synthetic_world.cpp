@@ -1,6 +1,7 @@
 #include "sim/synthetic_world.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -11,10 +12,13 @@
 namespace mmrl::sim {
 namespace {
 
-// Direction of behaviour `name`: +1 counter-clockwise (left), -1 clockwise (right), 0 (stop).
+// Sectors behaviour `name` moves per step: +1 counter-clockwise (left), -1 clockwise (right), +-2
+// (fast-left, fast-right), 0 (stop).
 int Direction(const std::string& name) {
   if (name == "left") return 1;
   if (name == "right") return -1;
+  if (name == "fast-left") return 2;
+  if (name == "fast-right") return -2;
   return 0;
 }
 
@@ -54,9 +58,13 @@ void ValidateSynthetic(const TrialSpec& spec) {
                                      sectors + 1, actions));
   }
   for (const auto& name : spec.opponent.behaviours) {
-    if (name != "stop" && name != "left" && name != "right") {
+    if (name != "stop" && name != "left" && name != "right" && name != "fast-left" && name != "fast-right") {
       throw ParameterError("opponent.behaviours",
-                           fmt::format("the synthetic world knows stop, left and right, got '{}'", name));
+                           fmt::format("the synthetic world knows stop, left, right, fast-left and fast-right, got '{}'", name));
+    }
+    if (std::abs(Direction(name)) == 2 && sectors < 5) {  // with 4, +2 and -2 land alike; with 3, +-2 is -+1
+      throw ParameterError(std::vector<std::string>{"camera.sectors", "opponent.behaviours"},
+                           fmt::format("the synthetic world's '{}' moves two sectors: it needs >= 5 sectors, got {}", name, sectors));
     }
   }
 }
@@ -65,8 +73,8 @@ std::vector<double> SyntheticMoveLaw(const SyntheticConfig& config, const std::s
   const int d = Direction(name);
   const double p = d != 0 ? config.move_prob : 0.0;
   const double jitter = (1.0 - p) * config.noise / 2;  // each way
-  std::vector<double> law = {jitter, (1.0 - p) * (1.0 - config.noise), jitter};  // -1, 0, +1
-  law[static_cast<std::size_t>(d + 1)] += p;
+  std::vector<double> law = {0.0, jitter, (1.0 - p) * (1.0 - config.noise), jitter, 0.0};  // -2, -1, 0, +1, +2
+  law[static_cast<std::size_t>(d + 2)] += p;
   return law;
 }
 

@@ -43,6 +43,21 @@ std::vector<AgentEntry> MakeTable() {
   t.push_back({"hmm-gate",
                "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
                true, false, true, std::nullopt, Gated("hmm", "select"), "gate"});
+  // The paper's future work: modules created and fed from unlabelled experience (learn.assignment: self).
+  {
+    AgentEntry self{"self-assignment",
+                    "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
+                    true, false, true, std::nullopt,
+                    [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                      if (!c.self_system) {
+                        throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
+                      }
+                      return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
+                    },
+                    ""};
+    self.needs_self = true;
+    t.push_back(std::move(self));
+  }
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
                PaperResult{50, 100}, Modules(core::AgentKind::kOneModule), ""});
   t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
@@ -96,6 +111,9 @@ const std::vector<DeclaredContrast>& DeclaredContrasts() {
       {"oracle", "multi-module", "what could perfect identification still add over the gate?"},
       {"multi-module", "shuffled-gate", "do the gate's choices carry information, beyond its module frequencies and dwell times?"},
       {"best:gate", "multi-module", "does a better gate than eq. 3 help?"},
+      {"self-assignment", "multi-module", "what does assigning modules from the data alone cost against the labelled modules?"},
+      {"self-assignment", "one-module", "do self-assigned modules beat one pooled model?"},
+      {"self-assignment", "best:fixed", "do self-assigned modules with the gate beat the best single labelled module?"},
   };
   return table;
 }

@@ -24,6 +24,8 @@ struct AgentContext {
   std::shared_ptr<const core::LearnedSystem> system;  ///< the learned modules; null before learning
   /// The gated agent's module runs on this learned system (for the shuffled-gate control).
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
+  /// The self-assigned modules (learn.assignment: self); null otherwise.
+  std::shared_ptr<const core::LearnedSystem> self_system;
 };
 
 /// A success count the paper reports (Table 1).
@@ -45,6 +47,7 @@ struct AgentEntry {
   /// the whole trial; "gate": the gates other than eq. 3). "" for none.
   std::string group;
   bool needs_gate_runs = false;  ///< replays the module runs of multi-module (evaluated after it)
+  bool needs_self = false;       ///< acts with the self-assigned modules (learn.assignment: self)
 };
 
 /// A contrast declared before running: rate(a) - rate(b) on the same trial seeds. "best:<group>"

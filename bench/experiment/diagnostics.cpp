@@ -55,6 +55,19 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
   return d;
 }
 
+std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion, const std::vector<int>& majority,
+                                          int behaviours) {
+  std::vector<std::vector<long>> out(confusion.size(), std::vector<long>(static_cast<std::size_t>(behaviours), 0));
+  for (std::size_t b = 0; b < confusion.size(); ++b) {
+    if (confusion[b].size() != majority.size()) throw std::invalid_argument("ByMajority: one majority per module");
+    for (std::size_t m = 0; m < majority.size(); ++m) {
+      if (majority[m] < 0 || majority[m] >= behaviours) throw std::invalid_argument("ByMajority: a majority out of range");
+      out[b][static_cast<std::size_t>(majority[m])] += confusion[b][m];
+    }
+  }
+  return out;
+}
+
 std::vector<core::ModuleRun> ModuleRuns(std::span<const sim::TrialResult> trials) {
   std::vector<core::ModuleRun> runs;
   for (const sim::TrialResult& trial : trials) {

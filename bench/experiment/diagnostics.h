@@ -42,6 +42,11 @@ struct GateDiagnostics {
 /// `behaviours` behaviours to a module. Empty (steps 0) for agents without modules.
 GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours);
 
+/// `confusion` [behaviour][module] with its columns merged by each module's majority behaviour
+/// (`majority[m]`): [behaviour][majority behaviour of the module in control].
+std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion, const std::vector<int>& majority,
+                                          int behaviours);
+
 /// The runs (module, length) of consecutive steps under one module, over all `trials` in order:
 /// what the shuffled-gate control replays. The last run of a trial is cut by the trial's end.
 std::vector<core::ModuleRun> ModuleRuns(std::span<const sim::TrialResult> trials);

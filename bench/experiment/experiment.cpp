@@ -61,6 +61,7 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
   seed.plan_seconds = learned.seconds;
   seed.plans = learned.plans;
   seed.cross_logloss = learned.cross_logloss;
+  if (learned.self) seed.self_assignment = SelfRecord(*learned.self);
 
   const auto t = Clock::now();
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;

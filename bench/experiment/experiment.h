@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/experiment/experiment_config.h"
+#include "common/records.h"
 #include "bench/experiment/diagnostics.h"
 #include "bench/experiment/learning.h"
 #include "bench/experiment/stages.h"
@@ -26,6 +27,7 @@ struct LearnSeedResult {
   std::vector<PlanStats> plans;                   ///< per module, then the one-module system
   std::vector<AgentRun> agents;                   ///< in eval.agents order
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step (empty: none)
+  std::optional<reports::SelfAssignmentRecord> self_assignment;  ///< learn.assignment: self only
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
 };
 

@@ -65,6 +65,10 @@ void ExperimentConfig::Validate() const {
   const auto has = [&](const char* agent) {
     return std::find(eval.agents.begin(), eval.agents.end(), agent) != eval.agents.end();
   };
+  if (has("self-assignment") && learn.assignment != "self") {  // its modules are learned only then
+    throw ParameterError(std::vector<std::string>{"eval.agents", "learn.assignment"},
+                         "agent 'self-assignment' acts with self-assigned modules: set learn.assignment: self");
+  }
   if (has("shuffled-gate") && !has("multi-module")) {  // it replays the gate's own module runs
     throw ParameterError("eval.agents", "agent 'shuffled-gate' replays the module runs of 'multi-module', so "
                                         "eval.agents must list 'multi-module' too");

@@ -11,6 +11,7 @@
 #include "common/params.h"
 #include "core/decision_clock.h"
 #include "core/learning_config.h"
+#include "core/self_assignment.h"
 #include "sim/sim_config.h"
 #include "solver/value_iteration.h"
 
@@ -60,13 +61,29 @@ struct ExploreConfig {
 /// Learning seeds: the unit of inference. Learning seed k explores (its own episode seeds), fits
 /// and plans anew, and every agent is evaluated on seed k's trial seeds (paired within the seed).
 /// Learning seed 0 is the single learned system of a one-seed run.
+/// True for the module assignments ("supervised", "self").
+inline bool IsKnownAssignment(const std::string& name) { return name == "supervised" || name == "self"; }
+/// "supervised, self".
+inline std::string KnownAssignments() { return "supervised, self"; }
+
 struct LearnConfig {
   int seeds = 1;  ///< learned systems, >= 1
+  /// supervised: the paper's modules, one per behaviour, given each behaviour's experience by its
+  /// label. self: those too (the reference agents need them), and beside them modules created and
+  /// assigned from unlabelled exploration (core/self_assignment.h), which agent self-assignment uses.
+  std::string assignment = "supervised";
+  core::SelfAssignmentConfig self;
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("seeds", s.seeds,
       Spec("", "learning seeds: each explores, fits and plans anew; intervals and tests across them").AtLeast(1).AtMost(100000));
+    v("assignment", s.assignment,
+      Spec("", "supervised: one module per behaviour, fed by the behaviour labels (the paper's). self: also learn "
+               "modules created and assigned from the unlabelled exploration stream (learn.self.*), acted on by "
+               "agent self-assignment; the supervised modules are still learned for the reference agents")
+          .OneOf(IsKnownAssignment, KnownAssignments, "assignment"));
+    v.Section("self", s.self);
   }
 };
 

@@ -5,6 +5,7 @@
 
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/parallel_for.h"
 #include "bench/runner/tbb_executor.h"
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
@@ -36,7 +37,8 @@ SeedPlan ExplorationSeeds(const ExperimentConfig& config, int learn_seed) {
   return {core::SplitMix64(config.seed ^ 0x6578706C6F7265ULL), 0, static_cast<std::uint64_t>(learn_seed)};  // "explore"
 }
 
-core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress) {
+core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress,
+                         core::TransitionStream* stream) {
   const sim::TrialSpec spec = config.ExplorationSpec();
   const core::CellLayout cells = spec.camera.Layout();
   const int actions = spec.Actions().Size();
@@ -46,6 +48,7 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
   // A fixed partition into blocks (not threads): each block's counts are merged in block order.
   const int blocks = std::min(episodes, 64);
   std::vector<core::Experience> partial(static_cast<std::size_t>(blocks), core::Experience(cells, actions, modules));
+  std::vector<core::TransitionStream> streams(stream ? static_cast<std::size_t>(blocks) : 0);
   const SeedPlan seeds = ExplorationSeeds(config, range.learn_seed);
   Progress bar(range.first == 0 ? "explore" : "explore held-out", episodes, progress);
   ParallelFor(blocks, threads, [&](int b) {
@@ -53,18 +56,22 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
     // Exploration holds its random actions hold_steps, or until the state changes as the agents do.
     core::RandomAgent agent(actions, {config.explore.hold_steps, config.Decisions().change_cap});
     sim::TrialOptions options;
-    options.on_transition = [&mine](const core::Observation& from, int a, const core::Observation& to) {
+    core::TransitionStream* order = stream ? &streams[static_cast<std::size_t>(b)] : nullptr;
+    options.on_transition = [&mine, &cells, order](const core::Observation& from, int a, const core::Observation& to) {
       mine.Add(from, a, to);
+      if (order) order->Add(core::ContextOf(cells, from), a, to.opp_cell, from.true_behaviour);
     };
     const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
     const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
     for (int e = first; e < last; ++e) {
       sim::RunTrial(spec, agent, seeds.Seed(static_cast<std::uint64_t>(range.first + e)), options);
+      if (order) order->EndEpisode();
       bar.Add();
     }
   });
   core::Experience all = std::move(partial[0]);
   for (int b = 1; b < blocks; ++b) all.Merge(partial[b]);
+  for (const auto& part : streams) stream->Append(part);  // block order is episode order
   return all;
 }
 
@@ -90,14 +97,16 @@ solver::FactoredMdp ModuleModel(const core::Experience& experience, const Experi
 }
 
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
-                                                int threads, std::vector<PlanStats>* stats) {
+                                                int threads, std::vector<PlanStats>* stats,
+                                                const core::GateContext* gate_context, bool plan_pooled) {
   const core::CellLayout& cells = experience.Cells();
   auto system = std::make_shared<core::LearnedSystem>();
   system->cells = cells;
   system->gate = config.gate;
   system->map = experience.Map();
   // The evaluation trials' switching structure: what the filter gate conditions on.
-  system->gate_context = core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
+  system->gate_context =
+      gate_context ? *gate_context : core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
   system->decision_steps = config.eval.decision_steps;
   system->change_cap = config.Decisions().change_cap;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
@@ -117,9 +126,9 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->pooled.opponent =
       std::make_shared<const core::CategoricalModel>(experience.PooledOpponent(), cells, config.model.prior);
 
-  std::vector<PlanStats> local(static_cast<std::size_t>(M) + 1);
+  std::vector<PlanStats> local(static_cast<std::size_t>(M) + (plan_pooled ? 1 : 0));
   // Modules are planned in parallel; each builds its joint matrices, solves, and drops them.
-  ParallelFor(M + 1, threads, [&](int i) {
+  ParallelFor(static_cast<int>(local.size()), threads, [&](int i) {
     core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
     const auto start = std::chrono::steady_clock::now();
     long nonzeros = 0;
@@ -142,6 +151,67 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   });
   if (stats) *stats = std::move(local);
   return system;
+}
+
+}  // namespace mmrl::bench
+
+namespace mmrl::bench {
+
+reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
+  reports::SelfAssignmentRecord r;
+  const core::AssignmentQuality& q = learned.quality;
+  r.modules = learned.assignment.modules;
+  r.behaviours = q.behaviours;
+  r.transitions = learned.transitions;
+  for (const auto n : q.transitions) r.module_transitions.push_back(static_cast<double>(n));
+  r.majority = q.majority;
+  r.purity = q.purity;
+  r.purity_overall = q.purity_overall;
+  r.ari = q.ari;
+  r.score_by_modules = learned.assignment.score_by_modules;
+  r.proposals = learned.assignment.proposals;
+  for (const auto& p : learned.plans) {
+    r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
+                       p.nonzeros, p.seconds});
+  }
+  r.seconds = learned.seconds;
+  return r;
+}
+
+SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::TransitionStream& stream,
+                              const ExperimentConfig& config, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  SelfLearned out;
+  const core::CellLayout& cells = experience.Cells();
+  WithThreads(threads, [&] {
+    out.assignment = core::AssignModules(stream, cells, experience.Ball().Actions(), config.model.prior, config.learn.self,
+                                         TbbExecutor());
+  });
+  const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
+  out.quality = core::ScoreAssignment(out.assignment.label, out.assignment.modules, stream, behaviours);
+  out.transitions = stream.Steps();
+  // For reports and diagnostics only: each behaviour's module is the one most of its steps went to.
+  std::vector<std::vector<std::uint64_t>> held(static_cast<std::size_t>(behaviours),
+                                               std::vector<std::uint64_t>(static_cast<std::size_t>(out.assignment.modules), 0));
+  const auto& truth = stream.Behaviours();
+  for (std::size_t i = 0; i < truth.size(); ++i) ++held[static_cast<std::size_t>(truth[i])][static_cast<std::size_t>(out.assignment.label[i])];
+  std::vector<int> of(static_cast<std::size_t>(behaviours), 0);
+  for (int b = 0; b < behaviours; ++b) {
+    const auto& row = held[static_cast<std::size_t>(b)];
+    of[static_cast<std::size_t>(b)] = static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
+  }
+  std::vector<std::string> names;
+  for (int m = 0; m < out.assignment.modules; ++m) names.push_back("self-" + std::to_string(m + 1));
+  const core::ModuleMap map = core::ModuleMap::Learned(names, of);
+  std::vector<core::TransitionCounts> counts = std::move(out.assignment.counts);
+  out.assignment.counts.clear();
+  std::vector<std::int8_t>().swap(out.assignment.label);
+  const core::Experience self = experience.WithOpponents(map, std::move(counts));
+  // The learner knows neither the map nor which module a redraw picks: every module alike.
+  const core::GateContext context{config.spec.SwitchSteps(), {}};
+  out.system = Plan(self, config, threads, &out.plans, &context, false);  // one-module: the supervised system's
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
 }
 
 }  // namespace mmrl::bench

@@ -8,9 +8,12 @@
 
 #include "bench/experiment/experiment_config.h"
 #include "bench/runner/batch_runner.h"
+#include "common/records.h"
 #include "core/experience.h"
 #include "core/learned_agents.h"
 #include "core/module_map.h"
+#include "core/self_assignment.h"
+#include "core/transition_stream.h"
 #include "solver/factored_mdp.h"
 
 namespace mmrl::bench {
@@ -45,16 +48,42 @@ struct EpisodeRange {
   }
 };
 
-/// Runs the random exploration episodes of `range` on `threads` workers (0 = all cores).
-core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress);
+/// Runs the random exploration episodes of `range` on `threads` workers (0 = all cores). With
+/// `stream`, also every opponent transition in episode order (what self assignment learns from).
+core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& range, int threads, bool progress,
+                         core::TransitionStream* stream = nullptr);
 /// The fitted episodes of learning seed 0.
 inline core::Experience Explore(const ExperimentConfig& config, int threads, bool progress) {
   return Explore(config, EpisodeRange::Fitted(config, 0), threads, progress);
 }
 
-/// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2).
+/// Fits the models (eq. 1) and plans each module and the one-module system (eq. 2). The gates
+/// that read the task's switching structure (filter) get `gate_context`, by default the
+/// supervised one: uniform draws of the behaviours every switch period, mapped by the modules.
+/// Without `plan_pooled` the one-module system is left unplanned (no Q) and `stats` has no line for it.
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
-                                                int threads, std::vector<PlanStats>* stats = nullptr);
+                                                int threads, std::vector<PlanStats>* stats = nullptr,
+                                                const core::GateContext* gate_context = nullptr,
+                                                bool plan_pooled = true);
+
+/// The self-assigned modules of one learning seed (learn.assignment: self).
+struct SelfLearned {
+  std::shared_ptr<const core::LearnedSystem> system;  ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
+  std::vector<PlanStats> plans;                       ///< per module (the one-module system is the supervised one's)
+  core::SelfAssignment assignment;                    ///< without its labels (dropped once scored)
+  core::AssignmentQuality quality;                    ///< against the true behaviours (reports only)
+  std::uint64_t transitions = 0;                      ///< steps assigned
+  double seconds = 0.0;                               ///< assignment + planning
+};
+
+/// The record a report and the store keep of it.
+reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned);
+
+/// Creates modules from `stream` alone (core/self_assignment.h; the labels only score it), fits
+/// them with `experience`'s shared ball, heading and reward counts and plans them. Their gate
+/// context knows no behaviour-to-module map: a redraw lands on every module alike.
+SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::TransitionStream& stream,
+                              const ExperimentConfig& config, int threads);
 
 /// The fitted model of one module ("pooled": the one-module system) in factored form, as planned.
 /// std::invalid_argument naming the known modules for any other name.

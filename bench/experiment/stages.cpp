@@ -37,8 +37,11 @@ SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed) {
 ExploredSeed ExploreSeed(const ExperimentConfig& config, int k, const RunOptions& options) {
   const auto t = Clock::now();
   ExploredSeed out;
+  std::shared_ptr<core::TransitionStream> stream;
+  if (config.learn.assignment == "self") stream = std::make_shared<core::TransitionStream>();
   out.fitted = std::make_shared<const core::Experience>(
-      Explore(config, EpisodeRange::Fitted(config, k), options.threads, options.progress));
+      Explore(config, EpisodeRange::Fitted(config, k), options.threads, options.progress, stream.get()));
+  out.stream = std::move(stream);
   out.heldout = std::make_shared<const core::Experience>(
       Explore(config, EpisodeRange::HeldOut(config, k), options.threads, options.progress));
   out.seconds = Since(t);
@@ -50,15 +53,20 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
   LearnedSeed out;
   out.system = Plan(*explored.fitted, config, options.threads, &out.plans);
   if (explored.heldout->Transitions() > 0) out.cross_logloss = CrossLogLoss(*explored.heldout, *out.system);
+  if (config.learn.assignment == "self") {
+    if (!explored.stream) throw std::invalid_argument("LearnSeed: learn.assignment self needs the exploration's stream");
+    out.self = LearnSelfAssigned(*explored.fitted, *explored.stream, config, options.threads);
+  }
   out.seconds = Since(t);
   return out;
 }
 
 namespace {
 
-// The learned system with this point's evaluation settings (gate.*, eval.decision_steps).
-std::shared_ptr<const core::LearnedSystem> ForEvaluation(const LearnedSeed& learned, const ExperimentConfig& config) {
-  std::shared_ptr<const core::LearnedSystem> system = learned.system;
+// A learned system with this point's evaluation settings (gate.*, eval.decision_steps).
+std::shared_ptr<const core::LearnedSystem> ForEvaluation(std::shared_ptr<const core::LearnedSystem> system,
+                                                         const ExperimentConfig& config) {
+  if (!system) return system;
   if (CanonicalGate(system->gate) != CanonicalGate(config.gate) || system->decision_steps != config.eval.decision_steps) {
     auto copy = std::make_shared<core::LearnedSystem>(*system);
     copy->gate = config.gate;
@@ -68,11 +76,19 @@ std::shared_ptr<const core::LearnedSystem> ForEvaluation(const LearnedSeed& lear
   return system;
 }
 
+// The agent's context: both learned systems with this point's evaluation settings.
+AgentContext ContextFor(const ExperimentConfig& config, const LearnedSeed& learned,
+                        std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs) {
+  AgentContext c{&config.spec, ForEvaluation(learned.system, config), std::move(gate_runs), nullptr};
+  if (learned.self) c.self_system = ForEvaluation(learned.self->system, config);
+  return c;
+}
+
 }  // namespace
 
 sim::TrialResult TraceTrial(const ExperimentConfig& config, int k, const LearnedSeed& learned, const std::string& name,
                             const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs, int trial) {
-  const auto agent = MakeAgent(name, {&config.spec, ForEvaluation(learned, config), gate_runs});
+  const auto agent = MakeAgent(name, ContextFor(config, learned, gate_runs));
   sim::TrialOptions traced;
   traced.record_trace = true;
   return sim::RunTrial(config.spec, *agent, EvaluationSeeds(config, k).Seed(static_cast<std::uint64_t>(trial)), traced);
@@ -96,8 +112,10 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
                        const AgentRun* baseline) {
   // The learned system may come from another sweep point with other evaluation settings (gate.*,
   // eval.decision_steps): the agent acts with this point's.
-  const std::shared_ptr<const core::LearnedSystem> system = ForEvaluation(learned, config);
-  const AgentContext context{&config.spec, system, gate_runs};
+  const AgentContext context = ContextFor(config, learned, gate_runs);
+  const AgentEntry* entry = FindAgent(name);
+  const bool self = entry && entry->needs_self;
+  const std::shared_ptr<const core::LearnedSystem> system = self ? context.self_system : context.system;
   const auto agent = MakeAgent(name, context);
   BatchOptions batch;
   batch.threads = options.threads;
@@ -139,7 +157,11 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
   run.seconds = Since(t);
   auto runs = std::make_shared<const std::vector<core::ModuleRun>>(ModuleRuns(run.trials));
   if (!runs->empty()) {
-    run.diagnostics = Diagnose(run.trials, *system, static_cast<int>(config.spec.opponent.behaviours.size()));
+    const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
+    run.diagnostics = Diagnose(run.trials, *system, behaviours);
+    // Self-assigned modules differ in number from seed to seed: the confusion's columns become the
+    // majority behaviour of the module in control, the same B columns on every seed.
+    if (self) run.diagnostics->confusion = ByMajority(run.diagnostics->confusion, learned.self->quality.majority, behaviours);
   }
   if (name == "multi-module") gate_runs = std::move(runs);
   for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct RunOptions {
 /// What learning seed k explored.
 struct ExploredSeed {
   std::shared_ptr<const core::Experience> fitted, heldout;
+  /// The fitted episodes' opponent transitions in order (learn.assignment: self; else null).
+  std::shared_ptr<const core::TransitionStream> stream;
   double seconds = 0.0;
 };
 
@@ -35,6 +38,7 @@ struct LearnedSeed {
   std::shared_ptr<const core::LearnedSystem> system;
   std::vector<PlanStats> plans;                    ///< per module, then the one-module system
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module] (empty: no held-out data)
+  std::optional<SelfLearned> self;  ///< the self-assigned modules (learn.assignment: self)
   double seconds = 0.0;
 };
 
@@ -60,7 +64,8 @@ SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed = 0);
 /// Explores learning seed k's fitted and held-out episodes.
 ExploredSeed ExploreSeed(const ExperimentConfig& config, int k, const RunOptions& options);
 
-/// Fits and plans on what was explored.
+/// Fits and plans on what was explored; with learn.assignment: self also the self-assigned
+/// modules (std::invalid_argument when `explored` has no stream).
 LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& config, const RunOptions& options);
 
 /// Evaluates agent `name` on learning seed k's trial seeds with the learned system, records its

@@ -30,7 +30,10 @@ bool ReadBy(const std::string& line, Stage stage, bool gate_dependent) {
   if (Starts(line, "name:") || Starts(line, "learn.seeds:")) return false;  // neither changes a result
   const bool evaluation = Starts(line, "eval.") || Starts(line, "gate.");
   const bool model = Starts(line, "model.") || Starts(line, "planner.");
-  if (stage == Stage::kExplore) return !evaluation && !model;
+  // How modules are assigned is learning's choice: the same episodes are explored either way (a
+  // self-assigning point also keeps their order, stored beside the counts: SelfStreamKey).
+  const bool assignment = Starts(line, "learn.assignment:") || Starts(line, "learn.self.");
+  if (stage == Stage::kExplore) return !evaluation && !model && !assignment;
   if (stage == Stage::kLearn) return !evaluation;
   if (Starts(line, "eval.agents:")) return false;  // the agent is part of the unit, not the list
   if (Starts(line, "gate.") || Starts(line, "eval.adaptive.")) return gate_dependent;  // only gated agents stop early
@@ -187,6 +190,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
     out.points[pi].seeds[static_cast<std::size_t>(k)].explore_seconds = e.seconds;
     if (store) {
       store->SaveBlob(k, explore_key_text(key) + " fitted", e.fitted->Serialize());
+      if (e.stream) store->SaveBlob(k, explore_key_text(key) + " stream", e.stream->Serialize());  // before the marker
       store->SaveBlob(k, explore_key_text(key) + " held-out", e.heldout->Serialize());
       store->RecordUnit({{Stage::kExplore, k, key, 0, "", false}, points[pi].index, e.seconds, 0});
     }
@@ -262,8 +266,20 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       // Explored and learned when a unit this process runs needs them, not before.
       const std::uint64_t explore_key = StageKey(config, Stage::kExplore), learn_key = StageKey(config, Stage::kLearn);
       bool explore_asked = false, learn_asked = false;  // counts a reuse once per point
+      // A self-assigning point needs the episodes' order too: an exploration kept or stored
+      // without it (explored for a supervised point) is read back with its stream, or run again
+      // (the same episodes: the counts come out the same).
+      const bool needs_stream = config.learn.assignment == "self";
+      auto with_stream = [&](ExploredSeed& e) -> const ExploredSeed& {
+        if (!needs_stream || e.stream) return e;
+        const auto bytes = store ? store->LoadBlob(k, explore_key_text(explore_key) + " stream") : std::nullopt;
+        if (bytes) e.stream = std::make_shared<const core::TransitionStream>(core::TransitionStream::Deserialize(*bytes));
+        else e = explore(config, k, pi);
+        return e;
+      };
       auto explored_seed = [&]() -> const ExploredSeed& {
         auto e = explored.find(explore_key);
+        if (e != explored.end()) with_stream(e->second);
         if (e != explored.end()) {
           out.counts.explore_reused += !explore_asked;
           explore_asked = true;
@@ -273,7 +289,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         if (auto it = early.find({k, explore_key}); it != early.end()) {
           e = explored.emplace(explore_key, std::move(it->second)).first;
           early.erase(it);
-          return e->second;
+          return with_stream(e->second);
         }
         const std::string key = explore_key_text(explore_key);
         std::optional<ExploredSeed> loaded;
@@ -288,7 +304,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         }
         if (loaded) {
           ++out.counts.explore_resumed;
-          return explored.emplace(explore_key, std::move(*loaded)).first->second;
+          return with_stream(explored.emplace(explore_key, std::move(*loaded)).first->second);
         }
         return explored.emplace(explore_key, explore(config, k, pi)).first->second;
       };
@@ -317,6 +333,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         for (int m = 0; m < e.fitted->Modules(); ++m) seed.module_transitions.push_back(e.fitted->Opponent(m).Total());
         seed.plans = l.plans;
         seed.cross_logloss = l.cross_logloss;
+        if (l.self) seed.self_assignment = SelfRecord(*l.self);
       };
       const bool owns_learning = claim({Stage::kLearn, k, learn_key, learn_key, "", false});
       if (owns_learning && (!store || !stored_seed)) fill_seed();

@@ -5,7 +5,7 @@
 // where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
-//   meta(key, value)            format = 'mmrl-results', schema_version = '4'
+//   meta(key, value)            format = 'mmrl-results', schema_version = '5'
 //   runs                        one row per run: its identity, started/ended (UTC ISO 8601), and
 //                               (version 3) the ranks and threads per rank that last ran it
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
@@ -28,9 +28,13 @@
 //   trial_sums                  (version 4) per (run, point, learn_seed, agent): its trial rows'
 //                               count and checksum, written in the transactions of the rows;
 //                               ReadTrials refuses a unit whose rows no longer match (trial_sums.h)
+//   self_assignments            (version 5) what self module assignment found on a learn seed: modules
+//                               created, behaviours, transitions, overall purity, ARI, proposals,
+//                               seconds, and per module (JSON lists) transitions, majority behaviour,
+//                               purity; the growth path's scores (its modules' plans are not kept)
 // A version-1 to -3 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
 // recorded them; no trial_sums: its rows are not verified) is read as it is; it is upgraded to
-// version 4, by adding the tables (trial_sums computed from the rows stored), in the transaction
+// version 5, by adding the tables (trial_sums computed from the rows stored), in the transaction
 // in which Open accepts a run to write (after the identity check, so a refused file is left
 // untouched).
 #include "bench/store/result_store.h"
@@ -52,7 +56,7 @@ namespace mmrl::bench {
 namespace {
 
 constexpr const char* kFormat = "mmrl-results";
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -108,6 +112,14 @@ CREATE TABLE IF NOT EXISTS units (run INTEGER NOT NULL, unit TEXT NOT NULL, kind
 constexpr const char* kVersion4Tables = R"sql(
 CREATE TABLE IF NOT EXISTS trial_sums (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   agent TEXT NOT NULL, trials INTEGER NOT NULL, checksum TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent));
+)sql";
+
+// Added by schema version 5 (upgrading an older store adds it, empty: no run before self-assigned).
+constexpr const char* kVersion5Tables = R"sql(
+CREATE TABLE IF NOT EXISTS self_assignments (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
+  modules INTEGER NOT NULL, behaviours INTEGER NOT NULL, transitions INTEGER NOT NULL, purity_overall REAL,
+  ari REAL, proposals INTEGER NOT NULL, seconds REAL, module_transitions TEXT NOT NULL, majority TEXT NOT NULL,
+  purity TEXT NOT NULL, score_by_modules TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed));
 )sql";
 
 // Added by schema version 2 (upgrading a version-1 store adds it, empty).
@@ -179,7 +191,7 @@ void CheckStore(const std::string& path) {
     while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
     if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
     const std::string& v = values["schema_version"];
-    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3") {
+    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3" && v != "4") {
       throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
                        std::to_string(kSchemaVersion));
     }
@@ -227,6 +239,7 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     db->Exec(kStopsTable);
     db->Exec(kVersion3Tables);
     db->Exec(kVersion4Tables);
+    db->Exec(kVersion5Tables);
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
@@ -252,6 +265,7 @@ void UpgradeSchema(sql::Database& db) {
   }
   if (!HasTable(db, "stops")) db.Exec(kStopsTable);
   db.Exec(kVersion3Tables);
+  db.Exec(kVersion5Tables);
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
   auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
   has.Step();
@@ -361,7 +375,8 @@ ResultStore::ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, Ru
       identity_(std::move(identity)),
       resumed_(resumed),
       has_stops_(HasTable(*db_, "stops")),
-      has_sums_(HasTable(*db_, "trial_sums")) {}
+      has_sums_(HasTable(*db_, "trial_sums")),
+      has_self_(HasTable(*db_, "self_assignments")) {}
 
 ResultStore::ResultStore(ResultStore&&) noexcept = default;
 ResultStore::~ResultStore() = default;
@@ -496,7 +511,7 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
                        " differs from the one stored in " + db_->Path() + "; nothing merged");
     }
     for (const char* table : {"points", "contrasts", "learn_seeds", "plans", "agents", "models", "trials", "diagnostics",
-                              "latencies", "traces", "stops", "units", "trial_sums"}) {
+                              "latencies", "traces", "stops", "units", "trial_sums", "self_assignments"}) {
       auto exists = db_->Prepare("SELECT count(*) FROM shard.sqlite_schema WHERE type = 'table' AND name = ?1");
       exists.BindText(1, table);
       exists.Step();

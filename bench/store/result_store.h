@@ -192,6 +192,7 @@ class ResultStore {
   bool resumed_ = false;
   bool has_stops_ = false;  ///< the stops table exists (a version-1 store read as it is has none)
   bool has_sums_ = false;   ///< the trial_sums table exists (version 4)
+  bool has_self_ = false;   ///< the self_assignments table exists (version 5)
 };
 
 /// The differences between two canonical dumps, one `key: old -> new` line per changed key

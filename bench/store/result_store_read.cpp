@@ -67,6 +67,27 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
       ls.plan_seconds = OrZero(info, 4);
       ls.eval_seconds = OrZero(info, 5);
     }
+    if (has_self_) {
+      auto self = db_->Prepare(
+          "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, majority, "
+          "purity, score_by_modules FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+      self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
+      if (self.Step()) {
+        reports::SelfAssignmentRecord a;
+        a.modules = static_cast<int>(self.IntAt(0));
+        a.behaviours = static_cast<int>(self.IntAt(1));
+        a.transitions = static_cast<std::uint64_t>(self.IntAt(2));
+        a.purity_overall = OrZero(self, 3);
+        a.ari = OrZero(self, 4);
+        a.proposals = static_cast<int>(self.IntAt(5));
+        a.seconds = OrZero(self, 6);
+        a.module_transitions = json::ParseDoubles(self.TextAt(7));
+        a.majority = json::ParseInts(self.TextAt(8));
+        a.purity = json::ParseDoubles(self.TextAt(9));
+        a.score_by_modules = json::ParseDoubles(self.TextAt(10));
+        ls.self_assignment = std::move(a);
+      }
+    }
     auto plans = db_->Prepare(
         "SELECT name, form, method, iterations, sweeps, converged, residual, error_bound, nonzeros, seconds "
         "FROM plans WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY module_index");

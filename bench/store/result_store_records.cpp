@@ -81,6 +81,15 @@ void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed
   s.BindInt(4, static_cast<std::int64_t>(seed.explored_transitions));
   s.BindInt(5, static_cast<std::int64_t>(seed.heldout_transitions)).BindText(6, json::Matrix(seed.cross_logloss));
   s.BindReal(7, seed.explore_seconds).BindReal(8, seed.plan_seconds).BindReal(9, seed.eval_seconds).Run();
+  if (const auto& a = seed.self_assignment) {
+    if (!has_self_) throw StoreError(db_->Path() + ": an older store opened to read has no self_assignments table");
+    auto w = db_->Prepare("INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+    BindKey(w, run_, point, seed.index);
+    w.BindInt(4, a->modules).BindInt(5, a->behaviours).BindInt(6, static_cast<std::int64_t>(a->transitions));
+    w.BindReal(7, a->purity_overall).BindReal(8, a->ari).BindInt(9, a->proposals).BindReal(10, a->seconds);
+    w.BindText(11, json::Doubles(a->module_transitions)).BindText(12, json::Ints(a->majority));
+    w.BindText(13, json::Doubles(a->purity)).BindText(14, json::Doubles(a->score_by_modules)).Run();
+  }
 }
 
 void ResultStore::WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans) {

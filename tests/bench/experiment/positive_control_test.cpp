@@ -77,15 +77,15 @@ TEST(PositiveControl, EverythingSitsAtChanceWhereTheBehavioursAreTheSame) {
 // (1/B) sum_b KL(P_b || mean of the laws): the mutual information when every behaviour is as
 // likely in every state, as the synthetic world's symmetry makes it.
 double SyntheticMi(const sim::SyntheticConfig& c, const std::vector<std::string>& names) {
-  std::vector<double> mix(3, 0.0);
+  std::vector<double> mix(5, 0.0);
   for (const auto& n : names) {
     const auto law = sim::SyntheticMoveLaw(c, n);
-    for (int k = 0; k < 3; ++k) mix[k] += law[k] / static_cast<double>(names.size());
+    for (int k = 0; k < 5; ++k) mix[k] += law[k] / static_cast<double>(names.size());
   }
   double mi = 0.0;
   for (const auto& n : names) {
     const auto law = sim::SyntheticMoveLaw(c, n);
-    for (int k = 0; k < 3; ++k) mi += law[k] > 0 ? law[k] * std::log(law[k] / mix[k]) / static_cast<double>(names.size()) : 0.0;
+    for (int k = 0; k < 5; ++k) mi += law[k] > 0 ? law[k] * std::log(law[k] / mix[k]) / static_cast<double>(names.size()) : 0.0;
   }
   return mi;
 }
@@ -118,8 +118,15 @@ TEST(SyntheticWorld, KlOfTheMoveLaws) {
   c.move_prob = 0.9;
   c.noise = 0.05;
   const auto left = sim::SyntheticMoveLaw(c, "left");
-  EXPECT_NEAR(left[0] + left[1] + left[2], 1.0, 1e-15);
-  EXPECT_NEAR(left[2], 0.9 + 0.1 * 0.025, 1e-15);
+  ASSERT_EQ(left.size(), 5u);  // -2 .. +2 sectors
+  EXPECT_NEAR(left[1] + left[2] + left[3], 1.0, 1e-15);
+  EXPECT_EQ(left[0] + left[4], 0.0);
+  EXPECT_NEAR(left[3], 0.9 + 0.1 * 0.025, 1e-15);
+  const auto fast = sim::SyntheticMoveLaw(c, "fast-right");
+  EXPECT_NEAR(fast[0], 0.9, 1e-15);
+  EXPECT_NEAR(fast[1], 0.1 * 0.025, 1e-15);
+  // fast-right moves where right never does: P_right(-2) = 0, so KL(fast-right || right) is infinite.
+  EXPECT_TRUE(std::isinf(sim::SyntheticKl(c, "fast-right", "right")));
   EXPECT_NEAR(sim::SyntheticKl(c, "stop", "left"),
               0.025 * std::log(0.025 / 0.0025) + 0.95 * std::log(0.95 / 0.095) + 0.025 * std::log(0.025 / 0.9025), 1e-12);
   EXPECT_EQ(sim::SyntheticKl(c, "left", "left"), 0.0);
@@ -131,6 +138,8 @@ TEST(SyntheticWorld, RefusesWhatItCannotRun) {
   EXPECT_THROW(Synthetic({"camera.sectors=2"}), ConfigError);
   EXPECT_THROW(Synthetic({"robot.wheel_levels=[0, 1]", "camera.sectors=4"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, block]"}), ConfigError);
+  EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]"}), ConfigError);  // 3 sectors: +2 is -1
+  EXPECT_NO_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]", "camera.sectors=5", "robot.wheel_levels=[-1, 0, 1]"}));
 }
 
 }  // namespace

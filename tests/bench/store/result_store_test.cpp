@@ -299,13 +299,13 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
-    EXPECT_EQ(version(), "4") << "a new run accepted into it upgrades it too";
+    EXPECT_EQ(version(), "5") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec("DROP TABLE stops; DROP TABLE trial_sums; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
-    EXPECT_EQ(version(), "4");
+    EXPECT_EQ(version(), "5");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
     const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
@@ -319,9 +319,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("UPDATE meta SET value = '5' WHERE key = 'schema_version';");
+    db.Exec("UPDATE meta SET value = '6' WHERE key = 'schema_version';");
   }
-  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '5', this binary reads versions 1 to 4"),
+  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '5', this binary reads versions 1 to 5"),
             std::string::npos);
 }
 
