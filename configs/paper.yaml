@@ -79,6 +79,15 @@ explore:                   # the learning phase: random actions, opponent switch
 
 learn:                     # learning seeds, the unit of inference: each explores, fits and plans anew, and
   seeds: 10                # every agent is evaluated on that seed's trial seeds; intervals and tests run across them
+  assignment: supervised   # the paper's: one module per behaviour, fed by the behaviour labels. self: also modules
+                           # created from the unlabelled stream, for agent self-assignment (configs/self_assignment.yaml)
+  self:                    # learn.assignment self only (docs/self_assignment.md)
+    creation_threshold: 10.0  # nats a new module must add to the log posterior (evidence + switching prior)
+    min_segment: 5         # transitions: shorter runs of one module join their neighbour
+    max_modules: 8
+    hazard: 0.02           # switching prior per observed transition
+    candidates: 6          # seed runs tried for each new module
+    max_iterations: 30     # hard-EM passes per proposal
 
 model:                     # experience counts -> forward models (eq. 1) and the reward model
   prior: 0.5               # Dirichlet pseudo-count per (cell, action) row, spread over all next cells

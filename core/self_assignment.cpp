@@ -60,11 +60,9 @@ void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment) {
 }
 
 // The most probable module sequence of one episode under the laws and the switching prior.
-void Viterbi(std::span<const OpponentStep> steps, const std::vector<std::vector<double>>& lp, const Shape& shape,
-             double log_stay, double log_switch, std::int8_t* label, std::vector<double>& delta,
-             std::vector<double>& next, std::vector<std::int8_t>& back) {
-  const int K = static_cast<int>(lp.size());
-  const std::size_t T = steps.size();
+// `table[where[t] * K + m]` is module m's log-probability of step t (the laws interleaved by module).
+void Viterbi(std::size_t T, const std::uint32_t* where, const double* table, int K, double log_stay, double log_switch,
+             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next, std::vector<std::int8_t>& back) {
   if (K == 1) {
     std::fill(label, label + T, std::int8_t{0});
     return;
@@ -72,10 +70,7 @@ void Viterbi(std::span<const OpponentStep> steps, const std::vector<std::vector<
   delta.assign(static_cast<std::size_t>(K), 0.0);
   next.assign(static_cast<std::size_t>(K), 0.0);
   back.assign(T * static_cast<std::size_t>(K), 0);
-  auto emit = [&](std::size_t t, int m) {
-    const OpponentStep& s = steps[t];
-    return lp[static_cast<std::size_t>(m)][shape.Row(s.x, s.a) + static_cast<std::size_t>(s.y)];
-  };
+  auto emit = [&](std::size_t t, int m) { return table[static_cast<std::size_t>(where[t]) * K + m]; };
   for (int m = 0; m < K; ++m) delta[m] = emit(0, m);  // -log K at the start is common to all
   for (std::size_t t = 1; t < T; ++t) {
     int best = 0, second = -1;  // the two best predecessors (lowest index on ties)
@@ -129,8 +124,18 @@ struct Fit {
   int iterations = 0;
 };
 
-Fit HardEm(const TransitionStream& stream, std::vector<std::vector<double>> laws, const Shape& shape, double prior,
-           const SelfAssignmentConfig& config, const solver::Executor& executor) {
+// The laws interleaved by module: out[i * K + m] = laws[m][i].
+std::vector<double> Interleave(const std::vector<std::vector<double>>& laws) {
+  const std::size_t K = laws.size(), n = laws.empty() ? 0 : laws[0].size();
+  std::vector<double> out(n * K);
+  for (std::size_t m = 0; m < K; ++m) {
+    for (std::size_t i = 0; i < n; ++i) out[i * K + m] = laws[m][i];
+  }
+  return out;
+}
+
+Fit HardEm(const TransitionStream& stream, const std::vector<std::uint32_t>& where, std::vector<std::vector<double>> laws,
+           const Shape& shape, double prior, const SelfAssignmentConfig& config, const solver::Executor& executor) {
   const int K = static_cast<int>(laws.size());
   std::vector<TransitionCounts> counts;
   const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
@@ -140,7 +145,7 @@ Fit HardEm(const TransitionStream& stream, std::vector<std::vector<double>> laws
   const int episodes = stream.Episodes();
   const int blocks = std::min(episodes, 64);
   for (int it = 0; it < config.max_iterations; ++it) {
-    const auto lp = it == 0 ? std::move(laws) : LogLaws(counts, shape, prior);
+    const std::vector<double> table = Interleave(it == 0 ? laws : LogLaws(counts, shape, prior));
     std::vector<std::int8_t> label(stream.Steps());
     executor.For(blocks, [&](int b) {
       std::vector<double> delta, next;
@@ -149,9 +154,9 @@ Fit HardEm(const TransitionStream& stream, std::vector<std::vector<double>> laws
       const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
       for (int e = first; e < last; ++e) {
         std::int8_t* out = label.data() + stream.EpisodeBegin(e);
-        const auto steps = stream.Episode(e);
-        Viterbi(steps, lp, shape, log_stay, log_switch, out, delta, next, back);
-        MergeShortRuns(out, steps.size(), config.min_segment);
+        const std::size_t begin = stream.EpisodeBegin(e), T = stream.EpisodeBegin(e + 1) - begin;
+        Viterbi(T, where.data() + begin, table.data(), K, log_stay, log_switch, out, delta, next, back);
+        MergeShortRuns(out, T, config.min_segment);
       }
     });
     ++fit.iterations;
@@ -307,6 +312,9 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
                                               "actions x {} cells", s.x, s.a, s.y, shape.contexts, shape.actions, shape.cells));
     }
   }
+  std::vector<std::uint32_t> where;  // each step's (x, a, y) entry in a law table
+  where.reserve(stream.Steps());
+  for (const auto& st : stream.AllSteps()) where.push_back(static_cast<std::uint32_t>(shape.Row(st.x, st.a) + static_cast<std::size_t>(st.y)));
   SelfAssignment out;
   Fit best;
   best.label.assign(stream.Steps(), 0);
@@ -315,10 +323,17 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   out.score_by_modules.push_back(best.score);
   const int limit = std::min(config.max_modules, 127);
   while (static_cast<int>(best.counts.size()) < limit && stream.Steps() > 0) {
-    const int K = static_cast<int>(best.counts.size());
+    // The proposals are independent: they run side by side, each on one thread, and the best is
+    // taken in proposal order (the first of equal scores), whatever ran first.
+    const std::vector<Run> seeds = WorstRuns(stream, best, shape, prior, config.candidates, config.min_segment);
+    std::vector<Fit> fits(seeds.size());
+    executor.For(static_cast<int>(seeds.size()), [&](int i) {
+      const Run& run = seeds[static_cast<std::size_t>(i)];
+      fits[static_cast<std::size_t>(i)] =
+          HardEm(stream, where, SplitLaws(stream, best.counts, run, shape, prior), shape, prior, config, solver::Serial());
+    });
     Fit proposal;
-    for (const Run& run : WorstRuns(stream, best, shape, prior, config.candidates, config.min_segment)) {
-      Fit fit = HardEm(stream, SplitLaws(stream, best.counts, run, shape, prior), shape, prior, config, executor);
+    for (Fit& fit : fits) {
       ++out.proposals;
       out.iterations += fit.iterations;
       if (fit.score > proposal.score) proposal = std::move(fit);

@@ -75,7 +75,7 @@ struct SelfAssignment {
 };
 
 /// Runs the rule on `stream` (contexts, actions and cells of `cells`); `prior` is model.prior.
-/// Viterbi passes run episode blocks on `executor` (results do not depend on it). Throws
+/// Proposals run side by side on `executor` (results do not depend on it). Throws
 /// ParameterError for a bad config, std::invalid_argument for steps outside the shape.
 SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,
                              const SelfAssignmentConfig& config, const solver::Executor& executor = solver::Serial());

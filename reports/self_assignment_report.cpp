@@ -107,9 +107,10 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
     for (std::size_t m = 0; m < rec.majority.size(); ++m) majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
     seeds += fmt::format("{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
                          "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
-                         "\"score_by_modules\": {}, \"proposals\": {}, \"seconds\": {:.6g}}}",
+                         "\"score_by_modules\": {}, \"proposals\": {}, \"iterations\": {}, \"seconds\": {:.6g}}}",
                          first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
-                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.proposals, rec.seconds);
+                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.proposals, rec.iterations,
+                         rec.seconds);
     first = false;
   }
   seeds += "\n    ]";

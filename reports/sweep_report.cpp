@@ -112,6 +112,42 @@ std::string PValue(double p) {
   return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p);
 }
 
+// Self module assignment at every point that ran it: modules created against the true number,
+// purity and ARI, t intervals across the point's learning seeds.
+std::string SelfAssignmentCsv(const SweepRecord& sweep) {
+  std::string out = "point,point_id,learn_seed,behaviours,modules,purity,worst_purity,ari\n";
+  for (const auto& p : sweep.points) {
+    const auto a = SummariseSelfAssignment(p.run);
+    if (!a) continue;
+    for (std::size_t k = 0; k < a->modules.size(); ++k) {
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", p.index, Quoted(p.id), k, a->behaviours, a->modules[k], Num(a->purity[k]),
+                         Num(a->worst_purity[k]), Num(a->ari[k]));
+    }
+  }
+  return out;
+}
+
+std::string SelfAssignmentTable(const SweepRecord& sweep) {
+  std::string md;
+  auto ci = [](const MeanInterval& m) {
+    return m.HasInterval() ? fmt::format("{:.3f} [{:.3f}, {:.3f}]", m.mean, m.ci.lo, m.ci.hi) : fmt::format("{:.3f}", m.mean);
+  };
+  for (const auto& p : sweep.points) {
+    const auto a = SummariseSelfAssignment(p.run);
+    if (!a) continue;
+    if (md.empty()) {
+      md = "\n## Self module assignment at every point\n\nModules created from the unlabelled stream "
+           "(learn.assignment: self) against the true number of behaviours; purity and adjusted Rand index against the "
+           "true labels (used for this report only), mean and t interval across learning seeds. Per seed in "
+           "self_assignment.csv; the self-assignment agent's success is in the sweep table.\n\n| point | settings | "
+           "behaviours | modules | seeds with the true number | purity | ARI |\n|---|---|---|---|---|---|---|\n";
+    }
+    md += fmt::format("| {} | {} | {} | {} | {} of {} | {} | {} |\n", p.index, p.id, a->behaviours, ci(a->mean_modules),
+                      a->seeds_right_count, a->modules.size(), ci(a->mean_purity), ci(a->mean_ari));
+  }
+  return md;
+}
+
 std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figures) {
   std::string md = fmt::format("# Sweep {}: {} points over {}\n\n", sweep.name, sweep.points.size(),
                                sweep.axes.empty() ? std::string("(no axes)") : fmt::format("{}", fmt::join(sweep.axes, " x ")));
@@ -219,6 +255,7 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
       }
     }
   }
+  md += SelfAssignmentTable(sweep);
   if (figures) {
     md += "\n## Figures\n\nThe data behind each figure is the CSV of the same name.\n\n";
     for (const auto& agent : s.gated_agents) {
@@ -241,6 +278,9 @@ ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, co
   const fs::path d(dir);
   WriteFileAtomically((d / "sweep.csv").string(), Csv(sweep, s));
   WriteFileAtomically((d / "sweep_contrasts.csv").string(), DeclaredCsv(sweep, s));
+  if (const std::string self = SelfAssignmentCsv(sweep); self.find('\n') + 1 < self.size()) {
+    WriteFileAtomically((d / "self_assignment.csv").string(), self);
+  }
   std::string axes;
   for (const auto& a : sweep.axes) axes += (axes.empty() ? "" : ", ") + JsonString(a);
   std::string gated;

@@ -55,6 +55,7 @@ add_executable(mmrl_tests
   bench/experiment/sweep_runner_test.cpp
   bench/experiment/sequential_test.cpp
   bench/experiment/positive_control_test.cpp
+  bench/experiment/self_assignment_pipeline_test.cpp
   bench/experiment/heading_pipeline_test.cpp
   bench/experiment/decisions_pipeline_test.cpp
   bench/experiment/exploration_spec_test.cpp

@@ -170,6 +170,7 @@ reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
   r.ari = q.ari;
   r.score_by_modules = learned.assignment.score_by_modules;
   r.proposals = learned.assignment.proposals;
+  r.iterations = learned.assignment.iterations;
   for (const auto& p : learned.plans) {
     r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
                        p.nonzeros, p.seconds});

@@ -10,3 +10,6 @@ target_link_libraries(mmrl_bench_explicit PRIVATE mmrl::bench_runner mmrl::solve
 add_executable(mmrl_bench_agent_loops agent_loop_bench.cpp)
 target_link_libraries(mmrl_bench_agent_loops PRIVATE mmrl::bench_experiment benchmark::benchmark mmrl_options)
 target_compile_definitions(mmrl_bench_agent_loops PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(mmrl_bench_learning_cost learning_cost_bench.cpp)
+target_link_libraries(mmrl_bench_learning_cost PRIVATE mmrl::bench_experiment benchmark::benchmark mmrl_options)
+target_compile_definitions(mmrl_bench_learning_cost PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

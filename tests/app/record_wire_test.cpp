@@ -68,6 +68,12 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   s.index = 4, s.explored_transitions = 123456789012ull, s.heldout_transitions = 5;
   s.plans = {{"stop", "factored", "value-iteration", 12, 130, true, 1e-9, 2e-8, 1 << 20, 0.5}};
   s.cross_logloss = {{0.1, 0.2}, {0.3, 0.4}};
+  reports::SelfAssignmentRecord self;
+  self.modules = 2, self.behaviours = 3, self.transitions = 9, self.module_transitions = {5, 4}, self.majority = {1, 2};
+  self.purity = {0.8, 0.5}, self.purity_overall = 0.7, self.ari = 0.3, self.score_by_modules = {-10, -5, -6};
+  self.proposals = 4, self.iterations = 17, self.seconds = 0.5;
+  self.plans = {{"self-1", "factored", "value-iteration", 3, 4, true, 1e-7, 1e-5, 99, 0.25}};
+  s.self_assignment = self;
   s.explore_seconds = 1, s.plan_seconds = 2, s.eval_seconds = 3;
   s.agents = {Sample()};
   std::vector<reports::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}}, {8, 0, 0, 0, 0, 0, 0, 0, 0, 0, {}}};
@@ -85,6 +91,13 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   EXPECT_EQ(s2.plans[0].form, "factored");
   EXPECT_EQ(s2.plans[0].nonzeros, 1 << 20);
   EXPECT_EQ(s2.cross_logloss, s.cross_logloss);
+  ASSERT_TRUE(s2.self_assignment);
+  EXPECT_EQ(s2.self_assignment->majority, self.majority);
+  EXPECT_EQ(s2.self_assignment->score_by_modules, self.score_by_modules);
+  EXPECT_EQ(s2.self_assignment->iterations, 17);
+  ASSERT_EQ(s2.self_assignment->plans.size(), 1u);
+  EXPECT_EQ(s2.self_assignment->plans[0].name, "self-1");
+  EXPECT_FALSE(Reader(Writer().Seed(reports::LearnSeedRecord{}).Bytes()).Seed().self_assignment);
   EXPECT_TRUE(s2.agents.empty()) << "a seed travels without its agents (each is a unit of its own)";
   ASSERT_EQ(rows2.size(), 2u);
   EXPECT_EQ(rows2[0].module, -1);

@@ -139,7 +139,7 @@ TEST(SyntheticWorld, RefusesWhatItCannotRun) {
   EXPECT_THROW(Synthetic({"robot.wheel_levels=[0, 1]", "camera.sectors=4"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, block]"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]"}), ConfigError);  // 3 sectors: +2 is -1
-  EXPECT_NO_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]", "camera.sectors=5", "robot.wheel_levels=[-1, 0, 1]"}));
+  EXPECT_NO_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]", "camera.sectors=5", "eval.agents=[multi-module]"}));
 }
 
 }  // namespace

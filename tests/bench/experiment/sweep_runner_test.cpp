@@ -379,3 +379,52 @@ TEST(SweepRunner, ShardsSplitTheUnitsAndTogetherGiveTheUnshardedResults) {
 
 }  // namespace
 }  // namespace mmrl::bench
+
+namespace mmrl::bench {
+namespace {
+
+// A supervised and a self-assigning point share one exploration (assignment is learning's
+// setting); the self point stores the exploration's order beside its counts, and a resumed sweep
+// reads it back (or explores again when it is missing) to the same results.
+TEST(SweepRunner, SelfAssigningPointsShareTheExplorationAndResumeFromItsStream) {
+  auto synthetic = [](std::vector<std::string> o) {
+    for (const char* s : {"explore.episodes=400", "explore.heldout_episodes=20", "eval.trials=60", "learn.seeds=2",
+                          "eval.agents=[multi-module,one-module,self-assignment]", "learn.assignment=self"}) {
+      o.insert(o.begin(), s);
+    }
+    return LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/synthetic.yaml", o);
+  };
+  ExperimentConfig supervised = synthetic({"eval.agents=[multi-module,one-module]", "learn.assignment=supervised"});
+  std::vector<SweepPointConfig> points = {{0, "supervised", {}, supervised}, {1, "self", {}, synthetic({})}};
+  EXPECT_EQ(StageKey(points[0].config, Stage::kExplore), StageKey(points[1].config, Stage::kExplore));
+  EXPECT_NE(StageKey(points[0].config, Stage::kLearn), StageKey(points[1].config, Stage::kLearn));
+  MemoryStore store;
+  const SweepResult first = RunSweep(points, "synthetic.yaml", {2, false}, &store);
+  const std::string key = ExperienceKey(points[1].config);
+  ASSERT_TRUE(store.blobs.count({0, key + " stream"})) << "the self point stored the episodes' order";
+  const auto& a = first.points[1].seeds[0].self_assignment;
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->modules, 3);
+  EXPECT_FALSE(first.points[0].seeds[0].self_assignment);
+  const ExperimentResult alone = RunExperiment(points[1].config, "synthetic.yaml", {2, false});
+  EXPECT_EQ(HashResults(first.points[1].seeds[1].agents[2].trials), HashResults(alone.seeds[1].agents[2].trials));
+  // Resumed with the trials gone: the exploration is read back with its stream, nothing explored.
+  MemoryStore resumed = store;
+  resumed.runs.clear();
+  resumed.seeds.clear();
+  const SweepResult again = RunSweep(points, "synthetic.yaml", {2, false}, &resumed);
+  EXPECT_EQ(again.counts.explored, 0);
+  EXPECT_EQ(HashResults(again.points[1].seeds[1].agents[2].trials), HashResults(alone.seeds[1].agents[2].trials));
+  // Without the stream stored: explored again, the same results.
+  MemoryStore lost = resumed;
+  lost.runs.clear();
+  lost.seeds.clear();
+  lost.blobs.erase({0, key + " stream"});
+  lost.blobs.erase({1, key + " stream"});
+  const SweepResult rerun = RunSweep(points, "synthetic.yaml", {2, false}, &lost);
+  EXPECT_EQ(rerun.counts.explored, 2);
+  EXPECT_EQ(HashResults(rerun.points[1].seeds[0].agents[2].trials), HashResults(alone.seeds[0].agents[2].trials));
+}
+
+}  // namespace
+}  // namespace mmrl::bench

@@ -94,6 +94,13 @@ RunRecord Sample() {
                 {"m_block", "explicit", "policy-iteration", 3, 90, false, std::numeric_limits<double>::infinity(),
                  std::numeric_limits<double>::quiet_NaN(), 7, 0.5}};
     ls.cross_logloss = {{0.1, 1.0 / 3.0}, {std::numeric_limits<double>::infinity(), -0.0}};
+    if (s == 1) {  // one seed self-assigned, the other not: absent stays absent
+      reports::SelfAssignmentRecord a;
+      a.modules = 2, a.behaviours = 3, a.transitions = 5000000000ull, a.module_transitions = {3e9, 2e9};
+      a.majority = {2, 0}, a.purity = {0.75, 1.0 / 3.0}, a.purity_overall = 0.6, a.ari = -0.01;
+      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
+      ls.self_assignment = a;
+    }
     ls.explore_seconds = 0.25;
     ls.plan_seconds = 0.5;
     ls.eval_seconds = 0.75;
@@ -146,6 +153,16 @@ std::string Text(const RunRecord& r) {
   for (const auto& ls : r.learn_seeds) {
     o << "seed " << ls.index << ' ' << ls.explored_transitions << ' ' << ls.heldout_transitions << ' ' << ls.explore_seconds
       << ' ' << ls.plan_seconds << ' ' << ls.eval_seconds << '\n';
+    if (const auto& a = ls.self_assignment) {
+      o << "self " << a->modules << ' ' << a->behaviours << ' ' << a->transitions << ' ' << a->purity_overall << ' ' << a->ari
+        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->seconds;
+      for (const auto* v : {&a->module_transitions, &a->purity, &a->score_by_modules}) {
+        for (const double x : *v) o << ' ' << x;
+        o << " |";
+      }
+      for (const int m : a->majority) o << ' ' << m;
+      o << '\n';
+    }
     for (const auto& row : ls.cross_logloss) {
       o << "logloss";
       for (const double x : row) o << ' ' << x;
@@ -321,7 +338,7 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec("UPDATE meta SET value = '6' WHERE key = 'schema_version';");
   }
-  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '5', this binary reads versions 1 to 5"),
+  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '6', this binary reads versions 1 to 5"),
             std::string::npos);
 }
 
