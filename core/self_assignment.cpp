@@ -351,6 +351,16 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   return out;
 }
 
+double TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
+                      int behaviours) {
+  const Shape shape{cells.Contexts(), actions, cells.Count()};
+  const std::vector<std::int8_t> one(stream.Steps(), 0);
+  const double pooled = AssignmentScore(Count(stream, one, 1, shape), stream, one, 1, prior, hazard);
+  if (behaviours <= 1) return 0.0;
+  return AssignmentScore(Count(stream, stream.Behaviours(), behaviours, shape), stream, stream.Behaviours(), behaviours,
+                         prior, hazard) - pooled;
+}
+
 AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int modules, const TransitionStream& stream,
                                   int behaviours) {
   const auto& truth = stream.Behaviours();

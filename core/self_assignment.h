@@ -84,6 +84,13 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
 double AssignmentScore(const std::vector<TransitionCounts>& counts, const TransitionStream& stream,
                        const std::vector<std::int8_t>& label, int modules, double prior, double hazard);
 
+/// The score gain of the true labels over one module (nats): score of assigning every transition
+/// to its behaviour's module, minus that of pooling them all, on the rule's own criterion. Above
+/// creation_threshold the data would justify the labelled modules; below it no assignment of the
+/// labels' kind is worth its cost (reports only: the rule never reads the labels).
+double TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
+                      int behaviours);
+
 /// How an assignment agrees with the true behaviours (reports only).
 struct AssignmentQuality {
   int modules = 0, behaviours = 0;

@@ -59,13 +59,16 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       "plus the switching prior by more than the creation threshold. The true behaviours only score it here: purity is "
       "the share of a module's transitions from its majority behaviour, ARI the adjusted Rand index between modules and "
       "behaviours over every transition (0: chance, 1: the behaviours exactly). Agent `self-assignment` acts with these "
-      "modules and the run's gate; its success against the supervised agents is in the table and contrasts above.\n\n";
+      "modules and the run's gate; its success against the supervised agents is in the table and contrasts above. "
+      "The true labels' gain is the score of the labelled assignment (every transition in its behaviour's module) "
+      "over one module, on the rule's own criterion: below the creation threshold, the data do not justify the "
+      "labelled modules either.\n\n";
   md += fmt::format("Over {} learning seeds: {} modules per seed on average, {} with exactly the {} behaviours, {} with one "
                     "module; purity {}, ARI {} (mean, 95% t interval across seeds); {:.2f} s per seed to assign and plan.\n\n",
                     a.modules.size(), Mean(a.mean_modules, "{:.2f}"), a.seeds_right_count, a.behaviours,
                     a.seeds_one_module, Mean(a.mean_purity, "{:.3f}"), Mean(a.mean_ari, "{:.3f}"), a.mean_seconds);
   md += "| learning seed | modules | purity | least pure module | ARI | modules (majority behaviour: purity, transitions) | "
-        "score gain per added module (nats) |\n|---|---|---|---|---|---|---|\n";
+        "score gain per added module (nats) | the true labels' gain (nats) |\n|---|---|---|---|---|---|---|---|\n";
   std::size_t i = 0;
   for (const auto& seed : r.learn_seeds) {
     if (!seed.self_assignment) continue;
@@ -79,8 +82,8 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       gains += fmt::format("{}{:+.1f}{}", k > 1 ? ", " : "", rec.score_by_modules[k] - rec.score_by_modules[k - 1],
                            static_cast<int>(k) + 1 > rec.modules ? " (refused)" : "");
     }
-    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} |\n", seed.index, rec.modules, a.purity[i],
-                      a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains);
+    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {:+.1f} |\n", seed.index, rec.modules, a.purity[i],
+                      a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains, rec.truth_gain);
     ++i;
   }
   return md + "\nThe `self-assignment` confusion above has a column per majority behaviour: its modules differ in "
@@ -107,9 +110,9 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
     for (std::size_t m = 0; m < rec.majority.size(); ++m) majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
     seeds += fmt::format("{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
                          "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
-                         "\"score_by_modules\": {}, \"proposals\": {}, \"iterations\": {}, \"seconds\": {:.6g}}}",
+                         "\"score_by_modules\": {}, \"truth_gain\": {:.6g}, \"proposals\": {}, \"iterations\": {}, \"seconds\": {:.6g}}}",
                          first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
-                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.proposals, rec.iterations,
+                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain, rec.proposals, rec.iterations,
                          rec.seconds);
     first = false;
   }

@@ -70,7 +70,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
     if (has_self_) {
       auto self = db_->Prepare(
           "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, majority, "
-          "purity, score_by_modules, iterations FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+          "purity, score_by_modules, iterations, truth_gain FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
       if (self.Step()) {
         reports::SelfAssignmentRecord a;
@@ -86,6 +86,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
         a.purity = json::ParseDoubles(self.TextAt(9));
         a.score_by_modules = json::ParseDoubles(self.TextAt(10));
         a.iterations = static_cast<int>(self.IntAt(11));
+        a.truth_gain = OrZero(self, 12);
         ls.self_assignment = std::move(a);
       }
     }

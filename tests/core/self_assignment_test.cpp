@@ -128,6 +128,19 @@ TEST(SelfAssignment, TheExecutorDoesNotChangeTheResult) {
   EXPECT_EQ(serial.score, threaded.score);
 }
 
+TEST(SelfAssignment, TheTrueLabelsGainWhereTheLawsDifferAndLoseWhereTheyDoNot) {
+  const auto distinct = Walk({0, 1, 5}, 0.7, 300, 60, 20, 5);
+  const double gain = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.02, 3);
+  EXPECT_GT(gain, 1000.0);
+  const SelfAssignment found = Assign(distinct);
+  // The rule's assignment scores at least about as well as the labels themselves (it may fix a
+  // few steps the labels' own laws explain worse).
+  EXPECT_GT(found.score - found.score_by_modules.front(), gain - 50.0);
+  const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, 5);
+  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3), 0.0) << "labels that explain nothing cost their modules";
+  EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 1), 0.0);
+}
+
 TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
   // One row (x 0, a 0) over K = 8 cells (kCells.Count()), prior 0.5: counts y0 x2, y1 x1.
   TransitionStream s;

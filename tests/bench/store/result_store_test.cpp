@@ -98,7 +98,7 @@ RunRecord Sample() {
       reports::SelfAssignmentRecord a;
       a.modules = 2, a.behaviours = 3, a.transitions = 5000000000ull, a.module_transitions = {3e9, 2e9};
       a.majority = {2, 0}, a.purity = {0.75, 1.0 / 3.0}, a.purity_overall = 0.6, a.ari = -0.01;
-      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
+      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
       ls.self_assignment = a;
     }
     ls.explore_seconds = 0.25;
@@ -155,7 +155,7 @@ std::string Text(const RunRecord& r) {
       << ' ' << ls.plan_seconds << ' ' << ls.eval_seconds << '\n';
     if (const auto& a = ls.self_assignment) {
       o << "self " << a->modules << ' ' << a->behaviours << ' ' << a->transitions << ' ' << a->purity_overall << ' ' << a->ari
-        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->seconds;
+        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->truth_gain << ' ' << a->seconds;
       for (const auto* v : {&a->module_transitions, &a->purity, &a->score_by_modules}) {
         for (const double x : *v) o << ' ' << x;
         o << " |";
