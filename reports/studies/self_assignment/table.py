@@ -31,9 +31,9 @@ def cell(c):
 
 def main():
     cells, out = sys.argv[1], sys.argv[2]
-    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | multi-module | self-assignment | "
-          "one-module | multi - one | self - multi | self - one | self - best:fixed | goals |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | true labels' gain, nats (min, max over seeds) | "
+          "multi-module | self-assignment | one-module | multi - one | self - multi | self - one | self - best:fixed | goals |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(cells):
         words = line.split()
         if not words or words[0].startswith("#"):
@@ -41,7 +41,7 @@ def main():
         name = words[0]
         path = os.path.join(out, name, "summary.json")
         if not os.path.exists(path):
-            print(f"| {name} | not run | | | | | | | | | | | |")
+            print(f"| {name} | not run | | | | | | | | | | | | |")
             continue
         s = json.load(open(path))
         sa = s["self_assignment"]
@@ -53,8 +53,10 @@ def main():
             goals.append("within 2 of multi: " + ("yes" if sm["ci95"][0] > -0.02 else "NO"))
         if so and so["ci95"]:
             goals.append("not below one-module: " + ("yes" if so["ci95"][1] >= 0 else "NO"))
+        gains = [seed["truth_gain"] for seed in sa["seeds"]]
         print(f"| {name} | {sa['behaviours']} | {sa['modules_mean']:.1f} ({sa['seeds_right_count']} of {len(sa['modules'])}) | "
-              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {100 * rate.get('multi-module', float('nan')):.1f}% | "
+              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {min(gains):+.0f}, {max(gains):+.0f} | "
+              f"{100 * rate.get('multi-module', float('nan')):.1f}% | "
               f"{100 * rate['self-assignment']:.1f}% | {100 * rate.get('one-module', float('nan')):.1f}% | {cell(mo)} | "
               f"{cell(sm)} | {cell(so)} | {cell(contrast(s, 'self-assignment', 'best:fixed'))} | {'; '.join(goals)} |")
     revisions = set()
