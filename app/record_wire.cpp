@@ -78,7 +78,8 @@ Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
     }
     Int(static_cast<std::int64_t>(a->majority.size()));
     for (const int m : a->majority) Int(m);
-    Real(a->purity_overall).Real(a->ari).Int(a->proposals).Int(a->iterations).Real(a->truth_gain).Real(a->seconds);
+    Real(a->purity_overall).Real(a->ari).Int(a->proposals).Int(a->iterations).Real(a->truth_gain).Real(a->truth_evidence_gain);
+    Real(a->seconds);
     Int(static_cast<std::int64_t>(a->plans.size()));
     for (const auto& p : a->plans) {
       Text(p.name).Text(p.form).Text(p.method).Int(p.iterations).Int(p.sweeps).Int(p.converged).Real(p.residual);
@@ -234,6 +235,7 @@ reports::LearnSeedRecord Reader::Seed() {
     a.proposals = static_cast<int>(Int());
     a.iterations = static_cast<int>(Int());
     a.truth_gain = Real();
+    a.truth_evidence_gain = Real();
     a.seconds = Real();
     a.plans.resize(Count(*this, in_.size() - at_));
     for (auto& p : a.plans) {

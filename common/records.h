@@ -112,6 +112,7 @@ struct SelfAssignmentRecord {
   double ari = 0.0;                     ///< adjusted Rand index between modules and behaviours
   std::vector<double> score_by_modules; ///< best log posterior reached with 1, 2, ... modules (nats)
   double truth_gain = 0.0;              ///< the true labels' score over one module's (nats; the labels only score it)
+  double truth_evidence_gain = 0.0;     ///< its evidence part alone (without the switching prior; nats)
   int proposals = 0;                    ///< hard-EM proposals tried
   int iterations = 0;                   ///< hard-EM passes over all of them
   std::vector<PlanRecord> plans;        ///< its modules' planning

@@ -306,6 +306,9 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   config.Validate();
   if (!(prior > 0.0)) throw std::invalid_argument("AssignModules: prior must be > 0");
   const Shape shape{cells.Contexts(), actions, cells.Count()};
+  if (stream.Steps() != stream.EpisodeBegin(stream.Episodes())) {
+    throw std::invalid_argument("AssignModules: the stream's last episode is still open (EndEpisode it first)");
+  }
   for (const auto& s : stream.AllSteps()) {
     if (s.x >= shape.contexts || s.a >= shape.actions || s.y >= shape.cells) {
       throw std::invalid_argument(fmt::format("AssignModules: a step (x {}, a {}, y {}) lies outside {} contexts x {} "
@@ -351,14 +354,17 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   return out;
 }
 
-double TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
-                      int behaviours) {
+TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
+                         int behaviours) {
+  if (behaviours <= 1) return {};
   const Shape shape{cells.Contexts(), actions, cells.Count()};
   const std::vector<std::int8_t> one(stream.Steps(), 0);
-  const double pooled = AssignmentScore(Count(stream, one, 1, shape), stream, one, 1, prior, hazard);
-  if (behaviours <= 1) return 0.0;
-  return AssignmentScore(Count(stream, stream.Behaviours(), behaviours, shape), stream, stream.Behaviours(), behaviours,
-                         prior, hazard) - pooled;
+  const auto pooled = Count(stream, one, 1, shape), labelled = Count(stream, stream.Behaviours(), behaviours, shape);
+  const double evidence = AssignmentScore(labelled, TransitionStream{}, {}, behaviours, prior, hazard) -
+                          AssignmentScore(pooled, TransitionStream{}, {}, 1, prior, hazard);
+  const double score = AssignmentScore(labelled, stream, stream.Behaviours(), behaviours, prior, hazard) -
+                       AssignmentScore(pooled, stream, one, 1, prior, hazard);
+  return {score, evidence};
 }
 
 AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int modules, const TransitionStream& stream,
@@ -399,8 +405,11 @@ AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int mod
   const double total = pairs(label.size());
   q.purity_overall = label.empty() ? 0.0 : majority_total / static_cast<double>(label.size());
   const double expected = total > 0 ? sum_rows * sum_cols / total : 0.0, top = 0.5 * (sum_rows + sum_cols);
-  // Both partitions trivial (one cluster each, or every point alone): agreement is perfect.
-  q.ari = top == expected ? 1.0 : (sum_cells - expected) / (top - expected);
+  // Both partitions trivial (one cluster each, or every point alone): agreement is perfect; one
+  // cluster against several: exactly 0 (the formula's terms cancel only up to rounding).
+  if (top == expected) q.ari = 1.0;
+  else if (modules == 1 || behaviours == 1) q.ari = 0.0;
+  else q.ari = (sum_cells - expected) / (top - expected);
   return q;
 }
 

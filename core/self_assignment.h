@@ -88,8 +88,12 @@ double AssignmentScore(const std::vector<TransitionCounts>& counts, const Transi
 /// to its behaviour's module, minus that of pooling them all, on the rule's own criterion. Above
 /// creation_threshold the data would justify the labelled modules; below it no assignment of the
 /// labels' kind is worth its cost (reports only: the rule never reads the labels).
-double TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
-                      int behaviours);
+struct TruthGain {
+  double score = 0.0;     ///< the whole criterion: evidence + switching prior
+  double evidence = 0.0;  ///< the Dirichlet evidence alone (does not depend on the hazard)
+};
+TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
+                         int behaviours);
 
 /// How an assignment agrees with the true behaviours (reports only).
 struct AssignmentQuality {

@@ -19,6 +19,7 @@ std::optional<SelfAssignmentSummary> SummariseSelfAssignment(const RunRecord& ru
     if (!seed.self_assignment) continue;
     const SelfAssignmentRecord& a = *seed.self_assignment;
     s.behaviours = a.behaviours;
+    s.seeds.push_back(seed.index);
     s.modules.push_back(a.modules);
     modules.push_back(a.modules);
     s.purity.push_back(a.purity_overall);
@@ -62,13 +63,15 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       "modules and the run's gate; its success against the supervised agents is in the table and contrasts above. "
       "The true labels' gain is the score of the labelled assignment (every transition in its behaviour's module) "
       "over one module, on the rule's own criterion: below the creation threshold, the data do not justify the "
-      "labelled modules either.\n\n";
+      "labelled modules either; in brackets its evidence part alone, without the switching prior's cost of the "
+      "labels' switches and stays.\n\n";
   md += fmt::format("Over {} learning seeds: {} modules per seed on average, {} with exactly the {} behaviours, {} with one "
                     "module; purity {}, ARI {} (mean, 95% t interval across seeds); {:.2f} s per seed to assign and plan.\n\n",
                     a.modules.size(), Mean(a.mean_modules, "{:.2f}"), a.seeds_right_count, a.behaviours,
                     a.seeds_one_module, Mean(a.mean_purity, "{:.3f}"), Mean(a.mean_ari, "{:.3f}"), a.mean_seconds);
   md += "| learning seed | modules | purity | least pure module | ARI | modules (majority behaviour: purity, transitions) | "
-        "score gain per added module (nats) | the true labels' gain (nats) |\n|---|---|---|---|---|---|---|---|\n";
+        "score gain per added module (nats) | the true labels' gain: score (evidence alone), nats |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   std::size_t i = 0;
   for (const auto& seed : r.learn_seeds) {
     if (!seed.self_assignment) continue;
@@ -82,8 +85,9 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       gains += fmt::format("{}{:+.1f}{}", k > 1 ? ", " : "", rec.score_by_modules[k] - rec.score_by_modules[k - 1],
                            static_cast<int>(k) + 1 > rec.modules ? " (refused)" : "");
     }
-    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {:+.1f} |\n", seed.index, rec.modules, a.purity[i],
-                      a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains, rec.truth_gain);
+    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {:+.1f} ({:+.1f}) |\n", seed.index, rec.modules,
+                      a.purity[i], a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains, rec.truth_gain,
+                      rec.truth_evidence_gain);
     ++i;
   }
   return md + "\nThe `self-assignment` confusion above has a column per majority behaviour: its modules differ in "
@@ -93,9 +97,10 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
 std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
   if (!s.self_assignment) return "null";
   const SelfAssignmentSummary& a = *s.self_assignment;
+  // Full precision: counts are whole numbers, scores differ by a threshold of nats at -1e6.
   auto list = [](const auto& v) {
     std::string out = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += fmt::format("{}{:.6g}", i ? ", " : "", static_cast<double>(v[i]));
+    for (std::size_t i = 0; i < v.size(); ++i) out += fmt::format("{}{:.17g}", i ? ", " : "", static_cast<double>(v[i]));
     return out + "]";
   };
   auto ci = [](const MeanInterval& m) {
@@ -110,9 +115,11 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
     for (std::size_t m = 0; m < rec.majority.size(); ++m) majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
     seeds += fmt::format("{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
                          "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
-                         "\"score_by_modules\": {}, \"truth_gain\": {:.6g}, \"proposals\": {}, \"iterations\": {}, \"seconds\": {:.6g}}}",
+                         "\"score_by_modules\": {}, \"truth_gain\": {:.17g}, \"truth_evidence_gain\": {:.17g}, \"proposals\": {}, "
+                         "\"iterations\": {}, \"seconds\": {:.6g}}}",
                          first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
-                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain, rec.proposals, rec.iterations,
+                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain, rec.truth_evidence_gain,
+                         rec.proposals, rec.iterations,
                          rec.seconds);
     first = false;
   }

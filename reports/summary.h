@@ -96,6 +96,7 @@ struct DiagnosticsSummary {
 /// What self module assignment found over the learning seeds (learn.assignment: self).
 struct SelfAssignmentSummary {
   int behaviours = 0;                ///< the true number
+  std::vector<int> seeds;            ///< the learning seeds that self-assigned (the index of the vectors below)
   std::vector<int> modules;          ///< per learning seed, modules created
   std::vector<double> purity;        ///< per seed, over all transitions
   std::vector<double> worst_purity;  ///< per seed, its least pure module's

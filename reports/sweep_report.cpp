@@ -120,7 +120,7 @@ std::string SelfAssignmentCsv(const SweepRecord& sweep) {
     const auto a = SummariseSelfAssignment(p.run);
     if (!a) continue;
     for (std::size_t k = 0; k < a->modules.size(); ++k) {
-      out += fmt::format("{},{},{},{},{},{},{},{}\n", p.index, Quoted(p.id), k, a->behaviours, a->modules[k], Num(a->purity[k]),
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", p.index, Quoted(p.id), a->seeds[k], a->behaviours, a->modules[k], Num(a->purity[k]),
                          Num(a->worst_purity[k]), Num(a->ari[k]));
     }
   }

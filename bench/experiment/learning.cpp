@@ -171,7 +171,8 @@ reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
   r.score_by_modules = learned.assignment.score_by_modules;
   r.proposals = learned.assignment.proposals;
   r.iterations = learned.assignment.iterations;
-  r.truth_gain = learned.truth_gain;
+  r.truth_gain = learned.truth.score;
+  r.truth_evidence_gain = learned.truth.evidence;
   for (const auto& p : learned.plans) {
     r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
                        p.nonzeros, p.seconds});
@@ -191,7 +192,7 @@ SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::Tr
   });
   const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
   out.quality = core::ScoreAssignment(out.assignment.label, out.assignment.modules, stream, behaviours);
-  out.truth_gain = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior,
+  out.truth = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior,
                                         config.learn.self.hazard, behaviours);
   out.transitions = stream.Steps();
   // For reports and diagnostics only: each behaviour's module is the one most of its steps went to.

@@ -72,7 +72,7 @@ struct SelfLearned {
   std::vector<PlanStats> plans;                       ///< per module (the one-module system is the supervised one's)
   core::SelfAssignment assignment;                    ///< without its labels (dropped once scored)
   core::AssignmentQuality quality;                    ///< against the true behaviours (reports only)
-  double truth_gain = 0.0;                            ///< the true labels' score gain over one module (reports only)
+  core::TruthGain truth;                              ///< the true labels' gain over one module (reports only)
   std::uint64_t transitions = 0;                      ///< steps assigned
   double seconds = 0.0;                               ///< assignment + planning
 };

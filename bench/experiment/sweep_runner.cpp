@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -31,7 +32,7 @@ bool ReadBy(const std::string& line, Stage stage, bool gate_dependent) {
   const bool evaluation = Starts(line, "eval.") || Starts(line, "gate.");
   const bool model = Starts(line, "model.") || Starts(line, "planner.");
   // How modules are assigned is learning's choice: the same episodes are explored either way (a
-  // self-assigning point also keeps their order, stored beside the counts: SelfStreamKey).
+  // self-assigning point also keeps their order, stored beside the counts as "<experience key> stream").
   const bool assignment = Starts(line, "learn.assignment:") || Starts(line, "learn.self.");
   if (stage == Stage::kExplore) return !evaluation && !model && !assignment;
   if (stage == Stage::kLearn) return !evaluation;
@@ -88,7 +89,9 @@ std::string ExperienceKey(const ExperimentConfig& config) { return fmt::format("
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent) {
   std::istringstream dump(CanonicalDump(config));
   std::string line, kept;
+  const bool self = config.learn.assignment == "self";
   while (std::getline(dump, line)) {
+    if (!self && Starts(line, "learn.self.")) continue;  // the rule's settings change only a self point's results
     if (ReadBy(line, stage, gate_dependent)) kept += line + "\n";
   }
   return HashText(kept);
@@ -182,9 +185,17 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
   quiet.progress = false;  // one sweep line instead of a line per batch
   auto claim = [&](const UnitKey& unit) { return store == nullptr || store->Claim(unit); };
   auto explore_key_text = [](std::uint64_t key) { return fmt::format("experience {:016x}", key); };
+  // Explorations a self-assigning point needs keep their stream whichever point explores them
+  // first, so a supervised point before a self point does not make it explore again.
+  std::set<std::uint64_t> stream_keys;
+  for (const auto& p : points) {
+    if (p.config.learn.assignment == "self") stream_keys.insert(StageKey(p.config, Stage::kExplore));
+  }
   auto explore = [&](const ExperimentConfig& config, int k, std::size_t pi) {
     const std::uint64_t key = StageKey(config, Stage::kExplore);
-    ExploredSeed e = ExploreSeed(config, k, quiet);
+    ExperimentConfig exploring = config;
+    if (stream_keys.count(key)) exploring.learn.assignment = "self";  // the same episodes, their order kept too
+    ExploredSeed e = ExploreSeed(exploring, k, quiet);
     ++out.counts.explored;
     out.points[pi].explore_seconds += e.seconds;
     out.points[pi].seeds[static_cast<std::size_t>(k)].explore_seconds = e.seconds;

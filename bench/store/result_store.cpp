@@ -30,7 +30,7 @@
 //                               ReadTrials refuses a unit whose rows no longer match (trial_sums.h)
 //   self_assignments            (version 5) what self module assignment found on a learn seed: modules
 //                               created, behaviours, transitions, overall purity, ARI, proposals,
-//                               hard-EM passes, the true labels' score gain, seconds, and per module (JSON lists) transitions, majority behaviour,
+//                               hard-EM passes, the true labels' score and evidence gains, seconds, and per module (JSON lists) transitions, majority behaviour,
 //                               purity; the growth path's scores (its modules' plans are not kept)
 // A version-1 to -3 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
 // recorded them; no trial_sums: its rows are not verified) is read as it is; it is upgraded to
@@ -118,7 +118,7 @@ CREATE TABLE IF NOT EXISTS trial_sums (run INTEGER NOT NULL, point INTEGER NOT N
 constexpr const char* kVersion5Tables = R"sql(
 CREATE TABLE IF NOT EXISTS self_assignments (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   modules INTEGER NOT NULL, behaviours INTEGER NOT NULL, transitions INTEGER NOT NULL, purity_overall REAL,
-  ari REAL, proposals INTEGER NOT NULL, iterations INTEGER NOT NULL, truth_gain REAL, seconds REAL, module_transitions TEXT NOT NULL, majority TEXT NOT NULL,
+  ari REAL, proposals INTEGER NOT NULL, iterations INTEGER NOT NULL, truth_gain REAL, truth_evidence_gain REAL, seconds REAL, module_transitions TEXT NOT NULL, majority TEXT NOT NULL,
   purity TEXT NOT NULL, score_by_modules TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed));
 )sql";
 

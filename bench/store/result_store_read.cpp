@@ -70,7 +70,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
     if (has_self_) {
       auto self = db_->Prepare(
           "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, majority, "
-          "purity, score_by_modules, iterations, truth_gain FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+          "purity, score_by_modules, iterations, truth_gain, truth_evidence_gain FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
       if (self.Step()) {
         reports::SelfAssignmentRecord a;
@@ -87,6 +87,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
         a.score_by_modules = json::ParseDoubles(self.TextAt(10));
         a.iterations = static_cast<int>(self.IntAt(11));
         a.truth_gain = OrZero(self, 12);
+        a.truth_evidence_gain = OrZero(self, 13);
         ls.self_assignment = std::move(a);
       }
     }

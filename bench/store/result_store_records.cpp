@@ -76,21 +76,25 @@ void ResultStore::WritePointSetup(int point, const reports::RunRecord& r) {
 }
 
 void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed) {
+  // One transaction, the self-assignment row first: a learn-seed row means everything of it is stored.
+  sql::Transaction t(*db_);
+  if (const auto& a = seed.self_assignment) {
+    if (!has_self_) throw StoreError(db_->Path() + ": an older store opened to read has no self_assignments table");
+    auto w = db_->Prepare(
+        "INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+    BindKey(w, run_, point, seed.index);
+    w.BindInt(4, a->modules).BindInt(5, a->behaviours).BindInt(6, static_cast<std::int64_t>(a->transitions));
+    w.BindReal(7, a->purity_overall).BindReal(8, a->ari).BindInt(9, a->proposals).BindInt(10, a->iterations);
+    w.BindReal(11, a->truth_gain).BindReal(12, a->truth_evidence_gain).BindReal(13, a->seconds);
+    w.BindText(14, json::Doubles(a->module_transitions)).BindText(15, json::Ints(a->majority));
+    w.BindText(16, json::Doubles(a->purity)).BindText(17, json::Doubles(a->score_by_modules)).Run();
+  }
   auto s = db_->Prepare("INSERT OR REPLACE INTO learn_seeds VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   BindKey(s, run_, point, seed.index);
   s.BindInt(4, static_cast<std::int64_t>(seed.explored_transitions));
   s.BindInt(5, static_cast<std::int64_t>(seed.heldout_transitions)).BindText(6, json::Matrix(seed.cross_logloss));
   s.BindReal(7, seed.explore_seconds).BindReal(8, seed.plan_seconds).BindReal(9, seed.eval_seconds).Run();
-  if (const auto& a = seed.self_assignment) {
-    if (!has_self_) throw StoreError(db_->Path() + ": an older store opened to read has no self_assignments table");
-    auto w = db_->Prepare(
-        "INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
-    BindKey(w, run_, point, seed.index);
-    w.BindInt(4, a->modules).BindInt(5, a->behaviours).BindInt(6, static_cast<std::int64_t>(a->transitions));
-    w.BindReal(7, a->purity_overall).BindReal(8, a->ari).BindInt(9, a->proposals).BindInt(10, a->iterations);
-    w.BindReal(11, a->truth_gain).BindReal(12, a->seconds).BindText(13, json::Doubles(a->module_transitions));
-    w.BindText(14, json::Ints(a->majority)).BindText(15, json::Doubles(a->purity)).BindText(16, json::Doubles(a->score_by_modules)).Run();
-  }
+  t.Commit();
 }
 
 void ResultStore::WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans) {

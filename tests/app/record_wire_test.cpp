@@ -71,7 +71,7 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   reports::SelfAssignmentRecord self;
   self.modules = 2, self.behaviours = 3, self.transitions = 9, self.module_transitions = {5, 4}, self.majority = {1, 2};
   self.purity = {0.8, 0.5}, self.purity_overall = 0.7, self.ari = 0.3, self.score_by_modules = {-10, -5, -6};
-  self.proposals = 4, self.iterations = 17, self.truth_gain = -3.25, self.seconds = 0.5;
+  self.proposals = 4, self.iterations = 17, self.truth_gain = -3.25, self.truth_evidence_gain = 1.5, self.seconds = 0.5;
   self.plans = {{"self-1", "factored", "value-iteration", 3, 4, true, 1e-7, 1e-5, 99, 0.25}};
   s.self_assignment = self;
   s.explore_seconds = 1, s.plan_seconds = 2, s.eval_seconds = 3;
@@ -96,6 +96,7 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   EXPECT_EQ(s2.self_assignment->score_by_modules, self.score_by_modules);
   EXPECT_EQ(s2.self_assignment->iterations, 17);
   EXPECT_EQ(s2.self_assignment->truth_gain, -3.25);
+  EXPECT_EQ(s2.self_assignment->truth_evidence_gain, 1.5);
   ASSERT_EQ(s2.self_assignment->plans.size(), 1u);
   EXPECT_EQ(s2.self_assignment->plans[0].name, "self-1");
   EXPECT_FALSE(Reader(Writer().Seed(reports::LearnSeedRecord{}).Bytes()).Seed().self_assignment);

@@ -49,7 +49,7 @@ TEST(SelfAssignment, OneBehaviourIsNeverSplit) {
     EXPECT_EQ(a.label.size(), s.Steps());
     EXPECT_GE(a.proposals, 1) << "a second module was proposed and refused";
   }
-  EXPECT_GE(single, 9);
+  EXPECT_EQ(single, 10);
 }
 
 TEST(SelfAssignment, IdenticalBehavioursAreOneModule) {
@@ -130,15 +130,20 @@ TEST(SelfAssignment, TheExecutorDoesNotChangeTheResult) {
 
 TEST(SelfAssignment, TheTrueLabelsGainWhereTheLawsDifferAndLoseWhereTheyDoNot) {
   const auto distinct = Walk({0, 1, 5}, 0.7, 300, 60, 20, 5);
-  const double gain = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.02, 3);
+  const TruthGain truth = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.02, 3);
+  const double gain = truth.score;
   EXPECT_GT(gain, 1000.0);
+  EXPECT_GT(truth.evidence, gain) << "the switching prior costs the labelled modules";
+  const TruthGain other_hazard = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.2, 3);
+  EXPECT_EQ(other_hazard.evidence, truth.evidence) << "the evidence does not depend on the hazard";
+  EXPECT_NE(other_hazard.score, truth.score);
   const SelfAssignment found = Assign(distinct);
   // The rule's assignment scores at least about as well as the labels themselves (it may fix a
   // few steps the labels' own laws explain worse).
   EXPECT_GT(found.score - found.score_by_modules.front(), gain - 50.0);
   const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, 5);
-  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3), 0.0) << "labels that explain nothing cost their modules";
-  EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 1), 0.0);
+  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3).evidence, 0.0) << "labels that explain nothing cost their modules";
+  EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 1).score, 0.0);
 }
 
 TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
@@ -175,7 +180,7 @@ TEST(SelfAssignment, QualityByHand) {
   EXPECT_EQ(q.purity, (std::vector<double>{1.0, 1.0, 1.0}));
   EXPECT_EQ(q.transitions, (std::vector<std::uint64_t>{2, 2, 2}));
   const AssignmentQuality one = ScoreAssignment({0, 0, 0, 0, 0, 0}, 1, s, 2);
-  EXPECT_DOUBLE_EQ(one.ari, 0.0);
+  EXPECT_EQ(one.ari, 0.0) << "exactly";
   EXPECT_NEAR(one.purity_overall, 4.0 / 6.0, 1e-15);
   EXPECT_DOUBLE_EQ(ScoreAssignment({0, 0, 1, 1, 1, 1}, 2, s, 2).ari, 1.0);
   EXPECT_THROW(ScoreAssignment({0, 0}, 1, s, 2), std::invalid_argument);
@@ -186,6 +191,9 @@ TEST(SelfAssignment, BadInputIsRefused) {
   s.Add(kCells.Contexts(), 0, 0, 0);  // a context outside the layout
   s.EndEpisode();
   EXPECT_THROW(Assign(s), std::invalid_argument);
+  TransitionStream open;
+  open.Add(0, 0, 0, 0);  // an episode never closed
+  EXPECT_THROW(Assign(open), std::invalid_argument);
   SelfAssignmentConfig bad;
   bad.hazard = 1.0;
   EXPECT_THROW(Assign(TransitionStream{}, bad), ParameterError);

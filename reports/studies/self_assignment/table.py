@@ -31,7 +31,7 @@ def cell(c):
 
 def main():
     cells, out = sys.argv[1], sys.argv[2]
-    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | true labels' gain, nats (min, max over seeds) | "
+    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | true labels' gain: score (evidence alone), nats, min to max over seeds | "
           "multi-module | self-assignment | one-module | multi - one | self - multi | self - one | self - best:fixed | goals |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(cells):
@@ -54,8 +54,9 @@ def main():
         if so and so["ci95"]:
             goals.append("not below one-module: " + ("yes" if so["ci95"][1] >= 0 else "NO"))
         gains = [seed["truth_gain"] for seed in sa["seeds"]]
+        evidence = [seed["truth_evidence_gain"] for seed in sa["seeds"]]
         print(f"| {name} | {sa['behaviours']} | {sa['modules_mean']:.1f} ({sa['seeds_right_count']} of {len(sa['modules'])}) | "
-              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {min(gains):+.0f}, {max(gains):+.0f} | "
+              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {min(gains):+.0f} to {max(gains):+.0f} ({min(evidence):+.0f} to {max(evidence):+.0f}) | "
               f"{100 * rate.get('multi-module', float('nan')):.1f}% | "
               f"{100 * rate['self-assignment']:.1f}% | {100 * rate.get('one-module', float('nan')):.1f}% | {cell(mo)} | "
               f"{cell(sm)} | {cell(so)} | {cell(contrast(s, 'self-assignment', 'best:fixed'))} | {'; '.join(goals)} |")

@@ -398,8 +398,15 @@ TEST(SweepRunner, SelfAssigningPointsShareTheExplorationAndResumeFromItsStream) 
   std::vector<SweepPointConfig> points = {{0, "supervised", {}, supervised}, {1, "self", {}, synthetic({})}};
   EXPECT_EQ(StageKey(points[0].config, Stage::kExplore), StageKey(points[1].config, Stage::kExplore));
   EXPECT_NE(StageKey(points[0].config, Stage::kLearn), StageKey(points[1].config, Stage::kLearn));
+  // The rule's settings are read by a self point's learning only.
+  EXPECT_EQ(StageKey(supervised, Stage::kLearn),
+            StageKey(synthetic({"eval.agents=[multi-module,one-module]", "learn.assignment=supervised", "learn.self.hazard=0.1"}),
+                     Stage::kLearn));
+  EXPECT_NE(StageKey(points[1].config, Stage::kLearn), StageKey(synthetic({"learn.self.hazard=0.1"}), Stage::kLearn));
   MemoryStore store;
   const SweepResult first = RunSweep(points, "synthetic.yaml", {2, false}, &store);
+  EXPECT_EQ(first.counts.explored, 2) << "one exploration per learning seed serves both points";
+  EXPECT_EQ(first.counts.explore_reused, 2);
   const std::string key = ExperienceKey(points[1].config);
   ASSERT_TRUE(store.blobs.count({0, key + " stream"})) << "the self point stored the episodes' order";
   const auto& a = first.points[1].seeds[0].self_assignment;

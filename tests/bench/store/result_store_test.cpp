@@ -98,7 +98,7 @@ RunRecord Sample() {
       reports::SelfAssignmentRecord a;
       a.modules = 2, a.behaviours = 3, a.transitions = 5000000000ull, a.module_transitions = {3e9, 2e9};
       a.majority = {2, 0}, a.purity = {0.75, 1.0 / 3.0}, a.purity_overall = 0.6, a.ari = -0.01;
-      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
+      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.truth_evidence_gain = 7.25, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
       ls.self_assignment = a;
     }
     ls.explore_seconds = 0.25;
@@ -155,7 +155,7 @@ std::string Text(const RunRecord& r) {
       << ' ' << ls.plan_seconds << ' ' << ls.eval_seconds << '\n';
     if (const auto& a = ls.self_assignment) {
       o << "self " << a->modules << ' ' << a->behaviours << ' ' << a->transitions << ' ' << a->purity_overall << ' ' << a->ari
-        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->truth_gain << ' ' << a->seconds;
+        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->truth_gain << ' ' << a->truth_evidence_gain << ' ' << a->seconds;
       for (const auto* v : {&a->module_transitions, &a->purity, &a->score_by_modules}) {
         for (const double x : *v) o << ' ' << x;
         o << " |";
@@ -284,14 +284,17 @@ TEST_F(StoreTest, ResumeReturnsExactlyWhatWasWritten) {
 // it in place keeping every row; a stop is written once; a newer version is refused.
 TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   RunRecord sample = Sample();
-  for (auto& ls : sample.learn_seeds) ls.agents[0].stop.reset();
+  for (auto& ls : sample.learn_seeds) {
+    ls.agents[0].stop.reset();
+    ls.self_assignment.reset();  // version 1 had neither
+  }
   {
     auto store = ResultStore::Open(Path(), Identity());
     Write(store, sample);
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   const auto version = [&] {
     sql::Database db(Path(), sql::Database::Mode::kReadOnly);
@@ -318,7 +321,7 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
     EXPECT_EQ(version(), "5") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
@@ -332,6 +335,15 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     EXPECT_NE(ErrorOf([&] { store.WriteStop(0, 1, "multi", changed); }).find("adaptive stop is stored with different content"),
               std::string::npos);
     EXPECT_EQ(store.ReadStop(0, 1, "multi")->trials, 10);
+    reports::LearnSeedRecord self_seed;  // the upgrade made the self_assignments table too
+    self_seed.index = 7;
+    self_seed.self_assignment = reports::SelfAssignmentRecord{};
+    self_seed.self_assignment->modules = 2;
+    store.WriteLearnSeed(0, self_seed);
+    const RunRecord back = store.ReadPoint(0);
+    ASSERT_EQ(back.learn_seeds.back().index, 7);
+    ASSERT_TRUE(back.learn_seeds.back().self_assignment);
+    EXPECT_EQ(back.learn_seeds.back().self_assignment->modules, 2);
     EXPECT_FALSE(store.ReadStop(0, 0, "multi").has_value());
   }
   {
