@@ -405,10 +405,15 @@ AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int mod
   const double total = pairs(label.size());
   q.purity_overall = label.empty() ? 0.0 : majority_total / static_cast<double>(label.size());
   const double expected = total > 0 ? sum_rows * sum_cols / total : 0.0, top = 0.5 * (sum_rows + sum_cols);
-  // Both partitions trivial (one cluster each, or every point alone): agreement is perfect; one
-  // cluster against several: exactly 0 (the formula's terms cancel only up to rounding).
-  if (top == expected) q.ari = 1.0;
-  else if (modules == 1 || behaviours == 1) q.ari = 0.0;
+  // One cluster on both sides: agreement is perfect; one cluster against several: exactly 0 (the
+  // formula's terms cancel there only up to rounding, and its products pass 2^53 for large n).
+  const auto clusters = [](const std::vector<std::uint64_t>& sizes) {
+    return std::count_if(sizes.begin(), sizes.end(), [](std::uint64_t n) { return n > 0; });
+  };
+  const auto modules_used = clusters(q.transitions), behaviours_used = clusters(cols);
+  if (modules_used <= 1 && behaviours_used <= 1) q.ari = 1.0;
+  else if (modules_used <= 1 || behaviours_used <= 1) q.ari = 0.0;
+  else if (top == expected) q.ari = 1.0;  // every transition alone on both sides
   else q.ari = (sum_cells - expected) / (top - expected);
   return q;
 }

@@ -181,6 +181,12 @@ TEST(SelfAssignment, QualityByHand) {
   EXPECT_EQ(q.transitions, (std::vector<std::uint64_t>{2, 2, 2}));
   const AssignmentQuality one = ScoreAssignment({0, 0, 0, 0, 0, 0}, 1, s, 2);
   EXPECT_EQ(one.ari, 0.0) << "exactly";
+  // One module and one behaviour over many transitions (pairs past 2^53): perfect agreement, exactly.
+  TransitionStream big;
+  for (int i = 0; i < 200000; ++i) big.Add(0, 0, 0, 0);
+  big.EndEpisode();
+  EXPECT_EQ(ScoreAssignment(std::vector<std::int8_t>(200000, 0), 1, big, 1).ari, 1.0);
+  EXPECT_EQ(ScoreAssignment(std::vector<std::int8_t>(200000, 0), 1, big, 3).ari, 1.0) << "behaviours never seen count for nothing";
   EXPECT_NEAR(one.purity_overall, 4.0 / 6.0, 1e-15);
   EXPECT_DOUBLE_EQ(ScoreAssignment({0, 0, 1, 1, 1, 1}, 2, s, 2).ari, 1.0);
   EXPECT_THROW(ScoreAssignment({0, 0}, 1, s, 2), std::invalid_argument);
