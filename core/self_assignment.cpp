@@ -12,6 +12,13 @@ namespace {
 
 constexpr double kNoScore = -std::numeric_limits<double>::infinity();
 
+// log Gamma(x) without std::lgamma's write to the global signgam (a data race when proposals are
+// scored on several threads): glibc's reentrant form, the same values.
+double LogGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
 // The shape every count table of the rule has.
 struct Shape {
   int contexts, actions, cells;
@@ -277,7 +284,7 @@ double AssignmentScore(const std::vector<TransitionCounts>& counts, const Transi
   // Dirichlet-multinomial evidence per (module, context, action) row: symmetric prior/K per cell.
   for (const auto& c : counts) {
     const int K = c.Cells();
-    const double spread = prior / K, lg_spread = std::lgamma(spread), lg_prior = std::lgamma(prior);
+    const double spread = prior / K, lg_spread = LogGamma(spread), lg_prior = LogGamma(prior);
     const auto& n = c.Raw();
     for (std::size_t row = 0; row < n.size(); row += static_cast<std::size_t>(K)) {
       std::uint64_t total = 0;
@@ -285,9 +292,9 @@ double AssignmentScore(const std::vector<TransitionCounts>& counts, const Transi
       for (int y = 0; y < K; ++y) {
         if (n[row + y] == 0) continue;
         total += n[row + y];
-        cells += std::lgamma(n[row + y] + spread) - lg_spread;
+        cells += LogGamma(n[row + y] + spread) - lg_spread;
       }
-      if (total > 0) score += lg_prior - std::lgamma(static_cast<double>(total) + prior) + cells;
+      if (total > 0) score += lg_prior - LogGamma(static_cast<double>(total) + prior) + cells;
     }
   }
   if (modules > 1) {  // the switching prior
