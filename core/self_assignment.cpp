@@ -8,6 +8,33 @@
 #include <fmt/format.h>
 
 namespace mmrl::core {
+namespace detail {
+
+// Runs [begin, end) of one module's labels shorter than `min_segment` go to the run before them
+// (the first run of an episode to the run after it); then adjacent runs of one module join.
+void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment) {
+  if (min_segment <= 1 || n == 0) return;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    std::size_t begin = 0;
+    while (begin < n) {
+      std::size_t end = begin;
+      while (end < n && label[end] == label[begin]) ++end;
+      const bool whole = begin == 0 && end == n;
+      if (!whole && end - begin < static_cast<std::size_t>(min_segment)) {
+        const std::int8_t to = begin > 0 ? label[begin - 1] : label[end];
+        std::fill(label + begin, label + end, to);
+        changed = true;
+        break;  // rescan from the start: the merged run may have grown its neighbour past the limit
+      }
+      begin = end;
+    }
+  }
+}
+
+}  // namespace detail
+
 namespace {
 
 constexpr double kNoScore = -std::numeric_limits<double>::infinity();
@@ -43,28 +70,6 @@ std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& co
   return out;
 }
 
-// Runs [begin, end) of one module's labels shorter than `min_segment` go to the run before them
-// (the first run of an episode to the run after it); then adjacent runs of one module join.
-void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment) {
-  if (min_segment <= 1 || n == 0) return;
-  bool changed = true;
-  while (changed) {
-    changed = false;
-    std::size_t begin = 0;
-    while (begin < n) {
-      std::size_t end = begin;
-      while (end < n && label[end] == label[begin]) ++end;
-      const bool whole = begin == 0 && end == n;
-      if (!whole && end - begin < static_cast<std::size_t>(min_segment)) {
-        const std::int8_t to = begin > 0 ? label[begin - 1] : label[end];
-        std::fill(label + begin, label + end, to);
-        changed = true;
-        break;  // rescan from the start: the merged run may have grown its neighbour past the limit
-      }
-      begin = end;
-    }
-  }
-}
 
 // The most probable module sequence of one episode under the laws and the switching prior.
 // `table[where[t] * K + m]` is module m's log-probability of step t (the laws interleaved by module).
@@ -163,7 +168,7 @@ Fit HardEm(const TransitionStream& stream, const std::vector<std::uint32_t>& whe
         std::int8_t* out = label.data() + stream.EpisodeBegin(e);
         const std::size_t begin = stream.EpisodeBegin(e), T = stream.EpisodeBegin(e + 1) - begin;
         Viterbi(T, where.data() + begin, table.data(), K, log_stay, log_switch, out, delta, next, back);
-        MergeShortRuns(out, T, config.min_segment);
+        detail::MergeShortRuns(out, T, config.min_segment);
       }
     });
     ++fit.iterations;

@@ -105,6 +105,13 @@ struct AssignmentQuality {
   double ari = 0.0;                        ///< adjusted Rand index between modules and behaviours over transitions
 };
 
+namespace detail {
+/// One episode's labels with every run shorter than `min_segment` merged into the run before it
+/// (the episode's first run into the run after it), until none is left or the episode is one
+/// run (so an episode shorter than `min_segment` ends as one run). Exposed for tests.
+void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment);
+}  // namespace detail
+
 /// Purity and ARI of `label` (modules 0..modules-1) against the stream's true behaviours (0..behaviours-1).
 AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int modules, const TransitionStream& stream,
                                   int behaviours);

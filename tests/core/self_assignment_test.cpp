@@ -169,6 +169,24 @@ TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
               1e-12);
 }
 
+std::vector<std::int8_t> Merged(std::vector<std::int8_t> label, int min_segment) {
+  detail::MergeShortRuns(label.data(), label.size(), min_segment);
+  return label;
+}
+
+TEST(SelfAssignment, ShortRunsJoinTheRunBeforeThemOrTheFirstRunTheOneAfter) {
+  using L = std::vector<std::int8_t>;
+  EXPECT_EQ(Merged({0, 0, 0, 1, 0, 0, 0}, 3), (L{0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(Merged({1, 0, 0, 0, 2, 2, 2}, 3), (L{0, 0, 0, 0, 2, 2, 2})) << "the first run joins the run after it";
+  EXPECT_EQ(Merged({0, 0, 0, 1, 2, 2, 2}, 3), (L{0, 0, 0, 0, 2, 2, 2}));
+  // Two short runs in a row: the first joins the run before, then the second does.
+  EXPECT_EQ(Merged({0, 0, 0, 1, 2, 0, 0, 0}, 3), (L{0, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(Merged({0, 1}, 3), (L{1, 1})) << "an episode shorter than the limit still merges its runs";
+  EXPECT_EQ(Merged({2, 2}, 3), (L{2, 2})) << "one run is kept";
+  EXPECT_EQ(Merged({0, 1, 0, 1}, 1), (L{0, 1, 0, 1})) << "a limit of 1 merges nothing";
+  EXPECT_EQ(Merged({0, 0, 1, 1, 0, 0}, 2), (L{0, 0, 1, 1, 0, 0})) << "runs at the limit stay";
+}
+
 TEST(SelfAssignment, QualityByHand) {
   TransitionStream s;
   for (int b : {0, 0, 1, 1, 1, 1}) s.Add(0, 0, 0, b);
