@@ -57,13 +57,15 @@ Writer& Writer::Agent(const reports::AgentRecord& a) {
   return *this;
 }
 
+Writer& Writer::Plan(const reports::PlanRecord& p) {
+  Text(p.name).Text(p.form).Text(p.method).Int(p.iterations).Int(p.sweeps).Int(p.converged).Real(p.residual);
+  return Real(p.error_bound).Int(p.nonzeros).Real(p.seconds);
+}
+
 Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
   Int(s.index).Int(static_cast<std::int64_t>(s.explored_transitions)).Int(static_cast<std::int64_t>(s.heldout_transitions));
   Int(static_cast<std::int64_t>(s.plans.size()));
-  for (const auto& p : s.plans) {
-    Text(p.name).Text(p.form).Text(p.method).Int(p.iterations).Int(p.sweeps).Int(p.converged).Real(p.residual);
-    Real(p.error_bound).Int(p.nonzeros).Real(p.seconds);
-  }
+  for (const auto& p : s.plans) Plan(p);
   Int(static_cast<std::int64_t>(s.cross_logloss.size()));
   for (const auto& row : s.cross_logloss) {
     Int(static_cast<std::int64_t>(row.size()));
@@ -81,10 +83,7 @@ Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
     Real(a->purity_overall).Real(a->ari).Int(a->proposals).Int(a->iterations).Real(a->truth_gain).Real(a->truth_evidence_gain);
     Real(a->seconds);
     Int(static_cast<std::int64_t>(a->plans.size()));
-    for (const auto& p : a->plans) {
-      Text(p.name).Text(p.form).Text(p.method).Int(p.iterations).Int(p.sweeps).Int(p.converged).Real(p.residual);
-      Real(p.error_bound).Int(p.nonzeros).Real(p.seconds);
-    }
+    for (const auto& p : a->plans) Plan(p);
   }
   return Real(s.explore_seconds).Real(s.plan_seconds).Real(s.eval_seconds);
 }
@@ -196,24 +195,28 @@ reports::AgentRecord Reader::Agent() {
   return a;
 }
 
+reports::PlanRecord Reader::Plan() {
+  reports::PlanRecord p;
+  p.name = Text();
+  p.form = Text();
+  p.method = Text();
+  p.iterations = static_cast<int>(Int());
+  p.sweeps = static_cast<int>(Int());
+  p.converged = Int() != 0;
+  p.residual = Real();
+  p.error_bound = Real();
+  p.nonzeros = static_cast<long>(Int());
+  p.seconds = Real();
+  return p;
+}
+
 reports::LearnSeedRecord Reader::Seed() {
   reports::LearnSeedRecord s;
   s.index = static_cast<int>(Int());
   s.explored_transitions = static_cast<std::uint64_t>(Int());
   s.heldout_transitions = static_cast<std::uint64_t>(Int());
   s.plans.resize(Count(*this, in_.size() - at_));
-  for (auto& p : s.plans) {
-    p.name = Text();
-    p.form = Text();
-    p.method = Text();
-    p.iterations = static_cast<int>(Int());
-    p.sweeps = static_cast<int>(Int());
-    p.converged = Int() != 0;
-    p.residual = Real();
-    p.error_bound = Real();
-    p.nonzeros = static_cast<long>(Int());
-    p.seconds = Real();
-  }
+  for (auto& p : s.plans) p = Plan();
   s.cross_logloss.resize(Count(*this, in_.size() - at_));
   for (auto& row : s.cross_logloss) {
     row.resize(Count(*this, in_.size() - at_));
@@ -238,18 +241,7 @@ reports::LearnSeedRecord Reader::Seed() {
     a.truth_evidence_gain = Real();
     a.seconds = Real();
     a.plans.resize(Count(*this, in_.size() - at_));
-    for (auto& p : a.plans) {
-      p.name = Text();
-      p.form = Text();
-      p.method = Text();
-      p.iterations = static_cast<int>(Int());
-      p.sweeps = static_cast<int>(Int());
-      p.converged = Int() != 0;
-      p.residual = Real();
-      p.error_bound = Real();
-      p.nonzeros = static_cast<long>(Int());
-      p.seconds = Real();
-    }
+    for (auto& p : a.plans) p = Plan();
     s.self_assignment = std::move(a);
   }
   s.explore_seconds = Real();

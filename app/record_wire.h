@@ -22,6 +22,7 @@ class Writer {
   Writer& Text(const std::string& s);
   Writer& Agent(const reports::AgentRecord& a);
   Writer& Seed(const reports::LearnSeedRecord& s);  ///< without its agents
+  Writer& Plan(const reports::PlanRecord& p);       ///< one module's planning (inside Seed)
   Writer& Trace(const std::vector<reports::TraceRow>& rows);
   Writer& Unit(const bench::UnitRow& u);
   const std::string& Bytes() const { return out_; }
@@ -40,6 +41,7 @@ class Reader {
   std::string Text();
   reports::AgentRecord Agent();
   reports::LearnSeedRecord Seed();
+  reports::PlanRecord Plan();
   std::vector<reports::TraceRow> Trace();
   bench::UnitRow Unit();
   bool Done() const { return at_ == in_.size(); }
