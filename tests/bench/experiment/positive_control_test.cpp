@@ -12,9 +12,14 @@
 #include "bench/experiment/ceiling.h"
 #include "bench/experiment/experiment.h"
 #include "sim/synthetic_world.h"
+#include "tests/bench/experiment/agent_runs.h"
 
 namespace mmrl::bench {
 namespace {
+
+using test::Accuracy;
+using test::Agent;
+using test::Rate;
 
 const std::string kConfig = std::string(MMRL_SOURCE_DIR) + "/configs/synthetic.yaml";
 
@@ -22,23 +27,6 @@ ExperimentConfig Synthetic(std::vector<std::string> overrides) {
   overrides.push_back("learn.seeds=3");
   overrides.push_back("eval.trials=300");
   return LoadExperimentConfig(kConfig, overrides);
-}
-
-double Rate(const AgentRun& run) {
-  long caught = 0;
-  for (const auto& t : run.trials) caught += t.Success();
-  return static_cast<double>(caught) / static_cast<double>(run.trials.size());
-}
-
-const AgentRun& Agent(const LearnSeedResult& seed, const std::string& name) {
-  for (const auto& a : seed.agents) {
-    if (a.name == name) return a;
-  }
-  throw std::runtime_error("no agent " + name);
-}
-
-double Accuracy(const AgentRun& run) {
-  return static_cast<double>(run.diagnostics->correct) / static_cast<double>(run.diagnostics->steps);
 }
 
 const char* kGates[] = {"multi-module", "likelihood-gate", "filter-gate"};

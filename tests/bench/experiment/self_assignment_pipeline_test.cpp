@@ -9,9 +9,14 @@
 
 #include "bench/experiment/experiment.h"
 #include "sim/synthetic_world.h"
+#include "tests/bench/experiment/agent_runs.h"
 
 namespace mmrl::bench {
 namespace {
+
+using test::Accuracy;
+using test::Agent;
+using test::Rate;
 
 const std::string kConfig = std::string(MMRL_SOURCE_DIR) + "/configs/synthetic.yaml";
 
@@ -19,23 +24,6 @@ ExperimentConfig SelfAssigning(std::vector<std::string> overrides) {
   overrides.insert(overrides.begin(), {"learn.assignment=self", "eval.trials=200",
                                        "eval.agents=[multi-module,self-assignment,one-module,oracle]"});
   return LoadExperimentConfig(kConfig, overrides);
-}
-
-const AgentRun& Agent(const LearnSeedResult& seed, const std::string& name) {
-  for (const auto& a : seed.agents) {
-    if (a.name == name) return a;
-  }
-  throw std::runtime_error("no agent " + name);
-}
-
-double Accuracy(const AgentRun& run) {
-  return static_cast<double>(run.diagnostics->correct) / static_cast<double>(run.diagnostics->steps);
-}
-
-double Rate(const AgentRun& run) {
-  long caught = 0;
-  for (const auto& t : run.trials) caught += t.Success();
-  return static_cast<double>(caught) / static_cast<double>(run.trials.size());
 }
 
 TEST(SelfAssignmentPipeline, OneBehaviourIsOneModuleOnAtLeastNineSeedsOfTen) {
