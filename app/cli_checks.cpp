@@ -40,9 +40,10 @@ CLI::Validator ThreadCount() {
         long v = -1;
         const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
         if (ec != std::errc() || end != s.data() + s.size() || v < 0 || v > bench::kMaxThreads) {
-          return fmt::format("expected a whole number of worker threads from 0 (all cores) to {} (this machine has {} "
-                             "cores), got '{}'",
-                             bench::kMaxThreads, std::thread::hardware_concurrency(), Shown(s));
+          return fmt::format(
+              "expected a whole number of worker threads from 0 (all cores) to {} (this machine has {} "
+              "cores), got '{}'",
+              bench::kMaxThreads, std::thread::hardware_concurrency(), Shown(s));
         }
         return "";
       },

@@ -44,10 +44,11 @@ const Estimate* InformationAtPeriodEnd(const core::Identifiability& r) {
 
 std::string Json(const Estimate& e) {
   const auto num = Num;
-  return fmt::format("{{\"mean\": {}, \"raw\": {}, \"check\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, "
-                     "\"episodes\": {}, \"settled\": {}}}",
-                     num(e.mean), num(e.raw), num(e.check), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes,
-                     core::Settled(e) ? "true" : "false");
+  return fmt::format(
+      "{{\"mean\": {}, \"raw\": {}, \"check\": {}, \"se\": {}, \"se_test\": {}, \"se_fit\": {}, \"steps\": {}, "
+      "\"episodes\": {}, \"settled\": {}}}",
+      num(e.mean), num(e.raw), num(e.check), num(e.se), num(e.se_test), num(e.se_fit), e.steps, e.episodes,
+      core::Settled(e) ? "true" : "false");
 }
 
 std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
@@ -67,7 +68,8 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
   const Estimate* end = InformationAtPeriodEnd(r);
   return fmt::format(
       "{{\"fit_steps\": {}, \"fit_groups\": {}, \"test_steps\": {}, \"test_episodes\": {}, \"kl_nats_per_step\": [{}], "
-      "\"control_steps_per_step\": {}, \"mutual_information_nats_per_step\": {}, \"mutual_information_nats_per_second\": {}, "
+      "\"control_steps_per_step\": {}, \"mutual_information_nats_per_step\": {}, "
+      "\"mutual_information_nats_per_second\": {}, "
       "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
       "\"information_nats_by_steps_since_redraw\": [{}], \"information_nats_at_period_end\": {}, "
       "\"cell_change_rate_per_step\": [{}], \"settled\": {}}}",
@@ -81,22 +83,26 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   const core::Identifiability& r = c.ceiling;
   const auto& names = c.behaviours;
   const core::CellLayout cells = config.spec.camera.Layout();
-  fmt::print("identifiability of {} (seed {}): {} fit episodes ({:.2f} M steps), {} test episodes ({:.2f} M steps), "
-             "{:.1f} s on {} threads ({:.1f} s of it estimating, the rest simulating)\n",
-             request.config, config.seed, c.fit_episodes, static_cast<double>(r.fit_steps) / 1e6, c.test_episodes, static_cast<double>(r.test_steps) / 1e6,
-             c.seconds, threads, c.estimate_seconds);
-  fmt::print("observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells){}, {} actions; "
-             "exploration policy (random actions {}, episodes of at most {} steps{})\n",
-             cells.sectors, cells.rings, cells.Count(),
-             c.heading_sectors > 0 ? fmt::format(" x the landmark's bearing sector ({} sectors: heading in the state)", c.heading_sectors)
-                                   : std::string(),
-             config.spec.Actions().Size(),
-             c.decide_at_changes > 0
-                 ? fmt::format("held until the observed state changes or {} steps pass: one transition per decision, its "
-                               "outcome the next cell and its length (bins 1, 2-3, 4-7, ...); {:.2f} control steps per decision",
-                               c.decide_at_changes, r.frames_per_step)
-                 : fmt::format("held {} step{}", config.explore.hold_steps, config.explore.hold_steps == 1 ? "" : "s"),
-             config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
+  fmt::print(
+      "identifiability of {} (seed {}): {} fit episodes ({:.2f} M steps), {} test episodes ({:.2f} M steps), "
+      "{:.1f} s on {} threads ({:.1f} s of it estimating, the rest simulating)\n",
+      request.config, config.seed, c.fit_episodes, static_cast<double>(r.fit_steps) / 1e6, c.test_episodes,
+      static_cast<double>(r.test_steps) / 1e6, c.seconds, threads, c.estimate_seconds);
+  fmt::print(
+      "observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells){}, {} actions; "
+      "exploration policy (random actions {}, episodes of at most {} steps{})\n",
+      cells.sectors, cells.rings, cells.Count(),
+      c.heading_sectors > 0
+          ? fmt::format(" x the landmark's bearing sector ({} sectors: heading in the state)", c.heading_sectors)
+          : std::string(),
+      config.spec.Actions().Size(),
+      c.decide_at_changes > 0
+          ? fmt::format(
+                "held until the observed state changes or {} steps pass: one transition per decision, its "
+                "outcome the next cell and its length (bins 1, 2-3, 4-7, ...); {:.2f} control steps per decision",
+                c.decide_at_changes, r.frames_per_step)
+          : fmt::format("held {} step{}", config.explore.hold_steps, config.explore.hold_steps == 1 ? "" : "s"),
+      config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
   fmt::print("behaviour period: {} steps ({:.3g} s at {:.0f} ms per step); behaviours redrawn uniformly\n\n",
              c.period_steps, c.period_steps * c.control_period, 1000 * c.control_period);
   fmt::print("per-step KL(row || column), nats (standard error), on {} test episodes:\n{:<10}", r.test_episodes, "");
@@ -112,18 +118,21 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
   }
   const Estimate& mi = r.mutual_information;
   const double per_second = mi.mean / (r.frames_per_step * c.control_period);
-  fmt::print("\nmutual information I(behaviour; next cell | cell, action), against the behaviours' shares in each cell: "
-             "{:.5f} nats per step (SE {:.5f}) = {:.4f} nats per second\n",
-             mi.mean, mi.se, per_second);
-  fmt::print("filter on these laws (knows the redraw times; the Bayes filter if the cells were Markov; chance {:.3f}): "
-             "accuracy {:.3f} (SE {:.3f}) over {} control steps within a period\n  after k steps since a redraw:",
-             1.0 / static_cast<double>(names.size()), r.accuracy.mean, r.accuracy.se, r.accuracy.steps);
+  fmt::print(
+      "\nmutual information I(behaviour; next cell | cell, action), against the behaviours' shares in each cell: "
+      "{:.5f} nats per step (SE {:.5f}) = {:.4f} nats per second\n",
+      mi.mean, mi.se, per_second);
+  fmt::print(
+      "filter on these laws (knows the redraw times; the Bayes filter if the cells were Markov; chance {:.3f}): "
+      "accuracy {:.3f} (SE {:.3f}) over {} control steps within a period\n  after k steps since a redraw:",
+      1.0 / static_cast<double>(names.size()), r.accuracy.mean, r.accuracy.se, r.accuracy.steps);
   for (std::size_t k : PrintedAges(r.accuracy_by_age.size())) {
     if (r.accuracy_by_age[k].steps > 0) fmt::print("  {}: {:.3f}", k, r.accuracy_by_age[k].mean);
   }
   if (const Estimate* end = InformationAtPeriodEnd(r)) {
-    fmt::print("\n  information it holds about the behaviour by the period's end: {:.4f} nats (SE {:.4f}) of log {} = {:.3f}",
-               end->mean, end->se, names.size(), std::log(static_cast<double>(names.size())));
+    fmt::print(
+        "\n  information it holds about the behaviour by the period's end: {:.4f} nats (SE {:.4f}) of log {} = {:.3f}",
+        end->mean, end->se, names.size(), std::log(static_cast<double>(names.size())));
   }
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
@@ -137,19 +146,21 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
     if (!core::Settled(r.mutual_information)) which += " the mutual information";
     if (!core::Settled(r.accuracy)) which += " the accuracy";
     fmt::print("\nNOT SETTLED:{}.", which.empty() ? " too few fit groups" : which);
-    fmt::print(" For these the extrapolations to infinite fit data from the 1/G groups and from the halves differ by "
-               "more than two standard errors: their bias does not shrink as 1/N yet, the laws are too sparse for this "
-               "design ({:.0f} fit steps per context and action), and they are guesses. Raise --fit-episodes.\n",
-               static_cast<double>(r.fit_steps) /
-                   (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
-                    static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));
+    fmt::print(
+        " For these the extrapolations to infinite fit data from the 1/G groups and from the halves differ by "
+        "more than two standard errors: their bias does not shrink as 1/N yet, the laws are too sparse for this "
+        "design ({:.0f} fit steps per context and action), and they are guesses. Raise --fit-episodes.\n",
+        static_cast<double>(r.fit_steps) /
+            (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
+             static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));
   }
   const double G = r.fit_groups;
-  fmt::print("\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
-             "episodes).\nA held-out KL from estimated laws is biased by a term shrinking as 1/(fit steps); the figures "
-             "above are extrapolated to infinite fit data.\nKL(row || column) with laws fitted on 1/{} of the fit "
-             "episodes -> on all of them -> extrapolated:\n",
-             r.fit_groups, r.fit_groups);
+  fmt::print(
+      "\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
+      "episodes).\nA held-out KL from estimated laws is biased by a term shrinking as 1/(fit steps); the figures "
+      "above are extrapolated to infinite fit data.\nKL(row || column) with laws fitted on 1/{} of the fit "
+      "episodes -> on all of them -> extrapolated:\n",
+      r.fit_groups, r.fit_groups);
   for (std::size_t i = 0; i < names.size(); ++i) {
     for (std::size_t j = 0; j < names.size(); ++j) {
       if (i == j) continue;
@@ -164,33 +175,37 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
       // conservative: the two share the test steps, so their difference varies less than this
       return learned.mean <= ceiling.mean + 2 * std::hypot(ceiling.se, learned.se)
                  ? "at or below it (within 2 standard errors)"
-                 : "ABOVE the ceiling's filter: something beyond these laws helps (the behaviours' shares of the steps, "
+                 : "ABOVE the ceiling's filter: something beyond these laws helps (the behaviours' shares of the "
+                   "steps, "
                    "or laws fitted under this policy: the cells are not Markov)";
     };
-    fmt::print("\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
-               "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
-               c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
-               verdict(l.accuracy, r.accuracy));
+    fmt::print(
+        "\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
+        "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
+        c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
+        verdict(l.accuracy, r.accuracy));
     const auto& shares = c.ceiling_on_policy.behaviour_share;
     const double majority = shares.empty() ? 0.0 : *std::max_element(shares.begin(), shares.end());
-    fmt::print("  under the learned policy (its multi-module agent's first {} evaluation trials, every step): the gate "
-               "identifies {:.3f} (SE {:.3f}), a filter on the learned laws {:.3f} (SE {:.3f}), on the ceiling's laws "
-               "{:.3f} (SE {:.3f}); the gate is {}.\n  There the most common behaviour holds {:.3f} of the steps (trials "
-               "end sooner under some behaviours): a gate leaning towards it scores that much without identifying "
-               "anything, and the filters, which start each draw from a uniform prior, do not use it.\n",
-               c.policy_trials, c.gate_on_policy.mean, c.gate_on_policy.se, c.learned_on_policy.accuracy.mean,
-               c.learned_on_policy.accuracy.se, c.ceiling_on_policy.accuracy.mean, c.ceiling_on_policy.accuracy.se,
-               verdict(c.gate_on_policy, c.ceiling_on_policy.accuracy), majority);
-    fmt::print("  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
-               "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
-               "ceiling's: it bounds accuracy, not KL.\n");
+    fmt::print(
+        "  under the learned policy (its multi-module agent's first {} evaluation trials, every step): the gate "
+        "identifies {:.3f} (SE {:.3f}), a filter on the learned laws {:.3f} (SE {:.3f}), on the ceiling's laws "
+        "{:.3f} (SE {:.3f}); the gate is {}.\n  There the most common behaviour holds {:.3f} of the steps (trials "
+        "end sooner under some behaviours): a gate leaning towards it scores that much without identifying "
+        "anything, and the filters, which start each draw from a uniform prior, do not use it.\n",
+        c.policy_trials, c.gate_on_policy.mean, c.gate_on_policy.se, c.learned_on_policy.accuracy.mean,
+        c.learned_on_policy.accuracy.se, c.ceiling_on_policy.accuracy.mean, c.ceiling_on_policy.accuracy.se,
+        verdict(c.gate_on_policy, c.ceiling_on_policy.accuracy), majority);
+    fmt::print(
+        "  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
+        "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
+        "ceiling's: it bounds accuracy, not KL.\n");
     for (std::size_t i = 0; i < names.size(); ++i) {
       for (std::size_t j = 0; j < names.size(); ++j) {
         if (i == j) continue;
-        const std::string gap = c.learned_heldout_gap.empty() ? std::string("-")
-                                                              : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
-        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n", names[i],
-                   names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
+        const std::string gap =
+            c.learned_heldout_gap.empty() ? std::string("-") : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
+        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n",
+                   names[i], names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
       }
     }
   }
@@ -210,25 +225,30 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
       "Standard errors treat episodes as independent. Learning seed 0's own models are scored beside it.");
   cmd->add_option("config", request.config, "YAML config file")->required();
   cmd->add_option("overrides", request.overrides, "dotted key=value overrides, e.g. camera.sectors=16");
-  cmd->add_option("--fit-episodes", request.fit_episodes, "episodes the true laws are fitted on (default 10 x explore.episodes)")
+  cmd->add_option("--fit-episodes", request.fit_episodes,
+                  "episodes the true laws are fitted on (default 10 x explore.episodes)")
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--test-episodes", request.test_episodes,
                   "disjoint episodes every figure is computed on (default 2 x explore.episodes)")
       ->check(CLI::Range(1, 100000000));
   cmd->add_option("--policy-trials", request.policy_trials,
-                  "evaluation trials of learning seed 0's multi-module agent the ceiling is also scored on (default eval.trials)")
+                  "evaluation trials of learning seed 0's multi-module agent the ceiling is also scored on (default "
+                  "eval.trials)")
       ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--heading-sectors", request.heading_sectors,
-                  "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
-                  "as the context, P(o' | o, h, a) (0: the config's camera.heading_sectors, none when it is 1)")
+  cmd->add_option(
+         "--heading-sectors", request.heading_sectors,
+         "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
+         "as the context, P(o' | o, h, a) (0: the config's camera.heading_sectors, none when it is 1)")
       ->check(CLI::Range(0, 64));
-  cmd->add_option("--decide-at-changes", request.decide_at_changes,
-                  "decisions at state changes: each random action is held until the observed state changes or this many\n"
-                  "control steps pass; a transition is one decision, its outcome the next cell and its length in\n"
-                  "bins 1, 2-3, 4-7, ... (0: off; default: the config's, decisions.max_hold with decisions.at_state_changes)")
+  cmd->add_option(
+         "--decide-at-changes", request.decide_at_changes,
+         "decisions at state changes: each random action is held until the observed state changes or this many\n"
+         "control steps pass; a transition is one decision, its outcome the next cell and its length in\n"
+         "bins 1, 2-3, 4-7, ... (0: off; default: the config's, decisions.max_hold with decisions.at_state_changes)")
       ->check(CLI::Range(0, 250));
-  cmd->add_flag("--no-learned", request.no_learned,
-                "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");
+  cmd->add_flag(
+      "--no-learned", request.no_learned,
+      "skip learning seed 0's models (saves one exploration; always skipped for a design the pipeline lacks)");
   cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(ThreadCount());
   cmd->add_flag("--json", request.json, "one JSON object on stdout (keys name their units)");
   return cmd;
@@ -248,9 +268,10 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   const std::uint64_t need = bench::CeilingMemory(config, options);
   const std::uint64_t have = bench::MachineResources().memory_bytes;
   if (have > 0 && static_cast<double>(need) > 0.8 * static_cast<double>(have)) {
-    throw bench::ConfigError(fmt::format("--test-episodes, --fit-episodes, camera.sectors, camera.ring_edges: the "
-                                         "ceiling would hold about {:.1f} GB, more than 80% of this machine's {:.1f} GB",
-                                         static_cast<double>(need) / 1e9, static_cast<double>(have) / 1e9));
+    throw bench::ConfigError(
+        fmt::format("--test-episodes, --fit-episodes, camera.sectors, camera.ring_edges: the "
+                    "ceiling would hold about {:.1f} GB, more than 80% of this machine's {:.1f} GB",
+                    static_cast<double>(need) / 1e9, static_cast<double>(have) / 1e9));
   }
   const int threads = bench::EffectiveThreads(request.threads);
   const bench::Ceiling c = bench::MeasureCeiling(config, options);
@@ -266,15 +287,17 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
     for (double v : row) r += (r.empty() ? "" : ", ") + Num(v);
     gap += fmt::format("{}[{}]", gap.empty() ? "" : ", ", r);
   }
-  fmt::print("{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
-             "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
-             "\"threads\": {}, \"seconds\": {:.3f}, \"estimate_seconds\": {:.3f}, "
-             "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}], \"policy_trials\": {}, "
-             "\"ceiling_on_policy\": {}, \"learned_on_policy\": {}, \"gate_on_policy\": {}}}\n",
-             reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps, c.control_period,
-             c.heading_sectors, c.decide_at_changes, threads, c.seconds, c.estimate_seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null",
-             gap, c.policy_trials, c.learned ? JsonOf(c.ceiling_on_policy, c) : "null",
-             c.learned ? JsonOf(c.learned_on_policy, c) : "null", c.learned ? Json(c.gate_on_policy) : "null");
+  fmt::print(
+      "{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
+      "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
+      "\"threads\": {}, \"seconds\": {:.3f}, \"estimate_seconds\": {:.3f}, "
+      "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}], \"policy_trials\": {}, "
+      "\"ceiling_on_policy\": {}, \"learned_on_policy\": {}, \"gate_on_policy\": {}}}\n",
+      reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps,
+      c.control_period, c.heading_sectors, c.decide_at_changes, threads, c.seconds, c.estimate_seconds,
+      JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null", gap, c.policy_trials,
+      c.learned ? JsonOf(c.ceiling_on_policy, c) : "null", c.learned ? JsonOf(c.learned_on_policy, c) : "null",
+      c.learned ? Json(c.gate_on_policy) : "null");
   return 0;
 }
 

@@ -14,8 +14,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <cstdio>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -25,12 +25,10 @@
 #include "app/plan_command.h"
 #include "app/power_command.h"
 #include "app/run_on_ranks.h"
+#include "app/run_record.h"
 #include "app/scaling_command.h"
 #include "app/store_commands.h"
 #include "app/sweep_command.h"
-#include "bench/store/result_store.h"
-#include "reports/output_folder.h"
-#include "app/run_record.h"
 #include "bench/config/config_error.h"
 #include "bench/config/config_schema.h"
 #include "bench/experiment/agent_registry.h"
@@ -40,6 +38,8 @@
 #include "bench/runner/batch_runner.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/threads.h"
+#include "bench/store/result_store.h"
+#include "reports/output_folder.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
 #ifdef MMRL_WITH_MPI
@@ -89,9 +89,10 @@ int RunTrials(const std::string& path, std::vector<std::string> overrides, const
     for (const sim::Outcome o : sim::kOutcomes) {
       outcomes += fmt::format("{}\"{}\": {}", outcomes.empty() ? "" : ", ", sim::OutcomeName(o), counts.Of(o));
     }
-    fmt::print("{{\"config\": \"{}\", \"policy\": \"{}\", \"seed\": {}, \"trials\": {}, \"successes\": {}, \"rate\": {:.6f}, "
-               "\"outcomes\": {{{}}}, \"mean_steps\": {:.3f}, \"threads\": {}, \"seconds\": {:.3f}, \"hash\": \"{:016x}\"}}\n",
-               path, policy, config.seed, n, counts.caught, rate, outcomes, static_cast<double>(steps) / n, used, secs, hash);
+    fmt::print(
+        "{{\"config\": \"{}\", \"policy\": \"{}\", \"seed\": {}, \"trials\": {}, \"successes\": {}, \"rate\": {:.6f}, "
+        "\"outcomes\": {{{}}}, \"mean_steps\": {:.3f}, \"threads\": {}, \"seconds\": {:.3f}, \"hash\": \"{:016x}\"}}\n",
+        path, policy, config.seed, n, counts.caught, rate, outcomes, static_cast<double>(steps) / n, used, secs, hash);
   } else {
     fmt::print("{} trials of '{}' on {} (seed {}): {} caught ({:.1f}%), {} collided, {} timed out, {} invalid\n", n,
                policy, path, config.seed, counts.caught, 100.0 * rate, counts.collided, counts.timeout, counts.invalid);
@@ -107,7 +108,8 @@ int RunPaper(const app::RunRequest& r) {
   std::vector<std::string> overrides = r.overrides;
   if (r.trials > 0) overrides.push_back(fmt::format("eval.trials={}", r.trials));
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(path, overrides);
-  const std::string out_dir = r.out_dir.empty() ? "out/" + config.name : r.out_dir;  // the name is a safe file name (checked)
+  const std::string out_dir =
+      r.out_dir.empty() ? "out/" + config.name : r.out_dir;  // the name is a safe file name (checked)
   reports::CheckOutputFolder(r.out_dir.empty() ? "the default folder" : "--out", out_dir, r.force);
   std::optional<bench::ResultStore> store;  // opened first: a bad store is refused before any work
   if (!db.empty()) store.emplace(app::OpenRunStore(db, config, path, overrides, r.allow_revision_change));
@@ -123,8 +125,8 @@ int RunPaper(const app::RunRequest& r) {
                                                   : reports::WriteReport(record, summary, out_dir);
   if (store) app::StoreRun(*store, result, overrides);
   app::PrintRunSummary(summary);
-  fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n", result.explore_seconds,
-             result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
+  fmt::print("explore {:.1f} s, plan {:.1f} s, evaluate {:.1f} s, total {:.1f} s on {} threads\n",
+             result.explore_seconds, result.plan_seconds, result.eval_seconds, result.total_seconds, result.threads);
   if (!files.figures && !r.no_figures) std::fprintf(stderr, "warning: no figures: %s\n", files.figure_message.c_str());
   fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
   if (store) fmt::print("store: {}\n", db);
@@ -173,15 +175,17 @@ int main(int argc, char** argv) {
   if (app::LaunchedByMpirun()) cluster = app::MakeMpiCluster(&argc, &argv);
 #endif
   const int rank = cluster ? cluster->Rank() : 0;
-  CLI::App app{"mmrl: multi-module model-based RL (Takahashi, Edazawa & Asada) on a Box2D soccer field,\n"
-               "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value\n"
-               "(see `mmrl keys`). Same config and seed give the same results at any thread count."};
+  CLI::App app{
+      "mmrl: multi-module model-based RL (Takahashi, Edazawa & Asada) on a Box2D soccer field,\n"
+      "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value\n"
+      "(see `mmrl keys`). Same config and seed give the same results at any thread count."};
   app.require_subcommand(1);
 
   std::string config_path;
   std::vector<std::string> overrides;
-  auto* check = app.add_subcommand("check", "Validate a config (and key=value overrides) without running anything;\n"
-                                            "print every setting with where its value came from");
+  auto* check = app.add_subcommand("check",
+                                   "Validate a config (and key=value overrides) without running anything;\n"
+                                   "print every setting with where its value came from");
   check->add_option("config", config_path, "YAML config file")->required();
   check->add_option("overrides", overrides, "dotted key=value overrides, e.g. opponent.speed=0.5");
 
@@ -192,8 +196,9 @@ int main(int argc, char** argv) {
   std::string policy = "chaser";
   int trials = 0, threads = 0;
   bool json = false;
-  auto* run_trials = app.add_subcommand("trials", "Run a batch of trials of an agent that needs no learning\n"
-                                                  "(random, chaser) and print its outcomes and result hash");
+  auto* run_trials = app.add_subcommand("trials",
+                                        "Run a batch of trials of an agent that needs no learning\n"
+                                        "(random, chaser) and print its outcomes and result hash");
   run_trials->add_option("config", config_path, "YAML config file")->required();
   run_trials->add_option("overrides", overrides, "dotted key=value overrides, e.g. eval.trials=500");
   run_trials->add_option("--policy", policy, "agent: random or chaser")->capture_default_str();
@@ -204,48 +209,58 @@ int main(int argc, char** argv) {
 
   std::string out_dir;
   auto* run = app.add_subcommand(
-      "run", "The paper's experiment: explore randomly, fit the forward models, plan every module, evaluate\n"
-             "every agent of eval.agents on the same trial seeds, write the report");
+      "run",
+      "The paper's experiment: explore randomly, fit the forward models, plan every module, evaluate\n"
+      "every agent of eval.agents on the same trial seeds, write the report");
   run->add_option("config", config_path, "YAML config file")->required();
   run->add_option("overrides", overrides, "dotted key=value overrides, e.g. gate.lambda=30");
   run->add_option("--out,-o", out_dir, "output folder (default: out/<config name>)");
   run->add_option("--trials,-n", trials, "trials per agent (default: eval.trials)")->check(app::PositiveNumber());
   run->add_option("--threads,-j", threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
   std::string db;
-  run->add_option("--db", db, "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
+  run->add_option("--db", db,
+                  "also store every result in this SQLite results store (created if missing; see `mmrl report`)");
   bool force = false;  // one flag, on each command that writes a folder (only one command runs)
-  constexpr const char* kForceHelp = "write into an existing folder that is not an mmrl output folder (one without .mmrl-output)";
+  constexpr const char* kForceHelp =
+      "write into an existing folder that is not an mmrl output folder (one without .mmrl-output)";
   run->add_flag("--force", force, kForceHelp);
   bool no_figures = false;
-  run->add_flag("--no-figures", no_figures, "write the report without its PNG figures (no matplotlib run: faster, or where it is missing)");
+  run->add_flag("--no-figures", no_figures,
+                "write the report without its PNG figures (no matplotlib run: faster, or where it is missing)");
   bool run_allow_revision_change = false;
   run->add_flag("--allow-revision-change", run_allow_revision_change,
-                "write into a run of the same name stored by another revision of mmrl (only sound if the change cannot alter results)");
+                "write into a run of the same name stored by another revision of mmrl (only sound if the change cannot "
+                "alter results)");
 
   app::SweepRequest sweep_request;
   auto* sweep = app.add_subcommand(
-      "sweep", "Run a sweep: a sweep file (configs/sweep_gate.yaml) or a config with sweep expressions, e.g.\n"
-               "  mmrl sweep configs/paper.yaml gate.lambda=5,10,20,40 gate.window=range(5,65,10) --db out/gate.db\n"
-               "Expressions: key=a,b,c  key=range(start,stop[,step])  key=logrange(start,stop,num)\n"
-               "  key=sample(interval(lo,hi)|loginterval(lo,hi)|range(...),n=N,seed=S)  zip(k1,k2)=(a,b),(c,d)\n"
-               "  key=value (fixed). Every point is validated before any work. Stages are cached by the settings they\n"
-               "read; results go into the store unit by unit, and the same command again resumes. The report is\n"
-               "drawn from the store (see configs/sweep_examples.yaml for every form). Adaptive budgets:\n"
-               "  eval.adaptive.enabled=true stops a gated agent's trials on a learning seed once its comparison with\n"
-               "  eval.adaptive.baseline is decided (anytime-valid, error <= eval.adaptive.alpha; configs/sweep_gate_adaptive.yaml)");
+      "sweep",
+      "Run a sweep: a sweep file (configs/sweep_gate.yaml) or a config with sweep expressions, e.g.\n"
+      "  mmrl sweep configs/paper.yaml gate.lambda=5,10,20,40 gate.window=range(5,65,10) --db out/gate.db\n"
+      "Expressions: key=a,b,c  key=range(start,stop[,step])  key=logrange(start,stop,num)\n"
+      "  key=sample(interval(lo,hi)|loginterval(lo,hi)|range(...),n=N,seed=S)  zip(k1,k2)=(a,b),(c,d)\n"
+      "  key=value (fixed). Every point is validated before any work. Stages are cached by the settings they\n"
+      "read; results go into the store unit by unit, and the same command again resumes. The report is\n"
+      "drawn from the store (see configs/sweep_examples.yaml for every form). Adaptive budgets:\n"
+      "  eval.adaptive.enabled=true stops a gated agent's trials on a learning seed once its comparison with\n"
+      "  eval.adaptive.baseline is decided (anytime-valid, error <= eval.adaptive.alpha; "
+      "configs/sweep_gate_adaptive.yaml)");
   sweep->add_option("sweep", sweep_request.path, "sweep file (with a top-level `base:`) or config file")->required();
   sweep->add_option("exprs", sweep_request.exprs, "sweep expressions and key=value overrides");
   sweep->add_option("--db", sweep_request.db, "results store (default: <out>/results.db)");
   sweep->add_option("--out,-o", sweep_request.out, "report folder (default: out/<name>)");
-  sweep->add_option("--name", sweep_request.name, "run name in the store (default: the sweep file's name, or <config name>-sweep)");
+  sweep->add_option("--name", sweep_request.name,
+                    "run name in the store (default: the sweep file's name, or <config name>-sweep)");
   sweep->add_option("--threads,-j", sweep_request.threads, "worker threads (0 = all cores)")->check(app::ThreadCount());
-  sweep->add_option("--traces", sweep_request.traces,
-                    "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
-                    "every gated agent at every point and learning seed (table traces)")
+  sweep
+      ->add_option("--traces", sweep_request.traces,
+                   "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
+                   "every gated agent at every point and learning seed (table traces)")
       ->check(app::NonNegativeNumber());
   sweep->add_flag("--dry-run", sweep_request.dry_run, "validate and list the points, run nothing");
   sweep->add_flag("--force", sweep_request.force, kForceHelp);
-  sweep->add_flag("--no-figures", sweep_request.no_figures, "write the sweep report without its PNG figures (no matplotlib run)");
+  sweep->add_flag("--no-figures", sweep_request.no_figures,
+                  "write the sweep report without its PNG figures (no matplotlib run)");
   sweep->add_option("--shard", sweep_request.shard,
                     "i/N: run job-array shard i of N (0 <= i < N) into its own store (default <out>/shard-i-of-N.db),\n"
                     "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; join the N stores with `mmrl merge`.\n"
@@ -253,10 +268,12 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> merge_shards;
   std::string merge_db, merge_out;
-  auto* merge = app.add_subcommand("merge", "Join the stores of a sweep's job-array shards (mmrl sweep ... --shard i/N) into one\n"
-                                            "store whose rows are those of the sweep run unsharded. Refuses shards of different\n"
-                                            "runs, configs or builds, and missing or overlapping shards, before writing anything;\n"
-                                            "never changes the shards; merging again is a no-op");
+  auto* merge =
+      app.add_subcommand("merge",
+                         "Join the stores of a sweep's job-array shards (mmrl sweep ... --shard i/N) into one\n"
+                         "store whose rows are those of the sweep run unsharded. Refuses shards of different\n"
+                         "runs, configs or builds, and missing or overlapping shards, before writing anything;\n"
+                         "never changes the shards; merging again is a no-op");
   merge->add_option("shards", merge_shards, "the N shard stores")->required();
   merge->add_option("--db", merge_db, "the merged store (created if missing)")->required();
   merge->add_option("--out,-o", merge_out, "also write the sweep report into this folder");
@@ -265,8 +282,9 @@ int main(int argc, char** argv) {
                   "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");
 
   std::string report_db, report_out, report_run;
-  auto* report = app.add_subcommand("report", "Write the report of a stored run (report.md/.html) or sweep (sweep.md/.html,\n"
-                                              "heatmaps, line plots) from the results store alone");
+  auto* report = app.add_subcommand("report",
+                                    "Write the report of a stored run (report.md/.html) or sweep (sweep.md/.html,\n"
+                                    "heatmaps, line plots) from the results store alone");
   report->add_option("db", report_db, "results store")->required();
   report->add_option("--out,-o", report_out, "report folder")->required();
   report->add_option("--run", report_run, "which run of the store (needed when it holds several)");
@@ -274,38 +292,47 @@ int main(int argc, char** argv) {
 
   std::string export_db, export_csv, export_run;
   bool export_allow_unfinished = false;
-  auto* export_cmd = app.add_subcommand("export", "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
-                                                      "adaptive units stopped), for pandas or R");
+  auto* export_cmd =
+      app.add_subcommand("export",
+                         "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
+                         "adaptive units stopped), for pandas or R");
   export_cmd->add_option("db", export_db, "results store")->required();
   export_cmd->add_option("--csv", export_csv, "output folder")->required();
   export_cmd->add_option("--run", export_run, "which run of the store (needed when it holds several)");
   export_cmd->add_flag("--force", force, kForceHelp);
-  export_cmd->add_flag("--allow-unfinished", export_allow_unfinished,
-                       "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
+  export_cmd->add_flag(
+      "--allow-unfinished", export_allow_unfinished,
+      "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
 
   app::PlanRequest plan_request;
-  auto* plan = app.add_subcommand("plan", "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
-                                          "print sweeps, time per sweep, time to converge, the error bound and peak memory");
-  plan->add_option("--mdp", plan_request.mdp_dir, "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
+  auto* plan = app.add_subcommand("plan",
+                                  "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
+                                  "print sweeps, time per sweep, time to converge, the error bound and peak memory");
+  plan->add_option("--mdp", plan_request.mdp_dir,
+                   "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
       ->required();
   plan->add_option("--method", plan_request.method, "value-iteration or policy-iteration")->capture_default_str();
-  plan->add_option("--form", plan_request.form, "factored (Kronecker factors), explicit (joint matrices,\n"
-                                              "our CSR sweep) or explicit-cholmod (joint matrices, cholmod_sdmult)")
+  plan->add_option("--form", plan_request.form,
+                   "factored (Kronecker factors), explicit (joint matrices,\n"
+                   "our CSR sweep) or explicit-cholmod (joint matrices, cholmod_sdmult)")
       ->capture_default_str();
   plan->add_option("--gamma", plan_request.discount, "discount")->capture_default_str();
   plan->add_option("--tolerance", plan_request.tolerance, "stop when the Bellman residual is below this")
       ->capture_default_str();
   plan->add_option("--max-iterations", plan_request.max_iterations, "sweep (or improvement) cap")
-      ->capture_default_str()->check(app::PositiveNumber());
+      ->capture_default_str()
+      ->check(app::PositiveNumber());
   plan->add_option("--threads,-j", plan_request.threads, "workers for a sweep's blocks (0 = all cores)")
-      ->capture_default_str()->check(app::ThreadCount());
+      ->capture_default_str()
+      ->check(app::ThreadCount());
   plan->add_flag("--json", plan_request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");
   plan->add_option("--save-v", plan_request.save_v, "write V as raw float64 in state order s = b * no + o");
 
   std::string module = "stop", export_out;
   bool with_joint = false;
-  auto* export_mdp = app.add_subcommand("export-mdp", "Explore and fit a config, then write one module's model in the\n"
-                                                      "benchmark MDP format (so other solvers can run on it)");
+  auto* export_mdp = app.add_subcommand("export-mdp",
+                                        "Explore and fit a config, then write one module's model in the\n"
+                                        "benchmark MDP format (so other solvers can run on it)");
   export_mdp->add_option("config", config_path, "YAML config file")->required();
   export_mdp->add_option("overrides", overrides, "dotted key=value overrides");
   export_mdp->add_option("--module", module, "module name (a behaviour, e.g. stop) or pooled")->capture_default_str();
@@ -337,10 +364,13 @@ int main(int argc, char** argv) {
     // One rank has no one to serve: it runs as a plain process (the same results, no server thread).
     if (*sweep) return app::SweepCommand(sweep_request, cluster && cluster->Size() > 1 ? cluster.get() : nullptr);
     if (*run && cluster && cluster->Size() > 1) {
-      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force, no_figures});
+      return app::RunOnRanks(*cluster, {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change,
+                                        force, no_figures});
     }
     if (cluster && rank != 0) return 0;  // the other commands run on rank 0 alone
-    if (*run) return RunPaper({config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force, no_figures});
+    if (*run)
+      return RunPaper(
+          {config_path, overrides, threads, trials, out_dir, db, run_allow_revision_change, force, no_figures});
     if (*report) return app::ReportCommand(report_db, report_out, report_run, force);
     if (*merge) return app::MergeCommand(merge_shards, merge_db, merge_out, force);
     if (*scaling) return app::ScalingCommand(scaling_request);
@@ -357,7 +387,8 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     const bool input = dynamic_cast<const bench::StoreError*>(&e) || dynamic_cast<const bench::MdpFileError*>(&e) ||
-                       dynamic_cast<const bench::ConfigError*>(&e) || dynamic_cast<const reports::OutputFolderError*>(&e);
+                       dynamic_cast<const bench::ConfigError*>(&e) ||
+                       dynamic_cast<const reports::OutputFolderError*>(&e);
     std::fprintf(stderr, "error: %s\n", bench::Printable(e.what()).c_str());  // input echoed never drives the terminal
     // On MPI ranks the others may be waiting for this one: end the job rather than leave them.
     if (cluster && cluster->Size() > 1) cluster->Abort(input ? 2 : 1);

@@ -81,8 +81,10 @@ int Plan(const PlanRequest& r) {
   if (r.form == "explicit-cholmod" && r.method != "value-iteration") {
     throw bench::ConfigError("--form explicit-cholmod: only with --method value-iteration (it is a sweep kernel)");
   }
-  if (!(r.discount >= 0 && r.discount < 1)) throw bench::ConfigError(fmt::format("--gamma: expected a number in [0, 1), got {}", r.discount));
-  if (!(r.tolerance > 0)) throw bench::ConfigError(fmt::format("--tolerance: expected a number > 0, got {}", r.tolerance));
+  if (!(r.discount >= 0 && r.discount < 1))
+    throw bench::ConfigError(fmt::format("--gamma: expected a number in [0, 1), got {}", r.discount));
+  if (!(r.tolerance > 0))
+    throw bench::ConfigError(fmt::format("--tolerance: expected a number > 0, got {}", r.tolerance));
   const auto t = Clock::now();
   Solved s;
   if (r.form == "explicit-cholmod") {
@@ -111,22 +113,23 @@ int Plan(const PlanRequest& r) {
     if (!out) throw std::runtime_error(r.save_v + ": cannot write V");
   }
   if (r.json) {
-    fmt::print("{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": {}, "
-               "\"gamma\": {}, \"tolerance\": {}, \"nonzeros\": {}, \"iterations\": {}, \"sweeps\": {}, \"converged\": {}, "
-               "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
-               "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}, \"flops_per_sweep\": {:.6g}}}\n",
-               r.mdp_dir, s.states, s.actions, r.form, r.method,
-               r.method == "policy-iteration" || r.form == "explicit-cholmod" ? 1 : bench::EffectiveThreads(r.threads),
-               r.discount, r.tolerance, s.nonzeros, v.iterations,
-               v.sweeps, v.converged ? "true" : "false", per_sweep, s.solve_ms, s.load_ms, v.residual, v.error_bound,
-               s.model_mib, PeakRssMiB(), s.flops_per_sweep);
+    fmt::print(
+        "{{\"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"form\": \"{}\", \"method\": \"{}\", \"threads\": {}, "
+        "\"gamma\": {}, \"tolerance\": {}, \"nonzeros\": {}, \"iterations\": {}, \"sweeps\": {}, \"converged\": {}, "
+        "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
+        "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}, \"flops_per_sweep\": {:.6g}}}\n",
+        r.mdp_dir, s.states, s.actions, r.form, r.method,
+        r.method == "policy-iteration" || r.form == "explicit-cholmod" ? 1 : bench::EffectiveThreads(r.threads),
+        r.discount, r.tolerance, s.nonzeros, v.iterations, v.sweeps, v.converged ? "true" : "false", per_sweep,
+        s.solve_ms, s.load_ms, v.residual, v.error_bound, s.model_mib, PeakRssMiB(), s.flops_per_sweep);
   } else {
     fmt::print("{}: {} states, {} actions, {} stored entries ({} form, {:.1f} MiB), loaded in {:.0f} ms\n", r.mdp_dir,
                s.states, s.actions, s.nonzeros, r.form, s.model_mib, s.load_ms);
-    fmt::print("{}: {} iterations, {} sweeps, {:.3f} ms per sweep, {:.1f} ms in all; {}; residual {:.3g}, so "
-               "max |V - V*| <= {:.3g}; peak RSS {:.0f} MiB\n",
-               r.method, v.iterations, v.sweeps, per_sweep, s.solve_ms, v.converged ? "converged" : "NOT converged",
-               v.residual, v.error_bound, PeakRssMiB());
+    fmt::print(
+        "{}: {} iterations, {} sweeps, {:.3f} ms per sweep, {:.1f} ms in all; {}; residual {:.3g}, so "
+        "max |V - V*| <= {:.3g}; peak RSS {:.0f} MiB\n",
+        r.method, v.iterations, v.sweeps, per_sweep, s.solve_ms, v.converged ? "converged" : "NOT converged",
+        v.residual, v.error_bound, PeakRssMiB());
   }
   return v.converged ? 0 : 3;
 }
@@ -141,20 +144,23 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
     throw bench::ConfigError(fmt::format("--module: unknown module '{}', expected one of {}", module, known));
   }
   if (config.spec.camera.heading_sectors > 1) {  // refused before exploring, not after
-    throw bench::ConfigError(fmt::format("camera.heading_sectors: export-mdp writes the two-factor benchmark format (gen_mdp.py); a model with a heading "
-                                     "factor of {} sectors has three factors",
-                                         config.spec.camera.heading_sectors));
+    throw bench::ConfigError(
+        fmt::format("camera.heading_sectors: export-mdp writes the two-factor benchmark format (gen_mdp.py); a model "
+                    "with a heading "
+                    "factor of {} sectors has three factors",
+                    config.spec.camera.heading_sectors));
   }
   if (config.decisions.at_state_changes) {
-    throw bench::ConfigError("decisions.at_state_changes: export-mdp writes a per-step MDP (gen_mdp.py's format); decisions "
-                             "at state changes plan a semi-MDP of holds, which that format cannot hold");
+    throw bench::ConfigError(
+        "decisions.at_state_changes: export-mdp writes a per-step MDP (gen_mdp.py's format); decisions "
+        "at state changes plan a semi-MDP of holds, which that format cannot hold");
   }
   bench::CheckMdpOutput(out);  // before exploring, not after
   const core::Experience experience = bench::Explore(config, threads, bench::StderrIsTerminal());
   const solver::FactoredMdp mdp = bench::ModuleModel(experience, config, module);
   bench::WriteMdp(mdp, out, with_joint);
-  fmt::print("{}: module '{}' of {} ({} states, {} actions) written; solve it with mmrl plan --mdp {} --gamma {}\n", out,
-             module, path, mdp.States(), mdp.Actions(), out, config.planner.vi.discount);
+  fmt::print("{}: module '{}' of {} ({} states, {} actions) written; solve it with mmrl plan --mdp {} --gamma {}\n",
+             out, module, path, mdp.States(), mdp.Actions(), out, config.planner.vi.discount);
   return 0;
 }
 

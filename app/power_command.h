@@ -18,7 +18,7 @@ struct PowerRequest {
   double power = 0.8;                                    ///< in (0, 1)
   double alpha = 0.05;                                   ///< in (0, 1)
   bool one_sided = false;
-  bool paired = false;                                          ///< both agents on the same trial seeds
+  bool paired = false;                                           ///< both agents on the same trial seeds
   double discordant = std::numeric_limits<double>::quiet_NaN();  ///< paired only: P(exactly one succeeds)
   bool json = false;
 };

@@ -35,7 +35,8 @@ void LocalRecords::SaveAgent(int point, int learn_seed, int agent_index, const r
   store_.WriteAgent(point, learn_seed, agent_index, row);
   if (agent.diagnostics) store_.WriteDiagnostics(point, learn_seed, agent.name, *agent.diagnostics);
   if (agent.stop) store_.WriteStop(point, learn_seed, agent.name, *agent.stop);
-  store_.WriteTrials(point, learn_seed, agent.name, 0, agent.trials);  // last, in one transaction: complete trials mean a complete unit
+  store_.WriteTrials(point, learn_seed, agent.name, 0,
+                     agent.trials);  // last, in one transaction: complete trials mean a complete unit
 }
 
 std::optional<reports::LearnSeedRecord> LocalRecords::LoadLearnSeed(int point, int learn_seed) {

@@ -19,8 +19,8 @@ class RecordStore {
  public:
   virtual ~RecordStore() = default;
   /// A complete unit (all `trials`, or for an `adaptive` one the trials its stop row names), or nothing.
-  virtual std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
-                                                        int trials) = 0;
+  virtual std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent,
+                                                        bool adaptive, int trials) = 0;
   /// Whether LoadAgent would find the unit complete (without reading its trials).
   virtual bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) = 0;
   /// Writes a finished unit (agent row, diagnostics, stop, then its trials, last).
@@ -45,11 +45,13 @@ class RecordStore {
   virtual int Rank() const { return 0; }
   virtual int Ranks() const { return 1; }
   /// A unit claimed elsewhere, once stored (Shared stores wait; others just load).
-  virtual std::optional<reports::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
-                                                         int trials) {
+  virtual std::optional<reports::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent,
+                                                         bool adaptive, int trials) {
     return LoadAgent(point, learn_seed, agent, adaptive, trials);
   }
-  virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key); }
+  virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) {
+    return LoadBlob(learn_seed, key);
+  }
 };
 
 /// The records in a ResultStore of this process. Thread-safe (one lock around every call), so
@@ -102,7 +104,9 @@ class ForwardingRecords : public RecordStore {
     return inner_.LoadLearnSeed(point, learn_seed);
   }
   void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
-  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override { return inner_.LoadBlob(learn_seed, key); }
+  std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override {
+    return inner_.LoadBlob(learn_seed, key);
+  }
   bool HasBlob(int learn_seed, const std::string& key) override { return inner_.HasBlob(learn_seed, key); }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
     inner_.SaveBlob(learn_seed, key, bytes);

@@ -51,7 +51,13 @@ Writer& Writer::Agent(const reports::AgentRecord& a) {
   }
   Int(a.stop.has_value());
   if (const auto& s = a.stop) {
-    Text(s->baseline).Real(s->alpha).Int(s->block).Int(s->trials).Real(s->e_value).Int(s->agent_wins).Int(s->baseline_wins);
+    Text(s->baseline)
+        .Real(s->alpha)
+        .Int(s->block)
+        .Int(s->trials)
+        .Real(s->e_value)
+        .Int(s->agent_wins)
+        .Int(s->baseline_wins);
     Int(s->decided);
   }
   return *this;
@@ -63,7 +69,9 @@ Writer& Writer::Plan(const reports::PlanRecord& p) {
 }
 
 Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
-  Int(s.index).Int(static_cast<std::int64_t>(s.explored_transitions)).Int(static_cast<std::int64_t>(s.heldout_transitions));
+  Int(s.index)
+      .Int(static_cast<std::int64_t>(s.explored_transitions))
+      .Int(static_cast<std::int64_t>(s.heldout_transitions));
   Int(static_cast<std::int64_t>(s.plans.size()));
   for (const auto& p : s.plans) Plan(p);
   Int(static_cast<std::int64_t>(s.cross_logloss.size()));
@@ -80,7 +88,12 @@ Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
     }
     Int(static_cast<std::int64_t>(a->majority.size()));
     for (const int m : a->majority) Int(m);
-    Real(a->purity_overall).Real(a->ari).Int(a->proposals).Int(a->iterations).Real(a->truth_gain).Real(a->truth_evidence_gain);
+    Real(a->purity_overall)
+        .Real(a->ari)
+        .Int(a->proposals)
+        .Int(a->iterations)
+        .Real(a->truth_gain)
+        .Real(a->truth_evidence_gain);
     Real(a->seconds);
     Int(static_cast<std::int64_t>(a->plans.size()));
     for (const auto& p : a->plans) Plan(p);
@@ -91,7 +104,14 @@ Writer& Writer::Seed(const reports::LearnSeedRecord& s) {
 Writer& Writer::Trace(const std::vector<reports::TraceRow>& rows) {
   Int(static_cast<std::int64_t>(rows.size()));
   for (const auto& r : rows) {
-    Int(r.step).Real(r.robot_x).Real(r.robot_y).Real(r.robot_theta).Real(r.ball_x).Real(r.ball_y).Real(r.opp_x).Real(r.opp_y);
+    Int(r.step)
+        .Real(r.robot_x)
+        .Real(r.robot_y)
+        .Real(r.robot_theta)
+        .Real(r.ball_x)
+        .Real(r.ball_y)
+        .Real(r.opp_x)
+        .Real(r.opp_y);
     Int(r.behaviour).Int(r.module).Int(static_cast<std::int64_t>(r.gates.size()));
     for (const double g : r.gates) Real(g);
   }

@@ -25,12 +25,16 @@ void PrintRunSummary(const reports::Summary& summary) {
   fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
              summary.learn_seeds, summary.trials_per_seed);
   for (const auto& a : summary.agents) {
-    const std::string ci = a.mean.HasInterval() ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
-                                                : std::string("(one seed: no interval)");
-    fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min, 100 * a.max);
+    const std::string ci = a.mean.HasInterval()
+                               ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
+                               : std::string("(one seed: no interval)");
+    fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min,
+               100 * a.max);
   }
   for (const auto& c : summary.contrasts) {
-    auto p = [](double v) { return std::isnan(v) ? std::string("-") : v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300"); };
+    auto p = [](double v) {
+      return std::isnan(v) ? std::string("-") : v > 0 ? fmt::format("{:.3g}", v) : std::string("< 1e-300");
+    };
     const std::string ci = c.mean.HasInterval()
                                ? fmt::format("95% [{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
                                : std::string("(one seed)");
@@ -80,8 +84,9 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   }
   const bench::ExperimentConfig& config = points.front().config;
   if (rank == 0) {
-    fmt::print("run {}: {} learning seeds x {} agents x {} trials, on {} MPI ranks x {} threads; store {}\n", config.name,
-               config.learn.seeds, config.eval.agents.size(), config.eval.trials, ranks, bench::EffectiveThreads(request.threads), db);
+    fmt::print("run {}: {} learning seeds x {} agents x {} trials, on {} MPI ranks x {} threads; store {}\n",
+               config.name, config.learn.seeds, config.eval.agents.size(), config.eval.trials, ranks,
+               bench::EffectiveThreads(request.threads), db);
     std::fflush(stdout);
   }
   WarnIfOverbound(cluster, request.threads);

@@ -17,7 +17,7 @@ struct RunRequest {
   int threads = 0, trials = 0;
   std::string out_dir, db;
   bool allow_revision_change = false;
-  bool force = false;  ///< write into an existing folder that is not an mmrl output folder
+  bool force = false;       ///< write into an existing folder that is not an mmrl output folder
   bool no_figures = false;  ///< the report without its PNG figures
 };
 

@@ -8,7 +8,12 @@ namespace mmrl::app {
 namespace {
 
 reports::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
-  return {seed, sim::OutcomeName(t.outcome), t.Success(), t.steps, t.collided, t.final_ball_distance,
+  return {seed,
+          sim::OutcomeName(t.outcome),
+          t.Success(),
+          t.steps,
+          t.collided,
+          t.final_ball_distance,
           t.final_opponent_distance};
 }
 

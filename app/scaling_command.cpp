@@ -1,7 +1,7 @@
 #include "app/scaling_command.h"
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -51,7 +51,8 @@ bench::ServerCosts MeasureServer(const reports::AgentRecord& sample, const std::
   fs::create_directories(dir);
   bench::ServerCosts c;
   {
-    bench::ResultStore store = bench::ResultStore::Open((dir / "scratch.db").string(), {"scratch", "", "x: 1\n", 1, "", "r", 1});
+    bench::ResultStore store =
+        bench::ResultStore::Open((dir / "scratch.db").string(), {"scratch", "", "x: 1\n", 1, "", "r", 1});
     LocalRecords records(store);
     for (int p = 0; p < 2; ++p) store.WritePoint({p, std::to_string(p), {}});
     reports::AgentRecord one = sample;
@@ -84,15 +85,18 @@ std::vector<int> ParseRanks(const std::string& text, const std::string& option =
   std::vector<int> out;
   std::istringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
-    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 7 || std::stoi(item) < 1) {
-      throw std::invalid_argument(option + " '" + text + "': expected rank counts >= 1 separated by commas, e.g. 1,2,8,64");
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 7 ||
+        std::stoi(item) < 1) {
+      throw std::invalid_argument(option + " '" + text +
+                                  "': expected rank counts >= 1 separated by commas, e.g. 1,2,8,64");
     }
     if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end()) {
       throw std::invalid_argument(option + " '" + text + "': " + item + " is given twice");
     }
     out.push_back(std::stoi(item));
   }
-  if (out.empty() || text.back() == ',') throw std::invalid_argument(option + " '" + text + "': expected rank counts, e.g. 1,2,8,64");
+  if (out.empty() || text.back() == ',')
+    throw std::invalid_argument(option + " '" + text + "': expected rank counts, e.g. 1,2,8,64");
   return out;
 }
 
@@ -100,18 +104,22 @@ std::vector<int> ParseRanks(const std::string& text, const std::string& option =
 
 CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
   auto* c = app.add_subcommand(
-      "scaling", "Predict a stored sweep's wall time on R MPI ranks: replays the unit costs its run recorded through\n"
-                 "the ranks' scheduler (a discrete-event model of claims, rank 0's single server and the network),\n"
-                 "with rank 0's request costs measured now; prints wall, efficiency and what limits it, and writes\n"
-                 "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
+      "scaling",
+      "Predict a stored sweep's wall time on R MPI ranks: replays the unit costs its run recorded through\n"
+      "the ranks' scheduler (a discrete-event model of claims, rank 0's single server and the network),\n"
+      "with rank 0's request costs measured now; prints wall, efficiency and what limits it, and writes\n"
+      "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
   c->add_option("db", request.db, "results store of a finished sweep")->required();
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
   c->add_option("--ranks", request.ranks, "rank counts to predict")->capture_default_str();
   c->add_option("--latency-us", request.latency_us, "network latency one way, microseconds (an assumption)")
-      ->capture_default_str()->check(NonNegativeNumber());
+      ->capture_default_str()
+      ->check(NonNegativeNumber());
   c->add_option("--bandwidth-gbs", request.bandwidth_gbs, "network bandwidth, GB/s (an assumption)")
-      ->capture_default_str()->check(PositiveNumber());
-  c->add_option("--measured", request.measured, "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
+      ->capture_default_str()
+      ->check(PositiveNumber());
+  c->add_option("--measured", request.measured,
+                "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
   c->add_option("--out,-o", request.out, "folder for scaling.md, scaling.csv, scaling.png");
   return c;
 }
@@ -131,24 +139,29 @@ int ScalingCommand(const ScalingRequest& request) {
       used = 0;
     }
     if (r.size() != 1 || used != m.size() - eq - 1 || !(seconds > 0) || !std::isfinite(seconds)) {
-      throw std::invalid_argument("--measured '" + m + "': expected RANKS=SECONDS with RANKS >= 1 and SECONDS > 0, e.g. 2=61.0");
+      throw std::invalid_argument("--measured '" + m +
+                                  "': expected RANKS=SECONDS with RANKS >= 1 and SECONDS > 0, e.g. 2=61.0");
     }
     if (std::find(ranks.begin(), ranks.end(), r[0]) == ranks.end()) {
-      throw std::invalid_argument("--measured '" + m + "': " + std::to_string(r[0]) + " ranks is not in --ranks " + request.ranks);
+      throw std::invalid_argument("--measured '" + m + "': " + std::to_string(r[0]) + " ranks is not in --ranks " +
+                                  request.ranks);
     }
     measured[r[0]] = seconds;
   }
   bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
   const std::vector<bench::UnitRow> rows = store.ReadUnits();
   if (rows.empty()) {
-    throw bench::StoreError(request.db + ": run '" + store.Identity().name +
-                            "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
+    throw bench::StoreError(
+        request.db + ": run '" + store.Identity().name +
+        "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
   }
   std::vector<bench::ModelUnit> units;
   int seeds = 0;
   const reports::AgentRecord* sample = nullptr;
   for (const auto& r : rows) {
-    const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore : r.kind == "learn" ? bench::Stage::kLearn : bench::Stage::kEvaluate;
+    const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore
+                               : r.kind == "learn" ? bench::Stage::kLearn
+                                                   : bench::Stage::kEvaluate;
     units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
     seeds = std::max(seeds, r.learn_seed + 1);
   }
@@ -189,38 +202,42 @@ int ScalingCommand(const ScalingRequest& request) {
   for (const auto& u : units) work += u.seconds;
   std::string md = fmt::format(
       "# Scaling model: run '{}' ({}, base seed {}, revision `{}`; store {})\n\n"
-      "Replays the {} unit costs the run recorded ({} ranks x {} threads; {:.1f} s of work: explorations, learned systems, "
+      "Replays the {} unit costs the run recorded ({} ranks x {} threads; {:.1f} s of work: explorations, learned "
+      "systems, "
       "evaluations) through the ranks' scheduler. Every rank has {} threads. Rank 0's request costs, measured now on a "
       "scratch store: write {:.2f} ms per unit + {:.2f} us per trial, miss {:.3f} ms, claim {:.2f} us, exploration "
       "{:.1f} MB at {:.2f} ms per MB; {:.0f} bytes per trial on the wire. Assumed network: {:g} us latency one way, "
       "{:g} GB/s.\n\n"
-      "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems learned | "
+      "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems "
+      "learned | "
       "requests | bound by | measured wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
-      store.Identity().name, store.Identity().config_path, store.Identity().base_seed, store.Identity().revision, request.db,
-      units.size(), recorded, threads, work, threads, costs.write_unit * 1e3,
-      costs.write_trial * 1e6, costs.read_miss * 1e3, costs.claim * 1e6, costs.blob_bytes / 1e6, costs.blob_byte * 1e9,
-      costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
-  std::string csv = "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,limit,measured_wall_s\n";
-  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8} {:>9}  {}\n", "ranks", "wall s", "efficiency", "server", "work/R s",
-             "crit. s", "learned", "requests", "bound by");
+      store.Identity().name, store.Identity().config_path, store.Identity().base_seed, store.Identity().revision,
+      request.db, units.size(), recorded, threads, work, threads, costs.write_unit * 1e3, costs.write_trial * 1e6,
+      costs.read_miss * 1e3, costs.claim * 1e6, costs.blob_bytes / 1e6, costs.blob_byte * 1e9, costs.bytes_per_trial,
+      request.latency_us, request.bandwidth_gbs);
+  std::string csv =
+      "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,limit,measured_wall_"
+      "s\n";
+  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8} {:>9}  {}\n", "ranks", "wall s", "efficiency", "server",
+             "work/R s", "crit. s", "learned", "requests", "bound by");
   for (const auto& p : predicted) {
     const auto m = measured.find(p.ranks);
     const std::string ms = m == measured.end() ? "" : fmt::format("{:.1f}", m->second);
-    fmt::print("{:>6} {:>10.2f} {:>9.1f}% {:>7.1f}% {:>10.2f} {:>10.2f} {:>8} {:>9}  {}{}\n", p.ranks, p.wall, 100 * p.efficiency,
-               100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
+    fmt::print("{:>6} {:>10.2f} {:>9.1f}% {:>7.1f}% {:>10.2f} {:>10.2f} {:>8} {:>9}  {}{}\n", p.ranks, p.wall,
+               100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
                ms.empty() ? "" : "  (measured " + ms + " s)");
     md += fmt::format("| {} | {:.2f} | {:.1f}% | {:.1f}% | {:.2f} | {:.2f} | {} | {} | {} | {} |\n", p.ranks, p.wall,
-                      100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
-                      ms.empty() ? "-" : ms);
-    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", p.ranks, p.wall, p.efficiency, p.server_busy,
-                       p.work_bound, p.critical_path, p.learned, p.requests, p.limit, ms);
+                      100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests,
+                      p.limit, ms.empty() ? "-" : ms);
+    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", p.ranks, p.wall, p.efficiency,
+                       p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit, ms);
   }
   if (!request.out.empty()) {
     reports::OutputFolder folder(request.out, "the scaling report");
     reports::WriteFileAtomically((fs::path(request.out) / "scaling.md").string(), md);
     reports::WriteFileAtomically((fs::path(request.out) / "scaling.csv").string(), csv);
-    const reports::ProgramResult plot =
-        reports::RunProgram({"/usr/bin/python3", std::string(MMRL_SOURCE_DIR) + "/reports/plot_scaling.py", request.out});
+    const reports::ProgramResult plot = reports::RunProgram(
+        {"/usr/bin/python3", std::string(MMRL_SOURCE_DIR) + "/reports/plot_scaling.py", request.out});
     folder.Done();
     if (plot.exit_code != 0) fmt::print(stderr, "warning: no figure: {}\n", plot.output);
     fmt::print("written: {}/scaling.md, scaling.csv{}\n", request.out, plot.exit_code == 0 ? ", scaling.png" : "");

@@ -17,8 +17,8 @@ namespace mmrl::app {
 struct ScalingRequest {
   std::string db, run, out;
   std::string ranks = "1,2,8,64,512";
-  double latency_us = 20;     ///< one way, per message (an assumption: no network here)
-  double bandwidth_gbs = 1.25;  ///< GB/s (10 GbE; an assumption)
+  double latency_us = 20;             ///< one way, per message (an assumption: no network here)
+  double bandwidth_gbs = 1.25;        ///< GB/s (10 GbE; an assumption)
   std::vector<std::string> measured;  ///< "R=SECONDS": measured walls to print beside the predictions
 };
 

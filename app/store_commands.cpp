@@ -36,16 +36,19 @@ bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentCo
   const std::vector<bench::SweepPointConfig> points = {{0, "", overrides, config}};
   bench::StoreOptions options;
   options.allow_revision_change = allow_revision_change;
-  options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+  options.default_dump =
+      bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
   return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""), options);
 }
 
-void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides) {
+void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result,
+              const std::vector<std::string>& overrides) {
   std::vector<bench::SweepPointConfig> points = {{0, "", overrides, result.config}};
   StoreSink sink(store, points);
   for (const auto& seed : result.seeds) {
     sink.SaveSeed(0, seed);
-    for (const auto& run : seed.agents) sink.SaveRun(0, seed.index, run, bench::EvaluationSeeds(result.config, seed.index));
+    for (const auto& run : seed.agents)
+      sink.SaveRun(0, seed.index, run, bench::EvaluationSeeds(result.config, seed.index));
   }
   const reports::RunRecord record = ToRecord(result);
   store.WritePointSetup(0, record);  // with the figure's choice and the timings
@@ -158,7 +161,8 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   }
   reports::OutputFolder folder(csv_dir, "the CSV export of " + db);
   std::string points = "point,point_id,overrides\n";
-  std::string trials = "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
+  std::string trials =
+      "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
   std::string stops = "point,learn_seed,agent,baseline,alpha,block,trials,e_value,agent_wins,baseline_wins,decided\n";
   long rows = 0;
   const auto infos = store.Points();
@@ -177,8 +181,9 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
         }
         for (std::size_t i = 0; i < a.trials.size(); ++i) {
           const auto& t = a.trials[i];
-          trials += fmt::format("{},{},{},{},{},{},{},{},{:.17g},{:.17g}\n", p.index, seed.index, a.name, i, t.seed,
-                                t.outcome, t.steps, t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
+          trials +=
+              fmt::format("{},{},{},{},{},{},{},{},{:.17g},{:.17g}\n", p.index, seed.index, a.name, i, t.seed,
+                          t.outcome, t.steps, t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
           ++rows;
         }
       }
@@ -195,16 +200,20 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   }
   reports::WriteFileAtomically((d / "missing.csv").string(), missing_csv);
   folder.Done();
-  if (!missing.empty()) fmt::print(stderr, "warning: {}: unfinished, exported as it is; missing.csv lists what is missing\n", db);
-  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv, missing.csv\n", db, rows, infos.size(), csv_dir);
+  if (!missing.empty())
+    fmt::print(stderr, "warning: {}: unfinished, exported as it is; missing.csv lists what is missing\n", db);
+  fmt::print("{}: {} trials of {} point(s) -> {}/trials.csv, points.csv, stops.csv, missing.csv\n", db, rows,
+             infos.size(), csv_dir);
   return 0;
 }
 
-int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir, bool force) {
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir,
+                 bool force) {
   if (!out_dir.empty()) reports::CheckOutputFolder("--out", out_dir, force);
   const bench::MergeSummary m = bench::MergeShards(db, shards);
-  fmt::print("merged {} of {} shard(s) of run '{}' into {} ({} already there); {} units of (point, learning seed, agent)\n",
-             m.merged, m.shards, m.run, db, m.shards - m.merged, m.units);
+  fmt::print(
+      "merged {} of {} shard(s) of run '{}' into {} ({} already there); {} units of (point, learning seed, agent)\n",
+      m.merged, m.shards, m.run, db, m.shards - m.merged, m.units);
   if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run, force);
   fmt::print("report: mmrl report {} --out DIR\n", db);
   return 0;

@@ -17,7 +17,8 @@ namespace mmrl::app {
 bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
                                 const std::vector<std::string>& overrides, bool allow_revision_change = false);
 /// Stores a finished run as point 0 (storing the same run again is a no-op).
-void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result, const std::vector<std::string>& overrides);
+void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result,
+              const std::vector<std::string>& overrides);
 
 /// "" when every point of the stored run holds every unit of every learning seed; else what is
 /// missing, in words, "; "-separated (the report refuses such a store: rerun the sweep to finish

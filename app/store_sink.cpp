@@ -32,7 +32,8 @@ StoreSink::StoreSink(bench::ResultStore& store, const std::vector<bench::SweepPo
   WritePointSetups(store, points);
 }
 
-StoreSink::StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points, const bench::ShardShare* shard)
+StoreSink::StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points,
+                     const bench::ShardShare* shard)
     : records_(&records), points_(points), shard_(shard) {}
 
 const bench::SweepPointConfig& StoreSink::Point(int index) const {
@@ -81,11 +82,12 @@ void StoreSink::SaveSeed(int point, const bench::LearnSeedResult& seed) {
   records_->SaveLearnSeed(point, ToRecord(seed, Point(point).config, false));
 }
 
-void StoreSink::SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) {
+void StoreSink::SaveTrace(int point, int learn_seed, const std::string& agent, int trial,
+                          const sim::TrialResult& traced) {
   bench::AgentRun bare;
   bare.name = agent;
-  records_->SaveTrace(point, learn_seed, AgentIndex(point, agent), ToRecord(bare, Point(point).config, learn_seed), trial,
-                      ToTraceRows(traced));
+  records_->SaveTrace(point, learn_seed, AgentIndex(point, agent), ToRecord(bare, Point(point).config, learn_seed),
+                      trial, ToTraceRows(traced));
 }
 
 std::optional<std::string> StoreSink::LoadBlob(int learn_seed, const std::string& key) {
@@ -107,18 +109,22 @@ bool StoreSink::Claim(const bench::UnitKey& unit) {
 
 // Ranks start their walks spread over the learning seeds, so each learns about seeds / ranks
 // systems instead of all of them.
-int StoreSink::FirstSeed(int seeds) { return seeds > 0 ? static_cast<int>(static_cast<long>(records_->Rank()) * seeds / records_->Ranks()) % seeds : 0; }
+int StoreSink::FirstSeed(int seeds) {
+  return seeds > 0 ? static_cast<int>(static_cast<long>(records_->Rank()) * seeds / records_->Ranks()) % seeds : 0;
+}
 
 void StoreSink::RecordUnit(const bench::UnitCost& cost) {
-  const char* kind = cost.unit.stage == bench::Stage::kExplore ? "explore" : cost.unit.stage == bench::Stage::kLearn ? "learn" : "evaluate";
+  const char* kind = cost.unit.stage == bench::Stage::kExplore ? "explore"
+                     : cost.unit.stage == bench::Stage::kLearn ? "learn"
+                                                               : "evaluate";
   records_->SaveUnit({cost.unit.Text(), kind, cost.unit.learn_seed, cost.point, cost.unit.agent,
                       cost.unit.stage == bench::Stage::kExplore ? "" : fmt::format("{:016x}", cost.unit.learn_key),
                       cost.unit.adaptive, cost.seconds, cost.trials, records_->Rank()});
 }
 
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
-                                 const bench::ExperimentConfig& base, const std::vector<bench::SweepPointConfig>& points,
-                                 const std::string& sweep_text) {
+                                 const bench::ExperimentConfig& base,
+                                 const std::vector<bench::SweepPointConfig>& points, const std::string& sweep_text) {
   bench::RunIdentity id;
   id.name = name;
   id.config_path = base_path;

@@ -22,7 +22,8 @@ class StoreSink final : public bench::SweepStore {
             const bench::ShardShare* shard = nullptr);
   /// Reads and writes through `records` (MPI: rank 0's store); the points' set-up is written by
   /// whoever opened the store (WritePointSetups).
-  StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points, const bench::ShardShare* shard = nullptr);
+  StoreSink(RecordStore& records, const std::vector<bench::SweepPointConfig>& points,
+            const bench::ShardShare* shard = nullptr);
 
   std::optional<bench::AgentRun> LoadRun(int point, int learn_seed, const std::string& agent) override;
   bool HasRun(int point, int learn_seed, const std::string& agent) override;
@@ -31,7 +32,8 @@ class StoreSink final : public bench::SweepStore {
   void SaveSeed(int point, const bench::LearnSeedResult& seed) override;
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override;
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override;
-  void SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) override;
+  void SaveTrace(int point, int learn_seed, const std::string& agent, int trial,
+                 const sim::TrialResult& traced) override;
   bool Claim(const bench::UnitKey& unit) override;
   int FirstSeed(int seeds) override;
   bool Shared() const override { return records_->Shared(); }
@@ -54,7 +56,7 @@ void WritePointSetups(bench::ResultStore& store, const std::vector<bench::SweepP
 
 /// The identity of a sweep (or of one run: `points` of size 1 and an empty sweep text) in a store.
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
-                                 const bench::ExperimentConfig& base, const std::vector<bench::SweepPointConfig>& points,
-                                 const std::string& sweep_text);
+                                 const bench::ExperimentConfig& base,
+                                 const std::vector<bench::SweepPointConfig>& points, const std::string& sweep_text);
 
 }  // namespace mmrl::app

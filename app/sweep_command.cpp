@@ -33,7 +33,11 @@ namespace fs = std::filesystem;
 class ProgressRecords final : public ForwardingRecords {
  public:
   ProgressRecords(RecordStore& inner, long budget, int trials_per_unit, int ranks, bool enabled)
-      : ForwardingRecords(inner), left_(budget), per_unit_(trials_per_unit), ranks_(ranks), enabled_(enabled),
+      : ForwardingRecords(inner),
+        left_(budget),
+        per_unit_(trials_per_unit),
+        ranks_(ranks),
+        enabled_(enabled),
         start_(std::chrono::steady_clock::now()) {}
   ~ProgressRecords() override {
     if (enabled_ && done_ > 0) std::fprintf(stderr, "\n");
@@ -47,8 +51,8 @@ class ProgressRecords final : public ForwardingRecords {
     if (!enabled_) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = s > 0 ? static_cast<double>(done_) / s : 0.0;
-    fmt::print(stderr, "\rsweep on {} ranks: {} units, {}/{} trials, {:.0f} trials/s, {:.0f} s left   ", ranks_, units_, done_,
-               left_, rate, rate > 0 ? static_cast<double>(left_ - done_) / rate : 0.0);
+    fmt::print(stderr, "\rsweep on {} ranks: {} units, {}/{} trials, {:.0f} trials/s, {:.0f} s left   ", ranks_, units_,
+               done_, left_, rate, rate > 0 ? static_cast<double>(left_ - done_) / rate : 0.0);
     std::fflush(stderr);
   }
 
@@ -71,7 +75,8 @@ std::pair<int, int> ParseShard(const std::string& text) {
   const int i = slash == std::string::npos ? -1 : number(text.substr(0, slash));
   const int n = slash == std::string::npos ? -1 : number(text.substr(slash + 1));
   if (i < 0 || n < 1 || i >= n) {
-    throw std::invalid_argument("--shard '" + text + "': expected i/N with 0 <= i < N (e.g. --shard 0/4; Slurm: "
+    throw std::invalid_argument("--shard '" + text +
+                                "': expected i/N with 0 <= i < N (e.g. --shard 0/4; Slurm: "
                                 "--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)");
   }
   return {i, n};
@@ -80,10 +85,11 @@ std::pair<int, int> ParseShard(const std::string& text) {
 void WarnIfOverbound(const Cluster& cluster, int threads) {
   const int cores = cluster.BoundCores();
   if (cluster.Rank() != 0 || cores <= 0 || threads <= cores) return;
-  fmt::print(stderr,
-             "warning: mpirun bound this rank to {} core(s) but --threads {} runs {} threads on them; give each rank its "
-             "cores (mpirun --map-by slot:PE={} ...) or let it use any (mpirun --bind-to none ...)\n",
-             cores, threads, threads, threads);
+  fmt::print(
+      stderr,
+      "warning: mpirun bound this rank to {} core(s) but --threads {} runs {} threads on them; give each rank its "
+      "cores (mpirun --map-by slot:PE={} ...) or let it use any (mpirun --bind-to none ...)\n",
+      cores, threads, threads, threads);
 }
 
 int SweepCommand(const SweepRequest& request, Cluster* cluster) {
@@ -100,7 +106,8 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   std::string verdict;
   try {
     if (!request.shard.empty()) shard = ParseShard(request.shard);
-    if (shard && cluster) throw std::invalid_argument("--shard is for job arrays without MPI: under mpirun the ranks share the units");
+    if (shard && cluster)
+      throw std::invalid_argument("--shard is for job arrays without MPI: under mpirun the ranks share the units");
     file = bench::IsSweepFile(request.path);
     spec = file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
     base = bench::LoadExperimentConfig(spec.base_path);
@@ -109,15 +116,17 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
     }
     name = !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
     if (!SafeFileName(name)) {  // it names the default folder out/<name>: never a path
-      throw bench::ConfigError(fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.'), "
-                                           "got '{}'{}",
-                                           request.name.empty() ? "the sweep file's name" : "--name", name,
-                                           request.name.empty() ? "; give one with --name" : ""));
+      throw bench::ConfigError(
+          fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.'), "
+                      "got '{}'{}",
+                      request.name.empty() ? "the sweep file's name" : "--name", name,
+                      request.name.empty() ? "; give one with --name" : ""));
     }
     out = request.out.empty() ? "out/" + name : request.out;
     // Rank 0 alone: it writes the folder, and another rank could look while rank 0 creates it.
     if (rank == 0) reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", out, request.force);
-    const std::string default_db = shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
+    const std::string default_db =
+        shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
     db = request.db.empty() ? default_db : request.db;
     bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
   } catch (const std::exception& e) {
@@ -134,16 +143,19 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
     fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", name, points.size(),
                first.learn.seeds, first.eval.trials, spec.base_path,
                cluster ? fmt::format(", on {} MPI ranks x {} threads", ranks, bench::EffectiveThreads(request.threads))
-                       : shard ? fmt::format(", shard {}/{}", shard->first, shard->second) : std::string());
+               : shard ? fmt::format(", shard {}/{}", shard->first, shard->second)
+                       : std::string());
     if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
       std::string stopping;
       for (const auto& agent : first.eval.agents) {
         if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
       }
-      fmt::print("adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
-                 "trials){}\n",
-                 stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
-                 first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
+      fmt::print(
+          "adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
+          "trials){}\n",
+          stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline,
+          first.eval.adaptive.alpha, first.eval.adaptive.block,
+          stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
     }
     std::fflush(stdout);
   }
@@ -166,8 +178,10 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
       std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
       bench::StoreOptions store_options;
       store_options.allow_revision_change = request.allow_revision_change;
-      store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
-      store.emplace(bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options));
+      store_options.default_dump =
+          bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+      store.emplace(
+          bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options));
       const auto info = store->ReadRunInfo();
       const std::string stored_shard = info.count("shard") ? info.at("shard") : "";
       const std::string asked = shard ? fmt::format("{}/{}", shard->first, shard->second) : "";
@@ -184,12 +198,14 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
       if (store->Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
       if (cluster) {  // before the other ranks are told to start: they would wait on a rank 0 that failed here
         WritePointSetups(*store, points);
-        for (const auto& p : points) budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
+        for (const auto& p : points)
+          budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
         for (const auto& t : store->TrialCounts()) budget -= t.done;
         for (const auto& p : points) {
           for (int k = 0; k < p.config.learn.seeds; ++k) {
             for (const auto& agent : p.config.eval.agents) {
-              resumed_units += LocalRecords(*store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent), p.config.eval.trials);
+              resumed_units += LocalRecords(*store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent),
+                                                             p.config.eval.trials);
             }
           }
         }
@@ -204,8 +220,10 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
     return 2;
   }
   if (share && share->Owned() == 0) {
-    fmt::print("shard {}: no units (the sweep has {} learned systems, one per learning seed and learn setting, dealt out in turn)\n",
-               request.shard, share->Systems());
+    fmt::print(
+        "shard {}: no units (the sweep has {} learned systems, one per learning seed and learn setting, dealt out in "
+        "turn)\n",
+        request.shard, share->Systems());
   }
 
   const auto start = std::chrono::steady_clock::now();
@@ -226,27 +244,31 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
     c.eval_resumed = resumed_units;  // each rank counted what others stored this session too
   } else {
     StoreSink sink(*store, points, share ? &*share : nullptr);
-    c = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces).counts;
+    c = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces)
+            .counts;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   store->MarkEnded();
   const std::string reuse = fmt::format(
       "Explored {} time(s), reused an exploration {} time(s), read {} back from the store; learned {} system(s), "
-      "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the store.",
+      "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the "
+      "store.",
       c.explored, c.explore_reused, c.explore_resumed, c.learned, c.learn_reused, c.evaluated, c.eval_reused,
       c.eval_resumed);
-  fmt::print("{}{}\n{} trials run in {:.1f} s{}\n", reuse, ranks > 1 ? " (summed over ranks)" : "", c.trials_run, seconds,
-             c.traces > 0 ? fmt::format("; {} per-step traces stored (table traces)", c.traces) : "");
+  fmt::print("{}{}\n{} trials run in {:.1f} s{}\n", reuse, ranks > 1 ? " (summed over ranks)" : "", c.trials_run,
+             seconds, c.traces > 0 ? fmt::format("; {} per-step traces stored (table traces)", c.traces) : "");
   if (shard) {
-    fmt::print("store: {} (shard {}); when every shard is done: mmrl merge SHARD_DBS... --db FILE\n", db, request.shard);
+    fmt::print("store: {} (shard {}); when every shard is done: mmrl merge SHARD_DBS... --db FILE\n", db,
+               request.shard);
     return 0;
   }
 
   reports::SweepRecord sweep = ReadSweep(*store);  // the report is drawn from the store alone
   sweep.seconds = seconds;
   sweep.reuse = reuse;
-  const reports::ReportFiles files = request.no_figures ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out, "")
-                                                        : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
+  const reports::ReportFiles files = request.no_figures
+                                         ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out, "")
+                                         : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
   if (!files.figures && !request.no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("store: {}\nreport: {}/sweep.md (and sweep.html, sweep.csv)\n", db, out);
   return 0;

@@ -16,12 +16,12 @@ struct SweepRequest {
   std::string out;                 ///< report folder (default: out/<name>)
   std::string name;                ///< run name in the store (default: the sweep file's stem, or <config name>-sweep)
   int threads = 0;
-  int traces = 0;                  ///< per-step traces of the first N trials of every gated unit, into the store
-  bool dry_run = false;            ///< list the points and what would be reused, run nothing
+  int traces = 0;        ///< per-step traces of the first N trials of every gated unit, into the store
+  bool dry_run = false;  ///< list the points and what would be reused, run nothing
   bool allow_revision_change = false;
-  std::string shard;               ///< "i/N": run job-array shard i of N into its own store (see `mmrl merge`)
-  bool force = false;              ///< write into an existing folder that is not an mmrl output folder
-  bool no_figures = false;         ///< the sweep report without its PNG figures
+  std::string shard;        ///< "i/N": run job-array shard i of N into its own store (see `mmrl merge`)
+  bool force = false;       ///< write into an existing folder that is not an mmrl output folder
+  bool no_figures = false;  ///< the sweep report without its PNG figures
 };
 
 class Cluster;

@@ -21,7 +21,6 @@ bool InRange(double v, const Spec& s) {
   return lo_ok && hi_ok;
 }
 
-
 [[noreturn]] void Fail(const std::string& key, const Spec& spec, const char* noun, const std::string& got) {
   throw ParameterError(key, fmt::format("expected {}, got {}", spec.Expected(noun), got));
 }
@@ -40,7 +39,8 @@ ParameterError::ParameterError(std::string parameter, std::string problem)
     : ParameterError(std::vector<std::string>{std::move(parameter)}, std::move(problem)) {}
 
 ParameterError::ParameterError(std::vector<std::string> parameters, std::string problem)
-    : std::invalid_argument(Join(parameters) + ": " + problem), parameters_(std::move(parameters)),
+    : std::invalid_argument(Join(parameters) + ": " + problem),
+      parameters_(std::move(parameters)),
       problem_(std::move(problem)) {
   if (parameters_.empty()) throw std::logic_error("ParameterError without a parameter");
 }
@@ -103,7 +103,8 @@ void CheckValue(const std::string& key, const std::vector<double>& v, const Spec
     if (spec.increasing && i > 0 && !(v[i] > v[i - 1])) {
       Fail(key, spec, "a list of numbers", fmt::format("{} after {} (element {})", v[i], v[i - 1], i + 1));
     }
-    if (spec.unique && std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v[i]) != v.begin() + static_cast<std::ptrdiff_t>(i)) {
+    if (spec.unique && std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v[i]) !=
+                           v.begin() + static_cast<std::ptrdiff_t>(i)) {
       Fail(key, spec, "a list of numbers", fmt::format("{} twice", v[i]));
     }
   }
@@ -113,10 +114,12 @@ void CheckValue(const std::string& key, const std::vector<std::string>& v, const
   if (v.size() < spec.min_size) Fail(key, spec, "a list of names", fmt::format("{} of them", v.size()));
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (spec.allowed && !spec.allowed(v[i])) {
-      throw ParameterError(key, fmt::format("unknown {} '{}', expected one of {}", spec.noun, v[i], spec.allowed_names()));
+      throw ParameterError(key,
+                           fmt::format("unknown {} '{}', expected one of {}", spec.noun, v[i], spec.allowed_names()));
     }
     if (spec.file_name && !SafeFileName(v[i])) Fail(key, spec, "a list of names", fmt::format("'{}'", v[i]));
-    if (spec.unique && std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v[i]) != v.begin() + static_cast<std::ptrdiff_t>(i)) {
+    if (spec.unique && std::find(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v[i]) !=
+                           v.begin() + static_cast<std::ptrdiff_t>(i)) {
       throw ParameterError(key, fmt::format("'{}' is listed twice", v[i]));
     }
   }

@@ -19,8 +19,8 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace mmrl {
@@ -56,29 +56,65 @@ void ValidateWithin(const std::string& prefix, F&& validate) {
 
 /// What one field may hold, its unit and its meaning. Built fluently: Spec("m", "...").Above(0).
 struct Spec {
-  const char* unit = "";  ///< SI unit, "" when dimensionless
-  const char* doc = "";   ///< one line: what the field is for
+  const char* unit = "";                                 ///< SI unit, "" when dimensionless
+  const char* doc = "";                                  ///< one line: what the field is for
   double lo = -std::numeric_limits<double>::infinity();  ///< numbers (and list elements): lower bound
   double hi = std::numeric_limits<double>::infinity();   ///< upper bound
   bool lo_open = false, hi_open = false;                 ///< bounds excluded
-  std::size_t min_size = 0;  ///< lists: fewest elements
-  bool increasing = false;   ///< lists of numbers: strictly increasing
-  bool unique = false;       ///< lists: no element twice
-  bool file_name = false;    ///< names: letters, digits, '.', '_', '-' only, not starting with '.'
+  std::size_t min_size = 0;                              ///< lists: fewest elements
+  bool increasing = false;                               ///< lists of numbers: strictly increasing
+  bool unique = false;                                   ///< lists: no element twice
+  bool file_name = false;                         ///< names: letters, digits, '.', '_', '-' only, not starting with '.'
   bool (*allowed)(const std::string&) = nullptr;  ///< names: the registry that knows them
   std::string (*allowed_names)() = nullptr;       ///< "a, b, c" for messages and docs
   const char* noun = "name";                      ///< what the names are ("behaviour", "agent")
 
   Spec() = default;
   Spec(const char* unit_, const char* doc_) : unit(unit_), doc(doc_) {}
-  Spec Above(double v) const { Spec s = *this; s.lo = v; s.lo_open = true; return s; }
-  Spec AtLeast(double v) const { Spec s = *this; s.lo = v; s.lo_open = false; return s; }
-  Spec Below(double v) const { Spec s = *this; s.hi = v; s.hi_open = true; return s; }
-  Spec AtMost(double v) const { Spec s = *this; s.hi = v; s.hi_open = false; return s; }
-  Spec NonEmpty() const { Spec s = *this; s.min_size = 1; return s; }
-  Spec Increasing() const { Spec s = *this; s.increasing = true; return s; }
-  Spec Unique() const { Spec s = *this; s.unique = true; return s; }
-  Spec FileName() const { Spec s = *this; s.file_name = true; return s; }
+  Spec Above(double v) const {
+    Spec s = *this;
+    s.lo = v;
+    s.lo_open = true;
+    return s;
+  }
+  Spec AtLeast(double v) const {
+    Spec s = *this;
+    s.lo = v;
+    s.lo_open = false;
+    return s;
+  }
+  Spec Below(double v) const {
+    Spec s = *this;
+    s.hi = v;
+    s.hi_open = true;
+    return s;
+  }
+  Spec AtMost(double v) const {
+    Spec s = *this;
+    s.hi = v;
+    s.hi_open = false;
+    return s;
+  }
+  Spec NonEmpty() const {
+    Spec s = *this;
+    s.min_size = 1;
+    return s;
+  }
+  Spec Increasing() const {
+    Spec s = *this;
+    s.increasing = true;
+    return s;
+  }
+  Spec Unique() const {
+    Spec s = *this;
+    s.unique = true;
+    return s;
+  }
+  Spec FileName() const {
+    Spec s = *this;
+    s.file_name = true;
+    return s;
+  }
   Spec OneOf(bool (*known)(const std::string&), std::string (*names)(), const char* what = "name") const {
     Spec s = *this;
     s.allowed = known;

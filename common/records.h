@@ -52,10 +52,10 @@ struct StopRecord {
   std::string baseline;
   double alpha = 0.05;
   int block = 0;
-  int trials = 0;         ///< trials run
-  double e_value = 1.0;   ///< at the end
+  int trials = 0;                          ///< trials run
+  double e_value = 1.0;                    ///< at the end
   long agent_wins = 0, baseline_wins = 0;  ///< discordant pairs
-  bool decided = false;   ///< stopped because E >= 1/alpha (else it ran its whole budget)
+  bool decided = false;                    ///< stopped because E >= 1/alpha (else it ran its whole budget)
 };
 
 /// One agent's trials on one learned system, with what the registry says about it.
@@ -94,29 +94,29 @@ struct PlanRecord {
 struct TraceRow {
   int step = 0;
   double robot_x = 0, robot_y = 0, robot_theta = 0, ball_x = 0, ball_y = 0, opp_x = 0, opp_y = 0;
-  int behaviour = 0;  ///< true opponent behaviour (index into RunRecord::behaviours)
-  int module = -1;    ///< module in control (index into RunRecord::modules; -1: none)
+  int behaviour = 0;          ///< true opponent behaviour (index into RunRecord::behaviours)
+  int module = -1;            ///< module in control (index into RunRecord::modules; -1: none)
   std::vector<double> gates;  ///< gating signals by module
 };
 
 /// What self module assignment found on one learning seed (learn.assignment: self; core/self_assignment.h).
 /// The behaviours are the truth, used to score the assignment only.
 struct SelfAssignmentRecord {
-  int modules = 0;                      ///< modules created
-  int behaviours = 0;                   ///< the true number of behaviours
-  std::uint64_t transitions = 0;        ///< transitions assigned
+  int modules = 0;                         ///< modules created
+  int behaviours = 0;                      ///< the true number of behaviours
+  std::uint64_t transitions = 0;           ///< transitions assigned
   std::vector<double> module_transitions;  ///< per module (whole numbers)
-  std::vector<int> majority;            ///< per module, its most frequent behaviour (index into RunRecord::behaviours)
-  std::vector<double> purity;           ///< per module, the share of its transitions from its majority behaviour
-  double purity_overall = 0.0;          ///< over all transitions
-  double ari = 0.0;                     ///< adjusted Rand index between modules and behaviours
-  std::vector<double> score_by_modules; ///< best log posterior reached with 1, 2, ... modules (nats)
-  double truth_gain = 0.0;              ///< the true labels' score over one module's (nats; the labels only score it)
-  double truth_evidence_gain = 0.0;     ///< its evidence part alone (without the switching prior; nats)
-  int proposals = 0;                    ///< hard-EM proposals tried
-  int iterations = 0;                   ///< hard-EM passes over all of them
-  std::vector<PlanRecord> plans;        ///< its modules' planning
-  double seconds = 0.0;                 ///< assignment and planning
+  std::vector<int> majority;             ///< per module, its most frequent behaviour (index into RunRecord::behaviours)
+  std::vector<double> purity;            ///< per module, the share of its transitions from its majority behaviour
+  double purity_overall = 0.0;           ///< over all transitions
+  double ari = 0.0;                      ///< adjusted Rand index between modules and behaviours
+  std::vector<double> score_by_modules;  ///< best log posterior reached with 1, 2, ... modules (nats)
+  double truth_gain = 0.0;               ///< the true labels' score over one module's (nats; the labels only score it)
+  double truth_evidence_gain = 0.0;      ///< its evidence part alone (without the switching prior; nats)
+  int proposals = 0;                     ///< hard-EM proposals tried
+  int iterations = 0;                    ///< hard-EM passes over all of them
+  std::vector<PlanRecord> plans;         ///< its modules' planning
+  double seconds = 0.0;                  ///< assignment and planning
 };
 
 /// One learning seed: what it explored, how it planned, how every agent did.
@@ -125,7 +125,7 @@ struct LearnSeedRecord {
   std::uint64_t explored_transitions = 0, heldout_transitions = 0;
   std::vector<PlanRecord> plans;
   std::vector<AgentRecord> agents;
-  std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step; empty: none
+  std::vector<std::vector<double>> cross_logloss;       ///< [model][behaviour's module], nats per step; empty: none
   std::optional<SelfAssignmentRecord> self_assignment;  ///< learn.assignment: self only
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
 

@@ -23,10 +23,10 @@ struct Direction {
 /// What the robot perceives at one control step (camera cells), plus the ground truth an oracle
 /// is allowed to read.
 struct Observation {
-  int ball_cell = 0;           ///< ball cell (CellLayout indexing)
-  int opp_cell = 0;            ///< opponent cell (CellLayout indexing)
-  int true_behaviour = 0;      ///< opponent's current behaviour; only the oracle may use it
-  Direction ball_bearing;      ///< the ball's direction (egocentric); scripted baselines only
+  int ball_cell = 0;       ///< ball cell (CellLayout indexing)
+  int opp_cell = 0;        ///< opponent cell (CellLayout indexing)
+  int true_behaviour = 0;  ///< opponent's current behaviour; only the oracle may use it
+  Direction ball_bearing;  ///< the ball's direction (egocentric); scripted baselines only
   /// Direction (egocentric) of a fixed landmark, the far goal's centre: what the robot's world
   /// heading looks like in its image.
   Direction landmark_bearing;
@@ -36,7 +36,9 @@ struct Observation {
 };
 
 /// The planner's state index of an observation (CellLayout::State).
-inline int StateOf(const CellLayout& cells, const Observation& o) { return cells.State(o.ball_cell, o.heading, o.opp_cell); }
+inline int StateOf(const CellLayout& cells, const Observation& o) {
+  return cells.State(o.ball_cell, o.heading, o.opp_cell);
+}
 /// The opponent model's context of an observation (CellLayout::Context).
 inline int ContextOf(const CellLayout& cells, const Observation& o) { return cells.Context(o.heading, o.opp_cell); }
 

@@ -13,9 +13,9 @@ namespace mmrl::core {
 
 /// Layout of one object's cells: seen cells first, then "not seen", then the terminal cell.
 struct CellLayout {
-  int sectors = 8;  ///< bearing sectors around the robot, >= 1
-  int rings = 3;    ///< image-radius rings, >= 1
-  int headings = 1; ///< heading sectors (the landmark's bearing sector), >= 1; 1: no heading factor
+  int sectors = 8;   ///< bearing sectors around the robot, >= 1
+  int rings = 3;     ///< image-radius rings, >= 1
+  int headings = 1;  ///< heading sectors (the landmark's bearing sector), >= 1; 1: no heading factor
 
   /// Number of cells where the object is seen.
   int Seen() const { return sectors * rings; }
@@ -45,7 +45,9 @@ struct CellLayout {
   int Context(int heading, int opp_cell) const { return heading * Count() + opp_cell; }
   /// States of the planner: ball cells x contexts, s = b * Contexts() + h * Count() + o.
   int States() const { return Count() * Contexts(); }
-  int State(int ball_cell, int heading, int opp_cell) const { return ball_cell * Contexts() + Context(heading, opp_cell); }
+  int State(int ball_cell, int heading, int opp_cell) const {
+    return ball_cell * Contexts() + Context(heading, opp_cell);
+  }
   /// True when the ball is caught or the opponent touched in state s.
   bool IsTerminalState(int s) const { return s / Contexts() == Terminal() || s % Count() == Terminal(); }
   /// Heading sector of the mirror image: a landmark on the field's centre line keeps it, so its
@@ -63,9 +65,7 @@ struct CellLayout {
 };
 
 /// Joint state index s = b * opponent_cells + o (row-major, as the benchmark MDP format of gen_mdp.py).
-inline int JointState(int ball_cell, int opp_cell, int opponent_cells) {
-  return ball_cell * opponent_cells + opp_cell;
-}
+inline int JointState(int ball_cell, int opp_cell, int opponent_cells) { return ball_cell * opponent_cells + opp_cell; }
 
 /// State of the mirror image: both objects' cells and the heading sector mirrored (see
 /// CellLayout::MirrorCell and MirrorHeading).

@@ -10,7 +10,9 @@
 namespace mmrl::core {
 
 TransitionCounts::TransitionCounts(int contexts, int actions, int cells)
-    : contexts_(contexts), cells_(cells), actions_(actions),
+    : contexts_(contexts),
+      cells_(cells),
+      actions_(actions),
       counts_(static_cast<std::size_t>(contexts) * actions * cells, 0) {}
 
 std::uint64_t TransitionCounts::RowTotal(int x, int a) const {
@@ -18,16 +20,23 @@ std::uint64_t TransitionCounts::RowTotal(int x, int a) const {
   return std::accumulate(begin, begin + cells_, std::uint64_t{0});
 }
 
-std::uint64_t TransitionCounts::Total() const { return std::accumulate(counts_.begin(), counts_.end(), std::uint64_t{0}); }
+std::uint64_t TransitionCounts::Total() const {
+  return std::accumulate(counts_.begin(), counts_.end(), std::uint64_t{0});
+}
 
 void TransitionCounts::Merge(const TransitionCounts& other) {
-  if (other.contexts_ != contexts_ || other.cells_ != cells_ || other.actions_ != actions_) throw std::invalid_argument("TransitionCounts: shape mismatch");
+  if (other.contexts_ != contexts_ || other.cells_ != cells_ || other.actions_ != actions_)
+    throw std::invalid_argument("TransitionCounts: shape mismatch");
   for (std::size_t i = 0; i < counts_.size(); ++i) counts_[i] += other.counts_[i];
 }
 
 Experience::Experience(const CellLayout& cells, int actions, const ModuleMap& modules)
-    : cells_(cells), map_(modules), ball_(cells.Count(), actions), heading_(cells.headings, actions),
-      opponent_(static_cast<std::size_t>(modules.Modules()), TransitionCounts(cells.Contexts(), actions, cells.Count())),
+    : cells_(cells),
+      map_(modules),
+      ball_(cells.Count(), actions),
+      heading_(cells.headings, actions),
+      opponent_(static_cast<std::size_t>(modules.Modules()),
+                TransitionCounts(cells.Contexts(), actions, cells.Count())),
       entered_(static_cast<std::size_t>(cells.Count()) * static_cast<std::size_t>(cells.Count()), 0) {}
 
 void Experience::Add(const Observation& from, int action, const Observation& to) {
@@ -38,12 +47,14 @@ void Experience::Add(const Observation& from, int action, const Observation& to)
   MMRL_VALIDATE(from.heading >= 0 && from.heading < cells_.headings && to.heading >= 0 && to.heading < cells_.headings);
   ball_.Add(from.ball_cell, action, to.ball_cell);
   heading_.Add(from.heading, action, to.heading);
-  opponent_[static_cast<std::size_t>(map_.ModuleOf(from.true_behaviour))].Add(ContextOf(cells_, from), action, to.opp_cell);
+  opponent_[static_cast<std::size_t>(map_.ModuleOf(from.true_behaviour))].Add(ContextOf(cells_, from), action,
+                                                                              to.opp_cell);
   ++entered_[static_cast<std::size_t>(JointState(to.ball_cell, to.opp_cell, K))];
 }
 
 Experience Experience::WithOpponents(const ModuleMap& map, std::vector<TransitionCounts> opponent) const {
-  if (static_cast<int>(opponent.size()) != map.Modules()) throw std::invalid_argument("Experience::WithOpponents: one table per module");
+  if (static_cast<int>(opponent.size()) != map.Modules())
+    throw std::invalid_argument("Experience::WithOpponents: one table per module");
   for (const auto& o : opponent) {
     if (o.Contexts() != cells_.Contexts() || o.Actions() != ball_.Actions() || o.Cells() != cells_.Count()) {
       throw std::invalid_argument("Experience::WithOpponents: an opponent table of another shape");
@@ -56,7 +67,8 @@ Experience Experience::WithOpponents(const ModuleMap& map, std::vector<Transitio
 }
 
 void Experience::Merge(const Experience& other) {
-  if (other.map_.OfBehaviour() != map_.OfBehaviour() || other.Modules() != Modules()) throw std::invalid_argument("Experience: module count mismatch");
+  if (other.map_.OfBehaviour() != map_.OfBehaviour() || other.Modules() != Modules())
+    throw std::invalid_argument("Experience: module count mismatch");
   ball_.Merge(other.ball_);
   heading_.Merge(other.heading_);
   for (int m = 0; m < Modules(); ++m) opponent_[m].Merge(other.opponent_[m]);
@@ -98,7 +110,8 @@ std::string Experience::Serialize() const {
   return out;
 }
 
-Experience Experience::Deserialize(const std::string& bytes, const CellLayout& cells, int actions, const ModuleMap& modules) {
+Experience Experience::Deserialize(const std::string& bytes, const CellLayout& cells, int actions,
+                                   const ModuleMap& modules) {
   Experience e(cells, actions, modules);
   const bool headed = cells.headings > 1;
   const char* magic = headed ? kMagic2 : kMagic;
@@ -112,7 +125,8 @@ Experience Experience::Deserialize(const std::string& bytes, const CellLayout& c
   if (shape[0] != static_cast<std::uint32_t>(cells.Count()) || shape[1] != static_cast<std::uint32_t>(actions) ||
       shape[2] != static_cast<std::uint32_t>(modules.Modules()) ||
       (headed && shape[3] != static_cast<std::uint32_t>(cells.headings))) {
-    throw std::invalid_argument("Experience::Deserialize: the bytes hold another shape (cells, actions, modules, headings)");
+    throw std::invalid_argument(
+        "Experience::Deserialize: the bytes hold another shape (cells, actions, modules, headings)");
   }
   Take(bytes, at, e.ball_.Raw());
   if (headed) Take(bytes, at, e.heading_.Raw());

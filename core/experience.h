@@ -79,7 +79,8 @@ class Experience {
   std::string Serialize() const;
   /// The Experience of `bytes` for this shape; std::invalid_argument when they are not one
   /// (wrong header, shape or length).
-  static Experience Deserialize(const std::string& bytes, const CellLayout& cells, int actions, const ModuleMap& modules);
+  static Experience Deserialize(const std::string& bytes, const CellLayout& cells, int actions,
+                                const ModuleMap& modules);
 
  private:
   CellLayout cells_;

@@ -23,7 +23,9 @@ std::vector<double> LogPrior(int modules, const GateConfig& config, const GateCo
 }  // namespace
 
 FilterGate::FilterGate(int modules, const GateConfig& config, const GateContext& context)
-    : switch_steps_(context.switch_steps), log_prior_(LogPrior(modules, config, context)), log_b_(log_prior_),
+    : switch_steps_(context.switch_steps),
+      log_prior_(LogPrior(modules, config, context)),
+      log_b_(log_prior_),
       scratch_(log_prior_.size()) {}
 
 void FilterGate::Reset() {

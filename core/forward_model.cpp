@@ -8,7 +8,8 @@ namespace mmrl::core {
 namespace {
 
 const TransitionCounts& CheckedCounts(const TransitionCounts& counts, const CellLayout& cells) {
-  if (counts.Cells() != cells.Count() || (counts.Contexts() != cells.Count() && counts.Contexts() != cells.Contexts())) {
+  if (counts.Cells() != cells.Count() ||
+      (counts.Contexts() != cells.Count() && counts.Contexts() != cells.Contexts())) {
     throw std::invalid_argument("CategoricalModel: counts do not match the cell layout");
   }
   return counts;
@@ -19,10 +20,13 @@ const TransitionCounts& CheckedCounts(const TransitionCounts& counts, const Cell
 CategoricalModel::CategoricalModel(const TransitionCounts& counts, const CellLayout& cells, double prior)
     : CategoricalModel(CheckedCounts(counts, cells), prior, cells.Terminal()) {}
 
-CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior) : CategoricalModel(counts, prior, -1) {}
+CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior)
+    : CategoricalModel(counts, prior, -1) {}
 
 CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior, int terminal)
-    : contexts_(counts.Contexts()), cells_(counts.Cells()), actions_(counts.Actions()),
+    : contexts_(counts.Contexts()),
+      cells_(counts.Cells()),
+      actions_(counts.Actions()),
       p_(static_cast<std::size_t>(contexts_) * actions_ * cells_) {
   if (!(prior > 0.0)) throw std::invalid_argument("CategoricalModel: prior must be > 0");
   const double share = prior / cells_;
@@ -78,8 +82,9 @@ solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                                   const CellLayout& cells, const CategoricalModel& heading) {
+solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                   const RewardModel& reward, const CellLayout& cells,
+                                   const CategoricalModel& heading) {
   const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
   RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o'), whatever the heading
   for (int s1 = 0; s1 < K * K; ++s1) r(s1 / K, s1 % K) = reward.Of(s1);
@@ -110,7 +115,8 @@ solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const Categoric
 
 // The explicit reference: every joint entry Pb(b'|b,a) Ph(h'|h,a) Po(o'|o,h,a) written out.
 solver::SparseMdp BuildHeadedJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                      const RewardModel& reward, const CellLayout& cells, const CategoricalModel& heading) {
+                                      const RewardModel& reward, const CellLayout& cells,
+                                      const CategoricalModel& heading) {
   const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
   solver::SparseMdp mdp;
   mdp.R = Eigen::MatrixXd::Zero(S, A);
@@ -144,8 +150,8 @@ solver::SparseMdp BuildHeadedJointMdp(const CategoricalModel& ball, const Catego
   return mdp;
 }
 
-void CheckModels(const char* who, const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                 const CellLayout& cells, const CategoricalModel* heading) {
+void CheckModels(const char* who, const CategoricalModel& ball, const CategoricalModel& opponent,
+                 const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
   const int K = cells.Count(), H = cells.headings, A = ball.Actions();
   const bool headed = H > 1;
   if (opponent.Actions() != A || ball.Cells() != K || ball.Contexts() != K || opponent.Cells() != K ||
@@ -159,7 +165,8 @@ void CheckModels(const char* who, const CategoricalModel& ball, const Categorica
 }  // namespace
 
 solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                     const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
+                                     const RewardModel& reward, const CellLayout& cells,
+                                     const CategoricalModel* heading) {
   CheckModels("BuildFactoredMdp", ball, opponent, reward, cells, heading);
   if (cells.headings > 1) return BuildHeadedMdp(ball, opponent, reward, cells, *heading);
   const int K = cells.Count();
@@ -183,8 +190,8 @@ solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const Categor
   return mdp;
 }
 
-solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                                const CellLayout& cells, const CategoricalModel* heading) {
+solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
   CheckModels("BuildJointMdp", ball, opponent, reward, cells, heading);
   if (cells.headings > 1) return BuildHeadedJointMdp(ball, opponent, reward, cells, *heading);
   const int K = cells.Count();

@@ -65,7 +65,8 @@ solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const Categor
 /// The joint MDP of one module (eq. 1 for P, the shared reward model for R), every joint matrix
 /// held explicitly (O(A K^4), times H^2 with a heading factor): the reference form, and the one
 /// for models that do not factor. States with the ball caught or the opponent collided are terminal.
-solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent, const RewardModel& reward,
-                                const CellLayout& cells, const CategoricalModel* heading = nullptr);
+solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                const RewardModel& reward, const CellLayout& cells,
+                                const CategoricalModel* heading = nullptr);
 
 }  // namespace mmrl::core

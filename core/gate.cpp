@@ -12,7 +12,8 @@ namespace {
 // Validates before anything is sized, so bad values give their message, not a length_error.
 const GateConfig& Checked(int modules, const GateConfig& config) {
   config.Validate();
-  if (modules < 1) throw std::invalid_argument("SoftmaxProductGate: modules must be >= 1, got " + std::to_string(modules));
+  if (modules < 1)
+    throw std::invalid_argument("SoftmaxProductGate: modules must be >= 1, got " + std::to_string(modules));
   return config;
 }
 
@@ -39,7 +40,8 @@ std::vector<double> NormalisedPrior(int modules, const GateContext& context, con
     valid = valid && std::isfinite(w) && w >= 0.0;
     total += w;
   }
-  if (!valid || !(total > 0.0)) throw std::invalid_argument(std::string(who) + ": prior weights must be >= 0 with a positive sum");
+  if (!valid || !(total > 0.0))
+    throw std::invalid_argument(std::string(who) + ": prior weights must be >= 0 with a positive sum");
   for (double& w : prior) w /= total;
   return prior;
 }

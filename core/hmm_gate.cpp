@@ -48,7 +48,8 @@ void HmmGate::ObserveHeld(std::span<const double> log_p, int frames) {
   Predict(std::pow(1.0 - hazard_, frames));
   const double top = *std::max_element(log_p.begin(), log_p.end());
   if (!(top > -INFINITY)) return;  // every module calls the hold impossible: the prediction stands
-  for (std::size_t i = 0; i < weights_.size(); ++i) weights_[i] = std::exp(log_p[i] - top);  // scaled: the product can underflow
+  for (std::size_t i = 0; i < weights_.size(); ++i)
+    weights_[i] = std::exp(log_p[i] - top);  // scaled: the product can underflow
   Update(weights_);
 }
 

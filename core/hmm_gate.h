@@ -41,7 +41,7 @@ class HmmGate final : public Gate {
   std::span<const double> Belief() const { return b_; }
 
  private:
-  void Predict(double stay);              // b <- stay b + (1 - stay) prior
+  void Predict(double stay);               // b <- stay b + (1 - stay) prior
   void Update(std::span<const double> w);  // b_i <- b_i w_i, renormalised (kept if the sum is not > 0)
 
   double hazard_;

@@ -72,7 +72,8 @@ BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
     const TransitionCounts& n = experience.Opponent(m);
     for (int h = 0; h < H; ++h) {
       for (int o = 0; o < K; ++o) {
-        const int c = experience.Cells().Context(h, o), x = o * H + h;  // the ceiling's context order: cell, then heading
+        const int c = experience.Cells().Context(h, o),
+                  x = o * H + h;  // the ceiling's context order: cell, then heading
         for (int a = 0; a < A; ++a) {
           for (int y = 0; y < K; ++y) out.n_[out.Index(m, x, a, y)] = n.At(c, a, y);
         }
@@ -224,7 +225,8 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   out.behaviours = B;
   out.fit_steps = static_cast<long>(fit.Total());
   out.test_steps = static_cast<long>(test.size());
-  std::vector<std::vector<ClusteredRatio>> kl(static_cast<std::size_t>(B), std::vector<ClusteredRatio>(static_cast<std::size_t>(B)));
+  std::vector<std::vector<ClusteredRatio>> kl(static_cast<std::size_t>(B),
+                                              std::vector<ClusteredRatio>(static_cast<std::size_t>(B)));
   ClusteredRatio mi, accuracy;
   std::vector<ClusteredRatio> by_age, info_by_age;
   const double log_b = std::log(static_cast<double>(B));
@@ -260,8 +262,8 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
         info_by_age.resize(static_cast<std::size_t>(s.age) + 1);
       }
       by_age[static_cast<std::size_t>(s.age)].Add(s.episode, credit);
-      info_by_age[static_cast<std::size_t>(s.age)].Add(s.episode,
-                                                       log_b + post[static_cast<std::size_t>(b)] - best - std::log(norm));
+      info_by_age[static_cast<std::size_t>(s.age)].Add(
+          s.episode, log_b + post[static_cast<std::size_t>(b)] - best - std::log(norm));
     }
     // What this step's transition says.
     const double own = P(b, s.x, s.a, s.y);
@@ -284,7 +286,8 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   out.kl.resize(static_cast<std::size_t>(B));
   for (int i = 0; i < B; ++i) {
     for (int j = 0; j < B; ++j) {
-      out.kl[static_cast<std::size_t>(i)].push_back(kl[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].Result());
+      out.kl[static_cast<std::size_t>(i)].push_back(
+          kl[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].Result());
     }
   }
   out.mutual_information = mi.Result();
@@ -294,7 +297,8 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   for (int i = 0; i < B; ++i) {
     const long n = steps_of[static_cast<std::size_t>(i)];
     out.behaviour_share.push_back(test.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(test.size()));
-    out.change_rate.push_back(n > 0 ? static_cast<double>(changes_of[static_cast<std::size_t>(i)]) / static_cast<double>(n) : std::nan(""));
+    out.change_rate.push_back(
+        n > 0 ? static_cast<double>(changes_of[static_cast<std::size_t>(i)]) / static_cast<double>(n) : std::nan(""));
   }
   return out;
 }
@@ -313,8 +317,10 @@ double TwoCoinAccuracy(double q, int k) {
   for (int m = 0; m <= k; ++m) {  // m draws favour the true behaviour, each with probability 1 - q
     const double logc = std::lgamma(k + 1.0) - std::lgamma(m + 1.0) - std::lgamma(k - m + 1.0);
     const double pm = std::exp(logc + m * std::log1p(-q) + (k - m) * std::log(q));
-    if (2 * m > k) acc += pm;
-    else if (2 * m == k) acc += 0.5 * pm;
+    if (2 * m > k)
+      acc += pm;
+    else if (2 * m == k)
+      acc += 0.5 * pm;
   }
   return acc;
 }

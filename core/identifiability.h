@@ -63,16 +63,16 @@ class BehaviourCounts {
 
 /// One observed step of a test episode, in episode order.
 struct LabelledStep {
-  std::int32_t episode = 0;  ///< test episode index (the cluster for standard errors)
-  std::int32_t x = 0;        ///< context before the step
-  std::int16_t cell = 0;     ///< the opponent's cell before the step (the context's cell part)
-  std::int16_t a = 0;        ///< action
-  std::int16_t y = 0;        ///< outcome (next opponent cell)
+  std::int32_t episode = 0;    ///< test episode index (the cluster for standard errors)
+  std::int32_t x = 0;          ///< context before the step
+  std::int16_t cell = 0;       ///< the opponent's cell before the step (the context's cell part)
+  std::int16_t a = 0;          ///< action
+  std::int16_t y = 0;          ///< outcome (next opponent cell)
   std::int16_t behaviour = 0;  ///< behaviour in force during the step
   std::int16_t age = 0;        ///< control steps since the last redraw of the behaviour (0: drawn at this step)
   std::int16_t next_cell = 0;  ///< the opponent's cell after the step
   std::int16_t frames = 1;     ///< control steps the step lasted (> 1 when an action is held until the state changes)
-  std::int32_t draw = 0;       ///< which behaviour draw of its episode the step lies in (the filter resets at a new one)
+  std::int32_t draw = 0;  ///< which behaviour draw of its episode the step lies in (the filter resets at a new one)
 };
 
 /// An estimate with its standard error and the number of steps it rests on.
@@ -105,10 +105,10 @@ struct Identifiability {
   /// the true behaviour] in nats (0 at a redraw, at most log B): I(B; the draw's transitions so
   /// far), estimated; unlike summed per-step informations it is a real information about B
   std::vector<Estimate> information_by_age;
-  Estimate accuracy;                      ///< filter accuracy over every test step of age < period, per control step
-  double frames_per_step = 1.0;           ///< mean control steps per test step
-  std::vector<double> behaviour_share;    ///< share of test steps under each behaviour
-  std::vector<double> change_rate;        ///< share of a behaviour's test steps whose opponent cell changed
+  Estimate accuracy;                    ///< filter accuracy over every test step of age < period, per control step
+  double frames_per_step = 1.0;         ///< mean control steps per test step
+  std::vector<double> behaviour_share;  ///< share of test steps under each behaviour
+  std::vector<double> change_rate;      ///< share of a behaviour's test steps whose opponent cell changed
 };
 
 /// Estimates on `test` (ordered by episode, then step) with the laws of the fit counts, merged

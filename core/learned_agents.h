@@ -34,10 +34,10 @@ namespace mmrl::core {
 /// A planned learning module: its opponent model (for the gate; over the layout's contexts) and
 /// its action values (over CellLayout::States()).
 struct PlannedModule {
-  std::string name;                    ///< the module's name ("stop", ...) or "pooled"
+  std::string name;  ///< the module's name ("stop", ...) or "pooled"
   std::shared_ptr<const CategoricalModel> opponent;
-  Eigen::MatrixXd Q;                   ///< S x A
-  int iterations = 0;                  ///< value-iteration sweeps
+  Eigen::MatrixXd Q;   ///< S x A
+  int iterations = 0;  ///< value-iteration sweeps
   bool converged = false;
 };
 
@@ -45,8 +45,8 @@ struct PlannedModule {
 struct LearnedSystem {
   CellLayout cells;
   ModuleMap map = ModuleMap::OnePerBehaviour({"default"});
-  std::vector<PlannedModule> modules;  ///< index = module index of `map`
-  PlannedModule pooled;                ///< the one-module system
+  std::vector<PlannedModule> modules;            ///< index = module index of `map`
+  PlannedModule pooled;                          ///< the one-module system
   std::shared_ptr<const CategoricalModel> ball;  ///< the shared ball model (gate.signal: joint)
   /// The shared heading model P(h'|h,a) (1 x A x 1 without a heading factor). Shared by every
   /// module, like the ball's, so no gate signal includes it.

@@ -47,8 +47,9 @@ inline std::string GateSignalNames() { return "opponent, joint"; }
 /// agent acts on it. The defaults are the paper's system.
 struct GateConfig {
   std::string kind = "softmax-product";  ///< registered gate; "softmax-product" is eq. 3
-  double lambda = 20.0;  ///< scaling factor, > 0 (softmax-product only)
-  int window = 30;       ///< T, observed transitions (steps; holds at state changes), >= 1 (softmax-product, likelihood; hmm: hazard 1/T)
+  double lambda = 20.0;                  ///< scaling factor, > 0 (softmax-product only)
+  int window = 30;  ///< T, observed transitions (steps; holds at state changes), >= 1 (softmax-product, likelihood;
+                    ///< hmm: hazard 1/T)
   /// "select": the greedy action of the selected module; "qmdp": argmax_a sum_i g_i Q_i(s, a).
   std::string act = "select";
   /// p_i fed to the gate: "opponent": P_opp,i(o'|o,a); "joint": P_ball(b'|b,a) P_opp,i(o'|o,a).
@@ -60,27 +61,32 @@ struct GateConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("kind", s.kind,
-      Spec("", "gating rule. softmax-product: eq. 3, the paper's; likelihood: log g_i = sum of log p_i over the last "
-               "T steps (MOSAIC-style, no lambda); filter: exact Bayesian posterior over modules, reset to the prior "
-               "at each behaviour redraw (knows the switch period; no window, no lambda); hmm: HMM forward filter "
-               "over modules with a switching hazard of 1/T per observed transition (not told the period; no lambda)")
+      Spec("",
+           "gating rule. softmax-product: eq. 3, the paper's; likelihood: log g_i = sum of log p_i over the last "
+           "T steps (MOSAIC-style, no lambda); filter: exact Bayesian posterior over modules, reset to the prior "
+           "at each behaviour redraw (knows the switch period; no window, no lambda); hmm: HMM forward filter "
+           "over modules with a switching hazard of 1/T per observed transition (not told the period; no lambda)")
           .OneOf(IsKnownGate, KnownGateNames, "gate"));
     v("lambda", s.lambda,
-      Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities (softmax-product only)").Above(0));
+      Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities (softmax-product only)")
+          .Above(0));
     v("window", s.window,
-      Spec("transitions", "T of eq. 3: the product runs over the last T observed transitions: control steps, or holds "
-                          "with decisions.at_state_changes (softmax-product, likelihood); hmm: the expected dwell, "
-                          "its switching hazard is 1/T")
+      Spec("transitions",
+           "T of eq. 3: the product runs over the last T observed transitions: control steps, or holds "
+           "with decisions.at_state_changes (softmax-product, likelihood); hmm: the expected dwell, "
+           "its switching hazard is 1/T")
           .AtLeast(1)
           .AtMost(100000));
     v("act", s.act,
-      Spec("", "how a gated agent acts. select: greedy on the selected module's Q; qmdp: argmax_a sum_i g_i Q_i(s,a) "
-               "with the normalised gates as belief (with the filter gate this is QMDP)")
+      Spec("",
+           "how a gated agent acts. select: greedy on the selected module's Q; qmdp: argmax_a sum_i g_i Q_i(s,a) "
+           "with the normalised gates as belief (with the filter gate this is QMDP)")
           .OneOf(IsGateAct, GateActNames, "acting rule"));
     v("signal", s.signal,
-      Spec("", "p_i fed to the gate each step. opponent: P_opp,i(o'|o,a) of the observed opponent transition; joint: "
-               "P_ball(b'|b,a) P_opp,i(o'|o,a), the paper's wording (the observed state transition). The ball factor "
-               "is shared by all modules, so it changes only softmax-product")
+      Spec("",
+           "p_i fed to the gate each step. opponent: P_opp,i(o'|o,a) of the observed opponent transition; joint: "
+           "P_ball(b'|b,a) P_opp,i(o'|o,a), the paper's wording (the observed state transition). The ball factor "
+           "is shared by all modules, so it changes only softmax-product")
           .OneOf(IsGateSignal, GateSignalNames, "gate signal"));
   }
 };

@@ -16,7 +16,8 @@ int CheckedWindow(int modules, const GateConfig& config) {
 
 }  // namespace
 
-LikelihoodGate::LikelihoodGate(int modules, const GateConfig& config) : window_(modules, CheckedWindow(modules, config)) {}
+LikelihoodGate::LikelihoodGate(int modules, const GateConfig& config)
+    : window_(modules, CheckedWindow(modules, config)) {}
 
 void LikelihoodGate::Observe(std::span<const double> p) {
   if (static_cast<int>(p.size()) != Modules()) throw std::invalid_argument("Gate::Observe: one probability per module");
@@ -26,7 +27,8 @@ void LikelihoodGate::Observe(std::span<const double> p) {
 }
 
 void LikelihoodGate::ObserveHeld(std::span<const double> log_p, int frames) {
-  if (static_cast<int>(log_p.size()) != Modules()) throw std::invalid_argument("Gate::ObserveHeld: one value per module");
+  if (static_cast<int>(log_p.size()) != Modules())
+    throw std::invalid_argument("Gate::ObserveHeld: one value per module");
   if (frames < 1) throw std::invalid_argument("Gate::ObserveHeld: frames must be >= 1, got " + std::to_string(frames));
   const std::span<double> slot = window_.Next();
   for (std::size_t i = 0; i < log_p.size(); ++i) slot[i] = log_p[i];

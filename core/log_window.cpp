@@ -46,11 +46,20 @@ void LogWindow::Commit() {
   const double* terms = terms_.data();
   double* prefix = prefix_.data();
   switch (modules_) {
-    case 1: AddRows<1>(terms, prefix, written, filled_); break;
-    case 2: AddRows<2>(terms, prefix, written, filled_); break;
-    case 3: AddRows<3>(terms, prefix, written, filled_); break;
-    case 4: AddRows<4>(terms, prefix, written, filled_); break;
-    default: AddRows(terms, prefix, written, filled_, modules_);
+    case 1:
+      AddRows<1>(terms, prefix, written, filled_);
+      break;
+    case 2:
+      AddRows<2>(terms, prefix, written, filled_);
+      break;
+    case 3:
+      AddRows<3>(terms, prefix, written, filled_);
+      break;
+    case 4:
+      AddRows<4>(terms, prefix, written, filled_);
+      break;
+    default:
+      AddRows(terms, prefix, written, filled_, modules_);
   }
 }
 

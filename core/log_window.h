@@ -22,12 +22,15 @@ class LogWindow {
   /// Empties the window (all sums 0).
   void Reset();
   /// The M slots of the step being added; fill them, then Commit().
-  std::span<double> Next() { return {&terms_[static_cast<std::size_t>(head_) * modules_], static_cast<std::size_t>(modules_)}; }
+  std::span<double> Next() {
+    return {&terms_[static_cast<std::size_t>(head_) * modules_], static_cast<std::size_t>(modules_)};
+  }
   /// Adds the step filled through Next() (dropping the oldest when the window is full).
   void Commit();
   /// Per-module sums over the window.
   std::span<const double> Sums() const {
-    return {&prefix_[static_cast<std::size_t>(filled_) * static_cast<std::size_t>(modules_)], static_cast<std::size_t>(modules_)};
+    return {&prefix_[static_cast<std::size_t>(filled_) * static_cast<std::size_t>(modules_)],
+            static_cast<std::size_t>(modules_)};
   }
   int Modules() const { return modules_; }
 

@@ -19,7 +19,8 @@ ModuleMap ModuleMap::Learned(std::vector<std::string> module_names, std::vector<
   return ModuleMap(std::move(module_names), std::move(module_of_behaviour), false);
 }
 
-ModuleMap::ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour, bool every_module_used)
+ModuleMap::ModuleMap(std::vector<std::string> module_names, std::vector<int> module_of_behaviour,
+                     bool every_module_used)
     : names_(std::move(module_names)), module_of_(std::move(module_of_behaviour)) {
   if (names_.empty()) throw std::invalid_argument("ModuleMap: at least one module is required");
   std::vector<bool> used(names_.size(), false);

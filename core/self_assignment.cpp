@@ -54,7 +54,8 @@ struct Shape {
 };
 
 // log P_m(y | x, a) of every module, the models' own estimate (n + prior / K) / (n(x, a) + prior).
-std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& counts, const Shape& shape, double prior) {
+std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& counts, const Shape& shape,
+                                         double prior) {
   std::vector<std::vector<double>> out(counts.size(), std::vector<double>(shape.Size()));
   const double spread = prior / shape.cells;
   for (std::size_t m = 0; m < counts.size(); ++m) {
@@ -70,11 +71,11 @@ std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& co
   return out;
 }
 
-
 // The most probable module sequence of one episode under the laws and the switching prior.
 // `table[where[t] * K + m]` is module m's log-probability of step t (the laws interleaved by module).
 void Viterbi(std::size_t T, const std::uint32_t* where, const double* table, int K, double log_stay, double log_switch,
-             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next, std::vector<std::int8_t>& back) {
+             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next,
+             std::vector<std::int8_t>& back) {
   if (K == 1) {
     std::fill(label, label + T, std::int8_t{0});
     return;
@@ -124,7 +125,8 @@ std::vector<TransitionCounts> Count(const TransitionStream& stream, const std::v
   std::vector<TransitionCounts> counts(static_cast<std::size_t>(modules),
                                        TransitionCounts(shape.contexts, shape.actions, shape.cells));
   const auto& steps = stream.AllSteps();
-  for (std::size_t i = 0; i < steps.size(); ++i) counts[static_cast<std::size_t>(label[i])].Add(steps[i].x, steps[i].a, steps[i].y);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    counts[static_cast<std::size_t>(label[i])].Add(steps[i].x, steps[i].a, steps[i].y);
   return counts;
 }
 
@@ -146,8 +148,9 @@ std::vector<double> Interleave(const std::vector<std::vector<double>>& laws) {
   return out;
 }
 
-Fit HardEm(const TransitionStream& stream, const std::vector<std::uint32_t>& where, std::vector<std::vector<double>> laws,
-           const Shape& shape, double prior, const SelfAssignmentConfig& config, const solver::Executor& executor) {
+Fit HardEm(const TransitionStream& stream, const std::vector<std::uint32_t>& where,
+           std::vector<std::vector<double>> laws, const Shape& shape, double prior, const SelfAssignmentConfig& config,
+           const solver::Executor& executor) {
   const int K = static_cast<int>(laws.size());
   std::vector<TransitionCounts> counts;
   const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
@@ -208,9 +211,11 @@ std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const
       double sum = 0.0;
       const int m = fit.label[b];
       for (; end < last && fit.label[end] == m; ++end) {
-        sum -= lp[static_cast<std::size_t>(m)][shape.Row(steps[end].x, steps[end].a) + static_cast<std::size_t>(steps[end].y)];
+        sum -= lp[static_cast<std::size_t>(m)]
+                 [shape.Row(steps[end].x, steps[end].a) + static_cast<std::size_t>(steps[end].y)];
       }
-      if (end - b >= min_length) by_module[static_cast<std::size_t>(m)].push_back({b, end, m, sum / static_cast<double>(end - b)});
+      if (end - b >= min_length)
+        by_module[static_cast<std::size_t>(m)].push_back({b, end, m, sum / static_cast<double>(end - b)});
       b = end;
     }
   }
@@ -244,7 +249,8 @@ std::vector<std::vector<double>> SplitLaws(const TransitionStream& stream, const
   TransitionCounts seed(shape.contexts, shape.actions, shape.cells);
   const auto& steps = stream.AllSteps();
   for (std::size_t i = run.begin; i < run.end; ++i) {
-    counts[static_cast<std::size_t>(run.module)].Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
+    counts[static_cast<std::size_t>(run.module)]
+        .Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
     seed.Add(steps[i].x, steps[i].a, steps[i].y);
   }
   std::vector<std::vector<double>> laws = LogLaws(counts, shape, prior);
@@ -277,7 +283,8 @@ void Canonical(Fit& fit) {
   }
   for (auto& l : fit.label) l = static_cast<std::int8_t>(to[static_cast<std::size_t>(l)]);
   std::vector<TransitionCounts> counts(fit.counts.size(), fit.counts[0]);
-  for (int m = 0; m < K; ++m) counts[static_cast<std::size_t>(to[static_cast<std::size_t>(m)])] = std::move(fit.counts[m]);
+  for (int m = 0; m < K; ++m)
+    counts[static_cast<std::size_t>(to[static_cast<std::size_t>(m)])] = std::move(fit.counts[m]);
   fit.counts = std::move(counts);
 }
 
@@ -323,13 +330,16 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   }
   for (const auto& s : stream.AllSteps()) {
     if (s.x >= shape.contexts || s.a >= shape.actions || s.y >= shape.cells) {
-      throw std::invalid_argument(fmt::format("AssignModules: a step (x {}, a {}, y {}) lies outside {} contexts x {} "
-                                              "actions x {} cells", s.x, s.a, s.y, shape.contexts, shape.actions, shape.cells));
+      throw std::invalid_argument(
+          fmt::format("AssignModules: a step (x {}, a {}, y {}) lies outside {} contexts x {} "
+                      "actions x {} cells",
+                      s.x, s.a, s.y, shape.contexts, shape.actions, shape.cells));
     }
   }
   std::vector<std::uint32_t> where;  // each step's (x, a, y) entry in a law table
   where.reserve(stream.Steps());
-  for (const auto& st : stream.AllSteps()) where.push_back(static_cast<std::uint32_t>(shape.Row(st.x, st.a) + static_cast<std::size_t>(st.y)));
+  for (const auto& st : stream.AllSteps())
+    where.push_back(static_cast<std::uint32_t>(shape.Row(st.x, st.a) + static_cast<std::size_t>(st.y)));
   SelfAssignment out;
   Fit best;
   best.label.assign(stream.Steps(), 0);
@@ -344,8 +354,8 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
     std::vector<Fit> fits(seeds.size());
     executor.For(static_cast<int>(seeds.size()), [&](int i) {
       const Run& run = seeds[static_cast<std::size_t>(i)];
-      fits[static_cast<std::size_t>(i)] =
-          HardEm(stream, where, SplitLaws(stream, best.counts, run, shape, prior), shape, prior, config, solver::Serial());
+      fits[static_cast<std::size_t>(i)] = HardEm(stream, where, SplitLaws(stream, best.counts, run, shape, prior),
+                                                 shape, prior, config, solver::Serial());
     });
     Fit proposal;
     for (Fit& fit : fits) {
@@ -366,8 +376,8 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
   return out;
 }
 
-TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
-                         int behaviours) {
+TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,
+                         double hazard, int behaviours) {
   if (behaviours <= 1) return {};
   const Shape shape{cells.Contexts(), actions, cells.Count()};
   const std::vector<std::int8_t> one(stream.Steps(), 0);
@@ -423,10 +433,14 @@ AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int mod
     return std::count_if(sizes.begin(), sizes.end(), [](std::uint64_t n) { return n > 0; });
   };
   const auto modules_used = clusters(q.transitions), behaviours_used = clusters(cols);
-  if (modules_used <= 1 && behaviours_used <= 1) q.ari = 1.0;
-  else if (modules_used <= 1 || behaviours_used <= 1) q.ari = 0.0;
-  else if (top == expected) q.ari = 1.0;  // every transition alone on both sides
-  else q.ari = (sum_cells - expected) / (top - expected);
+  if (modules_used <= 1 && behaviours_used <= 1)
+    q.ari = 1.0;
+  else if (modules_used <= 1 || behaviours_used <= 1)
+    q.ari = 0.0;
+  else if (top == expected)
+    q.ari = 1.0;  // every transition alone on both sides
+  else
+    q.ari = (sum_cells - expected) / (top - expected);
   return q;
 }
 

@@ -46,15 +46,19 @@ struct SelfAssignmentConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("creation_threshold", s.creation_threshold,
-      Spec("nats", "a new module is created when it raises the assignment's log posterior (Dirichlet evidence of "
-                   "each module's counts + the switching prior) by more than this: a log Bayes factor")
+      Spec("nats",
+           "a new module is created when it raises the assignment's log posterior (Dirichlet evidence of "
+           "each module's counts + the switching prior) by more than this: a log Bayes factor")
           .AtLeast(0));
     v("min_segment", s.min_segment,
-      Spec("transitions", "runs of one module shorter than this are merged into the neighbouring run").AtLeast(1).AtMost(100000));
+      Spec("transitions", "runs of one module shorter than this are merged into the neighbouring run")
+          .AtLeast(1)
+          .AtMost(100000));
     v("max_modules", s.max_modules, Spec("", "modules created at most").AtLeast(1).AtMost(100));
     v("hazard", s.hazard,
       Spec("per transition", "the switching prior: chance the hidden module changes between two observed transitions")
-          .Above(0).Below(1));
+          .Above(0)
+          .Below(1));
     v("candidates", s.candidates,
       Spec("", "proposals (seed runs) tried for each new module; the best is kept").AtLeast(1).AtMost(1000));
     v("max_iterations", s.max_iterations, Spec("", "hard-EM passes per proposal at most").AtLeast(1).AtMost(10000));
@@ -92,8 +96,8 @@ struct TruthGain {
   double score = 0.0;     ///< the whole criterion: evidence + switching prior
   double evidence = 0.0;  ///< the Dirichlet evidence alone (does not depend on the hazard)
 };
-TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior, double hazard,
-                         int behaviours);
+TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,
+                         double hazard, int behaviours);
 
 /// How an assignment agrees with the true behaviours (reports only).
 struct AssignmentQuality {

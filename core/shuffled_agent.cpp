@@ -9,8 +9,8 @@
 namespace mmrl::core {
 namespace {
 
-const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_ptr<const LearnedSystem>& system,
-                                                             const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
+const std::shared_ptr<const std::vector<ModuleRun>>& Checked(
+    const std::shared_ptr<const LearnedSystem>& system, const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
   if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
   if (system->decision_steps < 1 || system->change_cap < 0) {
     throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1 and change_cap >= 0");
@@ -34,7 +34,10 @@ ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> sy
 ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
                                          std::shared_ptr<const std::vector<ModuleRun>> runs,
                                          std::shared_ptr<const GreedyTables> greedy)
-    : system_(std::move(system)), runs_(Checked(system_, runs)), greedy_(std::move(greedy)), clock_(system_->Decisions()) {}
+    : system_(std::move(system)),
+      runs_(Checked(system_, runs)),
+      greedy_(std::move(greedy)),
+      clock_(system_->Decisions()) {}
 
 void ShuffledModuleAgent::Reset(const Observation&) {
   active_ = 0;

@@ -20,7 +20,8 @@ void TransitionStream::EndEpisode() {
 void TransitionStream::Append(const TransitionStream& other) {
   EndEpisode();
   const std::size_t base = steps_.size();
-  steps_.insert(steps_.end(), other.steps_.begin(), other.steps_.begin() + static_cast<std::ptrdiff_t>(other.starts_.back()));
+  steps_.insert(steps_.end(), other.steps_.begin(),
+                other.steps_.begin() + static_cast<std::ptrdiff_t>(other.starts_.back()));
   behaviour_.insert(behaviour_.end(), other.behaviour_.begin(),
                     other.behaviour_.begin() + static_cast<std::ptrdiff_t>(other.starts_.back()));
   for (std::size_t e = 1; e < other.starts_.size(); ++e) starts_.push_back(base + other.starts_[e]);
@@ -44,7 +45,8 @@ void Put(std::string& out, const T* data, std::size_t n) {
 
 template <class T>
 void Take(const std::string& in, std::size_t& at, T* data, std::size_t n) {
-  if (n > (in.size() - at) / sizeof(T)) throw std::invalid_argument("TransitionStream::Deserialize: the bytes end early");
+  if (n > (in.size() - at) / sizeof(T))
+    throw std::invalid_argument("TransitionStream::Deserialize: the bytes end early");
   std::memcpy(data, in.data() + at, n * sizeof(T));
   at += n * sizeof(T);
 }
@@ -71,7 +73,8 @@ TransitionStream TransitionStream::Deserialize(const std::string& bytes) {
   std::uint64_t episodes = 0, steps = 0;
   Take(bytes, at, &episodes, 1);
   Take(bytes, at, &steps, 1);
-  if (episodes > steps || steps > bytes.size()) throw std::invalid_argument("TransitionStream::Deserialize: bad counts");
+  if (episodes > steps || steps > bytes.size())
+    throw std::invalid_argument("TransitionStream::Deserialize: bad counts");
   std::vector<std::uint64_t> starts(episodes);
   Take(bytes, at, starts.data(), starts.size());
   TransitionStream s;
@@ -87,7 +90,8 @@ TransitionStream TransitionStream::Deserialize(const std::string& bytes) {
     }
     s.starts_.push_back(starts[e]);
   }
-  if (episodes == 0 && steps != 0) throw std::invalid_argument("TransitionStream::Deserialize: steps outside any episode");
+  if (episodes == 0 && steps != 0)
+    throw std::invalid_argument("TransitionStream::Deserialize: steps outside any episode");
   s.starts_.push_back(steps);
   for (const auto& st : s.steps_) {
     if (st.x < 0 || st.a < 0 || st.y < 0) throw std::invalid_argument("TransitionStream::Deserialize: negative index");

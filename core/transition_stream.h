@@ -45,7 +45,8 @@ class TransitionStream {
  private:
   std::vector<OpponentStep> steps_;
   std::vector<std::int8_t> behaviour_;
-  std::vector<std::size_t> starts_ = {0};  // episode e is [starts_[e], starts_[e + 1]); the last is the open one's start
+  std::vector<std::size_t> starts_ = {
+      0};  // episode e is [starts_[e], starts_[e + 1]); the last is the open one's start
 };
 
 }  // namespace mmrl::core

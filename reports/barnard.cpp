@@ -53,8 +53,15 @@ class BinomialPmf {
 class NullProbability {
  public:
   NullProbability(std::vector<Run> runs, long n1, long n2)
-      : runs_(std::move(runs)), n1_(n1), n2_(n2), arm1_(n1), arm2_(n2), pmf1_(static_cast<std::size_t>(n1 + 1)), pmf2_(static_cast<std::size_t>(n2 + 1)),
-        below_(static_cast<std::size_t>(n2 + 2)), above_(static_cast<std::size_t>(n2 + 2)) {}
+      : runs_(std::move(runs)),
+        n1_(n1),
+        n2_(n2),
+        arm1_(n1),
+        arm2_(n2),
+        pmf1_(static_cast<std::size_t>(n1 + 1)),
+        pmf2_(static_cast<std::size_t>(n2 + 1)),
+        below_(static_cast<std::size_t>(n2 + 2)),
+        above_(static_cast<std::size_t>(n2 + 2)) {}
 
   // P(region | pi) for pi in [0, 1].
   double operator()(double pi) {
@@ -69,7 +76,8 @@ class NullProbability {
     for (long x = n2_; x >= 0; --x) above_[x] = above_[x + 1] + pmf2_[x];
     double sum = 0.0;
     for (const Run& r : runs_) {
-      const double mass = below_[r.hi + 1] <= above_[r.lo] ? below_[r.hi + 1] - below_[r.lo] : above_[r.lo] - above_[r.hi + 1];
+      const double mass =
+          below_[r.hi + 1] <= above_[r.lo] ? below_[r.hi + 1] - below_[r.lo] : above_[r.lo] - above_[r.hi + 1];
       sum += pmf1_[r.x1] * mass;
     }
     return std::min(1.0, sum);
@@ -77,7 +85,8 @@ class NullProbability {
 
  private:
   bool Contains(long x1, long x2) const {
-    return std::any_of(runs_.begin(), runs_.end(), [&](const Run& r) { return r.x1 == x1 && r.lo <= x2 && x2 <= r.hi; });
+    return std::any_of(runs_.begin(), runs_.end(),
+                       [&](const Run& r) { return r.x1 == x1 && r.lo <= x2 && x2 <= r.hi; });
   }
 
   std::vector<Run> runs_;
@@ -99,9 +108,9 @@ std::vector<Run> Region(long n1, long n2, double t, Alternative alternative) {
     const double diff = static_cast<double>(x1) * inv1 - static_cast<double>(x2) * inv2;
     const double p = static_cast<double>(x1 + x2) * invn;
     const double d2 = diff * diff, var = p * (1 - p) * (inv1 + inv2);
-    const bool at_least = d2 >= lo2 * var, at_most = d2 <= hi2 * var;  // |T| >= |t|, |T| <= |t|
-    if (less) return diff < 0 ? (t >= 0 || at_least) : (t > 0 && at_most);       // T <= t
-    if (greater) return diff > 0 ? (t <= 0 || at_least) : (t < 0 && at_most);    // T >= t
+    const bool at_least = d2 >= lo2 * var, at_most = d2 <= hi2 * var;          // |T| >= |t|, |T| <= |t|
+    if (less) return diff < 0 ? (t >= 0 || at_least) : (t > 0 && at_most);     // T <= t
+    if (greater) return diff > 0 ? (t <= 0 || at_least) : (t < 0 && at_most);  // T >= t
     return at_least;
   };
   std::vector<Run> runs;

@@ -9,11 +9,16 @@ namespace {
 std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -111,7 +116,8 @@ std::string MarkdownToHtml(const std::string& markdown, const std::string& title
       h += "</table>\n";
     } else if (l.rfind("- ", 0) == 0) {
       h += "<ul>\n";
-      for (; i < lines.size() && lines[i].rfind("- ", 0) == 0; ++i) h += "<li>" + Inline(lines[i].substr(2)) + "</li>\n";
+      for (; i < lines.size() && lines[i].rfind("- ", 0) == 0; ++i)
+        h += "<li>" + Inline(lines[i].substr(2)) + "</li>\n";
       h += "</ul>\n";
     } else if (l.empty()) {
       ++i;

@@ -29,7 +29,9 @@ bool WrittenByOlderMmrl(const fs::path& p) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(p, ec)) {
     const std::string name = e.path().filename().string();
-    if (name != "results.db" && !(name.rfind("shard-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == ".db")) continue;
+    if (name != "results.db" &&
+        !(name.rfind("shard-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == ".db"))
+      continue;
     std::ifstream in(e.path(), std::ios::binary);
     char header[16] = {};
     if (in.read(header, sizeof header) && std::string(header, 16) == std::string("SQLite format 3\0", 16)) return true;
@@ -46,26 +48,31 @@ void CheckOutputFolder(const std::string& option, const std::string& dir, bool f
   const fs::file_status st = fs::status(p, ec);
   if (fs::exists(st)) {
     if (!fs::is_directory(st)) throw OutputFolderError(fmt::format("{} {}: exists and is not a folder", option, dir));
-    if (access(p.c_str(), W_OK | X_OK) != 0) throw OutputFolderError(fmt::format("{} {}: a folder this user cannot write", option, dir));
+    if (access(p.c_str(), W_OK | X_OK) != 0)
+      throw OutputFolderError(fmt::format("{} {}: a folder this user cannot write", option, dir));
     if (force || fs::exists(p / kOutputMarker) || fs::is_empty(p, ec) || WrittenByOlderMmrl(p)) return;
-    throw OutputFolderError(fmt::format(
-        "{} {}: an existing folder that is not an mmrl output folder (it has files and no {} marker); refusing to write "
-        "into it: give a new folder (it is created), or add --force to write there anyway",
-        option, dir, kOutputMarker));
+    throw OutputFolderError(
+        fmt::format("{} {}: an existing folder that is not an mmrl output folder (it has files and no {} marker); "
+                    "refusing to write "
+                    "into it: give a new folder (it is created), or add --force to write there anyway",
+                    option, dir, kOutputMarker));
   }
   // Absent: it is created, so its nearest existing ancestor must be a folder this user can write.
   fs::path up = p.parent_path();
   while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
-  if (!fs::is_directory(up, ec)) throw OutputFolderError(fmt::format("{} {}: {} is not a folder", option, dir, up.string()));
+  if (!fs::is_directory(up, ec))
+    throw OutputFolderError(fmt::format("{} {}: {} is not a folder", option, dir, up.string()));
   if (access(up.c_str(), W_OK | X_OK) != 0) {
-    throw OutputFolderError(fmt::format("{} {}: cannot be created ({} is not writable by this user)", option, dir, up.string()));
+    throw OutputFolderError(
+        fmt::format("{} {}: cannot be created ({} is not writable by this user)", option, dir, up.string()));
   }
 }
 
 void MarkOutputFolder(const std::string& dir) {
   fs::create_directories(dir);
   const fs::path marker = fs::path(dir) / kOutputMarker;
-  if (!fs::exists(marker)) WriteFileAtomically(marker.string(), "This folder was written by mmrl; mmrl may write into it again.\n");
+  if (!fs::exists(marker))
+    WriteFileAtomically(marker.string(), "This folder was written by mmrl; mmrl may write into it again.\n");
 }
 
 OutputFolder::OutputFolder(const std::string& dir, const std::string& what) : dir_(dir) {
@@ -74,11 +81,12 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& what) : di
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  WriteFileAtomically((d / kIncompleteMark).string(),
-                      fmt::format("mmrl started writing {} here at {} (process {}) and has not finished.\n"
-                                  "If this file is still here, the command was interrupted: the files in this folder may "
-                                  "mix an older output with a newer one. Run the command again.\n",
-                                  what, stamp, getpid()));
+  WriteFileAtomically(
+      (d / kIncompleteMark).string(),
+      fmt::format("mmrl started writing {} here at {} (process {}) and has not finished.\n"
+                  "If this file is still here, the command was interrupted: the files in this folder may "
+                  "mix an older output with a newer one. Run the command again.\n",
+                  what, stamp, getpid()));
 }
 
 void OutputFolder::Done() {

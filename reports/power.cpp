@@ -14,7 +14,8 @@ namespace mmrl::reports {
 namespace {
 
 void CheckOpenUnit(double v, const char* name) {
-  if (!(v > 0.0 && v < 1.0)) throw std::invalid_argument(std::string(name) + " must be in (0, 1), got " + std::to_string(v));
+  if (!(v > 0.0 && v < 1.0))
+    throw std::invalid_argument(std::string(name) + " must be in (0, 1), got " + std::to_string(v));
 }
 
 // z_a and z_b of the sample-size formulas, after checking every input.
@@ -60,7 +61,8 @@ double PairsForMcNemar(double p1, double p2, double discordant, const PowerOptio
 
 double McNemarExactPower(long n, double p10, double p01, double alpha) {
   if (n < 1) throw std::invalid_argument("McNemarExactPower: n must be >= 1");
-  if (!(p10 >= 0 && p01 >= 0 && p10 + p01 <= 1)) throw std::invalid_argument("McNemarExactPower: need p10, p01 >= 0, p10 + p01 <= 1");
+  if (!(p10 >= 0 && p01 >= 0 && p10 + p01 <= 1))
+    throw std::invalid_argument("McNemarExactPower: need p10, p01 >= 0, p10 + p01 <= 1");
   const double psi = p10 + p01;
   if (psi == 0.0) return 0.0;  // no discordant pairs: McNemar never rejects
   const boost::math::binomial_distribution<double> discordant(static_cast<double>(n), psi);

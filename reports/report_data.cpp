@@ -36,7 +36,9 @@ std::string Matrix(const std::vector<std::vector<long>>& m) {
   return List(m, [](const std::vector<long>& row) { return List(row, [](long v) { return std::to_string(v); }); });
 }
 
-std::string Names(const std::vector<std::string>& v) { return List(v, [](const std::string& s) { return JsonString(s); }); }
+std::string Names(const std::vector<std::string>& v) {
+  return List(v, [](const std::string& s) { return JsonString(s); });
+}
 
 }  // namespace
 
@@ -94,74 +96,83 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   std::string out = "{\n";
   out += fmt::format("  \"name\": {},\n  \"config\": {},\n  \"config_hash\": \"{:016x}\",\n  \"seed\": {},\n",
                      JsonString(r.name), JsonString(r.config_path), r.config_hash, r.seed);
-  out += fmt::format("  \"revision\": {},\n  \"threads\": {},\n  \"ranks\": {},\n  \"learn_seeds\": {},\n  \"trials_per_agent\": {},\n",
-                     JsonString(r.revision), r.threads, r.ranks, s.learn_seeds, s.trials_per_seed);
+  out += fmt::format(
+      "  \"revision\": {},\n  \"threads\": {},\n  \"ranks\": {},\n  \"learn_seeds\": {},\n  \"trials_per_agent\": "
+      "{},\n",
+      JsonString(r.revision), r.threads, r.ranks, s.learn_seeds, s.trials_per_seed);
   out += "  \"explored_transitions\": " +
          List(r.learn_seeds, [](const LearnSeedRecord& k) { return std::to_string(k.explored_transitions); }) + ",\n";
   out += fmt::format("  \"field\": {{\"width\": {}, \"length\": {}}},\n  \"control_period\": {},\n", r.field_width,
                      r.field_length, r.control_period);
   out += "  \"behaviours\": " + Names(r.behaviours) + ",\n  \"modules\": " + Names(r.modules) + ",\n";
   out += "  \"module_of_behaviour\": " + List(r.module_of_behaviour, [](int m) { return std::to_string(m); }) + ",\n";
-  out += fmt::format("  \"timings_seconds\": {{\"explore\": {:.3f}, \"plan\": {:.3f}, \"evaluate\": {:.3f}, \"total\": {:.3f}}},\n",
-                     r.explore_seconds, r.plan_seconds, r.eval_seconds, r.total_seconds);
+  out += fmt::format(
+      "  \"timings_seconds\": {{\"explore\": {:.3f}, \"plan\": {:.3f}, \"evaluate\": {:.3f}, \"total\": {:.3f}}},\n",
+      r.explore_seconds, r.plan_seconds, r.eval_seconds, r.total_seconds);
   out += "  \"planning_seed0\": [";
   const auto& plans = r.learn_seeds.empty() ? std::vector<PlanRecord>{} : r.learn_seeds[0].plans;
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const auto& p = plans[i];
-    out += fmt::format("{}\n    {{\"module\": {}, \"form\": {}, \"method\": {}, \"iterations\": {}, \"sweeps\": {}, "
-                       "\"converged\": {}, \"residual\": {:.3g}, \"error_bound\": {:.3g}, \"nonzeros\": {}, \"seconds\": {:.4f}}}",
-                       i ? "," : "", JsonString(p.name), JsonString(p.form), JsonString(p.method), p.iterations, p.sweeps,
-                       p.converged ? "true" : "false", p.residual, p.error_bound, p.nonzeros, p.seconds);
+    out += fmt::format(
+        "{}\n    {{\"module\": {}, \"form\": {}, \"method\": {}, \"iterations\": {}, \"sweeps\": {}, "
+        "\"converged\": {}, \"residual\": {:.3g}, \"error_bound\": {:.3g}, \"nonzeros\": {}, \"seconds\": {:.4f}}}",
+        i ? "," : "", JsonString(p.name), JsonString(p.form), JsonString(p.method), p.iterations, p.sweeps,
+        p.converged ? "true" : "false", p.residual, p.error_bound, p.nonzeros, p.seconds);
   }
   out += "\n  ],\n  \"agents\": [";
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const auto& a = s.agents[i];
     const Interval w = a.trials > 0 ? Wilson(a.successes, a.trials) : Interval{};
     auto outcome = [&](const char* o) { return a.outcomes.count(o) ? a.outcomes.at(o) : 0L; };
-    out += fmt::format("{}\n    {{\"agent\": {}, \"rate\": {:.6f}, \"seed_ci95\": {}, \"seed_rates\": {}, \"successes\": {}, "
-                       "\"trials\": {}, \"wilson95\": [{:.6f}, {:.6f}], \"collided\": {}, \"timeouts\": {}, \"invalid\": {}, \"paper\": {}}}",
-                       i ? "," : "", JsonString(a.name), a.mean.mean, RateCi(a.mean),
-                       List(a.rates, [](double v) { return Num(v); }), a.successes, a.trials, w.lo, w.hi,
-                       outcome("collided"), outcome("timeout"), outcome("invalid"),
-                       a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
-                               : std::string("null"));
+    out += fmt::format(
+        "{}\n    {{\"agent\": {}, \"rate\": {:.6f}, \"seed_ci95\": {}, \"seed_rates\": {}, \"successes\": {}, "
+        "\"trials\": {}, \"wilson95\": [{:.6f}, {:.6f}], \"collided\": {}, \"timeouts\": {}, \"invalid\": {}, "
+        "\"paper\": {}}}",
+        i ? "," : "", JsonString(a.name), a.mean.mean, RateCi(a.mean), List(a.rates, [](double v) { return Num(v); }),
+        a.successes, a.trials, w.lo, w.hi, outcome("collided"), outcome("timeout"), outcome("invalid"),
+        a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
+                : std::string("null"));
   }
   out += "\n  ],\n  \"contrasts\": [";
   for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
     const auto& c = s.contrasts[i];
-    out += fmt::format("{}\n    {{\"a\": {}, \"b\": {}, \"question\": {}, \"mean_difference\": {}, \"ci95\": {}, \"p\": {}, "
-                       "\"holm_p\": {}, \"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
-                       "\"leave_one_seed_out\": {}, \"descriptive_only\": {}}}",
-                       i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
-                       Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
-                       Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false",
-                       c.descriptive_only ? "true" : "false");
+    out += fmt::format(
+        "{}\n    {{\"a\": {}, \"b\": {}, \"question\": {}, \"mean_difference\": {}, \"ci95\": {}, \"p\": {}, "
+        "\"holm_p\": {}, \"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
+        "\"leave_one_seed_out\": {}, \"descriptive_only\": {}}}",
+        i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
+        Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
+        Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false", c.descriptive_only ? "true" : "false");
   }
   out += "\n  ],\n  \"comparisons_seed0\": [";
   const auto& cmp = s.seeds.empty() ? std::vector<Comparison>{} : s.seeds[0].comparisons;
   for (std::size_t i = 0; i < cmp.size(); ++i) {
     const auto& c = cmp[i];
-    out += fmt::format("{}\n    {{\"a\": {}, \"b\": {}, \"difference\": {:.6f}, \"newcombe95\": [{:.6f}, {:.6f}], "
-                       "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"barnard_p\": {}, \"pairs\": {{\"both\": {}, \"a_only\": {}, \"b_only\": {}, \"neither\": {}}}, "
-                       "\"descriptive_only\": {}}}",
-                       i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi,
-                       c.fisher_p, c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only, c.pairs.b_only, c.pairs.neither,
-                       c.descriptive_only ? "true" : "false");
+    out += fmt::format(
+        "{}\n    {{\"a\": {}, \"b\": {}, \"difference\": {:.6f}, \"newcombe95\": [{:.6f}, {:.6f}], "
+        "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"barnard_p\": {}, \"pairs\": {{\"both\": {}, \"a_only\": {}, "
+        "\"b_only\": {}, \"neither\": {}}}, "
+        "\"descriptive_only\": {}}}",
+        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi, c.fisher_p,
+        c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only,
+        c.pairs.b_only, c.pairs.neither, c.descriptive_only ? "true" : "false");
   }
   out += "\n  ],\n  \"diagnostics\": [";
   for (std::size_t i = 0; i < s.diagnostics.size(); ++i) {
     const auto& d = s.diagnostics[i];
-    out += fmt::format("{}\n    {{\"agent\": {}, \"accuracy\": {}, \"accuracy_ci95\": {}, \"seed_accuracy\": {}, "
-                       "\"switches\": {}, \"censored\": {}, \"median_latency_steps\": {}, \"identified_within_30\": {}, "
-                       "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}}}",
-                       i ? "," : "", JsonString(d.name), Num(d.mean_accuracy.mean), RateCi(d.mean_accuracy),
-                       List(d.accuracy, [](double v) { return Num(v); }), d.switches, d.censored,
-                       d.median_latency < 0 ? std::string("null") : std::to_string(d.median_latency),
-                       Num(d.identified_within_30), d.mean_entropy < 0 ? std::string("null") : Num(d.mean_entropy),
-                       Num(d.disagreement), Num(d.costly), Matrix(d.confusion));
+    out += fmt::format(
+        "{}\n    {{\"agent\": {}, \"accuracy\": {}, \"accuracy_ci95\": {}, \"seed_accuracy\": {}, "
+        "\"switches\": {}, \"censored\": {}, \"median_latency_steps\": {}, \"identified_within_30\": {}, "
+        "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}}}",
+        i ? "," : "", JsonString(d.name), Num(d.mean_accuracy.mean), RateCi(d.mean_accuracy),
+        List(d.accuracy, [](double v) { return Num(v); }), d.switches, d.censored,
+        d.median_latency < 0 ? std::string("null") : std::to_string(d.median_latency), Num(d.identified_within_30),
+        d.mean_entropy < 0 ? std::string("null") : Num(d.mean_entropy), Num(d.disagreement), Num(d.costly),
+        Matrix(d.confusion));
   }
-  out += "\n  ],\n  \"cross_logloss_nats\": " +
-         List(s.cross_logloss, [](const std::vector<double>& row) { return List(row, [](double v) { return Num(v); }); });
+  out += "\n  ],\n  \"cross_logloss_nats\": " + List(s.cross_logloss, [](const std::vector<double>& row) {
+           return List(row, [](double v) { return Num(v); });
+         });
   out += ",\n  \"self_assignment\": " + SelfAssignmentJson(r, s);
   out += ",\n  \"adaptive_stops\": [";  // units run with an adaptive budget (empty without)
   bool first = true;
@@ -169,15 +180,17 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
     for (const auto& a : seed.agents) {
       if (!a.stop) continue;
       const StopRecord& st = *a.stop;
-      out += fmt::format("{}\n    {{\"agent\": {}, \"learn_seed\": {}, \"baseline\": {}, \"alpha\": {}, \"block\": {}, "
-                         "\"trials\": {}, \"e_value\": {}, \"agent_wins\": {}, \"baseline_wins\": {}, \"decided\": {}}}",
-                         first ? "" : ",", JsonString(a.name), seed.index, JsonString(st.baseline), Num(st.alpha), st.block,
-                         st.trials, Num(st.e_value), st.agent_wins, st.baseline_wins, st.decided ? "true" : "false");
+      out += fmt::format(
+          "{}\n    {{\"agent\": {}, \"learn_seed\": {}, \"baseline\": {}, \"alpha\": {}, \"block\": {}, "
+          "\"trials\": {}, \"e_value\": {}, \"agent_wins\": {}, \"baseline_wins\": {}, \"decided\": {}}}",
+          first ? "" : ",", JsonString(a.name), seed.index, JsonString(st.baseline), Num(st.alpha), st.block, st.trials,
+          Num(st.e_value), st.agent_wins, st.baseline_wins, st.decided ? "true" : "false");
       first = false;
     }
   }
   out += first ? "]" : "\n  ]";
-  out += fmt::format(",\n  \"figure_agent\": {},\n  \"figure_trial\": {}\n}}\n", JsonString(r.figure_agent), r.figure_trial);
+  out += fmt::format(",\n  \"figure_agent\": {},\n  \"figure_trial\": {}\n}}\n", JsonString(r.figure_agent),
+                     r.figure_trial);
   return out;
 }
 

@@ -42,11 +42,13 @@ namespace {
 std::string Mean(const MeanInterval& m, const char* format) {
   const std::string mean = fmt::format(fmt::runtime(format), m.mean);
   if (!m.HasInterval()) return mean;
-  return mean + " [" + fmt::format(fmt::runtime(format), m.ci.lo) + ", " + fmt::format(fmt::runtime(format), m.ci.hi) + "]";
+  return mean + " [" + fmt::format(fmt::runtime(format), m.ci.lo) + ", " + fmt::format(fmt::runtime(format), m.ci.hi) +
+         "]";
 }
 
 std::string Behaviour(const RunRecord& r, int b) {
-  return b >= 0 && static_cast<std::size_t>(b) < r.behaviours.size() ? r.behaviours[static_cast<std::size_t>(b)] : std::to_string(b);
+  return b >= 0 && static_cast<std::size_t>(b) < r.behaviours.size() ? r.behaviours[static_cast<std::size_t>(b)]
+                                                                     : std::to_string(b);
 }
 
 }  // namespace
@@ -58,20 +60,25 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       "## Self module assignment\n\nModules created from the unlabelled exploration stream (`learn.assignment: self`, "
       "`learn.self.*`): hard EM on a sticky HMM over modules, a new module kept when it raises the Dirichlet evidence "
       "plus the switching prior by more than the creation threshold. The true behaviours only score it here: purity is "
-      "the share of a module's transitions from its majority behaviour, ARI the adjusted Rand index between modules and "
-      "behaviours over every transition (0: chance, 1: the behaviours exactly). Agent `self-assignment` acts with these "
+      "the share of a module's transitions from its majority behaviour, ARI the adjusted Rand index between modules "
+      "and "
+      "behaviours over every transition (0: chance, 1: the behaviours exactly). Agent `self-assignment` acts with "
+      "these "
       "modules and the run's gate; its success against the supervised agents is in the table and contrasts above. "
       "The true labels' gain is the score of the labelled assignment (every transition in its behaviour's module) "
       "over one module, on the rule's own criterion: below the creation threshold, the data do not justify the "
       "labelled modules either; in brackets its evidence part alone, without the switching prior's cost of the "
       "labels' switches and stays.\n\n";
-  md += fmt::format("Over {} learning seeds: {} modules per seed on average, {} with exactly the {} behaviours, {} with one "
-                    "module; purity {}, ARI {} (mean, 95% t interval across seeds); {:.2f} s per seed to assign and plan.\n\n",
-                    a.modules.size(), Mean(a.mean_modules, "{:.2f}"), a.seeds_right_count, a.behaviours,
-                    a.seeds_one_module, Mean(a.mean_purity, "{:.3f}"), Mean(a.mean_ari, "{:.3f}"), a.mean_seconds);
-  md += "| learning seed | modules | purity | least pure module | ARI | modules (majority behaviour: purity, transitions) | "
-        "score gain per added module (nats) | the true labels' gain: score (evidence alone), nats |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md += fmt::format(
+      "Over {} learning seeds: {} modules per seed on average, {} with exactly the {} behaviours, {} with one "
+      "module; purity {}, ARI {} (mean, 95% t interval across seeds); {:.2f} s per seed to assign and plan.\n\n",
+      a.modules.size(), Mean(a.mean_modules, "{:.2f}"), a.seeds_right_count, a.behaviours, a.seeds_one_module,
+      Mean(a.mean_purity, "{:.3f}"), Mean(a.mean_ari, "{:.3f}"), a.mean_seconds);
+  md +=
+      "| learning seed | modules | purity | least pure module | ARI | modules (majority behaviour: purity, "
+      "transitions) | "
+      "score gain per added module (nats) | the true labels' gain: score (evidence alone), nats |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   std::size_t i = 0;
   for (const auto& seed : r.learn_seeds) {
     if (!seed.self_assignment) continue;
@@ -90,8 +97,9 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
                       rec.truth_evidence_gain);
     ++i;
   }
-  return md + "\nThe `self-assignment` confusion above has a column per majority behaviour: its modules differ in "
-              "number from seed to seed, so each is counted under the behaviour most of its transitions came from.\n\n";
+  return md +
+         "\nThe `self-assignment` confusion above has a column per majority behaviour: its modules differ in "
+         "number from seed to seed, so each is counted under the behaviour most of its transitions came from.\n\n";
 }
 
 std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
@@ -100,7 +108,8 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
   // Full precision: counts are whole numbers, scores differ by a threshold of nats at -1e6.
   auto list = [](const auto& v) {
     std::string out = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += fmt::format("{}{:.17g}", i ? ", " : "", static_cast<double>(v[i]));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out += fmt::format("{}{:.17g}", i ? ", " : "", static_cast<double>(v[i]));
     return out + "]";
   };
   auto ci = [](const MeanInterval& m) {
@@ -112,23 +121,25 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
     if (!seed.self_assignment) continue;
     const SelfAssignmentRecord& rec = *seed.self_assignment;
     std::string majority = "[";
-    for (std::size_t m = 0; m < rec.majority.size(); ++m) majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
-    seeds += fmt::format("{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
-                         "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
-                         "\"score_by_modules\": {}, \"truth_gain\": {:.17g}, \"truth_evidence_gain\": {:.17g}, \"proposals\": {}, "
-                         "\"iterations\": {}, \"seconds\": {:.6g}}}",
-                         first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
-                         list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain, rec.truth_evidence_gain,
-                         rec.proposals, rec.iterations,
-                         rec.seconds);
+    for (std::size_t m = 0; m < rec.majority.size(); ++m)
+      majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
+    seeds += fmt::format(
+        "{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
+        "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
+        "\"score_by_modules\": {}, \"truth_gain\": {:.17g}, \"truth_evidence_gain\": {:.17g}, \"proposals\": {}, "
+        "\"iterations\": {}, \"seconds\": {:.6g}}}",
+        first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
+        list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain,
+        rec.truth_evidence_gain, rec.proposals, rec.iterations, rec.seconds);
     first = false;
   }
   seeds += "\n    ]";
-  return fmt::format("{{\n    \"behaviours\": {}, \"modules\": {}, \"modules_mean\": {:.6g}, \"seeds_right_count\": {}, "
-                     "\"seeds_one_module\": {}, \"purity\": {:.6g}, \"purity_ci95\": {}, \"ari\": {:.6g}, \"ari_ci95\": {}, "
-                     "\"mean_seconds\": {:.6g},\n    \"seeds\": {}\n  }}",
-                     a.behaviours, list(a.modules), a.mean_modules.mean, a.seeds_right_count, a.seeds_one_module,
-                     a.mean_purity.mean, ci(a.mean_purity), a.mean_ari.mean, ci(a.mean_ari), a.mean_seconds, seeds);
+  return fmt::format(
+      "{{\n    \"behaviours\": {}, \"modules\": {}, \"modules_mean\": {:.6g}, \"seeds_right_count\": {}, "
+      "\"seeds_one_module\": {}, \"purity\": {:.6g}, \"purity_ci95\": {}, \"ari\": {:.6g}, \"ari_ci95\": {}, "
+      "\"mean_seconds\": {:.6g},\n    \"seeds\": {}\n  }}",
+      a.behaviours, list(a.modules), a.mean_modules.mean, a.seeds_right_count, a.seeds_one_module, a.mean_purity.mean,
+      ci(a.mean_purity), a.mean_ari.mean, ci(a.mean_ari), a.mean_seconds, seeds);
 }
 
 }  // namespace mmrl::reports

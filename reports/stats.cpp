@@ -74,17 +74,18 @@ Interval NewcombePairedDifference(const PairedCounts& c, double confidence) {
   const long N = c.N();
   if (N < 1) throw std::invalid_argument("NewcombePairedDifference: no pairs");
   const long ka = c.both + c.a_only, kb = c.both + c.b_only;
-  const double pa = static_cast<double>(ka) / static_cast<double>(N), pb = static_cast<double>(kb) / static_cast<double>(N);
+  const double pa = static_cast<double>(ka) / static_cast<double>(N),
+               pb = static_cast<double>(kb) / static_cast<double>(N);
   const Interval wa = Wilson(ka, N, confidence), wb = Wilson(kb, N, confidence);
   // phi: the correlation of the paired outcomes (0 when a margin is empty).
   const double a = static_cast<double>(c.both), b = static_cast<double>(c.a_only), cc = static_cast<double>(c.b_only),
                d = static_cast<double>(c.neither);
   const double denom = std::sqrt((a + b) * (cc + d) * (a + cc) * (b + d));
   const double phi = denom > 0 ? (a * d - b * cc) / denom : 0.0;
-  const double dl = std::sqrt(std::max(0.0, (pa - wa.lo) * (pa - wa.lo) - 2 * phi * (pa - wa.lo) * (wb.hi - pb) +
-                                                (wb.hi - pb) * (wb.hi - pb)));
-  const double du = std::sqrt(std::max(0.0, (wa.hi - pa) * (wa.hi - pa) - 2 * phi * (wa.hi - pa) * (pb - wb.lo) +
-                                                (pb - wb.lo) * (pb - wb.lo)));
+  const double dl = std::sqrt(
+      std::max(0.0, (pa - wa.lo) * (pa - wa.lo) - 2 * phi * (pa - wa.lo) * (wb.hi - pb) + (wb.hi - pb) * (wb.hi - pb)));
+  const double du = std::sqrt(
+      std::max(0.0, (wa.hi - pa) * (wa.hi - pa) - 2 * phi * (wa.hi - pa) * (pb - wb.lo) + (pb - wb.lo) * (pb - wb.lo)));
   const double diff = pa - pb;
   return {std::max(-1.0, diff - dl), std::min(1.0, diff + du)};
 }

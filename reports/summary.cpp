@@ -49,10 +49,14 @@ Comparison Compare(const AgentRecord& a, const AgentRecord& b) {
                                   "' ran different seeds: the comparison would not be paired");
     }
     const bool sa = a.trials[i].success, sb = b.trials[i].success;
-    if (sa && sb) ++c.pairs.both;
-    else if (sa) ++c.pairs.a_only;
-    else if (sb) ++c.pairs.b_only;
-    else ++c.pairs.neither;
+    if (sa && sb)
+      ++c.pairs.both;
+    else if (sa)
+      ++c.pairs.a_only;
+    else if (sb)
+      ++c.pairs.b_only;
+    else
+      ++c.pairs.neither;
   }
   const long n = c.pairs.N();
   const long ka = c.pairs.both + c.pairs.a_only, kb = c.pairs.both + c.pairs.b_only;
@@ -110,7 +114,8 @@ DiagnosticsSummary Diagnostics(const RunRecord& run, const std::string& name) {
   for (const auto& seed : run.learn_seeds) {
     const DiagnosticsRecord& r = *seed.Agent(name)->diagnostics;
     d.accuracy.push_back(r.steps > 0 ? static_cast<double>(r.correct) / static_cast<double>(r.steps) : 0.0);
-    if (d.confusion.empty()) d.confusion = r.confusion;
+    if (d.confusion.empty())
+      d.confusion = r.confusion;
     else {
       for (std::size_t i = 0; i < r.confusion.size(); ++i) {
         for (std::size_t j = 0; j < r.confusion[i].size(); ++j) d.confusion[i][j] += r.confusion[i][j];
@@ -166,15 +171,18 @@ Summary Summarise(const RunRecord& run) {
   s.learn_seeds = static_cast<int>(run.learn_seeds.size());
   const std::vector<std::string> names = run.AgentNames();
   for (const auto& seed : run.learn_seeds) {
-    if (seed.agents.size() != names.size()) throw std::invalid_argument("Summarise: learning seeds ran different agents");
+    if (seed.agents.size() != names.size())
+      throw std::invalid_argument("Summarise: learning seeds ran different agents");
     for (std::size_t i = 0; i < names.size(); ++i) {
-      if (seed.agents[i].name != names[i]) throw std::invalid_argument("Summarise: learning seeds ran different agents");
+      if (seed.agents[i].name != names[i])
+        throw std::invalid_argument("Summarise: learning seeds ran different agents");
     }
   }
   for (const auto& seed : run.learn_seeds) {
     for (const auto& a : seed.agents) {
       const auto& adaptive = s.adaptive_agents;
-      if (a.stop && std::find(adaptive.begin(), adaptive.end(), a.name) == adaptive.end()) s.adaptive_agents.push_back(a.name);
+      if (a.stop && std::find(adaptive.begin(), adaptive.end(), a.name) == adaptive.end())
+        s.adaptive_agents.push_back(a.name);
     }
   }
   const auto stopped = [&](const std::vector<std::string>& names) {
@@ -184,7 +192,8 @@ Summary Summarise(const RunRecord& run) {
     return false;
   };
   if (!run.learn_seeds.empty()) {  // the budget: an adaptive unit may have stopped before it
-    for (const auto& a : run.learn_seeds[0].agents) s.trials_per_seed = std::max(s.trials_per_seed, static_cast<long>(a.trials.size()));
+    for (const auto& a : run.learn_seeds[0].agents)
+      s.trials_per_seed = std::max(s.trials_per_seed, static_cast<long>(a.trials.size()));
   }
 
   for (std::size_t i = 0; i < names.size(); ++i) {

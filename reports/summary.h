@@ -38,14 +38,14 @@ struct AgentSummary {
 /// Agent A against agent B on the same trial seeds of one learned system.
 struct Comparison {
   std::string a, b;
-  PairedCounts pairs;  ///< over the trials both ran (pairs.N())
+  PairedCounts pairs;       ///< over the trials both ran (pairs.N())
   double difference = 0.0;  ///< rate A - rate B
   Interval interval;        ///< Newcombe paired, 95%
   double fisher_p = 1.0;
   double mcnemar_p = 1.0;
   std::optional<double> barnard_p;       ///< Barnard's unconditional exact p (unpaired; learning seed 0's tests only)
   std::optional<double> paper_fisher_p;  ///< Fisher's p of the paper's own counts, when it reports both
-  bool descriptive_only = false;  ///< A or B stopped by an adaptive budget: these fixed-n tests do not hold
+  bool descriptive_only = false;         ///< A or B stopped by an adaptive budget: these fixed-n tests do not hold
 };
 
 /// One learning seed's table and trial-level tests.
@@ -62,7 +62,7 @@ struct AgentAcross {
   std::vector<double> rates;  ///< by learning seed
   MeanInterval mean;          ///< t over the seeds' rates
   double min = 0.0, max = 0.0;
-  long successes = 0, trials = 0;  ///< pooled (for reference only: trials are not independent across one system)
+  long successes = 0, trials = 0;        ///< pooled (for reference only: trials are not independent across one system)
   std::map<std::string, long> outcomes;  ///< pooled
 };
 
@@ -86,11 +86,11 @@ struct DiagnosticsSummary {
   std::vector<std::vector<long>> confusion;  ///< pooled [true behaviour][module]
   std::vector<SurvivalPoint> latency;        ///< Kaplan-Meier of switch-to-right-module latency, pooled
   long switches = 0, censored = 0;
-  int median_latency = -1;                   ///< steps; -1: the curve never reaches 0.5
-  double identified_within_30 = 0.0;         ///< 1 - S(29): identified within 30 steps (1 s) of a switch
-  double mean_entropy = -1.0;                ///< nats per step; -1 without gates
-  double disagreement = 0.0;                 ///< share of its steps whose state the modules act differently in
-  double costly = 0.0;                       ///< share of its steps acted unlike the true module would
+  int median_latency = -1;            ///< steps; -1: the curve never reaches 0.5
+  double identified_within_30 = 0.0;  ///< 1 - S(29): identified within 30 steps (1 s) of a switch
+  double mean_entropy = -1.0;         ///< nats per step; -1 without gates
+  double disagreement = 0.0;          ///< share of its steps whose state the modules act differently in
+  double costly = 0.0;                ///< share of its steps acted unlike the true module would
 };
 
 /// What self module assignment found over the learning seeds (learn.assignment: self).
@@ -102,9 +102,9 @@ struct SelfAssignmentSummary {
   std::vector<double> worst_purity;  ///< per seed, its least pure module's
   std::vector<double> ari;           ///< per seed, adjusted Rand index against the behaviours
   MeanInterval mean_modules, mean_purity, mean_ari;  ///< t over the seeds
-  int seeds_right_count = 0;         ///< seeds that created exactly `behaviours` modules
-  int seeds_one_module = 0;          ///< seeds that created one module
-  double mean_seconds = 0.0;         ///< assignment + planning per seed
+  int seeds_right_count = 0;                         ///< seeds that created exactly `behaviours` modules
+  int seeds_one_module = 0;                          ///< seeds that created one module
+  double mean_seconds = 0.0;                         ///< assignment + planning per seed
 };
 
 /// The self-assignment summary of `run`, or nullopt when no seed self-assigned.
@@ -113,10 +113,10 @@ std::optional<SelfAssignmentSummary> SummariseSelfAssignment(const RunRecord& ru
 /// Summary of a whole run.
 struct Summary {
   std::vector<SeedSummary> seeds;
-  std::vector<AgentAcross> agents;            ///< in report order
-  std::vector<ContrastSummary> contrasts;     ///< declared, in order, those whose agents ran
-  std::vector<DiagnosticsSummary> diagnostics;  ///< agents with modules, in report order
-  std::vector<std::vector<double>> cross_logloss;  ///< mean over seeds, [model][behaviour's module]
+  std::vector<AgentAcross> agents;                       ///< in report order
+  std::vector<ContrastSummary> contrasts;                ///< declared, in order, those whose agents ran
+  std::vector<DiagnosticsSummary> diagnostics;           ///< agents with modules, in report order
+  std::vector<std::vector<double>> cross_logloss;        ///< mean over seeds, [model][behaviour's module]
   std::optional<SelfAssignmentSummary> self_assignment;  ///< learn.assignment: self only
   int learn_seeds = 0;
   long trials_per_seed = 0;

@@ -38,13 +38,15 @@ const SweepPointRecord* Point(const SweepRecord& sweep, int index) {
 std::string Csv(const SweepRecord& sweep, const SweepSummary& s) {
   std::string out = "point,id";
   for (const auto& a : sweep.axes) out += "," + a;
-  out += ",agent,learn_seeds,trials_per_seed,rate,rate_lo,rate_hi,accuracy,accuracy_lo,accuracy_hi,pooled_successes,"
-         "pooled_trials,pooled_wilson_lo,pooled_wilson_hi,pooled_clopper_pearson_lo,pooled_clopper_pearson_hi";
+  out +=
+      ",agent,learn_seeds,trials_per_seed,rate,rate_lo,rate_hi,accuracy,accuracy_lo,accuracy_hi,pooled_successes,"
+      "pooled_trials,pooled_wilson_lo,pooled_wilson_hi,pooled_clopper_pearson_lo,pooled_clopper_pearson_hi";
   for (const auto& b : s.baselines) {
     for (const char* f : {"diff", "diff_lo", "diff_hi", "p", "holm_p", "bh_p"}) out += fmt::format(",{}_{}", b, f);
   }
-  out += ",min_trials,max_trials,adaptive_baseline,adaptive_seeds_decided,adaptive_log_e,adaptive_ebh,"
-         "median_switch_latency_steps,identified_within_30\n";
+  out +=
+      ",min_trials,max_trials,adaptive_baseline,adaptive_seeds_decided,adaptive_log_e,adaptive_ebh,"
+      "median_switch_latency_steps,identified_within_30\n";
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
     out += fmt::format("{},\"{}\"", c.point, p ? p->id : "");
@@ -88,7 +90,8 @@ std::string Quoted(const std::string& text) {
 std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
   std::string out = "point,id";
   for (const auto& a : sweep.axes) out += "," + a;
-  out += ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,descriptive_only,a_used,b_used\n";
+  out +=
+      ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,descriptive_only,a_used,b_used\n";
   for (const auto& d : s.declared) {
     const SweepPointRecord* p = Point(sweep, d.point);
     for (const auto& c : d.contrasts) {
@@ -98,8 +101,8 @@ std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
       out += fmt::format("{},{}", d.point, Quoted(p ? p->id : ""));
       for (const auto& a : sweep.axes) out += "," + Quoted(p ? Setting(*p, a) : std::string());
       const bool interval = c.mean.HasInterval();
-      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question), c.differences.size(),
-                         c.seeds_a_better, Num(c.mean.mean), interval ? Num(c.mean.ci.lo) : "",
+      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question),
+                         c.differences.size(), c.seeds_a_better, Num(c.mean.mean), interval ? Num(c.mean.ci.lo) : "",
                          interval ? Num(c.mean.ci.hi) : "", Num(c.mean.p), Num(c.holm_p), c.descriptive_only ? 1 : 0,
                          a_used, b_used);
     }
@@ -120,8 +123,8 @@ std::string SelfAssignmentCsv(const SweepRecord& sweep) {
     const auto a = SummariseSelfAssignment(p.run);
     if (!a) continue;
     for (std::size_t k = 0; k < a->modules.size(); ++k) {
-      out += fmt::format("{},{},{},{},{},{},{},{}\n", p.index, Quoted(p.id), a->seeds[k], a->behaviours, a->modules[k], Num(a->purity[k]),
-                         Num(a->worst_purity[k]), Num(a->ari[k]));
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", p.index, Quoted(p.id), a->seeds[k], a->behaviours, a->modules[k],
+                         Num(a->purity[k]), Num(a->worst_purity[k]), Num(a->ari[k]));
     }
   }
   return out;
@@ -130,7 +133,8 @@ std::string SelfAssignmentCsv(const SweepRecord& sweep) {
 std::string SelfAssignmentTable(const SweepRecord& sweep) {
   std::string md;
   auto ci = [](const MeanInterval& m) {
-    return m.HasInterval() ? fmt::format("{:.3f} [{:.3f}, {:.3f}]", m.mean, m.ci.lo, m.ci.hi) : fmt::format("{:.3f}", m.mean);
+    return m.HasInterval() ? fmt::format("{:.3f} [{:.3f}, {:.3f}]", m.mean, m.ci.lo, m.ci.hi)
+                           : fmt::format("{:.3f}", m.mean);
   };
   for (const auto& p : sweep.points) {
     const auto a = SummariseSelfAssignment(p.run);
@@ -149,35 +153,46 @@ std::string SelfAssignmentTable(const SweepRecord& sweep) {
 }
 
 std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figures) {
-  std::string md = fmt::format("# Sweep {}: {} points over {}\n\n", sweep.name, sweep.points.size(),
-                               sweep.axes.empty() ? std::string("(no axes)") : fmt::format("{}", fmt::join(sweep.axes, " x ")));
-  md += fmt::format("Base config `{}`, base seed {}, revision `{}`; {} learning seed(s) per point, the same trial seeds "
-                    "at every point (common random numbers); {:.1f} s. {}\n\n",
-                    sweep.base_config, sweep.seed, sweep.revision, s.learn_seeds, sweep.seconds, sweep.reuse);
-  if (!sweep.sweep_text.empty()) md += "```\n" + sweep.sweep_text + (sweep.sweep_text.back() == '\n' ? "" : "\n") + "```\n\n";
-  md += "Rates and differences are means over learning seeds with Student t 95% intervals across seeds; p-values test "
-        "the per-seed paired differences and are adjusted over every point and gated agent of the sweep, per baseline: "
-        "Holm (family-wise error) and Benjamini-Hochberg (false discovery rate). `best:fixed` is, per seed, the fixed "
-        "module with the best mean on the other seeds. A cell marked * is better than the baseline after Holm (p < 0.05), "
-        "one marked - worse. sweep.csv also has each cell's pooled counts with Wilson and Clopper-Pearson intervals, "
-        "for reference only: they treat the trials of a learned system as independent evidence about the method.\n\n";
+  std::string md =
+      fmt::format("# Sweep {}: {} points over {}\n\n", sweep.name, sweep.points.size(),
+                  sweep.axes.empty() ? std::string("(no axes)") : fmt::format("{}", fmt::join(sweep.axes, " x ")));
+  md += fmt::format(
+      "Base config `{}`, base seed {}, revision `{}`; {} learning seed(s) per point, the same trial seeds "
+      "at every point (common random numbers); {:.1f} s. {}\n\n",
+      sweep.base_config, sweep.seed, sweep.revision, s.learn_seeds, sweep.seconds, sweep.reuse);
+  if (!sweep.sweep_text.empty())
+    md += "```\n" + sweep.sweep_text + (sweep.sweep_text.back() == '\n' ? "" : "\n") + "```\n\n";
+  md +=
+      "Rates and differences are means over learning seeds with Student t 95% intervals across seeds; p-values test "
+      "the per-seed paired differences and are adjusted over every point and gated agent of the sweep, per baseline: "
+      "Holm (family-wise error) and Benjamini-Hochberg (false discovery rate). `best:fixed` is, per seed, the fixed "
+      "module with the best mean on the other seeds. A cell marked * is better than the baseline after Holm (p < "
+      "0.05), "
+      "one marked - worse. sweep.csv also has each cell's pooled counts with Wilson and Clopper-Pearson intervals, "
+      "for reference only: they treat the trials of a learned system as independent evidence about the method.\n\n";
   for (const auto& [b, n] : s.hypotheses) {
-    md += fmt::format("Against {}: {} distinct results among {} cells (points with identical per-seed results count "
-                      "once in the adjustment).\n", b, n, s.cells.size());
+    md += fmt::format(
+        "Against {}: {} distinct results among {} cells (points with identical per-seed results count "
+        "once in the adjustment).\n",
+        b, n, s.cells.size());
   }
   const auto interval = [](const AgentAcross& b) {
-    return b.mean.HasInterval() ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo),
-                                              100 * std::min(1.0, b.mean.ci.hi))
-                                : std::string("-");
+    return b.mean.HasInterval()
+               ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo), 100 * std::min(1.0, b.mean.ci.hi))
+               : std::string("-");
   };
-  const bool gate_only = std::all_of(sweep.axes.begin(), sweep.axes.end(),
-                                     [](const std::string& a) { return a.rfind("gate.", 0) == 0; });
+  const bool gate_only =
+      std::all_of(sweep.axes.begin(), sweep.axes.end(), [](const std::string& a) { return a.rfind("gate.", 0) == 0; });
   if (gate_only) {
-    md += "\n## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval |\n|---|---|---|\n";
-    for (const auto& b : s.baseline_rates) md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean, interval(b));
+    md +=
+        "\n## Baselines (they do not read gate.*: evaluated once per learning seed)\n\n| agent | rate | 95% interval "
+        "|\n|---|---|---|\n";
+    for (const auto& b : s.baseline_rates)
+      md += fmt::format("| {} | {:.1f}% | {} |\n", b.name, 100 * b.mean.mean, interval(b));
   } else {  // the sweep varies what the baselines learn or face: they differ by point
-    md += "\n## Baselines at every point (the sweep varies more than gate.*, so they learn and act anew at each)\n\n"
-          "| point | settings | agent | rate | 95% interval |\n|---|---|---|---|---|\n";
+    md +=
+        "\n## Baselines at every point (the sweep varies more than gate.*, so they learn and act anew at each)\n\n"
+        "| point | settings | agent | rate | 95% interval |\n|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < s.baseline_rates_by_point.size() && i < sweep.points.size(); ++i) {
       for (const auto& b : s.baseline_rates_by_point[i]) {
         md += fmt::format("| {} | {} | {} | {:.1f}% | {} |\n", sweep.points[i].index, sweep.points[i].id, b.name,
@@ -203,8 +218,9 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
         "t tests are not valid for stopped seeds and the table marks none of them (the anytime column carries the "
         "decision, marked * when e-BH decides it). In the heatmap such a cell is marked E (e: worse) instead.\n",
         stop_baseline, 1.0 / stop_alpha, stop_alpha, s.adaptive_hypotheses, s.adaptive_trials_run, s.adaptive_budget,
-        s.adaptive_budget > 0 ? 100.0 * static_cast<double>(s.adaptive_trials_run) / static_cast<double>(s.adaptive_budget)
-                              : 0.0);
+        s.adaptive_budget > 0
+            ? 100.0 * static_cast<double>(s.adaptive_trials_run) / static_cast<double>(s.adaptive_budget)
+            : 0.0);
   }
   md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | n (seeds x trials) | identified |";
   for (const auto& b : s.baselines) md += fmt::format(" vs {} (points, Holm p, BH p) |", b);
@@ -214,8 +230,9 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
   md += "\n";
   for (const auto& c : s.cells) {
     const SweepPointRecord* p = Point(sweep, c.point);
-    const std::string n = c.min_trials == c.max_trials ? fmt::format("{} x {}", c.rate.n, c.max_trials)
-                                                        : fmt::format("{} x {}-{}", c.rate.n, c.min_trials, c.max_trials);
+    const std::string n = c.min_trials == c.max_trials
+                              ? fmt::format("{} x {}", c.rate.n, c.max_trials)
+                              : fmt::format("{} x {}-{}", c.rate.n, c.min_trials, c.max_trials);
     md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {} | {} |", c.point, p ? p->id : "", c.agent, 100 * c.rate.mean,
                       c.rate.HasInterval() ? fmt::format("[{:.1f}, {:.1f}]", 100 * std::max(0.0, c.rate.ci.lo),
                                                          100 * std::min(1.0, c.rate.ci.hi))
@@ -230,19 +247,21 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
       md += fmt::format(" {:+.1f}{} ({}, {}) |", 100 * m.mean, mark, PValue(v.holm_p), PValue(v.bh_p));
     }
     if (adaptive) {
-      md += c.stop ? fmt::format(" {}/{} ({} won), {:.1f}, {}{} |", c.stop->decided, c.stop->seeds, c.stop->agent_better,
-                                 c.stop->log_e, PValue(c.stop->ebh), c.stop->ebh <= c.stop->alpha ? " *" : "")
-                   : " - |";
+      md += c.stop
+                ? fmt::format(" {}/{} ({} won), {:.1f}, {}{} |", c.stop->decided, c.stop->seeds, c.stop->agent_better,
+                              c.stop->log_e, PValue(c.stop->ebh), c.stop->ebh <= c.stop->alpha ? " *" : "")
+                : " - |";
     }
     md += "\n";
   }
   if (std::any_of(s.declared.begin(), s.declared.end(), [](const SweepDeclared& d) { return !d.contrasts.empty(); })) {
-    md += fmt::format("\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
-                      "registry's: are the modules competent, do the gate's choices carry information, ...) at each "
-                      "point, over its learning seeds; Holm p over all {} distinct results of the sweep. Every row "
-                      "is in sweep_contrasts.csv.\n\n| point | settings | contrast | mean difference (points) | 95% "
-                      "interval | seeds A better | p | Holm p (sweep) |\n|---|---|---|---|---|---|---|---|\n",
-                      s.declared_hypotheses);
+    md += fmt::format(
+        "\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
+        "registry's: are the modules competent, do the gate's choices carry information, ...) at each "
+        "point, over its learning seeds; Holm p over all {} distinct results of the sweep. Every row "
+        "is in sweep_contrasts.csv.\n\n| point | settings | contrast | mean difference (points) | 95% "
+        "interval | seeds A better | p | Holm p (sweep) |\n|---|---|---|---|---|---|---|---|\n",
+        s.declared_hypotheses);
     for (const auto& d : s.declared) {
       const SweepPointRecord* p = Point(sweep, d.point);
       for (const auto& c : d.contrasts) {
@@ -259,9 +278,10 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
   if (figures) {
     md += "\n## Figures\n\nThe data behind each figure is the CSV of the same name.\n\n";
     for (const auto& agent : s.gated_agents) {
-      md += fmt::format("![success of {0}](heatmap_success_{0}.png)\n\n![identification of {0}](heatmap_accuracy_{0}.png)\n\n"
-                        "![lines of {0}](lines_{0}.png)\n\n",
-                        agent);
+      md += fmt::format(
+          "![success of {0}](heatmap_success_{0}.png)\n\n![identification of {0}](heatmap_accuracy_{0}.png)\n\n"
+          "![lines of {0}](lines_{0}.png)\n\n",
+          agent);
     }
   }
   return md;
@@ -285,11 +305,12 @@ ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, co
   for (const auto& a : sweep.axes) axes += (axes.empty() ? "" : ", ") + JsonString(a);
   std::string gated;
   for (const auto& a : s.gated_agents) gated += (gated.empty() ? "" : ", ") + JsonString(a);
-  WriteFileAtomically((d / "sweep.json").string(),
-                      fmt::format("{{\"name\": {}, \"base_config\": {}, \"revision\": {}, \"seed\": {}, \"learn_seeds\": {}, "
-                                  "\"axes\": [{}], \"gated_agents\": [{}], \"points\": {}, \"seconds\": {:.3f}}}\n",
-                                  JsonString(sweep.name), JsonString(sweep.base_config), JsonString(sweep.revision),
-                                  sweep.seed, s.learn_seeds, axes, gated, sweep.points.size(), sweep.seconds));
+  WriteFileAtomically(
+      (d / "sweep.json").string(),
+      fmt::format("{{\"name\": {}, \"base_config\": {}, \"revision\": {}, \"seed\": {}, \"learn_seeds\": {}, "
+                  "\"axes\": [{}], \"gated_agents\": [{}], \"points\": {}, \"seconds\": {:.3f}}}\n",
+                  JsonString(sweep.name), JsonString(sweep.base_config), JsonString(sweep.revision), sweep.seed,
+                  s.learn_seeds, axes, gated, sweep.points.size(), sweep.seconds));
   if (!python.empty()) {
     const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/plot_sweep.py", dir});
     files.figures = plot.exit_code == 0;

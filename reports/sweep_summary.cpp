@@ -127,7 +127,8 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
       if (is_baseline || a.name.rfind("fixed-", 0) == 0) rates.push_back(a);
     }
     for (const auto& seed : point.run.learn_seeds) {
-      for (const auto& a : seed.agents) budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
+      for (const auto& a : seed.agents)
+        budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
     }
     for (const auto& agent : s.gated_agents) {
       SweepCell cell;
@@ -172,7 +173,9 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
           cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
         }
       }
-      if (cell.stop) key[""] = Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
+      if (cell.stop)
+        key[""] =
+            Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
       same.push_back(std::move(key));
       s.cells.push_back(std::move(cell));
     }

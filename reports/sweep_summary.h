@@ -19,7 +19,7 @@ namespace mmrl::reports {
 /// One point of a sweep: its settings and its whole run.
 struct SweepPointRecord {
   int index = 0;
-  std::string id;  ///< "gate.lambda=5,gate.window=10"
+  std::string id;                                             ///< "gate.lambda=5,gate.window=10"
   std::vector<std::pair<std::string, std::string>> settings;  ///< the swept keys and their values here
   RunRecord run;
 };
@@ -37,7 +37,7 @@ struct SweepRecord {
 /// A gated agent at one point against one baseline.
 struct SweepContrast {
   std::string baseline;
-  ContrastSummary contrast;  ///< agent - baseline over the learning seeds
+  ContrastSummary contrast;         ///< agent - baseline over the learning seeds
   double holm_p = 1.0, bh_p = 1.0;  ///< adjusted over every (point, gated agent) of the sweep
 };
 
@@ -59,11 +59,11 @@ struct SweepCell {
   int point = 0;
   std::string agent;
   MeanInterval rate;
-  MeanInterval accuracy;  ///< identification accuracy (n = 0 without diagnostics)
+  MeanInterval accuracy;            ///< identification accuracy (n = 0 without diagnostics)
   int median_latency = -1;          ///< steps from a switch to the right module, pooled Kaplan-Meier; -1: never half
   double identified_within_30 = 0;  ///< share of switches identified within 30 steps (pooled)
-  long trials = 0;        ///< per learning seed (the mean when an adaptive budget stopped some early)
-  long min_trials = 0, max_trials = 0;  ///< fewest and most trials on one learning seed
+  long trials = 0;                  ///< per learning seed (the mean when an adaptive budget stopped some early)
+  long min_trials = 0, max_trials = 0;           ///< fewest and most trials on one learning seed
   long pooled_successes = 0, pooled_trials = 0;  ///< over all seeds (for reference: not independent trials)
   Interval wilson, clopper_pearson;              ///< of the pooled counts (for reference only)
   std::vector<SweepContrast> vs;  ///< over the trials both ran on each seed (an adaptive unit may have stopped)
@@ -81,17 +81,18 @@ struct SweepDeclared {
 /// Everything the sweep report shows.
 struct SweepSummary {
   std::vector<std::string> gated_agents, baselines;
-  std::vector<SweepCell> cells;  ///< point-major, then gated agent
+  std::vector<SweepCell> cells;             ///< point-major, then gated agent
   std::vector<AgentAcross> baseline_rates;  ///< the baselines at the first point (they do not read gate.*)
   /// The baselines at every point, by point: they differ between points when the sweep varies
   /// more than gate.* (camera cells, opponent speed, ...).
   std::vector<std::vector<AgentAcross>> baseline_rates_by_point;
   int learn_seeds = 0;
-  std::map<std::string, int> hypotheses;  ///< per baseline: distinct results adjusted over (identical points count once)
-  std::vector<SweepDeclared> declared;    ///< per point: the declared contrasts (oracle - best:fixed, ...)
-  int declared_hypotheses = 0;            ///< distinct results their Holm adjustment runs over
-  int adaptive_hypotheses = 0;            ///< distinct e-values adjusted by e-BH (0: no adaptive budgets)
-  std::string adaptive_baseline;          ///< the stopping rule's baseline and level (one rule per sweep)
+  std::map<std::string, int>
+      hypotheses;                       ///< per baseline: distinct results adjusted over (identical points count once)
+  std::vector<SweepDeclared> declared;  ///< per point: the declared contrasts (oracle - best:fixed, ...)
+  int declared_hypotheses = 0;          ///< distinct results their Holm adjustment runs over
+  int adaptive_hypotheses = 0;          ///< distinct e-values adjusted by e-BH (0: no adaptive budgets)
+  std::string adaptive_baseline;        ///< the stopping rule's baseline and level (one rule per sweep)
   double adaptive_alpha = 0.05;
   long adaptive_trials_run = 0, adaptive_budget = 0;  ///< gated trials run / the trials a fixed budget would run
 };

@@ -15,9 +15,9 @@ namespace mmrl::sim {
 
 /// One object in the image.
 struct ImagePoint {
-  core::Direction direction;   ///< where it is, in the robot's frame
+  core::Direction direction;              ///< where it is, in the robot's frame
   double offset_x = 0.0, offset_y = 0.0;  ///< where it is from the robot, in the field's frame (m)
-  int cell = 0;                ///< CellLayout cell, or NotSeen()
+  int cell = 0;                           ///< CellLayout cell, or NotSeen()
   /// rad in [-pi, pi], counter-clockwise from the heading.
   double Bearing() const { return direction.Radians(); }
 };
@@ -46,7 +46,8 @@ class SectorFinder {
 /// Where the camera stands: the robot's position and the cosine and sine of its heading, taken
 /// once for every object seen in one image.
 struct Viewpoint {
-  Viewpoint(double rx, double ry, double theta) : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
+  Viewpoint(double rx, double ry, double theta)
+      : x(rx), y(ry), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
   double x, y, cos_theta, sin_theta;
 };
 
@@ -55,7 +56,9 @@ class OmniCamera {
  public:
   explicit OmniCamera(const CameraConfig& config);
   /// Image point of an object at (x, y) for a robot at (rx, ry) with heading `theta` (rad).
-  ImagePoint See(double rx, double ry, double theta, double x, double y) const { return See(Viewpoint(rx, ry, theta), x, y); }
+  ImagePoint See(double rx, double ry, double theta, double x, double y) const {
+    return See(Viewpoint(rx, ry, theta), x, y);
+  }
   /// The same, from a viewpoint shared by the objects of one image (the same numbers).
   ImagePoint See(const Viewpoint& at, double x, double y) const;
   /// Only the direction See(at, x, y) gives (no ring, no cell): for a landmark whose bearing is

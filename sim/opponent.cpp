@@ -12,15 +12,31 @@ struct BehaviourRow {
 };
 
 constexpr BehaviourRow kBehaviours[] = {
-    {"stop", [](const OpponentView&, double) { return Vec2{0.0, 0.0}; }},
-    {"left", [](const OpponentView&, double v) { return Vec2{-v, 0.0}; }},
-    {"right", [](const OpponentView&, double v) { return Vec2{v, 0.0}; }},
+    {"stop",
+     [](const OpponentView&, double) {
+       return Vec2{0.0, 0.0};
+     }},
+    {"left",
+     [](const OpponentView&, double v) {
+       return Vec2{-v, 0.0};
+     }},
+    {"right",
+     [](const OpponentView&, double v) {
+       return Vec2{v, 0.0};
+     }},
     // Twice the speed of left and right: with them, five behaviours (the synthetic world moves
     // them two sectors a step).
-    {"fast-left", [](const OpponentView&, double v) { return Vec2{-2.0 * v, 0.0}; }},
-    {"fast-right", [](const OpponentView&, double v) { return Vec2{2.0 * v, 0.0}; }},
+    {"fast-left",
+     [](const OpponentView&, double v) {
+       return Vec2{-2.0 * v, 0.0};
+     }},
+    {"fast-right",
+     [](const OpponentView&, double v) {
+       return Vec2{2.0 * v, 0.0};
+     }},
     // Goes for the ball along x only, keeping its lane: a harder, ball-dependent opponent.
-    {"block", [](const OpponentView& o, double v) {
+    {"block",
+     [](const OpponentView& o, double v) {
        const double dx = o.ball.x - o.self.x;
        return Vec2{std::abs(dx) < 0.02 ? 0.0 : std::copysign(v, dx), 0.0};
      }},

@@ -56,10 +56,11 @@ void TrialSpec::Validate() const {
     if (box->Empty()) {
       if (box == &regions.opponent && box->x_lo > box->x_hi && spawn.opponent_side_margin > 0.0 &&
           box->x_lo - spawn.opponent_side_margin <= box->x_hi + spawn.opponent_side_margin) {
-        throw ParameterError(std::vector<std::string>{"spawn.opponent_side_margin", "field.width"},
-                             fmt::format("spawn.opponent_side_margin = {} m leaves the opponent no room between the side "
-                                         "walls of a {} m field",
-                                         spawn.opponent_side_margin, field.width));
+        throw ParameterError(
+            std::vector<std::string>{"spawn.opponent_side_margin", "field.width"},
+            fmt::format("spawn.opponent_side_margin = {} m leaves the opponent no room between the side "
+                        "walls of a {} m field",
+                        spawn.opponent_side_margin, field.width));
       }
       throw ParameterError({fmt::format("spawn.{}_y_min", body), fmt::format("spawn.{}_y_max", body), "spawn.min_gap"},
                            fmt::format("the {} start band leaves no room for its body ({:.3f} m from each wall)", body,
@@ -72,21 +73,23 @@ void TrialSpec::Validate() const {
       const auto& b = *boxes[j].first;
       const double need = a.radius + b.radius + spawn.min_gap;
       if (MaxDistance(a, b) < need) {
-        throw ParameterError({fmt::format("spawn.{}_y_min", boxes[i].second), fmt::format("spawn.{}_y_max", boxes[i].second),
-                              fmt::format("spawn.{}_y_min", boxes[j].second), fmt::format("spawn.{}_y_max", boxes[j].second),
-                              "spawn.min_gap", "field.width"},
-                             fmt::format("{} and {} can never start {:.3f} m apart (centre to centre) in these bands",
-                                         boxes[i].second, boxes[j].second, need));
+        throw ParameterError(
+            {fmt::format("spawn.{}_y_min", boxes[i].second), fmt::format("spawn.{}_y_max", boxes[i].second),
+             fmt::format("spawn.{}_y_min", boxes[j].second), fmt::format("spawn.{}_y_max", boxes[j].second),
+             "spawn.min_gap", "field.width"},
+            fmt::format("{} and {} can never start {:.3f} m apart (centre to centre) in these bands", boxes[i].second,
+                        boxes[j].second, need));
       }
     }
   }
   for (int k = 0; k < kSpawnProbes; ++k) {
     core::Rng rng(core::SplitMix64(kSpawnProbeSeed + static_cast<std::uint64_t>(k)));
     if (!TrySampleSpawn(*this, rng, kSpawnAttempts)) {
-      throw ParameterError({"spawn.robot_y_min", "spawn.opponent_y_min", "spawn.ball_y_min", "spawn.min_gap", "field.width"},
-                           fmt::format("robot, opponent and ball could not be placed {} m apart in {} draws; widen the "
-                                       "start bands or the field, or lower spawn.min_gap",
-                                       spawn.min_gap, kSpawnAttempts));
+      throw ParameterError(
+          {"spawn.robot_y_min", "spawn.opponent_y_min", "spawn.ball_y_min", "spawn.min_gap", "field.width"},
+          fmt::format("robot, opponent and ball could not be placed {} m apart in {} draws; widen the "
+                      "start bands or the field, or lower spawn.min_gap",
+                      spawn.min_gap, kSpawnAttempts));
     }
   }
 }

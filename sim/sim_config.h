@@ -32,15 +32,19 @@ inline constexpr double kMaxSpeed = 100.0;                               // m/s
 
 /// The walled field, seen from above; the robot starts near y = 0 and the ball lies near y = length.
 struct FieldConfig {
-  double width = 3.0;            ///< m, along x, > 0
-  double length = 4.0;           ///< m, along y, > 0
-  double wall_thickness = 0.1;   ///< m, > 0
+  double width = 3.0;           ///< m, along x, > 0
+  double length = 4.0;          ///< m, along y, > 0
+  double wall_thickness = 0.1;  ///< m, > 0
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("width", s.width, Spec("m", "field size across (x)").AtLeast(kMinFieldLength).AtMost(kMaxFieldLength));
-    v("length", s.length, Spec("m", "field size from the robot's end wall to the far end (y)").AtLeast(kMinFieldLength).AtMost(kMaxFieldLength));
-    v("wall_thickness", s.wall_thickness, Spec("m", "thickness of the walls").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("length", s.length,
+      Spec("m", "field size from the robot's end wall to the far end (y)")
+          .AtLeast(kMinFieldLength)
+          .AtMost(kMaxFieldLength));
+    v("wall_thickness", s.wall_thickness,
+      Spec("m", "thickness of the walls").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
   }
 };
 
@@ -59,26 +63,37 @@ struct RobotConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("half_length", s.half_length, Spec("m", "half the body length along the heading").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("half_length", s.half_length,
+      Spec("m", "half the body length along the heading").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
     v("half_width", s.half_width, Spec("m", "half the body width").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
-    v("density", s.density, Spec("kg/m^2", "mass per area (mass = 4 half_length half_width density)").AtLeast(kMinDensity).AtMost(kMaxDensity));
-    v("wheel_base", s.wheel_base, Spec("m", "distance between the two wheels").AtLeast(kMinBodyLength).AtMost(2 * kMaxBodyLength));
+    v("density", s.density,
+      Spec("kg/m^2", "mass per area (mass = 4 half_length half_width density)")
+          .AtLeast(kMinDensity)
+          .AtMost(kMaxDensity));
+    v("wheel_base", s.wheel_base,
+      Spec("m", "distance between the two wheels").AtLeast(kMinBodyLength).AtMost(2 * kMaxBodyLength));
     v("max_wheel_force", s.max_wheel_force, Spec("N", "force per wheel at command 1").Above(0).AtMost(kMaxForce));
     v("linear_damping", s.linear_damping, Spec("1/s", "floor rolling resistance").AtLeast(0).AtMost(kMaxDamping));
     v("angular_damping", s.angular_damping, Spec("1/s", "resistance to turning").AtLeast(0).AtMost(kMaxDamping));
-    v("catch_depth", s.catch_depth, Spec("m", "depth of the catch zone beyond the ball radius").Above(0).AtMost(kMaxBodyLength));
-    v("catch_half_width", s.catch_half_width, Spec("m", "half width of the catch zone").Above(0).AtMost(kMaxBodyLength));
+    v("catch_depth", s.catch_depth,
+      Spec("m", "depth of the catch zone beyond the ball radius").Above(0).AtMost(kMaxBodyLength));
+    v("catch_half_width", s.catch_half_width,
+      Spec("m", "half width of the catch zone").Above(0).AtMost(kMaxBodyLength));
     v("wheel_levels", s.wheel_levels,
-      Spec("", "command levels per wheel; actions = every (left, right) pair").AtLeast(-1).AtMost(1).NonEmpty().Unique());
+      Spec("", "command levels per wheel; actions = every (left, right) pair")
+          .AtLeast(-1)
+          .AtMost(1)
+          .NonEmpty()
+          .Unique());
   }
 };
 
 /// The ball: a light disc pushed by robot and opponent.
 struct BallConfig {
-  double radius = 0.05;          ///< m, > 0
-  double density = 10.0;         ///< kg/m^2, > 0
-  double linear_damping = 1.0;   ///< 1/s, rolling friction, >= 0
-  double restitution = 0.3;      ///< [0, 1]
+  double radius = 0.05;         ///< m, > 0
+  double density = 10.0;        ///< kg/m^2, > 0
+  double linear_damping = 1.0;  ///< 1/s, rolling friction, >= 0
+  double restitution = 0.3;     ///< [0, 1]
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -91,28 +106,32 @@ struct BallConfig {
 
 /// The opponent: a heavy box that follows one behaviour, switching after a fixed period.
 struct OpponentConfig {
-  double half_size = 0.15;        ///< m, > 0
-  double density = 200.0;         ///< kg/m^2, > 0 (heavy: pushing it does not move it much)
-  double speed = 0.4;             ///< m/s for the moving behaviours, > 0
-  double switch_period = 2.0;     ///< s between behaviour draws, > 0
+  double half_size = 0.15;     ///< m, > 0
+  double density = 200.0;      ///< kg/m^2, > 0 (heavy: pushing it does not move it much)
+  double speed = 0.4;          ///< m/s for the moving behaviours, > 0
+  double switch_period = 2.0;  ///< s between behaviour draws, > 0
   std::vector<std::string> behaviours = {"stop", "left", "right"};  ///< names, see opponent.h
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("half_size", s.half_size, Spec("m", "half the side of the square body").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
-    v("density", s.density, Spec("kg/m^2", "mass per area (heavy: the robot cannot shove it)").AtLeast(kMinDensity).AtMost(kMaxDensity));
+    v("half_size", s.half_size,
+      Spec("m", "half the side of the square body").AtLeast(kMinBodyLength).AtMost(kMaxBodyLength));
+    v("density", s.density,
+      Spec("kg/m^2", "mass per area (heavy: the robot cannot shove it)").AtLeast(kMinDensity).AtMost(kMaxDensity));
     v("speed", s.speed, Spec("m/s", "speed of the moving behaviours").Above(0).AtMost(kMaxSpeed));
     v("switch_period", s.switch_period, Spec("s", "time between behaviour draws").Above(0));
     v("behaviours", s.behaviours,
-      Spec("", "behaviours drawn uniformly every switch_period").NonEmpty().Unique().OneOf(IsKnownBehaviour, KnownBehaviourNames,
-                                                                                          "behaviour"));
+      Spec("", "behaviours drawn uniformly every switch_period")
+          .NonEmpty()
+          .Unique()
+          .OneOf(IsKnownBehaviour, KnownBehaviourNames, "behaviour"));
   }
 };
 
 /// The omni-directional camera: bearing sectors x image-radius rings (see omni_camera.h).
 struct CameraConfig {
-  int sectors = 8;                                 ///< bearing sectors, >= 1
-  double mirror_scale = 0.5;                       ///< m; image radius r = d / (d + mirror_scale), > 0
+  int sectors = 8;                                         ///< bearing sectors, >= 1
+  double mirror_scale = 0.5;                               ///< m; image radius r = d / (d + mirror_scale), > 0
   std::vector<double> ring_edges = {0.4, 0.6, 0.75, 0.9};  ///< increasing image radii in (0, 1); last = visible limit
   int heading_sectors = 1;  ///< bearing sectors of the far goal's centre, a third state factor; 1: none (the paper)
 
@@ -121,14 +140,16 @@ struct CameraConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("sectors", s.sectors, Spec("", "bearing sectors around the robot, sector 0 centred ahead").AtLeast(1).AtMost(360));
+    v("sectors", s.sectors,
+      Spec("", "bearing sectors around the robot, sector 0 centred ahead").AtLeast(1).AtMost(360));
     v("mirror_scale", s.mirror_scale, Spec("m", "mirror mapping r = d / (d + mirror_scale)").Above(0));
     v("ring_edges", s.ring_edges,
       Spec("", "image-radius ring edges; beyond the last: not seen").Above(0).Below(1).NonEmpty().Increasing());
     v("heading_sectors", s.heading_sectors,
-      Spec("", "heading factor: the far goal centre's bearing sector (sector 0 centred ahead) joins the state as a "
-               "third factor; the opponent model becomes P(o'|o,h,a) and a shared heading model P(h'|h,a) is fitted. "
-               "1: no heading factor (the paper's state)")
+      Spec("",
+           "heading factor: the far goal centre's bearing sector (sector 0 centred ahead) joins the state as a "
+           "third factor; the opponent model becomes P(o'|o,h,a) and a shared heading model P(h'|h,a) is fitted. "
+           "1: no heading factor (the paper's state)")
           .AtLeast(1)
           .AtMost(64));
   }
@@ -144,11 +165,14 @@ struct EpisodeConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("control_period", s.control_period, Spec("s", "time per action (the paper's 33 ms image rate)").Above(0).AtMost(10));
+    v("control_period", s.control_period,
+      Spec("s", "time per action (the paper's 33 ms image rate)").Above(0).AtMost(10));
     v("substeps", s.substeps, Spec("", "physics steps per control period").AtLeast(1).AtMost(1000));
     v("max_steps", s.max_steps, Spec("", "control steps before a timeout").AtLeast(1));
-    v("velocity_iterations", s.velocity_iterations, Spec("", "Box2D velocity solver iterations").AtLeast(1).AtMost(1000));
-    v("position_iterations", s.position_iterations, Spec("", "Box2D position solver iterations").AtLeast(1).AtMost(1000));
+    v("velocity_iterations", s.velocity_iterations,
+      Spec("", "Box2D velocity solver iterations").AtLeast(1).AtMost(1000));
+    v("position_iterations", s.position_iterations,
+      Spec("", "Box2D position solver iterations").AtLeast(1).AtMost(1000));
   }
 };
 
@@ -157,14 +181,15 @@ struct SpawnConfig {
   double robot_y_min = 0.3, robot_y_max = 0.8;        ///< m
   double opponent_y_min = 1.6, opponent_y_max = 2.2;  ///< m
   double ball_y_min = 2.8, ball_y_max = 3.6;          ///< m
-  double heading_spread = 0.5;   ///< rad; heading drawn in +y +- spread, >= 0
-  double min_gap = 0.1;          ///< m of free space between any two bodies at the start, >= 0
+  double heading_spread = 0.5;                        ///< rad; heading drawn in +y +- spread, >= 0
+  double min_gap = 0.1;                               ///< m of free space between any two bodies at the start, >= 0
   double opponent_side_margin = 0.0;  ///< m; the opponent starts at least this much further from the side walls, >= 0
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("robot_y_min", s.robot_y_min, Spec("m", "robot start band, from the robot's end wall").AtLeast(0));
-    v("robot_y_max", s.robot_y_max, Spec("m", "end of the robot start band (>= robot_y_min, <= field.length)").AtLeast(0));
+    v("robot_y_max", s.robot_y_max,
+      Spec("m", "end of the robot start band (>= robot_y_min, <= field.length)").AtLeast(0));
     v("opponent_y_min", s.opponent_y_min, Spec("m", "opponent start band").AtLeast(0));
     v("opponent_y_max", s.opponent_y_max, Spec("m", "end of the opponent start band").AtLeast(0));
     v("ball_y_min", s.ball_y_min, Spec("m", "ball start band").AtLeast(0));
@@ -172,8 +197,10 @@ struct SpawnConfig {
     v("heading_spread", s.heading_spread, Spec("rad", "robot heading drawn in +y +- spread").AtLeast(0));
     v("min_gap", s.min_gap, Spec("m", "free space between any two bodies at the start").AtLeast(0));
     v("opponent_side_margin", s.opponent_side_margin,
-      Spec("m", "the opponent starts at least this much further from the side walls (x = 0 and x = field.width), so a "
-                "moving opponent is not pinned at a wall at once").AtLeast(0));
+      Spec("m",
+           "the opponent starts at least this much further from the side walls (x = 0 and x = field.width), so a "
+           "moving opponent is not pinned at a wall at once")
+          .AtLeast(0));
   }
 };
 
@@ -194,19 +221,27 @@ struct SyntheticConfig {
   double move_prob = 0.9;      ///< per step, a moving behaviour moves one sector its way, [0, 1]
   double noise = 0.05;         ///< per step, any behaviour otherwise moves one sector either way, [0, 1]
   double approach_prob = 0.1;  ///< per approach action, the ball comes one ring nearer, (0, 1]
-  bool random_start = false;   ///< the ball starts at a uniformly drawn ring (exploration sets it with explore.spawn_anywhere)
+  bool random_start =
+      false;  ///< the ball starts at a uniformly drawn ring (exploration sets it with explore.spawn_anywhere)
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("enabled", s.enabled,
-      Spec("", "run the discrete synthetic world (no Box2D): the positive control of explore, fit, plan, gate "
-               "and diagnostics, with a per-step KL between behaviours set by move_prob and noise"));
-    v("move_prob", s.move_prob, Spec("", "synthetic world: chance per step that left/right move one sector their way").AtLeast(0).AtMost(1));
-    v("noise", s.noise, Spec("", "synthetic world: chance per step that the opponent otherwise moves one sector either way").AtLeast(0).AtMost(1));
+      Spec("",
+           "run the discrete synthetic world (no Box2D): the positive control of explore, fit, plan, gate "
+           "and diagnostics, with a per-step KL between behaviours set by move_prob and noise"));
+    v("move_prob", s.move_prob,
+      Spec("", "synthetic world: chance per step that left/right move one sector their way").AtLeast(0).AtMost(1));
+    v("noise", s.noise,
+      Spec("", "synthetic world: chance per step that the opponent otherwise moves one sector either way")
+          .AtLeast(0)
+          .AtMost(1));
     v("approach_prob", s.approach_prob,
       Spec("", "synthetic world: chance that an approach action brings the ball one ring nearer").Above(0).AtMost(1));
     v("random_start", s.random_start,
-      Spec("", "synthetic world: the ball starts at a uniformly drawn ring (set for exploration by explore.spawn_anywhere)"));
+      Spec("",
+           "synthetic world: the ball starts at a uniformly drawn ring (set for exploration by "
+           "explore.spawn_anywhere)"));
   }
 };
 

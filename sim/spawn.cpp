@@ -36,7 +36,9 @@ double MaxDistance(const SpawnRegions::Box& a, const SpawnRegions::Box& b) {
 std::optional<Spawn> TrySampleSpawn(const TrialSpec& spec, core::Rng& rng, int max_attempts) {
   const SpawnRegions reg = SpawnRegionsOf(spec);
   const double gap = spec.spawn.min_gap;
-  auto draw = [&](const SpawnRegions::Box& b) { return Vec2{rng.Uniform(b.x_lo, b.x_hi), rng.Uniform(b.y_lo, b.y_hi)}; };
+  auto draw = [&](const SpawnRegions::Box& b) {
+    return Vec2{rng.Uniform(b.x_lo, b.x_hi), rng.Uniform(b.y_lo, b.y_hi)};
+  };
   for (int attempt = 0; attempt < max_attempts; ++attempt) {
     Spawn out;
     const Vec2 robot = draw(reg.robot);

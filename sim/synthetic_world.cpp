@@ -59,12 +59,14 @@ void ValidateSynthetic(const TrialSpec& spec) {
   }
   for (const auto& name : spec.opponent.behaviours) {
     if (name != "stop" && name != "left" && name != "right" && name != "fast-left" && name != "fast-right") {
-      throw ParameterError("opponent.behaviours",
-                           fmt::format("the synthetic world knows stop, left, right, fast-left and fast-right, got '{}'", name));
+      throw ParameterError(
+          "opponent.behaviours",
+          fmt::format("the synthetic world knows stop, left, right, fast-left and fast-right, got '{}'", name));
     }
     if (std::abs(Direction(name)) == 2 && sectors < 5) {  // with 4, +2 and -2 land alike; with 3, +-2 is -+1
-      throw ParameterError(std::vector<std::string>{"camera.sectors", "opponent.behaviours"},
-                           fmt::format("the synthetic world's '{}' moves two sectors: it needs >= 5 sectors, got {}", name, sectors));
+      throw ParameterError(
+          std::vector<std::string>{"camera.sectors", "opponent.behaviours"},
+          fmt::format("the synthetic world's '{}' moves two sectors: it needs >= 5 sectors, got {}", name, sectors));
     }
   }
 }
@@ -72,7 +74,7 @@ void ValidateSynthetic(const TrialSpec& spec) {
 std::vector<double> SyntheticMoveLaw(const SyntheticConfig& config, const std::string& name) {
   const int d = Direction(name);
   const double p = d != 0 ? config.move_prob : 0.0;
-  const double jitter = (1.0 - p) * config.noise / 2;  // each way
+  const double jitter = (1.0 - p) * config.noise / 2;                                      // each way
   std::vector<double> law = {0.0, jitter, (1.0 - p) * (1.0 - config.noise), jitter, 0.0};  // -2, -1, 0, +1, +2
   law[static_cast<std::size_t>(d + 2)] += p;
   return law;
@@ -87,7 +89,8 @@ double SyntheticKl(const SyntheticConfig& config, const std::string& i, const st
   return kl;
 }
 
-TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
+TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed,
+                              const TrialOptions& options) {
   core::Rng rng(seed);
   TrialResult result;
   const core::CellLayout cells = spec.camera.Layout();
@@ -121,8 +124,10 @@ TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::ui
     }
     result.steps = step + 1;
     core::Observation next{cells.Cell(0, ring), cells.Cell(sector, 0), obs.true_behaviour, {}, {}, 0};
-    if (collided) next.opp_cell = cells.Terminal();
-    else if (caught) next.ball_cell = cells.Terminal();
+    if (collided)
+      next.opp_cell = cells.Terminal();
+    else if (caught)
+      next.ball_cell = cells.Terminal();
     if (options.on_transition) options.on_transition(obs, action, next);
     RecordStep(agent, obs, action, step, Schematic(spec, ring, sector, caught), result, options);
     if (collided) {

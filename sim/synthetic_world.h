@@ -23,7 +23,8 @@ struct TrialOptions;
 void ValidateSynthetic(const TrialSpec& spec);
 
 /// One episode in the synthetic world: the same contract as RunTrial (sim/trial.h).
-TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options);
+TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed,
+                              const TrialOptions& options);
 
 /// The opponent's sector step under behaviour `name`: its probabilities of moving -2, -1, 0, +1,
 /// +2 sectors (counter-clockwise positive) per control step.

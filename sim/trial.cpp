@@ -25,8 +25,8 @@ core::Observation Observe(const BodyPositions& p, const OmniCamera& camera, cons
   const ImagePoint ball = camera.See(at, p.ball_x, p.ball_y);
   const ImagePoint opp = camera.See(at, p.opp_x, p.opp_y);
   const core::Direction to_landmark = OmniCamera::Toward(at, landmark.x, landmark.y);  // its bearing only
-  return {ball.cell, opp.cell, behaviour, ball.direction, to_landmark,
-          camera.Layout().headings > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
+  return {ball.cell,      opp.cell,    behaviour,
+          ball.direction, to_landmark, camera.Layout().headings > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
 }
 
 bool Finite(const BodyPositions& p) {
@@ -38,20 +38,28 @@ bool Finite(const BodyPositions& p) {
 
 const char* OutcomeName(Outcome o) {
   switch (o) {
-    case Outcome::kCaught: return "caught";
-    case Outcome::kCollided: return "collided";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kInvalid: return "invalid";
+    case Outcome::kCaught:
+      return "caught";
+    case Outcome::kCollided:
+      return "collided";
+    case Outcome::kTimeout:
+      return "timeout";
+    case Outcome::kInvalid:
+      return "invalid";
   }
   return "unknown";
 }
 
 long& OutcomeCounts::Of(Outcome o) {
   switch (o) {
-    case Outcome::kCaught: return caught;
-    case Outcome::kCollided: return collided;
-    case Outcome::kTimeout: return timeout;
-    case Outcome::kInvalid: return invalid;
+    case Outcome::kCaught:
+      return caught;
+    case Outcome::kCollided:
+      return collided;
+    case Outcome::kTimeout:
+      return timeout;
+    case Outcome::kInvalid:
+      return invalid;
   }
   return invalid;
 }
@@ -72,13 +80,25 @@ void RecordStep(const core::Agent& agent, const core::Observation& obs, int acti
       for (double g : gates) entropy -= g > 0.0 ? g * std::log(g) : 0.0;
     }
     result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
-                            static_cast<std::int8_t>(obs.true_behaviour), static_cast<std::int8_t>(agent.ActiveModule()),
-                            static_cast<std::int8_t>(obs.heading), static_cast<float>(entropy)});
+                            static_cast<std::int8_t>(obs.true_behaviour),
+                            static_cast<std::int8_t>(agent.ActiveModule()), static_cast<std::int8_t>(obs.heading),
+                            static_cast<float>(entropy)});
   }
   if (options.record_trace) {
     const auto gates = agent.Gates();
-    result.trace.push_back({step, at.robot_x, at.robot_y, at.robot_theta, at.ball_x, at.ball_y, at.opp_x, at.opp_y,
-                            obs.true_behaviour, obs.ball_cell, obs.opp_cell, action, agent.ActiveModule(),
+    result.trace.push_back({step,
+                            at.robot_x,
+                            at.robot_y,
+                            at.robot_theta,
+                            at.ball_x,
+                            at.ball_y,
+                            at.opp_x,
+                            at.opp_y,
+                            obs.true_behaviour,
+                            obs.ball_cell,
+                            obs.opp_cell,
+                            action,
+                            agent.ActiveModule(),
                             {gates.begin(), gates.end()}});
   }
 }
@@ -123,8 +143,10 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       break;
     }
     core::Observation next = Observe(at, camera, headings, landmark, obs.true_behaviour);
-    if (world.Collided()) next.opp_cell = cells.Terminal();
-    else if (caught) next.ball_cell = cells.Terminal();
+    if (world.Collided())
+      next.opp_cell = cells.Terminal();
+    else if (caught)
+      next.ball_cell = cells.Terminal();
 
     if (options.on_transition) options.on_transition(obs, action, next);
     if (options.record_brief || options.record_trace) RecordStep(agent, obs, action, step, at, result, options);

@@ -33,11 +33,11 @@ struct TraceStep {
   double robot_x = 0, robot_y = 0, robot_theta = 0;  ///< m, m, rad
   double ball_x = 0, ball_y = 0;                     ///< m
   double opp_x = 0, opp_y = 0;                       ///< m
-  int behaviour = 0;  ///< opponent behaviour during the step
-  int ball_cell = 0;  ///< observed cells before the step
+  int behaviour = 0;                                 ///< opponent behaviour during the step
+  int ball_cell = 0;                                 ///< observed cells before the step
   int opp_cell = 0;
-  int action = 0;     ///< action taken
-  int module = -1;    ///< agent's active module (-1: none)
+  int action = 0;             ///< action taken
+  int module = -1;            ///< agent's active module (-1: none)
   std::vector<double> gates;  ///< agent's gating signals (empty: none)
 };
 
@@ -55,12 +55,12 @@ struct StepBrief {
 /// What a trial returns.
 struct TrialResult {
   Outcome outcome = Outcome::kTimeout;
-  int steps = 0;                 ///< control steps taken
-  bool collided = false;         ///< the robot touched the opponent
+  int steps = 0;                         ///< control steps taken
+  bool collided = false;                 ///< the robot touched the opponent
   double final_ball_distance = 0.0;      ///< m, robot centre to ball centre at the end
   double final_opponent_distance = 0.0;  ///< m, robot centre to opponent centre at the end
-  std::vector<TraceStep> trace;  ///< per-step record, when asked for
-  std::vector<StepBrief> brief;  ///< per-step brief, when asked for
+  std::vector<TraceStep> trace;          ///< per-step record, when asked for
+  std::vector<StepBrief> brief;          ///< per-step brief, when asked for
 
   bool Success() const { return outcome == Outcome::kCaught; }
 };

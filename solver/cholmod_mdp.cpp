@@ -16,7 +16,8 @@ struct CholmodMdp::State {
 };
 
 CholmodMdp::CholmodMdp(const SparseMdp& mdp) : mdp_(mdp), state_(std::make_unique<State>()) {
-  if (mdp.held.Active()) throw std::invalid_argument("CholmodMdp: held actions (decisions at state changes) are not supported");
+  if (mdp.held.Active())
+    throw std::invalid_argument("CholmodMdp: held actions (decisions at state changes) are not supported");
   cholmod_start(&state_->common);
   for (const auto& p : mdp.P) state_->views.push_back(CholmodView(p));
 }
@@ -42,7 +43,8 @@ double CholmodMdp::SweepBlock(int, double discount, const Eigen::VectorXd& V, Ei
     if (!cholmod_sdmult(&state_->views[static_cast<std::size_t>(a)], 1, alpha, beta, &x, &y, &state_->common)) {
       throw std::runtime_error("cholmod_sdmult failed");
     }
-    for (int s = 0; s < S; ++s) Q(s, a) = mdp_.terminal[static_cast<std::size_t>(s)] ? 0.0 : mdp_.R(s, a) + discount * pv[s];
+    for (int s = 0; s < S; ++s)
+      Q(s, a) = mdp_.terminal[static_cast<std::size_t>(s)] ? 0.0 : mdp_.R(s, a) + discount * pv[s];
   }
   return MaxOverActions(Q, V, next, 0, S);
 }

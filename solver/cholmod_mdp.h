@@ -24,7 +24,8 @@ class CholmodMdp {
   void Validate() const { mdp_.Validate(); }
   int SweepBlocks() const { return 1; }
   /// The whole sweep (block 0), as SparseMdp::SweepBlock computes it.
-  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
+  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
+                    Eigen::VectorXd& next) const;
 
  private:
   struct State;

@@ -5,7 +5,8 @@
 namespace mmrl::solver {
 
 DenseMdp ToDense(const SparseMdp& mdp) {
-  if (mdp.held.Active()) throw std::invalid_argument("ToDense: held actions (decisions at state changes) are not supported");
+  if (mdp.held.Active())
+    throw std::invalid_argument("ToDense: held actions (decisions at state changes) are not supported");
   DenseMdp d;
   const int S = mdp.States();
   for (const auto& p : mdp.P) {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "common/check.h"
-#include "solver/sweep_max.h"
 #include "solver/simd.h"
+#include "solver/sweep_max.h"
 
 namespace mmrl::solver {
 namespace {
@@ -30,7 +30,8 @@ void FactoredMdp::Densify(double min_density) {
   Pb_dense.clear();
   Po_dense.clear();
   Ph_dense.clear();
-  const double full = static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nh) * no * no);
+  const double full =
+      static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nh) * no * no);
   if (Actions() == 0 || (nh == 1 && static_cast<double>(NonZeros()) < min_density * full)) return;
   for (const Factor& f : Pb) Pb_dense.emplace_back(f);
   for (const Factor& f : Po) Po_dense.emplace_back(f);
@@ -75,7 +76,8 @@ void FactoredMdp::Validate() const {
     throw std::invalid_argument("FactoredMdp: R must be S x A = " + std::to_string(States()) + " x " +
                                 std::to_string(Actions()));
   }
-  if (static_cast<int>(terminal.size()) != States()) throw std::invalid_argument("FactoredMdp: terminal must have S flags");
+  if (static_cast<int>(terminal.size()) != States())
+    throw std::invalid_argument("FactoredMdp: terminal must have S flags");
   held.Check(States(), Actions());
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
@@ -113,8 +115,8 @@ inline __attribute__((always_inline)) Lanes Splat(double x) { return Lanes{x, x,
 //    term of Po is one broadcast, one load and two vector operations for four states (it was a
 //    scalar gather with one dependent addition per term, 60% of the sweep).
 // Out of line so the compiler sees no aliasing between the factor walk and the dense buffers.
-inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, const Factor& po, const double* w, double* t,
-                                                             double* tt, double* u, int b0, int b1, int no) {
+inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, const Factor& po, const double* w,
+                                                             double* t, double* tt, double* u, int b0, int b1, int no) {
   const int* pb_ptr = pb.outerIndexPtr();
   const int* pb_col = pb.innerIndexPtr();
   const double* pb_val = pb.valuePtr();
@@ -178,7 +180,8 @@ inline __attribute__((always_inline)) void KroneckerRowsImpl(const Factor& pb, c
 // The same loops compiled for AVX2 (4 doubles per instruction, still no fused multiply-add, so
 // every sum rounds as in the baseline build: the bits do not depend on which version runs).
 __attribute__((target("avx2"), noinline)) void KroneckerRowsAvx2(const Factor& pb, const Factor& po, const double* w,
-                                                                 double* t, double* tt, double* u, int b0, int b1, int no) {
+                                                                 double* t, double* tt, double* u, int b0, int b1,
+                                                                 int no) {
   KroneckerRowsImpl(pb, po, w, t, tt, u, b0, b1, no);
 }
 
@@ -190,10 +193,12 @@ __attribute__((noinline)) void KroneckerRowsBase(const Factor& pb, const Factor&
 std::atomic<bool> allow_avx2{true};
 
 // tt: scratch of 4 no numbers.
-void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* tt, double* u, int b0, int b1,
-                   int no) {
-  if (UsingAvx2()) KroneckerRowsAvx2(pb, po, w, t, tt, u, b0, b1, no);
-  else KroneckerRowsBase(pb, po, w, t, tt, u, b0, b1, no);
+void KroneckerRows(const Factor& pb, const Factor& po, const double* w, double* t, double* tt, double* u, int b0,
+                   int b1, int no) {
+  if (UsingAvx2())
+    KroneckerRowsAvx2(pb, po, w, t, tt, u, b0, b1, no);
+  else
+    KroneckerRowsBase(pb, po, w, t, tt, u, b0, b1, no);
 }
 
 // At most kStatesPerBlock states per block, at least kMinBlocks blocks where there are ball rows
@@ -251,8 +256,8 @@ void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, 
   }
   using Strided = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
   for (int h = 0; h < m.nh; ++h) {  // over o', with the opponent's law seen from h
-    const Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>> T2h(t2.data() + static_cast<std::ptrdiff_t>(h) * m.no, rows,
-                                                                  m.no, Eigen::OuterStride<>(width));
+    const Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>> T2h(t2.data() + static_cast<std::ptrdiff_t>(h) * m.no,
+                                                                   rows, m.no, Eigen::OuterStride<>(width));
     Strided Uh(u + static_cast<std::ptrdiff_t>(h) * m.no, rows, m.no, Eigen::OuterStride<>(width));
     Uh.noalias() = T2h * m.Po_dense[static_cast<std::size_t>(a) * m.nh + h].transpose();
   }
@@ -325,7 +330,8 @@ void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<in
       for (Factor::InnerIterator ih(ph, h); ih; ++ih) {
         const double p = ib.value() * ih.value();
         const int base = (static_cast<int>(ib.col()) * mdp.nh + static_cast<int>(ih.col())) * mdp.no;
-        for (Factor::InnerIterator io(po, o); io; ++io) row.emplace_back(base + static_cast<int>(io.col()), p * io.value());
+        for (Factor::InnerIterator io(po, o); io; ++io)
+          row.emplace_back(base + static_cast<int>(io.col()), p * io.value());
       }
     }
     return;

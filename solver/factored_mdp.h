@@ -67,7 +67,8 @@ struct FactoredMdp {
   /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
   /// (0 at terminal states; held by `held` when active) and next(s) = max_a Q(s, a); returns
   /// max |next(s) - V(s)| over the block.
-  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
+  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
+                    Eigen::VectorXd& next) const;
 };
 
 /// Appends the entries (s', p) of joint row s of action a (kron(Pb_a, Po_a), or with a heading

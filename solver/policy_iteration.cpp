@@ -44,13 +44,15 @@ Eigen::VectorXd Solve(const Csr& a, const Eigen::VectorXd& b) {
   double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
   umfpack_di_defaults(control);
   int status = umfpack_di_symbolic(n, n, a.ptr.data(), a.col.data(), a.val.data(), &symbolic, control, info);
-  if (status != UMFPACK_OK) throw std::runtime_error("UMFPACK symbolic factorisation failed: " + std::to_string(status));
+  if (status != UMFPACK_OK)
+    throw std::runtime_error("UMFPACK symbolic factorisation failed: " + std::to_string(status));
   status = umfpack_di_numeric(a.ptr.data(), a.col.data(), a.val.data(), symbolic, &numeric, control, info);
   umfpack_di_free_symbolic(&symbolic);
   if (status != UMFPACK_OK) throw std::runtime_error("UMFPACK numeric factorisation failed: " + std::to_string(status));
   Eigen::VectorXd x(n);
   // The arrays are A^T in compressed columns, so solve the transposed system A^T^T x = A x = b.
-  status = umfpack_di_solve(UMFPACK_At, a.ptr.data(), a.col.data(), a.val.data(), x.data(), b.data(), numeric, control, info);
+  status = umfpack_di_solve(UMFPACK_At, a.ptr.data(), a.col.data(), a.val.data(), x.data(), b.data(), numeric, control,
+                            info);
   umfpack_di_free_numeric(&numeric);
   if (status != UMFPACK_OK) throw std::runtime_error("UMFPACK solve failed: " + std::to_string(status));
   return x;
@@ -61,7 +63,8 @@ ValueIterationResult Run(const Model& mdp, const ValueIterationConfig& config, R
   config.Validate();
   mdp.Validate();
   if (mdp.held.Active()) {
-    throw std::invalid_argument("PolicyIteration: held actions (decisions at state changes) are planned by value iteration only");
+    throw std::invalid_argument(
+        "PolicyIteration: held actions (decisions at state changes) are planned by value iteration only");
   }
   const int S = mdp.States(), A = mdp.Actions();
   ValueIterationResult out;
@@ -115,7 +118,8 @@ ValueIterationResult PolicyIteration(const SparseMdp& mdp, const ValueIterationC
 }
 
 ValueIterationResult PolicyIteration(const FactoredMdp& mdp, const ValueIterationConfig& config) {
-  return Run(mdp, config, [&](int s, int a, std::vector<std::pair<int, double>>& row) { KroneckerRow(mdp, a, s, row); });
+  return Run(mdp, config,
+             [&](int s, int a, std::vector<std::pair<int, double>>& row) { KroneckerRow(mdp, a, s, row); });
 }
 
 }  // namespace mmrl::solver

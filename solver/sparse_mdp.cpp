@@ -56,8 +56,8 @@ SparseRows::SparseRows(int size, std::vector<int> row_ptr, std::vector<int> col,
     }
   }
   if (static_cast<std::size_t>(row_ptr_.back()) != col_.size()) {
-    Refuse(Entry("row_ptr", row_ptr_.size() - 1, row_ptr_.back()) + ": must equal nnz = col.size() = " +
-           std::to_string(col_.size()));
+    Refuse(Entry("row_ptr", row_ptr_.size() - 1, row_ptr_.back()) +
+           ": must equal nnz = col.size() = " + std::to_string(col_.size()));
   }
   for (std::size_t s = 0; s < static_cast<std::size_t>(size); ++s) CheckRow(static_cast<int>(s));
 }
@@ -86,7 +86,8 @@ void SparseMdp::Validate() const {
   const int S = States();
   if (P.empty()) throw std::invalid_argument("SparseMdp: at least one action is required");
   if (R.rows() != S || R.cols() != Actions()) {
-    throw std::invalid_argument("SparseMdp: R must be S x A = " + std::to_string(S) + " x " + std::to_string(Actions()));
+    throw std::invalid_argument("SparseMdp: R must be S x A = " + std::to_string(S) + " x " +
+                                std::to_string(Actions()));
   }
   for (const auto& p : P) {
     if (p.Size() != S) throw std::invalid_argument("SparseMdp: every P[a] must be S x S");
@@ -130,8 +131,8 @@ __attribute__((noinline)) double RowDot(const int* rp, const int* col, const dou
 
 int SparseMdp::RowsPerBlock() const {
   const long per_row = States() > 0 ? std::max(1L, NonZeros() / States()) : 1;
-  return static_cast<int>(std::clamp(kEntriesPerBlock / per_row, static_cast<long>(kMinRowsPerBlock),
-                                     static_cast<long>(kMaxRowsPerBlock)));
+  return static_cast<int>(
+      std::clamp(kEntriesPerBlock / per_row, static_cast<long>(kMinRowsPerBlock), static_cast<long>(kMaxRowsPerBlock)));
 }
 
 int SparseMdp::SweepBlocks() const {
@@ -150,8 +151,9 @@ double SparseMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& 
   for (int a = 0; a < Actions(); ++a) {
     const SparseRows& p = P[static_cast<std::size_t>(a)];
     for (int s = begin; s < end; ++s) {
-      Q(s, a) = terminal[static_cast<std::size_t>(s)] ? 0.0
-                                                      : R(s, a) + discount * RowDot(p.RowPtr(), p.Col(), p.Val(), s, V.data());
+      Q(s, a) = terminal[static_cast<std::size_t>(s)]
+                    ? 0.0
+                    : R(s, a) + discount * RowDot(p.RowPtr(), p.Col(), p.Val(), s, V.data());
     }
   }
   held.Apply(begin, end, discount, V, terminal.data(), Q);

@@ -46,10 +46,10 @@ class SparseRows {
 
 /// An MDP: one SparseRows per action, expected rewards, terminal mask.
 struct SparseMdp {
-  std::vector<SparseRows> P;      ///< P[a], row-stochastic
-  Eigen::MatrixXd R;              ///< S x A expected reward of taking a in s
+  std::vector<SparseRows> P;            ///< P[a], row-stochastic
+  Eigen::MatrixXd R;                    ///< S x A expected reward of taking a in s
   std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
-  HeldActions held;               ///< decisions at state changes (held_actions.h); inactive: per step
+  HeldActions held;                     ///< decisions at state changes (held_actions.h); inactive: per step
 
   /// S x A: P_a(s, s), the chance the state stays one step.
   Eigen::MatrixXd StayProbabilities() const;
@@ -72,7 +72,8 @@ struct SparseMdp {
   /// One block of a synchronous sweep: for its states s, Q(s, a) = R(s, a) + gamma sum P V
   /// (0 at terminal states; held by `held` when active) and next(s) = max_a Q(s, a); returns
   /// max |next(s) - V(s)| over the block.
-  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next) const;
+  double SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
+                    Eigen::VectorXd& next) const;
 };
 
 /// Builder for compressed rows, one row at a time, columns strictly increasing within a row.

@@ -35,11 +35,11 @@ struct ValueIterationConfig {
 
 /// What value iteration returns.
 struct ValueIterationResult {
-  Eigen::MatrixXd Q;  ///< S x A action values
-  Eigen::VectorXd V;  ///< S state values
-  int iterations = 0;     ///< sweeps (value iteration) or policy improvements (policy iteration)
-  int sweeps = 0;         ///< Bellman backups over all states and actions
-  double residual = 0.0;  ///< the Bellman residual max |T V - V| of the V before the last backup
+  Eigen::MatrixXd Q;         ///< S x A action values
+  Eigen::VectorXd V;         ///< S state values
+  int iterations = 0;        ///< sweeps (value iteration) or policy improvements (policy iteration)
+  int sweeps = 0;            ///< Bellman backups over all states and actions
+  double residual = 0.0;     ///< the Bellman residual max |T V - V| of the V before the last backup
   double error_bound = 0.0;  ///< guaranteed max |V - V*| (ErrorBound of the residual)
   bool converged = false;
 };

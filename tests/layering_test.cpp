@@ -25,14 +25,17 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"bench/experiment", {"common", "solver", "core", "sim", "bench/config", "bench/runner"}},
     {"bench/planner", {"common", "solver", "bench/config"}},
     {"bench/store", {"common"}},
-    {"bench/micro", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
+    {"bench/micro",
+     {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner"}},
     {"reports", {"common"}},
-    {"app", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
-             "bench/store", "reports"}},
+    {"app",
+     {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
+      "bench/store", "reports"}},
     // Open MPI's ranks, under app/: they implement app's interfaces (app/cluster.h, record_store.h),
     // and of app only main.cpp, which makes the cluster, includes them.
-    {"app/mpi", {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
-                 "bench/store", "reports", "app"}},
+    {"app/mpi",
+     {"common", "solver", "core", "sim", "bench/config", "bench/runner", "bench/experiment", "bench/planner",
+      "bench/store", "reports", "app"}},
 };
 
 // Third-party headers and the only folders that may include them.

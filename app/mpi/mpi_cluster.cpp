@@ -24,9 +24,21 @@ namespace mmrl::app {
 namespace {
 
 enum Op : int {
-  kHasAgent = 20, kHasBlob,
-  kLoadAgent = 1, kSaveAgent, kLoadSeed, kSaveSeed, kLoadBlob, kSaveBlob, kSaveTrace, kSaveUnit, kClaim, kDone, kFailed,
-  kReply = 100, kVerdict
+  kHasAgent = 20,
+  kHasBlob,
+  kLoadAgent = 1,
+  kSaveAgent,
+  kLoadSeed,
+  kSaveSeed,
+  kLoadBlob,
+  kSaveBlob,
+  kSaveTrace,
+  kSaveUnit,
+  kClaim,
+  kDone,
+  kFailed,
+  kReply = 100,
+  kVerdict
 };
 
 void Sleep(std::chrono::microseconds& wait, std::chrono::microseconds cap) {
@@ -46,7 +58,8 @@ void Await(MPI_Request& request, MPI_Status* status) {
 
 void Send(const std::string& bytes, int to, int tag) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw std::runtime_error("mpi: a message of " + std::to_string(bytes.size()) + " bytes is over MPI's 2 GiB count limit");
+    throw std::runtime_error("mpi: a message of " + std::to_string(bytes.size()) +
+                             " bytes is over MPI's 2 GiB count limit");
   }
   MPI_Request r;
   MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &r);
@@ -71,8 +84,16 @@ std::string Receive(int from, int tag, MPI_Status* status) {
 }
 
 wire::Writer& Counts(wire::Writer& w, const bench::SweepCounts& c) {
-  return w.Int(c.explored).Int(c.explore_reused).Int(c.explore_resumed).Int(c.learned).Int(c.learn_reused).Int(c.evaluated)
-      .Int(c.eval_reused).Int(c.eval_resumed).Int(c.trials_run).Int(c.traces);
+  return w.Int(c.explored)
+      .Int(c.explore_reused)
+      .Int(c.explore_resumed)
+      .Int(c.learned)
+      .Int(c.learn_reused)
+      .Int(c.evaluated)
+      .Int(c.eval_reused)
+      .Int(c.eval_resumed)
+      .Int(c.trials_run)
+      .Int(c.traces);
 }
 
 bench::SweepCounts Counts(wire::Reader& r) {
@@ -362,7 +383,8 @@ class MpiCluster final : public Cluster {
     }
     if (!error.empty()) {
       // The store holds every unit finished so far (each is one transaction): a rerun resumes.
-      std::fprintf(stderr, "\nerror: %s\nThe store holds every unit finished so far: run the same command again to resume.\n",
+      std::fprintf(stderr,
+                   "\nerror: %s\nThe store holds every unit finished so far: run the same command again to resume.\n",
                    error.c_str());
       std::fflush(stderr);
       MPI_Abort(MPI_COMM_WORLD, 1);
@@ -397,7 +419,9 @@ class MpiCluster final : public Cluster {
 
 }  // namespace
 
-bool LaunchedByMpirun() { return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr; }
+bool LaunchedByMpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr;
+}
 
 std::unique_ptr<Cluster> MakeMpiCluster(int* argc, char*** argv) { return std::make_unique<MpiCluster>(argc, argv); }
 

@@ -24,8 +24,8 @@ std::string ReadConfigFile(const std::string& path) {
     throw ConfigError(fmt::format("{}: is not a regular file, expected a YAML config file", path));
   }
   if (std::filesystem::file_size(path, ec) > kMaxYamlBytes) {
-    throw ConfigError(fmt::format("{}: {} bytes; a config is at most {} (a few kB is usual): is this the right file?", path,
-                                  std::filesystem::file_size(path, ec), kMaxYamlBytes));
+    throw ConfigError(fmt::format("{}: {} bytes; a config is at most {} (a few kB is usual): is this the right file?",
+                                  path, std::filesystem::file_size(path, ec), kMaxYamlBytes));
   }
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
@@ -38,8 +38,8 @@ void ApplyConfigText(ConfigSchema& schema, const std::string& yaml_text, const s
                      const std::vector<std::string>& overrides) {
   const YAML::Node root = LoadYaml(yaml_text, file);
   if (root.IsMap() && root["base"].IsDefined() && root["sweep"].IsDefined()) {
-    throw ConfigError(fmt::format("{}: a sweep file (it has base: and sweep:), not a config: run it with `mmrl sweep {}`",
-                                  file, file));
+    throw ConfigError(fmt::format(
+        "{}: a sweep file (it has base: and sweep:), not a config: run it with `mmrl sweep {}`", file, file));
   }
   schema.Apply(root, file);
   for (const auto& o : overrides) schema.ApplyOverride(o);
@@ -58,7 +58,8 @@ ConfigError ErrorAtKey(const ConfigSchema& schema, const ParameterError& error, 
   if (set.size() > 1) {
     std::string places;
     for (const auto& [key, where] : set) {
-      places += (places.empty() ? "" : ", ") + key + (where.line > 0 ? fmt::format(" at {}:{}", where.file, where.line) : " on the " + where.file);
+      places += (places.empty() ? "" : ", ") + key +
+                (where.line > 0 ? fmt::format(" at {}:{}", where.file, where.line) : " on the " + where.file);
     }
     message += " [set: " + places + "]";
   }

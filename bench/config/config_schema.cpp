@@ -74,50 +74,70 @@ std::string ConfigSchema::Dump() const {
 }
 
 void ConfigSchema::Add(const std::string& key, double* t, const Spec& spec) {
-  AddEntry(key, "a number", spec, [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); }, [t] { return Show(*t); });
+  AddEntry(
+      key, "a number", spec, [t](const YAML::Node& n) { *t = ParseDouble(Scalar(n)); }, [t] { return Show(*t); });
 }
 void ConfigSchema::Add(const std::string& key, int* t, const Spec& spec) {
-  AddEntry(key, "an integer", spec, [t](const YAML::Node& n) {
-    const long long v = ParseInt(Scalar(n));
-    if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument("'" + n.Scalar() + "' (out of range)");
-    *t = static_cast<int>(v);
-  }, [t] { return std::to_string(*t); });
+  AddEntry(
+      key, "an integer", spec,
+      [t](const YAML::Node& n) {
+        const long long v = ParseInt(Scalar(n));
+        if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument("'" + n.Scalar() + "' (out of range)");
+        *t = static_cast<int>(v);
+      },
+      [t] { return std::to_string(*t); });
 }
 void ConfigSchema::Add(const std::string& key, std::uint64_t* t, const Spec& spec) {
-  AddEntry(key, "an integer >= 0", spec, [t](const YAML::Node& n) {
-    const std::string s = Scalar(n);
-    std::uint64_t v = 0;
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || ptr != s.data() + s.size()) throw std::invalid_argument("'" + s + "'");
-    *t = v;
-  }, [t] { return std::to_string(*t); });
+  AddEntry(
+      key, "an integer >= 0", spec,
+      [t](const YAML::Node& n) {
+        const std::string s = Scalar(n);
+        std::uint64_t v = 0;
+        auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (ec != std::errc() || ptr != s.data() + s.size()) throw std::invalid_argument("'" + s + "'");
+        *t = v;
+      },
+      [t] { return std::to_string(*t); });
 }
 void ConfigSchema::Add(const std::string& key, bool* t, const Spec& spec) {
-  AddEntry(key, "true or false", spec, [t](const YAML::Node& n) {
-    const std::string s = Scalar(n);
-    if (s == "true") *t = true;
-    else if (s == "false") *t = false;
-    else throw std::invalid_argument("'" + s + "'");
-  }, [t] { return std::string(*t ? "true" : "false"); });
+  AddEntry(
+      key, "true or false", spec,
+      [t](const YAML::Node& n) {
+        const std::string s = Scalar(n);
+        if (s == "true")
+          *t = true;
+        else if (s == "false")
+          *t = false;
+        else
+          throw std::invalid_argument("'" + s + "'");
+      },
+      [t] { return std::string(*t ? "true" : "false"); });
 }
 void ConfigSchema::Add(const std::string& key, std::string* t, const Spec& spec) {
-  AddEntry(key, "a name", spec, [t](const YAML::Node& n) { *t = Scalar(n); }, [t] { return *t; });
+  AddEntry(
+      key, "a name", spec, [t](const YAML::Node& n) { *t = Scalar(n); }, [t] { return *t; });
 }
 void ConfigSchema::Add(const std::string& key, std::vector<double>* t, const Spec& spec) {
-  AddEntry(key, "a list of numbers", spec, [t](const YAML::Node& n) {
-    if (!n.IsSequence()) throw std::invalid_argument("not a list");
-    std::vector<double> out;
-    for (const auto& item : n) out.push_back(ParseDouble(Scalar(item)));
-    *t = std::move(out);
-  }, [t] { return ShowList(*t); });
+  AddEntry(
+      key, "a list of numbers", spec,
+      [t](const YAML::Node& n) {
+        if (!n.IsSequence()) throw std::invalid_argument("not a list");
+        std::vector<double> out;
+        for (const auto& item : n) out.push_back(ParseDouble(Scalar(item)));
+        *t = std::move(out);
+      },
+      [t] { return ShowList(*t); });
 }
 void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t, const Spec& spec) {
-  AddEntry(key, "a list of names", spec, [t](const YAML::Node& n) {
-    if (!n.IsSequence()) throw std::invalid_argument("not a list");
-    std::vector<std::string> out;
-    for (const auto& item : n) out.push_back(Scalar(item));
-    *t = std::move(out);
-  }, [t] { return ShowList(*t); });
+  AddEntry(
+      key, "a list of names", spec,
+      [t](const YAML::Node& n) {
+        if (!n.IsSequence()) throw std::invalid_argument("not a list");
+        std::vector<std::string> out;
+        for (const auto& item : n) out.push_back(Scalar(item));
+        *t = std::move(out);
+      },
+      [t] { return ShowList(*t); });
 }
 
 bool ConfigSchema::IsSection(const std::string& key) const {
@@ -129,12 +149,13 @@ void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const
   const auto it = entries_.find(key);
   if (it == entries_.end()) {
     if (IsSection(key)) {
-      throw ConfigError(fmt::format("{}{}: a section, expected its keys below it ({}.<key>: value, or `mmrl keys` for them), "
-                                    "got a single value",
-                                    where.Prefix(), Printable(key), Printable(key)));
+      throw ConfigError(
+          fmt::format("{}{}: a section, expected its keys below it ({}.<key>: value, or `mmrl keys` for them), "
+                      "got a single value",
+                      where.Prefix(), Printable(key), Printable(key)));
     }
-    throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)", where.Prefix(),
-                                  Printable(key)));
+    throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)",
+                                  where.Prefix(), Printable(key)));
   }
   try {
     it->second.set(value);
@@ -159,8 +180,8 @@ void ConfigSchema::Walk(const YAML::Node& node, const std::string& prefix, const
       // whichever YAML gave last without a word.
       const Location here = LocationOf(kv.first, file);
       if (const auto first = in_file_.find(key); first != in_file_.end()) {
-        throw ConfigError(fmt::format("{}{}: set twice in this file (first at line {}); remove one of them", here.Prefix(),
-                                      Printable(key), first->second.line));
+        throw ConfigError(fmt::format("{}{}: set twice in this file (first at line {}); remove one of them",
+                                      here.Prefix(), Printable(key), first->second.line));
       }
       in_file_[key] = here;
       SetOne(key, value, here);

@@ -68,7 +68,7 @@ class ConfigSchema {
 
  private:
   struct Entry {
-    std::string type;                            // "a number", "a list of names", ...
+    std::string type;  // "a number", "a list of names", ...
     Spec spec;
     std::function<void(const YAML::Node&)> set;  // throws std::invalid_argument on bad scalars
     std::function<std::string()> show;           // the current value, canonical text

@@ -11,9 +11,9 @@
 namespace mmrl::bench {
 
 struct MdpManifest {
-  std::string generator;                    ///< "gen_mdp.py", "mmrl export-mdp" (or "")
-  bool lists_files = false;                 ///< false for a meta.json without "files"
-  std::vector<std::string> pb, po, joint;   ///< "files": {"Pb": [...], "Po": [...], "P": [...]}
+  std::string generator;                                      ///< "gen_mdp.py", "mmrl export-mdp" (or "")
+  bool lists_files = false;                                   ///< false for a meta.json without "files"
+  std::vector<std::string> pb, po, joint;                     ///< "files": {"Pb": [...], "Po": [...], "P": [...]}
   std::vector<std::pair<std::string, std::uintmax_t>> bytes;  ///< "mtx_bytes": file -> size
 };
 

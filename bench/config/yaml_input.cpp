@@ -22,9 +22,10 @@ namespace {
 // any other tag (!!python/object, !include, !!binary, ...) asks for a meaning mmrl does not give.
 void Check(const YAML::Node& n, const std::string& file, int depth, long& nodes) {
   if (++nodes > kMaxYamlNodes) {
-    Fail(file, n.Mark(), fmt::format("the document expands to more than {} values (aliases used over and over?); a config "
-                                     "is a few hundred",
-                                     kMaxYamlNodes));
+    Fail(file, n.Mark(),
+         fmt::format("the document expands to more than {} values (aliases used over and over?); a config "
+                     "is a few hundred",
+                     kMaxYamlNodes));
   }
   if (depth > kMaxYamlDepth) Fail(file, n.Mark(), fmt::format("nested more than {} levels deep", kMaxYamlDepth));
   const std::string& tag = n.Tag();
@@ -64,7 +65,7 @@ int SecondDocumentLine(const std::string& text) {
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string_view::npos || line[first] == '#') continue;
     if (!content && !ended && line[0] == '%') continue;  // a directive (%YAML 1.2) before the document
-    if (ended) return number;  // content after "...": a second document
+    if (ended) return number;                            // content after "...": a second document
     content = true;
     if (end == text.size()) break;
   }
@@ -75,17 +76,19 @@ int SecondDocumentLine(const std::string& text) {
 
 YAML::Node LoadYaml(const std::string& text, const std::string& file) {
   if (text.size() > kMaxYamlBytes) {
-    throw ConfigError(fmt::format("{}: {} bytes; a YAML file mmrl reads is at most {} (a config is a few kB): is this the "
-                                  "right file?",
-                                  file, text.size(), kMaxYamlBytes));
+    throw ConfigError(
+        fmt::format("{}: {} bytes; a YAML file mmrl reads is at most {} (a config is a few kB): is this the "
+                    "right file?",
+                    file, text.size(), kMaxYamlBytes));
   }
   // yaml-cpp 0.7's LoadAll loops without end on some malformed input (found by fuzzing:
   // tests/fuzz/crashes/config/), so the first document is read with Load, and a second one is
   // found by its marker: a line "---" or "..." after the first document's content.
   if (const int line = SecondDocumentLine(text); line > 0) {
-    throw ConfigError(fmt::format("{}:{}:1: a second YAML document (after '---' or '...'): a file holds one config, and the rest "
-                                  "would be ignored",
-                                  file, line));
+    throw ConfigError(
+        fmt::format("{}:{}:1: a second YAML document (after '---' or '...'): a file holds one config, and the rest "
+                    "would be ignored",
+                    file, line));
   }
   YAML::Node doc;
   try {

@@ -40,33 +40,39 @@ std::vector<AgentEntry> MakeTable() {
                true, false, true, std::nullopt, Gated("filter", "select"), "gate"});
   t.push_back({"filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", true, false, true,
                std::nullopt, Gated("filter", "qmdp"), "gate"});
-  t.push_back({"hmm-gate",
-               "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
-               true, false, true, std::nullopt, Gated("hmm", "select"), "gate"});
+  t.push_back(
+      {"hmm-gate",
+       "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
+       true, false, true, std::nullopt, Gated("hmm", "select"), "gate"});
   // The paper's future work: modules created and fed from unlabelled experience (learn.assignment: self).
   {
-    AgentEntry self{"self-assignment",
-                    "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
-                    true, false, true, std::nullopt,
-                    [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-                      if (!c.self_system) {
-                        throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
-                      }
-                      return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
-                    },
-                    ""};
+    AgentEntry self{
+        "self-assignment",
+        "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
+        true,
+        false,
+        true,
+        std::nullopt,
+        [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+          if (!c.self_system) {
+            throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
+          }
+          return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
+        },
+        ""};
     self.needs_self = true;
     t.push_back(std::move(self));
   }
   t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
                PaperResult{50, 100}, Modules(core::AgentKind::kOneModule), ""});
-  t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true, false,
-               std::nullopt, Modules(core::AgentKind::kOracle), ""});
+  t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true,
+               false, std::nullopt, Modules(core::AgentKind::kOracle), ""});
   t.push_back({"shuffled-gate",
-               "control: modules replayed in runs drawn from multi-module's own, blind to the observations", true, false,
-               false, std::nullopt,
+               "control: modules replayed in runs drawn from multi-module's own, blind to the observations", true,
+               false, false, std::nullopt,
                [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-                 if (!c.gate_runs) throw std::invalid_argument("agent 'shuffled-gate' needs multi-module's module runs");
+                 if (!c.gate_runs)
+                   throw std::invalid_argument("agent 'shuffled-gate' needs multi-module's module runs");
                  return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
                },
                "", true});
@@ -84,14 +90,14 @@ std::vector<AgentEntry> MakeTable() {
   // Controls: one module for the whole trial, no gate, for every behaviour's module. They show
   // what identification can add over simply picking a module (the gate study's baseline).
   for (const auto& behaviour : sim::BehaviourNames()) {
-    t.push_back({"fixed-" + behaviour,
-                 "control: the '" + behaviour + "' module for the whole trial, no gate", true, false, false,
-                 std::nullopt, [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+    t.push_back({"fixed-" + behaviour, "control: the '" + behaviour + "' module for the whole trial, no gate", true,
+                 false, false, std::nullopt,
+                 [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                    const auto& names = c.system->map.Names();
                    const auto it = std::find(names.begin(), names.end(), behaviour);
                    if (it == names.end()) {
-                     throw std::invalid_argument("agent 'fixed-" + behaviour + "': this run has no module '" + behaviour +
-                                                 "' (see opponent.behaviours)");
+                     throw std::invalid_argument("agent 'fixed-" + behaviour + "': this run has no module '" +
+                                                 behaviour + "' (see opponent.behaviours)");
                    }
                    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed,
                                                               static_cast<int>(it - names.begin()));
@@ -107,11 +113,14 @@ const std::vector<DeclaredContrast>& DeclaredContrasts() {
   static const std::vector<DeclaredContrast> table = {
       {"multi-module", "one-module", "the paper's claim: do modules and the gate beat one pooled model?"},
       {"multi-module", "best:fixed", "does gating beat simply using the best single module for the whole trial?"},
-      {"oracle", "best:fixed", "are the modules competent: does knowing the true behaviour beat the best single module?"},
+      {"oracle", "best:fixed",
+       "are the modules competent: does knowing the true behaviour beat the best single module?"},
       {"oracle", "multi-module", "what could perfect identification still add over the gate?"},
-      {"multi-module", "shuffled-gate", "do the gate's choices carry information, beyond its module frequencies and dwell times?"},
+      {"multi-module", "shuffled-gate",
+       "do the gate's choices carry information, beyond its module frequencies and dwell times?"},
       {"best:gate", "multi-module", "does a better gate than eq. 3 help?"},
-      {"self-assignment", "multi-module", "what does assigning modules from the data alone cost against the labelled modules?"},
+      {"self-assignment", "multi-module",
+       "what does assigning modules from the data alone cost against the labelled modules?"},
       {"self-assignment", "one-module", "do self-assigned modules beat one pooled model?"},
       {"self-assignment", "best:fixed", "do self-assigned modules with the gate beat the best single labelled module?"},
   };

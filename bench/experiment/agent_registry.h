@@ -20,7 +20,7 @@ namespace mmrl::bench {
 
 /// What a factory may build an agent from.
 struct AgentContext {
-  const sim::TrialSpec* spec = nullptr;                ///< the evaluation spec
+  const sim::TrialSpec* spec = nullptr;               ///< the evaluation spec
   std::shared_ptr<const core::LearnedSystem> system;  ///< the learned modules; null before learning
   /// The gated agent's module runs on this learned system (for the shuffled-gate control).
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
@@ -38,9 +38,9 @@ struct PaperResult {
 struct AgentEntry {
   std::string name;
   std::string description;
-  bool needs_learning = false;  ///< built on the learned system (explore, fit, plan first)
-  bool reads_truth = false;     ///< sees the opponent's true behaviour (a ceiling, not a method)
-  bool reads_gate = false;      ///< its behaviour depends on gate.* settings
+  bool needs_learning = false;       ///< built on the learned system (explore, fit, plan first)
+  bool reads_truth = false;          ///< sees the opponent's true behaviour (a ceiling, not a method)
+  bool reads_gate = false;           ///< its behaviour depends on gate.* settings
   std::optional<PaperResult> paper;  ///< the paper's Table 1 value, if it reports one
   std::function<std::unique_ptr<core::Agent>(const AgentContext&)> make;
   /// A group whose best member a contrast may name as "best:<group>" ("fixed": one module for

@@ -89,7 +89,8 @@ void RunEpisodes(const sim::TrialSpec& spec, const core::Agent& prototype, const
   ParallelFor(nblocks, options.threads, [&](int bi) {
     Block& mine = blocks[static_cast<std::size_t>(bi)];
     if (fit) {
-      mine.counts = std::make_unique<core::BehaviourCounts>(shape.behaviours, shape.Contexts(), shape.actions, shape.Outcomes());
+      mine.counts =
+          std::make_unique<core::BehaviourCounts>(shape.behaviours, shape.Contexts(), shape.actions, shape.Outcomes());
     }
     const std::unique_ptr<core::Agent> agent = prototype.Fresh();
     const int lo = first + static_cast<int>(static_cast<long>(count) * bi / nblocks);
@@ -152,8 +153,8 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   // or the heading sector changes, or the cap passes.
   const bool turned = heading_ > 1 && sim::BearingSector(to.landmark_bearing.Radians(), heading_) !=
                                           sim::BearingSector(start_.landmark_bearing.Radians(), heading_);
-  const bool ends = !decisions_ || frames_ >= cap_ || to.ball_cell != start_.ball_cell || to.opp_cell != start_.opp_cell ||
-                    turned || to.ball_cell == terminal_ || to.opp_cell == terminal_;
+  const bool ends = !decisions_ || frames_ >= cap_ || to.ball_cell != start_.ball_cell ||
+                    to.opp_cell != start_.opp_cell || turned || to.ball_cell == terminal_ || to.opp_cell == terminal_;
   if (!ends && switch_steps_ != INT_MAX && step_ % switch_steps_ == 0) valid_ = false;  // a redraw comes next
   if (!ends) return;
   open_ = false;
@@ -181,9 +182,11 @@ std::uint64_t CeilingMemory(const ExperimentConfig& config, const CeilingOptions
   const std::uint64_t test = options.test_episodes > 0 ? options.test_episodes : 2ULL * config.explore.episodes;
   const Shape shape = ShapeOf(config, options);
   const std::uint64_t law = shape.LawEntries();
-  const std::uint64_t blocks = static_cast<std::uint64_t>(FitBlocks(shape, static_cast<int>(std::min<std::uint64_t>(fit, INT_MAX))));
+  const std::uint64_t blocks =
+      static_cast<std::uint64_t>(FitBlocks(shape, static_cast<int>(std::min<std::uint64_t>(fit, INT_MAX))));
   const std::uint64_t groups = static_cast<std::uint64_t>(FitGroups(static_cast<int>(blocks)));
-  const std::uint64_t per_context = static_cast<std::uint64_t>(shape.behaviours) * shape.actions;  // the estimator's weights
+  const std::uint64_t per_context =
+      static_cast<std::uint64_t>(shape.behaviours) * shape.actions;  // the estimator's weights
   // Test steps twice (the blocks' and the joined copy while joining), every block's and group's
   // counts, and the estimator's log-probabilities.
   return 2 * test * static_cast<std::uint64_t>(std::max(config.explore.max_steps, config.spec.episode.max_steps)) *
@@ -197,7 +200,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   if (options.heading_sectors < 0 || options.heading_sectors > 64 || options.decide_at_changes < -1 ||
       DecideAtChanges(config, options) > 250 || options.fit_episodes < 0 || options.test_episodes < 0 ||
       options.policy_trials < 0) {
-    throw std::invalid_argument("MeasureCeiling: heading_sectors in [0, 64], decide_at_changes in [-1, 250], counts >= 0");
+    throw std::invalid_argument(
+        "MeasureCeiling: heading_sectors in [0, 64], decide_at_changes in [-1, 250], counts >= 0");
   }
   Ceiling out;
   out.behaviours = config.spec.opponent.behaviours;
@@ -229,8 +233,10 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   const int G = FitGroups(fit_blocks);
   std::vector<core::BehaviourCounts> groups;  // block b into group b mod G
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (b < static_cast<std::size_t>(G)) groups.push_back(std::move(*blocks[b].counts));
-    else groups[b % static_cast<std::size_t>(G)].Merge(*blocks[b].counts);
+    if (b < static_cast<std::size_t>(G))
+      groups.push_back(std::move(*blocks[b].counts));
+    else
+      groups[b % static_cast<std::size_t>(G)].Merge(*blocks[b].counts);
   }
   RunEpisodes(explore, explorer, CeilingSeeds(config), shape, out.fit_episodes, out.test_episodes, false, decisions,
               std::max(1, std::min(out.test_episodes, kBlocks)), options, "ceiling: test episodes", blocks);
@@ -280,7 +286,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
       const int lo = static_cast<int>(static_cast<long>(out.policy_trials) * bi / trial_blocks);
       const int hi = static_cast<int>(static_cast<long>(out.policy_trials) * (bi + 1) / trial_blocks);
       for (int t = lo; t < hi; ++t) {
-        DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(), config.spec.camera.Layout().Terminal(), false);
+        DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(),
+                                   config.spec.camera.Layout().Terminal(), false);
         sim::TrialOptions trial;
         trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
           gate[static_cast<std::size_t>(bi)].push_back({t, mine->ActiveModule() == map.ModuleOf(from.true_behaviour)});

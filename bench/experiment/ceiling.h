@@ -34,8 +34,9 @@ struct CeilingOptions {
   /// transition per control step); -1: the config's (decisions.max_hold with
   /// decisions.at_state_changes, else off).
   int decide_at_changes = -1;
-  bool learned = true;    ///< also score learning seed 0's models (only for the pipeline's own design)
-  int policy_trials = 0;  ///< trials of learning seed 0's multi-module agent the ceiling is also scored on; 0: eval.trials
+  bool learned = true;  ///< also score learning seed 0's models (only for the pipeline's own design)
+  int policy_trials =
+      0;  ///< trials of learning seed 0's multi-module agent the ceiling is also scored on; 0: eval.trials
   int threads = 0;
   bool progress = false;
 };
@@ -44,10 +45,11 @@ struct CeilingOptions {
 struct Ceiling {
   std::vector<std::string> behaviours;
   int fit_episodes = 0, test_episodes = 0;
-  int period_steps = 0;           ///< control steps per behaviour period (the filter's horizon)
+  int period_steps = 0;                            ///< control steps per behaviour period (the filter's horizon)
   int heading_sectors = 0, decide_at_changes = 0;  ///< the design measured (CeilingOptions)
-  double control_period = 0.0;    ///< s per step
-  core::Identifiability ceiling;  ///< laws fitted on every fit episode (up to 16 groups: standard errors of test and fit)
+  double control_period = 0.0;                     ///< s per step
+  core::Identifiability
+      ceiling;  ///< laws fitted on every fit episode (up to 16 groups: standard errors of test and fit)
   bool learned = false;
   int learned_episodes = 0;
   core::Identifiability learned_on_test;  ///< learning seed 0's laws (model.prior) on the ceiling's test episodes
@@ -80,7 +82,10 @@ int LengthBin(int tau);
 class DecisionSegmenter {
  public:
   DecisionSegmenter(int heading, int cap, int switch_steps, int terminal, bool decisions)
-      : heading_(std::max(1, heading)), cap_(std::max(1, cap)), switch_steps_(switch_steps), terminal_(terminal),
+      : heading_(std::max(1, heading)),
+        cap_(std::max(1, cap)),
+        switch_steps_(switch_steps),
+        terminal_(terminal),
         decisions_(decisions) {}
   /// One control step (as sim::TransitionSink sees it); `emit` gets each finished decision.
   void Step(const core::Observation& from, int a, const core::Observation& to,

@@ -55,13 +55,14 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
   return d;
 }
 
-std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion, const std::vector<int>& majority,
-                                          int behaviours) {
+std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion,
+                                          const std::vector<int>& majority, int behaviours) {
   std::vector<std::vector<long>> out(confusion.size(), std::vector<long>(static_cast<std::size_t>(behaviours), 0));
   for (std::size_t b = 0; b < confusion.size(); ++b) {
     if (confusion[b].size() != majority.size()) throw std::invalid_argument("ByMajority: one majority per module");
     for (std::size_t m = 0; m < majority.size(); ++m) {
-      if (majority[m] < 0 || majority[m] >= behaviours) throw std::invalid_argument("ByMajority: a majority out of range");
+      if (majority[m] < 0 || majority[m] >= behaviours)
+        throw std::invalid_argument("ByMajority: a majority out of range");
       out[b][static_cast<std::size_t>(majority[m])] += confusion[b][m];
     }
   }
@@ -74,8 +75,10 @@ std::vector<core::ModuleRun> ModuleRuns(std::span<const sim::TrialResult> trials
     for (std::size_t t = 0; t < trial.brief.size(); ++t) {
       const int m = trial.brief[t].module;
       if (m < 0) continue;
-      if (t > 0 && trial.brief[t - 1].module == m) ++runs.back().length;
-      else runs.push_back({m, 1});
+      if (t > 0 && trial.brief[t - 1].module == m)
+        ++runs.back().length;
+      else
+        runs.push_back({m, 1});
     }
   }
   return runs;

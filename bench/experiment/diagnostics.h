@@ -17,7 +17,7 @@ namespace mmrl::bench {
 
 /// Steps from a switch of the true behaviour's module to the first step the agent's module is it.
 struct SwitchLatency {
-  int steps = 0;          ///< 0: right at the switch step itself
+  int steps = 0;  ///< 0: right at the switch step itself
   /// The trial ended, or the behaviour switched again, before that; `steps` is then the last
   /// latency observed without the event (the event time is known to be larger).
   bool censored = false;
@@ -25,12 +25,12 @@ struct SwitchLatency {
 
 /// The identification record of one agent on one learned system.
 struct GateDiagnostics {
-  long steps = 0;    ///< control steps with a module in control
-  long correct = 0;  ///< of them, the module of the true behaviour
+  long steps = 0;                            ///< control steps with a module in control
+  long correct = 0;                          ///< of them, the module of the true behaviour
   std::vector<std::vector<long>> confusion;  ///< [true behaviour][module in control] step counts
   std::vector<SwitchLatency> latencies;      ///< one per switch of the true module within a trial
-  double entropy_sum = 0.0;  ///< sum over steps of the gates' entropy (nats)
-  long entropy_steps = 0;    ///< steps that had gates
+  double entropy_sum = 0.0;                  ///< sum over steps of the gates' entropy (nats)
+  long entropy_steps = 0;                    ///< steps that had gates
   /// Steps whose state the modules' greedy actions disagree on (not all the same): the share of
   /// the agent's own visited states where identification can change the action at all.
   long disagree = 0;
@@ -44,8 +44,8 @@ GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::L
 
 /// `confusion` [behaviour][module] with its columns merged by each module's majority behaviour
 /// (`majority[m]`): [behaviour][majority behaviour of the module in control].
-std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion, const std::vector<int>& majority,
-                                          int behaviours);
+std::vector<std::vector<long>> ByMajority(const std::vector<std::vector<long>>& confusion,
+                                          const std::vector<int>& majority, int behaviours);
 
 /// The runs (module, length) of consecutive steps under one module, over all `trials` in order:
 /// what the shuffled-gate control replays. The last run of a trial is cut by the trial's end.

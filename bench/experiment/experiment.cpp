@@ -21,9 +21,9 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // The first successful trial of a gated agent (within the first 400) in which the gate changed
 // module (the most telling one for Fig. 6), else the first successful one, else trial 0; traced.
-std::pair<int, sim::TrialResult> TraceFigureTrial(const AgentRun& multi, const ExperimentConfig& config, int k,
-                                                  const LearnedSeed& learned,
-                                                  const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs) {
+std::pair<int, sim::TrialResult> TraceFigureTrial(
+    const AgentRun& multi, const ExperimentConfig& config, int k, const LearnedSeed& learned,
+    const std::shared_ptr<const std::vector<core::ModuleRun>>& gate_runs) {
   auto run = [&](int i) { return TraceTrial(config, k, learned, multi.name, gate_runs, i); };
   int first_success = -1;
   sim::TrialResult first_trace;
@@ -55,7 +55,8 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
   seed.explore_seconds = explored.seconds;
   seed.transitions = explored.fitted->Transitions();
   seed.heldout_transitions = explored.heldout->Transitions();
-  for (int m = 0; m < explored.fitted->Modules(); ++m) seed.module_transitions.push_back(explored.fitted->Opponent(m).Total());
+  for (int m = 0; m < explored.fitted->Modules(); ++m)
+    seed.module_transitions.push_back(explored.fitted->Opponent(m).Total());
 
   LearnedSeed learned = LearnSeed(explored, config, options);
   seed.plan_seconds = learned.seconds;
@@ -96,7 +97,8 @@ void TraceFigure(const ExperimentConfig& config, const LearnedSeed& learned, con
   }
 }
 
-ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options) {
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path,
+                               const RunOptions& options) {
   const auto start = Clock::now();
   ExperimentResult out;
   out.config = config;
@@ -111,7 +113,8 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string
   out.module_of_behaviour = map.OfBehaviour();
 
   for (int k = 0; k < config.learn.seeds; ++k) {
-    if (options.progress && config.learn.seeds > 1) fmt::print(stderr, "learning seed {} of {}\n", k + 1, config.learn.seeds);
+    if (options.progress && config.learn.seeds > 1)
+      fmt::print(stderr, "learning seed {} of {}\n", k + 1, config.learn.seeds);
     out.seeds.push_back(RunLearnSeed(config, k, options, out));
     out.explore_seconds += out.seeds.back().explore_seconds;
     out.plan_seconds += out.seeds.back().plan_seconds;

@@ -9,23 +9,23 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiment/experiment_config.h"
-#include "common/records.h"
 #include "bench/experiment/diagnostics.h"
+#include "bench/experiment/experiment_config.h"
 #include "bench/experiment/learning.h"
 #include "bench/experiment/stages.h"
+#include "common/records.h"
 #include "sim/trial.h"
 
 namespace mmrl::bench {
 
 /// One learning seed: explore, fit and plan anew, then every agent on the seed's trial seeds.
 struct LearnSeedResult {
-  int index = 0;                                  ///< learning seed
-  std::uint64_t transitions = 0;                  ///< explored (fitted) transitions
-  std::uint64_t heldout_transitions = 0;          ///< held-out transitions (never fitted)
-  std::vector<std::uint64_t> module_transitions;  ///< fitted, per module
-  std::vector<PlanStats> plans;                   ///< per module, then the one-module system
-  std::vector<AgentRun> agents;                   ///< in eval.agents order
+  int index = 0;                                   ///< learning seed
+  std::uint64_t transitions = 0;                   ///< explored (fitted) transitions
+  std::uint64_t heldout_transitions = 0;           ///< held-out transitions (never fitted)
+  std::vector<std::uint64_t> module_transitions;   ///< fitted, per module
+  std::vector<PlanStats> plans;                    ///< per module, then the one-module system
+  std::vector<AgentRun> agents;                    ///< in eval.agents order
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step (empty: none)
   std::optional<reports::SelfAssignmentRecord> self_assignment;  ///< learn.assignment: self only
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
@@ -35,18 +35,18 @@ struct LearnSeedResult {
 struct ExperimentResult {
   ExperimentConfig config;
   std::string config_path;
-  std::string config_dump;      ///< every setting, "key: value" lines (what the hash covers)
+  std::string config_dump;  ///< every setting, "key: value" lines (what the hash covers)
   std::uint64_t config_hash = 0;
-  std::string revision;         ///< the revision the binary was built from
-  int threads = 0;              ///< worker threads actually used
+  std::string revision;  ///< the revision the binary was built from
+  int threads = 0;       ///< worker threads actually used
 
-  std::vector<std::string> modules;          ///< module names, by module index
-  std::vector<int> module_of_behaviour;      ///< the module assignment, by behaviour index
-  std::vector<LearnSeedResult> seeds;        ///< by learning seed
+  std::vector<std::string> modules;      ///< module names, by module index
+  std::vector<int> module_of_behaviour;  ///< the module assignment, by behaviour index
+  std::vector<LearnSeedResult> seeds;    ///< by learning seed
 
-  std::string figure_agent;      ///< the gated agent whose trial is traced ("" when none ran)
-  int figure_trial = -1;         ///< its traced trial index on learning seed 0 (-1: none)
-  sim::TrialResult figure;       ///< its trace (Fig. 5 and Fig. 6)
+  std::string figure_agent;  ///< the gated agent whose trial is traced ("" when none ran)
+  int figure_trial = -1;     ///< its traced trial index on learning seed 0 (-1: none)
+  sim::TrialResult figure;   ///< its trace (Fig. 5 and Fig. 6)
 
   double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0, total_seconds = 0;  ///< over all seeds
 };
@@ -58,6 +58,7 @@ void TraceFigure(const ExperimentConfig& config, const LearnedSeed& learned, con
                  const RunOptions& options, ExperimentResult& out);
 
 /// Runs the experiment on a validated config (ParameterError if it would not fit in memory).
-ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path, const RunOptions& options);
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::string& config_path,
+                               const RunOptions& options);
 
 }  // namespace mmrl::bench

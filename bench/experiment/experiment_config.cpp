@@ -41,7 +41,8 @@ void ExperimentConfig::Validate() const {
   for (const char* key : {"heading_spread", "opponent_side_margin"}) {  // -1 (inherit) or a value
     const double v = std::string(key) == "heading_spread" ? explore.heading_spread : explore.opponent_side_margin;
     if (v < 0.0 && v != -1.0) {
-      throw ParameterError(std::string("explore.") + key, fmt::format("expected -1 (inherit) or a value >= 0, got {}", v));
+      throw ParameterError(std::string("explore.") + key,
+                           fmt::format("expected -1 (inherit) or a value >= 0, got {}", v));
     }
   }
   // The exploration's own spawn (other bands, heading spread, margin) must work too: its errors
@@ -49,7 +50,8 @@ void ExperimentConfig::Validate() const {
   try {
     ExplorationSpec().Validate();
   } catch (const ParameterError& e) {
-    std::vector<std::string> keys = {"explore.opponent_side_margin", "explore.heading_spread", "explore.spawn_anywhere"};
+    std::vector<std::string> keys = {"explore.opponent_side_margin", "explore.heading_spread",
+                                     "explore.spawn_anywhere"};
     keys.insert(keys.end(), e.Parameters().begin(), e.Parameters().end());
     throw ParameterError(keys, "in exploration episodes: " + e.Problem());
   }
@@ -57,9 +59,9 @@ void ExperimentConfig::Validate() const {
   for (const auto& agent : eval.agents) {  // a fixed-module control needs its module in this run
     if (agent.rfind("fixed-", 0) == 0 &&
         std::find(behaviours.begin(), behaviours.end(), agent.substr(6)) == behaviours.end()) {
-      throw ParameterError(std::vector<std::string>{"eval.agents", "opponent.behaviours"},
-                           "agent '" + agent + "' needs a module '" + agent.substr(6) +
-                               "', but opponent.behaviours does not list it");
+      throw ParameterError(
+          std::vector<std::string>{"eval.agents", "opponent.behaviours"},
+          "agent '" + agent + "' needs a module '" + agent.substr(6) + "', but opponent.behaviours does not list it");
     }
   }
   const auto has = [&](const char* agent) {
@@ -70,8 +72,9 @@ void ExperimentConfig::Validate() const {
                          "agent 'self-assignment' acts with self-assigned modules: set learn.assignment: self");
   }
   if (has("shuffled-gate") && !has("multi-module")) {  // it replays the gate's own module runs
-    throw ParameterError("eval.agents", "agent 'shuffled-gate' replays the module runs of 'multi-module', so "
-                                        "eval.agents must list 'multi-module' too");
+    throw ParameterError("eval.agents",
+                         "agent 'shuffled-gate' replays the module runs of 'multi-module', so "
+                         "eval.agents must list 'multi-module' too");
   }
   if (eval.adaptive.enabled) {  // the baseline runs in full, once per learning seed, before the gated agents
     const AgentEntry* b = FindAgent(eval.adaptive.baseline);
@@ -91,14 +94,16 @@ void ExperimentConfig::Validate() const {
     }
   }
   if (decisions.at_state_changes && eval.decision_steps != 1) {
-    throw ParameterError(std::vector<std::string>{"eval.decision_steps", "decisions.at_state_changes"},
-                         "with decisions at state changes the agents decide when the state changes: eval.decision_steps "
-                         "must be 1, got " + std::to_string(eval.decision_steps));
+    throw ParameterError(
+        std::vector<std::string>{"eval.decision_steps", "decisions.at_state_changes"},
+        "with decisions at state changes the agents decide when the state changes: eval.decision_steps "
+        "must be 1, got " +
+            std::to_string(eval.decision_steps));
   }
   if (decisions.at_state_changes && planner.method != "value-iteration") {
-    throw ParameterError(std::vector<std::string>{"planner.method", "decisions.at_state_changes"},
-                         "decisions at state changes (a semi-MDP) are planned by value-iteration only, got '" +
-                             planner.method + "'");
+    throw ParameterError(
+        std::vector<std::string>{"planner.method", "decisions.at_state_changes"},
+        "decisions at state changes (a semi-MDP) are planned by value-iteration only, got '" + planner.method + "'");
   }
   ValidateWithin("planner", [&] { planner.vi.Validate(); });
 }

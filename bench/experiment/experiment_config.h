@@ -25,9 +25,9 @@ std::string KnownAgentNames();
 /// The random exploration that gathers experience (section 4.1: "the learning agent behaves
 /// randomly while it gathers the data ... and builds up models").
 struct ExploreConfig {
-  int episodes = 6000;     ///< exploration episodes, run in parallel, >= 1
-  int max_steps = 300;     ///< control steps per episode at most, >= 1
-  int hold_steps = 8;      ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
+  int episodes = 6000;  ///< exploration episodes, run in parallel, >= 1
+  int max_steps = 300;  ///< control steps per episode at most, >= 1
+  int hold_steps = 8;   ///< a random action is held this many control steps (8: 0.26 s, the robot reaches speed), >= 1
   bool spawn_anywhere = true;  ///< robot, ball and opponent start anywhere on the field (all cells get visited)
   int heldout_episodes = 500;  ///< further episodes of the same stream, never fitted: the models' held-out log-loss
   /// rad; the robot's start heading in exploration, +y +- this, [0, pi]; -1: inherit (pi with
@@ -41,20 +41,29 @@ struct ExploreConfig {
     v("episodes", s.episodes, Spec("", "random exploration episodes, run in parallel").AtLeast(1));
     v("max_steps", s.max_steps, Spec("control steps", "length of an exploration episode at most").AtLeast(1));
     v("hold_steps", s.hold_steps,
-      Spec("control steps", "a random action is held this long (unused with decisions.at_state_changes: then until "
-                            "the state changes)").AtLeast(1));
+      Spec("control steps",
+           "a random action is held this long (unused with decisions.at_state_changes: then until "
+           "the state changes)")
+          .AtLeast(1));
     v("spawn_anywhere", s.spawn_anywhere, Spec("", "bodies start anywhere on the field, so every cell gets visited"));
     v("heldout_episodes", s.heldout_episodes,
-      Spec("", "further exploration episodes kept out of fitting, to score every opponent model on every "
-               "behaviour's data (held-out cross log-loss); 0: none").AtLeast(0));
+      Spec("",
+           "further exploration episodes kept out of fitting, to score every opponent model on every "
+           "behaviour's data (held-out cross log-loss); 0: none")
+          .AtLeast(0));
     v("heading_spread", s.heading_spread,
-      Spec("rad", "the robot's start heading in exploration episodes is drawn in +y +- this, whatever spawn_anywhere "
-                  "says about positions (pi: any heading). -1: inherit, i.e. pi with spawn_anywhere and "
-                  "spawn.heading_spread without").AtLeast(-1).AtMost(std::numbers::pi));
+      Spec("rad",
+           "the robot's start heading in exploration episodes is drawn in +y +- this, whatever spawn_anywhere "
+           "says about positions (pi: any heading). -1: inherit, i.e. pi with spawn_anywhere and "
+           "spawn.heading_spread without")
+          .AtLeast(-1)
+          .AtMost(std::numbers::pi));
     v("opponent_side_margin", s.opponent_side_margin,
-      Spec("m", "in exploration the opponent starts at least this much further from the side walls: with "
-                "explore.max_steps near the switch period, a moving opponent is seen moving rather than pinned at a "
-                "wall. -1: inherit spawn.opponent_side_margin").AtLeast(-1));
+      Spec("m",
+           "in exploration the opponent starts at least this much further from the side walls: with "
+           "explore.max_steps near the switch period, a moving opponent is seen moving rather than pinned at a "
+           "wall. -1: inherit spawn.opponent_side_margin")
+          .AtLeast(-1));
   }
 };
 
@@ -77,11 +86,14 @@ struct LearnConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("seeds", s.seeds,
-      Spec("", "learning seeds: each explores, fits and plans anew; intervals and tests across them").AtLeast(1).AtMost(100000));
+      Spec("", "learning seeds: each explores, fits and plans anew; intervals and tests across them")
+          .AtLeast(1)
+          .AtMost(100000));
     v("assignment", s.assignment,
-      Spec("", "supervised: one module per behaviour, fed by the behaviour labels (the paper's). self: also learn "
-               "modules created and assigned from the unlabelled exploration stream (learn.self.*), acted on by "
-               "agent self-assignment; the supervised modules are still learned for the reference agents")
+      Spec("",
+           "supervised: one module per behaviour, fed by the behaviour labels (the paper's). self: also learn "
+           "modules created and assigned from the unlabelled exploration stream (learn.self.*), acted on by "
+           "agent self-assignment; the supervised modules are still learned for the reference agents")
           .OneOf(IsKnownAssignment, KnownAssignments, "assignment"));
     v.Section("self", s.self);
   }
@@ -100,12 +112,14 @@ struct AdaptiveConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("enabled", s.enabled,
-      Spec("", "stop a gated agent's trials on a learning seed once its comparison with the baseline is decided "
-               "(anytime-valid, error <= alpha at any stopping time)"));
+      Spec("",
+           "stop a gated agent's trials on a learning seed once its comparison with the baseline is decided "
+           "(anytime-valid, error <= alpha at any stopping time)"));
     v("baseline", s.baseline,
       Spec("", "the agent every gated agent is compared with; it runs all its trials")
           .OneOf(IsKnownAgent, KnownAgentNames, "agent"));
-    v("alpha", s.alpha, Spec("", "level of the stopping rule: stop once the e-value reaches 1/alpha").Above(0).Below(1));
+    v("alpha", s.alpha,
+      Spec("", "level of the stopping rule: stop once the e-value reaches 1/alpha").Above(0).Below(1));
     v("block", s.block, Spec("", "trials between looks at the e-value").AtLeast(1));
   }
 };
@@ -120,15 +134,20 @@ struct EvalConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("trials", s.trials, Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1).AtMost(100000000));
+    v("trials", s.trials,
+      Spec("", "trials per agent, the same seeds for every agent (paired design)").AtLeast(1).AtMost(100000000));
     v("agents", s.agents,
-      Spec("", "agents to evaluate, in report order").NonEmpty().Unique().OneOf(IsKnownAgent, KnownAgentNames, "agent"));
+      Spec("", "agents to evaluate, in report order")
+          .NonEmpty()
+          .Unique()
+          .OneOf(IsKnownAgent, KnownAgentNames, "agent"));
     v("decision_steps", s.decision_steps,
       Spec("control steps",
            "every learned agent (modules, gates, oracle, fixed, shuffled) chooses a new action only every this many "
            "steps and holds it between, as exploration holds its random actions (explore.hold_steps); the gates "
            "still observe every step's transition. 1: decide every step")
-          .AtLeast(1).AtMost(100000));
+          .AtLeast(1)
+          .AtMost(100000));
     v.Section("adaptive", s.adaptive);
   }
 };
@@ -144,12 +163,15 @@ struct DecisionConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("at_state_changes", s.at_state_changes,
-      Spec("", "hold every action, exploration's and every learned agent's, until the state (ball cell, heading "
-               "sector, opponent cell) changes or decisions.max_hold steps pass (Asada et al. 1996); the planner "
-               "discounts by the steps held (a semi-MDP) and the gates score whole holds. Replaces "
-               "explore.hold_steps and needs eval.decision_steps 1 and planner.method value-iteration"));
+      Spec("",
+           "hold every action, exploration's and every learned agent's, until the state (ball cell, heading "
+           "sector, opponent cell) changes or decisions.max_hold steps pass (Asada et al. 1996); the planner "
+           "discounts by the steps held (a semi-MDP) and the gates score whole holds. Replaces "
+           "explore.hold_steps and needs eval.decision_steps 1 and planner.method value-iteration"));
     v("max_hold", s.max_hold,
-      Spec("control steps", "with decisions.at_state_changes, a decision is held at most this long").AtLeast(1).AtMost(250));
+      Spec("control steps", "with decisions.at_state_changes, a decision is held at most this long")
+          .AtLeast(1)
+          .AtMost(250));
   }
 };
 
@@ -233,7 +255,8 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector
 
 /// The ConfigError for a ParameterError raised after loading (e.g. by a resource check), placed
 /// at the key in the config file at `path` or on the command line.
-ConfigError LocateError(const std::string& path, const std::vector<std::string>& overrides, const ParameterError& error);
+ConfigError LocateError(const std::string& path, const std::vector<std::string>& overrides,
+                        const ParameterError& error);
 
 /// Every setting as canonical "key: value" lines, sorted by key (what the config hash covers).
 std::string CanonicalDump(const ExperimentConfig& config);

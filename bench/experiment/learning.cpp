@@ -4,8 +4,8 @@
 #include <chrono>
 
 #include "bench/runner/batch_runner.h"
-#include "bench/runner/progress.h"
 #include "bench/runner/parallel_for.h"
+#include "bench/runner/progress.h"
 #include "bench/runner/tbb_executor.h"
 #include "core/baseline_agents.h"
 #include "core/forward_model.h"
@@ -145,8 +145,15 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     module.Q = std::move(vi.Q);
     module.iterations = vi.iterations;
     module.converged = vi.converged;
-    local[i] = {module.name, config.planner.form, config.planner.method, vi.iterations, vi.sweeps, vi.converged,
-                vi.residual, vi.error_bound, nonzeros,
+    local[i] = {module.name,
+                config.planner.form,
+                config.planner.method,
+                vi.iterations,
+                vi.sweeps,
+                vi.converged,
+                vi.residual,
+                vi.error_bound,
+                nonzeros,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   });
   if (stats) *stats = std::move(local);
@@ -187,19 +194,21 @@ SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::Tr
   SelfLearned out;
   const core::CellLayout& cells = experience.Cells();
   WithThreads(threads, [&] {
-    out.assignment = core::AssignModules(stream, cells, experience.Ball().Actions(), config.model.prior, config.learn.self,
-                                         TbbExecutor());
+    out.assignment = core::AssignModules(stream, cells, experience.Ball().Actions(), config.model.prior,
+                                         config.learn.self, TbbExecutor());
   });
   const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
   out.quality = core::ScoreAssignment(out.assignment.label, out.assignment.modules, stream, behaviours);
   out.truth = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior,
-                                        config.learn.self.hazard, behaviours);
+                                   config.learn.self.hazard, behaviours);
   out.transitions = stream.Steps();
   // For reports and diagnostics only: each behaviour's module is the one most of its steps went to.
-  std::vector<std::vector<std::uint64_t>> held(static_cast<std::size_t>(behaviours),
-                                               std::vector<std::uint64_t>(static_cast<std::size_t>(out.assignment.modules), 0));
+  std::vector<std::vector<std::uint64_t>> held(
+      static_cast<std::size_t>(behaviours),
+      std::vector<std::uint64_t>(static_cast<std::size_t>(out.assignment.modules), 0));
   const auto& truth = stream.Behaviours();
-  for (std::size_t i = 0; i < truth.size(); ++i) ++held[static_cast<std::size_t>(truth[i])][static_cast<std::size_t>(out.assignment.label[i])];
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    ++held[static_cast<std::size_t>(truth[i])][static_cast<std::size_t>(out.assignment.label[i])];
   std::vector<int> of(static_cast<std::size_t>(behaviours), 0);
   for (int b = 0; b < behaviours; ++b) {
     const auto& row = held[static_cast<std::size_t>(b)];

@@ -21,15 +21,15 @@ namespace mmrl::bench {
 /// Planning figures of one module.
 struct PlanStats {
   std::string name;
-  std::string form;       ///< model form planned in ("factored", "explicit")
-  std::string method;     ///< "value-iteration" or "policy-iteration"
-  int iterations = 0;     ///< sweeps or policy improvements
-  int sweeps = 0;         ///< Bellman backups
+  std::string form;    ///< model form planned in ("factored", "explicit")
+  std::string method;  ///< "value-iteration" or "policy-iteration"
+  int iterations = 0;  ///< sweeps or policy improvements
+  int sweeps = 0;      ///< Bellman backups
   bool converged = false;
-  double residual = 0.0;  ///< Bellman residual of the final V
+  double residual = 0.0;     ///< Bellman residual of the final V
   double error_bound = 0.0;  ///< guaranteed max |V - V*|
-  long nonzeros = 0;      ///< stored transition entries over all actions (factors, or joint matrices)
-  double seconds = 0.0;   ///< build + solve
+  long nonzeros = 0;         ///< stored transition entries over all actions (factors, or joint matrices)
+  double seconds = 0.0;      ///< build + solve
 };
 
 /// Which exploration episodes to run: indices [first, first + count) of learning seed
@@ -68,13 +68,14 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
 
 /// The self-assigned modules of one learning seed (learn.assignment: self).
 struct SelfLearned {
-  std::shared_ptr<const core::LearnedSystem> system;  ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
-  std::vector<PlanStats> plans;                       ///< per module (the one-module system is the supervised one's)
-  core::SelfAssignment assignment;                    ///< without its labels (dropped once scored)
-  core::AssignmentQuality quality;                    ///< against the true behaviours (reports only)
-  core::TruthGain truth;                              ///< the true labels' gain over one module (reports only)
-  std::uint64_t transitions = 0;                      ///< steps assigned
-  double seconds = 0.0;                               ///< assignment + planning
+  std::shared_ptr<const core::LearnedSystem>
+      system;                       ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
+  std::vector<PlanStats> plans;     ///< per module (the one-module system is the supervised one's)
+  core::SelfAssignment assignment;  ///< without its labels (dropped once scored)
+  core::AssignmentQuality quality;  ///< against the true behaviours (reports only)
+  core::TruthGain truth;            ///< the true labels' gain over one module (reports only)
+  std::uint64_t transitions = 0;    ///< steps assigned
+  double seconds = 0.0;             ///< assignment + planning
 };
 
 /// The record a report and the store keep of it.

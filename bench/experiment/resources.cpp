@@ -28,7 +28,8 @@ Machine MachineResources() {
 
 StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machine, int threads) {
   const std::uint64_t K = static_cast<std::uint64_t>(config.spec.camera.Layout().Count());
-  const std::uint64_t A = static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
+  const std::uint64_t A =
+      static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
   const std::uint64_t M = config.spec.opponent.behaviours.size();
   const std::uint64_t H = static_cast<std::uint64_t>(config.spec.camera.Layout().headings);
   const std::uint64_t S = K * K * H;
@@ -43,7 +44,8 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   // hold's two coefficients per (s, a) and the stay probabilities they are made from.
   const bool explicit_form = config.planner.form == "explicit";
   m.nonzeros_per_action = explicit_form ? S * K * K * H : ((1 + H) * K * K + (H > 1 ? H * H : 0)) * (H > 1 ? 2 : 1);
-  m.per_module = A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + (config.decisions.at_state_changes ? 5 : 2) * S * A * 8;
+  m.per_module =
+      A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + (config.decisions.at_state_changes ? 5 : 2) * S * A * 8;
   const int workers = threads > 0 ? threads : machine.cores;
   const std::uint64_t at_once = std::min<std::uint64_t>(M + 1, static_cast<std::uint64_t>(std::max(1, workers)));
   m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + ((M + 1) * H + 1) * K * A * K * 8;
@@ -62,10 +64,11 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   if (config.spec.camera.heading_sectors > 1) keys.push_back("camera.heading_sectors");
   if (explicit_form) keys.push_back("planner.form");
   const bool headed = config.spec.camera.heading_sectors > 1;
-  const char* advice = explicit_form ? (headed ? "use planner.form=factored, or fewer camera sectors, rings or heading sectors"
-                                               : "use planner.form=factored, or fewer camera sectors or rings")
-                                     : (headed ? "use fewer camera sectors, rings or heading sectors"
-                                               : "use fewer camera sectors or rings");
+  const char* advice =
+      explicit_form
+          ? (headed ? "use planner.form=factored, or fewer camera sectors, rings or heading sectors"
+                    : "use planner.form=factored, or fewer camera sectors or rings")
+          : (headed ? "use fewer camera sectors, rings or heading sectors" : "use fewer camera sectors or rings");
   const int K = config.spec.camera.Layout().Count();
   if (m.nonzeros_per_action > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
     throw ParameterError(keys, fmt::format("{} cells per object make a joint matrix of {:.3g} entries per action, more "
@@ -77,21 +80,22 @@ void CheckResources(const ExperimentConfig& config, const Machine& machine, int 
   const std::pair<const char*, std::uint64_t> stages[] = {{"exploration", m.explore}, {"planning", m.plan}};
   const bool fits_alone = threads != 1 && static_cast<double>(EstimateMemory(config, machine, 1).plan) <= budget;
   if (static_cast<double>(m.evaluate) > budget) {
-    throw ParameterError(std::vector<std::string>{"eval.trials", "learn.seeds", "eval.agents", "episode.max_steps"},
-                         fmt::format("keeping every trial's result would need about {:.1f} GB, more than 80% of this "
-                                     "machine's {:.1f} GB; use fewer trials, learning seeds or agents",
-                                     static_cast<double>(m.evaluate) / kGB, static_cast<double>(machine.memory_bytes) / kGB));
+    throw ParameterError(
+        std::vector<std::string>{"eval.trials", "learn.seeds", "eval.agents", "episode.max_steps"},
+        fmt::format("keeping every trial's result would need about {:.1f} GB, more than 80% of this "
+                    "machine's {:.1f} GB; use fewer trials, learning seeds or agents",
+                    static_cast<double>(m.evaluate) / kGB, static_cast<double>(machine.memory_bytes) / kGB));
   }
   for (const auto& [stage, bytes] : stages) {
     if (static_cast<double>(bytes) > budget) {
-      throw ParameterError(keys, fmt::format("{} would need about {:.1f} GB ({} cells per object{}: {:.1f} GB per module's "
-                                             "model), more than 80% of this machine's {:.1f} GB; {}{}",
-                                             stage, static_cast<double>(bytes) / kGB, K,
-                                             headed ? fmt::format(" x {} heading sectors", config.spec.camera.heading_sectors)
-                                                    : std::string(),
-                                             static_cast<double>(m.per_module) / kGB,
-                                             static_cast<double>(machine.memory_bytes) / kGB, advice,
-                                             fits_alone ? ", or plan one module at a time (--threads 1)" : ""));
+      throw ParameterError(
+          keys,
+          fmt::format("{} would need about {:.1f} GB ({} cells per object{}: {:.1f} GB per module's "
+                      "model), more than 80% of this machine's {:.1f} GB; {}{}",
+                      stage, static_cast<double>(bytes) / kGB, K,
+                      headed ? fmt::format(" x {} heading sectors", config.spec.camera.heading_sectors) : std::string(),
+                      static_cast<double>(m.per_module) / kGB, static_cast<double>(machine.memory_bytes) / kGB, advice,
+                      fits_alone ? ", or plan one module at a time (--threads 1)" : ""));
     }
   }
 }
@@ -100,10 +104,10 @@ void CheckTrialBatch(const ExperimentConfig& config, const Machine& machine) {
   if (machine.memory_bytes == 0) return;
   const double bytes = static_cast<double>(config.eval.trials) * static_cast<double>(sizeof(sim::TrialResult));
   if (bytes > 0.8 * static_cast<double>(machine.memory_bytes)) {
-    throw ParameterError("eval.trials", fmt::format("{} trials' results would need about {:.1f} GB, more than 80% of this "
-                                                    "machine's {:.1f} GB; run fewer trials",
-                                                    config.eval.trials, bytes / kGB,
-                                                    static_cast<double>(machine.memory_bytes) / kGB));
+    throw ParameterError("eval.trials",
+                         fmt::format("{} trials' results would need about {:.1f} GB, more than 80% of this "
+                                     "machine's {:.1f} GB; run fewer trials",
+                                     config.eval.trials, bytes / kGB, static_cast<double>(machine.memory_bytes) / kGB));
   }
 }
 

@@ -22,9 +22,9 @@ Machine MachineResources();
 
 /// Estimated peak bytes of each stage.
 struct StageMemory {
-  std::uint64_t explore = 0;  ///< experience counts of every exploration block
-  std::uint64_t plan = 0;     ///< joint matrices of the modules planned at once, plus every Q table
-  std::uint64_t per_module = 0;        ///< one module's joint matrices
+  std::uint64_t explore = 0;              ///< experience counts of every exploration block
+  std::uint64_t plan = 0;                 ///< joint matrices of the modules planned at once, plus every Q table
+  std::uint64_t per_module = 0;           ///< one module's joint matrices
   std::uint64_t nonzeros_per_action = 0;  ///< entries of one joint matrix
   /// Every trial result kept (all learning seeds and agents, with its report record) plus one
   /// batch's per-step briefs (dropped once diagnosed).

@@ -12,7 +12,7 @@ namespace {
 
 // The units by what finds them.
 struct Index {
-  std::map<int, std::vector<int>> explores;  // seed -> explore units
+  std::map<int, std::vector<int>> explores;           // seed -> explore units
   std::map<std::pair<int, std::string>, int> learns;  // (seed, learn key) -> learn unit
   // (seed, agent, learn key) -> eval units by first point
   std::map<std::tuple<int, std::string, std::string>, std::map<int, int>> evals;
@@ -33,8 +33,10 @@ Index Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
   std::string last;
   for (int p = 0; p < shape.points; ++p) {  // a point all of whose units were shared: its predecessor's
     auto it = ix.learn_key_of_point.find(p);
-    if (it == ix.learn_key_of_point.end()) ix.learn_key_of_point[p] = last;
-    else last = it->second;
+    if (it == ix.learn_key_of_point.end())
+      ix.learn_key_of_point[p] = last;
+    else
+      last = it->second;
   }
   return ix;
 }
@@ -106,7 +108,9 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
     int step = 0;   // index within the phase
   };
   std::vector<Rank> rs(static_cast<std::size_t>(ranks));
-  auto first_seed = [&](int r) { return shape.seeds > 0 ? static_cast<int>(static_cast<long>(r) * shape.seeds / ranks) % shape.seeds : 0; };
+  auto first_seed = [&](int r) {
+    return shape.seeds > 0 ? static_cast<int>(static_cast<long>(r) * shape.seeds / ranks) % shape.seeds : 0;
+  };
   std::vector<std::vector<int>> explore_walk(static_cast<std::size_t>(ranks));
   for (int r = 0; r < ranks; ++r) {
     for (int s = 0; s < shape.seeds; ++s) {
@@ -131,7 +135,8 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
       for (const int e : it->second) {
         if (owner[static_cast<std::size_t>(e)] == r) continue;  // explored here: in memory
         ready = std::max(ready, done[static_cast<std::size_t>(e)].end);
-        ready = server.Call(ready, c.blob_byte * c.blob_bytes, c.latency, r == 0) + (r == 0 ? 0 : transfer(c.blob_bytes));
+        ready =
+            server.Call(ready, c.blob_byte * c.blob_bytes, c.latency, r == 0) + (r == 0 ? 0 : transfer(c.blob_bytes));
       }
     }
     const auto l = ix.learns.find({k, key});
@@ -165,7 +170,8 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
       continue;
     }
     if (rank.phase == 1) {
-      const int slots = static_cast<int>(shape.agents.size()) + 1;  // the point's reads and its learning record, then each agent
+      const int slots =
+          static_cast<int>(shape.agents.size()) + 1;  // the point's reads and its learning record, then each agent
       const int visits = shape.seeds * shape.points * slots;
       if (rank.step >= visits) {
         rank.phase = 2;
@@ -231,8 +237,9 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
               const int bu = std::prev(b->second.upper_bound(p))->second;
               if (owner[static_cast<std::size_t>(bu)] != r) {
                 const double ready = std::max(t, done[static_cast<std::size_t>(bu)].end);
-                t = server.Call(ready, c.read_unit + c.read_trial * static_cast<double>(units[static_cast<std::size_t>(bu)].trials),
-                                c.latency, local);
+                t = server.Call(
+                    ready, c.read_unit + c.read_trial * static_cast<double>(units[static_cast<std::size_t>(bu)].trials),
+                    c.latency, local);
               }
             }
           }
@@ -256,7 +263,9 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
   std::map<int, double> explore, learn_most, longest;
   for (const auto& u : units) {
     work += u.seconds;
-    double& slot = u.stage == Stage::kExplore ? explore[u.learn_seed] : u.stage == Stage::kLearn ? learn_most[u.learn_seed] : longest[u.learn_seed];
+    double& slot = u.stage == Stage::kExplore ? explore[u.learn_seed]
+                   : u.stage == Stage::kLearn ? learn_most[u.learn_seed]
+                                              : longest[u.learn_seed];
     slot = std::max(slot, u.seconds);
   }
   for (const auto& [k, e] : explore) out.critical_path = std::max(out.critical_path, e + learn_most[k] + longest[k]);
@@ -270,7 +279,8 @@ ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& sha
 
 std::vector<ScalingPoint> PredictScaling(const std::vector<ModelUnit>& units, const SweepShape& shape,
                                          const ServerCosts& costs, const std::vector<int>& ranks) {
-  if (shape.points < 1 || shape.seeds < 1) throw std::invalid_argument("scaling: the store holds no sweep points or seeds");
+  if (shape.points < 1 || shape.seeds < 1)
+    throw std::invalid_argument("scaling: the store holds no sweep points or seeds");
   std::vector<ScalingPoint> out;
   const double one = Simulate(units, shape, costs, 1).wall;
   for (const int r : ranks) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -54,7 +54,8 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
   out.system = Plan(*explored.fitted, config, options.threads, &out.plans);
   if (explored.heldout->Transitions() > 0) out.cross_logloss = CrossLogLoss(*explored.heldout, *out.system);
   if (config.learn.assignment == "self") {
-    if (!explored.stream) throw std::invalid_argument("LearnSeed: learn.assignment self needs the exploration's stream");
+    if (!explored.stream)
+      throw std::invalid_argument("LearnSeed: learn.assignment self needs the exploration's stream");
     out.self = LearnSelfAssigned(*explored.fitted, *explored.stream, config, options.threads);
   }
   out.seconds = Since(t);
@@ -67,7 +68,8 @@ namespace {
 std::shared_ptr<const core::LearnedSystem> ForEvaluation(std::shared_ptr<const core::LearnedSystem> system,
                                                          const ExperimentConfig& config) {
   if (!system) return system;
-  if (CanonicalGate(system->gate) != CanonicalGate(config.gate) || system->decision_steps != config.eval.decision_steps) {
+  if (CanonicalGate(system->gate) != CanonicalGate(config.gate) ||
+      system->decision_steps != config.eval.decision_steps) {
     auto copy = std::make_shared<core::LearnedSystem>(*system);
     copy->gate = config.gate;
     copy->decision_steps = config.eval.decision_steps;
@@ -140,7 +142,8 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
     while (run.trials.size() < static_cast<std::size_t>(config.eval.trials) && !stop.decided) {
       batch.first = static_cast<int>(run.trials.size());
       const int count = std::min(rule.block, config.eval.trials - batch.first);
-      batch.label = fmt::format("{} (adaptive: trials {}-{}, E = {:.3g})", label, batch.first, batch.first + count - 1, e.E());
+      batch.label =
+          fmt::format("{} (adaptive: trials {}-{}, E = {:.3g})", label, batch.first, batch.first + count - 1, e.E());
       std::vector<sim::TrialResult> block = RunBatch(config.spec, *agent, seeds, count, batch);
       for (auto& trial : block) {
         e.Add(trial.Success(), baseline->trials[run.trials.size()].Success());
@@ -161,7 +164,8 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
     run.diagnostics = Diagnose(run.trials, *system, behaviours);
     // Self-assigned modules differ in number from seed to seed: the confusion's columns become the
     // majority behaviour of the module in control, the same B columns on every seed.
-    if (self) run.diagnostics->confusion = ByMajority(run.diagnostics->confusion, learned.self->quality.majority, behaviours);
+    if (self)
+      run.diagnostics->confusion = ByMajority(run.diagnostics->confusion, learned.self->quality.majority, behaviours);
   }
   if (name == "multi-module") gate_runs = std::move(runs);
   for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop

@@ -38,7 +38,7 @@ struct LearnedSeed {
   std::shared_ptr<const core::LearnedSystem> system;
   std::vector<PlanStats> plans;                    ///< per module, then the one-module system
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module] (empty: no held-out data)
-  std::optional<SelfLearned> self;  ///< the self-assigned modules (learn.assignment: self)
+  std::optional<SelfLearned> self;                 ///< the self-assigned modules (learn.assignment: self)
   double seconds = 0.0;
 };
 

@@ -74,7 +74,8 @@ struct Evaluated {
 
 }  // namespace
 
-ExploredSeed DeserializeExplored(const std::string& fitted, const std::string& heldout, const ExperimentConfig& config) {
+ExploredSeed DeserializeExplored(const std::string& fitted, const std::string& heldout,
+                                 const ExperimentConfig& config) {
   const core::CellLayout cells = config.spec.camera.Layout();
   const int actions = config.spec.Actions().Size();
   const core::ModuleMap map = ModuleAssignment(config);
@@ -84,7 +85,9 @@ ExploredSeed DeserializeExplored(const std::string& fitted, const std::string& h
   return e;
 }
 
-std::string ExperienceKey(const ExperimentConfig& config) { return fmt::format("experience {:016x}", StageKey(config, Stage::kExplore)); }
+std::string ExperienceKey(const ExperimentConfig& config) {
+  return fmt::format("experience {:016x}", StageKey(config, Stage::kExplore));
+}
 
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent) {
   std::istringstream dump(CanonicalDump(config));
@@ -102,12 +105,15 @@ void CheckSweepPoints(const std::vector<SweepPointConfig>& points, const RunOpti
   const ExperimentConfig& first = points.front().config;
   for (const auto& p : points) {
     if (p.config.learn.seeds != first.learn.seeds || p.config.eval.trials != first.eval.trials) {
-      throw std::invalid_argument("sweep point '" + p.id + "' changes learn.seeds or eval.trials: sweep them as separate runs");
+      throw std::invalid_argument("sweep point '" + p.id +
+                                  "' changes learn.seeds or eval.trials: sweep them as separate runs");
     }
     const AdaptiveConfig &a = p.config.eval.adaptive, &f = first.eval.adaptive;
     if (a.enabled != f.enabled || a.baseline != f.baseline || a.alpha != f.alpha || a.block != f.block) {
-      throw std::invalid_argument("sweep point '" + p.id + "' changes eval.adaptive.*: one sweep has one stopping rule "
-                                  "(its e-BH adjustment is at one level against one baseline); sweep them as separate runs");
+      throw std::invalid_argument(
+          "sweep point '" + p.id +
+          "' changes eval.adaptive.*: one sweep has one stopping rule "
+          "(its e-BH adjustment is at one level against one baseline); sweep them as separate runs");
     }
     CheckResources(p.config, MachineResources(), EffectiveThreads(options.threads));
   }
@@ -120,8 +126,10 @@ std::string UnitKey::Text() const {
   return text;
 }
 
-ShardShare::ShardShare(const std::vector<SweepPointConfig>& points, int index, int count) : index_(index), count_(count) {
-  if (count < 1 || index < 0 || index >= count) throw std::invalid_argument(fmt::format("shard {}/{}: expected 0 <= i < N", index, count));
+ShardShare::ShardShare(const std::vector<SweepPointConfig>& points, int index, int count)
+    : index_(index), count_(count) {
+  if (count < 1 || index < 0 || index >= count)
+    throw std::invalid_argument(fmt::format("shard {}/{}: expected 0 <= i < N", index, count));
   if (points.empty()) return;
   const int seeds = points.front().config.learn.seeds;
   int next = 0;
@@ -155,15 +163,16 @@ int ShardShare::Owned() const {
   return n;
 }
 
-SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
-                     SweepStore* store, int trace_trials) {
+SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path,
+                     const RunOptions& options, SweepStore* store, int trace_trials) {
   const auto start = Clock::now();
   SweepResult out;
   if (points.empty()) return out;
   CheckSweepPoints(points, options);
   const int seeds = points.front().config.learn.seeds;
   long total_trials = 0;
-  for (const auto& p : points) total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
+  for (const auto& p : points)
+    total_trials += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * seeds;
   const std::string revision = BuildRevision();
   for (const auto& p : points) {
     ExperimentResult r;
@@ -218,7 +227,8 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         const ExperimentConfig& config = points[pi].config;
         const std::uint64_t key = StageKey(config, Stage::kExplore);
         if (early.count({k, key}) || store->HasBlob(k, explore_key_text(key) + " held-out")) continue;
-        if (claim({Stage::kExplore, k, key, 0, "", false})) early.emplace(std::make_pair(k, key), explore(config, k, pi));
+        if (claim({Stage::kExplore, k, key, 0, "", false}))
+          early.emplace(std::make_pair(k, key), explore(config, k, pi));
       }
     }
   }
@@ -284,8 +294,10 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       auto with_stream = [&](ExploredSeed& e) -> const ExploredSeed& {
         if (!needs_stream || e.stream) return e;
         const auto bytes = store ? store->LoadBlob(k, explore_key_text(explore_key) + " stream") : std::nullopt;
-        if (bytes) e.stream = std::make_shared<const core::TransitionStream>(core::TransitionStream::Deserialize(*bytes));
-        else e = explore(config, k, pi);
+        if (bytes)
+          e.stream = std::make_shared<const core::TransitionStream>(core::TransitionStream::Deserialize(*bytes));
+        else
+          e = explore(config, k, pi);
         return e;
       };
       auto explored_seed = [&]() -> const ExploredSeed& {
@@ -310,8 +322,9 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
           const auto heldout = mine ? store->LoadBlob(k, key + " held-out") : store->AwaitBlob(k, key + " held-out");
           const auto fitted = heldout ? store->LoadBlob(k, key + " fitted") : std::nullopt;
           if (fitted && heldout) loaded = DeserializeExplored(*fitted, *heldout, config);
-          if (!loaded && !mine) throw std::runtime_error("sweep: the exploration " + key + " of learning seed " +
-                                                         std::to_string(k) + " was claimed elsewhere but never stored");
+          if (!loaded && !mine)
+            throw std::runtime_error("sweep: the exploration " + key + " of learning seed " + std::to_string(k) +
+                                     " was claimed elsewhere but never stored");
         }
         if (loaded) {
           ++out.counts.explore_resumed;
@@ -332,7 +345,8 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
         ++out.counts.learned;
         out.points[pi].plan_seconds += l->second.seconds;
         seed.plan_seconds = l->second.seconds;
-        if (store) store->RecordUnit({{Stage::kLearn, k, learn_key, learn_key, "", false}, point, l->second.seconds, 0});
+        if (store)
+          store->RecordUnit({{Stage::kLearn, k, learn_key, learn_key, "", false}, point, l->second.seconds, 0});
         return l->second;
       };
       auto fill_seed = [&]() {
@@ -367,8 +381,9 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       auto baseline_run = [&]() -> const AgentRun* {
         if (baseline || !config.eval.adaptive.enabled) return baseline;
         awaited_baseline = store ? store->AwaitRun(point, k, config.eval.adaptive.baseline) : std::nullopt;
-        if (!awaited_baseline) throw std::runtime_error("sweep: the adaptive baseline " + config.eval.adaptive.baseline +
-                                                        " of learning seed " + std::to_string(k) + " was never stored");
+        if (!awaited_baseline)
+          throw std::runtime_error("sweep: the adaptive baseline " + config.eval.adaptive.baseline +
+                                   " of learning seed " + std::to_string(k) + " was never stored");
         return baseline = &*awaited_baseline;
       };
       for (const std::size_t i : EvaluationOrder(config)) {
@@ -389,8 +404,11 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
           const AgentRun* against = adaptive ? baseline_run() : baseline;
           AgentRun run = EvaluateAgent(config, k, learned_seed(), name, runs, quiet, against);
           out.counts.trials_run += static_cast<long>(run.trials.size());
-          if (store) store->RecordUnit({{Stage::kEvaluate, k, eval_key, learn_key, name, adaptive}, point, run.seconds,
-                                        static_cast<long>(run.trials.size())});
+          if (store)
+            store->RecordUnit({{Stage::kEvaluate, k, eval_key, learn_key, name, adaptive},
+                               point,
+                               run.seconds,
+                               static_cast<long>(run.trials.size())});
           hit = evaluated.emplace(key, Evaluated{std::move(run), runs}).first;
           ++out.counts.evaluated;
         } else {

@@ -38,7 +38,6 @@ enum class Stage { kExplore, kLearn, kEvaluate };
 /// `gate_dependent`, else without gate.*).
 std::uint64_t StageKey(const ExperimentConfig& config, Stage stage, bool gate_dependent = true);
 
-
 /// A unit of work that processes (MPI ranks, job-array shards) share out: an exploration, a
 /// learned system, or an evaluation (which may serve several points: the runner's cache key).
 struct UnitKey {
@@ -66,16 +65,17 @@ class ShardShare {
 
  private:
   int index_, count_;
-  std::map<std::pair<int, std::uint64_t>, int> owner_;                  ///< (seed, learn key) -> shard
-  std::map<std::pair<int, std::uint64_t>, std::vector<std::uint64_t>> learns_of_;  ///< (seed, explore key) -> learn keys
+  std::map<std::pair<int, std::uint64_t>, int> owner_;  ///< (seed, learn key) -> shard
+  std::map<std::pair<int, std::uint64_t>, std::vector<std::uint64_t>>
+      learns_of_;  ///< (seed, explore key) -> learn keys
 };
 
 /// What a unit cost where it ran (for the scaling model).
 struct UnitCost {
   UnitKey unit;
-  int point = 0;      ///< the first point it served
-  double seconds = 0; ///< wall time of the work itself
-  long trials = 0;    ///< trials run (evaluations)
+  int point = 0;       ///< the first point it served
+  double seconds = 0;  ///< wall time of the work itself
+  long trials = 0;     ///< trials run (evaluations)
 };
 
 /// Where a sweep writes its results as it goes, and where a resumed sweep finds them. When
@@ -93,12 +93,16 @@ class SweepStore {
   /// claims before any evaluation, so that explorations run side by side).
   virtual bool Shared() const { return false; }
   /// Whether a unit is complete in the store (without reading its trials).
-  virtual bool HasRun(int point, int learn_seed, const std::string& agent) { return LoadRun(point, learn_seed, agent).has_value(); }
+  virtual bool HasRun(int point, int learn_seed, const std::string& agent) {
+    return LoadRun(point, learn_seed, agent).has_value();
+  }
   /// A unit another process claimed: its result once stored. Single process: LoadRun.
   virtual std::optional<AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) {
     return LoadRun(point, learn_seed, agent);
   }
-  virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key); }
+  virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) {
+    return LoadBlob(learn_seed, key);
+  }
   /// Whether bytes are kept under `key` (without sending them).
   virtual bool HasBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key).has_value(); }
   /// A unit this process ran (not one it shared or read back).
@@ -115,7 +119,8 @@ class SweepStore {
   virtual std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) = 0;
   virtual void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) = 0;
   /// The per-step trace of one trial of a gated agent (when the sweep records traces).
-  virtual void SaveTrace(int point, int learn_seed, const std::string& agent, int trial, const sim::TrialResult& traced) = 0;
+  virtual void SaveTrace(int point, int learn_seed, const std::string& agent, int trial,
+                         const sim::TrialResult& traced) = 0;
 };
 
 /// What the caches saved.
@@ -151,7 +156,7 @@ void CheckSweepPoints(const std::vector<SweepPointConfig>& points, const RunOpti
 /// With `trace_trials` > 0 and a store, the first `trace_trials` trials of every gated agent's
 /// unit are run again with their per-step trace (positions, true behaviour, module, gates) and
 /// stored; the results are the same trials, so nothing else changes.
-SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
-                     SweepStore* store = nullptr, int trace_trials = 0);
+SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::string& base_path,
+                     const RunOptions& options, SweepStore* store = nullptr, int trace_trials = 0);
 
 }  // namespace mmrl::bench

@@ -18,10 +18,10 @@
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/learning.h"
 #include "bench/experiment/stages.h"
-#include "core/baseline_agents.h"
-#include "core/experience.h"
 #include "bench/micro/bare_physics.h"
 #include "bench/micro/ratio_main.h"
+#include "core/baseline_agents.h"
+#include "core/experience.h"
 #include "sim/trial.h"
 
 namespace {
@@ -60,8 +60,9 @@ std::shared_ptr<const std::vector<core::ModuleRun>> GateRuns() {
 
 std::unique_ptr<core::Agent> Make(const std::string& name) {
   if (name == "exploration") {
-    return std::make_unique<core::RandomAgent>(Config().spec.Actions().Size(),
-                                               core::DecisionRule{Config().explore.hold_steps, Config().Decisions().change_cap});
+    return std::make_unique<core::RandomAgent>(
+        Config().spec.Actions().Size(),
+        core::DecisionRule{Config().explore.hold_steps, Config().Decisions().change_cap});
   }
   const bench::AgentContext context{&Config().spec, Learned().system, name == "shuffled-gate" ? GateRuns() : nullptr};
   return bench::MakeAgent(name, context);
@@ -73,7 +74,9 @@ long AgentLoop(const sim::TrialSpec& spec, core::Agent& agent, bool brief, core:
   sim::TrialOptions options;
   options.record_brief = brief;
   if (record != nullptr) {
-    options.on_transition = [record](const core::Observation& from, int a, const core::Observation& to) { record->Add(from, a, to); };
+    options.on_transition = [record](const core::Observation& from, int a, const core::Observation& to) {
+      record->Add(from, a, to);
+    };
   }
   long steps = 0;
   for (int i = 0; i < kTrials; ++i) {
@@ -92,7 +95,8 @@ void LoopVsBare(benchmark::State& state, const std::string& name, bool brief) {
   const auto replays = micro::RecordReplays(spec, *agent, kTrials);
   core::Experience experience(spec.camera.Layout(), spec.Actions().Size(), bench::ModuleAssignment(Config()));
   core::Experience* record = exploring ? &experience : nullptr;
-  micro::PairedRatio(state, [&] { return AgentLoop(spec, *agent, brief, record); }, [&] { return micro::BarePhysics(spec, replays); });
+  micro::PairedRatio(
+      state, [&] { return AgentLoop(spec, *agent, brief, record); }, [&] { return micro::BarePhysics(spec, replays); });
 }
 
 struct Case {
@@ -105,14 +109,14 @@ const std::vector<Case>& Cases() {
   static const std::vector<Case> cases = [] {
     std::vector<Case> out;
     for (const auto& [agent, brief] : std::vector<std::pair<std::string, bool>>{{"fixed-stop", false},
-                                                                              {"one-module", false},
-                                                                              {"multi-module", false},
-                                                                              {"multi-module", true},
-                                                                              {"likelihood-gate", false},
-                                                                              {"filter-gate", false},
-                                                                              {"filter-qmdp", false},
-                                                                              {"shuffled-gate", false},
-                                                                              {"exploration", false}}) {
+                                                                                {"one-module", false},
+                                                                                {"multi-module", false},
+                                                                                {"multi-module", true},
+                                                                                {"likelihood-gate", false},
+                                                                                {"filter-gate", false},
+                                                                                {"filter-qmdp", false},
+                                                                                {"shuffled-gate", false},
+                                                                                {"exploration", false}}) {
       std::string id = agent;
       for (char& c : id) c = c == '-' ? '_' : c;
       out.push_back({agent, brief, "BM_Ratio_" + id + (brief ? "_Brief" : "") + "_LoopVsBarePhysics",
@@ -128,8 +132,9 @@ const std::vector<Case>& Cases() {
 int main(int argc, char** argv) {
   std::vector<micro::Target> targets;
   for (const Case& c : Cases()) {
-    benchmark::RegisterBenchmark(c.benchmark.c_str(), [c](benchmark::State& state) { LoopVsBare(state, c.agent, c.brief); })
-        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(c.benchmark.c_str(), [c](benchmark::State& state) {
+      LoopVsBare(state, c.agent, c.brief);
+    })->Unit(benchmark::kMillisecond);
     targets.push_back({c.benchmark, c.label, 0.90});
   }
   return micro::RunWithTargets(argc, argv, targets);

@@ -72,7 +72,10 @@ struct Case {
   Eigen::MatrixXd Q;
   std::vector<double> residual;
   Case(int S, int per_row)
-      : mdp(RandomMdp(S, per_row, 1000 + S)), V(Eigen::VectorXd::Random(S)), next(S), Q(S, kActions),
+      : mdp(RandomMdp(S, per_row, 1000 + S)),
+        V(Eigen::VectorXd::Random(S)),
+        next(S),
+        Q(S, kActions),
         residual(static_cast<std::size_t>(mdp.SweepBlocks())) {
     for (const auto& p : mdp.P) {
       eigen.emplace_back(S, S, p.NonZeros(), p.RowPtr(), p.Col(), p.Val());
@@ -80,7 +83,8 @@ struct Case {
   }
   // One sweep of ours on `executor`; returns the nonzeros read.
   long Ours(const solver::Executor& executor) {
-    executor.For(mdp.SweepBlocks(), [&](int k) { residual[static_cast<std::size_t>(k)] = mdp.SweepBlock(k, kGamma, V, Q, next); });
+    executor.For(mdp.SweepBlocks(),
+                 [&](int k) { residual[static_cast<std::size_t>(k)] = mdp.SweepBlock(k, kGamma, V, Q, next); });
     benchmark::DoNotOptimize(residual.data());
     return mdp.NonZeros();
   }
@@ -90,7 +94,8 @@ struct Case {
       const auto [begin, end] = mdp.BlockRows(k);
       for (int a = 0; a < kActions; ++a) {
         Q.col(a).segment(begin, end - begin).noalias() =
-            mdp.R.col(a).segment(begin, end - begin) + kGamma * (eigen[static_cast<std::size_t>(a)].middleRows(begin, end - begin) * V);
+            mdp.R.col(a).segment(begin, end - begin) +
+            kGamma * (eigen[static_cast<std::size_t>(a)].middleRows(begin, end - begin) * V);
       }
       residual[static_cast<std::size_t>(k)] = solver::MaxOverActions(Q, V, next, begin, end);
     });
@@ -118,24 +123,38 @@ void BM_Ratio_ExplicitVsEigen(benchmark::State& state) {
   Case& c = Model();
   const solver::Executor& ex = Threads == 1 ? solver::Serial() : Tbb();
   bench::WithThreads(Threads, [&] {
-    micro::PairedRatio(state, [&] { return c.Ours(ex); }, [&] { return c.Eigen(ex); });
+    micro::PairedRatio(
+        state, [&] { return c.Ours(ex); }, [&] { return c.Eigen(ex); });
   });
   state.counters["blocks"] = c.mdp.SweepBlocks();
 }
-BENCHMARK(BM_Ratio_ExplicitVsEigen<Benchmark, 1>)->Name("BM_Ratio_ExplicitVsEigen_Benchmark_1thread")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Ratio_ExplicitVsEigen<Benchmark, 2>)->Name("BM_Ratio_ExplicitVsEigen_Benchmark_2threads")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Ratio_ExplicitVsEigen<Learned, 1>)->Name("BM_Ratio_ExplicitVsEigen_Learned_1thread")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Ratio_ExplicitVsEigen<Learned, 2>)->Name("BM_Ratio_ExplicitVsEigen_Learned_2threads")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_ExplicitVsEigen<Benchmark, 1>)
+    ->Name("BM_Ratio_ExplicitVsEigen_Benchmark_1thread")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_ExplicitVsEigen<Benchmark, 2>)
+    ->Name("BM_Ratio_ExplicitVsEigen_Benchmark_2threads")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_ExplicitVsEigen<Learned, 1>)
+    ->Name("BM_Ratio_ExplicitVsEigen_Learned_1thread")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_ExplicitVsEigen<Learned, 2>)
+    ->Name("BM_Ratio_ExplicitVsEigen_Learned_2threads")
+    ->Unit(benchmark::kMillisecond);
 
 template <Case& (*Model)()>
 void BM_Ratio_TwoThreadsVsOne(benchmark::State& state) {
   Case& c = Model();
   bench::WithThreads(2, [&] {
-    micro::PairedRatio(state, [&] { return c.Ours(Tbb()); }, [&] { return c.Ours(solver::Serial()); });
+    micro::PairedRatio(
+        state, [&] { return c.Ours(Tbb()); }, [&] { return c.Ours(solver::Serial()); });
   });
 }
-BENCHMARK(BM_Ratio_TwoThreadsVsOne<Benchmark>)->Name("BM_Ratio_ExplicitTwoThreadsVsOne_Benchmark")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Ratio_TwoThreadsVsOne<Learned>)->Name("BM_Ratio_ExplicitTwoThreadsVsOne_Learned")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_TwoThreadsVsOne<Benchmark>)
+    ->Name("BM_Ratio_ExplicitTwoThreadsVsOne_Benchmark")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ratio_TwoThreadsVsOne<Learned>)
+    ->Name("BM_Ratio_ExplicitTwoThreadsVsOne_Learned")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -13,7 +13,8 @@ namespace mmrl {
 namespace {
 
 bench::ExperimentConfig Config(const std::string& file, const std::string& assignment) {
-  return bench::LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/" + file, {"learn.assignment=" + assignment});
+  return bench::LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/" + file,
+                                     {"learn.assignment=" + assignment});
 }
 
 long Learn(const bench::ExperimentConfig& config) {
@@ -26,7 +27,8 @@ long Learn(const bench::ExperimentConfig& config) {
 
 void SelfVsSupervised(benchmark::State& state, const std::string& file) {
   const bench::ExperimentConfig self = Config(file, "self"), supervised = Config(file, "supervised");
-  micro::PairedRatio(state, [&] { return Learn(self); }, [&] { return Learn(supervised); });
+  micro::PairedRatio(
+      state, [&] { return Learn(self); }, [&] { return Learn(supervised); });
 }
 
 }  // namespace
@@ -34,8 +36,8 @@ void SelfVsSupervised(benchmark::State& state, const std::string& file) {
 
 int main(int argc, char** argv) {
   std::vector<mmrl::micro::Target> targets;
-  for (const auto& [file, id] : std::vector<std::pair<std::string, std::string>>{{"paper.yaml", "Paper"},
-                                                                               {"synthetic.yaml", "Synthetic"}}) {
+  for (const auto& [file, id] :
+       std::vector<std::pair<std::string, std::string>>{{"paper.yaml", "Paper"}, {"synthetic.yaml", "Synthetic"}}) {
     const std::string name = "BM_Ratio_SelfAssignmentLearning_" + id;
     benchmark::RegisterBenchmark(name.c_str(), [file](benchmark::State& s) { mmrl::SelfVsSupervised(s, file); })
         ->Unit(benchmark::kMillisecond)

@@ -35,7 +35,8 @@ double ReadBandwidth(std::size_t n, int threads, int reps) {
     std::vector<std::thread> pool;
     const std::size_t part = n / static_cast<std::size_t>(threads);
     for (int k = 0; k < threads; ++k) {
-      pool.emplace_back([&, k] { sums[static_cast<std::size_t>(k)] = Sum(a.data() + part * static_cast<std::size_t>(k), part); });
+      pool.emplace_back(
+          [&, k] { sums[static_cast<std::size_t>(k)] = Sum(a.data() + part * static_cast<std::size_t>(k), part); });
     }
     for (auto& th : pool) th.join();
     const double secs = std::chrono::duration<double>(Clock::now() - t).count();
@@ -91,7 +92,8 @@ int main() {
     pair[0] = rate();
     other.join();
   }
-  std::printf("{\"read_gb_per_s\": {\"1\": %.3f, \"2\": %.3f}, \"multiply_add_gflop_per_s\": {\"1\": %.3f, \"2\": %.3f}}\n",
-              bw1, bw2, flops, pair[0] + pair[1]);
+  std::printf(
+      "{\"read_gb_per_s\": {\"1\": %.3f, \"2\": %.3f}, \"multiply_add_gflop_per_s\": {\"1\": %.3f, \"2\": %.3f}}\n",
+      bw1, bw2, flops, pair[0] + pair[1]);
   return 0;
 }

@@ -57,7 +57,8 @@ solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed, int cells = kCel
 long Sweep(const solver::FactoredMdp& m, const Eigen::VectorXd& V, Eigen::MatrixXd& Q, Eigen::VectorXd& next,
            const solver::Executor& executor = solver::Serial()) {
   std::vector<double> residual(static_cast<std::size_t>(m.SweepBlocks()));
-  executor.For(m.SweepBlocks(), [&](int b) { residual[static_cast<std::size_t>(b)] = m.SweepBlock(b, 0.99, V, Q, next); });
+  executor.For(m.SweepBlocks(),
+               [&](int b) { residual[static_cast<std::size_t>(b)] = m.SweepBlock(b, 0.99, V, Q, next); });
   benchmark::DoNotOptimize(residual.data());
   return m.States();
 }
@@ -67,7 +68,9 @@ struct Case {
   Eigen::VectorXd V, next;
   Eigen::MatrixXd Q;
   explicit Case(int headings, bool held = false, int cells = kCells)
-      : mdp(RandomMdp(headings, 17 + headings, cells)), V(Eigen::VectorXd::Random(mdp.States())), next(mdp.States()),
+      : mdp(RandomMdp(headings, 17 + headings, cells)),
+        V(Eigen::VectorXd::Random(mdp.States())),
+        next(mdp.States()),
         Q(mdp.States(), kActions) {
     if (held) mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), 0.99, 30);
   }
@@ -91,7 +94,8 @@ BENCHMARK(BM_TwoFactorSweep)->Unit(benchmark::kMillisecond);
 // States per second of the three-factor sweep (candidate) against the two-factor sweep (baseline).
 void BM_Ratio_HeadedVsTwoFactorPerState(benchmark::State& state) {
   Case headed(kHeadings), plain(1);
-  micro::PairedRatio(state, [&] { return headed.Run(); }, [&] { return plain.Run(); });
+  micro::PairedRatio(
+      state, [&] { return headed.Run(); }, [&] { return plain.Run(); });
 }
 BENCHMARK(BM_Ratio_HeadedVsTwoFactorPerState)->Unit(benchmark::kMillisecond);
 
@@ -99,13 +103,15 @@ BENCHMARK(BM_Ratio_HeadedVsTwoFactorPerState)->Unit(benchmark::kMillisecond);
 // two-factor and three-factor.
 void BM_Ratio_HeldVsPerStepTwoFactor(benchmark::State& state) {
   Case held(1, true), plain(1);
-  micro::PairedRatio(state, [&] { return held.Run(); }, [&] { return plain.Run(); });
+  micro::PairedRatio(
+      state, [&] { return held.Run(); }, [&] { return plain.Run(); });
 }
 BENCHMARK(BM_Ratio_HeldVsPerStepTwoFactor)->Unit(benchmark::kMillisecond);
 
 void BM_Ratio_HeldVsPerStepHeaded(benchmark::State& state) {
   Case held(kHeadings, true), plain(kHeadings);
-  micro::PairedRatio(state, [&] { return held.Run(); }, [&] { return plain.Run(); });
+  micro::PairedRatio(
+      state, [&] { return held.Run(); }, [&] { return plain.Run(); });
 }
 BENCHMARK(BM_Ratio_HeldVsPerStepHeaded)->Unit(benchmark::kMillisecond);
 
@@ -114,7 +120,10 @@ BENCHMARK(BM_Ratio_HeldVsPerStepHeaded)->Unit(benchmark::kMillisecond);
 void BM_Ratio_FactoredTwoThreadsVsOneLearned(benchmark::State& state) {
   Case c(1, false, 34);
   const bench::TbbExecutor tbb;
-  bench::WithThreads(2, [&] { micro::PairedRatio(state, [&] { return c.Run(tbb); }, [&] { return c.Run(); }); });
+  bench::WithThreads(2, [&] {
+    micro::PairedRatio(
+        state, [&] { return c.Run(tbb); }, [&] { return c.Run(); });
+  });
   state.counters["blocks"] = c.mdp.SweepBlocks();
 }
 BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneLearned)->Unit(benchmark::kMillisecond);
@@ -122,7 +131,10 @@ BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneLearned)->Unit(benchmark::kMillisecond
 void BM_Ratio_FactoredTwoThreadsVsOneCamera16x8(benchmark::State& state) {
   Case c(1);
   const bench::TbbExecutor tbb;
-  bench::WithThreads(2, [&] { micro::PairedRatio(state, [&] { return c.Run(tbb); }, [&] { return c.Run(); }); });
+  bench::WithThreads(2, [&] {
+    micro::PairedRatio(
+        state, [&] { return c.Run(tbb); }, [&] { return c.Run(); });
+  });
   state.counters["blocks"] = c.mdp.SweepBlocks();
 }
 BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneCamera16x8)->Unit(benchmark::kMillisecond);
@@ -131,9 +143,10 @@ BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneCamera16x8)->Unit(benchmark::kMillisec
 
 int main(int argc, char** argv) {
   return mmrl::micro::RunWithTargets(
-      argc, argv, {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80},
-                   {"BM_Ratio_HeldVsPerStepTwoFactor", "held / per-step sweep, 2 factors, states per s", 0.90},
-                   {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90},
-                   {"BM_Ratio_FactoredTwoThreadsVsOneLearned", "factored 2 / 1 threads, 1,156 states", 1.6},
-                   {"BM_Ratio_FactoredTwoThreadsVsOneCamera16x8", "factored 2 / 1 threads, 16,900 states", 1.6}});
+      argc, argv,
+      {{"BM_Ratio_HeadedVsTwoFactorPerState", "3-factor / 2-factor sweep, states per s", 0.80},
+       {"BM_Ratio_HeldVsPerStepTwoFactor", "held / per-step sweep, 2 factors, states per s", 0.90},
+       {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90},
+       {"BM_Ratio_FactoredTwoThreadsVsOneLearned", "factored 2 / 1 threads, 1,156 states", 1.6},
+       {"BM_Ratio_FactoredTwoThreadsVsOneCamera16x8", "factored 2 / 1 threads, 16,900 states", 1.6}});
 }

@@ -4,9 +4,9 @@
 
 #include <vector>
 
-#include "bench/runner/batch_runner.h"
 #include "bench/micro/bare_physics.h"
 #include "bench/micro/ratio_main.h"
+#include "bench/runner/batch_runner.h"
 #include "core/baseline_agents.h"
 #include "sim/trial.h"
 
@@ -53,7 +53,8 @@ BENCHMARK(BM_Trial_BarePhysics)->Unit(benchmark::kMillisecond);
 void BM_Ratio_TrialLoopVsBarePhysics(benchmark::State& state) {
   const sim::TrialSpec spec;
   const auto replays = ChaserReplays(spec);
-  micro::PairedRatio(state, [&] { return ChaserLoop(spec); }, [&] { return micro::BarePhysics(spec, replays); });
+  micro::PairedRatio(
+      state, [&] { return ChaserLoop(spec); }, [&] { return micro::BarePhysics(spec, replays); });
 }
 BENCHMARK(BM_Ratio_TrialLoopVsBarePhysics)->Unit(benchmark::kMillisecond);
 
@@ -69,15 +70,15 @@ long Batch(const sim::TrialSpec& spec, int threads) {
 // A batch on 2 threads (candidate) against the same batch on 1 thread (baseline).
 void BM_Ratio_Batch2ThreadsVs1(benchmark::State& state) {
   const sim::TrialSpec spec;
-  micro::PairedRatio(state, [&] { return Batch(spec, 2); }, [&] { return Batch(spec, 1); });
+  micro::PairedRatio(
+      state, [&] { return Batch(spec, 2); }, [&] { return Batch(spec, 1); });
 }
 BENCHMARK(BM_Ratio_Batch2ThreadsVs1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mmrl::micro::RunWithTargets(
-      argc, argv,
-      {{"BM_Ratio_TrialLoopVsBarePhysics", "trial loop / bare physics", 0.90},
-       {"BM_Ratio_Batch2ThreadsVs1", "batch on 2 threads / 1 thread", 1.80}});
+  return mmrl::micro::RunWithTargets(argc, argv,
+                                     {{"BM_Ratio_TrialLoopVsBarePhysics", "trial loop / bare physics", 0.90},
+                                      {"BM_Ratio_Batch2ThreadsVs1", "batch on 2 threads / 1 thread", 1.80}});
 }

@@ -11,9 +11,9 @@
 // horizon (checkDifferentSmall), so a tolerance of exactly 1e-6 (the benchmark's) is given as the
 // next double above it, and one below 1e-6 is refused: AI-Toolbox cannot stop there. The stopping
 // rule is then ours (our residual is the same max |V_k - V_(k-1)|).
+#include <fmt/format.h>
 #include <AIToolbox/MDP/Algorithms/ValueIteration.hpp>
 #include <AIToolbox/MDP/SparseModel.hpp>
-#include <fmt/format.h>
 
 #include <charconv>
 #include <chrono>
@@ -37,7 +37,8 @@ struct Args {
 };
 
 constexpr const char* kUsage =
-    "usage: mmrl_aitoolbox_vi --mdp DIR [--gamma G (0.95)] [--tolerance T (1e-6)] [--horizon H (100000)] [--save-v FILE]\n"
+    "usage: mmrl_aitoolbox_vi --mdp DIR [--gamma G (0.95)] [--tolerance T (1e-6)] [--horizon H (100000)] [--save-v "
+    "FILE]\n"
     "AI-Toolbox's sparse value iteration on a benchmark MDP folder (a peer for `mmrl plan`); prints one JSON line.\n";
 
 // A number in [lo, hi] from `text`, or a message naming the option.
@@ -61,12 +62,18 @@ Args Parse(int argc, char** argv) {
     }
     if (i + 1 >= argc) throw std::invalid_argument(flag + ": expected a value after it (" + kUsage + ")");
     const std::string value = argv[++i];
-    if (flag == "--mdp") a.mdp = value;
-    else if (flag == "--save-v") a.save_v = value;
-    else if (flag == "--gamma") a.gamma = Number(flag, value, 0.0, 0.999999999);
-    else if (flag == "--tolerance") a.tolerance = Number(flag + " (AI-Toolbox reads one below 1e-6 as none)", value, 1e-6, 1.0);
-    else if (flag == "--horizon") a.horizon = Number(flag, value, 1u, 100000000u);
-    else throw std::invalid_argument("unknown option '" + flag + "'\n" + kUsage);
+    if (flag == "--mdp")
+      a.mdp = value;
+    else if (flag == "--save-v")
+      a.save_v = value;
+    else if (flag == "--gamma")
+      a.gamma = Number(flag, value, 0.0, 0.999999999);
+    else if (flag == "--tolerance")
+      a.tolerance = Number(flag + " (AI-Toolbox reads one below 1e-6 as none)", value, 1e-6, 1.0);
+    else if (flag == "--horizon")
+      a.horizon = Number(flag, value, 1u, 100000000u);
+    else
+      throw std::invalid_argument("unknown option '" + flag + "'\n" + kUsage);
   }
   if (a.mdp.empty()) throw std::invalid_argument(std::string("--mdp is required\n") + kUsage);
   return a;
@@ -131,12 +138,14 @@ int main(int argc, char** argv) {
     }
     if (!args.save_v.empty()) {
       std::ofstream out(args.save_v, std::ios::binary);
-      out.write(reinterpret_cast<const char*>(vf.values.data()), static_cast<std::streamsize>(vf.values.size() * sizeof(double)));
+      out.write(reinterpret_cast<const char*>(vf.values.data()),
+                static_cast<std::streamsize>(vf.values.size() * sizeof(double)));
       if (!out) throw std::runtime_error(args.save_v + ": cannot write V");
     }
     const double solve_ms = Ms(t2 - t1);
     std::cout << fmt::format(
-        "{{\"solver\": \"AI-Toolbox\", \"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"gamma\": {}, \"tolerance\": {:.17g}, "
+        "{{\"solver\": \"AI-Toolbox\", \"mdp\": \"{}\", \"states\": {}, \"actions\": {}, \"gamma\": {}, \"tolerance\": "
+        "{:.17g}, "
         "\"sweeps\": {}, \"converged\": {}, \"residual\": {:.6g}, \"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, "
         "\"load_ms\": {:.6g}}}\n",
         args.mdp, model.getS(), model.getA(), args.gamma, tolerance, sweeps, variation <= tolerance ? "true" : "false",

@@ -4,9 +4,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -52,7 +52,9 @@ class Lines {
     number_ = 1;
     return text_.substr(0, end);
   }
-  [[noreturn]] void Fail(const std::string& what) const { throw MdpFileError(fmt::format("{}:{}: {}", path_, number_, what)); }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw MdpFileError(fmt::format("{}:{}: {}", path_, number_, what));
+  }
   /// Bytes not yet read: a header's counts are checked against them before anything is allocated.
   std::size_t Remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
   int Number() const { return number_; }
@@ -105,7 +107,7 @@ constexpr double kRowSumTolerance = 1e-6;
 struct Entry {
   int row = 0, col = 0;  // 0-based
   double value = 0;
-  int line = 0;          // where it was read, for messages
+  int line = 0;  // where it was read, for messages
   bool operator<(const Entry& o) const { return row != o.row ? row < o.row : col < o.col; }
   bool SamePlace(const Entry& o) const { return row == o.row && col == o.col; }
 };
@@ -132,8 +134,9 @@ Coordinate ReadCoordinate(const fs::path& path) {
                            static_cast<double>(size[0]) * static_cast<double>(size[1]), size[2]));
   }
   if (static_cast<std::size_t>(size[2]) > lines.Remaining() / kMinEntryBytes + 1) {
-    lines.Fail(fmt::format("declares {} entries, but the {} bytes after the header hold at most {} (is the file cut short?)",
-                           size[2], lines.Remaining(), lines.Remaining() / kMinEntryBytes + 1));
+    lines.Fail(
+        fmt::format("declares {} entries, but the {} bytes after the header hold at most {} (is the file cut short?)",
+                    size[2], lines.Remaining(), lines.Remaining() / kMinEntryBytes + 1));
   }
   Coordinate c;
   c.path = path.string();
@@ -155,8 +158,9 @@ Coordinate ReadCoordinate(const fs::path& path) {
   std::stable_sort(c.entries.begin(), c.entries.end());  // stable: of two duplicates, the earlier line first
   for (std::size_t k = 1; k < c.entries.size(); ++k) {
     if (c.entries[k - 1].SamePlace(c.entries[k])) {
-      throw MdpFileError(fmt::format("{}:{}: entry ({}, {}) appears twice (first on line {})", c.path, c.entries[k].line,
-                                     c.entries[k].row + 1, c.entries[k].col + 1, c.entries[k - 1].line));
+      throw MdpFileError(fmt::format("{}:{}: entry ({}, {}) appears twice (first on line {})", c.path,
+                                     c.entries[k].line, c.entries[k].row + 1, c.entries[k].col + 1,
+                                     c.entries[k - 1].line));
     }
   }
   return c;
@@ -172,17 +176,20 @@ void CheckStochastic(const Coordinate& c, const std::vector<unsigned char>* may_
     for (; k < c.entries.size() && c.entries[k].row == row; ++k) sum += c.entries[k].value;
     if (first == k && may_be_empty && (*may_be_empty)[static_cast<std::size_t>(row)]) continue;
     if (std::abs(sum - 1.0) > kRowSumTolerance) {
-      const std::string where = first == k ? "it has no entries"
-                                           : fmt::format("entries on lines {} to {}", c.entries[first].line, c.entries[k - 1].line);
-      throw MdpFileError(fmt::format("{}: row {} sums to {:.9g}, expected 1 (within {:g}; {}): a transition matrix's rows are "
-                                     "probability distributions",
-                                     c.path, row + 1, sum, kRowSumTolerance, where));
+      const std::string where =
+          first == k ? "it has no entries"
+                     : fmt::format("entries on lines {} to {}", c.entries[first].line, c.entries[k - 1].line);
+      throw MdpFileError(
+          fmt::format("{}: row {} sums to {:.9g}, expected 1 (within {:g}; {}): a transition matrix's rows are "
+                      "probability distributions",
+                      c.path, row + 1, sum, kRowSumTolerance, where));
     }
   }
 }
 
 solver::Factor ToFactor(const Coordinate& c, const fs::path& path) {
-  if (c.rows != c.cols) throw MdpFileError(fmt::format("{}: a factor must be square, got {} x {}", path.string(), c.rows, c.cols));
+  if (c.rows != c.cols)
+    throw MdpFileError(fmt::format("{}: a factor must be square, got {} x {}", path.string(), c.rows, c.cols));
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(c.entries.size());
   for (const Entry& e : c.entries) t.emplace_back(e.row, e.col, e.value);
@@ -192,7 +199,8 @@ solver::Factor ToFactor(const Coordinate& c, const fs::path& path) {
 }
 
 solver::SparseRows ToRows(const Coordinate& c, const fs::path& path) {
-  if (c.rows != c.cols) throw MdpFileError(fmt::format("{}: P must be square, got {} x {}", path.string(), c.rows, c.cols));
+  if (c.rows != c.cols)
+    throw MdpFileError(fmt::format("{}: P must be square, got {} x {}", path.string(), c.rows, c.cols));
   solver::RowBuilder rows(c.rows, static_cast<long>(c.entries.size()));
   int row = 0;
   for (const Entry& e : c.entries) {
@@ -213,19 +221,22 @@ int CountActions(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw MdpFileError(dir.string() + ": not a folder of MDP files");
   int a = 0;
   while (fs::exists(dir / fmt::format("Pb_{}.mtx", a))) ++a;
-  if (a == 0) throw MdpFileError((dir / "Pb_0.mtx").string() + ": missing (is this an MDP folder written by gen_mdp.py?)");
+  if (a == 0)
+    throw MdpFileError((dir / "Pb_0.mtx").string() + ": missing (is this an MDP folder written by gen_mdp.py?)");
   // Every Po_<a> of the A actions, and P_<a> for all of them or none; nothing beyond A - 1.
   auto fail = [&](const std::string& file, const char* what) {
-    throw MdpFileError(fmt::format("{}: {} (the folder has Pb_0.mtx to Pb_{}.mtx, so {} actions)", (dir / file).string(), what,
-                                   a - 1, a));
+    throw MdpFileError(fmt::format("{}: {} (the folder has Pb_0.mtx to Pb_{}.mtx, so {} actions)",
+                                   (dir / file).string(), what, a - 1, a));
   };
   const bool joint = fs::exists(dir / "P_0.mtx");
   for (int b = 0; b < a; ++b) {
     if (!fs::exists(dir / fmt::format("Po_{}.mtx", b))) fail(fmt::format("Po_{}.mtx", b), "missing");
-    if (joint && !fs::exists(dir / fmt::format("P_{}.mtx", b))) fail(fmt::format("P_{}.mtx", b), "missing while P_0.mtx is there");
+    if (joint && !fs::exists(dir / fmt::format("P_{}.mtx", b)))
+      fail(fmt::format("P_{}.mtx", b), "missing while P_0.mtx is there");
   }
   for (const char* prefix : {"Po", "P"}) {
-    if (fs::exists(dir / fmt::format("{}_{}.mtx", prefix, a))) fail(fmt::format("{}_{}.mtx", prefix, a), "one action too many");
+    if (fs::exists(dir / fmt::format("{}_{}.mtx", prefix, a)))
+      fail(fmt::format("{}_{}.mtx", prefix, a), "one action too many");
   }
   return a;
 }
@@ -243,24 +254,29 @@ void CheckBelongTogether(const fs::path& dir, int A, bool joint) {
   }
   if (!meta || !meta->lists_files) return;  // hand-made, or an older meta.json: nothing to check against
   if (meta->joint.empty() && fs::exists(dir / "P_0.mtx")) {
-    throw MdpFileError(fmt::format("{}: not part of this model: {} lists no joint matrices (P_<a>.mtx), so this one is left "
-                                   "from an older export; write the model into a fresh folder",
-                                   (dir / "P_0.mtx").string(), meta_path.string()));
+    throw MdpFileError(
+        fmt::format("{}: not part of this model: {} lists no joint matrices (P_<a>.mtx), so this one is left "
+                    "from an older export; write the model into a fresh folder",
+                    (dir / "P_0.mtx").string(), meta_path.string()));
   }
-  for (const auto& [kind, names] : {std::pair{"Pb", &meta->pb}, std::pair{"Po", &meta->po}, std::pair{"P", &meta->joint}}) {
+  for (const auto& [kind, names] :
+       {std::pair{"Pb", &meta->pb}, std::pair{"Po", &meta->po}, std::pair{"P", &meta->joint}}) {
     if (!names->empty() && static_cast<int>(names->size()) != A) {
-      throw MdpFileError(fmt::format("{}: lists {} {} files, the folder has {} actions", meta_path.string(), names->size(), kind, A));
+      throw MdpFileError(
+          fmt::format("{}: lists {} {} files, the folder has {} actions", meta_path.string(), names->size(), kind, A));
     }
   }
   for (const auto& [name, want] : meta->bytes) {
-    if (!joint && name.rfind("P_", 0) == 0) continue;  // the factored form does not read them (deleting them saves disk)
+    if (!joint && name.rfind("P_", 0) == 0)
+      continue;  // the factored form does not read them (deleting them saves disk)
     const fs::path f = dir / name;
     if (!fs::exists(f)) throw MdpFileError(fmt::format("{}: missing ({} lists it)", f.string(), meta_path.string()));
     const auto got = fs::file_size(f);
     if (got != want) {
-      throw MdpFileError(fmt::format("{}: {} bytes, but {} says {}: the folder's files do not belong to one model (rewritten "
-                                     "since?); write the model into a fresh folder",
-                                     f.string(), got, meta_path.string(), want));
+      throw MdpFileError(
+          fmt::format("{}: {} bytes, but {} says {}: the folder's files do not belong to one model (rewritten "
+                      "since?); write the model into a fresh folder",
+                      f.string(), got, meta_path.string(), want));
     }
   }
 }
@@ -273,11 +289,13 @@ Eigen::MatrixXd ReadRewards(const fs::path& path, int S, int A) {
   std::string_view line;
   long size[2];
   if (!lines.Next(line) || !Parse(line, size, 2)) lines.Fail("expected 'rows cols'");
-  if (size[0] != S || size[1] != A) lines.Fail(fmt::format("expected R of {} x {} (S x A), got {} x {}", S, A, size[0], size[1]));
+  if (size[0] != S || size[1] != A)
+    lines.Fail(fmt::format("expected R of {} x {} (S x A), got {} x {}", S, A, size[0], size[1]));
   const double values = static_cast<double>(S) * A;
   if (values > static_cast<double>(lines.Remaining() / kMinValueBytes + 1)) {
-    lines.Fail(fmt::format("S x A = {} values, but the {} bytes after the header hold at most {} (is the file cut short?)",
-                           values, lines.Remaining(), lines.Remaining() / kMinValueBytes + 1));
+    lines.Fail(
+        fmt::format("S x A = {} values, but the {} bytes after the header hold at most {} (is the file cut short?)",
+                    values, lines.Remaining(), lines.Remaining() / kMinValueBytes + 1));
   }
   Eigen::MatrixXd R(S, A);
   for (long k = 0; k < static_cast<long>(S) * A; ++k) {  // column-major, as the format says
@@ -299,15 +317,16 @@ std::vector<unsigned char> ReadTerminal(const fs::path& path, int S) {
     if (static_cast<int>(t.size()) == S) lines.Fail(fmt::format("more than S = {} lines", S));
     t.push_back(line == "1" ? 1 : 0);
   }
-  if (static_cast<int>(t.size()) != S) throw MdpFileError(fmt::format("{}: expected {} lines (S), got {}", path.string(), S, t.size()));
+  if (static_cast<int>(t.size()) != S)
+    throw MdpFileError(fmt::format("{}: expected {} lines (S), got {}", path.string(), S, t.size()));
   return t;
 }
 
 // S = nb * no states must be addressable by the solvers' 32-bit indices.
 int StatesOf(long nb, long no, const fs::path& dir) {
   if (static_cast<double>(nb) * static_cast<double>(no) > kMaxMdpDimension) {
-    throw MdpFileError(fmt::format("{}: Pb of {} x {} and Po of {} x {} give {} states; the solvers address at most {}", dir.string(),
-                                   nb, nb, no, no, static_cast<long long>(nb) * no, kMaxMdpDimension));
+    throw MdpFileError(fmt::format("{}: Pb of {} x {} and Po of {} x {} give {} states; the solvers address at most {}",
+                                   dir.string(), nb, nb, no, no, static_cast<long long>(nb) * no, kMaxMdpDimension));
   }
   return static_cast<int>(nb * no);
 }
@@ -321,7 +340,8 @@ void WriteCoordinate(const fs::path& path, const solver::Factor& f, const std::s
   out << "%%MatrixMarket matrix coordinate real general\n% " << comment << "\n"
       << f.rows() << " " << f.cols() << " " << f.nonZeros() << "\n";
   for (int r = 0; r < f.outerSize(); ++r) {
-    for (solver::Factor::InnerIterator it(f, r); it; ++it) out << fmt::format("{} {} {:.17g}\n", r + 1, it.col() + 1, it.value());
+    for (solver::Factor::InnerIterator it(f, r); it; ++it)
+      out << fmt::format("{} {} {:.17g}\n", r + 1, it.col() + 1, it.value());
   }
   out.flush();
   if (!out) throw MdpFileError(path.string() + ": write failed");
@@ -367,7 +387,8 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
     const int S = joint[0].rows;
     m.terminal = ReadTerminal(dir / "terminal.txt", S);
     for (const Coordinate& c : joint) {
-      if (c.rows != S || c.cols != S) throw MdpFileError(fmt::format("{}: expected {} x {} like P_0.mtx, got {} x {}", c.path, S, S, c.rows, c.cols));
+      if (c.rows != S || c.cols != S)
+        throw MdpFileError(fmt::format("{}: expected {} x {} like P_0.mtx, got {} x {}", c.path, S, S, c.rows, c.cols));
       CheckStochastic(c, &m.terminal);
       m.P.push_back(ToRows(c, c.path));
     }
@@ -381,9 +402,10 @@ solver::SparseMdp ReadExplicitMdp(const std::string& folder) {
       most = std::max(most, n);
     }
     if (entries * 12.0 > 0.8 * static_cast<double>(PhysicalMemory()) || most > kMaxMdpDimension) {
-      throw MdpFileError(fmt::format("{}: the explicit form of these factors holds {:.3g} entries ({:.3g} GiB), more than this "
-                                     "machine's memory or 32-bit indices allow; use --form factored",
-                                     folder, entries, entries * 12.0 / (1u << 30)));
+      throw MdpFileError(
+          fmt::format("{}: the explicit form of these factors holds {:.3g} entries ({:.3g} GiB), more than this "
+                      "machine's memory or 32-bit indices allow; use --form factored",
+                      folder, entries, entries * 12.0 / (1u << 30)));
     }
     m = solver::ToExplicit(f);
   }
@@ -408,7 +430,8 @@ fs::path Normal(const std::string& folder) {
 bool IsMdpFile(const std::string& name) {
   auto numbered = [&](const char* prefix) {
     const std::string pre(prefix);
-    if (name.rfind(pre, 0) != 0 || name.size() <= pre.size() + 4 || name.substr(name.size() - 4) != ".mtx") return false;
+    if (name.rfind(pre, 0) != 0 || name.size() <= pre.size() + 4 || name.substr(name.size() - 4) != ".mtx")
+      return false;
     const std::string digits = name.substr(pre.size(), name.size() - pre.size() - 4);
     return !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
   };
@@ -423,7 +446,8 @@ void CheckMdpOutput(const std::string& folder) {
   std::error_code ec;
   const fs::path cwd = fs::current_path(ec);
   if (dir == dir.root_path() || (!ec && (cwd == dir || fs::relative(cwd, dir, ec).string().rfind("..", 0) != 0))) {
-    throw MdpFileError(folder + ": the root, the current folder or one of its parents; give a folder of its own for the model");
+    throw MdpFileError(folder +
+                       ": the root, the current folder or one of its parents; give a folder of its own for the model");
   }
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir)) throw MdpFileError(folder + ": exists and is not a folder");
@@ -437,14 +461,16 @@ void CheckMdpOutput(const std::string& folder) {
   } catch (const ConfigError&) {
   }
   if (generator != "gen_mdp.py" && generator != "mmrl export-mdp") {
-    throw MdpFileError(folder + ": a folder that holds other files and no meta.json of gen_mdp.py or mmrl export-mdp, so not an "
-                                "MDP folder; refusing to write into it (give a new folder)");
+    throw MdpFileError(folder +
+                       ": a folder that holds other files and no meta.json of gen_mdp.py or mmrl export-mdp, so not an "
+                       "MDP folder; refusing to write into it (give a new folder)");
   }
   for (const auto& e : fs::directory_iterator(dir)) {
     if (!e.is_regular_file() || !IsMdpFile(e.path().filename().string())) {
-      throw MdpFileError(fmt::format("{}: an MDP folder, but it also holds {}, which an MDP folder does not; refusing to replace "
-                                     "it (give a new folder)",
-                                     folder, e.path().filename().string()));
+      throw MdpFileError(
+          fmt::format("{}: an MDP folder, but it also holds {}, which an MDP folder does not; refusing to replace "
+                      "it (give a new folder)",
+                      folder, e.path().filename().string()));
     }
   }
 }
@@ -452,8 +478,10 @@ void CheckMdpOutput(const std::string& folder) {
 void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with_joint) {
   m.Validate();
   if (m.nh > 1) {
-    throw std::invalid_argument("WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a heading "
-                                "factor of " + std::to_string(m.nh) + " sectors");
+    throw std::invalid_argument(
+        "WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a heading "
+        "factor of " +
+        std::to_string(m.nh) + " sectors");
   }
   CheckMdpOutput(folder);
   // Written whole into a sibling of this process's own, then renamed into place: a reader never
@@ -461,7 +489,8 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
   const fs::path dir = Normal(folder);
   const std::string stem = "." + dir.filename().string() + ".mmrl-" + std::to_string(getpid());
   const fs::path tmp = dir.parent_path() / (stem + "-writing"), old = dir.parent_path() / (stem + "-old");
-  if (fs::exists(tmp) || fs::exists(old)) throw MdpFileError(tmp.string() + ": exists; remove it, or give another folder");
+  if (fs::exists(tmp) || fs::exists(old))
+    throw MdpFileError(tmp.string() + ": exists; remove it, or give another folder");
   fs::create_directories(tmp);
   std::vector<std::string> pb, po, joint;
   for (int a = 0; a < m.Actions(); ++a) {
@@ -506,14 +535,16 @@ void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with
   };
   std::string sizes;
   for (const auto& names : {pb, po, joint, std::vector<std::string>{"R.mtx", "terminal.txt"}}) {
-    for (const auto& n : names) sizes += fmt::format("{}\n  \"{}\": {}", sizes.empty() ? "" : ",", n, fs::file_size(tmp / n));
+    for (const auto& n : names)
+      sizes += fmt::format("{}\n  \"{}\": {}", sizes.empty() ? "" : ",", n, fs::file_size(tmp / n));
   }
   std::ofstream meta(tmp / "meta.json");
-  meta << fmt::format("{{\n \"generator\": \"mmrl export-mdp\",\n \"nb\": {},\n \"no\": {},\n \"S\": {},\n \"A\": {},\n"
-                      " \"state_index\": \"s = b*no + o (0-based); .mtx files are 1-based\",\n"
-                      " \"terminal_semantics\": \"V(s)=0 for terminal s; equivalently absorbing self-loop with reward 0\",\n"
-                      " \"files\": {{\"Pb\": {}, \"Po\": {}, \"P\": {}}},\n \"mtx_bytes\": {{{}\n }}\n}}\n",
-                      m.nb, m.no, m.States(), m.Actions(), list(pb), list(po), list(joint), sizes);
+  meta << fmt::format(
+      "{{\n \"generator\": \"mmrl export-mdp\",\n \"nb\": {},\n \"no\": {},\n \"S\": {},\n \"A\": {},\n"
+      " \"state_index\": \"s = b*no + o (0-based); .mtx files are 1-based\",\n"
+      " \"terminal_semantics\": \"V(s)=0 for terminal s; equivalently absorbing self-loop with reward 0\",\n"
+      " \"files\": {{\"Pb\": {}, \"Po\": {}, \"P\": {}}},\n \"mtx_bytes\": {{{}\n }}\n}}\n",
+      m.nb, m.no, m.States(), m.Actions(), list(pb), list(po), list(joint), sizes);
   meta.flush();
   if (!meta) throw MdpFileError(folder + ": write failed");
   meta.close();

@@ -12,27 +12,28 @@
 
 namespace mmrl::bench {
 
-std::uint64_t SeedPlan::Seed(std::uint64_t index) const {
-  return core::TrialSeed(base_seed, point, learn_seed, index);
-}
+std::uint64_t SeedPlan::Seed(std::uint64_t index) const { return core::TrialSeed(base_seed, point, learn_seed, index); }
 
 std::vector<sim::TrialResult> RunBatch(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds,
                                        int count, const BatchOptions& options) {
   if (count < 0) throw std::invalid_argument("RunBatch: count must be >= 0, got " + std::to_string(count));
-  if (options.first < 0) throw std::invalid_argument("RunBatch: first must be >= 0, got " + std::to_string(options.first));
+  if (options.first < 0)
+    throw std::invalid_argument("RunBatch: first must be >= 0, got " + std::to_string(options.first));
   const int first = options.first;
   std::vector<sim::TrialResult> results(static_cast<std::size_t>(count));
   Progress progress(options.label, count, options.progress);
   const auto run_trial = [&](int i) {
     auto agent = prototype.Fresh();
     sim::TrialOptions trial_options;
-    trial_options.record_trace = std::find(options.traced.begin(), options.traced.end(), first + i) != options.traced.end();
+    trial_options.record_trace =
+        std::find(options.traced.begin(), options.traced.end(), first + i) != options.traced.end();
     trial_options.record_brief = options.brief;
     results[i] = sim::RunTrial(spec, *agent, seeds.Seed(static_cast<std::uint64_t>(first + i)), trial_options);
     progress.Add();
   };
   const auto describe = [&](int i) {
-    return "trial " + std::to_string(first + i) + " (seed " + std::to_string(seeds.Seed(static_cast<std::uint64_t>(first + i))) + ")";
+    return "trial " + std::to_string(first + i) + " (seed " +
+           std::to_string(seeds.Seed(static_cast<std::uint64_t>(first + i))) + ")";
   };
   ParallelFor(count, options.threads, run_trial, describe);
   return results;

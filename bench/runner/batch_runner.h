@@ -24,12 +24,12 @@ struct SeedPlan {
 
 /// How to run a batch.
 struct BatchOptions {
-  int threads = 0;             ///< worker threads; 0 = all cores
-  bool progress = false;       ///< progress line on stderr
+  int threads = 0;        ///< worker threads; 0 = all cores
+  bool progress = false;  ///< progress line on stderr
   std::string label = "trials";
-  std::vector<int> traced;     ///< trial indices whose per-step trace is recorded
-  bool brief = false;          ///< record every trial's per-step brief (sim::StepBrief)
-  int first = 0;               ///< index of the batch's first trial (a block of a longer run)
+  std::vector<int> traced;  ///< trial indices whose per-step trace is recorded
+  bool brief = false;       ///< record every trial's per-step brief (sim::StepBrief)
+  int first = 0;            ///< index of the batch's first trial (a block of a longer run)
 };
 
 /// Runs `count` trials of fresh copies of `prototype` (indices first..first+count-1, results in

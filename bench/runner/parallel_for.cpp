@@ -81,8 +81,8 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn) { Paral
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& fn, const IndexDescriber& describe) {
   if (n < 0) throw std::invalid_argument("ParallelFor: n must be >= 0, got " + std::to_string(n));
-  if (threads < 0) throw std::invalid_argument("ParallelFor: threads must be >= 0 (0 = all cores), got " +
-                                               std::to_string(threads));
+  if (threads < 0)
+    throw std::invalid_argument("ParallelFor: threads must be >= 0 (0 = all cores), got " + std::to_string(threads));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
   const auto body = [&](int i) {
     try {

@@ -12,7 +12,10 @@ constexpr std::int64_t kRedrawNs = 100'000'000;  // at most 10 redraws a second
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, long total, bool enabled, std::FILE* out)
-    : label_(std::move(label)), total_(total), enabled_(enabled && total > 0 && out != nullptr), out_(out),
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled && total > 0 && out != nullptr),
+      out_(out),
       start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() {

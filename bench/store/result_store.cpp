@@ -30,8 +30,9 @@
 //                               ReadTrials refuses a unit whose rows no longer match (trial_sums.h)
 //   self_assignments            (version 5) what self module assignment found on a learn seed: modules
 //                               created, behaviours, transitions, overall purity, ARI, proposals,
-//                               hard-EM passes, the true labels' score and evidence gains, seconds, and per module (JSON lists) transitions, majority behaviour,
-//                               purity; the growth path's scores (its modules' plans are not kept)
+//                               hard-EM passes, the true labels' score and evidence gains, seconds, and per module
+//                               (JSON lists) transitions, majority behaviour, purity; the growth path's scores (its
+//                               modules' plans are not kept)
 // A version-1 to -3 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
 // recorded them; no trial_sums: its rows are not verified) is read as it is; it is upgraded to
 // version 5, by adding the tables (trial_sums computed from the rows stored), in the transaction
@@ -189,7 +190,8 @@ void CheckStore(const std::string& path) {
     auto meta = db.Prepare("SELECT key, value FROM meta WHERE key IN ('format', 'schema_version')");
     std::map<std::string, std::string> values;
     while (meta.Step()) values[meta.TextAt(0)] = meta.TextAt(1);
-    if (values["format"] != kFormat) throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
+    if (values["format"] != kFormat)
+      throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
     const std::string& v = values["schema_version"];
     if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3" && v != "4") {
       throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
@@ -226,7 +228,8 @@ bool EmptySqliteFile(const std::string& path) {
 }
 
 std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool create, bool set_journal = true) {
-  auto db = std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
+  auto db =
+      std::make_unique<sql::Database>(path, create ? sql::Database::Mode::kCreate : sql::Database::Mode::kReadWrite);
   // Setting WAL rewrites the header of a store kept in rollback mode: only when writing to it.
   if (set_journal) db->Exec("PRAGMA journal_mode = WAL;");
   db->Exec("PRAGMA synchronous = FULL;");
@@ -269,7 +272,8 @@ void UpgradeSchema(sql::Database& db) {
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
   auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
   has.Step();
-  if (has.IntAt(0) == 0) db.Exec("ALTER TABLE runs ADD COLUMN ranks INTEGER; ALTER TABLE runs ADD COLUMN threads_per_rank INTEGER;");
+  if (has.IntAt(0) == 0)
+    db.Exec("ALTER TABLE runs ADD COLUMN ranks INTEGER; ALTER TABLE runs ADD COLUMN threads_per_rank INTEGER;");
   db.Exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) + "' WHERE key = 'schema_version'");
 }
 
@@ -301,7 +305,8 @@ std::string WithoutNewDefaults(const std::string& stored, const std::string& req
     const std::size_t colon = line.find(": ");
     const std::string key = colon == std::string::npos ? line : line.substr(0, colon);
     const auto d = def.find(key);
-    if (!old_keys.count(key) && d != def.end() && colon != std::string::npos && d->second == line.substr(colon + 2)) continue;
+    if (!old_keys.count(key) && d != def.end() && colon != std::string::npos && d->second == line.substr(colon + 2))
+      continue;
     out += line + "\n";
   }
   return out;
@@ -474,8 +479,9 @@ std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
 }
 
 void ResultStore::WriteUnit(const UnitRow& u) {
-  auto s = db_->Prepare("INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, "
-                        "trials, rank) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  auto s = db_->Prepare(
+      "INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, "
+      "trials, rank) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   s.BindInt(1, run_).BindText(2, u.unit).BindText(3, u.kind).BindInt(4, u.learn_seed).BindInt(5, u.point);
   s.BindText(6, u.agent).BindText(7, u.learn_key).BindInt(8, u.adaptive).BindReal(9, u.seconds).BindInt(10, u.trials);
   s.BindInt(11, u.rank).Run();
@@ -484,12 +490,14 @@ void ResultStore::WriteUnit(const UnitRow& u) {
 std::vector<UnitRow> ResultStore::ReadUnits() const {
   std::vector<UnitRow> out;
   if (!HasTable(*db_, "units")) return out;
-  auto s = db_->Prepare("SELECT unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, trials, rank FROM units "
-                        "WHERE run = ?1 ORDER BY rowid");
+  auto s = db_->Prepare(
+      "SELECT unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, trials, rank FROM units "
+      "WHERE run = ?1 ORDER BY rowid");
   s.BindInt(1, run_);
   while (s.Step()) {
     out.push_back({s.TextAt(0), s.TextAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.TextAt(4),
-                   s.TextAt(5), s.IntAt(6) != 0, s.RealAt(7), static_cast<long>(s.IntAt(8)), static_cast<int>(s.IntAt(9))});
+                   s.TextAt(5), s.IntAt(6) != 0, s.RealAt(7), static_cast<long>(s.IntAt(8)),
+                   static_cast<int>(s.IntAt(9))});
   }
   return out;
 }
@@ -503,15 +511,17 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
   try {
     sql::Transaction t(*db_);
     auto clash = db_->Prepare(
-        "SELECT s.point, s.learn_seed, s.key FROM shard.models s JOIN main.models m ON m.run = ?1 AND m.point = s.point "
+        "SELECT s.point, s.learn_seed, s.key FROM shard.models s JOIN main.models m ON m.run = ?1 AND m.point = "
+        "s.point "
         "AND m.learn_seed = s.learn_seed AND m.key = s.key WHERE s.run = ?2 AND m.blob != s.blob LIMIT 1");
     clash.BindInt(1, run_).BindInt(2, run);
     if (clash.Step()) {
       throw StoreError(path + ": model '" + clash.TextAt(2) + "' of learning seed " + std::to_string(clash.IntAt(1)) +
                        " differs from the one stored in " + db_->Path() + "; nothing merged");
     }
-    for (const char* table : {"points", "contrasts", "learn_seeds", "plans", "agents", "models", "trials", "diagnostics",
-                              "latencies", "traces", "stops", "units", "trial_sums", "self_assignments"}) {
+    for (const char* table :
+         {"points", "contrasts", "learn_seeds", "plans", "agents", "models", "trials", "diagnostics", "latencies",
+          "traces", "stops", "units", "trial_sums", "self_assignments"}) {
       auto exists = db_->Prepare("SELECT count(*) FROM shard.sqlite_schema WHERE type = 'table' AND name = ?1");
       exists.BindText(1, table);
       exists.Step();
@@ -523,8 +533,8 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
         names += (names.empty() ? "" : ", ") + c;
         values += (values.empty() ? "" : ", ") + (c == "run" ? std::string("?1") : c);
       }
-      auto copy = db_->Prepare(std::string("INSERT OR IGNORE INTO main.") + table + " (" + names + ") SELECT " + values +
-                               " FROM shard." + table + " WHERE run = ?2");
+      auto copy = db_->Prepare(std::string("INSERT OR IGNORE INTO main.") + table + " (" + names + ") SELECT " +
+                               values + " FROM shard." + table + " WHERE run = ?2");
       copy.BindInt(1, run_).BindInt(2, run).Run();
     }
     WriteMissingTrialSums(*db_, run_);  // a shard written before version 4 has rows but no sums

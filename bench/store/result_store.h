@@ -34,11 +34,11 @@ namespace mmrl::bench {
 /// What identifies a run. `name` finds it in a store; the rest must match to resume it.
 struct RunIdentity {
   std::string name;
-  std::string config_path;  ///< where the config was read from; recorded, not compared (files move)
-  std::string config_dump;  ///< canonical `key: value` lines (CanonicalDump)
+  std::string config_path;        ///< where the config was read from; recorded, not compared (files move)
+  std::string config_dump;        ///< canonical `key: value` lines (CanonicalDump)
   std::uint64_t config_hash = 0;  ///< HashText(config_dump)
-  std::string sweep_text;   ///< the sweep as declared (its points' overrides), "" for one point
-  std::string revision;     ///< BuildRevision() of the binary that wrote it
+  std::string sweep_text;         ///< the sweep as declared (its points' overrides), "" for one point
+  std::string revision;           ///< BuildRevision() of the binary that wrote it
   std::uint64_t base_seed = 0;
 };
 
@@ -183,7 +183,8 @@ class ResultStore {
  private:
   ResultStore(std::unique_ptr<sql::Database> db, std::int64_t run, RunIdentity identity, bool resumed);
   void RequireAgent(int point, int learn_seed, const std::string& agent) const;
-  std::optional<std::pair<std::int64_t, std::uint64_t>> StoredSum(int point, int learn_seed, const std::string& agent) const;
+  std::optional<std::pair<std::int64_t, std::uint64_t>> StoredSum(int point, int learn_seed,
+                                                                  const std::string& agent) const;
   void SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows, std::uint64_t& sum) const;
 
   std::unique_ptr<sql::Database> db_;

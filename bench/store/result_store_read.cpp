@@ -41,7 +41,8 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
     r.eval_seconds = OrZero(setup, 11);
     r.total_seconds = OrZero(setup, 12);
   }
-  auto contrasts = db_->Prepare("SELECT a, b, question FROM contrasts WHERE run = ?1 AND point = ?2 ORDER BY contrast_index");
+  auto contrasts =
+      db_->Prepare("SELECT a, b, question FROM contrasts WHERE run = ?1 AND point = ?2 ORDER BY contrast_index");
   contrasts.BindInt(1, run_).BindInt(2, point);
   while (contrasts.Step()) r.contrasts.push_back({contrasts.TextAt(0), contrasts.TextAt(1), contrasts.TextAt(2)});
 
@@ -69,8 +70,10 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
     }
     if (has_self_) {
       auto self = db_->Prepare(
-          "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, majority, "
-          "purity, score_by_modules, iterations, truth_gain, truth_evidence_gain FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+          "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, "
+          "majority, "
+          "purity, score_by_modules, iterations, truth_gain, truth_evidence_gain FROM self_assignments WHERE run = ?1 "
+          "AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
       if (self.Step()) {
         reports::SelfAssignmentRecord a;

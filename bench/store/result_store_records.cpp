@@ -61,9 +61,13 @@ void ResultStore::WritePointSetup(int point, const reports::RunRecord& r) {
   s.BindInt(1, run_).BindInt(2, point).BindInt(3, r.threads).BindReal(4, r.field_width).BindReal(5, r.field_length);
   s.BindReal(6, r.control_period).BindText(7, json::Strings(r.behaviours)).BindText(8, json::Strings(r.modules));
   s.BindText(9, json::Ints(r.module_of_behaviour)).BindText(10, r.figure_agent).BindInt(11, r.figure_trial);
-  s.BindReal(12, r.explore_seconds).BindReal(13, r.plan_seconds).BindReal(14, r.eval_seconds).BindReal(15, r.total_seconds);
+  s.BindReal(12, r.explore_seconds)
+      .BindReal(13, r.plan_seconds)
+      .BindReal(14, r.eval_seconds)
+      .BindReal(15, r.total_seconds);
   s.Run();
-  if (db_->Changes() != 1) throw std::invalid_argument("WritePointSetup: point " + std::to_string(point) + " is not recorded (WritePoint)");
+  if (db_->Changes() != 1)
+    throw std::invalid_argument("WritePointSetup: point " + std::to_string(point) + " is not recorded (WritePoint)");
   auto clear = db_->Prepare("DELETE FROM contrasts WHERE run = ?1 AND point = ?2");
   clear.BindInt(1, run_).BindInt(2, point).Run();
   auto add = db_->Prepare("INSERT INTO contrasts VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
@@ -81,7 +85,8 @@ void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed
   if (const auto& a = seed.self_assignment) {
     if (!has_self_) throw StoreError(db_->Path() + ": an older store opened to read has no self_assignments table");
     auto w = db_->Prepare(
-        "INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+        "INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
+        "?15, ?16, ?17)");
     BindKey(w, run_, point, seed.index);
     w.BindInt(4, a->modules).BindInt(5, a->behaviours).BindInt(6, static_cast<std::int64_t>(a->transitions));
     w.BindReal(7, a->purity_overall).BindReal(8, a->ari).BindInt(9, a->proposals).BindInt(10, a->iterations);
@@ -153,8 +158,12 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
     BindKey(old, run_, point, learn_seed, &agent);
     old.BindInt(5, first_trial).BindInt(6, end);
     while (old.Step()) {
-      stored[static_cast<int>(old.IntAt(0))] = {static_cast<std::uint64_t>(old.IntAt(1)), old.TextAt(2), old.IntAt(3) != 0,
-                                                static_cast<int>(old.IntAt(4)), old.IntAt(5) != 0, old.RealAt(6),
+      stored[static_cast<int>(old.IntAt(0))] = {static_cast<std::uint64_t>(old.IntAt(1)),
+                                                old.TextAt(2),
+                                                old.IntAt(3) != 0,
+                                                static_cast<int>(old.IntAt(4)),
+                                                old.IntAt(5) != 0,
+                                                old.RealAt(6),
                                                 old.RealAt(7)};
     }
   }
@@ -180,8 +189,9 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
   }
   if (added > 0) {  // the unit's checksum, in the transaction of its rows
     const auto [rows, old] = StoredSum(point, learn_seed, agent).value_or(std::pair<std::int64_t, std::uint64_t>{0, 0});
-    auto put = db_->Prepare("INSERT OR REPLACE INTO trial_sums (run, point, learn_seed, agent, trials, checksum) "
-                            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    auto put = db_->Prepare(
+        "INSERT OR REPLACE INTO trial_sums (run, point, learn_seed, agent, trials, checksum) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     BindKey(put, run_, point, learn_seed, &agent);
     put.BindInt(5, rows + added).BindText(6, SumHex(old + sum)).Run();
   }
@@ -189,23 +199,30 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
 }
 
 std::optional<std::pair<std::int64_t, std::uint64_t>> ResultStore::StoredSum(int point, int learn_seed,
-                                                                              const std::string& agent) const {
+                                                                             const std::string& agent) const {
   auto s = db_->Prepare(std::string("SELECT trials, checksum FROM trial_sums WHERE ") + kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
-  return std::pair<std::int64_t, std::uint64_t>{s.IntAt(0), ParseHex(s.TextAt(1), db_->Path() + ": " + Where(point, learn_seed, agent) +
-                                                                                      ": trial checksum")};
+  return std::pair<std::int64_t, std::uint64_t>{
+      s.IntAt(0), ParseHex(s.TextAt(1), db_->Path() + ": " + Where(point, learn_seed, agent) + ": trial checksum")};
 }
 
-void ResultStore::SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows, std::uint64_t& sum) const {
+void ResultStore::SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows,
+                            std::uint64_t& sum) const {
   auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
-                                    "final_opponent_distance FROM trials WHERE ") + kAgentKey);
+                                    "final_opponent_distance FROM trials WHERE ") +
+                        kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   rows = 0;
   sum = 0;
   while (s.Step()) {
-    const TrialRecord r{static_cast<std::uint64_t>(s.IntAt(1)), s.TextAt(2), s.IntAt(3) != 0, static_cast<int>(s.IntAt(4)),
-                        s.IntAt(5) != 0, s.RealAt(6), s.RealAt(7)};
+    const TrialRecord r{static_cast<std::uint64_t>(s.IntAt(1)),
+                        s.TextAt(2),
+                        s.IntAt(3) != 0,
+                        static_cast<int>(s.IntAt(4)),
+                        s.IntAt(5) != 0,
+                        s.RealAt(6),
+                        s.RealAt(7)};
     sum += TrialRowHash(static_cast<int>(s.IntAt(0)), r);
     ++rows;
   }
@@ -220,10 +237,12 @@ void ResultStore::VerifyTrials(int point, int learn_seed, const std::string& age
   if (!stored && rows == 0) return;
   if (!stored || stored->first != rows || stored->second != sum) {
     throw StoreError(fmt::format(
-        "{}: {}: its {} trial rows do not match the checksum written with them ({}); the store was changed behind mmrl's "
+        "{}: {}: its {} trial rows do not match the checksum written with them ({}); the store was changed behind "
+        "mmrl's "
         "back, and nothing is reported from it (rerun the unit into a fresh store)",
         db_->Path(), Where(point, learn_seed, agent), rows,
-        stored ? fmt::format("{} rows, sum {}; now sum {}", stored->first, SumHex(stored->second), SumHex(sum)) : "none stored"));
+        stored ? fmt::format("{} rows, sum {}; now sum {}", stored->first, SumHex(stored->second), SumHex(sum))
+               : "none stored"));
   }
 }
 
@@ -243,7 +262,8 @@ int ResultStore::StoredTrials(int point, int learn_seed, const std::string& agen
 }
 
 std::vector<TrialCount> ResultStore::TrialCounts() const {
-  auto s = db_->Prepare("SELECT point, learn_seed, agent FROM agents WHERE run = ?1 ORDER BY point, learn_seed, agent_index");
+  auto s = db_->Prepare(
+      "SELECT point, learn_seed, agent FROM agents WHERE run = ?1 ORDER BY point, learn_seed, agent_index");
   s.BindInt(1, run_);
   std::vector<TrialCount> out;
   while (s.Step()) out.push_back({static_cast<int>(s.IntAt(0)), static_cast<int>(s.IntAt(1)), s.TextAt(2), 0});
@@ -282,12 +302,16 @@ void ResultStore::WriteDiagnostics(int point, int learn_seed, const std::string&
   auto lat = db_->Prepare("INSERT INTO latencies VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   for (std::size_t i = 0; i < d.latencies.size(); ++i) {
     BindKey(lat, run_, point, learn_seed, &agent);
-    lat.BindInt(5, static_cast<std::int64_t>(i)).BindInt(6, d.latencies[i].time).BindInt(7, d.latencies[i].censored).Run();
+    lat.BindInt(5, static_cast<std::int64_t>(i))
+        .BindInt(6, d.latencies[i].time)
+        .BindInt(7, d.latencies[i].censored)
+        .Run();
   }
   t.Commit();
 }
 
-std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int learn_seed, const std::string& agent) const {
+std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int learn_seed,
+                                                              const std::string& agent) const {
   auto s = db_->Prepare(std::string("SELECT steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
                                     "FROM diagnostics WHERE ") +
                         kAgentKey);
@@ -301,14 +325,16 @@ std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int lea
   d.entropy_steps = s.IntAt(4);
   d.disagree = s.IntAt(5);
   d.costly = s.IntAt(6);
-  auto lat = db_->Prepare(std::string("SELECT time, censored FROM latencies WHERE ") + kAgentKey + " ORDER BY event_index");
+  auto lat =
+      db_->Prepare(std::string("SELECT time, censored FROM latencies WHERE ") + kAgentKey + " ORDER BY event_index");
   BindKey(lat, run_, point, learn_seed, &agent);
   while (lat.Step()) d.latencies.push_back({static_cast<int>(lat.IntAt(0)), lat.IntAt(1) != 0});
   return d;
 }
 
 void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& st) {
-  if (!has_stops_) throw StoreError(db_->Path() + ": a version-1 store opened to read has no stops table; open it to write (Open)");
+  if (!has_stops_)
+    throw StoreError(db_->Path() + ": a version-1 store opened to read has no stops table; open it to write (Open)");
   sql::Transaction t(*db_);
   RequireAgent(point, learn_seed, agent);
   if (const auto stored = ReadStop(point, learn_seed, agent)) {
@@ -331,13 +357,15 @@ void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent,
 
 std::optional<reports::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
   if (!has_stops_) return std::nullopt;  // a version-1 store, read as it is: no adaptive units
-  auto s = db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
-                                    "FROM stops WHERE ") +
-                        kAgentKey);
+  auto s =
+      db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
+                               "FROM stops WHERE ") +
+                   kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
-  return reports::StopRecord{s.TextAt(0), s.RealAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)),
-                             s.RealAt(4), s.IntAt(5), s.IntAt(6), s.IntAt(7) != 0};
+  return reports::StopRecord{
+      s.TextAt(0), s.RealAt(1),    static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.RealAt(4), s.IntAt(5),
+      s.IntAt(6),  s.IntAt(7) != 0};
 }
 
 void ResultStore::WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes) {
@@ -369,7 +397,8 @@ void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent
   auto clear = db_->Prepare(std::string("DELETE FROM traces WHERE ") + kAgentKey + " AND trial_index = ?5");
   BindKey(clear, run_, point, learn_seed, &agent);
   clear.BindInt(5, trial).Run();
-  auto add = db_->Prepare("INSERT INTO traces VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
+  auto add =
+      db_->Prepare("INSERT INTO traces VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
   for (const auto& r : rows) {
     BindKey(add, run_, point, learn_seed, &agent);
     add.BindInt(5, trial).BindInt(6, r.step).BindReal(7, r.robot_x).BindReal(8, r.robot_y).BindReal(9, r.robot_theta);
@@ -379,10 +408,12 @@ void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent
   t.Commit();
 }
 
-std::vector<reports::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent, int trial) const {
-  auto s = db_->Prepare(std::string("SELECT step, robot_x, robot_y, robot_theta, ball_x, ball_y, opp_x, opp_y, behaviour, "
-                                    "module, gates FROM traces WHERE ") +
-                        kAgentKey + " AND trial_index = ?5 ORDER BY step");
+std::vector<reports::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent,
+                                                      int trial) const {
+  auto s =
+      db_->Prepare(std::string("SELECT step, robot_x, robot_y, robot_theta, ball_x, ball_y, opp_x, opp_y, behaviour, "
+                               "module, gates FROM traces WHERE ") +
+                   kAgentKey + " AND trial_index = ?5 ORDER BY step");
   BindKey(s, run_, point, learn_seed, &agent);
   s.BindInt(5, trial);
   std::vector<reports::TraceRow> out;

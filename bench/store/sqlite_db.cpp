@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <limits>
+#include <string>
 
 namespace mmrl::bench::sql {
 namespace {
@@ -18,23 +18,35 @@ namespace {
 [[noreturn]] void Fail(sqlite3* db, std::string_view what) {
   if (!db) throw StoreError(std::string(what) + ": out of memory");
   const char* file = sqlite3_db_filename(db, "main");
-  std::string message = std::string(file && *file ? file : "(in memory)") + ": " + std::string(what) + ": " + sqlite3_errmsg(db);
+  std::string message =
+      std::string(file && *file ? file : "(in memory)") + ": " + std::string(what) + ": " + sqlite3_errmsg(db);
   // Extended result codes are on (Open): the switch is on the primary code. SQLite does not keep
   // the system's error of a failed write (sqlite3_system_errno reads errno later), so a failure to
   // write asks the file system whether it is read-only (remounted so after a disk error, say).
   const int code = sqlite3_errcode(db) & 0xff;
   struct statvfs fs {};
-  const bool read_only_fs = (code == SQLITE_IOERR || code == SQLITE_READONLY || code == SQLITE_CANTOPEN) && file && *file &&
-                            statvfs(file, &fs) == 0 && (fs.f_flag & ST_RDONLY) != 0;
+  const bool read_only_fs = (code == SQLITE_IOERR || code == SQLITE_READONLY || code == SQLITE_CANTOPEN) && file &&
+                            *file && statvfs(file, &fs) == 0 && (fs.f_flag & ST_RDONLY) != 0;
   if (read_only_fs) {
-    message += " (the file system holding the store is read-only: make it writable, then run the same command again to resume)";
+    message +=
+        " (the file system holding the store is read-only: make it writable, then run the same command again to "
+        "resume)";
   } else {
     switch (code) {
-      case SQLITE_FULL: message += " (the disk holding the store is full: free space, then run the same command again to resume)"; break;
-      case SQLITE_READONLY: message += " (the store or its folder is read-only for this user)"; break;
-      case SQLITE_BUSY: message += " (another process held the store's lock for more than 5 s)"; break;
-      case SQLITE_IOERR: message += " (the disk or file system failed a read or write)"; break;
-      default: break;
+      case SQLITE_FULL:
+        message += " (the disk holding the store is full: free space, then run the same command again to resume)";
+        break;
+      case SQLITE_READONLY:
+        message += " (the store or its folder is read-only for this user)";
+        break;
+      case SQLITE_BUSY:
+        message += " (another process held the store's lock for more than 5 s)";
+        break;
+      case SQLITE_IOERR:
+        message += " (the disk or file system failed a read or write)";
+        break;
+      default:
+        break;
     }
   }
   throw StoreError(message);
@@ -112,14 +124,16 @@ Statement& Statement::BindReal(int i, double v) {
 }
 
 Statement& Statement::BindText(int i, std::string_view v) {
-  if (sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) != SQLITE_OK) Fail(db_, "bind");
+  if (sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) != SQLITE_OK)
+    Fail(db_, "bind");
   return *this;
 }
 
 Statement& Statement::BindBlob(int i, std::string_view bytes) {
   // A zero-length blob, not NULL: an empty model is still a stored model.
-  const int rc = bytes.empty() ? sqlite3_bind_zeroblob(stmt_, i, 0)
-                               : sqlite3_bind_blob(stmt_, i, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
+  const int rc = bytes.empty()
+                     ? sqlite3_bind_zeroblob(stmt_, i, 0)
+                     : sqlite3_bind_blob(stmt_, i, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
   if (rc != SQLITE_OK) Fail(db_, "bind");
   return *this;
 }

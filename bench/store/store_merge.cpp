@@ -23,7 +23,7 @@ struct Shard {
   std::int64_t run = 0;
   int index = 0, count = 0;
   bool ended = false;
-  std::set<std::tuple<int, int, std::string>> units;  ///< (point, learning seed, agent) with trials
+  std::set<std::tuple<int, int, std::string>> units;          ///< (point, learning seed, agent) with trials
   std::map<std::pair<int, std::string>, std::size_t> models;  ///< (learning seed, key) -> hash of the bytes (point -1)
 };
 
@@ -41,12 +41,18 @@ Shard ReadShard(const std::string& path) {
   sql::Database db(path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);
   Shard s;
   s.path = path;
-  auto runs = db.Prepare("SELECT id, name, config_path, config_dump, config_hash, sweep_text, revision, base_seed, "
-                         "ended IS NOT NULL FROM runs ORDER BY id");
+  auto runs = db.Prepare(
+      "SELECT id, name, config_path, config_dump, config_hash, sweep_text, revision, base_seed, "
+      "ended IS NOT NULL FROM runs ORDER BY id");
   if (!runs.Step()) throw StoreError(path + ": holds no run");
   s.run = runs.IntAt(0);
-  s.identity = {runs.TextAt(1), runs.TextAt(2), runs.TextAt(3), ParseHex(runs.TextAt(4), path + ": config_hash"), runs.TextAt(5),
-                runs.TextAt(6), static_cast<std::uint64_t>(runs.IntAt(7))};
+  s.identity = {runs.TextAt(1),
+                runs.TextAt(2),
+                runs.TextAt(3),
+                ParseHex(runs.TextAt(4), path + ": config_hash"),
+                runs.TextAt(5),
+                runs.TextAt(6),
+                static_cast<std::uint64_t>(runs.IntAt(7))};
   s.ended = runs.IntAt(8) != 0;
   if (runs.Step()) throw StoreError(path + ": holds several runs; a shard's store holds one (its --db)");
   auto has = db.Prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'run_info'");
@@ -58,33 +64,43 @@ Shard ReadShard(const std::string& path) {
     if (info.Step()) shard = info.TextAt(0);
   }
   const std::size_t slash = shard.find('/');
-  if (slash == std::string::npos) throw StoreError(path + ": not a shard's store (its run was not made with --shard i/N)");
+  if (slash == std::string::npos)
+    throw StoreError(path + ": not a shard's store (its run was not made with --shard i/N)");
   s.index = Number(shard.substr(0, slash));
   s.count = Number(shard.substr(slash + 1));
   if (s.index < 0 || s.count < 1 || s.index >= s.count) {
-    throw StoreError(path + ": run_info has shard = '" + shard + "', expected i/N with 0 <= i < N: not written by mmrl");
+    throw StoreError(path + ": run_info has shard = '" + shard +
+                     "', expected i/N with 0 <= i < N: not written by mmrl");
   }
   auto models = db.Prepare("SELECT learn_seed, key, blob FROM models WHERE run = ?1 AND point = -1");
   models.BindInt(1, s.run);
-  while (models.Step()) s.models[{static_cast<int>(models.IntAt(0)), models.TextAt(1)}] = std::hash<std::string>{}(models.BlobAt(2));
+  while (models.Step())
+    s.models[{static_cast<int>(models.IntAt(0)), models.TextAt(1)}] = std::hash<std::string>{}(models.BlobAt(2));
   auto units = db.Prepare("SELECT DISTINCT point, learn_seed, agent FROM trials WHERE run = ?1");
   units.BindInt(1, s.run);
-  while (units.Step()) s.units.emplace(static_cast<int>(units.IntAt(0)), static_cast<int>(units.IntAt(1)), units.TextAt(2));
+  while (units.Step())
+    s.units.emplace(static_cast<int>(units.IntAt(0)), static_cast<int>(units.IntAt(1)), units.TextAt(2));
   return s;
 }
 
-std::string Name(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count) + " (" + s.path + ")"; }
+std::string Name(const Shard& s) {
+  return std::to_string(s.index) + "/" + std::to_string(s.count) + " (" + s.path + ")";
+}
 
 void CheckSameRun(const Shard& first, const Shard& s) {
   const RunIdentity &a = first.identity, &b = s.identity;
   std::string why;
   if (a.name != b.name) why += "run name '" + a.name + "' -> '" + b.name + "'\n";
-  if (const std::string keys = DiffConfigDumps(a.config_dump, b.config_dump); !keys.empty()) why += "config keys:\n" + keys;
+  if (const std::string keys = DiffConfigDumps(a.config_dump, b.config_dump); !keys.empty())
+    why += "config keys:\n" + keys;
   if (a.sweep_text != b.sweep_text) why += "sweep '" + a.sweep_text + "' -> '" + b.sweep_text + "'\n";
-  if (a.base_seed != b.base_seed) why += "seed " + std::to_string(a.base_seed) + " -> " + std::to_string(b.base_seed) + "\n";
+  if (a.base_seed != b.base_seed)
+    why += "seed " + std::to_string(a.base_seed) + " -> " + std::to_string(b.base_seed) + "\n";
   if (a.revision != b.revision) why += "build revision " + a.revision + " -> " + b.revision + "\n";
-  if (first.count != s.count) why += "shard count " + std::to_string(first.count) + " -> " + std::to_string(s.count) + "\n";
-  if (!why.empty()) throw StoreError("cannot merge " + s.path + " with " + first.path + ": not shards of one run:\n" + why);
+  if (first.count != s.count)
+    why += "shard count " + std::to_string(first.count) + " -> " + std::to_string(s.count) + "\n";
+  if (!why.empty())
+    throw StoreError("cannot merge " + s.path + " with " + first.path + ": not shards of one run:\n" + why);
 }
 
 }  // namespace
@@ -95,7 +111,8 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
   for (const auto& p : paths) {
     std::error_code ec;
     if (fs::exists(target) && fs::equivalent(target, p, ec)) {
-      throw StoreError("merge: the target store " + target + " is one of the shards (" + p + "): name a new file with --db");
+      throw StoreError("merge: the target store " + target + " is one of the shards (" + p +
+                       "): name a new file with --db");
     }
   }
   std::vector<Shard> shards;
@@ -104,24 +121,27 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
   std::map<int, const Shard*> by_index;
   for (const Shard& s : shards) {
     CheckSameRun(first, s);
-    if (!s.ended) throw StoreError("merge: shard " + Name(s) + " is not finished: run its command again to complete it");
+    if (!s.ended)
+      throw StoreError("merge: shard " + Name(s) + " is not finished: run its command again to complete it");
     if (auto [it, fresh] = by_index.emplace(s.index, &s); !fresh) {
-      throw StoreError("merge: shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " given twice: " +
-                       it->second->path + " and " + s.path);
+      throw StoreError("merge: shard " + std::to_string(s.index) + "/" + std::to_string(s.count) +
+                       " given twice: " + it->second->path + " and " + s.path);
     }
   }
   std::string missing;
   for (int i = 0; i < first.count; ++i) {
-    if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(first.count);
+    if (!by_index.count(i))
+      missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(first.count);
   }
-  if (!missing.empty()) throw StoreError("merge: missing shard(s) " + missing + " of run '" + first.identity.name + "'");
+  if (!missing.empty())
+    throw StoreError("merge: missing shard(s) " + missing + " of run '" + first.identity.name + "'");
   std::map<std::tuple<int, int, std::string>, const Shard*> owner;
   for (const Shard& s : shards) {
     for (const auto& u : s.units) {
       if (auto [it, fresh] = owner.emplace(u, &s); !fresh) {
         throw StoreError("merge: shards " + Name(*it->second) + " and " + Name(s) + " overlap: both hold point " +
-                         std::to_string(std::get<0>(u)) + ", learning seed " + std::to_string(std::get<1>(u)) + ", agent " +
-                         std::get<2>(u));
+                         std::to_string(std::get<0>(u)) + ", learning seed " + std::to_string(std::get<1>(u)) +
+                         ", agent " + std::get<2>(u));
       }
     }
   }
@@ -131,8 +151,9 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
     for (const auto& [key, hash] : s.models) {
       const auto [it, fresh] = model_of.emplace(key, &s);
       if (!fresh && it->second->models.at(key) != hash) {
-        throw StoreError("merge: shards " + Name(*it->second) + " and " + Name(s) + " hold different bytes for '" + key.second +
-                         "' of learning seed " + std::to_string(key.first) + ": not the same build or config");
+        throw StoreError("merge: shards " + Name(*it->second) + " and " + Name(s) + " hold different bytes for '" +
+                         key.second + "' of learning seed " + std::to_string(key.first) +
+                         ": not the same build or config");
       }
     }
   }
@@ -140,8 +161,8 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
   ResultStore store = ResultStore::Open(target, first.identity);
   const std::map<std::string, std::string> info = store.ReadRunInfo();
   if (info.count("shards") && info.at("shards") != std::to_string(first.count)) {
-    throw StoreError("merge: " + target + " holds a merge of " + info.at("shards") + " shards of run '" + first.identity.name +
-                     "', these are " + std::to_string(first.count) + ": merge into a new file");
+    throw StoreError("merge: " + target + " holds a merge of " + info.at("shards") + " shards of run '" +
+                     first.identity.name + "', these are " + std::to_string(first.count) + ": merge into a new file");
   }
   const std::string done = info.count("merged_shards") ? info.at("merged_shards") : "";
   MergeSummary out{first.identity.name, first.count, 0, static_cast<long>(owner.size())};

@@ -14,10 +14,10 @@
 namespace mmrl::bench {
 
 struct MergeSummary {
-  std::string run;   ///< the run's name
-  int shards = 0;    ///< N
-  int merged = 0;    ///< shards copied now (the others were merged before)
-  long units = 0;    ///< (point, learning seed, agent) units in the shards
+  std::string run;  ///< the run's name
+  int shards = 0;   ///< N
+  int merged = 0;   ///< shards copied now (the others were merged before)
+  long units = 0;   ///< (point, learning seed, agent) units in the shards
 };
 
 /// Merges `shards` into the store at `target` (created if missing). StoreError naming the file,

@@ -74,19 +74,28 @@ extern "C" {
 
 ssize_t write(int fd, const void* buf, size_t count) {
   static auto next = Next<ssize_t (*)(int, const void*, size_t)>("write");
-  if (Refused(fd)) { errno = EROFS; return -1; }
+  if (Refused(fd)) {
+    errno = EROFS;
+    return -1;
+  }
   return next(fd, buf, count);
 }
 
 ssize_t pwrite(int fd, const void* buf, size_t count, off_t offset) {
   static auto next = Next<ssize_t (*)(int, const void*, size_t, off_t)>("pwrite");
-  if (Refused(fd)) { errno = EROFS; return -1; }
+  if (Refused(fd)) {
+    errno = EROFS;
+    return -1;
+  }
   return next(fd, buf, count, offset);
 }
 
 ssize_t pwrite64(int fd, const void* buf, size_t count, off64_t offset) {
   static auto next = Next<ssize_t (*)(int, const void*, size_t, off64_t)>("pwrite64");
-  if (Refused(fd)) { errno = EROFS; return -1; }
+  if (Refused(fd)) {
+    errno = EROFS;
+    return -1;
+  }
   return next(fd, buf, count, offset);
 }
 
@@ -99,13 +108,19 @@ int statvfs(const char* path, struct statvfs* buf) {
 
 int ftruncate(int fd, off_t length) {
   static auto next = Next<int (*)(int, off_t)>("ftruncate");
-  if (Refused(fd)) { errno = EROFS; return -1; }
+  if (Refused(fd)) {
+    errno = EROFS;
+    return -1;
+  }
   return next(fd, length);
 }
 
 int ftruncate64(int fd, off64_t length) {
   static auto next = Next<int (*)(int, off64_t)>("ftruncate64");
-  if (Refused(fd)) { errno = EROFS; return -1; }
+  if (Refused(fd)) {
+    errno = EROFS;
+    return -1;
+  }
   return next(fd, length);
 }
 

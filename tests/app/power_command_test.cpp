@@ -1,7 +1,7 @@
 #include "app/power_command.h"
 
-#include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
+#include <CLI/CLI.hpp>
 
 #include <string>
 
@@ -50,7 +50,8 @@ TEST(PowerCommand, PairedUsesTheDiscordantShare) {
   EXPECT_NE(text.find("   155 pairs  Connor's normal approximation"), std::string::npos) << text;
   EXPECT_NE(text.find("A alone succeeds 0.15, B alone 0.05"), std::string::npos) << text;
   EXPECT_NE(text.find("the exact McNemar test has power 0."), std::string::npos) << text;
-  EXPECT_NE(text.find("pairs  the fewest at which the exact McNemar test reaches power 0.8"), std::string::npos) << text;
+  EXPECT_NE(text.find("pairs  the fewest at which the exact McNemar test reaches power 0.8"), std::string::npos)
+      << text;
   const std::string json = PowerReport(Parse("--p1 0.6 --p2 0.5 --paired --discordant 0.2 --json"));
   EXPECT_NE(json.find("\"pairs\": 155"), std::string::npos) << json;
 }

@@ -76,9 +76,10 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   s.self_assignment = self;
   s.explore_seconds = 1, s.plan_seconds = 2, s.eval_seconds = 3;
   s.agents = {Sample()};
-  std::vector<reports::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}}, {8, 0, 0, 0, 0, 0, 0, 0, 0, 0, {}}};
-  const bench::UnitRow u{"evaluate 3 00ff:multi-module:fixed", "evaluate", 3, 11, "multi-module", "00000000000000aa", true,
-                         2.5, 500, 7};
+  std::vector<reports::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}},
+                                         {8, 0, 0, 0, 0, 0, 0, 0, 0, 0, {}}};
+  const bench::UnitRow u{
+      "evaluate 3 00ff:multi-module:fixed", "evaluate", 3, 11, "multi-module", "00000000000000aa", true, 2.5, 500, 7};
   const std::string bytes = Writer().Seed(s).Trace(rows).Unit(u).Bytes();
   Reader r(bytes);
   const auto s2 = r.Seed();

@@ -40,7 +40,8 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
       {"eval.trials=60", "learn.seeds=2", "eval.agents=[multi-module,random]", "eval.adaptive.enabled=true",
        "eval.adaptive.baseline=random", "eval.adaptive.block=10"});
   const std::vector<bench::SweepPointConfig> points = {{0, "", {}, config}};
-  bench::ResultStore store = bench::ResultStore::Open((dir / "r.db").string(), SweepIdentity("t", "smoke.yaml", config, points, ""));
+  bench::ResultStore store =
+      bench::ResultStore::Open((dir / "r.db").string(), SweepIdentity("t", "smoke.yaml", config, points, ""));
   StoreSink sink(store, points);
   const bench::SeedPlan seeds = bench::EvaluationSeeds(config, 0);
   const bench::SequentialStop stop{"random", 0.05, 10, 20, 31.5, 7, 0, true};
@@ -66,14 +67,16 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   store.WriteTrials(0, 1, "multi-module", 0, ten);
   EXPECT_FALSE(sink.LoadRun(0, 1, "multi-module").has_value()) << "10 of the 20 trials its stop names";
   std::string missing = Unfinished(ReadSweep(store), store);
-  EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials stored"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials stored"), std::string::npos)
+      << missing;
   EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
   // Trials past a gap are counted, and the gap named: 19 of 20 stored, trial 10 the one missing.
   std::vector<reports::TrialRecord> nine;
   for (std::size_t i = 11; i < 20; ++i) nine.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 11, nine);
   missing = Unfinished(ReadSweep(store), store);
-  EXPECT_NE(missing.find("agent multi-module: 19 of 20 trials stored (trial 10 missing)"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("agent multi-module: 19 of 20 trials stored (trial 10 missing)"), std::string::npos)
+      << missing;
   // export refuses it as report does, unless asked; then missing.csv names what is missing.
   const std::string db = (dir / "r.db").string(), csv = (dir / "csv").string();
   try {

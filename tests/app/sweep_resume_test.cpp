@@ -3,9 +3,9 @@
 // with other settings is refused and left as it was.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -25,14 +25,25 @@ namespace fs = std::filesystem;
 const std::string kTool = std::string(MMRL_BINARY_DIR) + "/mmrl";
 
 std::vector<std::string> SweepArgs(const fs::path& out, bool adaptive = false) {
-  std::vector<std::string> args = {kTool, "sweep", std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", "gate.lambda=5,40",
-                                   "gate.window=4,20", "learn.seeds=2", "eval.trials=150", "explore.episodes=200",
-                                   "explore.heldout_episodes=20", "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate,random]",
-                                   "--out", out.string(), "-j", "2"};
+  std::vector<std::string> args = {kTool,
+                                   "sweep",
+                                   std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
+                                   "gate.lambda=5,40",
+                                   "gate.window=4,20",
+                                   "learn.seeds=2",
+                                   "eval.trials=150",
+                                   "explore.episodes=200",
+                                   "explore.heldout_episodes=20",
+                                   "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate,random]",
+                                   "--out",
+                                   out.string(),
+                                   "-j",
+                                   "2"};
   if (adaptive) {  // gated units stop early against random, so units end at different trial counts
     // (without shuffled-gate, which would keep multi-module's budget whole)
     args[9] = "eval.agents=[multi-module,one-module,fixed-stop,likelihood-gate,random]";
-    for (const char* a : {"eval.adaptive.enabled=true", "eval.adaptive.baseline=random", "eval.adaptive.block=10"}) args.push_back(a);
+    for (const char* a : {"eval.adaptive.enabled=true", "eval.adaptive.baseline=random", "eval.adaptive.block=10"})
+      args.push_back(a);
   }
   return args;
 }
@@ -60,11 +71,15 @@ void KillAndResume(const fs::path& root, bool adaptive, std::vector<std::string>
   fs::remove_all(root);
   const auto whole = reports::RunProgram(SweepArgs(root / "whole", adaptive));
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
-  EXPECT_EQ(whole.output.find("adaptive budgets: multi-module, likelihood-gate stop a learning seed once decided against random") !=
+  EXPECT_EQ(whole.output.find(
+                "adaptive budgets: multi-module, likelihood-gate stop a learning seed once decided against random") !=
                 std::string::npos,
             adaptive)
       << "the sweep says up front which agents may stop: " << whole.output;
-  ASSERT_EQ(reports::RunProgram({kTool, "export", (root / "whole" / "results.db").string(), "--csv", (root / "whole_csv").string()}).exit_code, 0);
+  ASSERT_EQ(reports::RunProgram(
+                {kTool, "export", (root / "whole" / "results.db").string(), "--csv", (root / "whole_csv").string()})
+                .exit_code,
+            0);
   const long total = StoredTrials(root / "whole" / "results.db");
   if (!adaptive) EXPECT_EQ(total, 4L * 2 * 5 * 150) << "every unit of every point is stored";
   if (adaptive) EXPECT_LT(total, 4L * 2 * 5 * 150) << "some gated unit stopped early";
@@ -110,15 +125,18 @@ void KillAndResume(const fs::path& root, bool adaptive, std::vector<std::string>
   EXPECT_EQ(Slurp(root / "killed_csv" / "trials.csv"), Slurp(root / "whole_csv" / "trials.csv"))
       << "the resumed sweep holds exactly the uninterrupted sweep's rows";
   EXPECT_EQ(Slurp(root / "killed_csv" / "stops.csv"), Slurp(root / "whole_csv" / "stops.csv"));
-  EXPECT_EQ(Slurp(root / "whole_csv" / "stops.csv").find("\n") + 1 < Slurp(root / "whole_csv" / "stops.csv").size(), adaptive)
+  EXPECT_EQ(Slurp(root / "whole_csv" / "stops.csv").find("\n") + 1 < Slurp(root / "whole_csv" / "stops.csv").size(),
+            adaptive)
       << "stops.csv has rows exactly when the sweep ran with adaptive budgets";
   // Every other table too (all but timings and timestamps), through the sqlite3 shell.
   for (const char* query :
        {"SELECT point, learn_seed, agent, steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
         "FROM diagnostics ORDER BY point, learn_seed, agent",
         "SELECT * FROM latencies ORDER BY 1, 2, 3, 4, 5",
-        "SELECT point, learn_seed, module_index, name, iterations, sweeps, converged, residual FROM plans ORDER BY 1, 2, 3",
-        "SELECT point, learn_seed, explored_transitions, heldout_transitions, cross_logloss FROM learn_seeds ORDER BY 1, 2",
+        "SELECT point, learn_seed, module_index, name, iterations, sweeps, converged, residual FROM plans ORDER BY 1, "
+        "2, 3",
+        "SELECT point, learn_seed, explored_transitions, heldout_transitions, cross_logloss FROM learn_seeds ORDER BY "
+        "1, 2",
         "SELECT point, learn_seed, agent_index, agent, agent_group, gated FROM agents ORDER BY 1, 2, 3",
         "SELECT point, learn_seed, key, length(blob), hex(substr(blob, 1, 64)) FROM models ORDER BY 1, 2, 3",
         "SELECT point, learn_seed, agent, baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "

@@ -47,7 +47,8 @@ TEST(Params, ChecksEveryFieldByItsSpecWithDottedNames) {
   o = Outer{};
   o.inner.edges = {0.5, 0.2};
   EXPECT_NE(ErrorOf(o).find("inner.edges: expected a list of numbers (at least 1), increasing, each in (0, 1)"),
-            std::string::npos) << ErrorOf(o);
+            std::string::npos)
+      << ErrorOf(o);
   o = Outer{};
   o.name = "a b";
   EXPECT_NE(ErrorOf(o).find("name: expected a name of letters"), std::string::npos);

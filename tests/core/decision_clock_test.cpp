@@ -29,11 +29,11 @@ Observation At(int ball, int opp, int heading = 0) {
 TEST(DecisionClock, DecidesWhenAnyFactorChangesOrTheCapPasses) {
   DecisionClock clock({.every = 1, .change_cap = 3});
   clock.Reset();
-  EXPECT_TRUE(clock.Decide(At(0, 0)));   // the episode's first step
+  EXPECT_TRUE(clock.Decide(At(0, 0)));  // the episode's first step
   EXPECT_FALSE(clock.Decide(At(0, 0)));
   EXPECT_EQ(clock.Held(), 2);
-  EXPECT_TRUE(clock.Decide(At(1, 0)));   // ball cell
-  EXPECT_TRUE(clock.Decide(At(1, 2)));   // opponent cell
+  EXPECT_TRUE(clock.Decide(At(1, 0)));     // ball cell
+  EXPECT_TRUE(clock.Decide(At(1, 2)));     // opponent cell
   EXPECT_TRUE(clock.Decide(At(1, 2, 1)));  // heading sector
   EXPECT_FALSE(clock.Decide(At(1, 2, 1)));
   EXPECT_FALSE(clock.Decide(At(1, 2, 1)));
@@ -118,7 +118,7 @@ TEST(DecisionsAtChanges, TheShuffledControlHoldsUntilTheStateChangesOrTheCap) {
       modules_seen_in_holds += agent.ActiveModule();
     }
   }
-  EXPECT_EQ(decisions, 6);  // steps 0, 3, 5, 9 (cap), 11, 15 (cap)
+  EXPECT_EQ(decisions, 6);              // steps 0, 3, 5, 9 (cap), 11, 15 (cap)
   EXPECT_GT(modules_seen_in_holds, 0);  // the module did change inside holds
 }
 
@@ -161,7 +161,8 @@ TEST(DecisionsAtChanges, AHoldEndedByTheCapIsScoredWithAllItsSteps) {
   }
   agent.Act(At(0, 0), rng);  // step 3: the cap ends the hold
   double log_g[2];
-  for (int i = 0; i < 2; ++i) log_g[i] = 3.0 * std::log(sys->modules[static_cast<std::size_t>(i)].opponent->Prob(0, a0, 0));
+  for (int i = 0; i < 2; ++i)
+    log_g[i] = 3.0 * std::log(sys->modules[static_cast<std::size_t>(i)].opponent->Prob(0, a0, 0));
   EXPECT_NEAR(agent.Gates()[0], 1.0 / (1.0 + std::exp(log_g[1] - log_g[0])), 1e-12);
   EXPECT_GT(std::abs(agent.Gates()[0] - 0.5), 0.05);
 }

@@ -50,7 +50,8 @@ std::vector<std::unique_ptr<Agent>> EveryKind(const std::shared_ptr<LearnedSyste
   agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOracle));
   agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOneModule));
   agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "qmdp"}));
+  agents.push_back(
+      std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "qmdp"}));
   agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "likelihood"}));
   return agents;
 }

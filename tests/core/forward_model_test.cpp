@@ -67,7 +67,7 @@ TEST(RewardModel, AveragesRewardsOnEnteringAStateAndBacksOffByEvent) {
   const RewardModel r(e, model);
   EXPECT_DOUBLE_EQ(r.Of(T * K + 1), model.reward_catch);
   EXPECT_DOUBLE_EQ(r.Of(1 * K + T), model.reward_collision);
-  EXPECT_DOUBLE_EQ(r.Of(T * K + 0), model.reward_catch);     // unseen: the caught class
+  EXPECT_DOUBLE_EQ(r.Of(T * K + 0), model.reward_catch);      // unseen: the caught class
   EXPECT_DOUBLE_EQ(r.Of(0 * K + T), model.reward_collision);  // unseen: the collided class
   EXPECT_DOUBLE_EQ(r.Of(0), model.reward_step);
 }
@@ -132,9 +132,9 @@ TEST(RewardModel, RewardValuesApplyAtFittingTime) {
   const RewardModel ra(e, a), rb(e, b);
   EXPECT_DOUBLE_EQ(ra.Of(T * K + 1), 1.0);
   EXPECT_DOUBLE_EQ(rb.Of(T * K + 1), 5.0);
-  EXPECT_DOUBLE_EQ(rb.Of(T * K + 0), 5.0);     // not entered itself: its class's reward
+  EXPECT_DOUBLE_EQ(rb.Of(T * K + 0), 5.0);  // not entered itself: its class's reward
   EXPECT_DOUBLE_EQ(rb.Of(0), -0.01);
-  EXPECT_DOUBLE_EQ(rb.Of(1 * K + T), 0.0);     // no collision was ever experienced: no evidence
+  EXPECT_DOUBLE_EQ(rb.Of(1 * K + T), 0.0);  // no collision was ever experienced: no evidence
   EXPECT_EQ(e.Entered(T * K + 1), 1u);
 }
 

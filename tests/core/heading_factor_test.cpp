@@ -35,14 +35,16 @@ Eigen::MatrixXd Dense(const solver::SparseRows& p) {
 
 // Random transitions whose opponent law depends on the heading: from heading h the opponent
 // tends to move h cells on (so a model blind to h would average the laws).
-Experience RandomHeadedExperience(const CellLayout& cells, int actions, const ModuleMap& map, int n, std::uint64_t seed) {
+Experience RandomHeadedExperience(const CellLayout& cells, int actions, const ModuleMap& map, int n,
+                                  std::uint64_t seed) {
   Experience e(cells, actions, map);
   Rng rng(seed);
   const int K = cells.Count(), H = cells.headings;
   for (int i = 0; i < n; ++i) {
     const int b = rng.Index(K - 1), o = rng.Index(K - 1), h = rng.Index(H), a = rng.Index(actions);
     const int b1 = rng.Uniform() < 0.05 ? cells.Terminal() : rng.Index(K - 1);
-    const int o1 = rng.Uniform() < 0.05 ? cells.Terminal() : (rng.Uniform() < 0.7 ? (o + h) % (K - 1) : rng.Index(K - 1));
+    const int o1 =
+        rng.Uniform() < 0.05 ? cells.Terminal() : (rng.Uniform() < 0.7 ? (o + h) % (K - 1) : rng.Index(K - 1));
     const int h1 = rng.Uniform() < 0.6 ? (h + a) % H : rng.Index(H);
     e.Add(At(b, h, o, rng.Index(map.Behaviours())), a, At(b1, h1, o1));
   }
@@ -218,8 +220,9 @@ TEST(HeadingFactor, MirroredExperiencePlansMirroredModules) {
     const int behaviour = rng.Index(2), a = rng.Index(A);
     const Observation from = At(rng.Index(K - 1), rng.Index(H), rng.Index(K - 1), behaviour);
     const int drift = behaviour == 0 ? 1 : -1;  // "left" turns sectors one way, "right" the other
-    const int opp1 = rng.Uniform() < 0.1 ? cells.Terminal()
-                                        : cells.Cell((from.opp_cell % 4 + (rng.Uniform() < 0.6 ? drift : 0) + 4) % 4, 0);
+    const int opp1 = rng.Uniform() < 0.1
+                         ? cells.Terminal()
+                         : cells.Cell((from.opp_cell % 4 + (rng.Uniform() < 0.6 ? drift : 0) + 4) % 4, 0);
     const Observation to = At(rng.Uniform() < 0.1 ? cells.Terminal() : rng.Index(K - 1), (from.heading + a) % H, opp1);
     e.Add(from, a, to);
     e.Add(mirror(from), actions.Mirror(a), mirror(to));

@@ -48,10 +48,12 @@ struct Synthetic {
         if (t == 0 || rng.Uniform() >= sticky) x = tilted && rng.Uniform() < 0.5 ? b % X() : rng.Index(X());
         const int a = rng.Index(actions);
         const int y = Draw(laws[static_cast<std::size_t>(b)][static_cast<std::size_t>(x)], rng);
-        if (counts) counts->Add(b, x, a, y);
-        else out.push_back({e, x, static_cast<std::int16_t>(x), static_cast<std::int16_t>(a), static_cast<std::int16_t>(y),
-                            static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period), static_cast<std::int16_t>(y),
-                            1, t / period});
+        if (counts)
+          counts->Add(b, x, a, y);
+        else
+          out.push_back({e, x, static_cast<std::int16_t>(x), static_cast<std::int16_t>(a), static_cast<std::int16_t>(y),
+                         static_cast<std::int16_t>(b), static_cast<std::int16_t>(t % period),
+                         static_cast<std::int16_t>(y), 1, t / period});
       }
     }
     return out;
@@ -77,9 +79,7 @@ struct Synthetic {
   }
 
   // P(x | b) of the context draw, and I(B; Y | X) = sum_x P(x) sum_b P(b|x) KL(P_b(.|x) || sum_j P(j|x) P_j(.|x)).
-  double ContextGivenBehaviour(int x, int b) const {
-    return tilted ? 0.5 * (x == b % X()) + 0.5 / X() : 1.0 / X();
-  }
+  double ContextGivenBehaviour(int x, int b) const { return tilted ? 0.5 * (x == b % X()) + 0.5 / X() : 1.0 / X(); }
   double MI() const {
     double d = 0.0;
     for (int x = 0; x < X(); ++x) {
@@ -217,8 +217,10 @@ void ExpectHonestErrors(int fit_episodes, int test_episodes, bool fit_dominates)
   EXPECT_GT(sd, 0.6);  // the spread of 40 standard normals' sd: 1 +- 0.11
   EXPECT_LT(sd, 1.45);
   EXPECT_LT(std::abs(mean), 0.6);  // no bias worth a standard error
-  if (fit_dominates) EXPECT_GT(fit_share, 0.6);
-  else EXPECT_LT(fit_share, 0.4);
+  if (fit_dominates)
+    EXPECT_GT(fit_share, 0.6);
+  else
+    EXPECT_LT(fit_share, 0.4);
 }
 
 TEST(Identifiability, ExtrapolationRemovesTheSmallFitBias) {
@@ -296,9 +298,10 @@ TEST(Identifiability, TheFilterResetsAtEveryDraw) {
   EXPECT_DOUBLE_EQ(r.accuracy_by_age[2].mean, 0.5);  // the second draw's first step
   EXPECT_DOUBLE_EQ(r.accuracy_by_age[4].mean, 1.0);  // after one transition of its own
   EXPECT_DOUBLE_EQ(r.information_by_age[2].mean, 0.0);
-  EXPECT_THROW(EstimateIdentifiability(fit, std::vector<LabelledStep>{{1, 0, 0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 1, 0}},
-                                       0.5, 10),
-               std::invalid_argument);
+  EXPECT_THROW(
+      EstimateIdentifiability(
+          fit, std::vector<LabelledStep>{{1, 0, 0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 1, 0}}, 0.5, 10),
+      std::invalid_argument);
 }
 
 TEST(Identifiability, SettledOnlyWithEnoughFitData) {

@@ -135,7 +135,8 @@ TEST(GateSignal, JointNeedsTheBallModel) {
 
 TEST(GateConfig, UnknownActOrSignalIsNamed) {
   const auto sys = TwoModuleSystem(GateConfig{}, kStillMoving);
-  for (const auto& [key, config] : {std::pair{"act", GateConfig{.act = "vote"}}, std::pair{"signal", GateConfig{.signal = "ball"}}}) {
+  for (const auto& [key, config] :
+       {std::pair{"act", GateConfig{.act = "vote"}}, std::pair{"signal", GateConfig{.signal = "ball"}}}) {
     try {
       ModuleAgent agent(sys, AgentKind::kMultiModule, 0, config);
       FAIL() << key << " accepted";

@@ -24,7 +24,8 @@ Eigen::MatrixXd SymmetricQ(const CellLayout& cells, const ActionSet& actions, in
   Eigen::MatrixXd Q(states, actions.Size());
   for (int s = 0; s < states; ++s) {
     for (int a = 0; a < actions.Size(); ++a) {
-      const std::pair<int, int> rep = std::min(std::pair{s, a}, std::pair{MirrorJointState(cells, s), actions.Mirror(a)});
+      const std::pair<int, int> rep =
+          std::min(std::pair{s, a}, std::pair{MirrorJointState(cells, s), actions.Mirror(a)});
       Q(s, a) = raw(rep.first, rep.second);
     }
   }
@@ -79,8 +80,8 @@ TEST(MirrorGreedy, TolerantTiesAndBadArguments) {
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n * n, actions.Size());
   const int s = JointState(cells.Cell(6, 1), cells.NotSeen(), n);  // ball ahead-right: not canonical
   ASSERT_GT(s, MirrorJointState(cells, s));
-  Q(s, 5) = 1.0;           // (0, 1): turn left
-  Q(s, 7) = 1.0 - 1e-13;   // (1, 0): turn right, the mirror of 5
+  Q(s, 5) = 1.0;          // (0, 1): turn left
+  Q(s, 7) = 1.0 - 1e-13;  // (1, 0): turn right, the mirror of 5
   EXPECT_EQ(MirrorGreedyAction(Q, s, cells, actions), 5);
   EXPECT_EQ(MirrorGreedyAction(Q, s, cells, actions, 1e-12), 7);  // tied: the mirror of the canonical choice
   EXPECT_THROW(MirrorGreedyAction(Q, s, cells, actions, -1.0), std::invalid_argument);

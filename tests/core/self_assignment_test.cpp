@@ -19,7 +19,8 @@ namespace {
 const CellLayout kCells{6, 1, 1};
 constexpr int kActions = 3;
 
-TransitionStream Walk(const std::vector<int>& shift, double keep, int episodes, int steps, int period, std::uint64_t seed) {
+TransitionStream Walk(const std::vector<int>& shift, double keep, int episodes, int steps, int period,
+                      std::uint64_t seed) {
   Rng rng(seed);
   TransitionStream s;
   for (int e = 0; e < episodes; ++e) {
@@ -111,9 +112,7 @@ class ThreadedBackwards final : public solver::Executor {
   void For(int n, const std::function<void(int)>& fn) const override {
     std::vector<std::thread> threads;
     for (int i = n - 1; i >= 0; i -= 2) {
-      threads.emplace_back([&fn, i] {
-        fn(i);
-      });
+      threads.emplace_back([&fn, i] { fn(i); });
       if (i - 1 >= 0) fn(i - 1);
     }
     for (auto& t : threads) t.join();
@@ -142,7 +141,8 @@ TEST(SelfAssignment, TheTrueLabelsGainWhereTheLawsDifferAndLoseWhereTheyDoNot) {
   // few steps the labels' own laws explain worse).
   EXPECT_GT(found.score - found.score_by_modules.front(), gain - 50.0);
   const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, 5);
-  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3).evidence, 0.0) << "labels that explain nothing cost their modules";
+  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3).evidence, 0.0)
+      << "labels that explain nothing cost their modules";
   EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 1).score, 0.0);
 }
 
@@ -157,7 +157,8 @@ TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
   c.Add(0, 0, 0, 2);
   c.Add(0, 0, 1, 1);
   const double u = 0.5 / 8;
-  const double evidence = std::lgamma(0.5) - std::lgamma(3.5) + std::lgamma(2 + u) + std::lgamma(1 + u) - 2 * std::lgamma(u);
+  const double evidence =
+      std::lgamma(0.5) - std::lgamma(3.5) + std::lgamma(2 + u) + std::lgamma(1 + u) - 2 * std::lgamma(u);
   EXPECT_NEAR(AssignmentScore({c}, s, {0, 0, 0}, 1, 0.5, 0.1), evidence, 1e-12);
   // Two modules, labels 0 0 1: module 0 holds y0 x2, module 1 y1 x1; one start, one stay, one switch.
   TransitionCounts c0(kCells.Contexts(), kActions, kCells.Count()), c1 = c0;
@@ -165,8 +166,8 @@ TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {
   c1.Add(0, 0, 1, 1);
   const double e0 = std::lgamma(0.5) - std::lgamma(2.5) + std::lgamma(2 + u) - std::lgamma(u);
   const double e1 = std::lgamma(0.5) - std::lgamma(1.5) + std::lgamma(1 + u) - std::lgamma(u);
-  EXPECT_NEAR(AssignmentScore({c0, c1}, s, {0, 0, 1}, 2, 0.5, 0.1), e0 + e1 - std::log(2.0) + std::log(0.9) + std::log(0.1),
-              1e-12);
+  EXPECT_NEAR(AssignmentScore({c0, c1}, s, {0, 0, 1}, 2, 0.5, 0.1),
+              e0 + e1 - std::log(2.0) + std::log(0.9) + std::log(0.1), 1e-12);
 }
 
 std::vector<std::int8_t> Merged(std::vector<std::int8_t> label, int min_segment) {
@@ -204,7 +205,8 @@ TEST(SelfAssignment, QualityByHand) {
   for (int i = 0; i < 200000; ++i) big.Add(0, 0, 0, 0);
   big.EndEpisode();
   EXPECT_EQ(ScoreAssignment(std::vector<std::int8_t>(200000, 0), 1, big, 1).ari, 1.0);
-  EXPECT_EQ(ScoreAssignment(std::vector<std::int8_t>(200000, 0), 1, big, 3).ari, 1.0) << "behaviours never seen count for nothing";
+  EXPECT_EQ(ScoreAssignment(std::vector<std::int8_t>(200000, 0), 1, big, 3).ari, 1.0)
+      << "behaviours never seen count for nothing";
   EXPECT_NEAR(one.purity_overall, 4.0 / 6.0, 1e-15);
   EXPECT_DOUBLE_EQ(ScoreAssignment({0, 0, 1, 1, 1, 1}, 2, s, 2).ari, 1.0);
   EXPECT_THROW(ScoreAssignment({0, 0}, 1, s, 2), std::invalid_argument);

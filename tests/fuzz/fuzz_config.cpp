@@ -3,8 +3,8 @@
 // (a message for the user, never another exception), and a config that loads dumps (CanonicalDump)
 // and reloads to the same dump.
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>

@@ -25,7 +25,8 @@ std::string Bytes(const std::string& path) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
-  static const std::string path = (fs::temp_directory_path() / ("mmrl_fuzz_store_" + std::to_string(getpid()) + ".db")).string();
+  static const std::string path =
+      (fs::temp_directory_path() / ("mmrl_fuzz_store_" + std::to_string(getpid()) + ".db")).string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
   const std::string input(reinterpret_cast<const char*>(data), size);
   {

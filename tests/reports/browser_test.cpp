@@ -24,9 +24,9 @@ struct Rendered {
 };
 
 Rendered Render(const fs::path& page) {
-  const ProgramResult r = RunProgram({"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu",
-                                      "--enable-logging=stderr", "--v=0", "--virtual-time-budget=10000", "--dump-dom",
-                                      "file://" + fs::absolute(page).string()});
+  const ProgramResult r =
+      RunProgram({"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+                  "--v=0", "--virtual-time-budget=10000", "--dump-dom", "file://" + fs::absolute(page).string()});
   Rendered out;
   out.output = r.output;
   std::smatch m;
@@ -45,7 +45,9 @@ AgentRecord Agent(const std::string& name, int successes, bool gated) {
   AgentRecord a;
   a.name = name;
   a.gated = gated;
-  for (int i = 0; i < 20; ++i) a.trials.push_back({static_cast<std::uint64_t>(i), i < successes ? "caught" : "timeout", i < successes, 100, false, 0.1, 1.0});
+  for (int i = 0; i < 20; ++i)
+    a.trials.push_back(
+        {static_cast<std::uint64_t>(i), i < successes ? "caught" : "timeout", i < successes, 100, false, 0.1, 1.0});
   if (gated) {
     DiagnosticsRecord d;
     d.steps = 100;
@@ -78,7 +80,8 @@ RunRecord TinyRun(int multi_successes) {
 }
 
 TEST(Browser, RunAndSweepReportsRenderEveryFigureWithoutConsoleErrors) {
-  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "headless Chromium is missing: run ./scripts/setup.sh (it installs chromium)";
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium"))
+      << "headless Chromium is missing: run ./scripts/setup.sh (it installs chromium)";
   const fs::path dir = fs::temp_directory_path() / "mmrl_browser_test";
   fs::remove_all(dir);
   const RunRecord run = TinyRun(12);
@@ -105,7 +108,8 @@ TEST(Browser, RunAndSweepReportsRenderEveryFigureWithoutConsoleErrors) {
   }
   const ReportFiles sweep_files = WriteSweepReport(sweep, SummariseSweep(sweep), (dir / "sweep").string());
   ASSERT_TRUE(sweep_files.figures) << sweep_files.figure_message;
-  for (const char* f : {"heatmap_success_multi-module.csv", "heatmap_accuracy_multi-module.csv", "lines_multi-module.csv"}) {
+  for (const char* f :
+       {"heatmap_success_multi-module.csv", "heatmap_accuracy_multi-module.csv", "lines_multi-module.csv"}) {
     EXPECT_TRUE(fs::exists(dir / "sweep" / f)) << f << ": the data behind each figure";
   }
   const Rendered swept = Render(dir / "sweep" / "sweep.html");

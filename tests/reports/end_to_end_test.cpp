@@ -52,14 +52,15 @@ Stored ReadTrialsCsv(const fs::path& path) {
   return s;
 }
 
-const std::vector<std::string> kAgents = {"multi-module", "one-module", "oracle", "random", "fixed-stop", "fixed-left",
-                                          "shuffled-gate"};
+const std::vector<std::string> kAgents = {"multi-module", "one-module", "oracle",       "random",
+                                          "fixed-stop",   "fixed-left", "shuffled-gate"};
 
 TEST(EndToEnd, ReportNumbersFollowFromTheStoredTrials) {
   // The figures need Debian's matplotlib (scripts/setup.sh installs it): say so plainly if absent.
   const ProgramResult probe = RunProgram({"/usr/bin/python3", "-c", "import matplotlib"});
   ASSERT_EQ(probe.exit_code, 0) << "/usr/bin/python3 cannot import matplotlib, so no figures can be drawn: run "
-                                   "./scripts/setup.sh (it installs python3-matplotlib). Output: " << probe.output;
+                                   "./scripts/setup.sh (it installs python3-matplotlib). Output: "
+                                << probe.output;
   const std::string config_path = std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml";
   const bench::ExperimentConfig config = bench::LoadExperimentConfig(
       config_path, {"explore.episodes=300", "explore.heldout_episodes=60", "eval.trials=120", "learn.seeds=2",
@@ -126,7 +127,8 @@ TEST(EndToEnd, ReportNumbersFollowFromTheStoredTrials) {
   for (int seed = 0; seed < 2; ++seed) {
     const int other = 1 - seed;
     const std::string expected = stored.successes.at({other, "fixed-left"}) > stored.successes.at({other, "fixed-stop"})
-                                     ? "fixed-left" : "fixed-stop";
+                                     ? "fixed-left"
+                                     : "fixed-stop";
     EXPECT_EQ(best["b_used"][seed].as<std::string>(), expected) << "seed " << seed;
   }
   // Trial-level tests of learning seed 0 (conditional on one system).

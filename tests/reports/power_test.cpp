@@ -29,7 +29,8 @@ TEST(TrialsPerArm, OneSidedAndLooserTargetsNeedFewer) {
   EXPECT_LT(TrialsPerArm(0.5, 0.61, {0.7, 0.05, true}).normal, two);
   EXPECT_GT(TrialsPerArm(0.5, 0.61, {0.8, 0.01, true}).normal, two);
   // One-sided alpha = 0.05 is two-sided 0.10.
-  EXPECT_NEAR(TrialsPerArm(0.5, 0.61, {0.8, 0.05, false}).normal, TrialsPerArm(0.5, 0.61, {0.8, 0.1, true}).normal, 1e-9);
+  EXPECT_NEAR(TrialsPerArm(0.5, 0.61, {0.8, 0.05, false}).normal, TrialsPerArm(0.5, 0.61, {0.8, 0.1, true}).normal,
+              1e-9);
 }
 
 TEST(TrialsPerArm, RefusesImpossibleTargets) {

@@ -1,7 +1,7 @@
 #include "reports/stats.h"
 
-#include <boost/math/distributions/binomial.hpp>
 #include <gtest/gtest.h>
+#include <boost/math/distributions/binomial.hpp>
 
 #include <cmath>
 #include <vector>

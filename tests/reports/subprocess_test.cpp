@@ -34,7 +34,8 @@ TEST(RunProgram, ReportsExitCodesAndMissingPrograms) {
 TEST(WriteReport, OutputFolderWithShellCharactersIsJustAFolder) {
   const fs::path mark = fs::temp_directory_path() / "mmrl_pwned_mark2";
   fs::remove(mark);
-  const fs::path dir = fs::temp_directory_path() / ("mmrl out'; touch " + mark.string() + "; '$(touch " + mark.string() + ")");
+  const fs::path dir =
+      fs::temp_directory_path() / ("mmrl out'; touch " + mark.string() + "; '$(touch " + mark.string() + ")");
   fs::remove_all(dir);
   RunRecord r;
   r.name = "tiny";
@@ -43,7 +44,8 @@ TEST(WriteReport, OutputFolderWithShellCharactersIsJustAFolder) {
   r.control_period = 0.033;
   AgentRecord a;
   a.name = "random";
-  for (int i = 0; i < 5; ++i) a.trials.push_back({static_cast<std::uint64_t>(i), "timeout", false, 300, false, 1.0, 1.0});
+  for (int i = 0; i < 5; ++i)
+    a.trials.push_back({static_cast<std::uint64_t>(i), "timeout", false, 300, false, 1.0, 1.0});
   r.learn_seeds.push_back({});
   r.learn_seeds[0].agents.push_back(a);
   const ReportFiles files = WriteReport(r, Summarise(r), dir.string());

@@ -20,7 +20,9 @@ AgentRecord Agent(const std::string& name, const std::string& group, int success
   AgentRecord a;
   a.name = name;
   a.group = group;
-  for (int i = 0; i < trials; ++i) a.trials.push_back({static_cast<std::uint64_t>(i), i < successes ? "caught" : "timeout", i < successes, 10, false, 0, 0});
+  for (int i = 0; i < trials; ++i)
+    a.trials.push_back(
+        {static_cast<std::uint64_t>(i), i < successes ? "caught" : "timeout", i < successes, 10, false, 0, 0});
   return a;
 }
 
@@ -44,9 +46,9 @@ TEST(CompareAcrossSeeds, BestOfAGroupIsChosenOnTheOtherSeeds) {
   // seed 0: others are seeds 1, 2: a = (6+2)/2 = 4, b = (6+8)/2 = 7 -> b
   // seed 1: others 0, 2: a = 5.5, b = 6.5 -> b;  seed 2: others 0, 1: a = 7.5, b = 5.5 -> a
   EXPECT_EQ(c->b_used, (std::vector<std::string>{"fixed-b", "fixed-b", "fixed-a"}));
-  EXPECT_NEAR(c->differences[0], 0.2, 1e-12);   // 0.7 - 0.5
-  EXPECT_NEAR(c->differences[1], 0.1, 1e-12);   // 0.7 - 0.6
-  EXPECT_NEAR(c->differences[2], 0.5, 1e-12);   // 0.7 - 0.2
+  EXPECT_NEAR(c->differences[0], 0.2, 1e-12);  // 0.7 - 0.5
+  EXPECT_NEAR(c->differences[1], 0.1, 1e-12);  // 0.7 - 0.6
+  EXPECT_NEAR(c->differences[2], 0.5, 1e-12);  // 0.7 - 0.2
   EXPECT_EQ(c->seeds_a_better, 3);
   EXPECT_TRUE(c->leave_one_out);
 }
@@ -55,7 +57,8 @@ TEST(CompareAcrossSeeds, TiesGoToTheFirstAndOneSeedIsInSample) {
   RunRecord tie = ThreeSeeds();
   for (auto& seed : tie.learn_seeds) seed.agents[2] = seed.agents[1], seed.agents[2].name = "fixed-b";
   const auto t = CompareAcrossSeeds(tie, {"multi", "best:fixed", ""});
-  EXPECT_EQ(t->b_used, (std::vector<std::string>{"fixed-a", "fixed-a", "fixed-a"})) << "equal means: the first in report order";
+  EXPECT_EQ(t->b_used, (std::vector<std::string>{"fixed-a", "fixed-a", "fixed-a"}))
+      << "equal means: the first in report order";
 
   RunRecord one = ThreeSeeds();
   one.learn_seeds.resize(1);
@@ -245,13 +248,15 @@ TEST(RunReport, ListsTheAdaptiveStops) {
   EXPECT_NE(line.find("| 16 |"), std::string::npos) << "n: 10 + 6 trials over the seeds: " << line;
   EXPECT_NE(md.find("descriptive only: an agent of it stopped by its adaptive budget"), std::string::npos) << md;
   EXPECT_NE(md.find("descriptive only: the trials ran until an adaptive stopping rule fired"), std::string::npos) << md;
-  EXPECT_EQ(md.find("multi-module is better"), std::string::npos) << "no verdict from a test the stopping invalidates: " << md;
+  EXPECT_EQ(md.find("multi-module is better"), std::string::npos)
+      << "no verdict from a test the stopping invalidates: " << md;
   EXPECT_EQ(md.find("one-module is better"), std::string::npos) << md;
   EXPECT_NE(json.find("\"leave_one_seed_out\": true, \"descriptive_only\": true"), std::string::npos) << json;
   EXPECT_NE(json.find("\"neither\": 0}, \"descriptive_only\": true"), std::string::npos) << json;
   EXPECT_NE(json.find("\"learn_seed\": 1, \"baseline\": \"one-module\", \"alpha\": 0.05, \"block\": 2, \"trials\": 6, "
                       "\"e_value\": 21.5, \"agent_wins\": 4, \"baseline_wins\": 1, \"decided\": true"),
-            std::string::npos) << json;
+            std::string::npos)
+      << json;
   std::filesystem::remove_all(dir);
 }
 

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -29,7 +29,9 @@ constexpr double kPi = std::numbers::pi;
 
 Pose Mirror(const Pose& p, double width) { return {width - p.x, p.y, kPi - p.theta}; }
 Vec2 Mirror(Vec2 v, double width) { return {width - v.x, v.y}; }
-Spawn Mirror(const Spawn& s, double width) { return {Mirror(s.robot, width), Mirror(s.ball, width), Mirror(s.opponent, width)}; }
+Spawn Mirror(const Spawn& s, double width) {
+  return {Mirror(s.robot, width), Mirror(s.ball, width), Mirror(s.opponent, width)};
+}
 
 std::string MirrorBehaviour(const std::string& name) {
   if (name == "left") return "right";
@@ -154,12 +156,12 @@ TEST(MirrorActions, MirrorSwapsTheWheels) {
 
 // Largest deviation between a world and its mirror image over one drive.
 struct MirrorDeviation {
-  double position = 0.0;  ///< m, over robot, ball and opponent
-  double heading = 0.0;   ///< rad
-  int flag_mismatches = 0;   ///< steps where collided / ball-in-zone differ
-  int cell_mismatches = 0;   ///< steps where a seen cell is not the mirrored cell, off sector edges
-  bool collided = false;     ///< the drive touched the opponent (coverage of contacts)
-  bool caught = false;       ///< the ball entered the catch zone at some step
+  double position = 0.0;    ///< m, over robot, ball and opponent
+  double heading = 0.0;     ///< rad
+  int flag_mismatches = 0;  ///< steps where collided / ball-in-zone differ
+  int cell_mismatches = 0;  ///< steps where a seen cell is not the mirrored cell, off sector edges
+  bool collided = false;    ///< the drive touched the opponent (coverage of contacts)
+  bool caught = false;      ///< the ball entered the catch zone at some step
 };
 
 // Drives a spawn and its mirror for `steps` control steps: in blocks of 8 steps the robot either
@@ -182,11 +184,14 @@ MirrorDeviation DriveMirrored(const TrialSpec& spec, const Spawn& spawn, core::R
     if (chase) {  // steer at the ball as seen in the first world; the mirror gets the mirrored command
       const Pose r = world.Robot();
       const double bearing = camera.See(r.x, r.y, r.theta, world.Ball().x, world.Ball().y).Bearing();
-      action = bearing > 0.15 ? actions.Nearest(0.0, 1.0) : bearing < -0.15 ? actions.Nearest(1.0, 0.0) : actions.Nearest(1.0, 1.0);
+      action = bearing > 0.15    ? actions.Nearest(0.0, 1.0)
+               : bearing < -0.15 ? actions.Nearest(1.0, 0.0)
+                                 : actions.Nearest(1.0, 1.0);
     } else if (step % 8 == 0) {
       action = rng.Index(actions.Size());
     }
-    if (step % 60 == 0) behaviour = spec.opponent.behaviours[rng.Index(static_cast<int>(spec.opponent.behaviours.size()))];
+    if (step % 60 == 0)
+      behaviour = spec.opponent.behaviours[rng.Index(static_cast<int>(spec.opponent.behaviours.size()))];
     const BehaviourFn fn = FindBehaviour(behaviour);
     const BehaviourFn mfn = FindBehaviour(MirrorBehaviour(behaviour));
     for (int k = 0; k < spec.episode.substeps; ++k) {
@@ -203,12 +208,14 @@ MirrorDeviation DriveMirrored(const TrialSpec& spec, const Spawn& spawn, core::R
     dev.position = std::max({dev.position, std::hypot(r.x - mr.x, r.y - mr.y), std::hypot(b.x - mb.x, b.y - mb.y),
                              std::hypot(o.x - mo.x, o.y - mo.y)});
     dev.heading = std::max(dev.heading, AngleGap(r.theta, mr.theta));
-    if (world.Collided() != mirror.Collided() || world.BallInCatchZone() != mirror.BallInCatchZone()) ++dev.flag_mismatches;
+    if (world.Collided() != mirror.Collided() || world.BallInCatchZone() != mirror.BallInCatchZone())
+      ++dev.flag_mismatches;
     const Pose m = mirror.Robot();
     for (const auto& [obj, mobj] : {std::pair{b, mirror.Ball()}, std::pair{o, mirror.Opponent()}}) {
       const ImagePoint p = camera.See(r.x, r.y, r.theta, obj.x, obj.y);
       const ImagePoint q = camera.See(m.x, m.y, m.theta, mobj.x, mobj.y);
-      if (DistanceToSectorEdge(p.Bearing(), spec.camera.sectors) > 1e-3 && q.cell != camera.Layout().MirrorCell(p.cell)) {
+      if (DistanceToSectorEdge(p.Bearing(), spec.camera.sectors) > 1e-3 &&
+          q.cell != camera.Layout().MirrorCell(p.cell)) {
         ++dev.cell_mismatches;
       }
     }
@@ -234,8 +241,9 @@ TEST(MirrorWorld, MirroredStartActionsAndOpponentGiveMirroredTrajectories) {
     collided += dev.collided;
     caught += dev.caught;
   }
-  std::printf("mirror: max deviation %.3g m, %.3g rad over 40 drives x 150 steps (%d touched the opponent, %d caught)\n",
-              worst.position, worst.heading, collided, caught);
+  std::printf(
+      "mirror: max deviation %.3g m, %.3g rad over 40 drives x 150 steps (%d touched the opponent, %d caught)\n",
+      worst.position, worst.heading, collided, caught);
   EXPECT_LT(worst.position, 1e-3);
   EXPECT_LT(worst.heading, 1e-3);
   EXPECT_EQ(worst.flag_mismatches, 0);

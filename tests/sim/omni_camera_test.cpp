@@ -18,12 +18,12 @@ constexpr double kPi = std::numbers::pi;
 TEST(OmniCamera, KnownPositionsMapToSectorAndRing) {
   const OmniCamera cam(CameraConfig{});
   const auto& L = cam.Layout();
-  EXPECT_EQ(cam.See(0, 0, 0, 0.2, 0.0).cell, L.Cell(0, 0));        // ahead, 0.2 m
-  EXPECT_EQ(cam.See(0, 0, 0, 0.0, 0.5).cell, L.Cell(2, 1));        // left (90 deg), 0.5 m
-  EXPECT_EQ(cam.See(0, 0, 0, -1.0, 0.0).cell, L.Cell(4, 2));       // behind, 1 m
-  EXPECT_EQ(cam.See(0, 0, 0, 0.0, -2.0).cell, L.Cell(6, 3));       // right (-90 deg), 2 m
-  EXPECT_EQ(cam.See(0, 0, 0, 0.7, 0.7).cell, L.Cell(1, 2));        // 45 deg, 0.99 m
-  EXPECT_EQ(cam.See(0, 0, 0, 5.0, 0.0).cell, L.NotSeen());         // beyond 4.5 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.2, 0.0).cell, L.Cell(0, 0));   // ahead, 0.2 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.0, 0.5).cell, L.Cell(2, 1));   // left (90 deg), 0.5 m
+  EXPECT_EQ(cam.See(0, 0, 0, -1.0, 0.0).cell, L.Cell(4, 2));  // behind, 1 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.0, -2.0).cell, L.Cell(6, 3));  // right (-90 deg), 2 m
+  EXPECT_EQ(cam.See(0, 0, 0, 0.7, 0.7).cell, L.Cell(1, 2));   // 45 deg, 0.99 m
+  EXPECT_EQ(cam.See(0, 0, 0, 5.0, 0.0).cell, L.NotSeen());    // beyond 4.5 m
 }
 
 TEST(OmniCamera, BearingIsEgocentric) {
@@ -81,7 +81,8 @@ TEST(SectorFinder, EqualsBearingSectorOfTheArcTangentEverywhere) {
   for (const int sectors : {1, 2, 3, 4, 5, 8, 12, 16, 360}) {
     const SectorFinder finder(sectors);
     const auto check = [&](double x, double y) {
-      ASSERT_EQ(finder.Of(x, y), BearingSector(std::atan2(y, x), sectors)) << sectors << " sectors, x " << x << " y " << y;
+      ASSERT_EQ(finder.Of(x, y), BearingSector(std::atan2(y, x), sectors))
+          << sectors << " sectors, x " << x << " y " << y;
     };
     for (int i = 0; i < 20000; ++i) {
       const double a = angle(rng), r = std::pow(10.0, scale_exp(rng));
@@ -95,8 +96,18 @@ TEST(SectorFinder, EqualsBearingSectorOfTheArcTangentEverywhere) {
         check(3.7 * std::cos(a), 3.7 * std::sin(a));
       }
     }
-    for (const auto& [x, y] : std::vector<std::pair<double, double>>{
-             {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {-1, 1e-300}, {-1, -1e-300}, {-1, -0.0}, {0, 0}, {-0.0, 0.0}, {-0.0, -0.0}, {0.0, -0.0}, {1e-300, 1e-300}}) {
+    for (const auto& [x, y] : std::vector<std::pair<double, double>>{{1, 0},
+                                                                     {0, 1},
+                                                                     {-1, 0},
+                                                                     {0, -1},
+                                                                     {-1, 1e-300},
+                                                                     {-1, -1e-300},
+                                                                     {-1, -0.0},
+                                                                     {0, 0},
+                                                                     {-0.0, 0.0},
+                                                                     {-0.0, -0.0},
+                                                                     {0.0, -0.0},
+                                                                     {1e-300, 1e-300}}) {
       check(x, y);
     }
   }
@@ -146,7 +157,8 @@ TEST(OmniCamera, RingFromTheSquaredDistanceIsTheRingOfTheExactRadius) {
         ASSERT_EQ(p.cell, L.NotSeen()) << "scale " << scale << " d " << d;
       } else {
         ASSERT_NE(p.cell, L.NotSeen()) << "scale " << scale << " d " << d;
-        ASSERT_EQ(p.cell / L.sectors, ring) << "scale " << scale << " d " << d << " r " << r;  // ring * sectors + sector
+        ASSERT_EQ(p.cell / L.sectors, ring)
+            << "scale " << scale << " d " << d << " r " << r;  // ring * sectors + sector
       }
     };
     for (int i = 0; i < 20000 && !HasFatalFailure(); ++i) check(scale * std::pow(10.0, scale_exp(rng)), angle(rng));

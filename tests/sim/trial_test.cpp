@@ -92,7 +92,8 @@ TEST(Trial, HugeSwitchPeriodNeverSwitches) {
   options.record_trace = true;
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     const TrialResult r = RunTrial(spec, agent, seed, options);
-    for (const auto& t : r.trace) EXPECT_EQ(t.behaviour, r.trace.front().behaviour) << "seed " << seed << ", step " << t.step;
+    for (const auto& t : r.trace)
+      EXPECT_EQ(t.behaviour, r.trace.front().behaviour) << "seed " << seed << ", step " << t.step;
   }
 }
 

@@ -88,7 +88,9 @@ Eigen::MatrixXd ReferenceQ(const SparseMdp& mdp, double gamma, int cap) {
     }
     Eigen::VectorXd V1 = next[0].rowwise().maxCoeff();
     double change = (V1 - V).cwiseAbs().maxCoeff();
-    for (int k = 0; k < cap; ++k) change = std::max(change, (next[static_cast<std::size_t>(k)] - H[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff());
+    for (int k = 0; k < cap; ++k)
+      change =
+          std::max(change, (next[static_cast<std::size_t>(k)] - H[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff());
     H = std::move(next);
     V = V1;
     if (change < 1e-14) break;

@@ -79,7 +79,8 @@ TEST(SparseRows, RefusesColumnsOutsideTheMatrix) {
 TEST(SparseRows, RefusesColumnsNotIncreasingWithinARow) {
   EXPECT_TRUE(Mentions(ErrorOf(3, {0, 1, 3, 4}, {0, 2, 1, 2}, {1.0, 0.5, 0.5, 1.0}),
                        {"col", "strictly increasing", "row 1", "col[2] = 1"}));
-  EXPECT_TRUE(Mentions(ErrorOf(2, {0, 2, 3}, {1, 1, 1}, {0.5, 0.5, 1.0}), {"strictly increasing", "row 0", "col[1] = 1"}));
+  EXPECT_TRUE(
+      Mentions(ErrorOf(2, {0, 2, 3}, {1, 1, 1}, {0.5, 0.5, 1.0}), {"strictly increasing", "row 0", "col[1] = 1"}));
 }
 
 TEST(RowBuilder, RefusesUnsortedRowsOnFinish) {
@@ -95,7 +96,8 @@ TEST(RowBuilder, RefusesUnsortedRowsOnFinish) {
 // A two-state MDP whose state-0 row sums to `row0_sum`; state 1 is terminal.
 SparseMdp TwoStates(double row0_sum) {
   SparseMdp mdp;
-  mdp.P.emplace_back(2, std::vector<int>{0, 2, 3}, std::vector<int>{0, 1, 1}, std::vector<double>{0.5, row0_sum - 0.5, 1.0});
+  mdp.P.emplace_back(2, std::vector<int>{0, 2, 3}, std::vector<int>{0, 1, 1},
+                     std::vector<double>{0.5, row0_sum - 0.5, 1.0});
   mdp.R = Eigen::MatrixXd::Zero(2, 1);
   mdp.terminal = {0, 1};
   return mdp;
@@ -176,7 +178,7 @@ TEST(SparseMdp, SizesSweepBlocksByStoredEntries) {
   const SparseMdp dense = model(1156, 1090), sparse = model(4000, 49);
   EXPECT_EQ(dense.RowsPerBlock(), 26);  // a learned module: 2^18 / (9 x 1090) states per block
   EXPECT_EQ(dense.SweepBlocks(), 45);
-  EXPECT_EQ(sparse.RowsPerBlock(), 594);  // the benchmark's rows: 2^18 / (9 x 49)
+  EXPECT_EQ(sparse.RowsPerBlock(), 594);          // the benchmark's rows: 2^18 / (9 x 49)
   EXPECT_EQ(model(300, 5).RowsPerBlock(), 1024);  // very sparse rows: at most 1024 states
   for (const SparseMdp* m : {&dense, &sparse}) {
     int expected_begin = 0;

@@ -27,7 +27,8 @@ opponent:
   behaviours: [stop, left]
 camera:
   ring_edges: [0.5, 0.8]
-)", "x.yaml");
+)",
+                                                   "x.yaml");
   EXPECT_EQ(c.seed, 12u);
   EXPECT_DOUBLE_EQ(c.spec.field.width, 2.5);
   EXPECT_EQ(c.spec.opponent.behaviours.size(), 2u);
@@ -65,7 +66,8 @@ TEST(ConfigLoader, WrongTypesAreRefused) {
 // before it costs anything (an alias bomb expands to billions of values; refused at the cap).
 TEST(ConfigLoader, HostileAndCarelessYamlIsRefusedNamingTheLine) {
   // Twice the same key, and a dotted key beside the same key in a nested map.
-  EXPECT_EQ(ErrorOf("seed: 1\nfield:\n  width: 3\nseed: 2\n"), "x.yaml:4:1: seed: set twice in this file (first at line 1); remove one of them");
+  EXPECT_EQ(ErrorOf("seed: 1\nfield:\n  width: 3\nseed: 2\n"),
+            "x.yaml:4:1: seed: set twice in this file (first at line 1); remove one of them");
   EXPECT_EQ(ErrorOf("gate:\n  lambda: 5\ngate.lambda: 6\n"),
             "x.yaml:3:1: gate.lambda: set twice in this file (first at line 2); remove one of them");
   // A directive, a start marker and an end marker around one document are one document.
@@ -85,13 +87,16 @@ TEST(ConfigLoader, HostileAndCarelessYamlIsRefusedNamingTheLine) {
     bomb += "]\n";
   }
   EXPECT_NE(ErrorOf(bomb).find("expands to more than 100000 values"), std::string::npos) << ErrorOf(bomb);
-  EXPECT_NE(ErrorOf(std::string(100, '[') + std::string(100, ']')).find("nested more than 64 levels deep"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string((1 << 20) + 1, '#')).find("bytes; a YAML file mmrl reads is at most 1048576"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(100, '[') + std::string(100, ']')).find("nested more than 64 levels deep"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string((1 << 20) + 1, '#')).find("bytes; a YAML file mmrl reads is at most 1048576"),
+            std::string::npos);
   // A section left empty (every key under it commented out) is its defaults; given a value, it says so.
   EXPECT_EQ(ErrorOf("gate:\n#  lambda: 5\nseed: 3\n"), "");
   // A sweep file given to run, control characters echoed as escapes.
-  EXPECT_NE(ErrorOf("base: paper.yaml\nsweep: {}\n").find("a sweep file (it has base: and sweep:), not a config: run it with "
-                                                          "`mmrl sweep x.yaml`"),
+  EXPECT_NE(ErrorOf("base: paper.yaml\nsweep: {}\n")
+                .find("a sweep file (it has base: and sweep:), not a config: run it with "
+                      "`mmrl sweep x.yaml`"),
             std::string::npos);
   const std::string control = ErrorOf("fie\x1b[31mld: 3\n");
   EXPECT_EQ(control.find('\x1b'), std::string::npos) << control;
@@ -120,7 +125,8 @@ TEST(ConfigLoader, OverridesApplyAfterTheFileAndAreChecked) {
   EXPECT_DOUBLE_EQ(c.spec.opponent.speed, 0.7);
   EXPECT_EQ(c.seed, 3u);
   EXPECT_NE(ErrorOf("", {"opponent.sped=1"}).find("command line: opponent.sped: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf("", {"opponent.speed=-1"}).find("opponent.speed: expected a number in (0, 100]"), std::string::npos);
+  EXPECT_NE(ErrorOf("", {"opponent.speed=-1"}).find("opponent.speed: expected a number in (0, 100]"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("", {"noequals"}).find("expected key=value"), std::string::npos);
 }
 
@@ -247,8 +253,7 @@ TEST(Resources, ModelTooLargeForTheMachineIsRefusedUpFront) {
 // Results are kept for every learning seed, agent and trial: a run too big for memory is refused
 // before it starts, naming the settings that size it.
 TEST(Resources, TooManyTrialsAreRefusedUpFront) {
-  const ExperimentConfig huge =
-      ParseExperimentConfig("", "x.yaml", {"eval.trials=100000000", "learn.seeds=100"});
+  const ExperimentConfig huge = ParseExperimentConfig("", "x.yaml", {"eval.trials=100000000", "learn.seeds=100"});
   try {
     CheckResources(huge, Machine{64'000'000'000ULL, 2}, 2);
     FAIL() << "10^10 trial results fitted in 64 GB";
@@ -319,14 +324,17 @@ TEST(ConfigLoader, ErrorsFromLowerLayersAreMappedToTheirKeys) {
 }
 
 TEST(ConfigLoader, GateKindActAndSignalAreCheckedByName) {
-  EXPECT_NE(ErrorOf("gate:\n  lambda: 3\n  kind: filtre\n")
-                .find("x.yaml:3:3: gate.kind: unknown gate 'filtre', expected one of softmax-product, likelihood, filter"),
-            std::string::npos)
+  EXPECT_NE(
+      ErrorOf("gate:\n  lambda: 3\n  kind: filtre\n")
+          .find("x.yaml:3:3: gate.kind: unknown gate 'filtre', expected one of softmax-product, likelihood, filter"),
+      std::string::npos)
       << ErrorOf("gate:\n  lambda: 3\n  kind: filtre\n");
-  EXPECT_NE(ErrorOf("gate:\n  act: greedy\n").find("x.yaml:2:3: gate.act: unknown acting rule 'greedy', expected one of select, qmdp"),
+  EXPECT_NE(ErrorOf("gate:\n  act: greedy\n")
+                .find("x.yaml:2:3: gate.act: unknown acting rule 'greedy', expected one of select, qmdp"),
             std::string::npos)
       << ErrorOf("gate:\n  act: greedy\n");
-  EXPECT_NE(ErrorOf("gate:\n  signal: ball\n").find("x.yaml:2:3: gate.signal: unknown gate signal 'ball', expected one of opponent, joint"),
+  EXPECT_NE(ErrorOf("gate:\n  signal: ball\n")
+                .find("x.yaml:2:3: gate.signal: unknown gate signal 'ball', expected one of opponent, joint"),
             std::string::npos)
       << ErrorOf("gate:\n  signal: ball\n");
   const ExperimentConfig c = ParseExperimentConfig("gate:\n  kind: filter\n  act: qmdp\n  signal: joint\n", "x.yaml");
@@ -372,7 +380,8 @@ TEST(AgentRegistry, FixedModuleControlsAreKnownAndChecked) {
   EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module, fixed-left]\n"), "");
   const std::string e = ErrorOf("eval:\n  agents: [multi-module, fixed-block]\n");
   EXPECT_NE(e.find("x.yaml:2:3: eval.agents, opponent.behaviours: agent 'fixed-block' needs a module 'block'"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_THROW(MakeAgent("fixed-stop", AgentContext{nullptr, nullptr}), std::invalid_argument);
 }
 
@@ -382,7 +391,8 @@ TEST(AgentRegistry, ShuffledGateNeedsTheGatedAgentAndSeedsArePositive) {
   EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module, shuffled-gate]\n"), "");
   const std::string e = ErrorOf("eval:\n  agents: [oracle, shuffled-gate]\n");
   EXPECT_NE(e.find("x.yaml:2:3: eval.agents: agent 'shuffled-gate' replays the module runs of 'multi-module'"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   const std::string s = ErrorOf("learn:\n  seeds: 0\n");
   EXPECT_NE(s.find("x.yaml:2:3: learn.seeds"), std::string::npos) << s;
   EXPECT_NE(ErrorOf("explore:\n  heldout_episodes: -1\n").find("explore.heldout_episodes"), std::string::npos);
@@ -396,12 +406,15 @@ TEST(AdaptiveBudget, BaselineAndBlockAreChecked) {
   EXPECT_EQ(ErrorOf("eval:\n  agents: [multi-module]\n  adaptive:\n    baseline: oracle\n"), "")
       << "not checked while adaptive budgets are off";
   const std::string missing = ErrorOf(on + "    baseline: oracle\n");
-  EXPECT_NE(missing.find("eval.adaptive.baseline, eval.agents: the adaptive baseline 'oracle' must be one of eval.agents"),
-            std::string::npos) << missing;
+  EXPECT_NE(
+      missing.find("eval.adaptive.baseline, eval.agents: the adaptive baseline 'oracle' must be one of eval.agents"),
+      std::string::npos)
+      << missing;
   EXPECT_NE(missing.find("x.yaml:6:5"), std::string::npos) << "at the baseline's line: " << missing;
   const std::string gated = ErrorOf(on + "    baseline: multi-module\n");
   EXPECT_NE(gated.find("eval.adaptive.baseline: the adaptive baseline 'multi-module' depends on the gate"),
-            std::string::npos) << gated;
+            std::string::npos)
+      << gated;
   const std::string block = ErrorOf(on + "    block: 500\n");
   EXPECT_NE(block.find("eval.adaptive.block (500) must not exceed eval.trials (200)"), std::string::npos) << block;
   EXPECT_NE(ErrorOf(on + "    alpha: 1\n").find("eval.adaptive.alpha"), std::string::npos);

@@ -31,8 +31,10 @@ TEST(AgentRegistry, GateVariantsFixKindAndActAndReadTheRest) {
     const char* name;
     const char* kind;
     const char* act;
-  } variants[] = {{"likelihood-gate", "likelihood", "select"}, {"filter-gate", "filter", "select"},
-                  {"filter-qmdp", "filter", "qmdp"}, {"hmm-gate", "hmm", "select"}};
+  } variants[] = {{"likelihood-gate", "likelihood", "select"},
+                  {"filter-gate", "filter", "select"},
+                  {"filter-qmdp", "filter", "qmdp"},
+                  {"hmm-gate", "hmm", "select"}};
   for (const auto& v : variants) {
     const AgentEntry* entry = FindAgent(v.name);
     ASSERT_NE(entry, nullptr) << v.name;

@@ -84,7 +84,7 @@ TEST(DecisionSegmenter, DropsDecisionsThatSpanARedrawAndLabelsTheRest) {
   for (int t = 0; t < 6; ++t) seg.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
   seg.Step(obs(1, 2, 1), 4, obs(1, 3, 1), emit);  // step 6 ends the decision begun at step 0
   EXPECT_TRUE(out.empty());
-  seg.Step(obs(1, 3, 1), 7, obs(1, 3, 1), emit);  // step 7
+  seg.Step(obs(1, 3, 1), 7, obs(1, 3, 1), emit);                                  // step 7
   EXPECT_THROW(seg.Step(obs(1, 3, 1), 6, obs(1, 4, 1), emit), std::logic_error);  // a changed action inside a decision
   DecisionSegmenter again(1, 10, 5, 9, true);
   for (int t = 0; t < 6; ++t) again.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
@@ -172,7 +172,8 @@ TEST(Ceiling, HeadingContextIsTheLandmarkBearing) {
   ASSERT_GT(r.trace.size(), 10u);
   for (std::size_t t = 0; t < r.trace.size(); ++t) {
     const auto& s = r.trace[t];
-    double expected = std::atan2(config.spec.field.length - s.robot_y, 0.5 * config.spec.field.width - s.robot_x) - s.robot_theta;
+    double expected =
+        std::atan2(config.spec.field.length - s.robot_y, 0.5 * config.spec.field.width - s.robot_x) - s.robot_theta;
     expected = std::remainder(expected, 2 * std::numbers::pi);
     EXPECT_NEAR(std::remainder(bearings[t] - expected, 2 * std::numbers::pi), 0.0, 1e-9) << "step " << t;
   }
@@ -209,8 +210,8 @@ TEST(Ceiling, MemoryEstimateGrowsWithTheDesign) {
   // Honest for the test steps: at least two copies of every step a test episode can hold.
   o = Small(2);
   o.test_episodes = 1000;
-  EXPECT_GE(CeilingMemory(config, o), 2ULL * 1000 * static_cast<std::uint64_t>(config.spec.episode.max_steps) *
-                                          sizeof(core::LabelledStep));
+  EXPECT_GE(CeilingMemory(config, o),
+            2ULL * 1000 * static_cast<std::uint64_t>(config.spec.episode.max_steps) * sizeof(core::LabelledStep));
 }
 
 }  // namespace

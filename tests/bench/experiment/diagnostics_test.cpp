@@ -56,7 +56,8 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
   ASSERT_EQ(d.latencies.size(), 2u);
   EXPECT_EQ(d.latencies[0].steps, 2);
   EXPECT_FALSE(d.latencies[0].censored);
-  EXPECT_EQ(d.latencies[1].steps, 1);  // switched at step 2 of a 4-step trial: steps 2 and 3 observed, latencies 0 and 1
+  EXPECT_EQ(d.latencies[1].steps,
+            1);  // switched at step 2 of a 4-step trial: steps 2 and 3 observed, latencies 0 and 1
   EXPECT_TRUE(d.latencies[1].censored);
   EXPECT_EQ(d.entropy_steps, 11);
   EXPECT_NEAR(d.entropy_sum, 5.5, 1e-6);
@@ -107,7 +108,8 @@ TEST(ShuffledModuleAgent, ReplaysRunsWithTheGatesTimeShares) {
     const int m = agent.ActiveModule();
     EXPECT_EQ(action, m) << "greedy on the active module";
     ++steps[m];
-    if (m == previous) ++length;
+    if (m == previous)
+      ++length;
     else {
       if (previous == 1) EXPECT_EQ(length % 3, 0) << "module 1 runs come in multiples of 3";
       length = 1;
@@ -115,9 +117,10 @@ TEST(ShuffledModuleAgent, ReplaysRunsWithTheGatesTimeShares) {
     previous = m;
   }
   EXPECT_NEAR(static_cast<double>(steps[1]) / 40000, 0.75, 0.02);
-  EXPECT_THROW(core::ShuffledModuleAgent(sys, std::make_shared<const std::vector<core::ModuleRun>>()), std::invalid_argument);
-  EXPECT_THROW(core::ShuffledModuleAgent(sys, std::make_shared<const std::vector<core::ModuleRun>>(
-                                                  std::vector<core::ModuleRun>{{2, 1}})),
+  EXPECT_THROW(core::ShuffledModuleAgent(sys, std::make_shared<const std::vector<core::ModuleRun>>()),
+               std::invalid_argument);
+  EXPECT_THROW(core::ShuffledModuleAgent(
+                   sys, std::make_shared<const std::vector<core::ModuleRun>>(std::vector<core::ModuleRun>{{2, 1}})),
                std::invalid_argument);
 }
 

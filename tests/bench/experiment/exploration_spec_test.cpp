@@ -34,7 +34,8 @@ TEST(ExplorationSpec, ThePapersExplorationIsUnchanged) {
 }
 
 TEST(ExplorationSpec, WithoutSpawnAnywhereItInheritsTheEvaluationSpawnAsBefore) {
-  const ExperimentConfig c = LoadExperimentConfig(kPaper, {"explore.spawn_anywhere=false", "spawn.opponent_side_margin=0.3"});
+  const ExperimentConfig c =
+      LoadExperimentConfig(kPaper, {"explore.spawn_anywhere=false", "spawn.opponent_side_margin=0.3"});
   const sim::TrialSpec s = c.ExplorationSpec();
   EXPECT_EQ(s.spawn.heading_spread, c.spec.spawn.heading_spread);
   EXPECT_EQ(s.spawn.heading_spread, 0.5);

@@ -18,10 +18,10 @@ namespace {
 constexpr std::uint64_t kGoldenLearnedHash = 0xfc6ff423512b1868ULL;
 
 TEST(Golden, SmallLearnedRunHashIsCommitted) {
-  const ExperimentConfig config = LoadExperimentConfig(
-      std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
-      {"explore.episodes=300", "explore.heldout_episodes=0", "eval.trials=60", "learn.seeds=2",
-       "eval.agents=[multi-module, one-module, oracle, filter-gate, shuffled-gate]"});
+  const ExperimentConfig config =
+      LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
+                           {"explore.episodes=300", "explore.heldout_episodes=0", "eval.trials=60", "learn.seeds=2",
+                            "eval.agents=[multi-module, one-module, oracle, filter-gate, shuffled-gate]"});
   const ExperimentResult r = RunExperiment(config, "smoke.yaml", {2, false});
   std::uint64_t h = 0;
   for (const auto& seed : r.seeds) {

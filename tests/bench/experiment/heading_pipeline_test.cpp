@@ -14,10 +14,10 @@ namespace mmrl::bench {
 namespace {
 
 ExperimentConfig Headed(int headings) {
-  return LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
-                              {"camera.heading_sectors=" + std::to_string(headings), "explore.episodes=300",
-                               "explore.heldout_episodes=100", "eval.trials=60",
-                               "eval.agents=[multi-module, one-module, oracle, fixed-stop]"});
+  return LoadExperimentConfig(
+      std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
+      {"camera.heading_sectors=" + std::to_string(headings), "explore.episodes=300", "explore.heldout_episodes=100",
+       "eval.trials=60", "eval.agents=[multi-module, one-module, oracle, fixed-stop]"});
 }
 
 TEST(HeadingPipeline, ExploresFitsAndPlansTheThreeFactors) {

@@ -50,7 +50,8 @@ TEST(PhysicalRanges, BothEndsOfEveryRangeSimulateOrAreRefusedByOurCheck) {
   for (const Range& r : kRanges) {
     for (const double v : {r.lo, r.hi}) {
       const bool integer = std::string(r.key).find("iterations") != std::string::npos;
-      const std::string o = integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
+      const std::string o =
+          integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
       ExperimentConfig c;
       try {
         c = ParseExperimentConfig("episode:\n  max_steps: 40\n", "x.yaml", {o});
@@ -73,12 +74,14 @@ TEST(PhysicalRanges, JustOutsideEveryRangeTheConfigRefusesNamingTheKey) {
   for (const Range& r : kRanges) {
     const bool integer = std::string(r.key).find("iterations") != std::string::npos;
     for (const double v : {r.lo > 1e-5 && !integer ? r.lo / 2 : -1.0, r.hi * 2, integer ? 2e9 : 1e40}) {
-      const std::string o = integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
+      const std::string o =
+          integer ? fmt::format("{}={}", r.key, static_cast<long long>(v)) : fmt::format("{}={}", r.key, v);
       try {
         ParseExperimentConfig("", "x.yaml", {o});
         ADD_FAILURE() << o << " accepted";
       } catch (const ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find(std::string("command line: ") + r.key), std::string::npos) << o << ": " << e.what();
+        EXPECT_NE(std::string(e.what()).find(std::string("command line: ") + r.key), std::string::npos)
+            << o << ": " << e.what();
         EXPECT_LT(std::string(e.what()).size(), 300u) << "no 309-digit numbers: " << e.what();
       }
     }

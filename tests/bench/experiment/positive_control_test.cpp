@@ -73,7 +73,8 @@ double SyntheticMi(const sim::SyntheticConfig& c, const std::vector<std::string>
   double mi = 0.0;
   for (const auto& n : names) {
     const auto law = sim::SyntheticMoveLaw(c, n);
-    for (int k = 0; k < 5; ++k) mi += law[k] > 0 ? law[k] * std::log(law[k] / mix[k]) / static_cast<double>(names.size()) : 0.0;
+    for (int k = 0; k < 5; ++k)
+      mi += law[k] > 0 ? law[k] * std::log(law[k] / mix[k]) / static_cast<double>(names.size()) : 0.0;
   }
   return mi;
 }
@@ -116,7 +117,8 @@ TEST(SyntheticWorld, KlOfTheMoveLaws) {
   // fast-right moves where right never does: P_right(-2) = 0, so KL(fast-right || right) is infinite.
   EXPECT_TRUE(std::isinf(sim::SyntheticKl(c, "fast-right", "right")));
   EXPECT_NEAR(sim::SyntheticKl(c, "stop", "left"),
-              0.025 * std::log(0.025 / 0.0025) + 0.95 * std::log(0.95 / 0.095) + 0.025 * std::log(0.025 / 0.9025), 1e-12);
+              0.025 * std::log(0.025 / 0.0025) + 0.95 * std::log(0.95 / 0.095) + 0.025 * std::log(0.025 / 0.9025),
+              1e-12);
   EXPECT_EQ(sim::SyntheticKl(c, "left", "left"), 0.0);
   c.move_prob = 0.0;
   EXPECT_EQ(sim::SyntheticKl(c, "left", "right"), 0.0);
@@ -127,7 +129,8 @@ TEST(SyntheticWorld, RefusesWhatItCannotRun) {
   EXPECT_THROW(Synthetic({"robot.wheel_levels=[0, 1]", "camera.sectors=4"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, block]"}), ConfigError);
   EXPECT_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]"}), ConfigError);  // 3 sectors: +2 is -1
-  EXPECT_NO_THROW(Synthetic({"opponent.behaviours=[stop, left, fast-left]", "camera.sectors=5", "eval.agents=[multi-module]"}));
+  EXPECT_NO_THROW(
+      Synthetic({"opponent.behaviours=[stop, left, fast-left]", "camera.sectors=5", "eval.agents=[multi-module]"}));
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ SweepShape Shape(int seeds, int points) { return {points, seeds, {"one-module", 
 
 TEST(ScalingModel, OneRankIsTheWorkAndManyRanksTheCriticalPath) {
   const auto units = Units(4, 8);  // 4 x (2 + 0.5 + 9) = 46 s of work
-  ServerCosts c;  // a free server and network
+  ServerCosts c;                   // a free server and network
   const auto p = PredictScaling(units, Shape(4, 8), c, {1, 2, 4, 1000});
   EXPECT_NEAR(p[0].wall, 46.0, 1e-6);
   EXPECT_DOUBLE_EQ(p[0].efficiency, 1.0);

@@ -57,11 +57,13 @@ void ExpectRecovered(const std::vector<std::string>& overrides, int behaviours, 
     EXPECT_GE(a.ari, 0.9);
     std::vector<int> majority = a.majority;
     std::sort(majority.begin(), majority.end());
-    EXPECT_EQ(std::unique(majority.begin(), majority.end()) - majority.begin(), behaviours) << "one module per behaviour";
+    EXPECT_EQ(std::unique(majority.begin(), majority.end()) - majority.begin(), behaviours)
+        << "one module per behaviour";
     const AgentRun& self = Agent(seed, "self-assignment");
     ASSERT_TRUE(self.diagnostics);
     EXPECT_EQ(self.diagnostics->confusion.size(), static_cast<std::size_t>(behaviours));
-    EXPECT_EQ(self.diagnostics->confusion[0].size(), static_cast<std::size_t>(behaviours)) << "columns by majority behaviour";
+    EXPECT_EQ(self.diagnostics->confusion[0].size(), static_cast<std::size_t>(behaviours))
+        << "columns by majority behaviour";
     if (!gate_identifies) continue;
     ASSERT_GE(Accuracy(Agent(seed, "multi-module")), 0.9) << "the control: the supervised gate identifies them";
     EXPECT_GE(Accuracy(self), 0.9);

@@ -76,10 +76,14 @@ Simulated Simulate(double p_agent, double p_base, int replications, int budget, 
       const double x = u(rng) < 0.6 ? shared : own;  // 60% of trials share the draw: positively correlated
       const bool a = x < p_agent, b = shared < p_base;
       if (!stopped) e.Add(a, b);
-      if (a && b) ++pairs.both;
-      else if (a) ++pairs.a_only;
-      else if (b) ++pairs.b_only;
-      else ++pairs.neither;
+      if (a && b)
+        ++pairs.both;
+      else if (a)
+        ++pairs.a_only;
+      else if (b)
+        ++pairs.b_only;
+      else
+        ++pairs.neither;
       if (t % block != 0) continue;
       if (!stopped && e.Decided(alpha)) {
         stopped = true;

@@ -14,8 +14,8 @@ namespace mmrl::bench {
 namespace {
 
 ExperimentConfig Small(const std::vector<std::string>& more = {}) {
-  std::vector<std::string> o = {"explore.episodes=120", "explore.heldout_episodes=20", "eval.trials=40", "learn.seeds=2",
-                                "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]"};
+  std::vector<std::string> o = {"explore.episodes=120", "explore.heldout_episodes=20", "eval.trials=40",
+                                "learn.seeds=2", "eval.agents=[multi-module,one-module,fixed-stop,shuffled-gate]"};
   o.insert(o.end(), more.begin(), more.end());
   return LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml", o);
 }
@@ -112,7 +112,8 @@ TEST(SweepRunner, LearnsOncePerSeedAndMatchesEachPointRunAlone) {
   EXPECT_NE(HashResults(h.points[0].seeds[0].agents[1].trials), HashResults(h.points[1].seeds[0].agents[1].trials))
       << "decision_steps is read at evaluation";
   // Gate settings matter to the gated agent.
-  EXPECT_NE(HashResults(sweep.points[0].seeds[0].agents[0].trials), HashResults(sweep.points[3].seeds[0].agents[0].trials));
+  EXPECT_NE(HashResults(sweep.points[0].seeds[0].agents[0].trials),
+            HashResults(sweep.points[3].seeds[0].agents[0].trials));
 }
 
 TEST(SweepRunner, TracesTheFirstTrialsOfEveryGatedUnit) {
@@ -156,11 +157,13 @@ TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
   const SweepResult from_blobs = RunSweep(points, "smoke.yaml", {2, false}, &with_blobs);
   EXPECT_EQ(from_blobs.counts.explored, 0);
   EXPECT_EQ(from_blobs.counts.explore_resumed, 2);
-  EXPECT_EQ(HashResults(from_blobs.points[3].seeds[1].agents[0].trials), HashResults(first.points[3].seeds[1].agents[0].trials));
+  EXPECT_EQ(HashResults(from_blobs.points[3].seeds[1].agents[0].trials),
+            HashResults(first.points[3].seeds[1].agents[0].trials));
   for (std::size_t p = 0; p < points.size(); ++p) {
     for (int k = 0; k < 2; ++k) {
       for (std::size_t a = 0; a < first.points[p].seeds[k].agents.size(); ++a) {
-        EXPECT_EQ(HashResults(resumed.points[p].seeds[k].agents[a].trials), HashResults(first.points[p].seeds[k].agents[a].trials))
+        EXPECT_EQ(HashResults(resumed.points[p].seeds[k].agents[a].trials),
+                  HashResults(first.points[p].seeds[k].agents[a].trials))
             << p << " " << k << " " << a;
       }
     }
@@ -171,15 +174,19 @@ TEST(SweepRunner, ResumeReadsFinishedUnitsBackAndGivesTheSameResults) {
 // Adaptive budgets: the gated agents stop a learning seed's trials at the first block whose
 // e-value against the baseline reaches 1/alpha; the trials they ran are the first trials of the
 // full run, unchanged; the other agents run everything; a single run stops at the same trials.
-std::vector<SweepPointConfig> AdaptivePoints(bool adaptive, const std::string& baseline = "random",
-                                             const std::string& alpha = "0.05",
-                                             const std::string& agents = "[multi-module,random,one-module,likelihood-gate]") {
+std::vector<SweepPointConfig> AdaptivePoints(
+    bool adaptive, const std::string& baseline = "random", const std::string& alpha = "0.05",
+    const std::string& agents = "[multi-module,random,one-module,likelihood-gate]") {
   std::vector<SweepPointConfig> points;
   int index = 0;
   for (const char* window : {"4", "20"}) {
-    std::vector<std::string> o = {std::string("gate.window=") + window, "eval.trials=60", "eval.agents=" + agents,
+    std::vector<std::string> o = {std::string("gate.window=") + window,
+                                  "eval.trials=60",
+                                  "eval.agents=" + agents,
                                   std::string("eval.adaptive.enabled=") + (adaptive ? "true" : "false"),
-                                  "eval.adaptive.baseline=" + baseline, "eval.adaptive.block=10", "eval.adaptive.alpha=" + alpha};
+                                  "eval.adaptive.baseline=" + baseline,
+                                  "eval.adaptive.block=10",
+                                  "eval.adaptive.alpha=" + alpha};
     points.push_back({index++, o[0], o, Small(o)});
   }
   return points;
@@ -249,7 +256,8 @@ TEST(SweepRunner, AdaptiveUnitsStopAtTheFirstDecidedBlockOnTheFullRunsTrials) {
   const ExperimentResult alone = RunExperiment(AdaptivePoints(true)[1].config, "smoke.yaml", {1, false});
   for (int k = 0; k < 2; ++k) {
     for (std::size_t a = 0; a < 4; ++a) {
-      EXPECT_EQ(HashResults(alone.seeds[k].agents[a].trials), HashResults(adaptive.points[1].seeds[k].agents[a].trials)) << a;
+      EXPECT_EQ(HashResults(alone.seeds[k].agents[a].trials), HashResults(adaptive.points[1].seeds[k].agents[a].trials))
+          << a;
     }
   }
   // A rule that can never be met (1/alpha beyond any e-value 60 trials can reach) runs everything.
@@ -273,10 +281,12 @@ TEST(SweepRunner, AdaptiveStopsPairEachTrialWithTheBaselinesTrialOfTheSameIndex)
 // multi-module and the control run in full, while the other gated agents still stop; one sweep
 // has one stopping rule.
 TEST(SweepRunner, AdaptiveBudgetsKeepTheShuffledControlsPoolAndOneRulePerSweep) {
-  const SweepResult s = RunSweep(AdaptivePoints(true, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
-                                 "smoke.yaml", {2, false});
-  const SweepResult full = RunSweep(AdaptivePoints(false, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
-                                    "smoke.yaml", {2, false});
+  const SweepResult s =
+      RunSweep(AdaptivePoints(true, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
+               "smoke.yaml", {2, false});
+  const SweepResult full =
+      RunSweep(AdaptivePoints(false, "random", "0.05", "[multi-module,random,likelihood-gate,shuffled-gate]"),
+               "smoke.yaml", {2, false});
   for (std::size_t p = 0; p < 2; ++p) {
     for (int k = 0; k < 2; ++k) {
       const auto& agents = s.points[p].seeds[k].agents;
@@ -286,8 +296,8 @@ TEST(SweepRunner, AdaptiveBudgetsKeepTheShuffledControlsPoolAndOneRulePerSweep) 
       EXPECT_EQ(HashResults(agents[3].trials), HashResults(full.points[p].seeds[k].agents[3].trials));
     }
   }
-  for (const std::string change : {"eval.adaptive.alpha=0.01", "eval.adaptive.block=20", "eval.adaptive.baseline=one-module",
-                                   "eval.adaptive.enabled=false"}) {
+  for (const std::string change : {"eval.adaptive.alpha=0.01", "eval.adaptive.block=20",
+                                   "eval.adaptive.baseline=one-module", "eval.adaptive.enabled=false"}) {
     std::vector<SweepPointConfig> mixed = AdaptivePoints(true);
     std::vector<std::string> o = mixed[1].overrides;
     o.push_back(change);
@@ -305,11 +315,12 @@ TEST(SweepRunner, AdaptiveEvaluationsAreSharedOnlyUnderTheSameBudgetRule) {
                                   "eval.adaptive.baseline=random", "eval.adaptive.block=10"};
     return SweepPointConfig{index, agents, o, Small(o)};
   };
-  const std::string without = "[multi-module,random,likelihood-gate]", with = "[multi-module,random,likelihood-gate,shuffled-gate]";
+  const std::string without = "[multi-module,random,likelihood-gate]",
+                    with = "[multi-module,random,likelihood-gate,shuffled-gate]";
   const SweepResult alone = RunSweep({point(0, with)}, "smoke.yaml", {2, false});
   for (const bool with_first : {false, true}) {
-    const std::vector<SweepPointConfig> points = with_first ? std::vector{point(0, with), point(1, without)}
-                                                            : std::vector{point(0, without), point(1, with)};
+    const std::vector<SweepPointConfig> points =
+        with_first ? std::vector{point(0, with), point(1, without)} : std::vector{point(0, without), point(1, with)};
     const SweepResult s = RunSweep(points, "smoke.yaml", {2, false});
     const std::size_t w = with_first ? 0 : 1;
     bool stopped_somewhere = false;
@@ -400,7 +411,8 @@ TEST(SweepRunner, SelfAssigningPointsShareTheExplorationAndResumeFromItsStream) 
   EXPECT_NE(StageKey(points[0].config, Stage::kLearn), StageKey(points[1].config, Stage::kLearn));
   // The rule's settings are read by a self point's learning only.
   EXPECT_EQ(StageKey(supervised, Stage::kLearn),
-            StageKey(synthetic({"eval.agents=[multi-module,one-module]", "learn.assignment=supervised", "learn.self.hazard=0.1"}),
+            StageKey(synthetic({"eval.agents=[multi-module,one-module]", "learn.assignment=supervised",
+                                "learn.self.hazard=0.1"}),
                      Stage::kLearn));
   EXPECT_NE(StageKey(points[1].config, Stage::kLearn), StageKey(synthetic({"learn.self.hazard=0.1"}), Stage::kLearn));
   MemoryStore store;

@@ -73,8 +73,11 @@ TEST(SweepSpec, EveryPointIsValidatedAndTheFirstFailureNamed) {
 TEST(SweepSpec, ValidatePointsChecksASpecAsGiven) {
   const std::string base = "gate:\n  window: 30\n";
   EXPECT_NO_THROW(ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5,10", "eval.trials=500"}), base));
-  EXPECT_EQ(ErrorOf([&] { ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5,10", "eval.trials=0"}), base); }),
-            "command line: eval.trials=0: eval.trials: expected an integer in [1, 100000000], got 0 (sweep point 0: gate.lambda=5)");
+  EXPECT_EQ(ErrorOf([&] {
+              ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5,10", "eval.trials=0"}), base);
+            }),
+            "command line: eval.trials=0: eval.trials: expected an integer in [1, 100000000], got 0 (sweep point 0: "
+            "gate.lambda=5)");
   EXPECT_EQ(ErrorOf([&] { ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5,x"}), base); }),
             "command line: gate.lambda=5,x: gate.lambda: expected a number, got 'x' (sweep point 1: gate.lambda=x)");
   EXPECT_EQ(ErrorOf([&] { ValidatePoints(ParseSweepArgs("p.yaml", {"gate.lambda=5"}), "gate:\n  windw: 3\n"); }),

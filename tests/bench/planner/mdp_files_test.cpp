@@ -75,7 +75,8 @@ TEST(MdpFiles, BadFilesNameTheFileAndLine) {
     ReadFactoredMdp(dir.string());
     FAIL();
   } catch (const MdpFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("Po_0.mtx:5: entry (3, 1) outside the 2 x 2 matrix"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Po_0.mtx:5: entry (3, 1) outside the 2 x 2 matrix"), std::string::npos)
+        << e.what();
   }
   {
     std::ofstream out(dir / "Po_0.mtx");
@@ -114,15 +115,22 @@ TEST(MdpFiles, RefusesValuesThatAreNotProbabilitiesOrFiniteRewards) {
     std::string text, expected;
   };
   const std::vector<Case> cases = {
-      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 nan\n1 2 0.75\n2 2 1\n", "Po_0.mtx:3: expected a probability in [0, 1], got 1 1 nan"},
+      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 nan\n1 2 0.75\n2 2 1\n",
+       "Po_0.mtx:3: expected a probability in [0, 1], got 1 1 nan"},
       {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 inf\n1 2 0.75\n2 2 1\n", "Po_0.mtx:3: expected a probability"},
-      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 -0.25\n1 2 1.25\n2 2 1\n", "Po_0.mtx:3: expected a probability in [0, 1], got 1 1 -0.25"},
-      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 0.25\n1 2 0.70\n2 2 1\n", "Po_0.mtx: row 1 sums to 0.95, expected 1"},
-      {"Pb_0.mtx", std::string(kBanner) + "2 2 1\n1 2 1\n", "Pb_0.mtx: row 2 sums to 0, expected 1 (within 1e-06; it has no entries)"},
-      {"R.mtx", "%%MatrixMarket matrix array real general\n4 1\n1\nnan\n0\n0\n", "R.mtx:4: expected a finite reward, got nan"},
+      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 -0.25\n1 2 1.25\n2 2 1\n",
+       "Po_0.mtx:3: expected a probability in [0, 1], got 1 1 -0.25"},
+      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 0.25\n1 2 0.70\n2 2 1\n",
+       "Po_0.mtx: row 1 sums to 0.95, expected 1"},
+      {"Pb_0.mtx", std::string(kBanner) + "2 2 1\n1 2 1\n",
+       "Pb_0.mtx: row 2 sums to 0, expected 1 (within 1e-06; it has no entries)"},
+      {"R.mtx", "%%MatrixMarket matrix array real general\n4 1\n1\nnan\n0\n0\n",
+       "R.mtx:4: expected a finite reward, got nan"},
       {"R.mtx", "%%MatrixMarket matrix array real general\n4 1\n1\n-inf\n0\n0\n", "R.mtx:4: expected a finite reward"},
-      {"R.mtx", "%%MatrixMarket matrix array real general\n4 1\n1\n0\n0\n0\n7\n", "R.mtx:7: more values than S x A = 4"},
-      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 0.25\n1 2 0.75\n2 2 1\n2 1 0\n", "Po_0.mtx:6: more entries than the 3"},
+      {"R.mtx", "%%MatrixMarket matrix array real general\n4 1\n1\n0\n0\n0\n7\n",
+       "R.mtx:7: more values than S x A = 4"},
+      {"Po_0.mtx", std::string(kBanner) + "2 2 3\n1 1 0.25\n1 2 0.75\n2 2 1\n2 1 0\n",
+       "Po_0.mtx:6: more entries than the 3"},
   };
   for (const Case& c : cases) {
     fs::remove_all(dir);
@@ -146,9 +154,12 @@ TEST(MdpFiles, RefusesSizesBeyondIndicesOrTheFileBeforeAllocating) {
   };
   const std::vector<Case> cases = {
       // 65536 x 65536 = 2^32 states wrapped to 0 in an int, then crashed.
-      {"65536 65536 1\n1 1 1\n", "65536 65536 1\n1 1 1\n", "Pb of 65536 x 65536 and Po of 65536 x 65536 give 4294967296 states; the solvers address at most 2147483647"},
-      {"3000000000 3000000000 1\n1 1 1\n", nullptr, "Po_0.mtx:3: expected 1 to 2147483647 rows and columns, got 3000000000 x 3000000000"},
-      {"3000000 3000000 4000000000000\n1 1 1\n", nullptr, "Po_0.mtx:3: declares 4000000000000 entries, but the 6 bytes after the header hold at most 2"},
+      {"65536 65536 1\n1 1 1\n", "65536 65536 1\n1 1 1\n",
+       "Pb of 65536 x 65536 and Po of 65536 x 65536 give 4294967296 states; the solvers address at most 2147483647"},
+      {"3000000000 3000000000 1\n1 1 1\n", nullptr,
+       "Po_0.mtx:3: expected 1 to 2147483647 rows and columns, got 3000000000 x 3000000000"},
+      {"3000000 3000000 4000000000000\n1 1 1\n", nullptr,
+       "Po_0.mtx:3: declares 4000000000000 entries, but the 6 bytes after the header hold at most 2"},
       {"2 2 5\n1 1 1\n", nullptr, "expected 0 to rows x cols = 4 nonzeros, got 5"},
       {"99999999999999999999 2 1\n1 1 1\n", nullptr, "Po_0.mtx:3: expected 'rows cols nonzeros' (three whole numbers)"},
       {"2 2 -1\n", nullptr, "expected 0 to rows x cols = 4 nonzeros, got -1"},
@@ -170,7 +181,8 @@ TEST(MdpFiles, RefusesSizesBeyondIndicesOrTheFileBeforeAllocating) {
   for (int b = 1; b <= 5000; ++b) identity += std::to_string(b) + " " + std::to_string(b) + " 1\n";
   Write(dir / "Pb_0.mtx", identity);
   Write(dir / "R.mtx", "%%MatrixMarket matrix array real general\n10000 1\n0\n0\n0\n0\n");
-  EXPECT_NE(RefusalOf(dir).find("R.mtx:2: S x A = 10000 values, but the 8 bytes after the header hold at most 5"), std::string::npos)
+  EXPECT_NE(RefusalOf(dir).find("R.mtx:2: S x A = 10000 values, but the 8 bytes after the header hold at most 5"),
+            std::string::npos)
       << RefusalOf(dir);
   fs::remove_all(dir);
 }

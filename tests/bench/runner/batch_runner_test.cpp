@@ -64,7 +64,8 @@ TEST(BatchRunner, OneAndTwoThreadsGiveBitIdenticalResults) {
     EXPECT_EQ(a[i].outcome, b[i].outcome) << i;
     EXPECT_EQ(a[i].steps, b[i].steps) << i;
     EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i].final_ball_distance),
-              std::bit_cast<std::uint64_t>(b[i].final_ball_distance)) << i;
+              std::bit_cast<std::uint64_t>(b[i].final_ball_distance))
+        << i;
   }
   EXPECT_EQ(HashResults(a), HashResults(b));
 }
@@ -127,7 +128,8 @@ TEST(BatchRunner, AFailingTrialGivesOneErrorNamingTheLowestTrialAtAnyThreadCount
   EXPECT_EQ(copies->load(), kCount) << "every trial must run, failing or not";
   ASSERT_TRUE(one.has_value());
   EXPECT_EQ(one, two);
-  const std::string head = "trial " + std::to_string(lowest) + " (seed " + std::to_string(seeds.Seed(lowest)) + ") failed: ";
+  const std::string head =
+      "trial " + std::to_string(lowest) + " (seed " + std::to_string(seeds.Seed(lowest)) + ") failed: ";
   EXPECT_EQ(one->rfind(head, 0), 0u) << *one;
   EXPECT_NE(one->find("(" + std::to_string(failed) + " of 32 failed"), std::string::npos) << *one;
 }

@@ -64,10 +64,11 @@ TEST(ParallelFor, OneClearErrorForTheLowestFailingIndexAtOneAndTwoThreads) {
 TEST(ParallelFor, NonThrowingIndicesStillFillTheirSlots) {
   for (int threads : {1, 2}) {
     std::vector<int> slots(64, -1);
-    EXPECT_THROW(ParallelFor(64, threads, [&](int i) {
-                   if (i == 0 || i == 63) throw std::out_of_range("edge");
-                   slots[static_cast<std::size_t>(i)] = i * i;
-                 }),
+    EXPECT_THROW(ParallelFor(64, threads,
+                             [&](int i) {
+                               if (i == 0 || i == 63) throw std::out_of_range("edge");
+                               slots[static_cast<std::size_t>(i)] = i * i;
+                             }),
                  std::runtime_error);
     for (int i = 1; i < 63; ++i) EXPECT_EQ(slots[static_cast<std::size_t>(i)], i * i) << "threads " << threads;
   }
@@ -75,8 +76,12 @@ TEST(ParallelFor, NonThrowingIndicesStillFillTheirSlots) {
 
 TEST(ParallelFor, ErrorNamesTheIndexWithTheDescriberAndNestsTheOriginal) {
   try {
-    ParallelFor(5, 2, [](int i) { if (i >= 2) (void)std::vector<int>{}.at(static_cast<std::size_t>(i)); },
-                [](int i) { return "trial " + std::to_string(i) + " (seed 99)"; });
+    ParallelFor(
+        5, 2,
+        [](int i) {
+          if (i >= 2) (void)std::vector<int>{}.at(static_cast<std::size_t>(i));
+        },
+        [](int i) { return "trial " + std::to_string(i) + " (seed 99)"; });
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
@@ -88,7 +93,9 @@ TEST(ParallelFor, ErrorNamesTheIndexWithTheDescriberAndNestsTheOriginal) {
 
 TEST(ParallelFor, NonStandardExceptionsAreReportedToo) {
   try {
-    ParallelFor(3, 2, [](int i) { if (i == 1) throw 42; });
+    ParallelFor(3, 2, [](int i) {
+      if (i == 1) throw 42;
+    });
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("index 1 failed: unknown exception"), std::string::npos) << e.what();

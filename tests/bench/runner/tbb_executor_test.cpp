@@ -49,7 +49,8 @@ void ExpectTheSameBitsAtAnyThreadCount(const Model& m) {
     WithThreads(threads, [&] { r = solver::ValueIteration(m, config, TbbExecutor()); });
     EXPECT_EQ(r.iterations, serial.iterations);
     for (int s = 0; s < m.States(); ++s) {
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(r.V[s]), std::bit_cast<std::uint64_t>(serial.V[s])) << threads << " threads, state " << s;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(r.V[s]), std::bit_cast<std::uint64_t>(serial.V[s]))
+          << threads << " threads, state " << s;
     }
   }
 }

@@ -22,7 +22,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec(
+        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = "
+        "'schema_version';");
   }
   const auto version = [&] {
     sql::Database db(Path(), sql::Database::Mode::kReadOnly);
@@ -31,7 +33,10 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     return v.TextAt(0);
   };
   // Checkpointed, so the bytes of the file are all of the store.
-  { sql::Database db(Path(), sql::Database::Mode::kReadWrite); db.Exec("PRAGMA wal_checkpoint(TRUNCATE);"); }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("PRAGMA wal_checkpoint(TRUNCATE);");
+  }
   const std::string before = Bytes(Path());
   {
     auto reader = ResultStore::OpenExisting(Path());
@@ -42,14 +47,19 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   RunIdentity other = Identity();
   other.config_dump += "model.prior: 2\n";
   EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), other); }).find("cannot resume"), std::string::npos);
-  { sql::Database db(Path(), sql::Database::Mode::kReadWrite); db.Exec("PRAGMA wal_checkpoint(TRUNCATE);"); }
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec("PRAGMA wal_checkpoint(TRUNCATE);");
+  }
   EXPECT_EQ(version(), "1") << "neither reading nor a refused run upgrades it";
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
     EXPECT_EQ(version(), "5") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+    db.Exec(
+        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = "
+        "'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
@@ -60,7 +70,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     store.WriteStop(0, 1, "multi", stop);  // the same again: a no-op
     reports::StopRecord changed = stop;
     changed.trials = 5;
-    EXPECT_NE(ErrorOf([&] { store.WriteStop(0, 1, "multi", changed); }).find("adaptive stop is stored with different content"),
+    EXPECT_NE(ErrorOf([&] {
+                store.WriteStop(0, 1, "multi", changed);
+              }).find("adaptive stop is stored with different content"),
               std::string::npos);
     EXPECT_EQ(store.ReadStop(0, 1, "multi")->trials, 10);
     reports::LearnSeedRecord self_seed;  // the upgrade made the self_assignments table too
@@ -78,8 +90,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec("UPDATE meta SET value = '6' WHERE key = 'schema_version';");
   }
-  EXPECT_NE(ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '6', this binary reads versions 1 to 5"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '6', this binary reads versions 1 to 5"),
+      std::string::npos);
 }
 
 TEST_F(StoreTest, TrialRowsChangedBehindTheStoresBackAreRefusedNamingTheUnit) {
@@ -113,9 +126,12 @@ TEST_F(StoreTest, TrialRowsChangedBehindTheStoresBackAreRefusedNamingTheUnit) {
     store.WriteTrials(0, 1, "multi", 9, std::span(trials).subspan(9));
     EXPECT_NE(ErrorOf([&] { store.ReadPoint(0); }).find(unit + "10 trial rows"), std::string::npos);
   }
-  tamper("INSERT INTO trials SELECT run, point, learn_seed, agent, 50, seed, outcome, success, steps, collided, "
-         "final_ball_distance, final_opponent_distance FROM trials WHERE learn_seed = 0 AND agent = 'multi' AND trial_index = 0");
-  EXPECT_NE(refusal().find("point 0, learn seed 0, agent 'multi': its 11 trial rows"), std::string::npos) << "a row added: " << refusal();
+  tamper(
+      "INSERT INTO trials SELECT run, point, learn_seed, agent, 50, seed, outcome, success, steps, collided, "
+      "final_ball_distance, final_opponent_distance FROM trials WHERE learn_seed = 0 AND agent = 'multi' AND "
+      "trial_index = 0");
+  EXPECT_NE(refusal().find("point 0, learn seed 0, agent 'multi': its 11 trial rows"), std::string::npos)
+      << "a row added: " << refusal();
   tamper("DELETE FROM trials WHERE trial_index = 50");
   tamper("UPDATE trial_sums SET checksum = 'zz' WHERE learn_seed = 0 AND agent = 'random'");
   EXPECT_NE(refusal().find("trial checksum: 'zz' is not 16 hex digits"), std::string::npos) << refusal();

@@ -87,7 +87,8 @@ TEST_F(StoreTest, SettingsAddedSinceAtTheirDefaultDoNotBlockResume) {
   newer.config_dump = Identity().config_dump + "zeta.enabled: true\n";
   EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer, options); }).find("zeta.enabled: (absent) -> true"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer); }).find("zeta.enabled: (absent) -> true"), std::string::npos)
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), newer); }).find("zeta.enabled: (absent) -> true"),
+            std::string::npos)
       << "without defaults every absent key counts";
   // A dump the key-by-key comparison sees as equal (lines in another order) but whose hash differs
   // is still refused, new defaults or not.
@@ -178,7 +179,8 @@ TEST_F(StoreTest, UniqueKeyIsEnforced) {
 
 TEST(DiffConfigDumps, NamesChangedAddedAndRemovedKeys) {
   EXPECT_EQ(DiffConfigDumps("a: 1\nb: 2\n", "a: 1\nb: 2\n"), "");
-  EXPECT_EQ(DiffConfigDumps("a: 1\nb: 2\nc: x\n", "a: 1\nb: 3\nd: y\n"), "b: 2 -> 3\nc: x -> (absent)\nd: (absent) -> y\n");
+  EXPECT_EQ(DiffConfigDumps("a: 1\nb: 2\nc: x\n", "a: 1\nb: 3\nd: y\n"),
+            "b: 2 -> 3\nc: x -> (absent)\nd: (absent) -> y\n");
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // The results store tests' fixture and sample records (result_store_test.cpp, result_store_integrity_test.cpp).
 #pragma once
 
-#include "bench/store/result_store.h"
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include "bench/store/result_store.h"
 
 namespace mmrl::bench::store_test {
 
@@ -26,8 +26,8 @@ using reports::TrialRecord;
 class StoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("mmrl_store_" + std::to_string(getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("mmrl_store_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -37,8 +37,13 @@ class StoreTest : public ::testing::Test {
 };
 
 inline RunIdentity Identity() {
-  return {"paper", "configs/paper.yaml", "gate.lambda: 20\ngate.window: 30\nseed: 7\ntrials: 1000\n",
-          0xfedcba9876543210ull, "gate.lambda=10,20", "v1.2-3-gabc", 0x9e3779b97f4a7c15ull};
+  return {"paper",
+          "configs/paper.yaml",
+          "gate.lambda: 20\ngate.window: 30\nseed: 7\ntrials: 1000\n",
+          0xfedcba9876543210ull,
+          "gate.lambda=10,20",
+          "v1.2-3-gabc",
+          0x9e3779b97f4a7c15ull};
 }
 
 inline AgentRecord Named(const std::string& name) {
@@ -50,8 +55,14 @@ inline AgentRecord Named(const std::string& name) {
 inline TrialRecord Trial(int i) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   return {0xffffffff00000000ull + static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ull,
-          i % 3 == 0 ? "caught" : i % 3 == 1 ? "timeout" : "invalid", i % 3 == 0, 100 + i, i % 5 == 0,
-          i % 3 == 2 ? nan : 0.1 * i + 1.0 / 3.0, 2.0 / (i + 1)};
+          i % 3 == 0   ? "caught"
+          : i % 3 == 1 ? "timeout"
+                       : "invalid",
+          i % 3 == 0,
+          100 + i,
+          i % 5 == 0,
+          i % 3 == 2 ? nan : 0.1 * i + 1.0 / 3.0,
+          2.0 / (i + 1)};
 }
 
 inline std::vector<TrialRecord> Trials(int first, int n) {
@@ -80,7 +91,8 @@ inline RunRecord Sample() {
   r.contrasts = {{"multi", "single", "does gating help?"}, {"best:gate", "oracle", "how far from the oracle?"}};
   r.figure_agent = "multi";
   r.figure_trial = 3;
-  r.figure = {{0, 0.1, 0.2, 0.3, 1.0, 1.1, 2.0, 2.1, 0, 1, {0.25, 0.75}}, {1, 0.11, 0.21, 0.31, 1.0, 1.1, 2.0, 2.1, 1, -1, {}}};
+  r.figure = {{0, 0.1, 0.2, 0.3, 1.0, 1.1, 2.0, 2.1, 0, 1, {0.25, 0.75}},
+              {1, 0.11, 0.21, 0.31, 1.0, 1.1, 2.0, 2.1, 1, -1, {}}};
   r.explore_seconds = 1.5;
   r.plan_seconds = 2.5;
   r.eval_seconds = 3.5;
@@ -98,7 +110,8 @@ inline RunRecord Sample() {
       reports::SelfAssignmentRecord a;
       a.modules = 2, a.behaviours = 3, a.transitions = 5000000000ull, a.module_transitions = {3e9, 2e9};
       a.majority = {2, 0}, a.purity = {0.75, 1.0 / 3.0}, a.purity_overall = 0.6, a.ari = -0.01;
-      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.truth_evidence_gain = 7.25, a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
+      a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.truth_evidence_gain = 7.25,
+      a.proposals = 12, a.iterations = 77, a.seconds = 0.125;
       ls.self_assignment = a;
     }
     ls.explore_seconds = 0.25;
@@ -136,26 +149,27 @@ inline RunRecord Sample() {
 inline std::string Text(const RunRecord& r) {
   std::ostringstream o;
   o << std::hexfloat;
-  o << r.name << '|' << r.config_path << '|' << r.config_dump << '|' << r.revision << '|' << r.config_hash << '|' << r.seed
-    << '|' << r.threads << '|' << r.field_width << '|' << r.field_length << '|' << r.control_period << '\n';
+  o << r.name << '|' << r.config_path << '|' << r.config_dump << '|' << r.revision << '|' << r.config_hash << '|'
+    << r.seed << '|' << r.threads << '|' << r.field_width << '|' << r.field_length << '|' << r.control_period << '\n';
   for (const auto& b : r.behaviours) o << "behaviour " << b << '\n';
   for (const auto& m : r.modules) o << "module " << m << '\n';
   for (const int m : r.module_of_behaviour) o << "map " << m << '\n';
   for (const auto& c : r.contrasts) o << "contrast " << c.a << '|' << c.b << '|' << c.question << '\n';
   o << "figure " << r.figure_agent << ' ' << r.figure_trial << '\n';
   for (const auto& t : r.figure) {
-    o << t.step << ' ' << t.robot_x << ' ' << t.robot_y << ' ' << t.robot_theta << ' ' << t.ball_x << ' ' << t.ball_y << ' '
-      << t.opp_x << ' ' << t.opp_y << ' ' << t.behaviour << ' ' << t.module;
+    o << t.step << ' ' << t.robot_x << ' ' << t.robot_y << ' ' << t.robot_theta << ' ' << t.ball_x << ' ' << t.ball_y
+      << ' ' << t.opp_x << ' ' << t.opp_y << ' ' << t.behaviour << ' ' << t.module;
     for (const double g : t.gates) o << ' ' << g;
     o << '\n';
   }
   o << r.explore_seconds << ' ' << r.plan_seconds << ' ' << r.eval_seconds << ' ' << r.total_seconds << '\n';
   for (const auto& ls : r.learn_seeds) {
-    o << "seed " << ls.index << ' ' << ls.explored_transitions << ' ' << ls.heldout_transitions << ' ' << ls.explore_seconds
-      << ' ' << ls.plan_seconds << ' ' << ls.eval_seconds << '\n';
+    o << "seed " << ls.index << ' ' << ls.explored_transitions << ' ' << ls.heldout_transitions << ' '
+      << ls.explore_seconds << ' ' << ls.plan_seconds << ' ' << ls.eval_seconds << '\n';
     if (const auto& a = ls.self_assignment) {
-      o << "self " << a->modules << ' ' << a->behaviours << ' ' << a->transitions << ' ' << a->purity_overall << ' ' << a->ari
-        << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->truth_gain << ' ' << a->truth_evidence_gain << ' ' << a->seconds;
+      o << "self " << a->modules << ' ' << a->behaviours << ' ' << a->transitions << ' ' << a->purity_overall << ' '
+        << a->ari << ' ' << a->proposals << ' ' << a->iterations << ' ' << a->truth_gain << ' '
+        << a->truth_evidence_gain << ' ' << a->seconds;
       for (const auto* v : {&a->module_transitions, &a->purity, &a->score_by_modules}) {
         for (const double x : *v) o << ' ' << x;
         o << " |";
@@ -190,8 +204,8 @@ inline std::string Text(const RunRecord& r) {
         for (const auto& l : d->latencies) o << "latency " << l.time << ' ' << l.censored << '\n';
       }
       if (const auto& st = a.stop) {
-        o << "stop " << st->baseline << ' ' << st->alpha << ' ' << st->block << ' ' << st->trials << ' ' << st->e_value << ' '
-          << st->agent_wins << ' ' << st->baseline_wins << ' ' << st->decided << '\n';
+        o << "stop " << st->baseline << ' ' << st->alpha << ' ' << st->block << ' ' << st->trials << ' ' << st->e_value
+          << ' ' << st->agent_wins << ' ' << st->baseline_wins << ' ' << st->decided << '\n';
       }
     }
   }
