@@ -1,8 +1,9 @@
 // Gating signals (section 3.3): a gate watches each module's probability of every observed
 // transition (gate.signal: the opponent's, or the joint state's) and says which module should
 // act. Gate is the interface; eq. 3 is SoftmaxProductGate (the paper's, and the default); the
-// likelihood and filter gates (likelihood_gate.h, filter_gate.h) are alternatives; every rule
-// registers in core/gate_registry.cpp under its own name.
+// likelihood, filter and hmm gates (likelihood_gate.h, filter_gate.h, hmm_gate.h) are
+// alternatives; every rule is one row of core/gate_registry.cpp (docs/gates.md lists them and
+// docs/extending.md says how to add one).
 #pragma once
 
 #include <memory>
@@ -16,7 +17,8 @@
 namespace mmrl::core {
 
 /// What a gate may know of the task beyond its settings: when the opponent's behaviour is redrawn
-/// and how likely a fresh draw is to land on each module. Only the filter gate reads it.
+/// and how likely a fresh draw is to land on each module. The filter gate reads both; the hmm gate
+/// reads the prior only (it is not told the period).
 struct GateContext {
   int switch_steps = 0;       ///< S: the behaviour is redrawn before every step t with t % S == 0; 0 = never
   std::vector<double> prior;  ///< per module, the chance a fresh draw lands on it; empty = uniform

@@ -1,4 +1,6 @@
-// The registered gates: adding a gating rule is one row here plus its class.
+// The registered gates: adding a gating rule is one row here plus its class (its own file, with its
+// line in core/CMakeLists.txt) and its test. The rows' descriptions are the help of `gate.kind`
+// (`mmrl keys`) and are checked against docs/gates.md.
 #include <fmt/format.h>
 
 #include "core/filter_gate.h"
@@ -11,23 +13,28 @@ namespace {
 
 struct GateRow {
   const char* name;
+  const char* doc;  ///< one line: what the rule does and which gate.* settings it reads
   std::unique_ptr<Gate> (*make)(int modules, const GateConfig& config, const GateContext& context);
 };
 
 constexpr GateRow kGates[] = {
-    {"softmax-product",  // eq. 3, the paper's
+    {"softmax-product", "eq. 3, the paper's: product over the last T steps of a softmax, scaled by lambda, of p_i",
      [](int modules, const GateConfig& c, const GateContext&) -> std::unique_ptr<Gate> {
        return std::make_unique<SoftmaxProductGate>(modules, c);
      }},
-    {"likelihood",
+    {"likelihood", "log g_i = sum of log p_i over the last T steps (MOSAIC-style, no lambda)",
      [](int modules, const GateConfig& c, const GateContext&) -> std::unique_ptr<Gate> {
        return std::make_unique<LikelihoodGate>(modules, c);
      }},
     {"filter",
+     "exact Bayesian posterior over modules, reset to the prior at each behaviour redraw (knows the switch period; "
+     "no window, no lambda)",
      [](int modules, const GateConfig& c, const GateContext& context) -> std::unique_ptr<Gate> {
        return std::make_unique<FilterGate>(modules, c, context);
      }},
-    {"hmm",  // switching-aware, not told the period (issue 18)
+    {"hmm",
+     "HMM forward filter over modules with a switching hazard of 1/T per observed transition (not told the period; "
+     "no lambda)",
      [](int modules, const GateConfig& c, const GateContext& context) -> std::unique_ptr<Gate> {
        return std::make_unique<HmmGate>(modules, c, context);
      }},
@@ -47,6 +54,22 @@ bool IsKnownGate(const std::string& name) { return Find(name) != nullptr; }
 std::string KnownGateNames() {
   std::string out;
   for (const auto& row : kGates) out += (out.empty() ? "" : ", ") + std::string(row.name);
+  return out;
+}
+
+const char* GateKindDoc() {
+  static const std::string doc = [] {
+    std::string out = "gating rule.";
+    for (const auto& row : kGates) out += fmt::format(" {}: {};", row.name, row.doc);
+    out.pop_back();
+    return out;
+  }();
+  return doc.c_str();
+}
+
+std::vector<std::pair<std::string, std::string>> RegisteredGates() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& row : kGates) out.emplace_back(row.name, row.doc);
   return out;
 }
 

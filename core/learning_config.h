@@ -2,6 +2,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/params.h"
 
@@ -33,6 +35,10 @@ struct ModelConfig {
 bool IsKnownGate(const std::string& name);
 /// Comma-separated registered gate names.
 std::string KnownGateNames();
+/// The help of gate.kind: every registered gate with its one-line description.
+const char* GateKindDoc();
+/// Every registered gate: (name, one-line description), in registry order.
+std::vector<std::pair<std::string, std::string>> RegisteredGates();
 
 /// True for the acting rules of gated agents: "select", "qmdp".
 inline bool IsGateAct(const std::string& name) { return name == "select" || name == "qmdp"; }
@@ -60,13 +66,7 @@ struct GateConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("kind", s.kind,
-      Spec("",
-           "gating rule. softmax-product: eq. 3, the paper's; likelihood: log g_i = sum of log p_i over the last "
-           "T steps (MOSAIC-style, no lambda); filter: exact Bayesian posterior over modules, reset to the prior "
-           "at each behaviour redraw (knows the switch period; no window, no lambda); hmm: HMM forward filter "
-           "over modules with a switching hazard of 1/T per observed transition (not told the period; no lambda)")
-          .OneOf(IsKnownGate, KnownGateNames, "gate"));
+    v("kind", s.kind, Spec("", GateKindDoc()).OneOf(IsKnownGate, KnownGateNames, "gate"));
     v("lambda", s.lambda,
       Spec("", "lambda of eq. 3: scale of the softmax over the modules' probabilities (softmax-product only)")
           .Above(0));

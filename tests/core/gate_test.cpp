@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "core/rng.h"
@@ -113,6 +116,23 @@ TEST(GateRegistry, BuildsRegisteredGatesAndRefusesOthers) {
   EXPECT_EQ(MakeGate(4, c)->Modules(), 4);
   c.kind = "majority-vote";
   EXPECT_THROW(MakeGate(4, c), ParameterError);
+}
+
+// The help of gate.kind and docs/gates.md are read from the registry rows: every registered gate
+// is named in both, with its own description in the help.
+TEST(GateRegistry, EveryRegisteredGateIsInTheHelpAndTheDocs) {
+  std::ifstream in(std::string(MMRL_SOURCE_DIR) + "/docs/gates.md");
+  ASSERT_TRUE(in) << "docs/gates.md is missing";
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string help = GateKindDoc();
+  const auto gates = RegisteredGates();
+  ASSERT_GE(gates.size(), 4u);
+  for (const auto& [name, doc] : gates) {
+    EXPECT_TRUE(IsKnownGate(name)) << name;
+    EXPECT_NE(page.find("| `" + name + "` |"), std::string::npos) << "docs/gates.md has no row for gate " << name;
+    EXPECT_NE(help.find(name + ": " + doc), std::string::npos) << "gate.kind's help lacks " << name;
+    EXPECT_NE(KnownGateNames().find(name), std::string::npos) << name;
+  }
 }
 
 TEST(ModuleAgent, NoModulesIsReportedAsSuch) {
