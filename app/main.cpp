@@ -33,6 +33,7 @@
 #include "bench/config/config_schema.h"
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/experiment.h"
+#include "bench/experiment/provenance.h"
 #include "bench/experiment/resources.h"
 #include "bench/planner/mdp_files.h"
 #include "bench/runner/batch_runner.h"
@@ -119,7 +120,7 @@ int RunPaper(const app::RunRequest& r) {
   } catch (const ParameterError& e) {  // the resource check, before any work
     throw bench::LocateError(path, overrides, e);
   }
-  const reports::RunRecord record = app::ToRecord(result);
+  const records::RunRecord record = app::ToRecord(result);
   const reports::Summary summary = reports::Summarise(record);
   const reports::ReportFiles files = r.no_figures ? reports::WriteReport(record, summary, out_dir, "")
                                                   : reports::WriteReport(record, summary, out_dir);
@@ -180,6 +181,9 @@ int main(int argc, char** argv) {
       "evaluated in parallel batches. Configs are YAML; any setting can be overridden as key=value\n"
       "(see `mmrl keys`). Same config and seed give the same results at any thread count."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", fmt::format("mmrl {} (revision {})", bench::Version(), bench::BuildRevision()),
+                       "Print the version and the source revision this binary was built from (as summary.json "
+                       "records it), and exit");
 
   std::string config_path;
   std::vector<std::string> overrides;

@@ -37,7 +37,7 @@ target_link_libraries(mmrl_bench_store PUBLIC mmrl::common mmrl::reports PRIVATE
 
 # The revision the binary is built from, regenerated at every build (cmake/revision.cmake).
 add_custom_target(mmrl_revision
-  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/mmrl_revision.h
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/mmrl_revision.h
           -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/mmrl_revision.h
   COMMENT "Recording the source revision")

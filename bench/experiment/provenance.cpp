@@ -6,6 +6,7 @@
 namespace mmrl::bench {
 
 const char* BuildRevision() { return MMRL_BUILD_REVISION; }
+const char* Version() { return MMRL_VERSION; }
 
 std::uint64_t HashText(const std::string& text) {
   Fnv1a h;

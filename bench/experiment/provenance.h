@@ -9,6 +9,8 @@ namespace mmrl::bench {
 
 /// `git describe --always --dirty` of the source tree when this binary was built, or "unknown".
 const char* BuildRevision();
+/// The release version of mmrl (CMakeLists.txt `project(VERSION)`), "0.1.0".
+const char* Version();
 
 /// FNV-1a of a text (the config hash).
 std::uint64_t HashText(const std::string& text);
