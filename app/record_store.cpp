@@ -5,14 +5,14 @@
 
 namespace mmrl::app {
 
-std::optional<reports::AgentRecord> LocalRecords::LoadAgent(int point, int learn_seed, const std::string& agent,
+std::optional<records::AgentRecord> LocalRecords::LoadAgent(int point, int learn_seed, const std::string& agent,
                                                             bool adaptive, int trials) {
   std::lock_guard lock(mutex_);
-  const std::optional<reports::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  const std::optional<records::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
   if (adaptive && !stop) return std::nullopt;
   const int needed = stop ? stop->trials : trials;
   if (store_.TrialsDone(point, learn_seed, agent) < needed) return std::nullopt;
-  reports::AgentRecord a;
+  records::AgentRecord a;
   a.name = agent;
   a.trials = store_.ReadTrials(point, learn_seed, agent);
   a.trials.resize(static_cast<std::size_t>(needed));
@@ -23,14 +23,14 @@ std::optional<reports::AgentRecord> LocalRecords::LoadAgent(int point, int learn
 
 bool LocalRecords::HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) {
   std::lock_guard lock(mutex_);
-  const std::optional<reports::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
+  const std::optional<records::StopRecord> stop = adaptive ? store_.ReadStop(point, learn_seed, agent) : std::nullopt;
   if (adaptive && !stop) return false;
   return store_.TrialsDone(point, learn_seed, agent) >= (stop ? stop->trials : trials);
 }
 
-void LocalRecords::SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) {
+void LocalRecords::SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) {
   std::lock_guard lock(mutex_);
-  reports::AgentRecord row = agent;
+  records::AgentRecord row = agent;
   row.trials.clear();
   store_.WriteAgent(point, learn_seed, agent_index, row);
   if (agent.diagnostics) store_.WriteDiagnostics(point, learn_seed, agent.name, *agent.diagnostics);
@@ -39,21 +39,21 @@ void LocalRecords::SaveAgent(int point, int learn_seed, int agent_index, const r
                      agent.trials);  // last, in one transaction: complete trials mean a complete unit
 }
 
-std::optional<reports::LearnSeedRecord> LocalRecords::LoadLearnSeed(int point, int learn_seed) {
+std::optional<records::LearnSeedRecord> LocalRecords::LoadLearnSeed(int point, int learn_seed) {
   std::lock_guard lock(mutex_);
   auto it = stored_.find(point);
   if (it == stored_.end()) it = stored_.emplace(point, store_.ReadPoint(point)).first;
   for (const auto& s : it->second.learn_seeds) {
     if (s.index != learn_seed) continue;
     if (s.plans.empty()) return std::nullopt;  // written by an older store, or cut short: store it again
-    reports::LearnSeedRecord bare = s;
+    records::LearnSeedRecord bare = s;
     bare.agents.clear();
     return bare;
   }
   return std::nullopt;
 }
 
-void LocalRecords::SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) {
+void LocalRecords::SaveLearnSeed(int point, const records::LearnSeedRecord& seed) {
   std::lock_guard lock(mutex_);
   store_.WritePlans(point, seed.index, seed.plans);  // first: a learn-seed row means its plans are stored
   store_.WriteLearnSeed(point, seed);
@@ -70,8 +70,8 @@ void LocalRecords::SaveBlob(int learn_seed, const std::string& key, const std::s
   store_.WriteModel(-1, learn_seed, key, bytes);
 }
 
-void LocalRecords::SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                             const std::vector<reports::TraceRow>& rows) {
+void LocalRecords::SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
+                             const std::vector<records::TraceRow>& rows) {
   std::lock_guard lock(mutex_);
   // Recorded before the unit's trials (WriteAgent again later is a replace), so traces of a unit cut
   // short are written again when it is rerun.
@@ -107,9 +107,9 @@ std::optional<T> Poll(F load) {
 }
 }  // namespace
 
-std::optional<reports::AgentRecord> SharedRecords::AwaitAgent(int point, int learn_seed, const std::string& agent,
+std::optional<records::AgentRecord> SharedRecords::AwaitAgent(int point, int learn_seed, const std::string& agent,
                                                               bool adaptive, int trials) {
-  return Poll<reports::AgentRecord>([&] { return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials); });
+  return Poll<records::AgentRecord>([&] { return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials); });
 }
 
 std::optional<std::string> SharedRecords::AwaitBlob(int learn_seed, const std::string& key) {

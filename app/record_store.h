@@ -19,20 +19,20 @@ class RecordStore {
  public:
   virtual ~RecordStore() = default;
   /// A complete unit (all `trials`, or for an `adaptive` one the trials its stop row names), or nothing.
-  virtual std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent,
+  virtual std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent,
                                                         bool adaptive, int trials) = 0;
   /// Whether LoadAgent would find the unit complete (without reading its trials).
   virtual bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) = 0;
   /// Writes a finished unit (agent row, diagnostics, stop, then its trials, last).
-  virtual void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) = 0;
+  virtual void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) = 0;
   /// A learning seed's stored record with its plans (what the store held when the point was first asked about).
-  virtual std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) = 0;
-  virtual void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) = 0;
+  virtual std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) = 0;
+  virtual void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) = 0;
   virtual std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) = 0;
   virtual bool HasBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key).has_value(); }
   virtual void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) = 0;
-  virtual void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                         const std::vector<reports::TraceRow>& rows) = 0;
+  virtual void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
+                         const std::vector<records::TraceRow>& rows) = 0;
   virtual void SaveUnit(const bench::UnitRow& unit) = 0;
   /// Claims the unit named `unit` (bench::UnitKey::Text) for `rank`: true when it was free or is
   /// already that rank's, so the rank may run it.
@@ -45,7 +45,7 @@ class RecordStore {
   virtual int Rank() const { return 0; }
   virtual int Ranks() const { return 1; }
   /// A unit claimed elsewhere, once stored (Shared stores wait; others just load).
-  virtual std::optional<reports::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent,
+  virtual std::optional<records::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent,
                                                          bool adaptive, int trials) {
     return LoadAgent(point, learn_seed, agent, adaptive, trials);
   }
@@ -60,16 +60,16 @@ class RecordStore {
 class LocalRecords : public RecordStore {
  public:
   explicit LocalRecords(bench::ResultStore& store) : store_(store) {}
-  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+  std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override;
   bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override;
-  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override;
-  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override;
-  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override;
+  void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override;
+  std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override;
+  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override;
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override;
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override;
-  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                 const std::vector<reports::TraceRow>& rows) override;
+  void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
+                 const std::vector<records::TraceRow>& rows) override;
   void SaveUnit(const bench::UnitRow& unit) override;
   bool ClaimFor(const std::string& unit, int rank) override;
   /// How many units have been claimed (by every rank).
@@ -79,7 +79,7 @@ class LocalRecords : public RecordStore {
   bench::ResultStore& store_;
   std::mutex mutex_;
   std::map<std::string, int> claims_;
-  std::map<int, reports::RunRecord> stored_;  // what each point held when first asked (before this session wrote)
+  std::map<int, records::RunRecord> stored_;  // what each point held when first asked (before this session wrote)
 };
 
 }  // namespace mmrl::app
@@ -90,20 +90,20 @@ namespace mmrl::app {
 class ForwardingRecords : public RecordStore {
  public:
   explicit ForwardingRecords(RecordStore& inner) : inner_(inner) {}
-  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+  std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override {
     return inner_.LoadAgent(point, learn_seed, agent, adaptive, trials);
   }
   bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
     return inner_.HasAgent(point, learn_seed, agent, adaptive, trials);
   }
-  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
+  void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override {
     inner_.SaveAgent(point, learn_seed, agent_index, agent);
   }
-  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
+  std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
     return inner_.LoadLearnSeed(point, learn_seed);
   }
-  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
+  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override { inner_.SaveLearnSeed(point, seed); }
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override {
     return inner_.LoadBlob(learn_seed, key);
   }
@@ -111,8 +111,8 @@ class ForwardingRecords : public RecordStore {
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
     inner_.SaveBlob(learn_seed, key, bytes);
   }
-  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                 const std::vector<reports::TraceRow>& rows) override {
+  void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
+                 const std::vector<records::TraceRow>& rows) override {
     inner_.SaveTrace(point, learn_seed, agent_index, bare, trial, rows);
   }
   void SaveUnit(const bench::UnitRow& unit) override { inner_.SaveUnit(unit); }
@@ -131,7 +131,7 @@ class SharedRecords final : public ForwardingRecords {
   bool Shared() const override { return true; }
   int Rank() const override { return rank_; }
   int Ranks() const override { return ranks_; }
-  std::optional<reports::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+  std::optional<records::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                  int trials) override;
   std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override;
 

@@ -101,7 +101,7 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
 
   // The figure: rank 0 learns seed 0 again from its stored exploration and traces the trial
   // `mmrl run` would (the same system, bits for bits: learning is deterministic).
-  reports::RunRecord record = store->ReadPoint(0);
+  records::RunRecord record = store->ReadPoint(0);
   const std::string key = bench::ExperienceKey(config);
   const auto fitted = store->ReadModel(-1, 0, key + " fitted"), heldout = store->ReadModel(-1, 0, key + " held-out");
   if (fitted && heldout && !record.learn_seeds.empty()) {

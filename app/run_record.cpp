@@ -7,7 +7,7 @@
 namespace mmrl::app {
 namespace {
 
-reports::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
+records::TrialRecord ToRecord(const sim::TrialResult& t, std::uint64_t seed) {
   return {seed,
           sim::OutcomeName(t.outcome),
           t.Success(),
@@ -26,60 +26,36 @@ sim::Outcome OutcomeNamed(const std::string& name) {
 
 }  // namespace
 
-reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d) {
-  reports::DiagnosticsRecord r;
-  r.steps = d.steps;
-  r.correct = d.correct;
-  r.confusion = d.confusion;
-  for (const auto& l : d.latencies) r.latencies.push_back({l.steps, l.censored});
-  r.entropy_sum = d.entropy_sum;
-  r.entropy_steps = d.entropy_steps;
-  r.disagree = d.disagree;
-  r.costly = d.costly;
-  return r;
-}
-
-reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed) {
+records::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed) {
   const bench::AgentEntry* entry = bench::FindAgent(run.name);
-  reports::AgentRecord a;
+  records::AgentRecord a;
   a.name = run.name;
   a.seconds = run.seconds;
   if (entry) {
     a.description = entry->description;
     a.group = entry->group;
     a.gated = entry->reads_gate;
-    if (entry->paper) a.paper = reports::PublishedRate{entry->paper->successes, entry->paper->trials};
+    a.paper = entry->paper;
   }
   const bench::SeedPlan seeds = bench::EvaluationSeeds(config, learn_seed);
   for (std::size_t i = 0; i < run.trials.size(); ++i) a.trials.push_back(ToRecord(run.trials[i], seeds.Seed(i)));
-  if (run.diagnostics) a.diagnostics = ToRecord(*run.diagnostics);
+  a.diagnostics = run.diagnostics;
   a.stop = run.stop;
   return a;
 }
 
-reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
+records::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
                                   bool with_agents) {
-  reports::LearnSeedRecord rec;
-  rec.index = seed.index;
-  rec.explored_transitions = seed.transitions;
-  rec.heldout_transitions = seed.heldout_transitions;
-  rec.cross_logloss = seed.cross_logloss;
-  rec.self_assignment = seed.self_assignment;
-  rec.explore_seconds = seed.explore_seconds;
-  rec.plan_seconds = seed.plan_seconds;
-  rec.eval_seconds = seed.eval_seconds;
+  records::LearnSeedRecord rec = seed;  // the record part as it is; its agents from the runs
+  rec.agents.clear();
   if (with_agents) {
     for (const auto& run : seed.agents) rec.agents.push_back(ToRecord(run, config, seed.index));
-  }
-  for (const auto& p : seed.plans) {
-    rec.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                         p.nonzeros, p.seconds});
   }
   return rec;
 }
 
-reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
-  reports::RunRecord out;
+records::RunRecord ToRecord(const bench::ExperimentResult& r) {
+  records::RunRecord out;
   out.name = r.config.name;
   out.config_path = r.config_path;
   out.config_dump = r.config_dump;
@@ -105,8 +81,8 @@ reports::RunRecord ToRecord(const bench::ExperimentResult& r) {
   return out;
 }
 
-std::vector<reports::TraceRow> ToTraceRows(const sim::TrialResult& traced) {
-  std::vector<reports::TraceRow> rows;
+std::vector<records::TraceRow> ToTraceRows(const sim::TrialResult& traced) {
+  std::vector<records::TraceRow> rows;
   for (const auto& s : traced.trace) {
     rows.push_back({s.step, s.robot_x, s.robot_y, s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour,
                     s.module, s.gates});
@@ -114,24 +90,14 @@ std::vector<reports::TraceRow> ToTraceRows(const sim::TrialResult& traced) {
   return rows;
 }
 
-bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& s) {
+bench::LearnSeedResult FromRecord(const records::LearnSeedRecord& s) {
   bench::LearnSeedResult r;
-  r.index = s.index;
-  r.transitions = s.explored_transitions;
-  r.heldout_transitions = s.heldout_transitions;
-  r.cross_logloss = s.cross_logloss;
-  r.self_assignment = s.self_assignment;
-  r.explore_seconds = s.explore_seconds;
-  r.plan_seconds = s.plan_seconds;
-  r.eval_seconds = s.eval_seconds;
-  for (const auto& p : s.plans) {
-    r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                       p.nonzeros, p.seconds});
-  }
+  static_cast<records::LearnSeedRecord&>(r) = s;
+  r.records::LearnSeedRecord::agents.clear();
   return r;
 }
 
-bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
+bench::AgentRun FromRecord(const records::AgentRecord& agent) {
   bench::AgentRun run;
   run.name = agent.name;
   run.seconds = agent.seconds;
@@ -144,19 +110,7 @@ bench::AgentRun FromRecord(const reports::AgentRecord& agent) {
     r.final_opponent_distance = t.final_opponent_distance;
     run.trials.push_back(std::move(r));
   }
-  if (agent.diagnostics) {
-    const reports::DiagnosticsRecord& d = *agent.diagnostics;
-    bench::GateDiagnostics g;
-    g.steps = d.steps;
-    g.correct = d.correct;
-    g.confusion = d.confusion;
-    for (const auto& l : d.latencies) g.latencies.push_back({l.time, l.censored});
-    g.entropy_sum = d.entropy_sum;
-    g.entropy_steps = d.entropy_steps;
-    g.disagree = d.disagree;
-    g.costly = d.costly;
-    run.diagnostics = g;
-  }
+  run.diagnostics = agent.diagnostics;
   run.stop = agent.stop;
   return run;
 }

@@ -9,19 +9,18 @@
 namespace mmrl::app {
 
 /// The records of `result`, with each agent's registry entry (description, paper value, group).
-reports::RunRecord ToRecord(const bench::ExperimentResult& result);
+records::RunRecord ToRecord(const bench::ExperimentResult& result);
 /// The records of one learning seed (its agents too, unless `with_agents` is false).
-reports::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
+records::LearnSeedRecord ToRecord(const bench::LearnSeedResult& seed, const bench::ExperimentConfig& config,
                                   bool with_agents = true);
 /// One agent's records on learning seed `learn_seed` (trial seeds from the config).
-reports::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed);
-reports::DiagnosticsRecord ToRecord(const bench::GateDiagnostics& d);
+records::AgentRecord ToRecord(const bench::AgentRun& run, const bench::ExperimentConfig& config, int learn_seed);
 
 /// The per-step trace of a traced trial as report rows.
-std::vector<reports::TraceRow> ToTraceRows(const sim::TrialResult& traced);
+std::vector<records::TraceRow> ToTraceRows(const sim::TrialResult& traced);
 /// A stored learning seed's record back as a LearnSeedResult, without its agents.
-bench::LearnSeedResult FromRecord(const reports::LearnSeedRecord& seed);
+bench::LearnSeedResult FromRecord(const records::LearnSeedRecord& seed);
 /// A stored agent's results back as an AgentRun (std::invalid_argument for an unknown outcome).
-bench::AgentRun FromRecord(const reports::AgentRecord& agent);
+bench::AgentRun FromRecord(const records::AgentRecord& agent);
 
 }  // namespace mmrl::app

@@ -45,7 +45,7 @@ std::string DumpValue(const std::string& dump, const std::string& key) {
 
 // Rank 0's request costs, measured on a scratch store beside nothing of the user's: writing and
 // reading back a unit like `sample`, a miss, a claim, and an exploration of `blob` bytes.
-bench::ServerCosts MeasureServer(const reports::AgentRecord& sample, const std::string& blob) {
+bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::string& blob) {
   const fs::path dir = fs::temp_directory_path() / fmt::format("mmrl_scaling_{}", getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -55,7 +55,7 @@ bench::ServerCosts MeasureServer(const reports::AgentRecord& sample, const std::
         bench::ResultStore::Open((dir / "scratch.db").string(), {"scratch", "", "x: 1\n", 1, "", "r", 1});
     LocalRecords records(store);
     for (int p = 0; p < 2; ++p) store.WritePoint({p, std::to_string(p), {}});
-    reports::AgentRecord one = sample;
+    records::AgentRecord one = sample;
     one.trials.resize(1);
     const int n = 40;
     const double full = Time(n, [&](int i) { records.SaveAgent(0, i, 0, sample); });
@@ -157,7 +157,7 @@ int ScalingCommand(const ScalingRequest& request) {
   }
   std::vector<bench::ModelUnit> units;
   int seeds = 0;
-  const reports::AgentRecord* sample = nullptr;
+  const records::AgentRecord* sample = nullptr;
   for (const auto& r : rows) {
     const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore
                                : r.kind == "learn" ? bench::Stage::kLearn
@@ -165,7 +165,7 @@ int ScalingCommand(const ScalingRequest& request) {
     units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
     seeds = std::max(seeds, r.learn_seed + 1);
   }
-  const reports::RunRecord point0 = store.ReadPoint(0);
+  const records::RunRecord point0 = store.ReadPoint(0);
   bench::SweepShape shape;
   shape.points = static_cast<int>(store.Points().size());
   shape.seeds = seeds;
@@ -189,7 +189,7 @@ int ScalingCommand(const ScalingRequest& request) {
       break;
     }
   }
-  bench::ServerCosts costs = MeasureServer(sample ? *sample : reports::AgentRecord{}, blob);
+  bench::ServerCosts costs = MeasureServer(sample ? *sample : records::AgentRecord{}, blob);
   costs.latency = request.latency_us * 1e-6;
   costs.bandwidth = request.bandwidth_gbs * 1e9;
   costs.blob_bytes = static_cast<double>(blob.size());

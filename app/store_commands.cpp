@@ -50,7 +50,7 @@ void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result,
     for (const auto& run : seed.agents)
       sink.SaveRun(0, seed.index, run, bench::EvaluationSeeds(result.config, seed.index));
   }
-  const reports::RunRecord record = ToRecord(result);
+  const records::RunRecord record = ToRecord(result);
   store.WritePointSetup(0, record);  // with the figure's choice and the timings
   if (!record.figure.empty()) store.WriteTrace(0, 0, record.figure_agent, record.figure_trial, record.figure);
   store.WriteScale(1, result.threads);
@@ -110,7 +110,7 @@ std::string Unfinished(const reports::SweepRecord& sweep, const bench::ResultSto
     }
     for (const auto& k : p.run.learn_seeds) {
       for (const auto& name : names) {
-        const reports::AgentRecord* a = k.Agent(name);
+        const records::AgentRecord* a = k.Agent(name);
         const std::size_t n = a ? a->trials.size() : 0;
         // An adaptive unit is complete with the trials its stop names (its trials are written last).
         const std::size_t needed = a && a->stop ? static_cast<std::size_t>(a->stop->trials) : trials;
@@ -136,7 +136,7 @@ int ReportCommand(const std::string& db, const std::string& out_dir, const std::
                             "); rerun the same command to finish it, then report");
   }
   if (points.size() == 1 && store.Identity().sweep_text.empty()) {
-    const reports::RunRecord record = store.ReadPoint(points.front().index);
+    const records::RunRecord record = store.ReadPoint(points.front().index);
     const reports::ReportFiles files = reports::WriteReport(record, reports::Summarise(record), out_dir);
     if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
     fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
@@ -171,7 +171,7 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
     std::string overrides;
     for (const auto& o : p.overrides) overrides += (overrides.empty() ? "" : " ") + o;
     points += fmt::format("{},{},{}\n", p.index, CsvField(p.id), CsvField(overrides));
-    const reports::RunRecord& record = sweep.points[at].run;
+    const records::RunRecord& record = sweep.points[at].run;
     for (const auto& seed : record.learn_seeds) {
       for (const auto& a : seed.agents) {
         if (const auto& st = a.stop) {  // a unit run with an adaptive budget: where it stopped

@@ -42,7 +42,7 @@ class ProgressRecords final : public ForwardingRecords {
   ~ProgressRecords() override {
     if (enabled_ && done_ > 0) std::fprintf(stderr, "\n");
   }
-  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
+  void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override {
     inner_.SaveAgent(point, learn_seed, agent_index, agent);
     std::lock_guard lock(mutex_);
     done_ += static_cast<long>(agent.trials.size());

@@ -2,7 +2,7 @@
 #   config/      YAML into settings structs (the only user of yaml-cpp)
 #   runner/      parallel batches over an index range, seeds, progress, hashes (the only user of TBB)
 #   experiment/  the paper's pipeline: explore, fit, plan, evaluate; the agent registry; provenance; sweeps
-#   store/       the results store, one SQLite file (the only user of SQLite); knows reports' records
+#   store/       the results store, one SQLite file (the only user of SQLite); keeps the result records (common/records.h)
 #   micro/       Google Benchmark suites
 add_library(mmrl_bench_config STATIC)
 add_library(mmrl::bench_config ALIAS mmrl_bench_config)
@@ -33,7 +33,7 @@ add_library(mmrl::bench_store ALIAS mmrl_bench_store)
 target_sources(mmrl_bench_store PRIVATE store/sqlite_db.cpp store/store_json.cpp store/result_store.cpp
   store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp store/trial_sums.cpp)
 target_include_directories(mmrl_bench_store PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mmrl_bench_store PUBLIC mmrl::common mmrl::reports PRIVATE SQLite::SQLite3 fmt::fmt mmrl_options mmrl_warnings)
+target_link_libraries(mmrl_bench_store PUBLIC mmrl::common PRIVATE SQLite::SQLite3 fmt::fmt mmrl_options mmrl_warnings)
 
 # The revision the binary is built from, regenerated at every build (cmake/revision.cmake).
 add_custom_target(mmrl_revision

@@ -1,8 +1,9 @@
 // Plain result records: what a run stored, as the report reads it. They carry no types of the
 // pipeline that made them (bench/, sim/), so a report can be drawn from trials.csv, from a results
-// store, or from a run just finished alike. The `mmrl` tool (app/) fills them from a run. They are
-// named in the reports namespace, the reader they are shaped for, and live in common/ so that the
-// results store (bench/store) can write and read them without an include pointing up the layers.
+// store, or from a run just finished alike. The pipeline (bench/experiment) makes them, the store
+// (bench/store) and the MPI wire (app/) carry them, the reports read them: they live in common/ so
+// that no include points up the layers. Each declares its fields once (`Fields`,
+// common/record_fields.h): adding a field is its line there plus the code that computes it.
 #pragma once
 
 #include <cstdint>
@@ -10,12 +11,20 @@
 #include <string>
 #include <vector>
 
-namespace mmrl::reports {
+#include "common/record_fields.h"
+
+namespace mmrl::records {
 
 /// A time to an event, or to censoring (the event was not seen by then).
 struct TimeToEvent {
   int time = 0;
   bool censored = false;
+
+  template <class V>
+  static void Fields(V& v) {
+    v("time", &TimeToEvent::time, Col("the time to the event, or to censoring", "steps"));
+    v("censored", &TimeToEvent::censored, Col("the event was not seen by then"));
+  }
 };
 
 /// One trial of one agent, at its index in the agent's trial list.
@@ -27,12 +36,29 @@ struct TrialRecord {
   bool collided = false;
   double final_ball_distance = 0.0;      ///< m
   double final_opponent_distance = 0.0;  ///< m
+
+  template <class V>
+  static void Fields(V& v) {
+    v("seed", &TrialRecord::seed, Col("the trial's seed (from base seed, point, learning seed, trial index)"));
+    v("outcome", &TrialRecord::outcome, Col("caught, collided, timeout or invalid"));
+    v("success", &TrialRecord::success, Col("the task was done (outcome caught)"));
+    v("steps", &TrialRecord::steps, Col("control steps", "steps"));
+    v("collided", &TrialRecord::collided, Col("the robot touched the opponent"));
+    v("final_ball_distance", &TrialRecord::final_ball_distance, Col("robot to ball at the end", "m"));
+    v("final_opponent_distance", &TrialRecord::final_opponent_distance, Col("robot to opponent at the end", "m"));
+  }
 };
 
 /// A success count a publication reports.
 struct PublishedRate {
   long successes = 0;
   long trials = 0;
+
+  template <class V>
+  static void Fields(V& v) {
+    v("successes", &PublishedRate::successes, Col("successes the paper reports"));
+    v("trials", &PublishedRate::trials, Col("of trials"));
+  }
 };
 
 /// What an agent with modules identified on one learned system (bench/experiment/diagnostics.h).
@@ -44,6 +70,18 @@ struct DiagnosticsRecord {
   long entropy_steps = 0;
   long disagree = 0;  ///< steps whose state the modules' greedy actions disagree on
   long costly = 0;    ///< steps where the module in control acts unlike the true behaviour's module
+
+  template <class V>
+  static void Fields(V& v) {
+    v("steps", &DiagnosticsRecord::steps, Col("control steps with a module in control", "steps"));
+    v("correct", &DiagnosticsRecord::correct, Col("of them, the true behaviour's module", "steps"));
+    v("confusion", &DiagnosticsRecord::confusion, Col("[true behaviour][module in control] steps (JSON)"));
+    v("entropy_sum", &DiagnosticsRecord::entropy_sum, Col("gate entropy summed over the steps that had gates", "nats"));
+    v("entropy_steps", &DiagnosticsRecord::entropy_steps, Col("steps that had gates", "steps"));
+    v("disagree", &DiagnosticsRecord::disagree, Col("steps whose state the modules' greedy actions disagree on"));
+    v("costly", &DiagnosticsRecord::costly, Col("steps the module in control acts unlike the true one's"));
+    v("latencies", &DiagnosticsRecord::latencies, Col("per switch: steps to the first right module (table latencies)"));
+  }
 };
 
 /// Where a unit of work with an adaptive budget ended (bench/experiment/sequential.h): its trials
@@ -56,6 +94,18 @@ struct StopRecord {
   double e_value = 1.0;                    ///< at the end
   long agent_wins = 0, baseline_wins = 0;  ///< discordant pairs
   bool decided = false;                    ///< stopped because E >= 1/alpha (else it ran its whole budget)
+
+  template <class V>
+  static void Fields(V& v) {
+    v("baseline", &StopRecord::baseline, Col("the agent compared with"));
+    v("alpha", &StopRecord::alpha, Col("error bound of the anytime-valid test"));
+    v("block", &StopRecord::block, Col("trials per block", "trials"));
+    v("trials", &StopRecord::trials, Col("trials run", "trials"));
+    v("e_value", &StopRecord::e_value, Col("e-value at the end"));
+    v("agent_wins", &StopRecord::agent_wins, Col("discordant pairs the agent won"));
+    v("baseline_wins", &StopRecord::baseline_wins, Col("discordant pairs the baseline won"));
+    v("decided", &StopRecord::decided, Col("stopped because E >= 1/alpha (else it ran its whole budget)"));
+  }
 };
 
 /// One agent's trials on one learned system, with what the registry says about it.
@@ -69,6 +119,19 @@ struct AgentRecord {
   double seconds = 0.0;
   std::optional<DiagnosticsRecord> diagnostics;  ///< agents with modules only
   std::optional<StopRecord> stop;                ///< units run with an adaptive budget only
+
+  template <class V>
+  static void Fields(V& v) {
+    v("name", &AgentRecord::name, Col("registered agent").Column("agent"));
+    v("description", &AgentRecord::description, Col("what it is"));
+    v("group", &AgentRecord::group, Col("fixed, gate or empty (contrasts may name best:<group>)").Column("agent_group"));
+    v("paper", &AgentRecord::paper, Col("the paper's Table 1 value (paper_successes, paper_trials)").Inline());
+    v("seconds", &AgentRecord::seconds, Col("evaluation time", "s").OrZero());
+    v("gated", &AgentRecord::gated, Col("chooses its module by a gate (its results depend on gate.*)"));
+    v("trials", &AgentRecord::trials, Col("by trial index (table trials)"));
+    v("diagnostics", &AgentRecord::diagnostics, Col("agents with modules only (table diagnostics)"));
+    v("stop", &AgentRecord::stop, Col("units with an adaptive budget only (table stops)"));
+  }
 };
 
 /// A contrast declared before the run: rate(a) - rate(b) on the same trial seeds; "best:<group>"
@@ -88,6 +151,20 @@ struct PlanRecord {
   double error_bound = 0.0;  ///< guaranteed max |V - V*| from the residual
   long nonzeros = 0;
   double seconds = 0.0;
+
+  template <class V>
+  static void Fields(V& v) {
+    v("name", &PlanRecord::name, Col("module"));
+    v("form", &PlanRecord::form, Col("model form planned in"));
+    v("method", &PlanRecord::method, Col("planning method"));
+    v("iterations", &PlanRecord::iterations, Col("sweeps or policy improvements"));
+    v("sweeps", &PlanRecord::sweeps, Col("Bellman backups"));
+    v("converged", &PlanRecord::converged, Col("reached the tolerance"));
+    v("residual", &PlanRecord::residual, Col("Bellman residual of the final V"));
+    v("error_bound", &PlanRecord::error_bound, Col("guaranteed max |V - V*| from the residual"));
+    v("nonzeros", &PlanRecord::nonzeros, Col("stored transition entries over all actions"));
+    v("seconds", &PlanRecord::seconds, Col("build and solve", "s").OrZero());
+  }
 };
 
 /// One control step of the traced trial.
@@ -97,6 +174,21 @@ struct TraceRow {
   int behaviour = 0;          ///< true opponent behaviour (index into RunRecord::behaviours)
   int module = -1;            ///< module in control (index into RunRecord::modules; -1: none)
   std::vector<double> gates;  ///< gating signals by module
+
+  template <class V>
+  static void Fields(V& v) {
+    v("step", &TraceRow::step, Col("control step"));
+    v("robot_x", &TraceRow::robot_x, Col("", "m"));
+    v("robot_y", &TraceRow::robot_y, Col("", "m"));
+    v("robot_theta", &TraceRow::robot_theta, Col("heading", "rad"));
+    v("ball_x", &TraceRow::ball_x, Col("", "m"));
+    v("ball_y", &TraceRow::ball_y, Col("", "m"));
+    v("opp_x", &TraceRow::opp_x, Col("", "m"));
+    v("opp_y", &TraceRow::opp_y, Col("", "m"));
+    v("behaviour", &TraceRow::behaviour, Col("true opponent behaviour (index)"));
+    v("module", &TraceRow::module, Col("module in control (index; -1: none)"));
+    v("gates", &TraceRow::gates, Col("gating signals by module (JSON)"));
+  }
 };
 
 /// What self module assignment found on one learning seed (learn.assignment: self; core/self_assignment.h).
@@ -117,6 +209,27 @@ struct SelfAssignmentRecord {
   int iterations = 0;                    ///< hard-EM passes over all of them
   std::vector<PlanRecord> plans;         ///< its modules' planning
   double seconds = 0.0;                  ///< assignment and planning
+
+  template <class V>
+  static void Fields(V& v) {
+    v("modules", &SelfAssignmentRecord::modules, Col("modules created"));
+    v("behaviours", &SelfAssignmentRecord::behaviours, Col("the true number of behaviours"));
+    v("transitions", &SelfAssignmentRecord::transitions, Col("transitions assigned"));
+    v("purity_overall", &SelfAssignmentRecord::purity_overall, Col("majority share over all transitions").OrZero());
+    v("ari", &SelfAssignmentRecord::ari, Col("adjusted Rand index between modules and behaviours").OrZero());
+    v("proposals", &SelfAssignmentRecord::proposals, Col("hard-EM proposals tried"));
+    v("iterations", &SelfAssignmentRecord::iterations, Col("hard-EM passes over all of them"));
+    v("truth_gain", &SelfAssignmentRecord::truth_gain, Col("the true labels' score over one module's", "nats").OrZero());
+    v("truth_evidence_gain", &SelfAssignmentRecord::truth_evidence_gain,
+      Col("its evidence part alone (without the switching prior)", "nats").OrZero());
+    v("seconds", &SelfAssignmentRecord::seconds, Col("assignment and planning", "s").OrZero());
+    v("module_transitions", &SelfAssignmentRecord::module_transitions, Col("per module (JSON)"));
+    v("majority", &SelfAssignmentRecord::majority, Col("per module, its most frequent behaviour (JSON)"));
+    v("purity", &SelfAssignmentRecord::purity, Col("per module, its majority share (JSON)"));
+    v("score_by_modules", &SelfAssignmentRecord::score_by_modules,
+      Col("best log posterior with 1, 2, ... modules (JSON)", "nats"));
+    v("plans", &SelfAssignmentRecord::plans, Col("its modules' planning (wire only)"));
+  }
 };
 
 /// One learning seed: what it explored, how it planned, how every agent did.
@@ -135,6 +248,20 @@ struct LearnSeedRecord {
       if (a.name == agent_name) return &a;
     }
     return nullptr;
+  }
+
+  template <class V>
+  static void Fields(V& v) {
+    v("index", &LearnSeedRecord::index, Col("learning seed").Column("learn_seed"));
+    v("explored_transitions", &LearnSeedRecord::explored_transitions, Col("explored (fitted) transitions"));
+    v("heldout_transitions", &LearnSeedRecord::heldout_transitions, Col("held-out transitions (never fitted)"));
+    v("cross_logloss", &LearnSeedRecord::cross_logloss, Col("[model][behaviour's module] (JSON)", "nats/step"));
+    v("explore_seconds", &LearnSeedRecord::explore_seconds, Col("", "s").OrZero());
+    v("plan_seconds", &LearnSeedRecord::plan_seconds, Col("", "s").OrZero());
+    v("eval_seconds", &LearnSeedRecord::eval_seconds, Col("", "s").OrZero());
+    v("plans", &LearnSeedRecord::plans, Col("per module, then the one-module system (table plans)"));
+    v("agents", &LearnSeedRecord::agents, Col("in eval.agents order (table agents)"));
+    v("self_assignment", &LearnSeedRecord::self_assignment, Col("learn.assignment: self only (table self_assignments)"));
   }
 };
 
@@ -167,4 +294,4 @@ struct RunRecord {
   }
 };
 
-}  // namespace mmrl::reports
+}  // namespace mmrl::records

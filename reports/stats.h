@@ -15,6 +15,22 @@
 
 namespace mmrl::reports {
 
+// The reports read the plain result records of common/records.h (every reports header includes
+// this one): their names, used here without the records:: prefix.
+using records::AgentRecord;
+using records::Contrast;
+using records::DiagnosticsRecord;
+using records::LearnSeedRecord;
+using records::PlanRecord;
+using records::PublishedRate;
+using records::RunRecord;
+using records::SelfAssignmentRecord;
+using records::StopRecord;
+using records::TimeToEvent;
+using records::TraceRow;
+using records::TrialRecord;
+
+
 /// A two-sided interval.
 struct Interval {
   double lo = 0.0;

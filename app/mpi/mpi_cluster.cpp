@@ -115,7 +115,7 @@ void Add(bench::SweepCounts& a, const bench::SweepCounts& b) {
 class RemoteRecords final : public RecordStore {
  public:
   RemoteRecords(int rank, int ranks) : rank_(rank), ranks_(ranks) {}
-  std::optional<reports::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+  std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override {
     wire::Writer w;
     w.Int(point).Int(learn_seed).Text(agent).Int(adaptive).Int(trials);
@@ -131,12 +131,12 @@ class RemoteRecords final : public RecordStore {
     wire::Reader r(reply);
     return r.Int() != 0;
   }
-  void SaveAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent) override {
+  void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override {
     wire::Writer w;
     w.Int(point).Int(learn_seed).Int(agent_index).Agent(agent);
     Call(kSaveAgent, w.Bytes());
   }
-  std::optional<reports::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
+  std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
     wire::Writer w;
     w.Int(point).Int(learn_seed);
     const std::string reply = Call(kLoadSeed, w.Bytes());
@@ -144,7 +144,7 @@ class RemoteRecords final : public RecordStore {
     if (r.Int() == 0) return std::nullopt;
     return r.Seed();
   }
-  void SaveLearnSeed(int point, const reports::LearnSeedRecord& seed) override {
+  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override {
     wire::Writer w;
     w.Int(point).Seed(seed);
     Call(kSaveSeed, w.Bytes());
@@ -169,8 +169,8 @@ class RemoteRecords final : public RecordStore {
     w.Int(learn_seed).Text(key).Text(bytes);
     Call(kSaveBlob, w.Bytes());
   }
-  void SaveTrace(int point, int learn_seed, int agent_index, const reports::AgentRecord& bare, int trial,
-                 const std::vector<reports::TraceRow>& rows) override {
+  void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
+                 const std::vector<records::TraceRow>& rows) override {
     wire::Writer w;
     w.Int(point).Int(learn_seed).Int(agent_index).Agent(bare).Int(trial).Trace(rows);
     Call(kSaveTrace, w.Bytes());
@@ -257,7 +257,7 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
     }
     case kSaveTrace: {
       const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int()), index = static_cast<int>(r.Int());
-      const reports::AgentRecord bare = r.Agent();
+      const records::AgentRecord bare = r.Agent();
       const int trial = static_cast<int>(r.Int());
       store.SaveTrace(point, seed, index, bare, trial, r.Trace());
       break;

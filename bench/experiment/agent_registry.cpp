@@ -7,6 +7,10 @@
 #include "core/baseline_agents.h"
 #include "core/shuffled_agent.h"
 
+// Rows name the fields they set (designated initializers); the others keep their defaults, which
+// is what GCC's -Wmissing-field-initializers warns of.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 namespace mmrl::bench {
 namespace {
 
@@ -29,70 +33,89 @@ std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Gated(std::stri
 
 std::vector<AgentEntry> MakeTable() {
   std::vector<AgentEntry> t;
-  t.push_back({"multi-module", "the paper's system: the gate of eq. 3 (gate.*) picks the module that acts", true, false,
-               true, PaperResult{61, 100}, Modules(core::AgentKind::kMultiModule), ""});
+  t.push_back({.name = "multi-module",
+               .description = "the paper's system: the gate of eq. 3 (gate.*) picks the module that acts",
+               .make = Modules(core::AgentKind::kMultiModule),
+               .needs_learning = true,
+               .reads_gate = true,
+               .provides_gate_runs = true,
+               .ceiling_policy = true,
+               .paper = records::PublishedRate{61, 100}});
   // Gate variants (gate.kind / gate.act fixed here, the other gate.* settings read from the run).
-  t.push_back({"likelihood-gate",
-               "multi-module with the likelihood gate: sum of log p over the last T steps (MOSAIC-style, no lambda)",
-               true, false, true, std::nullopt, Gated("likelihood", "select"), "gate"});
-  t.push_back({"filter-gate",
-               "multi-module with the exact Bayesian filter over modules, reset at the behaviour redraws (knows S)",
-               true, false, true, std::nullopt, Gated("filter", "select"), "gate"});
-  t.push_back({"filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", true, false, true,
-               std::nullopt, Gated("filter", "qmdp"), "gate"});
-  t.push_back(
-      {"hmm-gate",
-       "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
-       true, false, true, std::nullopt, Gated("hmm", "select"), "gate"});
+  const auto gate_variant = [](std::string name, std::string description, std::string kind, std::string act) {
+    return AgentEntry{.name = std::move(name),
+                      .description = std::move(description),
+                      .make = Gated(std::move(kind), std::move(act)),
+                      .needs_learning = true,
+                      .reads_gate = true,
+                      .group = "gate"};
+  };
+  t.push_back(gate_variant(
+      "likelihood-gate",
+      "multi-module with the likelihood gate: sum of log p over the last T steps (MOSAIC-style, no lambda)",
+      "likelihood", "select"));
+  t.push_back(gate_variant(
+      "filter-gate",
+      "multi-module with the exact Bayesian filter over modules, reset at the behaviour redraws (knows S)", "filter",
+      "select"));
+  t.push_back(gate_variant("filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)",
+                           "filter", "qmdp"));
+  t.push_back(gate_variant(
+      "hmm-gate",
+      "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
+      "hmm", "select"));
   // The paper's future work: modules created and fed from unlabelled experience (learn.assignment: self).
-  {
-    AgentEntry self{
-        "self-assignment",
-        "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
-        true,
-        false,
-        true,
-        std::nullopt,
-        [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-          if (!c.self_system) {
-            throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
-          }
-          return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
-        },
-        ""};
-    self.needs_self = true;
-    t.push_back(std::move(self));
-  }
-  t.push_back({"one-module", "one model of all the experience pooled, one policy", true, false, false,
-               PaperResult{50, 100}, Modules(core::AgentKind::kOneModule), ""});
-  t.push_back({"oracle", "the module of the opponent's true behaviour at every step (reads the truth)", true, true,
-               false, std::nullopt, Modules(core::AgentKind::kOracle), ""});
-  t.push_back({"shuffled-gate",
-               "control: modules replayed in runs drawn from multi-module's own, blind to the observations", true,
-               false, false, std::nullopt,
-               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-                 if (!c.gate_runs)
-                   throw std::invalid_argument("agent 'shuffled-gate' needs multi-module's module runs");
+  t.push_back({.name = "self-assignment",
+               .description =
+                   "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
+               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 if (!c.self_system) {
+                   throw std::invalid_argument(
+                       "agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
+                 }
+                 return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
+               },
+               .needs_learning = true,
+               .reads_gate = true,
+               .needs_self = true});
+  t.push_back({.name = "one-module",
+               .description = "one model of all the experience pooled, one policy",
+               .make = Modules(core::AgentKind::kOneModule),
+               .needs_learning = true,
+               .paper = records::PublishedRate{50, 100}});
+  t.push_back({.name = "oracle",
+               .description = "the module of the opponent's true behaviour at every step (reads the truth)",
+               .make = Modules(core::AgentKind::kOracle),
+               .needs_learning = true,
+               .reads_truth = true});
+  t.push_back({.name = "shuffled-gate",
+               .description = "control: modules replayed in runs drawn from multi-module's own, blind to the observations",
+               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+                 if (!c.gate_runs) {
+                   throw std::invalid_argument("agent 'shuffled-gate' needs the module runs of '" +
+                                               GateRunsSource().name + "'");
+                 }
                  return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
                },
-               "", true});
-  t.push_back({"random", "a uniformly random action every step (the floor)", false, false, false, std::nullopt,
-               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+               .needs_learning = true,
+               .needs_gate_runs = true});
+  t.push_back({.name = "random",
+               .description = "a uniformly random action every step (the floor)",
+               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::RandomAgent>(c.spec->Actions().Size());
-               },
-               ""});
-  t.push_back({"chaser", "scripted: turns to the ball's true bearing and drives at it, ignoring the opponent", false,
-               true, false, std::nullopt,
-               [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+               }});
+  t.push_back({.name = "chaser",
+               .description = "scripted: turns to the ball's true bearing and drives at it, ignoring the opponent",
+               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                  return std::make_unique<core::ChaserAgent>(c.spec->Actions());
                },
-               ""});
+               .reads_truth = true});
   // Controls: one module for the whole trial, no gate, for every behaviour's module. They show
   // what identification can add over simply picking a module (the gate study's baseline).
   for (const auto& behaviour : sim::BehaviourNames()) {
-    t.push_back({"fixed-" + behaviour, "control: the '" + behaviour + "' module for the whole trial, no gate", true,
-                 false, false, std::nullopt,
-                 [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+    t.push_back({.name = "fixed-" + behaviour,
+                 .description = "control: the '" + behaviour + "' module for the whole trial, no gate",
+                 .make = [behaviour](const AgentContext& c) -> std::unique_ptr<core::Agent> {
                    const auto& names = c.system->map.Names();
                    const auto it = std::find(names.begin(), names.end(), behaviour);
                    if (it == names.end()) {
@@ -102,9 +125,22 @@ std::vector<AgentEntry> MakeTable() {
                    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed,
                                                               static_cast<int>(it - names.begin()));
                  },
-                 "fixed"});
+                 .needs_learning = true,
+                 .group = "fixed"});
   }
   return t;
+}
+
+// The one row with `capability`: the table is wrong (a programming error) without exactly one.
+const AgentEntry& TheOneWith(bool AgentEntry::*capability, const char* what) {
+  const AgentEntry* found = nullptr;
+  for (const auto& e : Agents()) {
+    if (!(e.*capability)) continue;
+    if (found != nullptr) throw std::logic_error(std::string("agent registry: two rows are ") + what);
+    found = &e;
+  }
+  if (found == nullptr) throw std::logic_error(std::string("agent registry: no row is ") + what);
+  return *found;
 }
 
 }  // namespace
@@ -137,6 +173,21 @@ const AgentEntry* FindAgent(const std::string& name) {
     if (e.name == name) return &e;
   }
   return nullptr;
+}
+
+const AgentEntry& GateRunsSource() {
+  static const AgentEntry& e = TheOneWith(&AgentEntry::provides_gate_runs, "the source of the gate runs");
+  return e;
+}
+
+const AgentEntry& CeilingPolicyAgent() {
+  static const AgentEntry& e = TheOneWith(&AgentEntry::ceiling_policy, "the ceiling's policy");
+  return e;
+}
+
+bool ProvidesGateRuns(const std::string& name) {
+  const AgentEntry* e = FindAgent(name);
+  return e != nullptr && e->provides_gate_runs;
 }
 
 bool IsKnownAgent(const std::string& name) { return FindAgent(name) != nullptr; }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/records.h"
 #include "core/agent.h"
 #include "core/learned_agents.h"
 #include "core/shuffled_agent.h"
@@ -28,26 +29,26 @@ struct AgentContext {
   std::shared_ptr<const core::LearnedSystem> self_system;
 };
 
-/// A success count the paper reports (Table 1).
-struct PaperResult {
-  long successes = 0;
-  long trials = 0;
-};
-
-/// One registered agent.
+/// One registered agent. Rows name their fields (agent_registry.cpp), and code decides by these
+/// fields, never by an agent's name.
 struct AgentEntry {
   std::string name;
   std::string description;
-  bool needs_learning = false;       ///< built on the learned system (explore, fit, plan first)
-  bool reads_truth = false;          ///< sees the opponent's true behaviour (a ceiling, not a method)
-  bool reads_gate = false;           ///< its behaviour depends on gate.* settings
-  std::optional<PaperResult> paper;  ///< the paper's Table 1 value, if it reports one
   std::function<std::unique_ptr<core::Agent>(const AgentContext&)> make;
+  bool needs_learning = false;  ///< built on the learned system (explore, fit, plan first)
+  bool reads_truth = false;     ///< sees the opponent's true behaviour (a ceiling, not a method)
+  bool reads_gate = false;      ///< its behaviour depends on gate.* settings
+  bool needs_self = false;      ///< acts with the self-assigned modules (learn.assignment: self)
+  /// Replays the module runs of the agent that provides them (provides_gate_runs; evaluated after it).
+  bool needs_gate_runs = false;
+  /// The gated agent whose module runs a replaying control (shuffled-gate) replays: one row.
+  bool provides_gate_runs = false;
+  /// The agent whose own policy the identifiability ceiling scores its gate on: one row.
+  bool ceiling_policy = false;
+  std::optional<records::PublishedRate> paper;  ///< the paper's Table 1 value, if it reports one
   /// A group whose best member a contrast may name as "best:<group>" ("fixed": one module for
   /// the whole trial; "gate": the gates other than eq. 3). "" for none.
   std::string group;
-  bool needs_gate_runs = false;  ///< replays the module runs of multi-module (evaluated after it)
-  bool needs_self = false;       ///< acts with the self-assigned modules (learn.assignment: self)
 };
 
 /// A contrast declared before running: rate(a) - rate(b) on the same trial seeds. "best:<group>"
@@ -65,6 +66,12 @@ const std::vector<DeclaredContrast>& DeclaredContrasts();
 const std::vector<AgentEntry>& Agents();
 /// The entry named `name`, or nullptr.
 const AgentEntry* FindAgent(const std::string& name);
+/// The agent whose module runs replaying controls replay (the row with provides_gate_runs).
+const AgentEntry& GateRunsSource();
+/// The agent whose policy the identifiability ceiling scores (the row with ceiling_policy).
+const AgentEntry& CeilingPolicyAgent();
+/// True when agent `name` is registered and provides the gate runs others replay.
+bool ProvidesGateRuns(const std::string& name);
 /// True when agent `name`'s results can depend on gate.* (it reads the gate or replays its runs;
 /// unknown names count as dependent).
 bool DependsOnGate(const std::string& name);

@@ -8,9 +8,9 @@
 
 namespace mmrl::bench {
 
-GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours) {
+records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours) {
   const int M = static_cast<int>(system.modules.size());
-  GateDiagnostics d;
+  records::DiagnosticsRecord d;
   d.confusion.assign(static_cast<std::size_t>(behaviours), std::vector<long>(static_cast<std::size_t>(M), 0));
   std::vector<int> greedy(static_cast<std::size_t>(M));
   for (const sim::TrialResult& trial : trials) {

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "common/records.h"
 #include "core/experience.h"
 #include "core/learned_agents.h"
 #include "core/shuffled_agent.h"
@@ -15,32 +16,12 @@
 
 namespace mmrl::bench {
 
-/// Steps from a switch of the true behaviour's module to the first step the agent's module is it.
-struct SwitchLatency {
-  int steps = 0;  ///< 0: right at the switch step itself
-  /// The trial ended, or the behaviour switched again, before that; `steps` is then the last
-  /// latency observed without the event (the event time is known to be larger).
-  bool censored = false;
-};
-
-/// The identification record of one agent on one learned system.
-struct GateDiagnostics {
-  long steps = 0;                            ///< control steps with a module in control
-  long correct = 0;                          ///< of them, the module of the true behaviour
-  std::vector<std::vector<long>> confusion;  ///< [true behaviour][module in control] step counts
-  std::vector<SwitchLatency> latencies;      ///< one per switch of the true module within a trial
-  double entropy_sum = 0.0;                  ///< sum over steps of the gates' entropy (nats)
-  long entropy_steps = 0;                    ///< steps that had gates
-  /// Steps whose state the modules' greedy actions disagree on (not all the same): the share of
-  /// the agent's own visited states where identification can change the action at all.
-  long disagree = 0;
-  /// Steps where the module in control would act differently from the true behaviour's module.
-  long costly = 0;
-};
-
 /// Diagnostics of `trials` (recorded with briefs) on `system`, whose map sends each of
-/// `behaviours` behaviours to a module. Empty (steps 0) for agents without modules.
-GateDiagnostics Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours);
+/// `behaviours` behaviours to a module. Empty (steps 0) for agents without modules. A latency
+/// (steps from a switch of the true module to the first step the agent's module is it) of 0 is
+/// right at the switch step; a censored one ended (trial end, another switch) before the event and
+/// holds the last latency observed without it.
+records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours);
 
 /// `confusion` [behaviour][module] with its columns merged by each module's majority behaviour
 /// (`majority[m]`): [behaviour][majority behaviour of the module in control].

@@ -53,7 +53,7 @@ LearnSeedResult RunLearnSeed(const ExperimentConfig& config, int k, const RunOpt
   seed.index = k;
   const ExploredSeed explored = ExploreSeed(config, k, options);
   seed.explore_seconds = explored.seconds;
-  seed.transitions = explored.fitted->Transitions();
+  seed.explored_transitions = explored.fitted->Transitions();
   seed.heldout_transitions = explored.heldout->Transitions();
   for (int m = 0; m < explored.fitted->Modules(); ++m)
     seed.module_transitions.push_back(explored.fitted->Opponent(m).Total());
@@ -90,7 +90,7 @@ void TraceFigure(const ExperimentConfig& config, const LearnedSeed& learned, con
     const std::string& name = config.eval.agents[i];
     if (!FindAgent(name)->reads_gate || i >= agents.size()) continue;
     std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;  // what a replaying control replays
-    if (FindAgent(name)->needs_gate_runs) EvaluateAgent(config, 0, learned, "multi-module", gate_runs, options);
+    if (FindAgent(name)->needs_gate_runs) EvaluateAgent(config, 0, learned, GateRunsSource().name, gate_runs, options);
     out.figure_agent = name;
     std::tie(out.figure_trial, out.figure) = TraceFigureTrial(agents[i], config, 0, learned, gate_runs);
     return;

@@ -18,17 +18,13 @@
 
 namespace mmrl::bench {
 
-/// One learning seed: explore, fit and plan anew, then every agent on the seed's trial seeds.
-struct LearnSeedResult {
-  int index = 0;                                   ///< learning seed
-  std::uint64_t transitions = 0;                   ///< explored (fitted) transitions
-  std::uint64_t heldout_transitions = 0;           ///< held-out transitions (never fitted)
-  std::vector<std::uint64_t> module_transitions;   ///< fitted, per module
-  std::vector<PlanStats> plans;                    ///< per module, then the one-module system
-  std::vector<AgentRun> agents;                    ///< in eval.agents order
-  std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module], nats per step (empty: none)
-  std::optional<reports::SelfAssignmentRecord> self_assignment;  ///< learn.assignment: self only
-  double explore_seconds = 0, plan_seconds = 0, eval_seconds = 0;
+/// One learning seed: explore, fit and plan anew, then every agent on the seed's trial seeds. What
+/// it explored and planned is its record (records::LearnSeedRecord, stored and sent as it is); its
+/// agents are the pipeline's runs (with the simulator's trial results), which hide the record's
+/// own `agents` list (left empty here; run_record.cpp makes it from these runs).
+struct LearnSeedResult : records::LearnSeedRecord {
+  std::vector<std::uint64_t> module_transitions;  ///< fitted, per module
+  std::vector<AgentRun> agents;                   ///< in eval.agents order
 };
 
 /// Everything a run produced, with what is needed to reproduce it.

@@ -64,17 +64,21 @@ void ExperimentConfig::Validate() const {
           "agent '" + agent + "' needs a module '" + agent.substr(6) + "', but opponent.behaviours does not list it");
     }
   }
-  const auto has = [&](const char* agent) {
+  const auto has = [&](const std::string& agent) {
     return std::find(eval.agents.begin(), eval.agents.end(), agent) != eval.agents.end();
   };
-  if (has("self-assignment") && learn.assignment != "self") {  // its modules are learned only then
-    throw ParameterError(std::vector<std::string>{"eval.agents", "learn.assignment"},
-                         "agent 'self-assignment' acts with self-assigned modules: set learn.assignment: self");
-  }
-  if (has("shuffled-gate") && !has("multi-module")) {  // it replays the gate's own module runs
-    throw ParameterError("eval.agents",
-                         "agent 'shuffled-gate' replays the module runs of 'multi-module', so "
-                         "eval.agents must list 'multi-module' too");
+  const std::string& source = GateRunsSource().name;
+  for (const auto& name : eval.agents) {
+    const AgentEntry* e = FindAgent(name);
+    if (e && e->needs_self && learn.assignment != "self") {  // its modules are learned only then
+      throw ParameterError(std::vector<std::string>{"eval.agents", "learn.assignment"},
+                           "agent '" + name + "' acts with self-assigned modules: set learn.assignment: self");
+    }
+    // a replaying control replays the gate's own module runs
+    if (e && e->needs_gate_runs && !has(source)) {
+      throw ParameterError("eval.agents", "agent '" + name + "' replays the module runs of '" + source +
+                                              "', so eval.agents must list '" + source + "' too");
+    }
   }
   if (eval.adaptive.enabled) {  // the baseline runs in full, once per learning seed, before the gated agents
     const AgentEntry* b = FindAgent(eval.adaptive.baseline);

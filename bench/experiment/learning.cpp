@@ -97,7 +97,7 @@ solver::FactoredMdp ModuleModel(const core::Experience& experience, const Experi
 }
 
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
-                                                int threads, std::vector<PlanStats>* stats,
+                                                int threads, std::vector<records::PlanRecord>* stats,
                                                 const core::GateContext* gate_context, bool plan_pooled) {
   const core::CellLayout& cells = experience.Cells();
   auto system = std::make_shared<core::LearnedSystem>();
@@ -126,7 +126,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->pooled.opponent =
       std::make_shared<const core::CategoricalModel>(experience.PooledOpponent(), cells, config.model.prior);
 
-  std::vector<PlanStats> local(static_cast<std::size_t>(M) + (plan_pooled ? 1 : 0));
+  std::vector<records::PlanRecord> local(static_cast<std::size_t>(M) + (plan_pooled ? 1 : 0));
   // Modules are planned in parallel; each builds its joint matrices, solves, and drops them.
   ParallelFor(static_cast<int>(local.size()), threads, [&](int i) {
     core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
@@ -164,8 +164,8 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
 
 namespace mmrl::bench {
 
-reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
-  reports::SelfAssignmentRecord r;
+records::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
+  records::SelfAssignmentRecord r;
   const core::AssignmentQuality& q = learned.quality;
   r.modules = learned.assignment.modules;
   r.behaviours = q.behaviours;
@@ -180,10 +180,7 @@ reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
   r.iterations = learned.assignment.iterations;
   r.truth_gain = learned.truth.score;
   r.truth_evidence_gain = learned.truth.evidence;
-  for (const auto& p : learned.plans) {
-    r.plans.push_back({p.name, p.form, p.method, p.iterations, p.sweeps, p.converged, p.residual, p.error_bound,
-                       p.nonzeros, p.seconds});
-  }
+  r.plans = learned.plans;
   r.seconds = learned.seconds;
   return r;
 }

@@ -18,20 +18,6 @@
 
 namespace mmrl::bench {
 
-/// Planning figures of one module.
-struct PlanStats {
-  std::string name;
-  std::string form;    ///< model form planned in ("factored", "explicit")
-  std::string method;  ///< "value-iteration" or "policy-iteration"
-  int iterations = 0;  ///< sweeps or policy improvements
-  int sweeps = 0;      ///< Bellman backups
-  bool converged = false;
-  double residual = 0.0;     ///< Bellman residual of the final V
-  double error_bound = 0.0;  ///< guaranteed max |V - V*|
-  long nonzeros = 0;         ///< stored transition entries over all actions (factors, or joint matrices)
-  double seconds = 0.0;      ///< build + solve
-};
-
 /// Which exploration episodes to run: indices [first, first + count) of learning seed
 /// `learn_seed`'s episode stream.
 struct EpisodeRange {
@@ -62,7 +48,7 @@ inline core::Experience Explore(const ExperimentConfig& config, int threads, boo
 /// supervised one: uniform draws of the behaviours every switch period, mapped by the modules.
 /// Without `plan_pooled` the one-module system is left unplanned (no Q) and `stats` has no line for it.
 std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experience, const ExperimentConfig& config,
-                                                int threads, std::vector<PlanStats>* stats = nullptr,
+                                                int threads, std::vector<records::PlanRecord>* stats = nullptr,
                                                 const core::GateContext* gate_context = nullptr,
                                                 bool plan_pooled = true);
 
@@ -70,7 +56,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
 struct SelfLearned {
   std::shared_ptr<const core::LearnedSystem>
       system;                       ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
-  std::vector<PlanStats> plans;     ///< per module (the one-module system is the supervised one's)
+  std::vector<records::PlanRecord> plans;     ///< per module (the one-module system is the supervised one's)
   core::SelfAssignment assignment;  ///< without its labels (dropped once scored)
   core::AssignmentQuality quality;  ///< against the true behaviours (reports only)
   core::TruthGain truth;            ///< the true labels' gain over one module (reports only)
@@ -79,7 +65,7 @@ struct SelfLearned {
 };
 
 /// The record a report and the store keep of it.
-reports::SelfAssignmentRecord SelfRecord(const SelfLearned& learned);
+records::SelfAssignmentRecord SelfRecord(const SelfLearned& learned);
 
 /// Creates modules from `stream` alone (core/self_assignment.h; the labels only score it), fits
 /// them with `experience`'s shared ball, heading and reward counts and plans them. Their gate

@@ -51,7 +51,7 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   m.plan = at_once * m.per_module + (M + 1) * S * A * 8 + ((M + 1) * H + 1) * K * A * K * 8;
   const std::uint64_t trials = static_cast<std::uint64_t>(config.eval.trials);
   const std::uint64_t kept = static_cast<std::uint64_t>(config.learn.seeds) * config.eval.agents.size() * trials;
-  constexpr std::uint64_t kRecordBytes = 96;  // reports::TrialRecord with its outcome string
+  constexpr std::uint64_t kRecordBytes = 96;  // records::TrialRecord with its outcome string
   m.evaluate = kept * (sizeof(sim::TrialResult) + kRecordBytes) +
                trials * static_cast<std::uint64_t>(config.spec.episode.max_steps) * sizeof(sim::StepBrief);
   return m;

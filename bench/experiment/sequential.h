@@ -49,6 +49,6 @@ class PairedEProcess {
 
 /// Where a unit of work with an adaptive budget ended: the plain record the store and the reports
 /// keep (common/records.h), filled by the runner.
-using SequentialStop = reports::StopRecord;
+using SequentialStop = records::StopRecord;
 
 }  // namespace mmrl::bench

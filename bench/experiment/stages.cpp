@@ -100,7 +100,7 @@ bool Adaptive(const ExperimentConfig& config, const std::string& name) {
   if (!config.eval.adaptive.enabled || !DependsOnGate(name)) return false;
   const AgentEntry* entry = FindAgent(name);
   if (entry && entry->needs_gate_runs) return false;  // a control replaying the gate's runs: all of them
-  if (name == "multi-module") {  // the source of those runs runs in full when a listed agent replays them
+  if (ProvidesGateRuns(name)) {  // the source of those runs runs in full when a listed agent replays them
     for (const auto& other : config.eval.agents) {
       const AgentEntry* e = FindAgent(other);
       if (e && e->needs_gate_runs) return false;
@@ -167,7 +167,7 @@ AgentRun EvaluateAgent(const ExperimentConfig& config, int k, const LearnedSeed&
     if (self)
       run.diagnostics->confusion = ByMajority(run.diagnostics->confusion, learned.self->quality.majority, behaviours);
   }
-  if (name == "multi-module") gate_runs = std::move(runs);
+  if (ProvidesGateRuns(name)) gate_runs = std::move(runs);
   for (auto& trial : run.trials) std::vector<sim::StepBrief>().swap(trial.brief);  // diagnosed: drop
   return run;
 }

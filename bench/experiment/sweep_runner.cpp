@@ -352,7 +352,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
       auto fill_seed = [&]() {
         const ExploredSeed& e = explored_seed();
         const LearnedSeed& l = learned_seed();
-        seed.transitions = e.fitted->Transitions();
+        seed.explored_transitions = e.fitted->Transitions();
         seed.heldout_transitions = e.heldout->Transitions();
         seed.module_transitions.clear();
         for (int m = 0; m < e.fitted->Modules(); ++m) seed.module_transitions.push_back(e.fitted->Opponent(m).Total());
@@ -370,10 +370,10 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
 
       const auto t = Clock::now();
       std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
-      // The gate's module runs, for an agent that replays them: from this point's multi-module
+      // The gate's module runs, for an agent that replays them: from this point's GateRunsSource
       // unit when it ran here, else run again (the same results, not stored again).
       auto replayed_runs = [&]() {
-        if (!gate_runs) EvaluateAgent(config, k, learned_seed(), "multi-module", gate_runs, quiet);
+        if (!gate_runs) EvaluateAgent(config, k, learned_seed(), GateRunsSource().name, gate_runs, quiet);
         return gate_runs;
       };
       const AgentRun* baseline = nullptr;  // the adaptive budget's baseline (evaluated first)
@@ -415,7 +415,7 @@ SweepResult RunSweep(const std::vector<SweepPointConfig>& points, const std::str
           ++out.counts.eval_reused;
         }
         const std::shared_ptr<const std::vector<core::ModuleRun>> runs_before = gate_runs;
-        if (name == "multi-module") gate_runs = hit->second.gate_runs;
+        if (ProvidesGateRuns(name)) gate_runs = hit->second.gate_runs;
         seed.agents[i] = hit->second.run;
         if (is_baseline) baseline = &seed.agents[i];
         const int ran = static_cast<int>(seed.agents[i].trials.size());

@@ -79,6 +79,21 @@ struct UnitRow {
   double seconds = 0;
   long trials = 0;
   int rank = 0;  ///< the MPI rank (or 0) that ran it
+
+  template <class V>
+  static void Fields(V& v) {
+    using records::Col;
+    v("unit", &UnitRow::unit, Col("its stable name"));
+    v("kind", &UnitRow::kind, Col("explore, learn or evaluate"));
+    v("learn_seed", &UnitRow::learn_seed, Col("learning seed"));
+    v("point", &UnitRow::point, Col("sweep point"));
+    v("agent", &UnitRow::agent, Col("evaluations only"));
+    v("learn_key", &UnitRow::learn_key, Col("the learned system it needs"));
+    v("adaptive", &UnitRow::adaptive, Col("an evaluation with an adaptive budget"));
+    v("seconds", &UnitRow::seconds, Col("", "s"));
+    v("trials", &UnitRow::trials, Col("trials run"));
+    v("rank", &UnitRow::rank, Col("the MPI rank (or 0) that ran it"));
+  }
 };
 
 /// A results store open on one run.
@@ -109,19 +124,19 @@ class ResultStore {
   std::vector<PointInfo> Points() const;
   /// Records the report's set-up for a point: the non-result fields of `setup` (threads, field,
   /// behaviours, modules, contrasts, figure choice, stage timings). Replaces an earlier one.
-  void WritePointSetup(int point, const reports::RunRecord& setup);
+  void WritePointSetup(int point, const records::RunRecord& setup);
 
   /// Records a learn seed's exploration, cross log-loss and timings (not its plans or agents).
-  void WriteLearnSeed(int point, const reports::LearnSeedRecord& seed);
+  void WriteLearnSeed(int point, const records::LearnSeedRecord& seed);
   /// Replaces the plans of a learn seed (one row per module, in order).
-  void WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans);
+  void WritePlans(int point, int learn_seed, const std::vector<records::PlanRecord>& plans);
   /// Records an agent (name, description, group, paper rate, seconds; not its trials) at its
   /// position in the report. A different name at a stored position is an error.
-  void WriteAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& agent);
+  void WriteAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent);
 
   /// Writes trials first_trial.. of an agent (recorded with WriteAgent) in one transaction.
   void WriteTrials(int point, int learn_seed, const std::string& agent, int first_trial,
-                   std::span<const reports::TrialRecord> trials);
+                   std::span<const records::TrialRecord> trials);
   /// Trials 0..n-1 of the agent are all stored; returns n.
   int TrialsDone(int point, int learn_seed, const std::string& agent) const;
   /// How many trial rows of the agent are stored (past any gap).
@@ -130,20 +145,20 @@ class ResultStore {
   std::vector<TrialCount> TrialCounts() const;
   /// The stored trials of an agent in index order (only the contiguous prefix TrialsDone counts),
   /// after VerifyTrials.
-  std::vector<reports::TrialRecord> ReadTrials(int point, int learn_seed, const std::string& agent) const;
+  std::vector<records::TrialRecord> ReadTrials(int point, int learn_seed, const std::string& agent) const;
   /// Checks the agent's trial rows against the checksum WriteTrials stored with them in the same
   /// transactions (table trial_sums: row count and a sum of row hashes); StoreError naming the
   /// unit when a row was edited, added or deleted since. A no-op on a store of schema 3 or older.
   void VerifyTrials(int point, int learn_seed, const std::string& agent) const;
 
   /// Writes an agent's diagnostics over all its trials.
-  void WriteDiagnostics(int point, int learn_seed, const std::string& agent, const reports::DiagnosticsRecord& d);
-  std::optional<reports::DiagnosticsRecord> ReadDiagnostics(int point, int learn_seed, const std::string& agent) const;
+  void WriteDiagnostics(int point, int learn_seed, const std::string& agent, const records::DiagnosticsRecord& d);
+  std::optional<records::DiagnosticsRecord> ReadDiagnostics(int point, int learn_seed, const std::string& agent) const;
 
   /// Records where an adaptive unit of work ended (before its trials: complete trials mean a
   /// complete unit). Again with identical content is a no-op, different an error.
-  void WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& stop);
-  std::optional<reports::StopRecord> ReadStop(int point, int learn_seed, const std::string& agent) const;
+  void WriteStop(int point, int learn_seed, const std::string& agent, const records::StopRecord& stop);
+  std::optional<records::StopRecord> ReadStop(int point, int learn_seed, const std::string& agent) const;
 
   /// Stores a serialised model (bytes the caller made) so a resumed sweep need not learn again.
   void WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes);
@@ -151,12 +166,12 @@ class ResultStore {
 
   /// Replaces the per-step trace of one trial.
   void WriteTrace(int point, int learn_seed, const std::string& agent, int trial,
-                  const std::vector<reports::TraceRow>& rows);
-  std::vector<reports::TraceRow> ReadTrace(int point, int learn_seed, const std::string& agent, int trial) const;
+                  const std::vector<records::TraceRow>& rows);
+  std::vector<records::TraceRow> ReadTrace(int point, int learn_seed, const std::string& agent, int trial) const;
 
   /// Everything stored for a point, as the report reads it: provenance, set-up, learn seeds in
   /// index order with their plans, agents (trials, diagnostics) and the figure's trace.
-  reports::RunRecord ReadPoint(int point) const;
+  records::RunRecord ReadPoint(int point) const;
 
   /// Records the time the run ended (UTC, ISO 8601).
   void MarkEnded();

@@ -11,8 +11,8 @@ double OrZero(const sql::Statement& s, int col) { return s.NullAt(col) ? 0.0 : s
 
 }  // namespace
 
-reports::RunRecord ResultStore::ReadPoint(int point) const {
-  reports::RunRecord r;
+records::RunRecord ResultStore::ReadPoint(int point) const {
+  records::RunRecord r;
   r.name = identity_.name;
   r.config_path = identity_.config_path;
   r.config_dump = identity_.config_dump;
@@ -54,7 +54,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
   std::vector<int> indices;
   while (seeds.Step()) indices.push_back(static_cast<int>(seeds.IntAt(0)));
   for (const int index : indices) {
-    reports::LearnSeedRecord ls;
+    records::LearnSeedRecord ls;
     ls.index = index;
     auto info = db_->Prepare(
         "SELECT explored_transitions, heldout_transitions, cross_logloss, explore_seconds, plan_seconds, eval_seconds "
@@ -76,7 +76,7 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
           "AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
       if (self.Step()) {
-        reports::SelfAssignmentRecord a;
+        records::SelfAssignmentRecord a;
         a.modules = static_cast<int>(self.IntAt(0));
         a.behaviours = static_cast<int>(self.IntAt(1));
         a.transitions = static_cast<std::uint64_t>(self.IntAt(2));
@@ -108,11 +108,11 @@ reports::RunRecord ResultStore::ReadPoint(int point) const {
         "FROM agents WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY agent_index");
     agents.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
     while (agents.Step()) {
-      reports::AgentRecord a;
+      records::AgentRecord a;
       a.name = agents.TextAt(0);
       a.description = agents.TextAt(1);
       a.group = agents.TextAt(2);
-      if (!agents.NullAt(3)) a.paper = reports::PublishedRate{agents.IntAt(3), agents.IntAt(4)};
+      if (!agents.NullAt(3)) a.paper = records::PublishedRate{agents.IntAt(3), agents.IntAt(4)};
       a.seconds = OrZero(agents, 5);
       a.gated = agents.IntAt(6) != 0;
       a.trials = ReadTrials(point, index, a.name);

@@ -14,32 +14,17 @@
 namespace mmrl::bench {
 namespace {
 
-using reports::DiagnosticsRecord;
-using reports::TrialRecord;
+using records::DiagnosticsRecord;
+using records::TrialRecord;
 
 std::string Where(int point, int learn_seed, const std::string& agent) {
   return "point " + std::to_string(point) + ", learn seed " + std::to_string(learn_seed) +
          (agent.empty() ? "" : ", agent '" + agent + "'");
 }
 
-// Doubles equal bit for bit in value, NaN equal to NaN (both are stored as NULL).
-bool Same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
-
-bool Same(const TrialRecord& a, const TrialRecord& b) {
-  return a.seed == b.seed && a.outcome == b.outcome && a.success == b.success && a.steps == b.steps &&
-         a.collided == b.collided && Same(a.final_ball_distance, b.final_ball_distance) &&
-         Same(a.final_opponent_distance, b.final_opponent_distance);
-}
-
-bool Same(const DiagnosticsRecord& a, const DiagnosticsRecord& b) {
-  if (a.latencies.size() != b.latencies.size()) return false;
-  for (std::size_t i = 0; i < a.latencies.size(); ++i) {
-    if (a.latencies[i].time != b.latencies[i].time || a.latencies[i].censored != b.latencies[i].censored) return false;
-  }
-  return a.steps == b.steps && a.correct == b.correct && a.confusion == b.confusion &&
-         Same(a.entropy_sum, b.entropy_sum) && a.entropy_steps == b.entropy_steps && a.disagree == b.disagree &&
-         a.costly == b.costly;
-}
+// Field by field as declared (common/record_fields.h): doubles bit for bit in value, NaN equal to
+// NaN (both are stored as NULL).
+using records::Same;
 
 // Binds (run, point, learn_seed) to ?1..?3, and the agent to ?4 when given.
 void BindKey(sql::Statement& s, std::int64_t run, int point, int learn_seed, const std::string* agent = nullptr) {
@@ -52,7 +37,7 @@ constexpr const char* kAgentKey = "run = ?1 AND point = ?2 AND learn_seed = ?3 A
 
 }  // namespace
 
-void ResultStore::WritePointSetup(int point, const reports::RunRecord& r) {
+void ResultStore::WritePointSetup(int point, const records::RunRecord& r) {
   sql::Transaction t(*db_);
   auto s = db_->Prepare(
       "UPDATE points SET threads = ?3, field_width = ?4, field_length = ?5, control_period = ?6, behaviours = ?7, "
@@ -79,7 +64,7 @@ void ResultStore::WritePointSetup(int point, const reports::RunRecord& r) {
   t.Commit();
 }
 
-void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed) {
+void ResultStore::WriteLearnSeed(int point, const records::LearnSeedRecord& seed) {
   // One transaction, the self-assignment row first: a learn-seed row means everything of it is stored.
   sql::Transaction t(*db_);
   if (const auto& a = seed.self_assignment) {
@@ -102,7 +87,7 @@ void ResultStore::WriteLearnSeed(int point, const reports::LearnSeedRecord& seed
   t.Commit();
 }
 
-void ResultStore::WritePlans(int point, int learn_seed, const std::vector<reports::PlanRecord>& plans) {
+void ResultStore::WritePlans(int point, int learn_seed, const std::vector<records::PlanRecord>& plans) {
   sql::Transaction t(*db_);
   auto clear = db_->Prepare(std::string("DELETE FROM plans WHERE ") + kKey);
   BindKey(clear, run_, point, learn_seed);
@@ -118,7 +103,7 @@ void ResultStore::WritePlans(int point, int learn_seed, const std::vector<report
   t.Commit();
 }
 
-void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const reports::AgentRecord& a) {
+void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& a) {
   if (agent_index < 0) throw std::invalid_argument("WriteAgent: agent_index must be >= 0");
   sql::Transaction t(*db_);
   auto find = db_->Prepare(std::string("SELECT agent FROM agents WHERE ") + kKey + " AND agent_index = ?4");
@@ -332,16 +317,13 @@ std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int lea
   return d;
 }
 
-void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent, const reports::StopRecord& st) {
+void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent, const records::StopRecord& st) {
   if (!has_stops_)
     throw StoreError(db_->Path() + ": a version-1 store opened to read has no stops table; open it to write (Open)");
   sql::Transaction t(*db_);
   RequireAgent(point, learn_seed, agent);
   if (const auto stored = ReadStop(point, learn_seed, agent)) {
-    const bool same = stored->baseline == st.baseline && stored->alpha == st.alpha && stored->block == st.block &&
-                      stored->trials == st.trials && Same(stored->e_value, st.e_value) &&
-                      stored->agent_wins == st.agent_wins && stored->baseline_wins == st.baseline_wins &&
-                      stored->decided == st.decided;
+    const bool same = Same(*stored, st);
     if (!same) {
       throw StoreError(db_->Path() + ": " + Where(point, learn_seed, agent) +
                        ": its adaptive stop is stored with different content; refusing to overwrite");
@@ -355,7 +337,7 @@ void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent,
   t.Commit();
 }
 
-std::optional<reports::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
+std::optional<records::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
   if (!has_stops_) return std::nullopt;  // a version-1 store, read as it is: no adaptive units
   auto s =
       db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
@@ -363,7 +345,7 @@ std::optional<reports::StopRecord> ResultStore::ReadStop(int point, int learn_se
                    kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
-  return reports::StopRecord{
+  return records::StopRecord{
       s.TextAt(0), s.RealAt(1),    static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.RealAt(4), s.IntAt(5),
       s.IntAt(6),  s.IntAt(7) != 0};
 }
@@ -391,7 +373,7 @@ std::optional<std::string> ResultStore::ReadModel(int point, int learn_seed, con
 }
 
 void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent, int trial,
-                             const std::vector<reports::TraceRow>& rows) {
+                             const std::vector<records::TraceRow>& rows) {
   sql::Transaction t(*db_);
   RequireAgent(point, learn_seed, agent);
   auto clear = db_->Prepare(std::string("DELETE FROM traces WHERE ") + kAgentKey + " AND trial_index = ?5");
@@ -408,7 +390,7 @@ void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent
   t.Commit();
 }
 
-std::vector<reports::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent,
+std::vector<records::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent,
                                                       int trial) const {
   auto s =
       db_->Prepare(std::string("SELECT step, robot_x, robot_y, robot_theta, ball_x, ball_y, opp_x, opp_y, behaviour, "
@@ -416,7 +398,7 @@ std::vector<reports::TraceRow> ResultStore::ReadTrace(int point, int learn_seed,
                    kAgentKey + " AND trial_index = ?5 ORDER BY step");
   BindKey(s, run_, point, learn_seed, &agent);
   s.BindInt(5, trial);
-  std::vector<reports::TraceRow> out;
+  std::vector<records::TraceRow> out;
   while (s.Step()) {
     out.push_back({static_cast<int>(s.IntAt(0)), s.RealAt(1), s.RealAt(2), s.RealAt(3), s.RealAt(4), s.RealAt(5),
                    s.RealAt(6), s.RealAt(7), static_cast<int>(s.IntAt(8)), static_cast<int>(s.IntAt(9)),

@@ -9,7 +9,7 @@
 
 namespace mmrl::bench {
 
-std::uint64_t TrialRowHash(int index, const reports::TrialRecord& r) {
+std::uint64_t TrialRowHash(int index, const records::TrialRecord& r) {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&h](const void* data, std::size_t n) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -60,7 +60,7 @@ void WriteSums(sql::Database& db, std::int64_t only_run) {
       (only_run >= 0 ? " WHERE run = ?1" : ""));
   if (only_run >= 0) s.BindInt(1, only_run);
   while (s.Step()) {
-    const reports::TrialRecord r{static_cast<std::uint64_t>(s.IntAt(5)),
+    const records::TrialRecord r{static_cast<std::uint64_t>(s.IntAt(5)),
                                  s.TextAt(6),
                                  s.IntAt(7) != 0,
                                  static_cast<int>(s.IntAt(8)),

@@ -14,7 +14,7 @@ namespace mmrl::bench {
 
 /// One row's hash: FNV-1a over its fields (doubles by their bits, every NaN as one), finalised
 /// with SplitMix64's mixer.
-std::uint64_t TrialRowHash(int index, const reports::TrialRecord& r);
+std::uint64_t TrialRowHash(int index, const records::TrialRecord& r);
 /// 16 hex digits.
 std::string SumHex(std::uint64_t v);
 /// The value of 16 hex digits; StoreError naming `what` for any other text (an edited store).

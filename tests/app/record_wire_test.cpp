@@ -11,32 +11,32 @@
 namespace mmrl::app::wire {
 namespace {
 
-reports::AgentRecord Sample() {
-  reports::AgentRecord a;
+records::AgentRecord Sample() {
+  records::AgentRecord a;
   a.name = "multi-module";
   a.description = "gated \"modules\"\n";
   a.group = "gate";
   a.gated = true;
-  a.paper = reports::PublishedRate{61, 100};
+  a.paper = records::PublishedRate{61, 100};
   a.trials = {{0xfedcba9876543210ull, "caught", true, 117, false, 0.1 + 0.2, std::nextafter(1.0, 2.0)},
               {3, "collided", false, 9, true, std::numeric_limits<double>::quiet_NaN(), -0.0}};
   a.seconds = 1.25;
-  reports::DiagnosticsRecord d;
+  records::DiagnosticsRecord d;
   d.steps = 1000, d.correct = 560, d.confusion = {{1, 2, 3}, {4, 5, 6}, {}};
   d.latencies = {{12, false}, {300, true}};
   d.entropy_sum = 17.5, d.entropy_steps = 999, d.disagree = 42, d.costly = 7;
   a.diagnostics = d;
-  a.stop = reports::StopRecord{"one-module", 0.05, 100, 300, 21.5, 9, 2, true};
+  a.stop = records::StopRecord{"one-module", 0.05, 100, 300, 21.5, 9, 2, true};
   return a;
 }
 
-std::string Bytes(const reports::AgentRecord& a) { return Writer().Agent(a).Bytes(); }
+std::string Bytes(const records::AgentRecord& a) { return Writer().Agent(a).Bytes(); }
 
 TEST(RecordWire, AnAgentRecordRoundTripsBitForBit) {
-  const reports::AgentRecord a = Sample();
+  const records::AgentRecord a = Sample();
   const std::string bytes = Bytes(a);
   Reader r(bytes);
-  const reports::AgentRecord b = r.Agent();
+  const records::AgentRecord b = r.Agent();
   EXPECT_TRUE(r.Done());
   EXPECT_EQ(Bytes(b), bytes) << "encoding what was decoded gives the same bytes";
   EXPECT_EQ(b.name, a.name);
@@ -55,7 +55,7 @@ TEST(RecordWire, AnAgentRecordRoundTripsBitForBit) {
   EXPECT_EQ(b.stop->trials, 300);
   EXPECT_EQ(b.paper->successes, 61);
 
-  reports::AgentRecord bare;
+  records::AgentRecord bare;
   bare.name = "fixed-stop";
   const std::string bare_bytes = Bytes(bare);
   Reader rb(bare_bytes);
@@ -64,11 +64,11 @@ TEST(RecordWire, AnAgentRecordRoundTripsBitForBit) {
 }
 
 TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
-  reports::LearnSeedRecord s;
+  records::LearnSeedRecord s;
   s.index = 4, s.explored_transitions = 123456789012ull, s.heldout_transitions = 5;
   s.plans = {{"stop", "factored", "value-iteration", 12, 130, true, 1e-9, 2e-8, 1 << 20, 0.5}};
   s.cross_logloss = {{0.1, 0.2}, {0.3, 0.4}};
-  reports::SelfAssignmentRecord self;
+  records::SelfAssignmentRecord self;
   self.modules = 2, self.behaviours = 3, self.transitions = 9, self.module_transitions = {5, 4}, self.majority = {1, 2};
   self.purity = {0.8, 0.5}, self.purity_overall = 0.7, self.ari = 0.3, self.score_by_modules = {-10, -5, -6};
   self.proposals = 4, self.iterations = 17, self.truth_gain = -3.25, self.truth_evidence_gain = 1.5, self.seconds = 0.5;
@@ -76,7 +76,7 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   s.self_assignment = self;
   s.explore_seconds = 1, s.plan_seconds = 2, s.eval_seconds = 3;
   s.agents = {Sample()};
-  std::vector<reports::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}},
+  std::vector<records::TraceRow> rows = {{7, 1, 2, 3, 4, 5, 6, 7, 2, -1, {0.25, 0.75}},
                                          {8, 0, 0, 0, 0, 0, 0, 0, 0, 0, {}}};
   const bench::UnitRow u{
       "evaluate 3 00ff:multi-module:fixed", "evaluate", 3, 11, "multi-module", "00000000000000aa", true, 2.5, 500, 7};
@@ -100,7 +100,7 @@ TEST(RecordWire, SeedsTracesAndUnitsRoundTrip) {
   EXPECT_EQ(s2.self_assignment->truth_evidence_gain, 1.5);
   ASSERT_EQ(s2.self_assignment->plans.size(), 1u);
   EXPECT_EQ(s2.self_assignment->plans[0].name, "self-1");
-  EXPECT_FALSE(Reader(Writer().Seed(reports::LearnSeedRecord{}).Bytes()).Seed().self_assignment);
+  EXPECT_FALSE(Reader(Writer().Seed(records::LearnSeedRecord{}).Bytes()).Seed().self_assignment);
   EXPECT_TRUE(s2.agents.empty()) << "a seed travels without its agents (each is a unit of its own)";
   ASSERT_EQ(rows2.size(), 2u);
   EXPECT_EQ(rows2[0].module, -1);
@@ -126,6 +126,55 @@ TEST(RecordWire, AShortOrCorruptMessageIsRefused) {
   const std::string count = Writer().Text("a").Text("b").Text("c").Int(0).Int(1LL << 40).Bytes();  // 2^40 trials
   Reader rc(count);
   EXPECT_THROW(rc.Agent(), std::runtime_error) << "a count beyond the message's bytes";
+}
+
+// Changes one declared field of `r` (the first element of a list, a present optional) so that it
+// differs from what it was.
+template <class T>
+void Perturb(T& v) {
+  if constexpr (records::Record<T>) {
+    bool done = false;
+    records::ForEachField<T>([&](const char*, auto member, const records::Col&) {
+      if (!done) Perturb(v.*member), done = true;
+    });
+  } else if constexpr (records::IsVector<T>::value) {
+    if (v.empty()) v.emplace_back(); else Perturb(v.front());
+  } else if constexpr (records::IsOptional<T>::value) {
+    if (v) v.reset(); else v.emplace();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    v += "x";
+  } else if constexpr (std::is_same_v<T, bool>) {
+    v = !v;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    v = std::isnan(v) ? 0.0 : v + 1;
+  } else {
+    v = v + 1;
+  }
+}
+
+// The declaration drives the wire and the comparison: every declared field of an agent record
+// (and of its trials, diagnostics and stop) is compared, and survives the wire changed.
+TEST(RecordWire, EveryDeclaredFieldIsComparedAndSent) {
+  const records::AgentRecord a = Sample();
+  int fields = 0;
+  records::ForEachField<records::AgentRecord>([&](const char* name, auto member, const records::Col&) {
+    ++fields;
+    records::AgentRecord b = a;
+    Perturb(b.*member);
+    EXPECT_FALSE(records::Same(a, b)) << "a change of field " << name << " goes unseen";
+    const std::string bytes = Bytes(b);
+    Reader r(bytes);
+    EXPECT_TRUE(records::Same(r.Agent(), b)) << "field " << name << " did not survive the wire";
+  });
+  EXPECT_EQ(fields, 9);
+  records::ForEachField<records::TrialRecord>([&](const char* name, auto member, const records::Col&) {
+    records::AgentRecord b = a;
+    Perturb(b.trials[1].*member);
+    EXPECT_FALSE(records::Same(a, b)) << "trial field " << name;
+    const std::string bytes = Bytes(b);
+    Reader r(bytes);
+    EXPECT_TRUE(records::Same(r.Agent(), b)) << "trial field " << name;
+  });
 }
 
 }  // namespace

@@ -58,11 +58,11 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   // Seed 1 cut short: the stop row and only 10 of its 20 trials stored, as a kill between the
   // unit's transactions would leave it.
   sink.SaveRun(0, 1, UnitRun("random", 60), bench::EvaluationSeeds(config, 1));
-  reports::AgentRecord bare;
+  records::AgentRecord bare;
   bare.name = "multi-module";
   store.WriteAgent(0, 1, 0, bare);
-  store.WriteStop(0, 1, "multi-module", reports::StopRecord{"random", 0.05, 10, 20, 31.5, 7, 0, true});
-  std::vector<reports::TrialRecord> ten;
+  store.WriteStop(0, 1, "multi-module", records::StopRecord{"random", 0.05, 10, 20, 31.5, 7, 0, true});
+  std::vector<records::TrialRecord> ten;
   for (std::size_t i = 0; i < 10; ++i) ten.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 0, ten);
   EXPECT_FALSE(sink.LoadRun(0, 1, "multi-module").has_value()) << "10 of the 20 trials its stop names";
@@ -71,7 +71,7 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
       << missing;
   EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
   // Trials past a gap are counted, and the gap named: 19 of 20 stored, trial 10 the one missing.
-  std::vector<reports::TrialRecord> nine;
+  std::vector<records::TrialRecord> nine;
   for (std::size_t i = 11; i < 20; ++i) nine.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 11, nine);
   missing = Unfinished(ReadSweep(store), store);

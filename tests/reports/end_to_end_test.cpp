@@ -175,7 +175,7 @@ TEST(EndToEnd, ReportNumbersFollowFromTheStoredTrials) {
   EXPECT_NE(page.find("<td>multi-module - one-module</td>"), std::string::npos);
 
   // The learning seeds learned different systems.
-  EXPECT_NE(result.seeds[0].transitions, result.seeds[1].transitions);
+  EXPECT_NE(result.seeds[0].explored_transitions, result.seeds[1].explored_transitions);
 
   // One thread and one learning seed: seed 0's trials again, bit for bit.
   bench::ExperimentConfig one = config;

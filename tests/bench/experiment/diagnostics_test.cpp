@@ -45,7 +45,7 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
   // A switch 0 -> 2 that is never identified (censored at the trial's end), and 1 -> 2 is no switch
   // of module.
   trials.push_back(Trial({{1, 1}, {2, 1}, {0, 1}, {0, 1}}, 0));
-  const GateDiagnostics d = Diagnose(trials, *sys, 3);
+  const records::DiagnosticsRecord d = Diagnose(trials, *sys, 3);
   EXPECT_EQ(d.steps, 11);
   EXPECT_EQ(d.correct, 3 + 2 + 2);
   EXPECT_EQ(d.confusion[0][0], 3);
@@ -54,9 +54,9 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
   EXPECT_EQ(d.confusion[1][1], 3);
   EXPECT_EQ(d.confusion[2][1], 1);
   ASSERT_EQ(d.latencies.size(), 2u);
-  EXPECT_EQ(d.latencies[0].steps, 2);
+  EXPECT_EQ(d.latencies[0].time, 2);
   EXPECT_FALSE(d.latencies[0].censored);
-  EXPECT_EQ(d.latencies[1].steps,
+  EXPECT_EQ(d.latencies[1].time,
             1);  // switched at step 2 of a 4-step trial: steps 2 and 3 observed, latencies 0 and 1
   EXPECT_TRUE(d.latencies[1].censored);
   EXPECT_EQ(d.entropy_steps, 11);
@@ -68,12 +68,12 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
 TEST(Diagnose, SwitchingAgainBeforeIdentificationCensors) {
   const auto sys = TinySystem();
   const std::vector<sim::TrialResult> trials = {Trial({{0, 0}, {1, 0}, {0, 0}, {0, 0}})};
-  const GateDiagnostics d = Diagnose(trials, *sys, 3);
+  const records::DiagnosticsRecord d = Diagnose(trials, *sys, 3);
   ASSERT_EQ(d.latencies.size(), 2u);
   EXPECT_TRUE(d.latencies[0].censored);  // 0 -> 1 at step 1, back at step 2 before the agent followed
-  EXPECT_EQ(d.latencies[0].steps, 0) << "only latency 0 (step 1) was observed";
+  EXPECT_EQ(d.latencies[0].time, 0) << "only latency 0 (step 1) was observed";
   EXPECT_FALSE(d.latencies[1].censored);  // back to module 0, already in control
-  EXPECT_EQ(d.latencies[1].steps, 0);
+  EXPECT_EQ(d.latencies[1].time, 0);
 }
 
 TEST(Diagnose, RefusesBriefsOfAnotherSystem) {

@@ -99,7 +99,7 @@ TEST(SweepRunner, LearnsOncePerSeedAndMatchesEachPointRunAlone) {
         EXPECT_EQ(HashResults(sweep.points[p].seeds[k].agents[a].trials), HashResults(alone.seeds[k].agents[a].trials))
             << "point " << p << " seed " << k << " " << alone.seeds[k].agents[a].name;
       }
-      EXPECT_EQ(sweep.points[p].seeds[k].transitions, alone.seeds[k].transitions);
+      EXPECT_EQ(sweep.points[p].seeds[k].explored_transitions, alone.seeds[k].explored_transitions);
     }
   }
   // Evaluation settings of a point apply although its learned system is shared.

@@ -65,19 +65,19 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     auto store = ResultStore::Open(Path(), Identity());
     EXPECT_EQ(version(), "5");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
-    const reports::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
+    const records::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
     store.WriteStop(0, 1, "multi", stop);  // the same again: a no-op
-    reports::StopRecord changed = stop;
+    records::StopRecord changed = stop;
     changed.trials = 5;
     EXPECT_NE(ErrorOf([&] {
                 store.WriteStop(0, 1, "multi", changed);
               }).find("adaptive stop is stored with different content"),
               std::string::npos);
     EXPECT_EQ(store.ReadStop(0, 1, "multi")->trials, 10);
-    reports::LearnSeedRecord self_seed;  // the upgrade made the self_assignments table too
+    records::LearnSeedRecord self_seed;  // the upgrade made the self_assignments table too
     self_seed.index = 7;
-    self_seed.self_assignment = reports::SelfAssignmentRecord{};
+    self_seed.self_assignment = records::SelfAssignmentRecord{};
     self_seed.self_assignment->modules = 2;
     store.WriteLearnSeed(0, self_seed);
     const RunRecord back = store.ReadPoint(0);

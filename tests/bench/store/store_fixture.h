@@ -16,11 +16,11 @@
 namespace mmrl::bench::store_test {
 
 namespace fs = std::filesystem;
-using reports::AgentRecord;
-using reports::DiagnosticsRecord;
-using reports::LearnSeedRecord;
-using reports::RunRecord;
-using reports::TrialRecord;
+using records::AgentRecord;
+using records::DiagnosticsRecord;
+using records::LearnSeedRecord;
+using records::RunRecord;
+using records::TrialRecord;
 
 // A fresh folder per test, removed afterwards.
 class StoreTest : public ::testing::Test {
@@ -107,7 +107,7 @@ inline RunRecord Sample() {
                  std::numeric_limits<double>::quiet_NaN(), 7, 0.5}};
     ls.cross_logloss = {{0.1, 1.0 / 3.0}, {std::numeric_limits<double>::infinity(), -0.0}};
     if (s == 1) {  // one seed self-assigned, the other not: absent stays absent
-      reports::SelfAssignmentRecord a;
+      records::SelfAssignmentRecord a;
       a.modules = 2, a.behaviours = 3, a.transitions = 5000000000ull, a.module_transitions = {3e9, 2e9};
       a.majority = {2, 0}, a.purity = {0.75, 1.0 / 3.0}, a.purity_overall = 0.6, a.ari = -0.01;
       a.score_by_modules = {-1e6, -9.9e5, -9.95e5}, a.truth_gain = -42.5, a.truth_evidence_gain = 7.25,
@@ -122,7 +122,7 @@ inline RunRecord Sample() {
     multi.description = "modules gated by likelihood";
     multi.group = "gate";
     multi.gated = true;
-    multi.paper = reports::PublishedRate{412, 500};
+    multi.paper = records::PublishedRate{412, 500};
     multi.trials = Trials(0, 10);
     multi.seconds = 9.5;
     DiagnosticsRecord d;
@@ -135,7 +135,7 @@ inline RunRecord Sample() {
     d.disagree = 77;
     d.costly = 5;
     multi.diagnostics = d;
-    if (s == 1) multi.stop = reports::StopRecord{"random", 0.05, 5, 10, 1.0 / 3.0 * 1e3, 9, 1, true};
+    if (s == 1) multi.stop = records::StopRecord{"random", 0.05, 5, 10, 1.0 / 3.0 * 1e3, 9, 1, true};
     AgentRecord random;
     random.name = "random";
     random.trials = Trials(100, 4);
