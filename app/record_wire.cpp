@@ -96,14 +96,10 @@ void Reader::Value(T& v) {
     records::ForEachField<T>([&](const char*, auto member, const records::Col&) { Value(v.*member); });
   } else if constexpr (records::IsVector<T>::value) {
     v.resize(Count(*this, Left()));
-    for (auto& e : v) {
-      if constexpr (std::is_same_v<T, std::vector<bool>>) {
-        bool b = false;
-        Value(b);
-        e = b;
-      } else {
-        Value(e);
-      }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      typename T::value_type e{};  // by value: std::vector<bool> has no element references
+      Value(e);
+      v[i] = std::move(e);
     }
   } else if constexpr (records::IsOptional<T>::value) {
     v.reset();

@@ -75,6 +75,17 @@ struct IsOptional : std::false_type {};
 template <class T>
 struct IsOptional<std::optional<T>> : std::true_type {};
 
+/// An optional record (std::optional<R> with R a Record).
+template <class T>
+struct IsOptionalRecord : std::false_type {};
+template <class T>
+struct IsOptionalRecord<std::optional<T>> : std::bool_constant<Record<T>> {};
+/// A list of records (std::vector<R> with R a Record).
+template <class T>
+struct IsRecordList : std::false_type {};
+template <class T>
+struct IsRecordList<std::vector<T>> : std::bool_constant<Record<T>> {};
+
 /// Calls f(name, member pointer, col) for every declared field of R, in declaration order.
 template <Record R, class F>
 void ForEachField(F&& f) {

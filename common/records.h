@@ -2,8 +2,9 @@
 // pipeline that made them (bench/, sim/), so a report can be drawn from trials.csv, from a results
 // store, or from a run just finished alike. The pipeline (bench/experiment) makes them, the store
 // (bench/store) and the MPI wire (app/) carry them, the reports read them: they live in common/ so
-// that no include points up the layers. Each declares its fields once (`Fields`,
-// common/record_fields.h): adding a field is its line there plus the code that computes it.
+// that no include points up the layers. Each record that travels between ranks or is compared with
+// a stored one declares its fields once (`Fields`, common/record_fields.h); RunRecord and Contrast
+// do not yet.
 #pragma once
 
 #include <cstdint>

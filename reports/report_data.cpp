@@ -112,12 +112,8 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
   out += "  \"planning_seed0\": [";
   const auto& plans = r.learn_seeds.empty() ? std::vector<PlanRecord>{} : r.learn_seeds[0].plans;
   for (std::size_t i = 0; i < plans.size(); ++i) {
-    const auto& p = plans[i];
-    out += fmt::format(
-        "{}\n    {{\"module\": {}, \"form\": {}, \"method\": {}, \"iterations\": {}, \"sweeps\": {}, "
-        "\"converged\": {}, \"residual\": {:.3g}, \"error_bound\": {:.3g}, \"nonzeros\": {}, \"seconds\": {:.4f}}}",
-        i ? "," : "", JsonString(p.name), JsonString(p.form), JsonString(p.method), p.iterations, p.sweeps,
-        p.converged ? "true" : "false", p.residual, p.error_bound, p.nonzeros, p.seconds);
+    out += i ? ",\n    " : "\n    ";
+    out += ToJson(plans[i]);
   }
   out += "\n  ],\n  \"agents\": [";
   for (std::size_t i = 0; i < s.agents.size(); ++i) {

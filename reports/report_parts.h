@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/records.h"
+#include "reports/record_json.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {
@@ -26,7 +27,5 @@ std::string MarkdownToHtml(const std::string& markdown, const std::string& title
 std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s);
 /// summary.json's "self_assignment" value ("null" without one).
 std::string SelfAssignmentJson(const RunRecord& r, const Summary& s);
-/// A JSON string literal.
-std::string JsonString(const std::string& s);
 
 }  // namespace mmrl::reports

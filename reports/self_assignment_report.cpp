@@ -120,17 +120,13 @@ std::string SelfAssignmentJson(const RunRecord& r, const Summary& s) {
   for (const auto& seed : r.learn_seeds) {
     if (!seed.self_assignment) continue;
     const SelfAssignmentRecord& rec = *seed.self_assignment;
+    // The record as declared (its modules' plans left out), with the learning seed and the majority
+    // behaviours by name.
     std::string majority = "[";
     for (std::size_t m = 0; m < rec.majority.size(); ++m)
       majority += (m ? ", " : "") + JsonString(Behaviour(r, rec.majority[m]));
-    seeds += fmt::format(
-        "{}\n      {{\"learn_seed\": {}, \"modules\": {}, \"transitions\": {}, \"module_transitions\": {}, "
-        "\"majority\": {}], \"purity\": {}, \"purity_overall\": {:.6g}, \"ari\": {:.6g}, "
-        "\"score_by_modules\": {}, \"truth_gain\": {:.17g}, \"truth_evidence_gain\": {:.17g}, \"proposals\": {}, "
-        "\"iterations\": {}, \"seconds\": {:.6g}}}",
-        first ? "" : ",", seed.index, rec.modules, rec.transitions, list(rec.module_transitions), majority,
-        list(rec.purity), rec.purity_overall, rec.ari, list(rec.score_by_modules), rec.truth_gain,
-        rec.truth_evidence_gain, rec.proposals, rec.iterations, rec.seconds);
+    seeds += fmt::format("{}\n      {{\"learn_seed\": {}, \"majority_behaviours\": {}], {}", first ? "" : ",",
+                         seed.index, majority, ToJson(rec, "plans").substr(1));
     first = false;
   }
   seeds += "\n    ]";

@@ -15,8 +15,8 @@
 
 namespace mmrl::reports {
 
-// The reports read the plain result records of common/records.h (every reports header includes
-// this one): their names, used here without the records:: prefix.
+// The reports read the plain result records of common/records.h (every reports header that uses
+// them includes this one): their names, used here without the records:: prefix.
 using records::AgentRecord;
 using records::Contrast;
 using records::DiagnosticsRecord;

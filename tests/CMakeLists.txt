@@ -64,6 +64,7 @@ add_executable(mmrl_tests
   bench/experiment/scaling_model_test.cpp
   bench/store/result_store_test.cpp
   bench/store/result_store_integrity_test.cpp
+  bench/store/record_table_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp

@@ -25,6 +25,8 @@ namespace mmrl::bench {
 struct LearnSeedResult : records::LearnSeedRecord {
   std::vector<std::uint64_t> module_transitions;  ///< fitted, per module
   std::vector<AgentRun> agents;                   ///< in eval.agents order
+  /// The record's lookup reads its (empty) list: look the runs up in `agents`.
+  const records::AgentRecord* Agent(const std::string&) const = delete;
 };
 
 /// Everything a run produced, with what is needed to reproduce it.

@@ -64,7 +64,9 @@ std::unique_ptr<core::Agent> Make(const std::string& name) {
         Config().spec.Actions().Size(),
         core::DecisionRule{Config().explore.hold_steps, Config().Decisions().change_cap});
   }
-  const bench::AgentContext context{&Config().spec, Learned().system, name == "shuffled-gate" ? GateRuns() : nullptr};
+  const bench::AgentEntry* entry = bench::FindAgent(name);
+  const bench::AgentContext context{&Config().spec, Learned().system,
+                                    entry && entry->needs_gate_runs ? GateRuns() : nullptr};
   return bench::MakeAgent(name, context);
 }
 

@@ -51,6 +51,7 @@
 #include <thread>
 
 #include "bench/store/store_json.h"
+#include "bench/store/store_tables.h"
 #include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
@@ -71,64 +72,19 @@ CREATE TABLE points (run INTEGER NOT NULL, point_index INTEGER NOT NULL, point_i
   PRIMARY KEY (run, point_index), UNIQUE (run, point_id));
 CREATE TABLE contrasts (run INTEGER NOT NULL, point INTEGER NOT NULL, contrast_index INTEGER NOT NULL,
   a TEXT NOT NULL, b TEXT NOT NULL, question TEXT NOT NULL, PRIMARY KEY (run, point, contrast_index));
-CREATE TABLE learn_seeds (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  explored_transitions INTEGER NOT NULL, heldout_transitions INTEGER NOT NULL, cross_logloss TEXT NOT NULL,
-  explore_seconds REAL, plan_seconds REAL, eval_seconds REAL, PRIMARY KEY (run, point, learn_seed));
-CREATE TABLE plans (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  module_index INTEGER NOT NULL, name TEXT NOT NULL, form TEXT NOT NULL, method TEXT NOT NULL,
-  iterations INTEGER NOT NULL, sweeps INTEGER NOT NULL, converged INTEGER NOT NULL, residual REAL,
-  error_bound REAL, nonzeros INTEGER NOT NULL, seconds REAL, PRIMARY KEY (run, point, learn_seed, module_index));
-CREATE TABLE agents (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent_index INTEGER NOT NULL, agent TEXT NOT NULL, description TEXT NOT NULL, agent_group TEXT NOT NULL,
-  paper_successes INTEGER, paper_trials INTEGER, seconds REAL, gated INTEGER NOT NULL DEFAULT 0,
-  PRIMARY KEY (run, point, learn_seed, agent_index), UNIQUE (run, point, learn_seed, agent));
 CREATE TABLE models (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   key TEXT NOT NULL, blob BLOB NOT NULL, PRIMARY KEY (run, point, learn_seed, key));
-CREATE TABLE trials (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent TEXT NOT NULL, trial_index INTEGER NOT NULL, seed INTEGER NOT NULL, outcome TEXT NOT NULL,
-  success INTEGER NOT NULL, steps INTEGER NOT NULL, collided INTEGER NOT NULL, final_ball_distance REAL,
-  final_opponent_distance REAL, UNIQUE (run, point, learn_seed, agent, trial_index));
-CREATE TABLE diagnostics (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent TEXT NOT NULL, steps INTEGER NOT NULL, correct INTEGER NOT NULL, confusion TEXT NOT NULL,
-  entropy_sum REAL, entropy_steps INTEGER NOT NULL, disagree INTEGER NOT NULL, costly INTEGER NOT NULL,
-  PRIMARY KEY (run, point, learn_seed, agent));
-CREATE TABLE latencies (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent TEXT NOT NULL, event_index INTEGER NOT NULL, time INTEGER NOT NULL, censored INTEGER NOT NULL,
-  PRIMARY KEY (run, point, learn_seed, agent, event_index));
-CREATE TABLE traces (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent TEXT NOT NULL, trial_index INTEGER NOT NULL, step INTEGER NOT NULL, robot_x REAL, robot_y REAL,
-  robot_theta REAL, ball_x REAL, ball_y REAL, opp_x REAL, opp_y REAL, behaviour INTEGER NOT NULL,
-  module INTEGER NOT NULL, gates TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent, trial_index, step));
 )sql";
 
 // Added by schema version 3 (upgrading an older store adds them, empty).
 constexpr const char* kVersion3Tables = R"sql(
 CREATE TABLE IF NOT EXISTS run_info (run INTEGER NOT NULL, key TEXT NOT NULL, value TEXT NOT NULL, PRIMARY KEY (run, key));
-CREATE TABLE IF NOT EXISTS units (run INTEGER NOT NULL, unit TEXT NOT NULL, kind TEXT NOT NULL, learn_seed INTEGER NOT NULL,
-  point INTEGER NOT NULL, agent TEXT NOT NULL, learn_key TEXT NOT NULL, adaptive INTEGER NOT NULL, seconds REAL NOT NULL,
-  trials INTEGER NOT NULL, rank INTEGER NOT NULL, PRIMARY KEY (run, unit));
 )sql";
 
 // Added by schema version 4: each agent's trial rows, counted and summed (see VerifyTrials).
 constexpr const char* kVersion4Tables = R"sql(
 CREATE TABLE IF NOT EXISTS trial_sums (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   agent TEXT NOT NULL, trials INTEGER NOT NULL, checksum TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed, agent));
-)sql";
-
-// Added by schema version 5 (upgrading an older store adds it, empty: no run before self-assigned).
-constexpr const char* kVersion5Tables = R"sql(
-CREATE TABLE IF NOT EXISTS self_assignments (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  modules INTEGER NOT NULL, behaviours INTEGER NOT NULL, transitions INTEGER NOT NULL, purity_overall REAL,
-  ari REAL, proposals INTEGER NOT NULL, iterations INTEGER NOT NULL, truth_gain REAL, truth_evidence_gain REAL, seconds REAL, module_transitions TEXT NOT NULL, majority TEXT NOT NULL,
-  purity TEXT NOT NULL, score_by_modules TEXT NOT NULL, PRIMARY KEY (run, point, learn_seed));
-)sql";
-
-// Added by schema version 2 (upgrading a version-1 store adds it, empty).
-constexpr const char* kStopsTable = R"sql(
-CREATE TABLE stops (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
-  agent TEXT NOT NULL, baseline TEXT NOT NULL, alpha REAL NOT NULL, block INTEGER NOT NULL, trials INTEGER NOT NULL,
-  e_value REAL NOT NULL, agent_wins INTEGER NOT NULL, baseline_wins INTEGER NOT NULL, decided INTEGER NOT NULL,
-  PRIMARY KEY (run, point, learn_seed, agent));
 )sql";
 
 std::string HashHex(std::uint64_t h) {
@@ -239,10 +195,9 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     made.Step();
     if (made.IntAt(0) != 0) return db;  // it did: the caller checks the store it made
     db->Exec(kSchema);
-    db->Exec(kStopsTable);
     db->Exec(kVersion3Tables);
     db->Exec(kVersion4Tables);
-    db->Exec(kVersion5Tables);
+    tables::CreateOrUpgrade(*db, kSchemaVersion);  // the tables of result records (store_tables.h)
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
     meta.BindText(1, "schema_version").BindText(2, std::to_string(kSchemaVersion)).Run();
@@ -266,9 +221,8 @@ void UpgradeSchema(sql::Database& db) {
     db.Exec(kVersion4Tables);
     WriteAllTrialSums(db);
   }
-  if (!HasTable(db, "stops")) db.Exec(kStopsTable);
   db.Exec(kVersion3Tables);
-  db.Exec(kVersion5Tables);
+  tables::CreateOrUpgrade(db, kSchemaVersion);  // stops (2), units (3), self_assignments (5), new columns
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
   auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
   has.Step();
@@ -479,26 +433,20 @@ std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
 }
 
 void ResultStore::WriteUnit(const UnitRow& u) {
-  auto s = db_->Prepare(
-      "INSERT OR REPLACE INTO units (run, unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, "
-      "trials, rank) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
-  s.BindInt(1, run_).BindText(2, u.unit).BindText(3, u.kind).BindInt(4, u.learn_seed).BindInt(5, u.point);
-  s.BindText(6, u.agent).BindText(7, u.learn_key).BindInt(8, u.adaptive).BindReal(9, u.seconds).BindInt(10, u.trials);
-  s.BindInt(11, u.rank).Run();
+  const auto& units = tables::Units();
+  auto s = db_->Prepare(units.InsertSql({"run"}, true));
+  s.BindInt(1, run_);
+  units.Bind(s, 2, u);
+  s.Run();
 }
 
 std::vector<UnitRow> ResultStore::ReadUnits() const {
   std::vector<UnitRow> out;
   if (!HasTable(*db_, "units")) return out;
-  auto s = db_->Prepare(
-      "SELECT unit, kind, learn_seed, point, agent, learn_key, adaptive, seconds, trials, rank FROM units "
-      "WHERE run = ?1 ORDER BY rowid");
+  const auto& units = tables::Units();
+  auto s = db_->Prepare("SELECT " + units.SelectList(*db_) + " FROM units WHERE run = ?1 ORDER BY rowid");
   s.BindInt(1, run_);
-  while (s.Step()) {
-    out.push_back({s.TextAt(0), s.TextAt(1), static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.TextAt(4),
-                   s.TextAt(5), s.IntAt(6) != 0, s.RealAt(7), static_cast<long>(s.IntAt(8)),
-                   static_cast<int>(s.IntAt(9))});
-  }
+  while (s.Step()) units.Read(s, 0, out.emplace_back());
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include "bench/store/result_store.h"
 #include "bench/store/store_json.h"
+#include "bench/store/store_tables.h"
 
 namespace mmrl::bench {
 namespace {
@@ -56,69 +57,33 @@ records::RunRecord ResultStore::ReadPoint(int point) const {
   for (const int index : indices) {
     records::LearnSeedRecord ls;
     ls.index = index;
-    auto info = db_->Prepare(
-        "SELECT explored_transitions, heldout_transitions, cross_logloss, explore_seconds, plan_seconds, eval_seconds "
-        "FROM learn_seeds WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
+    const auto& seed_table = tables::LearnSeeds();
+    auto info = db_->Prepare("SELECT " + seed_table.SelectList(*db_) +
+                             " FROM learn_seeds WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
     info.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
-    if (info.Step()) {
-      ls.explored_transitions = static_cast<std::uint64_t>(info.IntAt(0));
-      ls.heldout_transitions = static_cast<std::uint64_t>(info.IntAt(1));
-      ls.cross_logloss = json::ParseDoubleMatrix(info.TextAt(2));
-      ls.explore_seconds = OrZero(info, 3);
-      ls.plan_seconds = OrZero(info, 4);
-      ls.eval_seconds = OrZero(info, 5);
-    }
+    if (info.Step()) seed_table.Read(info, 0, ls);
     if (has_self_) {
-      auto self = db_->Prepare(
-          "SELECT modules, behaviours, transitions, purity_overall, ari, proposals, seconds, module_transitions, "
-          "majority, "
-          "purity, score_by_modules, iterations, truth_gain, truth_evidence_gain FROM self_assignments WHERE run = ?1 "
-          "AND point = ?2 AND learn_seed = ?3");
+      const auto& table = tables::SelfAssignments();
+      auto self = db_->Prepare("SELECT " + table.SelectList(*db_) +
+                               " FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
-      if (self.Step()) {
-        records::SelfAssignmentRecord a;
-        a.modules = static_cast<int>(self.IntAt(0));
-        a.behaviours = static_cast<int>(self.IntAt(1));
-        a.transitions = static_cast<std::uint64_t>(self.IntAt(2));
-        a.purity_overall = OrZero(self, 3);
-        a.ari = OrZero(self, 4);
-        a.proposals = static_cast<int>(self.IntAt(5));
-        a.seconds = OrZero(self, 6);
-        a.module_transitions = json::ParseDoubles(self.TextAt(7));
-        a.majority = json::ParseInts(self.TextAt(8));
-        a.purity = json::ParseDoubles(self.TextAt(9));
-        a.score_by_modules = json::ParseDoubles(self.TextAt(10));
-        a.iterations = static_cast<int>(self.IntAt(11));
-        a.truth_gain = OrZero(self, 12);
-        a.truth_evidence_gain = OrZero(self, 13);
-        ls.self_assignment = std::move(a);
-      }
+      if (self.Step()) table.Read(self, 0, ls.self_assignment.emplace());
     }
-    auto plans = db_->Prepare(
-        "SELECT name, form, method, iterations, sweeps, converged, residual, error_bound, nonzeros, seconds "
-        "FROM plans WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY module_index");
+    const auto& plan_table = tables::Plans();
+    auto plans = db_->Prepare("SELECT " + plan_table.SelectList(*db_) +
+                              " FROM plans WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY module_index");
     plans.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
-    while (plans.Step()) {
-      ls.plans.push_back({plans.TextAt(0), plans.TextAt(1), plans.TextAt(2), static_cast<int>(plans.IntAt(3)),
-                          static_cast<int>(plans.IntAt(4)), plans.IntAt(5) != 0, plans.RealAt(6), plans.RealAt(7),
-                          plans.IntAt(8), OrZero(plans, 9)});
-    }
-    auto agents = db_->Prepare(
-        "SELECT agent, description, agent_group, paper_successes, paper_trials, seconds, gated "
-        "FROM agents WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY agent_index");
+    while (plans.Step()) plan_table.Read(plans, 0, ls.plans.emplace_back());
+    const auto& agent_table = tables::Agents();
+    auto agents = db_->Prepare("SELECT " + agent_table.SelectList(*db_) +
+                               " FROM agents WHERE run = ?1 AND point = ?2 AND learn_seed = ?3 ORDER BY agent_index");
     agents.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
     while (agents.Step()) {
-      records::AgentRecord a;
-      a.name = agents.TextAt(0);
-      a.description = agents.TextAt(1);
-      a.group = agents.TextAt(2);
-      if (!agents.NullAt(3)) a.paper = records::PublishedRate{agents.IntAt(3), agents.IntAt(4)};
-      a.seconds = OrZero(agents, 5);
-      a.gated = agents.IntAt(6) != 0;
+      records::AgentRecord& a = ls.agents.emplace_back();
+      agent_table.Read(agents, 0, a);
       a.trials = ReadTrials(point, index, a.name);
       a.diagnostics = ReadDiagnostics(point, index, a.name);
       a.stop = ReadStop(point, index, a.name);
-      ls.agents.push_back(std::move(a));
     }
     if (r.figure.empty() && !r.figure_agent.empty() && r.figure_trial >= 0) {
       r.figure = ReadTrace(point, index, r.figure_agent, r.figure_trial);

@@ -9,6 +9,7 @@
 
 #include "bench/store/result_store.h"
 #include "bench/store/store_json.h"
+#include "bench/store/store_tables.h"
 #include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
@@ -69,21 +70,17 @@ void ResultStore::WriteLearnSeed(int point, const records::LearnSeedRecord& seed
   sql::Transaction t(*db_);
   if (const auto& a = seed.self_assignment) {
     if (!has_self_) throw StoreError(db_->Path() + ": an older store opened to read has no self_assignments table");
-    auto w = db_->Prepare(
-        "INSERT OR REPLACE INTO self_assignments VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
-        "?15, ?16, ?17)");
+    const auto& self = tables::SelfAssignments();
+    auto w = db_->Prepare(self.InsertSql({"run", "point", "learn_seed"}, true));
     BindKey(w, run_, point, seed.index);
-    w.BindInt(4, a->modules).BindInt(5, a->behaviours).BindInt(6, static_cast<std::int64_t>(a->transitions));
-    w.BindReal(7, a->purity_overall).BindReal(8, a->ari).BindInt(9, a->proposals).BindInt(10, a->iterations);
-    w.BindReal(11, a->truth_gain).BindReal(12, a->truth_evidence_gain).BindReal(13, a->seconds);
-    w.BindText(14, json::Doubles(a->module_transitions)).BindText(15, json::Ints(a->majority));
-    w.BindText(16, json::Doubles(a->purity)).BindText(17, json::Doubles(a->score_by_modules)).Run();
+    self.Bind(w, 4, *a);
+    w.Run();
   }
-  auto s = db_->Prepare("INSERT OR REPLACE INTO learn_seeds VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
-  BindKey(s, run_, point, seed.index);
-  s.BindInt(4, static_cast<std::int64_t>(seed.explored_transitions));
-  s.BindInt(5, static_cast<std::int64_t>(seed.heldout_transitions)).BindText(6, json::Matrix(seed.cross_logloss));
-  s.BindReal(7, seed.explore_seconds).BindReal(8, seed.plan_seconds).BindReal(9, seed.eval_seconds).Run();
+  const auto& seeds = tables::LearnSeeds();
+  auto s = db_->Prepare(seeds.InsertSql({"run", "point"}, true));
+  s.BindInt(1, run_).BindInt(2, point);
+  seeds.Bind(s, 3, seed);
+  s.Run();
   t.Commit();
 }
 
@@ -92,13 +89,13 @@ void ResultStore::WritePlans(int point, int learn_seed, const std::vector<record
   auto clear = db_->Prepare(std::string("DELETE FROM plans WHERE ") + kKey);
   BindKey(clear, run_, point, learn_seed);
   clear.Run();
-  auto add = db_->Prepare("INSERT INTO plans VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+  const auto& table = tables::Plans();
+  auto add = db_->Prepare(table.InsertSql({"run", "point", "learn_seed", "module_index"}));
   for (std::size_t i = 0; i < plans.size(); ++i) {
-    const auto& p = plans[i];
     BindKey(add, run_, point, learn_seed);
-    add.BindInt(4, static_cast<std::int64_t>(i)).BindText(5, p.name).BindText(6, p.form).BindText(7, p.method);
-    add.BindInt(8, p.iterations).BindInt(9, p.sweeps).BindInt(10, p.converged).BindReal(11, p.residual);
-    add.BindReal(12, p.error_bound).BindInt(13, p.nonzeros).BindReal(14, p.seconds).Run();
+    add.BindInt(4, static_cast<std::int64_t>(i));
+    table.Bind(add, 5, plans[i]);
+    add.Run();
   }
   t.Commit();
 }
@@ -113,11 +110,12 @@ void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const r
     throw StoreError(db_->Path() + ": " + Where(point, learn_seed, "") + ": agent " + std::to_string(agent_index) +
                      " is stored as '" + find.TextAt(0) + "', not '" + a.name + "'");
   }
-  auto s = db_->Prepare("INSERT OR REPLACE INTO agents VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  const auto& agents = tables::Agents();
+  auto s = db_->Prepare(agents.InsertSql({"run", "point", "learn_seed", "agent_index"}, true));
   BindKey(s, run_, point, learn_seed);
-  s.BindInt(4, agent_index).BindText(5, a.name).BindText(6, a.description).BindText(7, a.group);
-  if (a.paper) s.BindInt(8, a.paper->successes).BindInt(9, a.paper->trials);
-  s.BindReal(10, a.seconds).BindInt(11, a.gated ? 1 : 0).Run();
+  s.BindInt(4, agent_index);
+  agents.Bind(s, 5, a);
+  s.Run();
   t.Commit();
 }
 
@@ -135,24 +133,16 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
   sql::Transaction t(*db_);
   RequireAgent(point, learn_seed, agent);
   const int end = first_trial + static_cast<int>(trials.size());
+  const auto& table = tables::Trials();
   std::map<int, TrialRecord> stored;
   {
-    auto old = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, "
-                                        "final_ball_distance, final_opponent_distance FROM trials WHERE ") +
-                            kAgentKey + " AND trial_index >= ?5 AND trial_index < ?6");
+    auto old = db_->Prepare("SELECT trial_index, " + table.SelectList(*db_) + " FROM trials WHERE " + kAgentKey +
+                            " AND trial_index >= ?5 AND trial_index < ?6");
     BindKey(old, run_, point, learn_seed, &agent);
     old.BindInt(5, first_trial).BindInt(6, end);
-    while (old.Step()) {
-      stored[static_cast<int>(old.IntAt(0))] = {static_cast<std::uint64_t>(old.IntAt(1)),
-                                                old.TextAt(2),
-                                                old.IntAt(3) != 0,
-                                                static_cast<int>(old.IntAt(4)),
-                                                old.IntAt(5) != 0,
-                                                old.RealAt(6),
-                                                old.RealAt(7)};
-    }
+    while (old.Step()) table.Read(old, 1, stored[static_cast<int>(old.IntAt(0))]);
   }
-  auto add = db_->Prepare("INSERT INTO trials VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  auto add = db_->Prepare(table.InsertSql({"run", "point", "learn_seed", "agent", "trial_index"}));
   std::uint64_t sum = 0;
   std::int64_t added = 0;
   for (int i = first_trial; i < end; ++i) {
@@ -166,9 +156,9 @@ void ResultStore::WriteTrials(int point, int learn_seed, const std::string& agen
       continue;
     }
     BindKey(add, run_, point, learn_seed, &agent);
-    add.BindInt(5, i).BindInt(6, static_cast<std::int64_t>(r.seed)).BindText(7, r.outcome).BindInt(8, r.success);
-    add.BindInt(9, r.steps).BindInt(10, r.collided).BindReal(11, r.final_ball_distance);
-    add.BindReal(12, r.final_opponent_distance).Run();
+    add.BindInt(5, i);
+    table.Bind(add, 6, r);
+    add.Run();
     sum += TrialRowHash(i, r);
     ++added;
   }
@@ -194,20 +184,14 @@ std::optional<std::pair<std::int64_t, std::uint64_t>> ResultStore::StoredSum(int
 
 void ResultStore::SumTrials(int point, int learn_seed, const std::string& agent, std::int64_t& rows,
                             std::uint64_t& sum) const {
-  auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
-                                    "final_opponent_distance FROM trials WHERE ") +
-                        kAgentKey);
+  const auto& table = tables::Trials();
+  auto s = db_->Prepare("SELECT trial_index, " + table.SelectList(*db_) + " FROM trials WHERE " + kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   rows = 0;
   sum = 0;
   while (s.Step()) {
-    const TrialRecord r{static_cast<std::uint64_t>(s.IntAt(1)),
-                        s.TextAt(2),
-                        s.IntAt(3) != 0,
-                        static_cast<int>(s.IntAt(4)),
-                        s.IntAt(5) != 0,
-                        s.RealAt(6),
-                        s.RealAt(7)};
+    TrialRecord r;
+    table.Read(s, 1, r);
     sum += TrialRowHash(static_cast<int>(s.IntAt(0)), r);
     ++rows;
   }
@@ -258,15 +242,12 @@ std::vector<TrialCount> ResultStore::TrialCounts() const {
 
 std::vector<TrialRecord> ResultStore::ReadTrials(int point, int learn_seed, const std::string& agent) const {
   VerifyTrials(point, learn_seed, agent);
-  auto s = db_->Prepare(std::string("SELECT trial_index, seed, outcome, success, steps, collided, final_ball_distance, "
-                                    "final_opponent_distance FROM trials WHERE ") +
-                        kAgentKey + " ORDER BY trial_index");
+  const auto& table = tables::Trials();
+  auto s = db_->Prepare("SELECT trial_index, " + table.SelectList(*db_) + " FROM trials WHERE " + kAgentKey +
+                        " ORDER BY trial_index");
   BindKey(s, run_, point, learn_seed, &agent);
   std::vector<TrialRecord> out;
-  while (s.Step() && s.IntAt(0) == static_cast<std::int64_t>(out.size())) {
-    out.push_back({static_cast<std::uint64_t>(s.IntAt(1)), s.TextAt(2), s.IntAt(3) != 0, static_cast<int>(s.IntAt(4)),
-                   s.IntAt(5) != 0, s.RealAt(6), s.RealAt(7)});
-  }
+  while (s.Step() && s.IntAt(0) == static_cast<std::int64_t>(out.size())) table.Read(s, 1, out.emplace_back());
   return out;
 }
 
@@ -280,40 +261,35 @@ void ResultStore::WriteDiagnostics(int point, int learn_seed, const std::string&
     }
     return;
   }
-  auto s = db_->Prepare("INSERT INTO diagnostics VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  const auto& table = tables::Diagnostics();
+  auto s = db_->Prepare(table.InsertSql({"run", "point", "learn_seed", "agent"}));
   BindKey(s, run_, point, learn_seed, &agent);
-  s.BindInt(5, d.steps).BindInt(6, d.correct).BindText(7, json::Matrix(d.confusion)).BindReal(8, d.entropy_sum);
-  s.BindInt(9, d.entropy_steps).BindInt(10, d.disagree).BindInt(11, d.costly).Run();
-  auto lat = db_->Prepare("INSERT INTO latencies VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  table.Bind(s, 5, d);
+  s.Run();
+  const auto& latencies = tables::Latencies();
+  auto lat = db_->Prepare(latencies.InsertSql({"run", "point", "learn_seed", "agent", "event_index"}));
   for (std::size_t i = 0; i < d.latencies.size(); ++i) {
     BindKey(lat, run_, point, learn_seed, &agent);
-    lat.BindInt(5, static_cast<std::int64_t>(i))
-        .BindInt(6, d.latencies[i].time)
-        .BindInt(7, d.latencies[i].censored)
-        .Run();
+    lat.BindInt(5, static_cast<std::int64_t>(i));
+    latencies.Bind(lat, 6, d.latencies[i]);
+    lat.Run();
   }
   t.Commit();
 }
 
 std::optional<DiagnosticsRecord> ResultStore::ReadDiagnostics(int point, int learn_seed,
                                                               const std::string& agent) const {
-  auto s = db_->Prepare(std::string("SELECT steps, correct, confusion, entropy_sum, entropy_steps, disagree, costly "
-                                    "FROM diagnostics WHERE ") +
-                        kAgentKey);
+  const auto& table = tables::Diagnostics();
+  auto s = db_->Prepare("SELECT " + table.SelectList(*db_) + " FROM diagnostics WHERE " + kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
   DiagnosticsRecord d;
-  d.steps = s.IntAt(0);
-  d.correct = s.IntAt(1);
-  d.confusion = json::ParseLongMatrix(s.TextAt(2));
-  d.entropy_sum = s.RealAt(3);
-  d.entropy_steps = s.IntAt(4);
-  d.disagree = s.IntAt(5);
-  d.costly = s.IntAt(6);
-  auto lat =
-      db_->Prepare(std::string("SELECT time, censored FROM latencies WHERE ") + kAgentKey + " ORDER BY event_index");
+  table.Read(s, 0, d);
+  const auto& latencies = tables::Latencies();
+  auto lat = db_->Prepare("SELECT " + latencies.SelectList(*db_) + " FROM latencies WHERE " + kAgentKey +
+                          " ORDER BY event_index");
   BindKey(lat, run_, point, learn_seed, &agent);
-  while (lat.Step()) d.latencies.push_back({static_cast<int>(lat.IntAt(0)), lat.IntAt(1) != 0});
+  while (lat.Step()) latencies.Read(lat, 0, d.latencies.emplace_back());
   return d;
 }
 
@@ -330,24 +306,23 @@ void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent,
     }
     return;
   }
-  auto s = db_->Prepare("INSERT INTO stops VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  const auto& table = tables::Stops();
+  auto s = db_->Prepare(table.InsertSql({"run", "point", "learn_seed", "agent"}));
   BindKey(s, run_, point, learn_seed, &agent);
-  s.BindText(5, st.baseline).BindReal(6, st.alpha).BindInt(7, st.block).BindInt(8, st.trials).BindReal(9, st.e_value);
-  s.BindInt(10, st.agent_wins).BindInt(11, st.baseline_wins).BindInt(12, st.decided ? 1 : 0).Run();
+  table.Bind(s, 5, st);
+  s.Run();
   t.Commit();
 }
 
 std::optional<records::StopRecord> ResultStore::ReadStop(int point, int learn_seed, const std::string& agent) const {
   if (!has_stops_) return std::nullopt;  // a version-1 store, read as it is: no adaptive units
-  auto s =
-      db_->Prepare(std::string("SELECT baseline, alpha, block, trials, e_value, agent_wins, baseline_wins, decided "
-                               "FROM stops WHERE ") +
-                   kAgentKey);
+  const auto& table = tables::Stops();
+  auto s = db_->Prepare("SELECT " + table.SelectList(*db_) + " FROM stops WHERE " + kAgentKey);
   BindKey(s, run_, point, learn_seed, &agent);
   if (!s.Step()) return std::nullopt;
-  return records::StopRecord{
-      s.TextAt(0), s.RealAt(1),    static_cast<int>(s.IntAt(2)), static_cast<int>(s.IntAt(3)), s.RealAt(4), s.IntAt(5),
-      s.IntAt(6),  s.IntAt(7) != 0};
+  records::StopRecord out;
+  table.Read(s, 0, out);
+  return out;
 }
 
 void ResultStore::WriteModel(int point, int learn_seed, const std::string& key, const std::string& bytes) {
@@ -379,31 +354,26 @@ void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent
   auto clear = db_->Prepare(std::string("DELETE FROM traces WHERE ") + kAgentKey + " AND trial_index = ?5");
   BindKey(clear, run_, point, learn_seed, &agent);
   clear.BindInt(5, trial).Run();
-  auto add =
-      db_->Prepare("INSERT INTO traces VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
+  const auto& table = tables::Traces();
+  auto add = db_->Prepare(table.InsertSql({"run", "point", "learn_seed", "agent", "trial_index"}));
   for (const auto& r : rows) {
     BindKey(add, run_, point, learn_seed, &agent);
-    add.BindInt(5, trial).BindInt(6, r.step).BindReal(7, r.robot_x).BindReal(8, r.robot_y).BindReal(9, r.robot_theta);
-    add.BindReal(10, r.ball_x).BindReal(11, r.ball_y).BindReal(12, r.opp_x).BindReal(13, r.opp_y);
-    add.BindInt(14, r.behaviour).BindInt(15, r.module).BindText(16, json::Doubles(r.gates)).Run();
+    add.BindInt(5, trial);
+    table.Bind(add, 6, r);
+    add.Run();
   }
   t.Commit();
 }
 
 std::vector<records::TraceRow> ResultStore::ReadTrace(int point, int learn_seed, const std::string& agent,
                                                       int trial) const {
-  auto s =
-      db_->Prepare(std::string("SELECT step, robot_x, robot_y, robot_theta, ball_x, ball_y, opp_x, opp_y, behaviour, "
-                               "module, gates FROM traces WHERE ") +
-                   kAgentKey + " AND trial_index = ?5 ORDER BY step");
+  const auto& table = tables::Traces();
+  auto s = db_->Prepare("SELECT " + table.SelectList(*db_) + " FROM traces WHERE " + kAgentKey +
+                        " AND trial_index = ?5 ORDER BY step");
   BindKey(s, run_, point, learn_seed, &agent);
   s.BindInt(5, trial);
   std::vector<records::TraceRow> out;
-  while (s.Step()) {
-    out.push_back({static_cast<int>(s.IntAt(0)), s.RealAt(1), s.RealAt(2), s.RealAt(3), s.RealAt(4), s.RealAt(5),
-                   s.RealAt(6), s.RealAt(7), static_cast<int>(s.IntAt(8)), static_cast<int>(s.IntAt(9)),
-                   json::ParseDoubles(s.TextAt(10))});
-  }
+  while (s.Step()) table.Read(s, 0, out.emplace_back());
   return out;
 }
 

@@ -118,6 +118,11 @@ Statement& Statement::BindInt(int i, std::int64_t v) {
   return *this;
 }
 
+Statement& Statement::BindNull(int i) {
+  if (sqlite3_bind_null(stmt_, i) != SQLITE_OK) Fail(db_, "bind");
+  return *this;
+}
+
 Statement& Statement::BindReal(int i, double v) {
   if (sqlite3_bind_double(stmt_, i, v) != SQLITE_OK) Fail(db_, "bind");
   return *this;

@@ -38,6 +38,7 @@ class Statement {
   Statement& BindReal(int i, double v);  ///< NaN is stored as NULL (SQLite's rule); RealAt reads NULL as NaN
   Statement& BindText(int i, std::string_view v);
   Statement& BindBlob(int i, std::string_view bytes);
+  Statement& BindNull(int i);
   /// Runs to the next row: true when there is one, false when done.
   bool Step();
   /// Runs a statement that returns no rows.

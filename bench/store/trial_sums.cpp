@@ -6,6 +6,9 @@
 #include <limits>
 #include <map>
 #include <tuple>
+#include <type_traits>
+
+#include "bench/store/store_tables.h"
 
 namespace mmrl::bench {
 
@@ -16,18 +19,20 @@ std::uint64_t TrialRowHash(int index, const records::TrialRecord& r) {
     for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
   };
   auto mix_int = [&mix](std::int64_t v) { mix(&v, sizeof v); };
-  auto mix_real = [&mix](double v) {
-    if (std::isnan(v)) v = std::numeric_limits<double>::quiet_NaN();
-    mix(&v, sizeof v);
-  };
   mix_int(index);
-  mix_int(static_cast<std::int64_t>(r.seed));
-  mix(r.outcome.data(), r.outcome.size() + 1);
-  mix_int(r.success);
-  mix_int(r.steps);
-  mix_int(r.collided);
-  mix_real(r.final_ball_distance);
-  mix_real(r.final_opponent_distance);
+  records::ForEachField<records::TrialRecord>([&](const char*, auto member, const records::Col&) {
+    using T = std::remove_cvref_t<decltype(r.*member)>;
+    if constexpr (std::is_floating_point_v<T>) {
+      double v = r.*member;
+      if (std::isnan(v)) v = std::numeric_limits<double>::quiet_NaN();
+      mix(&v, sizeof v);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      mix((r.*member).data(), (r.*member).size() + 1);
+    } else {
+      static_assert(std::is_integral_v<T>, "a trial field the checksum does not know");
+      mix_int(static_cast<std::int64_t>(r.*member));
+    }
+  });
   h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
   h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
   return h ^ (h >> 31);
@@ -54,19 +59,13 @@ namespace {
 void WriteSums(sql::Database& db, std::int64_t only_run) {
   using Key = std::tuple<std::int64_t, std::int64_t, std::int64_t, std::string>;
   std::map<Key, std::pair<std::int64_t, std::uint64_t>> sums;
-  auto s = db.Prepare(
-      std::string("SELECT run, point, learn_seed, agent, trial_index, seed, outcome, success, steps, collided, "
-                  "final_ball_distance, final_opponent_distance FROM trials") +
-      (only_run >= 0 ? " WHERE run = ?1" : ""));
+  const auto& trials = tables::Trials();
+  auto s = db.Prepare("SELECT run, point, learn_seed, agent, trial_index, " + trials.SelectList(db) + " FROM trials" +
+                      (only_run >= 0 ? " WHERE run = ?1" : ""));
   if (only_run >= 0) s.BindInt(1, only_run);
   while (s.Step()) {
-    const records::TrialRecord r{static_cast<std::uint64_t>(s.IntAt(5)),
-                                 s.TextAt(6),
-                                 s.IntAt(7) != 0,
-                                 static_cast<int>(s.IntAt(8)),
-                                 s.IntAt(9) != 0,
-                                 s.RealAt(10),
-                                 s.RealAt(11)};
+    records::TrialRecord r;
+    trials.Read(s, 5, r);
     auto& [rows, sum] = sums[{s.IntAt(0), s.IntAt(1), s.IntAt(2), s.TextAt(3)}];
     ++rows;
     sum += TrialRowHash(static_cast<int>(s.IntAt(4)), r);

@@ -12,8 +12,10 @@
 
 namespace mmrl::bench {
 
-/// One row's hash: FNV-1a over its fields (doubles by their bits, every NaN as one), finalised
-/// with SplitMix64's mixer.
+/// One row's hash: FNV-1a over its index and its declared fields in order (whole numbers as
+/// 64-bit integers, text with its terminating zero, doubles by their bits, every NaN as one),
+/// finalised with SplitMix64's mixer. A field added to TrialRecord enters the hash: the upgrade
+/// that adds its column must then recompute the sums of the rows already stored.
 std::uint64_t TrialRowHash(int index, const records::TrialRecord& r);
 /// 16 hex digits.
 std::string SumHex(std::uint64_t v);

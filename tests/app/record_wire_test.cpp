@@ -167,14 +167,24 @@ TEST(RecordWire, EveryDeclaredFieldIsComparedAndSent) {
     EXPECT_TRUE(records::Same(r.Agent(), b)) << "field " << name << " did not survive the wire";
   });
   EXPECT_EQ(fields, 9);
-  records::ForEachField<records::TrialRecord>([&](const char* name, auto member, const records::Col&) {
-    records::AgentRecord b = a;
-    Perturb(b.trials[1].*member);
-    EXPECT_FALSE(records::Same(a, b)) << "trial field " << name;
-    const std::string bytes = Bytes(b);
-    Reader r(bytes);
-    EXPECT_TRUE(records::Same(r.Agent(), b)) << "trial field " << name;
-  });
+  // Each field of the nested records too: a trial, the diagnostics, the adaptive stop.
+  const auto nested = [&](auto record_tag, auto pick) {
+    using R = decltype(record_tag);
+    records::ForEachField<R>([&](const char* name, auto member, const records::Col&) {
+      records::AgentRecord b = a;
+      Perturb(pick(b).*member);
+      EXPECT_FALSE(records::Same(a, b)) << "nested field " << name;
+      const std::string bytes = Bytes(b);
+      Reader r(bytes);
+      EXPECT_TRUE(records::Same(r.Agent(), b)) << "nested field " << name;
+    });
+  };
+  nested(records::TrialRecord{}, [](records::AgentRecord& r) -> records::TrialRecord& { return r.trials[1]; });
+  nested(records::DiagnosticsRecord{},
+         [](records::AgentRecord& r) -> records::DiagnosticsRecord& { return *r.diagnostics; });
+  nested(records::StopRecord{}, [](records::AgentRecord& r) -> records::StopRecord& { return *r.stop; });
+  nested(records::TimeToEvent{},
+         [](records::AgentRecord& r) -> records::TimeToEvent& { return r.diagnostics->latencies[0]; });
 }
 
 }  // namespace

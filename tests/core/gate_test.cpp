@@ -118,8 +118,8 @@ TEST(GateRegistry, BuildsRegisteredGatesAndRefusesOthers) {
   EXPECT_THROW(MakeGate(4, c), ParameterError);
 }
 
-// The help of gate.kind and docs/gates.md are read from the registry rows: every registered gate
-// is named in both, with its own description in the help.
+// Every registered gate has its row in docs/gates.md (the test that fails when a gate is added
+// without one) and is named in the help of gate.kind, which is built from the same rows.
 TEST(GateRegistry, EveryRegisteredGateIsInTheHelpAndTheDocs) {
   std::ifstream in(std::string(MMRL_SOURCE_DIR) + "/docs/gates.md");
   ASSERT_TRUE(in) << "docs/gates.md is missing";
