@@ -9,9 +9,10 @@
 //     }
 //   };
 //
-// A visitor is called as v(name, member pointer, Col). Today that one list drives the MPI wire
-// (app/record_wire.cpp) and the comparison of a stored record with a new one (Same, below); the
-// store's columns, the JSON and the CSV are still written by hand (docs/extending.md). Member
+// A visitor is called as v(name, member pointer, Col). That one list drives the MPI wire
+// (app/record_wire.cpp), the store's tables (bench/store/record_table.h: create, insert, read,
+// upgrade), the comparison of a stored record with a new one (Same, below) and the records' JSON
+// (reports/record_json.h); the CSVs keep hand-written columns (docs/extending.md). Member
 // types: bool, int, long, std::uint64_t, double, std::string, vectors of them (and of vectors),
 // and other records, alone (std::optional) or in vectors.
 #pragma once

@@ -152,6 +152,7 @@ struct PlanRecord {
   double error_bound = 0.0;  ///< guaranteed max |V - V*| from the residual
   long nonzeros = 0;
   double seconds = 0.0;
+  long states = 0;  ///< states of the model planned (ball cells x opponent cells [x heading sectors])
 
   template <class V>
   static void Fields(V& v) {
@@ -165,6 +166,7 @@ struct PlanRecord {
     v("error_bound", &PlanRecord::error_bound, Col("guaranteed max |V - V*| from the residual"));
     v("nonzeros", &PlanRecord::nonzeros, Col("stored transition entries over all actions"));
     v("seconds", &PlanRecord::seconds, Col("build and solve", "s").OrZero());
+    v("states", &PlanRecord::states, Col("states of the model planned (ball x opponent [x heading] cells)"));
   }
 };
 

@@ -131,15 +131,17 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   ParallelFor(static_cast<int>(local.size()), threads, [&](int i) {
     core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
     const auto start = std::chrono::steady_clock::now();
-    long nonzeros = 0;
+    long nonzeros = 0, states = 0;
     solver::ValueIterationResult vi;
     if (config.planner.form == "explicit") {
       solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
+      states = mdp.States();
       vi = Solve(mdp, config);
     } else {
       solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
+      states = mdp.States();
       vi = Solve(mdp, config);
     }
     module.Q = std::move(vi.Q);
@@ -154,7 +156,8 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
                 vi.residual,
                 vi.error_bound,
                 nonzeros,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                states};
   });
   if (stats) *stats = std::move(local);
   return system;

@@ -41,7 +41,10 @@ TEST(HeadingPipeline, ExploresFitsAndPlansTheThreeFactors) {
   ASSERT_EQ(sys.modules[0].opponent->Contexts(), cells.Contexts());
   EXPECT_EQ(sys.modules[0].Q.rows(), cells.States());
   EXPECT_EQ(sys.pooled.Q.rows(), cells.States());
-  for (const auto& plan : learned.plans) EXPECT_TRUE(plan.converged) << plan.name;
+  for (const auto& plan : learned.plans) {
+    EXPECT_TRUE(plan.converged) << plan.name;
+    EXPECT_EQ(plan.states, cells.States()) << plan.name << ": the triples (ball, heading, opponent) were planned";
+  }
 }
 
 TEST(HeadingPipeline, SameResultsAtAnyThreadCountAndTheCeilingScoresTheLearnedModels) {

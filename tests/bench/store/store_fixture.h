@@ -102,7 +102,7 @@ inline RunRecord Sample() {
     ls.index = s;
     ls.explored_transitions = 0x8000000000000001ull + static_cast<std::uint64_t>(s);
     ls.heldout_transitions = 12345;
-    ls.plans = {{"m_chase", "factored", "value-iteration", 40, 41, true, 1e-9, 2e-8, 42000000, 0.125},
+    ls.plans = {{"m_chase", "factored", "value-iteration", 40, 41, true, 1e-9, 2e-8, 42000000, 0.125, 1156},
                 {"m_block", "explicit", "policy-iteration", 3, 90, false, std::numeric_limits<double>::infinity(),
                  std::numeric_limits<double>::quiet_NaN(), 7, 0.5}};
     ls.cross_logloss = {{0.1, 1.0 / 3.0}, {std::numeric_limits<double>::infinity(), -0.0}};
@@ -184,7 +184,8 @@ inline std::string Text(const RunRecord& r) {
     }
     for (const auto& p : ls.plans) {
       o << "plan " << p.name << ' ' << p.form << ' ' << p.method << ' ' << p.iterations << ' ' << p.sweeps << ' '
-        << p.converged << ' ' << p.residual << ' ' << p.error_bound << ' ' << p.nonzeros << ' ' << p.seconds << '\n';
+        << p.converged << ' ' << p.residual << ' ' << p.error_bound << ' ' << p.nonzeros << ' ' << p.seconds << ' '
+          << p.states << '\n';
     }
     for (const auto& a : ls.agents) {
       o << "agent " << a.name << '|' << a.description << '|' << a.group << '|' << a.gated << '|' << a.seconds << '|'
