@@ -22,7 +22,21 @@ SWEEPS = {  # sweep name -> (config stem of the grid's JSON names, camera, decis
     "persistent-16x8-held": ("persistent", "16x8", 30),
     "paper-16x8-held": ("paper", "16x8", 30),
 }
-GATES = ["multi-module", "likelihood-gate", "filter-gate", "filter-qmdp"]
+
+
+def gated_agents(learning):
+    """The gated agents the sweeps evaluated, in the order the tool lists them (sweep.json's
+    gated_agents, which the agent registry decides): the study names no agent itself."""
+    out = []
+    for sweep in SWEEPS:
+        path = os.path.join(learning, sweep, "sweep.json")
+        if os.path.exists(path):
+            with open(path) as f:
+                out += [g for g in json.load(f)["gated_agents"] if g not in out]
+    return out
+
+
+GATES = []  # set from the sweeps' own sweep.json in main()
 CONTRASTS = ["multi-module - one-module", "multi-module - best:fixed", "oracle - best:fixed",
              "oracle - multi-module", "multi-module - shuffled-gate", "best:gate - multi-module"]
 
@@ -229,6 +243,7 @@ def held_vs_every(rows, store):
 
 def main():
     learning, grid = sys.argv[1], sys.argv[2]
+    GATES[:] = gated_agents(learning)
     rows = cells(learning, grid)
     if len(sys.argv) > 3:
         with open(os.path.join(learning, "held_vs_every.md"), "w") as f:
