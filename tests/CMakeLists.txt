@@ -95,6 +95,14 @@ add_test(NAME Docs.QuickExamplesRunAsWritten
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/docs_commands_work)
 set_tests_properties(Docs.QuickExamplesRunAsWritten PROPERTIES TIMEOUT 600)
+# docs/extending.md's gate recipe built as written against this build's core library (not under the
+# sanitizers, whose libraries need their runtime linked in).
+if(NOT MMRL_SANITIZE)
+  add_test(NAME Recipes.AGateFromTheRecipeBuildsRegistersAndRuns
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipe_gate_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/recipe_gate_work
+            ${CMAKE_CXX_COMPILER} $<TARGET_FILE:mmrl_core> $<TARGET_FILE:mmrl_solver> $<TARGET_FILE:mmrl_common>)
+  set_tests_properties(Recipes.AGateFromTheRecipeBuildsRegistersAndRuns PROPERTIES TIMEOUT 300)
+endif()
 add_test(NAME Trust.CrashesAtEveryWriteBoundaryResumeToTheSameRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/fault_injection_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/fault_injection_work)
