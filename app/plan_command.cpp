@@ -1,5 +1,9 @@
 #include "app/plan_command.h"
 
+#include <CLI/CLI.hpp>
+
+#include "app/cli_checks.h"
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -162,6 +166,48 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
   fmt::print("{}: module '{}' of {} ({} states, {} actions) written; solve it with mmrl plan --mdp {} --gamma {}\n",
              out, module, path, mdp.States(), mdp.Actions(), out, config.planner.vi.discount);
   return 0;
+}
+
+
+CLI::App* AddPlanCommand(CLI::App& app, PlanRequest& request) {
+  auto* plan = app.add_subcommand("plan",
+                                  "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
+                                  "print sweeps, time per sweep, time to converge, the error bound and peak memory");
+  plan->add_option("--mdp", request.mdp_dir,
+                   "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
+      ->required();
+  plan->add_option("--method", request.method, "value-iteration or policy-iteration")->capture_default_str();
+  plan->add_option("--form", request.form,
+                   "factored (Kronecker factors), explicit (joint matrices,\n"
+                   "our CSR sweep) or explicit-cholmod (joint matrices, cholmod_sdmult)")
+      ->capture_default_str();
+  plan->add_option("--gamma", request.discount, "discount")->capture_default_str();
+  plan->add_option("--tolerance", request.tolerance, "stop when the Bellman residual is below this")
+      ->capture_default_str();
+  plan->add_option("--max-iterations", request.max_iterations, "sweep (or improvement) cap")
+      ->capture_default_str()
+      ->check(PositiveNumber());
+  plan->add_option("--threads,-j", request.threads, "workers for a sweep's blocks (0 = all cores)")
+      ->capture_default_str()
+      ->check(ThreadCount());
+  plan->add_flag("--json", request.json, "one JSON object; keys name their units (ms_per_sweep, peak_rss_mib)");
+  plan->add_option("--save-v", request.save_v, "write V as raw float64 in state order s = b * no + o");
+  return plan;
+}
+
+CLI::App* AddExportMdpCommand(CLI::App& app, ExportMdpRequest& request) {
+  auto* export_mdp = app.add_subcommand("export-mdp",
+                                        "Explore and fit a config, then write one module's model in the\n"
+                                        "benchmark MDP format (so other solvers can run on it)");
+  export_mdp->add_option("config", request.config, "YAML config file")->required();
+  export_mdp->add_option("overrides", request.overrides, "dotted key=value overrides");
+  export_mdp->add_option("--module", request.module, "module name (a behaviour, e.g. stop) or pooled")
+      ->capture_default_str();
+  export_mdp->add_option("--out,-o", request.out, "output folder")->required();
+  export_mdp->add_flag("--joint", request.with_joint,
+                       "also write the explicit joint matrices P_<a>.mtx (K^4 entries each)");
+  export_mdp->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(ThreadCount());
+  return export_mdp;
 }
 
 }  // namespace mmrl::app

@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace mmrl::app {
 
 /// What `mmrl plan` was asked.
@@ -20,8 +24,22 @@ struct PlanRequest {
   std::string save_v;  ///< raw float64 V in state order, when set
 };
 
+/// Declares `mmrl plan` and its options on `app`.
+CLI::App* AddPlanCommand(CLI::App& app, PlanRequest& request);
 /// Solves the MDP and prints the timings; returns the exit code.
 int Plan(const PlanRequest& request);
+
+/// What `mmrl export-mdp` was asked.
+struct ExportMdpRequest {
+  std::string config;
+  std::vector<std::string> overrides;
+  std::string module = "stop";  ///< a module name, or "pooled"
+  std::string out;
+  bool with_joint = false;  ///< also the explicit joint matrices
+  int threads = 0;
+};
+/// Declares `mmrl export-mdp` and its options on `app`.
+CLI::App* AddExportMdpCommand(CLI::App& app, ExportMdpRequest& request);
 
 /// Explores and fits `config`, then writes module `module` (a module name or "pooled") to `out`.
 int ExportMdp(const std::string& config, const std::vector<std::string>& overrides, const std::string& module,

@@ -1,5 +1,9 @@
 #include "app/store_commands.h"
 
+#include <CLI/CLI.hpp>
+
+#include "app/command.h"
+
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -217,6 +221,47 @@ int MergeCommand(const std::vector<std::string>& shards, const std::string& db, 
   if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run, force);
   fmt::print("report: mmrl report {} --out DIR\n", db);
   return 0;
+}
+
+
+CLI::App* AddReportCommand(CLI::App& app, ReportRequest& request) {
+  auto* report = app.add_subcommand("report",
+                                    "Write the report of a stored run (report.md/.html) or sweep (sweep.md/.html,\n"
+                                    "heatmaps, line plots) from the results store alone");
+  report->add_option("db", request.db, "results store")->required();
+  report->add_option("--out,-o", request.out, "report folder")->required();
+  report->add_option("--run", request.run, "which run of the store (needed when it holds several)");
+  report->add_flag("--force", request.force, kForceHelp);
+  return report;
+}
+
+CLI::App* AddExportCommand(CLI::App& app, ExportRequest& request) {
+  auto* c =
+      app.add_subcommand("export",
+                         "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
+                         "adaptive units stopped), for pandas or R");
+  c->add_option("db", request.db, "results store")->required();
+  c->add_option("--csv", request.csv, "output folder")->required();
+  c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
+  c->add_flag("--force", request.force, kForceHelp);
+  c->add_flag(
+      "--allow-unfinished", request.allow_unfinished,
+      "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
+  return c;
+}
+
+CLI::App* AddMergeCommand(CLI::App& app, MergeRequest& request) {
+  auto* merge =
+      app.add_subcommand("merge",
+                         "Join the stores of a sweep's job-array shards (mmrl sweep ... --shard i/N) into one\n"
+                         "store whose rows are those of the sweep run unsharded. Refuses shards of different\n"
+                         "runs, configs or builds, and missing or overlapping shards, before writing anything;\n"
+                         "never changes the shards; merging again is a no-op");
+  merge->add_option("shards", request.shards, "the N shard stores")->required();
+  merge->add_option("--db", request.db, "the merged store (created if missing)")->required();
+  merge->add_option("--out,-o", request.out, "also write the sweep report into this folder");
+  merge->add_flag("--force", request.force, kForceHelp);
+  return merge;
 }
 
 }  // namespace mmrl::app

@@ -9,6 +9,10 @@
 #include "bench/store/result_store.h"
 #include "reports/sweep_summary.h"
 
+namespace CLI {
+class App;
+}
+
 namespace mmrl::app {
 
 /// Opens (or creates) the store at `db` for the run of `config` before any work, so a foreign file
@@ -41,5 +45,28 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
 /// writes the sweep report when asked.
 int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir,
                  bool force = false);
+
+struct ReportRequest {
+  std::string db, out, run;
+  bool force = false;
+};
+/// Declares `mmrl report`; ReportCommand runs it.
+CLI::App* AddReportCommand(CLI::App& app, ReportRequest& request);
+
+struct ExportRequest {
+  std::string db, csv, run;
+  bool allow_unfinished = false;
+  bool force = false;
+};
+/// Declares `mmrl export`; ExportCommand runs it.
+CLI::App* AddExportCommand(CLI::App& app, ExportRequest& request);
+
+struct MergeRequest {
+  std::vector<std::string> shards;
+  std::string db, out;
+  bool force = false;
+};
+/// Declares `mmrl merge`; MergeCommand runs it.
+CLI::App* AddMergeCommand(CLI::App& app, MergeRequest& request);
 
 }  // namespace mmrl::app

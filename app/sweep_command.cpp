@@ -1,5 +1,10 @@
 #include "app/sweep_command.h"
 
+#include <CLI/CLI.hpp>
+
+#include "app/cli_checks.h"
+#include "app/command.h"
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -272,6 +277,46 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   if (!files.figures && !request.no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("store: {}\nreport: {}/sweep.md (and sweep.html, sweep.csv)\n", db, out);
   return 0;
+}
+
+
+CLI::App* AddSweepCommand(CLI::App& app, SweepRequest& request) {
+  auto* sweep = app.add_subcommand(
+      "sweep",
+      "Run a sweep: a sweep file (configs/sweep_gate.yaml) or a config with sweep expressions, e.g.\n"
+      "  mmrl sweep configs/paper.yaml gate.lambda=5,10,20,40 gate.window=range(5,65,10) --db out/gate.db\n"
+      "Expressions: key=a,b,c  key=range(start,stop[,step])  key=logrange(start,stop,num)\n"
+      "  key=sample(interval(lo,hi)|loginterval(lo,hi)|range(...),n=N,seed=S)  zip(k1,k2)=(a,b),(c,d)\n"
+      "  key=value (fixed). Every point is validated before any work. Stages are cached by the settings they\n"
+      "read; results go into the store unit by unit, and the same command again resumes. The report is\n"
+      "drawn from the store (see configs/sweep_examples.yaml for every form). Adaptive budgets:\n"
+      "  eval.adaptive.enabled=true stops a gated agent's trials on a learning seed once its comparison with\n"
+      "  eval.adaptive.baseline is decided (anytime-valid, error <= eval.adaptive.alpha; "
+      "configs/sweep_gate_adaptive.yaml)");
+  sweep->add_option("sweep", request.path, "sweep file (with a top-level `base:`) or config file")->required();
+  sweep->add_option("exprs", request.exprs, "sweep expressions and key=value overrides");
+  sweep->add_option("--db", request.db, "results store (default: <out>/results.db)");
+  sweep->add_option("--out,-o", request.out, "report folder (default: out/<name>)");
+  sweep->add_option("--name", request.name,
+                    "run name in the store (default: the sweep file's name, or <config name>-sweep)");
+  sweep->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(ThreadCount());
+  sweep
+      ->add_option("--traces", request.traces,
+                   "also store the per-step trace (positions, true behaviour, module, gates) of the first N trials of\n"
+                   "every gated agent at every point and learning seed (table traces)")
+      ->check(NonNegativeNumber());
+  sweep->add_flag("--dry-run", request.dry_run, "validate and list the points, run nothing");
+  sweep->add_flag("--force", request.force, kForceHelp);
+  sweep->add_flag("--no-figures", request.no_figures,
+                  "write the sweep report without its PNG figures (no matplotlib run)");
+  sweep->add_option("--shard", request.shard,
+                    "i/N: run job-array shard i of N (0 <= i < N) into its own store (default <out>/shard-i-of-N.db),\n"
+                    "e.g. --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; join the N stores with `mmrl merge`.\n"
+                    "Under mpirun (mpirun -np K mmrl sweep ...) the ranks share the units instead: no --shard");
+
+  sweep->add_flag("--allow-revision-change", request.allow_revision_change,
+                  "resume a run stored by another revision of mmrl (only sound if the change cannot alter results)");
+  return sweep;
 }
 
 }  // namespace mmrl::app

@@ -7,6 +7,10 @@
 #include <utility>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace mmrl::app {
 
 struct SweepRequest {
@@ -25,6 +29,9 @@ struct SweepRequest {
 };
 
 class Cluster;
+
+/// Declares `mmrl sweep` and its options on `app`, parsing into `request`.
+CLI::App* AddSweepCommand(CLI::App& app, SweepRequest& request);
 
 /// Runs the sweep in this process, or, given a cluster, on every MPI rank (each rank calls it).
 int SweepCommand(const SweepRequest& request, Cluster* cluster = nullptr);

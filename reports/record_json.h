@@ -25,12 +25,18 @@ std::string ToJson(const T& v, const std::string& skip = "") {
     std::string out = "{";
     records::ForEachField<T>([&](const char* name, auto member, const records::Col&) {
       if (name == skip) return;
-      out += (out.size() > 1 ? ", " : "") + JsonString(name) + ": " + ToJson(v.*member);
+      if (out.size() > 1) out += ", ";
+      out += JsonString(name);
+      out += ": ";
+      out += ToJson(v.*member);
     });
     return out + "}";
   } else if constexpr (records::IsVector<T>::value) {
     std::string out = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + ToJson(static_cast<typename T::value_type>(v[i]));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) out += ", ";
+      out += ToJson(static_cast<typename T::value_type>(v[i]));
+    }
     return out + "]";
   } else if constexpr (records::IsOptional<T>::value) {
     return v ? ToJson(*v) : std::string("null");

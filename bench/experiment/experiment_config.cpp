@@ -68,15 +68,15 @@ void ExperimentConfig::Validate() const {
     return std::find(eval.agents.begin(), eval.agents.end(), agent) != eval.agents.end();
   };
   const std::string& source = GateRunsSource().name;
-  for (const auto& name : eval.agents) {
-    const AgentEntry* e = FindAgent(name);
+  for (const auto& agent : eval.agents) {
+    const AgentEntry* e = FindAgent(agent);
     if (e && e->needs_self && learn.assignment != "self") {  // its modules are learned only then
       throw ParameterError(std::vector<std::string>{"eval.agents", "learn.assignment"},
-                           "agent '" + name + "' acts with self-assigned modules: set learn.assignment: self");
+                           "agent '" + agent + "' acts with self-assigned modules: set learn.assignment: self");
     }
     // a replaying control replays the gate's own module runs
     if (e && e->needs_gate_runs && !has(source)) {
-      throw ParameterError("eval.agents", "agent '" + name + "' replays the module runs of '" + source +
+      throw ParameterError("eval.agents", "agent '" + agent + "' replays the module runs of '" + source +
                                               "', so eval.agents must list '" + source + "' too");
     }
   }
