@@ -97,163 +97,164 @@ void WarnIfOverbound(const Cluster& cluster, int threads) {
       cores, threads, threads, threads);
 }
 
-int SweepCommand(const SweepRequest& request, Cluster* cluster) {
-  const int rank = cluster ? cluster->Rank() : 0, ranks = cluster ? cluster->Size() : 1;
-  // Every rank reads the sweep itself (the same files give the same points); rank 0 alone opens
-  // the store, and the others start only once it has.
+namespace {
+
+// What a sweep command resolved before any work: the points, names, folders and the store.
+struct SweepPlan {
   std::optional<std::pair<int, int>> shard;
   std::vector<bench::SweepPointConfig> points;
   bench::SweepSpec spec;
   bench::ExperimentConfig base;
   std::string name, out, db;
   bool file = false;
-  std::optional<bench::ResultStore> store;
-  std::string verdict;
+  std::optional<bench::ResultStore> store;  ///< rank 0 only
+  std::optional<bench::ShardShare> share;
+  long budget = 0, resumed_units = 0;  ///< MPI: the trials left to run, the units stored before this session
+  std::string verdict;                 ///< MPI: this rank's error, agreed on by all ranks
+
+  const bench::ExperimentConfig& First() const { return points.empty() ? base : points.front().config; }
+};
+
+// Every rank reads the sweep itself (the same files give the same points): expands and checks it,
+// names the run, its folder and its store. Throws without a cluster; on ranks, keeps the error as
+// the verdict (a rank other than 0 that alone failed ends the job).
+std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, SweepPlan& plan) {
+  const int rank = cluster ? cluster->Rank() : 0;
   try {
-    if (!request.shard.empty()) shard = ParseShard(request.shard);
-    if (shard && cluster)
+    if (!request.shard.empty()) plan.shard = ParseShard(request.shard);
+    if (plan.shard && cluster)
       throw std::invalid_argument("--shard is for job arrays without MPI: under mpirun the ranks share the units");
-    file = bench::IsSweepFile(request.path);
-    spec = file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
-    base = bench::LoadExperimentConfig(spec.base_path);
-    for (const auto& p : bench::Expand(spec)) {
-      points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(spec.base_path, p.overrides)});
+    plan.file = bench::IsSweepFile(request.path);
+    plan.spec =
+        plan.file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
+    plan.base = bench::LoadExperimentConfig(plan.spec.base_path);
+    for (const auto& p : bench::Expand(plan.spec)) {
+      plan.points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(plan.spec.base_path, p.overrides)});
     }
-    name = !request.name.empty() ? request.name : file ? fs::path(request.path).stem().string() : base.name + "-sweep";
-    if (!SafeFileName(name)) {  // it names the default folder out/<name>: never a path
+    plan.name = !request.name.empty() ? request.name
+                : plan.file           ? fs::path(request.path).stem().string()
+                                      : plan.base.name + "-sweep";
+    if (!SafeFileName(plan.name)) {  // it names the default folder out/<name>: never a path
       throw bench::ConfigError(
           fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.'), "
                       "got '{}'{}",
-                      request.name.empty() ? "the sweep file's name" : "--name", name,
+                      request.name.empty() ? "the sweep file's name" : "--name", plan.name,
                       request.name.empty() ? "; give one with --name" : ""));
     }
-    out = request.out.empty() ? "out/" + name : request.out;
+    plan.out = request.out.empty() ? "out/" + plan.name : request.out;
     // Rank 0 alone: it writes the folder, and another rank could look while rank 0 creates it.
-    if (rank == 0) reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", out, request.force);
-    const std::string default_db =
-        shard ? fmt::format("{}/shard-{}-of-{}.db", out, shard->first, shard->second) : out + "/results.db";
-    db = request.db.empty() ? default_db : request.db;
-    bench::CheckSweepPoints(points, {request.threads, false});  // before the store is opened (and in a dry run)
+    if (rank == 0) {
+      reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", plan.out, request.force);
+    }
+    const std::string default_db = plan.shard ? fmt::format("{}/shard-{}-of-{}.db", plan.out, plan.shard->first,
+                                                            plan.shard->second)
+                                              : plan.out + "/results.db";
+    plan.db = request.db.empty() ? default_db : request.db;
+    bench::CheckSweepPoints(plan.points, {request.threads, false});  // before the store is opened (and in a dry run)
   } catch (const std::exception& e) {
     if (!cluster) throw;
-    verdict = e.what();
+    plan.verdict = e.what();
     if (rank != 0) {  // rank 0 meets the same error and reports it, unless only this rank failed
       if (!cluster->Agree("").empty()) return 2;
       fmt::print(stderr, "error (rank {}): {}\n", rank, e.what());
       cluster->Abort(2);
     }
   }
-  const bench::ExperimentConfig& first = points.empty() ? base : points.front().config;
-  if (rank == 0 && verdict.empty()) {
-    fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", name, points.size(),
-               first.learn.seeds, first.eval.trials, spec.base_path,
-               cluster ? fmt::format(", on {} MPI ranks x {} threads", ranks, bench::EffectiveThreads(request.threads))
-               : shard ? fmt::format(", shard {}/{}", shard->first, shard->second)
-                       : std::string());
-    if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
-      std::string stopping;
-      for (const auto& agent : first.eval.agents) {
-        if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
-      }
-      fmt::print(
-          "adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
-          "trials){}\n",
-          stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline,
-          first.eval.adaptive.alpha, first.eval.adaptive.block,
-          stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
-    }
-    std::fflush(stdout);
-  }
-  if (request.dry_run) {
-    if (cluster && !cluster->Agree(verdict).empty()) {
-      if (rank == 0) fmt::print(stderr, "error: {}\n", verdict);
-      return 2;
-    }
-    if (rank == 0) {
-      for (const auto& p : points) fmt::print("  point {}: {}\n", p.index, p.id);
-    }
-    return 0;
-  }
-  std::optional<bench::ShardShare> share;
-  long budget = 0, resumed_units = 0;  // MPI: the trials left to run, the units stored before this session
-  if (rank == 0 && verdict.empty()) {
-    try {
-      if (request.db.empty()) reports::MarkOutputFolder(out);  // the store lives in the output folder
-      if (!db.empty() && fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
-      std::string sweep_text = file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
-      bench::StoreOptions store_options;
-      store_options.allow_revision_change = request.allow_revision_change;
-      store_options.default_dump =
-          bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
-      store.emplace(
-          bench::ResultStore::Open(db, SweepIdentity(name, spec.base_path, base, points, sweep_text), store_options));
-      const auto info = store->ReadRunInfo();
-      const std::string stored_shard = info.count("shard") ? info.at("shard") : "";
-      const std::string asked = shard ? fmt::format("{}/{}", shard->first, shard->second) : "";
-      if (store->Resumed() && stored_shard != asked) {
-        throw bench::StoreError(db + ": the run '" + name + "' there is " +
-                                (stored_shard.empty() ? "not a shard" : "shard " + stored_shard) + "; asked for " +
-                                (asked.empty() ? "the whole sweep" : "shard " + asked) + ": use its own store (--db)");
-      }
-      if (shard) {
-        share.emplace(points, shard->first, shard->second);
-        store->WriteRunInfo("shard", asked);
-      }
-      store->WriteScale(ranks, bench::EffectiveThreads(request.threads));
-      if (store->Resumed()) fmt::print("resuming the run '{}' in {}\n", name, db);
-      if (cluster) {  // before the other ranks are told to start: they would wait on a rank 0 that failed here
-        WritePointSetups(*store, points);
-        for (const auto& p : points)
-          budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
-        for (const auto& t : store->TrialCounts()) budget -= t.done;
-        for (const auto& p : points) {
-          for (int k = 0; k < p.config.learn.seeds; ++k) {
-            for (const auto& agent : p.config.eval.agents) {
-              resumed_units += LocalRecords(*store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent),
-                                                             p.config.eval.trials);
-            }
-          }
-        }
-      }
-    } catch (const std::exception& e) {
-      if (!cluster) throw;
-      verdict = e.what();
-    }
-  }
-  if (cluster && !cluster->Agree(verdict).empty()) {
-    if (rank == 0) fmt::print(stderr, "error: {}\n", verdict);  // once, from rank 0; the job ends cleanly
-    return 2;
-  }
-  if (share && share->Owned() == 0) {
-    fmt::print(
-        "shard {}: no units (the sweep has {} learned systems, one per learning seed and learn setting, dealt out in "
-        "turn)\n",
-        request.shard, share->Systems());
-  }
+  return std::nullopt;
+}
 
-  const auto start = std::chrono::steady_clock::now();
-  bench::SweepCounts c;
-  if (cluster) WarnIfOverbound(*cluster, request.threads);
-  if (cluster) {
-    std::optional<LocalRecords> local;
-    std::optional<ProgressRecords> progress;
-    if (rank == 0) {
-      local.emplace(*store);
-      progress.emplace(*local, budget, first.eval.trials, ranks, bench::StderrIsTerminal());
+// The sweep's first lines: its size, where it runs, which agents may stop early.
+void PrintSweep(const SweepRequest& request, const Cluster* cluster, const SweepPlan& plan) {
+  const bench::ExperimentConfig& first = plan.First();
+  fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", plan.name,
+             plan.points.size(), first.learn.seeds, first.eval.trials, plan.spec.base_path,
+             cluster ? fmt::format(", on {} MPI ranks x {} threads", cluster->Size(),
+                                   bench::EffectiveThreads(request.threads))
+             : plan.shard ? fmt::format(", shard {}/{}", plan.shard->first, plan.shard->second)
+                          : std::string());
+  if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
+    std::string stopping;
+    for (const auto& agent : first.eval.agents) {
+      if (bench::Adaptive(first, agent)) stopping += (stopping.empty() ? "" : ", ") + agent;
     }
-    c = cluster->Run(progress ? &*progress : nullptr, [&](RecordStore& records) {
-      StoreSink sink(records, points);
-      return bench::RunSweep(points, spec.base_path, {request.threads, false}, &sink, request.traces).counts;
-    });
-    if (rank != 0) return 0;
-    c.eval_resumed = resumed_units;  // each rank counted what others stored this session too
-  } else {
-    StoreSink sink(*store, points, share ? &*share : nullptr);
-    c = bench::RunSweep(points, spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink, request.traces)
-            .counts;
+    fmt::print(
+        "adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
+        "trials){}\n",
+        stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
+        first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  store->MarkEnded();
+  std::fflush(stdout);
+}
+
+// Rank 0: opens (or resumes) the store, checks a resumed run is the same shard, records the scale;
+// under MPI also the point set-ups and what is left to run, before the other ranks start.
+void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPlan& plan) {
+  if (request.db.empty()) reports::MarkOutputFolder(plan.out);  // the store lives in the output folder
+  if (!plan.db.empty() && fs::path(plan.db).has_parent_path()) fs::create_directories(fs::path(plan.db).parent_path());
+  const std::string sweep_text =
+      plan.file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
+  bench::StoreOptions store_options;
+  store_options.allow_revision_change = request.allow_revision_change;
+  store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+  plan.store.emplace(bench::ResultStore::Open(
+      plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text), store_options));
+  bench::ResultStore& store = *plan.store;
+  const auto info = store.ReadRunInfo();
+  const std::string stored_shard = info.count("shard") ? info.at("shard") : "";
+  const std::string asked = plan.shard ? fmt::format("{}/{}", plan.shard->first, plan.shard->second) : "";
+  if (store.Resumed() && stored_shard != asked) {
+    throw bench::StoreError(plan.db + ": the run '" + plan.name + "' there is " +
+                            (stored_shard.empty() ? "not a shard" : "shard " + stored_shard) + "; asked for " +
+                            (asked.empty() ? "the whole sweep" : "shard " + asked) + ": use its own store (--db)");
+  }
+  if (plan.shard) {
+    plan.share.emplace(plan.points, plan.shard->first, plan.shard->second);
+    store.WriteRunInfo("shard", asked);
+  }
+  store.WriteScale(cluster ? cluster->Size() : 1, bench::EffectiveThreads(request.threads));
+  if (store.Resumed()) fmt::print("resuming the run '{}' in {}\n", plan.name, plan.db);
+  if (!cluster) return;
+  // Before the other ranks are told to start: they would wait on a rank 0 that failed here.
+  WritePointSetups(store, plan.points);
+  for (const auto& p : plan.points)
+    plan.budget += static_cast<long>(p.config.eval.agents.size()) * p.config.eval.trials * p.config.learn.seeds;
+  for (const auto& t : store.TrialCounts()) plan.budget -= t.done;
+  for (const auto& p : plan.points) {
+    for (int k = 0; k < p.config.learn.seeds; ++k) {
+      for (const auto& agent : p.config.eval.agents) {
+        plan.resumed_units += LocalRecords(store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent),
+                                                           p.config.eval.trials);
+      }
+    }
+  }
+}
+
+// Runs the units: on the ranks (rank 0 serving the store) or in this process; the counts.
+bench::SweepCounts RunSweepUnits(const SweepRequest& request, Cluster* cluster, SweepPlan& plan) {
+  if (!cluster) {
+    StoreSink sink(*plan.store, plan.points, plan.share ? &*plan.share : nullptr);
+    return bench::RunSweep(plan.points, plan.spec.base_path, {request.threads, bench::StderrIsTerminal()}, &sink,
+                           request.traces)
+        .counts;
+  }
+  WarnIfOverbound(*cluster, request.threads);
+  std::optional<LocalRecords> local;
+  std::optional<ProgressRecords> progress;
+  if (cluster->Rank() == 0) {
+    local.emplace(*plan.store);
+    progress.emplace(*local, plan.budget, plan.First().eval.trials, cluster->Size(), bench::StderrIsTerminal());
+  }
+  bench::SweepCounts c = cluster->Run(progress ? &*progress : nullptr, [&](RecordStore& records) {
+    StoreSink sink(records, plan.points);
+    return bench::RunSweep(plan.points, plan.spec.base_path, {request.threads, false}, &sink, request.traces).counts;
+  });
+  c.eval_resumed = plan.resumed_units;  // each rank counted what others stored this session too
+  return c;
+}
+
+// Rank 0, once every unit is stored: what was run and reused, and the report drawn from the store.
+int FinishSweep(const SweepRequest& request, int ranks, SweepPlan& plan, const bench::SweepCounts& c, double seconds) {
+  plan.store->MarkEnded();
   const std::string reuse = fmt::format(
       "Explored {} time(s), reused an exploration {} time(s), read {} back from the store; learned {} system(s), "
       "reused {}; ran {} units of (point, learning seed, agent), shared {} between points, read {} back from the "
@@ -262,23 +263,63 @@ int SweepCommand(const SweepRequest& request, Cluster* cluster) {
       c.eval_resumed);
   fmt::print("{}{}\n{} trials run in {:.1f} s{}\n", reuse, ranks > 1 ? " (summed over ranks)" : "", c.trials_run,
              seconds, c.traces > 0 ? fmt::format("; {} per-step traces stored (table traces)", c.traces) : "");
-  if (shard) {
-    fmt::print("store: {} (shard {}); when every shard is done: mmrl merge SHARD_DBS... --db FILE\n", db,
+  if (plan.shard) {
+    fmt::print("store: {} (shard {}); when every shard is done: mmrl merge SHARD_DBS... --db FILE\n", plan.db,
                request.shard);
     return 0;
   }
-
-  reports::SweepRecord sweep = ReadSweep(*store);  // the report is drawn from the store alone
+  reports::SweepRecord sweep = ReadSweep(*plan.store);  // the report is drawn from the store alone
   sweep.seconds = seconds;
   sweep.reuse = reuse;
-  const reports::ReportFiles files = request.no_figures
-                                         ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out, "")
-                                         : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out);
+  const reports::ReportFiles files =
+      request.no_figures ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), plan.out, "")
+                         : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), plan.out);
   if (!files.figures && !request.no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
-  fmt::print("store: {}\nreport: {}/sweep.md (and sweep.html, sweep.csv)\n", db, out);
+  fmt::print("store: {}\nreport: {}/sweep.md (and sweep.html, sweep.csv)\n", plan.db, plan.out);
   return 0;
 }
 
+}  // namespace
+
+int SweepCommand(const SweepRequest& request, Cluster* cluster) {
+  const int rank = cluster ? cluster->Rank() : 0, ranks = cluster ? cluster->Size() : 1;
+  SweepPlan plan;
+  if (const auto code = ResolveSweep(request, cluster, plan)) return *code;
+  if (rank == 0 && plan.verdict.empty()) PrintSweep(request, cluster, plan);
+  if (request.dry_run) {
+    if (cluster && !cluster->Agree(plan.verdict).empty()) {
+      if (rank == 0) fmt::print(stderr, "error: {}\n", plan.verdict);
+      return 2;
+    }
+    if (rank == 0) {
+      for (const auto& p : plan.points) fmt::print("  point {}: {}\n", p.index, p.id);
+    }
+    return 0;
+  }
+  if (rank == 0 && plan.verdict.empty()) {
+    try {
+      OpenSweepStore(request, cluster, plan);
+    } catch (const std::exception& e) {
+      if (!cluster) throw;
+      plan.verdict = e.what();
+    }
+  }
+  if (cluster && !cluster->Agree(plan.verdict).empty()) {
+    if (rank == 0) fmt::print(stderr, "error: {}\n", plan.verdict);  // once, from rank 0; the job ends cleanly
+    return 2;
+  }
+  if (plan.share && plan.share->Owned() == 0) {
+    fmt::print(
+        "shard {}: no units (the sweep has {} learned systems, one per learning seed and learn setting, dealt out in "
+        "turn)\n",
+        request.shard, plan.share->Systems());
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const bench::SweepCounts c = RunSweepUnits(request, cluster, plan);
+  if (rank != 0) return 0;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return FinishSweep(request, ranks, plan, c, seconds);
+}
 
 CLI::App* AddSweepCommand(CLI::App& app, SweepRequest& request) {
   auto* sweep = app.add_subcommand(
