@@ -7,8 +7,8 @@ namespace mmrl::core {
 
 RandomAgent::RandomAgent(int num_actions, DecisionRule rule) : num_actions_(num_actions), clock_(rule) {
   if (num_actions < 1) throw std::invalid_argument("RandomAgent: num_actions must be >= 1");
-  if (rule.every < 1 || rule.change_cap < 0) {
-    throw std::invalid_argument("RandomAgent: hold must be >= 1 and change_cap >= 0");
+  if (rule.every < 1 || rule.max_hold < 0) {
+    throw std::invalid_argument("RandomAgent: hold must be >= 1 and max_hold >= 0");
   }
 }
 

@@ -9,12 +9,12 @@ namespace mmrl::core {
 
 /// A uniformly random action, held by a DecisionRule: `hold` control steps (the lower bound with
 /// hold = 1; the exploration policy with a longer hold, so random motion covers more of the field),
-/// or until the observed state changes (rule.change_cap > 0: the exploration policy of decisions at
+/// or until the observed state changes (rule.max_hold > 0: the exploration policy of decisions at
 /// state changes, core/decision_clock.h).
 class RandomAgent final : public Agent {
  public:
   explicit RandomAgent(int num_actions, int hold = 1) : RandomAgent(num_actions, DecisionRule{hold, 0}) {}
-  /// `num_actions` >= 1, rule.every >= 1, rule.change_cap >= 0 (std::invalid_argument).
+  /// `num_actions` >= 1, rule.every >= 1, rule.max_hold >= 0 (std::invalid_argument).
   RandomAgent(int num_actions, DecisionRule rule);
   void Reset(const Observation&) override { clock_.Reset(); }
   int Act(const Observation& obs, Rng& rng) override;

@@ -12,13 +12,13 @@
 
 namespace mmrl::core {
 
-/// The rule: with change_cap > 0, decide at state changes (at most change_cap steps apart), else
+/// The rule: with max_hold > 0, decide at state changes (at most max_hold steps apart), else
 /// every `every` steps.
 struct DecisionRule {
-  int every = 1;       ///< >= 1; used when change_cap == 0
-  int change_cap = 0;  ///< > 0: decide at state changes, at most this many steps apart; 0: off
+  int every = 1;     ///< >= 1; used when max_hold == 0
+  int max_hold = 0;  ///< > 0: decide at state changes, at most this many steps apart; 0: off
 
-  bool AtChanges() const { return change_cap > 0; }
+  bool AtChanges() const { return max_hold > 0; }
 };
 
 /// Per-episode state of a DecisionRule. Call Decide() once per control step, in order.
@@ -34,7 +34,7 @@ class DecisionClock {
   bool Decide(const Observation& obs) {
     bool decide;
     if (rule_.AtChanges()) {
-      decide = step_ == 0 || held_ >= rule_.change_cap || obs.ball_cell != ball_ || obs.opp_cell != opp_ ||
+      decide = step_ == 0 || held_ >= rule_.max_hold || obs.ball_cell != ball_ || obs.opp_cell != opp_ ||
                obs.heading != heading_;
     } else {
       decide = step_ % rule_.every == 0;

@@ -3,6 +3,7 @@
 // (`mmrl keys`) and are checked against docs/gates.md.
 #include <fmt/format.h>
 
+#include "common/registry.h"
 #include "core/filter_gate.h"
 #include "core/gate.h"
 #include "core/hmm_gate.h"
@@ -40,22 +41,13 @@ constexpr GateRow kGates[] = {
      }},
 };
 
-const GateRow* Find(const std::string& name) {
-  for (const auto& row : kGates) {
-    if (name == row.name) return &row;
-  }
-  return nullptr;
-}
+const GateRow* Find(const std::string& name) { return FindRow(kGates, name); }
 
 }  // namespace
 
 bool IsKnownGate(const std::string& name) { return Find(name) != nullptr; }
 
-std::string KnownGateNames() {
-  std::string out;
-  for (const auto& row : kGates) out += (out.empty() ? "" : ", ") + std::string(row.name);
-  return out;
-}
+std::string KnownGateNames() { return RowNames(kGates); }
 
 const char* GateKindDoc() {
   static const std::string doc = [] {

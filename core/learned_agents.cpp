@@ -14,9 +14,9 @@ const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const 
                                                     int fixed_module) {
   if (!system) throw std::invalid_argument("ModuleAgent: no learned system");
   if (system->modules.empty()) throw std::invalid_argument("ModuleAgent: the system has no modules");
-  if (system->decision_steps < 1 || system->change_cap < 0) {
+  if (system->decision_steps < 1 || system->max_hold < 0) {
     throw std::invalid_argument("ModuleAgent: decision_steps " + std::to_string(system->decision_steps) +
-                                " and change_cap " + std::to_string(system->change_cap) +
+                                " and max_hold " + std::to_string(system->max_hold) +
                                 " out of range, expected >= 1 and >= 0");
   }
   if (static_cast<int>(system->modules.size()) != system->map.Modules()) {

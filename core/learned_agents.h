@@ -8,7 +8,7 @@
 // Every one of them decides by the system's DecisionRule (core/decision_clock.h) and holds the
 // action in between. Every `decision_steps` steps: the gate still observes every step's transition
 // with the action actually executed, and the module in control is updated every step; only the
-// choice of action waits. At state changes (change_cap > 0): the gate observes one transition per
+// choice of action waits. At state changes (max_hold > 0): the gate observes one transition per
 // decision, the whole hold, with each module's probability of it (the product over its steps), and
 // the module in control changes only at decisions; the modules were planned for the same rule
 // (a semi-MDP, solver/held_actions.h).
@@ -56,10 +56,10 @@ struct LearnedSystem {
   int decision_steps = 1;    ///< agents choose a new action at steps 0, k, 2k, ... and hold it between; >= 1
   /// > 0: agents choose a new action when the state changes or after this many steps of holding,
   /// instead of every decision_steps (decisions at state changes); 0: off
-  int change_cap = 0;
+  int max_hold = 0;
 
   /// The agents' decision rule.
-  DecisionRule Decisions() const { return {decision_steps, change_cap}; }
+  DecisionRule Decisions() const { return {decision_steps, max_hold}; }
 };
 
 /// Each module's greedy action per state (solver::GreedyAction of its Q), the pooled module's

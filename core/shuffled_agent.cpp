@@ -12,8 +12,8 @@ namespace {
 const std::shared_ptr<const std::vector<ModuleRun>>& Checked(
     const std::shared_ptr<const LearnedSystem>& system, const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
   if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
-  if (system->decision_steps < 1 || system->change_cap < 0) {
-    throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1 and change_cap >= 0");
+  if (system->decision_steps < 1 || system->max_hold < 0) {
+    throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1 and max_hold >= 0");
   }
   if (!runs || runs->empty()) throw std::invalid_argument("ShuffledModuleAgent: no gate runs to replay");
   for (const ModuleRun& r : *runs) {

@@ -26,7 +26,7 @@ struct ModuleRun {
 class ShuffledModuleAgent final : public Agent {
  public:
   /// `runs` non-empty, every module index valid for `system`, every length >= 1, the system's
-  /// decision_steps >= 1 and change_cap >= 0 (std::invalid_argument).
+  /// decision_steps >= 1 and max_hold >= 0 (std::invalid_argument).
   ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs);
   void Reset(const Observation& first) override;
   /// Draws a new run from `rng` whenever the current one is used up (the trial's own stream);

@@ -6,9 +6,17 @@
 
 #include "common/records.h"
 #include "reports/record_json.h"
+#include "reports/report_writer.h"
 #include "reports/summary.h"
 
 namespace mmrl::reports {
+
+/// Draws a report folder's figures: runs reports/`script` with `python` on `dir` ("" draws none),
+/// into files.figures and, when it fails, files.figure_message.
+void DrawFigures(const std::string& python, const char* script, const std::string& dir, ReportFiles& files);
+/// Writes `md` as `dir`/`stem`.md and, as a page titled `title`, `dir`/`stem`.html.
+void WriteMarkdownAndHtml(const std::string& dir, const std::string& stem, const std::string& md,
+                          const std::string& title);
 
 /// trials.csv: one row per (learning seed, agent, trial), the source of every number.
 std::string TrialsCsv(const RunRecord& r);

@@ -13,6 +13,20 @@
 
 namespace mmrl::reports {
 
+void DrawFigures(const std::string& python, const char* script, const std::string& dir, ReportFiles& files) {
+  if (python.empty()) return;
+  const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/" + script, dir});
+  files.figures = plot.exit_code == 0;
+  if (!files.figures) files.figure_message = plot.output.empty() ? "could not run " + python : plot.output;
+}
+
+void WriteMarkdownAndHtml(const std::string& dir, const std::string& stem, const std::string& md,
+                          const std::string& title) {
+  const std::filesystem::path d(dir);
+  WriteFileAtomically((d / (stem + ".md")).string(), md);
+  WriteFileAtomically((d / (stem + ".html")).string(), MarkdownToHtml(md, title));
+}
+
 ReportFiles WriteReport(const RunRecord& r, const Summary& s, const std::string& dir, const std::string& python) {
   namespace fs = std::filesystem;
   OutputFolder folder(dir, "the report of run '" + r.name + "'");
@@ -23,14 +37,8 @@ ReportFiles WriteReport(const RunRecord& r, const Summary& s, const std::string&
   WriteFileAtomically((d / "figure_trace.csv").string(), TraceCsv(r));
   WriteFileAtomically((d / "survival.csv").string(), SurvivalCsv(s));
   WriteFileAtomically((d / "summary.json").string(), SummaryJson(r, s));
-  if (!python.empty()) {
-    const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/plot_figures.py", dir});
-    files.figures = plot.exit_code == 0;
-    if (!files.figures) files.figure_message = plot.output.empty() ? "could not run " + python : plot.output;
-  }
-  const std::string md = ReportMarkdown(r, s, files.figures);
-  WriteFileAtomically((d / "report.md").string(), md);
-  WriteFileAtomically((d / "report.html").string(), MarkdownToHtml(md, r.name + " report"));
+  DrawFigures(python, "plot_figures.py", dir, files);
+  WriteMarkdownAndHtml(dir, "report", ReportMarkdown(r, s, files.figures), r.name + " report");
   folder.Done();
   return files;
 }

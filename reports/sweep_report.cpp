@@ -311,14 +311,8 @@ ReportFiles WriteSweepReport(const SweepRecord& sweep, const SweepSummary& s, co
                   "\"axes\": [{}], \"gated_agents\": [{}], \"points\": {}, \"seconds\": {:.3f}}}\n",
                   JsonString(sweep.name), JsonString(sweep.base_config), JsonString(sweep.revision), sweep.seed,
                   s.learn_seeds, axes, gated, sweep.points.size(), sweep.seconds));
-  if (!python.empty()) {
-    const ProgramResult plot = RunProgram({python, std::string(MMRL_SOURCE_DIR) + "/reports/plot_sweep.py", dir});
-    files.figures = plot.exit_code == 0;
-    if (!files.figures) files.figure_message = plot.output.empty() ? "could not run " + python : plot.output;
-  }
-  const std::string md = Markdown(sweep, s, files.figures);
-  WriteFileAtomically((d / "sweep.md").string(), md);
-  WriteFileAtomically((d / "sweep.html").string(), MarkdownToHtml(md, "sweep " + sweep.name));
+  DrawFigures(python, "plot_sweep.py", dir, files);
+  WriteMarkdownAndHtml(dir, "sweep", Markdown(sweep, s, files.figures), "sweep " + sweep.name);
   folder.Done();
   return files;
 }

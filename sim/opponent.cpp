@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/registry.h"
+
 namespace mmrl::sim {
 namespace {
 
@@ -42,12 +44,7 @@ constexpr BehaviourRow kBehaviours[] = {
      }},
 };
 
-const BehaviourRow* Find(const std::string& name) {
-  for (const auto& row : kBehaviours) {
-    if (name == row.name) return &row;
-  }
-  return nullptr;
-}
+const BehaviourRow* Find(const std::string& name) { return FindRow(kBehaviours, name); }
 
 }  // namespace
 
@@ -59,14 +56,7 @@ std::vector<std::string> BehaviourNames() {
   return out;
 }
 
-std::string KnownBehaviourNames() {
-  std::string out;
-  for (const auto& row : kBehaviours) {
-    if (!out.empty()) out += ", ";
-    out += row.name;
-  }
-  return out;
-}
+std::string KnownBehaviourNames() { return RowNames(kBehaviours); }
 
 BehaviourFn FindBehaviour(const std::string& name) {
   const BehaviourRow* row = Find(name);

@@ -124,20 +124,9 @@ TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::ui
     }
     result.steps = step + 1;
     core::Observation next{cells.Cell(0, ring), cells.Cell(sector, 0), obs.true_behaviour, {}, {}, 0};
-    if (collided)
-      next.opp_cell = cells.Terminal();
-    else if (caught)
-      next.ball_cell = cells.Terminal();
-    if (options.on_transition) options.on_transition(obs, action, next);
-    RecordStep(agent, obs, action, step, Schematic(spec, ring, sector, caught), result, options);
-    if (collided) {
-      result.outcome = Outcome::kCollided;
+    if (EndStep(agent, obs, action, step, collided, caught, cells, Schematic(spec, ring, sector, caught), next, result,
+                options))
       break;
-    }
-    if (caught) {
-      result.outcome = Outcome::kCaught;
-      break;
-    }
     obs = next;
   }
   result.collided = collided;

@@ -103,6 +103,22 @@ void RecordStep(const core::Agent& agent, const core::Observation& obs, int acti
   }
 }
 
+bool EndStep(const core::Agent& agent, const core::Observation& obs, int action, int step, bool collided, bool caught,
+             const core::CellLayout& cells, const BodyPositions& at, core::Observation& next, TrialResult& result,
+             const TrialOptions& options) {
+  if (collided)
+    next.opp_cell = cells.Terminal();
+  else if (caught)
+    next.ball_cell = cells.Terminal();
+  if (options.on_transition) options.on_transition(obs, action, next);
+  if (options.record_brief || options.record_trace) RecordStep(agent, obs, action, step, at, result, options);
+  if (collided)
+    result.outcome = Outcome::kCollided;
+  else if (caught)
+    result.outcome = Outcome::kCaught;
+  return collided || caught;
+}
+
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options) {
   if (spec.synthetic.enabled) return RunSyntheticTrial(spec, agent, seed, options);
   core::Rng rng(seed);
@@ -143,21 +159,7 @@ TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t se
       break;
     }
     core::Observation next = Observe(at, camera, headings, landmark, obs.true_behaviour);
-    if (world.Collided())
-      next.opp_cell = cells.Terminal();
-    else if (caught)
-      next.ball_cell = cells.Terminal();
-
-    if (options.on_transition) options.on_transition(obs, action, next);
-    if (options.record_brief || options.record_trace) RecordStep(agent, obs, action, step, at, result, options);
-    if (world.Collided()) {
-      result.outcome = Outcome::kCollided;
-      break;
-    }
-    if (caught) {
-      result.outcome = Outcome::kCaught;
-      break;
-    }
+    if (EndStep(agent, obs, action, step, world.Collided(), caught, cells, at, next, result, options)) break;
     obs = next;
   }
   result.collided = world.Collided();

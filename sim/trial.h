@@ -99,6 +99,13 @@ struct BodyPositions {
 void RecordStep(const core::Agent& agent, const core::Observation& obs, int action, int step, const BodyPositions& at,
                 TrialResult& result, const TrialOptions& options);
 
+/// The end of control step `step` in every world: `next` enters the terminal cell of what ended
+/// the trial (a collision before a catch), the transition is reported (options.on_transition) and
+/// recorded (RecordStep), and the outcome is set. True when the trial ended.
+bool EndStep(const core::Agent& agent, const core::Observation& obs, int action, int step, bool collided, bool caught,
+             const core::CellLayout& cells, const BodyPositions& at, core::Observation& next, TrialResult& result,
+             const TrialOptions& options);
+
 /// Runs one episode of `agent` (reset at the start) in a fresh world: the Box2D field, or the
 /// synthetic world when spec.synthetic.enabled (sim/synthetic_world.h).
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options = {});

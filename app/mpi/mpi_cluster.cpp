@@ -111,88 +111,71 @@ void Add(bench::SweepCounts& a, const bench::SweepCounts& b) {
   a.eval_resumed += b.eval_resumed, a.trials_run += b.trials_run, a.traces += b.traces;
 }
 
+// What a request carries, each value as the wire writes it.
+void Put(wire::Writer& w, int v) { w.Int(v); }
+void Put(wire::Writer& w, bool v) { w.Int(v); }
+void Put(wire::Writer& w, const std::string& v) { w.Text(v); }
+void Put(wire::Writer& w, const records::AgentRecord& v) { w.Agent(v); }
+void Put(wire::Writer& w, const records::LearnSeedRecord& v) { w.Seed(v); }
+void Put(wire::Writer& w, const std::vector<records::TraceRow>& v) { w.Trace(v); }
+void Put(wire::Writer& w, const bench::UnitRow& v) { w.Unit(v); }
+
+// A reply's flag.
+bool Flag(const std::string& reply) {
+  wire::Reader r(reply);
+  return r.Int() != 0;
+}
+
+// A reply's flag, and when it is set, what `read` reads after it.
+template <class F>
+auto IfFound(const std::string& reply, F read) -> std::optional<decltype(read(std::declval<wire::Reader&>()))> {
+  wire::Reader r(reply);
+  if (r.Int() == 0) return std::nullopt;
+  return read(r);
+}
+
 // The records of rank 0, as another rank reaches them: one request, one reply.
 class RemoteRecords final : public RecordStore {
  public:
   RemoteRecords(int rank, int ranks) : rank_(rank), ranks_(ranks) {}
   std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override {
-    wire::Writer w;
-    w.Int(point).Int(learn_seed).Text(agent).Int(adaptive).Int(trials);
-    const std::string reply = Call(kLoadAgent, w.Bytes());
-    wire::Reader r(reply);
-    if (r.Int() == 0) return std::nullopt;
-    return r.Agent();
+    return IfFound(Ask(kLoadAgent, point, learn_seed, agent, adaptive, trials),
+                   [](wire::Reader& r) { return r.Agent(); });
   }
   bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override {
-    wire::Writer w;
-    w.Int(point).Int(learn_seed).Text(agent).Int(adaptive).Int(trials);
-    const std::string reply = Call(kHasAgent, w.Bytes());
-    wire::Reader r(reply);
-    return r.Int() != 0;
+    return Flag(Ask(kHasAgent, point, learn_seed, agent, adaptive, trials));
   }
   void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override {
-    wire::Writer w;
-    w.Int(point).Int(learn_seed).Int(agent_index).Agent(agent);
-    Call(kSaveAgent, w.Bytes());
+    Ask(kSaveAgent, point, learn_seed, agent_index, agent);
   }
   std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
-    wire::Writer w;
-    w.Int(point).Int(learn_seed);
-    const std::string reply = Call(kLoadSeed, w.Bytes());
-    wire::Reader r(reply);
-    if (r.Int() == 0) return std::nullopt;
-    return r.Seed();
+    return IfFound(Ask(kLoadSeed, point, learn_seed), [](wire::Reader& r) { return r.Seed(); });
   }
-  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override {
-    wire::Writer w;
-    w.Int(point).Seed(seed);
-    Call(kSaveSeed, w.Bytes());
-  }
+  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override { Ask(kSaveSeed, point, seed); }
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override {
-    wire::Writer w;
-    w.Int(learn_seed).Text(key);
-    const std::string reply = Call(kLoadBlob, w.Bytes());
-    wire::Reader r(reply);
-    if (r.Int() == 0) return std::nullopt;
-    return r.Text();
+    return IfFound(Ask(kLoadBlob, learn_seed, key), [](wire::Reader& r) { return r.Text(); });
   }
-  bool HasBlob(int learn_seed, const std::string& key) override {
-    wire::Writer w;
-    w.Int(learn_seed).Text(key);
-    const std::string reply = Call(kHasBlob, w.Bytes());
-    wire::Reader r(reply);
-    return r.Int() != 0;
-  }
+  bool HasBlob(int learn_seed, const std::string& key) override { return Flag(Ask(kHasBlob, learn_seed, key)); }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
-    wire::Writer w;
-    w.Int(learn_seed).Text(key).Text(bytes);
-    Call(kSaveBlob, w.Bytes());
+    Ask(kSaveBlob, learn_seed, key, bytes);
   }
   void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
                  const std::vector<records::TraceRow>& rows) override {
-    wire::Writer w;
-    w.Int(point).Int(learn_seed).Int(agent_index).Agent(bare).Int(trial).Trace(rows);
-    Call(kSaveTrace, w.Bytes());
+    Ask(kSaveTrace, point, learn_seed, agent_index, bare, trial, rows);
   }
-  void SaveUnit(const bench::UnitRow& unit) override {
-    wire::Writer w;
-    w.Unit(unit);
-    Call(kSaveUnit, w.Bytes());
-  }
-  bool ClaimFor(const std::string& unit, int rank) override {
-    wire::Writer w;
-    w.Text(unit).Int(rank);
-    const std::string reply = Call(kClaim, w.Bytes());
-    wire::Reader r(reply);
-    return r.Int() != 0;
-  }
+  void SaveUnit(const bench::UnitRow& unit) override { Ask(kSaveUnit, unit); }
+  bool ClaimFor(const std::string& unit, int rank) override { return Flag(Ask(kClaim, unit, rank)); }
   int Rank() const override { return rank_; }
   int Ranks() const override { return ranks_; }
 
  private:
-  std::string Call(int op, const std::string& request) {
-    Send(request, 0, op);
+  // Sends request `op` with `values` to rank 0 and returns its reply.
+  template <class... T>
+  std::string Ask(int op, const T&... values) {
+    wire::Writer w;
+    (Put(w, values), ...);
+    Send(w.Bytes(), 0, op);
     return Receive(0, kReply, nullptr);
   }
   int rank_, ranks_;

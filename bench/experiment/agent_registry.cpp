@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "bench/experiment/experiment_config.h"
+#include "common/registry.h"
 #include "core/baseline_agents.h"
 #include "core/shuffled_agent.h"
 
@@ -54,30 +55,30 @@ std::vector<AgentEntry> MakeTable() {
       "likelihood-gate",
       "multi-module with the likelihood gate: sum of log p over the last T steps (MOSAIC-style, no lambda)",
       "likelihood", "select"));
-  t.push_back(gate_variant(
-      "filter-gate",
-      "multi-module with the exact Bayesian filter over modules, reset at the behaviour redraws (knows S)", "filter",
-      "select"));
-  t.push_back(gate_variant("filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)",
-                           "filter", "qmdp"));
+  t.push_back(
+      gate_variant("filter-gate",
+                   "multi-module with the exact Bayesian filter over modules, reset at the behaviour redraws (knows S)",
+                   "filter", "select"));
+  t.push_back(gate_variant("filter-qmdp", "the filter's belief, acting by QMDP: argmax_a sum_i b_i Q_i(s, a)", "filter",
+                           "qmdp"));
   t.push_back(gate_variant(
       "hmm-gate",
       "multi-module with an HMM forward filter over modules, switching hazard 1/T per step (not told the period)",
       "hmm", "select"));
   // The paper's future work: modules created and fed from unlabelled experience (learn.assignment: self).
-  t.push_back({.name = "self-assignment",
-               .description =
-                   "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
-               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-                 if (!c.self_system) {
-                   throw std::invalid_argument(
-                       "agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
-                 }
-                 return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
-               },
-               .needs_learning = true,
-               .reads_gate = true,
-               .needs_self = true});
+  t.push_back(
+      {.name = "self-assignment",
+       .description =
+           "self-assigned modules (created from the unlabelled exploration stream) with the run's gate (gate.*)",
+       .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+         if (!c.self_system) {
+           throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
+         }
+         return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
+       },
+       .needs_learning = true,
+       .reads_gate = true,
+       .needs_self = true});
   t.push_back({.name = "one-module",
                .description = "one model of all the experience pooled, one policy",
                .make = Modules(core::AgentKind::kOneModule),
@@ -88,17 +89,18 @@ std::vector<AgentEntry> MakeTable() {
                .make = Modules(core::AgentKind::kOracle),
                .needs_learning = true,
                .reads_truth = true});
-  t.push_back({.name = "shuffled-gate",
-               .description = "control: modules replayed in runs drawn from multi-module's own, blind to the observations",
-               .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-                 if (!c.gate_runs) {
-                   throw std::invalid_argument("agent 'shuffled-gate' needs the module runs of '" +
-                                               GateRunsSource().name + "'");
-                 }
-                 return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
-               },
-               .needs_learning = true,
-               .needs_gate_runs = true});
+  t.push_back(
+      {.name = "shuffled-gate",
+       .description = "control: modules replayed in runs drawn from multi-module's own, blind to the observations",
+       .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
+         if (!c.gate_runs) {
+           throw std::invalid_argument("agent 'shuffled-gate' needs the module runs of '" + GateRunsSource().name +
+                                       "'");
+         }
+         return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
+       },
+       .needs_learning = true,
+       .needs_gate_runs = true});
   t.push_back({.name = "random",
                .description = "a uniformly random action every step (the floor)",
                .make = [](const AgentContext& c) -> std::unique_ptr<core::Agent> {
@@ -168,12 +170,7 @@ const std::vector<AgentEntry>& Agents() {
   return table;
 }
 
-const AgentEntry* FindAgent(const std::string& name) {
-  for (const auto& e : Agents()) {
-    if (e.name == name) return &e;
-  }
-  return nullptr;
-}
+const AgentEntry* FindAgent(const std::string& name) { return FindRow(Agents(), name); }
 
 const AgentEntry& GateRunsSource() {
   static const AgentEntry& e = TheOneWith(&AgentEntry::provides_gate_runs, "the source of the gate runs");
@@ -192,11 +189,7 @@ bool ProvidesGateRuns(const std::string& name) {
 
 bool IsKnownAgent(const std::string& name) { return FindAgent(name) != nullptr; }
 
-std::string KnownAgentNames() {
-  std::string out;
-  for (const auto& e : Agents()) out += (out.empty() ? "" : ", ") + e.name;
-  return out;
-}
+std::string KnownAgentNames() { return RowNames(Agents()); }
 
 bool DependsOnGate(const std::string& name) {
   const AgentEntry* e = FindAgent(name);

@@ -44,7 +44,7 @@ int HeadingSectors(const ExperimentConfig& config, const CeilingOptions& options
 // The decisions' cap measured: the option's, else the config's (0: a decision every step).
 int DecideAtChanges(const ExperimentConfig& config, const CeilingOptions& options) {
   if (options.decide_at_changes >= 0) return options.decide_at_changes;
-  return config.decisions.at_state_changes ? config.decisions.max_hold : 0;
+  return config.Decisions().max_hold;  // 0 unless decisions.at_state_changes
 }
 
 Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {

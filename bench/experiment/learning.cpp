@@ -54,7 +54,7 @@ core::Experience Explore(const ExperimentConfig& config, const EpisodeRange& ran
   ParallelFor(blocks, threads, [&](int b) {
     core::Experience& mine = partial[b];
     // Exploration holds its random actions hold_steps, or until the state changes as the agents do.
-    core::RandomAgent agent(actions, {config.explore.hold_steps, config.Decisions().change_cap});
+    core::RandomAgent agent(actions, {config.explore.hold_steps, config.Decisions().max_hold});
     sim::TrialOptions options;
     core::TransitionStream* order = stream ? &streams[static_cast<std::size_t>(b)] : nullptr;
     options.on_transition = [&mine, &cells, order](const core::Observation& from, int a, const core::Observation& to) {
@@ -108,7 +108,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->gate_context =
       gate_context ? *gate_context : core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
   system->decision_steps = config.eval.decision_steps;
-  system->change_cap = config.Decisions().change_cap;
+  system->max_hold = config.Decisions().max_hold;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;
   const auto heading = std::make_shared<const core::CategoricalModel>(experience.Heading(), config.model.prior);

@@ -61,8 +61,7 @@ std::shared_ptr<const std::vector<core::ModuleRun>> GateRuns() {
 std::unique_ptr<core::Agent> Make(const std::string& name) {
   if (name == "exploration") {
     return std::make_unique<core::RandomAgent>(
-        Config().spec.Actions().Size(),
-        core::DecisionRule{Config().explore.hold_steps, Config().Decisions().change_cap});
+        Config().spec.Actions().Size(), core::DecisionRule{Config().explore.hold_steps, Config().Decisions().max_hold});
   }
   const bench::AgentEntry* entry = bench::FindAgent(name);
   const bench::AgentContext context{&Config().spec, Learned().system,

@@ -27,7 +27,7 @@ Observation At(int ball, int opp, int heading = 0) {
 }
 
 TEST(DecisionClock, DecidesWhenAnyFactorChangesOrTheCapPasses) {
-  DecisionClock clock({.every = 1, .change_cap = 3});
+  DecisionClock clock({.every = 1, .max_hold = 3});
   clock.Reset();
   EXPECT_TRUE(clock.Decide(At(0, 0)));  // the episode's first step
   EXPECT_FALSE(clock.Decide(At(0, 0)));
@@ -42,14 +42,14 @@ TEST(DecisionClock, DecidesWhenAnyFactorChangesOrTheCapPasses) {
   clock.Reset();
   EXPECT_TRUE(clock.Decide(At(1, 2, 1)));  // a new episode decides at once
 
-  DecisionClock every({.every = 2, .change_cap = 0});  // the fixed rule ignores the state
+  DecisionClock every({.every = 2, .max_hold = 0});  // the fixed rule ignores the state
   every.Reset();
   const bool expected[] = {true, false, true, false, true};
   for (int t = 0; t < 5; ++t) EXPECT_EQ(every.Decide(At(t, t)), expected[t]) << "step " << t;
 }
 
 TEST(DecisionClock, RandomExplorationHoldsUntilTheStateChanges) {
-  RandomAgent agent(50, DecisionRule{.every = 1, .change_cap = 4});
+  RandomAgent agent(50, DecisionRule{.every = 1, .max_hold = 4});
   Rng rng(3);
   agent.Reset(At(0, 0));
   int a = agent.Act(At(0, 0), rng), changes = 0;
@@ -74,7 +74,7 @@ std::shared_ptr<LearnedSystem> System(int cap, GateConfig gate = {.lambda = 3.0,
   sys->map = ModuleMap::OnePerBehaviour({"zero", "one"});
   sys->gate = gate;
   sys->gate_context = GateContext::UniformDraws(sys->map, 0);
-  sys->change_cap = cap;
+  sys->max_hold = cap;
   for (int m = 0; m < 2; ++m) {
     TransitionCounts opp(kCells.Count(), kActions);
     for (int a = 0; a < kActions; ++a) opp.Add(0, a, (a + m) % 3, 100);

@@ -6,16 +6,18 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
+# shellcheck source=../for_each_cell.sh
+source "$here/../for_each_cell.sh"
 designs="$1"
 out="$2"
 shift 2
+extra=("$@")
 mkdir -p "$out"
-while read -r name config overrides; do
-  [[ -z "$name" || "$name" == \#* ]] && continue
-  [[ -f "$out/$name.json" ]] && continue
-  # shellcheck disable=SC2086  # the overrides are the fixed words of the designs file
-  "$root/build/release/mmrl" identifiability "$root/$config" $overrides --json "$@" > "$out/$name.json.tmp"
+run_design() {  # name config overrides...
+  local name=$1 config=$2
+  shift 2
+  "$root/build/release/mmrl" identifiability "$root/$config" "$@" --json "${extra[@]}" >"$out/$name.json.tmp"
   mv "$out/$name.json.tmp" "$out/$name.json"
-  echo "$name: done" >&2
-done < "$designs"
+}
+for_each_cell "$designs" "$out/{name}.json" run_design
 /usr/bin/python3 "$here/map.py" "$designs" "$out"

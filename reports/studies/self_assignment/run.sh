@@ -5,15 +5,18 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
+# shellcheck source=../for_each_cell.sh
+source "$here/../for_each_cell.sh"
 cells="$1"
 out="$2"
 shift 2
+extra=("$@")
 mkdir -p "$out"
-while read -r name config overrides; do
-  [[ -z "$name" || "$name" == \#* ]] && continue
-  [[ -f "$out/$name/summary.json" ]] && continue
-  # shellcheck disable=SC2086  # the overrides are the fixed words of the cells file
-  "$root/build/release/mmrl" run "$root/$config" $overrides "name=$name" --out "$out/$name" --no-figures "$@" > "$out/$name.log" 2>&1
-  echo "$name: done" >&2
-done < "$cells"
-/usr/bin/python3 "$here/table.py" "$cells" "$out" > "$out/table.md"
+run_cell() {  # name config overrides...
+  local name=$1 config=$2
+  shift 2
+  "$root/build/release/mmrl" run "$root/$config" "$@" "name=$name" --out "$out/$name" --no-figures "${extra[@]}" \
+    >"$out/$name.log" 2>&1
+}
+for_each_cell "$cells" "$out/{name}/summary.json" run_cell
+/usr/bin/python3 "$here/table.py" "$cells" "$out" >"$out/table.md"

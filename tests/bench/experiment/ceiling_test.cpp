@@ -138,7 +138,7 @@ TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
 }
 
 TEST(RandomAgent, AtStateChangesHoldsUntilTheCellsChangeOrTheCap) {
-  core::RandomAgent agent(9, core::DecisionRule{.every = 1, .change_cap = 3});
+  core::RandomAgent agent(9, core::DecisionRule{.every = 1, .max_hold = 3});
   core::Rng rng(5);
   core::Observation o{1, 2, 0};
   agent.Reset(o);

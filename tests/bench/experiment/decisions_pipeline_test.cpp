@@ -39,12 +39,12 @@ TEST(DecisionsPipeline, ExplorationAndPlansFollowTheRule) {
   // Exploration's random actions differ from explore.hold_steps' (same episode seeds, another rule).
   EXPECT_NE(e_held.fitted->Transitions(), e_every.fitted->Transitions());
   const LearnedSeed l_held = LearnSeed(e_held, held, {2, false});
-  EXPECT_EQ(l_held.system->change_cap, 20);
+  EXPECT_EQ(l_held.system->max_hold, 20);
   for (const auto& plan : l_held.plans) EXPECT_TRUE(plan.converged) << plan.name;
   // The semi-MDP plans differ from per-step plans of the same experience.
   ExperimentConfig same_data = every;
   const LearnedSeed l_every = LearnSeed(e_held, same_data, {2, false});
-  EXPECT_EQ(l_every.system->change_cap, 0);
+  EXPECT_EQ(l_every.system->max_hold, 0);
   EXPECT_GT((l_held.system->modules[0].Q - l_every.system->modules[0].Q).cwiseAbs().maxCoeff(), 1e-3);
 }
 
