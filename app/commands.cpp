@@ -23,20 +23,19 @@ std::vector<std::unique_ptr<Command>> Commands() {
   c.push_back(std::make_unique<CommandOf<SweepRequest>>(
       AddSweepCommand, [](const SweepRequest& r, Cluster* cluster) { return SweepCommand(r, cluster); },
       /*every_rank=*/true));
-  c.push_back(std::make_unique<CommandOf<MergeRequest>>(AddMergeCommand, [](const MergeRequest& r, Cluster*) {
-    return MergeCommand(r.shards, r.db, r.out, r.force);
-  }));
-  c.push_back(std::make_unique<CommandOf<ReportRequest>>(AddReportCommand, [](const ReportRequest& r, Cluster*) {
-    return ReportCommand(r.db, r.out, r.run, r.force);
-  }));
+  c.push_back(std::make_unique<CommandOf<MergeRequest>>(
+      AddMergeCommand, [](const MergeRequest& r, Cluster*) { return MergeCommand(r.shards, r.db, r.out, r.force); }));
+  c.push_back(std::make_unique<CommandOf<ReportRequest>>(
+      AddReportCommand, [](const ReportRequest& r, Cluster*) { return ReportCommand(r.db, r.out, r.run, r.force); }));
   c.push_back(std::make_unique<CommandOf<ExportRequest>>(AddExportCommand, [](const ExportRequest& r, Cluster*) {
     return ExportCommand(r.db, r.csv, r.run, r.allow_unfinished, r.force);
   }));
-  c.push_back(std::make_unique<CommandOf<PlanRequest>>(AddPlanCommand,
-                                                       [](const PlanRequest& r, Cluster*) { return Plan(r); }));
-  c.push_back(std::make_unique<CommandOf<ExportMdpRequest>>(AddExportMdpCommand, [](const ExportMdpRequest& r, Cluster*) {
-    return ExportMdp(r.config, r.overrides, r.module, r.out, r.with_joint, r.threads);
-  }));
+  c.push_back(
+      std::make_unique<CommandOf<PlanRequest>>(AddPlanCommand, [](const PlanRequest& r, Cluster*) { return Plan(r); }));
+  c.push_back(
+      std::make_unique<CommandOf<ExportMdpRequest>>(AddExportMdpCommand, [](const ExportMdpRequest& r, Cluster*) {
+        return ExportMdp(r.config, r.overrides, r.module, r.out, r.with_joint, r.threads);
+      }));
   c.push_back(std::make_unique<CommandOf<PowerRequest>>(AddPowerCommand, [](const PowerRequest& r, Cluster*) {
     fmt::print("{}", PowerReport(r));
     return 0;

@@ -15,10 +15,12 @@
 #include "bench/config/config_error.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/learning.h"
+#include "bench/experiment/planner_forms.h"
 #include "bench/planner/mdp_files.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/tbb_executor.h"
 #include "bench/runner/threads.h"
+#include "common/registry.h"
 #include "solver/cholmod_mdp.h"
 #include "solver/policy_iteration.h"
 #include "solver/value_iteration.h"
@@ -44,7 +46,9 @@ template <class Model>
 solver::ValueIterationResult Solve(const Model& m, const PlanRequest& r) {
   const solver::ValueIterationConfig config{r.discount, r.tolerance, r.max_iterations};
   if constexpr (!std::is_same_v<Model, solver::CholmodMdp>) {
-    if (r.method == "policy-iteration") return solver::PolicyIteration(m, config);
+    if (bench::PlanMethodNamed(r.method).kind == bench::MethodKind::kPolicyIteration) {
+      return solver::PolicyIteration(m, config);
+    }
   }
   solver::ValueIterationResult out;
   bench::WithThreads(r.threads, [&] { out = solver::ValueIteration(m, config, bench::TbbExecutor()); });
@@ -76,14 +80,16 @@ Solved Run(const Model& model, const PlanRequest& r, double load_ms, double mode
 }  // namespace
 
 int Plan(const PlanRequest& r) {
-  if (r.method != "value-iteration" && r.method != "policy-iteration") {
-    throw bench::ConfigError("--method: expected value-iteration or policy-iteration, got '" + r.method + "'");
+  const bench::PlanMethod* method = bench::FindPlanMethod(r.method);
+  if (method == nullptr) {
+    throw bench::ConfigError("--method: expected " + bench::KnownPlanMethods() + ", got '" + r.method + "'");
   }
-  if (r.form != "factored" && r.form != "explicit" && r.form != "explicit-cholmod") {
-    throw bench::ConfigError("--form: expected factored, explicit or explicit-cholmod, got '" + r.form + "'");
+  const bench::ModelForm* form = bench::FindModelForm(r.form);
+  if (form == nullptr) {
+    throw bench::ConfigError("--form: expected " + RowNames(bench::ModelForms()) + ", got '" + r.form + "'");
   }
-  if (r.form == "explicit-cholmod" && r.method != "value-iteration") {
-    throw bench::ConfigError("--form explicit-cholmod: only with --method value-iteration (it is a sweep kernel)");
+  if (form->sweep_only && method->kind != bench::MethodKind::kValueIteration) {
+    throw bench::ConfigError("--form " + r.form + ": only with --method value-iteration (it is a sweep kernel)");
   }
   if (!(r.discount >= 0 && r.discount < 1))
     throw bench::ConfigError(fmt::format("--gamma: expected a number in [0, 1), got {}", r.discount));
@@ -91,11 +97,11 @@ int Plan(const PlanRequest& r) {
     throw bench::ConfigError(fmt::format("--tolerance: expected a number > 0, got {}", r.tolerance));
   const auto t = Clock::now();
   Solved s;
-  if (r.form == "explicit-cholmod") {
+  if (form->kind == bench::FormKind::kExplicitCholmod) {
     const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
     const solver::CholmodMdp c(m);
     s = Run(c, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
-  } else if (r.form == "explicit") {
+  } else if (form->kind == bench::FormKind::kExplicit) {
     const solver::SparseMdp m = bench::ReadExplicitMdp(r.mdp_dir);
     s = Run(m, r, MsSince(t), static_cast<double>(m.NonZeros()) * 12.0 + static_cast<double>(m.R.size()) * 8.0);
   } else {
@@ -123,7 +129,8 @@ int Plan(const PlanRequest& r) {
         "\"ms_per_sweep\": {:.6g}, \"solve_ms\": {:.6g}, \"load_ms\": {:.6g}, \"residual\": {:.6g}, "
         "\"error_bound\": {:.6g}, \"model_mib\": {:.6g}, \"peak_rss_mib\": {:.6g}, \"flops_per_sweep\": {:.6g}}}\n",
         r.mdp_dir, s.states, s.actions, r.form, r.method,
-        r.method == "policy-iteration" || r.form == "explicit-cholmod" ? 1 : bench::EffectiveThreads(r.threads),
+        method->kind == bench::MethodKind::kPolicyIteration || form->sweep_only ? 1
+                                                                                : bench::EffectiveThreads(r.threads),
         r.discount, r.tolerance, s.nonzeros, v.iterations, v.sweeps, v.converged ? "true" : "false", per_sweep,
         s.solve_ms, s.load_ms, v.residual, v.error_bound, s.model_mib, PeakRssMiB(), s.flops_per_sweep);
   } else {
@@ -168,19 +175,18 @@ int ExportMdp(const std::string& path, const std::vector<std::string>& overrides
   return 0;
 }
 
-
 CLI::App* AddPlanCommand(CLI::App& app, PlanRequest& request) {
   auto* plan = app.add_subcommand("plan",
                                   "Solve an MDP folder in the benchmark format (gen_mdp.py, mmrl export-mdp) and\n"
                                   "print sweeps, time per sweep, time to converge, the error bound and peak memory");
-  plan->add_option("--mdp", request.mdp_dir,
-                   "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
+  plan->add_option("--mdp", request.mdp_dir, "folder with Pb_<a>.mtx, Po_<a>.mtx, [P_<a>.mtx,] R.mtx, terminal.txt")
       ->required();
-  plan->add_option("--method", request.method, "value-iteration or policy-iteration")->capture_default_str();
-  plan->add_option("--form", request.form,
-                   "factored (Kronecker factors), explicit (joint matrices,\n"
-                   "our CSR sweep) or explicit-cholmod (joint matrices, cholmod_sdmult)")
-      ->capture_default_str();
+  std::string methods, forms;  // the registered ones (bench/experiment/planner_forms.cpp)
+  for (const auto& m : bench::PlanMethods())
+    methods += fmt::format("{}{}: {}", methods.empty() ? "" : "\n", m.name, m.doc);
+  for (const auto& f : bench::ModelForms()) forms += fmt::format("{}{}: {}", forms.empty() ? "" : "\n", f.name, f.doc);
+  plan->add_option("--method", request.method, methods)->capture_default_str();
+  plan->add_option("--form", request.form, forms)->capture_default_str();
   plan->add_option("--gamma", request.discount, "discount")->capture_default_str();
   plan->add_option("--tolerance", request.tolerance, "stop when the Bellman residual is below this")
       ->capture_default_str();

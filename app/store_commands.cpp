@@ -223,7 +223,6 @@ int MergeCommand(const std::vector<std::string>& shards, const std::string& db, 
   return 0;
 }
 
-
 CLI::App* AddReportCommand(CLI::App& app, ReportRequest& request) {
   auto* report = app.add_subcommand("report",
                                     "Write the report of a stored run (report.md/.html) or sweep (sweep.md/.html,\n"
@@ -236,17 +235,15 @@ CLI::App* AddReportCommand(CLI::App& app, ReportRequest& request) {
 }
 
 CLI::App* AddExportCommand(CLI::App& app, ExportRequest& request) {
-  auto* c =
-      app.add_subcommand("export",
-                         "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
-                         "adaptive units stopped), for pandas or R");
+  auto* c = app.add_subcommand("export",
+                               "Export every stored trial as CSV (trials.csv, points.csv, and stops.csv: where\n"
+                               "adaptive units stopped), for pandas or R");
   c->add_option("db", request.db, "results store")->required();
   c->add_option("--csv", request.csv, "output folder")->required();
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
   c->add_flag("--force", request.force, kForceHelp);
-  c->add_flag(
-      "--allow-unfinished", request.allow_unfinished,
-      "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
+  c->add_flag("--allow-unfinished", request.allow_unfinished,
+              "export an unfinished run as it is (refused otherwise, as by report); missing.csv names what is missing");
   return c;
 }
 

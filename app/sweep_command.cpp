@@ -129,7 +129,8 @@ std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, S
         plan.file ? bench::LoadSweep(request.path, request.exprs) : bench::LoadSweepArgs(request.path, request.exprs);
     plan.base = bench::LoadExperimentConfig(plan.spec.base_path);
     for (const auto& p : bench::Expand(plan.spec)) {
-      plan.points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(plan.spec.base_path, p.overrides)});
+      plan.points.push_back(
+          {p.index, p.id, p.overrides, bench::LoadExperimentConfig(plan.spec.base_path, p.overrides)});
     }
     plan.name = !request.name.empty() ? request.name
                 : plan.file           ? fs::path(request.path).stem().string()
@@ -146,9 +147,9 @@ std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, S
     if (rank == 0) {
       reports::CheckOutputFolder(request.out.empty() ? "the default folder" : "--out", plan.out, request.force);
     }
-    const std::string default_db = plan.shard ? fmt::format("{}/shard-{}-of-{}.db", plan.out, plan.shard->first,
-                                                            plan.shard->second)
-                                              : plan.out + "/results.db";
+    const std::string default_db =
+        plan.shard ? fmt::format("{}/shard-{}-of-{}.db", plan.out, plan.shard->first, plan.shard->second)
+                   : plan.out + "/results.db";
     plan.db = request.db.empty() ? default_db : request.db;
     bench::CheckSweepPoints(plan.points, {request.threads, false});  // before the store is opened (and in a dry run)
   } catch (const std::exception& e) {
@@ -166,12 +167,12 @@ std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, S
 // The sweep's first lines: its size, where it runs, which agents may stop early.
 void PrintSweep(const SweepRequest& request, const Cluster* cluster, const SweepPlan& plan) {
   const bench::ExperimentConfig& first = plan.First();
-  fmt::print("sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", plan.name,
-             plan.points.size(), first.learn.seeds, first.eval.trials, plan.spec.base_path,
-             cluster ? fmt::format(", on {} MPI ranks x {} threads", cluster->Size(),
-                                   bench::EffectiveThreads(request.threads))
-             : plan.shard ? fmt::format(", shard {}/{}", plan.shard->first, plan.shard->second)
-                          : std::string());
+  fmt::print(
+      "sweep {}: {} points x {} learning seeds x {} trials per agent, base {}{}\n", plan.name, plan.points.size(),
+      first.learn.seeds, first.eval.trials, plan.spec.base_path,
+      cluster ? fmt::format(", on {} MPI ranks x {} threads", cluster->Size(), bench::EffectiveThreads(request.threads))
+      : plan.shard ? fmt::format(", shard {}/{}", plan.shard->first, plan.shard->second)
+                   : std::string());
   if (first.eval.adaptive.enabled) {  // say up front which agents may stop early, and by what rule
     std::string stopping;
     for (const auto& agent : first.eval.agents) {
@@ -181,7 +182,8 @@ void PrintSweep(const SweepRequest& request, const Cluster* cluster, const Sweep
         "adaptive budgets: {} stop a learning seed once decided against {} (e-value >= 1/{:g}, looked at every {} "
         "trials){}\n",
         stopping.empty() ? std::string("no agent") : stopping, first.eval.adaptive.baseline, first.eval.adaptive.alpha,
-        first.eval.adaptive.block, stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
+        first.eval.adaptive.block,
+        stopping.empty() ? ": none of the listed agents both reads the gate and may stop" : "");
   }
   std::fflush(stdout);
 }
@@ -195,7 +197,8 @@ void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPl
       plan.file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
   bench::StoreOptions store_options;
   store_options.allow_revision_change = request.allow_revision_change;
-  store_options.default_dump = bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+  store_options.default_dump =
+      bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
   plan.store.emplace(bench::ResultStore::Open(
       plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text), store_options));
   bench::ResultStore& store = *plan.store;
@@ -222,8 +225,8 @@ void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPl
   for (const auto& p : plan.points) {
     for (int k = 0; k < p.config.learn.seeds; ++k) {
       for (const auto& agent : p.config.eval.agents) {
-        plan.resumed_units += LocalRecords(store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent),
-                                                           p.config.eval.trials);
+        plan.resumed_units +=
+            LocalRecords(store).HasAgent(p.index, k, agent, bench::Adaptive(p.config, agent), p.config.eval.trials);
       }
     }
   }

@@ -65,7 +65,9 @@ struct AnyVisitor {
 
 /// A type that declares its fields (`static void Fields(V&)`).
 template <class T>
-concept Record = requires(detail::AnyVisitor& v) { T::Fields(v); };
+concept Record = requires(detail::AnyVisitor& v) {
+  T::Fields(v);
+};
 
 template <class T>
 struct IsVector : std::false_type {};

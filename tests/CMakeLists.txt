@@ -65,6 +65,7 @@ add_executable(mmrl_tests
   bench/store/result_store_test.cpp
   bench/store/result_store_integrity_test.cpp
   bench/store/record_table_test.cpp
+  bench/experiment/planner_forms_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp

@@ -12,14 +12,6 @@
 
 namespace mmrl::bench {
 
-bool IsKnownModelForm(const std::string& name) { return name == "factored" || name == "explicit"; }
-
-std::string KnownModelForms() { return "factored, explicit"; }
-
-bool IsKnownPlanMethod(const std::string& name) { return name == "value-iteration" || name == "policy-iteration"; }
-
-std::string KnownPlanMethods() { return "value-iteration, policy-iteration"; }
-
 sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
   sim::TrialSpec s = spec;
   s.episode.max_steps = explore.max_steps;
@@ -104,7 +96,7 @@ void ExperimentConfig::Validate() const {
         "must be 1, got " +
             std::to_string(eval.decision_steps));
   }
-  if (decisions.at_state_changes && planner.method != "value-iteration") {
+  if (decisions.at_state_changes && !PlanMethodNamed(planner.method).plans_holds) {
     throw ParameterError(
         std::vector<std::string>{"planner.method", "decisions.at_state_changes"},
         "decisions at state changes (a semi-MDP) are planned by value-iteration only, got '" + planner.method + "'");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/experiment/planner_forms.h"
 #include "bench/config/config_error.h"
 #include "common/params.h"
 #include "core/decision_clock.h"
@@ -174,16 +175,6 @@ struct DecisionConfig {
           .AtMost(250));
   }
 };
-
-/// True for the model forms the learned modules can be planned in ("factored", "explicit").
-bool IsKnownModelForm(const std::string& name);
-/// "factored, explicit".
-std::string KnownModelForms();
-
-/// True for the planning methods ("value-iteration", "policy-iteration").
-bool IsKnownPlanMethod(const std::string& name);
-/// "value-iteration, policy-iteration".
-std::string KnownPlanMethods();
 
 /// How the learned modules are planned (eq. 2).
 struct PlannerConfig {

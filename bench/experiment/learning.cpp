@@ -23,7 +23,9 @@ solver::ValueIterationResult Solve(Model& mdp, const ExperimentConfig& config) {
   if (config.decisions.at_state_changes) {  // the semi-MDP of holds (solver/held_actions.h)
     mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), planner.vi.discount, config.decisions.max_hold);
   }
-  if (planner.method == "policy-iteration") return solver::PolicyIteration(mdp, planner.vi);
+  if (PlanMethodNamed(planner.method).kind == MethodKind::kPolicyIteration) {
+    return solver::PolicyIteration(mdp, planner.vi);
+  }
   return solver::ValueIteration(mdp, planner.vi, TbbExecutor());  // blocks share the modules' workers
 }
 
@@ -133,7 +135,7 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     const auto start = std::chrono::steady_clock::now();
     long nonzeros = 0, states = 0;
     solver::ValueIterationResult vi;
-    if (config.planner.form == "explicit") {
+    if (ModelFormNamed(config.planner.form).joint) {
       solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
       nonzeros = mdp.NonZeros();
       states = mdp.States();

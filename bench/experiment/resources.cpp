@@ -42,7 +42,7 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   // sparse: index + value, plus outer offsets; with a heading factor also a dense copy of each,
   // counted as 12 bytes an entry too). Both: R and Q, and with decisions at state changes the
   // hold's two coefficients per (s, a) and the stay probabilities they are made from.
-  const bool explicit_form = config.planner.form == "explicit";
+  const bool explicit_form = ModelFormNamed(config.planner.form).joint;
   m.nonzeros_per_action = explicit_form ? S * K * K * H : ((1 + H) * K * K + (H > 1 ? H * H : 0)) * (H > 1 ? 2 : 1);
   m.per_module =
       A * (m.nonzeros_per_action * 12 + (S + 1) * 4) + (config.decisions.at_state_changes ? 5 : 2) * S * A * 8;
@@ -59,7 +59,7 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
 
 void CheckResources(const ExperimentConfig& config, const Machine& machine, int threads) {
   const StageMemory m = EstimateMemory(config, machine, threads);
-  const bool explicit_form = config.planner.form == "explicit";
+  const bool explicit_form = ModelFormNamed(config.planner.form).joint;
   std::vector<std::string> keys = {"camera.sectors", "camera.ring_edges"};
   if (config.spec.camera.heading_sectors > 1) keys.push_back("camera.heading_sectors");
   if (explicit_form) keys.push_back("planner.form");

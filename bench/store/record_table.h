@@ -37,11 +37,13 @@ StoredColumn ColumnOf(std::string name, bool nullable) {
   if constexpr (std::is_floating_point_v<T>) {
     return {std::move(name), "REAL", ""};
   } else if constexpr (std::is_arithmetic_v<T>) {
-    return nullable ? StoredColumn{std::move(name), "INTEGER", ""} : StoredColumn{std::move(name), "INTEGER NOT NULL", "0"};
+    return nullable ? StoredColumn{std::move(name), "INTEGER", ""}
+                    : StoredColumn{std::move(name), "INTEGER NOT NULL", "0"};
   } else if constexpr (std::is_same_v<T, std::string>) {
     return nullable ? StoredColumn{std::move(name), "TEXT", ""} : StoredColumn{std::move(name), "TEXT NOT NULL", "''"};
   } else {  // a list, as JSON
-    return nullable ? StoredColumn{std::move(name), "TEXT", ""} : StoredColumn{std::move(name), "TEXT NOT NULL", "'[]'"};
+    return nullable ? StoredColumn{std::move(name), "TEXT", ""}
+                    : StoredColumn{std::move(name), "TEXT NOT NULL", "'[]'"};
   }
 }
 
@@ -66,19 +68,28 @@ void AddColumns(std::vector<StoredColumn>& out, const std::string& prefix, bool 
 
 template <class T>
 std::string Json(const T& v) {
-  if constexpr (std::is_same_v<T, std::vector<std::string>>) return json::Strings(v);
-  else if constexpr (std::is_same_v<T, std::vector<int>>) return json::Ints(v);
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return json::Doubles(v);
-  else return json::Matrix(v);
+  if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return json::Strings(v);
+  else if constexpr (std::is_same_v<T, std::vector<int>>)
+    return json::Ints(v);
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return json::Doubles(v);
+  else
+    return json::Matrix(v);
 }
 
 template <class T>
 void FromJson(std::string_view text, T& v) {
-  if constexpr (std::is_same_v<T, std::vector<std::string>>) v = json::ParseStrings(text);
-  else if constexpr (std::is_same_v<T, std::vector<int>>) v = json::ParseInts(text);
-  else if constexpr (std::is_same_v<T, std::vector<double>>) v = json::ParseDoubles(text);
-  else if constexpr (std::is_same_v<T, std::vector<std::vector<long>>>) v = json::ParseLongMatrix(text);
-  else v = json::ParseDoubleMatrix(text);
+  if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    v = json::ParseStrings(text);
+  else if constexpr (std::is_same_v<T, std::vector<int>>)
+    v = json::ParseInts(text);
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    v = json::ParseDoubles(text);
+  else if constexpr (std::is_same_v<T, std::vector<std::vector<long>>>)
+    v = json::ParseLongMatrix(text);
+  else
+    v = json::ParseDoubleMatrix(text);
 }
 
 // Binds the columns of `r` (NULLs when r is null: an absent inline record) from parameter i on.
@@ -195,8 +206,8 @@ class RecordTable {
     };
     for (const auto& k : key_names) add(k);
     for (const auto& c : columns_) add(c.name);
-    return std::string("INSERT ") + (replace ? "OR REPLACE " : "") + "INTO " + name_ + " (" + names +
-           ") VALUES (" + values + ")";
+    return std::string("INSERT ") + (replace ? "OR REPLACE " : "") + "INTO " + name_ + " (" + names + ") VALUES (" +
+           values + ")";
   }
 
   /// Binds every declared column of `r` from parameter `first` on.

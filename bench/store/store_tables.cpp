@@ -48,8 +48,7 @@ const RecordTable<records::TimeToEvent>& Latencies() {
 }
 
 const RecordTable<records::TraceRow>& Traces() {
-  static const RecordTable<records::TraceRow> t("traces",
-                                                {kRun, kPoint, kSeed, kAgent, "trial_index INTEGER NOT NULL"},
+  static const RecordTable<records::TraceRow> t("traces", {kRun, kPoint, kSeed, kAgent, "trial_index INTEGER NOT NULL"},
                                                 "PRIMARY KEY (run, point, learn_seed, agent, trial_index, step)");
   return t;
 }

@@ -13,16 +13,16 @@
 
 namespace mmrl::bench::tables {
 
-const RecordTable<records::LearnSeedRecord>& LearnSeeds();        ///< (run, point) + the record (its learn_seed)
-const RecordTable<records::PlanRecord>& Plans();                  ///< (run, point, learn_seed, module_index)
-const RecordTable<records::AgentRecord>& Agents();                ///< (run, point, learn_seed, agent_index)
-const RecordTable<records::TrialRecord>& Trials();                ///< (run, point, learn_seed, agent, trial_index)
-const RecordTable<records::DiagnosticsRecord>& Diagnostics();     ///< (run, point, learn_seed, agent)
-const RecordTable<records::TimeToEvent>& Latencies();             ///< (run, point, learn_seed, agent, event_index)
-const RecordTable<records::TraceRow>& Traces();                   ///< (run, point, learn_seed, agent, trial_index)
-const RecordTable<records::StopRecord>& Stops();                  ///< (run, point, learn_seed, agent)
+const RecordTable<records::LearnSeedRecord>& LearnSeeds();            ///< (run, point) + the record (its learn_seed)
+const RecordTable<records::PlanRecord>& Plans();                      ///< (run, point, learn_seed, module_index)
+const RecordTable<records::AgentRecord>& Agents();                    ///< (run, point, learn_seed, agent_index)
+const RecordTable<records::TrialRecord>& Trials();                    ///< (run, point, learn_seed, agent, trial_index)
+const RecordTable<records::DiagnosticsRecord>& Diagnostics();         ///< (run, point, learn_seed, agent)
+const RecordTable<records::TimeToEvent>& Latencies();                 ///< (run, point, learn_seed, agent, event_index)
+const RecordTable<records::TraceRow>& Traces();                       ///< (run, point, learn_seed, agent, trial_index)
+const RecordTable<records::StopRecord>& Stops();                      ///< (run, point, learn_seed, agent)
 const RecordTable<records::SelfAssignmentRecord>& SelfAssignments();  ///< (run, point, learn_seed)
-const RecordTable<UnitRow>& Units();                              ///< (run) + the row (its unit)
+const RecordTable<UnitRow>& Units();                                  ///< (run) + the row (its unit)
 
 /// Creates the tables of schema version `version` and older that are made from records (IF NOT
 /// EXISTS), and gives every existing one the declared columns it lacks.

@@ -96,7 +96,8 @@ TEST_F(RecordTableTest, AnOlderTableGainsTheDeclaredColumnsAndItsRowsReadTheDefa
   const RecordTable<Toy> t("toys", {"k INTEGER NOT NULL"}, "PRIMARY KEY (k)");
   {
     sql::Database db(path_, sql::Database::Mode::kCreate);
-    db.Exec("CREATE TABLE toys (k INTEGER NOT NULL, count INTEGER NOT NULL, toy_label TEXT NOT NULL, PRIMARY KEY (k));");
+    db.Exec(
+        "CREATE TABLE toys (k INTEGER NOT NULL, count INTEGER NOT NULL, toy_label TEXT NOT NULL, PRIMARY KEY (k));");
     db.Exec("INSERT INTO toys (k, count, toy_label) VALUES (0, 4, 'old');");
   }
   {  // read as it is: the missing columns read as their defaults
