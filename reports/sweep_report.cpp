@@ -152,7 +152,8 @@ std::string SelfAssignmentTable(const SweepRecord& sweep) {
   return md;
 }
 
-std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figures) {
+// The title, the run's provenance, how to read the numbers, and the hypotheses per baseline.
+std::string Header(const SweepRecord& sweep, const SweepSummary& s) {
   std::string md =
       fmt::format("# Sweep {}: {} points over {}\n\n", sweep.name, sweep.points.size(),
                   sweep.axes.empty() ? std::string("(no axes)") : fmt::format("{}", fmt::join(sweep.axes, " x ")));
@@ -176,6 +177,12 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
         "once in the adjustment).\n",
         b, n, s.cells.size());
   }
+  return md;
+}
+
+// The agents that do not read gate.*: once per learning seed, or per point when the sweep varies more.
+std::string Baselines(const SweepRecord& sweep, const SweepSummary& s) {
+  std::string md;
   const auto interval = [](const AgentAcross& b) {
     return b.mean.HasInterval()
                ? fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, b.mean.ci.lo), 100 * std::min(1.0, b.mean.ci.hi))
@@ -200,6 +207,12 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
       }
     }
   }
+  return md;
+}
+
+// How the adaptive budgets stopped (empty without them).
+std::string AdaptiveSection(const SweepSummary& s) {
+  std::string md;
   const bool adaptive = s.adaptive_hypotheses > 0;
   const std::string& stop_baseline = s.adaptive_baseline;
   const double stop_alpha = s.adaptive_alpha;
@@ -222,6 +235,14 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
             ? 100.0 * static_cast<double>(s.adaptive_trials_run) / static_cast<double>(s.adaptive_budget)
             : 0.0);
   }
+  return md;
+}
+
+// One row per (point, gated agent): its rate, identification and contrasts with each baseline.
+std::string SweepTable(const SweepRecord& sweep, const SweepSummary& s) {
+  const bool adaptive = s.adaptive_hypotheses > 0;
+  const std::string& stop_baseline = s.adaptive_baseline;
+  std::string md;
   md += "\n## Sweep table\n\n| point | settings | agent | success | 95% interval | n (seeds x trials) | identified |";
   for (const auto& b : s.baselines) md += fmt::format(" vs {} (points, Holm p, BH p) |", b);
   if (adaptive) md += fmt::format(" vs {} (anytime: decided, log E, e-BH) |", stop_baseline);
@@ -254,6 +275,12 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
     }
     md += "\n";
   }
+  return md;
+}
+
+// The run report's declared contrasts at every point (empty without any).
+std::string DeclaredSection(const SweepRecord& sweep, const SweepSummary& s) {
+  std::string md;
   if (std::any_of(s.declared.begin(), s.declared.end(), [](const SweepDeclared& d) { return !d.contrasts.empty(); })) {
     md += fmt::format(
         "\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
@@ -274,7 +301,12 @@ std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figur
       }
     }
   }
-  md += SelfAssignmentTable(sweep);
+  return md;
+}
+
+std::string Markdown(const SweepRecord& sweep, const SweepSummary& s, bool figures) {
+  std::string md = Header(sweep, s) + Baselines(sweep, s) + AdaptiveSection(s) + SweepTable(sweep, s) +
+                   DeclaredSection(sweep, s) + SelfAssignmentTable(sweep);
   if (figures) {
     md += "\n## Figures\n\nThe data behind each figure is the CSV of the same name.\n\n";
     for (const auto& agent : s.gated_agents) {
