@@ -78,10 +78,10 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
       core::Settled(r) ? "true" : "false");
 }
 
-void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
-               int threads) {
+// What was measured: the run, the observation design, the exploration policy, the period.
+void PrintDesign(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
+                 int threads) {
   const core::Identifiability& r = c.ceiling;
-  const auto& names = c.behaviours;
   const core::CellLayout cells = config.spec.camera.Layout();
   fmt::print(
       "identifiability of {} (seed {}): {} fit episodes ({:.2f} M steps), {} test episodes ({:.2f} M steps), "
@@ -105,6 +105,12 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
       config.explore.max_steps, config.explore.spawn_anywhere ? ", bodies spawned anywhere" : "");
   fmt::print("behaviour period: {} steps ({:.3g} s at {:.0f} ms per step); behaviours redrawn uniformly\n\n",
              c.period_steps, c.period_steps * c.control_period, 1000 * c.control_period);
+}
+
+// The behaviours' laws: per-step KL, mutual information, the filter's accuracy, and whether it settled.
+void PrintLaws(const bench::ExperimentConfig& config, const bench::Ceiling& c) {
+  const core::Identifiability& r = c.ceiling;
+  const auto& names = c.behaviours;
   fmt::print("per-step KL(row || column), nats (standard error), on {} test episodes:\n{:<10}", r.test_episodes, "");
   for (const auto& n : names) fmt::print("{:>24}", n);
   fmt::print("\n");
@@ -154,6 +160,12 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
             (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
              static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));
   }
+}
+
+// How the fit's bias was removed: the KL from 1/G of the fit, from all of it, and extrapolated.
+void PrintBias(const bench::Ceiling& c) {
+  const core::Identifiability& r = c.ceiling;
+  const auto& names = c.behaviours;
   const double G = r.fit_groups;
   fmt::print(
       "\nstandard errors combine the test episodes' spread and the fit's (the spread over {} disjoint groups of fit "
@@ -169,46 +181,58 @@ void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityReque
       fmt::print("  {:>6} || {:<6} {:.5f} -> {:.5f} -> {:.5f}\n", names[i], names[j], groups_mean, e.raw, e.mean);
     }
   }
-  if (c.learned) {
-    const core::Identifiability& l = c.learned_on_test;
-    const auto verdict = [](const Estimate& learned, const Estimate& ceiling) {
-      // conservative: the two share the test steps, so their difference varies less than this
-      return learned.mean <= ceiling.mean + 2 * std::hypot(ceiling.se, learned.se)
-                 ? "at or below it (within 2 standard errors)"
-                 : "ABOVE the ceiling's filter: something beyond these laws helps (the behaviours' shares of the "
-                   "steps, "
-                   "or laws fitted under this policy: the cells are not Markov)";
-    };
-    fmt::print(
-        "\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
-        "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
-        c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
-        verdict(l.accuracy, r.accuracy));
-    const auto& shares = c.ceiling_on_policy.behaviour_share;
-    const double majority = shares.empty() ? 0.0 : *std::max_element(shares.begin(), shares.end());
-    fmt::print(
-        "  under the learned policy (its multi-module agent's first {} evaluation trials, every step): the gate "
-        "identifies {:.3f} (SE {:.3f}), a filter on the learned laws {:.3f} (SE {:.3f}), on the ceiling's laws "
-        "{:.3f} (SE {:.3f}); the gate is {}.\n  There the most common behaviour holds {:.3f} of the steps (trials "
-        "end sooner under some behaviours): a gate leaning towards it scores that much without identifying "
-        "anything, and the filters, which start each draw from a uniform prior, do not use it.\n",
-        c.policy_trials, c.gate_on_policy.mean, c.gate_on_policy.se, c.learned_on_policy.accuracy.mean,
-        c.learned_on_policy.accuracy.se, c.ceiling_on_policy.accuracy.mean, c.ceiling_on_policy.accuracy.se,
-        verdict(c.gate_on_policy, c.ceiling_on_policy.accuracy), majority);
-    fmt::print(
-        "  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
-        "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
-        "ceiling's: it bounds accuracy, not KL.\n");
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      for (std::size_t j = 0; j < names.size(); ++j) {
-        if (i == j) continue;
-        const std::string gap =
-            c.learned_heldout_gap.empty() ? std::string("-") : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
-        fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n",
-                   names[i], names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
-      }
+}
+
+// Learning seed 0's models on the same test episodes and under the learned policy, against the ceiling.
+void PrintLearned(const bench::ExperimentConfig& config, const bench::Ceiling& c) {
+  const core::Identifiability& r = c.ceiling;
+  const auto& names = c.behaviours;
+  const core::Identifiability& l = c.learned_on_test;
+  const auto verdict = [](const Estimate& learned, const Estimate& ceiling) {
+    // conservative: the two share the test steps, so their difference varies less than this
+    return learned.mean <= ceiling.mean + 2 * std::hypot(ceiling.se, learned.se)
+               ? "at or below it (within 2 standard errors)"
+               : "ABOVE the ceiling's filter: something beyond these laws helps (the behaviours' shares of the "
+                 "steps, "
+                 "or laws fitted under this policy: the cells are not Markov)";
+  };
+  fmt::print(
+      "\nlearning seed 0 ({} episodes, model.prior {}), its models on the same test episodes:\n"
+      "  filter accuracy within a period {:.3f} (SE {:.3f}) against the ceiling's {:.3f} (SE {:.3f}): {}\n",
+      c.learned_episodes, config.model.prior, l.accuracy.mean, l.accuracy.se, r.accuracy.mean, r.accuracy.se,
+      verdict(l.accuracy, r.accuracy));
+  const auto& shares = c.ceiling_on_policy.behaviour_share;
+  const double majority = shares.empty() ? 0.0 : *std::max_element(shares.begin(), shares.end());
+  fmt::print(
+      "  under the learned policy (its multi-module agent's first {} evaluation trials, every step): the gate "
+      "identifies {:.3f} (SE {:.3f}), a filter on the learned laws {:.3f} (SE {:.3f}), on the ceiling's laws "
+      "{:.3f} (SE {:.3f}); the gate is {}.\n  There the most common behaviour holds {:.3f} of the steps (trials "
+      "end sooner under some behaviours): a gate leaning towards it scores that much without identifying "
+      "anything, and the filters, which start each draw from a uniform prior, do not use it.\n",
+      c.policy_trials, c.gate_on_policy.mean, c.gate_on_policy.se, c.learned_on_policy.accuracy.mean,
+      c.learned_on_policy.accuracy.se, c.ceiling_on_policy.accuracy.mean, c.ceiling_on_policy.accuracy.se,
+      verdict(c.gate_on_policy, c.ceiling_on_policy.accuracy), majority);
+  fmt::print(
+      "  KL(row || column) of its models, the gap of its own held-out cross log-loss (as the run report gives "
+      "it), the ceiling's.\n  Noise in the laws inflates a KL between them, so a learned KL may exceed the "
+      "ceiling's: it bounds accuracy, not KL.\n");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (i == j) continue;
+      const std::string gap =
+          c.learned_heldout_gap.empty() ? std::string("-") : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
+      fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n",
+                 names[i], names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
     }
   }
+}
+
+void PrintText(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
+               int threads) {
+  PrintDesign(config, request, c, threads);
+  PrintLaws(config, c);
+  PrintBias(c);
+  if (c.learned) PrintLearned(config, c);
 }
 
 }  // namespace
