@@ -95,91 +95,61 @@ void AdjustDeclared(const SweepRecord& sweep, SweepSummary& s) {
   s.declared_hypotheses = static_cast<int>(distinct.size());
 }
 
-}  // namespace
+// The cell of gated agent `agent` at `point` (`sum` its summary): its rate, identification,
+// adaptive stops and contrasts with each baseline, and into `key` each comparison's fingerprint.
+SweepCell MakeCell(const SweepPointRecord& point, const std::string& agent, const Summary& sum,
+                   const std::vector<std::string>& baselines, std::map<std::string, std::uint64_t>& key) {
+  SweepCell cell;
+  cell.point = point.index;
+  cell.agent = agent;
+  for (const auto& a : sum.agents) {
+    if (a.name == agent) {
+      cell.rate = a.mean;
+      cell.trials = a.trials / std::max<long>(1, static_cast<long>(a.rates.size()));
+      cell.pooled_successes = a.successes;
+      cell.pooled_trials = a.trials;
+      if (a.trials > 0) {
+        cell.wilson = Wilson(a.successes, a.trials);
+        cell.clopper_pearson = ClopperPearson(a.successes, a.trials);
+      }
+    }
+  }
+  for (const auto& d : sum.diagnostics) {
+    if (d.name == agent) {
+      cell.accuracy = d.mean_accuracy;
+      cell.median_latency = d.median_latency;
+      cell.identified_within_30 = d.identified_within_30;
+    }
+  }
+  for (const auto& seed : point.run.learn_seeds) {
+    const AgentRecord* a = seed.Agent(agent);
+    if (a == nullptr) continue;
+    const long n = static_cast<long>(a->trials.size());
+    cell.min_trials = cell.min_trials == 0 ? n : std::min(cell.min_trials, n);
+    cell.max_trials = std::max(cell.max_trials, n);
+    if (!a->stop) continue;
+    if (!cell.stop) cell.stop = SweepStop{a->stop->baseline, a->stop->alpha, 0, 0, 0, 0.0, 1.0};
+    ++cell.stop->seeds;
+    cell.stop->decided += a->stop->decided;
+    cell.stop->agent_better += a->stop->decided && a->stop->agent_wins > a->stop->baseline_wins;
+    cell.stop->log_e += std::log(a->stop->e_value);
+  }
+  for (const auto& b : baselines) {
+    if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) {
+      key[b] = Hypothesis(point.run, agent, c->b_used);
+      cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
+    }
+  }
+  if (cell.stop)
+    key[""] =
+        Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
+  return cell;
+}
 
-SweepSummary SummariseSweep(const SweepRecord& sweep) {
-  SweepSummary s;
-  if (sweep.points.empty() || sweep.points[0].run.learn_seeds.empty()) return s;
-  const RunRecord& first = sweep.points[0].run;
-  s.learn_seeds = static_cast<int>(first.learn_seeds.size());
-  for (const auto& a : first.learn_seeds[0].agents) {
-    if (a.gated) s.gated_agents.push_back(a.name);
-  }
-  for (const char* b : {"one-module", "oracle", "best:fixed"}) {
-    if (Ran(first, b)) s.baselines.push_back(b);
-  }
-  const Summary base = Summarise(first);
-  for (const auto& a : base.agents) {
-    const bool is_baseline = std::find(s.baselines.begin(), s.baselines.end(), a.name) != s.baselines.end();
-    if (is_baseline || a.name.rfind("fixed-", 0) == 0) s.baseline_rates.push_back(a);
-  }
-
-  std::map<int, long> budget;  // per point: the trials of a whole unit (the baselines always run them all)
-  // Per cell: per baseline, and for its adaptive stops, the fingerprint of the comparison (equal
-  // fingerprints: one hypothesis).
-  std::vector<std::map<std::string, std::uint64_t>> same;
-  for (const auto& point : sweep.points) {
-    const Summary sum = Summarise(point.run);
-    s.declared.push_back({point.index, sum.contrasts});
-    std::vector<AgentAcross>& rates = s.baseline_rates_by_point.emplace_back();
-    for (const auto& a : sum.agents) {
-      const bool is_baseline = std::find(s.baselines.begin(), s.baselines.end(), a.name) != s.baselines.end();
-      if (is_baseline || a.name.rfind("fixed-", 0) == 0) rates.push_back(a);
-    }
-    for (const auto& seed : point.run.learn_seeds) {
-      for (const auto& a : seed.agents)
-        budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
-    }
-    for (const auto& agent : s.gated_agents) {
-      SweepCell cell;
-      cell.point = point.index;
-      cell.agent = agent;
-      for (const auto& a : sum.agents) {
-        if (a.name == agent) {
-          cell.rate = a.mean;
-          cell.trials = a.trials / std::max<long>(1, static_cast<long>(a.rates.size()));
-          cell.pooled_successes = a.successes;
-          cell.pooled_trials = a.trials;
-          if (a.trials > 0) {
-            cell.wilson = Wilson(a.successes, a.trials);
-            cell.clopper_pearson = ClopperPearson(a.successes, a.trials);
-          }
-        }
-      }
-      for (const auto& d : sum.diagnostics) {
-        if (d.name == agent) {
-          cell.accuracy = d.mean_accuracy;
-          cell.median_latency = d.median_latency;
-          cell.identified_within_30 = d.identified_within_30;
-        }
-      }
-      for (const auto& seed : point.run.learn_seeds) {
-        const AgentRecord* a = seed.Agent(agent);
-        if (a == nullptr) continue;
-        const long n = static_cast<long>(a->trials.size());
-        cell.min_trials = cell.min_trials == 0 ? n : std::min(cell.min_trials, n);
-        cell.max_trials = std::max(cell.max_trials, n);
-        if (!a->stop) continue;
-        if (!cell.stop) cell.stop = SweepStop{a->stop->baseline, a->stop->alpha, 0, 0, 0, 0.0, 1.0};
-        ++cell.stop->seeds;
-        cell.stop->decided += a->stop->decided;
-        cell.stop->agent_better += a->stop->decided && a->stop->agent_wins > a->stop->baseline_wins;
-        cell.stop->log_e += std::log(a->stop->e_value);
-      }
-      std::map<std::string, std::uint64_t> key;
-      for (const auto& b : s.baselines) {
-        if (auto c = CompareAcrossSeeds(point.run, {agent, b, ""})) {
-          key[b] = Hypothesis(point.run, agent, c->b_used);
-          cell.vs.push_back({b, std::move(*c), 1.0, 1.0});
-        }
-      }
-      if (cell.stop)
-        key[""] =
-            Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
-      same.push_back(std::move(key));
-      s.cells.push_back(std::move(cell));
-    }
-  }
+// One family per baseline (Holm and BH over the distinct results), and e-BH over the adaptive
+// stops; `same` holds each cell's fingerprints, `budget` each point's trials of a whole unit.
+void AdjustCells(SweepSummary& s, const std::vector<std::map<std::string, std::uint64_t>>& same,
+                 std::map<int, long>& budget) {
   // One family per baseline: every (point, gated agent) against it. Points where the agent and the
   // baseline ran exactly the same trials on every seed (a setting that cannot change what the agent
   // does, such as eq. 3's lambda) are one hypothesis, not several: the adjustment counts distinct
@@ -222,6 +192,49 @@ SweepSummary SummariseSweep(const SweepRecord& sweep) {
   const std::vector<double> ebh = EBenjaminiHochberg(e);
   for (const auto& [stop, i] : members) stop->ebh = ebh[i];
   s.adaptive_hypotheses = static_cast<int>(distinct.size());
+}
+
+}  // namespace
+
+SweepSummary SummariseSweep(const SweepRecord& sweep) {
+  SweepSummary s;
+  if (sweep.points.empty() || sweep.points[0].run.learn_seeds.empty()) return s;
+  const RunRecord& first = sweep.points[0].run;
+  s.learn_seeds = static_cast<int>(first.learn_seeds.size());
+  for (const auto& a : first.learn_seeds[0].agents) {
+    if (a.gated) s.gated_agents.push_back(a.name);
+  }
+  for (const char* b : {"one-module", "oracle", "best:fixed"}) {
+    if (Ran(first, b)) s.baselines.push_back(b);
+  }
+  const auto is_baseline = [&](const std::string& name) {
+    return std::find(s.baselines.begin(), s.baselines.end(), name) != s.baselines.end() || name.rfind("fixed-", 0) == 0;
+  };
+  for (const auto& a : Summarise(first).agents) {
+    if (is_baseline(a.name)) s.baseline_rates.push_back(a);
+  }
+  std::map<int, long> budget;  // per point: the trials of a whole unit (the baselines always run them all)
+  // Per cell: per baseline, and for its adaptive stops, the fingerprint of the comparison (equal
+  // fingerprints: one hypothesis).
+  std::vector<std::map<std::string, std::uint64_t>> same;
+  for (const auto& point : sweep.points) {
+    const Summary sum = Summarise(point.run);
+    s.declared.push_back({point.index, sum.contrasts});
+    std::vector<AgentAcross>& rates = s.baseline_rates_by_point.emplace_back();
+    for (const auto& a : sum.agents) {
+      if (is_baseline(a.name)) rates.push_back(a);
+    }
+    for (const auto& seed : point.run.learn_seeds) {
+      for (const auto& a : seed.agents)
+        budget[point.index] = std::max(budget[point.index], static_cast<long>(a.trials.size()));
+    }
+    for (const auto& agent : s.gated_agents) {
+      std::map<std::string, std::uint64_t> key;
+      s.cells.push_back(MakeCell(point, agent, sum, s.baselines, key));
+      same.push_back(std::move(key));
+    }
+  }
+  AdjustCells(s, same, budget);
   AdjustDeclared(sweep, s);
   return s;
 }
