@@ -221,8 +221,8 @@ void PrintLearned(const bench::ExperimentConfig& config, const bench::Ceiling& c
       if (i == j) continue;
       const std::string gap =
           c.learned_heldout_gap.empty() ? std::string("-") : fmt::format("{:.5f}", c.learned_heldout_gap[i][j]);
-      fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n",
-                 names[i], names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
+      fmt::print("  {:>6} || {:<6} learned {:.5f} (SE {:.5f}), held-out gap {}, ceiling {:.5f} (SE {:.5f})\n", names[i],
+                 names[j], l.kl[i][j].mean, l.kl[i][j].se, gap, r.kl[i][j].mean, r.kl[i][j].se);
     }
   }
 }

@@ -141,8 +141,7 @@ SweepCell MakeCell(const SweepPointRecord& point, const std::string& agent, cons
     }
   }
   if (cell.stop)
-    key[""] =
-        Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
+    key[""] = Hypothesis(point.run, agent, std::vector<std::string>(point.run.learn_seeds.size(), cell.stop->baseline));
   return cell;
 }
 
