@@ -11,11 +11,11 @@ namespace mmrl::core {
 namespace {
 
 const std::shared_ptr<const LearnedSystem>& Checked(const std::shared_ptr<const LearnedSystem>& system, AgentKind kind,
-                                                    int fixed_module) {
+                                                    int fixed_module, const ActingSettings& acting) {
   if (!system) throw std::invalid_argument("ModuleAgent: no learned system");
   if (system->modules.empty()) throw std::invalid_argument("ModuleAgent: the system has no modules");
-  if (system->decision_steps < 1 || system->max_hold < 0) {
-    throw std::invalid_argument("ModuleAgent: decision_steps " + std::to_string(system->decision_steps) +
+  if (acting.decision_steps < 1 || system->max_hold < 0) {
+    throw std::invalid_argument("ModuleAgent: decision_steps " + std::to_string(acting.decision_steps) +
                                 " and max_hold " + std::to_string(system->max_hold) +
                                 " out of range, expected >= 1 and >= 0");
   }
@@ -42,24 +42,23 @@ std::shared_ptr<const GreedyTables> MakeGreedyTables(const LearnedSystem& sys) {
   return tables;
 }
 
-ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module,
-                         std::optional<GateConfig> gate)
-    : ModuleAgent(Checked(system, kind, fixed_module), kind, fixed_module,
-                  gate ? std::move(*gate) : Checked(system, kind, fixed_module)->gate,
-                  MakeGreedyTables(*Checked(system, kind, fixed_module))) {}
+ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, ActingSettings acting,
+                         int fixed_module)
+    : ModuleAgent(Checked(system, kind, fixed_module, acting), kind, fixed_module, acting,
+                  MakeGreedyTables(*Checked(system, kind, fixed_module, acting))) {}
 
-ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, GateConfig gate,
-                         std::shared_ptr<const GreedyTables> greedy)
+ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module,
+                         ActingSettings acting, std::shared_ptr<const GreedyTables> greedy)
     : system_(std::move(system)),
       greedy_(std::move(greedy)),
       kind_(kind),
       fixed_module_(fixed_module),
-      gate_config_(std::move(gate)),
-      clock_(system_->Decisions()) {
+      acting_(std::move(acting)),
+      clock_(system_->Decisions(acting_.decision_steps)) {
   if (kind_ == AgentKind::kMultiModule) {
-    gate_config_.Validate();
-    joint_signal_ = gate_config_.signal == "joint";
-    qmdp_ = gate_config_.act == "qmdp";
+    acting_.gate.Validate();
+    joint_signal_ = acting_.gate.signal == "joint";
+    qmdp_ = acting_.gate.act == "qmdp";
     if (joint_signal_ && !system_->ball) {
       throw std::invalid_argument("ModuleAgent: gate.signal 'joint' needs the system's ball model");
     }
@@ -68,7 +67,7 @@ ModuleAgent::ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind 
         throw std::invalid_argument("ModuleAgent: gate.act 'qmdp' needs every module's Q of one shape");
       }
     }
-    gate_ = MakeGate(system_->map.Modules(), gate_config_, system_->gate_context);
+    gate_ = MakeGate(system_->map.Modules(), acting_.gate, system_->gate_context);
   }
   p_.assign(system_->modules.size(), 0.0);
   held_log_p_.assign(system_->modules.size(), 0.0);
@@ -167,7 +166,7 @@ int ModuleAgent::ActGated(const Observation& obs, int s, bool decide) {
 }
 
 std::unique_ptr<Agent> ModuleAgent::Fresh() const {
-  return std::unique_ptr<Agent>(new ModuleAgent(system_, kind_, fixed_module_, gate_config_, greedy_));
+  return std::unique_ptr<Agent>(new ModuleAgent(system_, kind_, fixed_module_, acting_, greedy_));
 }
 
 }  // namespace mmrl::core

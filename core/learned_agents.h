@@ -51,15 +51,13 @@ struct LearnedSystem {
   /// The shared heading model P(h'|h,a) (1 x A x 1 without a heading factor). Shared by every
   /// module, like the ball's, so no gate signal includes it.
   std::shared_ptr<const CategoricalModel> heading;
-  GateConfig gate;
   GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
-  int decision_steps = 1;    ///< agents choose a new action at steps 0, k, 2k, ... and hold it between; >= 1
-  /// > 0: agents choose a new action when the state changes or after this many steps of holding,
-  /// instead of every decision_steps (decisions at state changes); 0: off
+  /// > 0: the modules were planned for decisions at state changes (a semi-MDP of holds): agents
+  /// choose a new action when the state changes or after this many steps of holding; 0: off
   int max_hold = 0;
 
-  /// The agents' decision rule.
-  DecisionRule Decisions() const { return {decision_steps, max_hold}; }
+  /// The agents' decision rule, deciding every `decision_steps` steps unless at state changes.
+  DecisionRule Decisions(int decision_steps) const { return {decision_steps, max_hold}; }
 };
 
 /// Each module's greedy action per state (solver::GreedyAction of its Q), the pooled module's
@@ -74,19 +72,19 @@ enum class AgentKind { kMultiModule, kOneModule, kOracle, kFixed };
 /// An agent acting greedily on planned modules.
 class ModuleAgent final : public Agent {
  public:
-  /// `fixed_module` is the module a kFixed agent uses (ignored otherwise). A kMultiModule agent's
-  /// gate settings are `gate` when given, else the system's. Checks the system (modules present
-  /// and matching the map, a ball model for gate.signal: joint, decision_steps >= 1) before building anything:
+  /// `fixed_module` is the module a kFixed agent uses (ignored otherwise); a kMultiModule agent
+  /// gates by acting.gate. Checks the system and the settings (modules present and matching the
+  /// map, a ball model for gate.signal: joint, decision_steps >= 1) before building anything:
   /// std::invalid_argument (ParameterError for bad gate settings).
-  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module = 0,
-              std::optional<GateConfig> gate = std::nullopt);
+  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, ActingSettings acting = {},
+              int fixed_module = 0);
   void Reset(const Observation& first) override;
   int Act(const Observation& obs, Rng& rng) override;
   int ActiveModule() const override { return active_; }
   std::span<const double> Gates() const override;
   std::unique_ptr<Agent> Fresh() const override;
-  /// The gate settings in force (kMultiModule; the system's for the other kinds).
-  const GateConfig& GateSettings() const { return gate_config_; }
+  /// The gate settings in force (used by kMultiModule only).
+  const GateConfig& GateSettings() const { return acting_.gate; }
 
  private:
   /// Feeds the gate the transition previous_ -> obs (at state changes: the hold, when it ends
@@ -94,7 +92,7 @@ class ModuleAgent final : public Agent {
   int ActGated(const Observation& obs, int s, bool decide);
 
   /// The tables are made by the public constructor and shared by every Fresh() copy.
-  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, GateConfig gate,
+  ModuleAgent(std::shared_ptr<const LearnedSystem> system, AgentKind kind, int fixed_module, ActingSettings acting,
               std::shared_ptr<const GreedyTables> greedy);
   int Greedy(int module, int s) const;  // module -1: the pooled one
 
@@ -102,7 +100,7 @@ class ModuleAgent final : public Agent {
   std::shared_ptr<const GreedyTables> greedy_;
   AgentKind kind_;
   int fixed_module_;
-  GateConfig gate_config_;
+  ActingSettings acting_;
   bool joint_signal_ = false, qmdp_ = false;
   std::unique_ptr<Gate> gate_;  // multi-module only
   Observation previous_;

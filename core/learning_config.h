@@ -91,4 +91,11 @@ struct GateConfig {
   }
 };
 
+/// How agents act on a learned system: evaluation settings (gate.*, eval.decision_steps), which
+/// travel with the evaluation, not with what was learned.
+struct ActingSettings {
+  GateConfig gate;         ///< a gated agent's gate
+  int decision_steps = 1;  ///< a new action at steps 0, k, 2k, ... and held between; >= 1
+};
+
 }  // namespace mmrl::core

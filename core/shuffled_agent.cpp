@@ -9,10 +9,11 @@
 namespace mmrl::core {
 namespace {
 
-const std::shared_ptr<const std::vector<ModuleRun>>& Checked(
-    const std::shared_ptr<const LearnedSystem>& system, const std::shared_ptr<const std::vector<ModuleRun>>& runs) {
+const std::shared_ptr<const std::vector<ModuleRun>>& Checked(const std::shared_ptr<const LearnedSystem>& system,
+                                                             const std::shared_ptr<const std::vector<ModuleRun>>& runs,
+                                                             int decision_steps) {
   if (!system || system->modules.empty()) throw std::invalid_argument("ShuffledModuleAgent: no learned modules");
-  if (system->decision_steps < 1 || system->max_hold < 0) {
+  if (decision_steps < 1 || system->max_hold < 0) {
     throw std::invalid_argument("ShuffledModuleAgent: decision_steps must be >= 1 and max_hold >= 0");
   }
   if (!runs || runs->empty()) throw std::invalid_argument("ShuffledModuleAgent: no gate runs to replay");
@@ -28,16 +29,17 @@ const std::shared_ptr<const std::vector<ModuleRun>>& Checked(
 }  // namespace
 
 ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
-                                         std::shared_ptr<const std::vector<ModuleRun>> runs)
-    : ShuffledModuleAgent(system, runs, system ? MakeGreedyTables(*system) : nullptr) {}
+                                         std::shared_ptr<const std::vector<ModuleRun>> runs, int decision_steps)
+    : ShuffledModuleAgent(system, runs, decision_steps, system ? MakeGreedyTables(*system) : nullptr) {}
 
 ShuffledModuleAgent::ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system,
-                                         std::shared_ptr<const std::vector<ModuleRun>> runs,
+                                         std::shared_ptr<const std::vector<ModuleRun>> runs, int decision_steps,
                                          std::shared_ptr<const GreedyTables> greedy)
     : system_(std::move(system)),
-      runs_(Checked(system_, runs)),
+      runs_(Checked(system_, runs, decision_steps)),
       greedy_(std::move(greedy)),
-      clock_(system_->Decisions()) {}
+      decision_steps_(decision_steps),
+      clock_(system_->Decisions(decision_steps)) {}
 
 void ShuffledModuleAgent::Reset(const Observation&) {
   active_ = 0;
@@ -63,7 +65,7 @@ int ShuffledModuleAgent::Act(const Observation& obs, Rng& rng) {
 }
 
 std::unique_ptr<Agent> ShuffledModuleAgent::Fresh() const {
-  return std::unique_ptr<Agent>(new ShuffledModuleAgent(system_, runs_, greedy_));
+  return std::unique_ptr<Agent>(new ShuffledModuleAgent(system_, runs_, decision_steps_, greedy_));
 }
 
 }  // namespace mmrl::core

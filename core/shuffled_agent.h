@@ -25,9 +25,10 @@ struct ModuleRun {
 /// Acts greedily on the module of the current replayed run.
 class ShuffledModuleAgent final : public Agent {
  public:
-  /// `runs` non-empty, every module index valid for `system`, every length >= 1, the system's
-  /// decision_steps >= 1 and max_hold >= 0 (std::invalid_argument).
-  ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs);
+  /// `runs` non-empty, every module index valid for `system`, every length >= 1, decision_steps
+  /// (eval.decision_steps) >= 1 and the system's max_hold >= 0 (std::invalid_argument).
+  ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs,
+                      int decision_steps = 1);
   void Reset(const Observation& first) override;
   /// Draws a new run from `rng` whenever the current one is used up (the trial's own stream);
   /// runs advance every step, the action changes only at decisions (the system's rule).
@@ -37,14 +38,15 @@ class ShuffledModuleAgent final : public Agent {
 
  private:
   ShuffledModuleAgent(std::shared_ptr<const LearnedSystem> system, std::shared_ptr<const std::vector<ModuleRun>> runs,
-                      std::shared_ptr<const GreedyTables> greedy);
+                      int decision_steps, std::shared_ptr<const GreedyTables> greedy);
 
   std::shared_ptr<const LearnedSystem> system_;
   std::shared_ptr<const std::vector<ModuleRun>> runs_;
   std::shared_ptr<const GreedyTables> greedy_;  // shared by Fresh() copies
+  int decision_steps_ = 1;
   int active_ = 0;
   int remaining_ = 0;
-  DecisionClock clock_;  // the system's decision rule
+  DecisionClock clock_;  // the decision rule
   int action_ = -1;      // the action held until the next decision
 };
 

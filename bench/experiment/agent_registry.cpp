@@ -17,7 +17,7 @@ namespace {
 
 std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Modules(core::AgentKind kind) {
   return [kind](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-    return std::make_unique<core::ModuleAgent>(c.system, kind);
+    return std::make_unique<core::ModuleAgent>(c.system, kind, c.acting);
   };
 }
 
@@ -25,10 +25,10 @@ std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Modules(core::A
 // setting (window, lambda, signal) is the run's.
 std::function<std::unique_ptr<core::Agent>(const AgentContext&)> Gated(std::string kind, std::string act) {
   return [kind, act](const AgentContext& c) -> std::unique_ptr<core::Agent> {
-    core::GateConfig gate = c.system->gate;
-    gate.kind = kind;
-    gate.act = act;
-    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kMultiModule, 0, gate);
+    core::ActingSettings acting = c.acting;
+    acting.gate.kind = kind;
+    acting.gate.act = act;
+    return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kMultiModule, acting);
   };
 }
 
@@ -74,7 +74,7 @@ std::vector<AgentEntry> MakeTable() {
          if (!c.self_system) {
            throw std::invalid_argument("agent 'self-assignment' needs self-assigned modules (learn.assignment: self)");
          }
-         return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule);
+         return std::make_unique<core::ModuleAgent>(c.self_system, core::AgentKind::kMultiModule, c.acting);
        },
        .needs_learning = true,
        .reads_gate = true,
@@ -97,7 +97,7 @@ std::vector<AgentEntry> MakeTable() {
            throw std::invalid_argument("agent 'shuffled-gate' needs the module runs of '" + GateRunsSource().name +
                                        "'");
          }
-         return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs);
+         return std::make_unique<core::ShuffledModuleAgent>(c.system, c.gate_runs, c.acting.decision_steps);
        },
        .needs_learning = true,
        .needs_gate_runs = true});
@@ -124,7 +124,7 @@ std::vector<AgentEntry> MakeTable() {
                      throw std::invalid_argument("agent 'fixed-" + behaviour + "': this run has no module '" +
                                                  behaviour + "' (see opponent.behaviours)");
                    }
-                   return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed,
+                   return std::make_unique<core::ModuleAgent>(c.system, core::AgentKind::kFixed, c.acting,
                                                               static_cast<int>(it - names.begin()));
                  },
                  .needs_learning = true,

@@ -27,6 +27,7 @@ struct AgentContext {
   std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs;
   /// The self-assigned modules (learn.assignment: self); null otherwise.
   std::shared_ptr<const core::LearnedSystem> self_system;
+  core::ActingSettings acting;  ///< the evaluation's gate.* and eval.decision_steps
 };
 
 /// One registered agent. Rows name their fields (agent_registry.cpp), and code decides by these

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiment/planner_forms.h"
 #include "bench/config/config_error.h"
+#include "bench/experiment/planner_forms.h"
 #include "common/params.h"
 #include "core/decision_clock.h"
 #include "core/learning_config.h"
@@ -213,6 +213,8 @@ struct ExperimentConfig {
 
   /// The agents' decision rule (core/decision_clock.h): every eval.decision_steps, or at state
   /// changes.
+  /// How the agents act in evaluation: gate.* and eval.decision_steps.
+  core::ActingSettings Acting() const { return {gate, eval.decision_steps}; }
   core::DecisionRule Decisions() const {
     return {eval.decision_steps, decisions.at_state_changes ? decisions.max_hold : 0};
   }

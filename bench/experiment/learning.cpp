@@ -104,12 +104,10 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   const core::CellLayout& cells = experience.Cells();
   auto system = std::make_shared<core::LearnedSystem>();
   system->cells = cells;
-  system->gate = config.gate;
   system->map = experience.Map();
   // The evaluation trials' switching structure: what the filter gate conditions on.
   system->gate_context =
       gate_context ? *gate_context : core::GateContext::UniformDraws(system->map, config.spec.SwitchSteps());
-  system->decision_steps = config.eval.decision_steps;
   system->max_hold = config.Decisions().max_hold;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;

@@ -16,18 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The gate settings as text, to compare them.
-std::string CanonicalGate(const core::GateConfig& gate) {
-  ExperimentConfig c;
-  c.gate = gate;
-  std::string out;
-  std::istringstream dump(CanonicalDump(c));
-  for (std::string line; std::getline(dump, line);) {
-    if (line.rfind("gate.", 0) == 0) out += line + "\n";
-  }
-  return out;
-}
-
 }  // namespace
 
 SeedPlan EvaluationSeeds(const ExperimentConfig& config, int learn_seed) {
@@ -64,26 +52,11 @@ LearnedSeed LearnSeed(const ExploredSeed& explored, const ExperimentConfig& conf
 
 namespace {
 
-// A learned system with this point's evaluation settings (gate.*, eval.decision_steps).
-std::shared_ptr<const core::LearnedSystem> ForEvaluation(std::shared_ptr<const core::LearnedSystem> system,
-                                                         const ExperimentConfig& config) {
-  if (!system) return system;
-  if (CanonicalGate(system->gate) != CanonicalGate(config.gate) ||
-      system->decision_steps != config.eval.decision_steps) {
-    auto copy = std::make_shared<core::LearnedSystem>(*system);
-    copy->gate = config.gate;
-    copy->decision_steps = config.eval.decision_steps;
-    system = std::move(copy);
-  }
-  return system;
-}
-
-// The agent's context: both learned systems with this point's evaluation settings.
+// The agent's context: both learned systems, and this point's evaluation settings.
 AgentContext ContextFor(const ExperimentConfig& config, const LearnedSeed& learned,
                         std::shared_ptr<const std::vector<core::ModuleRun>> gate_runs) {
-  AgentContext c{&config.spec, ForEvaluation(learned.system, config), std::move(gate_runs), nullptr};
-  if (learned.self) c.self_system = ForEvaluation(learned.self->system, config);
-  return c;
+  return {&config.spec, learned.system, std::move(gate_runs), learned.self ? learned.self->system : nullptr,
+          config.Acting()};
 }
 
 }  // namespace

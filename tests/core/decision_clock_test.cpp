@@ -68,11 +68,10 @@ TEST(DecisionClock, RandomExplorationHoldsUntilTheStateChanges) {
 constexpr int kActions = 3;
 const CellLayout kCells{1, 1};
 
-std::shared_ptr<LearnedSystem> System(int cap, GateConfig gate = {.lambda = 3.0, .window = 50}) {
+std::shared_ptr<LearnedSystem> System(int cap) {
   auto sys = std::make_shared<LearnedSystem>();
   sys->cells = kCells;
   sys->map = ModuleMap::OnePerBehaviour({"zero", "one"});
-  sys->gate = gate;
   sys->gate_context = GateContext::UniformDraws(sys->map, 0);
   sys->max_hold = cap;
   for (int m = 0; m < 2; ++m) {
@@ -104,7 +103,7 @@ TEST(DecisionsAtChanges, TheShuffledControlHoldsUntilTheStateChangesOrTheCap) {
   ShuffledModuleAgent agent(sys, runs);
   Rng rng(1);
   agent.Reset(At(0, 0));
-  DecisionClock clock(sys->Decisions());
+  DecisionClock clock(sys->Decisions(1));
   clock.Reset();
   int held = -1, decisions = 0, modules_seen_in_holds = 0;
   for (int t = 0; t < 16; ++t) {
@@ -150,8 +149,8 @@ TEST(DecisionsAtChanges, TheOracleKeepsItsActionWhenTheBehaviourChangesInsideAHo
 TEST(DecisionsAtChanges, AHoldEndedByTheCapIsScoredWithAllItsSteps) {
   // The state never changes; cap 3: the likelihood gate sees one hold of 3 steps at step 3, its
   // log-probability the sum of the 3 steps' (the opponent staying in cell 0 under the held action).
-  const auto sys = System(3, {.kind = "likelihood", .window = 50});
-  ModuleAgent agent(sys, AgentKind::kMultiModule);
+  const auto sys = System(3);
+  ModuleAgent agent(sys, AgentKind::kMultiModule, {GateConfig{.kind = "likelihood", .window = 50}});
   Rng rng(1);
   agent.Reset(At(0, 0));
   const int a0 = agent.Act(At(0, 0), rng);
@@ -173,9 +172,11 @@ TEST(DecisionsAtChanges, TheGateScoresEachHoldWithTheProductOfItsSteps) {
   // under the held action. Between decisions the gates do not move.
   constexpr int cap = 30;
   for (const bool likelihood : {false, true}) {
-    const auto sys = likelihood ? System(cap, {.kind = "likelihood", .window = 50}) : System(cap);
-    const double lambda = sys->gate.lambda;
-    ModuleAgent agent(sys, AgentKind::kMultiModule);
+    const GateConfig gate =
+        likelihood ? GateConfig{.kind = "likelihood", .window = 50} : GateConfig{.lambda = 3.0, .window = 50};
+    const auto sys = System(cap);
+    const double lambda = gate.lambda;
+    ModuleAgent agent(sys, AgentKind::kMultiModule, {gate});
     Rng rng(1);
     agent.Reset(At(0, 0));
     double log_g[2] = {0.0, 0.0}, hold[2] = {0.0, 0.0};

@@ -19,13 +19,14 @@ constexpr int kActions = 3;
 // Module m's greedy action in joint state s is (s + m) % 3, so it changes with the ball's cell.
 // Module m's opponent model: from cell 0, action a moves the opponent to cell (a + m) % 3, so the
 // probability of the observed "stays in cell 0" depends on the action executed.
-std::shared_ptr<LearnedSystem> System(int decision_steps) {
+// How the agents act: deciding every `k` steps, with `gate`.
+ActingSettings Acting(int k, GateConfig gate = {.lambda = 3.0, .window = 50}) { return {gate, k}; }
+
+std::shared_ptr<LearnedSystem> System() {
   auto sys = std::make_shared<LearnedSystem>();
   sys->cells = kCells;
   sys->map = ModuleMap::OnePerBehaviour({"zero", "one"});
-  sys->gate = GateConfig{.lambda = 3.0, .window = 50};
   sys->gate_context = GateContext::UniformDraws(sys->map, 0);
-  sys->decision_steps = decision_steps;
   for (int m = 0; m < 2; ++m) {
     TransitionCounts opp(kCells.Count(), kActions);
     for (int a = 0; a < kActions; ++a) opp.Add(0, a, (a + m) % 3, 100);
@@ -43,23 +44,24 @@ std::shared_ptr<LearnedSystem> System(int decision_steps) {
 // Step t sees the ball in cell t % 3 and the opponent in cell 0, the truth being behaviour 1.
 Observation At(int t) { return Observation{t % 3, 0, 1}; }
 
-std::vector<std::unique_ptr<Agent>> EveryKind(const std::shared_ptr<LearnedSystem>& sys) {
+std::vector<std::unique_ptr<Agent>> EveryKind(const std::shared_ptr<LearnedSystem>& sys, int k) {
   std::vector<std::unique_ptr<Agent>> agents;
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kFixed, 0));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kFixed, 1));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOracle));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOneModule));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kFixed, Acting(k), 0));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kFixed, Acting(k), 1));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOracle, Acting(k)));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kOneModule, Acting(k)));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, Acting(k)));
+  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule,
+                                                 Acting(k, GateConfig{.kind = "filter", .act = "qmdp"})));
   agents.push_back(
-      std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "qmdp"}));
-  agents.push_back(std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "likelihood"}));
+      std::make_unique<ModuleAgent>(sys, AgentKind::kMultiModule, Acting(k, GateConfig{.kind = "likelihood"})));
   return agents;
 }
 
 TEST(DecisionSteps, EveryLearnedAgentHoldsItsActionKSteps) {
   constexpr int k = 3, steps = 13;
-  const auto sys = System(k);
-  for (auto& agent : EveryKind(sys)) {
+  const auto sys = System();
+  for (auto& agent : EveryKind(sys, k)) {
     Rng rng(1);
     agent->Reset(At(0));
     int held = -1;
@@ -82,8 +84,8 @@ TEST(DecisionSteps, EveryLearnedAgentHoldsItsActionKSteps) {
 
 TEST(DecisionSteps, OneIsADecisionEveryStep) {
   // k = 1: the greedy action changes with the ball's cell every step, as before decision_steps existed.
-  const auto sys = System(1);
-  for (auto& agent : EveryKind(sys)) {
+  const auto sys = System();
+  for (auto& agent : EveryKind(sys, 1)) {
     Rng rng(1);
     agent->Reset(At(0));
     for (int t = 0; t < 7; ++t) {
@@ -94,7 +96,7 @@ TEST(DecisionSteps, OneIsADecisionEveryStep) {
     }
   }
   // The paper's gated agent at k = 1: at every step the selected module's greedy action.
-  ModuleAgent gated(sys, AgentKind::kMultiModule);
+  ModuleAgent gated(sys, AgentKind::kMultiModule, Acting(1));
   Rng rng(1);
   gated.Reset(At(0));
   for (int t = 0; t < 7; ++t) {
@@ -108,9 +110,9 @@ TEST(DecisionSteps, TheGateObservesEveryStepWithTheExecutedAction) {
   // with p_i = module i's probability of the opponent staying in cell 0 under the action executed
   // at the previous step (held, not re-decided). Checked after every step, decision or not.
   constexpr int k = 4;
-  const auto sys = System(k);
-  const double lambda = sys->gate.lambda;
-  ModuleAgent agent(sys, AgentKind::kMultiModule);
+  const auto sys = System();
+  const double lambda = Acting(k).gate.lambda;
+  ModuleAgent agent(sys, AgentKind::kMultiModule, Acting(k));
   Rng rng(1);
   agent.Reset(At(0));
   double log_g[2] = {0.0, 0.0};
@@ -135,7 +137,7 @@ TEST(DecisionSteps, TheGateObservesEveryStepWithTheExecutedAction) {
 TEST(DecisionSteps, ShuffledAgentAdvancesRunsEveryStepAndHoldsActions) {
   constexpr int k = 3;
   const auto runs = std::make_shared<const std::vector<ModuleRun>>(std::vector<ModuleRun>{{0, 1}, {1, 2}});
-  ShuffledModuleAgent every(System(1), runs), held(System(k), runs);
+  ShuffledModuleAgent every(System(), runs, 1), held(System(), runs, k);
   Rng rng_every(7), rng_held(7);
   every.Reset(At(0));
   held.Reset(At(0));
@@ -157,10 +159,10 @@ TEST(DecisionSteps, ShuffledAgentAdvancesRunsEveryStepAndHoldsActions) {
 }
 
 TEST(DecisionSteps, ZeroIsRejected) {
-  const auto sys = System(0);
-  EXPECT_THROW((ModuleAgent{sys, AgentKind::kFixed, 0}), std::invalid_argument);
+  const auto sys = System();
+  EXPECT_THROW((ModuleAgent{sys, AgentKind::kFixed, Acting(0), 0}), std::invalid_argument);
   const auto runs = std::make_shared<const std::vector<ModuleRun>>(std::vector<ModuleRun>{{0, 1}});
-  EXPECT_THROW((ShuffledModuleAgent{sys, runs}), std::invalid_argument);
+  EXPECT_THROW((ShuffledModuleAgent{sys, runs, 0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -172,7 +172,7 @@ TEST(ModuleAgent, OracleActsWithTheModuleOfTheTrueBehaviour) {
   EXPECT_EQ(oracle.ActiveModule(), 1);
   obs.true_behaviour = 0;
   EXPECT_EQ(oracle.Act(obs, rng), 0);
-  ModuleAgent fixed(sys, AgentKind::kFixed, 1);
+  ModuleAgent fixed(sys, AgentKind::kFixed, {}, 1);
   fixed.Reset(obs);
   EXPECT_EQ(fixed.Act(obs, rng), 1);
 }

@@ -14,11 +14,10 @@ constexpr int kActions = 3;
 // Module 0 would take action 0 (value 1), module 1 action 1; action 2 is worth 0.8 under both,
 // so under an even enough belief it is the best action on average though no module picks it.
 // Module 0's opponent stays put, module 1's moves 0 -> 1; `ball` mostly goes 0 -> 2.
-std::shared_ptr<LearnedSystem> TwoModuleSystem(const GateConfig& gate, const ModuleMap& map) {
+std::shared_ptr<LearnedSystem> TwoModuleSystem(const ModuleMap& map) {
   auto sys = std::make_shared<LearnedSystem>();
   sys->cells = kCells;
   sys->map = map;
-  sys->gate = gate;
   sys->gate_context = GateContext::UniformDraws(map, 10);
   for (int m = 0; m < 2; ++m) {
     TransitionCounts opp(kCells.Count(), kActions);
@@ -44,11 +43,11 @@ std::shared_ptr<LearnedSystem> TwoModuleSystem(const GateConfig& gate, const Mod
 const ModuleMap kStillMoving({"still", "moving"}, {0, 1, 1});  // prior (1/3, 2/3) under the filter
 
 TEST(GateAct, QmdpTakesTheBeliefWeightedActionWhereSelectTakesTheModules) {
-  const auto sys = TwoModuleSystem(GateConfig{.kind = "filter"}, kStillMoving);
+  const auto sys = TwoModuleSystem(kStillMoving);
   Rng rng(1);
   const Observation start{0, 0, 0};
-  ModuleAgent select(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "select"});
-  ModuleAgent qmdp(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = "filter", .act = "qmdp"});
+  ModuleAgent select(sys, AgentKind::kMultiModule, {GateConfig{.kind = "filter", .act = "select"}});
+  ModuleAgent qmdp(sys, AgentKind::kMultiModule, {GateConfig{.kind = "filter", .act = "qmdp"}});
   select.Reset(start);
   qmdp.Reset(start);
   // Belief = prior (1/3, 2/3): select follows module 1 (action 1, worth 2/3 on average);
@@ -72,11 +71,11 @@ TEST(GateAct, QmdpWorksWithEveryGateKind) {
   // Under eq. 3 and the likelihood gate all gates start equal: select takes module 0's action 0,
   // QMDP weighs (0.5, 0.5, 0.8) and takes action 2.
   for (const char* kind : {"softmax-product", "likelihood"}) {
-    const auto sys = TwoModuleSystem(GateConfig{.kind = kind}, kStillMoving);
+    const auto sys = TwoModuleSystem(kStillMoving);
     Rng rng(1);
     const Observation start{0, 0, 0};
-    ModuleAgent select(sys, AgentKind::kMultiModule);
-    ModuleAgent qmdp(sys, AgentKind::kMultiModule, 0, GateConfig{.kind = kind, .act = "qmdp"});
+    ModuleAgent select(sys, AgentKind::kMultiModule, {GateConfig{.kind = kind}});
+    ModuleAgent qmdp(sys, AgentKind::kMultiModule, {GateConfig{.kind = kind, .act = "qmdp"}});
     select.Reset(start);
     qmdp.Reset(start);
     EXPECT_EQ(select.Act(start, rng), 0) << kind;
@@ -93,12 +92,12 @@ TEST(GateSignal, JointMultipliesByTheBallsProbability) {
   const GateConfig opponent{.lambda = 5.0, .window = 4};
   GateConfig joint = opponent;
   joint.signal = "joint";
-  const auto sys = TwoModuleSystem(opponent, ModuleMap::OnePerBehaviour({"still", "moving"}));
+  const auto sys = TwoModuleSystem(ModuleMap::OnePerBehaviour({"still", "moving"}));
   Rng rng(1);
   const Observation start{0, 0, 0};
   const Observation next{1, 1, 1};  // ball 0 -> 1 (unlikely), opponent 0 -> 1
-  ModuleAgent a(sys, AgentKind::kMultiModule);
-  ModuleAgent b(sys, AgentKind::kMultiModule, 0, joint);
+  ModuleAgent a(sys, AgentKind::kMultiModule, {opponent});
+  ModuleAgent b(sys, AgentKind::kMultiModule, {joint});
   a.Reset(start);
   b.Reset(start);
   const int action = a.Act(start, rng);
@@ -114,7 +113,7 @@ TEST(GateSignal, JointMultipliesByTheBallsProbability) {
 
   // The filter's posterior does not see the shared factor.
   GateConfig filter_joint{.kind = "filter", .signal = "joint"};
-  ModuleAgent f(sys, AgentKind::kMultiModule, 0, filter_joint);
+  ModuleAgent f(sys, AgentKind::kMultiModule, {filter_joint});
   f.Reset(start);
   f.Act(start, rng);
   f.Act(next, rng);
@@ -122,11 +121,11 @@ TEST(GateSignal, JointMultipliesByTheBallsProbability) {
 }
 
 TEST(GateSignal, JointNeedsTheBallModel) {
-  auto sys = TwoModuleSystem(GateConfig{}, kStillMoving);
+  auto sys = TwoModuleSystem(kStillMoving);
   sys->ball.reset();
   EXPECT_NO_THROW((ModuleAgent{sys, AgentKind::kMultiModule}));
   try {
-    ModuleAgent agent(sys, AgentKind::kMultiModule, 0, GateConfig{.signal = "joint"});
+    ModuleAgent agent(sys, AgentKind::kMultiModule, {GateConfig{.signal = "joint"}});
     FAIL() << "joint signal built without a ball model";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ball model"), std::string::npos) << e.what();
@@ -134,11 +133,11 @@ TEST(GateSignal, JointNeedsTheBallModel) {
 }
 
 TEST(GateConfig, UnknownActOrSignalIsNamed) {
-  const auto sys = TwoModuleSystem(GateConfig{}, kStillMoving);
+  const auto sys = TwoModuleSystem(kStillMoving);
   for (const auto& [key, config] :
        {std::pair{"act", GateConfig{.act = "vote"}}, std::pair{"signal", GateConfig{.signal = "ball"}}}) {
     try {
-      ModuleAgent agent(sys, AgentKind::kMultiModule, 0, config);
+      ModuleAgent agent(sys, AgentKind::kMultiModule, {config});
       FAIL() << key << " accepted";
     } catch (const ParameterError& e) {
       EXPECT_EQ(e.Parameters().front(), key);

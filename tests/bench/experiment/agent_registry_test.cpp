@@ -11,7 +11,6 @@ std::shared_ptr<core::LearnedSystem> TinySystem() {
   auto sys = std::make_shared<core::LearnedSystem>();
   sys->cells = core::CellLayout{1, 1};
   sys->map = core::ModuleMap::OnePerBehaviour({"stop", "left"});
-  sys->gate = core::GateConfig{.lambda = 7.0, .window = 11, .signal = "joint"};
   for (int m = 0; m < 2; ++m) {
     core::PlannedModule p;
     p.name = sys->map.Name(m);
@@ -26,7 +25,8 @@ std::shared_ptr<core::LearnedSystem> TinySystem() {
 
 TEST(AgentRegistry, GateVariantsFixKindAndActAndReadTheRest) {
   const sim::TrialSpec spec;
-  const AgentContext context{&spec, TinySystem()};
+  const AgentContext context{&spec, TinySystem(), nullptr, nullptr,
+                             core::ActingSettings{core::GateConfig{.lambda = 7.0, .window = 11, .signal = "joint"}}};
   const struct {
     const char* name;
     const char* kind;
