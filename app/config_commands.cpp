@@ -70,7 +70,7 @@ int TrialsCommand(const TrialsRequest& request, Cluster*) {
     throw bench::ConfigError(fmt::format("--policy: {} '{}', expected one of {} (learned agents run with `mmrl run`)",
                                          entry ? "needs learning:" : "unknown policy", policy, usable));
   }
-  const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr, nullptr});
+  const auto agent = bench::MakeAgent(policy, {&config.spec, nullptr, nullptr, nullptr, config.Acting()});
   const int n = config.eval.trials;
   bench::BatchOptions options;
   options.threads = threads;

@@ -47,7 +47,7 @@ const bench::LearnedSeed& Learned() {
 // multi-module's module runs over the benchmark's trials: what shuffled-gate replays.
 std::shared_ptr<const std::vector<core::ModuleRun>> GateRuns() {
   static const auto runs = [] {
-    const bench::AgentContext context{&Config().spec, Learned().system, nullptr};
+    const bench::AgentContext context{&Config().spec, Learned().system, nullptr, nullptr, Config().Acting()};
     const auto multi = bench::MakeAgent("multi-module", context);
     sim::TrialOptions options;
     options.record_brief = true;
@@ -65,7 +65,8 @@ std::unique_ptr<core::Agent> Make(const std::string& name) {
   }
   const bench::AgentEntry* entry = bench::FindAgent(name);
   const bench::AgentContext context{&Config().spec, Learned().system,
-                                    entry && entry->needs_gate_runs ? GateRuns() : nullptr};
+                                    entry && entry->needs_gate_runs ? GateRuns() : nullptr, nullptr,
+                                    Config().Acting()};
   return bench::MakeAgent(name, context);
 }
 
