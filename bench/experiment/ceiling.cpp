@@ -271,7 +271,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
     }
     // The same under the learned policy: the multi-module agent's own evaluation trials.
     const LearnedSeed learned = LearnSeed(explored, config, run);
-    const auto agent = MakeAgent(CeilingPolicyAgent().name, {&config.spec, learned.system, nullptr, nullptr, config.Acting()});
+    const auto agent =
+        MakeAgent(CeilingPolicyAgent().name, {&config.spec, learned.system, nullptr, nullptr, config.Acting()});
     out.policy_trials = options.policy_trials > 0 ? options.policy_trials : config.eval.trials;
     const core::ModuleMap map = ModuleAssignment(config);
     const int trial_blocks = std::max(1, std::min(out.policy_trials, kBlocks));

@@ -50,6 +50,19 @@ TEST(Ceiling, SameResultsAtAnyThreadCount) {
   EXPECT_GT(one.ceiling.test_steps, 10000);
 }
 
+// The policy the ceiling scores is the run's own agent: its gate is the config's gate.* (a
+// different gate identifies differently on the same trials), not the defaults.
+TEST(Ceiling, ThePolicyIsScoredWithTheRunsGate) {
+  CeilingOptions o = Small(2);
+  o.learned = true;
+  o.policy_trials = 20;
+  const Ceiling eq3 = MeasureCeiling(LoadExperimentConfig(kSmoke), o);
+  const Ceiling filter = MeasureCeiling(LoadExperimentConfig(kSmoke, {"gate.kind=filter"}), o);
+  ASSERT_GT(eq3.gate_on_policy.steps, 0);
+  ASSERT_GT(filter.gate_on_policy.steps, 0);
+  EXPECT_NE(eq3.gate_on_policy.mean, filter.gate_on_policy.mean);
+}
+
 TEST(Ceiling, DecisionsCappedAtOneStepAreThePerStepDesign) {
   // Held until the state changes, at most 1 step: a fresh random action every step, one
   // transition per step, exactly the per-step design with explore.hold_steps = 1.
