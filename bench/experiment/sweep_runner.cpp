@@ -1,17 +1,11 @@
 #include "bench/experiment/sweep_runner.h"
 
-#include <chrono>
-#include <cstdio>
-#include <map>
 #include <memory>
-#include <set>
 #include <sstream>
 #include <stdexcept>
-#include <tuple>
 
 #include <fmt/format.h>
 
-#include "bench/experiment/agent_registry.h"
 #include "bench/experiment/provenance.h"
 #include "bench/experiment/resources.h"
 #include "bench/runner/threads.h"
