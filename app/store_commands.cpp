@@ -38,11 +38,8 @@ std::string CsvField(const std::string& s) {
 bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
                                 const std::vector<std::string>& overrides, bool allow_revision_change) {
   const std::vector<bench::SweepPointConfig> points = {{0, "", overrides, config}};
-  bench::StoreOptions options;
-  options.allow_revision_change = allow_revision_change;
-  options.default_dump =
-      bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
-  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""), options);
+  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""),
+                                  RunStoreOptions(allow_revision_change));
 }
 
 void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result,

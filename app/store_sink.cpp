@@ -122,6 +122,15 @@ void StoreSink::RecordUnit(const bench::UnitCost& cost) {
                       cost.unit.adaptive, cost.seconds, cost.trials, records_->Rank()});
 }
 
+bench::StoreOptions RunStoreOptions(bool allow_revision_change) {
+  bench::StoreOptions options;
+  options.allow_revision_change = allow_revision_change;
+  options.default_dump =
+      bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
+  options.retired = bench::ExperimentConfig::Retired();
+  return options;
+}
+
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
                                  const bench::ExperimentConfig& base,
                                  const std::vector<bench::SweepPointConfig>& points, const std::string& sweep_text) {

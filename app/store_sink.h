@@ -55,6 +55,10 @@ class StoreSink final : public bench::SweepStore {
 void WritePointSetups(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points);
 
 /// The identity of a sweep (or of one run: `points` of size 1 and an empty sweep text) in a store.
+/// How a run of mmrl opens its store: settings added since at their defaults, and retired ones
+/// read as their replacements, keep a stored run resumable; `allow_revision_change` as asked.
+bench::StoreOptions RunStoreOptions(bool allow_revision_change);
+
 bench::RunIdentity SweepIdentity(const std::string& name, const std::string& base_path,
                                  const bench::ExperimentConfig& base,
                                  const std::vector<bench::SweepPointConfig>& points, const std::string& sweep_text);

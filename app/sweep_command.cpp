@@ -195,12 +195,9 @@ void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPl
   if (!plan.db.empty() && fs::path(plan.db).has_parent_path()) fs::create_directories(fs::path(plan.db).parent_path());
   const std::string sweep_text =
       plan.file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
-  bench::StoreOptions store_options;
-  store_options.allow_revision_change = request.allow_revision_change;
-  store_options.default_dump =
-      bench::CanonicalDump(bench::ExperimentConfig{});  // settings added since keep their old meaning
   plan.store.emplace(bench::ResultStore::Open(
-      plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text), store_options));
+      plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text),
+      RunStoreOptions(request.allow_revision_change)));
   bench::ResultStore& store = *plan.store;
   const auto info = store.ReadRunInfo();
   const std::string stored_shard = info.count("shard") ? info.at("shard") : "";

@@ -176,4 +176,11 @@ void CheckFields(const C& config) {
   C::Fields(config, checker);
 }
 
+/// A setting mmrl once had, as one line of a stored run's canonical dump, and the line it means
+/// now: a stored "synthetic.enabled: true" reads as "world: synthetic" when a run is resumed.
+struct RetiredSetting {
+  const char* line;         ///< "key: value" as a dump of the time wrote it
+  const char* replacement;  ///< the "key: value" line of today with the same meaning
+};
+
 }  // namespace mmrl

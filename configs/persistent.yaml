@@ -11,6 +11,7 @@
 # its behaviour's module). Keep switch_period * 30 > max_steps if you lengthen the episodes.
 name: persistent
 seed: 1                    # base seed: trial seeds = mix(seed, sweep point, learning seed, trial)
+world: field               # the registered world trials run in: field (Box2D) or synthetic (`mmrl keys`)
 
 field:                     # top-down, walled, zero gravity; x across, y from the robot's end
   width: 3.0               # m
@@ -68,8 +69,8 @@ spawn:                     # start positions, drawn from the trial's seed, never
   min_gap: 0.1             # m of free space between bodies at the start
   opponent_side_margin: 0.0  # m further from the side walls the opponent starts
 
-synthetic:                 # off: the Box2D field above. On: the discrete positive-control world instead (no
-  enabled: false           # Box2D; configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
+synthetic:                 # settings of `world: synthetic`, the discrete positive-control world (no Box2D;
+                           # configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
   move_prob: 0.9           # synthetic world only: chance per step that left/right move one sector their way
   noise: 0.05              #   chance per step that the opponent otherwise jitters one sector either way
   approach_prob: 0.1       #   chance that an approach action brings the ball one ring nearer

@@ -10,6 +10,7 @@
 # and configs/self_assignment_synthetic.yaml is the positive control, where the truth is known.
 name: self_assignment
 seed: 1                    # base seed: trial seeds = mix(seed, sweep point, learning seed, trial)
+world: field               # the registered world trials run in: field (Box2D) or synthetic (`mmrl keys`)
 
 field:                     # top-down, walled, zero gravity; x across, y from the robot's end
   width: 3.0               # m
@@ -67,8 +68,8 @@ spawn:                     # start positions, drawn from the trial's seed, never
   min_gap: 0.1             # m of free space between bodies at the start
   opponent_side_margin: 0.0  # m further from the side walls the opponent starts
 
-synthetic:                 # off: the Box2D field above. On: the discrete positive-control world instead (no
-  enabled: false           # Box2D; configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
+synthetic:                 # settings of `world: synthetic`, the discrete positive-control world (no Box2D;
+                           # configs/synthetic.yaml, docs/identifiability.md), same pipeline and report
   move_prob: 0.9           # synthetic world only: chance per step that left/right move one sector their way
   noise: 0.05              #   chance per step that the opponent otherwise jitters one sector either way
   approach_prob: 0.1       #   chance that an approach action brings the ball one ring nearer

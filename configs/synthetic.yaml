@@ -12,8 +12,8 @@
 # behaviours identical (KL 0: every gate at chance). Runs in seconds.
 name: synthetic
 seed: 1
+world: synthetic          # the discrete world of sim/synthetic_world.h, not the Box2D field
 synthetic:
-  enabled: true
   move_prob: 0.9           # per step, left/right move one sector their way
   noise: 0.05              # per step, any behaviour otherwise moves one sector either way
   approach_prob: 0.1       # ~30 approach steps before the catch: time for a gate to identify

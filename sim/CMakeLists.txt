@@ -1,5 +1,5 @@
 add_library(mmrl_sim STATIC)
 add_library(mmrl::sim ALIAS mmrl_sim)
-target_sources(mmrl_sim PRIVATE sim_config.cpp spawn.cpp opponent.cpp omni_camera.cpp soccer_world.cpp box2d_timer.cpp synthetic_world.cpp trial.cpp)
+target_sources(mmrl_sim PRIVATE sim_config.cpp spawn.cpp opponent.cpp omni_camera.cpp soccer_world.cpp box2d_timer.cpp synthetic_world.cpp field_world.cpp world_registry.cpp trial.cpp)
 target_include_directories(mmrl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_sim PUBLIC mmrl::core mmrl::common PRIVATE box2d::box2d fmt::fmt mmrl_options mmrl_warnings)

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "sim/soccer_world.h"
-#include "sim/synthetic_world.h"
+#include "sim/world.h"
 
 namespace mmrl::sim {
 namespace {
@@ -39,7 +39,7 @@ int TrialSpec::SwitchSteps() const {
 
 void TrialSpec::Validate() const {
   CheckFields(*this);
-  if (synthetic.enabled) ValidateSynthetic(*this);
+  if (const WorldRow* row = FindWorld(world); row->validate != nullptr) row->validate(*this);  // known: CheckFields
   RequireBand("spawn.robot_y_min", "spawn.robot_y_max", spawn.robot_y_min, spawn.robot_y_max, field.length);
   RequireBand("spawn.opponent_y_min", "spawn.opponent_y_max", spawn.opponent_y_min, spawn.opponent_y_max, field.length);
   RequireBand("spawn.ball_y_min", "spawn.ball_y_max", spawn.ball_y_min, spawn.ball_y_max, field.length);

@@ -8,6 +8,7 @@
 #include "common/params.h"
 #include "core/action_set.h"
 #include "core/cells.h"
+#include "sim/world.h"
 
 namespace mmrl::sim {
 
@@ -204,8 +205,8 @@ struct SpawnConfig {
   }
 };
 
-/// A discrete stand-in for the field, without Box2D: the positive control of the learning
-/// machinery (sim/synthetic_world.h). The opponent sits in one of camera.sectors sectors of the
+/// The synthetic world's settings (world: synthetic). A discrete stand-in for the field, without Box2D: the positive
+/// control of the learning machinery (sim/synthetic_world.h). The opponent sits in one of camera.sectors sectors of the
 /// nearest ring; "left" moves it one sector counter-clockwise with probability move_prob each
 /// step, "right" clockwise, "stop" not at all, and any behaviour jitters one sector either way
 /// with probability noise. The ball lies ahead, camera.ring_edges rings out (one ring per edge).
@@ -217,7 +218,6 @@ struct SpawnConfig {
 /// The world has no positions: a trace draws a schematic (robot on the centre line facing +y, the
 /// ball 0.5 m ahead per ring, the opponent 0.5 m away in its sector's direction).
 struct SyntheticConfig {
-  bool enabled = false;        ///< run this world instead of the Box2D field
   double move_prob = 0.9;      ///< per step, a moving behaviour moves one sector its way, [0, 1]
   double noise = 0.05;         ///< per step, any behaviour otherwise moves one sector either way, [0, 1]
   double approach_prob = 0.1;  ///< per approach action, the ball comes one ring nearer, (0, 1]
@@ -226,10 +226,6 @@ struct SyntheticConfig {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
-    v("enabled", s.enabled,
-      Spec("",
-           "run the discrete synthetic world (no Box2D): the positive control of explore, fit, plan, gate "
-           "and diagnostics, with a per-step KL between behaviours set by move_prob and noise"));
     v("move_prob", s.move_prob,
       Spec("", "synthetic world: chance per step that left/right move one sector their way").AtLeast(0).AtMost(1));
     v("noise", s.noise,
@@ -247,6 +243,7 @@ struct SyntheticConfig {
 
 /// Everything a trial needs to know about the world.
 struct TrialSpec {
+  std::string world = "field";  ///< the registered world a trial runs in (sim/world.h)
   FieldConfig field;
   RobotConfig robot;
   BallConfig ball;
@@ -266,6 +263,7 @@ struct TrialSpec {
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
+    v("world", s.world, Spec("", WorldDoc()).OneOf(IsKnownWorld, KnownWorldNames, "world"));
     v.Section("field", s.field);
     v.Section("robot", s.robot);
     v.Section("ball", s.ball);

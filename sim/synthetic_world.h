@@ -1,4 +1,4 @@
-// The synthetic world (synthetic.enabled): a discrete stand-in for the Box2D field, run through
+// The synthetic world (world: synthetic): a discrete stand-in for the Box2D field, run through
 // the very same explore, fit, plan, gate, evaluate and diagnostics path, so a broken gate or
 // diagnostic cannot hide behind the simulator. Its per-step KL between behaviours is known in
 // closed form (SyntheticKl), so the identifiability ceiling is checked against it too. The rules
@@ -22,7 +22,7 @@ struct TrialOptions;
 /// fast-left and fast-right, or a fast one with fewer than 5 sectors).
 void ValidateSynthetic(const TrialSpec& spec);
 
-/// One episode in the synthetic world: the same contract as RunTrial (sim/trial.h).
+/// One episode in the synthetic world: the contract of RunTrial (sim/trial.h). Registered as "synthetic" (sim/world.h).
 TrialResult RunSyntheticTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed,
                               const TrialOptions& options);
 

@@ -106,8 +106,8 @@ bool EndStep(const core::Agent& agent, const core::Observation& obs, int action,
              const core::CellLayout& cells, const BodyPositions& at, core::Observation& next, TrialResult& result,
              const TrialOptions& options);
 
-/// Runs one episode of `agent` (reset at the start) in a fresh world: the Box2D field, or the
-/// synthetic world when spec.synthetic.enabled (sim/synthetic_world.h).
+/// Runs one episode of `agent` (reset at the start) in a fresh world: the one spec.world names
+/// (sim/world.h: the Box2D field, sim/field_world.h, or the synthetic world, sim/synthetic_world.h).
 TrialResult RunTrial(const TrialSpec& spec, core::Agent& agent, std::uint64_t seed, const TrialOptions& options = {});
 
 }  // namespace mmrl::sim

@@ -33,6 +33,7 @@ add_executable(mmrl_tests
   sim/omni_camera_test.cpp
   sim/soccer_world_test.cpp
   sim/trial_test.cpp
+  sim/world_test.cpp
   sim/golden_test.cpp
   sim/mirror_test.cpp
   sim/box2d_timer_test.cpp

@@ -154,6 +154,16 @@ void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const
                       "got a single value",
                       where.Prefix(), Printable(key), Printable(key)));
     }
+    std::string instead;  // a setting mmrl once had: say what replaced it
+    for (const RetiredSetting& r : retired_) {
+      const std::string line = r.line;
+      if (line.substr(0, line.find(": ")) == key)
+        instead += fmt::format("{}`{}` is now `{}`", instead.empty() ? "" : ", ", line, r.replacement);
+    }
+    if (!instead.empty()) {
+      throw ConfigError(
+          fmt::format("{}{}: a setting mmrl no longer has: {} (CHANGELOG.md)", where.Prefix(), key, instead));
+    }
     throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)",
                                   where.Prefix(), Printable(key)));
   }

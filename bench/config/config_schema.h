@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,8 @@ class ConfigSchema {
   std::string Value(const std::string& key) const { return entries_.at(key).show(); }
   /// Every known key, sorted.
   std::vector<std::string> Keys() const;
+  /// Refuses the keys of `retired`, settings mmrl no longer has, naming what replaced them.
+  void Retire(std::span<const RetiredSetting> retired) { retired_ = retired; }
 
  private:
   struct Entry {
@@ -83,6 +86,7 @@ class ConfigSchema {
   std::map<std::string, Entry> entries_;
   std::map<std::string, Location> where_;
   std::map<std::string, Location> in_file_;  ///< keys the file being applied set, and where (duplicates are refused)
+  std::span<const RetiredSetting> retired_;  ///< settings mmrl once had, and what replaced them
 };
 
 /// The visitor of BuildSchema: one schema entry per field.
@@ -104,6 +108,7 @@ ConfigSchema BuildSchema(C& config) {
   ConfigSchema schema;
   SchemaBuilder builder(schema);
   C::Fields(config, builder);
+  if constexpr (requires { C::Retired(); }) schema.Retire(C::Retired());
   return schema;
 }
 

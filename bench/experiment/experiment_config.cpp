@@ -113,6 +113,14 @@ ExperimentConfig LoadExperimentConfig(const std::string& path, const std::vector
   return LoadConfig<ExperimentConfig>(path, overrides);
 }
 
+std::span<const RetiredSetting> ExperimentConfig::Retired() {
+  static constexpr RetiredSetting kRetired[] = {
+      {"synthetic.enabled: false", "world: field"},  // 0.1.0: the world became a registered name (sim/world.h)
+      {"synthetic.enabled: true", "world: synthetic"},
+  };
+  return kRetired;
+}
+
 std::string CanonicalDump(const ExperimentConfig& config) {
   ExperimentConfig copy = config;
   return BuildSchema(copy).Dump();

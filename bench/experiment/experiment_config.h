@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -222,6 +223,9 @@ struct ExperimentConfig {
   sim::TrialSpec ExplorationSpec() const;
   /// Throws ParameterError naming the offending dotted key(s).
   void Validate() const;
+
+  /// Settings mmrl once had (refused with their replacement named; read as it in stored runs).
+  static std::span<const RetiredSetting> Retired();
 
   template <class S, class V>
   static void Fields(S& s, V& v) {

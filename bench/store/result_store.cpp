@@ -42,6 +42,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -266,14 +267,39 @@ std::string WithoutNewDefaults(const std::string& stored, const std::string& req
   return out;
 }
 
+// `dump` with each retired setting's line replaced by the line of today that means the same, in
+// key order as a dump of today would have it.
+std::string WithRetiredReplaced(const std::string& dump, std::span<const RetiredSetting> retired) {
+  std::vector<std::string> lines;
+  bool replaced = false;
+  std::istringstream in(dump);
+  for (std::string line; std::getline(in, line);) {
+    for (const RetiredSetting& r : retired) {
+      if (line == r.line) {
+        line = r.replacement;
+        replaced = true;
+      }
+    }
+    lines.push_back(line);
+  }
+  if (!replaced) return dump;
+  const auto key = [](const std::string& line) { return line.substr(0, line.find(": ")); };
+  std::stable_sort(lines.begin(), lines.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  std::string out;
+  for (const auto& line : lines) out += line + "\n";
+  return out;
+}
+
 std::string IdentityDifferences(const RunIdentity& stored, const RunIdentity& requested, const StoreOptions& options) {
   std::string out;
-  const std::string keys = DiffConfigDumps(stored.config_dump, requested.config_dump, options.default_dump);
-  // Settings added since, at their defaults, and nothing else: byte for byte the stored dump once
-  // they are left out (otherwise the hash check below still applies).
+  const std::string stored_dump = WithRetiredReplaced(stored.config_dump, options.retired);
+  const std::string keys = DiffConfigDumps(stored_dump, requested.config_dump, options.default_dump);
+  // Settings added since, at their defaults, and retired ones read as their replacements, and
+  // nothing else: byte for byte the stored dump once they are left out (otherwise the hash check
+  // below still applies).
   const bool only_new_defaults =
-      keys.empty() && !options.default_dump.empty() &&
-      WithoutNewDefaults(stored.config_dump, requested.config_dump, options.default_dump) == stored.config_dump;
+      keys.empty() && (!options.default_dump.empty() || stored_dump != stored.config_dump) &&
+      WithoutNewDefaults(stored_dump, requested.config_dump, options.default_dump) == stored_dump;
   if (!keys.empty()) out += "config keys differ (stored -> requested):\n" + keys;
   if (keys.empty() && !only_new_defaults && stored.config_hash != requested.config_hash) {
     out += "config hash " + HashHex(stored.config_hash) + " -> " + HashHex(requested.config_hash) + "\n";

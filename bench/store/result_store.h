@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/store/sqlite_db.h"
+#include "common/params.h"
 #include "common/records.h"
 
 namespace mmrl::bench {
@@ -51,6 +52,9 @@ struct StoreOptions {
   /// whose requested value is its default does not count as a change, since a new setting's
   /// default keeps the old behaviour. Empty: every absent key counts.
   std::string default_dump;
+  /// Dump lines of settings mmrl once had and the lines of today that mean the same: a stored
+  /// run's retired line reads as its replacement when deciding whether a run may resume.
+  std::span<const RetiredSetting> retired;
 };
 
 /// One sweep point: its index in the sweep, a stable id text and its `key=value` overrides.

@@ -50,6 +50,24 @@ TEST(ConfigLoader, UnknownKeyIsAnError) {
   EXPECT_NE(e.find("x.yaml:2:3: field.widht: unknown key"), std::string::npos) << e;
 }
 
+// A setting mmrl no longer has is refused where it is written, with what replaced it; the
+// replacement loads.
+TEST(ConfigLoader, ARetiredSettingNamesItsReplacement) {
+  const std::string e = ErrorOf("seed: 1\nsynthetic:\n  enabled: true\n");
+  EXPECT_NE(e.find("x.yaml:3:3: synthetic.enabled: a setting mmrl no longer has: "), std::string::npos) << e;
+  EXPECT_NE(e.find("`synthetic.enabled: true` is now `world: synthetic`"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("", {"synthetic.enabled=false"}).find("`synthetic.enabled: false` is now `world: field`"),
+            std::string::npos);
+  const ExperimentConfig c = ParseExperimentConfig(
+      "world: synthetic\ncamera:\n  sectors: 3\n  heading_sectors: 1\n"
+      "robot:\n  wheel_levels: [-1, 0, 1]\n",
+      "x.yaml");
+  EXPECT_EQ(c.spec.world, "synthetic");
+  EXPECT_NE(ErrorOf("world: moon\n").find("x.yaml:1:1: world: unknown world 'moon', expected one of field, synthetic"),
+            std::string::npos)
+      << ErrorOf("world: moon\n");
+}
+
 TEST(ConfigLoader, WrongTypesAreRefused) {
   EXPECT_NE(ErrorOf("field:\n  width: abc\n").find("field.width: expected a number, got 'abc'"), std::string::npos);
   EXPECT_NE(ErrorOf("episode:\n  substeps: 2.5\n").find("episode.substeps: expected an integer, got '2.5'"),

@@ -98,6 +98,28 @@ TEST_F(StoreTest, SettingsAddedSinceAtTheirDefaultDoNotBlockResume) {
   EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), reordered, options); }).find("config hash"), std::string::npos);
 }
 
+// A run stored while a setting still existed resumes when today's request says the same through
+// the setting that replaced it, and is refused, naming the key, when it says something else.
+TEST_F(StoreTest, RetiredSettingsReadAsTheirReplacement) {
+  constexpr RetiredSetting kRetired[] = {{"synthetic.enabled: false", "world: field"},
+                                         {"synthetic.enabled: true", "world: synthetic"}};
+  RunIdentity old = Identity();
+  old.config_dump = "gate.lambda: 20\ngate.window: 30\nseed: 7\nsynthetic.enabled: false\ntrials: 1000\n";
+  { auto store = ResultStore::Open(Path(), old); }
+  RunIdentity today = Identity();
+  today.config_dump = "gate.lambda: 20\ngate.window: 30\nseed: 7\ntrials: 1000\nworld: field\n";
+  today.config_hash ^= 4;
+  StoreOptions options;
+  options.retired = kRetired;
+  EXPECT_TRUE(ResultStore::Open(Path(), today, options).Resumed());
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), today); }).find("synthetic.enabled: false -> (absent)"),
+            std::string::npos)
+      << "without the table the retired key is a change";
+  today.config_dump = "gate.lambda: 20\ngate.window: 30\nseed: 7\ntrials: 1000\nworld: synthetic\n";
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), today, options); }).find("world: field -> synthetic"),
+            std::string::npos);
+}
+
 TEST_F(StoreTest, TrialsDoneCountsOnlyTheContiguousPrefix) {
   auto store = ResultStore::Open(Path(), Identity());
   store.WritePoint({0, "base", {}});
