@@ -78,6 +78,13 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
       core::Settled(r) ? "true" : "false");
 }
 
+// The context factors, "heading x ...".
+std::string ContextText(const bench::Ceiling& c) {
+  std::string out;
+  for (const auto& n : c.context) out += (out.empty() ? "" : " x ") + n;
+  return out;
+}
+
 // What was measured: the run, the observation design, the exploration policy, the period.
 void PrintDesign(const bench::ExperimentConfig& config, const IdentifiabilityRequest& request, const bench::Ceiling& c,
                  int threads) {
@@ -92,9 +99,8 @@ void PrintDesign(const bench::ExperimentConfig& config, const IdentifiabilityReq
       "observation: the opponent's cell ({} sectors x {} rings + not seen + terminal = {} cells){}, {} actions; "
       "exploration policy (random actions {}, episodes of at most {} steps{})\n",
       cells.sectors, cells.rings, cells.Count(),
-      c.heading_sectors > 0
-          ? fmt::format(" x the landmark's bearing sector ({} sectors: heading in the state)", c.heading_sectors)
-          : std::string(),
+      c.context.empty() ? std::string()
+                        : fmt::format(" x the context ({}: {} values)", ContextText(c), c.context_levels),
       config.spec.Actions().Size(),
       c.decide_at_changes > 0
           ? fmt::format(
@@ -158,7 +164,7 @@ void PrintLaws(const bench::ExperimentConfig& config, const bench::Ceiling& c) {
         "design ({:.0f} fit steps per context and action), and they are guesses. Raise --fit-episodes.\n",
         static_cast<double>(r.fit_steps) /
             (static_cast<double>(r.kl.size()) * static_cast<double>(config.spec.Actions().Size()) *
-             static_cast<double>(config.spec.camera.Layout().Count() * std::max(1, c.heading_sectors))));
+             static_cast<double>(config.spec.camera.Layout().Count() * c.context_levels)));
   }
 }
 
@@ -264,6 +270,21 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
          "heading in the state: the far goal centre's bearing sector (of this many) joins the opponent's cell\n"
          "as the context, P(o' | o, h, a) (0: the config's camera.heading_sectors, none when it is 1)")
       ->check(CLI::Range(0, 64));
+  std::string factors;
+  for (const auto& [name, doc] : bench::RegisteredContextFactors()) factors += fmt::format("\n  {}: {}", name, doc);
+  cmd->add_option("--context", request.context,
+                  "the laws' context besides the opponent's cell and the action: registered context factors,\n"
+                  "comma-separated, in order, or none (default: heading when it is measured, else none)" +
+                      factors)
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& name) {
+            return name == "none" || bench::FindContextFactor(name) != nullptr
+                       ? std::string()
+                       : "unknown context factor '" + name + "', expected none or one of " +
+                             bench::KnownContextFactorNames();
+          },
+          "FACTOR"));
   cmd->add_option(
          "--decide-at-changes", request.decide_at_changes,
          "decisions at state changes: each random action is held until the observed state changes or this many\n"
@@ -287,6 +308,12 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   options.heading_sectors = request.heading_sectors;
   options.policy_trials = request.policy_trials;
   options.decide_at_changes = request.decide_at_changes;
+  if (!request.context.empty()) {  // "none": the opponent's cell and the action alone
+    options.context.emplace();
+    for (const auto& name : request.context) {
+      if (name != "none") options.context->push_back(name);
+    }
+  }
   options.threads = request.threads;
   options.progress = bench::StderrIsTerminal();
   const std::uint64_t need = bench::CeilingMemory(config, options);
@@ -305,6 +332,8 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   }
   std::string names;
   for (const auto& n : c.behaviours) names += (names.empty() ? "" : ", ") + reports::JsonString(n);
+  std::string context;
+  for (const auto& n : c.context) context += (context.empty() ? "" : ", ") + reports::JsonString(n);
   std::string gap;
   for (const auto& row : c.learned_heldout_gap) {
     std::string r;
@@ -313,13 +342,14 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   }
   fmt::print(
       "{{\"config\": {}, \"seed\": {}, \"behaviours\": [{}], \"fit_episodes\": {}, \"test_episodes\": {}, "
-      "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"decide_at_changes\": {}, "
+      "\"period_steps\": {}, \"control_period_s\": {:.6g}, \"heading_sectors\": {}, \"context\": [{}], "
+      "\"context_levels\": {}, \"decide_at_changes\": {}, "
       "\"threads\": {}, \"seconds\": {:.3f}, \"estimate_seconds\": {:.3f}, "
       "\"ceiling\": {}, \"learned\": {}, \"learned_heldout_gap_nats_per_step\": [{}], \"policy_trials\": {}, "
       "\"ceiling_on_policy\": {}, \"learned_on_policy\": {}, \"gate_on_policy\": {}}}\n",
       reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps,
-      c.control_period, c.heading_sectors, c.decide_at_changes, threads, c.seconds, c.estimate_seconds,
-      JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null", gap, c.policy_trials,
+      c.control_period, c.heading_sectors, context, c.context_levels, c.decide_at_changes, threads, c.seconds,
+      c.estimate_seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null", gap, c.policy_trials,
       c.learned ? JsonOf(c.ceiling_on_policy, c) : "null", c.learned ? JsonOf(c.learned_on_policy, c) : "null",
       c.learned ? Json(c.gate_on_policy) : "null");
   return 0;

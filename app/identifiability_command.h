@@ -15,9 +15,10 @@ namespace mmrl::app {
 struct IdentifiabilityRequest {
   std::string config;
   std::vector<std::string> overrides;
-  int fit_episodes = 0;     ///< 0: 10 x explore.episodes
-  int test_episodes = 0;    ///< 0: 2 x explore.episodes
-  int heading_sectors = 0;  ///< the landmark's bearing sector joins the context (0: off)
+  int fit_episodes = 0;              ///< 0: 10 x explore.episodes
+  int test_episodes = 0;             ///< 0: 2 x explore.episodes
+  int heading_sectors = 0;           ///< the landmark's bearing sector joins the context (0: off)
+  std::vector<std::string> context;  ///< context factors ("none": no factor; empty: the default)
   int decide_at_changes =
       -1;  ///< hold each action until the state changes, at most this many steps (0: off; -1: the config's)
   int policy_trials = 0;  ///< 0: eval.trials

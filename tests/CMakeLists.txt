@@ -61,6 +61,7 @@ add_executable(mmrl_tests
   bench/experiment/decisions_pipeline_test.cpp
   bench/experiment/exploration_spec_test.cpp
   bench/experiment/golden_learned_test.cpp
+  bench/experiment/context_factor_test.cpp
   bench/experiment/ceiling_test.cpp
   bench/experiment/scaling_model_test.cpp
   bench/store/result_store_test.cpp

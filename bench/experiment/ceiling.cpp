@@ -22,12 +22,12 @@ constexpr int kFitGroups = 16;  // disjoint groups of fit episodes at most: thei
 constexpr int kBlocks = 64;     // episodes run in at most this many blocks, fixed by the design, never by the threads
 constexpr std::uint64_t kBlockCountBytes = 1ULL << 30;  // all blocks' fit counts together at most
 
-// The shape of the laws: contexts (opponent cell, with the heading sector), outcomes (next cell,
-// with the length bin of a decision).
+// The shape of the laws: contexts (opponent cell x the context list's values), outcomes (next
+// cell, with the length bin of a decision). H: the heading sectors decisions end at.
 struct Shape {
-  int K = 0, H = 1, cap = 1, actions = 0, behaviours = 0;
+  int K = 0, H = 1, cap = 1, actions = 0, behaviours = 0, levels = 1;
   int Bins() const { return LengthBin(cap) + 1; }
-  int Contexts() const { return K * H; }
+  int Contexts() const { return K * levels; }
   int Outcomes() const { return K * Bins(); }
   std::uint64_t LawEntries() const {
     return static_cast<std::uint64_t>(behaviours) * Contexts() * actions * Outcomes();
@@ -47,6 +47,19 @@ int DecideAtChanges(const ExperimentConfig& config, const CeilingOptions& option
   return config.Decisions().max_hold;  // 0 unless decisions.at_state_changes
 }
 
+ContextDesign DesignOf(const ExperimentConfig& config, const CeilingOptions& options) {
+  const sim::TrialSpec spec = config.ExplorationSpec();
+  return {.heading_sectors = std::max(1, HeadingSectors(config, options)),
+          .actions = spec.Actions().Size(),
+          .cells = spec.camera.Layout().Count()};
+}
+
+// The laws' context: the option's factors, else the learner's (the heading when measured).
+ContextList ContextOf(const ExperimentConfig& config, const CeilingOptions& options) {
+  const ContextDesign design = DesignOf(config, options);
+  return options.context ? ContextList(*options.context, design) : ContextList::Default(design);
+}
+
 Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {
   const sim::TrialSpec spec = config.ExplorationSpec();
   Shape s;
@@ -55,6 +68,7 @@ Shape ShapeOf(const ExperimentConfig& config, const CeilingOptions& options) {
   s.cap = std::max(1, DecideAtChanges(config, options));
   s.actions = spec.Actions().Size();
   s.behaviours = static_cast<int>(spec.opponent.behaviours.size());
+  s.levels = ContextOf(config, options).Levels();
   return s;
 }
 
@@ -79,8 +93,8 @@ struct Block {
 // Runs `count` trials of `prototype` on `spec` with seeds [first, first + count) of `seeds` in
 // `nblocks` blocks: fit trials go into counts, test trials into labelled steps numbered from 0.
 void RunEpisodes(const sim::TrialSpec& spec, const core::Agent& prototype, const SeedPlan& seeds, const Shape& shape,
-                 int first, int count, bool fit, bool decisions, int nblocks, const CeilingOptions& options,
-                 const std::string& label, std::vector<Block>& blocks) {
+                 const ContextList& context, int first, int count, bool fit, bool decisions, int nblocks,
+                 const CeilingOptions& options, const std::string& label, std::vector<Block>& blocks) {
   const int switch_steps = spec.SwitchSteps();
   const int terminal = spec.camera.Layout().Terminal();
   blocks.clear();
@@ -96,7 +110,7 @@ void RunEpisodes(const sim::TrialSpec& spec, const core::Agent& prototype, const
     const int lo = first + static_cast<int>(static_cast<long>(count) * bi / nblocks);
     const int hi = first + static_cast<int>(static_cast<long>(count) * (bi + 1) / nblocks);
     for (int e = lo; e < hi; ++e) {
-      DecisionSegmenter segments(shape.H, shape.cap, switch_steps, terminal, decisions);
+      DecisionSegmenter segments(shape.H, shape.cap, switch_steps, terminal, decisions, context);
       const auto emit = [&](core::LabelledStep s) {
         if (mine.counts) {
           mine.counts->Add(s.behaviour, s.x, s.a, s.y);
@@ -159,9 +173,8 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   if (!ends) return;
   open_ = false;
   if (!valid_) return;
-  const int h = heading_ > 1 ? sim::BearingSector(start_.landmark_bearing.Radians(), heading_) : 0;
   core::LabelledStep s;
-  s.x = start_.opp_cell * heading_ + h;
+  s.x = start_.opp_cell * context_.Levels() + context_.Index({start_, to, action_, frames_});
   s.cell = static_cast<std::int16_t>(start_.opp_cell);
   s.a = static_cast<std::int16_t>(action_);
   s.y = static_cast<std::int16_t>(to.opp_cell * (LengthBin(cap_) + 1) + LengthBin(frames_));
@@ -216,6 +229,9 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   out.decide_at_changes = DecideAtChanges(config, options);
   const double prior = config.model.prior;
   const Shape shape = ShapeOf(config, options);
+  const ContextList context = ContextOf(config, options);
+  out.context = context.Names();
+  out.context_levels = context.Levels();
   if (static_cast<std::uint64_t>(shape.Outcomes()) > static_cast<std::uint64_t>(SHRT_MAX)) {
     throw std::invalid_argument("MeasureCeiling: cells x length bins exceed 32767 outcomes");
   }
@@ -228,8 +244,8 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
 
   std::vector<Block> blocks;
   const int fit_blocks = FitBlocks(shape, out.fit_episodes);
-  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, 0, out.fit_episodes, true, decisions, fit_blocks, options,
-              "ceiling: fit episodes", blocks);
+  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, context, 0, out.fit_episodes, true, decisions, fit_blocks,
+              options, "ceiling: fit episodes", blocks);
   const int G = FitGroups(fit_blocks);
   std::vector<core::BehaviourCounts> groups;  // block b into group b mod G
   for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -238,15 +254,16 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
     else
       groups[b % static_cast<std::size_t>(G)].Merge(*blocks[b].counts);
   }
-  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, out.fit_episodes, out.test_episodes, false, decisions,
-              std::max(1, std::min(out.test_episodes, kBlocks)), options, "ceiling: test episodes", blocks);
+  RunEpisodes(explore, explorer, CeilingSeeds(config), shape, context, out.fit_episodes, out.test_episodes, false,
+              decisions, std::max(1, std::min(out.test_episodes, kBlocks)), options, "ceiling: test episodes", blocks);
   const std::vector<core::LabelledStep> test = Concatenate(blocks);
 
   const auto estimating = std::chrono::steady_clock::now();
   out.ceiling = core::EstimateIdentifiability(groups, test, prior, out.period_steps);
   out.estimate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - estimating).count();
 
-  if (options.learned && !decisions && !config.decisions.at_state_changes &&
+  const bool learners_context = context.Names() == ContextList::Default(DesignOf(config, options)).Names();
+  if (options.learned && learners_context && !decisions && !config.decisions.at_state_changes &&
       std::max(1, out.heading_sectors) == config.spec.camera.heading_sectors) {
     // learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the pipeline has)
     const RunOptions run{options.threads, options.progress};
@@ -288,7 +305,7 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
       const int hi = static_cast<int>(static_cast<long>(out.policy_trials) * (bi + 1) / trial_blocks);
       for (int t = lo; t < hi; ++t) {
         DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(),
-                                   config.spec.camera.Layout().Terminal(), false);
+                                   config.spec.camera.Layout().Terminal(), false, context);
         sim::TrialOptions trial;
         trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
           gate[static_cast<std::size_t>(bi)].push_back({t, mine->ActiveModule() == map.ModuleOf(from.true_behaviour)});

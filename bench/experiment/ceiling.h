@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bench/experiment/context_factor.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/runner/batch_runner.h"
 #include "core/identifiability.h"
@@ -28,6 +30,10 @@ struct CeilingOptions {
   /// sectors, joins the opponent's cell as the context: P_b(o' | o, h, a). 0: the config's
   /// camera.heading_sectors (none when it is 1).
   int heading_sectors = 0;
+  /// The laws' context besides the opponent's cell and the action: registered context factors
+  /// (bench/experiment/context_factor.h), in order. Unset: the heading when it is measured, else
+  /// none (the learner's context).
+  std::optional<std::vector<std::string>> context;
   /// Decisions at state changes: exploration holds each random action until the observed state
   /// changes or this many control steps pass, and a transition is one such decision, its outcome
   /// (next opponent cell, the bin floor(log2) of the control steps it lasted). 0: off (a
@@ -47,6 +53,8 @@ struct Ceiling {
   int fit_episodes = 0, test_episodes = 0;
   int period_steps = 0;                            ///< control steps per behaviour period (the filter's horizon)
   int heading_sectors = 0, decide_at_changes = 0;  ///< the design measured (CeilingOptions)
+  std::vector<std::string> context;                ///< the context factors of the laws, in order
+  int context_levels = 1;                          ///< the values of the context (their levels' product)
   double control_period = 0.0;                     ///< s per step
   core::Identifiability
       ceiling;  ///< laws fitted on every fit episode (up to 16 groups: standard errors of test and fit)
@@ -76,17 +84,20 @@ int LengthBin(int tau);
 /// `cap` steps pass or a terminal cell is reached;
 /// without `decisions` every step is one. A decision that runs into a behaviour redraw is dropped
 /// (its steps are under two behaviours), and so is one cut by a timeout (its length is unknown).
-/// A step's context is the opponent's cell x the landmark's bearing sector (of `heading` > 1),
-/// its outcome the next cell x the length bin. std::logic_error if the action changes inside a
+/// A step's context is the opponent's cell x the context list's index (the cell the most
+/// significant), its outcome the next cell x the length bin. std::logic_error if the action changes inside a
 /// decision (the agent and the segmenter disagree on where decisions end).
 class DecisionSegmenter {
  public:
-  DecisionSegmenter(int heading, int cap, int switch_steps, int terminal, bool decisions)
+  /// The context is `context` (default: the heading sector when `heading` > 1, else none).
+  DecisionSegmenter(int heading, int cap, int switch_steps, int terminal, bool decisions,
+                    std::optional<ContextList> context = std::nullopt)
       : heading_(std::max(1, heading)),
         cap_(std::max(1, cap)),
         switch_steps_(switch_steps),
         terminal_(terminal),
-        decisions_(decisions) {}
+        decisions_(decisions),
+        context_(context ? std::move(*context) : ContextList::Default({.heading_sectors = heading_})) {}
   /// One control step (as sim::TransitionSink sees it); `emit` gets each finished decision.
   void Step(const core::Observation& from, int a, const core::Observation& to,
             const std::function<void(const core::LabelledStep&)>& emit);
@@ -97,6 +108,7 @@ class DecisionSegmenter {
   bool open_ = false, valid_ = true;
   core::Observation start_;
   int action_ = 0, age_ = 0, draw_ = 0, frames_ = 0, step_ = 0;
+  ContextList context_;
 };
 
 /// Peak bytes MeasureCeiling holds (test steps at most max_steps per episode, fit counts per block).

@@ -212,6 +212,33 @@ TEST(Ceiling, HeadingAddsContextsNotInformationWhereThereIsNone) {
   ExpectSame(MeasureCeiling(config, with).ceiling, MeasureCeiling(config, Small(2)).ceiling);
 }
 
+// The laws condition on the listed context factors and nothing else: with the heading measured but
+// no factor listed, a per-step design's figures are those without heading, bit for bit (the same
+// episodes, the same steps); listing heading is the default; adding its change splits the laws.
+TEST(Ceiling, TheLawsContextIsTheListedFactors) {
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  CeilingOptions heading = Small(2);
+  heading.heading_sectors = 4;
+  heading.decide_at_changes = 0;
+  CeilingOptions none = heading, listed = heading, change = heading;
+  none.context.emplace();
+  listed.context = std::vector<std::string>{"heading"};
+  change.context = std::vector<std::string>{"heading", "heading-change"};
+  CeilingOptions without = Small(2);
+  without.decide_at_changes = 0;
+  const Ceiling by_default = MeasureCeiling(config, heading), plain = MeasureCeiling(config, without);
+  const Ceiling bare = MeasureCeiling(config, none);
+  ExpectSame(bare.ceiling, plain.ceiling);
+  EXPECT_EQ(bare.context_levels, 1);
+  EXPECT_EQ(by_default.context, std::vector<std::string>{"heading"});
+  EXPECT_EQ(by_default.context_levels, 4);
+  ExpectSame(MeasureCeiling(config, listed).ceiling, by_default.ceiling);
+  const Ceiling split = MeasureCeiling(config, change);
+  EXPECT_EQ(split.context_levels, 16);
+  EXPECT_EQ(split.ceiling.test_steps, by_default.ceiling.test_steps);
+  EXPECT_NE(split.ceiling.mutual_information.raw, by_default.ceiling.mutual_information.raw);
+}
+
 TEST(Ceiling, MemoryEstimateGrowsWithTheDesign) {
   const ExperimentConfig config = LoadExperimentConfig(kSmoke);
   CeilingOptions o = Small(2);

@@ -1,0 +1,17 @@
+// The context factors' functions, one pair per factor, each defined in its own file beside this
+// one and registered by one row in bench/experiment/context_factors.cpp.
+#pragma once
+
+#include "bench/experiment/context_factor.h"
+
+namespace mmrl::bench::context {
+
+/// heading.cpp: the landmark's bearing sector at the decision's start (the heading in the state).
+int HeadingLevels(const ContextDesign& design);
+int HeadingValue(const DecisionView& decision, const ContextDesign& design);
+
+/// heading_change.cpp: the landmark's bearing sector at the decision's end (after `heading`: h -> h').
+int HeadingChangeLevels(const ContextDesign& design);
+int HeadingChangeValue(const DecisionView& decision, const ContextDesign& design);
+
+}  // namespace mmrl::bench::context

@@ -1,0 +1,71 @@
+// The opponent model's context factors: what, besides the opponent's own cell and the action, a
+// behaviour's law P_b(o' | o, context, a) conditions on. Each factor is one function in its own
+// file under bench/experiment/context/ (declared in context/factors.h) and one row of the table
+// in context_factors.cpp; an ordered list of them (ContextList) is the context of
+// `mmrl identifiability`'s laws (--context). The heading sector is the first; a factor may read
+// the whole decision (its start and end observations, its action and length), so a transition
+// such as the heading's change is a factor as a state is.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/agent.h"
+
+namespace mmrl::bench {
+
+/// What a factor's levels depend on: the design being measured.
+struct ContextDesign {
+  int heading_sectors = 1;  ///< the landmark's bearing sectors measured (1: no heading)
+  int actions = 1;          ///< the robot's actions
+  int cells = 1;            ///< cells per object (CellLayout::Count)
+};
+
+/// One decision of the exploring agent, as a factor sees it.
+struct DecisionView {
+  const core::Observation& from;  ///< at the decision's first control step
+  const core::Observation& to;    ///< after its last
+  int action = 0;
+  int frames = 1;  ///< control steps it lasted
+};
+
+/// One registered context factor.
+struct ContextFactorRow {
+  const char* name;                            ///< what --context names it
+  const char* doc;                             ///< one line for the help and docs/identifiability.md
+  int (*levels)(const ContextDesign& design);  ///< its values are 0 .. levels - 1
+  int (*value)(const DecisionView& decision, const ContextDesign& design);  ///< in [0, levels)
+};
+
+/// The factor registered as `name`, or nullptr.
+const ContextFactorRow* FindContextFactor(const std::string& name);
+/// The registered factors' names, "heading, ...".
+std::string KnownContextFactorNames();
+/// (name, doc) of every registered factor, in table order.
+std::vector<std::pair<std::string, std::string>> RegisteredContextFactors();
+
+/// An ordered list of factors and the design they are read in: a decision's context index is
+/// the mixed-radix number of the factors' values, the first factor the most significant, so the
+/// list {heading} gives the heading sector itself and the empty list 0.
+class ContextList {
+ public:
+  /// std::invalid_argument naming the factor for an unknown or repeated name.
+  ContextList(const std::vector<std::string>& names, const ContextDesign& design);
+  /// The heading alone when `design` has heading sectors, else nothing: the learner's context.
+  static ContextList Default(const ContextDesign& design);
+
+  /// The number of context values, the product of the factors' levels (1 for the empty list).
+  int Levels() const { return levels_; }
+  int Index(const DecisionView& decision) const;
+  const std::vector<std::string>& Names() const { return names_; }
+
+ private:
+  ContextDesign design_;
+  std::vector<std::string> names_;
+  std::vector<const ContextFactorRow*> rows_;
+  std::vector<int> radix_;
+  int levels_ = 1;
+};
+
+}  // namespace mmrl::bench
