@@ -13,6 +13,7 @@
 #include "bench/store/store_merge.h"
 #include "reports/atomic_file.h"
 #include "reports/output_folder.h"
+#include "reports/record_csv.h"
 #include "reports/report_writer.h"
 #include "reports/summary.h"
 #include "reports/sweep_report.h"
@@ -26,12 +27,7 @@ std::pair<std::string, std::string> KeyValue(const std::string& override_text) {
   return {override_text.substr(0, eq), override_text.substr(eq + 1)};
 }
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+std::string CsvField(const std::string& s) { return reports::CsvText(s); }
 
 }  // namespace
 
@@ -162,9 +158,8 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   }
   reports::OutputFolder folder(csv_dir, "the CSV export of " + db);
   std::string points = "point,point_id,overrides\n";
-  std::string trials =
-      "point,learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
-  std::string stops = "point,learn_seed,agent,baseline,alpha,block,trials,e_value,agent_wins,baseline_wins,decided\n";
+  std::string trials = "point,learn_seed,agent,trial," + reports::CsvHeader<records::TrialRecord>() + "\n";
+  std::string stops = "point,learn_seed,agent," + reports::CsvHeader<records::StopRecord>() + "\n";
   long rows = 0;
   const auto infos = store.Points();
   for (std::size_t at = 0; at < infos.size(); ++at) {
@@ -175,16 +170,12 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
     const records::RunRecord& record = sweep.points[at].run;
     for (const auto& seed : record.learn_seeds) {
       for (const auto& a : seed.agents) {
+        const std::string agent = CsvField(a.name);
         if (const auto& st = a.stop) {  // a unit run with an adaptive budget: where it stopped
-          stops += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", p.index, seed.index, a.name,
-                               CsvField(st->baseline), st->alpha, st->block, st->trials, st->e_value, st->agent_wins,
-                               st->baseline_wins, st->decided ? 1 : 0);
+          stops += fmt::format("{},{},{},", p.index, seed.index, agent) + reports::CsvRow(*st) + "\n";
         }
         for (std::size_t i = 0; i < a.trials.size(); ++i) {
-          const auto& t = a.trials[i];
-          trials +=
-              fmt::format("{},{},{},{},{},{},{},{},{:.17g},{:.17g}\n", p.index, seed.index, a.name, i, t.seed,
-                          t.outcome, t.steps, t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
+          trials += fmt::format("{},{},{},{},", p.index, seed.index, agent, i) + reports::CsvRow(a.trials[i]) + "\n";
           ++rows;
         }
       }

@@ -12,7 +12,7 @@
 // A visitor is called as v(name, member pointer, Col). That one list drives the MPI wire
 // (app/record_wire.cpp), the store's tables (bench/store/record_table.h: create, insert, read,
 // upgrade), the comparison of a stored record with a new one (Same, below) and the records' JSON
-// (reports/record_json.h); the CSVs keep hand-written columns (docs/extending.md). Member
+// (reports/record_json.h) and the CSVs (reports/record_csv.h), and `mmrl schema` prints it. Member
 // types: bool, int, long, std::uint64_t, double, std::string, vectors of them (and of vectors),
 // and other records, alone (std::optional) or in vectors.
 #pragma once
@@ -33,6 +33,8 @@ struct Col {
   const char* column = nullptr;  ///< the store's column (and schema) name when it is not the field's name
   bool inline_record = false;    ///< an optional record kept as prefixed columns of its parent's row
   bool null_is_zero = false;     ///< a number missing (NULL) in an older store reads 0, not NaN
+  const char* csv = nullptr;     ///< fmt format of the field in a CSV ("{:.6f}"); nullptr: the shortest exact text
+  bool in_csv = true;            ///< written to the CSVs (false: derived from fields that are)
 
   Col() = default;
   explicit Col(const char* doc_, const char* unit_ = "") : doc(doc_), unit(unit_) {}
@@ -52,6 +54,18 @@ struct Col {
   Col OrZero() const {
     Col c = *this;
     c.null_is_zero = true;
+    return c;
+  }
+  /// Written to a CSV with the fmt format `format` (a number's digits, "{:.17g}").
+  Col Csv(const char* format) const {
+    Col c = *this;
+    c.csv = format;
+    return c;
+  }
+  /// Left out of the CSVs: it follows from fields that are in them.
+  Col NotInCsv() const {
+    Col c = *this;
+    c.in_csv = false;
     return c;
   }
 };

@@ -42,11 +42,12 @@ struct TrialRecord {
   static void Fields(V& v) {
     v("seed", &TrialRecord::seed, Col("the trial's seed (from base seed, point, learning seed, trial index)"));
     v("outcome", &TrialRecord::outcome, Col("caught, collided, timeout or invalid"));
-    v("success", &TrialRecord::success, Col("the task was done (outcome caught)"));
+    v("success", &TrialRecord::success, Col("the task was done (outcome caught)").NotInCsv());
     v("steps", &TrialRecord::steps, Col("control steps", "steps"));
     v("collided", &TrialRecord::collided, Col("the robot touched the opponent"));
-    v("final_ball_distance", &TrialRecord::final_ball_distance, Col("robot to ball at the end", "m"));
-    v("final_opponent_distance", &TrialRecord::final_opponent_distance, Col("robot to opponent at the end", "m"));
+    v("final_ball_distance", &TrialRecord::final_ball_distance, Col("robot to ball at the end", "m").Csv("{:.17g}"));
+    v("final_opponent_distance", &TrialRecord::final_opponent_distance,
+      Col("robot to opponent at the end", "m").Csv("{:.17g}"));
   }
 };
 
@@ -125,7 +126,8 @@ struct AgentRecord {
   static void Fields(V& v) {
     v("name", &AgentRecord::name, Col("registered agent").Column("agent"));
     v("description", &AgentRecord::description, Col("what it is"));
-    v("group", &AgentRecord::group, Col("fixed, gate or empty (contrasts may name best:<group>)").Column("agent_group"));
+    v("group", &AgentRecord::group,
+      Col("fixed, gate or empty (contrasts may name best:<group>)").Column("agent_group"));
     v("paper", &AgentRecord::paper, Col("the paper's Table 1 value (paper_successes, paper_trials)").Inline());
     v("seconds", &AgentRecord::seconds, Col("evaluation time", "s").OrZero());
     v("gated", &AgentRecord::gated, Col("chooses its module by a gate (its results depend on gate.*)"));
@@ -181,16 +183,16 @@ struct TraceRow {
   template <class V>
   static void Fields(V& v) {
     v("step", &TraceRow::step, Col("control step"));
-    v("robot_x", &TraceRow::robot_x, Col("", "m"));
-    v("robot_y", &TraceRow::robot_y, Col("", "m"));
-    v("robot_theta", &TraceRow::robot_theta, Col("heading", "rad"));
-    v("ball_x", &TraceRow::ball_x, Col("", "m"));
-    v("ball_y", &TraceRow::ball_y, Col("", "m"));
-    v("opp_x", &TraceRow::opp_x, Col("", "m"));
-    v("opp_y", &TraceRow::opp_y, Col("", "m"));
+    v("robot_x", &TraceRow::robot_x, Col("", "m").Csv("{:.6f}"));
+    v("robot_y", &TraceRow::robot_y, Col("", "m").Csv("{:.6f}"));
+    v("robot_theta", &TraceRow::robot_theta, Col("heading", "rad").Csv("{:.6f}"));
+    v("ball_x", &TraceRow::ball_x, Col("", "m").Csv("{:.6f}"));
+    v("ball_y", &TraceRow::ball_y, Col("", "m").Csv("{:.6f}"));
+    v("opp_x", &TraceRow::opp_x, Col("", "m").Csv("{:.6f}"));
+    v("opp_y", &TraceRow::opp_y, Col("", "m").Csv("{:.6f}"));
     v("behaviour", &TraceRow::behaviour, Col("true opponent behaviour (index)"));
     v("module", &TraceRow::module, Col("module in control (index; -1: none)"));
-    v("gates", &TraceRow::gates, Col("gating signals by module (JSON)"));
+    v("gates", &TraceRow::gates, Col("gating signals by module (JSON; CSV: gate_<module>)").Csv("{:.6g}"));
   }
 };
 
@@ -222,7 +224,8 @@ struct SelfAssignmentRecord {
     v("ari", &SelfAssignmentRecord::ari, Col("adjusted Rand index between modules and behaviours").OrZero());
     v("proposals", &SelfAssignmentRecord::proposals, Col("hard-EM proposals tried"));
     v("iterations", &SelfAssignmentRecord::iterations, Col("hard-EM passes over all of them"));
-    v("truth_gain", &SelfAssignmentRecord::truth_gain, Col("the true labels' score over one module's", "nats").OrZero());
+    v("truth_gain", &SelfAssignmentRecord::truth_gain,
+      Col("the true labels' score over one module's", "nats").OrZero());
     v("truth_evidence_gain", &SelfAssignmentRecord::truth_evidence_gain,
       Col("its evidence part alone (without the switching prior)", "nats").OrZero());
     v("seconds", &SelfAssignmentRecord::seconds, Col("assignment and planning", "s").OrZero());
@@ -264,7 +267,8 @@ struct LearnSeedRecord {
     v("eval_seconds", &LearnSeedRecord::eval_seconds, Col("", "s").OrZero());
     v("plans", &LearnSeedRecord::plans, Col("per module, then the one-module system (table plans)"));
     v("agents", &LearnSeedRecord::agents, Col("in eval.agents order (table agents)"));
-    v("self_assignment", &LearnSeedRecord::self_assignment, Col("learn.assignment: self only (table self_assignments)"));
+    v("self_assignment", &LearnSeedRecord::self_assignment,
+      Col("learn.assignment: self only (table self_assignments)"));
   }
 };
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "reports/record_csv.h"
 #include "reports/report_parts.h"
 
 namespace mmrl::reports {
@@ -56,13 +57,11 @@ std::string JsonString(const std::string& s) {
 }
 
 std::string TrialsCsv(const RunRecord& r) {
-  std::string out = "learn_seed,agent,trial,seed,outcome,steps,collided,final_ball_distance,final_opponent_distance\n";
+  std::string out = "learn_seed,agent,trial," + CsvHeader<TrialRecord>() + "\n";
   for (const auto& seed : r.learn_seeds) {
     for (const auto& a : seed.agents) {
       for (std::size_t i = 0; i < a.trials.size(); ++i) {
-        const auto& t = a.trials[i];
-        out += fmt::format("{},{},{},{},{},{},{},{:.17g},{:.17g}\n", seed.index, a.name, i, t.seed, t.outcome, t.steps,
-                           t.collided ? 1 : 0, t.final_ball_distance, t.final_opponent_distance);
+        out += fmt::format("{},{},{},", seed.index, CsvText(a.name), i) + CsvRow(a.trials[i]) + "\n";
       }
     }
   }
@@ -70,16 +69,10 @@ std::string TrialsCsv(const RunRecord& r) {
 }
 
 std::string TraceCsv(const RunRecord& r) {
-  const std::size_t M = r.modules.size();
-  std::string out = "step,robot_x,robot_y,robot_theta,ball_x,ball_y,opp_x,opp_y,behaviour,module";
-  for (std::size_t m = 0; m < M; ++m) out += fmt::format(",gate_{}", r.modules[m]);
-  out += "\n";
-  for (const auto& s : r.figure) {
-    out += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}", s.step, s.robot_x, s.robot_y,
-                       s.robot_theta, s.ball_x, s.ball_y, s.opp_x, s.opp_y, s.behaviour, s.module);
-    for (std::size_t m = 0; m < M; ++m) out += fmt::format(",{:.6g}", m < s.gates.size() ? s.gates[m] : 0.0);
-    out += "\n";
-  }
+  CsvSpread gates{{"gates", {}}};
+  for (const auto& m : r.modules) gates["gates"].push_back("gate_" + m);
+  std::string out = CsvHeader<TraceRow>(gates) + "\n";
+  for (const auto& s : r.figure) out += CsvRow(s, gates) + "\n";
   return out;
 }
 

@@ -185,8 +185,8 @@ Summary Summarise(const RunRecord& run) {
         s.adaptive_agents.push_back(a.name);
     }
   }
-  const auto stopped = [&](const std::vector<std::string>& names) {
-    for (const auto& n : names) {
+  const auto stopped = [&](const std::vector<std::string>& agents) {
+    for (const auto& n : agents) {
       if (std::find(s.adaptive_agents.begin(), s.adaptive_agents.end(), n) != s.adaptive_agents.end()) return true;
     }
     return false;

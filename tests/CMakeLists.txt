@@ -27,6 +27,7 @@ add_executable(mmrl_tests
   solver/factored_mdp_test.cpp
   solver/held_actions_test.cpp
   reports/stats_test.cpp
+  reports/record_csv_test.cpp
   reports/barnard_test.cpp
   reports/power_test.cpp
   reports/end_to_end_test.cpp
