@@ -9,6 +9,7 @@
 #include "app/power_command.h"
 #include "app/run_command.h"
 #include "app/scaling_command.h"
+#include "app/schema_command.h"
 #include "app/store_commands.h"
 #include "app/sweep_command.h"
 
@@ -18,6 +19,7 @@ std::vector<std::unique_ptr<Command>> Commands() {
   std::vector<std::unique_ptr<Command>> c;
   c.push_back(std::make_unique<CommandOf<CheckRequest>>(AddCheckCommand, CheckCommand));
   c.push_back(std::make_unique<CommandOf<KeysRequest>>(AddKeysCommand, KeysCommand));
+  c.push_back(std::make_unique<CommandOf<SchemaRequest>>(AddSchemaCommand, SchemaCommand));
   c.push_back(std::make_unique<CommandOf<TrialsRequest>>(AddTrialsCommand, TrialsCommand));
   c.push_back(std::make_unique<CommandOf<RunRequest>>(AddRunCommand, RunCommand, /*every_rank=*/true));
   c.push_back(std::make_unique<CommandOf<SweepRequest>>(

@@ -74,6 +74,8 @@ add_executable(mmrl_tests
   app/store_sink_test.cpp
   app/identifiability_command_test.cpp
   app/record_wire_test.cpp
+  app/schema_command_test.cpp
+  ../app/schema_command.cpp
   ../app/run_record.cpp
   ../app/record_store.cpp
   ../app/record_wire.cpp
@@ -99,6 +101,9 @@ add_test(NAME Docs.QuickExamplesRunAsWritten
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/docs_commands_work)
 set_tests_properties(Docs.QuickExamplesRunAsWritten PROPERTIES TIMEOUT 600)
+# The Python readers take record fields from the tool's own schema (reports/mmrl_schema.py).
+add_test(NAME Schema.PythonReadersReadTheToolsSchema
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/schema_python_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR})
 # docs/extending.md's gate recipe built as written against this build's core library (not under the
 # sanitizers, whose libraries need their runtime linked in).
 if(NOT MMRL_SANITIZE)

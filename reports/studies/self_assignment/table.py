@@ -1,6 +1,6 @@
 """The self-assignment study's table from each cell's summary.json (run.sh writes them).
 
-Usage: table.py CELLS OUT > OUT/table.md. Per cell: modules created (mean over learning seeds,
+Usage: table.py CELLS OUT > OUT/table.md (MMRL: the tool whose schema it checks, default build/release/mmrl). Per cell: modules created (mean over learning seeds,
 seeds with the true number), purity and ARI (means), the success of multi-module, self-assignment
 and one-module, and the declared contrasts with t intervals across seeds and the run's Holm p. The
 issue's goals are checked where they apply: where multi-module - one-module is above 0, is
@@ -9,6 +9,13 @@ self-assignment - multi-module above -2 points; and is self-assignment - one-mod
 import json
 import os
 import sys
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "reports"))
+import mmrl_schema  # noqa: E402  (the record fields, as the tool declares them)
+
+# What this table reads of each learning seed's SelfAssignmentRecord (summary.json self_assignment.seeds).
+SEED_FIELDS = ["truth_gain", "truth_evidence_gain"]
 
 
 def pts(v):
@@ -31,6 +38,8 @@ def cell(c):
 
 def main():
     cells, out = sys.argv[1], sys.argv[2]
+    schema = mmrl_schema.load(os.environ.get("MMRL", os.path.join(ROOT, "build", "release", "mmrl")))
+    mmrl_schema.require(schema, "SelfAssignmentRecord", SEED_FIELDS)
     print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | true labels' gain: score (evidence alone), nats, min to max over seeds | "
           "multi-module | self-assignment | one-module | multi - one | self - multi | self - one | self - best:fixed | goals |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -53,8 +62,7 @@ def main():
             goals.append("within 2 of multi: " + ("yes" if sm["ci95"][0] > -0.02 else "NO"))
         if so and so["ci95"]:
             goals.append("not below one-module: " + ("yes" if so["ci95"][1] >= 0 else "NO"))
-        gains = [seed["truth_gain"] for seed in sa["seeds"]]
-        evidence = [seed["truth_evidence_gain"] for seed in sa["seeds"]]
+        gains, evidence = ([seed[f] for seed in sa["seeds"]] for f in SEED_FIELDS)
         print(f"| {name} | {sa['behaviours']} | {sa['modules_mean']:.1f} ({sa['seeds_right_count']} of {len(sa['modules'])}) | "
               f"{sa['purity']:.3f} | {sa['ari']:.3f} | {min(gains):+.0f} to {max(gains):+.0f} ({min(evidence):+.0f} to {max(evidence):+.0f}) | "
               f"{100 * rate.get('multi-module', float('nan')):.1f}% | "
