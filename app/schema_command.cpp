@@ -29,6 +29,8 @@ const RecordRow kRecords[] = {
      reports::SchemaMarkdownRows<records::DiagnosticsRecord>},
     {"StopRecord", "store table stops; mmrl export's stops.csv (after point, learn_seed, agent)",
      reports::SchemaJson<records::StopRecord>, reports::SchemaMarkdownRows<records::StopRecord>},
+    {"Contrast", "store table contrasts (the contrasts declared for a point's report)",
+     reports::SchemaJson<records::Contrast>, reports::SchemaMarkdownRows<records::Contrast>},
     {"PlanRecord", "store table plans; summary.json planning_seed0", reports::SchemaJson<records::PlanRecord>,
      reports::SchemaMarkdownRows<records::PlanRecord>},
     {"TraceRow", "figure_trace.csv (gates as gate_<module>)", reports::SchemaJson<records::TraceRow>,

@@ -142,6 +142,13 @@ struct AgentRecord {
 struct Contrast {
   std::string a, b;
   std::string question;
+
+  template <class V>
+  static void Fields(V& v) {
+    v("a", &Contrast::a, Col("the agent (or best:<group>) whose rate is tested"));
+    v("b", &Contrast::b, Col("the agent (or best:<group>) it is compared with"));
+    v("question", &Contrast::question, Col("what the contrast asks, in words"));
+  }
 };
 
 /// How one module was planned.

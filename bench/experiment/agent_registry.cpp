@@ -128,6 +128,7 @@ std::vector<AgentEntry> MakeTable() {
                                                               static_cast<int>(it - names.begin()));
                  },
                  .needs_learning = true,
+                 .needs_module = behaviour,
                  .group = "fixed"});
   }
   return t;

@@ -46,6 +46,9 @@ struct AgentEntry {
   bool provides_gate_runs = false;
   /// The agent whose own policy the identifiability ceiling scores its gate on: one row.
   bool ceiling_policy = false;
+  /// The behaviour whose module it acts with alone (a fixed-module control): the run must learn
+  /// that module (opponent.behaviours lists it). "" for none.
+  std::string needs_module;
   std::optional<records::PublishedRate> paper;  ///< the paper's Table 1 value, if it reports one
   /// A group whose best member a contrast may name as "best:<group>" ("fixed": one module for
   /// the whole trial; "gate": the gates other than eq. 3). "" for none.

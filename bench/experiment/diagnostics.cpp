@@ -8,7 +8,8 @@
 
 namespace mmrl::bench {
 
-records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours) {
+records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system,
+                                    int behaviours) {
   const int M = static_cast<int>(system.modules.size());
   records::DiagnosticsRecord d;
   d.confusion.assign(static_cast<std::size_t>(behaviours), std::vector<long>(static_cast<std::size_t>(M), 0));

@@ -21,7 +21,8 @@ namespace mmrl::bench {
 /// (steps from a switch of the true module to the first step the agent's module is it) of 0 is
 /// right at the switch step; a censored one ended (trial end, another switch) before the event and
 /// holds the last latency observed without it.
-records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system, int behaviours);
+records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, const core::LearnedSystem& system,
+                                    int behaviours);
 
 /// `confusion` [behaviour][module] with its columns merged by each module's majority behaviour
 /// (`majority[m]`): [behaviour][majority behaviour of the module in control].

@@ -49,11 +49,12 @@ void ExperimentConfig::Validate() const {
   }
   const auto& behaviours = spec.opponent.behaviours;
   for (const auto& agent : eval.agents) {  // a fixed-module control needs its module in this run
-    if (agent.rfind("fixed-", 0) == 0 &&
-        std::find(behaviours.begin(), behaviours.end(), agent.substr(6)) == behaviours.end()) {
+    const AgentEntry* e = FindAgent(agent);
+    if (e && !e->needs_module.empty() &&
+        std::find(behaviours.begin(), behaviours.end(), e->needs_module) == behaviours.end()) {
       throw ParameterError(
           std::vector<std::string>{"eval.agents", "opponent.behaviours"},
-          "agent '" + agent + "' needs a module '" + agent.substr(6) + "', but opponent.behaviours does not list it");
+          "agent '" + agent + "' needs a module '" + e->needs_module + "', but opponent.behaviours does not list it");
     }
   }
   const auto has = [&](const std::string& agent) {

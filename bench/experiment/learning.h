@@ -55,13 +55,13 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
 /// The self-assigned modules of one learning seed (learn.assignment: self).
 struct SelfLearned {
   std::shared_ptr<const core::LearnedSystem>
-      system;                       ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
-  std::vector<records::PlanRecord> plans;     ///< per module (the one-module system is the supervised one's)
-  core::SelfAssignment assignment;  ///< without its labels (dropped once scored)
-  core::AssignmentQuality quality;  ///< against the true behaviours (reports only)
-  core::TruthGain truth;            ///< the true labels' gain over one module (reports only)
-  std::uint64_t transitions = 0;    ///< steps assigned
-  double seconds = 0.0;             ///< assignment + planning
+      system;  ///< its modules (names self-1, ...); map: behaviour -> module holding most of it
+  std::vector<records::PlanRecord> plans;  ///< per module (the one-module system is the supervised one's)
+  core::SelfAssignment assignment;         ///< without its labels (dropped once scored)
+  core::AssignmentQuality quality;         ///< against the true behaviours (reports only)
+  core::TruthGain truth;                   ///< the true labels' gain over one module (reports only)
+  std::uint64_t transitions = 0;           ///< steps assigned
+  double seconds = 0.0;                    ///< assignment + planning
 };
 
 /// The record a report and the store keep of it.

@@ -36,7 +36,7 @@ struct ExploredSeed {
 /// What learning seed k learned from it.
 struct LearnedSeed {
   std::shared_ptr<const core::LearnedSystem> system;
-  std::vector<records::PlanRecord> plans;                    ///< per module, then the one-module system
+  std::vector<records::PlanRecord> plans;          ///< per module, then the one-module system
   std::vector<std::vector<double>> cross_logloss;  ///< [model][behaviour's module] (empty: no held-out data)
   std::optional<SelfLearned> self;                 ///< the self-assigned modules (learn.assignment: self)
   double seconds = 0.0;
@@ -48,7 +48,7 @@ struct AgentRun {
   std::vector<sim::TrialResult> trials;  ///< without their per-step briefs (dropped once diagnosed)
   double seconds = 0.0;
   std::optional<records::DiagnosticsRecord> diagnostics;  ///< for agents with modules
-  std::optional<SequentialStop> stop;          ///< with an adaptive budget: where the unit ended
+  std::optional<SequentialStop> stop;                     ///< with an adaptive budget: where the unit ended
 };
 
 /// True when agent `name` runs with an adaptive budget under `config`: eval.adaptive.enabled and

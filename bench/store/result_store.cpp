@@ -71,8 +71,6 @@ CREATE TABLE points (run INTEGER NOT NULL, point_index INTEGER NOT NULL, point_i
   behaviours TEXT, modules TEXT, module_of_behaviour TEXT, figure_agent TEXT, figure_trial INTEGER,
   explore_seconds REAL, plan_seconds REAL, eval_seconds REAL, total_seconds REAL,
   PRIMARY KEY (run, point_index), UNIQUE (run, point_id));
-CREATE TABLE contrasts (run INTEGER NOT NULL, point INTEGER NOT NULL, contrast_index INTEGER NOT NULL,
-  a TEXT NOT NULL, b TEXT NOT NULL, question TEXT NOT NULL, PRIMARY KEY (run, point, contrast_index));
 CREATE TABLE models (run INTEGER NOT NULL, point INTEGER NOT NULL, learn_seed INTEGER NOT NULL,
   key TEXT NOT NULL, blob BLOB NOT NULL, PRIMARY KEY (run, point, learn_seed, key));
 )sql";

@@ -42,10 +42,11 @@ records::RunRecord ResultStore::ReadPoint(int point) const {
     r.eval_seconds = OrZero(setup, 11);
     r.total_seconds = OrZero(setup, 12);
   }
-  auto contrasts =
-      db_->Prepare("SELECT a, b, question FROM contrasts WHERE run = ?1 AND point = ?2 ORDER BY contrast_index");
+  const auto& contrast_table = tables::Contrasts();
+  auto contrasts = db_->Prepare("SELECT " + contrast_table.SelectList(*db_) +
+                                " FROM contrasts WHERE run = ?1 AND point = ?2 ORDER BY contrast_index");
   contrasts.BindInt(1, run_).BindInt(2, point);
-  while (contrasts.Step()) r.contrasts.push_back({contrasts.TextAt(0), contrasts.TextAt(1), contrasts.TextAt(2)});
+  while (contrasts.Step()) contrast_table.Read(contrasts, 0, r.contrasts.emplace_back());
 
   // Learn seeds: those recorded, and those with only agents so far.
   auto seeds = db_->Prepare(

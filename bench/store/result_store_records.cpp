@@ -56,11 +56,12 @@ void ResultStore::WritePointSetup(int point, const records::RunRecord& r) {
     throw std::invalid_argument("WritePointSetup: point " + std::to_string(point) + " is not recorded (WritePoint)");
   auto clear = db_->Prepare("DELETE FROM contrasts WHERE run = ?1 AND point = ?2");
   clear.BindInt(1, run_).BindInt(2, point).Run();
-  auto add = db_->Prepare("INSERT INTO contrasts VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  const auto& contrasts = tables::Contrasts();
+  auto add = db_->Prepare(contrasts.InsertSql({"run", "point", "contrast_index"}));
   for (std::size_t i = 0; i < r.contrasts.size(); ++i) {
-    const auto& c = r.contrasts[i];
     add.BindInt(1, run_).BindInt(2, point).BindInt(3, static_cast<std::int64_t>(i));
-    add.BindText(4, c.a).BindText(5, c.b).BindText(6, c.question).Run();
+    contrasts.Bind(add, 4, r.contrasts[i]);
+    add.Run();
   }
   t.Commit();
 }

@@ -8,6 +8,12 @@ const std::string kRun = "run INTEGER NOT NULL", kPoint = "point INTEGER NOT NUL
 
 }  // namespace
 
+const RecordTable<records::Contrast>& Contrasts() {
+  static const RecordTable<records::Contrast> t("contrasts", {kRun, kPoint, "contrast_index INTEGER NOT NULL"},
+                                                "PRIMARY KEY (run, point, contrast_index)");
+  return t;
+}
+
 const RecordTable<records::LearnSeedRecord>& LearnSeeds() {
   static const RecordTable<records::LearnSeedRecord> t("learn_seeds", {kRun, kPoint},
                                                        "PRIMARY KEY (run, point, learn_seed)");
@@ -77,6 +83,7 @@ void CreateOrUpgrade(sql::Database& db, int version) {
     db.Exec(table.CreateSql());
     table.AddMissingColumns(db);
   };
+  each(Contrasts(), 1);
   each(LearnSeeds(), 1);
   each(Plans(), 1);
   each(Agents(), 1);

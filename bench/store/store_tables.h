@@ -1,6 +1,6 @@
 // The results store's tables that hold result records, each made from its record's declaration
 // (record_table.h): the key columns by hand, the rest from common/records.h. The tables of the
-// run's identity and set-up (meta, runs, points, contrasts, models, run_info, trial_sums) are
+// run's identity and set-up (meta, runs, points, models, run_info, trial_sums) are
 // written by hand in result_store.cpp.
 #pragma once
 
@@ -13,6 +13,7 @@
 
 namespace mmrl::bench::tables {
 
+const RecordTable<records::Contrast>& Contrasts();                    ///< (run, point, contrast_index)
 const RecordTable<records::LearnSeedRecord>& LearnSeeds();            ///< (run, point) + the record (its learn_seed)
 const RecordTable<records::PlanRecord>& Plans();                      ///< (run, point, learn_seed, module_index)
 const RecordTable<records::AgentRecord>& Agents();                    ///< (run, point, learn_seed, agent_index)
