@@ -141,6 +141,76 @@ std::vector<core::LabelledStep> Concatenate(std::vector<Block>& blocks) {
   return all;
 }
 
+// Learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the
+// pipeline has): its laws on the ceiling's test episodes, its held-out gap, and the ceiling, its
+// laws and its gate under its own multi-module policy.
+void ScoreLearned(const ExperimentConfig& config, const CeilingOptions& options, const Shape& shape,
+                  const ContextList& context, const std::vector<core::BehaviourCounts>& groups,
+                  const std::vector<core::LabelledStep>& test, Ceiling& out) {
+  const double prior = config.model.prior;
+  std::vector<Block> blocks;
+  // learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the pipeline has)
+  const RunOptions run{options.threads, options.progress};
+  const ExploredSeed explored = ExploreSeed(config, 0, run);
+  out.learned = true;
+  out.learned_episodes = config.explore.episodes;
+  const core::BehaviourCounts learned_laws = core::BehaviourCounts::FromExperience(*explored.fitted);
+  out.learned_on_test = core::EstimateIdentifiability(learned_laws, test, prior, out.period_steps);
+  if (explored.heldout->Transitions() > 0) {
+    std::vector<core::CategoricalModel> models;
+    for (int m = 0; m < explored.fitted->Modules(); ++m) {
+      models.emplace_back(explored.fitted->Opponent(m), explored.fitted->Cells(), prior);
+    }
+    std::vector<const core::CategoricalModel*> pointers;
+    for (const auto& m : models) pointers.push_back(&m);
+    const auto L = CrossLogLoss(*explored.heldout, pointers);
+    const std::size_t M = L.size();
+    out.learned_heldout_gap.assign(M, std::vector<double>(M, 0.0));
+    for (std::size_t i = 0; i < M; ++i) {
+      for (std::size_t j = 0; j < M; ++j) out.learned_heldout_gap[i][j] = L[j][i] - L[i][i];
+    }
+  }
+  // The same under the learned policy: the multi-module agent's own evaluation trials.
+  const LearnedSeed learned = LearnSeed(explored, config, run);
+  const auto agent =
+      MakeAgent(CeilingPolicyAgent().name, {&config.spec, learned.system, nullptr, nullptr, config.Acting()});
+  out.policy_trials = options.policy_trials > 0 ? options.policy_trials : config.eval.trials;
+  const core::ModuleMap map = ModuleAssignment(config);
+  const int trial_blocks = std::max(1, std::min(out.policy_trials, kBlocks));
+  std::vector<std::vector<std::pair<int, double>>> gate(static_cast<std::size_t>(trial_blocks));
+  blocks.clear();
+  blocks.resize(static_cast<std::size_t>(trial_blocks));
+  const SeedPlan seeds = EvaluationSeeds(config, 0);
+  Progress bar("ceiling: multi-module trials", out.policy_trials, options.progress);
+  ParallelFor(trial_blocks, options.threads, [&](int bi) {
+    const auto mine = agent->Fresh();
+    Block& steps = blocks[static_cast<std::size_t>(bi)];
+    const int lo = static_cast<int>(static_cast<long>(out.policy_trials) * bi / trial_blocks);
+    const int hi = static_cast<int>(static_cast<long>(out.policy_trials) * (bi + 1) / trial_blocks);
+    for (int t = lo; t < hi; ++t) {
+      DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(), config.spec.camera.Layout().Terminal(),
+                                 false, context);
+      sim::TrialOptions trial;
+      trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
+        gate[static_cast<std::size_t>(bi)].push_back({t, mine->ActiveModule() == map.ModuleOf(from.true_behaviour)});
+        segments.Step(from, a, to, [&](core::LabelledStep s) {
+          s.episode = t;
+          steps.steps.push_back(s);
+        });
+      };
+      sim::RunTrial(config.spec, *mine, seeds.Seed(static_cast<std::uint64_t>(t)), trial);
+      bar.Add();
+    }
+  });
+  const std::vector<core::LabelledStep> on_policy = Concatenate(blocks);
+  std::vector<std::pair<int, double>> gate_steps;
+  for (const auto& g : gate) gate_steps.insert(gate_steps.end(), g.begin(), g.end());
+  const int period = std::min({config.spec.SwitchSteps(), config.spec.episode.max_steps, kMaxAge});
+  out.ceiling_on_policy = core::EstimateIdentifiability(groups, on_policy, prior, period);
+  out.learned_on_policy = core::EstimateIdentifiability(learned_laws, on_policy, prior, period);
+  out.gate_on_policy = core::ClusteredMean(gate_steps);
+}
+
 }  // namespace
 
 int LengthBin(int tau) {
@@ -265,66 +335,7 @@ Ceiling MeasureCeiling(const ExperimentConfig& config, const CeilingOptions& opt
   const bool learners_context = context.Names() == ContextList::Default(DesignOf(config, options)).Names();
   if (options.learned && learners_context && !decisions && !config.decisions.at_state_changes &&
       std::max(1, out.heading_sectors) == config.spec.camera.heading_sectors) {
-    // learning seed 0, explored and learned exactly as `mmrl run` does (so only for the design the pipeline has)
-    const RunOptions run{options.threads, options.progress};
-    const ExploredSeed explored = ExploreSeed(config, 0, run);
-    out.learned = true;
-    out.learned_episodes = config.explore.episodes;
-    const core::BehaviourCounts learned_laws = core::BehaviourCounts::FromExperience(*explored.fitted);
-    out.learned_on_test = core::EstimateIdentifiability(learned_laws, test, prior, out.period_steps);
-    if (explored.heldout->Transitions() > 0) {
-      std::vector<core::CategoricalModel> models;
-      for (int m = 0; m < explored.fitted->Modules(); ++m) {
-        models.emplace_back(explored.fitted->Opponent(m), explored.fitted->Cells(), prior);
-      }
-      std::vector<const core::CategoricalModel*> pointers;
-      for (const auto& m : models) pointers.push_back(&m);
-      const auto L = CrossLogLoss(*explored.heldout, pointers);
-      const std::size_t M = L.size();
-      out.learned_heldout_gap.assign(M, std::vector<double>(M, 0.0));
-      for (std::size_t i = 0; i < M; ++i) {
-        for (std::size_t j = 0; j < M; ++j) out.learned_heldout_gap[i][j] = L[j][i] - L[i][i];
-      }
-    }
-    // The same under the learned policy: the multi-module agent's own evaluation trials.
-    const LearnedSeed learned = LearnSeed(explored, config, run);
-    const auto agent =
-        MakeAgent(CeilingPolicyAgent().name, {&config.spec, learned.system, nullptr, nullptr, config.Acting()});
-    out.policy_trials = options.policy_trials > 0 ? options.policy_trials : config.eval.trials;
-    const core::ModuleMap map = ModuleAssignment(config);
-    const int trial_blocks = std::max(1, std::min(out.policy_trials, kBlocks));
-    std::vector<std::vector<std::pair<int, double>>> gate(static_cast<std::size_t>(trial_blocks));
-    blocks.clear();
-    blocks.resize(static_cast<std::size_t>(trial_blocks));
-    const SeedPlan seeds = EvaluationSeeds(config, 0);
-    Progress bar("ceiling: multi-module trials", out.policy_trials, options.progress);
-    ParallelFor(trial_blocks, options.threads, [&](int bi) {
-      const auto mine = agent->Fresh();
-      Block& steps = blocks[static_cast<std::size_t>(bi)];
-      const int lo = static_cast<int>(static_cast<long>(out.policy_trials) * bi / trial_blocks);
-      const int hi = static_cast<int>(static_cast<long>(out.policy_trials) * (bi + 1) / trial_blocks);
-      for (int t = lo; t < hi; ++t) {
-        DecisionSegmenter segments(shape.H, shape.cap, config.spec.SwitchSteps(),
-                                   config.spec.camera.Layout().Terminal(), false, context);
-        sim::TrialOptions trial;
-        trial.on_transition = [&](const core::Observation& from, int a, const core::Observation& to) {
-          gate[static_cast<std::size_t>(bi)].push_back({t, mine->ActiveModule() == map.ModuleOf(from.true_behaviour)});
-          segments.Step(from, a, to, [&](core::LabelledStep s) {
-            s.episode = t;
-            steps.steps.push_back(s);
-          });
-        };
-        sim::RunTrial(config.spec, *mine, seeds.Seed(static_cast<std::uint64_t>(t)), trial);
-        bar.Add();
-      }
-    });
-    const std::vector<core::LabelledStep> on_policy = Concatenate(blocks);
-    std::vector<std::pair<int, double>> gate_steps;
-    for (const auto& g : gate) gate_steps.insert(gate_steps.end(), g.begin(), g.end());
-    const int period = std::min({config.spec.SwitchSteps(), config.spec.episode.max_steps, kMaxAge});
-    out.ceiling_on_policy = core::EstimateIdentifiability(groups, on_policy, prior, period);
-    out.learned_on_policy = core::EstimateIdentifiability(learned_laws, on_policy, prior, period);
-    out.gate_on_policy = core::ClusteredMean(gate_steps);
+    ScoreLearned(config, options, shape, context, groups, test, out);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
