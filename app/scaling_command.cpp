@@ -124,9 +124,10 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
   return c;
 }
 
-int ScalingCommand(const ScalingRequest& request) {
-  const std::vector<int> ranks = ParseRanks(request.ranks);
-  if (!request.out.empty()) reports::CheckOutputFolder("-o", request.out);
+namespace {
+
+// --measured R=SECONDS pairs, each R one of `ranks`.
+std::map<int, double> ParseMeasured(const ScalingRequest& request, const std::vector<int>& ranks) {
   std::map<int, double> measured;
   for (const auto& m : request.measured) {
     const std::size_t eq = m.find('=');
@@ -148,36 +149,11 @@ int ScalingCommand(const ScalingRequest& request) {
     }
     measured[r[0]] = seconds;
   }
-  bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
-  const std::vector<bench::UnitRow> rows = store.ReadUnits();
-  if (rows.empty()) {
-    throw bench::StoreError(
-        request.db + ": run '" + store.Identity().name +
-        "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
-  }
-  std::vector<bench::ModelUnit> units;
-  int seeds = 0;
-  const records::AgentRecord* sample = nullptr;
-  for (const auto& r : rows) {
-    const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore
-                               : r.kind == "learn" ? bench::Stage::kLearn
-                                                   : bench::Stage::kEvaluate;
-    units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
-    seeds = std::max(seeds, r.learn_seed + 1);
-  }
-  const records::RunRecord point0 = store.ReadPoint(0);
-  bench::SweepShape shape;
-  shape.points = static_cast<int>(store.Points().size());
-  shape.seeds = seeds;
-  const std::string& dump = store.Identity().config_dump;
-  if (DumpValue(dump, "eval.adaptive.enabled") == "true") shape.baseline = DumpValue(dump, "eval.adaptive.baseline");
-  const std::vector<std::string> names = point0.AgentNames();
-  for (const std::size_t i : bench::EvaluationOrder(names, shape.baseline)) shape.agents.push_back(names[i]);
-  for (const auto& ls : point0.learn_seeds) {
-    for (const auto& a : ls.agents) {
-      if (!sample || a.trials.size() > sample->trials.size()) sample = &a;
-    }
-  }
+  return measured;
+}
+
+// The first learning seed's stored exploration (fitted + held-out blobs): what rank 0 ships.
+std::string ExplorationBlob(const bench::ResultStore& store, const std::vector<bench::UnitRow>& rows, int seeds) {
   std::string blob;
   for (int k = 0; k < seeds && blob.empty(); ++k) {
     for (const auto& r : rows) {
@@ -189,12 +165,14 @@ int ScalingCommand(const ScalingRequest& request) {
       break;
     }
   }
-  bench::ServerCosts costs = MeasureServer(sample ? *sample : records::AgentRecord{}, blob);
-  costs.latency = request.latency_us * 1e-6;
-  costs.bandwidth = request.bandwidth_gbs * 1e9;
-  costs.blob_bytes = static_cast<double>(blob.size());
-  const std::vector<bench::ScalingPoint> predicted = bench::PredictScaling(units, shape, costs, ranks);
+  return blob;
+}
 
+// The predictions beside the measured walls: printed, and with --out written as scaling.md,
+// scaling.csv and scaling.png.
+void WriteScaling(const ScalingRequest& request, const bench::ResultStore& store,
+                  const std::vector<bench::ModelUnit>& units, const bench::ServerCosts& costs,
+                  const std::vector<bench::ScalingPoint>& predicted, const std::map<int, double>& measured) {
   const auto info = store.ReadRunInfo();
   const std::string threads = info.count("threads_per_rank") ? info.at("threads_per_rank") : "?";
   const std::string recorded = info.count("ranks") ? info.at("ranks") : "?";
@@ -242,6 +220,52 @@ int ScalingCommand(const ScalingRequest& request) {
     if (plot.exit_code != 0) fmt::print(stderr, "warning: no figure: {}\n", plot.output);
     fmt::print("written: {}/scaling.md, scaling.csv{}\n", request.out, plot.exit_code == 0 ? ", scaling.png" : "");
   }
+}
+
+}  // namespace
+
+int ScalingCommand(const ScalingRequest& request) {
+  const std::vector<int> ranks = ParseRanks(request.ranks);
+  if (!request.out.empty()) reports::CheckOutputFolder("-o", request.out);
+  const std::map<int, double> measured = ParseMeasured(request, ranks);
+  bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
+  const std::vector<bench::UnitRow> rows = store.ReadUnits();
+  if (rows.empty()) {
+    throw bench::StoreError(
+        request.db + ": run '" + store.Identity().name +
+        "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
+  }
+  std::vector<bench::ModelUnit> units;
+  int seeds = 0;
+  const records::AgentRecord* sample = nullptr;
+  for (const auto& r : rows) {
+    const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore
+                               : r.kind == "learn" ? bench::Stage::kLearn
+                                                   : bench::Stage::kEvaluate;
+    units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
+    seeds = std::max(seeds, r.learn_seed + 1);
+  }
+  const records::RunRecord point0 = store.ReadPoint(0);
+  bench::SweepShape shape;
+  shape.points = static_cast<int>(store.Points().size());
+  shape.seeds = seeds;
+  const std::string& dump = store.Identity().config_dump;
+  if (DumpValue(dump, "eval.adaptive.enabled") == "true") shape.baseline = DumpValue(dump, "eval.adaptive.baseline");
+  const std::vector<std::string> names = point0.AgentNames();
+  for (const std::size_t i : bench::EvaluationOrder(names, shape.baseline)) shape.agents.push_back(names[i]);
+  for (const auto& ls : point0.learn_seeds) {
+    for (const auto& a : ls.agents) {
+      if (!sample || a.trials.size() > sample->trials.size()) sample = &a;
+    }
+  }
+  const std::string blob = ExplorationBlob(store, rows, seeds);
+  bench::ServerCosts costs = MeasureServer(sample ? *sample : records::AgentRecord{}, blob);
+  costs.latency = request.latency_us * 1e-6;
+  costs.bandwidth = request.bandwidth_gbs * 1e9;
+  costs.blob_bytes = static_cast<double>(blob.size());
+  const std::vector<bench::ScalingPoint> predicted = bench::PredictScaling(units, shape, costs, ranks);
+
+  WriteScaling(request, store, units, costs, predicted, measured);
   return 0;
 }
 
