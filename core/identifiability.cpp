@@ -195,31 +195,52 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
 
 namespace {
 
+// The fitted laws: log P_b(y | x, a), each behaviour's posterior-mean law under the symmetric
+// Dirichlet prior, and log w_b(x, a), the behaviours' shares of the fit steps in (x, a).
+class LogLaws {
+ public:
+  LogLaws(const BehaviourCounts& fit, double prior)
+      : B_(fit.Behaviours()),
+        X_(fit.Contexts()),
+        A_(fit.Actions()),
+        Y_(fit.Outcomes()),
+        logp_(static_cast<std::size_t>(B_) * X_ * A_ * Y_),
+        logw_(static_cast<std::size_t>(B_) * X_ * A_) {
+    std::vector<double> rows(static_cast<std::size_t>(B_), 0.0);
+    for (int x = 0; x < X_; ++x) {
+      for (int a = 0; a < A_; ++a) {
+        double all = 0.0;
+        for (int b = 0; b < B_; ++b) {
+          double n = 0.0;
+          for (int y = 0; y < Y_; ++y) n += fit.At(b, x, a, y);
+          rows[static_cast<std::size_t>(b)] = n;
+          all += n;
+          for (int y = 0; y < Y_; ++y) P(b, x, a, y) = std::log((fit.At(b, x, a, y) + prior / Y_) / (n + prior));
+        }
+        for (int b = 0; b < B_; ++b)
+          W(b, x, a) = std::log((rows[static_cast<std::size_t>(b)] + 0.5) / (all + 0.5 * B_));
+      }
+    }
+  }
+  double P(int b, int x, int a, int y) const {
+    return logp_[((static_cast<std::size_t>(b) * X_ + x) * A_ + a) * Y_ + y];
+  }
+  double W(int b, int x, int a) const { return logw_[(static_cast<std::size_t>(b) * X_ + x) * A_ + a]; }
+
+ private:
+  double& P(int b, int x, int a, int y) { return logp_[((static_cast<std::size_t>(b) * X_ + x) * A_ + a) * Y_ + y]; }
+  double& W(int b, int x, int a) { return logw_[(static_cast<std::size_t>(b) * X_ + x) * A_ + a]; }
+  int B_, X_, A_, Y_;
+  std::vector<double> logp_, logw_;
+};
+
 Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledStep> test, double prior, int period) {
   if (!(prior > 0.0)) throw std::invalid_argument("EstimateIdentifiability: prior must be > 0");
   if (period < 1) throw std::invalid_argument("EstimateIdentifiability: period must be >= 1");
   const int B = fit.Behaviours(), X = fit.Contexts(), A = fit.Actions(), Y = fit.Outcomes();
-  // log P_b(y | x, a), the posterior-mean law of each behaviour, and log w_b(x, a).
-  std::vector<double> logp(static_cast<std::size_t>(B) * X * A * Y);
-  std::vector<double> logw(static_cast<std::size_t>(B) * X * A);
-  const auto P = [&](int b, int x, int a, int y) -> double& {
-    return logp[((static_cast<std::size_t>(b) * X + x) * A + a) * Y + y];
-  };
-  const auto W = [&](int b, int x, int a) -> double& { return logw[(static_cast<std::size_t>(b) * X + x) * A + a]; };
-  for (int x = 0; x < X; ++x) {
-    for (int a = 0; a < A; ++a) {
-      double all = 0.0;
-      std::vector<double> rows(static_cast<std::size_t>(B), 0.0);
-      for (int b = 0; b < B; ++b) {
-        double n = 0.0;
-        for (int y = 0; y < Y; ++y) n += fit.At(b, x, a, y);
-        rows[static_cast<std::size_t>(b)] = n;
-        all += n;
-        for (int y = 0; y < Y; ++y) P(b, x, a, y) = std::log((fit.At(b, x, a, y) + prior / Y) / (n + prior));
-      }
-      for (int b = 0; b < B; ++b) W(b, x, a) = std::log((rows[static_cast<std::size_t>(b)] + 0.5) / (all + 0.5 * B));
-    }
-  }
+  const LogLaws laws(fit, prior);
+  const auto P = [&](int b, int x, int a, int y) { return laws.P(b, x, a, y); };
+  const auto W = [&](int b, int x, int a) { return laws.W(b, x, a); };
 
   Identifiability out;
   out.behaviours = B;
