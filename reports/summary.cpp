@@ -3,6 +3,7 @@
 #include "reports/barnard.h"
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -166,6 +167,78 @@ std::optional<ContrastSummary> CompareAcrossSeeds(const RunRecord& run, const Co
   return c;
 }
 
+namespace {
+
+// Agent `i` across the learning seeds: its rates, their mean with a t interval, its outcomes.
+AgentAcross Across(const RunRecord& run, std::size_t i) {
+  AgentAcross a;
+  a.name = run.learn_seeds[0].agents[i].name;
+  a.description = run.learn_seeds[0].agents[i].description;
+  a.paper = run.learn_seeds[0].agents[i].paper;
+  for (const auto& seed : run.learn_seeds) {
+    const AgentSummary one = SummariseAgent(seed.agents[i]);
+    a.rates.push_back(one.rate);
+    a.successes += one.successes;
+    a.trials += one.trials;
+    for (const auto& [outcome, n] : one.outcomes) a.outcomes[outcome] += n;
+  }
+  a.mean = StudentT(a.rates);
+  a.min = *std::min_element(a.rates.begin(), a.rates.end());
+  a.max = *std::max_element(a.rates.begin(), a.rates.end());
+  return a;
+}
+
+// The declared contrasts across seeds (those whose agents ran), each seed's paired comparison,
+// Barnard's test on learning seed 0, and Holm's adjustment over the family.
+void SummariseContrasts(const RunRecord& run, const std::function<bool(const std::vector<std::string>&)>& stopped,
+                        Summary& s) {
+  for (const auto& contrast : run.contrasts) {
+    std::vector<Comparison> per_seed;
+    auto c = CompareAcrossSeeds(run, contrast, &per_seed);
+    if (!c) continue;  // an agent of it did not run: leave the contrast out (and its trial-level tests)
+    for (std::size_t k = 0; k < per_seed.size(); ++k) {
+      per_seed[k].descriptive_only = stopped({per_seed[k].a, per_seed[k].b});
+      s.seeds[k].comparisons.push_back(per_seed[k]);
+    }
+    c->descriptive_only = stopped(c->a_used) || stopped(c->b_used);
+    s.contrasts.push_back(std::move(*c));
+  }
+  if (!s.seeds.empty()) {  // Barnard's test is costly (about 0.05 s at 1000 per arm): learning seed 0's only
+    for (auto& c : s.seeds[0].comparisons) {
+      const long n = c.pairs.N();
+      if (n > 0 && n <= 5000) {
+        c.barnard_p = BarnardExact(c.pairs.both + c.pairs.a_only, n, c.pairs.both + c.pairs.b_only, n).p;
+      }
+    }
+  }
+  std::vector<double> p;
+  for (const auto& c : s.contrasts) p.push_back(c.mean.p);
+  const std::vector<double> adjusted = Holm(p);
+  for (std::size_t i = 0; i < s.contrasts.size(); ++i) s.contrasts[i].holm_p = adjusted[i];
+}
+
+// The held-out cross log-loss matrix, averaged over the seeds that have one.
+std::vector<std::vector<double>> MeanCrossLogLoss(const RunRecord& run) {
+  std::vector<std::vector<double>> mean;
+  int with_loss = 0;
+  for (const auto& seed : run.learn_seeds) {
+    if (seed.cross_logloss.empty()) continue;
+    if (mean.empty()) {
+      mean.assign(seed.cross_logloss.size(), std::vector<double>(seed.cross_logloss.size(), 0.0));
+    }
+    for (std::size_t i = 0; i < seed.cross_logloss.size(); ++i) {
+      for (std::size_t j = 0; j < seed.cross_logloss[i].size(); ++j) mean[i][j] += seed.cross_logloss[i][j];
+    }
+    ++with_loss;
+  }
+  for (auto& row : mean) {
+    for (double& v : row) v /= with_loss;
+  }
+  return mean;
+}
+
+}  // namespace
+
 Summary Summarise(const RunRecord& run) {
   Summary s;
   s.learn_seeds = static_cast<int>(run.learn_seeds.size());
@@ -196,23 +269,7 @@ Summary Summarise(const RunRecord& run) {
       s.trials_per_seed = std::max(s.trials_per_seed, static_cast<long>(a.trials.size()));
   }
 
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    AgentAcross a;
-    a.name = names[i];
-    a.description = run.learn_seeds[0].agents[i].description;
-    a.paper = run.learn_seeds[0].agents[i].paper;
-    for (const auto& seed : run.learn_seeds) {
-      const AgentSummary one = SummariseAgent(seed.agents[i]);
-      a.rates.push_back(one.rate);
-      a.successes += one.successes;
-      a.trials += one.trials;
-      for (const auto& [outcome, n] : one.outcomes) a.outcomes[outcome] += n;
-    }
-    a.mean = StudentT(a.rates);
-    a.min = *std::min_element(a.rates.begin(), a.rates.end());
-    a.max = *std::max_element(a.rates.begin(), a.rates.end());
-    s.agents.push_back(std::move(a));
-  }
+  for (std::size_t i = 0; i < names.size(); ++i) s.agents.push_back(Across(run, i));
 
   for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
     SeedSummary seed;
@@ -221,29 +278,7 @@ Summary Summarise(const RunRecord& run) {
     s.seeds.push_back(std::move(seed));
   }
 
-  for (const auto& contrast : run.contrasts) {
-    std::vector<Comparison> per_seed;
-    auto c = CompareAcrossSeeds(run, contrast, &per_seed);
-    if (!c) continue;  // an agent of it did not run: leave the contrast out (and its trial-level tests)
-    for (std::size_t k = 0; k < per_seed.size(); ++k) {
-      per_seed[k].descriptive_only = stopped({per_seed[k].a, per_seed[k].b});
-      s.seeds[k].comparisons.push_back(per_seed[k]);
-    }
-    c->descriptive_only = stopped(c->a_used) || stopped(c->b_used);
-    s.contrasts.push_back(std::move(*c));
-  }
-  if (!s.seeds.empty()) {  // Barnard's test is costly (about 0.05 s at 1000 per arm): learning seed 0's only
-    for (auto& c : s.seeds[0].comparisons) {
-      const long n = c.pairs.N();
-      if (n > 0 && n <= 5000) {
-        c.barnard_p = BarnardExact(c.pairs.both + c.pairs.a_only, n, c.pairs.both + c.pairs.b_only, n).p;
-      }
-    }
-  }
-  std::vector<double> p;
-  for (const auto& c : s.contrasts) p.push_back(c.mean.p);
-  const std::vector<double> adjusted = Holm(p);
-  for (std::size_t i = 0; i < s.contrasts.size(); ++i) s.contrasts[i].holm_p = adjusted[i];
+  SummariseContrasts(run, stopped, s);
 
   for (std::size_t i = 0; i < names.size(); ++i) {
     bool all = true;
@@ -251,20 +286,7 @@ Summary Summarise(const RunRecord& run) {
     if (all && !run.learn_seeds.empty()) s.diagnostics.push_back(Diagnostics(run, names[i]));
   }
 
-  int with_loss = 0;
-  for (const auto& seed : run.learn_seeds) {
-    if (seed.cross_logloss.empty()) continue;
-    if (s.cross_logloss.empty()) {
-      s.cross_logloss.assign(seed.cross_logloss.size(), std::vector<double>(seed.cross_logloss.size(), 0.0));
-    }
-    for (std::size_t i = 0; i < seed.cross_logloss.size(); ++i) {
-      for (std::size_t j = 0; j < seed.cross_logloss[i].size(); ++j) s.cross_logloss[i][j] += seed.cross_logloss[i][j];
-    }
-    ++with_loss;
-  }
-  for (auto& row : s.cross_logloss) {
-    for (double& v : row) v /= with_loss;
-  }
+  s.cross_logloss = MeanCrossLogLoss(run);
   s.self_assignment = SummariseSelfAssignment(run);
   return s;
 }
