@@ -50,20 +50,11 @@ bool IsKnownGate(const std::string& name) { return Find(name) != nullptr; }
 std::string KnownGateNames() { return RowNames(kGates); }
 
 const char* GateKindDoc() {
-  static const std::string doc = [] {
-    std::string out = "gating rule.";
-    for (const auto& row : kGates) out += fmt::format(" {}: {};", row.name, row.doc);
-    out.pop_back();
-    return out;
-  }();
+  static const std::string doc = RowDocs(kGates, "gating rule.");
   return doc.c_str();
 }
 
-std::vector<std::pair<std::string, std::string>> RegisteredGates() {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& row : kGates) out.emplace_back(row.name, row.doc);
-  return out;
-}
+std::vector<std::pair<std::string, std::string>> RegisteredGates() { return RowPairs(kGates); }
 
 std::unique_ptr<Gate> MakeGate(int modules, const GateConfig& config, const GateContext& context) {
   const GateRow* row = Find(config.kind);

@@ -1,6 +1,4 @@
 // The table of worlds: one row per world (sim/world.h).
-#include <fmt/format.h>
-
 #include "common/registry.h"
 #include "sim/field_world.h"
 #include "sim/synthetic_world.h"
@@ -31,19 +29,10 @@ bool IsKnownWorld(const std::string& name) { return FindWorld(name) != nullptr; 
 std::string KnownWorldNames() { return RowNames(kWorlds); }
 
 const char* WorldDoc() {
-  static const std::string doc = [] {
-    std::string out = "the world a trial runs in.";
-    for (const auto& row : kWorlds) out += fmt::format(" {}: {};", row.name, row.doc);
-    out.pop_back();
-    return out;
-  }();
+  static const std::string doc = RowDocs(kWorlds, "the world a trial runs in.");
   return doc.c_str();
 }
 
-std::vector<std::pair<std::string, std::string>> RegisteredWorlds() {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& row : kWorlds) out.emplace_back(row.name, row.doc);
-  return out;
-}
+std::vector<std::pair<std::string, std::string>> RegisteredWorlds() { return RowPairs(kWorlds); }
 
 }  // namespace mmrl::sim

@@ -31,11 +31,7 @@ const ContextFactorRow* FindContextFactor(const std::string& name) { return Find
 
 std::string KnownContextFactorNames() { return RowNames(kFactors); }
 
-std::vector<std::pair<std::string, std::string>> RegisteredContextFactors() {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& row : kFactors) out.emplace_back(row.name, row.doc);
-  return out;
-}
+std::vector<std::pair<std::string, std::string>> RegisteredContextFactors() { return RowPairs(kFactors); }
 
 ContextList::ContextList(const std::vector<std::string>& names, const ContextDesign& design)
     : design_(design), names_(names) {
