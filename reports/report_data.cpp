@@ -85,6 +85,105 @@ std::string SurvivalCsv(const Summary& s) {
   return out;
 }
 
+namespace {
+
+// summary.json's agents across the seeds, each "\n    {...}" after a comma from the second on.
+std::string AgentItems(const Summary& s) {
+  std::string items;
+
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const auto& a = s.agents[i];
+    const Interval w = a.trials > 0 ? Wilson(a.successes, a.trials) : Interval{};
+    auto outcome = [&](const char* o) { return a.outcomes.count(o) ? a.outcomes.at(o) : 0L; };
+    items += fmt::format(
+        "{}\n    {{\"agent\": {}, \"rate\": {:.6f}, \"seed_ci95\": {}, \"seed_rates\": {}, \"successes\": {}, "
+        "\"trials\": {}, \"wilson95\": [{:.6f}, {:.6f}], \"collided\": {}, \"timeouts\": {}, \"invalid\": {}, "
+        "\"paper\": {}}}",
+        i ? "," : "", JsonString(a.name), a.mean.mean, RateCi(a.mean), List(a.rates, [](double v) { return Num(v); }),
+        a.successes, a.trials, w.lo, w.hi, outcome("collided"), outcome("timeout"), outcome("invalid"),
+        a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
+                : std::string("null"));
+  }
+  return items;
+}
+
+// The declared contrasts across seeds, as AgentItems.
+std::string ContrastItems(const Summary& s) {
+  std::string items;
+
+  for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
+    const auto& c = s.contrasts[i];
+    items += fmt::format(
+        "{}\n    {{\"a\": {}, \"b\": {}, \"question\": {}, \"mean_difference\": {}, \"ci95\": {}, \"p\": {}, "
+        "\"holm_p\": {}, \"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
+        "\"leave_one_seed_out\": {}, \"descriptive_only\": {}}}",
+        i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
+        Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
+        Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false", c.descriptive_only ? "true" : "false");
+  }
+  return items;
+}
+
+// Learning seed 0's paired comparisons, as AgentItems.
+std::string ComparisonItems(const Summary& s) {
+  std::string items;
+
+  const auto& cmp = s.seeds.empty() ? std::vector<Comparison>{} : s.seeds[0].comparisons;
+  for (std::size_t i = 0; i < cmp.size(); ++i) {
+    const auto& c = cmp[i];
+    items += fmt::format(
+        "{}\n    {{\"a\": {}, \"b\": {}, \"difference\": {:.6f}, \"newcombe95\": [{:.6f}, {:.6f}], "
+        "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"barnard_p\": {}, \"pairs\": {{\"both\": {}, \"a_only\": {}, "
+        "\"b_only\": {}, \"neither\": {}}}, "
+        "\"descriptive_only\": {}}}",
+        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi, c.fisher_p,
+        c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only,
+        c.pairs.b_only, c.pairs.neither, c.descriptive_only ? "true" : "false");
+  }
+  return items;
+}
+
+// The gate diagnostics across seeds, as AgentItems.
+std::string DiagnosticItems(const Summary& s) {
+  std::string items;
+
+  for (std::size_t i = 0; i < s.diagnostics.size(); ++i) {
+    const auto& d = s.diagnostics[i];
+    items += fmt::format(
+        "{}\n    {{\"agent\": {}, \"accuracy\": {}, \"accuracy_ci95\": {}, \"seed_accuracy\": {}, "
+        "\"switches\": {}, \"censored\": {}, \"median_latency_steps\": {}, \"identified_within_30\": {}, "
+        "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}}}",
+        i ? "," : "", JsonString(d.name), Num(d.mean_accuracy.mean), RateCi(d.mean_accuracy),
+        List(d.accuracy, [](double v) { return Num(v); }), d.switches, d.censored,
+        d.median_latency < 0 ? std::string("null") : std::to_string(d.median_latency), Num(d.identified_within_30),
+        d.mean_entropy < 0 ? std::string("null") : Num(d.mean_entropy), Num(d.disagreement), Num(d.costly),
+        Matrix(d.confusion));
+  }
+  return items;
+}
+
+// The units run with an adaptive budget: where each stopped ("]" alone without any).
+std::string StopItems(const RunRecord& r) {
+  std::string items;
+  bool first = true;
+  for (const auto& seed : r.learn_seeds) {
+    for (const auto& a : seed.agents) {
+      if (!a.stop) continue;
+      const StopRecord& st = *a.stop;
+      items += fmt::format(
+          "{}\n    {{\"agent\": {}, \"learn_seed\": {}, \"baseline\": {}, \"alpha\": {}, \"block\": {}, "
+          "\"trials\": {}, \"e_value\": {}, \"agent_wins\": {}, \"baseline_wins\": {}, \"decided\": {}}}",
+          first ? "" : ",", JsonString(a.name), seed.index, JsonString(st.baseline), Num(st.alpha), st.block, st.trials,
+          Num(st.e_value), st.agent_wins, st.baseline_wins, st.decided ? "true" : "false");
+      first = false;
+    }
+  }
+  items += first ? "]" : "\n  ]";
+  return items;
+}
+
+}  // namespace
+
 std::string SummaryJson(const RunRecord& r, const Summary& s) {
   std::string out = "{\n";
   out += fmt::format("  \"name\": {},\n  \"config\": {},\n  \"config_hash\": \"{:016x}\",\n  \"seed\": {},\n",
@@ -109,75 +208,19 @@ std::string SummaryJson(const RunRecord& r, const Summary& s) {
     out += ToJson(plans[i]);
   }
   out += "\n  ],\n  \"agents\": [";
-  for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    const auto& a = s.agents[i];
-    const Interval w = a.trials > 0 ? Wilson(a.successes, a.trials) : Interval{};
-    auto outcome = [&](const char* o) { return a.outcomes.count(o) ? a.outcomes.at(o) : 0L; };
-    out += fmt::format(
-        "{}\n    {{\"agent\": {}, \"rate\": {:.6f}, \"seed_ci95\": {}, \"seed_rates\": {}, \"successes\": {}, "
-        "\"trials\": {}, \"wilson95\": [{:.6f}, {:.6f}], \"collided\": {}, \"timeouts\": {}, \"invalid\": {}, "
-        "\"paper\": {}}}",
-        i ? "," : "", JsonString(a.name), a.mean.mean, RateCi(a.mean), List(a.rates, [](double v) { return Num(v); }),
-        a.successes, a.trials, w.lo, w.hi, outcome("collided"), outcome("timeout"), outcome("invalid"),
-        a.paper ? fmt::format("{{\"successes\": {}, \"trials\": {}}}", a.paper->successes, a.paper->trials)
-                : std::string("null"));
-  }
+  out += AgentItems(s);
   out += "\n  ],\n  \"contrasts\": [";
-  for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
-    const auto& c = s.contrasts[i];
-    out += fmt::format(
-        "{}\n    {{\"a\": {}, \"b\": {}, \"question\": {}, \"mean_difference\": {}, \"ci95\": {}, \"p\": {}, "
-        "\"holm_p\": {}, \"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
-        "\"leave_one_seed_out\": {}, \"descriptive_only\": {}}}",
-        i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
-        Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
-        Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false", c.descriptive_only ? "true" : "false");
-  }
+  out += ContrastItems(s);
   out += "\n  ],\n  \"comparisons_seed0\": [";
-  const auto& cmp = s.seeds.empty() ? std::vector<Comparison>{} : s.seeds[0].comparisons;
-  for (std::size_t i = 0; i < cmp.size(); ++i) {
-    const auto& c = cmp[i];
-    out += fmt::format(
-        "{}\n    {{\"a\": {}, \"b\": {}, \"difference\": {:.6f}, \"newcombe95\": [{:.6f}, {:.6f}], "
-        "\"fisher_p\": {:.6g}, \"mcnemar_p\": {:.6g}, \"barnard_p\": {}, \"pairs\": {{\"both\": {}, \"a_only\": {}, "
-        "\"b_only\": {}, \"neither\": {}}}, "
-        "\"descriptive_only\": {}}}",
-        i ? "," : "", JsonString(c.a), JsonString(c.b), c.difference, c.interval.lo, c.interval.hi, c.fisher_p,
-        c.mcnemar_p, c.barnard_p ? Num(*c.barnard_p) : std::string("null"), c.pairs.both, c.pairs.a_only,
-        c.pairs.b_only, c.pairs.neither, c.descriptive_only ? "true" : "false");
-  }
+  out += ComparisonItems(s);
   out += "\n  ],\n  \"diagnostics\": [";
-  for (std::size_t i = 0; i < s.diagnostics.size(); ++i) {
-    const auto& d = s.diagnostics[i];
-    out += fmt::format(
-        "{}\n    {{\"agent\": {}, \"accuracy\": {}, \"accuracy_ci95\": {}, \"seed_accuracy\": {}, "
-        "\"switches\": {}, \"censored\": {}, \"median_latency_steps\": {}, \"identified_within_30\": {}, "
-        "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}}}",
-        i ? "," : "", JsonString(d.name), Num(d.mean_accuracy.mean), RateCi(d.mean_accuracy),
-        List(d.accuracy, [](double v) { return Num(v); }), d.switches, d.censored,
-        d.median_latency < 0 ? std::string("null") : std::to_string(d.median_latency), Num(d.identified_within_30),
-        d.mean_entropy < 0 ? std::string("null") : Num(d.mean_entropy), Num(d.disagreement), Num(d.costly),
-        Matrix(d.confusion));
-  }
+  out += DiagnosticItems(s);
   out += "\n  ],\n  \"cross_logloss_nats\": " + List(s.cross_logloss, [](const std::vector<double>& row) {
            return List(row, [](double v) { return Num(v); });
          });
   out += ",\n  \"self_assignment\": " + SelfAssignmentJson(r, s);
   out += ",\n  \"adaptive_stops\": [";  // units run with an adaptive budget (empty without)
-  bool first = true;
-  for (const auto& seed : r.learn_seeds) {
-    for (const auto& a : seed.agents) {
-      if (!a.stop) continue;
-      const StopRecord& st = *a.stop;
-      out += fmt::format(
-          "{}\n    {{\"agent\": {}, \"learn_seed\": {}, \"baseline\": {}, \"alpha\": {}, \"block\": {}, "
-          "\"trials\": {}, \"e_value\": {}, \"agent_wins\": {}, \"baseline_wins\": {}, \"decided\": {}}}",
-          first ? "" : ",", JsonString(a.name), seed.index, JsonString(st.baseline), Num(st.alpha), st.block, st.trials,
-          Num(st.e_value), st.agent_wins, st.baseline_wins, st.decided ? "true" : "false");
-      first = false;
-    }
-  }
-  out += first ? "]" : "\n  ]";
+  out += StopItems(r);
   out += fmt::format(",\n  \"figure_agent\": {},\n  \"figure_trial\": {}\n}}\n", JsonString(r.figure_agent),
                      r.figure_trial);
   return out;
