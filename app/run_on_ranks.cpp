@@ -43,6 +43,29 @@ void PrintRunSummary(const reports::Summary& summary) {
   }
 }
 
+namespace {
+
+// The figure: rank 0 learns seed 0 again from its stored exploration and traces the trial
+// `mmrl run` would (the same system, bits for bits: learning is deterministic).
+void TraceTheFigure(const bench::ResultStore& store, const bench::ExperimentConfig& config, int threads,
+                    records::RunRecord& record) {
+  const std::string key = bench::ExperienceKey(config);
+  const auto fitted = store.ReadModel(-1, 0, key + " fitted"), heldout = store.ReadModel(-1, 0, key + " held-out");
+  if (fitted && heldout && !record.learn_seeds.empty()) {
+    const bench::LearnedSeed learned =
+        bench::LearnSeed(bench::DeserializeExplored(*fitted, *heldout, config), config, {threads, false});
+    std::vector<bench::AgentRun> agents;
+    for (const auto& a : record.learn_seeds.front().agents) agents.push_back(FromRecord(a));
+    bench::ExperimentResult figure;
+    bench::TraceFigure(config, learned, agents, {threads, false}, figure);
+    record.figure_agent = figure.figure_agent;
+    record.figure_trial = figure.figure_trial;
+    record.figure = ToTraceRows(figure.figure);
+  }
+}
+
+}  // namespace
+
 int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   namespace fs = std::filesystem;
   const int rank = cluster.Rank(), ranks = cluster.Size();
@@ -99,22 +122,8 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   });
   if (rank != 0) return 0;
 
-  // The figure: rank 0 learns seed 0 again from its stored exploration and traces the trial
-  // `mmrl run` would (the same system, bits for bits: learning is deterministic).
   records::RunRecord record = store->ReadPoint(0);
-  const std::string key = bench::ExperienceKey(config);
-  const auto fitted = store->ReadModel(-1, 0, key + " fitted"), heldout = store->ReadModel(-1, 0, key + " held-out");
-  if (fitted && heldout && !record.learn_seeds.empty()) {
-    const bench::LearnedSeed learned =
-        bench::LearnSeed(bench::DeserializeExplored(*fitted, *heldout, config), config, {request.threads, false});
-    std::vector<bench::AgentRun> agents;
-    for (const auto& a : record.learn_seeds.front().agents) agents.push_back(FromRecord(a));
-    bench::ExperimentResult figure;
-    bench::TraceFigure(config, learned, agents, {request.threads, false}, figure);
-    record.figure_agent = figure.figure_agent;
-    record.figure_trial = figure.figure_trial;
-    record.figure = ToTraceRows(figure.figure);
-  }
+  TraceTheFigure(*store, config, request.threads, record);
   record.threads = bench::EffectiveThreads(request.threads);
   record.ranks = ranks;
   record.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
