@@ -69,7 +69,9 @@ records::RunRecord ToRecord(const bench::ExperimentResult& r) {
   out.behaviours = r.config.spec.opponent.behaviours;
   out.modules = r.modules;
   out.module_of_behaviour = r.module_of_behaviour;
-  for (const auto& c : bench::DeclaredContrasts()) out.contrasts.push_back({c.a, c.b, c.question});
+  for (const auto& c : bench::DeclaredContrasts()) {
+    out.contrasts.push_back({c.a, c.b, c.question, r.config.eval.equivalence_margin});
+  }
   for (const auto& seed : r.seeds) out.learn_seeds.push_back(ToRecord(seed, r.config));
   out.figure_agent = r.figure_agent;
   out.figure_trial = r.figure_trial;

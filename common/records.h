@@ -142,12 +142,16 @@ struct AgentRecord {
 struct Contrast {
   std::string a, b;
   std::string question;
+  double margin = 0.0;  ///< eval.equivalence_margin when declared: TOST within +-margin (0: none)
 
   template <class V>
   static void Fields(V& v) {
     v("a", &Contrast::a, Col("the agent (or best:<group>) whose rate is tested"));
     v("b", &Contrast::b, Col("the agent (or best:<group>) it is compared with"));
     v("question", &Contrast::question, Col("what the contrast asks, in words"));
+    v("margin", &Contrast::margin,
+      Col("equivalence margin of its two one-sided tests, as a share (0.03: 3 points); 0: none (an older store)")
+          .OrZero());
   }
 };
 

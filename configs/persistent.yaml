@@ -127,6 +127,7 @@ eval:
   # still observe every step. 1: re-decide every 33 ms step, the paper's reading. Exploration holds each
   # random action explore.hold_steps (8), so the models never saw actions changed faster than that.
   decision_steps: 1
+  equivalence_margin: 0.03 # the declared contrasts' equivalence margin (3 points): "no difference" needs TOST p < 0.05
   # Adaptive budgets (off: every agent runs all its trials, as the paper's comparison needs). On, a gated
   # agent's trials on a learning seed run in blocks and stop once its paired comparison with the baseline
   # is decided by an anytime-valid rule (type-I error <= alpha however often it looks); the baseline and

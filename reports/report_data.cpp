@@ -110,15 +110,17 @@ std::string AgentItems(const Summary& s) {
 // The declared contrasts across seeds, as AgentItems.
 std::string ContrastItems(const Summary& s) {
   std::string items;
-
   for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
     const auto& c = s.contrasts[i];
     items += fmt::format(
         "{}\n    {{\"a\": {}, \"b\": {}, \"question\": {}, \"mean_difference\": {}, \"ci95\": {}, \"p\": {}, "
-        "\"holm_p\": {}, \"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
+        "\"holm_p\": {}, \"holm_family\": {}, \"equivalence_margin\": {}, \"tost_p\": {}, \"tost_holm_p\": {}, "
+        "\"seeds_a_better\": {}, \"differences\": {}, \"a_used\": {}, \"b_used\": {}, "
         "\"leave_one_seed_out\": {}, \"descriptive_only\": {}}}",
         i ? "," : "", JsonString(c.a), JsonString(c.b), JsonString(c.question), Num(c.mean.mean), Ci(c.mean),
-        Num(c.mean.p), Num(c.holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
+        Num(c.mean.p), Num(c.holm_p),
+        JsonString(fmt::format("the {} declared contrasts of this run", s.contrasts.size())), Num(c.margin),
+        Num(c.tost_p), Num(c.tost_holm_p), c.seeds_a_better, List(c.differences, [](double v) { return Num(v); }),
         Names(c.a_used), Names(c.b_used), c.leave_one_out ? "true" : "false", c.descriptive_only ? "true" : "false");
   }
   return items;

@@ -13,6 +13,7 @@ namespace {
 
 std::string Pct(double v) { return fmt::format("{:.1f}%", 100.0 * v); }
 std::string Points(double v) { return fmt::format("{:+.1f}", 100.0 * v); }
+std::string MarginPoints(double v) { return fmt::format("{:g}", 100.0 * v); }
 std::string PValue(double p) {
   if (std::isnan(p)) return "-";
   if (p <= 0.0) return "< 1e-300";  // below double precision
@@ -85,19 +86,24 @@ std::string UsedNames(const std::vector<std::string>& used) {
 
 std::string Contrasts(const Summary& s) {
   std::string md = "## Declared contrasts, across learning seeds\n\n";
-  md +=
+  md += fmt::format(
       "Declared before the run (in the agent registry), tested on the per-seed paired differences of success rate "
-      "(t test across learning seeds), Holm-adjusted over all the contrasts below. `best:fixed` is, for each seed, "
-      "the fixed-module control with the best mean rate on the *other* seeds (so it is not chosen on the data it is "
-      "scored on); `best:gate` likewise among the gates other than eq. 3.\n\n";
+      "(t test across learning seeds). Every adjusted p is Holm's over one family: the {} contrasts of this table, "
+      "this run's. No difference is claimed without an equivalence test: the two one-sided t tests (TOST) across "
+      "seeds within the declared margin of +-{} points (`eval.equivalence_margin`), also Holm-adjusted over this "
+      "table; \"equivalent\" means that test rejects (the 90% interval lies inside the margin). `best:fixed` is, "
+      "for each seed, the fixed-module control with the best mean rate on the *other* seeds (so it is not chosen on "
+      "the data it is scored on); `best:gate` likewise among the gates other than eq. 3.\n\n",
+      s.contrasts.size(), s.contrasts.empty() ? std::string("3") : MarginPoints(s.contrasts.front().margin));
   if (s.learn_seeds < 2) {
     md +=
         "With one learning seed there is no spread across learned systems, so no interval or test can be given "
         "here: the trial-level tests below are conditional on that one system. Set `learn.seeds` to 5 or more.\n\n";
   }
   md +=
-      "| contrast | question | mean difference (points) | 95% interval | seeds A better | p | Holm p | reading |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "| contrast | question | mean difference (points) | 95% interval | seeds A better | p | Holm p | "
+      "TOST Holm p | reading |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : s.contrasts) {
     const std::string ci =
         c.mean.HasInterval() ? fmt::format("[{}, {}]", Points(c.mean.ci.lo), Points(c.mean.ci.hi)) : std::string("-");
@@ -108,10 +114,14 @@ std::string Contrasts(const Summary& s) {
         : c.mean.ci.lo > 0 || c.mean.ci.hi < 0
             ? fmt::format("{} looks better, but not after correcting for {} contrasts", c.mean.mean > 0 ? c.a : c.b,
                           s.contrasts.size())
+        : c.tost_holm_p < 0.05
+            ? fmt::format("equivalent within +-{} points (TOST Holm p < 0.05)", MarginPoints(c.margin))
+        : c.margin > 0.0
+            ? fmt::format("no difference shown, nor equivalence within +-{} points", MarginPoints(c.margin))
             : "no difference shown";
-    md +=
-        fmt::format("| {} - {} | {} | {} | {} | {} of {} | {} | {} | {} |\n", c.a, c.b, c.question, Points(c.mean.mean),
-                    ci, c.seeds_a_better, c.differences.size(), PValue(c.mean.p), PValue(c.holm_p), reading);
+    md += fmt::format("| {} - {} | {} | {} | {} | {} of {} | {} | {} | {} | {} |\n", c.a, c.b, c.question,
+                      Points(c.mean.mean), ci, c.seeds_a_better, c.differences.size(), PValue(c.mean.p),
+                      PValue(c.holm_p), PValue(c.tost_holm_p), reading);
   }
   md += "\n";
   for (const auto& c : s.contrasts) {

@@ -116,6 +116,16 @@ MeanInterval StudentT(std::span<const double> x, double confidence) {
   return m;
 }
 
+double EquivalenceP(std::span<const double> x, double margin) {
+  const MeanInterval m = x.empty() ? MeanInterval{} : StudentT(x);
+  if (m.n < 2 || !(margin > 0.0) || m.sd == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  const double se = m.sd / std::sqrt(static_cast<double>(m.n));
+  const boost::math::students_t_distribution<double> t(static_cast<double>(m.n - 1));
+  const double p_low = boost::math::cdf(boost::math::complement(t, (m.mean + margin) / se));  // H0: mean <= -margin
+  const double p_high = boost::math::cdf(t, (m.mean - margin) / se);                          // H0: mean >= +margin
+  return std::max(p_low, p_high);
+}
+
 namespace {
 
 // Indices of the p-values that are in the family (not NaN), by ascending p (ties keep their order).

@@ -30,7 +30,6 @@ using records::TimeToEvent;
 using records::TraceRow;
 using records::TrialRecord;
 
-
 /// A two-sided interval.
 struct Interval {
   double lo = 0.0;
@@ -75,6 +74,13 @@ struct MeanInterval {
 
 /// Student's t over `x` (n >= 1; std::invalid_argument for an empty span).
 MeanInterval StudentT(std::span<const double> x, double confidence = 0.95);
+
+/// The two one-sided t tests (TOST) of equivalence within +-margin: the p of rejecting "the mean
+/// is at most -margin or at least +margin", max of the two one-sided p's (each H0 on its side).
+/// p < alpha is the same as the 1 - 2 alpha t interval lying inside (-margin, +margin). NaN for
+/// n < 2, margin <= 0 or no spread (every value equal: equivalence is then decided by the value
+/// alone, which a test of a mean cannot).
+double EquivalenceP(std::span<const double> x, double margin);
 
 /// Holm's step-down adjusted p-values, in the order given; NaN entries are left out of the
 /// family and stay NaN.

@@ -163,6 +163,8 @@ std::optional<ContrastSummary> CompareAcrossSeeds(const RunRecord& run, const Co
     comparisons.push_back(cmp);
   }
   c.mean = StudentT(c.differences);
+  c.margin = contrast.margin;
+  c.tost_p = EquivalenceP(c.differences, contrast.margin);
   if (per_seed) *per_seed = std::move(comparisons);
   return c;
 }
@@ -211,10 +213,13 @@ void SummariseContrasts(const RunRecord& run, const std::function<bool(const std
       }
     }
   }
-  std::vector<double> p;
-  for (const auto& c : s.contrasts) p.push_back(c.mean.p);
-  const std::vector<double> adjusted = Holm(p);
-  for (std::size_t i = 0; i < s.contrasts.size(); ++i) s.contrasts[i].holm_p = adjusted[i];
+  std::vector<double> p, tost;
+  for (const auto& c : s.contrasts) p.push_back(c.mean.p), tost.push_back(c.tost_p);
+  const std::vector<double> adjusted = Holm(p), tost_adjusted = Holm(tost);
+  for (std::size_t i = 0; i < s.contrasts.size(); ++i) {
+    s.contrasts[i].holm_p = adjusted[i];
+    s.contrasts[i].tost_holm_p = tost_adjusted[i];
+  }
 }
 
 // The held-out cross log-loss matrix, averaged over the seeds that have one.

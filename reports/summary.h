@@ -8,6 +8,7 @@
 //   Identification diagnostics per agent with modules, pooled and across seeds.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -73,6 +74,9 @@ struct ContrastSummary {
   std::vector<double> differences;          ///< per learning seed, rate A - rate B on the seed's paired trials
   MeanInterval mean;                        ///< t over the seeds
   double holm_p = 1.0;                      ///< NaN with one seed
+  double margin = 0.0;                      ///< the declared equivalence margin (0: none)
+  double tost_p = std::nan("");             ///< TOST within +-margin across seeds (EquivalenceP); NaN: no test
+  double tost_holm_p = std::nan("");        ///< Holm over the same family as holm_p
   int seeds_a_better = 0;                   ///< seeds with difference > 0
   bool leave_one_out = true;                ///< "best:" chosen on other seeds (false with one seed: in-sample)
   bool descriptive_only = false;            ///< an agent of it stopped by an adaptive budget: the t test does not hold

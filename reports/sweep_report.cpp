@@ -91,7 +91,8 @@ std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
   std::string out = "point,id";
   for (const auto& a : sweep.axes) out += "," + a;
   out +=
-      ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,descriptive_only,a_used,b_used\n";
+      ",a,b,question,learn_seeds,seeds_a_better,diff,diff_lo,diff_hi,p,holm_p_sweep,equivalence_margin,tost_p,"
+      "tost_holm_p_sweep,descriptive_only,a_used,b_used\n";
   for (const auto& d : s.declared) {
     const SweepPointRecord* p = Point(sweep, d.point);
     for (const auto& c : d.contrasts) {
@@ -101,10 +102,10 @@ std::string DeclaredCsv(const SweepRecord& sweep, const SweepSummary& s) {
       out += fmt::format("{},{}", d.point, Quoted(p ? p->id : ""));
       for (const auto& a : sweep.axes) out += "," + Quoted(p ? Setting(*p, a) : std::string());
       const bool interval = c.mean.HasInterval();
-      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question),
+      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.a, c.b, Quoted(c.question),
                          c.differences.size(), c.seeds_a_better, Num(c.mean.mean), interval ? Num(c.mean.ci.lo) : "",
-                         interval ? Num(c.mean.ci.hi) : "", Num(c.mean.p), Num(c.holm_p), c.descriptive_only ? 1 : 0,
-                         a_used, b_used);
+                         interval ? Num(c.mean.ci.hi) : "", Num(c.mean.p), Num(c.holm_p), Num(c.margin), Num(c.tost_p),
+                         Num(c.tost_holm_p), c.descriptive_only ? 1 : 0, a_used, b_used);
     }
   }
   return out;
@@ -285,9 +286,12 @@ std::string DeclaredSection(const SweepRecord& sweep, const SweepSummary& s) {
     md += fmt::format(
         "\n## Declared contrasts at every point\n\nThe run report's declared contrasts (the agent "
         "registry's: are the modules competent, do the gate's choices carry information, ...) at each "
-        "point, over its learning seeds; Holm p over all {} distinct results of the sweep. Every row "
+        "point, over its learning seeds. Both adjusted p's are Holm's over one family, all {} distinct results of "
+        "the sweep: the t test's, and the equivalence test's (TOST within the point's eval.equivalence_margin; "
+        "below 0.05 the contrast is equivalent within the margin, the only reading of no difference). Every row "
         "is in sweep_contrasts.csv.\n\n| point | settings | contrast | mean difference (points) | 95% "
-        "interval | seeds A better | p | Holm p (sweep) |\n|---|---|---|---|---|---|---|---|\n",
+        "interval | seeds A better | p | Holm p (sweep) | TOST Holm p (sweep) "
+        "|\n|---|---|---|---|---|---|---|---|---|\n",
         s.declared_hypotheses);
     for (const auto& d : s.declared) {
       const SweepPointRecord* p = Point(sweep, d.point);
@@ -295,9 +299,10 @@ std::string DeclaredSection(const SweepRecord& sweep, const SweepSummary& s) {
         const std::string interval = c.mean.HasInterval()
                                          ? fmt::format("[{:+.1f}, {:+.1f}]", 100 * c.mean.ci.lo, 100 * c.mean.ci.hi)
                                          : std::string("- (one seed)");
-        md += fmt::format("| {} | {} | {} - {} | {:+.1f} | {} | {} of {} | {} | {}{} |\n", d.point, p ? p->id : "", c.a,
-                          c.b, 100 * c.mean.mean, interval, c.seeds_a_better, c.differences.size(), PValue(c.mean.p),
-                          PValue(c.holm_p), c.descriptive_only ? " (descriptive: adaptive stop)" : "");
+        md += fmt::format("| {} | {} | {} - {} | {:+.1f} | {} | {} of {} | {} | {}{} | {} |\n", d.point, p ? p->id : "",
+                          c.a, c.b, 100 * c.mean.mean, interval, c.seeds_a_better, c.differences.size(),
+                          PValue(c.mean.p), PValue(c.holm_p), c.descriptive_only ? " (descriptive: adaptive stop)" : "",
+                          PValue(c.tost_holm_p));
       }
     }
   }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 #include <limits>
 
 namespace mmrl::reports {
@@ -62,6 +64,7 @@ std::uint64_t Hypothesis(const RunRecord& run, const std::string& agent, const s
 std::uint64_t Hypothesis(const RunRecord& run, const ContrastSummary& c) {
   Fingerprint f;
   f.Text(c.a + " - " + c.b);
+  if (c.margin > 0.0) f.Text(fmt::format(" within {}", c.margin));  // its equivalence test differs with it
   for (std::size_t k = 0; k < run.learn_seeds.size(); ++k) {
     const LearnSeedRecord& seed = run.learn_seeds[k];
     for (const auto* used : {&c.a_used, &c.b_used}) {
@@ -73,25 +76,29 @@ std::uint64_t Hypothesis(const RunRecord& run, const ContrastSummary& c) {
 }
 
 // The declared contrasts of every point (s.declared, filled per point), Holm-adjusted over the
-// whole sweep. Contrasts without a test (one seed) or whose t test does not hold (an agent
-// stopped by an adaptive budget) are not in the family: their Holm p stays NaN.
+// whole sweep, and so are their equivalence tests (TOST). Contrasts without a test (one seed) or
+// whose t test does not hold (an agent stopped by an adaptive budget) are not in the family:
+// their Holm p's stay NaN.
 void AdjustDeclared(const SweepRecord& sweep, SweepSummary& s) {
   std::map<std::uint64_t, std::size_t> distinct;
-  std::vector<double> p;
+  std::vector<double> p, tost;  // the same family for the equivalence tests
   std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> members;  // ((point, contrast), p index)
   for (std::size_t i = 0; i < s.declared.size(); ++i) {
     const RunRecord& run = sweep.points[i].run;
     for (std::size_t c = 0; c < s.declared[i].contrasts.size(); ++c) {
       ContrastSummary& contrast = s.declared[i].contrasts[c];
-      contrast.holm_p = std::numeric_limits<double>::quiet_NaN();
+      contrast.holm_p = contrast.tost_holm_p = std::numeric_limits<double>::quiet_NaN();
       if (!std::isfinite(contrast.mean.p) || contrast.descriptive_only) continue;
       const auto [it, added] = distinct.emplace(Hypothesis(run, contrast), p.size());
-      if (added) p.push_back(contrast.mean.p);
+      if (added) p.push_back(contrast.mean.p), tost.push_back(contrast.tost_p);
       members.push_back({{i, c}, it->second});
     }
   }
-  const std::vector<double> holm = Holm(p);
-  for (const auto& [at, i] : members) s.declared[at.first].contrasts[at.second].holm_p = holm[i];
+  const std::vector<double> holm = Holm(p), tost_holm = Holm(tost);
+  for (const auto& [at, i] : members) {
+    s.declared[at.first].contrasts[at.second].holm_p = holm[i];
+    s.declared[at.first].contrasts[at.second].tost_holm_p = tost_holm[i];
+  }
   s.declared_hypotheses = static_cast<int>(distinct.size());
 }
 

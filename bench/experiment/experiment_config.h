@@ -132,6 +132,10 @@ struct EvalConfig {
   /// Learned agents choose a new action every this many control steps and hold it between (as
   /// exploration holds its random actions explore.hold_steps); the gate still sees every step. >= 1
   int decision_steps = 1;
+  /// Equivalence margin of the declared contrasts (a share of trials: 0.03 = 3 points): a
+  /// contrast whose two one-sided t tests across seeds both reject (TOST p < 0.05, the 90%
+  /// interval inside +-margin) reads "equivalent", the only way a report says "no difference".
+  double equivalence_margin = 0.03;
   AdaptiveConfig adaptive;
 
   template <class S, class V>
@@ -150,6 +154,12 @@ struct EvalConfig {
            "still observe every step's transition. 1: decide every step")
           .AtLeast(1)
           .AtMost(100000));
+    v("equivalence_margin", s.equivalence_margin,
+      Spec("",
+           "equivalence margin of the declared contrasts, a share (0.03 = 3 points): a contrast reads "
+           "equivalent when its two one-sided t tests across the learning seeds reject (TOST p < 0.05)")
+          .Above(0)
+          .AtMost(1));
     v.Section("adaptive", s.adaptive);
   }
 };

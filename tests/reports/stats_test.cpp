@@ -94,6 +94,23 @@ TEST(StudentT, MatchesR) {
   EXPECT_TRUE(m.HasInterval());
 }
 
+// TOST: the larger of the two one-sided p's (checked by numerical integration of the t density).
+TEST(EquivalenceP, IsTheLargerOneSidedPAndNeedsSpreadAndAMargin) {
+  const std::vector<double> x = {1, 2, 3, 4, 5};       // mean 3, se 0.7071, 4 df
+  EXPECT_NEAR(EquivalenceP(x, 4.0), 0.1150998, 1e-6);  // P(T < (3 - 4) / se); the other side is 0.00029
+  const std::vector<double> small = {0.01, -0.02, 0.015, 0.0, -0.005};  // mean 0, sd 0.0137
+  EXPECT_NEAR(EquivalenceP(small, 0.03), 0.0040249, 1e-6);
+  EXPECT_GT(EquivalenceP(small, 0.01), 0.05) << "a narrower margin is harder to show";
+  EXPECT_TRUE(std::isnan(EquivalenceP(std::vector<double>{0.01}, 0.03))) << "one seed: no test";
+  EXPECT_TRUE(std::isnan(EquivalenceP(std::vector<double>{0.01, 0.01}, 0.03))) << "no spread: no test";
+  EXPECT_TRUE(std::isnan(EquivalenceP(small, 0.0))) << "no margin: no test";
+  // The duality: p < 0.05 exactly when the 90% interval lies inside the margin.
+  const MeanInterval m90 = StudentT(small, 0.90);
+  const double inside = std::max(-m90.ci.lo, m90.ci.hi);
+  EXPECT_LT(EquivalenceP(small, inside * 1.001), 0.05);
+  EXPECT_GT(EquivalenceP(small, inside * 0.999), 0.05);
+}
+
 TEST(StudentT, OneValueHasNoIntervalAndNoTest) {
   const std::vector<double> x = {0.4};
   const MeanInterval m = StudentT(x);

@@ -69,6 +69,45 @@ TEST(CompareAcrossSeeds, TiesGoToTheFirstAndOneSeedIsInSample) {
   EXPECT_FALSE(CompareAcrossSeeds(one, {"multi", "best:gate", ""}).has_value()) << "no member of the group ran";
 }
 
+// A declared contrast carries its equivalence margin to the TOST across seeds, Holm-adjusted over
+// the run's contrasts, and the report reads "equivalent" only when that test rejects.
+TEST(Summarise, ContrastsCarryTheirEquivalenceTestWithinTheDeclaredMargin) {
+  RunRecord r;
+  const int multi[] = {70, 71, 69, 70}, one[] = {70, 70, 70, 71}, far[] = {40, 45, 42, 41};
+  for (int k = 0; k < 4; ++k) {
+    LearnSeedRecord seed;
+    seed.index = k;
+    seed.agents = {Agent("multi", "", multi[k], 100), Agent("one", "", one[k], 100), Agent("far", "", far[k], 100)};
+    r.learn_seeds.push_back(seed);
+  }
+  r.contrasts = {{"multi", "one", "same?", 0.03}, {"multi", "far", "far?", 0.03}, {"multi", "one", "old store", 0.0}};
+  const Summary s = Summarise(r);
+  ASSERT_EQ(s.contrasts.size(), 3u);
+  const auto& same = s.contrasts[0];
+  EXPECT_DOUBLE_EQ(same.margin, 0.03);
+  EXPECT_NEAR(same.tost_p, EquivalenceP(same.differences, 0.03), 1e-15);
+  EXPECT_LT(same.tost_p, 0.05) << "differences of -1..+1 points are within 3";
+  EXPECT_GT(s.contrasts[1].tost_p, 0.5) << "29 points apart is not equivalent";
+  EXPECT_TRUE(std::isnan(s.contrasts[2].tost_p)) << "no margin declared (an older store): no test";
+  const std::vector<double> holm = Holm(std::vector<double>{same.tost_p, s.contrasts[1].tost_p, NAN});
+  EXPECT_DOUBLE_EQ(same.tost_holm_p, holm[0]);
+  EXPECT_DOUBLE_EQ(s.contrasts[1].tost_holm_p, holm[1]);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "mmrl_tost_report";
+  std::filesystem::remove_all(dir);
+  WriteReport(r, s, dir.string(), "");
+  std::ifstream in(dir / "report.md");
+  std::stringstream md;
+  md << in.rdbuf();
+  EXPECT_NE(md.str().find("equivalent within +-3 points (TOST Holm p < 0.05)"), std::string::npos);
+  EXPECT_NE(md.str().find("| multi - far | far? |"), std::string::npos);
+  std::ifstream json(dir / "summary.json");
+  std::stringstream js;
+  js << json.rdbuf();
+  EXPECT_NE(js.str().find("\"holm_family\": \"the 3 declared contrasts of this run\""), std::string::npos);
+  EXPECT_NE(js.str().find("\"equivalence_margin\": 0.03"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 // A unit with an adaptive budget stopped early: comparisons use the trials both ran.
 TEST(Compare, UsesTheTrialsBothRan) {
   AgentRecord stopped = Agent("multi", "", 5, 6);
@@ -207,7 +246,10 @@ TEST(SweepSummary, DeclaredContrastsAtEveryPointAreHolmAdjustedOverTheSweep) {
   EXPECT_NE(md.str().find("## Declared contrasts at every point"), std::string::npos);
   EXPECT_NE(md.str().find("## Baselines at every point"), std::string::npos) << "the sweep varies opponent.speed";
   EXPECT_NE(md.str().find("| 1 | opponent.speed=1 | oracle | 50.0% |"), std::string::npos) << md.str();
-  EXPECT_NE(md.str().find("Holm p over all 4 distinct results"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("Holm's over one family, all 4 distinct results of the sweep"), std::string::npos)
+      << md.str();
+  EXPECT_NE(md.str().find("TOST Holm p (sweep)"), std::string::npos);
+  EXPECT_NE(csv.str().find(",tost_p,tost_holm_p_sweep,"), std::string::npos);
   EXPECT_NE(csv.str().find("\"are the modules competent, \"\"really\"\"?\""), std::string::npos) << csv.str();
   const std::string rows = csv.str();
   EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 3 * 2);
