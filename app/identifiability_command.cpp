@@ -11,6 +11,7 @@
 
 #include "bench/config/config_error.h"
 #include "bench/experiment/ceiling.h"
+#include "bench/experiment/context_factor.h"
 #include "bench/experiment/resources.h"
 #include "bench/runner/progress.h"
 #include "bench/runner/threads.h"
@@ -309,9 +310,14 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
   options.policy_trials = request.policy_trials;
   options.decide_at_changes = request.decide_at_changes;
   if (!request.context.empty()) {  // "none": the opponent's cell and the action alone
-    options.context.emplace();
-    for (const auto& name : request.context) {
-      if (name != "none") options.context->push_back(name);
+    const bool none = std::find(request.context.begin(), request.context.end(), "none") != request.context.end();
+    if (none && request.context.size() > 1)
+      throw std::invalid_argument("--context: none stands alone, or list factors");
+    options.context.emplace(none ? std::vector<std::string>{} : request.context);
+    try {
+      bench::ContextList(*options.context, {});  // unknown names are refused by the option; repeats here
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--context: ") + e.what());
     }
   }
   options.threads = request.threads;

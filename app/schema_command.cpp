@@ -16,25 +16,26 @@ namespace {
 struct RecordRow {
   const char* name;
   const char* carried_in;
-  std::string (*schema)();
+  std::string (*schema)(bool csv, const std::string& prefix);
   std::string (*markdown)(const std::string&);
+  bool csv = false;  ///< a CSV carries it (trials.csv, figure_trace.csv, the export's)
 };
 
 const RecordRow kRecords[] = {
     {"TrialRecord", "store table trials; trials.csv (after learn_seed, agent, trial); the MPI wire",
-     reports::SchemaJson<records::TrialRecord>, reports::SchemaMarkdownRows<records::TrialRecord>},
+     reports::SchemaJson<records::TrialRecord>, reports::SchemaMarkdownRows<records::TrialRecord>, true},
     {"AgentRecord", "store table agents; summary.json agents' diagnostics; the MPI wire",
      reports::SchemaJson<records::AgentRecord>, reports::SchemaMarkdownRows<records::AgentRecord>},
     {"DiagnosticsRecord", "inside AgentRecord", reports::SchemaJson<records::DiagnosticsRecord>,
      reports::SchemaMarkdownRows<records::DiagnosticsRecord>},
     {"StopRecord", "store table stops; mmrl export's stops.csv (after point, learn_seed, agent)",
-     reports::SchemaJson<records::StopRecord>, reports::SchemaMarkdownRows<records::StopRecord>},
+     reports::SchemaJson<records::StopRecord>, reports::SchemaMarkdownRows<records::StopRecord>, true},
     {"Contrast", "store table contrasts (the contrasts declared for a point's report)",
      reports::SchemaJson<records::Contrast>, reports::SchemaMarkdownRows<records::Contrast>},
     {"PlanRecord", "store table plans; summary.json planning_seed0", reports::SchemaJson<records::PlanRecord>,
      reports::SchemaMarkdownRows<records::PlanRecord>},
     {"TraceRow", "figure_trace.csv (gates as gate_<module>)", reports::SchemaJson<records::TraceRow>,
-     reports::SchemaMarkdownRows<records::TraceRow>},
+     reports::SchemaMarkdownRows<records::TraceRow>, true},
     {"SelfAssignmentRecord", "store table self_assignments; summary.json self_assignment.seeds",
      reports::SchemaJson<records::SelfAssignmentRecord>, reports::SchemaMarkdownRows<records::SelfAssignmentRecord>},
     {"LearnSeedRecord", "one learning seed of a run: its agents, plans and self-assignment",
@@ -50,7 +51,7 @@ std::string SchemaText() {
   bool first = true;
   for (const auto& row : kRecords) {
     out += fmt::format("{}\n  {}: {{\"carried_in\": {}, \"fields\": {}}}", first ? "" : ",",
-                       reports::JsonString(row.name), reports::JsonString(row.carried_in), row.schema());
+                       reports::JsonString(row.name), reports::JsonString(row.carried_in), row.schema(row.csv, ""));
     first = false;
   }
   return out + "\n}}\n";
@@ -63,7 +64,7 @@ std::string SchemaMarkdown() {
       bench::Version());
   for (const auto& row : kRecords) {
     out += fmt::format("\n## {}\n\nCarried in: {}.\n\n| field | type | unit | meaning |\n|---|---|---|---|\n{}",
-                       row.name, row.carried_in, row.markdown(""));
+                       row.name, reports::MarkdownText(row.carried_in), row.markdown(""));
   }
   return out;
 }

@@ -18,55 +18,29 @@
 
 namespace mmrl::reports {
 
-template <records::Record R>
-std::string SchemaJson();
-
 namespace detail {
 
-// The JSON type of T ("integer", "real", "bool", "text", "list of ...", "record"), and for records
-// (alone, optional or in lists) their fields.
+// The JSON type of T: "integer", "real", "bool", "text", "record", "optional record", "list of ...".
 template <class T>
-std::pair<std::string, std::string> SchemaType() {
+std::string SchemaType() {
   if constexpr (records::Record<T>) {
-    return {"record", SchemaJson<T>()};
+    return "record";
   } else if constexpr (records::IsOptional<T>::value) {
-    auto [type, fields] = SchemaType<typename T::value_type>();
-    return {"optional " + type, fields};
+    return "optional " + SchemaType<typename T::value_type>();
   } else if constexpr (records::IsVector<T>::value) {
-    auto [type, fields] = SchemaType<typename T::value_type>();
-    return {"list of " + type, fields};
+    return "list of " + SchemaType<typename T::value_type>();
   } else if constexpr (std::is_same_v<T, bool>) {
-    return {"bool", ""};
+    return "bool";
   } else if constexpr (std::is_integral_v<T>) {
-    return {"integer", ""};
+    return "integer";
   } else if constexpr (std::is_floating_point_v<T>) {
-    return {"real", ""};
+    return "real";
   } else {
     static_assert(std::is_same_v<T, std::string>, "a record field is a number, a bool, text, a list or a record");
-    return {"text", ""};
+    return "text";
   }
 }
 
-}  // namespace detail
-
-/// [{"name", "type", "unit", "doc", "column", "csv"[, "fields"]}, ...] of R.
-template <records::Record R>
-std::string SchemaJson() {
-  std::string out = "[";
-  records::ForEachField<R>([&](const char* name, auto member, const records::Col& col) {
-    using T = std::remove_cvref_t<decltype(std::declval<const R&>().*member)>;
-    const auto [type, fields] = detail::SchemaType<T>();
-    if (out.size() > 1) out += ", ";
-    out += fmt::format(R"({{"name": {}, "type": {}, "unit": {}, "doc": {}, "column": {}, "csv": {})", JsonString(name),
-                       JsonString(type), JsonString(col.unit), JsonString(col.doc),
-                       JsonString(col.column ? col.column : name), col.in_csv ? "true" : "false");
-    if (!fields.empty()) out += ", \"fields\": " + fields;
-    out += "}";
-  });
-  return out + "]";
-}
-
-namespace detail {
 template <class T>
 struct Innermost {
   using type = T;
@@ -75,7 +49,38 @@ template <class T>
 struct Innermost<std::optional<T>> : Innermost<T> {};
 template <class T>
 struct Innermost<std::vector<T>> : Innermost<T> {};
+
 }  // namespace detail
+
+/// [{"name", "type", "unit", "doc", "column", "csv"[, "fields"]}, ...] of R. "column" is the store
+/// column of a field in its record's table (`prefix` before it: an inline record's fields sit in
+/// its parent's row as <field>_<name>), null for a record, which has columns of its own (inline) or
+/// a table of its own; "csv" says whether a CSV carries it (`csv`: R is written to one).
+template <records::Record R>
+std::string SchemaJson(bool csv = false, const std::string& prefix = "") {
+  std::string out = "[";
+  records::ForEachField<R>([&](const char* name, auto member, const records::Col& col) {
+    using T = std::remove_cvref_t<decltype(std::declval<const R&>().*member)>;
+    using Inner = typename detail::Innermost<T>::type;
+    if (out.size() > 1) out += ", ";
+    const std::string column = records::Record<Inner> ? "null" : JsonString(prefix + (col.column ? col.column : name));
+    out += fmt::format(R"({{"name": {}, "type": {}, "unit": {}, "doc": {}, "column": {}, "csv": {})", JsonString(name),
+                       JsonString(detail::SchemaType<T>()), JsonString(col.unit), JsonString(col.doc), column,
+                       csv && col.in_csv ? "true" : "false");
+    if constexpr (records::Record<Inner>) {
+      out += ", \"fields\": " + SchemaJson<Inner>(false, col.inline_record ? prefix + name + "_" : "");
+    }
+    out += "}";
+  });
+  return out + "]";
+}
+
+/// `s` with the characters Markdown would read as HTML or a table's edge escaped.
+inline std::string MarkdownText(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '|' ? "\\|" : std::string(1, c);
+  return out;
+}
 
 /// Markdown table rows "| `field` | type | unit | meaning |" of R, nested records' fields after
 /// their field as dotted names (`diagnostics.accuracy`).
@@ -84,8 +89,8 @@ std::string SchemaMarkdownRows(const std::string& prefix = "") {
   std::string out;
   records::ForEachField<R>([&](const char* name, auto member, const records::Col& col) {
     using T = std::remove_cvref_t<decltype(std::declval<const R&>().*member)>;
-    const std::string type = detail::SchemaType<T>().first;
-    out += fmt::format("| `{}{}` | {} | {} | {}{} |\n", prefix, name, type, col.unit, col.doc,
+    const std::string type = detail::SchemaType<T>();
+    out += fmt::format("| `{}{}` | {} | {} | {}{} |\n", prefix, name, type, col.unit, MarkdownText(col.doc),
                        col.in_csv ? "" : " (not in the CSVs)");
     using Inner = typename detail::Innermost<T>::type;
     if constexpr (records::Record<Inner>) out += SchemaMarkdownRows<Inner>(prefix + name + ".");

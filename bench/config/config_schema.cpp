@@ -140,6 +140,16 @@ void ConfigSchema::Add(const std::string& key, std::vector<std::string>* t, cons
       [t] { return ShowList(*t); });
 }
 
+std::string ConfigSchema::RetiredHint(const std::string& key) const {
+  std::string instead;
+  for (const RetiredSetting& r : retired_) {
+    const std::string line = r.line;
+    if (line.substr(0, line.find(": ")) != key) continue;
+    instead += fmt::format("{}`{}` is now `{}`", instead.empty() ? "" : ", ", line, r.replacement);
+  }
+  return instead.empty() ? "" : "a setting mmrl no longer has: " + instead + " (CHANGELOG.md)";
+}
+
 bool ConfigSchema::IsSection(const std::string& key) const {
   const auto it = entries_.lower_bound(key + ".");
   return it != entries_.end() && it->first.rfind(key + ".", 0) == 0;
@@ -154,15 +164,8 @@ void ConfigSchema::SetOne(const std::string& key, const YAML::Node& value, const
                       "got a single value",
                       where.Prefix(), Printable(key), Printable(key)));
     }
-    std::string instead;  // a setting mmrl once had: say what replaced it
-    for (const RetiredSetting& r : retired_) {
-      const std::string line = r.line;
-      if (line.substr(0, line.find(": ")) == key)
-        instead += fmt::format("{}`{}` is now `{}`", instead.empty() ? "" : ", ", line, r.replacement);
-    }
-    if (!instead.empty()) {
-      throw ConfigError(
-          fmt::format("{}{}: a setting mmrl no longer has: {} (CHANGELOG.md)", where.Prefix(), key, instead));
+    if (const std::string hint = RetiredHint(key); !hint.empty()) {
+      throw ConfigError(fmt::format("{}{}: {}", where.Prefix(), key, hint));
     }
     throw ConfigError(fmt::format("{}{}: unknown key (see configs/paper.yaml for the known ones, or `mmrl keys`)",
                                   where.Prefix(), Printable(key)));

@@ -68,6 +68,9 @@ class ConfigSchema {
   std::vector<std::string> Keys() const;
   /// Refuses the keys of `retired`, settings mmrl no longer has, naming what replaced them.
   void Retire(std::span<const RetiredSetting> retired) { retired_ = retired; }
+  /// For a retired `key`: "a setting mmrl no longer has: `k: v` is now `k2: v2`, ... (CHANGELOG.md)";
+  /// "" for any other key.
+  std::string RetiredHint(const std::string& key) const;
 
  private:
   struct Entry {

@@ -47,7 +47,7 @@ ContextList::ContextList(const std::vector<std::string>& names, const ContextDes
     rows_.push_back(row);
     radix_.push_back(std::max(1, row->levels(design_)));
     if (levels_ > kMaxLevels / radix_.back()) {
-      throw std::invalid_argument("context factors " + std::to_string(names.size()) + " have more than " +
+      throw std::invalid_argument("the " + std::to_string(names.size()) + " context factors have more than " +
                                   std::to_string(kMaxLevels) + " values together");
     }
     levels_ *= radix_.back();

@@ -32,7 +32,9 @@ class BaseConfig {
 }
 
 void CheckKey(const BaseConfig& base, const std::string& key, const Location& where) {
-  if (!base.Schema().Has(key)) Fail(where, key, "unknown key (`mmrl keys` lists every key)");
+  if (base.Schema().Has(key)) return;
+  const std::string retired = base.Schema().RetiredHint(key);
+  Fail(where, key, retired.empty() ? "unknown key (`mmrl keys` lists every key)" : retired);
 }
 
 // `value` of `key` in the key's canonical text ("5.0" -> "5", "[a,b]" -> "[a, b]"), kept as

@@ -46,5 +46,34 @@ TEST(IdentifiabilityCommand, RefusesBadInputBeforeAnyWork) {
   EXPECT_NE(too_big.output.find("--test-episodes"), std::string::npos) << too_big.output;
 }
 
+// --context: the laws' factors are listed in the JSON with their number of values; `none` is the
+// cell and the action alone; an unknown, repeated or mixed-with-none list is refused before any work.
+TEST(IdentifiabilityCommand, ContextFactorsAreListedAndChecked) {
+  const std::vector<std::string> small = {
+      "--fit-episodes", "100", "--test-episodes", "20", "--no-learned", "--json", "-j", "2", "--heading-sectors", "4"};
+  const auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), small.begin(), small.end());
+    return Tool(more);
+  };
+  const auto listed = with({"--context", "heading,heading-change"});
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  const YAML::Node j = YAML::Load(listed.output);
+  ASSERT_EQ(j["context"].size(), 2u);
+  EXPECT_EQ(j["context"][1].as<std::string>(), "heading-change");
+  EXPECT_EQ(j["context_levels"].as<int>(), 16);
+  const auto none = with({"--context", "none"});
+  ASSERT_EQ(none.exit_code, 0) << none.output;
+  EXPECT_EQ(YAML::Load(none.output)["context_levels"].as<int>(), 1);
+  EXPECT_EQ(YAML::Load(with({}).output)["context"][0].as<std::string>(), "heading") << "the learner's, by default";
+  for (const auto& [list, says] : std::vector<std::pair<std::string, std::string>>{
+           {"moon", "unknown context factor 'moon'"},
+           {"heading,heading", "--context: context factor 'heading' is listed twice"},
+           {"none,heading", "--context: none stands alone"}}) {
+    const auto r = with({"--context", list});
+    EXPECT_NE(r.exit_code, 0) << list;
+    EXPECT_NE(r.output.find(says), std::string::npos) << list << ": " << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace mmrl

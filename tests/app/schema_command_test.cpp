@@ -35,6 +35,13 @@ TEST(Schema, TheJsonListsEveryDeclaredFieldInOrder) {
     EXPECT_EQ(f["fields"].size(), declared.size());
   }
   EXPECT_TRUE(found);
+  // Only what a CSV writes says csv; an inline record's fields name their prefixed store columns.
+  for (const auto& f : schema["records"]["AgentRecord"]["fields"]) {
+    EXPECT_FALSE(f["csv"].as<bool>()) << f["name"].as<std::string>() << ": no CSV carries agent records";
+    if (f["name"].as<std::string>() != "paper") continue;
+    EXPECT_TRUE(f["column"].IsNull()) << "a record has columns of its own";
+    EXPECT_EQ(f["fields"][0]["column"].as<std::string>(), "paper_successes");
+  }
   EXPECT_TRUE(schema["records"]["SelfAssignmentRecord"]) << "the self-assignment study reads it";
   EXPECT_TRUE(schema["records"]["UnitRow"]);
 }

@@ -53,6 +53,19 @@ TEST(RecordCsv, TheRunFilesColumnsAreTheRecordsDeclarations) {
   EXPECT_EQ(CsvHeader<records::TraceRow>({{"gates", {"gate_stop"}}}),
             "step,robot_x,robot_y,robot_theta,ball_x,ball_y,opp_x,opp_y,behaviour,module,gate_stop");
   EXPECT_EQ(CsvHeader<records::StopRecord>(), "baseline,alpha,block,trials,e_value,agent_wins,baseline_wins,decided");
+  // figure_trace.csv's bytes: positions to 6 decimals, gates to 6 digits, a missing gate 0.
+  records::TraceRow row;
+  row.step = 3;
+  row.robot_x = 2.2012981;
+  row.robot_theta = -1.0 / 3.0;
+  row.opp_y = 4.0;
+  row.behaviour = 1;
+  row.module = -1;
+  row.gates = {1.0 / 3.0, 0.30486291};
+  EXPECT_EQ(CsvRow(row, {{"gates", {"gate_stop", "gate_left", "gate_right"}}}),
+            "3,2.201298,0.000000,-0.333333,0.000000,0.000000,0.000000,4.000000,1,-1,0.333333,0.304863,0");
+  records::StopRecord stop{"one-module, \"b\"", 0.05, 100, 300, 21.5, 12, 2, true};
+  EXPECT_EQ(CsvRow(stop), "\"one-module, \"\"b\"\"\",0.05,100,300,21.5,12,2,1");
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 // lies in at the decision's start, the sector the heading factor of the state is (camera.
 // heading_sectors, core::Observation::heading), computed at the measured number of sectors.
 #include "bench/experiment/context/factors.h"
+
+#include <algorithm>
+
 #include "sim/omni_camera.h"
 
 namespace mmrl::bench::context {

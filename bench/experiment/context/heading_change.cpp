@@ -2,6 +2,9 @@
 // decision's end. Listed after `heading`, the pair is the heading's transition h -> h' (the
 // robot's own turning, which moves every egocentric cell); alone, the sector it turned to.
 #include "bench/experiment/context/factors.h"
+
+#include <algorithm>
+
 #include "sim/omni_camera.h"
 
 namespace mmrl::bench::context {

@@ -37,6 +37,10 @@ TEST(SweepSpec, UnknownKeysAreRefusedWhereTheyWereWritten) {
             "sweep.yaml:4:3: eval.trails: unknown key (`mmrl keys` lists every key)");
   EXPECT_EQ(ErrorOf([] { CheckSweep(ParseSweepArgs("paper.yaml", {"zip(gate.lambda,gate.windw)=(1,2)"}), ""); }),
             "command line: zip(gate.lambda,gate.windw)=(1,2): gate.windw: unknown key (`mmrl keys` lists every key)");
+  // A retired setting names its replacement here too.
+  EXPECT_EQ(CheckError("base: paper.yaml\nsweep:\n  synthetic.enabled: true,false\n"),
+            "sweep.yaml:3:3: synthetic.enabled: a setting mmrl no longer has: `synthetic.enabled: false` is now "
+            "`world: field`, `synthetic.enabled: true` is now `world: synthetic` (CHANGELOG.md)");
 }
 
 TEST(SweepSpec, ValuesOfTheWrongTypeAreRefusedAtTheirExpression) {
