@@ -114,6 +114,7 @@ std::string Contrasts(const Summary& s) {
         : c.mean.ci.lo > 0 || c.mean.ci.hi < 0
             ? fmt::format("{} looks better, but not after correcting for {} contrasts", c.mean.mean > 0 ? c.a : c.b,
                           s.contrasts.size())
+        : c.mean.sd == 0.0 && c.mean.mean == 0.0 ? "the same on every seed (no spread to test)"
         : c.tost_holm_p < 0.05
             ? fmt::format("equivalent within +-{} points (TOST Holm p < 0.05)", MarginPoints(c.margin))
         : c.margin > 0.0
