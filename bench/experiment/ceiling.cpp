@@ -242,9 +242,13 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   if (!ends && switch_steps_ != INT_MAX && step_ % switch_steps_ == 0) valid_ = false;  // a redraw comes next
   if (!ends) return;
   open_ = false;
+  const int previous_action = previous_action_, previous_cell = previous_cell_;  // the decision before this one
+  previous_action_ = action_;
+  previous_cell_ = start_.opp_cell;
   if (!valid_) return;
   core::LabelledStep s;
-  s.x = start_.opp_cell * context_.Levels() + context_.Index({start_, to, action_, frames_});
+  s.x = start_.opp_cell * context_.Levels() +
+        context_.Index({start_, to, action_, frames_, previous_action, previous_cell});
   s.cell = static_cast<std::int16_t>(start_.opp_cell);
   s.a = static_cast<std::int16_t>(action_);
   s.y = static_cast<std::int16_t>(to.opp_cell * (LengthBin(cap_) + 1) + LengthBin(frames_));

@@ -108,6 +108,7 @@ class DecisionSegmenter {
   bool open_ = false, valid_ = true;
   core::Observation start_;
   int action_ = 0, age_ = 0, draw_ = 0, frames_ = 0, step_ = 0;
+  int previous_action_ = -1, previous_cell_ = -1;  ///< of the decision before the open one (-1: none yet)
   ContextList context_;
 };
 

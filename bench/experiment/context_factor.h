@@ -28,6 +28,10 @@ struct DecisionView {
   const core::Observation& to;    ///< after its last
   int action = 0;
   int frames = 1;  ///< control steps it lasted
+  /// The decision before it in the same episode: its action and the opponent's cell at its start
+  /// (-1 at the episode's first decision).
+  int previous_action = -1;
+  int previous_cell = -1;
 };
 
 /// One registered context factor.

@@ -23,6 +23,16 @@ constexpr ContextFactorRow kFactors[] = {
             "h -> h' (the robot's own turning)",
      .levels = context::HeadingChangeLevels,
      .value = context::HeadingChangeValue},
+    {.name = "previous-action",
+     .doc = "the previous decision's action in the episode (none at its first): the robot's motion lags its "
+            "commands",
+     .levels = context::PreviousActionLevels,
+     .value = context::PreviousActionValue},
+    {.name = "previous-cell",
+     .doc = "the opponent's cell at the previous decision's start (none at the first): with its cell now, a "
+            "second-order law",
+     .levels = context::PreviousCellLevels,
+     .value = context::PreviousCellValue},
 };
 
 }  // namespace

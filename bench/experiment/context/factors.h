@@ -14,4 +14,12 @@ int HeadingValue(const DecisionView& decision, const ContextDesign& design);
 int HeadingChangeLevels(const ContextDesign& design);
 int HeadingChangeValue(const DecisionView& decision, const ContextDesign& design);
 
+/// previous.cpp: the previous decision's action (0 at the episode's first, else action + 1).
+int PreviousActionLevels(const ContextDesign& design);
+int PreviousActionValue(const DecisionView& decision, const ContextDesign& design);
+/// previous.cpp: the opponent's cell at the previous decision's start (0 at the first, else cell + 1):
+/// with the current cell, a second-order law of the opponent's cell.
+int PreviousCellLevels(const ContextDesign& design);
+int PreviousCellValue(const DecisionView& decision, const ContextDesign& design);
+
 }  // namespace mmrl::bench::context

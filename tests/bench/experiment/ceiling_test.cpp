@@ -122,6 +122,27 @@ TEST(DecisionSegmenter, DropsDecisionsThatSpanARedrawAndLabelsTheRest) {
   EXPECT_EQ(LengthBin(30), 4);
 }
 
+// The previous decision's action and opponent cell reach the next decision's context, a dropped
+// decision (over a redraw) included: it was still the one before.
+TEST(DecisionSegmenter, ThePreviousDecisionIsTheContextOfPreviousFactors) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 8, .cells = 10};
+  DecisionSegmenter seg(1, 10, 5, 9, true, ContextList({"previous-action", "previous-cell"}, design));
+  std::vector<core::LabelledStep> out;
+  const auto emit = [&](const core::LabelledStep& s) { out.push_back(s); };
+  const auto obs = [](int ball, int opp, int b) { return core::Observation{ball, opp, b}; };
+  for (int t = 0; t < 6; ++t) seg.Step(obs(1, 2, 0), 4, obs(1, 2, 0), emit);
+  seg.Step(obs(1, 2, 1), 4, obs(1, 3, 1), emit);  // dropped (spans the redraw at step 5): action 4 from cell 2
+  seg.Step(obs(1, 3, 1), 7, obs(1, 4, 1), emit);  // action 7 from cell 3
+  seg.Step(obs(1, 4, 1), 2, obs(1, 5, 1), emit);  // action 2 from cell 4
+  ASSERT_EQ(out.size(), 2u);
+  const int levels = (8 + 1) * (10 + 1);
+  EXPECT_EQ(out[0].x, 3 * levels + (4 + 1) * 11 + (2 + 1)) << "after the dropped decision: action 4, cell 2";
+  EXPECT_EQ(out[1].x, 4 * levels + (7 + 1) * 11 + (3 + 1));
+  DecisionSegmenter first(1, 10, 5, 9, true, ContextList({"previous-action"}, design));
+  first.Step(obs(1, 2, 0), 4, obs(1, 3, 0), emit);
+  EXPECT_EQ(out.back().x, 2 * 9 + 0) << "an episode's first decision has none before it";
+}
+
 TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
   // 4 heading sectors (90 degrees wide, sector 0 centred on 0): the landmark drifts from 0.1 rad to
   // 1.0 rad (sector 1 from pi/4 = 0.785) while the cells stay, so the decision ends at the 4th step,

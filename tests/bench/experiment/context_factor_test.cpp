@@ -25,7 +25,7 @@ TEST(ContextFactors, EveryRegisteredFactorIsInTheDocs) {
   ASSERT_TRUE(in) << "docs/identifiability.md is missing";
   const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto factors = RegisteredContextFactors();
-  ASSERT_GE(factors.size(), 2u);
+  ASSERT_GE(factors.size(), 4u);
   for (const auto& [name, doc] : factors) {
     EXPECT_NE(FindContextFactor(name), nullptr) << name;
     EXPECT_NE(page.find("| `" + name + "` |"), std::string::npos) << "docs/identifiability.md lacks " << name;
@@ -50,6 +50,15 @@ TEST(ContextFactors, TheHeadingIsTheLandmarksSectorAtTheStartAndItsChangeAtTheEn
   const ContextDesign flat{.heading_sectors = 1};
   EXPECT_EQ(ContextList({"heading", "heading-change"}, flat).Levels(), 1);
   EXPECT_EQ(ContextList({"heading", "heading-change"}, flat).Index(d), 0);
+}
+
+TEST(ContextFactors, PreviousFactorsCountNoneAsTheirFirstValue) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 4, .cells = 10};
+  const core::Observation o;
+  EXPECT_EQ(ContextList({"previous-action"}, design).Levels(), 5);
+  EXPECT_EQ(ContextList({"previous-cell"}, design).Levels(), 11);
+  EXPECT_EQ(ContextList({"previous-action", "previous-cell"}, design).Index({o, o, 1, 1, -1, -1}), 0);
+  EXPECT_EQ(ContextList({"previous-action", "previous-cell"}, design).Index({o, o, 1, 1, 3, 9}), 4 * 11 + 10);
 }
 
 TEST(ContextFactors, TheDefaultIsTheLearnersContext) {
