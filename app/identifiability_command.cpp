@@ -63,8 +63,9 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
   for (const auto& e : r.accuracy_by_age) ages += (ages.empty() ? "" : ", ") + Json(e);
   std::string info;
   for (const auto& e : r.information_by_age) info += (info.empty() ? "" : ", ") + Json(e);
-  std::string change;
+  std::string change, pinned;
   for (double v : r.change_rate) change += (change.empty() ? "" : ", ") + Num(v);
+  for (double v : r.pinned_share) pinned += (pinned.empty() ? "" : ", ") + Num(v);
   const double per_second = r.mutual_information.mean / (r.frames_per_step * c.control_period);
   const Estimate* end = InformationAtPeriodEnd(r);
   return fmt::format(
@@ -73,10 +74,11 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
       "\"mutual_information_nats_per_second\": {}, "
       "\"filter_accuracy_within_period\": {}, \"filter_accuracy_by_steps_since_redraw\": [{}], "
       "\"information_nats_by_steps_since_redraw\": [{}], \"information_nats_at_period_end\": {}, "
-      "\"cell_change_rate_per_step\": [{}], \"settled\": {}}}",
+      "\"cell_change_rate_per_step\": [{}], \"pinned_share\": [{}], \"filter_accuracy_within_period_unpinned\": {}, "
+      "\"settled\": {}}}",
       r.fit_steps, r.fit_groups, r.test_steps, r.test_episodes, kl, Num(r.frames_per_step), Json(r.mutual_information),
-      Num(per_second), Json(r.accuracy), ages, info, end ? Json(*end) : std::string("null"), change,
-      core::Settled(r) ? "true" : "false");
+      Num(per_second), Json(r.accuracy), ages, info, end ? Json(*end) : std::string("null"), change, pinned,
+      Json(r.accuracy_unpinned), core::Settled(r) ? "true" : "false");
 }
 
 // The context factors, "heading x ...".
@@ -149,6 +151,10 @@ void PrintLaws(const bench::ExperimentConfig& config, const bench::Ceiling& c) {
   }
   fmt::print("\n  opponent cell changes per step:");
   for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.change_rate[i]);
+  fmt::print("\n  steps with the opponent pinned (driven, moving < 2 mm):");
+  for (std::size_t i = 0; i < names.size(); ++i) fmt::print("  {} {:.3f}", names[i], r.pinned_share[i]);
+  fmt::print("\n  accuracy on the steps it is not pinned: {:.3f} (SE {:.3f}) over {} control steps",
+             r.accuracy_unpinned.mean, r.accuracy_unpinned.se, r.accuracy_unpinned.steps);
   if (!core::Settled(r)) {
     std::string which;
     for (std::size_t i = 0; i < names.size(); ++i) {

@@ -33,6 +33,10 @@ struct Observation {
   /// Bearing sector of the landmark over camera.heading_sectors sectors: the heading factor of
   /// the state (always 0 with one heading sector, the paper's state).
   int heading = 0;
+  /// Truth about the step that starts here, for diagnostics only: the opponent's behaviour drove
+  /// it (a non-zero commanded velocity) and it moved less than 2 mm across the field's width,
+  /// pressed against a side wall (or the robot): a "moving" opponent that is physically a stop.
+  bool opponent_pinned = false;
 };
 
 /// The planner's state index of an observation (CellLayout::State).

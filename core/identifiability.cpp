@@ -107,6 +107,7 @@ std::vector<Estimate*> Estimates(Identifiability& r) {
   }
   out.push_back(&r.mutual_information);
   out.push_back(&r.accuracy);
+  out.push_back(&r.accuracy_unpinned);
   for (auto& e : r.accuracy_by_age) out.push_back(&e);
   for (auto& e : r.information_by_age) out.push_back(&e);
   return out;
@@ -188,6 +189,7 @@ Identifiability EstimateIdentifiability(std::span<const BehaviourCounts> fit_gro
     if (std::isfinite(e.mean)) e.mean = std::clamp(e.mean, lo, hi);
   };
   clamp(out.accuracy, 0.0, 1.0);
+  clamp(out.accuracy_unpinned, 0.0, 1.0);
   for (auto& e : out.accuracy_by_age) clamp(e, 0.0, 1.0);
   for (auto& e : out.information_by_age) clamp(e, -INFINITY, std::log(static_cast<double>(out.behaviours)));
   return out;
@@ -248,10 +250,11 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   out.test_steps = static_cast<long>(test.size());
   std::vector<std::vector<ClusteredRatio>> kl(static_cast<std::size_t>(B),
                                               std::vector<ClusteredRatio>(static_cast<std::size_t>(B)));
-  ClusteredRatio mi, accuracy;
+  ClusteredRatio mi, accuracy, accuracy_unpinned;
   std::vector<ClusteredRatio> by_age, info_by_age;
   const double log_b = std::log(static_cast<double>(B));
-  std::vector<long> steps_of(static_cast<std::size_t>(B), 0), changes_of(static_cast<std::size_t>(B), 0);
+  std::vector<long> steps_of(static_cast<std::size_t>(B), 0), changes_of(static_cast<std::size_t>(B), 0),
+      pinned_of(static_cast<std::size_t>(B), 0);
   std::vector<double> post(static_cast<std::size_t>(B), 0.0), mix(static_cast<std::size_t>(B));
   int episode = -1, draw = -1;
   long frames = 0;
@@ -278,6 +281,7 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
       for (const double v : post) tied += v >= best - 1e-12, norm += std::exp(v - best);
       const double credit = post[static_cast<std::size_t>(b)] >= best - 1e-12 ? 1.0 / tied : 0.0;
       accuracy.Add(s.episode, credit * s.frames, s.frames);
+      if (!s.pinned) accuracy_unpinned.Add(s.episode, credit * s.frames, s.frames);
       if (static_cast<std::size_t>(s.age) >= by_age.size()) {
         by_age.resize(static_cast<std::size_t>(s.age) + 1);
         info_by_age.resize(static_cast<std::size_t>(s.age) + 1);
@@ -301,6 +305,7 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
     mi.Add(s.episode, own - (top + std::log(sum)));
     ++steps_of[static_cast<std::size_t>(b)];
     changes_of[static_cast<std::size_t>(b)] += s.next_cell != s.cell;
+    pinned_of[static_cast<std::size_t>(b)] += s.pinned;
     frames += s.frames;
   }
   out.frames_per_step = test.empty() ? 1.0 : static_cast<double>(frames) / static_cast<double>(test.size());
@@ -313,6 +318,7 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
   }
   out.mutual_information = mi.Result();
   out.accuracy = accuracy.Result();
+  out.accuracy_unpinned = accuracy_unpinned.Result();
   for (auto& r : by_age) out.accuracy_by_age.push_back(r.Result());
   for (auto& r : info_by_age) out.information_by_age.push_back(r.Result());
   for (int i = 0; i < B; ++i) {
@@ -320,6 +326,8 @@ Identifiability Evaluate(const BehaviourCounts& fit, std::span<const LabelledSte
     out.behaviour_share.push_back(test.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(test.size()));
     out.change_rate.push_back(
         n > 0 ? static_cast<double>(changes_of[static_cast<std::size_t>(i)]) / static_cast<double>(n) : std::nan(""));
+    out.pinned_share.push_back(
+        n > 0 ? static_cast<double>(pinned_of[static_cast<std::size_t>(i)]) / static_cast<double>(n) : std::nan(""));
   }
   return out;
 }

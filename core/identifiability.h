@@ -73,6 +73,7 @@ struct LabelledStep {
   std::int16_t next_cell = 0;  ///< the opponent's cell after the step
   std::int16_t frames = 1;     ///< control steps the step lasted (> 1 when an action is held until the state changes)
   std::int32_t draw = 0;  ///< which behaviour draw of its episode the step lies in (the filter resets at a new one)
+  bool pinned = false;    ///< the opponent was pinned (Observation::opponent_pinned) on every control step of it
 };
 
 /// An estimate with its standard error and the number of steps it rests on.
@@ -106,9 +107,11 @@ struct Identifiability {
   /// far), estimated; unlike summed per-step informations it is a real information about B
   std::vector<Estimate> information_by_age;
   Estimate accuracy;                    ///< filter accuracy over every test step of age < period, per control step
+  Estimate accuracy_unpinned;           ///< the same over the test steps whose opponent was not pinned
   double frames_per_step = 1.0;         ///< mean control steps per test step
   std::vector<double> behaviour_share;  ///< share of test steps under each behaviour
   std::vector<double> change_rate;      ///< share of a behaviour's test steps whose opponent cell changed
+  std::vector<double> pinned_share;     ///< share of a behaviour's test steps whose opponent was pinned
 };
 
 /// Estimates on `test` (ordered by episode, then step) with the laws of the fit counts, merged

@@ -13,6 +13,8 @@
 namespace mmrl::sim {
 namespace {
 
+constexpr double kPinnedMove = 0.002;  // m: a driven opponent that moves less across a step is pinned
+
 // Where the three bodies are after a step: read once for the finite check, the image and the trace.
 BodyPositions Positions(const SoccerWorld& world) {
   const Pose r = world.Robot();
@@ -62,13 +64,17 @@ TrialResult RunFieldTrial(const TrialSpec& spec, core::Agent& agent, std::uint64
     obs.true_behaviour = schedule.At(step, rng);  // drawn once per switch (At(0) above already drew step 0)
     const int action = agent.Act(obs, rng);
     const BehaviourFn behaviour = behaviours[static_cast<std::size_t>(obs.true_behaviour)];
-    bool caught = false;
+    bool caught = false, driven = false;
+    const double opponent_x = world.Opponent().x;
     for (int k = 0; k < spec.episode.substeps && !world.Collided() && !caught; ++k) {
       const Pose r = world.Robot();
       const OpponentView view{world.Opponent(), {r.x, r.y}, world.Ball()};
-      world.Step(actions.Command(action), behaviour(view, spec.opponent.speed), dt);
+      const Vec2 velocity = behaviour(view, spec.opponent.speed);
+      driven = driven || velocity.x != 0.0;
+      world.Step(actions.Command(action), velocity, dt);
       caught = world.BallInCatchZone();
     }
+    obs.opponent_pinned = driven && std::abs(world.Opponent().x - opponent_x) < kPinnedMove;
     result.steps = step + 1;
     const BodyPositions at = Positions(world);
     if (!Finite(at)) {  // a non-finite step never reaches the models or the trace

@@ -227,12 +227,14 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
     age_ = switch_steps_ == INT_MAX ? step_ : step_ % switch_steps_;
     draw_ = switch_steps_ == INT_MAX ? 0 : step_ / switch_steps_;
     frames_ = 0;
+    pinned_ = true;
     valid_ = open_ = true;
   } else if (a != action_) {
     throw std::logic_error("ceiling: the exploring agent changed its action inside a decision");
   }
   ++frames_;
   ++step_;
+  pinned_ = pinned_ && from.opponent_pinned;
   // A decision ends where learning's do (core/decision_clock.h): the ball cell, the opponent cell
   // or the heading sector changes, or the cap passes.
   const bool turned = heading_ > 1 && sim::BearingSector(to.landmark_bearing.Radians(), heading_) !=
@@ -257,6 +259,7 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   s.next_cell = static_cast<std::int16_t>(to.opp_cell);
   s.frames = static_cast<std::int16_t>(frames_);
   s.draw = draw_;
+  s.pinned = pinned_;
   emit(s);
 }
 

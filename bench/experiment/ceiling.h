@@ -105,7 +105,7 @@ class DecisionSegmenter {
  private:
   int heading_, cap_, switch_steps_, terminal_;
   bool decisions_;
-  bool open_ = false, valid_ = true;
+  bool open_ = false, valid_ = true, pinned_ = false;
   core::Observation start_;
   int action_ = 0, age_ = 0, draw_ = 0, frames_ = 0, step_ = 0;
   int previous_action_ = -1, previous_cell_ = -1;  ///< of the decision before the open one (-1: none yet)

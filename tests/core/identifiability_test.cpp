@@ -181,6 +181,37 @@ TEST(TwoCoinAccuracy, KnownValues) {
   EXPECT_THROW(TwoCoinAccuracy(0.5, 3), std::invalid_argument);
 }
 
+// Pinned steps (the opponent driven but not moving) are counted per behaviour, and the filter's
+// accuracy on the others is scored on exactly those. The filter decides a step from the draw's
+// transitions before it: at age 0 a tie (half credit), after that right on every step here (the
+// pinned outcomes, 0 under behaviour 1, come too late to overturn its first 1s).
+TEST(Identifiability, PinnedStepsAreCountedAndLeftOutOfTheUnpinnedAccuracy) {
+  BehaviourCounts fit(2, 1, 1, 2);  // behaviour 0 emits outcome 0, behaviour 1 outcome 1
+  for (int n = 0; n < 1000; ++n) fit.Add(0, 0, 0, 0), fit.Add(1, 0, 0, 1);
+  std::vector<LabelledStep> test;
+  for (int e = 0; e < 40; ++e) {
+    const int b = e % 2;
+    for (int t = 0; t < 4; ++t) {
+      LabelledStep s;
+      s.episode = e;
+      s.behaviour = static_cast<std::int16_t>(b);
+      s.age = static_cast<std::int16_t>(t);
+      s.pinned = b == 1 && t >= 2;  // behaviour 1's late steps pinned: they look like behaviour 0's
+      s.y = static_cast<std::int16_t>(s.pinned ? 0 : b);
+      test.push_back(s);
+    }
+  }
+  const Identifiability r = EstimateIdentifiability(fit, test, 1.0, 100);
+  ASSERT_EQ(r.pinned_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.pinned_share[0], 0.0);
+  EXPECT_DOUBLE_EQ(r.pinned_share[1], 0.5);
+  EXPECT_EQ(r.accuracy.steps, 160);
+  EXPECT_EQ(r.accuracy_unpinned.steps, 120);
+  EXPECT_NEAR(r.accuracy.mean, (40 * 0.5 + 120) / 160.0, 1e-12);
+  // Unpinned: behaviour 0's 80 steps (20 ties) and behaviour 1's first two (20 ties of 40).
+  EXPECT_NEAR(r.accuracy_unpinned.mean, (120 - 0.5 * 40) / 120.0, 1e-12);
+}
+
 TEST(Identifiability, IdenticalBehavioursSitAtChance) {
   Synthetic s = ThreeBehaviours();
   s.laws = {s.laws[0], s.laws[0], s.laws[0]};

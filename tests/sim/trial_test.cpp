@@ -31,6 +31,43 @@ bool SameTrace(const TrialResult& a, const TrialResult& b) {
   return true;
 }
 
+// A driven opponent that stops moving (it reaches a side wall) is marked pinned on exactly the
+// steps it moved less than 2 mm (checked against the trace's positions); a stopped one never is.
+TEST(Trial, ADrivenOpponentThatDoesNotMoveIsPinned) {
+  TrialSpec spec = test::DefaultSpec();
+  spec.opponent.speed = 0.8;  // reaches a wall of the 3 m field within about 4 s (120 steps)
+  spec.episode.max_steps = 300;
+  for (const std::string behaviour : {"left", "stop"}) {
+    spec.opponent.behaviours = {behaviour};
+    long pinned = 0, steps = 0, disagree = 0;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      core::RandomAgent agent(spec.Actions().Size(), 8);
+      std::vector<bool> flags;
+      TrialOptions options;
+      options.record_trace = true;
+      options.on_transition = [&](const core::Observation& from, int, const core::Observation&) {
+        flags.push_back(from.opponent_pinned);
+      };
+      const TrialResult r = RunTrial(spec, agent, seed, options);
+      ASSERT_EQ(flags.size(), r.trace.size());
+      for (std::size_t i = 0; i < flags.size(); ++i) {
+        pinned += flags[i];
+        ++steps;
+        if (i == 0 || behaviour == "stop") continue;  // the trace has positions after each step only
+        const bool still = std::abs(r.trace[i].opp_x - r.trace[i - 1].opp_x) < 0.002;
+        disagree += still != flags[i];
+      }
+    }
+    if (behaviour == "stop") {
+      EXPECT_EQ(pinned, 0) << "a stopped opponent is never pinned";
+    } else {
+      EXPECT_GT(pinned, steps / 10) << "a fast opponent spends a good share of 300 steps at a wall";
+      EXPECT_LT(pinned, steps) << "it moves before it gets there";
+      EXPECT_EQ(disagree, 0) << "pinned is the driven opponent not moving across the step";
+    }
+  }
+}
+
 TEST(Trial, SameSeedReplaysTheSameTrial) {
   const TrialSpec spec = test::DefaultSpec();
   core::RandomAgent agent(spec.Actions().Size());
