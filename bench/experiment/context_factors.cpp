@@ -21,7 +21,7 @@ constexpr ContextFactorRow kFactors[] = {
     {.name = "heading-change",
      .doc = "the landmark's bearing sector at the decision's end: listed after heading, the heading's change "
             "h -> h' (the robot's own turning)",
-     .levels = context::HeadingChangeLevels,
+     .levels = context::HeadingLevels,  // the same sectors, at the decision's end
      .value = context::HeadingChangeValue},
     {.name = "previous-action",
      .doc = "the previous decision's action in the episode (none at its first): the robot's motion lags its "

@@ -10,8 +10,8 @@ namespace mmrl::bench::context {
 int HeadingLevels(const ContextDesign& design);
 int HeadingValue(const DecisionView& decision, const ContextDesign& design);
 
-/// heading_change.cpp: the landmark's bearing sector at the decision's end (after `heading`: h -> h').
-int HeadingChangeLevels(const ContextDesign& design);
+/// heading_change.cpp: the landmark's bearing sector at the decision's end (after `heading`: h -> h');
+/// its levels are the heading's (HeadingLevels).
 int HeadingChangeValue(const DecisionView& decision, const ContextDesign& design);
 
 /// previous.cpp: the previous decision's action (0 at the episode's first, else action + 1).
