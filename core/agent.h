@@ -30,8 +30,8 @@ struct Observation {
   /// Direction (egocentric) of a fixed landmark, the far goal's centre: what the robot's world
   /// heading looks like in its image.
   Direction landmark_bearing;
-  /// Bearing sector of the landmark over camera.heading_sectors sectors: the heading factor of
-  /// the state (always 0 with one heading sector, the paper's state).
+  /// Bearing sector of the landmark over camera.heading_sectors sectors: what the heading context
+  /// factor reads (core/context/heading.cpp; always 0 with one heading sector, the paper's state).
   int heading = 0;
   /// Truth about the step that starts here, for diagnostics only: the opponent's behaviour drove
   /// it (a non-zero commanded velocity) and it moved less than 2 mm across the field's width,
@@ -41,10 +41,12 @@ struct Observation {
 
 /// The planner's state index of an observation (CellLayout::State).
 inline int StateOf(const CellLayout& cells, const Observation& o) {
-  return cells.State(o.ball_cell, o.heading, o.opp_cell);
+  return cells.State(o.ball_cell, cells.ContextValue(o), o.opp_cell);
 }
 /// The opponent model's context of an observation (CellLayout::Context).
-inline int ContextOf(const CellLayout& cells, const Observation& o) { return cells.Context(o.heading, o.opp_cell); }
+inline int ContextOf(const CellLayout& cells, const Observation& o) {
+  return cells.Context(cells.ContextValue(o), o.opp_cell);
+}
 
 /// A policy with per-episode memory. One instance serves one trial at a time (not thread-safe);
 /// `Fresh()` gives an independent instance sharing the immutable learned parts.

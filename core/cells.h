@@ -1,21 +1,30 @@
 // The discrete state space of section 3.1: each object (ball, opponent) is one cell of the
 // omni-directional image, sectors x rings, plus "not seen" and one absorbing terminal cell
-// (ball: caught; opponent: collided). A state is the pair (ball cell, opponent cell); with the
-// heading factor on (camera.heading_sectors H > 1) it is the triple (ball cell, heading sector,
-// opponent cell), the heading sector being the bearing sector of a fixed landmark (the far goal's
-// centre) in the image. H = 1 is the paper's state space, index for index.
+// (ball: caught; opponent: collided). A state is the pair (ball cell, opponent cell); with context
+// factors (core/context.h: the heading sector when camera.heading_sectors > 1) it is the triple
+// (ball cell, context value, opponent cell). Without factors it is the paper's state space, index
+// for index.
 #pragma once
 
-#include <stdexcept>
-#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/context.h"
 
 namespace mmrl::core {
 
-/// Layout of one object's cells: seen cells first, then "not seen", then the terminal cell.
+/// Layout of one object's cells: seen cells first, then "not seen", then the terminal cell; and
+/// the opponent model's context factors, which the planner's state carries between the two.
 struct CellLayout {
-  int sectors = 8;   ///< bearing sectors around the robot, >= 1
-  int rings = 3;     ///< image-radius rings, >= 1
-  int headings = 1;  ///< heading sectors (the landmark's bearing sector), >= 1; 1: no heading factor
+  int sectors = 8;  ///< bearing sectors around the robot, >= 1
+  int rings = 3;    ///< image-radius rings, >= 1
+
+  CellLayout() = default;
+  /// `context`: the opponent model's state factors in order (none: the paper's state).
+  CellLayout(int sectors_, int rings_, std::vector<StateFactor> context = {})
+      : sectors(sectors_), rings(rings_), context_(std::move(context)) {
+    for (const StateFactor& f : context_) levels_ *= f.levels;
+  }
 
   /// Number of cells where the object is seen.
   int Seen() const { return sectors * rings; }
@@ -39,39 +48,47 @@ struct CellLayout {
     return Cell(MirrorSector(cell % sectors), cell / sectors);
   }
 
-  /// The opponent model's contexts: (heading sector, opponent cell) pairs, c = h * Count() + o.
-  /// The opponent model is P(o' | c, a); with H = 1, c = o.
-  int Contexts() const { return headings * Count(); }
-  int Context(int heading, int opp_cell) const { return heading * Count() + opp_cell; }
-  /// States of the planner: ball cells x contexts, s = b * Contexts() + h * Count() + o.
+  /// The opponent model's context factors, in order (core/context.h).
+  const std::vector<StateFactor>& ContextFactors() const { return context_; }
+  /// Values of the context, the product of its factors' levels (1 without factors).
+  int ContextLevels() const { return levels_; }
+  /// The context value of an observation: the mixed-radix number of its factors' levels, the first
+  /// factor the most significant (0 without factors; the heading sector with the heading alone).
+  int ContextValue(const Observation& o) const;
+  /// The level of factor `f` in context value `c`.
+  int FactorLevel(int c, int f) const;
+  /// The context value of the mirror image: every factor's level mirrored.
+  int MirrorContext(int c) const;
+
+  /// The opponent model's contexts: (context value, opponent cell) pairs, x = c * Count() + o.
+  /// The opponent model is P(o' | x, a); without context factors, x = o.
+  int Contexts() const { return levels_ * Count(); }
+  int Context(int context_value, int opp_cell) const { return context_value * Count() + opp_cell; }
+  /// States of the planner: ball cells x contexts, s = b * Contexts() + c * Count() + o.
   int States() const { return Count() * Contexts(); }
-  int State(int ball_cell, int heading, int opp_cell) const {
-    return ball_cell * Contexts() + Context(heading, opp_cell);
+  int State(int ball_cell, int context_value, int opp_cell) const {
+    return ball_cell * Contexts() + Context(context_value, opp_cell);
   }
   /// True when the ball is caught or the opponent touched in state s.
   bool IsTerminalState(int s) const { return s / Contexts() == Terminal() || s % Count() == Terminal(); }
-  /// Heading sector of the mirror image: a landmark on the field's centre line keeps it, so its
-  /// bearing flips sign (the sector map of MirrorSector over `headings` sectors).
-  int MirrorHeading(int h) const { return (headings - h) % headings; }
 
-  /// Throws std::invalid_argument unless sectors, rings and headings are >= 1.
-  void Validate() const {
-    if (sectors < 1 || rings < 1 || headings < 1) {
-      throw std::invalid_argument("CellLayout: sectors, rings and headings must be >= 1, got " +
-                                  std::to_string(sectors) + " x " + std::to_string(rings) + " x " +
-                                  std::to_string(headings));
-    }
-  }
+  /// Throws std::invalid_argument unless sectors and rings are >= 1 and every context factor is
+  /// registered with >= 2 levels.
+  void Validate() const;
+
+ private:
+  std::vector<StateFactor> context_;
+  int levels_ = 1;
 };
 
 /// Joint state index s = b * opponent_cells + o (row-major, as the benchmark MDP format of gen_mdp.py).
 inline int JointState(int ball_cell, int opp_cell, int opponent_cells) { return ball_cell * opponent_cells + opp_cell; }
 
-/// State of the mirror image: both objects' cells and the heading sector mirrored (see
-/// CellLayout::MirrorCell and MirrorHeading).
+/// State of the mirror image: both objects' cells and the context mirrored (see
+/// CellLayout::MirrorCell and MirrorContext).
 inline int MirrorJointState(const CellLayout& cells, int s) {
-  const int n = cells.Count(), c = s % cells.Contexts();
-  return cells.State(cells.MirrorCell(s / cells.Contexts()), cells.MirrorHeading(c / n), cells.MirrorCell(c % n));
+  const int n = cells.Count(), x = s % cells.Contexts();
+  return cells.State(cells.MirrorCell(s / cells.Contexts()), cells.MirrorContext(x / n), cells.MirrorCell(x % n));
 }
 
 }  // namespace mmrl::core

@@ -34,19 +34,24 @@ Experience::Experience(const CellLayout& cells, int actions, const ModuleMap& mo
     : cells_(cells),
       map_(modules),
       ball_(cells.Count(), actions),
-      heading_(cells.headings, actions),
       opponent_(static_cast<std::size_t>(modules.Modules()),
                 TransitionCounts(cells.Contexts(), actions, cells.Count())),
-      entered_(static_cast<std::size_t>(cells.Count()) * static_cast<std::size_t>(cells.Count()), 0) {}
+      entered_(static_cast<std::size_t>(cells.Count()) * static_cast<std::size_t>(cells.Count()), 0) {
+  for (const StateFactor& f : cells.ContextFactors()) context_.emplace_back(f.levels, actions);
+}
 
 void Experience::Add(const Observation& from, int action, const Observation& to) {
   const int K = cells_.Count();
   MMRL_VALIDATE(from.ball_cell >= 0 && from.ball_cell < K && from.opp_cell >= 0 && from.opp_cell < K);
   MMRL_VALIDATE(to.ball_cell >= 0 && to.ball_cell < K && to.opp_cell >= 0 && to.opp_cell < K);
   MMRL_VALIDATE(action >= 0 && action < ball_.Actions());
-  MMRL_VALIDATE(from.heading >= 0 && from.heading < cells_.headings && to.heading >= 0 && to.heading < cells_.headings);
   ball_.Add(from.ball_cell, action, to.ball_cell);
-  heading_.Add(from.heading, action, to.heading);
+  const auto& factors = cells_.ContextFactors();
+  for (std::size_t f = 0; f < factors.size(); ++f) {
+    const int levels = factors[f].levels, l = factors[f].row->value(from, levels), l1 = factors[f].row->value(to, levels);
+    MMRL_VALIDATE(l >= 0 && l < levels && l1 >= 0 && l1 < levels);
+    context_[f].Add(l, action, l1);
+  }
   opponent_[static_cast<std::size_t>(map_.ModuleOf(from.true_behaviour))].Add(ContextOf(cells_, from), action,
                                                                               to.opp_cell);
   ++entered_[static_cast<std::size_t>(JointState(to.ball_cell, to.opp_cell, K))];
@@ -69,16 +74,25 @@ Experience Experience::WithOpponents(const ModuleMap& map, std::vector<Transitio
 void Experience::Merge(const Experience& other) {
   if (other.map_.OfBehaviour() != map_.OfBehaviour() || other.Modules() != Modules())
     throw std::invalid_argument("Experience: module count mismatch");
+  if (other.context_.size() != context_.size()) throw std::invalid_argument("Experience: context factors differ");
   ball_.Merge(other.ball_);
-  heading_.Merge(other.heading_);
+  for (std::size_t f = 0; f < context_.size(); ++f) context_[f].Merge(other.context_[f]);
   for (int m = 0; m < Modules(); ++m) opponent_[m].Merge(other.opponent_[m]);
   for (std::size_t i = 0; i < entered_.size(); ++i) entered_[i] += other.entered_[i];
 }
 
 namespace {
 
-constexpr char kMagic[8] = {'M', 'M', 'R', 'L', 'E', 'X', 'P', '1'};   // no heading factor
-constexpr char kMagic2[8] = {'M', 'M', 'R', 'L', 'E', 'X', 'P', '2'};  // with one
+constexpr char kMagic[8] = {'M', 'M', 'R', 'L', 'E', 'X', 'P', '1'};   // no context factor
+constexpr char kMagic2[8] = {'M', 'M', 'R', 'L', 'E', 'X', 'P', '2'};  // with context factors
+
+// The header's shape words: cells, actions, modules, then each context factor's levels.
+std::vector<std::uint32_t> Shape(const CellLayout& cells, int actions, int modules) {
+  std::vector<std::uint32_t> shape = {static_cast<std::uint32_t>(cells.Count()), static_cast<std::uint32_t>(actions),
+                                      static_cast<std::uint32_t>(modules)};
+  for (const StateFactor& f : cells.ContextFactors()) shape.push_back(static_cast<std::uint32_t>(f.levels));
+  return shape;
+}
 
 template <class T>
 void Put(std::string& out, const std::vector<T>& v) {
@@ -96,15 +110,11 @@ void Take(const std::string& in, std::size_t& at, std::vector<T>& v) {
 }  // namespace
 
 std::string Experience::Serialize() const {
-  const bool headed = cells_.headings > 1;
-  std::string out(headed ? kMagic2 : kMagic, sizeof kMagic);
-  std::vector<std::uint32_t> shape = {static_cast<std::uint32_t>(cells_.Count()),
-                                      static_cast<std::uint32_t>(ball_.Actions()),
-                                      static_cast<std::uint32_t>(Modules())};
-  if (headed) shape.push_back(static_cast<std::uint32_t>(cells_.headings));
-  Put(out, shape);
+  const bool factored = !context_.empty();
+  std::string out(factored ? kMagic2 : kMagic, sizeof kMagic);
+  Put(out, Shape(cells_, ball_.Actions(), Modules()));
   Put(out, ball_.Raw());
-  if (headed) Put(out, heading_.Raw());
+  for (const auto& f : context_) Put(out, f.Raw());
   for (const auto& m : opponent_) Put(out, m.Raw());
   Put(out, entered_);
   return out;
@@ -113,23 +123,22 @@ std::string Experience::Serialize() const {
 Experience Experience::Deserialize(const std::string& bytes, const CellLayout& cells, int actions,
                                    const ModuleMap& modules) {
   Experience e(cells, actions, modules);
-  const bool headed = cells.headings > 1;
-  const char* magic = headed ? kMagic2 : kMagic;
+  const bool factored = !e.context_.empty();
+  const char* magic = factored ? kMagic2 : kMagic;
   if (bytes.size() < sizeof kMagic || bytes.compare(0, sizeof kMagic, magic, sizeof kMagic) != 0) {
-    throw std::invalid_argument(headed ? "Experience::Deserialize: not serialised experience with a heading factor"
-                                       : "Experience::Deserialize: not serialised experience without a heading factor");
+    throw std::invalid_argument(factored ? "Experience::Deserialize: not serialised experience with context factors"
+                                         : "Experience::Deserialize: not serialised experience without context factors");
   }
   std::size_t at = sizeof kMagic;
-  std::vector<std::uint32_t> shape(headed ? 4 : 3);
+  const std::vector<std::uint32_t> expected = Shape(cells, actions, modules.Modules());
+  std::vector<std::uint32_t> shape(expected.size());
   Take(bytes, at, shape);
-  if (shape[0] != static_cast<std::uint32_t>(cells.Count()) || shape[1] != static_cast<std::uint32_t>(actions) ||
-      shape[2] != static_cast<std::uint32_t>(modules.Modules()) ||
-      (headed && shape[3] != static_cast<std::uint32_t>(cells.headings))) {
+  if (shape != expected) {
     throw std::invalid_argument(
-        "Experience::Deserialize: the bytes hold another shape (cells, actions, modules, headings)");
+        "Experience::Deserialize: the bytes hold another shape (cells, actions, modules, context factors' levels)");
   }
   Take(bytes, at, e.ball_.Raw());
-  if (headed) Take(bytes, at, e.heading_.Raw());
+  for (auto& f : e.context_) Take(bytes, at, f.Raw());
   for (auto& m : e.opponent_) Take(bytes, at, m.Raw());
   Take(bytes, at, e.entered_);
   if (at != bytes.size()) throw std::invalid_argument("Experience::Deserialize: trailing bytes");

@@ -1,8 +1,8 @@
 // Stored experience (section 3.1): transition counts of the ball (shared by all modules), of the
-// opponent per module (the module of the behaviour in force, from the ModuleMap), of the heading
-// sector when the layout has a heading factor (shared, like the ball), and how often each
-// (ball cell, opponent cell) pair was entered (shared). The opponent's counts are kept per context
-// (heading sector, opponent cell): n(h, o, a, o'). Only counts are stored: reward values are applied when
+// opponent per module (the module of the behaviour in force, from the ModuleMap), of each context
+// factor of the layout (core/context.h; shared, like the ball), and how often each (ball cell,
+// opponent cell) pair was entered (shared). The opponent's counts are kept per context (context
+// value, opponent cell): n(c, o, a, o'). Only counts are stored: reward values are applied when
 // the models are fitted (forward_model.h), so changing a reward needs no new exploration. Counts
 // are integers, so merging in any order gives the same model; the one-module system pools every
 // module's opponent counts into one.
@@ -19,7 +19,8 @@
 namespace mmrl::core {
 
 /// Counts n(x, a, x') for one object, dense over contexts x actions x cells (a context is a cell,
-/// or for the opponent with a heading factor a (heading, cell) pair).
+/// or for the opponent with context factors a (context value, cell) pair; for a context factor
+/// its levels, contexts = cells).
 class TransitionCounts {
  public:
   /// Square: contexts = cells.
@@ -53,15 +54,15 @@ class Experience {
   /// Records one transition; the opponent part goes to the module of `from.true_behaviour`.
   void Add(const Observation& from, int action, const Observation& to);
   /// This experience with its opponent counts replaced by `opponent` (one table per module of
-  /// `map`, this shape): the ball, heading and entered counts are shared by every module
+  /// `map`, this shape): the ball, context and entered counts are shared by every module
   /// assignment. std::invalid_argument when the shapes differ.
   Experience WithOpponents(const ModuleMap& map, std::vector<TransitionCounts> opponent) const;
   /// Adds another Experience's counts (same shape).
   void Merge(const Experience& other);
 
   const TransitionCounts& Ball() const { return ball_; }
-  /// Heading sector counts n(h, a, h') (1 x A x 1 without a heading factor).
-  const TransitionCounts& Heading() const { return heading_; }
+  /// Counts n(l, a, l') of context factor f's levels (CellLayout::ContextFactors order).
+  const TransitionCounts& Factor(int f) const { return context_[static_cast<std::size_t>(f)]; }
   const TransitionCounts& Opponent(int module) const { return opponent_[module]; }
   /// All modules' opponent counts pooled (the one-module system's experience).
   TransitionCounts PooledOpponent() const;
@@ -73,9 +74,10 @@ class Experience {
   std::uint64_t Transitions() const { return ball_.Total(); }
 
   /// Every count as bytes (a header naming the shape, then the arrays): what a results store
-  /// keeps so a resumed sweep need not explore again. Without a heading factor the bytes are
-  /// those of the first format (MMRLEXP1); with one, MMRLEXP2 adds the heading count to the
-  /// header and the heading counts after the ball's.
+  /// keeps so a resumed sweep need not explore again. Without context factors the bytes are
+  /// those of the first format (MMRLEXP1); with them, MMRLEXP2 adds each factor's levels to the
+  /// header and each factor's counts after the ball's (with the heading alone, the bytes of the
+  /// heading format that came before context lists).
   std::string Serialize() const;
   /// The Experience of `bytes` for this shape; std::invalid_argument when they are not one
   /// (wrong header, shape or length).
@@ -85,7 +87,8 @@ class Experience {
  private:
   CellLayout cells_;
   ModuleMap map_;
-  TransitionCounts ball_, heading_;
+  TransitionCounts ball_;
+  std::vector<TransitionCounts> context_;  ///< one per context factor
   std::vector<TransitionCounts> opponent_;
   std::vector<std::uint64_t> entered_;
 };

@@ -43,6 +43,23 @@ CategoricalModel::CategoricalModel(const TransitionCounts& counts, double prior,
   }
 }
 
+ContextModel::ContextModel(const Experience& experience, double prior) {
+  for (int f = 0; f < static_cast<int>(experience.Cells().ContextFactors().size()); ++f) {
+    factors_.emplace_back(experience.Factor(f), prior);
+    levels_ *= factors_.back().Cells();
+  }
+}
+
+double ContextModel::Prob(int c, int a, int c1) const {
+  double p = 1.0;  // the factors in order, the first the most significant digit, as Law() multiplies
+  int rest = levels_;
+  for (const CategoricalModel& m : factors_) {
+    rest /= m.Cells();
+    p *= m.Prob((c / rest) % m.Cells(), a, (c1 / rest) % m.Cells());
+  }
+  return p;
+}
+
 RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
   model.Validate();
   const CellLayout& cells = e.Cells();
@@ -63,8 +80,8 @@ RewardModel::RewardModel(const Experience& e, const ModelConfig& model) {
 
 namespace {
 
-// The K x K factor of action a over the contexts [first, first + K) (one heading sector's; the
-// heading model's own H x H factor with first = 0).
+// The K x K factor of action a over the contexts [first, first + K) (one context value's; a
+// context factor's own law with first = 0).
 solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
   const int K = m.Cells();
   std::vector<Eigen::Triplet<double>> entries;
@@ -82,28 +99,27 @@ solver::Factor FactorOf(const CategoricalModel& m, int a, int first = 0) {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                   const RewardModel& reward, const CellLayout& cells,
-                                   const CategoricalModel& heading) {
-  const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
-  RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o'), whatever the heading
+solver::FactoredMdp BuildContextMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                    const RewardModel& reward, const CellLayout& cells, const ContextModel& context) {
+  const int K = cells.Count(), C = cells.ContextLevels(), A = ball.Actions(), S = cells.States();
+  RowMatrix r(K, K);  // r(b', o') = reward of entering (b', o'), whatever the context
   for (int s1 = 0; s1 < K * K; ++s1) r(s1 / K, s1 % K) = reward.Of(s1);
   solver::FactoredMdp mdp;
   mdp.nb = mdp.no = K;
-  mdp.nh = H;
+  mdp.nc = C;
   mdp.R = Eigen::MatrixXd::Zero(S, A);
   mdp.terminal.assign(static_cast<std::size_t>(S), 0);
   for (int s = 0; s < S; ++s) mdp.terminal[static_cast<std::size_t>(s)] = cells.IsTerminalState(s) ? 1 : 0;
   for (int a = 0; a < A; ++a) {
     mdp.Pb.push_back(FactorOf(ball, a));
-    mdp.Ph.push_back(FactorOf(heading, a));
+    mdp.Pc.push_back(context.Law(a));
     const RowMatrix pr = mdp.Pb.back() * r;  // sum over b'
-    for (int h = 0; h < H; ++h) {
-      mdp.Po.push_back(FactorOf(opponent, a, cells.Context(h, 0)));
-      const RowMatrix expected = pr * RowMatrix(mdp.Po.back()).transpose();  // the heading's rows sum to 1
+    for (int c = 0; c < C; ++c) {
+      mdp.Po.push_back(FactorOf(opponent, a, cells.Context(c, 0)));
+      const RowMatrix expected = pr * RowMatrix(mdp.Po.back()).transpose();  // the context's rows sum to 1
       for (int b = 0; b < K; ++b) {
         for (int o = 0; o < K; ++o) {
-          const int s = cells.State(b, h, o);
+          const int s = cells.State(b, c, o);
           mdp.R(s, a) = mdp.terminal[static_cast<std::size_t>(s)] ? 0.0 : expected(b, o);
         }
       }
@@ -113,31 +129,31 @@ solver::FactoredMdp BuildHeadedMdp(const CategoricalModel& ball, const Categoric
   return mdp;
 }
 
-// The explicit reference: every joint entry Pb(b'|b,a) Ph(h'|h,a) Po(o'|o,h,a) written out.
-solver::SparseMdp BuildHeadedJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                      const RewardModel& reward, const CellLayout& cells,
-                                      const CategoricalModel& heading) {
-  const int K = cells.Count(), H = cells.headings, A = ball.Actions(), S = cells.States();
+// The explicit reference: every joint entry Pb(b'|b,a) Pc(c'|c,a) Po(o'|o,c,a) written out.
+solver::SparseMdp BuildContextJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
+                                       const RewardModel& reward, const CellLayout& cells,
+                                       const ContextModel& context) {
+  const int K = cells.Count(), C = cells.ContextLevels(), A = ball.Actions(), S = cells.States();
   solver::SparseMdp mdp;
   mdp.R = Eigen::MatrixXd::Zero(S, A);
   mdp.terminal.assign(static_cast<std::size_t>(S), 0);
   for (int s = 0; s < S; ++s) mdp.terminal[static_cast<std::size_t>(s)] = cells.IsTerminalState(s) ? 1 : 0;
   for (int a = 0; a < A; ++a) {
-    solver::RowBuilder rows(S, static_cast<long>(S) * K * K * H);
+    solver::RowBuilder rows(S, static_cast<long>(S) * K * K * C);
     for (int s = 0; s < S; ++s) {
       if (mdp.terminal[static_cast<std::size_t>(s)]) {
         rows.Add(s, 1.0);
         rows.NextRow();
         continue;
       }
-      const int b = s / cells.Contexts(), c = s % cells.Contexts(), h = c / K;
+      const int b = s / cells.Contexts(), x = s % cells.Contexts(), c = x / K;
       double r = 0.0;
       for (int b1 = 0; b1 < K; ++b1) {
-        for (int h1 = 0; h1 < H; ++h1) {
+        for (int c1 = 0; c1 < C; ++c1) {
           for (int o1 = 0; o1 < K; ++o1) {
-            const double p = ball.Prob(b, a, b1) * heading.Prob(h, a, h1) * opponent.Prob(c, a, o1);
+            const double p = ball.Prob(b, a, b1) * context.Prob(c, a, c1) * opponent.Prob(x, a, o1);
             if (p == 0.0) continue;
-            rows.Add(cells.State(b1, h1, o1), p);
+            rows.Add(cells.State(b1, c1, o1), p);
             r += p * reward.Of(b1 * K + o1);
           }
         }
@@ -151,24 +167,50 @@ solver::SparseMdp BuildHeadedJointMdp(const CategoricalModel& ball, const Catego
 }
 
 void CheckModels(const char* who, const CategoricalModel& ball, const CategoricalModel& opponent,
-                 const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
-  const int K = cells.Count(), H = cells.headings, A = ball.Actions();
-  const bool headed = H > 1;
+                 const RewardModel& reward, const CellLayout& cells, const ContextModel* context) {
+  const int K = cells.Count(), A = ball.Actions();
+  const bool factored = !cells.ContextFactors().empty();
+  bool context_fits = !factored || (context && context->Factors() == static_cast<int>(cells.ContextFactors().size()));
+  for (int f = 0; context_fits && factored && f < context->Factors(); ++f) {
+    const CategoricalModel& m = context->Factor(f);
+    const int levels = cells.ContextFactors()[static_cast<std::size_t>(f)].levels;
+    context_fits = m.Actions() == A && m.Cells() == levels && m.Contexts() == levels;
+  }
   if (opponent.Actions() != A || ball.Cells() != K || ball.Contexts() != K || opponent.Cells() != K ||
-      opponent.Contexts() != cells.Contexts() || reward.States() != K * K ||
-      (headed && (!heading || heading->Actions() != A || heading->Cells() != H || heading->Contexts() != H))) {
+      opponent.Contexts() != cells.Contexts() || reward.States() != K * K || !context_fits) {
     throw std::invalid_argument(std::string(who) + ": models do not share one cell layout and action set" +
-                                (headed && !heading ? " (a heading factor needs the heading model)" : ""));
+                                (factored && !context ? " (context factors need the context model)" : ""));
   }
 }
 
 }  // namespace
 
+solver::Factor ContextModel::Law(int a) const {
+  if (factors_.empty()) throw std::invalid_argument("ContextModel::Law: no context factors");
+  if (factors_.size() == 1) return FactorOf(factors_[0], a);
+  RowMatrix law = RowMatrix::Ones(1, 1);
+  for (const CategoricalModel& m : factors_) {  // kron(law, P_f,a): the new factor the least significant
+    const int n = static_cast<int>(law.rows()), L = m.Cells();
+    RowMatrix next(n * L, n * L);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        for (int l = 0; l < L; ++l) {
+          for (int l1 = 0; l1 < L; ++l1) next(i * L + l, j * L + l1) = law(i, j) * m.Prob(l, a, l1);
+        }
+      }
+    }
+    law = std::move(next);
+  }
+  solver::Factor f = law.sparseView(0.0, 0.0);  // keeps every non-zero entry
+  f.makeCompressed();
+  return f;
+}
+
 solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
                                      const RewardModel& reward, const CellLayout& cells,
-                                     const CategoricalModel* heading) {
-  CheckModels("BuildFactoredMdp", ball, opponent, reward, cells, heading);
-  if (cells.headings > 1) return BuildHeadedMdp(ball, opponent, reward, cells, *heading);
+                                     const ContextModel* context) {
+  CheckModels("BuildFactoredMdp", ball, opponent, reward, cells, context);
+  if (!cells.ContextFactors().empty()) return BuildContextMdp(ball, opponent, reward, cells, *context);
   const int K = cells.Count();
   const int S = K * K;
   const int A = ball.Actions();
@@ -191,9 +233,9 @@ solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const Categor
 }
 
 solver::SparseMdp BuildJointMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                const RewardModel& reward, const CellLayout& cells, const CategoricalModel* heading) {
-  CheckModels("BuildJointMdp", ball, opponent, reward, cells, heading);
-  if (cells.headings > 1) return BuildHeadedJointMdp(ball, opponent, reward, cells, *heading);
+                                const RewardModel& reward, const CellLayout& cells, const ContextModel* context) {
+  CheckModels("BuildJointMdp", ball, opponent, reward, cells, context);
+  if (!cells.ContextFactors().empty()) return BuildContextJointMdp(ball, opponent, reward, cells, *context);
   const int K = cells.Count();
   const int S = K * K;
   const int A = ball.Actions();

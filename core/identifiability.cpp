@@ -65,7 +65,7 @@ BehaviourCounts::BehaviourCounts(int behaviours, int contexts, int actions, int 
 
 BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
   const int K = experience.Cells().Count();
-  const int H = experience.Cells().headings;
+  const int H = experience.Cells().ContextLevels();
   const int A = experience.Ball().Actions();
   BehaviourCounts out(experience.Modules(), K * H, A, K);
   for (int m = 0; m < experience.Modules(); ++m) {
@@ -73,7 +73,7 @@ BehaviourCounts BehaviourCounts::FromExperience(const Experience& experience) {
     for (int h = 0; h < H; ++h) {
       for (int o = 0; o < K; ++o) {
         const int c = experience.Cells().Context(h, o),
-                  x = o * H + h;  // the ceiling's context order: cell, then heading
+                  x = o * H + h;  // the ceiling's context order: cell, then the context value
         for (int a = 0; a < A; ++a) {
           for (int y = 0; y < K; ++y) out.n_[out.Index(m, x, a, y)] = n.At(c, a, y);
         }

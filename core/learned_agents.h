@@ -48,9 +48,9 @@ struct LearnedSystem {
   std::vector<PlannedModule> modules;            ///< index = module index of `map`
   PlannedModule pooled;                          ///< the one-module system
   std::shared_ptr<const CategoricalModel> ball;  ///< the shared ball model (gate.signal: joint)
-  /// The shared heading model P(h'|h,a) (1 x A x 1 without a heading factor). Shared by every
-  /// module, like the ball's, so no gate signal includes it.
-  std::shared_ptr<const CategoricalModel> heading;
+  /// The shared law of the opponent model's context factors (core/context.h; none without
+  /// factors). Shared by every module, like the ball's, so no gate signal includes it.
+  std::shared_ptr<const ContextModel> context;
   GateContext gate_context;  ///< the task's switching structure, for gates that use it (filter)
   /// > 0: the modules were planned for decisions at state changes (a semi-MDP of holds): agents
   /// choose a new action when the state changes or after this many steps of holding; 0: off

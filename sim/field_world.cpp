@@ -29,7 +29,7 @@ core::Observation Observe(const BodyPositions& p, const OmniCamera& camera, cons
   const ImagePoint opp = camera.See(at, p.opp_x, p.opp_y);
   const core::Direction to_landmark = OmniCamera::Toward(at, landmark.x, landmark.y);  // its bearing only
   return {ball.cell,      opp.cell,    behaviour,
-          ball.direction, to_landmark, camera.Layout().headings > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
+          ball.direction, to_landmark, headings.Sectors() > 1 ? headings.Of(to_landmark.x, to_landmark.y) : 0};
 }
 
 bool Finite(const BodyPositions& p) {
@@ -50,7 +50,7 @@ TrialResult RunFieldTrial(const TrialSpec& spec, core::Agent& agent, std::uint64
   SoccerWorld world(spec, *spawn);
   const OmniCamera camera(spec.camera);
   const core::CellLayout& cells = camera.Layout();
-  const SectorFinder headings(cells.headings);
+  const SectorFinder headings(spec.camera.heading_sectors);
   const core::ActionSet actions = spec.Actions();
   BehaviourSchedule schedule(static_cast<int>(spec.opponent.behaviours.size()), spec.SwitchSteps());
   std::vector<BehaviourFn> behaviours;

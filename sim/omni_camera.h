@@ -36,6 +36,7 @@ class SectorFinder {
   /// `sectors` >= 1.
   explicit SectorFinder(int sectors);
   int Of(double x, double y) const;
+  int Sectors() const { return sectors_; }
 
  private:
   int sectors_;

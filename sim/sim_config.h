@@ -137,7 +137,9 @@ struct CameraConfig {
   int heading_sectors = 1;  ///< bearing sectors of the far goal's centre, a third state factor; 1: none (the paper)
 
   /// The cell layout this camera produces.
-  core::CellLayout Layout() const { return {sectors, static_cast<int>(ring_edges.size()), heading_sectors}; }
+  core::CellLayout Layout() const {
+    return {sectors, static_cast<int>(ring_edges.size()), core::HeadingContext(heading_sectors)};
+  }
 
   template <class S, class V>
   static void Fields(S& s, V& v) {

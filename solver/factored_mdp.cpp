@@ -29,31 +29,31 @@ void CheckFactor(const Factor& f, int n, const char* name, int a) {
 void FactoredMdp::Densify(double min_density) {
   Pb_dense.clear();
   Po_dense.clear();
-  Ph_dense.clear();
+  Pc_dense.clear();
   const double full =
-      static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nh) * no * no);
-  if (Actions() == 0 || (nh == 1 && static_cast<double>(NonZeros()) < min_density * full)) return;
+      static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nc) * no * no);
+  if (Actions() == 0 || (nc == 1 && static_cast<double>(NonZeros()) < min_density * full)) return;
   for (const Factor& f : Pb) Pb_dense.emplace_back(f);
   for (const Factor& f : Po) Po_dense.emplace_back(f);
-  if (nh > 1) {
-    for (const Factor& f : Ph) Ph_dense.emplace_back(f);
+  if (nc > 1) {
+    for (const Factor& f : Pc) Pc_dense.emplace_back(f);
   }
 }
 
 long FactoredMdp::NonZeros() const {
   long n = 0;
-  for (const auto* factors : {&Pb, &Po, &Ph}) {
+  for (const auto* factors : {&Pb, &Po, &Pc}) {
     for (const Factor& f : *factors) n += f.nonZeros();
   }
   return n;
 }
 
 double FactoredMdp::FlopsPerSweep() const {
-  const double A = Actions(), S = States(), b = nb, h = nh, o = no;
+  const double A = Actions(), S = States(), b = nb, h = nc, o = no;
   const double backup = 2.0 * S * A;
-  if (!Pb_dense.empty()) {  // T = Pb W (nb x nb times nb x h o), [Ph per ball row], U_h = T_h Po_h^T
-    const double heading = nh > 1 ? 2.0 * b * h * h * o : 0.0;
-    return A * (2.0 * b * b * h * o + heading + 2.0 * b * h * o * o) + backup;
+  if (!Pb_dense.empty()) {  // T = Pb W (nb x nb times nb x h o), [Pc per ball row], U_h = T_h Po_h^T
+    const double context = nc > 1 ? 2.0 * b * h * h * o : 0.0;
+    return A * (2.0 * b * b * h * o + context + 2.0 * b * h * o * o) + backup;
   }
   double pb = 0, po = 0;
   for (const Factor& f : Pb) pb += static_cast<double>(f.nonZeros());
@@ -62,15 +62,15 @@ double FactoredMdp::FlopsPerSweep() const {
 }
 
 void FactoredMdp::Validate() const {
-  if (nb < 1 || no < 1 || nh < 1) throw std::invalid_argument("FactoredMdp: nb, no and nh must be >= 1");
-  if (Pb.empty() || Po.size() != Pb.size() * static_cast<std::size_t>(nh)) {
-    throw std::invalid_argument("FactoredMdp: one Pb per action and one Po per (action, heading), at least one action");
+  if (nb < 1 || no < 1 || nc < 1) throw std::invalid_argument("FactoredMdp: nb, no and nc must be >= 1");
+  if (Pb.empty() || Po.size() != Pb.size() * static_cast<std::size_t>(nc)) {
+    throw std::invalid_argument("FactoredMdp: one Pb per action and one Po per (action, context), at least one action");
   }
-  if (Ph.size() != (nh > 1 ? Pb.size() : 0)) {
-    throw std::invalid_argument("FactoredMdp: one Ph per action with a heading factor (nh > 1), none without");
+  if (Pc.size() != (nc > 1 ? Pb.size() : 0)) {
+    throw std::invalid_argument("FactoredMdp: one Pc per action with a context factor (nc > 1), none without");
   }
-  if (nh > 1 && (Pb_dense.size() != Pb.size() || Po_dense.size() != Po.size() || Ph_dense.size() != Ph.size())) {
-    throw std::invalid_argument("FactoredMdp: a heading factor needs the dense copies (call Densify())");
+  if (nc > 1 && (Pb_dense.size() != Pb.size() || Po_dense.size() != Po.size() || Pc_dense.size() != Pc.size())) {
+    throw std::invalid_argument("FactoredMdp: a context factor needs the dense copies (call Densify())");
   }
   if (R.rows() != States() || R.cols() != Actions()) {
     throw std::invalid_argument("FactoredMdp: R must be S x A = " + std::to_string(States()) + " x " +
@@ -82,9 +82,9 @@ void FactoredMdp::Validate() const {
   for (int a = 0; a < Actions(); ++a) {
     CheckFactor(Pb[a], nb, "Pb", a);
     if (!Pb[a].isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
-    if (nh > 1) CheckFactor(Ph[a], nh, "Ph", a);
-    for (int h = 0; h < nh; ++h) {
-      CheckFactor(OpponentFactor(a, h), no, "Po", a * nh + h);
+    if (nc > 1) CheckFactor(Pc[a], nc, "Pc", a);
+    for (int h = 0; h < nc; ++h) {
+      CheckFactor(OpponentFactor(a, h), no, "Po", a * nc + h);
       if (!OpponentFactor(a, h).isCompressed()) throw std::invalid_argument("FactoredMdp: factors must be compressed");
     }
   }
@@ -216,12 +216,12 @@ int RowsPerBlock(int nb, int no) {
   return std::max(1, (nb + blocks - 1) / blocks);
 }
 
-// With a heading factor a block's products are matrix-matrix only with several ball rows: one
-// row makes every product a matrix-vector product that re-reads all H opponent factors (A H K^2
+// With a context factor a block's products are matrix-matrix only with several ball rows: one
+// row makes every product a matrix-vector product that re-reads all C opponent factors (A C K^2
 // numbers, megabytes) per ball row. 16 rows of 8 x 130 states keep a block's scratch ~0.4 MB.
-constexpr int kStatesPerHeadedBlock = 16384;
-int RowsPerBlock(int nb, int nh, int no) {
-  return nh == 1 ? RowsPerBlock(nb, no) : std::max(1, kStatesPerHeadedBlock / std::max(1, nh * no));
+constexpr int kStatesPerContextBlock = 16384;
+int RowsPerBlock(int nb, int nc, int no) {
+  return nc == 1 ? RowsPerBlock(nb, no) : std::max(1, kStatesPerContextBlock / std::max(1, nc * no));
 }
 
 }  // namespace
@@ -234,7 +234,7 @@ bool UsingAvx2() {
 }
 
 int FactoredMdp::SweepBlocks() const {
-  const int rows = RowsPerBlock(nb, nh, no);
+  const int rows = RowsPerBlock(nb, nc, no);
   return (nb + rows - 1) / rows;
 }
 
@@ -242,24 +242,24 @@ namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// The three-factor backup of ball rows [b0, b1) for action a into u ((b1 - b0) x nh no, row-major).
-void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, std::vector<double>& t,
+// The three-factor backup of ball rows [b0, b1) for action a into u ((b1 - b0) x nc no, row-major).
+void ContextBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, std::vector<double>& t,
                   std::vector<double>& t2, double* u) {
-  const int rows = b1 - b0, width = m.nh * m.no;
+  const int rows = b1 - b0, width = m.nc * m.no;
   const Eigen::Map<const RowMatrix> W(v, m.nb, width);
   Eigen::Map<RowMatrix> T(t.data(), rows, width);
   T.noalias() = m.Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, rows) * W;  // over b'
-  const RowMatrix& ph = m.Ph_dense[static_cast<std::size_t>(a)];
-  for (int r = 0; r < rows; ++r) {  // over h', one ball row at a time
-    const Eigen::Map<const RowMatrix> Tb(t.data() + static_cast<std::ptrdiff_t>(r) * width, m.nh, m.no);
-    Eigen::Map<RowMatrix>(t2.data() + static_cast<std::ptrdiff_t>(r) * width, m.nh, m.no).noalias() = ph * Tb;
+  const RowMatrix& pc = m.Pc_dense[static_cast<std::size_t>(a)];
+  for (int r = 0; r < rows; ++r) {  // over c', one ball row at a time
+    const Eigen::Map<const RowMatrix> Tb(t.data() + static_cast<std::ptrdiff_t>(r) * width, m.nc, m.no);
+    Eigen::Map<RowMatrix>(t2.data() + static_cast<std::ptrdiff_t>(r) * width, m.nc, m.no).noalias() = pc * Tb;
   }
   using Strided = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
-  for (int h = 0; h < m.nh; ++h) {  // over o', with the opponent's law seen from h
+  for (int h = 0; h < m.nc; ++h) {  // over o', with the opponent's law seen in c
     const Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>> T2h(t2.data() + static_cast<std::ptrdiff_t>(h) * m.no,
                                                                    rows, m.no, Eigen::OuterStride<>(width));
     Strided Uh(u + static_cast<std::ptrdiff_t>(h) * m.no, rows, m.no, Eigen::OuterStride<>(width));
-    Uh.noalias() = T2h * m.Po_dense[static_cast<std::size_t>(a) * m.nh + h].transpose();
+    Uh.noalias() = T2h * m.Po_dense[static_cast<std::size_t>(a) * m.nc + h].transpose();
   }
 }
 
@@ -267,10 +267,10 @@ void HeadingBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, 
 
 double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd& V, Eigen::MatrixXd& Q,
                                Eigen::VectorXd& next) const {
-  const int rows = RowsPerBlock(nb, nh, no);
+  const int rows = RowsPerBlock(nb, nc, no);
   const int b0 = block * rows, b1 = std::min(nb, b0 + rows);
-  const int s0 = b0 * nh * no, s1 = b1 * nh * no;
-  if (nh > 1) {
+  const int s0 = b0 * nc * no, s1 = b1 * nc * no;
+  if (nc > 1) {
     thread_local std::vector<double> t, t2, u;  // scratch of this task's thread
     thread_local std::vector<int> dead;
     t.resize(static_cast<std::size_t>(s1 - s0));
@@ -278,7 +278,7 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
     u.resize(static_cast<std::size_t>(s1 - s0));
     TerminalOffsets(terminal.data() + s0, s1 - s0, dead);
     for (int a = 0; a < Actions(); ++a) {
-      HeadingBlock(*this, a, b0, b1, V.data(), t, t2, u.data());
+      ContextBlock(*this, a, b0, b1, V.data(), t, t2, u.data());
       BackupColumn(&Q(s0, a), &R(s0, a), u.data(), dead, s1 - s0, discount);
     }
     held.Apply(s0, s1, discount, V, terminal.data(), Q);
@@ -310,10 +310,10 @@ Eigen::MatrixXd FactoredMdp::StayProbabilities() const {
   for (int a = 0; a < Actions(); ++a) {
     const Factor& pb = Pb[static_cast<std::size_t>(a)];
     for (int b = 0; b < nb; ++b) {
-      for (int h = 0; h < nh; ++h) {
-        const double qbh = pb.coeff(b, b) * (nh > 1 ? Ph[static_cast<std::size_t>(a)].coeff(h, h) : 1.0);
+      for (int h = 0; h < nc; ++h) {
+        const double qbh = pb.coeff(b, b) * (nc > 1 ? Pc[static_cast<std::size_t>(a)].coeff(h, h) : 1.0);
         const Factor& po = OpponentFactor(a, h);
-        for (int o = 0; o < no; ++o) q((b * nh + h) * no + o, a) = qbh * po.coeff(o, o);
+        for (int o = 0; o < no; ++o) q((b * nc + h) * no + o, a) = qbh * po.coeff(o, o);
       }
     }
   }
@@ -321,15 +321,15 @@ Eigen::MatrixXd FactoredMdp::StayProbabilities() const {
 }
 
 void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row) {
-  if (mdp.nh > 1) {
-    const int nho = mdp.nh * mdp.no;
-    const int b = s / nho, h = (s / mdp.no) % mdp.nh, o = s % mdp.no;
-    const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &ph = mdp.Ph[static_cast<std::size_t>(a)];
+  if (mdp.nc > 1) {
+    const int nho = mdp.nc * mdp.no;
+    const int b = s / nho, h = (s / mdp.no) % mdp.nc, o = s % mdp.no;
+    const Factor &pb = mdp.Pb[static_cast<std::size_t>(a)], &ph = mdp.Pc[static_cast<std::size_t>(a)];
     const Factor& po = mdp.OpponentFactor(a, h);
     for (Factor::InnerIterator ib(pb, b); ib; ++ib) {
       for (Factor::InnerIterator ih(ph, h); ih; ++ih) {
         const double p = ib.value() * ih.value();
-        const int base = (static_cast<int>(ib.col()) * mdp.nh + static_cast<int>(ih.col())) * mdp.no;
+        const int base = (static_cast<int>(ib.col()) * mdp.nc + static_cast<int>(ih.col())) * mdp.no;
         for (Factor::InnerIterator io(po, o); io; ++io)
           row.emplace_back(base + static_cast<int>(io.col()), p * io.value());
       }
@@ -349,9 +349,9 @@ SparseMdp ToExplicit(const FactoredMdp& mdp) {
   SparseMdp out;
   std::vector<std::pair<int, double>> row;
   for (int a = 0; a < mdp.Actions(); ++a) {
-    long po = 0;  // entries of the opponent factors of action a, over the headings
-    for (int h = 0; h < mdp.nh; ++h) po += mdp.OpponentFactor(a, h).nonZeros();
-    const long ph = mdp.nh > 1 ? mdp.Ph[static_cast<std::size_t>(a)].nonZeros() / mdp.nh : 1;  // per heading row
+    long po = 0;  // entries of the opponent factors of action a, over the contexts
+    for (int h = 0; h < mdp.nc; ++h) po += mdp.OpponentFactor(a, h).nonZeros();
+    const long ph = mdp.nc > 1 ? mdp.Pc[static_cast<std::size_t>(a)].nonZeros() / mdp.nc : 1;  // per context row
     RowBuilder rows(mdp.States(), static_cast<long>(mdp.Pb[a].nonZeros()) * po * std::max(1L, ph));
     for (int s = 0; s < mdp.States(); ++s) {
       row.clear();

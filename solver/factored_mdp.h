@@ -7,11 +7,12 @@
 // O(A K^2) numbers instead of O(A K^4). Terminal states have V = 0 and Q = 0 (never updated), as
 // in the explicit form; the factors themselves need not know about terminals.
 //
-// A third factor (the heading sector h, nh > 1) joins the opponent's side: s = (b * nh + h) * no + o,
-//   P_a((b, h, o), (b', h', o')) = Pb_a(b, b') * Ph_a(h, h') * Po_{a,h}(o, o'),
-// the opponent's law depending on the heading it is seen from. With V as nb x (nh no),
-// T = Pb_a V, then per ball row T_b <- Ph_a T_b (nh x no), then per h U_h = T_h Po_{a,h}^T: still
-// never the joint matrix, A nh (2 nb no^2 + nb no nh) multiply-adds per sweep (dense factors).
+// A third factor (the opponent model's context c, nc > 1 values: core/context.h; the heading
+// sector is the first) joins the opponent's side: s = (b * nc + c) * no + o,
+//   P_a((b, c, o), (b', c', o')) = Pb_a(b, b') * Pc_a(c, c') * Po_{a,c}(o, o'),
+// the opponent's law depending on the context it is seen in. With V as nb x (nc no),
+// T = Pb_a V, then per ball row T_b <- Pc_a T_b (nc x no), then per c U_c = T_c Po_{a,c}^T: still
+// never the joint matrix, A nc (2 nb no^2 + nb no nc) multiply-adds per sweep (dense factors).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,28 +28,28 @@ namespace mmrl::solver {
 /// Row-major sparse factor (rows sum to 1).
 using Factor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-/// A factored MDP: Pb[a] (nb x nb), Po[a * nh + h] (no x no), Ph[a] (nh x nh, only when nh > 1),
+/// A factored MDP: Pb[a] (nb x nb), Po[a * nc + h] (no x no), Pc[a] (nc x nc, only when nc > 1),
 /// expected rewards, terminal mask.
 struct FactoredMdp {
   int nb = 0, no = 0;                   ///< cells of the ball and opponent factors
-  int nh = 1;                           ///< heading sectors; 1: two factors (Ph empty)
-  std::vector<Factor> Pb, Po, Ph;       ///< row-stochastic; Pb and Ph per action, Po per (action, heading)
+  int nc = 1;                           ///< context values; 1: two factors (Pc empty)
+  std::vector<Factor> Pb, Po, Pc;       ///< row-stochastic; Pb and Pc per action, Po per (action, context)
   Eigen::MatrixXd R;                    ///< S x A expected reward of taking a in s
   std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
   /// Dense copies of the factors (row-major), filled by Densify(): when the factors are mostly
   /// full (a Dirichlet prior makes the learned ones full), blocked dense products beat the
   /// sparse walk's gathers. Empty: the sparse kernel runs.
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, Po_dense, Ph_dense;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, Po_dense, Pc_dense;
   /// Decisions at state changes (held_actions.h); inactive: the per-step MDP.
   HeldActions held;
 
   /// Fills the dense copies when at least `min_density` of the factors' entries are stored, and
-  /// always with a heading factor (its sweep is dense only).
+  /// always with a context factor (its sweep is dense only).
   void Densify(double min_density = 0.5);
 
-  /// The opponent factor of action a seen from heading sector h.
-  const Factor& OpponentFactor(int a, int h) const { return Po[static_cast<std::size_t>(a) * nh + h]; }
-  int States() const { return nb * nh * no; }
+  /// The opponent factor of action a seen in context c.
+  const Factor& OpponentFactor(int a, int c) const { return Po[static_cast<std::size_t>(a) * nc + c]; }
+  int States() const { return nb * nc * no; }
   int Actions() const { return static_cast<int>(Pb.size()); }
   /// Entries of the factors over all actions.
   long NonZeros() const;
@@ -71,8 +72,8 @@ struct FactoredMdp {
                     Eigen::VectorXd& next) const;
 };
 
-/// Appends the entries (s', p) of joint row s of action a (kron(Pb_a, Po_a), or with a heading
-/// factor Pb_a(b, b') Ph_a(h, h') Po_{a,h}(o, o')), columns increasing.
+/// Appends the entries (s', p) of joint row s of action a (kron(Pb_a, Po_a), or with a context
+/// factor Pb_a(b, b') Pc_a(c, c') Po_{a,c}(o, o')), columns increasing.
 void KroneckerRow(const FactoredMdp& mdp, int a, int s, std::vector<std::pair<int, double>>& row);
 
 /// The same model with every joint matrix written out (explicit form).

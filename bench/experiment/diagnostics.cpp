@@ -41,7 +41,11 @@ records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, co
         d.entropy_sum += b.gate_entropy;
         ++d.entropy_steps;
       }
-      const int s = system.cells.State(b.ball_cell, b.heading, b.opp_cell);
+      core::Observation seen;  // what the brief keeps of the step's observation
+      seen.ball_cell = b.ball_cell;
+      seen.opp_cell = b.opp_cell;
+      seen.heading = b.heading;
+      const int s = core::StateOf(system.cells, seen);
       bool all_same = true;
       for (int m = 0; m < M; ++m) {
         greedy[static_cast<std::size_t>(m)] = solver::GreedyAction(system.modules[static_cast<std::size_t>(m)].Q, s);

@@ -81,16 +81,16 @@ solver::FactoredMdp ModuleModel(const core::Experience& experience, const Experi
                                 const std::string& module) {
   const core::CellLayout& cells = experience.Cells();
   const core::CategoricalModel ball(experience.Ball(), cells, config.model.prior);
-  const core::CategoricalModel heading(experience.Heading(), config.model.prior);
+  const core::ContextModel context(experience, config.model.prior);
   const core::RewardModel reward(experience, config.model);
   if (module == "pooled") {
     return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.PooledOpponent(), cells, config.model.prior),
-                                  reward, cells, &heading);
+                                  reward, cells, &context);
   }
   for (int m = 0; m < experience.Modules(); ++m) {
     if (experience.Map().Name(m) == module) {
       return core::BuildFactoredMdp(ball, core::CategoricalModel(experience.Opponent(m), cells, config.model.prior),
-                                    reward, cells, &heading);
+                                    reward, cells, &context);
     }
   }
   std::string names = "pooled";
@@ -111,8 +111,8 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
   system->max_hold = config.Decisions().max_hold;
   const auto ball = std::make_shared<const core::CategoricalModel>(experience.Ball(), cells, config.model.prior);
   system->ball = ball;
-  const auto heading = std::make_shared<const core::CategoricalModel>(experience.Heading(), config.model.prior);
-  system->heading = heading;
+  const auto context = std::make_shared<const core::ContextModel>(experience, config.model.prior);
+  system->context = context;
   const core::RewardModel reward(experience, config.model);
 
   const int M = experience.Modules();
@@ -134,12 +134,12 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     long nonzeros = 0, states = 0;
     solver::ValueIterationResult vi;
     if (ModelFormNamed(config.planner.form).joint) {
-      solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, heading.get());
+      solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, context.get());
       nonzeros = mdp.NonZeros();
       states = mdp.States();
       vi = Solve(mdp, config);
     } else {
-      solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, heading.get());
+      solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, context.get());
       nonzeros = mdp.NonZeros();
       states = mdp.States();
       vi = Solve(mdp, config);

@@ -31,7 +31,7 @@ StageMemory EstimateMemory(const ExperimentConfig& config, const Machine& machin
   const std::uint64_t A =
       static_cast<std::uint64_t>(config.spec.robot.wheel_levels.size() * config.spec.robot.wheel_levels.size());
   const std::uint64_t M = config.spec.opponent.behaviours.size();
-  const std::uint64_t H = static_cast<std::uint64_t>(config.spec.camera.Layout().headings);
+  const std::uint64_t H = static_cast<std::uint64_t>(config.spec.camera.Layout().ContextLevels());
   const std::uint64_t S = K * K * H;
   StageMemory m;
   // Ball, heading and per-module opponent counts (uint32) plus entered-pair counts (uint64), per block.

@@ -37,15 +37,15 @@ solver::FactoredMdp RandomMdp(int headings, std::uint64_t seed, int cells = kCel
   core::Rng rng(seed);
   solver::FactoredMdp m;
   m.nb = m.no = cells;
-  m.nh = headings;
+  m.nc = headings;
   for (int a = 0; a < kActions; ++a) {
     m.Pb.push_back(RandomStochastic(cells, rng));
     for (int h = 0; h < headings; ++h) m.Po.push_back(RandomStochastic(cells, rng));
-    if (headings > 1) m.Ph.push_back(RandomStochastic(headings, rng));
+    if (headings > 1) m.Pc.push_back(RandomStochastic(headings, rng));
   }
   for (auto& f : m.Pb) f.makeCompressed();
   for (auto& f : m.Po) f.makeCompressed();
-  for (auto& f : m.Ph) f.makeCompressed();
+  for (auto& f : m.Pc) f.makeCompressed();
   m.R = Eigen::MatrixXd::Random(m.States(), kActions) * 0.01;
   m.terminal.assign(static_cast<std::size_t>(m.States()), 0);
   m.Densify();

@@ -477,11 +477,11 @@ void CheckMdpOutput(const std::string& folder) {
 
 void WriteMdp(const solver::FactoredMdp& m, const std::string& folder, bool with_joint) {
   m.Validate();
-  if (m.nh > 1) {
+  if (m.nc > 1) {
     throw std::invalid_argument(
-        "WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a heading "
+        "WriteMdp: the benchmark MDP format (gen_mdp.py) has two factors; this model has a context "
         "factor of " +
-        std::to_string(m.nh) + " sectors");
+        std::to_string(m.nc) + " values");
   }
   CheckMdpOutput(folder);
   // Written whole into a sibling of this process's own, then renamed into place: a reader never

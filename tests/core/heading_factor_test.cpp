@@ -39,7 +39,7 @@ Experience RandomHeadedExperience(const CellLayout& cells, int actions, const Mo
                                   std::uint64_t seed) {
   Experience e(cells, actions, map);
   Rng rng(seed);
-  const int K = cells.Count(), H = cells.headings;
+  const int K = cells.Count(), H = cells.ContextLevels();
   for (int i = 0; i < n; ++i) {
     const int b = rng.Index(K - 1), o = rng.Index(K - 1), h = rng.Index(H), a = rng.Index(actions);
     const int b1 = rng.Uniform() < 0.05 ? cells.Terminal() : rng.Index(K - 1);
@@ -52,17 +52,17 @@ Experience RandomHeadedExperience(const CellLayout& cells, int actions, const Mo
 }
 
 TEST(HeadingFactor, ThreeFactorSweepEqualsAnExplicitReference) {
-  const CellLayout cells{2, 1, 3};  // 4 cells, 3 heading sectors: 48 states
+  const CellLayout cells{2, 1, HeadingContext(3)};  // 4 cells, 3 heading sectors: 48 states
   const int A = 3;
   const Experience e = RandomHeadedExperience(cells, A, ModuleMap::OnePerBehaviour({"only"}), 4000, 91);
   const ModelConfig model;
   const CategoricalModel ball(e.Ball(), cells, model.prior), opp(e.Opponent(0), cells, model.prior);
-  const CategoricalModel heading(e.Heading(), model.prior);
+  const ContextModel heading(e, model.prior);
   const RewardModel reward(e, model);
   const solver::FactoredMdp factored = BuildFactoredMdp(ball, opp, reward, cells, &heading);
   factored.Validate();
   ASSERT_EQ(factored.States(), cells.States());
-  ASSERT_EQ(factored.nh, 3);
+  ASSERT_EQ(factored.nc, 3);
   // The opponent's law really differs between headings (else the test would not see a mix-up).
   EXPECT_GT((Eigen::MatrixXd(factored.OpponentFactor(0, 0)) - Eigen::MatrixXd(factored.OpponentFactor(0, 1)))
                 .cwiseAbs()
@@ -117,10 +117,10 @@ TEST(HeadingFactor, EveryBlockOfALargeSweepMatchesItsExplicitRows) {
   };
   solver::FactoredMdp m;
   m.nb = m.no = K;
-  m.nh = H;
+  m.nc = H;
   for (int a = 0; a < A; ++a) {
     m.Pb.push_back(stochastic(K));
-    m.Ph.push_back(stochastic(H));
+    m.Pc.push_back(stochastic(H));
     for (int h = 0; h < H; ++h) m.Po.push_back(stochastic(K));
   }
   m.R = Eigen::MatrixXd::Random(m.States(), A);
@@ -149,31 +149,31 @@ TEST(HeadingFactor, EveryBlockOfALargeSweepMatchesItsExplicitRows) {
 // With one heading sector the heading model is ignored and the two-factor path runs (the paper's
 // bits: guarded by Golden.SmallLearnedRunHashIsCommitted and the paper reference's trials.csv).
 TEST(HeadingFactor, OneHeadingSectorTakesTheTwoFactorPath) {
-  const CellLayout cells{3, 2};  // headings = 1
+  const CellLayout cells{3, 2};  // no context factor
   const int A = 4;
   const Experience e = RandomHeadedExperience(cells, A, ModuleMap::OnePerBehaviour({"only"}), 3000, 5);
   EXPECT_EQ(e.Serialize().substr(0, 8), "MMRLEXP1");  // the stores' bytes of before
   const ModelConfig model;
   const CategoricalModel ball(e.Ball(), cells, model.prior), opp(e.Opponent(0), cells, model.prior);
-  const CategoricalModel heading(e.Heading(), model.prior);
+  const ContextModel heading(e, model.prior);
   const RewardModel reward(e, model);
   const auto with = BuildFactoredMdp(ball, opp, reward, cells, &heading);
   const auto without = BuildFactoredMdp(ball, opp, reward, cells);
-  EXPECT_EQ(with.nh, 1);
-  EXPECT_TRUE(with.Ph.empty());
+  EXPECT_EQ(with.nc, 1);
+  EXPECT_TRUE(with.Pc.empty());
   const solver::ValueIterationConfig config{0.95, 1e-12, 5000};
   EXPECT_TRUE(solver::ValueIteration(with, config).Q == solver::ValueIteration(without, config).Q);
 }
 
 TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInItsBytes) {
-  const CellLayout cells{3, 1, 4};  // 5 cells, 4 heading sectors
+  const CellLayout cells{3, 1, HeadingContext(4)};  // 5 cells, 4 heading sectors
   const ModuleMap map = ModuleMap::OnePerBehaviour({"stop", "left"});
   Experience e(cells, 2, map);
   e.Add(At(0, 3, 1, 1), 1, At(2, 2, 3));
   e.Add(At(0, 3, 1, 1), 1, At(2, 2, 3));
   e.Add(At(4, 0, 1, 0), 0, At(4, 1, 4));
-  EXPECT_EQ(e.Heading().At(3, 1, 2), 2u);
-  EXPECT_EQ(e.Heading().At(0, 0, 1), 1u);
+  EXPECT_EQ(e.Factor(0).At(3, 1, 2), 2u);
+  EXPECT_EQ(e.Factor(0).At(0, 0, 1), 1u);
   EXPECT_EQ(e.Opponent(1).Contexts(), cells.Contexts());
   EXPECT_EQ(e.Opponent(1).At(cells.Context(3, 1), 1, 3), 2u);
   EXPECT_EQ(e.Opponent(1).At(cells.Context(0, 1), 1, 3), 0u);  // another heading's context
@@ -183,8 +183,8 @@ TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInIts
   EXPECT_EQ(bytes.substr(0, 8), "MMRLEXP2");
   const Experience back = Experience::Deserialize(bytes, cells, 2, map);
   EXPECT_EQ(back.Serialize(), bytes);
-  EXPECT_EQ(back.Heading().At(3, 1, 2), 2u);
-  EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{3, 1, 2}, 2, map), std::invalid_argument);
+  EXPECT_EQ(back.Factor(0).At(3, 1, 2), 2u);
+  EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{3, 1, HeadingContext(2)}, 2, map), std::invalid_argument);
   EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{3, 1}, 2, map), std::invalid_argument);
   const CategoricalModel opp(e.Opponent(1), cells, 1.0);
   EXPECT_GT(opp.Prob(cells.Context(3, 1), 1, 3), opp.Prob(cells.Context(0, 1), 1, 3));
@@ -193,10 +193,10 @@ TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInIts
 }
 
 TEST(HeadingFactor, MirrorMapsTheHeadingSectorAndIsAnInvolution) {
-  const CellLayout cells{8, 2, 8};
-  EXPECT_EQ(cells.MirrorHeading(0), 0);
-  EXPECT_EQ(cells.MirrorHeading(1), 7);
-  EXPECT_EQ(cells.MirrorHeading(4), 4);
+  const CellLayout cells{8, 2, HeadingContext(8)};
+  EXPECT_EQ(cells.MirrorContext(0), 0);
+  EXPECT_EQ(cells.MirrorContext(1), 7);
+  EXPECT_EQ(cells.MirrorContext(4), 4);
   for (int s = 0; s < cells.States(); ++s) ASSERT_EQ(MirrorJointState(cells, MirrorJointState(cells, s)), s);
   EXPECT_EQ(MirrorJointState(cells, cells.State(cells.Cell(1, 0), 3, cells.Cell(2, 1))),
             cells.State(cells.Cell(7, 0), 5, cells.Cell(6, 1)));
@@ -205,15 +205,15 @@ TEST(HeadingFactor, MirrorMapsTheHeadingSectorAndIsAnInvolution) {
 // Mirrored experience (cells, heading, action mirrored; "left" <-> "right") plans mirrored values:
 // Q_left(s, a) = Q_right(m(s), m(a)) through the three-factor planner.
 TEST(HeadingFactor, MirroredExperiencePlansMirroredModules) {
-  const CellLayout cells{4, 1, 4};  // 6 cells, 4 heading sectors: 144 states
+  const CellLayout cells{4, 1, HeadingContext(4)};  // 6 cells, 4 heading sectors: 144 states
   const ActionSet actions({-1.0, 0.0, 1.0});
   const int A = actions.Size();
   const ModuleMap map = ModuleMap::OnePerBehaviour({"left", "right"});
   Experience e(cells, A, map);
   Rng rng(2026);
-  const int K = cells.Count(), H = cells.headings;
+  const int K = cells.Count(), H = cells.ContextLevels();
   const auto mirror = [&](const Observation& o) {
-    return At(cells.MirrorCell(o.ball_cell), cells.MirrorHeading(o.heading), cells.MirrorCell(o.opp_cell),
+    return At(cells.MirrorCell(o.ball_cell), cells.MirrorContext(o.heading), cells.MirrorCell(o.opp_cell),
               1 - o.true_behaviour);
   };
   for (int i = 0; i < 3000; ++i) {
@@ -228,7 +228,8 @@ TEST(HeadingFactor, MirroredExperiencePlansMirroredModules) {
     e.Add(mirror(from), actions.Mirror(a), mirror(to));
   }
   const ModelConfig model;
-  const CategoricalModel ball(e.Ball(), cells, model.prior), heading(e.Heading(), model.prior);
+  const CategoricalModel ball(e.Ball(), cells, model.prior);
+  const ContextModel heading(e, model.prior);
   const RewardModel reward(e, model);
   const solver::ValueIterationConfig config{0.9, 1e-12, 5000};
   const auto q_left = solver::ValueIteration(

@@ -16,7 +16,7 @@ namespace {
 // its next cell is its cell + shift[b] (mod 6) with probability `keep`, else any of the 6 sectors
 // uniformly. Actions are random and do not matter. The behaviour is redrawn uniformly every
 // `period` steps (and at each episode start).
-const CellLayout kCells{6, 1, 1};
+const CellLayout kCells{6, 1};
 constexpr int kActions = 3;
 
 TransitionStream Walk(const std::vector<int>& shift, double keep, int episodes, int steps, int period,

@@ -112,7 +112,7 @@ TEST(MirrorCamera, MirroredPoseAndObjectSeeTheMirroredCell) {
 }
 
 // The heading factor's landmark, the far goal's centre, lies on the centre line: the mirrored
-// pose sees it at the negated bearing, so in the mirrored heading sector (CellLayout::MirrorHeading).
+// pose sees it at the negated bearing, so in the mirrored heading sector (CellLayout::MirrorContext, the heading its one factor).
 TEST(MirrorCamera, MirroredPoseSeesTheLandmarkInTheMirroredHeadingSector) {
   const double width = 3.0, length = 4.0;
   for (int headings : {8, 5, 2}) {
@@ -131,7 +131,7 @@ TEST(MirrorCamera, MirroredPoseSeesTheLandmarkInTheMirroredHeadingSector) {
       ASSERT_LT(AngleGap(q, -p), 1e-9) << "draw " << i;
       if (DistanceToSectorEdge(p, headings) < 1e-9) continue;
       ++compared;
-      ASSERT_EQ(BearingSector(q, headings), camera.Layout().MirrorHeading(BearingSector(p, headings))) << "draw " << i;
+      ASSERT_EQ(BearingSector(q, headings), camera.Layout().MirrorContext(BearingSector(p, headings))) << "draw " << i;
     }
     EXPECT_GT(compared, 19900);
   }

@@ -29,26 +29,26 @@ Factor RandomFactor(int n, core::Rng& rng, double stay) {
   return d.sparseView();
 }
 
-// nb ball cells (the last one terminal: caught), nh headings (1: two factors), no opponent cells.
-FactoredMdp RandomModel(int nb, int nh, int no, int actions, std::uint64_t seed) {
+// nb ball cells (the last one terminal: caught), nc headings (1: two factors), no opponent cells.
+FactoredMdp RandomModel(int nb, int nc, int no, int actions, std::uint64_t seed) {
   core::Rng rng(seed);
   FactoredMdp m;
   m.nb = nb;
-  m.nh = nh;
+  m.nc = nc;
   m.no = no;
   for (int a = 0; a < actions; ++a) {
     m.Pb.push_back(RandomFactor(nb, rng, 0.5 + 0.1 * a));
-    if (nh > 1) m.Ph.push_back(RandomFactor(nh, rng, 0.7));
-    for (int h = 0; h < nh; ++h) m.Po.push_back(RandomFactor(no, rng, 0.6 + 0.05 * h));
+    if (nc > 1) m.Pc.push_back(RandomFactor(nc, rng, 0.7));
+    for (int h = 0; h < nc; ++h) m.Po.push_back(RandomFactor(no, rng, 0.6 + 0.05 * h));
   }
   m.R = Eigen::MatrixXd::Zero(m.States(), actions);
   m.terminal.assign(static_cast<std::size_t>(m.States()), 0);
   for (int s = 0; s < m.States(); ++s) {
-    const int b = s / (nh * no);
+    const int b = s / (nc * no);
     m.terminal[static_cast<std::size_t>(s)] = b == nb - 1;
     for (int a = 0; a < actions; ++a) m.R(s, a) = m.terminal[static_cast<std::size_t>(s)] ? 0.0 : rng.Uniform() - 0.3;
   }
-  if (nh > 1) m.Densify();
+  if (nc > 1) m.Densify();
   return m;
 }
 
@@ -99,15 +99,15 @@ Eigen::MatrixXd ReferenceQ(const SparseMdp& mdp, double gamma, int cap) {
 }
 
 TEST(HeldActions, ValueIterationEqualsAnMdpThatCountsTheStepsHeld) {
-  for (const int nh : {1, 2}) {
-    FactoredMdp m = RandomModel(3, nh, 3, 2, 11 + nh);
+  for (const int nc : {1, 2}) {
+    FactoredMdp m = RandomModel(3, nc, 3, 2, 11 + nc);
     const double gamma = 0.9;
     const int cap = 4;
     m.held = MakeHeldActions(m.StayProbabilities(), gamma, cap);
     const ValueIterationResult held = ValueIteration(m, {gamma, 1e-13, 100000});
     ASSERT_TRUE(held.converged);
     const Eigen::MatrixXd ref = ReferenceQ(ToExplicit(m), gamma, cap);
-    EXPECT_LT((held.Q - ref).cwiseAbs().maxCoeff(), 1e-10) << "headings " << nh;
+    EXPECT_LT((held.Q - ref).cwiseAbs().maxCoeff(), 1e-10) << "headings " << nc;
     // Holding changes the plan's values (else the test could not tell the two apart).
     FactoredMdp per_step = m;
     per_step.held = {};

@@ -23,21 +23,21 @@ ExperimentConfig Headed(int headings) {
 TEST(HeadingPipeline, ExploresFitsAndPlansTheThreeFactors) {
   const ExperimentConfig config = Headed(4);
   const core::CellLayout cells = config.spec.camera.Layout();
-  ASSERT_EQ(cells.headings, 4);
+  ASSERT_EQ(cells.ContextLevels(), 4);
   const ExploredSeed explored = ExploreSeed(config, 0, {2, false});
   const core::Experience& e = *explored.fitted;
-  EXPECT_EQ(e.Heading().Total(), e.Transitions());
+  EXPECT_EQ(e.Factor(0).Total(), e.Transitions());
   const int A = e.Ball().Actions();
   for (int h = 0; h < 4; ++h) {  // every heading sector seen (exploration spawns any heading)
     std::uint64_t from_h = 0;
-    for (int a = 0; a < A; ++a) from_h += e.Heading().RowTotal(h, a);
+    for (int a = 0; a < A; ++a) from_h += e.Factor(0).RowTotal(h, a);
     EXPECT_GT(from_h, 1000u) << "heading " << h;
   }
   // Standing still (both wheels 0) keeps the heading: the shared heading model knows it.
   const LearnedSeed learned = LearnSeed(explored, config, {2, false});
   const core::LearnedSystem& sys = *learned.system;
   const int still = config.spec.Actions().Nearest(0.0, 0.0);
-  for (int h = 0; h < 4; ++h) EXPECT_GT(sys.heading->Prob(h, still, h), 0.9) << "heading " << h;
+  for (int h = 0; h < 4; ++h) EXPECT_GT(sys.context->Factor(0).Prob(h, still, h), 0.9) << "heading " << h;
   ASSERT_EQ(sys.modules[0].opponent->Contexts(), cells.Contexts());
   EXPECT_EQ(sys.modules[0].Q.rows(), cells.States());
   EXPECT_EQ(sys.pooled.Q.rows(), cells.States());
