@@ -54,8 +54,8 @@ int CellLayout::MirrorContext(int c) const {
 
 void CellLayout::Validate() const {
   if (sectors < 1 || rings < 1) {
-    throw std::invalid_argument("CellLayout: sectors and rings must be >= 1, got " + std::to_string(sectors) +
-                                " x " + std::to_string(rings));
+    throw std::invalid_argument("CellLayout: sectors and rings must be >= 1, got " + std::to_string(sectors) + " x " +
+                                std::to_string(rings));
   }
   for (const StateFactor& f : context_) {
     if (f.row == nullptr || f.levels < 2) {

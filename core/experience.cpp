@@ -48,7 +48,8 @@ void Experience::Add(const Observation& from, int action, const Observation& to)
   ball_.Add(from.ball_cell, action, to.ball_cell);
   const auto& factors = cells_.ContextFactors();
   for (std::size_t f = 0; f < factors.size(); ++f) {
-    const int levels = factors[f].levels, l = factors[f].row->value(from, levels), l1 = factors[f].row->value(to, levels);
+    const int levels = factors[f].levels, l = factors[f].row->value(from, levels),
+              l1 = factors[f].row->value(to, levels);
     MMRL_VALIDATE(l >= 0 && l < levels && l1 >= 0 && l1 < levels);
     context_[f].Add(l, action, l1);
   }
@@ -126,8 +127,9 @@ Experience Experience::Deserialize(const std::string& bytes, const CellLayout& c
   const bool factored = !e.context_.empty();
   const char* magic = factored ? kMagic2 : kMagic;
   if (bytes.size() < sizeof kMagic || bytes.compare(0, sizeof kMagic, magic, sizeof kMagic) != 0) {
-    throw std::invalid_argument(factored ? "Experience::Deserialize: not serialised experience with context factors"
-                                         : "Experience::Deserialize: not serialised experience without context factors");
+    throw std::invalid_argument(factored
+                                    ? "Experience::Deserialize: not serialised experience with context factors"
+                                    : "Experience::Deserialize: not serialised experience without context factors");
   }
   std::size_t at = sizeof kMagic;
   const std::vector<std::uint32_t> expected = Shape(cells, actions, modules.Modules());

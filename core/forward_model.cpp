@@ -207,8 +207,7 @@ solver::Factor ContextModel::Law(int a) const {
 }
 
 solver::FactoredMdp BuildFactoredMdp(const CategoricalModel& ball, const CategoricalModel& opponent,
-                                     const RewardModel& reward, const CellLayout& cells,
-                                     const ContextModel* context) {
+                                     const RewardModel& reward, const CellLayout& cells, const ContextModel* context) {
   CheckModels("BuildFactoredMdp", ball, opponent, reward, cells, context);
   if (!cells.ContextFactors().empty()) return BuildContextMdp(ball, opponent, reward, cells, *context);
   const int K = cells.Count();

@@ -9,6 +9,7 @@ add_executable(mmrl_tests
   layering_test.cpp
   common/params_test.cpp
   core/forward_model_test.cpp
+  core/context_test.cpp
   core/heading_factor_test.cpp
   core/gate_test.cpp
   core/log_window_test.cpp

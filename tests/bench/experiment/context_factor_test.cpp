@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "sim/omni_camera.h"
+#include "sim/sim_config.h"
 
 namespace mmrl::bench {
 namespace {
@@ -64,6 +65,16 @@ TEST(ContextFactors, PreviousFactorsCountNoneAsTheirFirstValue) {
 TEST(ContextFactors, TheDefaultIsTheLearnersContext) {
   EXPECT_EQ(ContextList::Default({.heading_sectors = 4}).Names(), std::vector<std::string>{"heading"});
   EXPECT_TRUE(ContextList::Default({.heading_sectors = 1}).Names().empty());
+  for (int sectors : {1, 4, 8}) {  // the learner's own list (core/context.h), factor by factor and in levels
+    sim::CameraConfig camera;
+    camera.heading_sectors = sectors;
+    const core::CellLayout learner = camera.Layout();
+    const ContextList ceiling = ContextList::Default({.heading_sectors = sectors});
+    ASSERT_EQ(ceiling.Names().size(), learner.ContextFactors().size()) << sectors << " sectors";
+    for (std::size_t f = 0; f < ceiling.Names().size(); ++f)
+      EXPECT_EQ(ceiling.Names()[f], learner.ContextFactors()[f].row->name);
+    EXPECT_EQ(ceiling.Levels(), learner.ContextLevels());
+  }
   EXPECT_EQ(ContextList({}, {.heading_sectors = 4}).Levels(), 1);
 }
 
