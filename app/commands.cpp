@@ -5,6 +5,7 @@
 #include "app/command.h"
 #include "app/config_commands.h"
 #include "app/identifiability_command.h"
+#include "app/ladder_command.h"
 #include "app/plan_command.h"
 #include "app/power_command.h"
 #include "app/run_command.h"
@@ -46,6 +47,8 @@ std::vector<std::unique_ptr<Command>> Commands() {
       AddScalingCommand, [](const ScalingRequest& r, Cluster*) { return ScalingCommand(r); }));
   c.push_back(std::make_unique<CommandOf<IdentifiabilityRequest>>(
       AddIdentifiabilityCommand, [](const IdentifiabilityRequest& r, Cluster*) { return IdentifiabilityCommand(r); }));
+  c.push_back(std::make_unique<CommandOf<LadderRequest>>(
+      AddLadderCommand, [](const LadderRequest& r, Cluster*) { return LadderCommand(r); }));
   return c;
 }
 

@@ -52,7 +52,9 @@ std::string Json(const Estimate& e) {
       core::Settled(e) ? "true" : "false");
 }
 
-std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
+}  // namespace
+
+std::string CeilingJson(const core::Identifiability& r, const bench::Ceiling& c) {
   std::string kl;
   for (std::size_t i = 0; i < r.kl.size(); ++i) {
     std::string row;
@@ -80,6 +82,8 @@ std::string JsonOf(const core::Identifiability& r, const bench::Ceiling& c) {
       Num(per_second), Json(r.accuracy), ages, info, end ? Json(*end) : std::string("null"), change, pinned,
       Json(r.accuracy_unpinned), core::Settled(r) ? "true" : "false");
 }
+
+namespace {
 
 // The context factors, "heading x ...".
 std::string ContextText(const bench::Ceiling& c) {
@@ -361,9 +365,9 @@ int IdentifiabilityCommand(const IdentifiabilityRequest& request) {
       "\"ceiling_on_policy\": {}, \"learned_on_policy\": {}, \"gate_on_policy\": {}}}\n",
       reports::JsonString(request.config), config.seed, names, c.fit_episodes, c.test_episodes, c.period_steps,
       c.control_period, c.heading_sectors, context, c.context_levels, c.decide_at_changes, threads, c.seconds,
-      c.estimate_seconds, JsonOf(c.ceiling, c), c.learned ? JsonOf(c.learned_on_test, c) : "null", gap, c.policy_trials,
-      c.learned ? JsonOf(c.ceiling_on_policy, c) : "null", c.learned ? JsonOf(c.learned_on_policy, c) : "null",
-      c.learned ? Json(c.gate_on_policy) : "null");
+      c.estimate_seconds, CeilingJson(c.ceiling, c), c.learned ? CeilingJson(c.learned_on_test, c) : "null", gap,
+      c.policy_trials, c.learned ? CeilingJson(c.ceiling_on_policy, c) : "null",
+      c.learned ? CeilingJson(c.learned_on_policy, c) : "null", c.learned ? Json(c.gate_on_policy) : "null");
   return 0;
 }
 

@@ -9,6 +9,13 @@ namespace CLI {
 class App;
 }
 
+namespace mmrl::core {
+struct Identifiability;
+}
+namespace mmrl::bench {
+struct Ceiling;
+}
+
 namespace mmrl::app {
 
 /// What `mmrl identifiability` was asked.
@@ -33,5 +40,9 @@ CLI::App* AddIdentifiabilityCommand(CLI::App& app, IdentifiabilityRequest& reque
 /// Runs it: loads and checks the config (and the memory the budget implies) before any work,
 /// measures, prints. Returns the exit code.
 int IdentifiabilityCommand(const IdentifiabilityRequest& request);
+
+/// One scoring of the ceiling `c` (its ceiling, or the learned models') as a JSON object: the
+/// figures `mmrl identifiability --json` and `mmrl ladder` write, keys naming their units.
+std::string CeilingJson(const core::Identifiability& r, const bench::Ceiling& c);
 
 }  // namespace mmrl::app

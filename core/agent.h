@@ -37,6 +37,10 @@ struct Observation {
   /// it (a non-zero commanded velocity) and it moved less than 2 mm across the field's width,
   /// pressed against a side wall (or the robot): a "moving" opponent that is physically a stop.
   bool opponent_pinned = false;
+  /// Truth about the same step, for diagnostics and the ceiling's reference only: the sign of the
+  /// opponent's world-x displacement across it (-1, 0, +1; 0 when it moved less than 2 mm, and in
+  /// worlds without positions).
+  int opponent_motion = 0;
 };
 
 /// The planner's state index of an observation (CellLayout::State).

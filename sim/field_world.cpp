@@ -74,7 +74,9 @@ TrialResult RunFieldTrial(const TrialSpec& spec, core::Agent& agent, std::uint64
       world.Step(actions.Command(action), velocity, dt);
       caught = world.BallInCatchZone();
     }
-    obs.opponent_pinned = driven && std::abs(world.Opponent().x - opponent_x) < kPinnedMove;
+    const double moved = world.Opponent().x - opponent_x;
+    obs.opponent_pinned = driven && std::abs(moved) < kPinnedMove;
+    obs.opponent_motion = std::abs(moved) < kPinnedMove ? 0 : (moved > 0.0 ? 1 : -1);
     result.steps = step + 1;
     const BodyPositions at = Positions(world);
     if (!Finite(at)) {  // a non-finite step never reaches the models or the trace

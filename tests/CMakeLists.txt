@@ -65,6 +65,7 @@ add_executable(mmrl_tests
   bench/experiment/golden_learned_test.cpp
   bench/experiment/context_factor_test.cpp
   bench/experiment/ceiling_test.cpp
+  bench/experiment/ladder_test.cpp
   bench/experiment/scaling_model_test.cpp
   bench/store/result_store_test.cpp
   bench/store/result_store_integrity_test.cpp
@@ -74,6 +75,7 @@ add_executable(mmrl_tests
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp
   app/identifiability_command_test.cpp
+  app/ladder_command_test.cpp
   app/record_wire_test.cpp
   app/schema_command_test.cpp
   ../app/schema_command.cpp

@@ -51,7 +51,8 @@ ContextDesign DesignOf(const ExperimentConfig& config, const CeilingOptions& opt
   const sim::TrialSpec spec = config.ExplorationSpec();
   return {.heading_sectors = std::max(1, HeadingSectors(config, options)),
           .actions = spec.Actions().Size(),
-          .cells = spec.camera.Layout().Count()};
+          .cells = spec.camera.Layout().Count(),
+          .sectors = spec.camera.sectors};
 }
 
 // The laws' context: the option's factors, else the learner's (the heading when measured).

@@ -20,6 +20,7 @@ struct ContextDesign {
   int heading_sectors = 1;  ///< the landmark's bearing sectors measured (1: no heading)
   int actions = 1;          ///< the robot's actions
   int cells = 1;            ///< cells per object (CellLayout::Count)
+  int sectors = 1;          ///< bearing sectors of the cells (camera.sectors)
 };
 
 /// One decision of the exploring agent, as a factor sees it.
@@ -36,9 +37,12 @@ struct DecisionView {
 
 /// One registered context factor.
 struct ContextFactorRow {
-  const char* name;                            ///< what --context names it
-  const char* doc;                             ///< one line for the help and docs/identifiability.md
-  int (*levels)(const ContextDesign& design);  ///< its values are 0 .. levels - 1
+  const char* name;  ///< what --context names it
+  const char* doc;   ///< one line for the help and docs/identifiability.md
+  /// True for a reference that reads the simulator's truth: it bounds what sensing could give, and
+  /// no learner may use it (the ladder marks its rung; no learning design is built from it).
+  bool reference = false;
+  int (*levels)(const ContextDesign& design);                               ///< its values are 0 .. levels - 1
   int (*value)(const DecisionView& decision, const ContextDesign& design);  ///< in [0, levels)
 };
 

@@ -33,6 +33,17 @@ constexpr ContextFactorRow kFactors[] = {
             "second-order law",
      .levels = context::PreviousCellLevels,
      .value = context::PreviousCellValue},
+    {.name = "ball-move",
+     .doc = "the ball's move across the decision: the signs of its sector's and ring's change, or not seen at "
+            "either end (the robot's own motion, read from the other object)",
+     .levels = context::BallMoveLevels,
+     .value = context::BallMoveValue},
+    {.name = "opponent-motion",
+     .doc = "reference, the simulator's truth (no learner may use it): the sign of the opponent's world-x "
+            "displacement on the decision's first step",
+     .reference = true,
+     .levels = context::OpponentMotionLevels,
+     .value = context::OpponentMotionValue},
 };
 
 }  // namespace

@@ -22,4 +22,15 @@ int PreviousActionValue(const DecisionView& decision, const ContextDesign& desig
 int PreviousCellLevels(const ContextDesign& design);
 int PreviousCellValue(const DecisionView& decision, const ContextDesign& design);
 
+/// ball_move.cpp: the ball's move across the decision, from its start cell to its end cell: the
+/// signs of its sector's and its ring's change (3 x 3), or 0 when it is not seen (or caught) at
+/// either end. What the robot's own motion does to the image, read from the other object.
+int BallMoveLevels(const ContextDesign& design);
+int BallMoveValue(const DecisionView& decision, const ContextDesign& design);
+
+/// opponent_motion.cpp, a reference (truth): the sign of the opponent's world-x displacement on
+/// the decision's first control step (Observation::opponent_motion): 0 towards -x, 1 still, 2 +x.
+int OpponentMotionLevels(const ContextDesign& design);
+int OpponentMotionValue(const DecisionView& decision, const ContextDesign& design);
+
 }  // namespace mmrl::bench::context

@@ -62,6 +62,49 @@ TEST(ContextFactors, PreviousFactorsCountNoneAsTheirFirstValue) {
   EXPECT_EQ(ContextList({"previous-action", "previous-cell"}, design).Index({o, o, 1, 1, 3, 9}), 4 * 11 + 10);
 }
 
+// The ball's move: the signs of its sector's change (the shorter way round) and its ring's change,
+// 1 + 3 * (turn + 1) + (ring + 1); 0 when the ball is not seen (or caught) at either end.
+TEST(ContextFactors, TheBallMoveIsTheSignOfItsSectorAndRingChange) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 4, .cells = 8 * 3 + 2, .sectors = 8};
+  const ContextList move({"ball-move"}, design);
+  ASSERT_EQ(move.Levels(), 10);
+  const auto at = [&](int from_cell, int to_cell) {
+    core::Observation a, b;
+    a.ball_cell = from_cell;
+    b.ball_cell = to_cell;
+    return move.Index({a, b, 0, 1});
+  };
+  EXPECT_EQ(at(3, 3), 1 + 3 * 1 + 1);      // still
+  EXPECT_EQ(at(3, 4), 1 + 3 * 2 + 1);      // one sector counter-clockwise
+  EXPECT_EQ(at(0, 7), 1 + 3 * 0 + 1);      // across sector 0: clockwise, the shorter way
+  EXPECT_EQ(at(3, 8 + 3), 1 + 3 * 1 + 2);  // a ring out
+  EXPECT_EQ(at(8 + 4, 3), 1 + 3 * 0 + 0);  // a ring in and a sector clockwise
+  EXPECT_EQ(at(3, 24), 0);                 // not seen at the end
+  EXPECT_EQ(at(25, 3), 0);                 // caught (the terminal cell) at the start
+  for (int b0 = 0; b0 < design.cells; ++b0) {
+    for (int b1 = 0; b1 < design.cells; ++b1) {
+      ASSERT_GE(at(b0, b1), 0);
+      ASSERT_LT(at(b0, b1), 10);
+    }
+  }
+}
+
+// The reference rung's factor reads the simulator's truth and says so in its row.
+TEST(ContextFactors, TheOpponentsTrueMotionIsAReference) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 4, .cells = 10};
+  core::Observation from, to;
+  const ContextList motion({"opponent-motion"}, design);
+  ASSERT_EQ(motion.Levels(), 3);
+  for (int m : {-1, 0, 1}) {
+    from.opponent_motion = m;
+    EXPECT_EQ(motion.Index({from, to, 0, 1}), m + 1);
+  }
+  EXPECT_TRUE(FindContextFactor("opponent-motion")->reference);
+  for (const auto& [name, doc] : RegisteredContextFactors()) {
+    if (name != "opponent-motion") EXPECT_FALSE(FindContextFactor(name)->reference) << name;
+  }
+}
+
 TEST(ContextFactors, TheDefaultIsTheLearnersContext) {
   EXPECT_EQ(ContextList::Default({.heading_sectors = 4}).Names(), std::vector<std::string>{"heading"});
   EXPECT_TRUE(ContextList::Default({.heading_sectors = 1}).Names().empty());

@@ -1,0 +1,71 @@
+#include "bench/experiment/ladder.h"
+
+#include <chrono>
+
+namespace mmrl::bench {
+
+const std::vector<RungRow>& LadderRungs() {
+  static const std::vector<RungRow> rungs = {
+      {"cell, action", "the opponent's cell and the robot's action alone (the paper's state)", {}},
+      {"+ heading", "the far goal's bearing sector (the heading factor of learning)", {"heading"}},
+      {"+ heading change",
+       "and the sector at the decision's end: the robot's turn h -> h'",
+       {"heading", "heading-change"}},
+      {"+ ball move", "and the signs of the ball's sector and ring change", {"heading", "ball-move"}},
+      {"+ previous action",
+       "and the previous decision's action (the robot's speed lags its commands)",
+       {"heading", "previous-action"}},
+      {"+ previous cell",
+       "and the opponent's cell a decision before (a second-order law)",
+       {"heading", "previous-cell"}},
+      {"+ true motion (reference)",
+       "and the sign of the opponent's true world-x motion: the truth, no learner's",
+       {"heading", "opponent-motion"}},
+  };
+  return rungs;
+}
+
+int LadderHeadingSectors(const ExperimentConfig& config, const CeilingOptions& options) {
+  if (options.heading_sectors > 0) return options.heading_sectors;
+  return config.spec.camera.heading_sectors > 1 ? config.spec.camera.heading_sectors : 8;
+}
+
+void CheckLadder(const ExperimentConfig& config, const CeilingOptions& options) {
+  sim::TrialSpec explore = config.ExplorationSpec();
+  explore.camera.heading_sectors = LadderHeadingSectors(config, options);
+  explore.Validate();  // the world's own refusals, naming their key
+}
+
+std::vector<CeilingOptions> LadderOptions(const ExperimentConfig& config, const CeilingOptions& options) {
+  std::vector<CeilingOptions> out;
+  for (const RungRow& row : LadderRungs()) {
+    CeilingOptions o = options;
+    o.heading_sectors = LadderHeadingSectors(config, options);
+    o.context = row.context;
+    o.learned = false;  // the ladder compares the laws' contexts, not the pipeline's models
+    out.push_back(o);
+  }
+  return out;
+}
+
+Ladder MeasureLadder(const ExperimentConfig& config, const CeilingOptions& options,
+                     const std::function<void(const LadderRung&, int index, int count)>& on_rung) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckLadder(config, options);
+  Ladder ladder;
+  ladder.heading_sectors = LadderHeadingSectors(config, options);
+  const std::vector<CeilingOptions> rungs = LadderOptions(config, options);
+  for (std::size_t i = 0; i < rungs.size(); ++i) {
+    LadderRung rung;
+    rung.name = LadderRungs()[i].name;
+    rung.context = *rungs[i].context;
+    for (const auto& name : rung.context) rung.reference = rung.reference || FindContextFactor(name)->reference;
+    rung.ceiling = MeasureCeiling(config, rungs[i]);
+    ladder.rungs.push_back(std::move(rung));
+    if (on_rung) on_rung(ladder.rungs.back(), static_cast<int>(i), static_cast<int>(rungs.size()));
+  }
+  ladder.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ladder;
+}
+
+}  // namespace mmrl::bench
