@@ -70,8 +70,9 @@ struct DiagnosticsRecord {
   std::vector<TimeToEvent> latencies;        ///< steps from a switch to the first right module (censored or not)
   double entropy_sum = 0.0;                  ///< gate entropy summed over the steps that had gates (nats)
   long entropy_steps = 0;
-  long disagree = 0;  ///< steps whose state the modules' greedy actions disagree on
-  long costly = 0;    ///< steps where the module in control acts unlike the true behaviour's module
+  long disagree = 0;        ///< steps whose state the modules' greedy actions disagree on
+  long costly = 0;          ///< steps where the module in control acts unlike the true behaviour's module
+  std::vector<int> pinned;  ///< [true behaviour] of the steps, those whose opponent was pinned (truth)
 
   template <class V>
   static void Fields(V& v) {
@@ -83,6 +84,8 @@ struct DiagnosticsRecord {
     v("disagree", &DiagnosticsRecord::disagree, Col("steps whose state the modules' greedy actions disagree on"));
     v("costly", &DiagnosticsRecord::costly, Col("steps the module in control acts unlike the true one's"));
     v("latencies", &DiagnosticsRecord::latencies, Col("per switch: steps to the first right module (table latencies)"));
+    v("pinned", &DiagnosticsRecord::pinned,
+      Col("[true behaviour] of the steps, those whose opponent was pinned: driven, moving < 2 mm (JSON)", "steps"));
   }
 };
 

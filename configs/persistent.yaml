@@ -42,6 +42,7 @@ opponent:                  # a heavy box that drives laterally; it stands betwee
   speed: 0.4               # m/s for "left" (-x) and "right" (+x); 40% of the robot's top speed
   switch_period: 20.0      # s (606 control steps > max_steps): one behaviour per trial, drawn uniformly
   behaviours: [stop, left, right]   # also known: block (follows the ball's x)
+  at_wall: stop            # at a side wall a moving opponent stays pressed (pinned); wrap: re-enters at the other side
 
 camera:                    # omni-directional mirror: image radius r = d / (d + mirror_scale)
   sectors: 8               # 45-degree bearing sectors, sector 0 centred straight ahead

@@ -154,12 +154,12 @@ std::string DiagnosticItems(const Summary& s) {
     items += fmt::format(
         "{}\n    {{\"agent\": {}, \"accuracy\": {}, \"accuracy_ci95\": {}, \"seed_accuracy\": {}, "
         "\"switches\": {}, \"censored\": {}, \"median_latency_steps\": {}, \"identified_within_30\": {}, "
-        "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}}}",
+        "\"mean_entropy_nats\": {}, \"disagreement\": {}, \"costly\": {}, \"confusion\": {}, \"pinned_share\": {}}}",
         i ? "," : "", JsonString(d.name), Num(d.mean_accuracy.mean), RateCi(d.mean_accuracy),
         List(d.accuracy, [](double v) { return Num(v); }), d.switches, d.censored,
         d.median_latency < 0 ? std::string("null") : std::to_string(d.median_latency), Num(d.identified_within_30),
         d.mean_entropy < 0 ? std::string("null") : Num(d.mean_entropy), Num(d.disagreement), Num(d.costly),
-        Matrix(d.confusion));
+        Matrix(d.confusion), List(d.pinned_share, [](double v) { return Num(v); }));
   }
   return items;
 }

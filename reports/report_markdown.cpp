@@ -166,12 +166,13 @@ std::string TrialLevel(const Summary& s) {
 std::string Confusion(const RunRecord& r, const DiagnosticsSummary& d) {
   std::string md = fmt::format(
       "Confusion of `{}` (control steps, all seeds; rows: the true behaviour, columns: the module "
-      "in control):\n\n| true behaviour |",
+      "in control; pinned: the row's steps whose opponent was driven but moved < 2 mm, pressed against a "
+      "wall or the robot, a moving behaviour that is physically a stop):\n\n| true behaviour |",
       d.name);
   for (const auto& m : r.modules) md += " " + m + " |";
-  md += "\n|---|";
+  md += " pinned |\n|---|";
   for (std::size_t m = 0; m < r.modules.size(); ++m) md += "---|";
-  md += "\n";
+  md += "---|\n";
   for (std::size_t b = 0; b < d.confusion.size() && b < r.behaviours.size(); ++b) {
     long row = 0;
     for (long v : d.confusion[b]) row += v;
@@ -179,7 +180,7 @@ std::string Confusion(const RunRecord& r, const DiagnosticsSummary& d) {
     for (long v : d.confusion[b])
       md +=
           fmt::format(" {} ({:.0f}%) |", v, row > 0 ? 100.0 * static_cast<double>(v) / static_cast<double>(row) : 0.0);
-    md += "\n";
+    md += b < d.pinned_share.size() ? fmt::format(" {} |\n", Pct(d.pinned_share[b])) : std::string(" - |\n");
   }
   return md + "\n";
 }

@@ -112,8 +112,15 @@ DiagnosticsSummary Diagnostics(const RunRecord& run, const std::string& name) {
   std::vector<TimeToEvent> latencies;
   double entropy = 0.0, steps = 0.0, disagree = 0.0, costly = 0.0;
   long entropy_steps = 0;
+  std::vector<double> pinned, behaviour_steps;
   for (const auto& seed : run.learn_seeds) {
     const DiagnosticsRecord& r = *seed.Agent(name)->diagnostics;
+    pinned.resize(std::max(pinned.size(), r.confusion.size()), 0.0);
+    behaviour_steps.resize(pinned.size(), 0.0);
+    for (std::size_t b = 0; b < r.confusion.size(); ++b) {
+      for (long v : r.confusion[b]) behaviour_steps[b] += static_cast<double>(v);
+      if (b < r.pinned.size()) pinned[b] += r.pinned[b];
+    }
     d.accuracy.push_back(r.steps > 0 ? static_cast<double>(r.correct) / static_cast<double>(r.steps) : 0.0);
     if (d.confusion.empty())
       d.confusion = r.confusion;
@@ -138,6 +145,8 @@ DiagnosticsSummary Diagnostics(const RunRecord& run, const std::string& name) {
   d.mean_entropy = entropy_steps > 0 ? entropy / static_cast<double>(entropy_steps) : -1.0;
   d.disagreement = steps > 0 ? disagree / steps : 0.0;
   d.costly = steps > 0 ? costly / steps : 0.0;
+  for (std::size_t b = 0; b < pinned.size(); ++b)
+    d.pinned_share.push_back(behaviour_steps[b] > 0 ? pinned[b] / behaviour_steps[b] : 0.0);
   return d;
 }
 

@@ -95,6 +95,9 @@ struct DiagnosticsSummary {
   double mean_entropy = -1.0;         ///< nats per step; -1 without gates
   double disagreement = 0.0;          ///< share of its steps whose state the modules act differently in
   double costly = 0.0;                ///< share of its steps acted unlike the true module would
+  /// [true behaviour] share of its steps whose opponent was pinned (truth: driven, moving < 2 mm;
+  /// 0 for a store written before it was recorded)
+  std::vector<double> pinned_share;
 };
 
 /// What self module assignment found over the learning seeds (learn.assignment: self).

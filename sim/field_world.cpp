@@ -66,6 +66,7 @@ TrialResult RunFieldTrial(const TrialSpec& spec, core::Agent& agent, std::uint64
     const BehaviourFn behaviour = behaviours[static_cast<std::size_t>(obs.true_behaviour)];
     bool caught = false, driven = false;
     const double opponent_x = world.Opponent().x;
+    const double jumped = world.OpponentJumpX();
     for (int k = 0; k < spec.episode.substeps && !world.Collided() && !caught; ++k) {
       const Pose r = world.Robot();
       const OpponentView view{world.Opponent(), {r.x, r.y}, world.Ball()};
@@ -74,7 +75,8 @@ TrialResult RunFieldTrial(const TrialSpec& spec, core::Agent& agent, std::uint64
       world.Step(actions.Command(action), velocity, dt);
       caught = world.BallInCatchZone();
     }
-    const double moved = world.Opponent().x - opponent_x;
+    // A re-entry at the other wall (opponent.at_wall: wrap) is not a move: its jump is taken out.
+    const double moved = world.Opponent().x - opponent_x - (world.OpponentJumpX() - jumped);
     obs.opponent_pinned = driven && std::abs(moved) < kPinnedMove;
     obs.opponent_motion = std::abs(moved) < kPinnedMove ? 0 : (moved > 0.0 ? 1 : -1);
     result.steps = step + 1;

@@ -106,12 +106,21 @@ struct BallConfig {
 };
 
 /// The opponent: a heavy box that follows one behaviour, switching after a fixed period.
+/// True for the opponent's side-wall rules: "stop", "wrap" (OpponentConfig::at_wall).
+inline bool IsAtWallRule(const std::string& name) { return name == "stop" || name == "wrap"; }
+inline std::string AtWallRuleNames() { return "stop, wrap"; }
+
 struct OpponentConfig {
   double half_size = 0.15;     ///< m, > 0
   double density = 200.0;      ///< kg/m^2, > 0 (heavy: pushing it does not move it much)
   double speed = 0.4;          ///< m/s for the moving behaviours, > 0
   double switch_period = 2.0;  ///< s between behaviour draws, > 0
   std::vector<std::string> behaviours = {"stop", "left", "right"};  ///< names, see opponent.h
+  /// What a moving opponent does at a side wall. "stop": it stays pressed against it, a moving
+  /// behaviour that is physically a stop (the paper's field; pinned, Observation::opponent_pinned).
+  /// "wrap": the lane is periodic, it re-enters at the other side wall at the same y, so a moving
+  /// opponent is never pinned by a wall and its label stays true (docs/opponent.md says why).
+  std::string at_wall = "stop";
 
   template <class S, class V>
   static void Fields(S& s, V& v) {
@@ -126,6 +135,11 @@ struct OpponentConfig {
           .NonEmpty()
           .Unique()
           .OneOf(IsKnownBehaviour, KnownBehaviourNames, "behaviour"));
+    v("at_wall", s.at_wall,
+      Spec("",
+           "a moving opponent at a side wall: stop (stays pressed against it, the paper's field) or wrap "
+           "(re-enters at the other side wall at the same y: never pinned by a wall, its label stays true)")
+          .OneOf(IsAtWallRule, AtWallRuleNames, "rule"));
   }
 };
 

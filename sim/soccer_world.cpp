@@ -123,8 +123,39 @@ void SoccerWorld::Step(const core::WheelCommand& command, Vec2 opp_velocity, dou
     robot_->ApplyLinearImpulse(-half_mass * slip * lateral, wheel, true);
     robot_->ApplyForce(F(commands[i] * spec_.robot.max_wheel_force) * forward, wheel, true);
   }
+  if (spec_.opponent.at_wall == "wrap") WrapOpponent(opp_velocity);
   opponent_->SetLinearVelocity(V(opp_velocity));
   world_->Step(F(dt), spec_.episode.velocity_iterations, spec_.episode.position_iterations);
+}
+
+namespace {
+
+// m: an opponent centre this close to the wall (beyond its half size; Box2D keeps a 1 cm skin) is at it
+constexpr double kAtWall = 0.03;
+constexpr double kReentry = 0.05;    // m: it re-enters this far from the other wall (beyond its half size)
+constexpr double kClearance = 0.05;  // m: the re-entry waits while the robot or the ball is this near the spot
+
+}  // namespace
+
+void SoccerWorld::WrapOpponent(Vec2 opp_velocity) {
+  if (opp_velocity.x == 0.0) return;
+  const double h = spec_.opponent.half_size, w = spec_.field.width;
+  const b2Vec2 at = opponent_->GetPosition();
+  const bool left = opp_velocity.x < 0.0 && at.x <= h + kAtWall;
+  const bool right = opp_velocity.x > 0.0 && at.x >= w - h - kAtWall;
+  if (!left && !right) return;
+  const double x = left ? w - h - kReentry : h + kReentry;
+  // The spot must be free: the robot's and the ball's bounding circles clear the opponent's.
+  const double opp_r = h * std::sqrt(2.0);
+  const double robot_r = std::hypot(spec_.robot.half_length, spec_.robot.half_width);
+  const b2Vec2 r = robot_->GetPosition(), b = ball_->GetPosition();
+  if (std::hypot(r.x - x, r.y - at.y) < opp_r + robot_r + kClearance ||
+      std::hypot(b.x - x, b.y - at.y) < opp_r + spec_.ball.radius + kClearance) {
+    return;  // occupied: it waits at the wall (pinned this step)
+  }
+  opponent_->SetTransform(b2Vec2(F(x), at.y), 0.0f);
+  ++wraps_;
+  jump_x_ += static_cast<double>(opponent_->GetPosition().x) - static_cast<double>(at.x);
 }
 
 Pose SoccerWorld::Robot() const {

@@ -37,6 +37,11 @@ class SoccerWorld {
   double YawRate() const;
   /// True once the robot has touched the opponent (sticky).
   bool Collided() const;
+  /// Re-entries at the other side wall so far (opponent.at_wall: wrap).
+  int OpponentWraps() const { return wraps_; }
+  /// Their x displacements summed (m): the opponent's motion over a span is its change of x minus
+  /// the change of this.
+  double OpponentJumpX() const { return jump_x_; }
   /// True when the ball's centre is in the robot's front catch zone.
   bool BallInCatchZone() const;
 
@@ -48,6 +53,10 @@ class SoccerWorld {
   b2Body* robot_ = nullptr;
   b2Body* ball_ = nullptr;
   b2Body* opponent_ = nullptr;
+  int wraps_ = 0;
+  double jump_x_ = 0.0;
+  /// opponent.at_wall: wrap: moves an opponent driven into a side wall to the other side, if free.
+  void WrapOpponent(Vec2 opp_velocity);
 };
 
 }  // namespace mmrl::sim

@@ -54,7 +54,7 @@ void RecordStep(const core::Agent& agent, const core::Observation& obs, int acti
     result.brief.push_back({static_cast<std::int16_t>(obs.ball_cell), static_cast<std::int16_t>(obs.opp_cell),
                             static_cast<std::int8_t>(obs.true_behaviour),
                             static_cast<std::int8_t>(agent.ActiveModule()), static_cast<std::int8_t>(obs.heading),
-                            static_cast<float>(entropy)});
+                            obs.opponent_pinned, static_cast<float>(entropy)});
   }
   if (options.record_trace) {
     const auto gates = agent.Gates();

@@ -49,6 +49,7 @@ struct StepBrief {
   std::int8_t behaviour = 0;   ///< opponent behaviour in force during the step
   std::int8_t module = -1;     ///< agent's active module after choosing (-1: none)
   std::int8_t heading = 0;     ///< observed heading sector at the step (0 without a heading factor)
+  bool pinned = false;         ///< truth: the opponent was pinned across the step (Observation::opponent_pinned)
   float gate_entropy = -1.0f;  ///< entropy (nats) of the agent's normalised gates (-1: no gates)
 };
 

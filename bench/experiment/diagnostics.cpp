@@ -13,6 +13,7 @@ records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, co
   const int M = static_cast<int>(system.modules.size());
   records::DiagnosticsRecord d;
   d.confusion.assign(static_cast<std::size_t>(behaviours), std::vector<long>(static_cast<std::size_t>(M), 0));
+  d.pinned.assign(static_cast<std::size_t>(behaviours), 0);
   std::vector<int> greedy(static_cast<std::size_t>(M));
   for (const sim::TrialResult& trial : trials) {
     const auto& brief = trial.brief;
@@ -37,6 +38,7 @@ records::DiagnosticsRecord Diagnose(std::span<const sim::TrialResult> trials, co
       ++d.steps;
       d.correct += right;
       ++d.confusion[static_cast<std::size_t>(b.behaviour)][static_cast<std::size_t>(b.module)];
+      d.pinned[static_cast<std::size_t>(b.behaviour)] += b.pinned;
       if (b.gate_entropy >= 0.0f) {
         d.entropy_sum += b.gate_entropy;
         ++d.entropy_steps;

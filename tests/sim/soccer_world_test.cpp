@@ -75,6 +75,47 @@ TEST(SoccerWorld, WallsKeepTheOpponentOnTheField) {
   EXPECT_LE(world.Opponent().x, spec.field.width - spec.opponent.half_size + 0.01);
 }
 
+// opponent.at_wall: wrap: a moving opponent re-enters at the other side wall at the same y and goes
+// on moving its way, so across 4 s at 1 m/s (more than the lane) it is never pressed against a
+// wall; a re-entry waits while the robot stands on the spot.
+TEST(SoccerWorld, AWrappingOpponentReentersAtTheOtherWallAndGoesOn) {
+  TrialSpec spec = test::DefaultSpec();
+  spec.opponent.at_wall = "wrap";
+  const double h = spec.opponent.half_size, w = spec.field.width, v = 1.0;
+  for (const double dir : {-1.0, 1.0}) {
+    Spawn s = test::RobotAlone(0.5, 0.5, 0.0);
+    s.opponent = {1.5, 2.0};
+    SoccerWorld world(spec, s);
+    const double dt = spec.episode.control_period / spec.episode.substeps;
+    double travelled = 0.0, x = world.Opponent().x;
+    int stuck = 0;
+    for (int k = 0; k < static_cast<int>(4.0 / dt); ++k) {
+      const double jumped = world.OpponentJumpX();
+      world.Step({}, {dir * v, 0.0}, dt);
+      const double dx = world.Opponent().x - x - (world.OpponentJumpX() - jumped);
+      travelled += dx;
+      stuck += std::abs(dx) < 1e-4;
+      x = world.Opponent().x;
+      ASSERT_GE(x, h - 0.01);
+      ASSERT_LE(x, w - h + 0.01);
+      ASSERT_NEAR(world.Opponent().y, 2.0, 1e-3);
+    }
+    EXPECT_GE(world.OpponentWraps(), 1) << dir;
+    EXPECT_NEAR(travelled, dir * v * 4.0, 0.15) << "it went on its way: " << dir;
+    EXPECT_LE(stuck, 2) << dir;
+  }
+  Spawn blocked = test::RobotAlone(w - 0.45, 2.0, 0.0);  // the robot stands on the re-entry spot
+  blocked.opponent = {h + 0.2, 2.0};
+  SoccerWorld world(spec, blocked);
+  test::Drive(world, spec, {}, 1.0, {-v, 0.0});
+  EXPECT_EQ(world.OpponentWraps(), 0);
+  EXPECT_LE(world.Opponent().x, h + 0.02);  // waiting at the wall
+  spec.opponent.at_wall = "stop";           // the paper's field: pressed against the wall
+  SoccerWorld pressed(spec, test::RobotAlone(0.5, 0.5, 0.0));
+  test::Drive(pressed, spec, {}, 4.0, {-v, 0.0});
+  EXPECT_EQ(pressed.OpponentWraps(), 0);
+}
+
 TEST(SoccerWorld, TouchingTheOpponentIsACollision) {
   const TrialSpec spec = test::DefaultSpec();
   Spawn s = test::RobotAlone(1.0, 2.0, 0.0);

@@ -42,6 +42,25 @@ void ExpectSame(const core::Identifiability& a, const core::Identifiability& b) 
   EXPECT_EQ(a.accuracy_by_age.size(), b.accuracy_by_age.size());
 }
 
+// One behaviour per episode at 0.8 m/s: at the paper's wall rule a moving opponent spends most of
+// it pressed against a side wall (pinned); with opponent.at_wall: wrap only while the robot holds
+// it, and a stop is never pinned by either.
+TEST(Ceiling, AWrappingOpponentIsNotPinnedByTheWalls) {
+  const std::vector<std::string> persistent = {"opponent.switch_period=20", "opponent.speed=0.8"};
+  auto with = persistent;
+  with.push_back("opponent.at_wall=wrap");
+  const Ceiling stop = MeasureCeiling(LoadExperimentConfig(kSmoke, persistent), Small(2));
+  const Ceiling wrap = MeasureCeiling(LoadExperimentConfig(kSmoke, with), Small(2));
+  ASSERT_EQ(stop.behaviours, (std::vector<std::string>{"stop", "left", "right"}));
+  for (std::size_t b : {1u, 2u}) {
+    EXPECT_GT(stop.ceiling.pinned_share[b], 0.5) << stop.behaviours[b];  // 0.81 and 0.84 when written
+    // 0.044 and 0.038: held by the robot (pressed against it, or standing on the re-entry spot)
+    EXPECT_LT(wrap.ceiling.pinned_share[b], 0.1) << wrap.behaviours[b];
+  }
+  EXPECT_EQ(stop.ceiling.pinned_share[0], 0.0);
+  EXPECT_EQ(wrap.ceiling.pinned_share[0], 0.0);
+}
+
 TEST(Ceiling, SameResultsAtAnyThreadCount) {
   const ExperimentConfig config = LoadExperimentConfig(kSmoke);
   const Ceiling one = MeasureCeiling(config, Small(1));

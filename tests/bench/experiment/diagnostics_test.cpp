@@ -33,7 +33,7 @@ sim::TrialResult Trial(const std::vector<std::pair<int, int>>& steps, int state 
   sim::TrialResult t;
   for (const auto& [b, m] : steps) {
     t.brief.push_back({static_cast<std::int16_t>(state / 3), static_cast<std::int16_t>(state % 3),
-                       static_cast<std::int8_t>(b), static_cast<std::int8_t>(m), 0, 0.5f});
+                       static_cast<std::int8_t>(b), static_cast<std::int8_t>(m), 0, false, 0.5f});
   }
   return t;
 }
@@ -63,6 +63,14 @@ TEST(Diagnose, CountsAccuracyConfusionLatencyAndDisagreement) {
   EXPECT_NEAR(d.entropy_sum, 5.5, 1e-6);
   EXPECT_EQ(d.disagree, 7) << "state 4: modules differ; state 0: both take action 2";
   EXPECT_EQ(d.costly, 2) << "wrong module in a state where it matters: steps 4 and 5 of the first trial";
+}
+
+TEST(Diagnose, CountsPinnedStepsPerTrueBehaviour) {
+  const auto sys = TinySystem();
+  std::vector<sim::TrialResult> trials = {Trial({{1, 0}, {1, 1}, {1, 1}, {2, 0}, {0, 0}})};
+  trials[0].brief[1].pinned = trials[0].brief[2].pinned = trials[0].brief[3].pinned = true;
+  const records::DiagnosticsRecord d = Diagnose(trials, *sys, 3);
+  EXPECT_EQ(d.pinned, (std::vector<int>{0, 2, 1}));
 }
 
 TEST(Diagnose, SwitchingAgainBeforeIdentificationCensors) {
