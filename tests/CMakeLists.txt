@@ -66,6 +66,7 @@ add_executable(mmrl_tests
   bench/experiment/context_factor_test.cpp
   bench/experiment/ceiling_test.cpp
   bench/experiment/ladder_test.cpp
+  bench/experiment/field_control_test.cpp
   bench/experiment/scaling_model_test.cpp
   bench/store/result_store_test.cpp
   bench/store/result_store_integrity_test.cpp
