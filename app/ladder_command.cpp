@@ -65,14 +65,14 @@ std::string Table(const bench::ExperimentConfig& config, const LadderRequest& re
       ladder.seconds, 1.0 / static_cast<double>(first.behaviours.size()));
   md +=
       "| rung | context | values | accuracy | unpinned | gain over heading | MI nats/s | fit steps per "
-      "context and action | settled |\n|---|---|---|---|---|---|---|---|---|\n";
+      "behaviour, context and action | every figure settled |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : ladder.rungs) {
     const core::Identifiability& c = r.ceiling.ceiling;
     const double per_second = c.mutual_information.mean / (c.frames_per_step * r.ceiling.control_period);
     const double per_row =
         static_cast<double>(c.fit_steps) /
         (static_cast<double>(r.ceiling.context_levels) * static_cast<double>(config.spec.camera.Layout().Count()) *
-         static_cast<double>(config.spec.Actions().Size()));
+         static_cast<double>(config.spec.Actions().Size()) * static_cast<double>(r.ceiling.behaviours.size()));
     md += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {:.4f} | {:.0f} | {} |\n", r.name, Joined(r.context, " x "),
         r.ceiling.context_levels, WithSe(c.accuracy), WithSe(c.accuracy_unpinned),

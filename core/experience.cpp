@@ -75,7 +75,14 @@ Experience Experience::WithOpponents(const ModuleMap& map, std::vector<Transitio
 void Experience::Merge(const Experience& other) {
   if (other.map_.OfBehaviour() != map_.OfBehaviour() || other.Modules() != Modules())
     throw std::invalid_argument("Experience: module count mismatch");
-  if (other.context_.size() != context_.size()) throw std::invalid_argument("Experience: context factors differ");
+  const auto& mine = cells_.ContextFactors();
+  const auto& theirs = other.cells_.ContextFactors();
+  bool same = mine.size() == theirs.size() && other.Modules() == Modules();
+  for (std::size_t f = 0; same && f < mine.size(); ++f)
+    same = mine[f].row == theirs[f].row && mine[f].levels == theirs[f].levels;
+  if (!same || other.cells_.Count() != cells_.Count() || other.ball_.Actions() != ball_.Actions()) {
+    throw std::invalid_argument("Experience: shape mismatch (cells, actions or context factors)");  // before any merge
+  }
   ball_.Merge(other.ball_);
   for (std::size_t f = 0; f < context_.size(); ++f) context_[f].Merge(other.context_[f]);
   for (int m = 0; m < Modules(); ++m) opponent_[m].Merge(other.opponent_[m]);

@@ -40,6 +40,13 @@ int TrialSpec::SwitchSteps() const {
 void TrialSpec::Validate() const {
   CheckFields(*this);
   if (const WorldRow* row = FindWorld(world); row->validate != nullptr) row->validate(*this);  // known: CheckFields
+  if (opponent.at_wall == "wrap" &&
+      std::find(opponent.behaviours.begin(), opponent.behaviours.end(), "block") != opponent.behaviours.end()) {
+    // block drives towards the ball's x: a ball near a side wall would keep it crossing and re-entering
+    throw ParameterError(std::vector<std::string>{"opponent.at_wall", "opponent.behaviours"},
+                         "at_wall: wrap is for behaviours that move one way; block follows the ball and would "
+                         "re-enter again and again while the ball lies near a side wall");
+  }
   RequireBand("spawn.robot_y_min", "spawn.robot_y_max", spawn.robot_y_min, spawn.robot_y_max, field.length);
   RequireBand("spawn.opponent_y_min", "spawn.opponent_y_max", spawn.opponent_y_min, spawn.opponent_y_max, field.length);
   RequireBand("spawn.ball_y_min", "spawn.ball_y_max", spawn.ball_y_min, spawn.ball_y_max, field.length);

@@ -119,7 +119,7 @@ struct OpponentConfig {
   /// What a moving opponent does at a side wall. "stop": it stays pressed against it, a moving
   /// behaviour that is physically a stop (the paper's field; pinned, Observation::opponent_pinned).
   /// "wrap": the lane is periodic, it re-enters at the other side wall at the same y, so a moving
-  /// opponent is never pinned by a wall and its label stays true (docs/opponent.md says why).
+  /// opponent is never pinned by a wall and its label stays true (docs/identifiability.md says why).
   std::string at_wall = "stop";
 
   template <class S, class V>

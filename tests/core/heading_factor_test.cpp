@@ -184,6 +184,22 @@ TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInIts
   const Experience back = Experience::Deserialize(bytes, cells, 2, map);
   EXPECT_EQ(back.Serialize(), bytes);
   EXPECT_EQ(back.Factor(0).At(3, 1, 2), 2u);
+  // The bytes of the heading format that came before context lists, laid out by hand: the magic,
+  // (cells, actions, modules, headings), then the ball's, the heading's and each module's counts,
+  // then the entered pairs (uint64). Stores written then must read as they did.
+  std::string expected = "MMRLEXP2";
+  const auto put = [&expected](const auto& v) {
+    expected.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+  };
+  put(std::vector<std::uint32_t>{5, 2, 2, 4});
+  put(e.Ball().Raw());
+  put(e.Factor(0).Raw());
+  put(e.Opponent(0).Raw());
+  put(e.Opponent(1).Raw());
+  std::vector<std::uint64_t> entered;
+  for (int s1 = 0; s1 < 25; ++s1) entered.push_back(e.Entered(s1));
+  put(entered);
+  EXPECT_EQ(bytes, expected);
   EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{3, 1, HeadingContext(2)}, 2, map), std::invalid_argument);
   EXPECT_THROW(Experience::Deserialize(bytes, CellLayout{3, 1}, 2, map), std::invalid_argument);
   const CategoricalModel opp(e.Opponent(1), cells, 1.0);

@@ -111,9 +111,12 @@ TEST(SoccerWorld, AWrappingOpponentReentersAtTheOtherWallAndGoesOn) {
   EXPECT_EQ(world.OpponentWraps(), 0);
   EXPECT_LE(world.Opponent().x, h + 0.02);  // waiting at the wall
   spec.opponent.at_wall = "stop";           // the paper's field: pressed against the wall
-  SoccerWorld pressed(spec, test::RobotAlone(0.5, 0.5, 0.0));
+  Spawn open = test::RobotAlone(0.5, 0.5, 0.0);
+  open.opponent = {1.5, 2.0};
+  SoccerWorld pressed(spec, open);
   test::Drive(pressed, spec, {}, 4.0, {-v, 0.0});
   EXPECT_EQ(pressed.OpponentWraps(), 0);
+  EXPECT_LE(pressed.Opponent().x, h + 0.02);  // pinned against the left wall
 }
 
 TEST(SoccerWorld, TouchingTheOpponentIsACollision) {

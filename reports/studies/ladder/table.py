@@ -35,7 +35,7 @@ def main(designs, out):
             heading = next(x for x in lad["rungs"] if x["context"] == ["heading"])
             acc = r["ceiling"]["filter_accuracy_within_period"]
             gain = acc["mean"] - heading["ceiling"]["filter_accuracy_within_period"]["mean"]
-            mark = "" if r["ceiling"]["settled"] else "*"
+            mark = "" if acc["settled"] else "*"
             cells.append(f"{acc['mean']:.3f} ({acc['se']:.3f}){mark}, {gain:+.3f}")
         print(f"| {rung} | " + " | ".join(cells) + " |")
     print()

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The learning designs' table: for every cell of CELLS (run by run.sh into OUT/<name>/), issue 14's
 mechanism criterion: oracle - best fixed and multi-module - shuffled gate, both with their 95%
-interval above 0, and a gate identifying >= 80% of steps (eq. 3's, or another gate's with its own
-shuffled control).
+interval above 0, and a gate identifying >= 80% of steps (the best gate's accuracy is shown; only
+eq. 3's gate has a shuffled control in these configs, so the shuffled contrast is eq. 3's).
 
 Usage: table.py CELLS OUT  (prints Markdown)
 """
@@ -46,6 +46,9 @@ def main(cells, out):
         shuffled = contrast(s, "multi-module", "shuffled-gate")
         modules = contrast(s, "multi-module", "one-module")
         gates = [d for d in s["diagnostics"] if d["agent"] != "oracle"]
+        if not gates:
+            print(f"| {n} | {fmt(oracle)} | {fmt(shuffled)} | {fmt(modules)} | no gated agent | no | {s['revision']} |")
+            continue
         best = max(gates, key=lambda d: d["accuracy"])
         met = (oracle is not None and oracle["ci95"][0] > 0 and shuffled is not None and shuffled["ci95"][0] > 0
                and best["accuracy"] >= 0.8)

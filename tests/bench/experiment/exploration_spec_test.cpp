@@ -78,6 +78,10 @@ TEST(ExplorationSpec, SettingsThatCannotWorkAreRefusedAtTheirKeys) {
       << ErrorOf({"explore.heading_spread=-0.5"});
   EXPECT_NE(ErrorOf({"explore.opponent_side_margin=-2"}).find("explore.opponent_side_margin"), std::string::npos);
   EXPECT_NE(ErrorOf({"camera.heading_sectors=0"}).find("camera.heading_sectors"), std::string::npos);
+  EXPECT_NE(ErrorOf({"opponent.at_wall=bounce"}).find("opponent.at_wall"), std::string::npos);
+  EXPECT_NE(ErrorOf({"opponent.at_wall=wrap", "opponent.behaviours=[stop, block]"}).find("opponent.at_wall"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf({"opponent.at_wall=wrap"}), "");
   EXPECT_NE(ErrorOf({"camera.heading_sectors=65"}).find("camera.heading_sectors"), std::string::npos);
   EXPECT_EQ(ErrorOf({"camera.heading_sectors=8", "explore.opponent_side_margin=0.5"}), "");
 }

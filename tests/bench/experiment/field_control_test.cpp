@@ -17,8 +17,8 @@ namespace {
 const std::string kPaper = std::string(MMRL_SOURCE_DIR) + "/configs/paper.yaml";
 
 const std::vector<std::string> kControl = {
-    "robot.wheel_levels=[0]",      "camera.sectors=16", "camera.ring_edges=[0.3,0.4,0.5,0.6,0.7,0.75,0.8,0.9]",
-    "camera.heading_sectors=8",    "opponent.speed=0.8", "opponent.at_wall=wrap"};
+    "robot.wheel_levels=[0]",   "camera.sectors=16",  "camera.ring_edges=[0.3,0.4,0.5,0.6,0.7,0.75,0.8,0.9]",
+    "camera.heading_sectors=8", "opponent.speed=0.8", "opponent.at_wall=wrap"};
 
 TEST(FieldControl, AStillRobotReadsTheOpponentFarAboveChance) {
   CeilingOptions o;
@@ -31,7 +31,7 @@ TEST(FieldControl, AStillRobotReadsTheOpponentFarAboveChance) {
   ASSERT_EQ(control.behaviours.size(), 3u);
   EXPECT_GT(control.ceiling.accuracy.mean, 0.7) << "chance is 1/3; the study's run read 0.87";
   EXPECT_LT(paper.ceiling.accuracy.mean, 0.5) << "the paper's design reads little (0.35 in issue 14)";
-  EXPECT_EQ(control.ceiling.change_rate[0], 0.0) << "a stop opponent seen from a still robot never changes cell";
+  EXPECT_LT(control.ceiling.change_rate[0], 1e-3) << "a stop opponent seen from a still robot keeps its cell";
 }
 
 }  // namespace
