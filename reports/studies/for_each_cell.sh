@@ -1,4 +1,4 @@
-# Sourced by the study drivers (identifiability/run.sh, self_assignment/run.sh): the loop over a
+# Sourced by the study drivers (identifiability/run.sh, self_assignment/run.sh, run_cells.sh): the loop over a
 # cells file. Each line is "name config overrides..." (blank lines and # comments skipped);
 # for_each_cell CELLS DONE FN calls `FN name config overrides...` for every cell whose file DONE
 # (a path with {name} in it) does not exist yet, so a study stopped midway resumes.
