@@ -1,12 +1,12 @@
 // The information ladder (`mmrl ladder`): the identifiability ceiling (ceiling.h) measured on the
 // same episodes (the same seed stream, so the same simulated episodes) for a list of declared
-// opponent-model contexts, rung by rung, each one row of kRungs in ladder.cpp. Every rung past
+// opponent-model contexts, rung by rung, each one row of the table in ladder.cpp. Every rung past
 // the first adds one context factor to the heading alone, and says by how much it raises the
 // filter's accuracy over the heading: issue 29's test of where the information is (a rung that
 // raises it by 5 points or more is worth building into learning). The factors are not stacked
-// one on another: each multiplies the contexts (64 -> 640 -> 6400 -> 170k), past what the fit
-// episodes fill long before the last rung (the heading alone is NOT SETTLED at 2288 fit steps per
-// context and action in the paper's design).
+// one on another: each multiplies the contexts (64 -> 640 -> 6400 -> 224,000 in the paper's
+// design), past what the fit episodes fill long before the last rung (the heading alone is not
+// settled at 2288 fit steps per behaviour, context and action in the paper's design).
 #pragma once
 
 #include <functional>
