@@ -47,13 +47,15 @@ void Experience::Add(const Observation& from, int action, const Observation& to)
   MMRL_VALIDATE(action >= 0 && action < ball_.Actions());
   ball_.Add(from.ball_cell, action, to.ball_cell);
   const auto& factors = cells_.ContextFactors();
+  int c = 0;  // the context value of `from`, made from the levels read here (CellLayout::ContextValue)
   for (std::size_t f = 0; f < factors.size(); ++f) {
     const int levels = factors[f].levels, l = factors[f].row->value(from, levels),
               l1 = factors[f].row->value(to, levels);
     MMRL_VALIDATE(l >= 0 && l < levels && l1 >= 0 && l1 < levels);
     context_[f].Add(l, action, l1);
+    c = c * levels + l;
   }
-  opponent_[static_cast<std::size_t>(map_.ModuleOf(from.true_behaviour))].Add(ContextOf(cells_, from), action,
+  opponent_[static_cast<std::size_t>(map_.ModuleOf(from.true_behaviour))].Add(cells_.Context(c, from.opp_cell), action,
                                                                               to.opp_cell);
   ++entered_[static_cast<std::size_t>(JointState(to.ball_cell, to.opp_cell, K))];
 }

@@ -12,7 +12,7 @@
 #include "core/experience.h"
 #include "core/forward_model.h"
 #include "core/rng.h"
-#include "solver/value_iteration.h"
+#include "tests/support/models.h"
 
 namespace mmrl::core {
 namespace {
@@ -21,14 +21,7 @@ int ParityValue(const Observation& o, int levels) { return o.ball_cell % levels;
 int ParityMirror(int level, int /*levels*/) { return level; }
 constexpr StateFactorRow kParity{.name = "parity", .doc = "test fixture", .value = ParityValue, .mirror = ParityMirror};
 
-Observation At(int ball, int heading, int opp, int behaviour = 0) {
-  Observation o;
-  o.ball_cell = ball;
-  o.opp_cell = opp;
-  o.heading = heading;
-  o.true_behaviour = behaviour;
-  return o;
-}
+using test::ObservationAt;
 
 // heading (3 sectors) then parity (2): context value c = h * 2 + (ball % 2).
 CellLayout TwoFactors() { return CellLayout(2, 1, {{FindStateFactor("heading"), 3}, {&kParity, 2}}); }
@@ -55,7 +48,7 @@ TEST(StateFactors, EveryRegisteredRowReadsAndMirrorsWithinItsLevels) {
 
 TEST(StateFactors, TheHeadingFactorReadsTheObservedSectorAndMirrorsItsBearing) {
   const StateFactorRow& heading = *FindStateFactor("heading");
-  EXPECT_EQ(heading.value(At(0, 5, 0), 8), 5);
+  EXPECT_EQ(heading.value(ObservationAt(0, 5, 0), 8), 5);
   EXPECT_EQ(heading.mirror(1, 8), 7);
   EXPECT_EQ(heading.mirror(0, 8), 0);      // straight ahead stays ahead
   EXPECT_EQ(heading.mirror(4, 8), 4);      // and behind, behind
@@ -69,16 +62,17 @@ TEST(StateFactors, ALayoutsContextIsTheMixedRadixNumberOfItsFactors) {
   const CellLayout cells = TwoFactors();
   ASSERT_EQ(cells.ContextLevels(), 6);
   EXPECT_EQ(cells.Contexts(), 6 * cells.Count());
-  EXPECT_EQ(cells.ContextValue(At(3, 2, 0)), 2 * 2 + 1);
+  EXPECT_EQ(cells.ContextValue(ObservationAt(3, 2, 0)), 2 * 2 + 1);
   EXPECT_EQ(cells.FactorLevel(5, 0), 2);
   EXPECT_EQ(cells.FactorLevel(5, 1), 1);
-  EXPECT_EQ(cells.MirrorContext(cells.ContextValue(At(3, 1, 0))), cells.ContextValue(At(3, 2, 0)));
-  EXPECT_EQ(StateOf(cells, At(3, 2, 1)), cells.State(3, 5, 1));
+  EXPECT_EQ(cells.MirrorContext(cells.ContextValue(ObservationAt(3, 1, 0))),
+            cells.ContextValue(ObservationAt(3, 2, 0)));
+  EXPECT_EQ(StateOf(cells, ObservationAt(3, 2, 1)), cells.State(3, 5, 1));
   for (int s = 0; s < cells.States(); ++s) ASSERT_EQ(MirrorJointState(cells, MirrorJointState(cells, s)), s);
   EXPECT_NO_THROW(cells.Validate());
   EXPECT_THROW(CellLayout(2, 1, {{&kParity, 1}}).Validate(), std::invalid_argument);  // one level is no factor
   EXPECT_THROW(CellLayout(2, 1, {{nullptr, 2}}).Validate(), std::invalid_argument);
-  EXPECT_EQ(CellLayout(2, 1).ContextValue(At(3, 2, 1)), 0);  // no factors: the paper's state
+  EXPECT_EQ(CellLayout(2, 1).ContextValue(ObservationAt(3, 2, 1)), 0);  // no factors: the paper's state
 }
 
 // Random transitions whose opponent law depends on both factors.
@@ -92,7 +86,7 @@ Experience RandomExperience(const CellLayout& cells, int actions, int n, std::ui
     const int step = h + 2 * (b % 2);
     const int o1 =
         rng.Uniform() < 0.05 ? cells.Terminal() : (rng.Uniform() < 0.7 ? (o + step) % (K - 1) : rng.Index(K - 1));
-    e.Add(At(b, h, o), a, At(b1, rng.Uniform() < 0.6 ? (h + a) % 3 : rng.Index(3), o1));
+    e.Add(ObservationAt(b, h, o), a, ObservationAt(b1, rng.Uniform() < 0.6 ? (h + a) % 3 : rng.Index(3), o1));
   }
   return e;
 }
@@ -101,7 +95,7 @@ TEST(StateFactors, ExperienceCountsEachFactorAndKeepsTheirLevelsInItsBytes) {
   const CellLayout cells = TwoFactors();
   const ModuleMap map = ModuleMap::OnePerBehaviour({"only"});
   Experience e(cells, 2, map);
-  e.Add(At(1, 2, 0), 1, At(2, 0, 3));
+  e.Add(ObservationAt(1, 2, 0), 1, ObservationAt(2, 0, 3));
   EXPECT_EQ(e.Factor(0).At(2, 1, 0), 1u);  // heading 2 -> 0
   EXPECT_EQ(e.Factor(1).At(1, 1, 0), 1u);  // parity 1 -> 0
   EXPECT_EQ(e.Opponent(0).At(cells.Context(2 * 2 + 1, 0), 1, 3), 1u);
@@ -155,12 +149,7 @@ TEST(StateFactors, ATwoFactorContextIsPlannedWithoutTheJointMatrixAsTheExplicitR
   ASSERT_EQ(factored.States(), cells.States());
   EXPECT_THROW(BuildFactoredMdp(ball, opp, reward, cells), std::invalid_argument);  // factors need their law
   const solver::SparseMdp joint = BuildJointMdp(ball, opp, reward, cells, &context);
-  EXPECT_LT((factored.R - joint.R).cwiseAbs().maxCoeff(), 1e-14);
-  const solver::ValueIterationConfig config{0.95, 1e-12, 5000};
-  const auto rf = solver::ValueIteration(factored, config);
-  const auto rj = solver::ValueIteration(joint, config);
-  EXPECT_LT((rf.Q - rj.Q).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(rf.iterations, rj.iterations);
+  test::ExpectPlansAsTheJointReference(factored, joint);
   // The parity factor matters: the opponent's law differs between its levels.
   EXPECT_GT((Eigen::MatrixXd(factored.OpponentFactor(0, 0)) - Eigen::MatrixXd(factored.OpponentFactor(0, 1)))
                 .cwiseAbs()

@@ -162,6 +162,7 @@ TEST(Experience, StoresOpponentCountsUnderTheMappedModule) {
 }  // namespace mmrl::core
 
 #include "solver/value_iteration.h"
+#include "tests/support/models.h"
 
 namespace mmrl::core {
 namespace {
@@ -184,12 +185,7 @@ TEST(JointModel, FactoredAndExplicitFormsPlanTheSame) {
   const RewardModel reward(e, model);
   const auto factored = BuildFactoredMdp(ball, opp, reward, cells);
   const auto joint = BuildJointMdp(ball, opp, reward, cells);
-  EXPECT_LT((factored.R - joint.R).cwiseAbs().maxCoeff(), 1e-14);
-  const solver::ValueIterationConfig config{0.95, 1e-12, 5000};
-  const auto rf = solver::ValueIteration(factored, config);
-  const auto rj = solver::ValueIteration(joint, config);
-  EXPECT_LT((rf.Q - rj.Q).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(rf.iterations, rj.iterations);
+  test::ExpectPlansAsTheJointReference(factored, joint);
 }
 
 }  // namespace

@@ -12,18 +12,12 @@
 #include "core/forward_model.h"
 #include "core/rng.h"
 #include "solver/value_iteration.h"
+#include "tests/support/models.h"
 
 namespace mmrl::core {
 namespace {
 
-Observation At(int ball, int heading, int opp, int behaviour = 0) {
-  Observation o;
-  o.ball_cell = ball;
-  o.opp_cell = opp;
-  o.heading = heading;
-  o.true_behaviour = behaviour;
-  return o;
-}
+using test::ObservationAt;
 
 Eigen::MatrixXd Dense(const solver::SparseRows& p) {
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(p.Size(), p.Size());
@@ -46,7 +40,7 @@ Experience RandomHeadedExperience(const CellLayout& cells, int actions, const Mo
     const int o1 =
         rng.Uniform() < 0.05 ? cells.Terminal() : (rng.Uniform() < 0.7 ? (o + h) % (K - 1) : rng.Index(K - 1));
     const int h1 = rng.Uniform() < 0.6 ? (h + a) % H : rng.Index(H);
-    e.Add(At(b, h, o, rng.Index(map.Behaviours())), a, At(b1, h1, o1));
+    e.Add(ObservationAt(b, h, o, rng.Index(map.Behaviours())), a, ObservationAt(b1, h1, o1));
   }
   return e;
 }
@@ -91,11 +85,7 @@ TEST(HeadingFactor, ThreeFactorSweepEqualsAnExplicitReference) {
       if (!cells.IsTerminalState(s)) EXPECT_NEAR(Q(s, a), ref(s), 1e-12) << "action " << a << ", state " << s;
     }
   }
-  const solver::ValueIterationConfig config{0.95, 1e-12, 5000};
-  const auto rf = solver::ValueIteration(factored, config);
-  const auto rj = solver::ValueIteration(joint, config);
-  EXPECT_LT((rf.Q - rj.Q).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(rf.iterations, rj.iterations);
+  test::ExpectPlansAsTheJointReference(factored, joint);
 }
 
 // Large enough for several sweep blocks (the first test's model is one block): 50 cells, 8
@@ -169,9 +159,9 @@ TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInIts
   const CellLayout cells{3, 1, HeadingContext(4)};  // 5 cells, 4 heading sectors
   const ModuleMap map = ModuleMap::OnePerBehaviour({"stop", "left"});
   Experience e(cells, 2, map);
-  e.Add(At(0, 3, 1, 1), 1, At(2, 2, 3));
-  e.Add(At(0, 3, 1, 1), 1, At(2, 2, 3));
-  e.Add(At(4, 0, 1, 0), 0, At(4, 1, 4));
+  e.Add(ObservationAt(0, 3, 1, 1), 1, ObservationAt(2, 2, 3));
+  e.Add(ObservationAt(0, 3, 1, 1), 1, ObservationAt(2, 2, 3));
+  e.Add(ObservationAt(4, 0, 1, 0), 0, ObservationAt(4, 1, 4));
   EXPECT_EQ(e.Factor(0).At(3, 1, 2), 2u);
   EXPECT_EQ(e.Factor(0).At(0, 0, 1), 1u);
   EXPECT_EQ(e.Opponent(1).Contexts(), cells.Contexts());
@@ -205,7 +195,7 @@ TEST(HeadingFactor, ExperienceCountsHeadingsAndOpponentContextsAndKeepsThemInIts
   const CategoricalModel opp(e.Opponent(1), cells, 1.0);
   EXPECT_GT(opp.Prob(cells.Context(3, 1), 1, 3), opp.Prob(cells.Context(0, 1), 1, 3));
   EXPECT_EQ(opp.Prob(cells.Context(2, cells.Terminal()), 0, cells.Terminal()), 1.0);  // absorbing from every heading
-  EXPECT_EQ(StateOf(cells, At(4, 2, 3)), (4 * 4 + 2) * 5 + 3);
+  EXPECT_EQ(StateOf(cells, ObservationAt(4, 2, 3)), (4 * 4 + 2) * 5 + 3);
 }
 
 TEST(HeadingFactor, MirrorMapsTheHeadingSectorAndIsAnInvolution) {
@@ -229,17 +219,18 @@ TEST(HeadingFactor, MirroredExperiencePlansMirroredModules) {
   Rng rng(2026);
   const int K = cells.Count(), H = cells.ContextLevels();
   const auto mirror = [&](const Observation& o) {
-    return At(cells.MirrorCell(o.ball_cell), cells.MirrorContext(o.heading), cells.MirrorCell(o.opp_cell),
-              1 - o.true_behaviour);
+    return ObservationAt(cells.MirrorCell(o.ball_cell), cells.MirrorContext(o.heading), cells.MirrorCell(o.opp_cell),
+                         1 - o.true_behaviour);
   };
   for (int i = 0; i < 3000; ++i) {
     const int behaviour = rng.Index(2), a = rng.Index(A);
-    const Observation from = At(rng.Index(K - 1), rng.Index(H), rng.Index(K - 1), behaviour);
+    const Observation from = ObservationAt(rng.Index(K - 1), rng.Index(H), rng.Index(K - 1), behaviour);
     const int drift = behaviour == 0 ? 1 : -1;  // "left" turns sectors one way, "right" the other
     const int opp1 = rng.Uniform() < 0.1
                          ? cells.Terminal()
                          : cells.Cell((from.opp_cell % 4 + (rng.Uniform() < 0.6 ? drift : 0) + 4) % 4, 0);
-    const Observation to = At(rng.Uniform() < 0.1 ? cells.Terminal() : rng.Index(K - 1), (from.heading + a) % H, opp1);
+    const Observation to =
+        ObservationAt(rng.Uniform() < 0.1 ? cells.Terminal() : rng.Index(K - 1), (from.heading + a) % H, opp1);
     e.Add(from, a, to);
     e.Add(mirror(from), actions.Mirror(a), mirror(to));
   }
