@@ -213,6 +213,7 @@ struct TraceRow {
 /// What self module assignment found on one learning seed (learn.assignment: self; core/self_assignment.h).
 /// The behaviours are the truth, used to score the assignment only.
 struct SelfAssignmentRecord {
+  std::string criterion;                   ///< what the scores are: heldout or posterior (learn.self.criterion)
   int modules = 0;                         ///< modules created
   int behaviours = 0;                      ///< the true number of behaviours
   std::uint64_t transitions = 0;           ///< transitions assigned
@@ -221,9 +222,12 @@ struct SelfAssignmentRecord {
   std::vector<double> purity;            ///< per module, the share of its transitions from its majority behaviour
   double purity_overall = 0.0;           ///< over all transitions
   double ari = 0.0;                      ///< adjusted Rand index between modules and behaviours
-  std::vector<double> score_by_modules;  ///< best log posterior reached with 1, 2, ... modules (nats)
-  double truth_gain = 0.0;               ///< the true labels' score over one module's (nats; the labels only score it)
+  std::vector<double> score_by_modules;  ///< the criterion's best score with 1, 2, ... modules (nats)
+  std::uint64_t heldout_transitions = 0; ///< transitions of the held-out episodes
+  double truth_gain = 0.0;               ///< the true labels' posterior score over one module's (nats; the labels only score it)
   double truth_evidence_gain = 0.0;      ///< its evidence part alone (without the switching prior; nats)
+  double truth_heldout_gain = 0.0;       ///< the labels' held-out log-likelihood over one module's, paths summed (nats)
+  double truth_heldout_labelled_gain = 0.0;  ///< the same with the held-out labels known: about N x the mutual information
   int proposals = 0;                     ///< hard-EM proposals tried
   int iterations = 0;                    ///< hard-EM passes over all of them
   std::vector<PlanRecord> plans;         ///< its modules' planning
@@ -231,6 +235,7 @@ struct SelfAssignmentRecord {
 
   template <class V>
   static void Fields(V& v) {
+    v("criterion", &SelfAssignmentRecord::criterion, Col("what the scores are: heldout or posterior"));
     v("modules", &SelfAssignmentRecord::modules, Col("modules created"));
     v("behaviours", &SelfAssignmentRecord::behaviours, Col("the true number of behaviours"));
     v("transitions", &SelfAssignmentRecord::transitions, Col("transitions assigned"));
@@ -242,12 +247,18 @@ struct SelfAssignmentRecord {
       Col("the true labels' score over one module's", "nats").OrZero());
     v("truth_evidence_gain", &SelfAssignmentRecord::truth_evidence_gain,
       Col("its evidence part alone (without the switching prior)", "nats").OrZero());
+    v("heldout_transitions", &SelfAssignmentRecord::heldout_transitions,
+      Col("transitions of the held-out episodes").OrZero());
+    v("truth_heldout_gain", &SelfAssignmentRecord::truth_heldout_gain,
+      Col("the labels' held-out log-likelihood over one module's, paths summed", "nats").OrZero());
+    v("truth_heldout_labelled_gain", &SelfAssignmentRecord::truth_heldout_labelled_gain,
+      Col("the same with the held-out labels known (about N x the mutual information)", "nats").OrZero());
     v("seconds", &SelfAssignmentRecord::seconds, Col("assignment and planning", "s").OrZero());
     v("module_transitions", &SelfAssignmentRecord::module_transitions, Col("per module (JSON)"));
     v("majority", &SelfAssignmentRecord::majority, Col("per module, its most frequent behaviour (JSON)"));
     v("purity", &SelfAssignmentRecord::purity, Col("per module, its majority share (JSON)"));
     v("score_by_modules", &SelfAssignmentRecord::score_by_modules,
-      Col("best log posterior with 1, 2, ... modules (JSON)", "nats"));
+      Col("the criterion's best score with 1, 2, ... modules (JSON)", "nats"));
     v("plans", &SelfAssignmentRecord::plans, Col("its modules' planning (wire only)"));
   }
 };

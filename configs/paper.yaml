@@ -84,7 +84,11 @@ learn:                     # learning seeds, the unit of inference: each explore
   assignment: supervised   # the paper's: one module per behaviour, fed by the behaviour labels. self: also modules
                            # created from the unlabelled stream, for agent self-assignment (configs/self_assignment.yaml)
   self:                    # learn.assignment self only (docs/self_assignment.md)
-    creation_threshold: 10.0  # nats a new module must add to the log posterior (evidence + switching prior)
+    criterion: heldout     # heldout: held-out episodes' log-likelihood, every module path summed (a split pays
+                           # no prior); posterior: the hard path's evidence + switching prior (issue 18's)
+    heldout_every: 5       # heldout: every 5th exploration episode is held out of the fit and scores it
+    concentration: 10.0    # heldout: a module's rows are centred on the pooled law with this weight (observations)
+    creation_threshold: 10.0  # nats a new module must add to the criterion's score
     min_segment: 5         # transitions: shorter runs of one module join their neighbour
     max_modules: 8
     hazard: 0.02           # switching prior per observed transition

@@ -88,7 +88,11 @@ learn:                     # learning seeds, the unit of inference: each explore
   seeds: 10                # every agent is evaluated on that seed's trial seeds; intervals and tests run across them
   assignment: self         # supervised: the paper's labelled modules only; self: also modules from the data alone
   self:                    # the rule (core/self_assignment.h): hard EM on a sticky HMM over modules, grown greedily
-    creation_threshold: 10.0  # nats a new module must add to the log posterior (evidence + switching prior)
+    criterion: heldout     # heldout: held-out episodes' log-likelihood, every module path summed (a split pays
+                           # no prior); posterior: the hard path's evidence + switching prior (issue 18's)
+    heldout_every: 5       # heldout: every 5th exploration episode is held out of the fit and scores it
+    concentration: 10.0    # heldout: a module's rows are centred on the pooled law with this weight (observations)
+    creation_threshold: 10.0  # nats a new module must add to the criterion's score
     min_segment: 5         # transitions: shorter runs of one module join their neighbour
     max_modules: 8
     hazard: 0.02           # switching prior per observed transition (a dwell of 50 steps, 1.65 s)

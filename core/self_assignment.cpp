@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "core/sticky_hmm.h"
+
 namespace mmrl::core {
 namespace detail {
 
@@ -35,6 +37,9 @@ void MergeShortRuns(std::int8_t* label, std::size_t n, int min_segment) {
 
 }  // namespace detail
 
+bool IsKnownAssignmentCriterion(const std::string& name) { return name == "heldout" || name == "posterior"; }
+std::string KnownAssignmentCriteria() { return "heldout, posterior"; }
+
 namespace {
 
 constexpr double kNoScore = -std::numeric_limits<double>::infinity();
@@ -46,88 +51,68 @@ double LogGamma(double x) {
   return ::lgamma_r(x, &sign);
 }
 
-// The shape every count table of the rule has.
-struct Shape {
-  int contexts, actions, cells;
-  std::size_t Row(int x, int a) const { return (static_cast<std::size_t>(x) * actions + a) * cells; }
-  std::size_t Size() const { return static_cast<std::size_t>(contexts) * actions * cells; }
-};
-
-// log P_m(y | x, a) of every module, the models' own estimate (n + prior / K) / (n(x, a) + prior).
-std::vector<std::vector<double>> LogLaws(const std::vector<TransitionCounts>& counts, const Shape& shape,
-                                         double prior) {
-  std::vector<std::vector<double>> out(counts.size(), std::vector<double>(shape.Size()));
-  const double spread = prior / shape.cells;
-  for (std::size_t m = 0; m < counts.size(); ++m) {
-    const auto& n = counts[m].Raw();
-    auto& lp = out[m];
-    for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
-      std::uint64_t total = 0;
-      for (int y = 0; y < shape.cells; ++y) total += n[row + y];
-      const double log_total = std::log(static_cast<double>(total) + prior);
-      for (int y = 0; y < shape.cells; ++y) lp[row + y] = std::log(n[row + y] + spread) - log_total;
-    }
-  }
-  return out;
-}
-
-// The most probable module sequence of one episode under the laws and the switching prior.
-// `table[where[t] * K + m]` is module m's log-probability of step t (the laws interleaved by module).
-void Viterbi(std::size_t T, const std::uint32_t* where, const double* table, int K, double log_stay, double log_switch,
-             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next,
-             std::vector<std::int8_t>& back) {
-  if (K == 1) {
-    std::fill(label, label + T, std::int8_t{0});
-    return;
-  }
-  delta.assign(static_cast<std::size_t>(K), 0.0);
-  next.assign(static_cast<std::size_t>(K), 0.0);
-  back.assign(T * static_cast<std::size_t>(K), 0);
-  auto emit = [&](std::size_t t, int m) { return table[static_cast<std::size_t>(where[t]) * K + m]; };
-  for (int m = 0; m < K; ++m) delta[m] = emit(0, m);  // -log K at the start is common to all
-  for (std::size_t t = 1; t < T; ++t) {
-    int best = 0, second = -1;  // the two best predecessors (lowest index on ties)
-    for (int m = 1; m < K; ++m) {
-      if (delta[m] > delta[best]) {
-        second = best;
-        best = m;
-      } else if (second < 0 || delta[m] > delta[second]) {
-        second = m;
-      }
-    }
-    std::int8_t* bp = &back[t * static_cast<std::size_t>(K)];
-    for (int m = 0; m < K; ++m) {
-      const int other = m == best ? second : best;
-      const double stay = delta[m] + log_stay, sw = delta[other] + log_switch;
-      if (stay >= sw) {
-        next[m] = stay;
-        bp[m] = static_cast<std::int8_t>(m);
-      } else {
-        next[m] = sw;
-        bp[m] = static_cast<std::int8_t>(other);
-      }
-      next[m] += emit(t, m);
-    }
-    std::swap(delta, next);
-  }
-  int m = 0;
-  for (int i = 1; i < K; ++i) {
-    if (delta[i] > delta[m]) m = i;
-  }
-  for (std::size_t t = T; t-- > 0;) {
-    label[t] = static_cast<std::int8_t>(m);
-    if (t > 0) m = back[t * static_cast<std::size_t>(K) + static_cast<std::size_t>(m)];
-  }
-}
-
 std::vector<TransitionCounts> Count(const TransitionStream& stream, const std::vector<std::int8_t>& label, int modules,
-                                    const Shape& shape) {
+                                    const LawShape& shape) {
   std::vector<TransitionCounts> counts(static_cast<std::size_t>(modules),
                                        TransitionCounts(shape.contexts, shape.actions, shape.cells));
   const auto& steps = stream.AllSteps();
   for (std::size_t i = 0; i < steps.size(); ++i)
     counts[static_cast<std::size_t>(label[i])].Add(steps[i].x, steps[i].a, steps[i].y);
   return counts;
+}
+
+// The criterion a search compares assignments by, and the laws it fits: the data it learns
+// from, the estimate of a module's law, and the score of a fitted assignment.
+struct Rule {
+  const TransitionStream& stream;          // what hard EM labels (the fitted episodes)
+  const TransitionStream* heldout;         // the held-out episodes (criterion heldout), else null
+  std::vector<std::uint32_t> where;        // each step of `stream`'s entry in a law table
+  LawShape shape;
+  double prior;
+  const SelfAssignmentConfig& config;
+
+  std::vector<LogLaw> Laws(const std::vector<TransitionCounts>& counts) const {
+    return heldout ? CentredLogLaws(counts, shape, prior, config.concentration) : LogLaws(counts, shape, prior);
+  }
+  double Score(const std::vector<TransitionCounts>& counts, const std::vector<std::int8_t>& label) const {
+    const int K = static_cast<int>(counts.size());
+    return heldout ? ForwardLogLikelihood(*heldout, Laws(counts), shape, config.hazard)
+                   : AssignmentScore(counts, stream, label, K, prior, config.hazard);
+  }
+};
+
+// Viterbi labels of every episode of `stream` under `laws` (`where`: each step's table entry),
+// short runs merged; blocks of episodes run side by side on `executor`.
+std::vector<std::int8_t> Label(const TransitionStream& stream, const std::vector<std::uint32_t>& where,
+                               const std::vector<LogLaw>& laws, const SelfAssignmentConfig& config,
+                               const solver::Executor& executor) {
+  const int K = static_cast<int>(laws.size());
+  const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
+  const double log_switch = K > 1 ? std::log(config.hazard / (K - 1)) : kNoScore;
+  const std::vector<double> table = Interleave(laws);
+  std::vector<std::int8_t> label(stream.Steps());
+  const int episodes = stream.Episodes();
+  const int blocks = std::min(episodes, 64);
+  executor.For(blocks, [&](int b) {
+    std::vector<double> delta, next;
+    std::vector<std::int8_t> back;
+    const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
+    const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
+    for (int e = first; e < last; ++e) {
+      std::int8_t* out = label.data() + stream.EpisodeBegin(e);
+      const std::size_t begin = stream.EpisodeBegin(e), T = stream.EpisodeBegin(e + 1) - begin;
+      Viterbi(T, where.data() + begin, table.data(), K, log_stay, log_switch, out, delta, next, back);
+      detail::MergeShortRuns(out, T, config.min_segment);
+    }
+  });
+  return label;
+}
+
+std::vector<std::uint32_t> Entries(const TransitionStream& stream, const LawShape& shape) {
+  std::vector<std::uint32_t> where;
+  where.reserve(stream.Steps());
+  for (const auto& st : stream.AllSteps()) where.push_back(static_cast<std::uint32_t>(shape.Entry(st)));
+  return where;
 }
 
 // One proposal's hard EM: from `counts`, until no label changes.
@@ -138,53 +123,25 @@ struct Fit {
   int iterations = 0;
 };
 
-// The laws interleaved by module: out[i * K + m] = laws[m][i].
-std::vector<double> Interleave(const std::vector<std::vector<double>>& laws) {
-  const std::size_t K = laws.size(), n = laws.empty() ? 0 : laws[0].size();
-  std::vector<double> out(n * K);
-  for (std::size_t m = 0; m < K; ++m) {
-    for (std::size_t i = 0; i < n; ++i) out[i * K + m] = laws[m][i];
-  }
-  return out;
-}
-
-Fit HardEm(const TransitionStream& stream, const std::vector<std::uint32_t>& where,
-           std::vector<std::vector<double>> laws, const Shape& shape, double prior, const SelfAssignmentConfig& config,
-           const solver::Executor& executor) {
+Fit HardEm(const Rule& rule, std::vector<LogLaw> laws, const solver::Executor& executor) {
   const int K = static_cast<int>(laws.size());
+  const TransitionStream& stream = rule.stream;
   std::vector<TransitionCounts> counts;
-  const double log_stay = K > 1 ? std::log1p(-config.hazard) : 0.0;
-  const double log_switch = K > 1 ? std::log(config.hazard / (K - 1)) : kNoScore;
   Fit fit;
   fit.label.assign(stream.Steps(), -1);
-  const int episodes = stream.Episodes();
-  const int blocks = std::min(episodes, 64);
-  for (int it = 0; it < config.max_iterations; ++it) {
-    const std::vector<double> table = Interleave(it == 0 ? laws : LogLaws(counts, shape, prior));
-    std::vector<std::int8_t> label(stream.Steps());
-    executor.For(blocks, [&](int b) {
-      std::vector<double> delta, next;
-      std::vector<std::int8_t> back;
-      const int first = static_cast<int>(static_cast<long>(episodes) * b / blocks);
-      const int last = static_cast<int>(static_cast<long>(episodes) * (b + 1) / blocks);
-      for (int e = first; e < last; ++e) {
-        std::int8_t* out = label.data() + stream.EpisodeBegin(e);
-        const std::size_t begin = stream.EpisodeBegin(e), T = stream.EpisodeBegin(e + 1) - begin;
-        Viterbi(T, where.data() + begin, table.data(), K, log_stay, log_switch, out, delta, next, back);
-        detail::MergeShortRuns(out, T, config.min_segment);
-      }
-    });
+  for (int it = 0; it < rule.config.max_iterations; ++it) {
+    std::vector<std::int8_t> label = Label(stream, rule.where, it == 0 ? laws : rule.Laws(counts), rule.config, executor);
     ++fit.iterations;
     const bool same = label == fit.label;
     fit.label = std::move(label);
-    counts = Count(stream, fit.label, K, shape);
+    counts = Count(stream, fit.label, K, rule.shape);
     if (same) break;
   }
   fit.counts = std::move(counts);
   for (const auto& c : fit.counts) {
-    if (c.Total() < static_cast<std::uint64_t>(config.min_segment)) return fit;  // a module left (nearly) empty: no fit
+    if (c.Total() < static_cast<std::uint64_t>(rule.config.min_segment)) return fit;  // a module left (nearly) empty: no fit
   }
-  fit.score = AssignmentScore(fit.counts, stream, fit.label, K, prior, config.hazard);
+  fit.score = rule.Score(fit.counts, fit.label);
   return fit;
 }
 
@@ -197,12 +154,12 @@ struct Run {
 
 // The `n` runs the current modules explain worst, taken in turn over the modules (each module's
 // worst first), among runs of at least 2 x min_segment transitions.
-std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const Shape& shape, double prior, int n,
-                           int min_segment) {
+std::vector<Run> WorstRuns(const Rule& rule, const Fit& fit) {
+  const TransitionStream& stream = rule.stream;
+  const int n = rule.config.candidates, min_segment = rule.config.min_segment;
   const int K = static_cast<int>(fit.counts.size());
-  const auto lp = LogLaws(fit.counts, shape, prior);
+  const auto lp = rule.Laws(fit.counts);
   std::vector<std::vector<Run>> by_module(static_cast<std::size_t>(K));
-  const auto& steps = stream.AllSteps();
   const std::size_t min_length = 2 * static_cast<std::size_t>(min_segment);
   for (int e = 0; e < stream.Episodes(); ++e) {
     const std::size_t first = stream.EpisodeBegin(e), last = stream.EpisodeBegin(e + 1);
@@ -211,8 +168,7 @@ std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const
       double sum = 0.0;
       const int m = fit.label[b];
       for (; end < last && fit.label[end] == m; ++end) {
-        sum -= lp[static_cast<std::size_t>(m)]
-                 [shape.Row(steps[end].x, steps[end].a) + static_cast<std::size_t>(steps[end].y)];
+        sum -= lp[static_cast<std::size_t>(m)][rule.where[end]];
       }
       if (end - b >= min_length)
         by_module[static_cast<std::size_t>(m)].push_back({b, end, m, sum / static_cast<double>(end - b)});
@@ -243,8 +199,9 @@ std::vector<Run> WorstRuns(const TransitionStream& stream, const Fit& fit, const
 // runs like the seed can move over without paying for the rows it did not visit).
 constexpr double kSplitWeight = 2.0;
 
-std::vector<std::vector<double>> SplitLaws(const TransitionStream& stream, const std::vector<TransitionCounts>& current,
-                                           const Run& run, const Shape& shape, double prior) {
+std::vector<LogLaw> SplitLaws(const Rule& rule, const std::vector<TransitionCounts>& current, const Run& run) {
+  const TransitionStream& stream = rule.stream;
+  const LawShape& shape = rule.shape;
   std::vector<TransitionCounts> counts = current;
   TransitionCounts seed(shape.contexts, shape.actions, shape.cells);
   const auto& steps = stream.AllSteps();
@@ -253,10 +210,10 @@ std::vector<std::vector<double>> SplitLaws(const TransitionStream& stream, const
         .Raw()[shape.Row(steps[i].x, steps[i].a) + static_cast<std::size_t>(steps[i].y)] -= 1;
     seed.Add(steps[i].x, steps[i].a, steps[i].y);
   }
-  std::vector<std::vector<double>> laws = LogLaws(counts, shape, prior);
-  const std::vector<double>& parent = laws[static_cast<std::size_t>(run.module)];
-  std::vector<double> fresh(shape.Size());
-  const double spread = prior / shape.cells;
+  std::vector<LogLaw> laws = rule.Laws(counts);
+  const LogLaw& parent = laws[static_cast<std::size_t>(run.module)];
+  LogLaw fresh(shape.Size());
+  const double prior = rule.prior, spread = prior / shape.cells;
   const auto& n = seed.Raw();
   for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
     std::uint64_t total = 0;
@@ -324,7 +281,7 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
                              const SelfAssignmentConfig& config, const solver::Executor& executor) {
   config.Validate();
   if (!(prior > 0.0)) throw std::invalid_argument("AssignModules: prior must be > 0");
-  const Shape shape{cells.Contexts(), actions, cells.Count()};
+  const LawShape shape{cells.Contexts(), actions, cells.Count()};
   if (stream.Steps() != stream.EpisodeBegin(stream.Episodes())) {
     throw std::invalid_argument("AssignModules: the stream's last episode is still open (EndEpisode it first)");
   }
@@ -336,26 +293,38 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
                       s.x, s.a, s.y, shape.contexts, shape.actions, shape.cells));
     }
   }
-  std::vector<std::uint32_t> where;  // each step's (x, a, y) entry in a law table
-  where.reserve(stream.Steps());
-  for (const auto& st : stream.AllSteps())
-    where.push_back(static_cast<std::uint32_t>(shape.Row(st.x, st.a) + static_cast<std::size_t>(st.y)));
+  // Criterion heldout: hard EM fits the other episodes, every proposal is scored on these.
+  const bool heldout = config.criterion == "heldout";
+  TransitionStream fitted, held;
+  if (heldout) {
+    fitted = EveryNthEpisode(stream, config.heldout_every, false);
+    held = EveryNthEpisode(stream, config.heldout_every, true);
+    if (stream.Steps() > 0 && held.Steps() == 0) {
+      throw std::invalid_argument(fmt::format(
+          "AssignModules: criterion heldout holds out every {}th episode, and the stream has {} episode(s): "
+          "explore more episodes, lower learn.self.heldout_every, or use learn.self.criterion: posterior",
+          config.heldout_every, stream.Episodes()));
+    }
+  }
+  const Rule rule{heldout ? fitted : stream, heldout ? &held : nullptr, Entries(heldout ? fitted : stream, shape), shape,
+                  prior, config};
   SelfAssignment out;
+  out.criterion = config.criterion;
+  out.heldout_transitions = held.Steps();
   Fit best;
-  best.label.assign(stream.Steps(), 0);
-  best.counts = Count(stream, best.label, 1, shape);
-  best.score = AssignmentScore(best.counts, stream, best.label, 1, prior, config.hazard);
+  best.label.assign(rule.stream.Steps(), 0);
+  best.counts = Count(rule.stream, best.label, 1, shape);
+  best.score = rule.Score(best.counts, best.label);
   out.score_by_modules.push_back(best.score);
   const int limit = std::min(config.max_modules, 127);
-  while (static_cast<int>(best.counts.size()) < limit && stream.Steps() > 0) {
+  while (static_cast<int>(best.counts.size()) < limit && rule.stream.Steps() > 0) {
     // The proposals are independent: they run side by side, each on one thread, and the best is
     // taken in proposal order (the first of equal scores), whatever ran first.
-    const std::vector<Run> seeds = WorstRuns(stream, best, shape, prior, config.candidates, config.min_segment);
+    const std::vector<Run> seeds = WorstRuns(rule, best);
     std::vector<Fit> fits(seeds.size());
     executor.For(static_cast<int>(seeds.size()), [&](int i) {
-      const Run& run = seeds[static_cast<std::size_t>(i)];
-      fits[static_cast<std::size_t>(i)] = HardEm(stream, where, SplitLaws(stream, best.counts, run, shape, prior),
-                                                 shape, prior, config, solver::Serial());
+      fits[static_cast<std::size_t>(i)] =
+          HardEm(rule, SplitLaws(rule, best.counts, seeds[static_cast<std::size_t>(i)]), solver::Serial());
     });
     Fit proposal;
     for (Fit& fit : fits) {
@@ -368,6 +337,11 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
     if (!(proposal.score - best.score > config.creation_threshold)) break;
     best = std::move(proposal);
   }
+  if (heldout) {  // the found modules' laws label every episode, the held-out ones too
+    const std::vector<LogLaw> laws = rule.Laws(best.counts);
+    best.label = Label(stream, Entries(stream, shape), laws, config, executor);
+    best.counts = Count(stream, best.label, static_cast<int>(laws.size()), shape);
+  }
   Canonical(best);
   out.modules = static_cast<int>(best.counts.size());
   out.label = std::move(best.label);
@@ -377,16 +351,34 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
 }
 
 TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,
-                         double hazard, int behaviours) {
+                         const SelfAssignmentConfig& config, int behaviours) {
   if (behaviours <= 1) return {};
-  const Shape shape{cells.Contexts(), actions, cells.Count()};
+  const double hazard = config.hazard;
+  const LawShape shape{cells.Contexts(), actions, cells.Count()};
   const std::vector<std::int8_t> one(stream.Steps(), 0);
   const auto pooled = Count(stream, one, 1, shape), labelled = Count(stream, stream.Behaviours(), behaviours, shape);
-  const double evidence = AssignmentScore(labelled, TransitionStream{}, {}, behaviours, prior, hazard) -
-                          AssignmentScore(pooled, TransitionStream{}, {}, 1, prior, hazard);
-  const double score = AssignmentScore(labelled, stream, stream.Behaviours(), behaviours, prior, hazard) -
-                       AssignmentScore(pooled, stream, one, 1, prior, hazard);
-  return {score, evidence};
+  TruthGain out;
+  out.evidence = AssignmentScore(labelled, TransitionStream{}, {}, behaviours, prior, hazard) -
+                 AssignmentScore(pooled, TransitionStream{}, {}, 1, prior, hazard);
+  out.score = AssignmentScore(labelled, stream, stream.Behaviours(), behaviours, prior, hazard) -
+              AssignmentScore(pooled, stream, one, 1, prior, hazard);
+  // The held-out criterion: the labels' laws fitted on the other episodes, scored on the held-out
+  // ones with the paths summed (the rule's criterion) and with the labels known.
+  const TransitionStream fitted = EveryNthEpisode(stream, config.heldout_every, false);
+  const TransitionStream held = EveryNthEpisode(stream, config.heldout_every, true);
+  out.heldout_steps = held.Steps();
+  if (held.Steps() == 0) return out;
+  const std::vector<std::int8_t> fitted_one(fitted.Steps(), 0);
+  const auto laws = CentredLogLaws(Count(fitted, fitted.Behaviours(), behaviours, shape), shape, prior,
+                                   config.concentration);
+  const auto pool = CentredLogLaws(Count(fitted, fitted_one, 1, shape), shape, prior, config.concentration);
+  out.heldout = ForwardLogLikelihood(held, laws, shape, hazard) - ForwardLogLikelihood(held, pool, shape, hazard);
+  const auto& steps = held.AllSteps();
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::size_t entry = shape.Entry(steps[i]);
+    out.heldout_labelled += laws[static_cast<std::size_t>(held.Behaviours()[i])][entry] - pool[0][entry];
+  }
+  return out;
 }
 
 AssignmentQuality ScoreAssignment(const std::vector<std::int8_t>& label, int modules, const TransitionStream& stream,

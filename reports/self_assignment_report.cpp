@@ -56,19 +56,29 @@ std::string Behaviour(const RunRecord& r, int b) {
 std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
   if (!s.self_assignment) return "";
   const SelfAssignmentSummary& a = *s.self_assignment;
+  // Stores written before issue 29 have no criterion: theirs was the posterior.
+  std::string criterion = "posterior";
+  for (const auto& seed : r.learn_seeds) {
+    if (seed.self_assignment && !seed.self_assignment->criterion.empty()) criterion = seed.self_assignment->criterion;
+  }
+  const bool heldout = criterion == "heldout";
   std::string md =
       "## Self module assignment\n\nModules created from the unlabelled exploration stream (`learn.assignment: self`, "
-      "`learn.self.*`): hard EM on a sticky HMM over modules, a new module kept when it raises the Dirichlet evidence "
-      "plus the switching prior by more than the creation threshold. The true behaviours only score it here: purity is "
-      "the share of a module's transitions from its majority behaviour, ARI the adjusted Rand index between modules "
-      "and "
-      "behaviours over every transition (0: chance, 1: the behaviours exactly). Agent `self-assignment` acts with "
-      "these "
-      "modules and the run's gate; its success against the supervised agents is in the table and contrasts above. "
-      "The true labels' gain is the score of the labelled assignment (every transition in its behaviour's module) "
-      "over one module, on the rule's own criterion: below the creation threshold, the data do not justify the "
-      "labelled modules either; in brackets its evidence part alone, without the switching prior's cost of the "
-      "labels' switches and stays.\n\n";
+      "`learn.self.*`; docs/self_assignment.md): hard EM on a sticky HMM over modules, a new module kept when it "
+      "raises the criterion's score by more than the creation threshold. ";
+  md += heldout ? "The criterion is `heldout`: the log-likelihood of the held-out episodes (every "
+                  "`learn.self.heldout_every`th) under the modules fitted on the others, summed over every module path "
+                  "by the forward algorithm, so a split pays no prior. "
+                : "The criterion is `posterior`: the hard path's Dirichlet evidence plus the switching prior (every "
+                  "split of K >= 2 modules pays the path's prior, about N x hazard nats). ";
+  md +=
+      "The true behaviours only score it here: purity is the share of a module's transitions from its majority "
+      "behaviour, ARI the adjusted Rand index between modules and behaviours over every transition (0: chance, 1: the "
+      "behaviours exactly). Agent `self-assignment` acts with these modules and the run's gate; its success against "
+      "the supervised agents is in the table and contrasts above. The true labels' gain is the labelled assignment "
+      "(every transition in its behaviour's module) over one module, on both criteria: held out, with the paths "
+      "summed (the rule's criterion) and with the held-out labels known (about N x the mutual information between "
+      "behaviour and transition); and the posterior score, in brackets its evidence part alone.\n\n";
   md += fmt::format(
       "Over {} learning seeds: {} modules per seed on average, {} with exactly the {} behaviours, {} with one "
       "module; purity {}, ARI {} (mean, 95% t interval across seeds); {:.2f} s per seed to assign and plan.\n\n",
@@ -77,8 +87,9 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
   md +=
       "| learning seed | modules | purity | least pure module | ARI | modules (majority behaviour: purity, "
       "transitions) | "
-      "score gain per added module (nats) | the true labels' gain: score (evidence alone), nats |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "score gain per added module (nats) | the true labels' held-out gain, nats: paths summed; labels known (N) | "
+      "the true labels' posterior gain: score (evidence alone), nats |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   std::size_t i = 0;
   for (const auto& seed : r.learn_seeds) {
     if (!seed.self_assignment) continue;
@@ -92,9 +103,13 @@ std::string SelfAssignmentMarkdown(const RunRecord& r, const Summary& s) {
       gains += fmt::format("{}{:+.1f}{}", k > 1 ? ", " : "", rec.score_by_modules[k] - rec.score_by_modules[k - 1],
                            static_cast<int>(k) + 1 > rec.modules ? " (refused)" : "");
     }
-    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {:+.1f} ({:+.1f}) |\n", seed.index, rec.modules,
-                      a.purity[i], a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains, rec.truth_gain,
-                      rec.truth_evidence_gain);
+    const std::string held = rec.heldout_transitions > 0
+                                 ? fmt::format("{:+.1f}; {:+.1f} ({})", rec.truth_heldout_gain,
+                                               rec.truth_heldout_labelled_gain, rec.heldout_transitions)
+                                 : std::string("-");
+    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {} | {} | {} | {:+.1f} ({:+.1f}) |\n", seed.index,
+                      rec.modules, a.purity[i], a.worst_purity[i], a.ari[i], parts, gains.empty() ? "-" : gains, held,
+                      rec.truth_gain, rec.truth_evidence_gain);
     ++i;
   }
   return md +

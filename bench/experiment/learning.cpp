@@ -183,6 +183,10 @@ records::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
   r.iterations = learned.assignment.iterations;
   r.truth_gain = learned.truth.score;
   r.truth_evidence_gain = learned.truth.evidence;
+  r.criterion = learned.assignment.criterion;
+  r.heldout_transitions = learned.assignment.heldout_transitions;
+  r.truth_heldout_gain = learned.truth.heldout;
+  r.truth_heldout_labelled_gain = learned.truth.heldout_labelled;
   r.plans = learned.plans;
   r.seconds = learned.seconds;
   return r;
@@ -200,7 +204,7 @@ SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::Tr
   const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
   out.quality = core::ScoreAssignment(out.assignment.label, out.assignment.modules, stream, behaviours);
   out.truth = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior,
-                                   config.learn.self.hazard, behaviours);
+                                   config.learn.self, behaviours);
   out.transitions = stream.Steps();
   // For reports and diagnostics only: each behaviour's module is the one most of its steps went to.
   std::vector<std::vector<std::uint64_t>> held(

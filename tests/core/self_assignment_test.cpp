@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/rng.h"
+#include "core/sticky_hmm.h"
 
 namespace mmrl::core {
 namespace {
@@ -41,7 +42,21 @@ SelfAssignment Assign(const TransitionStream& s, const SelfAssignmentConfig& con
   return AssignModules(s, kCells, kActions, 0.5, config);
 }
 
-TEST(SelfAssignment, OneBehaviourIsNeverSplit) {
+SelfAssignmentConfig On(const std::string& criterion) {
+  SelfAssignmentConfig config;
+  config.criterion = criterion;
+  return config;
+}
+
+// The known-law tests hold on both criteria.
+class EitherCriterion : public ::testing::TestWithParam<std::string> {
+ protected:
+  SelfAssignmentConfig Config() const { return On(GetParam()); }
+  SelfAssignment Assign(const TransitionStream& s) const { return AssignModules(s, kCells, kActions, 0.5, Config()); }
+};
+INSTANTIATE_TEST_SUITE_P(Criteria, EitherCriterion, ::testing::Values("heldout", "posterior"));
+
+TEST_P(EitherCriterion, OneBehaviourIsNeverSplit) {
   int single = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const auto s = Walk({1}, 0.6, 300, 60, 1000, seed);
@@ -53,7 +68,7 @@ TEST(SelfAssignment, OneBehaviourIsNeverSplit) {
   EXPECT_EQ(single, 10);
 }
 
-TEST(SelfAssignment, IdenticalBehavioursAreOneModule) {
+TEST_P(EitherCriterion, IdenticalBehavioursAreOneModule) {
   // Three labels, one law: nothing in the data separates them.
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const auto s = Walk({2, 2, 2}, 0.6, 300, 60, 20, seed);
@@ -61,10 +76,10 @@ TEST(SelfAssignment, IdenticalBehavioursAreOneModule) {
   }
 }
 
-void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t seed) {
+void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t seed, const SelfAssignmentConfig& config) {
   const int B = static_cast<int>(shift.size());
   const auto s = Walk(shift, 0.7, 400, 60, period, seed);
-  const SelfAssignment a = Assign(s);
+  const SelfAssignment a = Assign(s, config);
   ASSERT_EQ(a.modules, B) << "seed " << seed;
   const AssignmentQuality q = ScoreAssignment(a.label, a.modules, s, B);
   for (int m = 0; m < a.modules; ++m) EXPECT_GE(q.purity[m], 0.9) << "module " << m << " seed " << seed;
@@ -76,22 +91,22 @@ void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t se
   EXPECT_EQ(static_cast<int>(a.score_by_modules.size()), B + 1) << "the last proposal is refused";
 }
 
-TEST(SelfAssignment, RecoversThreeBehavioursThatSwitchInsideEpisodes) {
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 5}, 20, seed);
+TEST_P(EitherCriterion, RecoversThreeBehavioursThatSwitchInsideEpisodes) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 5}, 20, seed, Config());
 }
 
-TEST(SelfAssignment, RecoversFiveBehaviours) {
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 2, 4, 5}, 30, seed);
+TEST_P(EitherCriterion, RecoversFiveBehaviours) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) ExpectRecovered({0, 1, 2, 4, 5}, 30, seed, Config());
 }
 
-TEST(SelfAssignment, TheThresholdAndTheCapBindAndModulesComeInStreamOrder) {
+TEST_P(EitherCriterion, TheThresholdAndTheCapBindAndModulesComeInStreamOrder) {
   const auto s = Walk({0, 1, 5}, 0.7, 200, 60, 20, 7);
-  SelfAssignmentConfig capped;
+  SelfAssignmentConfig capped = Config();
   capped.max_modules = 2;
-  EXPECT_EQ(Assign(s, capped).modules, 2);
-  SelfAssignmentConfig strict;
+  EXPECT_EQ(::mmrl::core::Assign(s, capped).modules, 2);
+  SelfAssignmentConfig strict = Config();
   strict.creation_threshold = 1e12;
-  const SelfAssignment one = Assign(s, strict);
+  const SelfAssignment one = ::mmrl::core::Assign(s, strict);
   EXPECT_EQ(one.modules, 1);
   EXPECT_EQ(one.score_by_modules.size(), 2u);
   const SelfAssignment a = Assign(s);
@@ -119,31 +134,109 @@ class ThreadedBackwards final : public solver::Executor {
   }
 };
 
-TEST(SelfAssignment, TheExecutorDoesNotChangeTheResult) {
+TEST_P(EitherCriterion, TheExecutorDoesNotChangeTheResult) {
   const auto s = Walk({0, 1, 5}, 0.7, 200, 60, 20, 3);
   const SelfAssignment serial = Assign(s);
-  const SelfAssignment threaded = AssignModules(s, kCells, kActions, 0.5, {}, ThreadedBackwards());
+  const SelfAssignment threaded = AssignModules(s, kCells, kActions, 0.5, Config(), ThreadedBackwards());
   EXPECT_EQ(serial.label, threaded.label);
   EXPECT_EQ(serial.score, threaded.score);
 }
 
 TEST(SelfAssignment, TheTrueLabelsGainWhereTheLawsDifferAndLoseWhereTheyDoNot) {
   const auto distinct = Walk({0, 1, 5}, 0.7, 300, 60, 20, 5);
-  const TruthGain truth = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.02, 3);
+  const SelfAssignmentConfig posterior = On("posterior");
+  const TruthGain truth = TruthScoreGain(distinct, kCells, kActions, 0.5, posterior, 3);
   const double gain = truth.score;
   EXPECT_GT(gain, 1000.0);
   EXPECT_GT(truth.evidence, gain) << "the switching prior costs the labelled modules";
-  const TruthGain other_hazard = TruthScoreGain(distinct, kCells, kActions, 0.5, 0.2, 3);
+  SelfAssignmentConfig high = posterior;
+  high.hazard = 0.2;
+  const TruthGain other_hazard = TruthScoreGain(distinct, kCells, kActions, 0.5, high, 3);
   EXPECT_EQ(other_hazard.evidence, truth.evidence) << "the evidence does not depend on the hazard";
   EXPECT_NE(other_hazard.score, truth.score);
-  const SelfAssignment found = Assign(distinct);
+  const SelfAssignment found = Assign(distinct, posterior);
   // The rule's assignment scores at least about as well as the labels themselves (it may fix a
   // few steps the labels' own laws explain worse).
   EXPECT_GT(found.score - found.score_by_modules.front(), gain - 50.0);
   const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, 5);
-  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 3).evidence, 0.0)
+  EXPECT_LT(TruthScoreGain(same, kCells, kActions, 0.5, posterior, 3).evidence, 0.0)
       << "labels that explain nothing cost their modules";
-  EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, 0.02, 1).score, 0.0);
+  EXPECT_EQ(TruthScoreGain(same, kCells, kActions, 0.5, posterior, 1).score, 0.0);
+}
+
+TEST(SelfAssignment, HeldOutASplitOfOneBehaviourNeitherGainsNorLoses) {
+  // Three labels, one law: on the posterior criterion the labels pay the switching prior on every
+  // transition (about -N h and more); held out, the same split predicts as one module does.
+  const SelfAssignmentConfig config;  // heldout, every 5th episode, concentration 10
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, seed);
+    const TruthGain truth = TruthScoreGain(same, kCells, kActions, 0.5, config, 3);
+    ASSERT_EQ(truth.heldout_steps, 60u * 60u);
+    EXPECT_LT(truth.score, -0.02 * static_cast<double>(same.Steps())) << seed;
+    EXPECT_NEAR(truth.heldout, 0.0, 5.0) << seed;
+    // Known labels do pay a little: each law is fitted on a third of the data.
+    EXPECT_LT(truth.heldout_labelled, 0.0) << seed;
+    EXPECT_GT(truth.heldout_labelled, -60.0) << seed;
+  }
+}
+
+TEST(SelfAssignment, HeldOutTheLabelsGainAboutNTimesTheMutualInformation) {
+  // Behaviour b sends x to x + shift[b] with probability 0.7, else uniformly: P_b(y | x) is 0.75
+  // at its target, 0.05 elsewhere; the mixture over 3 distinct targets is 0.7 / 3 + 0.05 at each.
+  const double target = 0.7 / 3 + 0.05;
+  const double mi = 0.75 * std::log(0.75 / target) + 2 * 0.05 * std::log(0.05 / target);
+  const auto distinct = Walk({0, 1, 5}, 0.7, 300, 60, 20, 5);
+  const TruthGain truth = TruthScoreGain(distinct, kCells, kActions, 0.5, SelfAssignmentConfig{}, 3);
+  const double n = static_cast<double>(truth.heldout_steps);
+  EXPECT_NEAR(truth.heldout_labelled / n, mi, 0.05 * mi);
+  EXPECT_GT(truth.heldout, 0.5 * truth.heldout_labelled) << "the paths summed recover most of it";
+  EXPECT_LT(truth.heldout, truth.heldout_labelled) << "not knowing the labels costs something";
+  const SelfAssignment found = Assign(distinct);
+  EXPECT_EQ(found.criterion, "heldout");
+  EXPECT_EQ(found.heldout_transitions, truth.heldout_steps);
+  EXPECT_GT(found.score - found.score_by_modules.front(), truth.heldout - 20.0)
+      << "the rule's modules predict the held-out episodes about as well as the labels' laws";
+}
+
+TEST(StickyHmm, TheForwardLikelihoodSumsThePathsAndIgnoresSplitsOfOneLaw) {
+  const LawShape shape{kCells.Contexts(), kActions, kCells.Count()};
+  TransitionStream s;
+  s.Add(0, 0, 1, 0);
+  s.Add(1, 2, 3, 0);
+  s.EndEpisode();
+  LogLaw p(shape.Size(), std::log(0.1)), q(shape.Size(), std::log(0.2));
+  p[shape.Row(0, 0) + 1] = std::log(0.5);
+  q[shape.Row(1, 2) + 3] = std::log(0.6);
+  // Two modules, hazard 0.25: sum over the four paths of 1/2 x (stay 0.75 | switch 0.25) x emissions.
+  const double by_hand = 0.5 * (0.5 * 0.75 * 0.1 + 0.5 * 0.25 * 0.6 + 0.2 * 0.25 * 0.1 + 0.2 * 0.75 * 0.6);
+  EXPECT_NEAR(ForwardLogLikelihood(s, {p, q}, shape, 0.25), std::log(by_hand), 1e-12);
+  for (int K : {2, 3, 5}) {
+    EXPECT_NEAR(ForwardLogLikelihood(s, std::vector<LogLaw>(static_cast<std::size_t>(K), p), shape, 0.02),
+                ForwardLogLikelihood(s, {p}, shape, 0.02), 1e-12)
+        << K << " copies of one law";
+  }
+  EXPECT_THROW(ForwardLogLikelihood(s, {LogLaw(3, 0.0)}, shape, 0.02), std::invalid_argument);
+  // A module's rows are centred on the pooled law: a row it never saw is the pooled row.
+  TransitionCounts a(kCells.Contexts(), kActions, kCells.Count()), b = a;
+  a.Add(0, 0, 1, 4);
+  b.Add(0, 0, 2, 4);
+  const auto laws = CentredLogLaws({a, b}, shape, 0.5, 10.0);
+  const double pooled_1 = (4 + 0.5 / 8) / (8 + 0.5);
+  EXPECT_NEAR(laws[1][shape.Row(0, 0) + 1], std::log(10 * pooled_1 / 14), 1e-12);
+  EXPECT_NEAR(laws[0][shape.Row(0, 0) + 1], std::log((4 + 10 * pooled_1) / 14), 1e-12);
+  EXPECT_NEAR(laws[0][shape.Row(3, 1) + 5], std::log(1.0 / 8), 1e-12) << "no data anywhere: uniform";
+}
+
+TEST(SelfAssignment, HeldOutNeedsAHeldOutEpisode) {
+  const auto s = Walk({0, 1}, 0.7, 4, 30, 10, 1);  // 4 episodes, every 5th held out: none
+  EXPECT_THROW(Assign(s), std::invalid_argument);
+  SelfAssignmentConfig every4;
+  every4.heldout_every = 4;
+  EXPECT_NO_THROW(Assign(s, every4));
+  EXPECT_NO_THROW(Assign(s, On("posterior")));
+  SelfAssignmentConfig bad;
+  bad.criterion = "bic";
+  EXPECT_THROW(Assign(s, bad), ParameterError);
 }
 
 TEST(SelfAssignment, ScoreIsTheEvidenceAndTheSwitchingPrior) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The self-assignment study: `mmrl run` for every cell of a cells file into OUT/<name>/ (report.md,
 # summary.json, trials.csv), then the table (table.py: OUT/table.md). Usage: run.sh CELLS OUT
-# [extra mmrl arguments, e.g. --threads 2]. A cell whose summary.json exists is not run again.
+# [extra mmrl arguments, e.g. --threads 2]. A cell whose summary.json exists is not run again. MMRL: the
+# binary (default build/release/mmrl), so a study can run from a copy while the tree rebuilds.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
@@ -15,7 +16,7 @@ mkdir -p "$out"
 run_cell() {  # name config overrides...
   local name=$1 config=$2
   shift 2
-  "$root/build/release/mmrl" run "$root/$config" "$@" "name=$name" --out "$out/$name" --no-figures "${extra[@]}" \
+  "${MMRL:-$root/build/release/mmrl}" run "$root/$config" "$@" "name=$name" --out "$out/$name" --no-figures "${extra[@]}" \
     >"$out/$name.log" 2>&1
 }
 for_each_cell "$cells" "$out/{name}/summary.json" run_cell

@@ -15,7 +15,8 @@ sys.path.insert(0, os.path.join(ROOT, "reports"))
 import mmrl_schema  # noqa: E402  (the record fields, as the tool declares them)
 
 # What this table reads of each learning seed's SelfAssignmentRecord (summary.json self_assignment.seeds).
-SEED_FIELDS = ["truth_gain", "truth_evidence_gain"]
+SEED_FIELDS = ["truth_gain", "truth_evidence_gain", "truth_heldout_gain", "truth_heldout_labelled_gain",
+               "heldout_transitions", "score_by_modules", "modules", "criterion"]
 
 
 def pts(v):
@@ -40,9 +41,12 @@ def main():
     cells, out = sys.argv[1], sys.argv[2]
     schema = mmrl_schema.load(os.environ.get("MMRL", os.path.join(ROOT, "build", "release", "mmrl")))
     mmrl_schema.require(schema, "SelfAssignmentRecord", SEED_FIELDS)
-    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | true labels' gain: score (evidence alone), nats, min to max over seeds | "
+    print("| cell | behaviours | modules (seeds with the true number) | purity | ARI | "
+          "true labels' held-out gain, nats: paths summed; labels known; min to max over seeds | "
+          "the kept modules' held-out gain, nats, min to max | "
+          "true labels' posterior gain: score (evidence alone), nats, min to max over seeds | "
           "multi-module | self-assignment | one-module | multi - one | self - multi | self - one | self - best:fixed | goals |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for line in open(cells):
         words = line.split()
         if not words or words[0].startswith("#"):
@@ -50,7 +54,7 @@ def main():
         name = words[0]
         path = os.path.join(out, name, "summary.json")
         if not os.path.exists(path):
-            print(f"| {name} | not run | | | | | | | | | | | | |")
+            print(f"| {name} | not run | | | | | | | | | | | | | | |")
             continue
         s = json.load(open(path))
         sa = s["self_assignment"]
@@ -62,9 +66,15 @@ def main():
             goals.append("within 2 of multi: " + ("yes" if sm["ci95"][0] > -0.02 else "NO"))
         if so and so["ci95"]:
             goals.append("not below one-module: " + ("yes" if so["ci95"][1] >= 0 else "NO"))
-        gains, evidence = ([seed[f] for seed in sa["seeds"]] for f in SEED_FIELDS)
+        seeds = sa["seeds"]
+        gains, evidence, held, known = ([seed.get(f, 0.0) for seed in seeds] for f in SEED_FIELDS[:4])
+        heldout = seeds and seeds[0].get("criterion") == "heldout"
+        span = lambda v: f"{min(v):+.0f} to {max(v):+.0f}"  # noqa: E731
+        kept = [seed["score_by_modules"][seed["modules"] - 1] - seed["score_by_modules"][0] for seed in seeds]
+        held_cell = f"{span(held)}; {span(known)}" if heldout else "-"
         print(f"| {name} | {sa['behaviours']} | {sa['modules_mean']:.1f} ({sa['seeds_right_count']} of {len(sa['modules'])}) | "
-              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {min(gains):+.0f} to {max(gains):+.0f} ({min(evidence):+.0f} to {max(evidence):+.0f}) | "
+              f"{sa['purity']:.3f} | {sa['ari']:.3f} | {held_cell} | {span(kept) if heldout else '-'} | "
+              f"{span(gains)} ({span(evidence)}) | "
               f"{100 * rate.get('multi-module', float('nan')):.1f}% | "
               f"{100 * rate['self-assignment']:.1f}% | {100 * rate.get('one-module', float('nan')):.1f}% | {cell(mo)} | "
               f"{cell(sm)} | {cell(so)} | {cell(contrast(s, 'self-assignment', 'best:fixed'))} | {'; '.join(goals)} |")
