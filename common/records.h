@@ -223,15 +223,16 @@ struct SelfAssignmentRecord {
   double purity_overall = 0.0;           ///< over all transitions
   double ari = 0.0;                      ///< adjusted Rand index between modules and behaviours
   std::vector<double> score_by_modules;  ///< the criterion's best score with 1, 2, ... modules (nats)
-  std::uint64_t heldout_transitions = 0; ///< transitions of the held-out episodes
-  double truth_gain = 0.0;               ///< the true labels' posterior score over one module's (nats; the labels only score it)
-  double truth_evidence_gain = 0.0;      ///< its evidence part alone (without the switching prior; nats)
-  double truth_heldout_gain = 0.0;       ///< the labels' held-out log-likelihood over one module's, paths summed (nats)
-  double truth_heldout_labelled_gain = 0.0;  ///< the same with the held-out labels known: about N x the mutual information
-  int proposals = 0;                     ///< hard-EM proposals tried
-  int iterations = 0;                    ///< hard-EM passes over all of them
-  std::vector<PlanRecord> plans;         ///< its modules' planning
-  double seconds = 0.0;                  ///< assignment and planning
+  std::uint64_t heldout_transitions = 0;  ///< transitions of the held-out episodes
+  double truth_gain = 0.0;  ///< the true labels' posterior score over one module's (nats; the labels only score it)
+  double truth_evidence_gain = 0.0;  ///< its evidence part alone (without the switching prior; nats)
+  double truth_heldout_gain = 0.0;   ///< the labels' held-out log-likelihood over one module's, paths summed (nats)
+  double truth_heldout_labelled_gain =
+      0.0;                        ///< the same with the held-out labels known: about N x the mutual information
+  int proposals = 0;              ///< hard-EM proposals tried
+  int iterations = 0;             ///< hard-EM passes over all of them
+  std::vector<PlanRecord> plans;  ///< its modules' planning
+  double seconds = 0.0;           ///< assignment and planning
 
   template <class V>
   static void Fields(V& v) {

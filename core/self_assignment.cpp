@@ -64,9 +64,9 @@ std::vector<TransitionCounts> Count(const TransitionStream& stream, const std::v
 // The criterion a search compares assignments by, and the laws it fits: the data it learns
 // from, the estimate of a module's law, and the score of a fitted assignment.
 struct Rule {
-  const TransitionStream& stream;          // what hard EM labels (the fitted episodes)
-  const TransitionStream* heldout;         // the held-out episodes (criterion heldout), else null
-  std::vector<std::uint32_t> where;        // each step of `stream`'s entry in a law table
+  const TransitionStream& stream;    // what hard EM labels (the fitted episodes)
+  const TransitionStream* heldout;   // the held-out episodes (criterion heldout), else null
+  std::vector<std::uint32_t> where;  // each step of `stream`'s entry in a law table
   LawShape shape;
   double prior;
   const SelfAssignmentConfig& config;
@@ -130,7 +130,8 @@ Fit HardEm(const Rule& rule, std::vector<LogLaw> laws, const solver::Executor& e
   Fit fit;
   fit.label.assign(stream.Steps(), -1);
   for (int it = 0; it < rule.config.max_iterations; ++it) {
-    std::vector<std::int8_t> label = Label(stream, rule.where, it == 0 ? laws : rule.Laws(counts), rule.config, executor);
+    std::vector<std::int8_t> label =
+        Label(stream, rule.where, it == 0 ? laws : rule.Laws(counts), rule.config, executor);
     ++fit.iterations;
     const bool same = label == fit.label;
     fit.label = std::move(label);
@@ -139,7 +140,8 @@ Fit HardEm(const Rule& rule, std::vector<LogLaw> laws, const solver::Executor& e
   }
   fit.counts = std::move(counts);
   for (const auto& c : fit.counts) {
-    if (c.Total() < static_cast<std::uint64_t>(rule.config.min_segment)) return fit;  // a module left (nearly) empty: no fit
+    if (c.Total() < static_cast<std::uint64_t>(rule.config.min_segment))
+      return fit;  // a module left (nearly) empty: no fit
   }
   fit.score = rule.Score(fit.counts, fit.label);
   return fit;
@@ -306,8 +308,12 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
           config.heldout_every, stream.Episodes()));
     }
   }
-  const Rule rule{heldout ? fitted : stream, heldout ? &held : nullptr, Entries(heldout ? fitted : stream, shape), shape,
-                  prior, config};
+  const Rule rule{heldout ? fitted : stream,
+                  heldout ? &held : nullptr,
+                  Entries(heldout ? fitted : stream, shape),
+                  shape,
+                  prior,
+                  config};
   SelfAssignment out;
   out.criterion = config.criterion;
   out.heldout_transitions = held.Steps();
@@ -369,8 +375,8 @@ TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells
   out.heldout_steps = held.Steps();
   if (held.Steps() == 0) return out;
   const std::vector<std::int8_t> fitted_one(fitted.Steps(), 0);
-  const auto laws = CentredLogLaws(Count(fitted, fitted.Behaviours(), behaviours, shape), shape, prior,
-                                   config.concentration);
+  const auto laws =
+      CentredLogLaws(Count(fitted, fitted.Behaviours(), behaviours, shape), shape, prior, config.concentration);
   const auto pool = CentredLogLaws(Count(fitted, fitted_one, 1, shape), shape, prior, config.concentration);
   out.heldout = ForwardLogLikelihood(held, laws, shape, hazard) - ForwardLogLikelihood(held, pool, shape, hazard);
   const auto& steps = held.AllSteps();

@@ -50,7 +50,7 @@ std::string KnownAssignmentCriteria();
 struct SelfAssignmentConfig {
   std::string criterion = "heldout";  ///< heldout | posterior (see the header)
   int heldout_every = 5;              ///< criterion heldout: every this-many-th episode is held out, >= 2
-  double concentration = 10.0;        ///< criterion heldout: weight (observations) of the pooled law in a module's rows, > 0
+  double concentration = 10.0;  ///< criterion heldout: weight (observations) of the pooled law in a module's rows, > 0
   double creation_threshold = 10.0;  ///< nats a new module must add to the score (log Bayes factor), >= 0
   int min_segment = 5;               ///< transitions: shorter runs of one module are merged into a neighbour, >= 1
   int max_modules = 8;               ///< modules at most, in [1, 100]
@@ -63,9 +63,10 @@ struct SelfAssignmentConfig {
   template <class S, class V>
   static void Fields(S& s, V& v) {
     v("criterion", s.criterion,
-      Spec("", "how assignments are compared: heldout (the held-out episodes' log-likelihood, every module path "
-               "summed: a split pays no prior) or posterior (the hard path's Dirichlet evidence + switching prior, "
-               "issue 18's: every split pays about N x hazard nats)")
+      Spec("",
+           "how assignments are compared: heldout (the held-out episodes' log-likelihood, every module path "
+           "summed: a split pays no prior) or posterior (the hard path's Dirichlet evidence + switching prior, "
+           "issue 18's: every split pays about N x hazard nats)")
           .OneOf(IsKnownAssignmentCriterion, KnownAssignmentCriteria, "criterion"));
     v("heldout_every", s.heldout_every,
       Spec("episodes", "criterion heldout: episodes e with e % this == this - 1 are held out of the fit and score it")
@@ -99,10 +100,10 @@ struct SelfAssignmentConfig {
 struct SelfAssignment {
   std::string criterion;  ///< the criterion `score` is on
   int modules = 1;
-  std::vector<std::int8_t> label;        ///< module of every step of the stream, in step order
-  std::vector<TransitionCounts> counts;  ///< per module, the opponent counts n(x, a, y)
-  double score = 0.0;                    ///< the criterion's score of the assignment (nats)
-  std::uint64_t heldout_transitions = 0; ///< transitions of the held-out episodes (criterion heldout)
+  std::vector<std::int8_t> label;         ///< module of every step of the stream, in step order
+  std::vector<TransitionCounts> counts;   ///< per module, the opponent counts n(x, a, y)
+  double score = 0.0;                     ///< the criterion's score of the assignment (nats)
+  std::uint64_t heldout_transitions = 0;  ///< transitions of the held-out episodes (criterion heldout)
   /// The best score reached with 1, 2, ... modules (the last entry's proposal was refused when
   /// it is not the kept one: modules < score_by_modules.size()).
   std::vector<double> score_by_modules;
@@ -125,10 +126,10 @@ double AssignmentScore(const std::vector<TransitionCounts>& counts, const Transi
 /// justify the labelled modules; below it no assignment of the labels' kind is worth its cost
 /// (reports only: the rule never reads the labels).
 struct TruthGain {
-  double score = 0.0;      ///< posterior: evidence + switching prior
-  double evidence = 0.0;   ///< posterior: the Dirichlet evidence alone (does not depend on the hazard)
-  double heldout = 0.0;    ///< heldout: the labels' laws (fitted on the other episodes), paths summed
-  double heldout_labelled = 0.0;  ///< the same laws with the held-out labels known: about N x the mutual information
+  double score = 0.0;               ///< posterior: evidence + switching prior
+  double evidence = 0.0;            ///< posterior: the Dirichlet evidence alone (does not depend on the hazard)
+  double heldout = 0.0;             ///< heldout: the labels' laws (fitted on the other episodes), paths summed
+  double heldout_labelled = 0.0;    ///< the same laws with the held-out labels known: about N x the mutual information
   std::uint64_t heldout_steps = 0;  ///< N, the held-out transitions
 };
 TruthGain TruthScoreGain(const TransitionStream& stream, const CellLayout& cells, int actions, double prior,

@@ -41,8 +41,7 @@ std::vector<double> Interleave(const std::vector<LogLaw>& laws);
 /// (log(1 - h) per stay, log(h / (K - 1)) per switch); ties go to the lowest index. The vectors
 /// are scratch space.
 void Viterbi(std::size_t T, const std::uint32_t* where, const double* table, int K, double log_stay, double log_switch,
-             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next,
-             std::vector<std::int8_t>& back);
+             std::int8_t* label, std::vector<double>& delta, std::vector<double>& next, std::vector<std::int8_t>& back);
 
 /// log p(y_1..T of every episode | laws, h): the sticky HMM's likelihood summed over every module
 /// path (the forward algorithm), each episode starting in any module alike. With identical laws

@@ -203,8 +203,8 @@ SelfLearned LearnSelfAssigned(const core::Experience& experience, const core::Tr
   });
   const int behaviours = static_cast<int>(config.spec.opponent.behaviours.size());
   out.quality = core::ScoreAssignment(out.assignment.label, out.assignment.modules, stream, behaviours);
-  out.truth = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior,
-                                   config.learn.self, behaviours);
+  out.truth = core::TruthScoreGain(stream, cells, experience.Ball().Actions(), config.model.prior, config.learn.self,
+                                   behaviours);
   out.transitions = stream.Steps();
   // For reports and diagnostics only: each behaviour's module is the one most of its steps went to.
   std::vector<std::vector<std::uint64_t>> held(

@@ -76,7 +76,8 @@ TEST_P(EitherCriterion, IdenticalBehavioursAreOneModule) {
   }
 }
 
-void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t seed, const SelfAssignmentConfig& config) {
+void ExpectRecovered(const std::vector<int>& shift, int period, std::uint64_t seed,
+                     const SelfAssignmentConfig& config) {
   const int B = static_cast<int>(shift.size());
   const auto s = Walk(shift, 0.7, 400, 60, period, seed);
   const SelfAssignment a = Assign(s, config);
