@@ -108,7 +108,7 @@ int Plan(const PlanRequest& r) {
     solver::FactoredMdp m = bench::ReadFactoredMdp(r.mdp_dir);
     m.Densify();  // as the engine plans its learned modules: mostly full factors take the dense products
     double dense_bytes = 0;
-    for (const auto* copies : {&m.Pb_dense, &m.Po_dense, &m.Pc_dense}) {
+    for (const auto* copies : {&m.Pb_dense, &m.PoT_dense, &m.Pc_dense}) {
       for (const auto& f : *copies) dense_bytes += static_cast<double>(f.size()) * 8.0;
     }
     s = Run(m, r, MsSince(t),

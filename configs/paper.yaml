@@ -104,6 +104,8 @@ model:                     # experience counts -> forward models (eq. 1) and the
 planner:                   # value iteration on each module's model (eq. 2)
   method: value-iteration  # or policy-iteration (exact evaluation by UMFPACK's sparse LU; slower on these dense rows)
   form: factored           # factored: Q_a = Pb_a (R + gamma V) Po_a^T, never the joint matrix; explicit: joint matrices
+  warm_start: false        # true: each module's value iteration starts from the pooled model's values (fewer
+                           # sweeps; V within the tolerance's bound of a cold start's, not its bits)
   discount: 0.99           # horizon ~100 steps = 3.3 s, the time to cross the field
   tolerance: 1.0e-6        # stop when max |V_k+1 - V_k| < tolerance
   max_iterations: 5000

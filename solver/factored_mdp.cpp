@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/check.h"
+#include "solver/dense_kernel.h"
 #include "solver/simd.h"
 #include "solver/sweep_max.h"
 
@@ -28,13 +29,13 @@ void CheckFactor(const Factor& f, int n, const char* name, int a) {
 
 void FactoredMdp::Densify(double min_density) {
   Pb_dense.clear();
-  Po_dense.clear();
+  PoT_dense.clear();
   Pc_dense.clear();
   const double full =
       static_cast<double>(Actions()) * (static_cast<double>(nb) * nb + static_cast<double>(nc) * no * no);
   if (Actions() == 0 || (nc == 1 && static_cast<double>(NonZeros()) < min_density * full)) return;
   for (const Factor& f : Pb) Pb_dense.emplace_back(f);
-  for (const Factor& f : Po) Po_dense.emplace_back(f);
+  for (const Factor& f : Po) PoT_dense.emplace_back(f.transpose());
   if (nc > 1) {
     for (const Factor& f : Pc) Pc_dense.emplace_back(f);
   }
@@ -69,7 +70,7 @@ void FactoredMdp::Validate() const {
   if (Pc.size() != (nc > 1 ? Pb.size() : 0)) {
     throw std::invalid_argument("FactoredMdp: one Pc per action with a context factor (nc > 1), none without");
   }
-  if (nc > 1 && (Pb_dense.size() != Pb.size() || Po_dense.size() != Po.size() || Pc_dense.size() != Pc.size())) {
+  if (nc > 1 && (Pb_dense.size() != Pb.size() || PoT_dense.size() != Po.size() || Pc_dense.size() != Pc.size())) {
     throw std::invalid_argument("FactoredMdp: a context factor needs the dense copies (call Densify())");
   }
   if (R.rows() != States() || R.cols() != Actions()) {
@@ -246,20 +247,18 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 void ContextBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, std::vector<double>& t,
                   std::vector<double>& t2, double* u) {
   const int rows = b1 - b0, width = m.nc * m.no;
-  const Eigen::Map<const RowMatrix> W(v, m.nb, width);
-  Eigen::Map<RowMatrix> T(t.data(), rows, width);
-  T.noalias() = m.Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, rows) * W;  // over b'
+  const RowMatrix& pb = m.Pb_dense[static_cast<std::size_t>(a)];
+  DenseProduct(rows, width, m.nb, pb.data() + static_cast<std::ptrdiff_t>(b0) * m.nb, m.nb, v, width, t.data(),
+               width);  // over b'
   const RowMatrix& pc = m.Pc_dense[static_cast<std::size_t>(a)];
   for (int r = 0; r < rows; ++r) {  // over c', one ball row at a time
-    const Eigen::Map<const RowMatrix> Tb(t.data() + static_cast<std::ptrdiff_t>(r) * width, m.nc, m.no);
-    Eigen::Map<RowMatrix>(t2.data() + static_cast<std::ptrdiff_t>(r) * width, m.nc, m.no).noalias() = pc * Tb;
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(r) * width;
+    DenseProduct(m.nc, m.no, m.nc, pc.data(), m.nc, t.data() + at, m.no, t2.data() + at, m.no);
   }
-  using Strided = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
   for (int h = 0; h < m.nc; ++h) {  // over o', with the opponent's law seen in c
-    const Eigen::Map<const RowMatrix, 0, Eigen::OuterStride<>> T2h(t2.data() + static_cast<std::ptrdiff_t>(h) * m.no,
-                                                                   rows, m.no, Eigen::OuterStride<>(width));
-    Strided Uh(u + static_cast<std::ptrdiff_t>(h) * m.no, rows, m.no, Eigen::OuterStride<>(width));
-    Uh.noalias() = T2h * m.Po_dense[static_cast<std::size_t>(a) * m.nc + h].transpose();
+    const RowMatrix& pot = m.PoT_dense[static_cast<std::size_t>(a) * m.nc + h];
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(h) * m.no;
+    DenseProduct(rows, m.no, m.no, t2.data() + at, width, pot.data(), m.no, u + at, width);
   }
 }
 
@@ -290,12 +289,11 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
   t.resize(static_cast<std::size_t>(s1 - s0));
   tt.resize(4 * static_cast<std::size_t>(no));
   u.resize(static_cast<std::size_t>(s1 - s0));
-  const Eigen::Map<const RowMatrix> W(V.data(), nb, no);
   for (int a = 0; a < Actions(); ++a) {
     if (!Pb_dense.empty()) {  // blocked dense products: U = Pb[b0:b1, :] W Po^T
-      Eigen::Map<RowMatrix> T(t.data(), b1 - b0, no), U(u.data(), b1 - b0, no);
-      T.noalias() = Pb_dense[static_cast<std::size_t>(a)].middleRows(b0, b1 - b0) * W;
-      U.noalias() = T * Po_dense[static_cast<std::size_t>(a)].transpose();
+      const RowMatrix& pb = Pb_dense[static_cast<std::size_t>(a)];
+      DenseProduct(b1 - b0, no, nb, pb.data() + static_cast<std::ptrdiff_t>(b0) * nb, nb, V.data(), no, t.data(), no);
+      DenseProduct(b1 - b0, no, no, t.data(), no, PoT_dense[static_cast<std::size_t>(a)].data(), no, u.data(), no);
     } else {
       KroneckerRows(Pb[a], Po[a], V.data(), t.data(), tt.data(), u.data(), b0, b1, no);
     }

@@ -36,10 +36,11 @@ struct FactoredMdp {
   std::vector<Factor> Pb, Po, Pc;       ///< row-stochastic; Pb and Pc per action, Po per (action, context)
   Eigen::MatrixXd R;                    ///< S x A expected reward of taking a in s
   std::vector<unsigned char> terminal;  ///< S flags: 1 = absorbing, V = 0
-  /// Dense copies of the factors (row-major), filled by Densify(): when the factors are mostly
-  /// full (a Dirichlet prior makes the learned ones full), blocked dense products beat the
-  /// sparse walk's gathers. Empty: the sparse kernel runs.
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, Po_dense, Pc_dense;
+  /// Dense copies of the factors (row-major; the opponent's transposed, PoT_dense[i] = Po[i]^T, the
+  /// right operand of U = T Po^T), filled by Densify(): when the factors are mostly full (a
+  /// Dirichlet prior makes the learned ones full), the register-blocked dense products
+  /// (dense_kernel.h) beat the sparse walk's gathers. Empty: the sparse kernel runs.
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, PoT_dense, Pc_dense;
   /// Decisions at state changes (held_actions.h); inactive: the per-step MDP.
   HeldActions held;
 

@@ -26,6 +26,7 @@ add_executable(mmrl_tests
   solver/sparse_mdp_test.cpp
   solver/cholmod_view_test.cpp
   solver/factored_mdp_test.cpp
+  solver/dense_kernel_test.cpp
   solver/held_actions_test.cpp
   reports/stats_test.cpp
   reports/record_csv_test.cpp
@@ -72,6 +73,7 @@ add_executable(mmrl_tests
   bench/store/result_store_integrity_test.cpp
   bench/store/record_table_test.cpp
   bench/experiment/planner_forms_test.cpp
+  bench/experiment/warm_start_test.cpp
   app/power_command_test.cpp
   app/sweep_resume_test.cpp
   app/store_sink_test.cpp

@@ -90,6 +90,11 @@ void ExperimentConfig::Validate() const {
                                ") must not exceed eval.trials (" + std::to_string(eval.trials) + ")");
     }
   }
+  if (planner.warm_start && PlanMethodNamed(planner.method).kind != MethodKind::kValueIteration) {
+    throw ParameterError(std::vector<std::string>{"planner.warm_start", "planner.method"},
+                         "planner.warm_start starts value iteration from the pooled model's values; planner.method " +
+                             planner.method + " does not iterate from a start: set planner.method: value-iteration");
+  }
   if (decisions.at_state_changes && eval.decision_steps != 1) {
     throw ParameterError(
         std::vector<std::string>{"eval.decision_steps", "decisions.at_state_changes"},

@@ -195,6 +195,8 @@ struct PlannerConfig {
   /// factored: Kronecker factors (eq. 1), never the joint matrix; explicit: every joint matrix
   /// held in compressed rows (the reference form; memory grows as K^4).
   std::string form = "factored";
+  /// Value iteration of each module starts from the pooled model's values (planned first), not 0.
+  bool warm_start = false;
   solver::ValueIterationConfig vi;
 
   template <class S, class V>
@@ -205,6 +207,10 @@ struct PlannerConfig {
     v("form", s.form,
       Spec("", "model form the modules are planned in (factored: never the joint matrix)")
           .OneOf(IsKnownModelForm, KnownModelForms, "model form"));
+    v("warm_start", s.warm_start,
+      Spec("",
+           "value iteration: each module starts from the pooled model's values (planned first, on every "
+           "thread), not from 0: fewer sweeps; V within the tolerance's bound of a cold start, not its bits"));
     solver::ValueIterationConfig::Fields(s.vi, v);
   }
 };

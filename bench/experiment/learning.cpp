@@ -18,7 +18,7 @@ namespace mmrl::bench {
 namespace {
 
 template <class Model>
-solver::ValueIterationResult Solve(Model& mdp, const ExperimentConfig& config) {
+solver::ValueIterationResult Solve(Model& mdp, const ExperimentConfig& config, const Eigen::VectorXd& V0 = {}) {
   const PlannerConfig& planner = config.planner;
   if (config.decisions.at_state_changes) {  // the semi-MDP of holds (solver/held_actions.h)
     mdp.held = solver::MakeHeldActions(mdp.StayProbabilities(), planner.vi.discount, config.decisions.max_hold);
@@ -26,7 +26,7 @@ solver::ValueIterationResult Solve(Model& mdp, const ExperimentConfig& config) {
   if (PlanMethodNamed(planner.method).kind == MethodKind::kPolicyIteration) {
     return solver::PolicyIteration(mdp, planner.vi);
   }
-  return solver::ValueIteration(mdp, planner.vi, TbbExecutor());  // blocks share the modules' workers
+  return solver::ValueIteration(mdp, planner.vi, TbbExecutor(), V0);  // blocks share the modules' workers
 }
 
 }  // namespace
@@ -127,8 +127,8 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
       std::make_shared<const core::CategoricalModel>(experience.PooledOpponent(), cells, config.model.prior);
 
   std::vector<records::PlanRecord> local(static_cast<std::size_t>(M) + (plan_pooled ? 1 : 0));
-  // Modules are planned in parallel; each builds its joint matrices, solves, and drops them.
-  ParallelFor(static_cast<int>(local.size()), threads, [&](int i) {
+  // Builds module i's model (i == M: the pooled one), solves it from V0, and keeps its Q; returns V.
+  const auto plan = [&](int i, const Eigen::VectorXd& V0) {
     core::PlannedModule& module = i < M ? system->modules[i] : system->pooled;
     const auto start = std::chrono::steady_clock::now();
     long nonzeros = 0, states = 0;
@@ -137,28 +137,40 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
       solver::SparseMdp mdp = core::BuildJointMdp(*ball, *module.opponent, reward, cells, context.get());
       nonzeros = mdp.NonZeros();
       states = mdp.States();
-      vi = Solve(mdp, config);
+      vi = Solve(mdp, config, V0);
     } else {
       solver::FactoredMdp mdp = core::BuildFactoredMdp(*ball, *module.opponent, reward, cells, context.get());
       nonzeros = mdp.NonZeros();
       states = mdp.States();
-      vi = Solve(mdp, config);
+      vi = Solve(mdp, config, V0);
     }
     module.Q = std::move(vi.Q);
     module.iterations = vi.iterations;
     module.converged = vi.converged;
-    local[i] = {module.name,
-                config.planner.form,
-                config.planner.method,
-                vi.iterations,
-                vi.sweeps,
-                vi.converged,
-                vi.residual,
-                vi.error_bound,
-                nonzeros,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                states};
-  });
+    const records::PlanRecord record{module.name,
+                                     config.planner.form,
+                                     config.planner.method,
+                                     vi.iterations,
+                                     vi.sweeps,
+                                     vi.converged,
+                                     vi.residual,
+                                     vi.error_bound,
+                                     nonzeros,
+                                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                                     states};
+    if (static_cast<std::size_t>(i) < local.size()) local[static_cast<std::size_t>(i)] = record;
+    return std::move(vi.V);
+  };
+  Eigen::VectorXd start;  // empty: every module from 0
+  if (config.planner.warm_start) {
+    // The pooled model first, on every thread (its sweep's blocks), then each module from its
+    // values. Without plan_pooled it is planned for its values only (not kept in the stats).
+    WithThreads(threads, [&] { start = plan(M, {}); });
+    if (!plan_pooled) system->pooled.Q.resize(0, 0);
+  }
+  // Modules are planned in parallel; each builds its model, solves, and drops it.
+  const int jobs = config.planner.warm_start ? M : static_cast<int>(local.size());
+  ParallelFor(jobs, threads, [&](int i) { plan(i, start); });
   if (stats) *stats = std::move(local);
   return system;
 }

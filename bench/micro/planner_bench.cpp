@@ -5,14 +5,17 @@
 // 16 x 8 camera (130 cells per object), 9 actions, 8 heading sectors. Also the held sweep
 // (decisions at state changes, solver/held_actions.h) against the per-step one of the same model:
 // two multiply-adds per (s, a) beside the products, so the target is a ratio near 1. And the
-// factored sweep on 2 threads against 1, on a learned module's size and on the 16 x 8 camera's.
+// factored sweep on 2 threads against 1, on a learned module's size and on the 16 x 8 camera's. And
+// the dense kernel against Eigen's product on the sweep's products.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "bench/micro/ratio_main.h"
 #include "bench/runner/tbb_executor.h"
 #include "core/rng.h"
+#include "solver/dense_kernel.h"
 #include "solver/executor.h"
 #include "solver/factored_mdp.h"
 #include "solver/held_actions.h"
@@ -139,6 +142,55 @@ void BM_Ratio_FactoredTwoThreadsVsOneCamera16x8(benchmark::State& state) {
 }
 BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneCamera16x8)->Unit(benchmark::kMillisecond);
 
+// The register-blocked dense kernel (solver/dense_kernel.h, candidate) against Eigen's product
+// (baseline, what the sweep ran before issue 29), on the products of one two-factor sweep of the
+// 16 x 8 camera: per action and per block of 7 ball rows, T = Pb[rows] W and U = T Po^T (130 x 130
+// factors). Items: multiply-adds.
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+struct Products {
+  static constexpr int rows = 7;
+  std::vector<RowMatrix> pb, pot;
+  RowMatrix w, t, u;
+  Products() : w(RowMatrix::Random(kCells, kCells)), t(rows, kCells), u(rows, kCells) {
+    core::Rng rng(3);
+    for (int a = 0; a < kActions; ++a) {
+      pb.emplace_back(RandomStochastic(kCells, rng));
+      pot.emplace_back(RowMatrix(RandomStochastic(kCells, rng)).transpose());
+    }
+  }
+  long MultiplyAdds() const { return 2L * kActions * kCells * kCells * kCells; }
+  long Ours() {
+    for (int a = 0; a < kActions; ++a) {
+      for (int b0 = 0; b0 < kCells; b0 += rows) {
+        const int n = std::min(rows, kCells - b0);
+        solver::DenseProduct(n, kCells, kCells, pb[a].data() + static_cast<long>(b0) * kCells, kCells, w.data(), kCells,
+                             t.data(), kCells);
+        solver::DenseProduct(n, kCells, kCells, t.data(), kCells, pot[a].data(), kCells, u.data(), kCells);
+        benchmark::DoNotOptimize(u.data());
+      }
+    }
+    return MultiplyAdds();
+  }
+  long Eigens() {
+    for (int a = 0; a < kActions; ++a) {
+      for (int b0 = 0; b0 < kCells; b0 += rows) {
+        const int n = std::min(rows, kCells - b0);
+        t.topRows(n).noalias() = pb[a].middleRows(b0, n) * w;
+        u.topRows(n).noalias() = t.topRows(n) * pot[a];
+        benchmark::DoNotOptimize(u.data());
+      }
+    }
+    return MultiplyAdds();
+  }
+};
+
+void BM_Ratio_DenseKernelVsEigenCamera16x8(benchmark::State& state) {
+  Products p;
+  micro::PairedRatio(
+      state, [&] { return p.Ours(); }, [&] { return p.Eigens(); });
+}
+BENCHMARK(BM_Ratio_DenseKernelVsEigenCamera16x8)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,5 +200,7 @@ int main(int argc, char** argv) {
        {"BM_Ratio_HeldVsPerStepTwoFactor", "held / per-step sweep, 2 factors, states per s", 0.90},
        {"BM_Ratio_HeldVsPerStepHeaded", "held / per-step sweep, 3 factors, states per s", 0.90},
        {"BM_Ratio_FactoredTwoThreadsVsOneLearned", "factored 2 / 1 threads, 1,156 states", 1.6},
-       {"BM_Ratio_FactoredTwoThreadsVsOneCamera16x8", "factored 2 / 1 threads, 16,900 states", 1.6}});
+       {"BM_Ratio_FactoredTwoThreadsVsOneCamera16x8", "factored 2 / 1 threads, 16,900 states", 1.6},
+       // AVX2 without FMA is twice SSE2's width: 2.0 is that width fully used over Eigen's packets.
+       {"BM_Ratio_DenseKernelVsEigenCamera16x8", "dense kernel / Eigen, multiply-adds per s", 2.0}});
 }
