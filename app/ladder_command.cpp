@@ -126,7 +126,7 @@ std::string Json(const bench::ExperimentConfig& config, const LadderRequest& req
 
 CLI::App* AddLadderCommand(CLI::App& app, LadderRequest& request) {
   std::string rungs;
-  for (const auto& r : bench::LadderRungs()) rungs += fmt::format("\n  {}: {}", r.name, r.doc);
+  for (const auto& r : bench::LadderRungs()) rungs += fmt::format("\n  {} ({}): {}", r.key, r.name, r.doc);
   auto* cmd = app.add_subcommand(
       "ladder",
       "The information ladder: the identifiability ceiling (as `mmrl identifiability` measures it) of each\n"
@@ -148,6 +148,10 @@ CLI::App* AddLadderCommand(CLI::App& app, LadderRequest& request) {
                   "decisions at state changes, at most this many steps held (0: off; default: the config's)")
       ->check(CLI::Range(0, 250));
   cmd->add_option("--threads,-j", request.threads, "worker threads (0 = all cores)")->check(ThreadCount());
+  cmd->add_option("--rungs", request.rungs,
+                  "the rungs to measure, by key, comma-separated (default: all; e.g. heading,heading-change; "
+                  "a rung's gain needs the heading rung among them)")
+      ->delimiter(',');
   cmd->add_option("--out,-o", request.out, "folder for ladder.md, ladder.csv, ladder.json and ladder.png");
   cmd->add_flag("--force", request.force, "write into an existing folder that is not an mmrl output folder");
   return cmd;
@@ -164,8 +168,15 @@ int LadderCommand(const LadderRequest& request) {
   options.threads = request.threads;
   options.progress = bench::StderrIsTerminal();
   bench::CheckLadder(config, options);
+  std::vector<bench::RungRow> rows;
+  try {
+    rows = bench::SelectRungs(request.rungs);
+  } catch (const std::invalid_argument& e) {
+    throw bench::ConfigError(bench::Printable(e.what()));
+  }
   std::uint64_t need = 0;
-  for (const auto& o : bench::LadderOptions(config, options)) need = std::max(need, bench::CeilingMemory(config, o));
+  for (const auto& o : bench::LadderOptions(config, options, rows))
+    need = std::max(need, bench::CeilingMemory(config, o));
   const std::uint64_t have = bench::MachineResources().memory_bytes;
   if (have > 0 && static_cast<double>(need) > 0.8 * static_cast<double>(have)) {
     throw bench::ConfigError(
@@ -173,10 +184,13 @@ int LadderCommand(const LadderRequest& request) {
                     "would hold about {:.1f} GB, more than 80% of this machine's {:.1f} GB",
                     static_cast<double>(need) / 1e9, static_cast<double>(have) / 1e9));
   }
-  const bench::Ladder ladder = bench::MeasureLadder(config, options, [](const bench::LadderRung& r, int i, int n) {
-    fmt::print(stderr, "ladder: rung {}/{} {}: accuracy {:.3f} ({:.1f} s)\n", i + 1, n, r.name,
-               r.ceiling.ceiling.accuracy.mean, r.ceiling.seconds);
-  });
+  const bench::Ladder ladder = bench::MeasureLadder(
+      config, options,
+      [](const bench::LadderRung& r, int i, int n) {
+        fmt::print(stderr, "ladder: rung {}/{} {}: accuracy {:.3f} ({:.1f} s)\n", i + 1, n, r.name,
+                   r.ceiling.ceiling.accuracy.mean, r.ceiling.seconds);
+      },
+      rows);
   const std::string md = Table(config, request, ladder);
   fmt::print("{}", md);
   if (request.out.empty()) return 0;

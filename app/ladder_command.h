@@ -22,7 +22,8 @@ struct LadderRequest {
   int heading_sectors = 0;  ///< 0: the config's camera.heading_sectors, else 8
   int decide_at_changes = -1;
   int threads = 0;
-  std::string out;  ///< folder for the table, CSV, JSON and figure (empty: stdout only)
+  std::vector<std::string> rungs;  ///< the rungs' keys to measure (empty: all)
+  std::string out;                 ///< folder for the table, CSV, JSON and figure (empty: stdout only)
   bool force = false;
 };
 

@@ -19,6 +19,7 @@ namespace mmrl::bench {
 
 /// One declared rung: its name in the table and the context factors of its laws, in order.
 struct RungRow {
+  const char* key;  ///< its name on the command line (`mmrl ladder --rungs`)
   const char* name;
   const char* doc;
   std::vector<std::string> context;
@@ -26,6 +27,10 @@ struct RungRow {
 
 /// The declared rungs, in order: (o, a), + heading, then heading + one factor each, the reference last.
 const std::vector<RungRow>& LadderRungs();
+
+/// The rungs named by `keys` (RungRow::key), in the declared order; empty: every rung. Throws
+/// std::invalid_argument naming a key that is not a rung, or one named twice, and the known keys.
+std::vector<RungRow> SelectRungs(const std::vector<std::string>& keys);
 
 /// One measured rung.
 struct LadderRung {
@@ -49,11 +54,13 @@ int LadderHeadingSectors(const ExperimentConfig& config, const CeilingOptions& o
 /// heading rungs' sectors (the synthetic world has no landmark): checked before any work.
 void CheckLadder(const ExperimentConfig& config, const CeilingOptions& options);
 
-/// The ceiling options of every rung (the rung's context on `options`, learned models off).
-std::vector<CeilingOptions> LadderOptions(const ExperimentConfig& config, const CeilingOptions& options);
+/// The ceiling options of each of `rungs` (its context on `options`, learned models off).
+std::vector<CeilingOptions> LadderOptions(const ExperimentConfig& config, const CeilingOptions& options,
+                                          const std::vector<RungRow>& rungs = LadderRungs());
 
-/// Measures every rung. `on_rung` (when set) gets each rung as it is measured, for progress.
+/// Measures each of `rungs`. `on_rung` (when set) gets each rung as it is measured, for progress.
 Ladder MeasureLadder(const ExperimentConfig& config, const CeilingOptions& options,
-                     const std::function<void(const LadderRung&, int index, int count)>& on_rung = {});
+                     const std::function<void(const LadderRung&, int index, int count)>& on_rung = {},
+                     const std::vector<RungRow>& rungs = LadderRungs());
 
 }  // namespace mmrl::bench

@@ -59,6 +59,9 @@ TEST(LadderCommand, RefusesBadInputBeforeAnyWork) {
   const auto one_sector = Ladder({"--heading-sectors", "1"});
   EXPECT_NE(one_sector.exit_code, 0);
   EXPECT_NE(one_sector.output.find("--heading-sectors"), std::string::npos) << one_sector.output;
+  const auto bad_rung = Ladder({"--rungs", "heading,bogus"});
+  EXPECT_NE(bad_rung.exit_code, 0);
+  EXPECT_NE(bad_rung.output.find("--rungs: 'bogus' is not a rung"), std::string::npos) << bad_rung.output;
   const fs::path mine = fs::temp_directory_path() / ("mmrl_ladder_not_ours_" + std::to_string(getpid()));
   fs::create_directories(mine);
   std::ofstream(mine / "thesis.tex") << "mine";

@@ -72,6 +72,32 @@ TEST(Ladder, EveryRungScoresTheSameEpisodesAndTheTruthReadsMoreThanTheHeading) {
       << "the opponent's true motion separates a stop from a move";
 }
 
+TEST(Ladder, RungsAreSelectedByKeyInTheDeclaredOrder) {
+  EXPECT_EQ(SelectRungs({}).size(), LadderRungs().size());
+  const std::vector<RungRow> two = SelectRungs({"true-motion", "heading"});  // asked in any order
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(std::string(two[0].key), "heading");
+  EXPECT_EQ(std::string(two[1].key), "true-motion");
+  for (const RungRow& row : LadderRungs()) EXPECT_EQ(SelectRungs({row.key}).front().context, row.context) << row.key;
+  try {
+    SelectRungs({"heading", "hold-age"});
+    FAIL() << "not a rung";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--rungs: 'hold-age'"), std::string::npos) << what;
+    EXPECT_NE(what.find("cell-action, heading, heading-change"), std::string::npos) << "the known keys: " << what;
+  }
+  EXPECT_THROW(SelectRungs({"heading", "heading"}), std::invalid_argument);
+  const ExperimentConfig config = LoadExperimentConfig(kSmoke);
+  CeilingOptions o;
+  o.fit_episodes = 100;
+  o.test_episodes = 40;
+  const Ladder ladder = MeasureLadder(config, o, {}, two);
+  ASSERT_EQ(ladder.rungs.size(), 2u);
+  EXPECT_EQ(ladder.rungs[0].name, two[0].name);
+  EXPECT_TRUE(ladder.rungs[1].reference);
+}
+
 TEST(Ladder, AWorldWithoutAHeadingIsRefusedBeforeAnyWork) {
   const ExperimentConfig synthetic = LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/synthetic.yaml");
   try {
