@@ -246,12 +246,14 @@ void DecisionSegmenter::Step(const core::Observation& from, int a, const core::O
   if (!ends) return;
   open_ = false;
   const int previous_action = previous_action_, previous_cell = previous_cell_;  // the decision before this one
+  const int hold_age = previous_action == action_ ? hold_age_ + 1 : 0;
+  hold_age_ = hold_age;
   previous_action_ = action_;
   previous_cell_ = start_.opp_cell;
   if (!valid_) return;
   core::LabelledStep s;
   s.x = start_.opp_cell * context_.Levels() +
-        context_.Index({start_, to, action_, frames_, previous_action, previous_cell});
+        context_.Index({start_, to, action_, frames_, previous_action, previous_cell, hold_age});
   s.cell = static_cast<std::int16_t>(start_.opp_cell);
   s.a = static_cast<std::int16_t>(action_);
   s.y = static_cast<std::int16_t>(to.opp_cell * (LengthBin(cap_) + 1) + LengthBin(frames_));

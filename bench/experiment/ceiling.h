@@ -109,6 +109,7 @@ class DecisionSegmenter {
   core::Observation start_;
   int action_ = 0, age_ = 0, draw_ = 0, frames_ = 0, step_ = 0;
   int previous_action_ = -1, previous_cell_ = -1;  ///< of the decision before the open one (-1: none yet)
+  int hold_age_ = 0;  ///< decisions in a row before the open one with the previous decision's action
   ContextList context_;
 };
 

@@ -33,6 +33,9 @@ struct DecisionView {
   /// (-1 at the episode's first decision).
   int previous_action = -1;
   int previous_cell = -1;
+  /// Decisions in a row before this one with its action, in the same episode (0: the action just
+  /// changed, or the episode's first decision): the age of the exploration's hold.
+  int hold_age = 0;
 };
 
 /// One registered context factor.

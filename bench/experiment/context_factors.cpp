@@ -33,6 +33,11 @@ constexpr ContextFactorRow kFactors[] = {
             "second-order law",
      .levels = context::PreviousCellLevels,
      .value = context::PreviousCellValue},
+    {.name = "hold-age",
+     .doc = "the age of the exploration's hold: decisions in a row before this one with its action (0: it just "
+            "changed; 7: 7 or more): the robot's speed lags a new command",
+     .levels = context::HoldAgeLevels,
+     .value = context::HoldAgeValue},
     {.name = "ball-move",
      .doc = "the ball's move across the decision: the signs of its sector's and ring's change, or not seen at "
             "either end (the robot's own motion, read from the other object)",

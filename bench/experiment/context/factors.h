@@ -22,6 +22,11 @@ int PreviousActionValue(const DecisionView& decision, const ContextDesign& desig
 int PreviousCellLevels(const ContextDesign& design);
 int PreviousCellValue(const DecisionView& decision, const ContextDesign& design);
 
+/// hold_age.cpp: the age of the exploration's hold, the decisions in a row before this one with its
+/// action (0: the action just changed), 7 meaning 7 or more: the robot's speed after a new command.
+int HoldAgeLevels(const ContextDesign& design);
+int HoldAgeValue(const DecisionView& decision, const ContextDesign& design);
+
 /// ball_move.cpp: the ball's move across the decision, from its start cell to its end cell: the
 /// signs of its sector's and its ring's change (3 x 3), or 0 when it is not seen (or caught) at
 /// either end. What the robot's own motion does to the image, read from the other object.

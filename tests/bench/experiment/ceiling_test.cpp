@@ -162,6 +162,18 @@ TEST(DecisionSegmenter, ThePreviousDecisionIsTheContextOfPreviousFactors) {
   EXPECT_EQ(out.back().x, 2 * 9 + 0) << "an episode's first decision has none before it";
 }
 
+// The hold's age: decisions in a row before this one with its action, 0 when the action changes,
+// counted across a dropped decision as the previous factors are.
+TEST(DecisionSegmenter, TheHoldAgeCountsTheDecisionsOfOneAction) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 8, .cells = 10};
+  DecisionSegmenter seg(1, 1, 1000, 9, false, ContextList({"hold-age"}, design));  // every step a decision
+  std::vector<int> ages;
+  const auto emit = [&](const core::LabelledStep& s) { ages.push_back(s.x % 8); };
+  const core::Observation o{1, 2, 0};
+  for (int a : {3, 3, 3, 5, 5, 3}) seg.Step(o, a, o, emit);
+  EXPECT_EQ(ages, (std::vector<int>{0, 1, 2, 0, 1, 0}));
+}
+
 TEST(DecisionSegmenter, ADecisionEndsWhenTheHeadingSectorChanges) {
   // 4 heading sectors (90 degrees wide, sector 0 centred on 0): the landmark drifts from 0.1 rad to
   // 1.0 rad (sector 1 from pi/4 = 0.785) while the cells stay, so the decision ends at the 4th step,

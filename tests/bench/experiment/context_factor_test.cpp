@@ -62,6 +62,15 @@ TEST(ContextFactors, PreviousFactorsCountNoneAsTheirFirstValue) {
   EXPECT_EQ(ContextList({"previous-action", "previous-cell"}, design).Index({o, o, 1, 1, 3, 9}), 4 * 11 + 10);
 }
 
+TEST(ContextFactors, TheHoldAgeCountsDecisionsWithTheSameActionAndCapsAtSeven) {
+  const ContextDesign design{.heading_sectors = 1, .actions = 4, .cells = 10};
+  const core::Observation o;
+  const ContextList age({"hold-age"}, design);
+  ASSERT_EQ(age.Levels(), 8);
+  for (int a : {0, 1, 6, 7}) EXPECT_EQ(age.Index({o, o, 1, 1, 1, 2, a}), a);
+  EXPECT_EQ(age.Index({o, o, 1, 1, 1, 2, 30}), 7) << "7 or more is one value";
+}
+
 // The ball's move: the signs of its sector's change (the shorter way round) and its ring's change,
 // 1 + 3 * (turn + 1) + (ring + 1); 0 when the ball is not seen (or caught) at either end.
 TEST(ContextFactors, TheBallMoveIsTheSignOfItsSectorAndRingChange) {

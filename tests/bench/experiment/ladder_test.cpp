@@ -80,11 +80,11 @@ TEST(Ladder, RungsAreSelectedByKeyInTheDeclaredOrder) {
   EXPECT_EQ(std::string(two[1].key), "true-motion");
   for (const RungRow& row : LadderRungs()) EXPECT_EQ(SelectRungs({row.key}).front().context, row.context) << row.key;
   try {
-    SelectRungs({"heading", "hold-age"});
+    SelectRungs({"heading", "bogus"});
     FAIL() << "not a rung";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("--rungs: 'hold-age'"), std::string::npos) << what;
+    EXPECT_NE(what.find("--rungs: 'bogus'"), std::string::npos) << what;
     EXPECT_NE(what.find("cell-action, heading, heading-change"), std::string::npos) << "the known keys: " << what;
   }
   EXPECT_THROW(SelectRungs({"heading", "heading"}), std::invalid_argument);
