@@ -89,11 +89,13 @@ std::string Csv(const bench::Ladder& ladder) {
       "gain_over_heading,mutual_information_nats_per_step,mutual_information_se,settled\n";
   for (const auto& r : ladder.rungs) {
     const core::Identifiability& c = r.ceiling.ceiling;
-    csv += fmt::format("\"{}\",{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", r.name,
+    // Without the heading rung (--rungs) there is no gain: an empty field, not a measured 0.
+    const std::string gain =
+        heading ? fmt::format("{:.6g}", c.accuracy.mean - heading->ceiling.ceiling.accuracy.mean) : std::string();
+    csv += fmt::format("\"{}\",{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{}\n", r.name,
                        Joined(r.context, "+"), r.reference ? 1 : 0, r.ceiling.context_levels, c.accuracy.mean,
-                       c.accuracy.se, c.accuracy_unpinned.mean, c.accuracy_unpinned.se,
-                       heading ? c.accuracy.mean - heading->ceiling.ceiling.accuracy.mean : 0.0,
-                       c.mutual_information.mean, c.mutual_information.se, core::Settled(c) ? 1 : 0);
+                       c.accuracy.se, c.accuracy_unpinned.mean, c.accuracy_unpinned.se, gain, c.mutual_information.mean,
+                       c.mutual_information.se, core::Settled(c) ? 1 : 0);
   }
   return csv;
 }

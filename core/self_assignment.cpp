@@ -344,9 +344,21 @@ SelfAssignment AssignModules(const TransitionStream& stream, const CellLayout& c
     best = std::move(proposal);
   }
   if (heldout) {  // the found modules' laws label every episode, the held-out ones too
-    const std::vector<LogLaw> laws = rule.Laws(best.counts);
-    best.label = Label(stream, Entries(stream, shape), laws, config, executor);
-    best.counts = Count(stream, best.label, static_cast<int>(laws.size()), shape);
+    const std::vector<std::uint32_t> where = Entries(stream, shape);
+    std::vector<LogLaw> laws = rule.Laws(best.counts);
+    for (;;) {
+      best.label = Label(stream, where, laws, config, executor);
+      best.counts = Count(stream, best.label, static_cast<int>(laws.size()), shape);
+      // Hard EM that stopped at max_iterations may leave a module (nearly) empty under these
+      // laws: drop it and label again, so every module kept has data.
+      std::vector<LogLaw> kept;
+      for (std::size_t m = 0; m < laws.size(); ++m) {
+        if (best.counts[m].Total() >= static_cast<std::uint64_t>(config.min_segment) || laws.size() == 1)
+          kept.push_back(std::move(laws[m]));
+      }
+      if (kept.size() == best.counts.size()) break;
+      laws = std::move(kept);
+    }
   }
   Canonical(best);
   out.modules = static_cast<int>(best.counts.size());

@@ -51,7 +51,7 @@ struct SelfAssignmentConfig {
   std::string criterion = "heldout";  ///< heldout | posterior (see the header)
   int heldout_every = 5;              ///< criterion heldout: every this-many-th episode is held out, >= 2
   double concentration = 10.0;  ///< criterion heldout: weight (observations) of the pooled law in a module's rows, > 0
-  double creation_threshold = 10.0;  ///< nats a new module must add to the score (log Bayes factor), >= 0
+  double creation_threshold = 10.0;  ///< nats a new module must add to the criterion's score, >= 0
   int min_segment = 5;               ///< transitions: shorter runs of one module are merged into a neighbour, >= 1
   int max_modules = 8;               ///< modules at most, in [1, 100]
   double hazard = 0.02;              ///< switching prior per observed transition, in (0, 1)

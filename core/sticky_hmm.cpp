@@ -124,6 +124,7 @@ double ForwardLogLikelihood(const TransitionStream& stream, const std::vector<Lo
     std::fill(alpha.begin(), alpha.end(), 1.0 / K);  // P(module | the episode so far), normalised
     for (std::size_t i = stream.EpisodeBegin(e); i < stream.EpisodeBegin(e + 1); ++i) {
       const std::size_t entry = shape.Entry(steps[i]);
+      if (entry >= shape.Size()) throw std::invalid_argument("ForwardLogLikelihood: a step outside the laws' shape");
       double top = -INFINITY;
       for (int m = 0; m < K; ++m) top = std::max(top, lp[m] = laws[static_cast<std::size_t>(m)][entry]);
       double sum = 0.0;
@@ -140,6 +141,7 @@ double ForwardLogLikelihood(const TransitionStream& stream, const std::vector<Lo
 }
 
 TransitionStream EveryNthEpisode(const TransitionStream& stream, int every, bool held) {
+  if (every < 1) throw std::invalid_argument("EveryNthEpisode: every must be >= 1");
   TransitionStream out;
   const auto& steps = stream.AllSteps();
   const auto& behaviour = stream.Behaviours();

@@ -46,11 +46,12 @@ void Viterbi(std::size_t T, const std::uint32_t* where, const double* table, int
 /// log p(y_1..T of every episode | laws, h): the sticky HMM's likelihood summed over every module
 /// path (the forward algorithm), each episode starting in any module alike. With identical laws
 /// it is that law's likelihood, whatever K: splitting pays no prior. Throws std::invalid_argument
-/// for laws of another shape.
+/// for laws of another shape or a step outside it.
 double ForwardLogLikelihood(const TransitionStream& stream, const std::vector<LogLaw>& laws, const LawShape& shape,
                             double hazard);
 
-/// The episodes of `stream` with index e % every == every - 1 (`held` true) or all the others.
+/// The episodes of `stream` with index e % every == every - 1 (`held` true) or all the others;
+/// std::invalid_argument for every < 1.
 TransitionStream EveryNthEpisode(const TransitionStream& stream, int every, bool held);
 
 }  // namespace mmrl::core

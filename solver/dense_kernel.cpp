@@ -19,7 +19,8 @@ inline __attribute__((always_inline)) void Store(double* p, Lanes v) { std::memc
 inline __attribute__((always_inline)) Lanes Splat(double x) { return Lanes{x, x, x, x}; }
 
 // R rows x 4L columns of C: R x L accumulators stay in registers over the whole k loop (at R = 4,
-// L = 3: 12 of the 16 AVX2 registers, 3 for the row of B, 1 for the broadcast).
+// L = 3: 12 of the 16 AVX2 registers, 3 for the row of B, 1 for the broadcast; the baseline build
+// holds a four-double vector in two SSE registers and spills some: slower, the same bits).
 template <int R, int L>
 inline __attribute__((always_inline)) void Tile(int K, const double* A, int lda, const double* B, int ldb, double* C,
                                                 int ldc) {

@@ -90,6 +90,12 @@ void ExperimentConfig::Validate() const {
                                ") must not exceed eval.trials (" + std::to_string(eval.trials) + ")");
     }
   }
+  if (learn.assignment == "self" && learn.self.criterion == "heldout" && explore.episodes < learn.self.heldout_every) {
+    throw ParameterError(std::vector<std::string>{"learn.self.heldout_every", "explore.episodes"},
+                         "learn.self.criterion: heldout holds out every " + std::to_string(learn.self.heldout_every) +
+                             "th exploration episode, and explore.episodes is " + std::to_string(explore.episodes) +
+                             ": none would be held out");
+  }
   if (planner.warm_start && PlanMethodNamed(planner.method).kind != MethodKind::kValueIteration) {
     throw ParameterError(std::vector<std::string>{"planner.warm_start", "planner.method"},
                          "planner.warm_start starts value iteration from the pooled model's values; planner.method " +

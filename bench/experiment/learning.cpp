@@ -166,7 +166,11 @@ std::shared_ptr<const core::LearnedSystem> Plan(const core::Experience& experien
     // The pooled model first, on every thread (its sweep's blocks), then each module from its
     // values. Without plan_pooled it is planned for its values only (not kept in the stats).
     WithThreads(threads, [&] { start = plan(M, {}); });
-    if (!plan_pooled) system->pooled.Q.resize(0, 0);
+    if (!plan_pooled) {  // as if never planned: only its values were wanted
+      system->pooled.Q.resize(0, 0);
+      system->pooled.iterations = 0;
+      system->pooled.converged = false;
+    }
   }
   // Modules are planned in parallel; each builds its model, solves, and drops it.
   const int jobs = config.planner.warm_start ? M : static_cast<int>(local.size());
@@ -196,7 +200,7 @@ records::SelfAssignmentRecord SelfRecord(const SelfLearned& learned) {
   r.truth_gain = learned.truth.score;
   r.truth_evidence_gain = learned.truth.evidence;
   r.criterion = learned.assignment.criterion;
-  r.heldout_transitions = learned.assignment.heldout_transitions;
+  r.heldout_transitions = learned.truth.heldout_steps;  // held out for the truth's gains on either criterion
   r.truth_heldout_gain = learned.truth.heldout;
   r.truth_heldout_labelled_gain = learned.truth.heldout_labelled;
   r.plans = learned.plans;

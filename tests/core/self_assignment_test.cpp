@@ -173,7 +173,7 @@ TEST(SelfAssignment, HeldOutASplitOfOneBehaviourNeitherGainsNorLoses) {
     const auto same = Walk({2, 2, 2}, 0.6, 300, 60, 20, seed);
     const TruthGain truth = TruthScoreGain(same, kCells, kActions, 0.5, config, 3);
     ASSERT_EQ(truth.heldout_steps, 60u * 60u);
-    EXPECT_LT(truth.score, -0.02 * static_cast<double>(same.Steps())) << seed;
+    EXPECT_LT(truth.score, -2500.0) << seed << ": the labels' path prior and their parameters";
     EXPECT_NEAR(truth.heldout, 0.0, 5.0) << seed;
     // Known labels do pay a little: each law is fitted on a third of the data.
     EXPECT_LT(truth.heldout_labelled, 0.0) << seed;

@@ -27,7 +27,10 @@ std::vector<double> Plain(int M, int N, int K, const std::vector<double>& A, int
 
 class DenseKernel : public ::testing::TestWithParam<bool> {
  protected:
-  void SetUp() override { AllowAvx2(GetParam()); }
+  void SetUp() override {
+    AllowAvx2(GetParam());
+    if (GetParam() && !UsingAvx2()) GTEST_SKIP() << "this CPU has no AVX2: the baseline case covers it";
+  }
   void TearDown() override { AllowAvx2(true); }
 };
 INSTANTIATE_TEST_SUITE_P(Avx2AndBaseline, DenseKernel, ::testing::Values(true, false));
@@ -35,10 +38,11 @@ INSTANTIATE_TEST_SUITE_P(Avx2AndBaseline, DenseKernel, ::testing::Values(true, f
 TEST_P(DenseKernel, EveryShapeGivesThePlainLoopsBits) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  // Every remainder of the tiles (4 rows; 12, 8, 4 and single columns), strides wider than the
+  // Every remainder of the tiles (4 rows, then 3, 2 or 1; 12 columns, then 8, 4 and single ones,
+  // at offsets past whole tiles: N = 16, 28), strides wider than the
   // matrices, and K long enough that a different order of the sums would round differently.
-  for (int M : {0, 1, 2, 3, 4, 5, 7, 9}) {
-    for (int N : {0, 1, 3, 4, 5, 8, 11, 12, 13, 25, 130}) {
+  for (int M : {0, 1, 2, 3, 4, 5, 6, 7, 9}) {
+    for (int N : {0, 1, 3, 4, 5, 8, 11, 12, 13, 16, 25, 28, 130}) {
       for (int K : {0, 1, 2, 17, 130}) {
         const int lda = K + 3, ldb = N + 2, ldc = N + 5;
         std::vector<double> A(static_cast<std::size_t>(M) * lda), B(static_cast<std::size_t>(K) * ldb);

@@ -162,8 +162,7 @@ TEST(DecisionSegmenter, ThePreviousDecisionIsTheContextOfPreviousFactors) {
   EXPECT_EQ(out.back().x, 2 * 9 + 0) << "an episode's first decision has none before it";
 }
 
-// The hold's age: decisions in a row before this one with its action, 0 when the action changes,
-// counted across a dropped decision as the previous factors are.
+// The hold's age: decisions in a row before this one with its action, 0 when the action changes.
 TEST(DecisionSegmenter, TheHoldAgeCountsTheDecisionsOfOneAction) {
   const ContextDesign design{.heading_sectors = 1, .actions = 8, .cells = 10};
   DecisionSegmenter seg(1, 1, 1000, 9, false, ContextList({"hold-age"}, design));  // every step a decision

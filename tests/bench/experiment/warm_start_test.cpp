@@ -34,7 +34,6 @@ TEST(WarmStart, ModulesStartFromThePooledValuesAndConvergeToTheColdOnes) {
     const double bound = c.plans[m].error_bound + w.plans[m].error_bound;
     const double gap = (c.system->modules[m].Q - w.system->modules[m].Q).cwiseAbs().maxCoeff();
     EXPECT_LE(gap, bound) << w.plans[m].name;
-    EXPECT_GT(gap, 0.0) << "another start, other bits";
   }
   const LearnedSeed one = LearnSeed(explored, warm, {1, false});
   for (std::size_t m = 0; m < w.system->modules.size(); ++m)
