@@ -5,6 +5,17 @@
 #include <stdexcept>
 
 namespace mmrl::core {
+namespace {
+
+// n(x, a): the counts of the row starting at `row`.
+template <class Counts>
+std::uint64_t RowTotal(const Counts& n, std::size_t row, int cells) {
+  std::uint64_t total = 0;
+  for (int y = 0; y < cells; ++y) total += n[row + y];
+  return total;
+}
+
+}  // namespace
 
 std::vector<LogLaw> LogLaws(const std::vector<TransitionCounts>& counts, const LawShape& shape, double prior) {
   std::vector<LogLaw> out(counts.size(), LogLaw(shape.Size()));
@@ -13,8 +24,7 @@ std::vector<LogLaw> LogLaws(const std::vector<TransitionCounts>& counts, const L
     const auto& n = counts[m].Raw();
     auto& lp = out[m];
     for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
-      std::uint64_t total = 0;
-      for (int y = 0; y < shape.cells; ++y) total += n[row + y];
+      const std::uint64_t total = RowTotal(n, row, shape.cells);
       const double log_total = std::log(static_cast<double>(total) + prior);
       for (int y = 0; y < shape.cells; ++y) lp[row + y] = std::log(n[row + y] + spread) - log_total;
     }
@@ -32,8 +42,7 @@ std::vector<LogLaw> CentredLogLaws(const std::vector<TransitionCounts>& counts, 
     }
     const double spread = prior / shape.cells;
     for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
-      std::uint64_t total = 0;
-      for (int y = 0; y < shape.cells; ++y) total += n[row + y];
+      const std::uint64_t total = RowTotal(n, row, shape.cells);
       for (int y = 0; y < shape.cells; ++y)
         pooled[row + y] = (static_cast<double>(n[row + y]) + spread) / (static_cast<double>(total) + prior);
     }
@@ -43,8 +52,7 @@ std::vector<LogLaw> CentredLogLaws(const std::vector<TransitionCounts>& counts, 
     const auto& n = counts[m].Raw();
     auto& lp = out[m];
     for (std::size_t row = 0; row < shape.Size(); row += static_cast<std::size_t>(shape.cells)) {
-      std::uint64_t total = 0;
-      for (int y = 0; y < shape.cells; ++y) total += n[row + y];
+      const std::uint64_t total = RowTotal(n, row, shape.cells);
       const double log_total = std::log(static_cast<double>(total) + concentration);
       for (int y = 0; y < shape.cells; ++y)
         lp[row + y] = std::log(static_cast<double>(n[row + y]) + concentration * pooled[row + y]) - log_total;

@@ -241,22 +241,20 @@ int FactoredMdp::SweepBlocks() const {
 
 namespace {
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 // The three-factor backup of ball rows [b0, b1) for action a into u ((b1 - b0) x nc no, row-major).
 void ContextBlock(const FactoredMdp& m, int a, int b0, int b1, const double* v, std::vector<double>& t,
                   std::vector<double>& t2, double* u) {
   const int rows = b1 - b0, width = m.nc * m.no;
-  const RowMatrix& pb = m.Pb_dense[static_cast<std::size_t>(a)];
+  const DenseFactor& pb = m.Pb_dense[static_cast<std::size_t>(a)];
   DenseProduct(rows, width, m.nb, pb.data() + static_cast<std::ptrdiff_t>(b0) * m.nb, m.nb, v, width, t.data(),
                width);  // over b'
-  const RowMatrix& pc = m.Pc_dense[static_cast<std::size_t>(a)];
+  const DenseFactor& pc = m.Pc_dense[static_cast<std::size_t>(a)];
   for (int r = 0; r < rows; ++r) {  // over c', one ball row at a time
     const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(r) * width;
     DenseProduct(m.nc, m.no, m.nc, pc.data(), m.nc, t.data() + at, m.no, t2.data() + at, m.no);
   }
   for (int h = 0; h < m.nc; ++h) {  // over o', with the opponent's law seen in c
-    const RowMatrix& pot = m.PoT_dense[static_cast<std::size_t>(a) * m.nc + h];
+    const DenseFactor& pot = m.PoT_dense[static_cast<std::size_t>(a) * m.nc + h];
     const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(h) * m.no;
     DenseProduct(rows, m.no, m.no, t2.data() + at, width, pot.data(), m.no, u + at, width);
   }
@@ -291,7 +289,7 @@ double FactoredMdp::SweepBlock(int block, double discount, const Eigen::VectorXd
   u.resize(static_cast<std::size_t>(s1 - s0));
   for (int a = 0; a < Actions(); ++a) {
     if (!Pb_dense.empty()) {  // blocked dense products: U = Pb[b0:b1, :] W Po^T
-      const RowMatrix& pb = Pb_dense[static_cast<std::size_t>(a)];
+      const DenseFactor& pb = Pb_dense[static_cast<std::size_t>(a)];
       DenseProduct(b1 - b0, no, nb, pb.data() + static_cast<std::ptrdiff_t>(b0) * nb, nb, V.data(), no, t.data(), no);
       DenseProduct(b1 - b0, no, no, t.data(), no, PoT_dense[static_cast<std::size_t>(a)].data(), no, u.data(), no);
     } else {

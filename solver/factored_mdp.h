@@ -27,6 +27,8 @@ namespace mmrl::solver {
 
 /// Row-major sparse factor (rows sum to 1).
 using Factor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+/// A factor's dense copy, row-major (the dense kernel's operand layout).
+using DenseFactor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// A factored MDP: Pb[a] (nb x nb), Po[a * nc + h] (no x no), Pc[a] (nc x nc, only when nc > 1),
 /// expected rewards, terminal mask.
@@ -40,7 +42,7 @@ struct FactoredMdp {
   /// right operand of U = T Po^T), filled by Densify(): when the factors are mostly full (a
   /// Dirichlet prior makes the learned ones full), the register-blocked dense products
   /// (dense_kernel.h) beat the sparse walk's gathers. Empty: the sparse kernel runs.
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Pb_dense, PoT_dense, Pc_dense;
+  std::vector<DenseFactor> Pb_dense, PoT_dense, Pc_dense;
   /// Decisions at state changes (held_actions.h); inactive: the per-step MDP.
   HeldActions held;
 

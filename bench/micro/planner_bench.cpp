@@ -146,7 +146,7 @@ BENCHMARK(BM_Ratio_FactoredTwoThreadsVsOneCamera16x8)->Unit(benchmark::kMillisec
 // (baseline, what the sweep ran before issue 29), on the products of one two-factor sweep of the
 // 16 x 8 camera: per action and per block of 7 ball rows, T = Pb[rows] W and U = T Po^T (130 x 130
 // factors). Items: multiply-adds.
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMatrix = solver::DenseFactor;
 struct Products {
   static constexpr int rows = 7;
   std::vector<RowMatrix> pb, pot;
