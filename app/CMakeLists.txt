@@ -1,5 +1,5 @@
 # The mmrl tool: the only target that knows every library (and the only user of CLI11).
-add_executable(mmrl main.cpp commands.cpp config_commands.cpp schema_command.cpp run_command.cpp cli_checks.cpp run_record.cpp record_store.cpp record_wire.cpp store_sink.cpp store_commands.cpp sweep_command.cpp plan_command.cpp power_command.cpp identifiability_command.cpp ladder_command.cpp scaling_command.cpp run_on_ranks.cpp)
+add_executable(mmrl main.cpp commands.cpp config_commands.cpp schema_command.cpp run_command.cpp cli_checks.cpp run_record.cpp record_store.cpp record_wire.cpp store_sink.cpp store_commands.cpp declared_plan.cpp sweep_command.cpp plan_command.cpp power_command.cpp identifiability_command.cpp ladder_command.cpp scaling_command.cpp run_on_ranks.cpp rank_agreement.cpp)
 target_include_directories(mmrl PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl PRIVATE mmrl::bench_experiment mmrl::bench_planner mmrl::bench_store mmrl::reports CLI11::CLI11 fmt::fmt mmrl_options mmrl_warnings)
 target_compile_definitions(mmrl PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

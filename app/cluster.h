@@ -5,9 +5,11 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "app/record_store.h"
 #include "bench/experiment/sweep_runner.h"
+#include "bench/store/result_store.h"
 
 namespace mmrl::app {
 
@@ -19,6 +21,8 @@ class Cluster {
   /// Every rank learns rank 0's verdict on starting: "" to go on, else the error rank 0 reports
   /// (the other ranks then stop quietly).
   virtual std::string Agree(const std::string& verdict) = 0;
+  /// Rank 0 receives every rank's `mine`, in rank order (its own first); the others get {}.
+  virtual std::vector<std::string> Gather(const std::string& mine) = 0;
   /// The cores this rank may run on (mpirun binds each rank, by default to one core when there
   /// are at most two ranks): more threads than this share them.
   virtual int BoundCores() const = 0;
@@ -37,5 +41,20 @@ namespace mmrl::app {
 
 /// Warns (on rank 0) when `threads` per rank is more than the cores mpirun bound a rank to.
 void WarnIfOverbound(const Cluster& cluster, int threads);
+
+/// What the ranks found when they compared what they were asked to run.
+struct RankAgreement {
+  std::string verdict;       ///< rank 0: "" when every rank runs its job, else why not (naming rank and keys)
+  std::vector<int> threads;  ///< rank 0: each rank's worker threads, in rank order
+};
+
+/// Before any unit, every rank proves to rank 0 that it runs the same job: its `identity`
+/// ("key: value" lines: run name, store, revision, sweep and config dump) or the `error` it met
+/// reading its job. Rank 0's verdict names the first rank that failed or differs, and the keys
+/// that differ (nodes given different copies of a config, or mpirun's `A : B` form). Collective.
+RankAgreement CompareRanks(Cluster& cluster, const std::string& error, const std::string& identity, int threads);
+
+/// The identity CompareRanks compares: the run's name, store path, revision, sweep and config.
+std::string RankIdentity(const bench::RunIdentity& id, const std::string& db);
 
 }  // namespace mmrl::app

@@ -26,10 +26,12 @@ std::vector<std::unique_ptr<Command>> Commands() {
   c.push_back(std::make_unique<CommandOf<SweepRequest>>(
       AddSweepCommand, [](const SweepRequest& r, Cluster* cluster) { return SweepCommand(r, cluster); },
       /*every_rank=*/true));
-  c.push_back(std::make_unique<CommandOf<MergeRequest>>(
-      AddMergeCommand, [](const MergeRequest& r, Cluster*) { return MergeCommand(r.shards, r.db, r.out, r.force); }));
-  c.push_back(std::make_unique<CommandOf<ReportRequest>>(
-      AddReportCommand, [](const ReportRequest& r, Cluster*) { return ReportCommand(r.db, r.out, r.run, r.force); }));
+  c.push_back(std::make_unique<CommandOf<MergeRequest>>(AddMergeCommand, [](const MergeRequest& r, Cluster*) {
+    return MergeCommand(r.shards, r.db, r.out, r.force, r.no_figures);
+  }));
+  c.push_back(std::make_unique<CommandOf<ReportRequest>>(AddReportCommand, [](const ReportRequest& r, Cluster*) {
+    return ReportCommand(r.db, r.out, r.run, r.force, r.no_figures);
+  }));
   c.push_back(std::make_unique<CommandOf<ExportRequest>>(AddExportCommand, [](const ExportRequest& r, Cluster*) {
     return ExportCommand(r.db, r.csv, r.run, r.allow_unfinished, r.force);
   }));

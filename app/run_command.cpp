@@ -2,8 +2,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -23,6 +27,19 @@
 namespace mmrl::app {
 namespace {
 
+// An MPI `mmrl run` keeps its work in OUT/results.db; one that stopped leaves it unfinished. A
+// plain run into that folder would explore anew and leave the store beside a report it did not
+// write: it is refused, saying how to resume.
+void RefuseUnfinishedRankStore(const std::string& left, const std::string& name) {
+  if (!std::filesystem::exists(left)) return;
+  const std::optional<bool> ended = bench::ResultStore::RunEnded(left, name);
+  if (!ended || *ended) return;
+  throw bench::StoreError(left + ": holds the run '" + name +
+                          "', unfinished: a run that stopped before it ended. One run on MPI ranks resumes from it "
+                          "with the same mpirun command (on any number of ranks); a run in one process would start "
+                          "anew beside it: give it another --out, or remove the store");
+}
+
 // One process: the experiment, its report and, with --db, the store.
 int RunHere(const RunRequest& r) {
   const std::string& path = r.path;
@@ -33,6 +50,7 @@ int RunHere(const RunRequest& r) {
   const std::string out_dir =
       r.out_dir.empty() ? "out/" + config.name : r.out_dir;  // the name is a safe file name (checked)
   reports::CheckOutputFolder(r.out_dir.empty() ? "the default folder" : "--out", out_dir, r.force);
+  if (db.empty()) RefuseUnfinishedRankStore(out_dir + "/results.db", config.name);
   std::optional<bench::ResultStore> store;  // opened first: a bad store is refused before any work
   if (!db.empty()) store.emplace(OpenRunStore(db, config, path, overrides, r.allow_revision_change));
   bench::ExperimentResult result;

@@ -2,13 +2,16 @@
 
 #include "reports/output_folder.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include "app/cluster.h"
 #include "app/record_store.h"
 #include "app/run_record.h"
 #include "app/store_commands.h"
@@ -24,12 +27,21 @@ namespace mmrl::app {
 void PrintRunSummary(const reports::Summary& summary) {
   fmt::print("{} learning seed(s) x {} trials per agent; rate = mean over seeds, interval = t across seeds\n",
              summary.learn_seeds, summary.trials_per_seed);
+  bool clipped = false;
   for (const auto& a : summary.agents) {
+    // A t interval over few seeds can reach past 0% or 100%: shown clipped to the rate's bounds.
+    const bool clip = a.mean.HasInterval() && (a.mean.ci.lo < 0.0 || a.mean.ci.hi > 1.0);
+    clipped |= clip;
     const std::string ci = a.mean.HasInterval()
-                               ? fmt::format("95% [{:4.1f}%, {:4.1f}%]", 100 * a.mean.ci.lo, 100 * a.mean.ci.hi)
+                               ? fmt::format("95% [{:4.1f}%, {:4.1f}%]{}", 100 * std::max(0.0, a.mean.ci.lo),
+                                             100 * std::min(1.0, a.mean.ci.hi), clip ? "*" : "")
                                : std::string("(one seed: no interval)");
     fmt::print("{:<16} {:5.1f}%  {}  seeds {:4.1f}% - {:4.1f}%\n", a.name, 100 * a.mean.mean, ci, 100 * a.min,
                100 * a.max);
+  }
+  if (clipped) {
+    fmt::print("* clipped to [0%, 100%]: with {} seeds the t interval reaches past the rate's bounds\n",
+               summary.learn_seeds);
   }
   for (const auto& c : summary.contrasts) {
     auto p = [](double v) {
@@ -86,19 +98,25 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
     } catch (const ParameterError& e) {  // the resource check, before any work
       throw bench::LocateError(request.path, overrides, e);
     }
-    if (rank == 0) {
-      if (request.db.empty()) reports::MarkOutputFolder(out_dir);  // the store lives in the output folder
-      if (fs::path(db).has_parent_path()) fs::create_directories(fs::path(db).parent_path());
-      store.emplace(OpenRunStore(db, points.front().config, request.path, overrides, request.allow_revision_change));
-      store->WriteScale(ranks, bench::EffectiveThreads(request.threads));
-      WritePointSetups(*store, points);  // before the other ranks start: they would wait on a rank 0 that failed here
-    }
   } catch (const std::exception& e) {
-    verdict = e.what();
-    if (rank != 0) {
-      if (!cluster.Agree("").empty()) return 2;
-      fmt::print(stderr, "error (rank {}): {}\n", rank, e.what());
-      cluster.Abort(2);
+    verdict = e.what();  // rank 0 names it, or a rank that alone failed (CompareRanks)
+  }
+  // Before any work, every rank shows rank 0 what it was asked to run.
+  const std::string identity =
+      verdict.empty()
+          ? RankIdentity(SweepIdentity(points.front().config.name, request.path, points.front().config, points, ""), db)
+          : "";
+  const RankAgreement agreement = CompareRanks(cluster, verdict, identity, bench::EffectiveThreads(request.threads));
+  if (rank == 0) verdict = agreement.verdict;
+  if (rank == 0 && verdict.empty()) {
+    try {
+      store.emplace(OpenRunStore(db, points.front().config, request.path, overrides, request.allow_revision_change));
+      if (request.db.empty()) reports::MarkOutputFolder(out_dir);  // the store lives in the output folder
+      store->WriteScale(ranks, bench::EffectiveThreads(request.threads));
+      store->WriteRunInfo("threads_by_rank", fmt::format("{}", fmt::join(agreement.threads, ",")));
+      WritePointSetups(*store, points);  // before the other ranks start: they would wait on a rank 0 that failed here
+    } catch (const std::exception& e) {
+      verdict = e.what();
     }
   }
   if (!cluster.Agree(verdict).empty()) {

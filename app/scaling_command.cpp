@@ -13,8 +13,10 @@
 #include <fmt/format.h>
 
 #include "app/cli_checks.h"
+#include "app/declared_plan.h"
 #include "app/record_store.h"
 #include "app/record_wire.h"
+#include "bench/config/config_error.h"
 #include "bench/experiment/scaling_model.h"
 #include "bench/experiment/stages.h"
 #include "bench/store/result_store.h"
@@ -81,22 +83,28 @@ bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::
   return c;
 }
 
+// The model's cost grows with the square of the ranks (each idle rank's requests are events;
+// measured on a 166-unit store: 0.6 s at 1024 ranks, 1.7 s at 2048, 8.4 s at 4096), so a rank
+// count and the number of counts are bounded: a whole command stays within about half a minute.
+constexpr int kMaxRanks = 2048;
+constexpr std::size_t kMaxRankCounts = 16;
+
 std::vector<int> ParseRanks(const std::string& text, const std::string& option = "--ranks") {
+  const auto refuse = [&](const std::string& why) {
+    return bench::ConfigError(option + " '" + bench::Printable(text) + "': " + why);
+  };
   std::vector<int> out;
   std::istringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 7 ||
-        std::stoi(item) < 1) {
-      throw std::invalid_argument(option + " '" + text +
-                                  "': expected rank counts >= 1 separated by commas, e.g. 1,2,8,64");
+        std::stoi(item) < 1 || std::stoi(item) > kMaxRanks) {
+      throw refuse(fmt::format("expected rank counts from 1 to {} separated by commas, e.g. 1,2,8,64", kMaxRanks));
     }
-    if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end()) {
-      throw std::invalid_argument(option + " '" + text + "': " + item + " is given twice");
-    }
+    if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end()) throw refuse(item + " is given twice");
     out.push_back(std::stoi(item));
   }
-  if (out.empty() || text.back() == ',')
-    throw std::invalid_argument(option + " '" + text + "': expected rank counts, e.g. 1,2,8,64");
+  if (out.empty() || text.back() == ',') throw refuse("expected rank counts, e.g. 1,2,8,64");
+  if (out.size() > kMaxRankCounts) throw refuse(fmt::format("{} rank counts; at most {}", out.size(), kMaxRankCounts));
   return out;
 }
 
@@ -111,13 +119,20 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
       "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
   c->add_option("db", request.db, "results store of a finished sweep")->required();
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
-  c->add_option("--ranks", request.ranks, "rank counts to predict")->capture_default_str();
-  c->add_option("--latency-us", request.latency_us, "network latency one way, microseconds (an assumption)")
+  c->add_option("--ranks", request.ranks,
+                fmt::format("rank counts to predict: at most {}, each from 1 to {} (the model's cost grows with the "
+                            "square of the ranks: about 2 s at 2048)",
+                            kMaxRankCounts, kMaxRanks))
+      ->capture_default_str();
+  c->add_option("--latency-us", request.latency_us,
+                "network latency one way, microseconds (an assumption), at most 1e6 (one second)")
       ->capture_default_str()
-      ->check(NonNegativeNumber());
-  c->add_option("--bandwidth-gbs", request.bandwidth_gbs, "network bandwidth, GB/s (an assumption)")
+      ->check(NonNegativeNumber())
+      ->check(CLI::Range(0.0, 1e6).description(""));
+  c->add_option("--bandwidth-gbs", request.bandwidth_gbs, "network bandwidth, GB/s (an assumption), 1e-6 to 1e6")
       ->capture_default_str()
-      ->check(PositiveNumber());
+      ->check(PositiveNumber())
+      ->check(CLI::Range(1e-6, 1e6).description(""));
   c->add_option("--measured", request.measured,
                 "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
   c->add_option("--out,-o", request.out, "folder for scaling.md, scaling.csv, scaling.png");
@@ -140,12 +155,16 @@ std::map<int, double> ParseMeasured(const ScalingRequest& request, const std::ve
       used = 0;
     }
     if (r.size() != 1 || used != m.size() - eq - 1 || !(seconds > 0) || !std::isfinite(seconds)) {
-      throw std::invalid_argument("--measured '" + m +
-                                  "': expected RANKS=SECONDS with RANKS >= 1 and SECONDS > 0, e.g. 2=61.0");
+      throw bench::ConfigError("--measured '" + bench::Printable(m) +
+                               "': expected RANKS=SECONDS with RANKS >= 1 and SECONDS > 0, e.g. 2=61.0");
     }
     if (std::find(ranks.begin(), ranks.end(), r[0]) == ranks.end()) {
-      throw std::invalid_argument("--measured '" + m + "': " + std::to_string(r[0]) + " ranks is not in --ranks " +
-                                  request.ranks);
+      throw bench::ConfigError("--measured '" + bench::Printable(m) + "': " + std::to_string(r[0]) +
+                               " ranks is not in --ranks " + request.ranks);
+    }
+    if (measured.count(r[0])) {
+      throw bench::ConfigError(fmt::format("--measured '{}': {} ranks was measured already ({:g} s): give each once",
+                                           bench::Printable(m), r[0], measured.at(r[0])));
     }
     measured[r[0]] = seconds;
   }
@@ -230,10 +249,21 @@ int ScalingCommand(const ScalingRequest& request) {
   const std::map<int, double> measured = ParseMeasured(request, ranks);
   bench::ResultStore store = bench::ResultStore::OpenExisting(request.db, request.run);
   const std::vector<bench::UnitRow> rows = store.ReadUnits();
+  const auto info = store.ReadRunInfo();
+  if (rows.empty() && info.count("shard")) {
+    throw bench::StoreError(request.db + ": run '" + store.Identity().name + "' is shard " + info.at("shard") +
+                            " and ran no unit (its shard of the sweep was empty): model the merged store");
+  }
   if (rows.empty()) {
     throw bench::StoreError(
         request.db + ": run '" + store.Identity().name +
         "' recorded no unit costs (table units): it was stored before mmrl recorded them; run the sweep again");
+  }
+  if (const std::string missing = Unfinished(store); !missing.empty()) {
+    fmt::print(stderr,
+               "warning: {}: run '{}' is unfinished ({}): the model replays only the units it ran, so its walls are "
+               "those of the part stored\n",
+               request.db, store.Identity().name, bench::Printable(missing));
   }
   std::vector<bench::ModelUnit> units;
   int seeds = 0;

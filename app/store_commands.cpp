@@ -5,9 +5,11 @@
 #include "app/command.h"
 
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 
+#include "app/declared_plan.h"
 #include "app/run_record.h"
 #include "app/store_sink.h"
 #include "bench/store/store_merge.h"
@@ -34,8 +36,28 @@ std::string CsvField(const std::string& s) { return reports::CsvText(s); }
 bench::ResultStore OpenRunStore(const std::string& db, const bench::ExperimentConfig& config, const std::string& path,
                                 const std::vector<std::string>& overrides, bool allow_revision_change) {
   const std::vector<bench::SweepPointConfig> points = {{0, "", overrides, config}};
-  return bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""),
-                                  RunStoreOptions(allow_revision_change));
+  const CreatedFolders created(db);  // --db dir/x.db creates dir/, removed again when the store is refused
+  bench::ResultStore store = bench::ResultStore::Open(db, SweepIdentity(config.name, path, config, points, ""),
+                                                      RunStoreOptions(allow_revision_change));
+  created.Keep();
+  return store;
+}
+
+CreatedFolders::CreatedFolders(const std::string& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path up = fs::absolute(file, ec).parent_path();
+  while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) {
+    made_.push_back(up.string());
+    up = up.parent_path();
+  }
+  if (!made_.empty()) fs::create_directories(fs::path(file).parent_path());
+}
+
+CreatedFolders::~CreatedFolders() {
+  if (keep_) return;
+  std::error_code ec;
+  for (const auto& dir : made_) std::filesystem::remove(dir, ec);  // an empty folder only: never a file
 }
 
 void StoreRun(bench::ResultStore& store, const bench::ExperimentResult& result,
@@ -90,57 +112,29 @@ reports::SweepRecord ReadSweep(const bench::ResultStore& store) {
   return sweep;
 }
 
-std::string Unfinished(const reports::SweepRecord& sweep, const bench::ResultStore& store) {
-  std::size_t seeds = 0, trials = 0;
-  for (const auto& p : sweep.points) {
-    seeds = std::max(seeds, p.run.learn_seeds.size());
-    for (const auto& k : p.run.learn_seeds) {
-      for (const auto& a : k.agents) trials = std::max(trials, a.trials.size());
-    }
-  }
-  std::string missing;
-  for (const auto& p : sweep.points) {
-    const std::vector<std::string> names = p.run.AgentNames();
-    if (p.run.learn_seeds.size() < seeds || names.empty()) {
-      missing += fmt::format("; point {} has {} of {} learning seeds", p.index, p.run.learn_seeds.size(), seeds);
-      continue;
-    }
-    for (const auto& k : p.run.learn_seeds) {
-      for (const auto& name : names) {
-        const records::AgentRecord* a = k.Agent(name);
-        const std::size_t n = a ? a->trials.size() : 0;
-        // An adaptive unit is complete with the trials its stop names (its trials are written last).
-        const std::size_t needed = a && a->stop ? static_cast<std::size_t>(a->stop->trials) : trials;
-        if (n >= needed) continue;
-        // The rows stored may go past a gap: say how many are there, and where the first is missing.
-        const int stored = a ? store.StoredTrials(p.index, k.index, name) : 0;
-        missing += fmt::format("; point {} learning seed {} agent {}: {} of {} trials stored", p.index, k.index, name,
-                               std::min<std::size_t>(static_cast<std::size_t>(stored), needed), needed);
-        if (static_cast<std::size_t>(stored) > n) missing += fmt::format(" (trial {} missing)", n);
-      }
-    }
-  }
-  return missing.empty() ? "" : missing.substr(2);
-}
-
-int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run, bool force) {
+int ReportCommand(const std::string& db, const std::string& out_dir, const std::string& run, bool force,
+                  bool no_figures) {
   reports::CheckOutputFolder("--out", out_dir, force);
   const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
-  const auto points = store.Points();
-  const reports::SweepRecord sweep = ReadSweep(store);
-  if (const std::string missing = Unfinished(sweep, store); !missing.empty()) {
+  if (const std::string missing = Unfinished(store); !missing.empty()) {
     throw bench::StoreError(db + ": run '" + store.Identity().name + "' is unfinished (" + missing +
                             "); rerun the same command to finish it, then report");
   }
+  const auto points = store.Points();
+  const reports::SweepRecord sweep = ReadSweep(store);
   if (points.size() == 1 && store.Identity().sweep_text.empty()) {
     const records::RunRecord record = store.ReadPoint(points.front().index);
-    const reports::ReportFiles files = reports::WriteReport(record, reports::Summarise(record), out_dir);
-    if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+    const reports::ReportFiles files = no_figures
+                                           ? reports::WriteReport(record, reports::Summarise(record), out_dir, "")
+                                           : reports::WriteReport(record, reports::Summarise(record), out_dir);
+    if (!files.figures && !no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
     fmt::print("report: {}/report.md (and report.html, summary.json, trials.csv)\n", out_dir);
     return 0;
   }
-  const reports::ReportFiles files = reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out_dir);
-  if (!files.figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
+  const reports::ReportFiles files = no_figures
+                                         ? reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out_dir, "")
+                                         : reports::WriteSweepReport(sweep, reports::SummariseSweep(sweep), out_dir);
+  if (!files.figures && !no_figures) fmt::print(stderr, "warning: no figures: {}\n", files.figure_message);
   fmt::print("report: {}/sweep.md (and sweep.html, sweep.csv, figures with their data as CSV)\n", out_dir);
   return 0;
 }
@@ -150,12 +144,12 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   reports::CheckOutputFolder("--csv", csv_dir, force);
   const bench::ResultStore store = bench::ResultStore::OpenExisting(db, run);
   // As the report does: an unfinished run is refused (or, when asked, exported with what is missing named).
-  const reports::SweepRecord sweep = ReadSweep(store);
-  const std::string missing = Unfinished(sweep, store);
+  const std::string missing = Unfinished(store);
   if (!missing.empty() && !allow_unfinished) {
     throw bench::StoreError(db + ": run '" + store.Identity().name + "' is unfinished (" + missing +
                             "); rerun the same command to finish it, or export what is there with --allow-unfinished");
   }
+  const reports::SweepRecord sweep = ReadSweep(store);
   reports::OutputFolder folder(csv_dir, "the CSV export of " + db);
   std::string points = "point,point_id,overrides\n";
   std::string trials = "point,learn_seed,agent,trial," + reports::CsvHeader<records::TrialRecord>() + "\n";
@@ -186,10 +180,8 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   reports::WriteFileAtomically((d / "trials.csv").string(), trials);
   reports::WriteFileAtomically((d / "stops.csv").string(), stops);
   std::string missing_csv = "missing\n";
-  for (std::size_t at = 0, next = 0; !missing.empty() && at <= missing.size(); at = next + 2) {
-    next = std::min(missing.find("; ", at), missing.size());
-    missing_csv += CsvField(missing.substr(at, next - at)) + "\n";
-  }
+  for (const auto& gap : MissingUnits(store, std::numeric_limits<std::size_t>::max()))
+    missing_csv += CsvField(gap) + "\n";
   reports::WriteFileAtomically((d / "missing.csv").string(), missing_csv);
   folder.Done();
   if (!missing.empty())
@@ -199,14 +191,14 @@ int ExportCommand(const std::string& db, const std::string& csv_dir, const std::
   return 0;
 }
 
-int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir,
-                 bool force) {
+int MergeCommand(const std::vector<std::string>& shards, const std::string& db, const std::string& out_dir, bool force,
+                 bool no_figures) {
   if (!out_dir.empty()) reports::CheckOutputFolder("--out", out_dir, force);
   const bench::MergeSummary m = bench::MergeShards(db, shards);
   fmt::print(
       "merged {} of {} shard(s) of run '{}' into {} ({} already there); {} units of (point, learning seed, agent)\n",
       m.merged, m.shards, m.run, db, m.shards - m.merged, m.units);
-  if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run, force);
+  if (!out_dir.empty()) return ReportCommand(db, out_dir, m.run, force, no_figures);
   fmt::print("report: mmrl report {} --out DIR\n", db);
   return 0;
 }
@@ -219,6 +211,7 @@ CLI::App* AddReportCommand(CLI::App& app, ReportRequest& request) {
   report->add_option("--out,-o", request.out, "report folder")->required();
   report->add_option("--run", request.run, "which run of the store (needed when it holds several)");
   report->add_flag("--force", request.force, kForceHelp);
+  report->add_flag("--no-figures", request.no_figures, "write the tables and CSVs only (no matplotlib)");
   return report;
 }
 
@@ -246,6 +239,7 @@ CLI::App* AddMergeCommand(CLI::App& app, MergeRequest& request) {
   merge->add_option("--db", request.db, "the merged store (created if missing)")->required();
   merge->add_option("--out,-o", request.out, "also write the sweep report into this folder");
   merge->add_flag("--force", request.force, kForceHelp);
+  merge->add_flag("--no-figures", request.no_figures, "with --out: the report's tables and CSVs only (no matplotlib)");
   return merge;
 }
 

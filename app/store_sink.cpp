@@ -12,6 +12,7 @@
 namespace mmrl::app {
 
 void WritePointSetups(bench::ResultStore& store, const std::vector<bench::SweepPointConfig>& points) {
+  store.WriteRunInfo("points", std::to_string(points.size()));  // what the run declares, before any point
   for (const auto& p : points) {
     store.WritePoint({p.index, p.id, p.overrides});
     bench::ExperimentResult skeleton;

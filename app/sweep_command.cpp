@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/cluster.h"
 #include "app/record_store.h"
@@ -111,6 +112,7 @@ struct SweepPlan {
   std::optional<bench::ShardShare> share;
   long budget = 0, resumed_units = 0;  ///< MPI: the trials left to run, the units stored before this session
   std::string verdict;                 ///< MPI: this rank's error, agreed on by all ranks
+  std::vector<int> threads_by_rank;    ///< MPI, rank 0: each rank's worker threads
 
   const bench::ExperimentConfig& First() const { return points.empty() ? base : points.front().config; }
 };
@@ -118,7 +120,7 @@ struct SweepPlan {
 // Every rank reads the sweep itself (the same files give the same points): expands and checks it,
 // names the run, its folder and its store. Throws without a cluster; on ranks, keeps the error as
 // the verdict (a rank other than 0 that alone failed ends the job).
-std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, SweepPlan& plan) {
+void ResolveSweep(const SweepRequest& request, Cluster* cluster, SweepPlan& plan) {
   const int rank = cluster ? cluster->Rank() : 0;
   try {
     if (!request.shard.empty()) plan.shard = ParseShard(request.shard);
@@ -137,9 +139,10 @@ std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, S
                                       : plan.base.name + "-sweep";
     if (!SafeFileName(plan.name)) {  // it names the default folder out/<name>: never a path
       throw bench::ConfigError(
-          fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.'), "
-                      "got '{}'{}",
-                      request.name.empty() ? "the sweep file's name" : "--name", plan.name,
+          fmt::format("{}: expected a plain name (letters, digits, '.', '_', '-', not starting with '.', at most {} "
+                      "characters), got '{}'{}",
+                      request.name.empty() ? "the sweep file's name" : "--name", kMaxFileName,
+                      bench::Printable(plan.name.size() > 80 ? plan.name.substr(0, 80) + "..." : plan.name),
                       request.name.empty() ? "; give one with --name" : ""));
     }
     plan.out = request.out.empty() ? "out/" + plan.name : request.out;
@@ -154,14 +157,26 @@ std::optional<int> ResolveSweep(const SweepRequest& request, Cluster* cluster, S
     bench::CheckSweepPoints(plan.points, {request.threads, false});  // before the store is opened (and in a dry run)
   } catch (const std::exception& e) {
     if (!cluster) throw;
-    plan.verdict = e.what();
-    if (rank != 0) {  // rank 0 meets the same error and reports it, unless only this rank failed
-      if (!cluster->Agree("").empty()) return 2;
-      fmt::print(stderr, "error (rank {}): {}\n", rank, e.what());
-      cluster->Abort(2);
-    }
+    plan.verdict = e.what();  // rank 0 names it, or a rank that alone failed (CompareRanks)
   }
-  return std::nullopt;
+}
+
+// How the store names the sweep: its file's name, or "command-line sweep".
+std::string SweepText(const SweepRequest& request, const SweepPlan& plan) {
+  return plan.file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
+}
+
+// Under MPI, before any work: every rank shows rank 0 what it was asked to run.
+void CompareSweepRanks(const SweepRequest& request, Cluster& cluster, SweepPlan& plan) {
+  std::string identity;
+  if (plan.verdict.empty()) {
+    identity = RankIdentity(
+        SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, SweepText(request, plan)), plan.db);
+  }
+  RankAgreement agreement = CompareRanks(cluster, plan.verdict, identity, bench::EffectiveThreads(request.threads));
+  if (cluster.Rank() != 0) return;
+  plan.verdict = agreement.verdict;
+  plan.threads_by_rank = std::move(agreement.threads);
 }
 
 // The sweep's first lines: its size, where it runs, which agents may stop early.
@@ -191,13 +206,17 @@ void PrintSweep(const SweepRequest& request, const Cluster* cluster, const Sweep
 // Rank 0: opens (or resumes) the store, checks a resumed run is the same shard, records the scale;
 // under MPI also the point set-ups and what is left to run, before the other ranks start.
 void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPlan& plan) {
+  const std::string sweep_text = SweepText(request, plan);
+  {
+    // The store first, then the folder's marker: a store refused (a foreign file) leaves the
+    // folder as it was, and a folder created for it is removed again.
+    const CreatedFolders created(plan.db);
+    plan.store.emplace(bench::ResultStore::Open(
+        plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text),
+        RunStoreOptions(request.allow_revision_change)));
+    created.Keep();
+  }
   if (request.db.empty()) reports::MarkOutputFolder(plan.out);  // the store lives in the output folder
-  if (!plan.db.empty() && fs::path(plan.db).has_parent_path()) fs::create_directories(fs::path(plan.db).parent_path());
-  const std::string sweep_text =
-      plan.file ? "sweep file " + fs::path(request.path).filename().string() : "command-line sweep";
-  plan.store.emplace(bench::ResultStore::Open(
-      plan.db, SweepIdentity(plan.name, plan.spec.base_path, plan.base, plan.points, sweep_text),
-      RunStoreOptions(request.allow_revision_change)));
   bench::ResultStore& store = *plan.store;
   const auto info = store.ReadRunInfo();
   const std::string stored_shard = info.count("shard") ? info.at("shard") : "";
@@ -212,6 +231,7 @@ void OpenSweepStore(const SweepRequest& request, const Cluster* cluster, SweepPl
     store.WriteRunInfo("shard", asked);
   }
   store.WriteScale(cluster ? cluster->Size() : 1, bench::EffectiveThreads(request.threads));
+  if (cluster) store.WriteRunInfo("threads_by_rank", fmt::format("{}", fmt::join(plan.threads_by_rank, ",")));
   if (store.Resumed()) fmt::print("resuming the run '{}' in {}\n", plan.name, plan.db);
   if (!cluster) return;
   // Before the other ranks are told to start: they would wait on a rank 0 that failed here.
@@ -284,7 +304,8 @@ int FinishSweep(const SweepRequest& request, int ranks, SweepPlan& plan, const b
 int SweepCommand(const SweepRequest& request, Cluster* cluster) {
   const int rank = cluster ? cluster->Rank() : 0, ranks = cluster ? cluster->Size() : 1;
   SweepPlan plan;
-  if (const auto code = ResolveSweep(request, cluster, plan)) return *code;
+  ResolveSweep(request, cluster, plan);
+  if (cluster) CompareSweepRanks(request, *cluster, plan);
   if (rank == 0 && plan.verdict.empty()) PrintSweep(request, cluster, plan);
   if (request.dry_run) {
     if (cluster && !cluster->Agree(plan.verdict).empty()) {

@@ -34,7 +34,7 @@ target_link_libraries(mmrl_bench_experiment PUBLIC mmrl::bench_config mmrl::benc
 add_library(mmrl_bench_store STATIC)
 add_library(mmrl::bench_store ALIAS mmrl_bench_store)
 target_sources(mmrl_bench_store PRIVATE store/sqlite_db.cpp store/store_json.cpp store/result_store.cpp
-  store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp store/trial_sums.cpp
+  store/result_store_records.cpp store/result_store_read.cpp store/store_merge.cpp store/trial_sums.cpp store/table_sums.cpp
   store/store_tables.cpp)
 target_include_directories(mmrl_bench_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mmrl_bench_store PUBLIC mmrl::common PRIVATE SQLite::SQLite3 fmt::fmt mmrl_options mmrl_warnings)

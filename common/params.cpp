@@ -16,6 +16,7 @@ std::string Join(const std::vector<std::string>& v) {
 
 bool InRange(double v, const Spec& s) {
   if (!std::isfinite(v)) return false;
+  if (v == s.special) return true;
   const bool lo_ok = s.lo_open ? v > s.lo : v >= s.lo;
   const bool hi_ok = s.hi_open ? v < s.hi : v <= s.hi;
   return lo_ok && hi_ok;
@@ -28,7 +29,7 @@ bool InRange(double v, const Spec& s) {
 }  // namespace
 
 bool SafeFileName(const std::string& v) {
-  if (v.empty() || v.front() == '.') return false;
+  if (v.empty() || v.front() == '.' || v.size() > kMaxFileName) return false;
   return std::all_of(v.begin(), v.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
            c == '-';
@@ -38,8 +39,15 @@ bool SafeFileName(const std::string& v) {
 ParameterError::ParameterError(std::string parameter, std::string problem)
     : ParameterError(std::vector<std::string>{std::move(parameter)}, std::move(problem)) {}
 
+std::string WithoutNul(std::string text) {
+  for (std::size_t at = text.find('\0'); at != std::string::npos; at = text.find('\0', at + 4)) {
+    text.replace(at, 1, "\\x00");
+  }
+  return text;
+}
+
 ParameterError::ParameterError(std::vector<std::string> parameters, std::string problem)
-    : std::invalid_argument(Join(parameters) + ": " + problem),
+    : std::invalid_argument(WithoutNul(Join(parameters) + ": " + problem)),
       parameters_(std::move(parameters)),
       problem_(std::move(problem)) {
   if (parameters_.empty()) throw std::logic_error("ParameterError without a parameter");
@@ -54,9 +62,11 @@ ParameterError ParameterError::Within(const std::string& prefix) const {
 std::string Spec::Range(bool integer) const {
   auto num = [&](double v) { return integer ? fmt::format("{}", static_cast<long long>(v)) : fmt::format("{}", v); };
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) return fmt::format("in {}{}, {}{}", lo_open ? "(" : "[", num(lo), num(hi), hi_open ? ")" : "]");
-  if (has_lo) return fmt::format("{} {}", lo_open ? ">" : ">=", num(lo));
-  if (has_hi) return fmt::format("{} {}", hi_open ? "<" : "<=", num(hi));
+  const std::string or_special = std::isnan(special) ? "" : fmt::format("{} ({}) or ", num(special), special_means);
+  if (has_lo && has_hi)
+    return or_special + fmt::format("in {}{}, {}{}", lo_open ? "(" : "[", num(lo), num(hi), hi_open ? ")" : "]");
+  if (has_lo) return or_special + fmt::format("{} {}", lo_open ? ">" : ">=", num(lo));
+  if (has_hi) return or_special + fmt::format("{} {}", hi_open ? "<" : "<=", num(hi));
   return "";
 }
 
@@ -71,7 +81,8 @@ std::string Spec::Expected(const char* kind) const {
   const std::string range = Range(integer);
   if (!range.empty()) out += (list ? ", each " : " ") + range;
   if (allowed_names) out += fmt::format(" (known: {})", allowed_names());
-  if (file_name) out += " of letters, digits, '.', '_' or '-' (not starting with '.')";
+  if (file_name)
+    out += fmt::format(" of letters, digits, '.', '_' or '-' (not starting with '.', at most {})", kMaxFileName);
   return out;
 }
 

@@ -68,6 +68,8 @@ struct Spec {
   bool (*allowed)(const std::string&) = nullptr;  ///< names: the registry that knows them
   std::string (*allowed_names)() = nullptr;       ///< "a, b, c" for messages and docs
   const char* noun = "name";                      ///< what the names are ("behaviour", "agent")
+  double special = std::numeric_limits<double>::quiet_NaN();  ///< numbers: one value allowed outside the range
+  const char* special_means = "";                             ///< what it means ("inherit")
 
   Spec() = default;
   Spec(const char* unit_, const char* doc_) : unit(unit_), doc(doc_) {}
@@ -93,6 +95,13 @@ struct Spec {
     Spec s = *this;
     s.hi = v;
     s.hi_open = false;
+    return s;
+  }
+  /// `v` is allowed too, meaning `means` (e.g. -1: inherit), whatever the range says.
+  Spec Or(double v, const char* means) const {
+    Spec s = *this;
+    s.special = v;
+    s.special_means = means;
     return s;
   }
   Spec NonEmpty() const {
@@ -129,7 +138,12 @@ struct Spec {
   std::string Range(bool integer) const;
 };
 
-/// A plain file name: letters, digits, '.', '_', '-', not starting with '.' (so never a path).
+/// `text` with each NUL shown as \x00: an exception's message is read up to its first NUL.
+std::string WithoutNul(std::string text);
+
+/// A plain file name: letters, digits, '.', '_', '-', not starting with '.' (so never a path),
+/// at most kMaxFileName characters (a file system's limit is 255 bytes, and mmrl adds suffixes).
+inline constexpr std::size_t kMaxFileName = 200;
 bool SafeFileName(const std::string& v);
 
 /// Value checks against a Spec; each throws ParameterError(key, "expected ..., got ...").

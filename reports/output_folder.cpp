@@ -1,11 +1,15 @@
 #include "reports/output_folder.h"
 
 #include <unistd.h>
+#include <climits>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -18,33 +22,105 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A folder an older mmrl wrote before the marker existed: its files say so.
-bool WrittenByOlderMmrl(const fs::path& p) {
-  auto has = [&](const char* a, const char* b) { return fs::exists(p / a) && fs::exists(p / b); };
-  if (has("report.md", "summary.json") || has("sweep.md", "sweep.json") || has("trials.csv", "stops.csv") ||
-      has("scaling.md", "scaling.csv")) {
-    return true;
+// The first `n` bytes of a file ("" when it cannot be read).
+std::string Head(const fs::path& p, std::size_t n) {
+  std::ifstream in(p, std::ios::binary);
+  std::string out(n, '\0');
+  in.read(out.data(), static_cast<std::streamsize>(n));
+  out.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  return out;
+}
+
+bool Holds(const std::string& text, std::initializer_list<const char*> parts) {
+  for (const char* p : parts) {
+    if (text.find(p) == std::string::npos) return false;
   }
-  // A sweep killed before its first report: its store (or a shard's), an SQLite file.
+  return true;
+}
+
+// An mmrl results store (or a shard's): an SQLite file whose meta table names mmrl's format, in
+// the file or, for a store killed before its first checkpoint, in its write-ahead log.
+bool IsMmrlStore(const fs::path& p) {
+  if (Head(p, 16) != std::string("SQLite format 3\0", 16)) return false;
+  constexpr std::size_t kLook = 1 << 20;
+  return Head(p, kLook).find("mmrl-results") != std::string::npos ||
+         Head(p.string() + "-wal", kLook).find("mmrl-results") != std::string::npos;
+}
+
+// A store whose creation was cut off before its first commit: an SQLite file of one page (its
+// empty schema; any table takes a page of its own) with nothing committed in its log.
+bool CreationInterrupted(const fs::path& p) {
+  const std::string head = Head(p, 18);
+  if (head.size() < 18 || head.compare(0, 16, std::string("SQLite format 3\0", 16)) != 0) return false;
+  const unsigned raw = (static_cast<unsigned char>(head[16]) << 8) | static_cast<unsigned char>(head[17]);
+  const std::uintmax_t page = raw == 1 ? 65536 : raw;
   std::error_code ec;
+  const std::uintmax_t size = fs::file_size(p, ec);
+  if (ec || size != page) return false;
+  const fs::path wal = p.string() + "-wal";
+  const std::uintmax_t logged = fs::exists(wal, ec) ? fs::file_size(wal, ec) : 0;
+  return logged <= 32;  // at most the log's header: no frame
+}
+
+// A folder an older mmrl wrote before the marker existed: proved by what its files hold (mmrl's
+// own keys, headers and store format), never by their names alone, which a user's files can share.
+bool WrittenByOlderMmrl(const fs::path& p) {
+  constexpr std::size_t kLook = 1 << 16;
+  if (Head(p / "report.md", kLook).rfind("# ", 0) == 0 &&
+      Holds(Head(p / "summary.json", kLook), {"\"config_hash\": ", "\"revision\": ", "\"trials_per_agent\": "}))
+    return true;
+  if (Head(p / "sweep.md", kLook).rfind("# ", 0) == 0 &&
+      Holds(Head(p / "sweep.json", kLook), {"\"base_config\": ", "\"revision\": ", "\"axes\": "}))
+    return true;
+  if (Head(p / "trials.csv", kLook).rfind("point,learn_seed,agent,trial,", 0) == 0 &&
+      Head(p / "stops.csv", kLook).rfind("point,learn_seed,agent,", 0) == 0)
+    return true;
+  if (Head(p / "scaling.md", kLook).rfind("# Scaling model: run '", 0) == 0 &&
+      Head(p / "scaling.csv", kLook).rfind("ranks,predicted_wall_s,", 0) == 0)
+    return true;
+  // A sweep killed before its first report: its store (or a shard's); or, killed while creating
+  // its store, a folder holding nothing but that store's first page and its side files.
+  std::error_code ec;
+  bool only_stores = true, interrupted = false;
   for (const auto& e : fs::directory_iterator(p, ec)) {
     const std::string name = e.path().filename().string();
-    if (name != "results.db" &&
-        !(name.rfind("shard-", 0) == 0 && name.size() > 3 && name.substr(name.size() - 3) == ".db"))
+    const bool store_name = name == "results.db" ||
+                            (name.rfind("shard-", 0) == 0 && name.size() > 9 && name.substr(name.size() - 3) == ".db");
+    if (store_name && IsMmrlStore(e.path())) return true;
+    if (store_name && CreationInterrupted(e.path())) {
+      interrupted = true;
       continue;
-    std::ifstream in(e.path(), std::ios::binary);
-    char header[16] = {};
-    if (in.read(header, sizeof header) && std::string(header, 16) == std::string("SQLite format 3\0", 16)) return true;
+    }
+    const bool side_file =
+        (name.size() > 4 && (name.substr(name.size() - 4) == "-wal" || name.substr(name.size() - 4) == "-shm")) ||
+        (name.size() > 8 && name.substr(name.size() - 8) == "-journal");
+    only_stores = only_stores && side_file;
   }
-  return false;
+  return interrupted && only_stores;
 }
 
 }  // namespace
+
+// The longest name mmrl writes inside an output folder, with a temporary file's suffix.
+constexpr std::size_t kLongestOutputName = 64;
 
 void CheckOutputFolder(const std::string& option, const std::string& dir, bool force) {
   if (dir.empty()) throw OutputFolderError(option + ": expected a folder, got an empty path");
   std::error_code ec;
   const fs::path p = fs::absolute(dir, ec).lexically_normal();
+  // A name the file system cannot create is refused now, not when the results are written.
+  const std::string shown = dir.size() > 80 ? dir.substr(0, 80) + "..." : dir;
+  for (const auto& part : p) {
+    if (part.native().size() > NAME_MAX) {
+      throw OutputFolderError(fmt::format("{} {}: a name of {} bytes in the path; the file system takes at most {}",
+                                          option, shown, part.native().size(), NAME_MAX));
+    }
+  }
+  if (p.native().size() + kLongestOutputName >= PATH_MAX) {
+    throw OutputFolderError(
+        fmt::format("{} {}: a path of {} bytes; with the files written into it, it must stay under {}", option, shown,
+                    p.native().size(), PATH_MAX - kLongestOutputName));
+  }
   const fs::file_status st = fs::status(p, ec);
   if (fs::exists(st)) {
     if (!fs::is_directory(st)) throw OutputFolderError(fmt::format("{} {}: exists and is not a folder", option, dir));

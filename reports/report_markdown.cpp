@@ -47,7 +47,9 @@ std::string PaperNote(const Summary& s) {
 // A t interval of a rate, clipped to [0, 100%] (with few seeds it can reach past either end).
 std::string SeedInterval(const MeanInterval& m) {
   if (!m.HasInterval()) return "- (one seed)";
-  return fmt::format("[{:.1f}%, {:.1f}%]", 100 * std::max(0.0, m.ci.lo), 100 * std::min(1.0, m.ci.hi));
+  const bool clipped = m.ci.lo < 0.0 || m.ci.hi > 1.0;
+  return fmt::format("[{:.1f}%, {:.1f}%]{}", 100 * std::max(0.0, m.ci.lo), 100 * std::min(1.0, m.ci.hi),
+                     clipped ? " (clipped)" : "");
 }
 
 std::string Table1(const Summary& s) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libFuzzer on the four parsers (tests/fuzz), each for a bounded time:
+# libFuzzer on the six parsers (tests/fuzz), each for a bounded time:
 #   ./scripts/fuzz.sh [SECONDS_PER_TARGET [SEED]]    default 60 s, a fresh random seed
 # (CI passes a fixed seed, so each run starts from the same mutation sequence; how far it gets in
 # SECONDS depends on the machine's speed, and build/fuzz/corpus grows between local runs)
@@ -23,9 +23,11 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 ./scripts/build.sh mmrl >/dev/null  # writes the store target's seed
 [ -f build/fuzz/CMakeCache.txt ] || cmake --preset fuzz >/dev/null
-targets=(config sweep_expression mdp_reader store_reader)
+targets=(config sweep_expression mdp_reader store_reader transition_stream record_wire)
 cmake --build --preset fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 tests/fuzz/make_store_seed.sh build/release/mmrl "$PWD" build/fuzz/store_seed
+cmake --build --preset fuzz -j"$(nproc)" --target make_wire_seed
+build/fuzz/tests/fuzz/make_wire_seed build/fuzz/wire_seed
 status=0
 printf '%-18s %10s %12s %8s %8s\n' target seconds exec/s cov ft
 for t in "${targets[@]}"; do
@@ -33,6 +35,7 @@ for t in "${targets[@]}"; do
   seeds=("tests/fuzz/corpus/$t")
   [ "$t" = config ] && seeds+=(configs)
   [ "$t" = store_reader ] && seeds=(build/fuzz/store_seed)
+  [ "$t" = record_wire ] && seeds=(build/fuzz/wire_seed)
   log=build/fuzz/$t.log
   rc=0
   "build/fuzz/tests/fuzz/fuzz_$t" -max_total_time="$secs" -seed="$seed" -print_final_stats=1 -rss_limit_mb=4096 -timeout=20 \

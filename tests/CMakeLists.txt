@@ -87,6 +87,7 @@ add_executable(mmrl_tests
   ../app/record_wire.cpp
   ../app/store_sink.cpp
   ../app/store_commands.cpp
+  ../app/declared_plan.cpp
   ../app/power_command.cpp
 )
 target_link_libraries(mmrl_tests PRIVATE mmrl_test_support mmrl::bench_experiment mmrl::bench_planner mmrl::bench_store mmrl::reports yaml-cpp fmt::fmt
@@ -128,10 +129,12 @@ add_test(NAME Trust.ReadOnlyStoreMidSweepResumesToTheSameRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/read_only_store_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/read_only_work $<TARGET_FILE:mmrl_test_erofs_shim>)
 set_tests_properties(Trust.ReadOnlyStoreMidSweepResumesToTheSameRows PROPERTIES TIMEOUT 600)
-add_test(NAME Trust.BadCommandLinesAreRefusedBeforeAnyWork
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/bad_input_work)
-set_tests_properties(Trust.BadCommandLinesAreRefusedBeforeAnyWork PROPERTIES TIMEOUT 300)
+# The hostile-input probes, as data (tests/app/probes/probes.py): each a command, its exit code,
+# its message and the files it must leave alone. A new feature adds its rows there.
+add_test(NAME Trust.HostileProbesAreRefusedAsDeclared
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/probes/run_probes.py $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/probe_work)
+set_tests_properties(Trust.HostileProbesAreRefusedAsDeclared PROPERTIES TIMEOUT 300)
 add_test(NAME ScaleOut.ShardsMergeIntoTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/shard_merge_work)

@@ -16,7 +16,9 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "app/record_wire.h"
 
@@ -303,6 +305,28 @@ class MpiCluster final : public Cluster {
     v.resize(static_cast<std::size_t>(n));
     MPI_Bcast(v.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD);
     return v;
+  }
+
+  std::vector<std::string> Gather(const std::string& mine) override {
+    // A message past INT_MAX bytes is cut to nothing: rank 0 then reads "no answer" from it.
+    const int n =
+        mine.size() < static_cast<std::size_t>(std::numeric_limits<int>::max()) ? static_cast<int>(mine.size()) : 0;
+    std::vector<int> counts(rank_ == 0 ? size_ : 0), offsets(counts.size());
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    long total = 0;
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      offsets[r] = static_cast<int>(total);
+      total += counts[r];
+      if (total > std::numeric_limits<int>::max()) {
+        std::fprintf(stderr, "error: the ranks' identities exceed 2 GiB together\n");
+        MPI_Abort(MPI_COMM_WORLD, 2);
+      }
+    }
+    std::string all(static_cast<std::size_t>(total), '\0');
+    MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    for (std::size_t r = 0; r < counts.size(); ++r) out.push_back(all.substr(offsets[r], counts[r]));
+    return out;
   }
 
   [[noreturn]] void Abort(int code) override {

@@ -4,16 +4,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/params.h"
+
 namespace mmrl::bench {
 
 /// A configuration or command-line error, already formatted for the user.
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// A NUL in `message` (from the input it echoes) is shown as \x00, not where the message ends.
+  explicit ConfigError(const std::string& message) : std::runtime_error(WithoutNul(message)) {}
 };
 
-/// `text` with control characters (but newline and tab) shown as \xNN: input echoed in a message
-/// never drives the user's terminal.
+/// `text` with control characters (but newline and tab) and bytes that are not UTF-8 shown as
+/// \xNN: input echoed in a message never drives the user's terminal.
 std::string Printable(const std::string& text);
 
 }  // namespace mmrl::bench

@@ -1,6 +1,7 @@
 #include "bench/config/yaml_input.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -101,15 +102,38 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file) {
   return doc;
 }
 
+namespace {
+
+// The length of the well-formed UTF-8 sequence at text[i] (1 to 4 bytes), 0 when it is not one.
+std::size_t Utf8Length(const std::string& text, std::size_t i) {
+  const auto u = static_cast<unsigned char>(text[i]);
+  const std::size_t n = u < 0x80 ? 1 : (u >> 5) == 0x6 ? 2 : (u >> 4) == 0xe ? 3 : (u >> 3) == 0x1e ? 4 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  std::uint32_t cp = n == 1 ? u : n == 2 ? u & 0x1f : n == 3 ? u & 0x0f : u & 0x07;
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto c = static_cast<unsigned char>(text[i + k]);
+    if ((c >> 6) != 0x2) return 0;
+    cp = (cp << 6) | (c & 0x3f);
+  }
+  static constexpr std::uint32_t kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < kLeast[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return 0;  // overlong, too large, surrogate
+  return n;
+}
+
+}  // namespace
+
 std::string Printable(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto u = static_cast<unsigned char>(text[i]);
+    const std::size_t n = Utf8Length(text, i);
+    if (n == 0 || (u < 0x20 && u != '\n' && u != '\t') || u == 0x7f) {  // a control character, or not UTF-8
       out += fmt::format("\\x{:02x}", u);
+      ++i;
     } else {
-      out += c;
+      out.append(text, i, n);
+      i += n;
     }
   }
   return out;

@@ -30,13 +30,6 @@ sim::TrialSpec ExperimentConfig::ExplorationSpec() const {
 void ExperimentConfig::Validate() const {
   CheckFields(*this);
   spec.Validate();
-  for (const char* key : {"heading_spread", "opponent_side_margin"}) {  // -1 (inherit) or a value
-    const double v = std::string(key) == "heading_spread" ? explore.heading_spread : explore.opponent_side_margin;
-    if (v < 0.0 && v != -1.0) {
-      throw ParameterError(std::string("explore.") + key,
-                           fmt::format("expected -1 (inherit) or a value >= 0, got {}", v));
-    }
-  }
   // The exploration's own spawn (other bands, heading spread, margin) must work too: its errors
   // name the explore.* keys that made it, beside the spawn.* ones.
   try {

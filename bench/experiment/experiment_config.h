@@ -58,14 +58,16 @@ struct ExploreConfig {
            "the robot's start heading in exploration episodes is drawn in +y +- this, whatever spawn_anywhere "
            "says about positions (pi: any heading). -1: inherit, i.e. pi with spawn_anywhere and "
            "spawn.heading_spread without")
-          .AtLeast(-1)
-          .AtMost(std::numbers::pi));
+          .AtLeast(0)
+          .AtMost(std::numbers::pi)
+          .Or(-1, "inherit"));
     v("opponent_side_margin", s.opponent_side_margin,
       Spec("m",
            "in exploration the opponent starts at least this much further from the side walls: with "
            "explore.max_steps near the switch period, a moving opponent is seen moving rather than pinned at a "
            "wall. -1: inherit spawn.opponent_side_margin")
-          .AtLeast(-1));
+          .AtLeast(0)
+          .Or(-1, "inherit"));
   }
 };
 

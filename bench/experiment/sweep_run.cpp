@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/config/config_error.h"
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/provenance.h"
 #include "bench/experiment/sweep_runner.h"
@@ -274,15 +275,31 @@ bool PointSeed::ReadStored() {
   return false;
 }
 
+// A stored exploration read back: a blob that does not decode (a damaged store, or one written
+// by another build) is an error naming the seed and the key, as an input error.
+template <class Decode>
+auto Decoded(int learn_seed, const std::string& key, Decode&& decode) {
+  try {
+    return decode();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(fmt::format(
+        "the results store: its exploration '{}' of learning seed {} cannot be read ({}); the store was damaged or "
+        "written by another build: rerun into a new store",
+        key, learn_seed, e.what()));
+  }
+}
+
 // A self-assigning point needs the episodes' order too: an exploration kept or stored without it
 // (explored for a supervised point) is read back with its stream, or run again (the same
 // episodes: the counts come out the same).
 const ExploredSeed& PointSeed::WithStream(ExploredSeed& e) {
   if (config_.learn.assignment != "self" || e.stream) return e;
   const auto bytes = sweep_.store ? sweep_.store->LoadBlob(k_, ExploreKeyText(explore_key_) + " stream") : std::nullopt;
-  if (bytes)
-    e.stream = std::make_shared<const core::TransitionStream>(core::TransitionStream::Deserialize(*bytes));
-  else
+  if (bytes) {
+    e.stream = Decoded(k_, ExploreKeyText(explore_key_) + " stream", [&] {
+      return std::make_shared<const core::TransitionStream>(core::TransitionStream::Deserialize(*bytes));
+    });
+  } else
     e = sweep_.Explore(config_, k_, pi_);
   return e;
 }
@@ -310,7 +327,7 @@ const ExploredSeed& PointSeed::Explored() {
     const bool mine = !store->Shared() || sweep_.Claim({Stage::kExplore, k_, explore_key_, 0, "", false});
     const auto heldout = mine ? store->LoadBlob(k_, key + " held-out") : store->AwaitBlob(k_, key + " held-out");
     const auto fitted = heldout ? store->LoadBlob(k_, key + " fitted") : std::nullopt;
-    if (fitted && heldout) loaded = DeserializeExplored(*fitted, *heldout, config_);
+    if (fitted && heldout) loaded = Decoded(k_, key, [&] { return DeserializeExplored(*fitted, *heldout, config_); });
     if (!loaded && !mine) {
       throw std::runtime_error("sweep: the exploration " + key + " of learning seed " + std::to_string(k_) +
                                " was claimed elsewhere but never stored");

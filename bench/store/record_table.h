@@ -183,15 +183,19 @@ class RecordTable {
     return sql + constraint_ + ");";
   }
 
-  /// Adds the declared columns a stored table lacks (an older store; in the caller's transaction).
-  void AddMissingColumns(sql::Database& db) const {
+  /// Adds the declared columns a stored table lacks (an older store; in the caller's transaction);
+  /// how many it added.
+  int AddMissingColumns(sql::Database& db) const {
     const std::set<std::string> have = StoredColumnNames(db);
-    if (have.empty()) return;  // no such table
+    if (have.empty()) return 0;  // no such table
+    int added = 0;
     for (const auto& c : columns_) {
       if (have.count(c.name)) continue;
       db.Exec("ALTER TABLE " + name_ + " ADD COLUMN " + c.name + " " + c.type +
               (c.fill.empty() ? "" : " DEFAULT " + c.fill) + ";");
+      ++added;
     }
+    return added;
   }
 
   /// "INSERT [OR REPLACE] INTO name (keys..., columns...) VALUES (?1, ...)": the caller binds the

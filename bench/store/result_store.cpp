@@ -5,7 +5,7 @@
 // where run is runs.id, point a sweep point's index and agent an agent's name. 64-bit seeds and
 // counts are stored as the signed integer with the same bits (numpy: `.astype('uint64')`); the
 // config hash as 16 hex digits, as reports print it. NaN reals are NULL (SQLite's rule).
-//   meta(key, value)            format = 'mmrl-results', schema_version = '5'
+//   meta(key, value)            format = 'mmrl-results', schema_version = '6'
 //   runs                        one row per run: its identity, started/ended (UTC ISO 8601), and
 //                               (version 3) the ranks and threads per rank that last ran it
 //   points                      a sweep point: id, overrides (JSON list of "key=value"), and the
@@ -33,14 +33,20 @@
 //                               hard-EM passes, the true labels' score and evidence gains, seconds, and per module
 //                               (JSON lists) transitions, majority behaviour, purity; the growth path's scores (its
 //                               modules' plans are not kept)
+//   row_sums                    (version 6) per (run, table, point, learn_seed): the count and checksum
+//                               of the rows of every other table (runs, points, ..., models),
+//                               rewritten in each write's transaction and verified on reading
+//                               (table_sums.h)
 // A version-1 to -3 store (no stops table: it holds no adaptive runs; no run_info or units: nothing
 // recorded them; no trial_sums: its rows are not verified) is read as it is; it is upgraded to
-// version 5, by adding the tables (trial_sums computed from the rows stored), in the transaction
+// version 6, by adding the tables (trial_sums and row_sums computed from the rows stored), in the transaction
 // in which Open accepts a run to write (after the identity check, so a refused file is left
 // untouched).
 #include "bench/store/result_store.h"
 
 #include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -53,13 +59,14 @@
 
 #include "bench/store/store_json.h"
 #include "bench/store/store_tables.h"
+#include "bench/store/table_sums.h"
 #include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
 namespace {
 
 constexpr const char* kFormat = "mmrl-results";
-constexpr int kSchemaVersion = 5;
+constexpr int kSchemaVersion = 6;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -148,7 +155,7 @@ void CheckStore(const std::string& path) {
     if (values["format"] != kFormat)
       throw StoreError("not an mmrl results store (meta has no format = 'mmrl-results')");
     const std::string& v = values["schema_version"];
-    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3" && v != "4") {
+    if (v != std::to_string(kSchemaVersion) && v != "1" && v != "2" && v != "3" && v != "4" && v != "5") {
       throw StoreError("schema version '" + values["schema_version"] + "', this binary reads versions 1 to " +
                        std::to_string(kSchemaVersion));
     }
@@ -196,6 +203,7 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     db->Exec(kSchema);
     db->Exec(kVersion3Tables);
     db->Exec(kVersion4Tables);
+    db->Exec(sums::kCreateSql);
     tables::CreateOrUpgrade(*db, kSchemaVersion);  // the tables of result records (store_tables.h)
     auto meta = db->Prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)");
     meta.BindText(1, "format").BindText(2, kFormat).Run();
@@ -203,6 +211,18 @@ std::unique_ptr<sql::Database> OpenForWriting(const std::string& path, bool crea
     t.Commit();
   }
   return db;
+}
+
+// Whether `path` sits on a file system mounted read-only (or one cannot tell: false).
+bool OnReadOnlyFileSystem(const std::string& path) {
+  struct statvfs fs {};
+  return statvfs(path.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY) != 0;
+}
+
+// The folder a store file is in ("." for a bare name).
+std::string FolderOf(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
 }
 
 bool HasTable(sql::Database& db, const char* name) {
@@ -221,12 +241,23 @@ void UpgradeSchema(sql::Database& db) {
     WriteAllTrialSums(db);
   }
   db.Exec(kVersion3Tables);
-  tables::CreateOrUpgrade(db, kSchemaVersion);  // stops (2), units (3), self_assignments (5), new columns
+  // Stops (2), units (3), self_assignments (5), and the columns a record gained since.
+  bool added = tables::CreateOrUpgrade(db, kSchemaVersion);
   // Version 3 also gives every run its scale: the MPI ranks and threads per rank that ran it last.
   auto has = db.Prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'ranks'");
   has.Step();
-  if (has.IntAt(0) == 0)
+  if (has.IntAt(0) == 0) {
     db.Exec("ALTER TABLE runs ADD COLUMN ranks INTEGER; ALTER TABLE runs ADD COLUMN threads_per_rank INTEGER;");
+    added = true;
+  }
+  // Version 6: the sums of every other table, from the rows stored (they vouch for them from now
+  // on). A column added since enters every row's sum: the sums are made again from the rows.
+  if (!HasTable(db, "row_sums")) {
+    db.Exec(sums::kCreateSql);
+    sums::ResumAll(db, -1);
+  } else if (added) {
+    sums::ResumAll(db, -1);
+  }
   db.Exec("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) + "' WHERE key = 'schema_version'");
 }
 
@@ -372,6 +403,10 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
     CheckHeader(path, /*wait=*/false);
     CheckStore(path);
   }
+  if (!exists && OnReadOnlyFileSystem(FolderOf(path))) {
+    throw StoreError(path + ": cannot create the store: the file system holding " + FolderOf(path) +
+                     " is mounted read-only; give a store on a writable one (--db)");
+  }
   auto db = OpenForWriting(path, !exists);
   sql::Transaction t(*db);
   auto find = db->Prepare(std::string(kSelectRun) + " WHERE name = ?1");
@@ -381,6 +416,7 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
     const std::string why = IdentityDifferences(stored, identity, options);
     if (!why.empty()) throw StoreError(path + ": cannot resume run '" + identity.name + "':\n" + why);
     const std::int64_t run = find.IntAt(0);
+    sums::Verify(*db, run, /*blobs=*/false);  // before anything is written on top of what is stored
     UpgradeSchema(*db);
     t.Commit();
     return ResultStore(std::move(db), run, stored, true);
@@ -395,13 +431,22 @@ ResultStore ResultStore::Open(const std::string& path, const RunIdentity& identi
   auto id = db->Prepare("SELECT last_insert_rowid()");
   id.Step();
   const std::int64_t run = id.IntAt(0);
+  sums::Resum(*db, run, "runs");
   t.Commit();
   return ResultStore(std::move(db), run, identity, false);
 }
 
 ResultStore ResultStore::OpenExisting(const std::string& path, const std::string& name) {
   Verify(path);
-  auto db = OpenForWriting(path, false, /*set_journal=*/false);  // to read: nothing in the file changes
+  // To read, nothing in the file changes. A store this user cannot write (a read-only mount, a
+  // file or folder without write permission) is read as it lies: immutable without a -wal.
+  const bool writable =
+      access(path.c_str(), W_OK) == 0 && access(FolderOf(path).c_str(), W_OK) == 0 && !OnReadOnlyFileSystem(path);
+  struct stat wal {};
+  auto db = writable ? OpenForWriting(path, false, /*set_journal=*/false)
+                     : std::make_unique<sql::Database>(path, stat((path + "-wal").c_str(), &wal) == 0
+                                                                 ? sql::Database::Mode::kReadOnly
+                                                                 : sql::Database::Mode::kImmutable);
   auto find = db->Prepare(std::string(kSelectRun) + (name.empty() ? " ORDER BY id" : " WHERE name = ?1"));
   if (!name.empty()) find.BindText(1, name);
   if (!find.Step()) throw StoreError(path + ": no run" + (name.empty() ? "" : " named '" + name + "'"));
@@ -410,6 +455,7 @@ ResultStore ResultStore::OpenExisting(const std::string& path, const std::string
   if (name.empty() && find.Step()) {
     throw StoreError(path + ": holds several runs; name one (mmrl export lists them)");
   }
+  sums::Verify(*db, run, /*blobs=*/false);  // models are verified where they are read
   return ResultStore(std::move(db), run, std::move(identity), true);
 }
 
@@ -427,6 +473,15 @@ std::vector<std::string> ResultStore::RunNames(const std::string& path) {
   return out;
 }
 
+std::optional<bool> ResultStore::RunEnded(const std::string& path, const std::string& name) {
+  Verify(path);
+  sql::Database db(path, sql::Database::Mode::kReadOnly);
+  auto s = db.Prepare("SELECT ended IS NOT NULL FROM runs WHERE name = ?1");
+  s.BindText(1, name);
+  if (!s.Step()) return std::nullopt;
+  return s.IntAt(0) != 0;
+}
+
 bool ResultStore::Ended() const {
   auto s = db_->Prepare("SELECT ended IS NOT NULL FROM runs WHERE id = ?1");
   s.BindInt(1, run_);
@@ -436,15 +491,23 @@ bool ResultStore::Ended() const {
 const std::string& ResultStore::Path() const { return db_->Path(); }
 
 void ResultStore::WriteScale(int ranks, int threads_per_rank) {
+  sql::Transaction t(*db_);
   auto s = db_->Prepare("UPDATE runs SET ranks = ?1, threads_per_rank = ?2 WHERE id = ?3");
   s.BindInt(1, ranks).BindInt(2, threads_per_rank).BindInt(3, run_).Run();
-  WriteRunInfo("ranks", std::to_string(ranks));
-  WriteRunInfo("threads_per_rank", std::to_string(threads_per_rank));
+  auto info = db_->Prepare("INSERT OR REPLACE INTO run_info (run, key, value) VALUES (?1, ?2, ?3)");
+  info.BindInt(1, run_).BindText(2, "ranks").BindText(3, std::to_string(ranks)).Run();
+  info.BindInt(1, run_).BindText(2, "threads_per_rank").BindText(3, std::to_string(threads_per_rank)).Run();
+  sums::Resum(*db_, run_, "runs");
+  sums::Resum(*db_, run_, "run_info");
+  t.Commit();
 }
 
 void ResultStore::WriteRunInfo(const std::string& key, const std::string& value) {
+  sql::Transaction t(*db_);
   auto s = db_->Prepare("INSERT OR REPLACE INTO run_info (run, key, value) VALUES (?1, ?2, ?3)");
   s.BindInt(1, run_).BindText(2, key).BindText(3, value).Run();
+  sums::Resum(*db_, run_, "run_info");
+  t.Commit();
 }
 
 std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
@@ -458,10 +521,21 @@ std::map<std::string, std::string> ResultStore::ReadRunInfo() const {
 
 void ResultStore::WriteUnit(const UnitRow& u) {
   const auto& units = tables::Units();
+  sql::Transaction t(*db_);
+  // A unit run again (a resumed sweep) replaces its row, which may have named another point.
+  auto before = db_->Prepare("SELECT point, learn_seed FROM units WHERE run = ?1 AND unit = ?2");
+  before.BindInt(1, run_).BindText(2, u.unit);
+  const bool replaced = before.Step();
+  const int old_point = replaced ? static_cast<int>(before.IntAt(0)) : 0;
+  const int old_seed = replaced ? static_cast<int>(before.IntAt(1)) : 0;
   auto s = db_->Prepare(units.InsertSql({"run"}, true));
   s.BindInt(1, run_);
   units.Bind(s, 2, u);
   s.Run();
+  sums::Resum(*db_, run_, "units", u.point, u.learn_seed);
+  if (replaced && (old_point != u.point || old_seed != u.learn_seed))
+    sums::Resum(*db_, run_, "units", old_point, old_seed);
+  t.Commit();
 }
 
 std::vector<UnitRow> ResultStore::ReadUnits() const {
@@ -510,6 +584,7 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
       copy.BindInt(1, run_).BindInt(2, run).Run();
     }
     WriteMissingTrialSums(*db_, run_);  // a shard written before version 4 has rows but no sums
+    sums::ResumAll(*db_, run_);         // the shards were verified before they were copied
     t.Commit();
   } catch (...) {
     db_->Exec("DETACH DATABASE shard");
@@ -519,8 +594,11 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
 }
 
 void ResultStore::MarkEnded() {
+  sql::Transaction t(*db_);
   auto s = db_->Prepare("UPDATE runs SET ended = ?1 WHERE id = ?2");
   s.BindText(1, UtcNow()).BindInt(2, run_).Run();
+  sums::Resum(*db_, run_, "runs");
+  t.Commit();
 }
 
 void ResultStore::WritePoint(const PointInfo& point) {
@@ -538,6 +616,7 @@ void ResultStore::WritePoint(const PointInfo& point) {
   }
   auto insert = db_->Prepare("INSERT INTO points (run, point_index, point_id, overrides) VALUES (?1, ?2, ?3, ?4)");
   insert.BindInt(1, run_).BindInt(2, point.index).BindText(3, point.id).BindText(4, overrides).Run();
+  sums::Resum(*db_, run_, "points");
   t.Commit();
 }
 

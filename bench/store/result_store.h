@@ -114,6 +114,9 @@ class ResultStore {
   static void Verify(const std::string& path);
   /// The names of the runs a store holds, in the order they were created.
   static std::vector<std::string> RunNames(const std::string& path);
+  /// Whether the run `name` of the store at `path` recorded its end (none: no such run). Read on
+  /// a read-only connection: the file and its log are left as they are.
+  static std::optional<bool> RunEnded(const std::string& path, const std::string& name);
 
   ResultStore(ResultStore&&) noexcept;
   ResultStore& operator=(ResultStore&&) = delete;

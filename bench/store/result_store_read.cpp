@@ -5,7 +5,44 @@
 #include "bench/store/store_json.h"
 #include "bench/store/store_tables.h"
 
+#include <algorithm>
+#include <string>
+
+#include <fmt/format.h>
+
 namespace mmrl::bench {
+
+namespace {
+
+// A self-assignment row read back holds one entry per module in each per-module list, indices
+// into the run's behaviours and shares in [0, 1]: a row that does not (a store from a build with
+// a bug, or from before checksums, edited) is refused rather than reported.
+void CheckSelfAssignment(const records::SelfAssignmentRecord& a, int run_behaviours, const std::string& where) {
+  const auto fail = [&](const std::string& what) {
+    throw StoreError(where + ": " + what + "; the row cannot be reported: rerun its command into a new store");
+  };
+  const auto n = static_cast<std::size_t>(std::max(a.modules, 0));
+  const int behaviours = std::max(a.behaviours, run_behaviours);
+  if (a.modules < 1) fail(fmt::format("modules is {}, expected at least 1", a.modules));
+  if (a.module_transitions.size() != n || a.majority.size() != n || a.purity.size() != n) {
+    fail(fmt::format("{} modules but {} module_transitions, {} majority and {} purity entries", a.modules,
+                     a.module_transitions.size(), a.majority.size(), a.purity.size()));
+  }
+  for (std::size_t m = 0; m < n; ++m) {
+    if (a.majority[m] < 0 || (behaviours > 0 && a.majority[m] >= behaviours))
+      fail(fmt::format("module {}'s majority behaviour is {}, expected an index below {}", m, a.majority[m],
+                       behaviours));
+    if (!(a.purity[m] >= 0.0 && a.purity[m] <= 1.0))
+      fail(fmt::format("module {}'s purity is {}, expected a share in [0, 1]", m, a.purity[m]));
+    if (!(a.module_transitions[m] >= 0.0))
+      fail(fmt::format("module {} has {} transitions", m, a.module_transitions[m]));
+  }
+  if (!(a.purity_overall >= 0.0 && a.purity_overall <= 1.0))
+    fail(fmt::format("purity_overall is {}, expected a share in [0, 1]", a.purity_overall));
+  if (!(a.ari >= -1.0 && a.ari <= 1.0)) fail(fmt::format("ari is {}, expected a value in [-1, 1]", a.ari));
+}
+
+}  // namespace
 namespace {
 
 double OrZero(const sql::Statement& s, int col) { return s.NullAt(col) ? 0.0 : s.RealAt(col); }
@@ -68,7 +105,12 @@ records::RunRecord ResultStore::ReadPoint(int point) const {
       auto self = db_->Prepare("SELECT " + table.SelectList(*db_) +
                                " FROM self_assignments WHERE run = ?1 AND point = ?2 AND learn_seed = ?3");
       self.BindInt(1, run_).BindInt(2, point).BindInt(3, index);
-      if (self.Step()) table.Read(self, 0, ls.self_assignment.emplace());
+      if (self.Step()) {
+        table.Read(self, 0, ls.self_assignment.emplace());
+        CheckSelfAssignment(
+            *ls.self_assignment, static_cast<int>(r.behaviours.size()),
+            fmt::format("{}: table self_assignments, point {}, learning seed {}", db_->Path(), point, index));
+      }
     }
     const auto& plan_table = tables::Plans();
     auto plans = db_->Prepare("SELECT " + plan_table.SelectList(*db_) +

@@ -10,6 +10,7 @@
 #include "bench/store/result_store.h"
 #include "bench/store/store_json.h"
 #include "bench/store/store_tables.h"
+#include "bench/store/table_sums.h"
 #include "bench/store/trial_sums.h"
 
 namespace mmrl::bench {
@@ -63,6 +64,8 @@ void ResultStore::WritePointSetup(int point, const records::RunRecord& r) {
     contrasts.Bind(add, 4, r.contrasts[i]);
     add.Run();
   }
+  sums::Resum(*db_, run_, "points");
+  sums::Resum(*db_, run_, "contrasts");
   t.Commit();
 }
 
@@ -82,6 +85,8 @@ void ResultStore::WriteLearnSeed(int point, const records::LearnSeedRecord& seed
   s.BindInt(1, run_).BindInt(2, point);
   seeds.Bind(s, 3, seed);
   s.Run();
+  sums::Resum(*db_, run_, "learn_seeds", point, seed.index);
+  sums::Resum(*db_, run_, "self_assignments", point, seed.index);
   t.Commit();
 }
 
@@ -98,6 +103,7 @@ void ResultStore::WritePlans(int point, int learn_seed, const std::vector<record
     table.Bind(add, 5, plans[i]);
     add.Run();
   }
+  sums::Resum(*db_, run_, "plans", point, learn_seed);
   t.Commit();
 }
 
@@ -117,6 +123,7 @@ void ResultStore::WriteAgent(int point, int learn_seed, int agent_index, const r
   s.BindInt(4, agent_index);
   agents.Bind(s, 5, a);
   s.Run();
+  sums::Resum(*db_, run_, "agents", point, learn_seed);
   t.Commit();
 }
 
@@ -275,6 +282,8 @@ void ResultStore::WriteDiagnostics(int point, int learn_seed, const std::string&
     latencies.Bind(lat, 6, d.latencies[i]);
     lat.Run();
   }
+  sums::Resum(*db_, run_, "diagnostics", point, learn_seed);
+  sums::Resum(*db_, run_, "latencies", point, learn_seed);
   t.Commit();
 }
 
@@ -312,6 +321,7 @@ void ResultStore::WriteStop(int point, int learn_seed, const std::string& agent,
   BindKey(s, run_, point, learn_seed, &agent);
   table.Bind(s, 5, st);
   s.Run();
+  sums::Resum(*db_, run_, "stops", point, learn_seed);
   t.Commit();
 }
 
@@ -338,6 +348,7 @@ void ResultStore::WriteModel(int point, int learn_seed, const std::string& key, 
   auto s = db_->Prepare("INSERT INTO models VALUES (?1, ?2, ?3, ?4, ?5)");
   BindKey(s, run_, point, learn_seed);
   s.BindText(4, key).BindBlob(5, bytes).Run();
+  sums::Resum(*db_, run_, "models", point, learn_seed);
   t.Commit();
 }
 
@@ -345,6 +356,7 @@ std::optional<std::string> ResultStore::ReadModel(int point, int learn_seed, con
   auto s = db_->Prepare(std::string("SELECT blob FROM models WHERE ") + kKey + " AND key = ?4");
   BindKey(s, run_, point, learn_seed, &key);
   if (!s.Step()) return std::nullopt;
+  sums::VerifyScope(*db_, run_, "models", point, learn_seed);  // a blob edited or swapped is never used
   return s.BlobAt(0);
 }
 
@@ -363,6 +375,7 @@ void ResultStore::WriteTrace(int point, int learn_seed, const std::string& agent
     table.Bind(add, 6, r);
     add.Run();
   }
+  sums::Resum(*db_, run_, "traces", point, learn_seed);
   t.Commit();
 }
 

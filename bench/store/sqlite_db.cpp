@@ -186,6 +186,20 @@ bool Statement::NullAt(int col) const { return sqlite3_column_type(stmt_, col) =
 
 bool Statement::TextTypeAt(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_TEXT; }
 
+int Statement::ColumnCount() const { return sqlite3_column_count(stmt_); }
+
+std::string Statement::ColumnName(int col) const {
+  const char* name = sqlite3_column_name(stmt_, col);
+  return name ? name : "";
+}
+
+int Statement::TypeAt(int col) const { return sqlite3_column_type(stmt_, col); }
+
+std::string_view Statement::BytesAt(int col) const {
+  const auto* p = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
+  return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string_view();
+}
+
 Database::Database(const std::string& path, Mode mode) : path_(path) {
   // Every path goes in as a file: URI (ours, percent-encoded), so that ATTACH may name a file
   // read-only (`?mode=ro`) and no user path is ever parsed as a URI.

@@ -52,6 +52,12 @@ class Statement {
   std::string BlobAt(int col) const;
   bool NullAt(int col) const;
   bool TextTypeAt(int col) const;  ///< the value is text (JSON strings such as "Infinity")
+  /// The result's columns, their names, a value's SQLite type code (SQLITE_INTEGER .. SQLITE_NULL)
+  /// and its bytes as stored (text or blob; valid until the next Step).
+  int ColumnCount() const;
+  std::string ColumnName(int col) const;
+  int TypeAt(int col) const;
+  std::string_view BytesAt(int col) const;
 
  private:
   sqlite3* db_;

@@ -1,5 +1,6 @@
 #include "bench/store/store_merge.h"
 
+#include "bench/store/table_sums.h"
 #include "bench/store/trial_sums.h"
 
 #include <sys/stat.h>
@@ -83,6 +84,20 @@ Shard ReadShard(const std::string& path) {
   return s;
 }
 
+// Every row the merge would copy, verified against the checksums written with it: the trials
+// unit by unit, every other table (models too) scope by scope. After the checks of what the
+// shards are (so a shard of another run is named as such), before anything is written.
+void VerifyShard(const Shard& s) {
+  {
+    struct stat st {};
+    const bool wal = stat((s.path + "-wal").c_str(), &st) == 0;
+    sql::Database db(s.path, wal ? sql::Database::Mode::kReadOnly : sql::Database::Mode::kImmutable);
+    sums::Verify(db, s.run, /*blobs=*/true);
+  }
+  const ResultStore store = ResultStore::OpenExisting(s.path, s.identity.name);
+  for (const auto& [point, seed, agent] : s.units) store.VerifyTrials(point, seed, agent);
+}
+
 std::string Name(const Shard& s) {
   return std::to_string(s.index) + "/" + std::to_string(s.count) + " (" + s.path + ")";
 }
@@ -158,6 +173,7 @@ MergeSummary MergeShards(const std::string& target, const std::vector<std::strin
     }
   }
 
+  for (const Shard& s : shards) VerifyShard(s);
   ResultStore store = ResultStore::Open(target, first.identity);
   const std::map<std::string, std::string> info = store.ReadRunInfo();
   if (info.count("shards") && info.at("shards") != std::to_string(first.count)) {

@@ -76,12 +76,13 @@ const RecordTable<UnitRow>& Units() {
   return t;
 }
 
-void CreateOrUpgrade(sql::Database& db, int version) {
+bool CreateOrUpgrade(sql::Database& db, int version) {
+  bool added = false;
   // The schema version that added each table: 1 the first ones, 2 stops, 3 units, 5 self_assignments.
   const auto each = [&](const auto& table, int since) {
     if (version < since) return;
     db.Exec(table.CreateSql());
-    table.AddMissingColumns(db);
+    added = table.AddMissingColumns(db) > 0 || added;
   };
   each(Contrasts(), 1);
   each(LearnSeeds(), 1);
@@ -94,6 +95,7 @@ void CreateOrUpgrade(sql::Database& db, int version) {
   each(Stops(), 2);
   each(Units(), 3);
   each(SelfAssignments(), 5);
+  return added;
 }
 
 }  // namespace mmrl::bench::tables

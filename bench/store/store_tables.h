@@ -26,7 +26,8 @@ const RecordTable<records::SelfAssignmentRecord>& SelfAssignments();  ///< (run,
 const RecordTable<UnitRow>& Units();                                  ///< (run) + the row (its unit)
 
 /// Creates the tables of schema version `version` and older that are made from records (IF NOT
-/// EXISTS), and gives every existing one the declared columns it lacks.
-void CreateOrUpgrade(sql::Database& db, int version);
+/// EXISTS), and gives every existing one the declared columns it lacks; whether it added a column
+/// to a table that had rows to hold it.
+bool CreateOrUpgrade(sql::Database& db, int version);
 
 }  // namespace mmrl::bench::tables

@@ -56,7 +56,7 @@ expect_error "expected i/N with 0 <= i < N" "$mmrl" sweep "${sweep[@]}" --shard 
 "$mmrl" scaling whole/results.db --ranks 1,2,4 --measured 1=5.5 -o scaling >scaling.txt
 [ "$(grep -c '^[124],' scaling/scaling.csv)" = 3 ] || fail "scaling.csv lacks a rank count"
 grep -q "measured 5.5 s" scaling.txt || fail "the measured wall is not shown"
-expect_error "expected rank counts >= 1" "$mmrl" scaling whole/results.db --ranks 0,2
+expect_error "expected rank counts from 1 to 2048" "$mmrl" scaling whole/results.db --ranks 0,2
 expect_error "is given twice" "$mmrl" scaling whole/results.db --ranks 2,2
 expect_error "3 ranks is not in --ranks" "$mmrl" scaling whole/results.db --ranks 1,2 --measured 3=5
 expect_error "expected RANKS=SECONDS" "$mmrl" scaling whole/results.db --ranks 1,2 --measured 2=5s

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "app/declared_plan.h"
 #include "app/store_commands.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/provenance.h"
@@ -66,7 +67,7 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   for (std::size_t i = 0; i < 10; ++i) ten.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 0, ten);
   EXPECT_FALSE(sink.LoadRun(0, 1, "multi-module").has_value()) << "10 of the 20 trials its stop names";
-  std::string missing = Unfinished(ReadSweep(store), store);
+  std::string missing = Unfinished(store);
   EXPECT_NE(missing.find("point 0 learning seed 1 agent multi-module: 10 of 20 trials stored"), std::string::npos)
       << missing;
   EXPECT_EQ(missing.find("learning seed 0"), std::string::npos) << "seed 0 is complete: " << missing;
@@ -74,7 +75,7 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   std::vector<records::TrialRecord> nine;
   for (std::size_t i = 11; i < 20; ++i) nine.push_back({seeds.Seed(i), "timeout", false, 50, false, 0.0, 0.0});
   store.WriteTrials(0, 1, "multi-module", 11, nine);
-  missing = Unfinished(ReadSweep(store), store);
+  missing = Unfinished(store);
   EXPECT_NE(missing.find("agent multi-module: 19 of 20 trials stored (trial 10 missing)"), std::string::npos)
       << missing;
   // export refuses it as report does, unless asked; then missing.csv names what is missing.
@@ -91,6 +92,39 @@ TEST(StoreSink, AnAdaptiveUnitIsCompleteWithTheTrialsItsStopNames) {
   std::ifstream in(fs::path(csv) / "missing.csv");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "missing\npoint 0 learning seed 1 agent multi-module: 19 of 20 trials stored (trial 10 missing)\n");
+  fs::remove_all(dir);
+}
+
+// What is finished is what the run's stored config declared, not what the store happens to hold:
+// a run killed after two of its three agents' trials were stored, or while its second learning
+// seed explored, is unfinished, and so is one whose end was never recorded.
+TEST(StoreSink, TheDeclaredPlanNotTheStoredUnitsSaysWhatIsFinished) {
+  const fs::path dir = fs::temp_directory_path() / ("mmrl_store_plan_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const bench::ExperimentConfig config =
+      bench::LoadExperimentConfig(std::string(MMRL_SOURCE_DIR) + "/configs/smoke.yaml",
+                                  {"eval.trials=30", "learn.seeds=2", "eval.agents=[one-module,oracle,random]"});
+  const std::vector<bench::SweepPointConfig> points = {{0, "", {}, config}};
+  bench::ResultStore store =
+      bench::ResultStore::Open((dir / "r.db").string(), SweepIdentity("t", "smoke.yaml", config, points, ""));
+  StoreSink sink(store, points);
+  const bench::SeedPlan seeds = bench::EvaluationSeeds(config, 0);
+  sink.SaveRun(0, 0, UnitRun("one-module", 30), seeds);
+  sink.SaveRun(0, 0, UnitRun("oracle", 30), seeds);
+  // Seed 0 holds two of three agents, seed 1 nothing: both gaps are named.
+  std::string missing = Unfinished(store);
+  EXPECT_NE(missing.find("point 0 learning seed 0 agent random: not stored"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("point 0 learning seed 1: none of its 3 agents stored"), std::string::npos) << missing;
+  sink.SaveRun(0, 0, UnitRun("random", 30), seeds);
+  for (const char* agent : {"one-module", "oracle", "random"})
+    sink.SaveRun(0, 1, UnitRun(agent, 30), bench::EvaluationSeeds(config, 1));
+  EXPECT_EQ(Unfinished(store), "every unit is stored but the run's end was not recorded");
+  store.MarkEnded();
+  EXPECT_EQ(Unfinished(store), "");
+  // A point the run declared but never recorded (a kill between the points' rows).
+  store.WriteRunInfo("points", "2");
+  EXPECT_EQ(Unfinished(store), "1 of 2 points recorded");
   fs::remove_all(dir);
 }
 

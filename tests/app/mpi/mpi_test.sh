@@ -36,6 +36,23 @@ cmp -s run1/figure_trace.csv run3/figure_trace.csv || fail "mpirun -np 3 mmrl ru
 grep -q '"ranks": 3' run3/summary.json || fail "summary.json does not record 3 ranks"
 grep -q '"ranks": 1' run1/summary.json || fail "summary.json does not record 1 rank"
 
+# Ranks given different jobs (mpirun's `A : B` form, as nodes holding different copies of a config
+# would be): refused before any unit, naming the rank and the keys; nothing is stored.
+ab=("$src/configs/smoke.yaml" gate.lambda=5,40 learn.seeds=1)
+rc=0
+timeout 120 mpirun -np 1 "$mmrl" sweep "${ab[@]}" eval.trials=10 --threads 1 -o ab : -np 1 "$mmrl" sweep "${ab[@]}" \
+  eval.trials=11 --threads 1 -o ab >ab.out 2>ab.err || rc=$?
+[ "$rc" = 2 ] || { cat ab.err >&2; fail "ranks given different sweeps: exit $rc, expected 2"; }
+grep -q "rank 1 was given another job than rank 0" ab.err && grep -q "eval.trials: 10 -> 11" ab.err ||
+  { cat ab.err >&2; fail "the refusal does not name the rank and the key"; }
+[ ! -e ab/results.db ] || fail "a refused job of ranks left a store"
+# Ranks given different --threads run (the results do not depend on it), and each rank's is recorded
+# (unbound: mpirun binds each of two ranks to one core, where 2 threads run as 1).
+timeout 120 mpirun --bind-to none -np 1 "$mmrl" sweep "${ab[@]}" eval.trials=10 --threads 1 -o th : -np 1 "$mmrl" sweep "${ab[@]}" \
+  eval.trials=10 --threads 2 -o th >th.out 2>th.err || { cat th.err >&2; fail "ranks with different --threads failed"; }
+[ "$(sqlite3 th/results.db "SELECT value FROM run_info WHERE key = 'threads_by_rank'")" = "1,2" ] ||
+  fail "each rank's threads are not recorded"
+
 # A worker rank killed mid-sweep.
 long=("$src/configs/smoke.yaml" gate.lambda=5,10,20,40 learn.seeds=3 eval.trials=600)
 # In a session of its own: mpirun ending the job signals its process group, which is not ours.
@@ -66,4 +83,4 @@ timeout 300 mpirun -np 2 "$mmrl" sweep "${long[@]}" --threads 1 --db killed.db -
 grep -q "resuming the run" resumed.out || fail "the rerun did not resume"
 "$mmrl" sweep "${long[@]}" --threads 2 --db whole.db -o whole >/dev/null 2>&1
 "$rows" killed.db | cmp -s - <("$rows" whole.db) || fail "killed and resumed rows differ from an uninterrupted run's"
-echo "mpi: identical rows at 1, 2, 3 and 8 ranks; mmrl run on 3 ranks gives one process's trials and figure; a killed rank ended the job (rc $rc, $stored trials kept); resumed on 2 ranks to the uninterrupted rows"
+echo "mpi: identical rows at 1, 2, 3 and 8 ranks; ranks given different sweeps refused, different threads recorded; mmrl run on 3 ranks gives one process's trials and figure; a killed rank ended the job (rc $rc, $stored trials kept); resumed on 2 ranks to the uninterrupted rows"

@@ -2,6 +2,7 @@
 // to write, rows changed behind its back refused, foreign and damaged files left untouched, a kill
 // mid-write leaving only whole blocks.
 #include "bench/store/result_store.h"
+#include "bench/store/table_sums.h"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +24,8 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec(
-        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = "
+        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; DROP TABLE row_sums; UPDATE meta SET "
+        "value = '1' WHERE key = "
         "'schema_version';");
   }
   const auto version = [&] {
@@ -55,15 +57,16 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   EXPECT_EQ(Bytes(Path()), before) << "left untouched";
   {
     ResultStore::Open(Path(), RunIdentity{"another", "", "x: 1\n", 1, "", "r", 1});
-    EXPECT_EQ(version(), "5") << "a new run accepted into it upgrades it too";
+    EXPECT_EQ(version(), "6") << "a new run accepted into it upgrades it too";
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
     db.Exec(
-        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; UPDATE meta SET value = '1' WHERE key = "
+        "DROP TABLE stops; DROP TABLE trial_sums; DROP TABLE self_assignments; DROP TABLE row_sums; UPDATE meta SET "
+        "value = '1' WHERE key = "
         "'schema_version';");
   }
   {
     auto store = ResultStore::Open(Path(), Identity());
-    EXPECT_EQ(version(), "5");
+    EXPECT_EQ(version(), "6");
     EXPECT_EQ(Text(store.ReadPoint(0)), Text(sample)) << "every row kept";
     const records::StopRecord stop{"random", 0.05, 5, 10, 42.0, 9, 1, true};
     store.WriteStop(0, 1, "multi", stop);
@@ -79,6 +82,9 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
     self_seed.index = 7;
     self_seed.self_assignment = records::SelfAssignmentRecord{};
     self_seed.self_assignment->modules = 2;
+    self_seed.self_assignment->module_transitions = {3, 1};
+    self_seed.self_assignment->majority = {0, 0};
+    self_seed.self_assignment->purity = {1.0, 1.0};
     store.WriteLearnSeed(0, self_seed);
     const RunRecord back = store.ReadPoint(0);
     ASSERT_EQ(back.learn_seeds.back().index, 7);
@@ -88,10 +94,10 @@ TEST_F(StoreTest, VersionOneStoresAreReadAsTheyAreAndUpgradedOnlyToWrite) {
   }
   {
     sql::Database db(Path(), sql::Database::Mode::kReadWrite);
-    db.Exec("UPDATE meta SET value = '6' WHERE key = 'schema_version';");
+    db.Exec("UPDATE meta SET value = '7' WHERE key = 'schema_version';");
   }
   EXPECT_NE(
-      ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '6', this binary reads versions 1 to 5"),
+      ErrorOf([&] { ResultStore::OpenExisting(Path()); }).find("schema version '7', this binary reads versions 1 to 6"),
       std::string::npos);
 }
 
@@ -138,6 +144,92 @@ TEST_F(StoreTest, TrialRowsChangedBehindTheStoresBackAreRefusedNamingTheUnit) {
   tamper("DELETE FROM trial_sums WHERE learn_seed = 0");
   EXPECT_NE(refusal().find("point 0, learn seed 0, agent"), std::string::npos) << refusal();
   EXPECT_NE(refusal().find("none stored"), std::string::npos) << refusal();
+}
+
+// Every other table is summed too (row_sums), scope by scope: a row edited, deleted or added, a
+// self-assignment's lists emptied, or a model swapped from another learning seed is refused
+// naming the store, the table and the scope, before anything is reported or used. A store of
+// version 5 gets its sums on the upgrade, and is verified from then on.
+TEST_F(StoreTest, OtherTablesChangedBehindTheStoresBackAreRefusedNamingTheTable) {
+  const RunRecord sample = Sample();
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    Write(store, sample);
+    store.WriteModel(0, 0, "experience", std::string(1000, 'a'));
+    store.WriteModel(0, 1, "experience", std::string(1000, 'b'));
+  }
+  auto tamper = [&](const std::string& sql_text) {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    db.Exec(sql_text);
+  };
+  auto refusal = [&] { return ErrorOf([&] { ResultStore::OpenExisting(Path()).ReadPoint(0); }); };
+  ASSERT_EQ(refusal(), "");
+  tamper("UPDATE self_assignments SET majority = '[]' WHERE learn_seed = 1");
+  EXPECT_NE(refusal().find(Path() + ": table self_assignments, point 0, learning seed 1: its rows were changed"),
+            std::string::npos)
+      << refusal();
+  tamper("UPDATE self_assignments SET majority = '[2,0]' WHERE learn_seed = 1");
+  EXPECT_EQ(refusal(), "") << "put back as it was";
+  // A row whose checksum agrees but whose lists do not fit its module count (as a build with a
+  // bug would write it) is refused by what it says, not reported.
+  auto resum = [&] {
+    sql::Database db(Path(), sql::Database::Mode::kReadWrite);
+    mmrl::bench::sums::ResumAll(db, -1);
+  };
+  tamper("UPDATE self_assignments SET majority = '[2]' WHERE learn_seed = 1");
+  resum();
+  EXPECT_NE(refusal().find("table self_assignments, point 0, learning seed 1: 2 modules but 2 module_transitions, 1 "
+                           "majority"),
+            std::string::npos)
+      << refusal();
+  tamper("UPDATE self_assignments SET majority = '[2,7]' WHERE learn_seed = 1");
+  resum();
+  EXPECT_NE(refusal().find("module 1's majority behaviour is 7"), std::string::npos) << refusal();
+  tamper("UPDATE self_assignments SET majority = '[2,0]' WHERE learn_seed = 1");
+  resum();
+  ASSERT_EQ(refusal(), "");
+  std::string description;
+  {
+    sql::Database db(Path(), sql::Database::Mode::kReadOnly);
+    auto q = db.Prepare("SELECT description FROM agents WHERE learn_seed = 0 AND agent = 'random'");
+    ASSERT_TRUE(q.Step());
+    description = q.TextAt(0);
+  }
+  tamper("UPDATE agents SET description = 'edited' WHERE learn_seed = 0 AND agent = 'random'");
+  EXPECT_NE(refusal().find("table agents, point 0, learning seed 0"), std::string::npos) << refusal();
+  EXPECT_NE(ErrorOf([&] { ResultStore::Open(Path(), Identity()); }).find("table agents"), std::string::npos)
+      << "nor resumed";
+  tamper("UPDATE agents SET description = '" + description + "' WHERE learn_seed = 0 AND agent = 'random'");
+  tamper("DELETE FROM plans WHERE learn_seed = 1");
+  EXPECT_NE(refusal().find("table plans, point 0, learning seed 1: its 2 rows were deleted"), std::string::npos)
+      << refusal();
+  tamper("DELETE FROM row_sums WHERE tbl = 'plans' AND learn_seed = 1");
+  EXPECT_EQ(refusal(), "") << "rows and sums both gone: nothing left that lies (the plan check finds the gap)";
+  tamper("UPDATE runs SET config_dump = config_dump || 'eval.trials: 1' || char(10)");
+  EXPECT_NE(refusal().find("table runs: its rows were changed"), std::string::npos) << refusal();
+  tamper("UPDATE runs SET config_dump = replace(config_dump, 'eval.trials: 1' || char(10), '')");
+  ASSERT_EQ(refusal(), "");
+  // A model swapped from another learning seed: its bytes are those of a real model, not this one's.
+  tamper("UPDATE models SET blob = (SELECT blob FROM models WHERE learn_seed = 1) WHERE learn_seed = 0");
+  const std::string swapped = ErrorOf([&] { ResultStore::OpenExisting(Path()).ReadModel(0, 0, "experience"); });
+  EXPECT_NE(swapped.find("table models, point 0, learning seed 0"), std::string::npos) << swapped;
+  EXPECT_EQ(ErrorOf([&] { ResultStore::OpenExisting(Path()).ReadModel(0, 1, "experience"); }), "");
+  // A version-5 store (no row_sums): read as it is; its sums are made when it is next written.
+  tamper("UPDATE models SET blob = (SELECT blob FROM models WHERE learn_seed = 1 AND point = 0) WHERE learn_seed = 0");
+  tamper("DROP TABLE row_sums; UPDATE meta SET value = '5' WHERE key = 'schema_version'");
+  EXPECT_EQ(refusal(), "");
+  { auto store = ResultStore::Open(Path(), Identity()); }
+  tamper("UPDATE learn_seeds SET heldout_transitions = heldout_transitions + 1 WHERE learn_seed = 0");
+  EXPECT_NE(refusal().find("table learn_seeds, point 0, learning seed 0"), std::string::npos) << refusal();
+  tamper("UPDATE learn_seeds SET heldout_transitions = heldout_transitions - 1 WHERE learn_seed = 0");
+  ASSERT_EQ(refusal(), "");
+  // A store from before a record gained a field (its column absent, its sums made without it):
+  // read as it is, and when upgraded the new column enters the sums of the rows stored.
+  tamper("ALTER TABLE plans DROP COLUMN residual");
+  resum();
+  EXPECT_EQ(refusal(), "") << "an older store is read as it is";
+  { auto store = ResultStore::Open(Path(), Identity()); }
+  EXPECT_EQ(refusal(), "") << "the upgrade's new column is in the sums";
 }
 
 TEST_F(StoreTest, ReadingLeavesTheFileAsItIsAndOlderRowsAreSummedWhenMerged) {
