@@ -60,6 +60,7 @@ fi
 trap 'umount "$work/small" 2>/dev/null || true' EXIT
 MMRL_FAULT_AT=40 "$mmrl" sweep "${sweep[@]}" --db small/part.db -o part >/dev/null 2>&1 || true
 [ -f small/part.db ] || fail "the partial sweep left no store"
+"$mmrl" sweep "${sweep[@]}" --db small/whole.db -o whole_small >/dev/null 2>&1 || fail "the sweep into the tmpfs failed"
 sum_before=$(cd small && sha256sum part.db* | sha256sum)
 mount -o remount,ro small || fail "cannot remount the tmpfs read-only"
 rc=0
@@ -70,4 +71,14 @@ grep "file system holding the store is read-only" part.out | grep -qF "$work/sma
   { cat part.out >&2; fail "read-only mount: no message naming the store and saying its file system is read-only"; }
 if grep -q "explor" part.out; then cat part.out >&2; fail "read-only mount: work started before the refusal"; fi
 [ "$(cd small && sha256sum part.db* | sha256sum)" = "$sum_before" ] || fail "read-only mount: the store's files changed"
-echo "read-only store: a store on a read-only mount refused in $((SECONDS - start)) s, before any work, its bytes unchanged"
+# A finished store there is reported and exported as it lies; a new store there says read-only.
+whole_before=$(cd small && sha256sum whole.db* | sha256sum)
+"$mmrl" report small/whole.db -o ro_report --no-figures >ro_report.out 2>&1 || { cat ro_report.out >&2; fail "read-only mount: a finished store could not be reported"; }
+"$mmrl" export small/whole.db --csv ro_csv >ro_csv.out 2>&1 || { cat ro_csv.out >&2; fail "read-only mount: a finished store could not be exported"; }
+cmp -s ro_csv/trials.csv <("$mmrl" export whole/results.db --csv whole_csv >/dev/null 2>&1 && cat whole_csv/trials.csv) ||
+  fail "read-only mount: the exported trials differ from the same sweep's"
+[ "$(cd small && sha256sum whole.db* | sha256sum)" = "$whole_before" ] || fail "read-only mount: reading changed the store"
+rc=0
+"$mmrl" sweep "${sweep[@]}" --db small/new.db -o new_ro >new.out 2>&1 || rc=$?
+[ $rc = 2 ] && grep -q "is mounted read-only" new.out || { cat new.out >&2; fail "read-only mount: a new store there does not say read-only"; }
+echo "read-only store: a store on a read-only mount refused in $((SECONDS - start)) s, before any work, its bytes unchanged; a finished one reported and exported"
