@@ -1,6 +1,7 @@
 #include "app/record_wire.h"
 
 #include <cstring>
+#include <limits>
 
 namespace mmrl::app::wire {
 namespace {
@@ -64,6 +65,12 @@ std::string Reader::Text() {
 
 std::size_t Reader::Left() const { return in_.size() - at_; }
 
+bool Reader::Flag() {
+  const std::int64_t n = Int();
+  if (n != 0 && n != 1) throw std::runtime_error("wire: a flag that is neither 0 nor 1");
+  return n == 1;
+}
+
 // Every value by its type; a record field by field in its declared order (common/record_fields.h).
 template <class T>
 void Writer::Value(const T& v, const char* skip) {
@@ -103,13 +110,24 @@ void Reader::Value(T& v) {
     }
   } else if constexpr (records::IsOptional<T>::value) {
     v.reset();
-    if (Int() != 0) Value(v.emplace());
+    if (Flag()) Value(v.emplace());
   } else if constexpr (std::is_same_v<T, std::string>) {
     v = Text();
   } else if constexpr (std::is_floating_point_v<T>) {
     v = Real();
   } else if constexpr (std::is_same_v<T, bool>) {
-    v = Int() != 0;
+    v = Flag();
+  } else if constexpr (std::is_integral_v<T>) {
+    // Only what a Writer makes is read: a value the field cannot hold is a malformed message.
+    const std::int64_t n = Int();
+    if constexpr (std::is_unsigned_v<T> && sizeof(T) == sizeof(std::int64_t)) {
+      v = static_cast<T>(n);  // written as the same 64 bits
+    } else {
+      if (n < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+          n > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+        throw std::runtime_error("wire: an integer out of its field's range");
+      v = static_cast<T>(n);
+    }
   } else {
     v = static_cast<T>(Int());
   }

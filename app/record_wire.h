@@ -56,6 +56,7 @@ class Reader {
   template <class T>
   T Read();
   std::size_t Left() const;
+  bool Flag();  ///< a bool or an optional's presence: 0 or 1, anything else malformed
   const std::string& in_;
   std::size_t at_ = 0;
 };
