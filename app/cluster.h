@@ -1,6 +1,7 @@
 // The processes a sweep runs on, as the sweep command sees them: one process (no Cluster at all)
 // or MPI ranks (app/mpi/, the only code that knows MPI). Rank 0 alone opens and writes the
-// store; it serves it to the other ranks while it runs units itself.
+// store, in group commits; it serves it to the other ranks, and hands them the units from its
+// queue, while it runs units itself.
 #pragma once
 
 #include <functional>
@@ -18,6 +19,8 @@ class Cluster {
   virtual ~Cluster() = default;
   virtual int Rank() const = 0;
   virtual int Size() const = 0;
+  /// Rank 0: the requests it has served the other ranks (each one message and its reply).
+  virtual long Served() const { return 0; }
   /// Every rank learns rank 0's verdict on starting: "" to go on, else the error rank 0 reports
   /// (the other ranks then stop quietly).
   virtual std::string Agree(const std::string& verdict) = 0;
@@ -41,6 +44,24 @@ namespace mmrl::app {
 
 /// Warns (on rank 0) when `threads` per rank is more than the cores mpirun bound a rank to.
 void WarnIfOverbound(const Cluster& cluster, int threads);
+
+/// How rank 0 groups its writes under MPI: up to 64 writes, or what came in 1 s, in one
+/// transaction. A crash of rank 0 loses at most that open batch (a rerun runs its units again).
+inline constexpr GroupCommit kGroupCommit{64, 1.0};
+
+/// Rank 0's load over one cluster Run (requests it served, writes, transactions committed), kept in
+/// the store's run_info as mpi_requests, mpi_writes and mpi_commits when the Run is over.
+class ServedCounts {
+ public:
+  ServedCounts(const Cluster& cluster, bench::ResultStore& store, LocalRecords& records);
+  void Record();
+
+ private:
+  const Cluster& cluster_;
+  bench::ResultStore& store_;
+  LocalRecords& records_;
+  long served_, writes_, commits_;
+};
 
 /// What the ranks found when they compared what they were asked to run.
 struct RankAgreement {

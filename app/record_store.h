@@ -1,15 +1,17 @@
 // What a sweep reads from and writes to its store, as plain records, behind one interface so that
 // the store may be in this process (LocalRecords, over the SQLite store) or on MPI rank 0 (the
-// remote records of app/mpi/). Each call is one unit's worth of reading or writing. Claims hand
-// units of work to processes: the first process to claim a unit runs it.
+// remote records of app/mpi/). Each call is one unit's worth of reading or writing. Under MPI,
+// rank 0's queue (bench/experiment/unit_queue.h) hands the units out: NextUnit.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "bench/experiment/unit_queue.h"
 #include "bench/store/result_store.h"
 #include "common/records.h"
 
@@ -34,17 +36,18 @@ class RecordStore {
   virtual void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
                          const std::vector<records::TraceRow>& rows) = 0;
   virtual void SaveUnit(const bench::UnitRow& unit) = 0;
-  /// Claims the unit named `unit` (bench::UnitKey::Text) for `rank`: true when it was free or is
-  /// already that rank's, so the rank may run it.
-  virtual bool ClaimFor(const std::string& unit, int rank) = 0;
-  /// Whether this process may run `unit`.
-  bool Claim(const std::string& unit) { return ClaimFor(unit, Rank()); }
-  /// Other processes share the sweep: a unit claimed elsewhere is waited for.
+  /// The next unit of the sweep for `rank` from the queue (StartQueue), nullopt once none is left.
+  virtual std::optional<bench::HandedUnit> NextUnit(int rank) = 0;
+  /// Commits rank 0's open batch of writes when it is old enough (or `force`): GroupCommit.
+  virtual void Tick(bool /*force*/ = false) {}
+  /// Writes so far (grows on every write: a waiting rank looks again when it changes).
+  virtual long Writes() { return 0; }
+  /// Other processes share the sweep: a unit handed elsewhere is waited for.
   virtual bool Shared() const { return false; }
   /// This process's rank (0 without MPI) and the number of ranks.
   virtual int Rank() const { return 0; }
   virtual int Ranks() const { return 1; }
-  /// A unit claimed elsewhere, once stored (Shared stores wait; others just load).
+  /// A unit handed elsewhere, once stored (Shared stores wait; others just load).
   virtual std::optional<records::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent,
                                                          bool adaptive, int trials) {
     return LoadAgent(point, learn_seed, agent, adaptive, trials);
@@ -54,12 +57,19 @@ class RecordStore {
   }
 };
 
+/// How rank 0 groups its writes: one transaction for up to `units` writes or `seconds`, whichever
+/// comes first (Tick commits a batch that old). units = 1: a transaction per write, as one process.
+struct GroupCommit {
+  int units = 1;
+  double seconds = 1.0;
+};
+
 /// The records in a ResultStore of this process. Thread-safe (one lock around every call), so
-/// that MPI rank 0 can serve other ranks while it runs units itself. Claims are first come, first
-/// served, by rank.
+/// that MPI rank 0 can serve other ranks while it runs units itself.
 class LocalRecords : public RecordStore {
  public:
-  explicit LocalRecords(bench::ResultStore& store) : store_(store) {}
+  explicit LocalRecords(bench::ResultStore& store, GroupCommit group = {}) : store_(store), group_(group) {}
+  ~LocalRecords() override;
   std::optional<records::AgentRecord> LoadAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
                                                 int trials) override;
   bool HasAgent(int point, int learn_seed, const std::string& agent, bool adaptive, int trials) override;
@@ -71,15 +81,27 @@ class LocalRecords : public RecordStore {
   void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
                  const std::vector<records::TraceRow>& rows) override;
   void SaveUnit(const bench::UnitRow& unit) override;
-  bool ClaimFor(const std::string& unit, int rank) override;
-  /// How many units have been claimed (by every rank).
-  long Claimed();
+  std::optional<bench::HandedUnit> NextUnit(int rank) override;
+
+  /// The queue NextUnit hands out: every unit of `points` the store lacks for any point it serves
+  /// (found here, before any rank starts), for `ranks` ranks. Returns how many units it holds.
+  long StartQueue(const std::vector<bench::SweepPointConfig>& points, int ranks);
+  /// Commits the open batch when it is older than GroupCommit::seconds (or `force`).
+  void Tick(bool force = false) override;
+  /// Writes so far: each SaveAgent, SaveLearnSeed, SaveBlob, SaveTrace and SaveUnit counts one.
+  long Writes() override;
 
  private:
+  void Writing();  // under the lock, before a write: opens a batch when grouping and none is open
+  void Wrote();    // under the lock, after it: one more write, committing a full batch
   bench::ResultStore& store_;
+  GroupCommit group_;
   std::mutex mutex_;
-  std::map<std::string, int> claims_;
   std::map<int, records::RunRecord> stored_;  // what each point held when first asked (before this session wrote)
+  std::optional<bench::UnitQueue> queue_;
+  std::vector<std::vector<int>> todo_;  // per unit, the points (positions) whose rows it stores
+  long writes_ = 0, batched_ = 0;
+  std::chrono::steady_clock::time_point batch_start_;
 };
 
 }  // namespace mmrl::app
@@ -116,14 +138,16 @@ class ForwardingRecords : public RecordStore {
     inner_.SaveTrace(point, learn_seed, agent_index, bare, trial, rows);
   }
   void SaveUnit(const bench::UnitRow& unit) override { inner_.SaveUnit(unit); }
-  bool ClaimFor(const std::string& unit, int rank) override { return inner_.ClaimFor(unit, rank); }
+  std::optional<bench::HandedUnit> NextUnit(int rank) override { return inner_.NextUnit(rank); }
+  void Tick(bool force = false) override { inner_.Tick(force); }
+  long Writes() override { return inner_.Writes(); }
 
  protected:
   RecordStore& inner_;
 };
 
-/// `inner` shared by `ranks` processes, as this process (`rank`) sees it: units claimed elsewhere
-/// are waited for by polling the store (a claimed unit is being run by a live rank; if a rank
+/// `inner` shared by `ranks` processes, as this process (`rank`) sees it: units handed elsewhere
+/// are waited for by polling the store (a handed unit is being run by a live rank; if a rank
 /// dies, mpirun ends the job, so a wait never outlives it).
 class SharedRecords final : public ForwardingRecords {
  public:

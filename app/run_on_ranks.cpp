@@ -133,12 +133,18 @@ int RunOnRanks(Cluster& cluster, const RunRequest& request) {
   WarnIfOverbound(cluster, request.threads);
   const auto start = std::chrono::steady_clock::now();
   std::optional<LocalRecords> local;
-  if (rank == 0) local.emplace(*store);
+  std::optional<ServedCounts> served;
+  if (rank == 0) {
+    local.emplace(*store, kGroupCommit);
+    local->StartQueue(points, ranks);
+    served.emplace(cluster, *store, *local);
+  }
   cluster.Run(local ? &*local : nullptr, [&](RecordStore& records) {
     StoreSink sink(records, points);
     return bench::RunSweep(points, request.path, {request.threads, false}, &sink).counts;
   });
   if (rank != 0) return 0;
+  served->Record();
 
   records::RunRecord record = store->ReadPoint(0);
   TraceTheFigure(*store, config, request.threads, record);

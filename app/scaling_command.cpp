@@ -9,16 +9,19 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "app/cli_checks.h"
+#include "app/cluster.h"
 #include "app/declared_plan.h"
 #include "app/record_store.h"
 #include "app/record_wire.h"
 #include "bench/config/config_error.h"
 #include "bench/experiment/scaling_model.h"
 #include "bench/experiment/stages.h"
+#include "bench/experiment/unit_queue.h"
 #include "bench/store/result_store.h"
 #include "reports/atomic_file.h"
 #include "reports/output_folder.h"
@@ -37,6 +40,20 @@ double Time(int n, F f) {
   return std::chrono::duration<double>(Clock::now() - t).count() / n;
 }
 
+// A hand-out from rank 0's queue: 100 systems of 100 units over 64 ranks, every unit handed out.
+double NextCost() {
+  std::vector<bench::QueuedUnit> units;
+  for (int s = 0; s < 100; ++s) {
+    units.push_back({true, -1});
+    for (int i = 0; i < 99; ++i) units.push_back({false, s});
+  }
+  bench::UnitQueue queue(units, std::vector<bool>(units.size(), true), 64);
+  const auto t = Clock::now();
+  long n = 0;
+  while (queue.Next(static_cast<int>(n % 64))) ++n;
+  return std::chrono::duration<double>(Clock::now() - t).count() / static_cast<double>(n);
+}
+
 std::string DumpValue(const std::string& dump, const std::string& key) {
   std::istringstream in(dump);
   for (std::string line; std::getline(in, line);) {
@@ -45,8 +62,9 @@ std::string DumpValue(const std::string& dump, const std::string& key) {
   return "";
 }
 
-// Rank 0's request costs, measured on a scratch store beside nothing of the user's: writing and
-// reading back a unit like `sample`, a miss, a claim, and an exploration of `blob` bytes.
+// Rank 0's request costs, measured on a scratch store beside nothing of the user's: writing a unit
+// like `sample` inside a batch and committing a batch (GroupCommit), reading it back, a hand-out
+// from a queue, and an exploration of `blob` bytes.
 bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::string& blob) {
   const fs::path dir = fs::temp_directory_path() / fmt::format("mmrl_scaling_{}", getpid());
   fs::remove_all(dir);
@@ -55,7 +73,7 @@ bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::
   {
     bench::ResultStore store =
         bench::ResultStore::Open((dir / "scratch.db").string(), {"scratch", "", "x: 1\n", 1, "", "r", 1});
-    LocalRecords records(store);
+    LocalRecords records(store, {1 << 30, 1e9});  // one batch, committed when asked: writes without a sync
     for (int p = 0; p < 2; ++p) store.WritePoint({p, std::to_string(p), {}});
     records::AgentRecord one = sample;
     one.trials.resize(1);
@@ -65,11 +83,18 @@ bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::
     const double t = static_cast<double>(sample.trials.size());
     c.write_trial = t > 1 ? std::max(0.0, (full - single) / (t - 1)) : 0;
     c.write_unit = std::max(0.0, single - c.write_trial);
-    c.read_miss = Time(400, [&](int i) { records.LoadAgent(0, 1000 + i, sample.name, false, static_cast<int>(t)); });
+    const double committed = Time(20, [&](int i) {
+      records.SaveAgent(1, 1000 + i, 0, one);
+      records.Tick(true);
+    });
+    c.commit = std::max(0.0, committed - single);
+    c.batch_units = kGroupCommit.units;
+    c.batch_seconds = kGroupCommit.seconds;
     const double hit = Time(n, [&](int i) { records.LoadAgent(0, i, sample.name, false, static_cast<int>(t)); });
     c.read_trial = t > 0 ? hit / t : 0;
     c.read_unit = 0;
-    c.claim = Time(20000, [&](int i) { records.ClaimFor("evaluate " + std::to_string(i), 1); });
+    c.next = NextCost();
+    records.Tick(true);
     if (!blob.empty()) {
       const double w = Time(5, [&](int i) { records.SaveBlob(i, "blob", blob); });
       const double r = Time(5, [&](int i) { records.LoadBlob(i, "blob"); });
@@ -191,7 +216,8 @@ std::string ExplorationBlob(const bench::ResultStore& store, const std::vector<b
 // scaling.csv and scaling.png.
 void WriteScaling(const ScalingRequest& request, const bench::ResultStore& store,
                   const std::vector<bench::ModelUnit>& units, const bench::ServerCosts& costs,
-                  const std::vector<bench::ScalingPoint>& predicted, const std::map<int, double>& measured) {
+                  const std::vector<bench::ScalingPoint>& predicted, const std::map<int, double>& measured,
+                  const std::string& room) {
   const auto info = store.ReadRunInfo();
   const std::string threads = info.count("threads_per_rank") ? info.at("threads_per_rank") : "?";
   const std::string recorded = info.count("ranks") ? info.at("ranks") : "?";
@@ -201,20 +227,21 @@ void WriteScaling(const ScalingRequest& request, const bench::ResultStore& store
       "# Scaling model: run '{}' ({}, base seed {}, revision `{}`; store {})\n\n"
       "Replays the {} unit costs the run recorded ({} ranks x {} threads; {:.1f} s of work: explorations, learned "
       "systems, "
-      "evaluations) through the ranks' scheduler. Every rank has {} threads. Rank 0's request costs, measured now on a "
-      "scratch store: write {:.2f} ms per unit + {:.2f} us per trial, miss {:.3f} ms, claim {:.2f} us, exploration "
-      "{:.1f} MB at {:.2f} ms per MB; {:.0f} bytes per trial on the wire. Assumed network: {:g} us latency one way, "
-      "{:g} GB/s.\n\n"
+      "evaluations) through the ranks' scheduler (rank 0's queue). Every rank has {} threads. Rank 0's request costs, "
+      "measured now on a scratch store: write {:.3f} ms per unit + {:.2f} us per trial inside a batch, commit {:.2f} "
+      "ms per batch (of up to {} writes or {:g} s), hand-out {:.2f} us, exploration {:.1f} MB at {:.2f} ms per MB; "
+      "{:.0f} bytes per trial on the wire. Assumed network: {:g} us latency one way, {:g} GB/s.\n\n"
       "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems "
-      "learned | "
-      "requests | bound by | measured wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+      "learned | requests | writes | commits | bound by | measured wall s |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       store.Identity().name, store.Identity().config_path, store.Identity().base_seed, store.Identity().revision,
       request.db, units.size(), recorded, threads, work, threads, costs.write_unit * 1e3, costs.write_trial * 1e6,
-      costs.read_miss * 1e3, costs.claim * 1e6, costs.blob_bytes / 1e6, costs.blob_byte * 1e9, costs.bytes_per_trial,
-      request.latency_us, request.bandwidth_gbs);
+      costs.commit * 1e3, costs.batch_units, costs.batch_seconds, costs.next * 1e6, costs.blob_bytes / 1e6,
+      costs.blob_byte * 1e9, costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
   std::string csv =
-      "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,limit,measured_wall_"
-      "s\n";
+      "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,writes,commits,"
+      "limit,"
+      "measured_wall_s\n";
   fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8} {:>9}  {}\n", "ranks", "wall s", "efficiency", "server",
              "work/R s", "crit. s", "learned", "requests", "bound by");
   for (const auto& p : predicted) {
@@ -223,12 +250,28 @@ void WriteScaling(const ScalingRequest& request, const bench::ResultStore& store
     fmt::print("{:>6} {:>10.2f} {:>9.1f}% {:>7.1f}% {:>10.2f} {:>10.2f} {:>8} {:>9}  {}{}\n", p.ranks, p.wall,
                100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit,
                ms.empty() ? "" : "  (measured " + ms + " s)");
-    md += fmt::format("| {} | {:.2f} | {:.1f}% | {:.1f}% | {:.2f} | {:.2f} | {} | {} | {} | {} |\n", p.ranks, p.wall,
-                      100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests,
-                      p.limit, ms.empty() ? "-" : ms);
-    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", p.ranks, p.wall, p.efficiency,
-                       p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.limit, ms);
+    md += fmt::format("| {} | {:.2f} | {:.1f}% | {:.1f}% | {:.2f} | {:.2f} | {} | {} | {} | {} | {} | {} |\n", p.ranks,
+                      p.wall, 100 * p.efficiency, 100 * p.server_busy, p.work_bound, p.critical_path, p.learned,
+                      p.requests, p.writes, p.commits, p.limit, ms.empty() ? "-" : ms);
+    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{},{}\n", p.ranks, p.wall, p.efficiency,
+                       p.server_busy, p.work_bound, p.critical_path, p.learned, p.requests, p.writes, p.commits,
+                       p.limit, ms);
   }
+  // What rank 0 counted when the run itself ran on ranks, beside the model's count at that size.
+  if (info.count("mpi_requests") && info.count("mpi_writes") && info.count("mpi_commits")) {
+    const auto at = std::find_if(predicted.begin(), predicted.end(),
+                                 [&](const bench::ScalingPoint& p) { return std::to_string(p.ranks) == recorded; });
+    const std::string line = fmt::format(
+        "The run itself, on {} ranks, counted on rank 0: {} requests, {} writes, {} commits{}.", recorded,
+        info.at("mpi_requests"), info.at("mpi_writes"), info.at("mpi_commits"),
+        at == predicted.end()
+            ? ""
+            : fmt::format(" (the model at {} ranks: {}, {}, {})", at->ranks, at->requests, at->writes, at->commits));
+    fmt::print("{}\n", line);
+    md += "\n" + line + "\n";
+  }
+  md += "\n" + room + "\n";
+  fmt::print("{}\n", room);
   if (!request.out.empty()) {
     reports::OutputFolder folder(request.out, "the scaling report");
     reports::WriteFileAtomically((fs::path(request.out) / "scaling.md").string(), md);
@@ -272,8 +315,15 @@ int ScalingCommand(const ScalingRequest& request) {
     const bench::Stage stage = r.kind == "explore" ? bench::Stage::kExplore
                                : r.kind == "learn" ? bench::Stage::kLearn
                                                    : bench::Stage::kEvaluate;
-    units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials});
+    units.push_back({stage, r.learn_seed, r.point, r.agent, r.learn_key, r.adaptive, r.seconds, r.trials, 0});
     seeds = std::max(seeds, r.learn_seed + 1);
+  }
+  std::map<std::tuple<int, int, std::string>, int> traced;  // an evaluation's traced trials, at its first point
+  for (const auto& t : store.TracedTrials()) traced[{t.point, t.learn_seed, t.agent}] = t.done;
+  for (auto& u : units) {
+    if (const auto it = traced.find({u.point, u.learn_seed, u.agent});
+        u.stage == bench::Stage::kEvaluate && it != traced.end())
+      u.traces = it->second;
   }
   const records::RunRecord point0 = store.ReadPoint(0);
   bench::SweepShape shape;
@@ -294,8 +344,17 @@ int ScalingCommand(const ScalingRequest& request) {
   costs.bandwidth = request.bandwidth_gbs * 1e9;
   costs.blob_bytes = static_cast<double>(blob.size());
   const std::vector<bench::ScalingPoint> predicted = bench::PredictScaling(units, shape, costs, ranks);
-
-  WriteScaling(request, store, units, costs, predicted, measured);
+  // How many ranks the sweep can keep busy: said plainly, so that nobody books a cluster it cannot use.
+  const int at90 = bench::MostRanksAt(units, shape, costs, 0.90, kMaxRanks);
+  const int at75 = bench::MostRanksAt(units, shape, costs, 0.75, kMaxRanks);
+  const int asked = *std::max_element(ranks.begin(), ranks.end());
+  std::string room = fmt::format("This sweep keeps at most {} ranks busy at 90% efficiency and {} at 75% ({} units).",
+                                 at90, at75, units.size());
+  if (asked > at75) {
+    room += fmt::format(" It is too small for {} ranks: more ranks would wait; give it more learning seeds or points.",
+                        asked);
+  }
+  WriteScaling(request, store, units, costs, predicted, measured, room);
   return 0;
 }
 

@@ -103,16 +103,9 @@ void StoreSink::SaveBlob(int learn_seed, const std::string& key, const std::stri
   records_->SaveBlob(learn_seed, key, bytes);
 }
 
-bool StoreSink::Claim(const bench::UnitKey& unit) {
-  if (shard_ && !shard_->Owns(unit)) return false;
-  return records_->Claim(unit.Text());
-}
+bool StoreSink::Claim(const bench::UnitKey& unit) { return shard_ == nullptr || shard_->Owns(unit); }
 
-// Ranks start their walks spread over the learning seeds, so each learns about seeds / ranks
-// systems instead of all of them.
-int StoreSink::FirstSeed(int seeds) {
-  return seeds > 0 ? static_cast<int>(static_cast<long>(records_->Rank()) * seeds / records_->Ranks()) % seeds : 0;
-}
+std::optional<bench::HandedUnit> StoreSink::NextUnit() { return records_->NextUnit(records_->Rank()); }
 
 void StoreSink::RecordUnit(const bench::UnitCost& cost) {
   const char* kind = cost.unit.stage == bench::Stage::kExplore ? "explore"

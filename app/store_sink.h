@@ -35,7 +35,7 @@ class StoreSink final : public bench::SweepStore {
   void SaveTrace(int point, int learn_seed, const std::string& agent, int trial,
                  const sim::TrialResult& traced) override;
   bool Claim(const bench::UnitKey& unit) override;
-  int FirstSeed(int seeds) override;
+  std::optional<bench::HandedUnit> NextUnit() override;
   bool Shared() const override { return records_->Shared(); }
   std::optional<bench::AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) override;
   std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override;

@@ -98,6 +98,24 @@ void WarnIfOverbound(const Cluster& cluster, int threads) {
       cores, threads, threads, threads);
 }
 
+ServedCounts::ServedCounts(const Cluster& cluster, bench::ResultStore& store, LocalRecords& records)
+    : cluster_(cluster),
+      store_(store),
+      records_(records),
+      served_(cluster.Served()),
+      writes_(records.Writes()),
+      commits_(store.Commits()) {}
+
+void ServedCounts::Record() {
+  records_.Tick(true);
+  const long served = cluster_.Served() - served_, writes = records_.Writes() - writes_,
+             commits = store_.Commits() - commits_;
+  store_.WriteRunInfo("mpi_requests", std::to_string(served));
+  store_.WriteRunInfo("mpi_writes", std::to_string(writes));
+  store_.WriteRunInfo("mpi_commits", std::to_string(commits));
+  fmt::print("rank 0 served {} requests and stored {} writes in {} transactions\n", served, writes, commits);
+}
+
 namespace {
 
 // What a sweep command resolved before any work: the points, names, folders and the store.
@@ -260,15 +278,19 @@ bench::SweepCounts RunSweepUnits(const SweepRequest& request, Cluster* cluster, 
   WarnIfOverbound(*cluster, request.threads);
   std::optional<LocalRecords> local;
   std::optional<ProgressRecords> progress;
+  std::optional<ServedCounts> served;
   if (cluster->Rank() == 0) {
-    local.emplace(*plan.store);
+    local.emplace(*plan.store, kGroupCommit);
+    local->StartQueue(plan.points, cluster->Size());
     progress.emplace(*local, plan.budget, plan.First().eval.trials, cluster->Size(), bench::StderrIsTerminal());
+    served.emplace(*cluster, *plan.store, *local);
   }
   bench::SweepCounts c = cluster->Run(progress ? &*progress : nullptr, [&](RecordStore& records) {
     StoreSink sink(records, plan.points);
     return bench::RunSweep(plan.points, plan.spec.base_path, {request.threads, false}, &sink, request.traces).counts;
   });
-  c.eval_resumed = plan.resumed_units;  // each rank counted what others stored this session too
+  if (served) served->Record();
+  c.eval_resumed = plan.resumed_units;
   return c;
 }
 

@@ -22,7 +22,7 @@ add_library(mmrl_bench_experiment STATIC)
 add_library(mmrl::bench_experiment ALIAS mmrl_bench_experiment)
 target_sources(mmrl_bench_experiment PRIVATE experiment/experiment_config.cpp experiment/agent_registry.cpp
   experiment/resources.cpp experiment/provenance.cpp experiment/learning.cpp experiment/diagnostics.cpp experiment/stages.cpp
-  experiment/sweep_runner.cpp experiment/sweep_run.cpp experiment/planner_forms.cpp experiment/scaling_model.cpp experiment/sweep_spec.cpp experiment/experiment.cpp experiment/sequential.cpp experiment/ceiling.cpp experiment/ladder.cpp
+  experiment/sweep_runner.cpp experiment/sweep_run.cpp experiment/unit_queue.cpp experiment/planner_forms.cpp experiment/scaling_model.cpp experiment/sweep_spec.cpp experiment/experiment.cpp experiment/sequential.cpp experiment/ceiling.cpp experiment/ladder.cpp
   experiment/context_factors.cpp experiment/context/heading.cpp
   experiment/context/heading_change.cpp experiment/context/previous.cpp experiment/context/hold_age.cpp experiment/context/ball_move.cpp
   experiment/context/opponent_motion.cpp)

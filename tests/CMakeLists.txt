@@ -69,6 +69,7 @@ add_executable(mmrl_tests
   bench/experiment/ladder_test.cpp
   bench/experiment/field_control_test.cpp
   bench/experiment/scaling_model_test.cpp
+  bench/experiment/unit_queue_test.cpp
   bench/store/result_store_test.cpp
   bench/store/result_store_integrity_test.cpp
   bench/store/record_table_test.cpp

@@ -1,6 +1,8 @@
-// Rank 0 serves the store; every rank (rank 0 too, on a second thread) walks the sweep and runs
-// the units it claims. A request is one message (tag = operation, bytes = app/record_wire.h) and
-// gets one reply. Nobody spins: waits poll with short sleeps, so a rank's cores are left to TBB.
+// Rank 0 serves the store and hands out the units from its queue; every rank (rank 0 too, on a
+// second thread) runs the units it is handed. A request is one message (tag = operation, bytes =
+// app/record_wire.h) and gets one reply; a wait for a unit another rank runs is one request whose
+// reply comes when that unit is stored. Nobody spins: the loops poll with short sleeps, so a
+// rank's cores are left to TBB.
 #include "app/mpi/mpi_cluster.h"
 
 #include <mpi.h>
@@ -36,12 +38,21 @@ enum Op : int {
   kSaveBlob,
   kSaveTrace,
   kSaveUnit,
-  kClaim,
+  kNext,
   kDone,
   kFailed,
+  kAwaitAgent = 30,
+  kAwaitBlob,
   kReply = 100,
   kVerdict
 };
+
+// Rank 0 stopped from outside (mpirun ends the job when a rank dies): every wait below sees the
+// flag within a millisecond and throws Terminated; the server loop then commits the open batch of
+// writes, says what is kept, and exits. (A wait for a message from a rank that died part-way
+// through sending it would otherwise never end.)
+volatile std::sig_atomic_t g_terminated = 0;
+struct Terminated {};
 
 void Sleep(std::chrono::microseconds& wait, std::chrono::microseconds cap) {
   std::this_thread::sleep_for(wait);
@@ -54,6 +65,7 @@ void Await(MPI_Request& request, MPI_Status* status) {
   for (int done = 0;;) {
     MPI_Test(&request, &done, status);
     if (done) return;
+    if (g_terminated) throw Terminated{};
     Sleep(wait, std::chrono::microseconds(1000));
   }
 }
@@ -75,12 +87,15 @@ std::string Receive(int from, int tag, MPI_Status* status) {
   for (int flag = 0;;) {
     MPI_Iprobe(from < 0 ? MPI_ANY_SOURCE : from, tag < 0 ? MPI_ANY_TAG : tag, MPI_COMM_WORLD, &flag, &st);
     if (flag) break;
+    if (g_terminated) throw Terminated{};
     Sleep(wait, std::chrono::microseconds(1000));
   }
   int n = 0;
   MPI_Get_count(&st, MPI_BYTE, &n);
   std::string bytes(static_cast<std::size_t>(n), '\0');
-  MPI_Recv(bytes.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Request r;  // not MPI_Recv: a large message's sender may die before its last byte
+  MPI_Irecv(bytes.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, &r);
+  Await(r, MPI_STATUS_IGNORE);
   if (status) *status = st;
   return bytes;
 }
@@ -167,7 +182,24 @@ class RemoteRecords final : public RecordStore {
     Ask(kSaveTrace, point, learn_seed, agent_index, bare, trial, rows);
   }
   void SaveUnit(const bench::UnitRow& unit) override { Ask(kSaveUnit, unit); }
-  bool ClaimFor(const std::string& unit, int rank) override { return Flag(Ask(kClaim, unit, rank)); }
+  std::optional<bench::HandedUnit> NextUnit(int rank) override {
+    return IfFound(Ask(kNext, rank), [](wire::Reader& r) {
+      bench::HandedUnit u;
+      u.index = static_cast<int>(r.Int());
+      for (auto n = r.Int(); n > 0; --n) u.points.push_back(static_cast<int>(r.Int()));
+      return u;
+    });
+  }
+  // Waits are one request each: rank 0 replies once the unit is stored.
+  std::optional<records::AgentRecord> AwaitAgent(int point, int learn_seed, const std::string& agent, bool adaptive,
+                                                 int trials) override {
+    return IfFound(Ask(kAwaitAgent, point, learn_seed, agent, adaptive, trials),
+                   [](wire::Reader& r) { return r.Agent(); });
+  }
+  std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override {
+    return IfFound(Ask(kAwaitBlob, learn_seed, key), [](wire::Reader& r) { return r.Text(); });
+  }
+  bool Shared() const override { return true; }
   int Rank() const override { return rank_; }
   int Ranks() const override { return ranks_; }
 
@@ -183,17 +215,20 @@ class RemoteRecords final : public RecordStore {
   int rank_, ranks_;
 };
 
-// Rank 0's answer to one request.
-std::string Serve(RecordStore& store, int op, const std::string& request) {
+// Rank 0's answer to one request; nullopt for a wait whose unit is not stored yet (asked again
+// after the next write).
+std::optional<std::string> Serve(RecordStore& store, int op, const std::string& request) {
   wire::Reader r(request);
   wire::Writer w;
   switch (op) {
+    case kAwaitAgent:
     case kLoadAgent: {
       const int point = static_cast<int>(r.Int()), seed = static_cast<int>(r.Int());
       const std::string agent = r.Text();
       const bool adaptive = r.Int() != 0;
       const int trials = static_cast<int>(r.Int());
       const auto a = store.LoadAgent(point, seed, agent, adaptive, trials);
+      if (!a && op == kAwaitAgent) return std::nullopt;
       w.Int(a.has_value());
       if (a) w.Agent(*a);
       break;
@@ -222,9 +257,11 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
       store.SaveLearnSeed(point, r.Seed());
       break;
     }
+    case kAwaitBlob:
     case kLoadBlob: {
       const int seed = static_cast<int>(r.Int());
       const auto b = store.LoadBlob(seed, r.Text());
+      if (!b && op == kAwaitBlob) return std::nullopt;
       w.Int(b.has_value());
       if (b) w.Text(*b);
       break;
@@ -250,9 +287,13 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
     case kSaveUnit:
       store.SaveUnit(r.Unit());
       break;
-    case kClaim: {
-      const std::string unit = r.Text();
-      w.Int(store.ClaimFor(unit, static_cast<int>(r.Int())));
+    case kNext: {
+      const auto u = store.NextUnit(static_cast<int>(r.Int()));
+      w.Int(u.has_value());
+      if (u) {
+        w.Int(u->index).Int(static_cast<std::int64_t>(u->points.size()));
+        for (const int p : u->points) w.Int(p);
+      }
       break;
     }
     default:
@@ -261,20 +302,31 @@ std::string Serve(RecordStore& store, int op, const std::string& request) {
   return w.Bytes();
 }
 
-// Rank 0 stopped from outside (mpirun ends the job when a rank dies): say what is kept.
-void OnTerminate(int) {
-  static const char message[] =
-      "\nerror: the MPI job was stopped while the sweep ran (a rank died, or the job was cancelled; mpirun names the "
-      "rank). Every unit finished so far is in the store: run the same command again, with any number of ranks, to "
-      "resume.\n";
-  const ssize_t ignored = write(STDERR_FILENO, message, sizeof message - 1);
-  (void)ignored;
+void OnTerminate(int) { g_terminated = 1; }
+
+[[noreturn]] void EndTerminated(RecordStore& served) {
+  try {
+    served.Tick(true);
+  } catch (const std::exception&) {
+    // The open batch is lost, as a crash would lose it; the store stays consistent.
+  }
+  std::fprintf(stderr,
+               "\nerror: the MPI job was stopped while the sweep ran (a rank died, or the job was cancelled; mpirun "
+               "names the rank). Every unit finished so far is in the store: run the same command again, with any "
+               "number of ranks, to resume.\n");
+  std::fflush(stderr);
   // Alive a moment longer, so that mpirun forwards the message before it sees this rank end (it
   // sends SIGKILL only after odls_base_sigkill_timeout, 1 s by default).
   const timespec pause{0, 300'000'000};
   nanosleep(&pause, nullptr);
   _exit(1);
 }
+
+// A wait rank 0 has not answered yet: who asked, and what.
+struct Waiting {
+  int source, op;
+  std::string request;
+};
 
 class MpiCluster final : public Cluster {
  public:
@@ -291,6 +343,7 @@ class MpiCluster final : public Cluster {
   ~MpiCluster() override { MPI_Finalize(); }
   int Rank() const override { return rank_; }
   int Size() const override { return size_; }
+  long Served() const override { return served_; }
   int BoundCores() const override {
     cpu_set_t set;
     CPU_ZERO(&set);
@@ -353,33 +406,62 @@ class MpiCluster final : public Cluster {
     });
     int finished = 0;
     std::string error;
+    std::vector<Waiting> waiting;
+    long seen_writes = -1;
     auto idle = std::chrono::microseconds(20);  // backs off to 1 ms while no request comes: few wake-ups
-    while (error.empty() && (finished < size_ - 1 || !local_done)) {
-      if (local_done && failed) break;
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) {
-        Sleep(idle, std::chrono::microseconds(1000));
-        continue;
+    try {
+      while (error.empty() && (finished < size_ - 1 || !local_done)) {
+        if (g_terminated) EndTerminated(*served);
+        if (local_done && failed) break;
+        served->Tick();
+        // Waits are answered once what they wait for is stored (looked at again after each write).
+        if (!waiting.empty() && served->Writes() != seen_writes) {
+          seen_writes = served->Writes();
+          try {
+            for (auto it = waiting.begin(); it != waiting.end();) {
+              if (auto reply = Serve(*served, it->op, it->request)) {
+                Send(*reply, it->source, kReply);
+                it = waiting.erase(it);
+              } else {
+                ++it;
+              }
+            }
+          } catch (const std::exception& e) {
+            error = std::string("rank 0, answering a wait: ") + e.what();
+            break;
+          }
+        }
+        int flag = 0;
+        MPI_Status st;
+        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (!flag) {
+          Sleep(idle, std::chrono::microseconds(1000));
+          continue;
+        }
+        idle = std::chrono::microseconds(20);
+        const std::string request = Receive(st.MPI_SOURCE, st.MPI_TAG, nullptr);
+        ++served_;
+        if (st.MPI_TAG == kDone) {
+          wire::Reader r(request);
+          remote_.push_back(Counts(r));
+          ++finished;
+          continue;
+        }
+        if (st.MPI_TAG == kFailed) {
+          error = "rank " + std::to_string(st.MPI_SOURCE) + ": " + request;
+          break;
+        }
+        try {
+          if (auto reply = Serve(*served, st.MPI_TAG, request))
+            Send(*reply, st.MPI_SOURCE, kReply);
+          else
+            waiting.push_back({st.MPI_SOURCE, st.MPI_TAG, request});
+        } catch (const std::exception& e) {
+          error = std::string("rank 0, serving rank ") + std::to_string(st.MPI_SOURCE) + ": " + e.what();
+        }
       }
-      idle = std::chrono::microseconds(20);
-      const std::string request = Receive(st.MPI_SOURCE, st.MPI_TAG, nullptr);
-      if (st.MPI_TAG == kDone) {
-        wire::Reader r(request);
-        remote_.push_back(Counts(r));
-        ++finished;
-        continue;
-      }
-      if (st.MPI_TAG == kFailed) {
-        error = "rank " + std::to_string(st.MPI_SOURCE) + ": " + request;
-        break;
-      }
-      try {
-        Send(Serve(*served, st.MPI_TAG, request), st.MPI_SOURCE, kReply);
-      } catch (const std::exception& e) {
-        error = std::string("rank 0, serving rank ") + std::to_string(st.MPI_SOURCE) + ": " + e.what();
-      }
+    } catch (const Terminated&) {
+      EndTerminated(*served);
     }
     if (error.empty() && failed) {
       try {
@@ -389,7 +471,13 @@ class MpiCluster final : public Cluster {
       }
     }
     if (!error.empty()) {
-      // The store holds every unit finished so far (each is one transaction): a rerun resumes.
+      // The store holds every unit finished so far (each is atomic; the open batch committed): a
+      // rerun resumes.
+      try {
+        served->Tick(true);
+      } catch (const std::exception&) {
+        // The open batch is lost, as a crash would lose it.
+      }
       std::fprintf(stderr,
                    "\nerror: %s\nThe store holds every unit finished so far: run the same command again to resume.\n",
                    error.c_str());
@@ -397,6 +485,7 @@ class MpiCluster final : public Cluster {
       MPI_Abort(MPI_COMM_WORLD, 1);
     }
     worker.join();
+    served->Tick(true);
     std::signal(SIGTERM, SIG_DFL);
     std::signal(SIGINT, SIG_DFL);
     for (const auto& c : remote_) Add(total, c);
@@ -406,9 +495,8 @@ class MpiCluster final : public Cluster {
  private:
   bench::SweepCounts RunWorker(const std::function<bench::SweepCounts(RecordStore&)>& work) {
     RemoteRecords remote(rank_, size_);
-    SharedRecords shared(remote, rank_, size_);
     try {
-      const bench::SweepCounts counts = work(shared);
+      const bench::SweepCounts counts = work(remote);
       wire::Writer w;
       Send(Counts(w, counts).Bytes(), 0, kDone);
       return counts;
@@ -421,6 +509,7 @@ class MpiCluster final : public Cluster {
   }
 
   int rank_ = 0, size_ = 1;
+  long served_ = 0;
   std::vector<bench::SweepCounts> remote_;
 };
 

@@ -1,7 +1,10 @@
 #include "bench/experiment/scaling_model.h"
 
+#include "bench/experiment/unit_queue.h"
+
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 #include <stdexcept>
@@ -10,35 +13,80 @@
 namespace mmrl::bench {
 namespace {
 
-// The units by what finds them.
-struct Index {
-  std::map<int, std::vector<int>> explores;           // seed -> explore units
-  std::map<std::pair<int, std::string>, int> learns;  // (seed, learn key) -> learn unit
-  // (seed, agent, learn key) -> eval units by first point
-  std::map<std::tuple<int, std::string, std::string>, std::map<int, int>> evals;
-  std::map<int, std::string> learn_key_of_point;  // from the units first seen there
+// The units in plan order (per seed, per point: exploration, learned system, agents in evaluation
+// order), with what the queue and the replay need of each.
+struct Plan {
+  std::vector<int> order;          // unit indices in plan order
+  std::vector<QueuedUnit> queued;  // by position in `order`
+  std::vector<int> stores;         // by unit: the points whose rows it stores (an evaluation or a learned system)
+  std::map<int, std::vector<int>> explores;  // seed -> its exploration units
+  std::vector<int> learn_of_system;          // system -> its learn unit (-1 when none was recorded)
+  std::vector<int> seed_of_system;
+  std::map<std::tuple<int, std::string, std::string>, std::map<int, int>>
+      evals;  // (seed, agent, learn key) -> first point -> unit
 };
 
-Index Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
-  Index ix;
+Plan Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
+  Plan plan;
+  std::map<int, std::string> key_of_point;  // from the units first seen there
   for (int i = 0; i < static_cast<int>(units.size()); ++i) {
     const ModelUnit& u = units[static_cast<std::size_t>(i)];
-    if (u.stage == Stage::kExplore) ix.explores[u.learn_seed].push_back(i);
-    if (u.stage == Stage::kLearn) ix.learns[{u.learn_seed, u.learn_key}] = i;
+    if (u.stage == Stage::kExplore) plan.explores[u.learn_seed].push_back(i);
     if (u.stage == Stage::kEvaluate) {
-      ix.evals[{u.learn_seed, u.agent, u.learn_key}][u.point] = i;
-      ix.learn_key_of_point.emplace(u.point, u.learn_key);
+      plan.evals[{u.learn_seed, u.agent, u.learn_key}][u.point] = i;
+      key_of_point.emplace(u.point, u.learn_key);
     }
+    if (u.stage == Stage::kLearn) key_of_point.emplace(u.point, u.learn_key);
   }
   std::string last;
   for (int p = 0; p < shape.points; ++p) {  // a point all of whose units were shared: its predecessor's
-    auto it = ix.learn_key_of_point.find(p);
-    if (it == ix.learn_key_of_point.end())
-      ix.learn_key_of_point[p] = last;
+    auto it = key_of_point.find(p);
+    if (it == key_of_point.end())
+      key_of_point[p] = last;
     else
       last = it->second;
   }
-  return ix;
+  auto rank_of = [&](const ModelUnit& u) {
+    if (u.stage != Stage::kEvaluate) return u.stage == Stage::kExplore ? 0 : 1;
+    const auto at = std::find(shape.agents.begin(), shape.agents.end(), u.agent);
+    return 2 + static_cast<int>(at - shape.agents.begin());
+  };
+  plan.order.resize(units.size());
+  for (std::size_t i = 0; i < units.size(); ++i) plan.order[i] = static_cast<int>(i);
+  std::stable_sort(plan.order.begin(), plan.order.end(), [&](int a, int b) {
+    const ModelUnit &x = units[static_cast<std::size_t>(a)], &y = units[static_cast<std::size_t>(b)];
+    return std::make_tuple(x.learn_seed, x.point, rank_of(x)) < std::make_tuple(y.learn_seed, y.point, rank_of(y));
+  });
+  std::map<std::pair<int, std::string>, int> systems;
+  plan.stores.assign(units.size(), 1);
+  for (const int i : plan.order) {
+    const ModelUnit& u = units[static_cast<std::size_t>(i)];
+    int system = -1;
+    if (u.stage != Stage::kExplore) {
+      const auto [it, fresh] =
+          systems.emplace(std::make_pair(u.learn_seed, u.learn_key), static_cast<int>(systems.size()));
+      system = it->second;
+      if (fresh) {
+        plan.learn_of_system.push_back(-1);
+        plan.seed_of_system.push_back(u.learn_seed);
+      }
+      if (u.stage == Stage::kLearn) plan.learn_of_system[static_cast<std::size_t>(system)] = i;
+    }
+    plan.queued.push_back({u.stage == Stage::kExplore, system});
+    int& n = plan.stores[static_cast<std::size_t>(i)];
+    if (u.stage == Stage::kLearn) {  // a record per point of its learn key
+      n = 0;
+      for (const auto& [p, key] : key_of_point) n += key == u.learn_key;
+    } else if (u.stage == Stage::kEvaluate) {  // the points up to the next unit of the same agent and system
+      const auto& group = plan.evals.at({u.learn_seed, u.agent, u.learn_key});
+      const auto next = group.upper_bound(u.point);
+      const int until = next == group.end() ? shape.points : next->first;
+      n = 0;
+      for (int p = u.point; p < until; ++p) n += key_of_point[p] == u.learn_key;
+    }
+    n = std::max(n, 1);
+  }
+  return plan;
 }
 
 // Rank 0's server: requests are served one at a time, each in the first free stretch at or after
@@ -87,191 +135,137 @@ struct Server {
   }
 };
 
-// One replay of a sweep's units on `ranks` ranks: every rank's walk (its explorations, then every
-// (seed, point) in turn) as events in time order, claims and writes served by rank 0's server.
+// One replay of a sweep's units on `ranks` ranks: each rank asks the queue for a unit, runs it and
+// asks again. Events run in time order, so a hand-out is decided when its request arrives.
 class Simulation {
  public:
   Simulation(const std::vector<ModelUnit>& units, const SweepShape& shape, const ServerCosts& c, int ranks)
       : units_(units),
         shape_(shape),
         c_(c),
-        ranks_(ranks),
-        ix_(Build(units, shape)),
-        done_(units.size()),
-        owner_(units.size(), -1),
-        rs_(static_cast<std::size_t>(ranks)),
-        explore_walk_(static_cast<std::size_t>(ranks)) {
-    for (int r = 0; r < ranks; ++r) {
-      for (int s = 0; s < shape.seeds; ++s) {
-        const int k = (FirstSeed(r) + s) % shape.seeds;
-        if (auto it = ix_.explores.find(k); it != ix_.explores.end()) {
-          for (const int u : it->second) explore_walk_[static_cast<std::size_t>(r)].push_back(u);
-        }
-      }
-    }
-  }
+        plan_(Build(units, shape)),
+        queue_(plan_.queued, std::vector<bool>(plan_.queued.size(), true), ranks),
+        end_of_(units.size(), -1.0),
+        ran_on_(units.size(), -1),
+        learned_on_(static_cast<std::size_t>(ranks)),
+        ranks_(ranks) {}
 
   ScalingPoint Run() {
-    for (int r = 0; r < ranks_; ++r) queue_.push({0.0, r});
-    while (!queue_.empty()) {
-      auto [t, r] = queue_.top();
-      queue_.pop();
-      Rank& rank = rs_[static_cast<std::size_t>(r)];
-      if (rank.phase == 0) {
-        ExploreStep(r, t, rank);
-      } else if (rank.phase == 1) {
-        WalkStep(r, t, rank);
-      }
+    for (int r = 0; r < ranks_; ++r) events_.push({0.0, r});
+    while (!events_.empty()) {
+      const auto [t, r] = events_.top();
+      events_.pop();
+      Step(r, t);
     }
+    commits_ += batched_ > 0;  // the last batch, committed when the run ends
     return Result();
   }
 
  private:
-  struct Rank {
-    double t = 0;
-    int phase = 0;  // 0: explore pass, 1: main walk, 2: done
-    int step = 0;   // index within the phase
-  };
-  struct Done {
-    double start = -1, end = -1;  // claimed at start (when >= 0); finished (stored) at end (when >= 0)
-  };
   static constexpr double kMessageBytes = 200;  // a request without trials
 
-  int FirstSeed(int r) const {
-    return shape_.seeds > 0 ? static_cast<int>(static_cast<long>(r) * shape_.seeds / ranks_) % shape_.seeds : 0;
-  }
-  double Transfer(double bytes) const { return bytes / c_.bandwidth; }
-  Done& DoneOf(int u) { return done_[static_cast<std::size_t>(u)]; }
-  int& OwnerOf(int u) { return owner_[static_cast<std::size_t>(u)]; }
   const ModelUnit& Unit(int u) const { return units_[static_cast<std::size_t>(u)]; }
 
-  // When rank r (at time t) needs the learned system (k, key): the time it has it.
-  double Learn(int r, double t, int k, const std::string& key) {
-    const std::string id = std::to_string(k) + " " + key;
-    if (learned_on_.count({r, id})) return t;
-    double ready = t;
-    if (auto it = ix_.explores.find(k); it != ix_.explores.end()) {
-      for (const int e : it->second) {
-        if (OwnerOf(e) == r) continue;  // explored here: in memory
-        ready = std::max(ready, DoneOf(e).end);
-        ready = server_.Call(ready, c_.blob_byte * c_.blob_bytes, c_.latency, r == 0) +
-                (r == 0 ? 0 : Transfer(c_.blob_bytes));
-      }
-    }
-    const auto l = ix_.learns.find({k, key});
-    learned_on_.insert({r, id});
-    ++learned_;
-    return ready + (l == ix_.learns.end() ? 0.0 : Unit(l->second).seconds);
-  }
-
-  // The explore pass: claims and runs the rank's explorations in turn.
-  void ExploreStep(int r, double t, Rank& rank) {
+  // A request from rank r sent at t, taking `service` of rank 0's time, with `bytes` to send: the
+  // time its reply is back. Rank 0's own calls are local: no message, no latency.
+  double Call(int r, double t, double service, double bytes) {
     const bool local = r == 0;
-    const auto& walk = explore_walk_[static_cast<std::size_t>(r)];
-    if (rank.step >= static_cast<int>(walk.size())) {
-      rank.phase = 1, rank.step = 0;
-      queue_.push({t, r});
-      return;
-    }
-    const int u = walk[static_cast<std::size_t>(rank.step++)];
-    t = server_.Call(t, c_.claim, c_.latency, local);
-    if (OwnerOf(u) < 0) {
-      OwnerOf(u) = r;
-      DoneOf(u).start = t;
-      t += Unit(u).seconds;
-      t = server_.Call(t + (local ? 0 : Transfer(c_.blob_bytes)), c_.blob_byte * c_.blob_bytes, c_.latency, local);
-      DoneOf(u).end = t;
-    }
-    queue_.push({t, r});
+    if (!local) ++requests_;
+    return server_.Call(t + (local ? 0 : bytes / c_.bandwidth), service, c_.latency, local);
   }
 
-  // The main walk: for every (seed, point), its reads and learning record (slot 0), then each agent.
-  void WalkStep(int r, double t, Rank& rank) {
-    const int slots = static_cast<int>(shape_.agents.size()) + 1;
-    const int visits = shape_.seeds * shape_.points * slots;
-    if (rank.step >= visits) {
-      rank.phase = 2;
+  // A write: its service, plus the batch's commit when the batch fills or has been open too long.
+  double Write(int r, double t, double service, double bytes) {
+    ++writes_;
+    if (c_.batch_units <= 1) {
+      ++commits_;
+      return Call(r, t, service + c_.commit, bytes);
+    }
+    if (batched_ == 0) batch_open_ = t;
+    if (++batched_ >= c_.batch_units || t - batch_open_ >= c_.batch_seconds) {
+      ++commits_;
+      batched_ = 0;
+      service += c_.commit;
+    }
+    return Call(r, t, service, bytes);
+  }
+
+  // A wait for unit u (sent at t): answered when u is stored, or at once when it is.
+  double Await(int r, double t, int u, double service, double bytes_back) {
+    const double asked = Call(r, t, service, 0);
+    const double stored = end_of_[static_cast<std::size_t>(u)] + (r == 0 ? 0 : c_.latency);
+    return std::max(asked, stored) + (r == 0 ? 0 : bytes_back / c_.bandwidth);
+  }
+
+  // Rank r, at t, needs seed k's explorations: those it did not run are fetched (a wait for the
+  // held-out part, then the fitted part), once each run of a system here.
+  double Obtain(int r, double t, int k) {
+    const auto it = plan_.explores.find(k);
+    if (it == plan_.explores.end()) return t;
+    for (const int e : it->second) {
+      if (ran_on_[static_cast<std::size_t>(e)] == r) continue;
+      t = Await(r, t, e, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
+      t = Call(r, t, c_.blob_byte * c_.blob_bytes / 2, 0) + (r == 0 ? 0 : c_.blob_bytes / 2 / c_.bandwidth);
+    }
+    return t;
+  }
+
+  // Rank r has system s learned by t (learning it itself, and recording the unit, the first time).
+  double Learned(int r, double t, int s) {
+    auto& held = learned_on_[static_cast<std::size_t>(r)];
+    if (held.count(s)) return t;
+    held.insert(s);
+    ++learned_;
+    t = Obtain(r, t, plan_.seed_of_system[static_cast<std::size_t>(s)]);
+    const int l = plan_.learn_of_system[static_cast<std::size_t>(s)];
+    t += l >= 0 ? Unit(l).seconds : 0.0;
+    return Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
+  }
+
+  void Step(int r, double t) {
+    t = Call(r, t, c_.next, kMessageBytes);
+    const std::optional<int> next = queue_.Next(r);
+    if (!next) {
+      if (r != 0) ++requests_;  // its counts, sent to rank 0 when done
       end_ = std::max(end_, t);
       return;
     }
-    const int visit = rank.step / slots, slot = rank.step % slots;
-    const int k = (FirstSeed(r) + visit / shape_.points) % shape_.seeds, p = visit % shape_.points;
-    const std::string key = ix_.learn_key_of_point.count(p) ? ix_.learn_key_of_point.at(p) : "";
-    if (slot == 0) {
-      VisitPoint(r, t, rank, k, key);
-    } else {
-      ++rank.step;
-      queue_.push({Evaluate(r, t, k, p, key, shape_.agents[static_cast<std::size_t>(slot - 1)]), r});
-    }
-  }
-
-  // Slot 0 of (seed k, a point): wait for the seed's explorations (as AwaitBlob polls), read the
-  // point's units, and learn the system when this rank claims it.
-  void VisitPoint(int r, double t, Rank& rank, int k, const std::string& key) {
-    const bool local = r == 0;
-    bool wait = false;
-    double until = t;
-    if (auto it = ix_.explores.find(k); it != ix_.explores.end()) {
-      for (const int e : it->second) {
-        const Done& d = DoneOf(e);
-        if (d.end < 0) {
-          wait = true;
-          until = std::max(until, d.start >= 0 ? d.start + Unit(e).seconds : t + 0.05);
-        }
-      }
-    }
-    if (wait) {
-      queue_.push({std::max(until, t + 1e-6), r});
-      return;
-    }
-    // Reads: every agent's unit and the seed's record; the learned system's record is stored for
-    // every point by the rank that claims it.
-    for (std::size_t a = 0; a <= shape_.agents.size(); ++a) t = server_.Call(t, c_.read_miss, c_.latency, local);
-    t = server_.Call(t, c_.claim, c_.latency, local);
-    const auto lo = learn_owner_.emplace(std::make_pair(k, key), r).first;
-    if (lo->second == r) {
-      t = Learn(r, t, k, key);
-      t = server_.Call(t, c_.write_unit, c_.latency, local);
-    }
-    ++rank.step;
-    queue_.push({t, r});
-  }
-
-  // Agent `agent` of (seed k, point p): claims and runs its unit (after the learned system and, for
-  // an adaptive unit, the baseline's trials), or stores again a unit shared with an earlier point.
-  double Evaluate(int r, double t, int k, int p, const std::string& key, const std::string& agent) {
-    const bool local = r == 0;
-    const auto group = ix_.evals.find({k, agent, key});
-    if (group == ix_.evals.end()) return t;
-    const auto it = group->second.upper_bound(p);
-    if (it == group->second.begin()) return t;
-    const int u = std::prev(it)->second;
+    const int u = plan_.order[static_cast<std::size_t>(*next)];
     const ModelUnit& unit = Unit(u);
-    const double bytes = kMessageBytes + c_.bytes_per_trial * static_cast<double>(unit.trials);
-    const double write = c_.write_unit + c_.write_trial * static_cast<double>(unit.trials);
-    if (OwnerOf(u) == r) {  // shared with an earlier point: stored again for this one
-      return server_.Call(t + (local ? 0 : Transfer(bytes)), write, c_.latency, local);
-    }
-    t = server_.Call(t, c_.claim, c_.latency, local);
-    if (OwnerOf(u) >= 0) return t;
-    OwnerOf(u) = r;
-    DoneOf(u).start = t;
-    t = Learn(r, t, k, key);
-    if (unit.adaptive && !shape_.baseline.empty()) {  // the baseline's trials, once stored
-      const auto b = ix_.evals.find({k, shape_.baseline, key});
-      if (b != ix_.evals.end() && b->second.upper_bound(p) != b->second.begin()) {
-        const int bu = std::prev(b->second.upper_bound(p))->second;
-        if (OwnerOf(bu) != r) {
-          const double ready = std::max(t, DoneOf(bu).end);
-          t = server_.Call(ready, c_.read_unit + c_.read_trial * static_cast<double>(Unit(bu).trials), c_.latency,
-                           local);
+    const int s = plan_.queued[static_cast<std::size_t>(*next)].system;
+    const int stores = plan_.stores[static_cast<std::size_t>(u)];
+    ran_on_[static_cast<std::size_t>(u)] = r;
+    if (unit.stage == Stage::kExplore) {
+      t += unit.seconds;
+      for (int part = 0; part < 2; ++part) t = Write(r, t, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
+      end_of_[static_cast<std::size_t>(u)] = t;
+      t = Write(r, t, c_.write_unit, kMessageBytes);
+    } else if (unit.stage == Stage::kLearn) {
+      t = Learned(r, t, s);
+      for (int p = 0; p < stores; ++p) t = Write(r, t, c_.write_unit, kMessageBytes);  // its record per point
+      end_of_[static_cast<std::size_t>(u)] = t;
+    } else {
+      t = Learned(r, t, s);
+      if (unit.adaptive && !shape_.baseline.empty()) {  // the baseline's trials, once stored
+        const auto b = plan_.evals.find({unit.learn_seed, shape_.baseline, unit.learn_key});
+        if (b != plan_.evals.end() && b->second.upper_bound(unit.point) != b->second.begin()) {
+          const int bu = std::prev(b->second.upper_bound(unit.point))->second;
+          if (ran_on_[static_cast<std::size_t>(bu)] != r) {
+            const double trials = static_cast<double>(Unit(bu).trials);
+            t = Await(r, t, bu, c_.read_unit + c_.read_trial * trials, c_.bytes_per_trial * trials);
+          }
         }
       }
+      t += unit.seconds;
+      const double trials = static_cast<double>(unit.trials);
+      t = Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
+      for (int p = 0; p < stores; ++p) {
+        for (int i = 0; i < unit.traces; ++i) t = Write(r, t, c_.write_unit, kMessageBytes);  // its traced trials
+        t = Write(r, t, c_.write_unit + c_.write_trial * trials, kMessageBytes + c_.bytes_per_trial * trials);
+      }
+      end_of_[static_cast<std::size_t>(u)] = t;
     }
-    t += unit.seconds;
-    t = server_.Call(t + (local ? 0 : Transfer(bytes)), write, c_.latency, local);
-    DoneOf(u).end = t;
-    return t;
+    events_.push({t, r});
   }
 
   // The wall, the server's load, and the bounds: work over the ranks, and the critical path (per
@@ -282,7 +276,9 @@ class Simulation {
     out.wall = end_;
     out.server_busy = end_ > 0 ? server_.busy / end_ : 0;
     out.learned = learned_;
-    out.requests = server_.requests;
+    out.requests = requests_;
+    out.writes = writes_;
+    out.commits = commits_;
     double work = 0;
     std::map<int, double> explore, learn_most, longest;
     for (const auto& u : units_) {
@@ -302,19 +298,17 @@ class Simulation {
   const std::vector<ModelUnit>& units_;
   const SweepShape& shape_;
   const ServerCosts& c_;
-  const int ranks_;
-  const Index ix_;
+  const Plan plan_;
+  UnitQueue queue_;
   Server server_;
-  std::vector<Done> done_;
-  std::vector<int> owner_;
-  std::set<std::pair<int, std::string>> learned_on_;  // (rank, "seed key") learned there
-  std::map<std::pair<int, std::string>, int> learn_owner_;
-  long learned_ = 0;
-  std::vector<Rank> rs_;
-  std::vector<std::vector<int>> explore_walk_;
+  std::vector<double> end_of_;             // by unit: when it was stored
+  std::vector<int> ran_on_;                // by unit: the rank that ran it
+  std::vector<std::set<int>> learned_on_;  // by rank: the systems it has learned
+  const int ranks_;
+  long learned_ = 0, requests_ = 0, writes_ = 0, commits_ = 0, batched_ = 0;
+  double batch_open_ = 0, end_ = 0;
   using Event = std::pair<double, int>;
-  std::priority_queue<Event, std::vector<Event>, std::greater<>> queue_;
-  double end_ = 0;
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
 };
 
 ScalingPoint Simulate(const std::vector<ModelUnit>& units, const SweepShape& shape, const ServerCosts& c, int ranks) {
@@ -336,6 +330,26 @@ std::vector<ScalingPoint> PredictScaling(const std::vector<ModelUnit>& units, co
     out.push_back(p);
   }
   return out;
+}
+
+}  // namespace mmrl::bench
+
+namespace mmrl::bench {
+
+int MostRanksAt(const std::vector<ModelUnit>& units, const SweepShape& shape, const ServerCosts& costs,
+                double efficiency, int cap) {
+  const double one = Simulate(units, shape, costs, 1).wall;
+  auto holds = [&](int r) {
+    const double wall = Simulate(units, shape, costs, r).wall;
+    return wall > 0 && one / (r * wall) >= efficiency;
+  };
+  int lo = 1, hi = cap;  // efficiency falls with the ranks (not strictly: a bisection finds one crossing)
+  if (holds(hi)) return hi;
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    (holds(mid) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 }  // namespace mmrl::bench

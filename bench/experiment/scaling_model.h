@@ -1,12 +1,12 @@
 // A discrete-event model of a sweep on R MPI ranks, replaying the unit costs a real run recorded
-// (the store's units table) through the same scheduling the ranks use (sweep_runner.cpp): each
-// rank explores the learning seeds it claims first, then walks every (learning seed, point)
-// starting at seed rank * seeds / R, reads what is stored, claims each unit it meets and runs the
-// ones it wins, learning a system itself the first time it runs a unit of it. Every read, claim and
-// write is a request to rank 0's single server, queued first come first served, with a network
-// latency each way and the bytes over a bandwidth. What it leaves out: contention between rank 0's
-// server and its own worker for cores, and a learned system's several explorations (a learn waits
-// for all its seed's explorations).
+// (the store's units table) through the scheduler the ranks use: rank 0's queue (unit_queue.h,
+// the same class), every rank asking it for a unit, running it and asking again. A rank learns a
+// system itself the first time it runs a unit of it (fetching its explorations from rank 0,
+// waiting for them if they are still running); an adaptive unit waits for its baseline's trials.
+// Every hand-out, read and write is a request to rank 0's single server, queued first come first
+// served, with a network latency each way and the bytes over a bandwidth; writes are grouped into
+// one commit per batch (GroupCommit). What it leaves out: contention between rank 0's server and
+// its own worker for cores, the per-step traces, and a rank's bounded cache of learning seeds.
 #pragma once
 
 #include <string>
@@ -24,14 +24,17 @@ struct ModelUnit {
   bool adaptive = false;
   double seconds = 0;
   long trials = 0;
+  int traces = 0;  ///< traced trials it stores at each point it serves (one write each)
 };
 
 /// What requests to rank 0 cost, and the network.
 struct ServerCosts {
-  double write_unit = 0, write_trial = 0;  ///< s per unit written, plus per trial in it
-  double read_miss = 0;                    ///< s to find a unit is not (yet) stored
-  double read_unit = 0, read_trial = 0;    ///< s to read a stored unit back
-  double claim = 0;                        ///< s per claim
+  double write_unit = 0, write_trial = 0;  ///< s per write inside a batch (no sync), plus per trial in it
+  double commit = 0;                       ///< s per committed batch (the write-ahead log's fsync)
+  int batch_units = 64;                    ///< writes per batch at most (1: a commit per write)
+  double batch_seconds = 1.0;              ///< a batch open this long is committed with the next write
+  double read_unit = 0, read_trial = 0;    ///< s to read a stored unit back (an adaptive unit's baseline)
+  double next = 0;                         ///< s per hand-out from the queue
   double blob_byte = 0;                    ///< s per byte of an exploration written or read
   double latency = 0;                      ///< s one way
   double bandwidth = 1e9;                  ///< bytes/s
@@ -55,12 +58,19 @@ struct ScalingPoint {
   double work_bound = 0;     ///< total unit seconds / ranks
   double critical_path = 0;  ///< the longest chain: one seed's exploration, learning and longest evaluation
   long learned = 0;          ///< systems learned (a system learned on several ranks counts each time)
-  long requests = 0;         ///< requests to rank 0
+  long requests = 0;         ///< requests other ranks sent rank 0 (rank 0's own calls are not messages)
+  long writes = 0;           ///< writes into the store, from every rank
+  long commits = 0;          ///< transactions committed
   std::string limit;         ///< what bounds the wall: "work", "critical path" or "server"
 };
 
 /// Predicts the wall time at each of `ranks` (every rank with the recorded threads).
 std::vector<ScalingPoint> PredictScaling(const std::vector<ModelUnit>& units, const SweepShape& shape,
                                          const ServerCosts& costs, const std::vector<int>& ranks);
+
+/// The most ranks (up to `cap`) at which the predicted efficiency is still at least `efficiency`
+/// (1 when even two ranks fall below it).
+int MostRanksAt(const std::vector<ModelUnit>& units, const SweepShape& shape, const ServerCosts& costs,
+                double efficiency, int cap);
 
 }  // namespace mmrl::bench

@@ -1,10 +1,14 @@
 // RunSweep: every learning seed of every point, explored, learned and evaluated when a unit this
 // process runs needs them, with stage caches (a unit of the same settings is run once) and the
-// store (a unit stored is read back, not run; under a shared store, claimed units only).
+// store (a unit stored is read back, not run). Under a store shared with other processes (MPI),
+// the units a queue hands this process instead, one after another (unit_queue.h).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -15,6 +19,7 @@
 #include "bench/experiment/agent_registry.h"
 #include "bench/experiment/provenance.h"
 #include "bench/experiment/sweep_runner.h"
+#include "bench/experiment/unit_queue.h"
 #include "bench/runner/threads.h"
 
 namespace mmrl::bench {
@@ -69,8 +74,7 @@ struct SeedCaches {
   std::map<std::tuple<std::uint64_t, std::string, bool>, Evaluated> evaluated;
 };
 
-// The whole sweep: its points' results, the store, the progress line, and the explorations
-// claimed before the learning seeds run.
+// The whole sweep: its points' results, the store, the progress line.
 class SweepRun {
  public:
   SweepRun(const std::vector<SweepPointConfig>& points, const std::string& base_path, const RunOptions& options,
@@ -84,15 +88,18 @@ class SweepRun {
   RunOptions quiet;  ///< the options of every stage: one sweep line instead of a line per batch
   SweepResult out;
   SweepProgress progress;
-  /// Explorations claimed and run before the learning seeds (a shared store), by (seed, key).
-  std::map<std::pair<int, std::uint64_t>, ExploredSeed> early;
+  const bool shared;  ///< other processes share the store: a queue hands out the units
 
-  bool Claim(const UnitKey& unit) const { return store == nullptr || store->Claim(unit); }
+  /// Whether this process runs `unit` (a job-array shard runs its share; a handed unit is run).
+  bool Claim(const UnitKey& unit) const { return store == nullptr || shared || store->Claim(unit); }
   /// Explores learning seed k of point pi and stores what it explored.
   ExploredSeed Explore(const ExperimentConfig& config, int k, std::size_t pi);
 
  private:
-  void ExploreEarly();
+  void RunHanded();
+  SeedCaches& CachesOf(int k);
+  std::map<int, SeedCaches> caches_;  // shared: the learning seeds this process holds, at most a few
+  std::deque<int> recent_;            // their seeds, least recently used first
   static long TotalTrials(const std::vector<SweepPointConfig>& points);
   // Explorations a self-assigning point needs keep their stream whichever point explores them
   // first, so a supervised point before a self point does not make it explore again.
@@ -107,6 +114,10 @@ class PointSeed {
  public:
   PointSeed(SweepRun& sweep, SeedCaches& caches, int k, std::size_t pi);
   void Run();
+  /// A handed learned system: learned (or from the caches) and its record stored for this point.
+  void StoreLearning();
+  /// A handed evaluation: run (or from the caches) and stored for this point.
+  void StoreEvaluation(const std::string& agent);
 
  private:
   bool ReadStored();  // true when the unit is finished: nothing to learn or run
@@ -126,7 +137,6 @@ class PointSeed {
   const int point_;
   LearnSeedResult& seed_;
   std::vector<bool> done_;
-  const bool shared_;  ///< a store shared with other processes
   const std::uint64_t explore_key_, learn_key_;
   bool explore_asked_ = false, learn_asked_ = false;  // counts a reuse once per point
   GateRuns gate_runs_;
@@ -149,7 +159,8 @@ SweepRun::SweepRun(const std::vector<SweepPointConfig>& points_, const std::stri
       trace_trials(trace_trials_),
       seeds(points_.front().config.learn.seeds),
       quiet(options),
-      progress(TotalTrials(points_), options.progress) {
+      progress(TotalTrials(points_), options.progress),
+      shared(store_ != nullptr && store_->Shared()) {
   quiet.progress = false;
   const std::string revision = BuildRevision();
   for (const auto& p : points) {
@@ -186,31 +197,62 @@ ExploredSeed SweepRun::Explore(const ExperimentConfig& config, int k, std::size_
   return e;
 }
 
-// Shared: every exploration this process claims runs first, so that explorations (the longest
-// units) run side by side on different processes instead of one after another.
-void SweepRun::ExploreEarly() {
-  if (!store || !store->Shared()) return;
-  for (int step = 0, k0 = store->FirstSeed(seeds); step < seeds; ++step) {
-    const int k = (k0 + step) % seeds;
-    for (std::size_t pi = 0; pi < points.size(); ++pi) {
-      const ExperimentConfig& config = points[pi].config;
-      const std::uint64_t key = StageKey(config, Stage::kExplore);
-      if (early.count({k, key}) || store->HasBlob(k, ExploreKeyText(key) + " held-out")) continue;
-      if (Claim({Stage::kExplore, k, key, 0, "", false})) early.emplace(std::make_pair(k, key), Explore(config, k, pi));
-    }
-  }
-}
-
 SweepResult SweepRun::Run() {
-  ExploreEarly();
-  for (int step = 0, k0 = store ? store->FirstSeed(seeds) : 0; step < seeds; ++step) {
-    const int k = (k0 + step) % seeds;
-    SeedCaches caches;
-    for (std::size_t pi = 0; pi < points.size(); ++pi) PointSeed(*this, caches, k, pi).Run();
+  if (shared) {
+    RunHanded();
+  } else {
+    for (int k = 0; k < seeds; ++k) {
+      SeedCaches caches;
+      for (std::size_t pi = 0; pi < points.size(); ++pi) PointSeed(*this, caches, k, pi).Run();
+    }
   }
   out.seconds = Since(start_);
   for (auto& p : out.points) p.total_seconds = p.explore_seconds + p.plan_seconds + p.eval_seconds;
   return std::move(out);
+}
+
+// A process holds the caches of a few learning seeds (a learned system and its explorations each);
+// the queue hands a process units of the systems it holds where it can, so few are learned twice.
+SeedCaches& SweepRun::CachesOf(int k) {
+  constexpr std::size_t kHeld = 4;
+  if (auto it = std::find(recent_.begin(), recent_.end(), k); it != recent_.end()) recent_.erase(it);
+  recent_.push_back(k);
+  if (recent_.size() > kHeld) {
+    caches_.erase(recent_.front());
+    recent_.pop_front();
+  }
+  return caches_[k];
+}
+
+// Shared: the units rank 0's queue hands this process, one at a time, each stored for the points
+// it serves that the store lacks.
+void SweepRun::RunHanded() {
+  const std::vector<PlannedUnit> plan = PlanUnits(points);
+  while (const std::optional<HandedUnit> handed = store->NextUnit()) {
+    if (handed->index < 0 || static_cast<std::size_t>(handed->index) >= plan.size()) {
+      throw std::runtime_error(fmt::format("sweep: handed unit {} of a plan of {}", handed->index, plan.size()));
+    }
+    const PlannedUnit& unit = plan[static_cast<std::size_t>(handed->index)];
+    const int k = unit.key.learn_seed;
+    SeedCaches& caches = CachesOf(k);
+    for (const int p : handed->points) {
+      if (p < 0 || static_cast<std::size_t>(p) >= points.size())
+        throw std::runtime_error(fmt::format("sweep: handed point {} of {}", p, points.size()));
+    }
+    if (unit.key.stage == Stage::kExplore) {
+      const auto pi = static_cast<std::size_t>(unit.points.front());
+      if (!caches.explored.count(unit.key.key))
+        caches.explored.emplace(unit.key.key, Explore(points[pi].config, k, pi));
+      continue;
+    }
+    for (const int p : handed->points) {
+      PointSeed seed(*this, caches, k, static_cast<std::size_t>(p));
+      if (unit.key.stage == Stage::kLearn)
+        seed.StoreLearning();
+      else
+        seed.StoreEvaluation(unit.key.agent);
+    }
+  }
 }
 
 PointSeed::PointSeed(SweepRun& sweep, SeedCaches& caches, int k, std::size_t pi)
@@ -222,7 +264,6 @@ PointSeed::PointSeed(SweepRun& sweep, SeedCaches& caches, int k, std::size_t pi)
       point_(sweep.points[pi].index),
       seed_(sweep.out.points[pi].seeds[static_cast<std::size_t>(k)]),
       done_(config_.eval.agents.size(), false),
-      shared_(sweep.store && sweep.store->Shared()),
       explore_key_(StageKey(config_, Stage::kExplore)),
       learn_key_(StageKey(config_, Stage::kLearn)) {
   seed_.index = k;
@@ -232,15 +273,7 @@ PointSeed::PointSeed(SweepRun& sweep, SeedCaches& caches, int k, std::size_t pi)
 bool PointSeed::ReadStored() {
   SweepStore* store = sweep_.store;
   bool all_stored = store != nullptr;
-  // Shared with other processes: whether a unit is stored is enough (its results are read only if
-  // a unit run here needs them); alone: read back for the returned result.
-  if (shared_) {
-    for (std::size_t i = 0; i < config_.eval.agents.size(); ++i) {
-      done_[i] = store->HasRun(point_, k_, config_.eval.agents[i]);
-      all_stored = all_stored && done_[i];
-      sweep_.out.counts.eval_resumed += done_[i];
-    }
-  } else if (store) {
+  if (store) {
     for (std::size_t i = 0; i < config_.eval.agents.size(); ++i) {
       if (auto run = store->LoadRun(point_, k_, config_.eval.agents[i])) {
         seed_.agents[i] = std::move(*run);
@@ -305,7 +338,8 @@ const ExploredSeed& PointSeed::WithStream(ExploredSeed& e) {
 }
 
 // Explored when a unit this process runs needs it, not before: from this seed's cache, from the
-// explorations claimed early, from the store (waiting for another process that claimed it), or run.
+// store (shared: waiting for the process the queue handed it to, as it hands explorations out
+// first), or run.
 const ExploredSeed& PointSeed::Explored() {
   auto e = caches_.explored.find(explore_key_);
   if (e != caches_.explored.end()) {
@@ -315,16 +349,10 @@ const ExploredSeed& PointSeed::Explored() {
     return e->second;
   }
   explore_asked_ = true;
-  if (auto it = sweep_.early.find({k_, explore_key_}); it != sweep_.early.end()) {
-    e = caches_.explored.emplace(explore_key_, std::move(it->second)).first;
-    sweep_.early.erase(it);
-    return WithStream(e->second);
-  }
   const std::string key = ExploreKeyText(explore_key_);
   std::optional<ExploredSeed> loaded;
   if (SweepStore* store = sweep_.store) {
-    // Claimed by another process: wait for it to be stored.
-    const bool mine = !store->Shared() || sweep_.Claim({Stage::kExplore, k_, explore_key_, 0, "", false});
+    const bool mine = !sweep_.shared;  // shared: another process explores it, or has
     const auto heldout = mine ? store->LoadBlob(k_, key + " held-out") : store->AwaitBlob(k_, key + " held-out");
     const auto fitted = heldout ? store->LoadBlob(k_, key + " fitted") : std::nullopt;
     if (fitted && heldout) loaded = Decoded(k_, key, [&] { return DeserializeExplored(*fitted, *heldout, config_); });
@@ -374,12 +402,21 @@ void PointSeed::FillSeed() {
 // The gate's module runs, for an agent that replays them: from this point's GateRunsSource unit
 // when it ran here, else run again (the same results, not stored again).
 GateRuns PointSeed::ReplayedRuns() {
-  if (!gate_runs_) bench::EvaluateAgent(config_, k_, Learned(), GateRunsSource().name, gate_runs_, sweep_.quiet);
+  if (gate_runs_) return gate_runs_;
+  const std::string& source = GateRunsSource().name;
+  const auto hit = caches_.evaluated.find(
+      std::make_tuple(StageKey(config_, Stage::kEvaluate, DependsOnGate(source)), source, Adaptive(config_, source)));
+  if (hit != caches_.evaluated.end() && hit->second.gate_runs) return gate_runs_ = hit->second.gate_runs;
+  bench::EvaluateAgent(config_, k_, Learned(), source, gate_runs_, sweep_.quiet);
   return gate_runs_;
 }
 
 const AgentRun* PointSeed::BaselineRun() {
   if (baseline_ || !config_.eval.adaptive.enabled) return baseline_;
+  const std::string& name = config_.eval.adaptive.baseline;
+  const auto hit = caches_.evaluated.find(
+      std::make_tuple(StageKey(config_, Stage::kEvaluate, DependsOnGate(name)), name, Adaptive(config_, name)));
+  if (hit != caches_.evaluated.end()) return baseline_ = &hit->second.run;  // run here
   awaited_baseline_ = sweep_.store ? sweep_.store->AwaitRun(point_, k_, config_.eval.adaptive.baseline) : std::nullopt;
   if (!awaited_baseline_) {
     throw std::runtime_error("sweep: the adaptive baseline " + config_.eval.adaptive.baseline + " of learning seed " +
@@ -394,7 +431,7 @@ void PointSeed::EvaluateAgent(std::size_t i) {
   const std::string& name = config_.eval.agents[i];
   const bool is_baseline = config_.eval.adaptive.enabled && name == config_.eval.adaptive.baseline;
   if (done_[i]) {
-    if (is_baseline && !shared_) baseline_ = &seed_.agents[i];  // shared: read when needed (BaselineRun)
+    if (is_baseline) baseline_ = &seed_.agents[i];
     return;
   }
   const AgentEntry& entry = *FindAgent(name);
@@ -434,6 +471,20 @@ void PointSeed::EvaluateAgent(std::size_t i) {
   if (store) store->SaveRun(point_, k_, seed_.agents[i], EvaluationSeeds(config_, k_));
   sweep_.progress.Add(ran, static_cast<int>(pi_), static_cast<int>(sweep_.points.size()), k_, sweep_.seeds,
                       config_.eval.trials - ran);
+}
+
+void PointSeed::StoreLearning() {
+  FillSeed();
+  LearnSeedResult info = seed_;
+  info.agents.clear();
+  sweep_.store->SaveSeed(point_, info);
+}
+
+void PointSeed::StoreEvaluation(const std::string& agent) {
+  const auto& agents = config_.eval.agents;
+  const auto at = std::find(agents.begin(), agents.end(), agent);
+  if (at == agents.end()) throw std::runtime_error("sweep: handed agent '" + agent + "' is not listed at this point");
+  EvaluateAgent(static_cast<std::size_t>(at - agents.begin()));
 }
 
 void PointSeed::Run() {

@@ -78,20 +78,26 @@ struct UnitCost {
   long trials = 0;     ///< trials run (evaluations)
 };
 
-/// Where a sweep writes its results as it goes, and where a resumed sweep finds them. When
-/// several processes share a sweep, each runs the units it Claims and waits (Await*) for the
-/// results of units others claimed that its own units need.
+/// A unit handed to a process by a queue (unit_queue.h): its index in PlanUnits' list, and the
+/// points (positions in the points vector) whose rows it is to store (those the store lacks).
+struct HandedUnit {
+  int index = -1;
+  std::vector<int> points;
+};
+
+/// Where a sweep writes its results as it goes, and where a resumed sweep finds them. A job-array
+/// shard runs the units it Claims; processes sharing a sweep run the units handed to them.
 class SweepStore {
  public:
   virtual ~SweepStore() = default;
-  /// May this process run `unit`? Once true for a unit, true again for it in this process.
+  /// May this process run `unit` (a shard's share)? Once true for a unit, true again for it.
   virtual bool Claim(const UnitKey& /*unit*/) { return true; }
-  /// The learning seed this process starts its walk at (processes start apart so that each
-  /// learns fewer systems; the walk wraps around).
-  virtual int FirstSeed(int /*seeds*/) { return 0; }
-  /// Whether other processes share the sweep (the runner then explores every learning seed it
-  /// claims before any evaluation, so that explorations run side by side).
+  /// Whether other processes share the sweep. Then a queue (MPI: rank 0's, unit_queue.h) hands
+  /// out the units: the runner runs what NextUnit hands it, in that order, instead of walking the
+  /// sweep itself, and waits (Await*) for what others were handed. NextUnit: nullopt once every
+  /// unit has been handed out.
   virtual bool Shared() const { return false; }
+  virtual std::optional<HandedUnit> NextUnit() { return std::nullopt; }
   /// Whether a unit is complete in the store (without reading its trials).
   virtual bool HasRun(int point, int learn_seed, const std::string& agent) {
     return LoadRun(point, learn_seed, agent).has_value();

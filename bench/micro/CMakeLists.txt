@@ -13,3 +13,5 @@ target_compile_definitions(mmrl_bench_agent_loops PRIVATE MMRL_SOURCE_DIR="${PRO
 add_executable(mmrl_bench_learning_cost learning_cost_bench.cpp)
 target_link_libraries(mmrl_bench_learning_cost PRIVATE mmrl::bench_experiment benchmark::benchmark mmrl_options)
 target_compile_definitions(mmrl_bench_learning_cost PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(mmrl_bench_store_writer store_writer_bench.cpp)
+target_link_libraries(mmrl_bench_store_writer PRIVATE mmrl::bench_store benchmark::benchmark mmrl_options)

@@ -593,7 +593,13 @@ void ResultStore::CopyRunFrom(const std::string& path, std::int64_t run) {
   db_->Exec("DETACH DATABASE shard");
 }
 
+void ResultStore::BeginBatch() { db_->BeginBatch(); }
+void ResultStore::CommitBatch() { db_->CommitBatch(); }
+bool ResultStore::InBatch() const { return db_->InBatch(); }
+long ResultStore::Commits() const { return db_->Commits(); }
+
 void ResultStore::MarkEnded() {
+  db_->CommitBatch();  // the run's last units first
   sql::Transaction t(*db_);
   auto s = db_->Prepare("UPDATE runs SET ended = ?1 WHERE id = ?2");
   s.BindText(1, UtcNow()).BindInt(2, run_).Run();

@@ -150,6 +150,8 @@ class ResultStore {
   int StoredTrials(int point, int learn_seed, const std::string& agent) const;
   /// TrialsDone for every agent recorded in the run.
   std::vector<TrialCount> TrialCounts() const;
+  /// For every agent with traced trials (table traces), how many of its trials are traced.
+  std::vector<TrialCount> TracedTrials() const;
   /// The stored trials of an agent in index order (only the contiguous prefix TrialsDone counts),
   /// after VerifyTrials.
   std::vector<records::TrialRecord> ReadTrials(int point, int learn_seed, const std::string& agent) const;
@@ -179,6 +181,15 @@ class ResultStore {
   /// Everything stored for a point, as the report reads it: provenance, set-up, learn seeds in
   /// index order with their plans, agents (trials, diagnostics) and the figure's trace.
   records::RunRecord ReadPoint(int point) const;
+
+  /// Group commit (MPI rank 0): every write from BeginBatch to CommitBatch goes into one
+  /// transaction, each write still atomic on its own (a savepoint); a crash loses the open batch
+  /// and nothing else. CommitBatch without a batch is a no-op.
+  void BeginBatch();
+  void CommitBatch();
+  bool InBatch() const;
+  /// Transactions this store has committed since it was opened.
+  long Commits() const;
 
   /// Records the time the run ended (UTC, ISO 8601).
   void MarkEnded();

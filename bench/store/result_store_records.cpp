@@ -248,6 +248,19 @@ std::vector<TrialCount> ResultStore::TrialCounts() const {
   return out;
 }
 
+std::vector<TrialCount> ResultStore::TracedTrials() const {
+  auto s = db_->Prepare(
+      "SELECT point, learn_seed, agent, count(DISTINCT trial_index) FROM traces WHERE run = ?1 "
+      "GROUP BY point, learn_seed, agent ORDER BY point, learn_seed, agent");
+  s.BindInt(1, run_);
+  std::vector<TrialCount> out;
+  while (s.Step()) {
+    out.push_back(
+        {static_cast<int>(s.IntAt(0)), static_cast<int>(s.IntAt(1)), s.TextAt(2), static_cast<int>(s.IntAt(3))});
+  }
+  return out;
+}
+
 std::vector<TrialRecord> ResultStore::ReadTrials(int point, int learn_seed, const std::string& agent) const {
   VerifyTrials(point, learn_seed, agent);
   const auto& table = tables::Trials();

@@ -226,21 +226,49 @@ void Database::Exec(std::string_view text) {
 
 int Database::Changes() const { return sqlite3_changes(db_); }
 
-Transaction::Transaction(Database& db) : db_(db) { db_.Exec("BEGIN IMMEDIATE"); }
+void Database::BeginBatch() {
+  if (InBatch()) return;
+  Exec("BEGIN IMMEDIATE");
+  batch_ = true;
+}
+
+void Database::CommitBatch() {
+  if (!InBatch()) return;
+  WriteBoundary();
+  Exec("COMMIT");
+  batch_ = false;
+  ++commits_;
+  WriteBoundary();
+}
+
+bool Database::InBatch() {
+  if (batch_ && sqlite3_get_autocommit(db_) != 0) batch_ = false;  // rolled back by SQLite
+  return batch_;
+}
+
+Transaction::Transaction(Database& db) : db_(db), savepoint_(db.InBatch()) {
+  db_.Exec(savepoint_ ? "SAVEPOINT unit" : "BEGIN IMMEDIATE");
+}
 
 Transaction::~Transaction() {
   if (done_) return;
   try {
-    db_.Exec("ROLLBACK");
+    db_.Exec(savepoint_ ? "ROLLBACK TO unit; RELEASE unit" : "ROLLBACK");
   } catch (const StoreError&) {
     // A failed statement may already have rolled the transaction back.
   }
 }
 
 void Transaction::Commit() {
+  if (savepoint_) {  // durable when the batch commits
+    db_.Exec("RELEASE unit");
+    done_ = true;
+    return;
+  }
   WriteBoundary();
   db_.Exec("COMMIT");
   done_ = true;
+  db_.Committed();
   WriteBoundary();
 }
 

@@ -83,12 +83,25 @@ class Database {
   int Changes() const;
   const std::string& Path() const { return path_; }
 
+  /// Group commit: from BeginBatch to CommitBatch one transaction is open, and every Transaction
+  /// in between is a savepoint inside it (atomic on its own, durable with the batch). A batch
+  /// that SQLite rolled back (a failed statement can) is gone: InBatch is then false.
+  void BeginBatch();
+  void CommitBatch();
+  bool InBatch();
+  /// Transactions committed on this connection (each one an fsync of the write-ahead log).
+  long Commits() const { return commits_; }
+  void Committed() { ++commits_; }
+
  private:
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool batch_ = false;
+  long commits_ = 0;
 };
 
-/// BEGIN IMMEDIATE on construction; ROLLBACK on destruction unless Commit() ran.
+/// BEGIN IMMEDIATE on construction (a SAVEPOINT inside an open batch); ROLLBACK (to the
+/// savepoint) on destruction unless Commit() ran.
 class Transaction {
  public:
   explicit Transaction(Database& db);
@@ -99,7 +112,7 @@ class Transaction {
 
  private:
   Database& db_;
-  bool done_ = false;
+  bool done_ = false, savepoint_ = false;
 };
 
 }  // namespace sql

@@ -27,6 +27,30 @@ for n in 1 2 3 8; do
 done
 cmp -s one/sweep.csv np3/sweep.csv || fail "the report of -np 3 differs"
 
+# The MPI batch script of docs/scaling.md, as Slurm would start it (2 tasks x 1 cpu), through mpirun here.
+SLURM_NTASKS=2 SLURM_CPUS_PER_TASK=1 SLURM_JOB_ID=test MMRL="$mmrl" OUT=sbatch timeout 300 \
+  "$src/docs/examples/mpi_sweep.sbatch" "${small[@]}" --no-figures >sbatch.out 2>sbatch.err ||
+  { cat sbatch.err >&2; fail "the batch script failed"; }
+"$rows" sbatch/results.db | cmp -s - one.rows || fail "the batch script's sweep stored other rows than one process"
+# Rank 0's counted writes and requests (run_info), and the scaling model's count for the same run:
+# writes are the units' rows and traces (a system a second rank learns again adds its unit row);
+# requests depend on how many units rank 0's own worker took (its calls are not messages), which
+# swings at few ranks: checked at 8.
+for n in 3 8; do
+  got=$(sqlite3 np$n.db "SELECT value FROM run_info WHERE key = 'mpi_writes'")
+  [ -n "$got" ] && [ "$got" -gt 0 ] || fail "-np $n: rank 0 recorded no writes"
+  line=$("$mmrl" scaling np$n.db --ranks 1,$n | grep "^The run itself") || fail "-np $n: scaling does not set the counts beside the model's"
+  python3 - "$line" "$n" <<'PY' || fail "-np $n: the model's counts are off: $line"
+import re, sys
+m = re.search(r"counted on rank 0: (\d+) requests, (\d+) writes, (\d+) commits \(the model at (\d+) ranks: (\d+), (\d+), (\d+)\)", sys.argv[1])
+assert m, sys.argv[1]
+req, wr, com, r, mreq, mwr, mcom = map(int, m.groups())
+assert r == int(sys.argv[2])
+assert abs(wr - mwr) <= 0.1 * wr, ("writes", wr, mwr)
+assert r < 8 or abs(req - mreq) <= 0.25 * req, ("requests", req, mreq)
+PY
+done
+
 # `mmrl run` on ranks: the same trials and figure as one process, ranks recorded.
 run=("$src/configs/smoke.yaml" learn.seeds=2 eval.trials=30)
 "$mmrl" run "${run[@]}" --threads 2 -o run1 >/dev/null 2>&1

@@ -46,9 +46,39 @@ TEST(ScalingModel, ASlowServerBoundsTheWall) {
   const auto p = PredictScaling(units, Shape(2, 4), c, {1, 64});
   EXPECT_EQ(p[1].limit, "server");
   EXPECT_GT(p[1].server_busy, 0.8) << "the server is the bottleneck, busy nearly all the time";
-  // At least every stored (point, learning seed, agent) unit and learning record, 0.5 s each, one after another.
-  EXPECT_GE(p[1].wall, 0.5 * 2 * 4 * (2 + 1));
-  EXPECT_LT(p[1].wall, 1.5 * 0.5 * 2 * 4 * (2 + 1) + 11.5) << "and not much more";
+  // Every write but the explorations' blobs (2 per seed, free here) holds the server 0.5 s, one after another.
+  const double serial = 0.5 * static_cast<double>(p[1].writes - 2 * 2);
+  EXPECT_GE(p[1].wall, serial - 1e-9);
+  EXPECT_LT(p[1].wall, serial + 4.0) << "and not much more: the first exploration and learning before any write";
+  // Stored rows: per seed, the learned system's record at 4 points, one-module at 4, multi-module at 4 (each once).
+  EXPECT_GE(p[1].writes, 2 * (4 + 4 + 4));
+}
+
+TEST(ScalingModel, RequestsGrowWithTheUnitsNotWithRanksTimesUnits) {
+  const auto units = Units(8, 16);  // 8 x (3 + 16) = 152 units
+  ServerCosts c;
+  const auto p = PredictScaling(units, Shape(8, 16), c, {4, 64, 1024});
+  for (const auto& r : p) {
+    // A hand-out per unit, its writes and the explorations fetched where a system is learned, plus
+    // each rank's last ask and its counts.
+    EXPECT_LT(r.requests, 6 * static_cast<long>(units.size()) + 2 * r.ranks + 3 * r.learned) << r.ranks << " ranks";
+  }
+  EXPECT_LT(p[2].requests - p[1].requests, 3 * (1024 - 64) + 3 * (p[2].learned - p[1].learned))
+      << "960 more ranks cost a few requests each, not one per unit each";
+}
+
+TEST(ScalingModel, GroupCommitSyncsOncePerBatch) {
+  const auto units = Units(4, 8);
+  ServerCosts each, grouped;
+  each.batch_units = 1;
+  each.commit = grouped.commit = 0.01;
+  grouped.batch_units = 64;
+  grouped.batch_seconds = 1e9;
+  const auto e = PredictScaling(units, Shape(4, 8), each, {8});
+  const auto g = PredictScaling(units, Shape(4, 8), grouped, {8});
+  EXPECT_EQ(e[0].commits, e[0].writes) << "a commit per write";
+  EXPECT_EQ(g[0].commits, (g[0].writes + 63) / 64) << "a commit per 64 writes";
+  EXPECT_LT(g[0].server_busy, e[0].server_busy);
 }
 
 TEST(ScalingModel, LatencyCostsEveryRemoteRequest) {
