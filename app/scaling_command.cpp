@@ -19,8 +19,10 @@
 #include "app/record_store.h"
 #include "app/record_wire.h"
 #include "bench/config/config_error.h"
+#include "bench/experiment/experiment_config.h"
 #include "bench/experiment/scaling_model.h"
 #include "bench/experiment/stages.h"
+#include "bench/experiment/sweep_spec.h"
 #include "bench/experiment/unit_queue.h"
 #include "bench/store/result_store.h"
 #include "reports/atomic_file.h"
@@ -88,6 +90,8 @@ bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::
       records.Tick(true);
     });
     c.commit = std::max(0.0, committed - single);
+    LocalRecords plain(store);  // a write per transaction, as one process writes
+    c.alone = Time(n, [&](int i) { plain.SaveAgent(1, 2000 + i, 0, one); });
     c.batch_units = kGroupCommit.units;
     c.batch_seconds = kGroupCommit.seconds;
     const double hit = Time(n, [&](int i) { records.LoadAgent(0, i, sample.name, false, static_cast<int>(t)); });
@@ -161,6 +165,11 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
   c->add_option("--measured", request.measured,
                 "measured walls to set beside the predictions, R=SECONDS (e.g. 1=58.1 2=61.0)");
   c->add_option("--out,-o", request.out, "folder for scaling.md, scaling.csv, scaling.png");
+  c->add_option("--sweep", request.sweep,
+                "model the declared sweep FILE instead of the store's own (e.g. configs/sweep_large.yaml): its units, "
+                "each costed at the store's mean for its stage and agent (an agent the store never ran: the mean of "
+                "its evaluations)")
+      ->check(CLI::ExistingFile);
   return c;
 }
 
@@ -196,6 +205,45 @@ std::map<int, double> ParseMeasured(const ScalingRequest& request, const std::ve
   return measured;
 }
 
+// The declared sweep `path`'s units, each costed at the mean `measured` recorded for its stage and
+// agent (an agent it never ran: the mean over its evaluations), with every trial the config asks.
+std::vector<bench::ModelUnit> DeclaredUnits(const std::string& path, const std::vector<bench::ModelUnit>& measured,
+                                            bench::SweepShape& shape) {
+  const bench::SweepSpec spec = bench::LoadSweep(path, {});
+  std::vector<bench::SweepPointConfig> points;
+  for (const auto& p : bench::Expand(spec))
+    points.push_back({p.index, p.id, p.overrides, bench::LoadExperimentConfig(spec.base_path, p.overrides)});
+  std::map<std::pair<int, std::string>, std::pair<double, int>> cost;  // (stage, agent) -> (sum, n)
+  for (const auto& u : measured) {
+    for (const std::string& agent : {u.agent, std::string("*")}) {
+      if (u.stage != bench::Stage::kEvaluate && agent == "*") continue;
+      auto& c = cost[{static_cast<int>(u.stage), agent}];
+      c.first += u.seconds;
+      ++c.second;
+    }
+  }
+  auto mean = [&](bench::Stage stage, const std::string& agent) {
+    auto it = cost.find({static_cast<int>(stage), agent});
+    if (it == cost.end() && stage == bench::Stage::kEvaluate) it = cost.find({static_cast<int>(stage), "*"});
+    if (it == cost.end())
+      throw bench::StoreError("scaling --sweep: the store recorded no unit of that kind to cost it");
+    return it->second.first / it->second.second;
+  };
+  std::vector<bench::ModelUnit> units;
+  for (const bench::PlannedUnit& u : bench::PlanUnits(points)) {
+    const bench::SweepPointConfig& first = points[static_cast<std::size_t>(u.points.front())];
+    units.push_back({u.key.stage, u.key.learn_seed, first.index, u.key.agent,
+                     u.key.stage == bench::Stage::kExplore ? "" : fmt::format("{:016x}", u.key.learn_key),
+                     u.key.adaptive, mean(u.key.stage, u.key.agent),
+                     u.key.stage == bench::Stage::kEvaluate ? first.config.eval.trials : 0L, 0});
+  }
+  const bench::ExperimentConfig& base = points.front().config;
+  shape = {static_cast<int>(points.size()), base.learn.seeds, {}, ""};
+  if (base.eval.adaptive.enabled) shape.baseline = base.eval.adaptive.baseline;
+  for (const std::size_t i : bench::EvaluationOrder(base)) shape.agents.push_back(base.eval.agents[i]);
+  return units;
+}
+
 // The first learning seed's stored exploration (fitted + held-out blobs): what rank 0 ships.
 std::string ExplorationBlob(const bench::ResultStore& store, const std::vector<bench::UnitRow>& rows, int seeds) {
   std::string blob;
@@ -229,15 +277,23 @@ void WriteScaling(const ScalingRequest& request, const bench::ResultStore& store
       "systems, "
       "evaluations) through the ranks' scheduler (rank 0's queue). Every rank has {} threads. Rank 0's request costs, "
       "measured now on a scratch store: write {:.3f} ms per unit + {:.2f} us per trial inside a batch, commit {:.2f} "
-      "ms per batch (of up to {} writes or {:g} s), hand-out {:.2f} us, exploration {:.1f} MB at {:.2f} ms per MB; "
+      "ms per batch (of up to {} writes or {:g} s), {:.2f} ms a write on its own (1 rank), hand-out {:.2f} us, "
+      "exploration {:.1f} MB at {:.2f} ms per MB; "
       "{:.0f} bytes per trial on the wire. Assumed network: {:g} us latency one way, {:g} GB/s.\n\n"
       "| ranks | predicted wall s | efficiency | rank 0 server busy | work / ranks s | critical path s | systems "
       "learned | requests | writes | commits | bound by | measured wall s |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       store.Identity().name, store.Identity().config_path, store.Identity().base_seed, store.Identity().revision,
       request.db, units.size(), recorded, threads, work, threads, costs.write_unit * 1e3, costs.write_trial * 1e6,
-      costs.commit * 1e3, costs.batch_units, costs.batch_seconds, costs.next * 1e6, costs.blob_bytes / 1e6,
-      costs.blob_byte * 1e9, costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
+      costs.commit * 1e3, costs.batch_units, costs.batch_seconds, costs.alone * 1e3, costs.next * 1e6,
+      costs.blob_bytes / 1e6, costs.blob_byte * 1e9, costs.bytes_per_trial, request.latency_us, request.bandwidth_gbs);
+  if (!request.sweep.empty()) {  // the units are the declared sweep's, not the run's
+    md.insert(
+        md.find("\n\n") + 2,
+        fmt::format("**The declared sweep `{}`**: its {} units, each costed at the mean this run recorded for its "
+                    "stage and agent ({:.1f} s of work in all). The run's own units are not replayed.\n\n",
+                    request.sweep, units.size(), work));
+  }
   std::string csv =
       "ranks,predicted_wall_s,efficiency,server_busy,work_bound_s,critical_path_s,learned,requests,writes,commits,"
       "limit,"
@@ -339,6 +395,7 @@ int ScalingCommand(const ScalingRequest& request) {
     }
   }
   const std::string blob = ExplorationBlob(store, rows, seeds);
+  if (!request.sweep.empty()) units = DeclaredUnits(request.sweep, units, shape);
   bench::ServerCosts costs = MeasureServer(sample ? *sample : records::AgentRecord{}, blob);
   costs.latency = request.latency_us * 1e-6;
   costs.bandwidth = request.bandwidth_gbs * 1e9;

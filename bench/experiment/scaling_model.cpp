@@ -177,6 +177,10 @@ class Simulation {
   // A write: its service, plus the batch's commit when the batch fills or has been open too long.
   double Write(int r, double t, double service, double bytes) {
     ++writes_;
+    if (ranks_ == 1) {  // a plain process: the write is committed on its own
+      ++commits_;
+      return Call(r, t, service - c_.write_unit + std::max(c_.alone, c_.write_unit), bytes);
+    }
     if (c_.batch_units <= 1) {
       ++commits_;
       return Call(r, t, service + c_.commit, bytes);

@@ -5,7 +5,8 @@
 // waiting for them if they are still running); an adaptive unit waits for its baseline's trials.
 // Every hand-out, read and write is a request to rank 0's single server, queued first come first
 // served, with a network latency each way and the bytes over a bandwidth; writes are grouped into
-// one commit per batch (GroupCommit). What it leaves out: contention between rank 0's server and
+// one commit per batch (GroupCommit); one rank is a plain process (mpirun -np 1 runs as one),
+// each write committed on its own. What it leaves out: contention between rank 0's server and
 // its own worker for cores, the per-step traces, and a rank's bounded cache of learning seeds.
 #pragma once
 
@@ -31,6 +32,7 @@ struct ModelUnit {
 struct ServerCosts {
   double write_unit = 0, write_trial = 0;  ///< s per write inside a batch (no sync), plus per trial in it
   double commit = 0;                       ///< s per committed batch (the write-ahead log's fsync)
+  double alone = 0;                        ///< s per write committed on its own (one rank runs as a plain process)
   int batch_units = 64;                    ///< writes per batch at most (1: a commit per write)
   double batch_seconds = 1.0;              ///< a batch open this long is committed with the next write
   double read_unit = 0, read_trial = 0;    ///< s to read a stored unit back (an adaptive unit's baseline)

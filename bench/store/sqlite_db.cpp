@@ -109,9 +109,20 @@ Statement::Statement(sqlite3* db, std::string_view text) : db_(db) {
   }
 }
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::~Statement() {
+  if (in_use_ == nullptr) {
+    sqlite3_finalize(stmt_);
+    return;
+  }
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+  *in_use_ = false;
+}
 
-Statement::Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
+Statement::Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_), in_use_(other.in_use_) {
+  other.stmt_ = nullptr;
+  other.in_use_ = nullptr;
+}
 
 Statement& Statement::BindInt(int i, std::int64_t v) {
   if (sqlite3_bind_int64(stmt_, i, v) != SQLITE_OK) Fail(db_, "bind");
@@ -217,7 +228,27 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   sqlite3_busy_timeout(db_, 5000);
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() {
+  for (auto& [text, c] : cache_) sqlite3_finalize(c.stmt);
+  sqlite3_close(db_);
+}
+
+Statement Database::Prepare(std::string_view text) {
+  auto it = cache_.find(std::string(text));
+  if (it == cache_.end()) {
+    if (cache_.size() >= kCached) return Statement(db_, text);
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v3(db_, text.data(), static_cast<int>(text.size()), SQLITE_PREPARE_PERSISTENT, &stmt,
+                           nullptr) != SQLITE_OK) {
+      sqlite3_finalize(stmt);
+      return Statement(db_, text);  // fails again, with SQLite's message
+    }
+    it = cache_.emplace(std::string(text), Cached{stmt, false}).first;
+  }
+  if (it->second.in_use) return Statement(db_, text);  // the same text twice at once
+  it->second.in_use = true;
+  return Statement(db_, it->second.stmt, &it->second.in_use);
+}
 
 void Database::Exec(std::string_view text) {
   const std::string copy(text);

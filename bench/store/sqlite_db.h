@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -28,6 +29,8 @@ std::string FileUri(const std::string& path);
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view text);
+  /// A statement from its connection's cache: reset and handed back (`*in_use` = false) when done.
+  Statement(sqlite3* db, sqlite3_stmt* cached, bool* in_use) : db_(db), stmt_(cached), in_use_(in_use) {}
   ~Statement();
   Statement(Statement&& other) noexcept;
   Statement(const Statement&) = delete;
@@ -62,6 +65,7 @@ class Statement {
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
+  bool* in_use_ = nullptr;  ///< cached: its slot in the connection's cache
 };
 
 /// An open connection.
@@ -78,7 +82,9 @@ class Database {
 
   /// Runs one or more statements without results.
   void Exec(std::string_view text);
-  Statement Prepare(std::string_view text) { return Statement(db_, text); }
+  /// A prepared statement, from the connection's cache when the same text was prepared before
+  /// and is not in use (preparing is a quarter of a unit's write): at most kCached texts are kept.
+  Statement Prepare(std::string_view text);
   /// Rows changed by the last INSERT, UPDATE or DELETE.
   int Changes() const;
   const std::string& Path() const { return path_; }
@@ -98,6 +104,12 @@ class Database {
   std::string path_;
   bool batch_ = false;
   long commits_ = 0;
+  struct Cached {
+    sqlite3_stmt* stmt = nullptr;
+    bool in_use = false;
+  };
+  static constexpr std::size_t kCached = 256;
+  std::unordered_map<std::string, Cached> cache_;  // node-based: a slot's address is stable
 };
 
 /// BEGIN IMMEDIATE on construction (a SAVEPOINT inside an open batch); ROLLBACK (to the
