@@ -21,6 +21,8 @@ class Cluster {
   virtual int Size() const = 0;
   /// Rank 0: the requests it has served the other ranks (each one message and its reply).
   virtual long Served() const { return 0; }
+  /// Those requests by kind ("next=430,save_agent=2160,..."), for run_info.
+  virtual std::string ServedByOp() const { return ""; }
   /// Every rank learns rank 0's verdict on starting: "" to go on, else the error rank 0 reports
   /// (the other ranks then stop quietly).
   virtual std::string Agree(const std::string& verdict) = 0;

@@ -113,6 +113,7 @@ void ServedCounts::Record() {
   store_.WriteRunInfo("mpi_requests", std::to_string(served));
   store_.WriteRunInfo("mpi_writes", std::to_string(writes));
   store_.WriteRunInfo("mpi_commits", std::to_string(commits));
+  store_.WriteRunInfo("mpi_requests_by_op", cluster_.ServedByOp());
   fmt::print("rank 0 served {} requests and stored {} writes in {} transactions\n", served, writes, commits);
 }
 

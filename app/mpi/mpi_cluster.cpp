@@ -1,8 +1,8 @@
 // Rank 0 serves the store and hands out the units from its queue; every rank (rank 0 too, on a
 // second thread) runs the units it is handed. A request is one message (tag = operation, bytes =
-// app/record_wire.h) and gets one reply; a wait for a unit another rank runs is one request whose
-// reply comes when that unit is stored. Nobody spins: the loops poll with short sleeps, so a
-// rank's cores are left to TBB.
+// app/record_wire.h) and gets one reply, but a write, which gets none (its sender goes on); a wait
+// for a unit another rank runs is one request whose reply comes when that unit is stored. Nobody spins: the loops poll
+// with short sleeps, so a rank's cores are left to TBB.
 #include "app/mpi/mpi_cluster.h"
 
 #include <mpi.h>
@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -137,6 +138,11 @@ void Put(wire::Writer& w, const records::LearnSeedRecord& v) { w.Seed(v); }
 void Put(wire::Writer& w, const std::vector<records::TraceRow>& v) { w.Trace(v); }
 void Put(wire::Writer& w, const bench::UnitRow& v) { w.Unit(v); }
 
+// A write: its sender does not wait for a reply.
+bool Told(int op) {
+  return op == kSaveAgent || op == kSaveSeed || op == kSaveBlob || op == kSaveTrace || op == kSaveUnit;
+}
+
 // A reply's flag.
 bool Flag(const std::string& reply) {
   wire::Reader r(reply);
@@ -164,24 +170,24 @@ class RemoteRecords final : public RecordStore {
     return Flag(Ask(kHasAgent, point, learn_seed, agent, adaptive, trials));
   }
   void SaveAgent(int point, int learn_seed, int agent_index, const records::AgentRecord& agent) override {
-    Ask(kSaveAgent, point, learn_seed, agent_index, agent);
+    Tell(kSaveAgent, point, learn_seed, agent_index, agent);
   }
   std::optional<records::LearnSeedRecord> LoadLearnSeed(int point, int learn_seed) override {
     return IfFound(Ask(kLoadSeed, point, learn_seed), [](wire::Reader& r) { return r.Seed(); });
   }
-  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override { Ask(kSaveSeed, point, seed); }
+  void SaveLearnSeed(int point, const records::LearnSeedRecord& seed) override { Tell(kSaveSeed, point, seed); }
   std::optional<std::string> LoadBlob(int learn_seed, const std::string& key) override {
     return IfFound(Ask(kLoadBlob, learn_seed, key), [](wire::Reader& r) { return r.Text(); });
   }
   bool HasBlob(int learn_seed, const std::string& key) override { return Flag(Ask(kHasBlob, learn_seed, key)); }
   void SaveBlob(int learn_seed, const std::string& key, const std::string& bytes) override {
-    Ask(kSaveBlob, learn_seed, key, bytes);
+    Tell(kSaveBlob, learn_seed, key, bytes);
   }
   void SaveTrace(int point, int learn_seed, int agent_index, const records::AgentRecord& bare, int trial,
                  const std::vector<records::TraceRow>& rows) override {
-    Ask(kSaveTrace, point, learn_seed, agent_index, bare, trial, rows);
+    Tell(kSaveTrace, point, learn_seed, agent_index, bare, trial, rows);
   }
-  void SaveUnit(const bench::UnitRow& unit) override { Ask(kSaveUnit, unit); }
+  void SaveUnit(const bench::UnitRow& unit) override { Tell(kSaveUnit, unit); }
   std::optional<bench::HandedUnit> NextUnit(int rank) override {
     return IfFound(Ask(kNext, rank), [](wire::Reader& r) {
       bench::HandedUnit u;
@@ -207,10 +213,17 @@ class RemoteRecords final : public RecordStore {
   // Sends request `op` with `values` to rank 0 and returns its reply.
   template <class... T>
   std::string Ask(int op, const T&... values) {
+    Tell(op, values...);
+    return Receive(0, kReply, nullptr);
+  }
+  // Sends a write to rank 0, which sends no reply: the rank goes on with its next unit while rank 0
+  // stores it. MPI keeps one sender's messages in order, so a later request of this rank (a wait
+  // for what it stored) is served after it; a write that fails ends the job from rank 0.
+  template <class... T>
+  void Tell(int op, const T&... values) {
     wire::Writer w;
     (Put(w, values), ...);
     Send(w.Bytes(), 0, op);
-    return Receive(0, kReply, nullptr);
   }
   int rank_, ranks_;
 };
@@ -344,6 +357,29 @@ class MpiCluster final : public Cluster {
   int Rank() const override { return rank_; }
   int Size() const override { return size_; }
   long Served() const override { return served_; }
+  std::string ServedByOp() const override {
+    static const std::map<int, const char*> names = {{kHasAgent, "has_agent"},
+                                                     {kHasBlob, "has_blob"},
+                                                     {kLoadAgent, "load_agent"},
+                                                     {kSaveAgent, "save_agent"},
+                                                     {kLoadSeed, "load_seed"},
+                                                     {kSaveSeed, "save_seed"},
+                                                     {kLoadBlob, "load_blob"},
+                                                     {kSaveBlob, "save_blob"},
+                                                     {kSaveTrace, "save_trace"},
+                                                     {kSaveUnit, "save_unit"},
+                                                     {kNext, "next"},
+                                                     {kDone, "done"},
+                                                     {kFailed, "failed"},
+                                                     {kAwaitAgent, "await_agent"},
+                                                     {kAwaitBlob, "await_blob"}};
+    std::string out;
+    for (const auto& [op, n] : by_op_) {
+      const auto it = names.find(op);
+      out += (out.empty() ? "" : ",") + std::string(it == names.end() ? "?" : it->second) + "=" + std::to_string(n);
+    }
+    return out;
+  }
   int BoundCores() const override {
     cpu_set_t set;
     CPU_ZERO(&set);
@@ -441,6 +477,7 @@ class MpiCluster final : public Cluster {
         idle = std::chrono::microseconds(20);
         const std::string request = Receive(st.MPI_SOURCE, st.MPI_TAG, nullptr);
         ++served_;
+        ++by_op_[st.MPI_TAG];
         if (st.MPI_TAG == kDone) {
           wire::Reader r(request);
           remote_.push_back(Counts(r));
@@ -452,9 +489,9 @@ class MpiCluster final : public Cluster {
           break;
         }
         try {
-          if (auto reply = Serve(*served, st.MPI_TAG, request))
-            Send(*reply, st.MPI_SOURCE, kReply);
-          else
+          if (auto reply = Serve(*served, st.MPI_TAG, request)) {
+            if (!Told(st.MPI_TAG)) Send(*reply, st.MPI_SOURCE, kReply);
+          } else
             waiting.push_back({st.MPI_SOURCE, st.MPI_TAG, request});
         } catch (const std::exception& e) {
           error = std::string("rank 0, serving rank ") + std::to_string(st.MPI_SOURCE) + ": " + e.what();
@@ -510,6 +547,7 @@ class MpiCluster final : public Cluster {
 
   int rank_ = 0, size_ = 1;
   long served_ = 0;
+  std::map<int, long> by_op_;
   std::vector<bench::SweepCounts> remote_;
 };
 

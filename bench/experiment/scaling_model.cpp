@@ -170,7 +170,10 @@ class Simulation {
   // time its reply is back. Rank 0's own calls are local: no message, no latency.
   double Call(int r, double t, double service, double bytes) {
     const bool local = r == 0;
-    if (!local) ++requests_;
+    if (!local) {
+      ++requests_;
+      remote_busy_ += service;
+    }
     return server_.Call(t + (local ? 0 : bytes / c_.bandwidth), service, c_.latency, local);
   }
 
@@ -192,6 +195,14 @@ class Simulation {
       service += c_.commit;
     }
     return Call(r, t, service, bytes);
+  }
+
+  // Rank r's `seconds` of work started at t. Rank 0's server runs on its worker's cores (mpirun
+  // binds the rank to them): the time it spends serving the others, so far a fraction of the run,
+  // slows rank 0's own units by as much.
+  double Work(int r, double t, double seconds) const {
+    if (r != 0 || ranks_ == 1 || t <= 0) return seconds;
+    return seconds * (1.0 + std::min(1.0, remote_busy_ / t));
   }
 
   // A wait for unit u (sent at t): answered when u is stored, or at once when it is.
@@ -222,7 +233,7 @@ class Simulation {
     ++learned_;
     t = Obtain(r, t, plan_.seed_of_system[static_cast<std::size_t>(s)]);
     const int l = plan_.learn_of_system[static_cast<std::size_t>(s)];
-    t += l >= 0 ? Unit(l).seconds : 0.0;
+    t += Work(r, t, l >= 0 ? Unit(l).seconds : 0.0);
     return Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
   }
 
@@ -240,7 +251,7 @@ class Simulation {
     const int stores = plan_.stores[static_cast<std::size_t>(u)];
     ran_on_[static_cast<std::size_t>(u)] = r;
     if (unit.stage == Stage::kExplore) {
-      t += unit.seconds;
+      t += Work(r, t, unit.seconds);
       for (int part = 0; part < 2; ++part) t = Write(r, t, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
       end_of_[static_cast<std::size_t>(u)] = t;
       t = Write(r, t, c_.write_unit, kMessageBytes);
@@ -260,7 +271,7 @@ class Simulation {
           }
         }
       }
-      t += unit.seconds;
+      t += Work(r, t, unit.seconds);
       const double trials = static_cast<double>(unit.trials);
       t = Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
       for (int p = 0; p < stores; ++p) {
@@ -310,7 +321,7 @@ class Simulation {
   std::vector<std::set<int>> learned_on_;  // by rank: the systems it has learned
   const int ranks_;
   long learned_ = 0, requests_ = 0, writes_ = 0, commits_ = 0, batched_ = 0;
-  double batch_open_ = 0, end_ = 0;
+  double batch_open_ = 0, end_ = 0, remote_busy_ = 0;
   using Event = std::pair<double, int>;
   std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
 };

@@ -6,8 +6,9 @@
 // Every hand-out, read and write is a request to rank 0's single server, queued first come first
 // served, with a network latency each way and the bytes over a bandwidth; writes are grouped into
 // one commit per batch (GroupCommit); one rank is a plain process (mpirun -np 1 runs as one),
-// each write committed on its own. What it leaves out: contention between rank 0's server and
-// its own worker for cores, the per-step traces, and a rank's bounded cache of learning seeds.
+// each write committed on its own. Rank 0's server shares its worker's cores: the time it has
+// spent serving, as a fraction of the run so far, slows rank 0's own units by as much. What it
+// leaves out: a rank's bounded cache of learning seeds, and messages other than requests.
 #pragma once
 
 #include <string>

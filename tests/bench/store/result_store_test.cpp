@@ -207,3 +207,49 @@ TEST(DiffConfigDumps, NamesChangedAddedAndRemovedKeys) {
 
 }  // namespace
 }  // namespace mmrl::bench::store_test
+
+namespace mmrl::bench::store_test {
+
+// Group commit (MPI rank 0): writes inside a batch are visible on the connection at once, reach
+// other readers only when the batch commits, and a write that fails inside a batch rolls back
+// itself alone (a savepoint); a batch that is never committed (a crash) loses only its writes.
+TEST_F(StoreTest, AGroupCommitIsOneTransactionOfWholeWrites) {
+  {
+    auto store = ResultStore::Open(Path(), Identity());
+    store.WritePoint({0, "lambda=20", {"gate.lambda=20"}});
+    store.WriteAgent(0, 0, 0, Named("multi"));
+    store.WriteTrials(0, 0, "multi", 0, Trials(0, 5));  // committed alone
+    const long before = store.Commits();
+    store.BeginBatch();
+    EXPECT_TRUE(store.InBatch());
+    store.WriteAgent(0, 1, 0, Named("multi"));
+    store.WriteTrials(0, 1, "multi", 0, Trials(0, 5));
+    EXPECT_EQ(store.TrialsDone(0, 1, "multi"), 5) << "visible to the writer inside its batch";
+    {
+      auto other = ResultStore::OpenExisting(Path());
+      EXPECT_EQ(other.TrialsDone(0, 1, "multi"), 0) << "not to another reader before the commit";
+    }
+    // A write that fails (a different agent at a stored position) rolls back alone.
+    EXPECT_THROW(store.WriteAgent(0, 1, 0, Named("other")), StoreError);
+    EXPECT_TRUE(store.InBatch());
+    store.WriteAgent(0, 2, 0, Named("multi"));
+    store.WriteTrials(0, 2, "multi", 0, Trials(0, 3));
+    EXPECT_EQ(store.Commits(), before) << "nothing synced yet";
+    store.CommitBatch();
+    EXPECT_EQ(store.Commits(), before + 1) << "one commit for the whole batch";
+    EXPECT_FALSE(store.InBatch());
+    // A batch never committed: lost with the process, the rest kept.
+    store.BeginBatch();
+    store.WriteAgent(0, 3, 0, Named("multi"));
+    store.WriteTrials(0, 3, "multi", 0, Trials(0, 5));
+  }  // closed with the batch open: SQLite rolls it back
+  auto reopened = ResultStore::OpenExisting(Path());
+  EXPECT_EQ(reopened.TrialsDone(0, 0, "multi"), 5);
+  EXPECT_EQ(reopened.TrialsDone(0, 1, "multi"), 5);
+  EXPECT_EQ(reopened.TrialsDone(0, 2, "multi"), 3);
+  EXPECT_EQ(reopened.TrialsDone(0, 3, "multi"), 0) << "the open batch is lost, and only it";
+  EXPECT_NO_THROW(reopened.ReadTrials(0, 1, "multi")) << "its checksums were written in the batch too";
+  EXPECT_NO_THROW(ResultStore::Verify(Path()));
+}
+
+}  // namespace mmrl::bench::store_test
