@@ -112,9 +112,9 @@ bench::ServerCosts MeasureServer(const records::AgentRecord& sample, const std::
   return c;
 }
 
-// The model's cost grows with the square of the ranks (each idle rank's requests are events;
-// measured on a 166-unit store: 0.6 s at 1024 ranks, 1.7 s at 2048, 8.4 s at 4096), so a rank
-// count and the number of counts are bounded: a whole command stays within about half a minute.
+// The model's cost grows with units + ranks (measured: 2.4 s for 10,140 units at 2048 ranks,
+// with the searches for the 90% and 75% counts); a rank count and the number of counts are
+// still bounded, so that a whole command stays within about half a minute.
 constexpr int kMaxRanks = 2048;
 constexpr std::size_t kMaxRankCounts = 16;
 
@@ -143,14 +143,14 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
   auto* c = app.add_subcommand(
       "scaling",
       "Predict a stored sweep's wall time on R MPI ranks: replays the unit costs its run recorded through\n"
-      "the ranks' scheduler (a discrete-event model of claims, rank 0's single server and the network),\n"
+      "the ranks' scheduler (a discrete-event model of rank 0's queue, its single server and the network),\n"
       "with rank 0's request costs measured now; prints wall, efficiency and what limits it, and writes\n"
       "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
   c->add_option("db", request.db, "results store of a finished sweep")->required();
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
   c->add_option("--ranks", request.ranks,
-                fmt::format("rank counts to predict: at most {}, each from 1 to {} (the model's cost grows with the "
-                            "square of the ranks: about 2 s at 2048)",
+                fmt::format("rank counts to predict: at most {}, each from 1 to {} (the model's cost grows with units + "
+                            "ranks: about 2.5 s for 10,000 units at 2048)",
                             kMaxRankCounts, kMaxRanks))
       ->capture_default_str();
   c->add_option("--latency-us", request.latency_us,
@@ -407,9 +407,16 @@ int ScalingCommand(const ScalingRequest& request) {
   const int asked = *std::max_element(ranks.begin(), ranks.end());
   std::string room = fmt::format("This sweep keeps at most {} ranks busy at 90% efficiency and {} at 75% ({} units).",
                                  at90, at75, units.size());
-  if (asked > at75) {
-    room += fmt::format(" It is too small for {} ranks: more ranks would wait; give it more learning seeds or points.",
-                        asked);
+  const auto most = std::max_element(predicted.begin(), predicted.end(),
+                                     [](const auto& a, const auto& b) { return a.ranks < b.ranks; });
+  if (asked > at75 && most->limit == "server") {
+    room +=
+        fmt::format(" At {} ranks rank 0's store binds it (busy {:.0f}% of the wall): more ranks would wait on rank 0.",
+                    asked, 100 * most->server_busy);
+  } else if (asked > at75) {
+    room +=
+        fmt::format(" It is too small for {} ranks: more ranks would wait ({}); give it more learning seeds or points.",
+                    asked, most->limit);
   }
   WriteScaling(request, store, units, costs, predicted, measured, room);
   return 0;

@@ -58,6 +58,7 @@ struct Scratch {
         store->BeginBatch();
       }
       store->WriteAgent(0, next, 0, row);
+      store->WriteDiagnostics(0, next, unit.name, *unit.diagnostics);
       store->WriteTrials(0, next, unit.name, 0, unit.trials);
     }
     store->CommitBatch();

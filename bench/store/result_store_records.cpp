@@ -296,7 +296,7 @@ void ResultStore::WriteDiagnostics(int point, int learn_seed, const std::string&
     lat.Run();
   }
   sums::Resum(*db_, run_, "diagnostics", point, learn_seed);
-  sums::Resum(*db_, run_, "latencies", point, learn_seed);
+  sums::AddAgentRows(*db_, run_, "latencies", point, learn_seed, agent);  // its rows are new: added, not all rehashed
   t.Commit();
 }
 

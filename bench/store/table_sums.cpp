@@ -110,12 +110,16 @@ using Scope = std::pair<std::int64_t, std::int64_t>;  // (point, learn seed)
 using Sums = std::map<Scope, std::pair<std::int64_t, std::uint64_t>>;
 
 // The sums of the table's rows of `run`, by scope (only `only` when given).
-Sums Compute(sql::Database& db, const Summed& t, std::int64_t run, const Scope* only) {
+// With `agent`, only that agent's rows of the scope (a table with an agent column).
+Sums Compute(sql::Database& db, const Summed& t, std::int64_t run, const Scope* only,
+             const std::string* agent = nullptr) {
   std::string sql = fmt::format("SELECT {}, {}, * FROM {} WHERE {} = ?1", t.point, t.seed, t.name, t.run);
   if (only) sql += fmt::format(" AND {} = ?2 AND {} = ?3", t.point, t.seed);
+  if (agent) sql += " AND agent = ?4";
   auto s = db.Prepare(sql);
   s.BindInt(1, run);
   if (only) s.BindInt(2, only->first).BindInt(3, only->second);
+  if (agent) s.BindText(4, *agent);
   Sums out;
   std::vector<std::pair<std::string, int>> order;
   bool named = false;
@@ -195,6 +199,23 @@ void Resum(sql::Database& db, std::int64_t run, const std::string& table, int po
   const Sums sums = Compute(db, t, run, &scope);
   const auto at = sums.find(scope);
   Store(db, t, run, scope, at == sums.end() ? nullptr : &at->second);
+}
+
+void AddAgentRows(sql::Database& db, std::int64_t run, const std::string& table, int point, int learn_seed,
+                  const std::string& agent) {
+  const Summed& t = Find(table);
+  if (!HasTable(db, "row_sums") || !HasTable(db, t.name)) return;
+  const Scope scope{point, learn_seed};
+  const Sums added = Compute(db, t, run, &scope, &agent);
+  const auto a = added.find(scope);
+  if (a == added.end()) return;  // no rows: the scope's sum is unchanged
+  const Sums stored = Stored(db, t, run, &scope, db.Path());
+  const auto s = stored.find(scope);
+  std::pair<std::int64_t, std::uint64_t> sum =
+      s == stored.end() ? std::make_pair(std::int64_t{0}, std::uint64_t{0}) : s->second;
+  sum.first += a->second.first;
+  sum.second += a->second.second;  // mod 2^64, as Compute sums
+  Store(db, t, run, scope, &sum);
 }
 
 void ResumAll(sql::Database& db, std::int64_t run) {

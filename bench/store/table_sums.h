@@ -22,6 +22,12 @@ extern const char* const kCreateSql;
 /// (-1, -1) otherwise. A table this store lacks is skipped.
 void Resum(sql::Database& db, std::int64_t run, const std::string& table, int point = -1, int learn_seed = -1);
 
+/// Adds to its scope's sums the rows of `table` that `agent` has in (point, learn_seed), rows
+/// just inserted where the agent had none (its latencies): the same sums Resum would compute, in
+/// time proportional to the agent's rows rather than the scope's.
+void AddAgentRows(sql::Database& db, std::int64_t run, const std::string& table, int point, int learn_seed,
+                  const std::string& agent);
+
 /// Recomputes every scope of every summed table of run `run` (every run when -1): the upgrade to
 /// version 6 and a merge, inside the caller's transaction.
 void ResumAll(sql::Database& db, std::int64_t run);
