@@ -19,6 +19,7 @@
 #include "app/record_store.h"
 #include "app/record_wire.h"
 #include "bench/config/config_error.h"
+#include "bench/experiment/agent_registry.h"
 #include "bench/experiment/experiment_config.h"
 #include "bench/experiment/scaling_model.h"
 #include "bench/experiment/stages.h"
@@ -148,10 +149,11 @@ CLI::App* AddScalingCommand(CLI::App& app, ScalingRequest& request) {
       "scaling.md, scaling.csv and scaling.png (efficiency against ranks) into --out");
   c->add_option("db", request.db, "results store of a finished sweep")->required();
   c->add_option("--run", request.run, "which run of the store (needed when it holds several)");
-  c->add_option("--ranks", request.ranks,
-                fmt::format("rank counts to predict: at most {}, each from 1 to {} (the model's cost grows with units + "
-                            "ranks: about 2.5 s for 10,000 units at 2048)",
-                            kMaxRankCounts, kMaxRanks))
+  c->add_option(
+       "--ranks", request.ranks,
+       fmt::format("rank counts to predict: at most {}, each from 1 to {} (the model's cost grows with units + "
+                   "ranks: about 2.5 s for 10,000 units at 2048)",
+                   kMaxRankCounts, kMaxRanks))
       ->capture_default_str();
   c->add_option("--latency-us", request.latency_us,
                 "network latency one way, microseconds (an assumption), at most 1e6 (one second)")
@@ -205,6 +207,15 @@ std::map<int, double> ParseMeasured(const ScalingRequest& request, const std::ve
   return measured;
 }
 
+// The agents of `shape` that replay the gate's runs, and their source.
+void Replaying(bench::SweepShape& shape) {
+  shape.source = bench::GateRunsSource().name;
+  for (const auto& a : shape.agents) {
+    const bench::AgentEntry* e = bench::FindAgent(a);
+    if (e && e->needs_gate_runs) shape.replaying.push_back(a);
+  }
+}
+
 // The declared sweep `path`'s units, each costed at the mean `measured` recorded for its stage and
 // agent (an agent it never ran: the mean over its evaluations), with every trial the config asks.
 std::vector<bench::ModelUnit> DeclaredUnits(const std::string& path, const std::vector<bench::ModelUnit>& measured,
@@ -241,6 +252,7 @@ std::vector<bench::ModelUnit> DeclaredUnits(const std::string& path, const std::
   shape = {static_cast<int>(points.size()), base.learn.seeds, {}, ""};
   if (base.eval.adaptive.enabled) shape.baseline = base.eval.adaptive.baseline;
   for (const std::size_t i : bench::EvaluationOrder(base)) shape.agents.push_back(base.eval.agents[i]);
+  Replaying(shape);
   return units;
 }
 
@@ -389,6 +401,7 @@ int ScalingCommand(const ScalingRequest& request) {
   if (DumpValue(dump, "eval.adaptive.enabled") == "true") shape.baseline = DumpValue(dump, "eval.adaptive.baseline");
   const std::vector<std::string> names = point0.AgentNames();
   for (const std::size_t i : bench::EvaluationOrder(names, shape.baseline)) shape.agents.push_back(names[i]);
+  Replaying(shape);
   for (const auto& ls : point0.learn_seeds) {
     for (const auto& a : ls.agents) {
       if (!sample || a.trials.size() > sample->trials.size()) sample = &a;

@@ -52,7 +52,8 @@ enum Op : int {
 // flag within a millisecond and throws Terminated; the server loop then commits the open batch of
 // writes, says what is kept, and exits. (A wait for a message from a rank that died part-way
 // through sending it would otherwise never end.)
-volatile std::sig_atomic_t g_terminated = 0;
+std::atomic<int> g_terminated{0};  // lock-free: safe to set in a handler, read by any thread
+static_assert(std::atomic<int>::is_always_lock_free);
 struct Terminated {};
 
 void Sleep(std::chrono::microseconds& wait, std::chrono::microseconds cap) {
@@ -335,6 +336,32 @@ void OnTerminate(int) { g_terminated = 1; }
   _exit(1);
 }
 
+// Before rank 0 ends early: the writes other ranks have already sent (a rank counts a unit done
+// once its writes are sent) are stored, for at most 200 ms; a message cut short ends it.
+void DrainWrites(RecordStore& served) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  try {
+    while (std::chrono::steady_clock::now() < until) {
+      int flag = 0;
+      MPI_Status st;
+      if (MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st) != MPI_SUCCESS || !flag) return;
+      int n = 0;
+      MPI_Get_count(&st, MPI_BYTE, &n);
+      std::string request(static_cast<std::size_t>(n), '\0');
+      MPI_Request r;
+      MPI_Irecv(request.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, &r);
+      for (int done = 0; !done;) {  // a sender that died mid-message: given up at the deadline
+        MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+        if (!done && std::chrono::steady_clock::now() >= until) return;
+        if (!done) std::this_thread::sleep_for(std::chrono::microseconds(100));
+      }
+      if (Told(st.MPI_TAG)) Serve(served, st.MPI_TAG, request);
+    }
+  } catch (const std::exception&) {
+    // A write that failed: what was stored before it stays.
+  }
+}
+
 // A wait rank 0 has not answered yet: who asked, and what.
 struct Waiting {
   int source, op;
@@ -449,7 +476,12 @@ class MpiCluster final : public Cluster {
       while (error.empty() && (finished < size_ - 1 || !local_done)) {
         if (g_terminated) EndTerminated(*served);
         if (local_done && failed) break;
-        served->Tick();
+        try {
+          served->Tick();  // a batch 1 s old is committed: where a full disk or I/O error shows
+        } catch (const std::exception& e) {
+          error = std::string("rank 0, committing the stored units: ") + e.what();
+          break;
+        }
         // Waits are answered once what they wait for is stored (looked at again after each write).
         if (!waiting.empty() && served->Writes() != seen_writes) {
           seen_writes = served->Writes();
@@ -498,6 +530,7 @@ class MpiCluster final : public Cluster {
         }
       }
     } catch (const Terminated&) {
+      DrainWrites(*served);
       EndTerminated(*served);
     }
     if (error.empty() && failed) {
@@ -508,9 +541,10 @@ class MpiCluster final : public Cluster {
       }
     }
     if (!error.empty()) {
-      // The store holds every unit finished so far (each is atomic; the open batch committed): a
-      // rerun resumes.
+      // The store holds every unit finished so far (each is atomic; the writes delivered are
+      // stored and the open batch committed): a rerun resumes.
       try {
+        DrainWrites(*served);
         served->Tick(true);
       } catch (const std::exception&) {
         // The open batch is lost, as a crash would lose it.

@@ -22,6 +22,7 @@ struct Plan {
   std::map<int, std::vector<int>> explores;  // seed -> its exploration units
   std::vector<int> learn_of_system;          // system -> its learn unit (-1 when none was recorded)
   std::vector<int> seed_of_system;
+  std::vector<int> explore_of_system;  // system -> the exploration it is learned from (-1 when none)
   std::map<std::tuple<int, std::string, std::string>, std::map<int, int>>
       evals;  // (seed, agent, learn key) -> first point -> unit
 };
@@ -58,9 +59,11 @@ Plan Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
     return std::make_tuple(x.learn_seed, x.point, rank_of(x)) < std::make_tuple(y.learn_seed, y.point, rank_of(y));
   });
   std::map<std::pair<int, std::string>, int> systems;
+  std::map<int, int> last_explore;  // seed -> its exploration met last in plan order (before its systems)
   plan.stores.assign(units.size(), 1);
   for (const int i : plan.order) {
     const ModelUnit& u = units[static_cast<std::size_t>(i)];
+    if (u.stage == Stage::kExplore) last_explore[u.learn_seed] = i;
     int system = -1;
     if (u.stage != Stage::kExplore) {
       const auto [it, fresh] =
@@ -69,6 +72,8 @@ Plan Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
       if (fresh) {
         plan.learn_of_system.push_back(-1);
         plan.seed_of_system.push_back(u.learn_seed);
+        const auto e = last_explore.find(u.learn_seed);
+        plan.explore_of_system.push_back(e == last_explore.end() ? -1 : e->second);
       }
       if (u.stage == Stage::kLearn) plan.learn_of_system[static_cast<std::size_t>(system)] = i;
     }
@@ -95,7 +100,6 @@ Plan Build(const std::vector<ModelUnit>& units, const SweepShape& shape) {
 struct Server {
   std::map<double, double> busy_until;  // start -> end of busy stretches, disjoint, merged when touching
   double busy = 0;
-  long requests = 0;
   double Place(double arrive, double service) {
     double start = arrive;
     auto it = busy_until.upper_bound(start);
@@ -127,11 +131,10 @@ struct Server {
     busy_until[s0] = e0;
     return end;
   }
-  // A request sent at `t` that takes `service`: the time its reply is back.
-  double Call(double t, double service, double latency, bool local) {
+  // A request arriving at `arrive` that takes `service`: when rank 0 is done with it.
+  double Serve(double arrive, double service) {
     busy += service;
-    ++requests;
-    return Place(t + (local ? 0 : latency), service) + (local ? 0 : latency);
+    return Place(arrive, service);
   }
 };
 
@@ -166,35 +169,44 @@ class Simulation {
 
   const ModelUnit& Unit(int u) const { return units_[static_cast<std::size_t>(u)]; }
 
-  // A request from rank r sent at t, taking `service` of rank 0's time, with `bytes` to send: the
-  // time its reply is back. Rank 0's own calls are local: no message, no latency.
-  double Call(int r, double t, double service, double bytes) {
+  // A request from rank r sent at t (its bytes on the wire first), taking `service` of rank 0's
+  // time: when rank 0 is done with it. Rank 0's own calls are local: no message, no latency.
+  double Served(int r, double t, double service, double bytes) {
     const bool local = r == 0;
     if (!local) {
       ++requests_;
       remote_busy_ += service;
     }
-    return server_.Call(t + (local ? 0 : bytes / c_.bandwidth), service, c_.latency, local);
+    return server_.Serve(t + (local ? 0 : c_.latency + bytes / c_.bandwidth), service);
   }
 
-  // A write: its service, plus the batch's commit when the batch fills or has been open too long.
-  double Write(int r, double t, double service, double bytes) {
+  // A request with a reply: when the reply is back.
+  double Call(int r, double t, double service, double bytes) {
+    return Served(r, t, service, bytes) + (r == 0 ? 0 : c_.latency);
+  }
+
+  // A write, which gets no reply: its service, plus the batch's commit when the batch fills or has
+  // been open too long. Returns when the rank goes on (once sent; rank 0: once stored), and sets
+  // `stored` to when it is stored.
+  double Write(int r, double t, double service, double bytes, double* stored = nullptr) {
     ++writes_;
     if (ranks_ == 1) {  // a plain process: the write is committed on its own
       ++commits_;
-      return Call(r, t, service - c_.write_unit + std::max(c_.alone, c_.write_unit), bytes);
-    }
-    if (c_.batch_units <= 1) {
+      service += std::max(c_.alone, c_.write_unit) - c_.write_unit;
+    } else if (c_.batch_units <= 1) {
       ++commits_;
-      return Call(r, t, service + c_.commit, bytes);
-    }
-    if (batched_ == 0) batch_open_ = t;
-    if (++batched_ >= c_.batch_units || t - batch_open_ >= c_.batch_seconds) {
-      ++commits_;
-      batched_ = 0;
       service += c_.commit;
+    } else {
+      if (batched_ == 0) batch_open_ = t;
+      if (++batched_ >= c_.batch_units || t - batch_open_ >= c_.batch_seconds) {
+        ++commits_;
+        batched_ = 0;
+        service += c_.commit;
+      }
     }
-    return Call(r, t, service, bytes);
+    const double done = Served(r, t, service, bytes);
+    if (stored) *stored = done;
+    return r == 0 ? done : t + bytes / c_.bandwidth;
   }
 
   // Rank r's `seconds` of work started at t. Rank 0's server runs on its worker's cores (mpirun
@@ -212,17 +224,13 @@ class Simulation {
     return std::max(asked, stored) + (r == 0 ? 0 : bytes_back / c_.bandwidth);
   }
 
-  // Rank r, at t, needs seed k's explorations: those it did not run are fetched (a wait for the
-  // held-out part, then the fitted part), once each run of a system here.
-  double Obtain(int r, double t, int k) {
-    const auto it = plan_.explores.find(k);
-    if (it == plan_.explores.end()) return t;
-    for (const int e : it->second) {
-      if (ran_on_[static_cast<std::size_t>(e)] == r) continue;
-      t = Await(r, t, e, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
-      t = Call(r, t, c_.blob_byte * c_.blob_bytes / 2, 0) + (r == 0 ? 0 : c_.blob_bytes / 2 / c_.bandwidth);
-    }
-    return t;
+  // Rank r, at t, needs system s's exploration: unless it ran it, fetched (a wait for the held-out
+  // part, then the fitted part), once each time a system is learned here.
+  double Obtain(int r, double t, int s) {
+    const int e = plan_.explore_of_system[static_cast<std::size_t>(s)];
+    if (e < 0 || ran_on_[static_cast<std::size_t>(e)] == r) return t;
+    t = Await(r, t, e, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
+    return Call(r, t, c_.blob_byte * c_.blob_bytes / 2, 0) + (r == 0 ? 0 : c_.blob_bytes / 2 / c_.bandwidth);
   }
 
   // Rank r has system s learned by t (learning it itself, and recording the unit, the first time).
@@ -231,7 +239,7 @@ class Simulation {
     if (held.count(s)) return t;
     held.insert(s);
     ++learned_;
-    t = Obtain(r, t, plan_.seed_of_system[static_cast<std::size_t>(s)]);
+    t = Obtain(r, t, s);
     const int l = plan_.learn_of_system[static_cast<std::size_t>(s)];
     t += Work(r, t, l >= 0 ? Unit(l).seconds : 0.0);
     return Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
@@ -252,13 +260,16 @@ class Simulation {
     ran_on_[static_cast<std::size_t>(u)] = r;
     if (unit.stage == Stage::kExplore) {
       t += Work(r, t, unit.seconds);
-      for (int part = 0; part < 2; ++part) t = Write(r, t, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2);
-      end_of_[static_cast<std::size_t>(u)] = t;
+      double stored = t;
+      for (int part = 0; part < 2; ++part)  // fitted, then held-out (the marker a wait looks for)
+        t = Write(r, t, c_.blob_byte * c_.blob_bytes / 2, c_.blob_bytes / 2, &stored);
+      end_of_[static_cast<std::size_t>(u)] = stored;
       t = Write(r, t, c_.write_unit, kMessageBytes);
     } else if (unit.stage == Stage::kLearn) {
       t = Learned(r, t, s);
-      for (int p = 0; p < stores; ++p) t = Write(r, t, c_.write_unit, kMessageBytes);  // its record per point
-      end_of_[static_cast<std::size_t>(u)] = t;
+      double stored = t;
+      for (int p = 0; p < stores; ++p) t = Write(r, t, c_.write_unit, kMessageBytes, &stored);  // its record per point
+      end_of_[static_cast<std::size_t>(u)] = stored;
     } else {
       t = Learned(r, t, s);
       if (unit.adaptive && !shape_.baseline.empty()) {  // the baseline's trials, once stored
@@ -271,14 +282,23 @@ class Simulation {
           }
         }
       }
+      if (std::find(shape_.replaying.begin(), shape_.replaying.end(), unit.agent) != shape_.replaying.end()) {
+        // It replays the gate's runs: rerun here unless this rank ran their source at this point.
+        const auto g = plan_.evals.find({unit.learn_seed, shape_.source, unit.learn_key});
+        if (g != plan_.evals.end() && g->second.upper_bound(unit.point) != g->second.begin()) {
+          const int src = std::prev(g->second.upper_bound(unit.point))->second;
+          if (ran_on_[static_cast<std::size_t>(src)] != r) t += Work(r, t, Unit(src).seconds);
+        }
+      }
       t += Work(r, t, unit.seconds);
       const double trials = static_cast<double>(unit.trials);
       t = Write(r, t, c_.write_unit, kMessageBytes);  // the unit's row
+      double stored = t;
       for (int p = 0; p < stores; ++p) {
         for (int i = 0; i < unit.traces; ++i) t = Write(r, t, c_.write_unit, kMessageBytes);  // its traced trials
-        t = Write(r, t, c_.write_unit + c_.write_trial * trials, kMessageBytes + c_.bytes_per_trial * trials);
+        t = Write(r, t, c_.write_unit + c_.write_trial * trials, kMessageBytes + c_.bytes_per_trial * trials, &stored);
       }
-      end_of_[static_cast<std::size_t>(u)] = t;
+      end_of_[static_cast<std::size_t>(u)] = stored;
     }
     events_.push({t, r});
   }

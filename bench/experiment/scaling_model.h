@@ -7,8 +7,10 @@
 // served, with a network latency each way and the bytes over a bandwidth; writes are grouped into
 // one commit per batch (GroupCommit); one rank is a plain process (mpirun -np 1 runs as one),
 // each write committed on its own. Rank 0's server shares its worker's cores: the time it has
-// spent serving, as a fraction of the run so far, slows rank 0's own units by as much. What it
-// leaves out: a rank's bounded cache of learning seeds, and messages other than requests.
+// spent serving, as a fraction of the run so far, slows rank 0's own units by as much. A write
+// gets no reply (the rank goes on once it is sent). A control replaying the gate's runs reruns
+// them where their source ran on another rank. What it leaves out: a rank's bounded cache of
+// learning seeds, the servers' polling delays (up to 1 ms a request), and the CPU of traces.
 #pragma once
 
 #include <string>
@@ -49,8 +51,10 @@ struct ServerCosts {
 /// replaying the gate's runs last), and the learning seeds.
 struct SweepShape {
   int points = 0, seeds = 0;
-  std::vector<std::string> agents;  ///< in evaluation order
-  std::string baseline;             ///< the adaptive baseline ("" when none)
+  std::vector<std::string> agents;     ///< in evaluation order
+  std::string baseline;                ///< the adaptive baseline ("" when none)
+  std::vector<std::string> replaying;  ///< agents that replay the gate's runs (rerun where their source ran elsewhere)
+  std::string source;                  ///< the agent those runs come from
 };
 
 struct ScalingPoint {

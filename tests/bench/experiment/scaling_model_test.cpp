@@ -82,12 +82,13 @@ TEST(ScalingModel, GroupCommitSyncsOncePerBatch) {
 }
 
 TEST(ScalingModel, LatencyCostsEveryRemoteRequest) {
-  const auto units = Units(2, 4);
+  const auto units = Units(2, 4);  // 2 x 7 units over 4 ranks: each remote rank asks for a few
   ServerCosts fast, slow;
-  slow.latency = 0.01;
+  slow.latency = 0.1;  // 0.2 s a hand-out's round trip (a write waits for none)
   const auto f = PredictScaling(units, Shape(2, 4), fast, {4});
   const auto s = PredictScaling(units, Shape(2, 4), slow, {4});
-  EXPECT_GT(s[0].wall, f[0].wall) << "10 ms each way on every claim and read";
+  EXPECT_GT(s[0].wall, f[0].wall + 0.4) << "at least two round trips on the slowest rank";
+  EXPECT_EQ(s[0].writes - s[0].learned, f[0].writes - f[0].learned) << "the same rows, and a unit row per system learned";
   EXPECT_THROW(PredictScaling(units, Shape(2, 4), fast, {0}), std::invalid_argument);
 }
 
