@@ -130,6 +130,11 @@ void LocalRecords::SaveUnit(const bench::UnitRow& unit) {
   Wrote();
 }
 
+bool LocalRecords::LearnSeedStored(int point, int learn_seed) {
+  std::lock_guard lock(mutex_);
+  return store_.LearnSeedStored(point, learn_seed);
+}
+
 long LocalRecords::StartQueue(const std::vector<bench::SweepPointConfig>& points, int ranks) {
   const std::vector<bench::PlannedUnit> plan = bench::PlanUnits(points);
   std::vector<bench::QueuedUnit> units;
@@ -144,7 +149,7 @@ long LocalRecords::StartQueue(const std::vector<bench::SweepPointConfig>& points
       const bool stored =
           u.key.stage == bench::Stage::kExplore ? HasBlob(k, bench::ExperienceKey(point.config) + " held-out")
           : u.key.stage == bench::Stage::kLearn
-              ? LoadLearnSeed(point.index, k).has_value()
+              ? LearnSeedStored(point.index, k)
               : HasAgent(point.index, k, agent, bench::Adaptive(point.config, agent), point.config.eval.trials);
       if (!stored) left.push_back(p);
       if (u.key.stage == bench::Stage::kExplore) break;  // stored once for all its points

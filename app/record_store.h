@@ -92,6 +92,7 @@ class LocalRecords : public RecordStore {
   long Writes() override;
 
  private:
+  bool LearnSeedStored(int point, int learn_seed);  // without reading the point (StartQueue)
   void Writing();  // under the lock, before a write: opens a batch when grouping and none is open
   void Wrote();    // under the lock, after it: one more write, committing a full batch
   bench::ResultStore& store_;

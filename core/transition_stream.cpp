@@ -47,6 +47,7 @@ template <class T>
 void Take(const std::string& in, std::size_t& at, T* data, std::size_t n) {
   if (n > (in.size() - at) / sizeof(T))
     throw std::invalid_argument("TransitionStream::Deserialize: the bytes end early");
+  if (n == 0) return;  // an empty vector's data() may be null, which memcpy may not be given
   std::memcpy(data, in.data() + at, n * sizeof(T));
   at += n * sizeof(T);
 }

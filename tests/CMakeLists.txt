@@ -135,7 +135,14 @@ set_tests_properties(Trust.ReadOnlyStoreMidSweepResumesToTheSameRows PROPERTIES 
 add_test(NAME Trust.HostileProbesAreRefusedAsDeclared
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/probes/run_probes.py $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/probe_work)
-set_tests_properties(Trust.HostileProbesAreRefusedAsDeclared PROPERTIES TIMEOUT 300)
+# MMRL_PROBES_MPI: whether this mmrl was built with MPI (the sanitizer presets build without it).
+if(MMRL_WITH_MPI)
+  set(MMRL_PROBES_MPI 1)
+else()
+  set(MMRL_PROBES_MPI 0)
+endif()
+set_tests_properties(Trust.HostileProbesAreRefusedAsDeclared PROPERTIES TIMEOUT 300
+  ENVIRONMENT "MMRL_PROBES_MPI=${MMRL_PROBES_MPI}")
 add_test(NAME ScaleOut.ShardsMergeIntoTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/shard_merge_test.sh $<TARGET_FILE:mmrl> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/shard_merge_work)

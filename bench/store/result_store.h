@@ -181,6 +181,9 @@ class ResultStore {
   /// Everything stored for a point, as the report reads it: provenance, set-up, learn seeds in
   /// index order with their plans, agents (trials, diagnostics) and the figure's trace.
   records::RunRecord ReadPoint(int point) const;
+  /// Whether (point, learning seed)'s learning record is stored with its plans (what a resumed
+  /// run need not learn again), without reading the point.
+  bool LearnSeedStored(int point, int learn_seed) const;
 
   /// Group commit (MPI rank 0): every write from BeginBatch to CommitBatch goes into one
   /// transaction, each write still atomic on its own (a savepoint); a crash loses the open batch

@@ -136,4 +136,12 @@ records::RunRecord ResultStore::ReadPoint(int point) const {
   return r;
 }
 
+bool ResultStore::LearnSeedStored(int point, int learn_seed) const {
+  auto s = db_->Prepare(
+      "SELECT (SELECT count(*) FROM learn_seeds WHERE run = ?1 AND point = ?2 AND learn_seed = ?3) > 0 AND "
+      "(SELECT count(*) FROM plans WHERE run = ?1 AND point = ?2 AND learn_seed = ?3) > 0");
+  s.BindInt(1, run_).BindInt(2, point).BindInt(3, learn_seed);
+  return s.Step() && s.IntAt(0) != 0;
+}
+
 }  // namespace mmrl::bench

@@ -10,7 +10,8 @@ fragment(s) appear in stderr (or stdout, `stream: "stdout"`); stderr holds no ra
 of 40+ digits; it ends within `timeout` seconds (default 20); every path in `unchanged` has the same
 sha256 (a folder: the same names and bytes) after as before; no path (or glob) in `absent` exists
 after; each file of `file_contains` holds its fragment and each of `file_lacks` does not. Rows whose
-`requires` this machine lacks ("mpirun", "non-root") are reported as SKIP. Exit code 1 if any fails.
+`requires` this machine lacks ("mpirun": on PATH, and the binary built with MPI unless
+MMRL_PROBES_MPI=0 says not; "non-root") are reported as SKIP. Exit code 1 if any fails.
 """
 import argparse, glob, hashlib, os, re, shutil, sqlite3, stat, subprocess, sys, time
 
@@ -144,6 +145,8 @@ def lacking(requires):
     for need in requires:
         if need == "mpirun" and not shutil.which("mpirun"):
             return "mpirun not found"
+        if need == "mpirun" and os.environ.get("MMRL_PROBES_MPI", "1") == "0":
+            return "this mmrl is built without MPI (MMRL_PROBES_MPI=0)"
         if need == "non-root" and os.geteuid() == 0:
             return "runs as root, whom file modes do not stop"
     return None
