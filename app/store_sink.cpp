@@ -57,11 +57,6 @@ std::optional<bench::AgentRun> StoreSink::LoadRun(int point, int learn_seed, con
   return FromRecord(*a);
 }
 
-bool StoreSink::HasRun(int point, int learn_seed, const std::string& agent) {
-  const bench::ExperimentConfig& config = Point(point).config;
-  return records_->HasAgent(point, learn_seed, agent, bench::Adaptive(config, agent), config.eval.trials);
-}
-
 std::optional<bench::AgentRun> StoreSink::AwaitRun(int point, int learn_seed, const std::string& agent) {
   const bench::ExperimentConfig& config = Point(point).config;
   const auto a = records_->AwaitAgent(point, learn_seed, agent, bench::Adaptive(config, agent), config.eval.trials);

@@ -26,7 +26,6 @@ class StoreSink final : public bench::SweepStore {
             const bench::ShardShare* shard = nullptr);
 
   std::optional<bench::AgentRun> LoadRun(int point, int learn_seed, const std::string& agent) override;
-  bool HasRun(int point, int learn_seed, const std::string& agent) override;
   void SaveRun(int point, int learn_seed, const bench::AgentRun& run, const bench::SeedPlan& seeds) override;
   std::optional<bench::LearnSeedResult> LoadSeed(int point, int learn_seed) override;
   void SaveSeed(int point, const bench::LearnSeedResult& seed) override;
@@ -39,7 +38,6 @@ class StoreSink final : public bench::SweepStore {
   bool Shared() const override { return records_->Shared(); }
   std::optional<bench::AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) override;
   std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) override;
-  bool HasBlob(int learn_seed, const std::string& key) override { return records_->HasBlob(learn_seed, key); }
   void RecordUnit(const bench::UnitCost& cost) override;
 
  private:

@@ -316,19 +316,27 @@ std::optional<std::string> Serve(RecordStore& store, int op, const std::string& 
   return w.Bytes();
 }
 
-void OnTerminate(int) { g_terminated = 1; }
+// Says what is kept at once (write(2) is safe in a handler: mpirun may SIGKILL rank 0 a second
+// later, so the message must not wait for the commit), then flags the server loop.
+void OnTerminate(int) {
+  static const char message[] =
+      "\nerror: the MPI job was stopped while the sweep ran (a rank died, or the job was cancelled; mpirun names the "
+      "rank). Every unit finished so far is in the store: run the same command again, with any number of ranks, to "
+      "resume.\n";
+  if (g_terminated.exchange(1) == 0) {
+    const ssize_t ignored = write(STDERR_FILENO, message, sizeof message - 1);
+    (void)ignored;
+  }
+}
 
+// The server loop saw the flag: the writes delivered and the open batch go into the store, then
+// the rank ends.
 [[noreturn]] void EndTerminated(RecordStore& served) {
   try {
     served.Tick(true);
   } catch (const std::exception&) {
     // The open batch is lost, as a crash would lose it; the store stays consistent.
   }
-  std::fprintf(stderr,
-               "\nerror: the MPI job was stopped while the sweep ran (a rank died, or the job was cancelled; mpirun "
-               "names the rank). Every unit finished so far is in the store: run the same command again, with any "
-               "number of ranks, to resume.\n");
-  std::fflush(stderr);
   // Alive a moment longer, so that mpirun forwards the message before it sees this rank end (it
   // sends SIGKILL only after odls_base_sigkill_timeout, 1 s by default).
   const timespec pause{0, 300'000'000};
@@ -371,6 +379,12 @@ struct Waiting {
 class MpiCluster final : public Cluster {
  public:
   MpiCluster(int* argc, char*** argv) {
+    // Ranks on one node pass large messages through shared memory, by default by reading the
+    // sender's memory directly (CMA). If the sender is killed mid-message that read fails and
+    // Open MPI aborts rank 0 on the spot, before it can store what it holds or say so. Copying
+    // through the shared segment instead costs little at our message sizes (tens of kB). A
+    // user's own setting wins.
+    setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", /*overwrite=*/0);
     int provided = 0;
     MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

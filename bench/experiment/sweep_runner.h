@@ -98,19 +98,13 @@ class SweepStore {
   /// unit has been handed out.
   virtual bool Shared() const { return false; }
   virtual std::optional<HandedUnit> NextUnit() { return std::nullopt; }
-  /// Whether a unit is complete in the store (without reading its trials).
-  virtual bool HasRun(int point, int learn_seed, const std::string& agent) {
-    return LoadRun(point, learn_seed, agent).has_value();
-  }
-  /// A unit another process claimed: its result once stored. Single process: LoadRun.
+  /// A unit handed to another process: its result once stored. Single process: LoadRun.
   virtual std::optional<AgentRun> AwaitRun(int point, int learn_seed, const std::string& agent) {
     return LoadRun(point, learn_seed, agent);
   }
   virtual std::optional<std::string> AwaitBlob(int learn_seed, const std::string& key) {
     return LoadBlob(learn_seed, key);
   }
-  /// Whether bytes are kept under `key` (without sending them).
-  virtual bool HasBlob(int learn_seed, const std::string& key) { return LoadBlob(learn_seed, key).has_value(); }
   /// A unit this process ran (not one it shared or read back).
   virtual void RecordUnit(const UnitCost& /*cost*/) {}
   /// The stored trials (and diagnostics) of a unit of work, if it is complete.
