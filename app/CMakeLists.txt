@@ -5,7 +5,7 @@ target_link_libraries(mmrl PRIVATE mmrl::bench_experiment mmrl::bench_planner mm
 target_compile_definitions(mmrl PRIVATE MMRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(mmrl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(MMRL_WITH_MPI)
-  target_sources(mmrl PRIVATE mpi/mpi_cluster.cpp)
+  target_sources(mmrl PRIVATE mpi/mpi_cluster.cpp mpi/mpi_requests.cpp)
   target_link_libraries(mmrl PRIVATE MPI::MPI_CXX)
   target_compile_definitions(mmrl PRIVATE MMRL_WITH_MPI)
 endif()
